@@ -1,0 +1,51 @@
+cmake_minimum_required(VERSION 3.25)
+project(resbed VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "" FORCE)
+endif()
+
+# Every executable lands in build/bin, every library in build/lib.
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+set(CMAKE_BUILD_RPATH ${CMAKE_BINARY_DIR}/lib)
+
+option(RESBED_BUILD_TESTS "Build the test suite" ON)
+option(RESBED_BUILD_BENCHMARKS "Build the benchmarks" ON)
+
+# Bit-identical results need the same floating point code path everywhere:
+# no fast-math, no FMA contraction differences between translation units.
+add_compile_options(-Wall -Wextra -ffp-contract=off)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(SUNDIALS 6.4 REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(muparser REQUIRED)
+find_package(fastcdr REQUIRED)
+find_package(fastrtps 2.9 REQUIRED)
+find_package(CycloneDDS 0.10 REQUIRED)
+find_package(Threads REQUIRED)
+
+if(RESBED_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+endif()
+
+add_subdirectory(idl)
+add_subdirectory(core)
+add_subdirectory(plant)
+add_subdirectory(agents)
+add_subdirectory(attacker)
+add_subdirectory(tools)
+if(RESBED_BUILD_TESTS)
+  add_subdirectory(tests)
+endif()

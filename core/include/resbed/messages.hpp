@@ -1,0 +1,94 @@
+/// @file messages.hpp
+/// Plain C++ messages exchanged between resbed processes. These are the
+/// only types the code above the transport sees; the IDL-generated types of
+/// each DDS vendor stay inside that vendor's backend, which converts to and
+/// from these structs field by field (see idl/resbed.idl, same field order).
+///
+/// Every sample carries the lockstep step number, the sim time of that step
+/// and the id of the process that wrote it.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace resbed {
+
+/// Process ids on the wire. Agents are 1..N (thesis numbering); the other
+/// roles have fixed ids.
+namespace node_id {
+constexpr int32_t kCoordinator = -1;
+constexpr int32_t kPlant = 0;
+constexpr int32_t kAttacker = 1000;
+}  // namespace node_id
+
+/// Common header of every sample.
+struct Header {
+  uint32_t step = 0;      ///< lockstep step k the sample belongs to
+  double sim_time = 0.0;  ///< t_k = k * step_size [s]
+  int32_t sender = 0;     ///< node id of the writer
+};
+
+/// Plant -> agent measurement of one sensor channel, sampled at t_k.
+struct Measurement {
+  Header header;
+  int32_t sensor = 0;    ///< agent id the sensor belongs to (1..N)
+  int32_t channel = 0;   ///< channel index within that sensor (0-based)
+  std::vector<double> values;
+};
+
+/// Kind of an agent-to-agent message.
+enum class AgentMessageKind : int32_t {
+  kEstimate = 0,  ///< payload: the estimate/transmitted signal of the sender
+  kAck = 1,       ///< payload empty; acknowledges the estimate of `acked_step`
+};
+
+/// Agent i -> agent j message, sent in step k, delivered in step k+1.
+struct AgentMessage {
+  Header header;          ///< header.sender = i
+  int32_t receiver = 0;   ///< j
+  AgentMessageKind kind = AgentMessageKind::kEstimate;
+  uint32_t acked_step = 0;  ///< for kAck: step of the acknowledged estimate
+  std::vector<double> values;
+};
+
+/// Agent -> plant actuation of one input channel computed in step k and
+/// held by the plant on [t_k, t_{k+1}).
+struct Actuation {
+  Header header;
+  int32_t channel = 0;  ///< plant input channel (0-based)
+  std::vector<double> values;
+};
+
+/// Lockstep control: the coordinator opens step k (or ends the run).
+struct StepCommand {
+  Header header;       ///< sender = coordinator
+  bool stop = false;   ///< true: the run is over (or aborted); exit cleanly
+};
+
+/// A process has finished its work of step k.
+struct StepAck {
+  Header header;
+  uint32_t sent = 0;  ///< number of link samples this process wrote in step k
+};
+
+/// The attacker tells a receiver how many samples it delivered to it for a
+/// delivery step, so the receiver knows when its input set is complete
+/// (equivalent to a real receiver's deadline expiring; it carries no
+/// information about why samples are missing).
+struct DeliveryReport {
+  Header header;         ///< header.step = delivery step, sender = attacker
+  int32_t receiver = 0;  ///< node id of the receiver
+  uint32_t measurements = 0;
+  uint32_t messages = 0;
+  uint32_t actuations = 0;
+};
+
+/// Discovery barrier: written (TRANSIENT_LOCAL) once all of a process'
+/// readers and writers are matched.
+struct Ready {
+  Header header;
+  std::string role;  ///< "plant", "agent", "attacker", "coordinator"
+};
+
+}  // namespace resbed

@@ -1,0 +1,164 @@
+/// @file scenario.hpp
+/// The scenario model: everything a run needs, parsed from YAML and fully
+/// validated by load_scenario() before any process starts. Every process of
+/// a run loads the same resolved scenario file, so they all agree on sizes,
+/// links and seeds. Matrices are Eigen; times are seconds.
+#pragma once
+
+#include <Eigen/Dense>
+#include <cstdint>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace resbed {
+
+/// CVODE settings of the plant.
+struct IntegratorSpec {
+  double rtol = 1e-8;
+  double atol = 1e-10;
+  double max_internal_step = 0.0;  ///< 0: CVODE default
+  int max_num_steps = 100000;      ///< per sample interval
+};
+
+/// Bounded process noise gamma of the exosystem, drawn once per step from
+/// the plant's seeded generator and held on [t_k, t_{k+1}).
+struct NoiseSpec {
+  /// "none", or "uniform_ball": gamma uniform in the ball ||gamma||^2 <= bound_sq.
+  std::string kind = "none";
+  double bound_sq = 0.0;  ///< gamma_m of (4.3)
+};
+
+/// One measurement channel of a sensor: y = C x + D d (+ nothing else).
+struct ChannelSpec {
+  Eigen::MatrixXd C;  ///< m x n_x
+  Eigen::MatrixXd D;  ///< m x n_d (n_d may be 0)
+};
+
+/// The sensor of agent `agent` (1..N): one or more channels.
+struct SensorSpec {
+  int agent = 0;
+  std::vector<ChannelSpec> channels;
+};
+
+/// Linear plant with exosystem disturbance (chapters 1, 3, 4):
+///   x' = A x + B d + F u,   d' = S d + gamma,   y_i = C_i x + D_i d.
+/// The recorded true state is z = [x; d].
+struct LinearExosystemSpec {
+  Eigen::MatrixXd A, B, S, F;  ///< F: n_x x n_u (n_u may be 0)
+  Eigen::VectorXd x0, d0;
+  NoiseSpec noise;
+  std::vector<SensorSpec> sensors;  ///< one per agent, ordered by agent id
+};
+
+/// The plant process' configuration.
+struct PlantSpec {
+  std::string model;  ///< "linear_exosystem"
+  IntegratorSpec integrator;
+  LinearExosystemSpec linear;  ///< valid when model == "linear_exosystem"
+  int input_size() const { return static_cast<int>(linear.F.cols()); }
+};
+
+/// Network graph: a_ij > 0 means agent i receives from agent j.
+struct TopologySpec {
+  Eigen::MatrixXd adjacency;  ///< N x N, zero diagonal, a_ij >= 0
+};
+
+/// Estimator (1.3) of one agent:
+///   xhat_i' = A xhat_i + K_i (y_i - C_i xhat_i) + sum_j a_ij L_ij (xhat_i - xhat_j)
+/// on the estimator model (A, C_i). With `augmented` the estimator model is
+/// z = [x; d], A_z = [[A, B], [0, S]], C_z,i = [C_i D_i].
+struct LuenbergerSpec {
+  bool augmented = true;
+  Eigen::MatrixXd K;                   ///< n x m_i (m_i: total channel rows)
+  Eigen::MatrixXd L;                   ///< n x n, L_ij = L for every neighbour j
+  std::map<int, Eigen::MatrixXd> L_per_neighbour;  ///< optional overrides L_ij
+  Eigen::VectorXd z0;                  ///< initial estimate (size n)
+};
+
+/// Actuation an agent drives (foundation: a constant nominal input).
+struct ActuationSpec {
+  int channel = -1;             ///< plant input channel
+  Eigen::VectorXd nominal;      ///< value sent each step
+};
+
+struct AgentSpec {
+  int id = 0;                   ///< 1..N
+  std::string estimator = "luenberger";
+  LuenbergerSpec luenberger;
+  std::vector<ActuationSpec> actuations;
+};
+
+/// Kinds of link (one per direction and pair).
+enum class LinkKind { kMeasurement, kEstimate, kActuation };
+
+/// A directed link through the attacker middlebox. Node ids as in
+/// messages.hpp (plant = 0, agents 1..N). For measurement links
+/// from = plant, to = agent; for actuation links from = agent, to = plant,
+/// channel = input channel; for estimate links channel = -1.
+struct LinkId {
+  LinkKind kind = LinkKind::kEstimate;
+  int from = 0;
+  int to = 0;
+  auto operator<=>(const LinkId&) const = default;
+};
+
+/// A DoS attack: during each [start, end) interval no sample crosses the
+/// selected links, in either direction (acknowledgements included).
+struct DosAttackSpec {
+  std::vector<std::pair<double, double>> intervals;
+};
+
+struct AttackSpec {
+  std::string name;
+  std::string kind;             ///< "dos" (foundation)
+  std::vector<LinkId> links;    ///< resolved selectors
+  DosAttackSpec dos;
+};
+
+struct RecordingSpec {
+  int every = 1;  ///< record every n-th step
+};
+
+struct LockstepSpec {
+  double step_timeout_s = 10.0;       ///< wall time a step may take before the run fails
+  double discovery_timeout_s = 30.0;  ///< wall time for discovery and the ready barrier
+};
+
+struct MetricWindow {
+  std::string name;
+  double start = 0.0, end = 0.0;
+};
+
+struct Scenario {
+  std::string name;
+  std::string source_file;  ///< path it was loaded from
+  double duration = 0.0;    ///< [s]
+  double step = 0.0;        ///< [s]
+  uint64_t seed = 0;        ///< root seed
+  PlantSpec plant;
+  TopologySpec topology;
+  std::vector<AgentSpec> agents;  ///< ordered by id 1..N
+  std::vector<AttackSpec> attacks;
+  RecordingSpec recording;
+  LockstepSpec lockstep;
+  std::vector<MetricWindow> metric_windows;
+
+  int agent_count() const { return static_cast<int>(agents.size()); }
+  /// Number of lockstep steps: round(duration / step) + 1 samples t_0..t_K.
+  uint32_t steps() const;
+  /// Every link of the scenario, in canonical (sorted) order.
+  std::vector<LinkId> links() const;
+};
+
+/// Parses and validates a scenario file. `overrides` are "key.path=value"
+/// strings (e.g. "duration=600", "agents.0.luenberger.K=..."), applied to
+/// the YAML tree before validation, so they get the same checks.
+/// Throws ScenarioError("file:line: key: reason") on any problem.
+Scenario load_scenario(const std::string& path, const std::vector<std::string>& overrides = {});
+
+/// Writes the resolved scenario (overrides applied) as YAML.
+std::string resolved_scenario_yaml(const std::string& path, const std::vector<std::string>& overrides = {});
+
+}  // namespace resbed
