@@ -1,0 +1,16 @@
+# Unit tests: every tests/unit/test_*.cpp is its own GoogleTest executable.
+include(GoogleTest)
+file(GLOB RESBED_UNIT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/test_*.cpp)
+foreach(test_source ${RESBED_UNIT_TESTS})
+  get_filename_component(test_name ${test_source} NAME_WE)
+  add_executable(${test_name} ${test_source})
+  target_link_libraries(${test_name} PRIVATE resbed_plant_lib resbed_agents_lib resbed_attacker_lib
+                        resbed_core GTest::gtest_main GTest::gmock)
+  target_compile_definitions(${test_name} PRIVATE
+    RESBED_SOURCE_DIR="${CMAKE_SOURCE_DIR}" RESBED_FIXTURE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/fixtures")
+  gtest_discover_tests(${test_name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+endforeach()
+
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/integration/CMakeLists.txt)
+  add_subdirectory(integration)
+endif()
