@@ -24,9 +24,13 @@ constexpr int32_t kAttacker = 1000;
 
 /// Common header of every sample.
 struct Header {
-  uint32_t step = 0;      ///< lockstep step k the sample belongs to
+  uint32_t step = 0;      ///< lockstep step k in which the sample was written
   double sim_time = 0.0;  ///< t_k = k * step_size [s]
-  int32_t sender = 0;     ///< node id of the writer
+  int32_t sender = 0;     ///< node id of the original writer
+  /// Step in which the receiver consumes the sample. Set by the writer to
+  /// the protocol's default (measurements: step; messages and actuation:
+  /// step + 1); the attacker middlebox may change it (delay attacks).
+  uint32_t delivery_step = 0;
 };
 
 /// Plant -> agent measurement of one sensor channel, sampled at t_k.

@@ -70,6 +70,7 @@ class Inbox {
   std::optional<Received> pop_until(std::chrono::steady_clock::time_point deadline);
   /// Wakes every waiter; later pops return what is queued, then nullopt.
   void close();
+  bool closed() const;
   std::size_t size() const;
 
  private:

@@ -1,0 +1,50 @@
+/// @file node.hpp
+/// A node is one process' worth of work in a run (plant, attacker, one
+/// agent). It talks only through its Transport, so the same node runs as
+/// its own process (DDS backends) or as a thread of the launcher (inproc).
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <string>
+
+#include "resbed/lockstep.hpp"
+#include "resbed/scenario.hpp"
+#include "resbed/transport.hpp"
+
+namespace resbed {
+
+class Node {
+ public:
+  virtual ~Node() = default;
+  /// Joins the run (discovery barrier) and processes steps until the
+  /// coordinator's stop command. Returns normally on stop or when the inbox
+  /// is closed (signal); throws RunError/TransportError on failure. Traces
+  /// are flushed row by row, and the node's stats file is written on every
+  /// exit path that has completed at least the barrier.
+  virtual void run() = 0;
+};
+
+/// Where a run's outputs go: DIR/traces, DIR/stats, DIR/logs.
+struct RunPaths {
+  std::string out_dir;
+  std::string traces() const { return out_dir + "/traces"; }
+  std::string stats() const { return out_dir + "/stats"; }
+  std::string logs() const { return out_dir + "/logs"; }
+};
+
+struct NodeContext {
+  const Scenario& scenario;
+  Transport& transport;
+  RunPaths paths;
+};
+
+using NodeFactory = std::function<std::unique_ptr<Node>(const NodeContext&, int agent_id)>;
+
+/// main() of a process binary: parses `--scenario FILE --out DIR
+/// --transport NAME [--domain N] [--id I]`, blocks signals, loads the
+/// scenario, opens the transport, runs the node. Exit codes: 0 done or
+/// stopped, 1 run failure, 2 bad input.
+int node_main(int argc, char** argv, Role role, const NodeFactory& factory);
+
+}  // namespace resbed

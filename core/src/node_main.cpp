@@ -1,0 +1,61 @@
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <spdlog/spdlog.h>
+
+#include "resbed/errors.hpp"
+#include "resbed/node.hpp"
+#include "resbed/signals.hpp"
+#include "resbed/transport_factory.hpp"
+
+namespace resbed {
+
+int node_main(int argc, char** argv, Role role, const NodeFactory& factory) {
+  SignalWatcher::block_signals();
+  std::string scenario_path, out_dir = ".", backend = "cyclone";
+  int domain = 0, agent_id = 0;
+  std::vector<std::string> overrides;
+  CLI::App app{"resbed " + node_name(role) + " process"};
+  app.add_option("--scenario", scenario_path, "scenario YAML (the run's resolved scenario)")->required();
+  app.add_option("--out", out_dir, "run output directory");
+  app.add_option("--transport", backend, "fastdds | cyclone")->check(CLI::IsMember({"fastdds", "cyclone"}));
+  app.add_option("--domain", domain, "DDS domain id")->check(CLI::Range(0, 232));
+  app.add_option("--set", overrides, "scenario override key=value");
+  if (role == Role::kAgent) app.add_option("--id", agent_id, "agent id (1..N)")->required();
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;
+  }
+  const std::string name = node_name(role, agent_id);
+  spdlog::set_pattern(std::string("[%H:%M:%S.%e] [") + name + "] [%l] %v");
+
+  std::unique_ptr<Scenario> scenario;
+  try {
+    scenario = std::make_unique<Scenario>(load_scenario(scenario_path, overrides));
+    if (role == Role::kAgent && (agent_id < 1 || agent_id > scenario->agent_count()))
+      throw ScenarioError("--id", 1, "id", "agent " + std::to_string(agent_id) + " is not in the scenario (1.." +
+                                               std::to_string(scenario->agent_count()) + ")");
+  } catch (const ScenarioError& e) {
+    spdlog::error("{}", e.what());
+    return 2;
+  }
+
+  try {
+    TransportOptions options;
+    options.domain_id = domain;
+    options.participant = name;
+    std::unique_ptr<Transport> transport = make_transport(backend, options);
+    SignalWatcher watcher([&transport](int) { transport->inbox().close(); });
+    RunPaths paths{out_dir};
+    std::unique_ptr<Node> node = factory(NodeContext{*scenario, *transport, paths}, agent_id);
+    node->run();
+    if (watcher.received()) spdlog::info("stopped by signal {}", watcher.signal());
+    return 0;
+  } catch (const Error& e) {
+    spdlog::error("{}", e.what());
+    std::fprintf(stderr, "%s: %s\n", name.c_str(), e.what());
+    return 1;
+  }
+}
+
+}  // namespace resbed

@@ -1,0 +1,91 @@
+#include "inproc/inproc_transport.hpp"
+
+#include <string>
+
+#include "resbed/errors.hpp"
+#include "resbed/qos.hpp"
+
+namespace resbed {
+
+void InprocBus::attach(InprocTransport* transport, const std::vector<Topic>& writes,
+                       const std::vector<Topic>& reads) {
+  std::vector<std::pair<Topic, AnyMessage>> replay;
+  {
+    std::lock_guard lock(mutex_);
+    for (Topic topic : writes) writers_[topic].insert(transport);
+    for (Topic topic : reads) {
+      readers_[topic].insert(transport);
+      for (const auto& [writer, message] : durable_[topic]) replay.emplace_back(topic, message);
+    }
+  }
+  for (auto& [topic, message] : replay) transport->inbox().push(Received{topic, std::move(message)});
+  changed_.notify_all();
+}
+
+void InprocBus::detach(InprocTransport* transport) {
+  {
+    std::lock_guard lock(mutex_);
+    for (auto& [topic, set] : readers_) set.erase(transport);
+    for (auto& [topic, set] : writers_) set.erase(transport);
+    for (auto& [topic, history] : durable_) history.erase(transport);
+  }
+  changed_.notify_all();
+}
+
+void InprocBus::publish(InprocTransport* writer, Topic topic, const AnyMessage& message) {
+  // Delivery happens under the bus lock so that samples of one writer reach
+  // every reader in write order, as with a reliable DDS writer.
+  std::lock_guard lock(mutex_);
+  if (topic_qos(topic).durability == Durability::kTransientLocal) durable_[topic][writer] = message;
+  for (InprocTransport* reader : readers_[topic]) reader->inbox().push(Received{topic, message});
+}
+
+int InprocBus::readers_of(Topic topic) { return static_cast<int>(readers_[topic].size()); }
+int InprocBus::writers_of(Topic topic) { return static_cast<int>(writers_[topic].size()); }
+
+InprocTransport::InprocTransport(InprocBus& bus) : bus_(bus) {}
+
+InprocTransport::~InprocTransport() {
+  if (opened_) bus_.detach(this);
+}
+
+void InprocTransport::open(const std::vector<Topic>& writes, const std::vector<Topic>& reads) {
+  if (opened_) throw TransportError("inproc: open() called twice");
+  writes_.insert(writes.begin(), writes.end());
+  opened_ = true;
+  bus_.attach(this, writes, reads);
+}
+
+void InprocTransport::write(Topic topic, const AnyMessage& message) {
+  if (!writes_.contains(topic))
+    throw TransportError(std::string("inproc: topic ") + topic_name(topic) + " is not opened for writing");
+  if (!message_matches_topic(topic, message))
+    throw TransportError(std::string("inproc: message type does not match topic ") + topic_name(topic));
+  bus_.publish(this, topic, message);
+}
+
+void InprocTransport::wait_matched(const MatchExpectation& expectation, std::chrono::milliseconds timeout) {
+  std::unique_lock lock(bus_.mutex_);
+  std::string missing;
+  auto satisfied = [&] {
+    for (const auto& [topic, count] : expectation.readers_per_written_topic) {
+      if (bus_.readers_of(topic) < count) {
+        missing = std::string("writer on ") + topic_name(topic) + " has " + std::to_string(bus_.readers_of(topic)) +
+                  " of " + std::to_string(count) + " readers";
+        return false;
+      }
+    }
+    for (const auto& [topic, count] : expectation.writers_per_read_topic) {
+      if (bus_.writers_of(topic) < count) {
+        missing = std::string("reader on ") + topic_name(topic) + " has " + std::to_string(bus_.writers_of(topic)) +
+                  " of " + std::to_string(count) + " writers";
+        return false;
+      }
+    }
+    return true;
+  };
+  if (!bus_.changed_.wait_for(lock, timeout, satisfied))
+    throw TransportError("inproc: discovery timed out: " + missing);
+}
+
+}  // namespace resbed
