@@ -14,7 +14,7 @@ target_include_directories(resbed_core PUBLIC
   ${CMAKE_CURRENT_SOURCE_DIR}/include
   ${CMAKE_CURRENT_SOURCE_DIR}/transport)
 target_link_libraries(resbed_core
-  PUBLIC Eigen3::Eigen Threads::Threads spdlog::spdlog nlohmann_json::nlohmann_json
+  PUBLIC Eigen3::Eigen Threads::Threads spdlog::spdlog nlohmann_json::nlohmann_json CLI11::CLI11
   PRIVATE resbed_transport_fastdds resbed_transport_cyclone
           yaml-cpp muparser::muparser
           SUNDIALS::cvode SUNDIALS::nvecserial SUNDIALS::sunmatrixdense SUNDIALS::sunlinsoldense)
