@@ -1,0 +1,686 @@
+/// @file fastdds_transport.cpp
+/// Fast DDS 2.9 backend of resbed::Transport.
+///
+/// - One DomainParticipant per Transport, QoS built in code (no XML): only a
+///   UDPv4 transport whitelisted to 127.0.0.1 (builtin transports, and thus
+///   SHM, off), unicast initial peers on 127.0.0.1 covering
+///   kMaxParticipantsPerHost participant ids (discovery works when `lo` has
+///   no MULTICAST flag) plus the standard SPDP multicast group, sent and
+///   received on loopback only (works inside a namespace with multicast on).
+/// - Topic QoS only from resbed::topic_qos(), mapped onto writer and reader.
+/// - Readers push every sample, converted to the plain resbed:: structs, into
+///   the Inbox from the Fast DDS listener thread.
+/// - Match counts are tracked from the matched listeners; wait_matched blocks
+///   on a condition variable fed by them.
+///
+/// The fastddsgen-generated types (module resbed_wire) never leave this file.
+
+#include <algorithm>
+#include <chrono>
+#include <condition_variable>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <variant>
+#include <vector>
+
+#include <fastdds/dds/common/InstanceHandle.hpp>
+#include <fastdds/dds/core/policy/QosPolicies.hpp>
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/DataWriterListener.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
+#include <fastdds/dds/publisher/qos/PublisherQos.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
+#include <fastdds/dds/subscriber/qos/SubscriberQos.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
+#include <fastdds/dds/topic/qos/TopicQos.hpp>
+#include <fastdds/rtps/common/Locator.h>
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastrtps/utils/IPLocator.h>
+
+#include "resbed/errors.hpp"
+#include "resbed/qos.hpp"
+#include "resbed/transport.hpp"
+#include "resbed/transport_factory.hpp"
+#include "resbedPubSubTypes.h"
+
+namespace resbed {
+namespace {
+
+namespace dds = eprosima::fastdds::dds;
+namespace rtps = eprosima::fastrtps::rtps;
+using eprosima::fastrtps::types::ReturnCode_t;
+
+/// Participant ids (ports) probed by unicast discovery on 127.0.0.1. A
+/// resbed run has ~12 processes per domain; leave headroom for Fast DDS
+/// moving a participant to the next port pair when one is taken.
+constexpr uint32_t kMaxParticipantsPerHost = 32;
+constexpr const char* kLoopback = "127.0.0.1";
+constexpr const char* kSpdpMulticastGroup = "239.255.0.1";
+
+// ---------------------------------------------------------------------------
+// Errors
+
+const char* retcode_name(const ReturnCode_t& rc) {
+  switch (rc()) {
+    case ReturnCode_t::RETCODE_OK: return "RETCODE_OK";
+    case ReturnCode_t::RETCODE_ERROR: return "RETCODE_ERROR";
+    case ReturnCode_t::RETCODE_UNSUPPORTED: return "RETCODE_UNSUPPORTED";
+    case ReturnCode_t::RETCODE_BAD_PARAMETER: return "RETCODE_BAD_PARAMETER";
+    case ReturnCode_t::RETCODE_PRECONDITION_NOT_MET: return "RETCODE_PRECONDITION_NOT_MET";
+    case ReturnCode_t::RETCODE_OUT_OF_RESOURCES: return "RETCODE_OUT_OF_RESOURCES";
+    case ReturnCode_t::RETCODE_NOT_ENABLED: return "RETCODE_NOT_ENABLED";
+    case ReturnCode_t::RETCODE_IMMUTABLE_POLICY: return "RETCODE_IMMUTABLE_POLICY";
+    case ReturnCode_t::RETCODE_INCONSISTENT_POLICY: return "RETCODE_INCONSISTENT_POLICY";
+    case ReturnCode_t::RETCODE_ALREADY_DELETED: return "RETCODE_ALREADY_DELETED";
+    case ReturnCode_t::RETCODE_TIMEOUT: return "RETCODE_TIMEOUT";
+    case ReturnCode_t::RETCODE_NO_DATA: return "RETCODE_NO_DATA";
+    case ReturnCode_t::RETCODE_ILLEGAL_OPERATION: return "RETCODE_ILLEGAL_OPERATION";
+    case ReturnCode_t::RETCODE_NOT_ALLOWED_BY_SECURITY: return "RETCODE_NOT_ALLOWED_BY_SECURITY";
+  }
+  return "RETCODE_<unknown>";
+}
+
+[[noreturn]] void fail(const std::string& what) { throw TransportError("fastdds: " + what); }
+
+void check(const ReturnCode_t& rc, const std::string& what) {
+  if (rc != ReturnCode_t::RETCODE_OK) fail(what + " failed: " + retcode_name(rc));
+}
+
+/// Where throwing is impossible (destructor, Fast DDS listener thread).
+void report(const ReturnCode_t& rc, const std::string& what) noexcept {
+  if (rc != ReturnCode_t::RETCODE_OK) {
+    std::cerr << "resbed fastdds: " << what << " failed: " << retcode_name(rc) << std::endl;
+  }
+}
+
+// ---------------------------------------------------------------------------
+// Conversion between resbed:: structs and the generated resbed_wire:: types,
+// field by field in IDL order.
+
+resbed_wire::Header to_wire(const Header& h) {
+  resbed_wire::Header w;
+  w.step(h.step);
+  w.sim_time(h.sim_time);
+  w.sender(h.sender);
+  w.delivery_step(h.delivery_step);
+  return w;
+}
+
+Header from_wire(const resbed_wire::Header& w) {
+  Header h;
+  h.step = w.step();
+  h.sim_time = w.sim_time();
+  h.sender = w.sender();
+  h.delivery_step = w.delivery_step();
+  return h;
+}
+
+resbed_wire::Measurement to_wire(const Measurement& m) {
+  resbed_wire::Measurement w;
+  w.header(to_wire(m.header));
+  w.sensor(m.sensor);
+  w.channel(m.channel);
+  w.values(m.values);
+  return w;
+}
+
+Measurement from_wire(const resbed_wire::Measurement& w) {
+  Measurement m;
+  m.header = from_wire(w.header());
+  m.sensor = w.sensor();
+  m.channel = w.channel();
+  m.values = w.values();
+  return m;
+}
+
+resbed_wire::AgentMessage to_wire(const AgentMessage& m) {
+  resbed_wire::AgentMessage w;
+  w.header(to_wire(m.header));
+  w.receiver(m.receiver);
+  w.kind(static_cast<int32_t>(m.kind));
+  w.acked_step(m.acked_step);
+  w.values(m.values);
+  return w;
+}
+
+AgentMessage from_wire(const resbed_wire::AgentMessage& w) {
+  AgentMessage m;
+  m.header = from_wire(w.header());
+  m.receiver = w.receiver();
+  m.kind = static_cast<AgentMessageKind>(w.kind());
+  m.acked_step = w.acked_step();
+  m.values = w.values();
+  return m;
+}
+
+resbed_wire::Actuation to_wire(const Actuation& m) {
+  resbed_wire::Actuation w;
+  w.header(to_wire(m.header));
+  w.channel(m.channel);
+  w.values(m.values);
+  return w;
+}
+
+Actuation from_wire(const resbed_wire::Actuation& w) {
+  Actuation m;
+  m.header = from_wire(w.header());
+  m.channel = w.channel();
+  m.values = w.values();
+  return m;
+}
+
+resbed_wire::StepCommand to_wire(const StepCommand& m) {
+  resbed_wire::StepCommand w;
+  w.header(to_wire(m.header));
+  w.stop(m.stop);
+  return w;
+}
+
+StepCommand from_wire(const resbed_wire::StepCommand& w) {
+  StepCommand m;
+  m.header = from_wire(w.header());
+  m.stop = w.stop();
+  return m;
+}
+
+resbed_wire::StepAck to_wire(const StepAck& m) {
+  resbed_wire::StepAck w;
+  w.header(to_wire(m.header));
+  w.sent(m.sent);
+  return w;
+}
+
+StepAck from_wire(const resbed_wire::StepAck& w) {
+  StepAck m;
+  m.header = from_wire(w.header());
+  m.sent = w.sent();
+  return m;
+}
+
+resbed_wire::DeliveryReport to_wire(const DeliveryReport& m) {
+  resbed_wire::DeliveryReport w;
+  w.header(to_wire(m.header));
+  w.receiver(m.receiver);
+  w.measurements(m.measurements);
+  w.messages(m.messages);
+  w.actuations(m.actuations);
+  return w;
+}
+
+DeliveryReport from_wire(const resbed_wire::DeliveryReport& w) {
+  DeliveryReport m;
+  m.header = from_wire(w.header());
+  m.receiver = w.receiver();
+  m.measurements = w.measurements();
+  m.messages = w.messages();
+  m.actuations = w.actuations();
+  return m;
+}
+
+resbed_wire::Ready to_wire(const Ready& m) {
+  resbed_wire::Ready w;
+  w.header(to_wire(m.header));
+  w.role(m.role);
+  return w;
+}
+
+Ready from_wire(const resbed_wire::Ready& w) {
+  Ready m;
+  m.header = from_wire(w.header());
+  m.role = w.role();
+  return m;
+}
+
+// ---------------------------------------------------------------------------
+// Per message type: its TypeSupport, write and take. Type-erased so that the
+// transport handles every topic the same way.
+
+class Codec {
+ public:
+  virtual ~Codec() = default;
+  virtual dds::TypeSupport make_type_support() const = 0;
+  /// Converts and writes; `message` must hold this codec's alternative.
+  virtual ReturnCode_t write(dds::DataWriter& writer, const AnyMessage& message) const = 0;
+  /// Takes one sample. RETCODE_OK with `out` set for valid data, RETCODE_OK
+  /// with `out` empty for an info-only sample, RETCODE_NO_DATA when empty.
+  virtual ReturnCode_t take(dds::DataReader& reader, std::optional<AnyMessage>& out) const = 0;
+};
+
+template <typename Plain, typename Wire, typename PubSubType>
+class CodecOf final : public Codec {
+ public:
+  dds::TypeSupport make_type_support() const override { return dds::TypeSupport(new PubSubType()); }
+
+  ReturnCode_t write(dds::DataWriter& writer, const AnyMessage& message) const override {
+    Wire sample = to_wire(std::get<Plain>(message));
+    return writer.write(&sample, dds::HANDLE_NIL);
+  }
+
+  ReturnCode_t take(dds::DataReader& reader, std::optional<AnyMessage>& out) const override {
+    Wire sample;
+    dds::SampleInfo info;
+    ReturnCode_t rc = reader.take_next_sample(&sample, &info);
+    out.reset();
+    if (rc == ReturnCode_t::RETCODE_OK && info.valid_data) out.emplace(from_wire(sample));
+    return rc;
+  }
+};
+
+const Codec& codec_for(Topic topic) {
+  static const CodecOf<Measurement, resbed_wire::Measurement, resbed_wire::MeasurementPubSubType> measurement;
+  static const CodecOf<AgentMessage, resbed_wire::AgentMessage, resbed_wire::AgentMessagePubSubType> agent_message;
+  static const CodecOf<Actuation, resbed_wire::Actuation, resbed_wire::ActuationPubSubType> actuation;
+  static const CodecOf<StepCommand, resbed_wire::StepCommand, resbed_wire::StepCommandPubSubType> step_command;
+  static const CodecOf<StepAck, resbed_wire::StepAck, resbed_wire::StepAckPubSubType> step_ack;
+  static const CodecOf<DeliveryReport, resbed_wire::DeliveryReport, resbed_wire::DeliveryReportPubSubType>
+      delivery_report;
+  static const CodecOf<Ready, resbed_wire::Ready, resbed_wire::ReadyPubSubType> ready;
+  switch (topic) {
+    case Topic::kControl: return step_command;
+    case Topic::kAck: return step_ack;
+    case Topic::kReady: return ready;
+    case Topic::kMeasurementSent:
+    case Topic::kMeasurementDelivered: return measurement;
+    case Topic::kMessageSent:
+    case Topic::kMessageDelivered: return agent_message;
+    case Topic::kActuationSent:
+    case Topic::kActuationDelivered: return actuation;
+    case Topic::kDeliveryReport: return delivery_report;
+  }
+  fail("unknown topic id " + std::to_string(static_cast<int>(topic)));
+}
+
+std::string describe(Topic topic) {
+  return std::string("topic '") + topic_name(topic) + "'";
+}
+
+// ---------------------------------------------------------------------------
+// QoS
+
+dds::DomainParticipantQos participant_qos(const TransportOptions& options) {
+  // Built from scratch, not from the factory default, so that no XML
+  // profile (FASTRTPS_DEFAULT_PROFILES_FILE, ./DEFAULT_FASTRTPS_PROFILES.xml)
+  // can change the network pinning.
+  dds::DomainParticipantQos qos;
+  qos.name(options.participant.empty() ? std::string("resbed") : options.participant);
+
+  // Only UDPv4 on 127.0.0.1: no SHM, no other interface. Sockets of the
+  // whitelisted transport are bound/sent on loopback only, multicast included.
+  auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
+  udp->interfaceWhiteList = {kLoopback};
+  udp->maxInitialPeersRange = kMaxParticipantsPerHost;
+  qos.transport().use_builtin_transports = false;
+  qos.transport().user_transports.clear();
+  qos.transport().user_transports.push_back(udp);
+
+  auto& builtin = qos.wire_protocol().builtin;
+  builtin.discovery_config.discoveryProtocol = rtps::DiscoveryProtocol_t::SIMPLE;
+  builtin.discovery_config.use_SIMPLE_EndpointDiscoveryProtocol = true;
+  builtin.use_WriterLivelinessProtocol = true;
+
+  // Unicast initial peers: 127.0.0.1 with port 0, which the UDP transport
+  // expands to the SPDP unicast ports of participant ids
+  // 0..maxInitialPeersRange-1 of this domain.
+  builtin.initialPeersList.clear();
+  rtps::Locator_t unicast_peer;
+  unicast_peer.kind = LOCATOR_KIND_UDPv4;
+  eprosima::fastrtps::rtps::IPLocator::setIPv4(unicast_peer, kLoopback);
+  unicast_peer.port = 0;
+  builtin.initialPeersList.push_back(unicast_peer);
+
+  // Multicast SPDP as well (used where loopback has MULTICAST, e.g. in a
+  // network namespace). Explicit port: port 0 would be expanded to unicast
+  // ports. Metatraffic multicast reception keeps its default locator.
+  rtps::Locator_t multicast_peer;
+  multicast_peer.kind = LOCATOR_KIND_UDPv4;
+  eprosima::fastrtps::rtps::IPLocator::setIPv4(multicast_peer, kSpdpMulticastGroup);
+  multicast_peer.port =
+      qos.wire_protocol().port.getMulticastPort(static_cast<uint32_t>(options.domain_id));
+  builtin.initialPeersList.push_back(multicast_peer);
+  return qos;
+}
+
+template <typename EndpointQos>
+void apply_topic_qos(EndpointQos& qos, const resbed::TopicQos& profile) {
+  qos.reliability().kind = profile.reliable ? dds::RELIABLE_RELIABILITY_QOS : dds::BEST_EFFORT_RELIABILITY_QOS;
+  qos.durability().kind = profile.durability == Durability::kTransientLocal ? dds::TRANSIENT_LOCAL_DURABILITY_QOS
+                                                                            : dds::VOLATILE_DURABILITY_QOS;
+  const int32_t depth = std::max(1, profile.depth);
+  const int32_t max_samples = profile.keep_all ? std::max(1, profile.max_samples)
+                                               : std::max(depth, profile.max_samples);
+  if (profile.keep_all) {
+    qos.history().kind = dds::KEEP_ALL_HISTORY_QOS;
+    qos.history().depth = depth;  // ignored for KEEP_ALL
+  } else {
+    qos.history().kind = dds::KEEP_LAST_HISTORY_QOS;
+    qos.history().depth = depth;
+  }
+  // Unkeyed topics: a single instance owns every sample.
+  qos.resource_limits().max_instances = 1;
+  qos.resource_limits().max_samples = max_samples;
+  qos.resource_limits().max_samples_per_instance = max_samples;
+  qos.resource_limits().allocated_samples = std::min(qos.resource_limits().allocated_samples, max_samples);
+  // Same network path for every vendor and test: no shared memory.
+  qos.data_sharing().off();
+}
+
+dds::DataWriterQos writer_qos(Topic topic) {
+  const resbed::TopicQos profile = topic_qos(topic);
+  dds::DataWriterQos qos;
+  apply_topic_qos(qos, profile);
+  const auto ms = profile.heartbeat.count();
+  eprosima::fastrtps::Duration_t period;
+  period.seconds = static_cast<int32_t>(ms / 1000);
+  period.nanosec = static_cast<uint32_t>((ms % 1000) * 1000000);
+  if (period.seconds == 0 && period.nanosec == 0) period.nanosec = 1000000;  // never 0
+  qos.reliable_writer_qos().times.heartbeatPeriod = period;
+  return qos;
+}
+
+dds::DataReaderQos reader_qos(Topic topic) {
+  dds::DataReaderQos qos;
+  apply_topic_qos(qos, topic_qos(topic));
+  return qos;
+}
+
+// ---------------------------------------------------------------------------
+// The transport
+
+class FastDdsTransport final : public Transport {
+ public:
+  explicit FastDdsTransport(const TransportOptions& options);
+  ~FastDdsTransport() override;
+
+  std::string backend_name() const override { return "fastdds"; }
+  void open(const std::vector<Topic>& writes, const std::vector<Topic>& reads) override;
+  void write(Topic topic, const AnyMessage& message) override;
+  void wait_matched(const MatchExpectation& expectation, std::chrono::milliseconds timeout) override;
+
+ private:
+  /// Remote endpoints currently matched with one local endpoint, updated by
+  /// its listener. Guarded by FastDdsTransport::match_mutex_.
+  struct MatchState {
+    int current = 0;
+    std::string incompatible_qos;  ///< last incompatible policy reported, if any
+  };
+
+  class WriterListener final : public dds::DataWriterListener {
+   public:
+    WriterListener(FastDdsTransport& owner, Topic topic) : owner_(owner), topic_(topic) {}
+    void on_publication_matched(dds::DataWriter*, const dds::PublicationMatchedStatus& status) override {
+      owner_.set_matched(owner_.writer_matches_, topic_, status.current_count);
+    }
+    void on_offered_incompatible_qos(dds::DataWriter*, const dds::OfferedIncompatibleQosStatus& status) override {
+      owner_.set_incompatible(owner_.writer_matches_, topic_, status.last_policy_id);
+    }
+
+   private:
+    FastDdsTransport& owner_;
+    Topic topic_;
+  };
+
+  class ReaderListener final : public dds::DataReaderListener {
+   public:
+    ReaderListener(FastDdsTransport& owner, Topic topic) : owner_(owner), topic_(topic) {}
+    void on_subscription_matched(dds::DataReader*, const dds::SubscriptionMatchedStatus& status) override {
+      owner_.set_matched(owner_.reader_matches_, topic_, status.current_count);
+    }
+    void on_requested_incompatible_qos(dds::DataReader*,
+                                       const dds::RequestedIncompatibleQosStatus& status) override {
+      owner_.set_incompatible(owner_.reader_matches_, topic_, status.last_policy_id);
+    }
+    void on_data_available(dds::DataReader* reader) override { owner_.drain(*reader, topic_); }
+
+   private:
+    FastDdsTransport& owner_;
+    Topic topic_;
+  };
+
+  struct WriterEndpoint {
+    std::unique_ptr<WriterListener> listener;
+    dds::DataWriter* writer = nullptr;
+  };
+  struct ReaderEndpoint {
+    std::unique_ptr<ReaderListener> listener;
+    dds::DataReader* reader = nullptr;
+  };
+
+  dds::Topic* topic_entity(Topic topic);
+  void set_matched(std::map<Topic, MatchState>& states, Topic topic, int current);
+  void set_incompatible(std::map<Topic, MatchState>& states, Topic topic, dds::QosPolicyId_t policy);
+  void drain(dds::DataReader& reader, Topic topic);
+  void destroy() noexcept;
+
+  std::string participant_name_;
+  dds::DomainParticipantFactory* factory_ = nullptr;
+  dds::DomainParticipant* participant_ = nullptr;
+  dds::Publisher* publisher_ = nullptr;
+  dds::Subscriber* subscriber_ = nullptr;
+  std::map<std::string, dds::TypeSupport> types_;  ///< registered, by type name
+  std::map<Topic, dds::Topic*> topics_;
+  std::map<Topic, WriterEndpoint> writers_;
+  std::map<Topic, ReaderEndpoint> readers_;
+  bool opened_ = false;
+
+  std::mutex match_mutex_;
+  std::condition_variable match_changed_;
+  std::map<Topic, MatchState> writer_matches_;
+  std::map<Topic, MatchState> reader_matches_;
+};
+
+FastDdsTransport::FastDdsTransport(const TransportOptions& options)
+    : participant_name_(options.participant.empty() ? std::string("resbed") : options.participant) {
+  if (options.domain_id < 0 || options.domain_id > 232) {
+    fail("participant '" + participant_name_ + "': domain id " + std::to_string(options.domain_id) +
+         " out of range 0..232");
+  }
+  factory_ = dds::DomainParticipantFactory::get_instance();
+  if (factory_ == nullptr) fail("DomainParticipantFactory::get_instance() returned null");
+  participant_ = factory_->create_participant(static_cast<dds::DomainId_t>(options.domain_id),
+                                              participant_qos(options));
+  if (participant_ == nullptr) {
+    fail("create_participant '" + participant_name_ + "' on domain " + std::to_string(options.domain_id) +
+         " failed");
+  }
+  try {
+    publisher_ = participant_->create_publisher(dds::PublisherQos());
+    if (publisher_ == nullptr) fail("create_publisher of participant '" + participant_name_ + "' failed");
+    subscriber_ = participant_->create_subscriber(dds::SubscriberQos());
+    if (subscriber_ == nullptr) fail("create_subscriber of participant '" + participant_name_ + "' failed");
+  } catch (...) {
+    destroy();
+    throw;
+  }
+}
+
+FastDdsTransport::~FastDdsTransport() { destroy(); }
+
+void FastDdsTransport::destroy() noexcept {
+  // Reverse creation order: readers, writers, subscriber, publisher, topics,
+  // types, participant. Nothing can be thrown from here: failures are
+  // reported on stderr, and delete_contained_entities() sweeps up leftovers.
+  for (auto& [topic, endpoint] : readers_) {
+    if (endpoint.reader != nullptr && subscriber_ != nullptr) {
+      report(subscriber_->delete_datareader(endpoint.reader), "delete_datareader for " + describe(topic));
+    }
+    endpoint.reader = nullptr;
+  }
+  for (auto& [topic, endpoint] : writers_) {
+    if (endpoint.writer != nullptr && publisher_ != nullptr) {
+      report(publisher_->delete_datawriter(endpoint.writer), "delete_datawriter for " + describe(topic));
+    }
+    endpoint.writer = nullptr;
+  }
+  if (participant_ != nullptr) {
+    if (subscriber_ != nullptr) report(participant_->delete_subscriber(subscriber_), "delete_subscriber");
+    if (publisher_ != nullptr) report(participant_->delete_publisher(publisher_), "delete_publisher");
+    for (auto& [topic, entity] : topics_) {
+      if (entity != nullptr) report(participant_->delete_topic(entity), "delete_topic " + describe(topic));
+    }
+    for (auto& [name, type] : types_) report(participant_->unregister_type(name), "unregister_type '" + name + "'");
+    report(participant_->delete_contained_entities(), "delete_contained_entities of '" + participant_name_ + "'");
+    report(factory_->delete_participant(participant_), "delete_participant '" + participant_name_ + "'");
+  }
+  subscriber_ = nullptr;
+  publisher_ = nullptr;
+  topics_.clear();
+  types_.clear();
+  participant_ = nullptr;
+  // Listeners only now: no entity can call them any more.
+  readers_.clear();
+  writers_.clear();
+}
+
+dds::Topic* FastDdsTransport::topic_entity(Topic topic) {
+  auto found = topics_.find(topic);
+  if (found != topics_.end()) return found->second;
+
+  dds::TypeSupport type = codec_for(topic).make_type_support();
+  const std::string type_name = type.get_type_name();
+  if (types_.count(type_name) == 0) {
+    check(participant_->register_type(type, type_name), "register_type '" + type_name + "' for " + describe(topic));
+    types_.emplace(type_name, type);
+  }
+  dds::Topic* entity = participant_->create_topic(topic_name(topic), type_name, dds::TopicQos());
+  if (entity == nullptr) fail("create_topic " + describe(topic) + " (type '" + type_name + "') failed");
+  topics_.emplace(topic, entity);
+  return entity;
+}
+
+void FastDdsTransport::open(const std::vector<Topic>& writes, const std::vector<Topic>& reads) {
+  if (opened_) fail("open called twice on participant '" + participant_name_ + "'");
+  opened_ = true;
+  for (Topic topic : writes) {
+    if (writers_.count(topic) != 0) continue;
+    dds::Topic* entity = topic_entity(topic);
+    {
+      std::lock_guard lock(match_mutex_);
+      writer_matches_[topic] = MatchState{};
+    }
+    WriterEndpoint& endpoint = writers_[topic];
+    endpoint.listener = std::make_unique<WriterListener>(*this, topic);
+    endpoint.writer = publisher_->create_datawriter(entity, writer_qos(topic), endpoint.listener.get());
+    if (endpoint.writer == nullptr) fail("create_datawriter for " + describe(topic) + " failed");
+  }
+  for (Topic topic : reads) {
+    if (readers_.count(topic) != 0) continue;
+    dds::Topic* entity = topic_entity(topic);
+    {
+      std::lock_guard lock(match_mutex_);
+      reader_matches_[topic] = MatchState{};
+    }
+    ReaderEndpoint& endpoint = readers_[topic];
+    endpoint.listener = std::make_unique<ReaderListener>(*this, topic);
+    endpoint.reader = subscriber_->create_datareader(entity, reader_qos(topic), endpoint.listener.get());
+    if (endpoint.reader == nullptr) fail("create_datareader for " + describe(topic) + " failed");
+  }
+}
+
+void FastDdsTransport::write(Topic topic, const AnyMessage& message) {
+  auto found = writers_.find(topic);
+  if (found == writers_.end() || found->second.writer == nullptr) {
+    fail("write on " + describe(topic) + ": not opened for writing by participant '" + participant_name_ + "'");
+  }
+  if (!message_matches_topic(topic, message)) {
+    fail("write on " + describe(topic) + ": message alternative #" + std::to_string(message.index()) +
+         " does not belong on this topic");
+  }
+  check(codec_for(topic).write(*found->second.writer, message), "write on " + describe(topic));
+}
+
+void FastDdsTransport::set_matched(std::map<Topic, MatchState>& states, Topic topic, int current) {
+  {
+    std::lock_guard lock(match_mutex_);
+    states[topic].current = current;
+  }
+  match_changed_.notify_all();
+}
+
+void FastDdsTransport::set_incompatible(std::map<Topic, MatchState>& states, Topic topic,
+                                        dds::QosPolicyId_t policy) {
+  {
+    std::lock_guard lock(match_mutex_);
+    states[topic].incompatible_qos = "incompatible QoS policy id " + std::to_string(static_cast<int>(policy));
+  }
+  match_changed_.notify_all();
+}
+
+void FastDdsTransport::drain(dds::DataReader& reader, Topic topic) {
+  const Codec& codec = codec_for(topic);
+  std::optional<AnyMessage> message;
+  // Errors cannot be thrown into Fast DDS' listener thread; a failing take
+  // is reported and ends this round (the next on_data_available retries).
+  for (;;) {
+    const ReturnCode_t rc = codec.take(reader, message);
+    if (rc == ReturnCode_t::RETCODE_NO_DATA) return;
+    if (rc != ReturnCode_t::RETCODE_OK) {
+      report(rc, "take_next_sample on " + describe(topic));
+      return;
+    }
+    if (message) inbox().push(Received{topic, std::move(*message)});
+  }
+}
+
+void FastDdsTransport::wait_matched(const MatchExpectation& expectation, std::chrono::milliseconds timeout) {
+  for (const auto& [topic, expected] : expectation.readers_per_written_topic) {
+    (void)expected;
+    if (writers_.count(topic) == 0) fail("wait_matched: " + describe(topic) + " is not opened for writing");
+  }
+  for (const auto& [topic, expected] : expectation.writers_per_read_topic) {
+    (void)expected;
+    if (readers_.count(topic) == 0) fail("wait_matched: " + describe(topic) + " is not opened for reading");
+  }
+
+  auto satisfied = [&] {
+    for (const auto& [topic, expected] : expectation.readers_per_written_topic) {
+      if (writer_matches_[topic].current < expected) return false;
+    }
+    for (const auto& [topic, expected] : expectation.writers_per_read_topic) {
+      if (reader_matches_[topic].current < expected) return false;
+    }
+    return true;
+  };
+
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  std::unique_lock lock(match_mutex_);
+  if (match_changed_.wait_until(lock, deadline, satisfied)) return;
+
+  std::ostringstream out;
+  out << "wait_matched: participant '" << participant_name_ << "' timed out after " << timeout.count() << " ms:";
+  auto report = [&](const char* endpoint, const char* remote, Topic topic, int expected, const MatchState& state) {
+    if (state.current >= expected) return;
+    out << " " << endpoint << " " << describe(topic) << " has " << state.current << " matched " << remote
+        << ", expected " << expected;
+    if (!state.incompatible_qos.empty()) out << " (" << state.incompatible_qos << ")";
+    out << ";";
+  };
+  for (const auto& [topic, expected] : expectation.readers_per_written_topic) {
+    report("writer on", "readers", topic, expected, writer_matches_[topic]);
+  }
+  for (const auto& [topic, expected] : expectation.writers_per_read_topic) {
+    report("reader on", "writers", topic, expected, reader_matches_[topic]);
+  }
+  fail(out.str());
+}
+
+}  // namespace
+
+std::unique_ptr<Transport> make_fastdds_transport(const TransportOptions& options) {
+  return std::make_unique<FastDdsTransport>(options);
+}
+
+}  // namespace resbed
