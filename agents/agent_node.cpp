@@ -1,0 +1,211 @@
+#include "agents/agent_node.hpp"
+
+#include <fstream>
+#include <algorithm>
+#include <limits>
+#include <numeric>
+#include <nlohmann/json.hpp>
+
+#include "agents/luenberger_estimator.hpp"
+#include "resbed/csv_trace.hpp"
+#include "resbed/errors.hpp"
+#include "resbed/graph.hpp"
+
+namespace resbed {
+namespace {
+
+class AgentNode final : public Node {
+ public:
+  AgentNode(const NodeContext& context, int id)
+      : scenario_(context.scenario),
+        transport_(context.transport),
+        paths_(context.paths),
+        id_(id),
+        spec_(context.scenario.agents.at(id - 1)),
+        out_neighbours_(graph::out_neighbours(context.scenario.topology.adjacency, id)),
+        estimator_(context.scenario.plant.linear, id, spec_.luenberger,
+                   graph::in_neighbour_weights(context.scenario.topology.adjacency, id), context.scenario.step),
+        collector_(id) {
+    const SensorSpec& sensor = scenario_.plant.linear.sensors.at(id - 1);
+    for (const ChannelSpec& channel : sensor.channels) {
+      channel_sizes_.push_back(static_cast<int>(channel.C.rows()));
+      held_.push_back(Eigen::VectorXd::Zero(channel.C.rows()));
+      ever_delivered_.push_back(false);
+    }
+  }
+
+  void run() override {
+    const auto timeout = std::chrono::milliseconds(static_cast<int64_t>(scenario_.lockstep.discovery_timeout_s * 1000));
+    join_run(transport_, Role::kAgent, id_, scenario_.agent_count(), timeout);
+    make_directories(paths_.traces());
+    const std::string suffix = "_agent_" + std::to_string(id_) + ".csv";
+    std::vector<std::string> columns{"step", "time"};
+    for (Eigen::Index i = 0; i < estimator_.estimate().size(); ++i) columns.push_back("z" + std::to_string(i + 1));
+    estimate_trace_ = std::make_unique<CsvTrace>(paths_.traces() + "/estimate" + suffix, columns);
+    columns = {"step", "time"};
+    for (std::size_t c = 0; c < channel_sizes_.size(); ++c) {
+      columns.push_back("delivered_c" + std::to_string(c));
+      for (int r = 0; r < channel_sizes_[c]; ++r) columns.push_back("y_c" + std::to_string(c) + "_" + std::to_string(r + 1));
+    }
+    measurement_trace_ = std::make_unique<CsvTrace>(paths_.traces() + "/measurements" + suffix, columns);
+    try {
+      loop();
+    } catch (const StopRequested&) {
+    }
+    write_stats();
+  }
+
+ private:
+  void loop() {
+    const auto step_timeout =
+        std::chrono::milliseconds(static_cast<int64_t>(scenario_.lockstep.step_timeout_s * 1000));
+    const uint32_t steps = scenario_.steps();
+    for (uint32_t k = 0; k < steps; ++k) {
+      const auto deadline = std::chrono::steady_clock::now() + step_timeout;
+      while (!collector_.complete(k))
+        file(receive_or_fail(transport_, deadline,
+                             "agent-" + std::to_string(id_) + ": step " + std::to_string(k) +
+                                 ": waiting for the attacker's delivery"));
+      process(k, collector_.take(k));
+      completed_ = k + 1;
+    }
+    const auto deadline = std::chrono::steady_clock::now() + step_timeout;
+    for (;;) file(receive_or_fail(transport_, deadline, "agent-" + std::to_string(id_) + ": waiting for the stop command"));
+  }
+
+  void file(const Received& received) {
+    if (received.topic == Topic::kControl) {
+      if (std::get<StepCommand>(received.message).stop) throw StopRequested{};
+      return;
+    }
+    collector_.accept(received);
+  }
+
+  Header header(uint32_t k) const {
+    Header h;
+    h.step = k;
+    h.sim_time = k * scenario_.step;
+    h.sender = id_;
+    h.delivery_step = k + 1;
+    return h;
+  }
+
+  void process(uint32_t k, const DeliveryCollector::StepSet& set) {
+    const double t_k = k * scenario_.step;
+    std::vector<bool> delivered(channel_sizes_.size(), false);
+    for (const Measurement& m : set.measurements) {
+      if (m.channel < 0 || m.channel >= static_cast<int>(held_.size()) ||
+          static_cast<int>(m.values.size()) != channel_sizes_[m.channel])
+        throw RunError("agent-" + std::to_string(id_) + ": measurement channel " + std::to_string(m.channel) +
+                       " does not fit the scenario's sensor");
+      held_[m.channel] = Eigen::Map<const Eigen::VectorXd>(m.values.data(), m.values.size());
+      delivered[m.channel] = true;
+      ever_delivered_[m.channel] = true;
+    }
+    if (std::all_of(ever_delivered_.begin(), ever_delivered_.end(), [](bool b) { return b; })) {
+      Eigen::VectorXd y(std::accumulate(channel_sizes_.begin(), channel_sizes_.end(), 0));
+      Eigen::Index offset = 0;
+      for (const Eigen::VectorXd& channel : held_) {
+        y.segment(offset, channel.size()) = channel;
+        offset += channel.size();
+      }
+      estimator_.set_measurement(y);
+    }
+    uint32_t sent = 0;
+    for (const AgentMessage& m : set.messages) {
+      if (m.kind == AgentMessageKind::kAck) {
+        ++acks_received_;
+        continue;
+      }
+      estimator_.set_neighbour(m.header.sender, Eigen::Map<const Eigen::VectorXd>(m.values.data(), m.values.size()));
+      AgentMessage ack;
+      ack.header = header(k);
+      ack.receiver = m.header.sender;
+      ack.kind = AgentMessageKind::kAck;
+      ack.acked_step = m.header.step;
+      transport_.write(Topic::kMessageSent, ack);
+      ++sent;
+      ++acks_sent_;
+    }
+
+    const bool record = k % scenario_.recording.every == 0 || k + 1 == scenario_.steps();
+    if (record) {
+      estimate_trace_->row(k, t_k, estimator_.estimate());
+      std::vector<std::string> cells{std::to_string(k), format_double(t_k)};
+      for (std::size_t c = 0; c < held_.size(); ++c) {
+        cells.push_back(delivered[c] ? "1" : "0");
+        for (Eigen::Index r = 0; r < held_[c].size(); ++r) cells.push_back(format_double(held_[c][r]));
+      }
+      measurement_trace_->row(cells);
+    }
+
+    estimator_.step();
+    const Eigen::VectorXd& z = estimator_.estimate();
+    for (int j : out_neighbours_) {
+      AgentMessage m;
+      m.header = header(k);
+      m.receiver = j;
+      m.kind = AgentMessageKind::kEstimate;
+      m.values.assign(z.data(), z.data() + z.size());
+      transport_.write(Topic::kMessageSent, m);
+      ++sent;
+    }
+    if (!out_neighbours_.empty()) note_event(t_k);
+    for (const ActuationSpec& actuation : spec_.actuations) {
+      Actuation a;
+      a.header = header(k);
+      a.channel = actuation.channel;
+      a.values.assign(actuation.nominal.data(), actuation.nominal.data() + actuation.nominal.size());
+      transport_.write(Topic::kActuationSent, a);
+      ++sent;
+    }
+    StepAck ack;
+    ack.header = header(k);
+    ack.header.delivery_step = k;
+    ack.sent = sent;
+    transport_.write(Topic::kAck, ack);
+  }
+
+  void note_event(double t) {
+    ++transmissions_;
+    if (last_event_ >= 0.0) min_inter_event_ = std::min(min_inter_event_, t - last_event_);
+    last_event_ = t;
+  }
+
+  void write_stats() const {
+    nlohmann::json stats{{"id", id_},
+                         {"transmissions", transmissions_},
+                         {"messages_per_transmission", out_neighbours_.size()},
+                         {"acks_sent", acks_sent_},
+                         {"acks_received", acks_received_},
+                         {"steps_completed", completed_}};
+    stats["min_inter_event_s"] = transmissions_ > 1 ? nlohmann::json(min_inter_event_) : nlohmann::json(nullptr);
+    make_directories(paths_.stats());
+    std::ofstream(paths_.stats() + "/agent-" + std::to_string(id_) + ".json") << stats.dump(2);
+  }
+
+  const Scenario& scenario_;
+  Transport& transport_;
+  RunPaths paths_;
+  int id_;
+  const AgentSpec& spec_;
+  std::vector<int> out_neighbours_;
+  LuenbergerEstimator estimator_;
+  DeliveryCollector collector_;
+  std::vector<int> channel_sizes_;
+  std::vector<Eigen::VectorXd> held_;
+  std::vector<bool> ever_delivered_;
+  std::unique_ptr<CsvTrace> estimate_trace_, measurement_trace_;
+  uint64_t transmissions_ = 0, acks_sent_ = 0, acks_received_ = 0;
+  double last_event_ = -1.0;
+  double min_inter_event_ = std::numeric_limits<double>::infinity();
+  uint32_t completed_ = 0;
+};
+
+}  // namespace
+
+std::unique_ptr<Node> make_agent_node(const NodeContext& context, int agent_id) {
+  return std::make_unique<AgentNode>(context, agent_id);
+}
+
+}  // namespace resbed

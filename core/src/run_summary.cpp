@@ -1,0 +1,156 @@
+#include "resbed/run_summary.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "resbed/errors.hpp"
+#include "resbed/rng.hpp"
+
+namespace resbed {
+namespace {
+
+struct CsvTable {
+  std::vector<uint32_t> steps;
+  std::vector<double> times;
+  std::vector<std::vector<double>> values;  // per row, columns after step,time
+};
+
+CsvTable read_numeric_csv(const std::string& path) {
+  CsvTable table;
+  std::ifstream in(path);
+  if (!in) return table;
+  std::string line;
+  std::getline(in, line);  // header
+  while (std::getline(in, line)) {
+    if (line.empty()) continue;
+    std::vector<double> cells;
+    std::stringstream ss(line);
+    std::string cell;
+    while (std::getline(ss, cell, ',')) cells.push_back(std::strtod(cell.c_str(), nullptr));
+    if (cells.size() < 2) continue;
+    table.steps.push_back(static_cast<uint32_t>(cells[0]));
+    table.times.push_back(cells[1]);
+    table.values.emplace_back(cells.begin() + 2, cells.end());
+  }
+  return table;
+}
+
+nlohmann::json read_json(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) return nlohmann::json();
+  try {
+    return nlohmann::json::parse(in);
+  } catch (const nlohmann::json::exception&) {
+    return nlohmann::json();
+  }
+}
+
+}  // namespace
+
+std::string digest_files(const std::vector<std::string>& paths) {
+  uint64_t hash = 0xCBF29CE484222325ULL;
+  for (const std::string& path : paths) {
+    std::ifstream in(path, std::ios::binary);
+    char buffer[1 << 16];
+    while (in) {
+      in.read(buffer, sizeof buffer);
+      for (std::streamsize i = 0; i < in.gcount(); ++i) {
+        hash ^= static_cast<unsigned char>(buffer[i]);
+        hash *= 0x100000001B3ULL;
+      }
+    }
+  }
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(hash));
+  return hex;
+}
+
+nlohmann::json build_summary(const Scenario& scenario, const std::string& out_dir, const RunFacts& facts) {
+  const std::string traces = out_dir + "/traces";
+  const std::string stats = out_dir + "/stats";
+  const int n_agents = scenario.agent_count();
+  const int n_x = static_cast<int>(scenario.plant.linear.A.rows());
+  const double sim_time = facts.steps_completed > 0 ? (facts.steps_completed - 1) * scenario.step : 0.0;
+
+  nlohmann::json summary;
+  summary["scenario"] = scenario.name;
+  summary["transport"] = facts.transport;
+  summary["success"] = facts.success;
+  if (!facts.success) summary["failure"] = facts.failure;
+  summary["steps_planned"] = scenario.steps();
+  summary["steps_completed"] = facts.steps_completed;
+  summary["step_s"] = scenario.step;
+  summary["sim_time_s"] = sim_time;
+  summary["wall_time_s"] = facts.wall_time_s;
+  summary["real_time_factor"] = facts.wall_time_s > 0 ? sim_time / facts.wall_time_s : 0.0;
+  summary["seed"] = scenario.seed;
+  summary["derived_seeds"] = {{"plant.noise", derive_seed(scenario.seed, "plant.noise")}};
+
+  std::vector<std::string> estimate_files;
+  for (int i = 1; i <= n_agents; ++i) estimate_files.push_back(traces + "/estimate_agent_" + std::to_string(i) + ".csv");
+  summary["trace_digest"] = digest_files(estimate_files);
+  summary["true_state_digest"] = digest_files({traces + "/true_state.csv"});
+  summary["attack_log_digest"] = digest_files({traces + "/attack_log.csv"});
+
+  // Links and attacks from the middlebox.
+  const nlohmann::json attacker = read_json(stats + "/attacker.json");
+  summary["links"] = attacker.contains("links") ? attacker["links"] : nlohmann::json::array();
+  summary["attacks"] = attacker.contains("attacks") ? attacker["attacks"] : nlohmann::json::array();
+
+  // Agents.
+  nlohmann::json agents = nlohmann::json::array();
+  for (int i = 1; i <= n_agents; ++i) {
+    nlohmann::json agent = read_json(stats + "/agent-" + std::to_string(i) + ".json");
+    if (agent.is_null()) agent = {{"id", i}, {"transmissions", nullptr}, {"min_inter_event_s", nullptr}};
+    agent["periodic_equivalent"] = facts.steps_completed;
+    agents.push_back(agent);
+  }
+  summary["agents"] = agents;
+
+  // Metrics from the traces (rows are recorded on the same steps by all).
+  const CsvTable truth = read_numeric_csv(traces + "/true_state.csv");
+  std::vector<CsvTable> estimates;
+  for (const std::string& path : estimate_files) estimates.push_back(read_numeric_csv(path));
+  std::vector<double> times, mse;
+  for (std::size_t r = 0; r < truth.steps.size(); ++r) {
+    double sum = 0.0;
+    bool complete = true;
+    for (const CsvTable& est : estimates) {
+      if (r >= est.steps.size() || est.steps[r] != truth.steps[r]) {
+        complete = false;
+        break;
+      }
+      for (int c = 0; c < n_x; ++c) {
+        const double e = truth.values[r][c] - est.values[r][c];
+        sum += e * e;
+      }
+    }
+    if (!complete) break;
+    times.push_back(truth.times[r]);
+    mse.push_back(sum / n_agents);
+  }
+  auto mean_over = [&](double start, double end) -> nlohmann::json {
+    double sum = 0.0;
+    std::size_t count = 0;
+    for (std::size_t r = 0; r < mse.size(); ++r)
+      if (times[r] >= start - 1e-12 && times[r] <= end + 1e-12) {
+        sum += mse[r];
+        ++count;
+      }
+    return count ? nlohmann::json(sum / count) : nlohmann::json(nullptr);
+  };
+  nlohmann::json metrics;
+  metrics["mse_tail"] = mean_over(scenario.duration - scenario.duration / 3.0, scenario.duration);
+  metrics["mse_mean"] = mean_over(0.0, scenario.duration);
+  metrics["mse_final"] = mse.empty() ? nlohmann::json(nullptr) : nlohmann::json(mse.back());
+  nlohmann::json windows = nlohmann::json::object();
+  for (const MetricWindow& w : scenario.metric_windows) windows[w.name] = mean_over(w.start, w.end);
+  metrics["mse_windows"] = windows;
+  summary["metrics"] = metrics;
+  return summary;
+}
+
+}  // namespace resbed

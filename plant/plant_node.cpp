@@ -1,0 +1,147 @@
+#include "plant/plant_node.hpp"
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "plant/linear_exosystem_model.hpp"
+#include "plant/noise_source.hpp"
+#include "plant/plant_simulator.hpp"
+#include "resbed/csv_trace.hpp"
+#include "resbed/errors.hpp"
+#include "resbed/rng.hpp"
+
+namespace resbed {
+
+std::shared_ptr<const PlantModel> make_plant_model(const PlantSpec& spec) {
+  if (spec.model == "linear_exosystem") return std::make_shared<LinearExosystemModel>(spec.linear);
+  throw ScenarioError("scenario", 0, "plant.model", "unknown plant model '" + spec.model + "'");
+}
+
+namespace {
+
+class PlantNode final : public Node {
+ public:
+  explicit PlantNode(const NodeContext& context)
+      : scenario_(context.scenario),
+        transport_(context.transport),
+        paths_(context.paths),
+        model_(make_plant_model(context.scenario.plant)),
+        simulator_(model_, context.scenario.plant.integrator, 0.0),
+        noise_(context.scenario.plant.linear.noise, model_->noise_size(),
+               derive_seed(context.scenario.seed, "plant.noise")),
+        u_(Eigen::VectorXd::Zero(model_->input_size())),
+        w_(Eigen::VectorXd::Zero(model_->noise_size())),
+        collector_(node_id::kPlant) {}
+
+  void run() override {
+    const auto timeout = std::chrono::milliseconds(static_cast<int64_t>(scenario_.lockstep.discovery_timeout_s * 1000));
+    join_run(transport_, Role::kPlant, 0, scenario_.agent_count(), timeout);
+    make_directories(paths_.traces());
+    std::vector<std::string> columns{"step", "time"};
+    for (const std::string& name : model_->state_names()) columns.push_back(name);
+    trace_ = std::make_unique<CsvTrace>(paths_.traces() + "/true_state.csv", columns);
+    try {
+      loop();
+    } catch (const StopRequested&) {
+    }
+    make_directories(paths_.stats());
+    std::ofstream(paths_.stats() + "/plant.json")
+        << nlohmann::json{{"steps_completed", completed_}, {"sim_time_s", simulator_.time()}}.dump(2);
+  }
+
+ private:
+  void loop() {
+    const auto step_timeout =
+        std::chrono::milliseconds(static_cast<int64_t>(scenario_.lockstep.step_timeout_s * 1000));
+    const uint32_t steps = scenario_.steps();
+    const int every = scenario_.recording.every;
+    for (uint32_t k = 0; k < steps; ++k) {
+      const std::string where = "plant: step " + std::to_string(k) + ": ";
+      wait_for_command(k, step_timeout, where);
+      const double t_k = k * scenario_.step;
+      if (k > 0) {
+        const auto deadline = std::chrono::steady_clock::now() + step_timeout;
+        while (!collector_.complete(k)) file(receive_or_fail(transport_, deadline, where + "waiting for actuation from attacker"));
+        apply_actuation(collector_.take(k));
+        simulator_.advance(t_k, u_, w_);
+      }
+      if (k % every == 0 || k + 1 == steps) trace_->row(k, t_k, simulator_.state());
+      uint32_t sent = 0;
+      for (int sensor : model_->sensor_ids()) {
+        const std::vector<int> sizes = model_->channel_sizes(sensor);
+        for (int channel = 0; channel < static_cast<int>(sizes.size()); ++channel) {
+          Measurement m;
+          m.header = header(k);
+          m.sensor = sensor;
+          m.channel = channel;
+          const Eigen::VectorXd y = simulator_.measure(sensor, channel);
+          m.values.assign(y.data(), y.data() + y.size());
+          transport_.write(Topic::kMeasurementSent, m);
+          ++sent;
+        }
+      }
+      w_ = noise_.draw();
+      StepAck ack;
+      ack.header = header(k);
+      ack.sent = sent;
+      transport_.write(Topic::kAck, ack);
+      completed_ = k + 1;
+    }
+    wait_for_command(steps, step_timeout, "plant: waiting for the stop command: ");
+  }
+
+  Header header(uint32_t k) const {
+    Header h;
+    h.step = k;
+    h.sim_time = k * scenario_.step;
+    h.sender = node_id::kPlant;
+    h.delivery_step = k;
+    return h;
+  }
+
+  /// Files samples until the coordinator opens step k; throws StopRequested
+  /// on the stop command.
+  void wait_for_command(uint32_t k, std::chrono::milliseconds timeout, const std::string& where) {
+    const auto deadline = std::chrono::steady_clock::now() + timeout;
+    while (opened_ < static_cast<int64_t>(k)) file(receive_or_fail(transport_, deadline, where + "waiting for the coordinator"));
+  }
+
+  void file(const Received& received) {
+    if (received.topic == Topic::kControl) {
+      const auto& command = std::get<StepCommand>(received.message);
+      if (command.stop) throw StopRequested{};
+      opened_ = std::max<int64_t>(opened_, command.header.step);
+      return;
+    }
+    collector_.accept(received);
+  }
+
+  void apply_actuation(const DeliveryCollector::StepSet& set) {
+    // Input channels are laid out one entry per channel (PlantSpec.F columns).
+    for (const Actuation& a : set.actuations) {
+      if (a.channel < 0 || a.channel >= u_.size() || a.values.size() != 1)
+        throw RunError("plant: actuation on channel " + std::to_string(a.channel) + " with " +
+                       std::to_string(a.values.size()) + " values does not fit the plant's " +
+                       std::to_string(u_.size()) + " inputs");
+      u_[a.channel] = a.values[0];
+    }
+  }
+
+  const Scenario& scenario_;
+  Transport& transport_;
+  RunPaths paths_;
+  std::shared_ptr<const PlantModel> model_;
+  PlantSimulator simulator_;
+  NoiseSource noise_;
+  Eigen::VectorXd u_, w_;
+  DeliveryCollector collector_;
+  std::unique_ptr<CsvTrace> trace_;
+  int64_t opened_ = -1;
+  uint32_t completed_ = 0;
+};
+
+}  // namespace
+
+std::unique_ptr<Node> make_plant_node(const NodeContext& context) { return std::make_unique<PlantNode>(context); }
+
+}  // namespace resbed

@@ -1,0 +1,44 @@
+// resbed: the launcher and command line of the testbed.
+#include <CLI/CLI.hpp>
+#include <filesystem>
+
+#include "resbed/signals.hpp"
+#include "run_command.hpp"
+
+namespace {
+std::string own_directory() {
+  std::error_code ec;
+  const auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  return ec ? std::string(".") : exe.parent_path().string();
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  resbed::SignalWatcher::block_signals();
+  CLI::App app{"resbed: a deterministic multi-process DDS testbed for resilient estimation and control"};
+  app.require_subcommand(1);
+
+  resbed::RunOptions run;
+  run.bin_dir = own_directory();
+  bool quiet = false;
+  CLI::App* run_cmd = app.add_subcommand("run", "validate a scenario, spawn its processes, collect the results");
+  run_cmd->add_option("scenario", run.scenario_path, "scenario YAML")->required();
+  run_cmd->add_option("--transport", run.transport, "cyclone | fastdds | mixed | inproc")
+      ->check(CLI::IsMember({"cyclone", "fastdds", "mixed", "inproc"}));
+  run_cmd->add_option("--out", run.out_dir, "output directory (default runs/<name>-<transport>-<time>)");
+  run_cmd->add_option("--set", run.overrides, "override a scenario key: --set duration=5 (repeatable)");
+  run_cmd->add_option("--domain", run.domain, "DDS domain id (default derived from the pid)")->check(CLI::Range(0, 232));
+  run_cmd->add_flag("--quiet", quiet, "no progress display");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : 2;
+  }
+  if (run_cmd->parsed()) {
+    run.progress = !quiet;
+    return resbed::run_scenario(run);
+  }
+  return 2;
+}

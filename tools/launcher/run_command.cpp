@@ -1,0 +1,254 @@
+#include "run_command.hpp"
+
+#include <signal.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <mutex>
+#include <thread>
+
+#include "agents/agent_node.hpp"
+#include "attacker/attacker_node.hpp"
+#include "inproc/inproc_transport.hpp"
+#include "plant/plant_node.hpp"
+#include "process_supervisor.hpp"
+#include "progress.hpp"
+#include "resbed/csv_trace.hpp"
+#include "resbed/errors.hpp"
+#include "resbed/lockstep.hpp"
+#include "resbed/run_summary.hpp"
+#include "resbed/signals.hpp"
+#include "resbed/transport_factory.hpp"
+
+namespace resbed {
+namespace {
+
+/// The node a process of the run plays, and its backend.
+struct Member {
+  Role role;
+  int agent_id;
+  std::string backend;
+};
+
+std::vector<Member> members_of(const Scenario& scenario, const std::string& transport) {
+  std::vector<Member> members;
+  auto backend_for = [&](Role role, int agent_id) -> std::string {
+    if (transport != "mixed") return transport;
+    // mixed: plant and attacker on Fast DDS, agents alternating (odd ids on
+    // Cyclone) so that agent links cross vendors too.
+    if (role == Role::kAgent) return agent_id % 2 == 1 ? "cyclone" : "fastdds";
+    return "fastdds";
+  };
+  members.push_back({Role::kPlant, 0, backend_for(Role::kPlant, 0)});
+  members.push_back({Role::kAttacker, 0, backend_for(Role::kAttacker, 0)});
+  for (int i = 1; i <= scenario.agent_count(); ++i) members.push_back({Role::kAgent, i, backend_for(Role::kAgent, i)});
+  return members;
+}
+
+std::unique_ptr<Node> make_node(const Member& member, const NodeContext& context) {
+  switch (member.role) {
+    case Role::kPlant: return make_plant_node(context);
+    case Role::kAttacker: return make_attacker_node(context);
+    case Role::kAgent: return make_agent_node(context, member.agent_id);
+    case Role::kCoordinator: break;
+  }
+  throw Error("no node for the coordinator role");
+}
+
+std::string default_out_dir(const Scenario& scenario, const std::string& transport) {
+  const std::time_t now = std::time(nullptr);
+  char stamp[32];
+  std::strftime(stamp, sizeof stamp, "%Y%m%d-%H%M%S", std::localtime(&now));
+  return "runs/" + scenario.name + "-" + transport + "-" + stamp;
+}
+
+void prepare_out_dir(const std::string& out_dir) {
+  for (const char* sub : {"traces", "stats", "logs"}) std::filesystem::remove_all(out_dir + "/" + sub);
+  std::filesystem::remove(out_dir + "/summary.json");
+  make_directories(out_dir + "/traces");
+  make_directories(out_dir + "/stats");
+  make_directories(out_dir + "/logs");
+}
+
+/// First failure wins; later ones are consequences.
+class FailureLatch {
+ public:
+  void set(const std::string& message) {
+    std::lock_guard lock(mutex_);
+    if (message_.empty()) message_ = message;
+  }
+  std::string get() const {
+    std::lock_guard lock(mutex_);
+    return message_;
+  }
+
+ private:
+  mutable std::mutex mutex_;
+  std::string message_;
+};
+
+}  // namespace
+
+int run_scenario(const RunOptions& options) {
+  // 1. Validate everything before anything starts.
+  Scenario scenario;
+  std::string resolved;
+  try {
+    scenario = load_scenario(options.scenario_path, options.overrides);
+    resolved = resolved_scenario_yaml(options.scenario_path, options.overrides);
+  } catch (const ScenarioError& e) {
+    std::fprintf(stderr, "resbed: %s\n", e.what());
+    return 2;
+  }
+  const std::string out_dir = options.out_dir.empty() ? default_out_dir(scenario, options.transport) : options.out_dir;
+  const int domain = options.domain >= 0 ? options.domain : 100 + static_cast<int>(::getpid() % 100);
+  try {
+    prepare_out_dir(out_dir);
+    std::ofstream(out_dir + "/scenario.yaml") << resolved;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "resbed: cannot prepare %s: %s\n", out_dir.c_str(), e.what());
+    return 2;
+  }
+  const std::string scenario_file = out_dir + "/scenario.yaml";
+  const std::vector<Member> members = members_of(scenario, options.transport);
+  const auto discovery_timeout =
+      std::chrono::milliseconds(static_cast<int64_t>(scenario.lockstep.discovery_timeout_s * 1000));
+  const auto step_timeout = std::chrono::milliseconds(static_cast<int64_t>(scenario.lockstep.step_timeout_s * 1000));
+
+  FailureLatch failure;
+  std::atomic<bool> run_over{false};
+  const auto wall_start = std::chrono::steady_clock::now();
+
+  // 2. The coordinator's transport (inproc: the shared bus).
+  InprocBus bus;
+  TransportOptions coordinator_options{domain, "coordinator"};
+  const std::string coordinator_backend =
+      options.transport == "mixed" ? "cyclone" : options.transport;
+  std::unique_ptr<Transport> coordinator_transport;
+  try {
+    coordinator_transport = make_transport(coordinator_backend, coordinator_options, &bus);
+  } catch (const Error& e) {
+    std::fprintf(stderr, "resbed: %s\n", e.what());
+    return 1;
+  }
+  SignalWatcher watcher([&](int signo) {
+    failure.set(std::string("interrupted by ") + strsignal(signo));
+    coordinator_transport->inbox().close();
+  });
+
+  // 3. Start the nodes: threads on the bus, or child processes.
+  std::vector<std::unique_ptr<Transport>> inproc_transports;
+  std::vector<std::thread> inproc_threads;
+  std::unique_ptr<ProcessSupervisor> supervisor;
+  if (options.transport == "inproc") {
+    for (const Member& member : members) {
+      const std::string name = node_name(member.role, member.agent_id);
+      inproc_transports.push_back(make_transport("inproc", {domain, name}, &bus));
+      Transport* transport = inproc_transports.back().get();
+      inproc_threads.emplace_back([&, member, transport, name] {
+        try {
+          std::unique_ptr<Node> node = make_node(member, NodeContext{scenario, *transport, RunPaths{out_dir}});
+          node->run();
+        } catch (const std::exception& e) {
+          failure.set(name + " failed: " + e.what());
+          coordinator_transport->inbox().close();
+        }
+      });
+    }
+  } else {
+    supervisor = std::make_unique<ProcessSupervisor>([&](const ChildExit& exit) {
+      if (run_over.load() && exit.exit_code == 0) return;
+      failure.set(exit.describe() + " (see " + out_dir + "/logs/" + exit.name + ".log)");
+      coordinator_transport->inbox().close();
+    });
+    try {
+      for (const Member& member : members) {
+        const std::string name = node_name(member.role, member.agent_id);
+        std::string executable = options.bin_dir + "/resbed-" +
+                                 (member.role == Role::kAgent ? std::string("agent") : name);
+        ChildSpec spec{name, executable,
+                       {"--scenario", scenario_file, "--out", out_dir, "--transport", member.backend, "--domain",
+                        std::to_string(domain)},
+                       out_dir + "/logs/" + name + ".log"};
+        if (member.role == Role::kAgent) {
+          spec.args.push_back("--id");
+          spec.args.push_back(std::to_string(member.agent_id));
+        }
+        supervisor->spawn(spec);
+      }
+    } catch (const Error& e) {
+      failure.set(e.what());
+    }
+    supervisor->start_reaping();
+  }
+
+  // 4. Coordinate.
+  Coordinator coordinator(*coordinator_transport, scenario.agent_count(), scenario.step, scenario.steps(), step_timeout);
+  ProgressDisplay progress(scenario.name + " [" + options.transport + "]", scenario.steps(), scenario.step,
+                           options.progress);
+  if (failure.get().empty()) {
+    try {
+      join_run(*coordinator_transport, Role::kCoordinator, 0, scenario.agent_count(), discovery_timeout);
+      coordinator.wait_ready(discovery_timeout);
+      coordinator.run([&](const Coordinator::Progress& p) { progress.update(p.step); });
+    } catch (const StopRequested&) {
+      failure.set("stopped");
+    } catch (const Error& e) {
+      failure.set(e.what());
+    }
+  }
+  run_over.store(true);
+  progress.finish(coordinator.completed_steps());
+
+  // 5. Shut down in order: stop command, grace period, SIGTERM, SIGKILL.
+  try {
+    coordinator.stop();  // a closed inbox does not stop the writer
+  } catch (const Error&) {
+    // The transport may be unusable after a failure; the signals below still work.
+  }
+  if (supervisor) {
+    if (!supervisor->wait_all(std::chrono::seconds(5))) {
+      supervisor->signal_all(SIGTERM);
+      if (!supervisor->wait_all(std::chrono::seconds(3))) {
+        supervisor->signal_all(SIGKILL);
+        supervisor->wait_all(std::chrono::seconds(3));
+      }
+    }
+    for (const ChildExit& exit : supervisor->exits())
+      if (exit.exit_code != 0 && failure.get().empty()) failure.set(exit.describe());
+  }
+  for (std::thread& thread : inproc_threads) thread.join();
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+
+  // 6. Collect.
+  RunFacts facts;
+  facts.transport = options.transport;
+  facts.steps_completed = coordinator.completed_steps();
+  facts.wall_time_s = wall;
+  facts.failure = failure.get();
+  facts.success = facts.failure.empty() && facts.steps_completed == scenario.steps();
+  if (!facts.success && facts.failure.empty()) facts.failure = "run ended early";
+  nlohmann::json summary = build_summary(scenario, out_dir, facts);
+  summary["domain_id"] = domain;
+  std::ofstream(out_dir + "/summary.json") << summary.dump(2) << "\n";
+
+  if (!facts.success) {
+    std::fprintf(stderr, "resbed: run failed after %u of %u steps: %s\nresbed: outputs in %s\n",
+                 facts.steps_completed, scenario.steps(), facts.failure.c_str(), out_dir.c_str());
+    return 1;
+  }
+  const auto& metrics = summary["metrics"];
+  std::fprintf(stderr, "resbed: %s done: %u steps, %.3f s sim in %.2f s wall (RTF %.2fx); mse_tail = %s; digest %s\n"
+                       "resbed: outputs in %s\n",
+               scenario.name.c_str(), facts.steps_completed, summary["sim_time_s"].get<double>(), wall,
+               summary["real_time_factor"].get<double>(), metrics["mse_tail"].dump().c_str(),
+               summary["trace_digest"].get<std::string>().c_str(), out_dir.c_str());
+  return 0;
+}
+
+}  // namespace resbed

@@ -1,0 +1,23 @@
+/// @file run_command.hpp
+/// `resbed run`: validate, spawn, supervise, collect.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace resbed {
+
+struct RunOptions {
+  std::string scenario_path;
+  std::vector<std::string> overrides;
+  std::string transport = "cyclone";  ///< cyclone | fastdds | mixed | inproc
+  std::string out_dir;                ///< empty: runs/<name>-<transport>-<date>
+  int domain = -1;                    ///< -1: derived from the launcher's pid
+  bool progress = true;
+  std::string bin_dir;                ///< where resbed-plant etc. live
+};
+
+/// Exit codes: 0 success, 1 run failure (or interrupted), 2 bad input (nothing started).
+int run_scenario(const RunOptions& options);
+
+}  // namespace resbed
