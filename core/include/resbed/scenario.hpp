@@ -40,6 +40,12 @@ struct ChannelSpec {
 struct SensorSpec {
   int agent = 0;
   std::vector<ChannelSpec> channels;
+  /// m_i: total number of rows over all channels.
+  int output_size() const {
+    int m = 0;
+    for (const auto& c : channels) m += static_cast<int>(c.C.rows());
+    return m;
+  }
 };
 
 /// Linear plant with exosystem disturbance (chapters 1, 3, 4):
@@ -50,6 +56,8 @@ struct LinearExosystemSpec {
   Eigen::VectorXd x0, d0;
   NoiseSpec noise;
   std::vector<SensorSpec> sensors;  ///< one per agent, ordered by agent id
+  int state_size() const { return static_cast<int>(A.rows()); }        ///< n_x
+  int disturbance_size() const { return static_cast<int>(S.rows()); }  ///< n_d
 };
 
 /// The plant process' configuration.
@@ -101,8 +109,13 @@ struct LinkId {
   LinkKind kind = LinkKind::kEstimate;
   int from = 0;
   int to = 0;
+  int channel = -1;  ///< actuation links: plant input channel; else -1
   auto operator<=>(const LinkId&) const = default;
 };
+
+/// Canonical selector text of one link: "measurement:plant->3",
+/// "estimate:1->2", "actuation:2->plant#0" (accepted back by the loader).
+std::string to_string(const LinkId& link);
 
 /// A DoS attack: during each [start, end) interval no sample crosses the
 /// selected links, in either direction (acknowledgements included).
@@ -133,6 +146,7 @@ struct MetricWindow {
 
 struct Scenario {
   std::string name;
+  std::string description;  ///< free text (optional)
   std::string source_file;  ///< path it was loaded from
   double duration = 0.0;    ///< [s]
   double step = 0.0;        ///< [s]
@@ -150,15 +164,26 @@ struct Scenario {
   uint32_t steps() const;
   /// Every link of the scenario, in canonical (sorted) order.
   std::vector<LinkId> links() const;
+  /// Size n of agent `id`'s estimator model: n_x + n_d if augmented, else n_x.
+  int estimator_size(int id) const;
 };
 
 /// Parses and validates a scenario file. `overrides` are "key.path=value"
-/// strings (e.g. "duration=600", "agents.0.luenberger.K=..."), applied to
+/// strings (e.g. "duration=600", "agents[0].luenberger.K=[[1],[2]]";
+/// list indices are 0-based positions, "agents.0" is accepted too), applied to
 /// the YAML tree before validation, so they get the same checks.
 /// Throws ScenarioError("file:line: key: reason") on any problem.
 Scenario load_scenario(const std::string& path, const std::vector<std::string>& overrides = {});
 
 /// Writes the resolved scenario (overrides applied) as YAML.
+/// The output is the canonical form of scenario_to_yaml() (every default
+/// explicit, agent_defaults merged in, topology as adjacency, link selectors
+/// expanded) preceded by a comment naming the source and the overrides.
+/// Loading it again gives the same Scenario.
 std::string resolved_scenario_yaml(const std::string& path, const std::vector<std::string>& overrides = {});
+
+/// Canonical YAML of a validated scenario (see resolved_scenario_yaml).
+/// Doubles are written in shortest round-trip form, so reloading is exact.
+std::string scenario_to_yaml(const Scenario& scenario);
 
 }  // namespace resbed

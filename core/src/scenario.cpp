@@ -1,0 +1,789 @@
+/// @file scenario.cpp
+/// Scenario loader: YAML tree -> validated Scenario. Every problem becomes a
+/// ScenarioError(file, line, key.path, reason) naming the offending node.
+/// The format is documented in docs/scenarios.md; keep the two in sync.
+#include "resbed/scenario.hpp"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <limits>
+#include <regex>
+#include <set>
+
+#include "resbed/errors.hpp"
+#include "resbed/messages.hpp"
+#include "scenario_tree.hpp"
+
+namespace resbed {
+
+using scenario_detail::Node;
+constexpr int node_id_plant = node_id::kPlant;
+
+namespace {
+
+// ----------------------------------------------------------------- helpers
+
+[[noreturn]] void fail(const Node& n, const std::string& path, const std::string& reason) {
+  throw ScenarioError(n.file, n.line, path.empty() ? "(root)" : path, reason);
+}
+
+std::string child(const std::string& path, const std::string& key) {
+  return path.empty() ? key : path + "." + key;
+}
+std::string index(const std::string& path, size_t i) { return path + "[" + std::to_string(i) + "]"; }
+
+std::string shape(Eigen::Index r, Eigen::Index c) { return std::to_string(r) + "x" + std::to_string(c); }
+
+std::string fmt(double v) {
+  char buf[64];
+  auto res = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, res.ptr);
+}
+
+size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<size_t> d(b.size() + 1);
+  for (size_t j = 0; j <= b.size(); ++j) d[j] = j;
+  for (size_t i = 1; i <= a.size(); ++i) {
+    size_t prev = d[0];
+    d[0] = i;
+    for (size_t j = 1; j <= b.size(); ++j) {
+      const size_t tmp = d[j];
+      d[j] = std::min({d[j] + 1, d[j - 1] + 1, prev + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      prev = tmp;
+    }
+  }
+  return d[b.size()];
+}
+
+/// Reads one YAML map: rejects unknown keys up front (so a typo is reported
+/// as such rather than as the missing key it was meant to be).
+class MapReader {
+ public:
+  MapReader(const Node& n, std::string path, std::vector<std::string> allowed)
+      : node_(n), path_(std::move(path)), allowed_(std::move(allowed)) {
+    if (n.is_null()) return;  // an empty section reads as an empty map
+    if (!n.is_map()) fail(n, path_, "expected a map, got " + n.describe());
+    for (size_t i = 0; i < n.keys.size(); ++i) {
+      const std::string& k = n.keys[i];
+      if (std::find(allowed_.begin(), allowed_.end(), k) != allowed_.end()) continue;
+      std::string reason = "unknown key";
+      std::string best;
+      size_t best_d = std::numeric_limits<size_t>::max();
+      for (const auto& a : allowed_) {
+        const size_t d = edit_distance(k, a);
+        if (d < best_d) best_d = d, best = a;
+      }
+      if (!best.empty() && best_d <= std::max<size_t>(2, k.size() / 3)) reason += " (did you mean '" + best + "'?)";
+      std::string list;
+      for (const auto& a : allowed_) list += (list.empty() ? "" : ", ") + a;
+      fail(n.values[i], child(path_, k), reason + "; allowed here: " + list);
+    }
+  }
+  const Node* opt(const std::string& key) const { return node_.is_map() ? node_.find(key) : nullptr; }
+  const Node& req(const std::string& key) const {
+    const Node* v = opt(key);
+    if (v == nullptr) fail(node_, child(path_, key), "missing required key '" + key + "'");
+    return *v;
+  }
+  bool has(const std::string& key) const { return opt(key) != nullptr; }
+  std::string path(const std::string& key) const { return child(path_, key); }
+  const Node& node() const { return node_; }
+
+ private:
+  const Node& node_;
+  std::string path_;
+  std::vector<std::string> allowed_;
+};
+
+double number(const Node& n, const std::string& path) {
+  if (!n.is_scalar() || n.quoted) fail(n, path, "expected a number, got " + n.describe());
+  std::string s = n.scalar;
+  if (!s.empty() && s[0] == '+') s.erase(0, 1);
+  double v = 0.0;
+  const auto res = std::from_chars(s.data(), s.data() + s.size(), v);
+  if (s.empty() || res.ec != std::errc() || res.ptr != s.data() + s.size()) {
+    fail(n, path, "expected a number, got " + n.describe());
+  }
+  if (!std::isfinite(v)) fail(n, path, "expected a finite number, got " + n.describe());
+  return v;
+}
+
+long long integer(const Node& n, const std::string& path) {
+  if (!n.is_scalar() || n.quoted) fail(n, path, "expected an integer, got " + n.describe());
+  std::string s = n.scalar;
+  if (!s.empty() && s[0] == '+') s.erase(0, 1);
+  long long v = 0;
+  const auto res = std::from_chars(s.data(), s.data() + s.size(), v);
+  if (s.empty() || res.ec != std::errc() || res.ptr != s.data() + s.size()) {
+    fail(n, path, "expected an integer, got " + n.describe());
+  }
+  return v;
+}
+
+uint64_t unsigned64(const Node& n, const std::string& path) {
+  if (!n.is_scalar() || n.quoted) fail(n, path, "expected a non-negative integer, got " + n.describe());
+  const std::string& s = n.scalar;
+  uint64_t v = 0;
+  const auto res = std::from_chars(s.data(), s.data() + s.size(), v);
+  if (s.empty() || res.ec != std::errc() || res.ptr != s.data() + s.size()) {
+    fail(n, path, "expected a non-negative integer (uint64), got " + n.describe());
+  }
+  return v;
+}
+
+bool boolean(const Node& n, const std::string& path) {
+  if (n.is_scalar() && !n.quoted) {
+    if (n.scalar == "true" || n.scalar == "True" || n.scalar == "TRUE") return true;
+    if (n.scalar == "false" || n.scalar == "False" || n.scalar == "FALSE") return false;
+  }
+  fail(n, path, "expected true or false, got " + n.describe());
+}
+
+std::string text(const Node& n, const std::string& path) {
+  if (!n.is_scalar()) fail(n, path, "expected a string, got " + n.describe());
+  return n.scalar;
+}
+
+std::string nonempty_text(const Node& n, const std::string& path) {
+  std::string s = text(n, path);
+  if (s.empty()) fail(n, path, "must not be empty");
+  return s;
+}
+
+double positive(const Node& n, const std::string& path) {
+  const double v = number(n, path);
+  if (!(v > 0.0)) fail(n, path, "must be > 0, got " + fmt(v));
+  return v;
+}
+
+double non_negative(const Node& n, const std::string& path) {
+  const double v = number(n, path);
+  if (v < 0.0) fail(n, path, "must be >= 0, got " + fmt(v));
+  return v;
+}
+
+const Node& seq(const Node& n, const std::string& path, bool null_is_empty = false) {
+  if (n.is_seq() || (null_is_empty && n.is_null())) return n;
+  fail(n, path, "expected a list, got " + n.describe());
+}
+
+/// Element node and key path of entry (i, j) of a matrix written as rows.
+struct MatrixNode {
+  const Node& node;
+  std::string path;
+  bool rows_form;
+  const Node& at(Eigen::Index i, Eigen::Index j) const {
+    return rows_form ? node.items[static_cast<size_t>(i)].items[static_cast<size_t>(j)] : node;
+  }
+  std::string path_at(Eigen::Index i, Eigen::Index j) const {
+    return rows_form ? path + "[" + std::to_string(i) + "][" + std::to_string(j) + "]" : path;
+  }
+  const Node& row(Eigen::Index i) const { return rows_form ? node.items[static_cast<size_t>(i)] : node; }
+  std::string path_row(Eigen::Index i) const { return rows_form ? index(path, static_cast<size_t>(i)) : path; }
+};
+
+/// A matrix: list of rows, or {eye: n[, scale: s]}, {zeros: n | [r, c]}, {diag: [..]}.
+Eigen::MatrixXd matrix(const Node& n, const std::string& path) {
+  if (n.is_seq()) {
+    const Eigen::Index rows = static_cast<Eigen::Index>(n.items.size());
+    if (rows == 0) return Eigen::MatrixXd(0, 0);
+    Eigen::Index cols = -1;
+    for (Eigen::Index i = 0; i < rows; ++i) {
+      const Node& r = n.items[static_cast<size_t>(i)];
+      if (!r.is_seq()) {
+        fail(r, index(path, static_cast<size_t>(i)),
+             "expected a matrix as a list of rows (e.g. [[1, 0], [0, 1]]); this row is " + r.describe());
+      }
+      const Eigen::Index c = static_cast<Eigen::Index>(r.items.size());
+      if (cols >= 0 && c != cols) {
+        fail(r, index(path, static_cast<size_t>(i)),
+             "ragged matrix: row " + std::to_string(i) + " has " + std::to_string(c) + " entries, row 0 has " +
+                 std::to_string(cols));
+      }
+      cols = c;
+    }
+    Eigen::MatrixXd M(rows, cols);
+    for (Eigen::Index i = 0; i < rows; ++i) {
+      for (Eigen::Index j = 0; j < cols; ++j) {
+        M(i, j) = number(n.items[static_cast<size_t>(i)].items[static_cast<size_t>(j)],
+                         path + "[" + std::to_string(i) + "][" + std::to_string(j) + "]");
+      }
+    }
+    return M;
+  }
+  if (n.is_map()) {
+    MapReader m(n, path, {"eye", "zeros", "diag", "scale"});
+    const int forms = int(m.has("eye")) + int(m.has("zeros")) + int(m.has("diag"));
+    if (forms != 1) fail(n, path, "a matrix shorthand needs exactly one of eye, zeros, diag");
+    if (m.has("scale") && !m.has("eye")) fail(*m.opt("scale"), m.path("scale"), "scale is only allowed with eye");
+    auto dim = [&](const Node& d, const std::string& p) {
+      const long long v = integer(d, p);
+      if (v < 0 || v > 100000) fail(d, p, "dimension must be in 0..100000, got " + std::to_string(v));
+      return static_cast<Eigen::Index>(v);
+    };
+    if (const Node* e = m.opt("eye")) {
+      const Eigen::Index k = dim(*e, m.path("eye"));
+      const double s = m.has("scale") ? number(*m.opt("scale"), m.path("scale")) : 1.0;
+      Eigen::MatrixXd M = Eigen::MatrixXd::Zero(k, k);  // not s * I: no -0 off the diagonal
+      M.diagonal().setConstant(s);
+      return M;
+    }
+    if (const Node* z = m.opt("zeros")) {
+      if (z->is_seq()) {
+        if (z->items.size() != 2) fail(*z, m.path("zeros"), "expected [rows, cols]");
+        return Eigen::MatrixXd::Zero(dim(z->items[0], index(m.path("zeros"), 0)),
+                                     dim(z->items[1], index(m.path("zeros"), 1)));
+      }
+      const Eigen::Index k = dim(*z, m.path("zeros"));
+      return Eigen::MatrixXd::Zero(k, k);
+    }
+    const Node& d = seq(m.req("diag"), m.path("diag"));
+    Eigen::VectorXd v(static_cast<Eigen::Index>(d.items.size()));
+    for (size_t i = 0; i < d.items.size(); ++i) v(static_cast<Eigen::Index>(i)) = number(d.items[i], index(m.path("diag"), i));
+    return v.asDiagonal();
+  }
+  fail(n, path, "expected a matrix (list of rows, or {eye: n}, {zeros: [r, c]}, {diag: [..]}), got " + n.describe());
+}
+
+/// Parses a matrix and checks its shape (rows/cols < 0: free). `what` names
+/// the expected shape symbolically, e.g. "m_i x n_x".
+Eigen::MatrixXd matrix(const Node& n, const std::string& path, Eigen::Index rows, Eigen::Index cols,
+                       const std::string& what) {
+  Eigen::MatrixXd M = matrix(n, path);
+  const Eigen::Index r = rows >= 0 ? rows : M.rows();
+  const Eigen::Index c = cols >= 0 ? cols : M.cols();
+  if (M.size() == 0 && r * c == 0) return Eigen::MatrixXd(r, c);  // [] fits any empty shape
+  if (M.rows() != r || M.cols() != c) {
+    const std::string want = (rows >= 0 ? std::to_string(rows) : std::string("m")) + "x" +
+                             (cols >= 0 ? std::to_string(cols) : std::string("n"));
+    fail(n, path, "expected " + want + " (" + what + "), got " + shape(M.rows(), M.cols()));
+  }
+  return M;
+}
+
+/// A vector: list of numbers, or one number meaning "all entries equal"
+/// (only where the size is known, size >= 0).
+Eigen::VectorXd vector(const Node& n, const std::string& path, Eigen::Index size, const std::string& what) {
+  if (n.is_scalar()) {
+    const double v = number(n, path);
+    if (size < 0) fail(n, path, "a single number needs a known size; write the vector as a list");
+    return Eigen::VectorXd::Constant(size, v);
+  }
+  if (!n.is_seq()) fail(n, path, "expected a vector (list of numbers, or one number for all entries), got " + n.describe());
+  Eigen::VectorXd v(static_cast<Eigen::Index>(n.items.size()));
+  for (size_t i = 0; i < n.items.size(); ++i) v(static_cast<Eigen::Index>(i)) = number(n.items[i], index(path, i));
+  if (size >= 0 && v.size() != size) {
+    fail(n, path, "expected " + std::to_string(size) + " entries (" + what + "), got " + std::to_string(v.size()));
+  }
+  return v;
+}
+
+std::pair<double, double> interval(const Node& n, const std::string& path) {
+  if (!n.is_seq() || n.items.size() != 2) fail(n, path, "expected an interval [start, end], got " + n.describe());
+  const double a = number(n.items[0], index(path, 0));
+  const double b = number(n.items[1], index(path, 1));
+  if (a < 0.0) fail(n.items[0], index(path, 0), "start must be >= 0, got " + fmt(a));
+  if (!(b > a)) fail(n, path, "start must be < end, got [" + fmt(a) + ", " + fmt(b) + "]");
+  return {a, b};
+}
+
+// ---------------------------------------------------------------- sections
+
+Eigen::MatrixXd parse_topology(const Node& n) {
+  MapReader t(n, "topology", {"adjacency", "laplacian", "ring"});
+  const int forms = int(t.has("adjacency")) + int(t.has("laplacian")) + int(t.has("ring"));
+  if (n.is_null() || forms == 0) fail(n, "topology", "exactly one of adjacency, laplacian, ring is required");
+  if (forms > 1) fail(n, "topology", "give exactly one of adjacency, laplacian, ring (got " + std::to_string(forms) + ")");
+
+  if (const Node* r = t.opt("ring")) {
+    const long long N = integer(*r, t.path("ring"));
+    if (N < 2 || N > 10000) fail(*r, t.path("ring"), "ring size must be in 2..10000, got " + std::to_string(N));
+    Eigen::MatrixXd adj = Eigen::MatrixXd::Zero(N, N);
+    for (long long i = 0; i < N; ++i) {
+      adj(i, (i + 1) % N) = 1.0;
+      adj(i, (i + N - 1) % N) = 1.0;
+    }
+    return adj;
+  }
+  const bool lap = t.has("laplacian");
+  const std::string key = lap ? "laplacian" : "adjacency";
+  const Node& mn = t.req(key);
+  const std::string path = t.path(key);
+  const Eigen::MatrixXd M = matrix(mn, path);
+  if (M.rows() == 0) fail(mn, path, "the graph needs at least one agent");
+  if (M.rows() != M.cols()) fail(mn, path, "expected a square N x N matrix, got " + shape(M.rows(), M.cols()));
+  const MatrixNode at{mn, path, mn.is_seq()};
+  const Eigen::Index N = M.rows();
+  Eigen::MatrixXd adj = Eigen::MatrixXd::Zero(N, N);
+  for (Eigen::Index i = 0; i < N; ++i) {
+    for (Eigen::Index j = 0; j < N; ++j) {
+      const std::string ij = std::to_string(i + 1) + std::to_string(j + 1);
+      if (lap) {
+        if (i != j && M(i, j) > 0.0) {
+          fail(at.at(i, j), at.path_at(i, j), "Laplacian off-diagonal entries must be <= 0, got L_" + ij + " = " + fmt(M(i, j)));
+        }
+        if (i != j) adj(i, j) = -M(i, j);
+      } else {
+        if (i == j && M(i, j) != 0.0) {
+          fail(at.at(i, j), at.path_at(i, j), "adjacency diagonal must be 0 (no self loops), got a_" + ij + " = " + fmt(M(i, j)));
+        }
+        if (M(i, j) < 0.0) fail(at.at(i, j), at.path_at(i, j), "adjacency entries must be >= 0, got a_" + ij + " = " + fmt(M(i, j)));
+        adj(i, j) = M(i, j);
+      }
+    }
+    if (lap) {
+      const double sum = M.row(i).sum();
+      const double scale = std::max(1.0, M.row(i).cwiseAbs().maxCoeff());
+      if (std::abs(sum) > 1e-9 * scale) {
+        fail(at.row(i), at.path_row(i), "Laplacian rows must sum to 0, row " + std::to_string(i + 1) + " sums to " + fmt(sum));
+      }
+    }
+  }
+  return adj;
+}
+
+void parse_plant(const Node& n, int N, PlantSpec& plant) {
+  MapReader p(n, "plant", {"model", "A", "B", "S", "F", "x0", "d0", "noise", "integrator", "sensors"});
+  if (n.is_null()) fail(n, "plant", "expected a map, got nothing (null)");
+  plant.model = nonempty_text(p.req("model"), p.path("model"));
+  if (plant.model != "linear_exosystem") {
+    fail(p.req("model"), p.path("model"), "unknown plant model '" + plant.model + "' (supported: linear_exosystem)");
+  }
+  LinearExosystemSpec& L = plant.linear;
+  const Node& an = p.req("A");
+  L.A = matrix(an, p.path("A"));
+  if (L.A.rows() == 0 || L.A.rows() != L.A.cols()) {
+    fail(an, p.path("A"), "expected a square n_x x n_x matrix with n_x >= 1, got " + shape(L.A.rows(), L.A.cols()));
+  }
+  const Eigen::Index nx = L.A.rows();
+  const Node& sn = p.req("S");
+  L.S = matrix(sn, p.path("S"));
+  if (L.S.rows() != L.S.cols()) fail(sn, p.path("S"), "expected a square n_d x n_d matrix, got " + shape(L.S.rows(), L.S.cols()));
+  const Eigen::Index nd = L.S.rows();
+  const std::string nxs = " with n_x = " + std::to_string(nx), nds = ", n_d = " + std::to_string(nd);
+  L.B = matrix(p.req("B"), p.path("B"), nx, nd, "n_x x n_d" + nxs + nds);
+  if (const Node* f = p.opt("F")) {
+    L.F = matrix(*f, p.path("F"), nx, -1, "n_x x n_u" + nxs);
+  } else {
+    L.F = Eigen::MatrixXd(nx, 0);
+  }
+  L.x0 = vector(p.req("x0"), p.path("x0"), nx, "n_x");
+  if (nd > 0 || p.has("d0")) {
+    L.d0 = vector(p.req("d0"), p.path("d0"), nd, "n_d");
+  } else {
+    L.d0 = Eigen::VectorXd(0);
+  }
+
+  if (const Node* nn = p.opt("noise")) {
+    MapReader nr(*nn, p.path("noise"), {"kind", "bound_sq"});
+    if (const Node* k = nr.opt("kind")) L.noise.kind = nonempty_text(*k, nr.path("kind"));
+    if (L.noise.kind != "none" && L.noise.kind != "uniform_ball") {
+      fail(nr.req("kind"), nr.path("kind"), "unknown noise kind '" + L.noise.kind + "' (expected none or uniform_ball)");
+    }
+    if (L.noise.kind == "uniform_ball") {
+      L.noise.bound_sq = non_negative(nr.req("bound_sq"), nr.path("bound_sq"));
+      if (nd == 0) fail(nr.req("kind"), nr.path("kind"), "uniform_ball noise acts on d, but n_d = 0");
+    } else if (const Node* b = nr.opt("bound_sq")) {
+      L.noise.bound_sq = non_negative(*b, nr.path("bound_sq"));
+      if (L.noise.bound_sq != 0.0) fail(*b, nr.path("bound_sq"), "has no effect with kind: none (set kind: uniform_ball)");
+    }
+  }
+
+  if (const Node* in = p.opt("integrator")) {
+    MapReader ir(*in, p.path("integrator"), {"rtol", "atol", "max_internal_step", "max_num_steps"});
+    IntegratorSpec& I = plant.integrator;
+    if (const Node* v = ir.opt("rtol")) I.rtol = positive(*v, ir.path("rtol"));
+    if (const Node* v = ir.opt("atol")) I.atol = positive(*v, ir.path("atol"));
+    if (const Node* v = ir.opt("max_internal_step")) I.max_internal_step = non_negative(*v, ir.path("max_internal_step"));
+    if (const Node* v = ir.opt("max_num_steps")) {
+      const long long k = integer(*v, ir.path("max_num_steps"));
+      if (k < 1 || k > std::numeric_limits<int>::max()) fail(*v, ir.path("max_num_steps"), "must be a positive int, got " + std::to_string(k));
+      I.max_num_steps = static_cast<int>(k);
+    }
+  }
+
+  const Node& sl = seq(p.req("sensors"), p.path("sensors"));
+  if (static_cast<int>(sl.items.size()) != N) {
+    fail(sl, p.path("sensors"), "expected one sensor per agent (N = " + std::to_string(N) + " from topology), got " +
+                                    std::to_string(sl.items.size()));
+  }
+  std::map<int, size_t> seen;
+  for (size_t s = 0; s < sl.items.size(); ++s) {
+    const std::string sp = index(p.path("sensors"), s);
+    MapReader sr(sl.items[s], sp, {"agent", "channels", "C", "D"});
+    if (sl.items[s].is_null()) fail(sl.items[s], sp, "expected a map, got nothing (null)");
+    SensorSpec sensor;
+    const Node& an2 = sr.req("agent");
+    const long long id = integer(an2, sr.path("agent"));
+    if (id < 1 || id > N) fail(an2, sr.path("agent"), "agent id must be in 1.." + std::to_string(N) + ", got " + std::to_string(id));
+    if (auto it = seen.find(static_cast<int>(id)); it != seen.end()) {
+      fail(an2, sr.path("agent"), "duplicate sensor for agent " + std::to_string(id) + " (also plant.sensors[" + std::to_string(it->second) + "])");
+    }
+    seen[static_cast<int>(id)] = s;
+    sensor.agent = static_cast<int>(id);
+    auto read_channel = [&](const Node* c_node, const Node* d_node, const std::string& base, const Node& owner) {
+      ChannelSpec ch;
+      if (c_node == nullptr) fail(owner, child(base, "C"), "missing required key 'C'");
+      ch.C = matrix(*c_node, child(base, "C"), -1, nx, "m x n_x" + nxs);
+      if (ch.C.rows() == 0) fail(*c_node, child(base, "C"), "a channel needs at least one row");
+      const Eigen::Index m = ch.C.rows();
+      if (d_node != nullptr) {
+        ch.D = matrix(*d_node, child(base, "D"), m, nd, "m x n_d with m = " + std::to_string(m) + " (rows of C)" + nds);
+      } else {
+        ch.D = Eigen::MatrixXd::Zero(m, nd);
+      }
+      return ch;
+    };
+    if (const Node* chs = sr.opt("channels")) {
+      if (sr.has("C") || sr.has("D")) {
+        fail(sr.has("C") ? *sr.opt("C") : *sr.opt("D"), sr.path(sr.has("C") ? "C" : "D"),
+             "use either channels: [...] or the compact C/D form, not both");
+      }
+      seq(*chs, sr.path("channels"));
+      if (chs->items.empty()) fail(*chs, sr.path("channels"), "a sensor needs at least one channel");
+      for (size_t c = 0; c < chs->items.size(); ++c) {
+        const std::string cp = index(sr.path("channels"), c);
+        MapReader cr(chs->items[c], cp, {"C", "D"});
+        sensor.channels.push_back(read_channel(cr.opt("C"), cr.opt("D"), cp, chs->items[c]));
+      }
+    } else {
+      if (!sr.has("C")) fail(sl.items[s], sr.path("channels"), "missing required key 'channels' (or the compact form C, D)");
+      sensor.channels.push_back(read_channel(sr.opt("C"), sr.opt("D"), sp, sl.items[s]));
+    }
+    L.sensors.push_back(std::move(sensor));
+  }
+  std::sort(L.sensors.begin(), L.sensors.end(), [](const SensorSpec& a, const SensorSpec& b) { return a.agent < b.agent; });
+}
+
+const std::vector<std::string> kAgentKeys = {"id", "estimator", "luenberger", "actuations"};
+
+void parse_agents(const Node* defaults, const Node& list, const Eigen::MatrixXd& adj, const PlantSpec& plant,
+                  std::vector<AgentSpec>& agents) {
+  const int N = static_cast<int>(adj.rows());
+  Node def;  // null: no defaults
+  if (defaults != nullptr) {
+    MapReader dr(*defaults, "agent_defaults", {"estimator", "luenberger", "actuations", "id"});
+    if (const Node* id = dr.opt("id")) fail(*id, "agent_defaults.id", "an agent id cannot have a default");
+    def = *defaults;
+  }
+  seq(list, "agents");
+  if (static_cast<int>(list.items.size()) != N) {
+    fail(list, "agents", "expected " + std::to_string(N) + " agents (N from topology), got " + std::to_string(list.items.size()));
+  }
+  const LinearExosystemSpec& lin = plant.linear;
+  const int nx = lin.state_size(), nd = lin.disturbance_size(), nu = plant.input_size();
+  std::map<int, size_t> seen;
+  std::map<int, int> channel_owner;
+  for (size_t k = 0; k < list.items.size(); ++k) {
+    const std::string ap = index("agents", k);
+    const Node& raw = list.items[k];
+    if (!raw.is_map()) fail(raw, ap, "expected a map, got " + raw.describe());
+    const Node merged = def.is_map() ? scenario_detail::deep_merge(def, raw) : raw;
+    MapReader ar(merged, ap, kAgentKeys);
+    AgentSpec agent;
+    const Node& idn = ar.req("id");
+    const long long id = integer(idn, ar.path("id"));
+    if (id < 1 || id > N) fail(idn, ar.path("id"), "agent id must be in 1.." + std::to_string(N) + " (N from topology), got " + std::to_string(id));
+    if (auto it = seen.find(static_cast<int>(id)); it != seen.end()) {
+      fail(idn, ar.path("id"), "duplicate agent id " + std::to_string(id) + " (also agents[" + std::to_string(it->second) + "])");
+    }
+    seen[static_cast<int>(id)] = k;
+    agent.id = static_cast<int>(id);
+    if (const Node* e = ar.opt("estimator")) agent.estimator = nonempty_text(*e, ar.path("estimator"));
+    if (agent.estimator != "luenberger") {
+      fail(ar.req("estimator"), ar.path("estimator"), "unknown estimator '" + agent.estimator + "' (supported: luenberger)");
+    }
+
+    const Node& ln = ar.req("luenberger");
+    MapReader lr(ln, ar.path("luenberger"), {"augmented", "K", "L", "L_per_neighbour", "z0"});
+    if (ln.is_null()) fail(ln, ar.path("luenberger"), "expected a map, got nothing (null)");
+    LuenbergerSpec& est = agent.luenberger;
+    if (const Node* a = lr.opt("augmented")) est.augmented = boolean(*a, lr.path("augmented"));
+    const int n = est.augmented ? nx + nd : nx;
+    const int m = lin.sensors[static_cast<size_t>(id - 1)].output_size();
+    const std::string nwhat = est.augmented ? "n = n_x + n_d = " + std::to_string(n) : "n = n_x = " + std::to_string(n);
+    est.K = matrix(lr.req("K"), lr.path("K"), n, m, "n x m_i with " + nwhat + ", m_i = " + std::to_string(m) + " sensor rows");
+    est.L = matrix(lr.req("L"), lr.path("L"), n, n, "n x n with " + nwhat);
+    if (const Node* pn = lr.opt("L_per_neighbour")) {
+      const std::string pp = lr.path("L_per_neighbour");
+      if (!pn->is_map() && !pn->is_null()) fail(*pn, pp, "expected a map {neighbour id: matrix}, got " + pn->describe());
+      for (size_t i = 0; i < pn->keys.size(); ++i) {
+        const Node& v = pn->values[i];
+        const std::string kp = child(pp, pn->keys[i]);
+        Node keynode = v;
+        keynode.kind = Node::Kind::kScalar;
+        keynode.scalar = pn->keys[i];
+        keynode.quoted = false;
+        const long long j = integer(keynode, kp);
+        if (j < 1 || j > N) fail(v, kp, "neighbour id must be in 1.." + std::to_string(N) + ", got " + std::to_string(j));
+        if (!(adj(id - 1, j - 1) > 0.0)) {
+          fail(v, kp, "agent " + std::to_string(j) + " is not a neighbour of agent " + std::to_string(id) + " (a_" +
+                          std::to_string(id) + std::to_string(j) + " = 0)");
+        }
+        if (est.L_per_neighbour.count(static_cast<int>(j))) fail(v, kp, "duplicate neighbour " + std::to_string(j));
+        est.L_per_neighbour[static_cast<int>(j)] = matrix(v, kp, n, n, "n x n with " + nwhat);
+      }
+    }
+    if (const Node* z = lr.opt("z0")) {
+      est.z0 = vector(*z, lr.path("z0"), n, nwhat);
+    } else {
+      est.z0 = Eigen::VectorXd::Zero(n);
+    }
+
+    if (const Node* acts = ar.opt("actuations")) {
+      seq(*acts, ar.path("actuations"), true);
+      for (size_t c = 0; c < acts->items.size(); ++c) {
+        const std::string cp = index(ar.path("actuations"), c);
+        MapReader cr(acts->items[c], cp, {"channel", "nominal"});
+        if (acts->items[c].is_null()) fail(acts->items[c], cp, "expected a map, got nothing (null)");
+        const Node& chn = cr.req("channel");
+        const long long ch = integer(chn, cr.path("channel"));
+        if (nu == 0) fail(chn, cr.path("channel"), "the plant has no inputs (F has 0 columns)");
+        if (ch < 0 || ch >= nu) fail(chn, cr.path("channel"), "input channel must be in 0.." + std::to_string(nu - 1) + " (n_u = " + std::to_string(nu) + "), got " + std::to_string(ch));
+        if (auto it = channel_owner.find(static_cast<int>(ch)); it != channel_owner.end()) {
+          fail(chn, cr.path("channel"), "input channel " + std::to_string(ch) + " is already driven by agent " + std::to_string(it->second));
+        }
+        channel_owner[static_cast<int>(ch)] = agent.id;
+        ActuationSpec act;
+        act.channel = static_cast<int>(ch);
+        act.nominal = vector(cr.req("nominal"), cr.path("nominal"), 1, "one input channel");
+        agent.actuations.push_back(std::move(act));
+      }
+      std::sort(agent.actuations.begin(), agent.actuations.end(),
+                [](const ActuationSpec& a, const ActuationSpec& b) { return a.channel < b.channel; });
+    }
+    agents.push_back(std::move(agent));
+  }
+  std::sort(agents.begin(), agents.end(), [](const AgentSpec& a, const AgentSpec& b) { return a.id < b.id; });
+}
+
+/// Resolves one link selector against the scenario's links.
+std::vector<LinkId> resolve_selector(const Node& n, const std::string& path, const Scenario& sc,
+                                     const std::vector<LinkId>& all) {
+  const std::string s = text(n, path);
+  static const std::regex kind_re(R"(^\s*(measurement|estimate|actuation)\s*:\s*(.*?)\s*$)");
+  static const std::regex est_re(R"(^(\d+)\s*->\s*(\d+)$)");
+  static const std::regex meas_re(R"(^plant\s*->\s*(\d+)$)");
+  static const std::regex act_re(R"(^(\d+)\s*->\s*plant\s*#\s*(\d+)$)");
+  const std::string usage =
+      " (expected estimate:J->I, measurement:plant->I, actuation:I->plant#C, or estimate:*, measurement:*, actuation:*)";
+  std::smatch m;
+  if (!std::regex_match(s, m, kind_re)) fail(n, path, "unknown link selector '" + s + "'" + usage);
+  const std::string kind = m[1], spec = m[2];
+  const int N = sc.agent_count();
+  const LinkKind lk = kind == "measurement" ? LinkKind::kMeasurement : kind == "estimate" ? LinkKind::kEstimate : LinkKind::kActuation;
+  if (spec == "*") {
+    std::vector<LinkId> out;
+    for (const auto& l : all) {
+      if (l.kind == lk) out.push_back(l);
+    }
+    if (out.empty()) fail(n, path, "'" + s + "' selects no link (the scenario has no " + kind + " links)");
+    return out;
+  }
+  auto agent_id = [&](const std::string& t) {
+    long long v = 0;
+    std::from_chars(t.data(), t.data() + t.size(), v);
+    if (v < 1 || v > N) fail(n, path, "'" + s + "': agent " + t + " does not exist (agents are 1.." + std::to_string(N) + ")");
+    return static_cast<int>(v);
+  };
+  std::smatch a;
+  LinkId link;
+  link.kind = lk;
+  if (lk == LinkKind::kEstimate) {
+    if (!std::regex_match(spec, a, est_re)) fail(n, path, "unknown link selector '" + s + "'" + usage);
+    link.from = agent_id(a[1]);
+    link.to = agent_id(a[2]);
+    if (link.from == link.to || !(sc.topology.adjacency(link.to - 1, link.from - 1) > 0.0)) {
+      fail(n, path, "'" + s + "' is not a link: agent " + std::to_string(link.to) + " does not receive from agent " +
+                        std::to_string(link.from) + " (a_" + std::to_string(link.to) + std::to_string(link.from) + " = 0)");
+    }
+  } else if (lk == LinkKind::kMeasurement) {
+    if (!std::regex_match(spec, a, meas_re)) fail(n, path, "unknown link selector '" + s + "'" + usage);
+    link.from = node_id_plant;
+    link.to = agent_id(a[1]);
+  } else {
+    if (!std::regex_match(spec, a, act_re)) fail(n, path, "unknown link selector '" + s + "'" + usage);
+    link.from = agent_id(a[1]);
+    link.to = node_id_plant;
+    link.channel = std::stoi(a[2]);
+    if (std::find(all.begin(), all.end(), link) == all.end()) {
+      fail(n, path, "'" + s + "' is not a link: agent " + std::to_string(link.from) + " declares no actuation of input channel " +
+                        std::to_string(link.channel));
+    }
+  }
+  return {link};
+}
+
+void parse_attacks(const Node* n, Scenario& sc) {
+  if (n == nullptr) return;
+  const Node& list = seq(*n, "attacks", true);
+  const std::vector<LinkId> all = sc.links();
+  std::map<std::string, size_t> names;
+  for (size_t k = 0; k < list.items.size(); ++k) {
+    const std::string ap = index("attacks", k);
+    MapReader ar(list.items[k], ap, {"name", "kind", "links", "intervals"});
+    if (!list.items[k].is_map()) fail(list.items[k], ap, "expected a map, got " + list.items[k].describe());
+    AttackSpec at;
+    at.name = nonempty_text(ar.req("name"), ar.path("name"));
+    if (auto it = names.find(at.name); it != names.end()) {
+      fail(ar.req("name"), ar.path("name"), "duplicate attack name '" + at.name + "' (also attacks[" + std::to_string(it->second) + "])");
+    }
+    names[at.name] = k;
+    at.kind = nonempty_text(ar.req("kind"), ar.path("kind"));
+    if (at.kind != "dos") fail(ar.req("kind"), ar.path("kind"), "unknown attack kind '" + at.kind + "' (supported: dos)");
+    const Node& ln = seq(ar.req("links"), ar.path("links"));
+    if (ln.items.empty()) fail(ln, ar.path("links"), "an attack needs at least one link selector");
+    std::set<LinkId> links;
+    for (size_t i = 0; i < ln.items.size(); ++i) {
+      for (const auto& l : resolve_selector(ln.items[i], index(ar.path("links"), i), sc, all)) links.insert(l);
+    }
+    at.links.assign(links.begin(), links.end());
+    const Node& iv = seq(ar.req("intervals"), ar.path("intervals"), true);
+    for (size_t i = 0; i < iv.items.size(); ++i) {
+      const std::string ip = index(ar.path("intervals"), i);
+      const auto cur = interval(iv.items[i], ip);
+      if (!at.dos.intervals.empty()) {
+        const auto& prev = at.dos.intervals.back();
+        if (cur.first < prev.first) {
+          fail(iv.items[i], ip, "intervals must be sorted by start: [" + fmt(cur.first) + ", " + fmt(cur.second) +
+                                    "] comes after [" + fmt(prev.first) + ", " + fmt(prev.second) + "]");
+        }
+        if (cur.first < prev.second) {
+          fail(iv.items[i], ip, "interval [" + fmt(cur.first) + ", " + fmt(cur.second) + "] overlaps the previous one [" +
+                                    fmt(prev.first) + ", " + fmt(prev.second) + "]");
+        }
+      }
+      at.dos.intervals.push_back(cur);
+    }
+    sc.attacks.push_back(std::move(at));
+  }
+}
+
+Scenario build(const Node& root, const std::string& source) {
+  if (!root.is_map()) fail(root, "", "a scenario must be a YAML map of top-level keys, got " + root.describe());
+  MapReader top(root, "", {"name", "description", "duration", "step", "seed", "plant", "topology", "agent_defaults",
+                           "agents", "attacks", "recording", "lockstep", "metrics"});
+  Scenario sc;
+  sc.source_file = source;
+  sc.name = nonempty_text(top.req("name"), "name");
+  if (const Node* d = top.opt("description")) sc.description = text(*d, "description");
+  const Node& dn = top.req("duration");
+  sc.duration = positive(dn, "duration");
+  const Node& stn = top.req("step");
+  sc.step = positive(stn, "step");
+  if (sc.step > sc.duration) fail(stn, "step", "step " + fmt(sc.step) + " exceeds duration " + fmt(sc.duration));
+  const double ratio = sc.duration / sc.step;
+  const double k = std::round(ratio);
+  if (std::abs(k * sc.step - sc.duration) > 1e-9 * sc.duration) {
+    fail(dn, "duration", "duration " + fmt(sc.duration) + " is not a whole multiple of step " + fmt(sc.step) +
+                             " (ratio " + fmt(ratio) + ")");
+  }
+  if (k + 1.0 > static_cast<double>(std::numeric_limits<uint32_t>::max())) {
+    fail(dn, "duration", "too many steps (" + fmt(k) + "); at most 2^32 - 2");
+  }
+  sc.seed = unsigned64(top.req("seed"), "seed");
+
+  sc.topology.adjacency = parse_topology(top.req("topology"));
+  const int N = static_cast<int>(sc.topology.adjacency.rows());
+  parse_plant(top.req("plant"), N, sc.plant);
+  parse_agents(top.opt("agent_defaults"), top.req("agents"), sc.topology.adjacency, sc.plant, sc.agents);
+  parse_attacks(top.opt("attacks"), sc);
+
+  if (const Node* r = top.opt("recording")) {
+    MapReader rr(*r, "recording", {"every"});
+    if (const Node* e = rr.opt("every")) {
+      const long long v = integer(*e, "recording.every");
+      if (v < 1 || v > std::numeric_limits<int>::max()) fail(*e, "recording.every", "must be >= 1, got " + std::to_string(v));
+      sc.recording.every = static_cast<int>(v);
+    }
+  }
+  if (const Node* l = top.opt("lockstep")) {
+    MapReader lr(*l, "lockstep", {"step_timeout", "discovery_timeout"});
+    if (const Node* v = lr.opt("step_timeout")) sc.lockstep.step_timeout_s = positive(*v, "lockstep.step_timeout");
+    if (const Node* v = lr.opt("discovery_timeout")) sc.lockstep.discovery_timeout_s = positive(*v, "lockstep.discovery_timeout");
+  }
+  if (const Node* m = top.opt("metrics")) {
+    MapReader mr(*m, "metrics", {"windows"});
+    if (const Node* w = mr.opt("windows")) {
+      if (!w->is_map() && !w->is_null()) fail(*w, "metrics.windows", "expected a map {name: [start, end]}, got " + w->describe());
+      for (size_t i = 0; i < w->keys.size(); ++i) {
+        const std::string wp = child("metrics.windows", w->keys[i]);
+        if (w->keys[i].empty()) fail(w->values[i], wp, "window name must not be empty");
+        const auto iv = interval(w->values[i], wp);
+        sc.metric_windows.push_back({w->keys[i], iv.first, iv.second});
+      }
+    }
+  }
+  return sc;
+}
+
+}  // namespace
+
+// ------------------------------------------------------------------ public
+
+std::string to_string(const LinkId& link) {
+  switch (link.kind) {
+    case LinkKind::kMeasurement: return "measurement:plant->" + std::to_string(link.to);
+    case LinkKind::kEstimate: return "estimate:" + std::to_string(link.from) + "->" + std::to_string(link.to);
+    case LinkKind::kActuation:
+      return "actuation:" + std::to_string(link.from) + "->plant#" + std::to_string(link.channel);
+  }
+  return "?";
+}
+
+uint32_t Scenario::steps() const {
+  if (!(step > 0.0)) return 0;
+  return static_cast<uint32_t>(std::llround(duration / step)) + 1u;
+}
+
+std::vector<LinkId> Scenario::links() const {
+  std::vector<LinkId> out;
+  const Eigen::Index N = topology.adjacency.rows();
+  for (const auto& a : agents) out.push_back({LinkKind::kMeasurement, node_id_plant, a.id, -1});
+  for (Eigen::Index i = 0; i < N; ++i) {
+    for (Eigen::Index j = 0; j < N; ++j) {
+      if (i != j && topology.adjacency(i, j) > 0.0) {
+        out.push_back({LinkKind::kEstimate, static_cast<int>(j + 1), static_cast<int>(i + 1), -1});
+      }
+    }
+  }
+  for (const auto& a : agents) {
+    for (const auto& act : a.actuations) out.push_back({LinkKind::kActuation, a.id, node_id_plant, act.channel});
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+int Scenario::estimator_size(int id) const {
+  for (const auto& a : agents) {
+    if (a.id == id) {
+      return plant.linear.state_size() + (a.luenberger.augmented ? plant.linear.disturbance_size() : 0);
+    }
+  }
+  throw Error("Scenario::estimator_size: no agent " + std::to_string(id));
+}
+
+namespace scenario_detail {
+Node load_tree(const std::string& path, const std::vector<std::string>& overrides) {
+  Node root = parse_yaml_file(path);
+  for (const auto& o : overrides) {
+    if (!root.is_map() && !root.is_null()) break;  // build() reports the bad root
+    apply_override(root, o);
+  }
+  return root;
+}
+}  // namespace scenario_detail
+
+Scenario load_scenario(const std::string& path, const std::vector<std::string>& overrides) {
+  return build(scenario_detail::load_tree(path, overrides), path);
+}
+
+std::string resolved_scenario_yaml(const std::string& path, const std::vector<std::string>& overrides) {
+  const Scenario sc = load_scenario(path, overrides);
+  std::string out = "# resolved scenario (canonical form, every default explicit)\n# source: " + path + "\n";
+  for (const auto& o : overrides) out += "# --set " + o + "\n";
+  return out + scenario_to_yaml(sc);
+}
+
+}  // namespace resbed

@@ -1,0 +1,196 @@
+/// @file scenario_yaml.cpp
+/// Canonical YAML of a validated Scenario: every default explicit,
+/// agent_defaults merged in, topology as adjacency, attack selectors
+/// expanded to explicit links. Doubles are written in shortest round-trip
+/// form (std::to_chars), so loading the output again reproduces the
+/// Scenario bit for bit.
+#include <yaml-cpp/yaml.h>
+
+#include <charconv>
+
+#include "resbed/errors.hpp"
+#include "resbed/scenario.hpp"
+
+namespace resbed {
+
+namespace {
+
+std::string num(double v) {
+  char buf[64];
+  const auto res = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, res.ptr);
+}
+
+void emit_vector(YAML::Emitter& e, const Eigen::VectorXd& v) {
+  e << YAML::Flow << YAML::BeginSeq;
+  for (Eigen::Index i = 0; i < v.size(); ++i) e << num(v(i));
+  e << YAML::EndSeq;
+}
+
+void emit_matrix(YAML::Emitter& e, const Eigen::MatrixXd& M) {
+  if (M.rows() == 0 || M.cols() == 0) {
+    e << YAML::Flow << YAML::BeginMap << YAML::Key << "zeros" << YAML::Value << YAML::Flow << YAML::BeginSeq
+      << M.rows() << M.cols() << YAML::EndSeq << YAML::EndMap;
+    return;
+  }
+  if (M.rows() == 1) {
+    e << YAML::Flow;
+  }
+  e << YAML::BeginSeq;
+  for (Eigen::Index i = 0; i < M.rows(); ++i) emit_vector(e, M.row(i).transpose());
+  e << YAML::EndSeq;
+}
+
+template <typename T>
+void kv(YAML::Emitter& e, const char* key, const T& value) {
+  e << YAML::Key << key << YAML::Value << value;
+}
+
+void kv_num(YAML::Emitter& e, const char* key, double value) { kv(e, key, num(value)); }
+
+void kv_matrix(YAML::Emitter& e, const char* key, const Eigen::MatrixXd& M) {
+  e << YAML::Key << key << YAML::Value;
+  emit_matrix(e, M);
+}
+
+void kv_vector(YAML::Emitter& e, const char* key, const Eigen::VectorXd& v) {
+  e << YAML::Key << key << YAML::Value;
+  emit_vector(e, v);
+}
+
+void emit_interval(YAML::Emitter& e, double a, double b) {
+  e << YAML::Flow << YAML::BeginSeq << num(a) << num(b) << YAML::EndSeq;
+}
+
+}  // namespace
+
+std::string scenario_to_yaml(const Scenario& sc) {
+  YAML::Emitter e;
+  e.SetIndent(2);
+  e << YAML::BeginMap;
+  kv(e, "name", sc.name);
+  if (!sc.description.empty()) kv(e, "description", sc.description);
+  kv_num(e, "duration", sc.duration);
+  kv_num(e, "step", sc.step);
+  kv(e, "seed", std::to_string(sc.seed));
+
+  const LinearExosystemSpec& L = sc.plant.linear;
+  e << YAML::Key << "plant" << YAML::Value << YAML::BeginMap;
+  kv(e, "model", sc.plant.model);
+  kv_matrix(e, "A", L.A);
+  kv_matrix(e, "B", L.B);
+  kv_matrix(e, "S", L.S);
+  kv_matrix(e, "F", L.F);
+  kv_vector(e, "x0", L.x0);
+  kv_vector(e, "d0", L.d0);
+  e << YAML::Key << "noise" << YAML::Value << YAML::BeginMap;
+  kv(e, "kind", L.noise.kind);
+  kv_num(e, "bound_sq", L.noise.bound_sq);
+  e << YAML::EndMap;
+  e << YAML::Key << "integrator" << YAML::Value << YAML::BeginMap;
+  kv_num(e, "rtol", sc.plant.integrator.rtol);
+  kv_num(e, "atol", sc.plant.integrator.atol);
+  kv_num(e, "max_internal_step", sc.plant.integrator.max_internal_step);
+  kv(e, "max_num_steps", sc.plant.integrator.max_num_steps);
+  e << YAML::EndMap;
+  e << YAML::Key << "sensors" << YAML::Value << YAML::BeginSeq;
+  for (const auto& s : L.sensors) {
+    e << YAML::BeginMap;
+    kv(e, "agent", s.agent);
+    e << YAML::Key << "channels" << YAML::Value << YAML::BeginSeq;
+    for (const auto& c : s.channels) {
+      e << YAML::BeginMap;
+      kv_matrix(e, "C", c.C);
+      kv_matrix(e, "D", c.D);
+      e << YAML::EndMap;
+    }
+    e << YAML::EndSeq << YAML::EndMap;
+  }
+  e << YAML::EndSeq;
+  e << YAML::EndMap;  // plant
+
+  e << YAML::Key << "topology" << YAML::Value << YAML::BeginMap;
+  kv_matrix(e, "adjacency", sc.topology.adjacency);
+  e << YAML::EndMap;
+
+  e << YAML::Key << "agents" << YAML::Value << YAML::BeginSeq;
+  for (const auto& a : sc.agents) {
+    e << YAML::BeginMap;
+    kv(e, "id", a.id);
+    kv(e, "estimator", a.estimator);
+    e << YAML::Key << "luenberger" << YAML::Value << YAML::BeginMap;
+    kv(e, "augmented", a.luenberger.augmented ? "true" : "false");
+    kv_matrix(e, "K", a.luenberger.K);
+    kv_matrix(e, "L", a.luenberger.L);
+    if (!a.luenberger.L_per_neighbour.empty()) {
+      e << YAML::Key << "L_per_neighbour" << YAML::Value << YAML::BeginMap;
+      for (const auto& [j, M] : a.luenberger.L_per_neighbour) {
+        e << YAML::Key << j << YAML::Value;
+        emit_matrix(e, M);
+      }
+      e << YAML::EndMap;
+    }
+    kv_vector(e, "z0", a.luenberger.z0);
+    e << YAML::EndMap;  // luenberger
+    e << YAML::Key << "actuations" << YAML::Value;
+    if (a.actuations.empty()) {
+      e << YAML::Flow << YAML::BeginSeq << YAML::EndSeq;
+    } else {
+      e << YAML::BeginSeq;
+      for (const auto& act : a.actuations) {
+        e << YAML::Flow << YAML::BeginMap;
+        kv(e, "channel", act.channel);
+        kv_vector(e, "nominal", act.nominal);
+        e << YAML::EndMap;
+      }
+      e << YAML::EndSeq;
+    }
+    e << YAML::EndMap;
+  }
+  e << YAML::EndSeq;
+
+  e << YAML::Key << "attacks" << YAML::Value;
+  if (sc.attacks.empty()) {
+    e << YAML::Flow << YAML::BeginSeq << YAML::EndSeq;
+  } else {
+    e << YAML::BeginSeq;
+    for (const auto& at : sc.attacks) {
+      e << YAML::BeginMap;
+      kv(e, "name", at.name);
+      kv(e, "kind", at.kind);
+      e << YAML::Key << "links" << YAML::Value << YAML::Flow << YAML::BeginSeq;
+      for (const auto& l : at.links) e << YAML::DoubleQuoted << to_string(l);
+      e << YAML::EndSeq;
+      e << YAML::Key << "intervals" << YAML::Value << YAML::Flow << YAML::BeginSeq;
+      for (const auto& [a, b] : at.dos.intervals) emit_interval(e, a, b);
+      e << YAML::EndSeq;
+      e << YAML::EndMap;
+    }
+    e << YAML::EndSeq;
+  }
+
+  e << YAML::Key << "recording" << YAML::Value << YAML::BeginMap;
+  kv(e, "every", sc.recording.every);
+  e << YAML::EndMap;
+  e << YAML::Key << "lockstep" << YAML::Value << YAML::BeginMap;
+  kv_num(e, "step_timeout", sc.lockstep.step_timeout_s);
+  kv_num(e, "discovery_timeout", sc.lockstep.discovery_timeout_s);
+  e << YAML::EndMap;
+  e << YAML::Key << "metrics" << YAML::Value << YAML::BeginMap << YAML::Key << "windows" << YAML::Value;
+  if (sc.metric_windows.empty()) {
+    e << YAML::Flow << YAML::BeginMap << YAML::EndMap;
+  } else {
+    e << YAML::BeginMap;
+    for (const auto& w : sc.metric_windows) {
+      e << YAML::Key << w.name << YAML::Value;
+      emit_interval(e, w.start, w.end);
+    }
+    e << YAML::EndMap;
+  }
+  e << YAML::EndMap;  // metrics
+  e << YAML::EndMap;
+  if (!e.good()) throw Error("scenario_to_yaml: " + e.GetLastError());
+  return std::string(e.c_str()) + "\n";
+}
+
+}  // namespace resbed
