@@ -176,7 +176,7 @@ class AttackerNode final : public Node {
   }
 
   /// Runs the pipeline on one sample; returns false if it is dropped.
-  bool decide(LinkSample& sample, const char* message_kind) {
+  bool decide(LinkSample& sample) {
     auto counter = counters_.find(sample.link);
     if (counter == counters_.end())
       throw RunError("attacker: sample on a link that is not in the scenario: " + std::string(kind_name(sample.link.kind)) +
@@ -254,7 +254,7 @@ class AttackerNode final : public Node {
     for (Measurement& m : set.measurements) {
       LinkSample sample{LinkId{LinkKind::kMeasurement, node_id::kPlant, m.sensor}, m.channel, false, m.header.step,
                         m.header.sim_time, m.values};
-      if (!decide(sample, "data")) continue;
+      if (!decide(sample)) continue;
       m.values = sample.values;
       transport_.write(Topic::kMeasurementDelivered, m);
       count_delivery(m.header.delivery_step, m.sensor, 0);
@@ -278,7 +278,7 @@ class AttackerNode final : public Node {
       LinkId link = is_ack ? LinkId{LinkKind::kEstimate, m.receiver, m.header.sender}
                            : LinkId{LinkKind::kEstimate, m.header.sender, m.receiver};
       LinkSample sample{link, -1, is_ack, m.header.step, m.header.sim_time, m.values};
-      if (!decide(sample, is_ack ? "ack" : "data")) continue;
+      if (!decide(sample)) continue;
       m.values = sample.values;
       transport_.write(Topic::kMessageDelivered, m);
       count_delivery(m.header.delivery_step, m.receiver, 1);
@@ -287,9 +287,9 @@ class AttackerNode final : public Node {
       return std::tie(a.channel, a.header.sender) < std::tie(b.channel, b.header.sender);
     });
     for (Actuation& a : set.actuations) {
-      LinkSample sample{LinkId{LinkKind::kActuation, a.header.sender, node_id::kPlant}, a.channel, false,
+      LinkSample sample{LinkId{LinkKind::kActuation, a.header.sender, node_id::kPlant, a.channel}, a.channel, false,
                         a.header.step, a.header.sim_time, a.values};
-      if (!decide(sample, "data")) continue;
+      if (!decide(sample)) continue;
       a.values = sample.values;
       transport_.write(Topic::kActuationDelivered, a);
       count_delivery(a.header.delivery_step, node_id::kPlant, 2);
