@@ -150,7 +150,7 @@ class AgentNode final : public Node {
       transport_.write(Topic::kMessageSent, m);
       ++sent;
     }
-    if (!out_neighbours_.empty()) note_event(t_k);
+    if (!out_neighbours_.empty()) note_event(k);
     for (const ActuationSpec& actuation : spec_.actuations) {
       Actuation a;
       a.header = header(k);
@@ -166,10 +166,12 @@ class AgentNode final : public Node {
     transport_.write(Topic::kAck, ack);
   }
 
-  void note_event(double t) {
+  /// Inter-event times are counted in whole steps, then scaled, so that
+  /// they are exact multiples of h.
+  void note_event(uint32_t k) {
     ++transmissions_;
-    if (last_event_ >= 0.0) min_inter_event_ = std::min(min_inter_event_, t - last_event_);
-    last_event_ = t;
+    if (last_event_step_ >= 0) min_inter_event_steps_ = std::min<int64_t>(min_inter_event_steps_, k - last_event_step_);
+    last_event_step_ = k;
   }
 
   void write_stats() const {
@@ -179,7 +181,8 @@ class AgentNode final : public Node {
                          {"acks_sent", acks_sent_},
                          {"acks_received", acks_received_},
                          {"steps_completed", completed_}};
-    stats["min_inter_event_s"] = transmissions_ > 1 ? nlohmann::json(min_inter_event_) : nlohmann::json(nullptr);
+    stats["min_inter_event_s"] =
+        transmissions_ > 1 ? nlohmann::json(min_inter_event_steps_ * scenario_.step) : nlohmann::json(nullptr);
     make_directories(paths_.stats());
     std::ofstream(paths_.stats() + "/agent-" + std::to_string(id_) + ".json") << stats.dump(2);
   }
@@ -197,8 +200,8 @@ class AgentNode final : public Node {
   std::vector<bool> ever_delivered_;
   std::unique_ptr<CsvTrace> estimate_trace_, measurement_trace_;
   uint64_t transmissions_ = 0, acks_sent_ = 0, acks_received_ = 0;
-  double last_event_ = -1.0;
-  double min_inter_event_ = std::numeric_limits<double>::infinity();
+  int64_t last_event_step_ = -1;
+  int64_t min_inter_event_steps_ = std::numeric_limits<int64_t>::max();
   uint32_t completed_ = 0;
 };
 

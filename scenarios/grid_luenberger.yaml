@@ -18,8 +18,11 @@
 #        n_d = 4); we use [0.3, 0.3, 0.3, 0.3].
 #   DoS: one attack on the estimate link 1 -> 2 over [10, 15) s (the thesis'
 #        random interval set H_j is not reproduced here).
-# PLACEHOLDER GAINS: K_i (8x2) = 0 and L = -1 * I_8 only make the file valid;
-# they are to be replaced by designed gains.
+# Gains: K_i and L = -6 I_8 from tools/design_flagship_gains.py (a CARE
+# design on the stacked augmented model, distributed per agent; slowest
+# continuous error mode -1.84/s, sampled spectral radius 0.99817 at h = 1 ms,
+# stable also with neighbour values one step late). The LMI design of the
+# thesis comes with the LMI layer.
 name: grid_luenberger
 description: >-
   Thesis section 4.6 four-DEG grid, distributed Luenberger estimation on the
@@ -71,22 +74,54 @@ agent_defaults:
   estimator: luenberger
   luenberger:
     augmented: true           # n = n_x + n_d = 8
-    L: {eye: 8, scale: -1}    # PLACEHOLDER: L_ij = -c I_8 with c = 1
+    L: {eye: 8, scale: -6}    # L_ij = -6 I_8 (consensus gain; sign as in (1.3))
     z0: 0                     # zero initial estimate (8 entries)
 
 agents:
   - id: 1
     luenberger:
-      K: [[0, 0], [0, 0], [0, 0], [0, 0], [0, 0], [0, 0], [0, 0], [0, 0]]   # PLACEHOLDER 8x2
+      K:   # 8x2, tools/design_flagship_gains.py
+        - [3.38948, -3.08578]
+        - [0.0194677, 4.71064]
+        - [-0.915123, -2.3648]
+        - [-0.175634, 1.85915]
+        - [4.30156, -4.50415]
+        - [1.14491, 11.0217]
+        - [1.1189, -7.42041]
+        - [-1.72126, 11.4017]
   - id: 2
     luenberger:
-      K: [[0, 0], [0, 0], [0, 0], [0, 0], [0, 0], [0, 0], [0, 0], [0, 0]]   # PLACEHOLDER 8x2
+      K:   # 8x2, tools/design_flagship_gains.py
+        - [-3.30562, -1.38006]
+        - [4.80025, 0.0568289]
+        - [-2.49387, 2.9898]
+        - [2.03044, 0.898746]
+        - [-4.94126, -4.48921]
+        - [11.7875, 4.3936]
+        - [-8.00409, -1.6845]
+        - [12.3519, 7.08045]
   - id: 3
     luenberger:
-      K: [[0, 0], [0, 0], [0, 0], [0, 0], [0, 0], [0, 0], [0, 0], [0, 0]]   # PLACEHOLDER 8x2
+      K:   # 8x2, tools/design_flagship_gains.py
+        - [-1.5999, -3.80847]
+        - [0.146442, 1.41324]
+        - [2.86072, -1.9688]
+        - [1.07003, 6.25166]
+        - [-4.92633, -8.53902]
+        - [5.15935, 13.1826]
+        - [-2.26819, -10.4453]
+        - [8.03063, 17.3594]
   - id: 4
     luenberger:
-      K: [[0, 0], [0, 0], [0, 0], [0, 0], [0, 0], [0, 0], [0, 0], [0, 0]]   # PLACEHOLDER 8x2
+      K:   # 8x2, tools/design_flagship_gains.py
+        - [-4.02831, 3.60932]
+        - [1.50285, -0.0701458]
+        - [-2.09787, -0.786047]
+        - [6.42294, -0.346921]
+        - [-8.97613, 4.73868]
+        - [13.9483, 0.379161]
+        - [-11.029, 1.70258]
+        - [18.3095, -2.67144]
 
 attacks:
   - name: dos_estimate_1_to_2

@@ -101,6 +101,25 @@ def case_repeat_identical():
         fail("a different seed gave the same plant noise")
 
 
+def case_flagship_converges():
+    """The full flagship (30 s, 1 ms) in process: the estimates converge despite the DoS."""
+    path = out_dir("flagship")
+    proc, wall = resbed("run", FLAGSHIP, "--transport", "inproc", "--out", path, "--quiet")
+    if proc.returncode != 0:
+        fail(f"flagship exited {proc.returncode}: {proc.stderr}")
+    s = summary(path)
+    mse = s["metrics"]
+    if not (mse["mse_tail"] < 1e-3 and mse["mse_mean"] > 100 * mse["mse_tail"]):
+        fail(f"estimates do not converge: {mse}")
+    dos = [l for l in s["links"] if l["dropped"]]
+    if len(dos) != 1 or (dos[0]["from"], dos[0]["to"], dos[0]["dropped"]) != ("agent-1", "agent-2", 5000):
+        fail(f"the DoS window [10, 15) s on 1->2 did not drop exactly 5000 estimates: {dos}")
+    for agent in s["agents"]:
+        if agent["transmissions"] != s["steps_planned"] or abs(agent["min_inter_event_s"] - 0.001) > 1e-15:
+            fail(f"periodic estimator (1.3) should send every step: {agent}")
+    print(f"flagship: mse_tail {mse['mse_tail']:.3g} (mse_mean {mse['mse_mean']:.3g}) in {wall:.1f} s")
+
+
 def start_long_run(name, transport="cyclone", extra=()):
     path = out_dir(name)
     cmd = [os.path.join(BIN, "resbed"), "run", FLAGSHIP, "--transport", transport, "--out", path, "--quiet",
