@@ -35,5 +35,3 @@ target_include_directories(resbed_transport_cyclone PRIVATE
   ${CMAKE_SOURCE_DIR}/core/include
   ${RESBED_CYCLONE_GENERATED_DIR})
 target_link_libraries(resbed_transport_cyclone PRIVATE CycloneDDS::ddsc Eigen3::Eigen)
-# ddsc is needed by whoever links this static archive (resbed_core).
-target_link_libraries(resbed_transport_cyclone INTERFACE CycloneDDS::ddsc)

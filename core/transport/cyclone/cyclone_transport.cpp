@@ -137,10 +137,14 @@ const char* loopback_multicast() {
 
 /// The built-in domain configuration (Cyclone DDS 0.10 element names):
 ///  - General/Interfaces: only `lo`. Multicast follows lo's MULTICAST flag:
-///    inside a test network namespace (`ip link set lo multicast on`) SPDP
-///    and data use 239.255.0.1 on lo; on a host where lo has no MULTICAST
-///    flag, multicast is off (AllowMulticast false, which also keeps Cyclone
-///    from warning about it) and discovery uses the unicast peers below.
+///    inside a test network namespace (`ip link set lo multicast on`)
+///    AllowMulticast is "spdp": participant discovery goes to 239.255.0.1 on
+///    lo, everything else (SEDP, data) is unicast. Advertising multicast data
+///    locators made Fast DDS 2.9.1 peers abort (assertion in its statistics
+///    OutputTrafficManager) as soon as several Cyclone readers shared them.
+///    On a host where lo has no MULTICAST flag, multicast is off
+///    (AllowMulticast false, which also keeps Cyclone from warning about it)
+///    and discovery uses the unicast peers below.
 ///  - DontRoute: never send through a gateway (loopback is directly
 ///    reachable; anything not on lo is not).
 ///  - Discovery/ParticipantIndex auto + Peers 127.0.0.1 (no port): unicast
@@ -173,7 +177,7 @@ std::string default_config_xml() {
       << "<General>"
       << "<Interfaces><NetworkInterface name=\"lo\" multicast=\"" << multicast
       << "\" presence_required=\"true\"/></Interfaces>"
-      << "<AllowMulticast>" << (multicast == std::string("false") ? "false" : "default") << "</AllowMulticast>"
+      << "<AllowMulticast>" << (multicast == std::string("false") ? "false" : "spdp") << "</AllowMulticast>"
       << "<DontRoute>true</DontRoute>"
       << "</General>"
       << "<Discovery>"
