@@ -242,7 +242,7 @@ class AttackerNode final : public Node {
       }
       if (step_it->second.empty()) owed_.erase(step_it);
     }
-    transport_.write(Topic::kDeliveryReport, report);
+    transport_.write(TopicKey(Topic::kDeliveryReport, receiver), report);
   }
 
   // Phase (a) of step k: the plant's measurements sampled at t_k.
@@ -256,7 +256,7 @@ class AttackerNode final : public Node {
                         m.header.sim_time, m.values};
       if (!decide(sample)) continue;
       m.values = sample.values;
-      transport_.write(Topic::kMeasurementDelivered, m);
+      transport_.write(TopicKey(Topic::kMeasurementDelivered, m.sensor), m);
       count_delivery(m.header.delivery_step, m.sensor, 0);
     }
     set.measurements.clear();
@@ -280,7 +280,7 @@ class AttackerNode final : public Node {
       LinkSample sample{link, -1, is_ack, m.header.step, m.header.sim_time, m.values};
       if (!decide(sample)) continue;
       m.values = sample.values;
-      transport_.write(Topic::kMessageDelivered, m);
+      transport_.write(TopicKey(Topic::kMessageDelivered, m.receiver), m);
       count_delivery(m.header.delivery_step, m.receiver, 1);
     }
     std::sort(set.actuations.begin(), set.actuations.end(), [](const Actuation& a, const Actuation& b) {

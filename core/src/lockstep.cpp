@@ -58,35 +58,31 @@ Endpoints endpoints_for(Role role, int agent_count) {
       break;
     case Role::kPlant:
       e.writes = {Topic::kMeasurementSent, Topic::kAck, Topic::kReady};
-      e.reads = {Topic::kControl, Topic::kActuationDelivered, Topic::kDeliveryReport};
+      e.reads = {Topic::kControl, Topic::kActuationDelivered, TopicKey(Topic::kDeliveryReport, node_id::kPlant)};
       wr[Topic::kMeasurementSent] = 1;
       wr[Topic::kAck] = 2;
       wr[Topic::kReady] = 1;
-      rd[Topic::kControl] = 1;
-      rd[Topic::kActuationDelivered] = 1;
-      rd[Topic::kDeliveryReport] = 1;
+      for (const TopicKey& t : e.reads) rd[t] = 1;
       break;
     case Role::kAgent:
+      // Agent endpoints are qualified per agent id by endpoints_for_agent().
       e.writes = {Topic::kMessageSent, Topic::kActuationSent, Topic::kAck, Topic::kReady};
-      e.reads = {Topic::kControl, Topic::kMeasurementDelivered, Topic::kMessageDelivered,
-                 Topic::kDeliveryReport};
+      e.reads = {Topic::kControl, Topic::kMeasurementDelivered, Topic::kMessageDelivered, Topic::kDeliveryReport};
       wr[Topic::kMessageSent] = 1;
       wr[Topic::kActuationSent] = 1;
       wr[Topic::kAck] = 2;
       wr[Topic::kReady] = 1;
-      for (Topic t : e.reads) rd[t] = 1;
+      for (const TopicKey& t : e.reads) rd[t] = 1;
       break;
     case Role::kAttacker:
-      e.writes = {Topic::kMeasurementDelivered, Topic::kMessageDelivered, Topic::kActuationDelivered,
-                  Topic::kDeliveryReport, Topic::kAck, Topic::kReady};
+      e.writes = {Topic::kActuationDelivered, TopicKey(Topic::kDeliveryReport, node_id::kPlant), Topic::kAck,
+                  Topic::kReady};
+      for (int i = 1; i <= n; ++i)
+        for (Topic t : {Topic::kMeasurementDelivered, Topic::kMessageDelivered, Topic::kDeliveryReport})
+          e.writes.emplace_back(t, i);
       e.reads = {Topic::kControl, Topic::kMeasurementSent, Topic::kMessageSent, Topic::kActuationSent,
                  Topic::kAck};
-      wr[Topic::kMeasurementDelivered] = n;
-      wr[Topic::kMessageDelivered] = n;
-      wr[Topic::kActuationDelivered] = 1;
-      wr[Topic::kDeliveryReport] = n + 1;
-      wr[Topic::kAck] = 1;
-      wr[Topic::kReady] = 1;
+      for (const TopicKey& t : e.writes) wr[t] = 1;
       rd[Topic::kControl] = 1;
       rd[Topic::kMeasurementSent] = 1;
       rd[Topic::kMessageSent] = n;
@@ -97,9 +93,25 @@ Endpoints endpoints_for(Role role, int agent_count) {
   return e;
 }
 
+Endpoints endpoints_for_agent(int agent_id, int agent_count) {
+  Endpoints e = endpoints_for(Role::kAgent, agent_count);
+  auto qualify = [agent_id](TopicKey key) {
+    if (key.topic == Topic::kMeasurementDelivered || key.topic == Topic::kMessageDelivered ||
+        key.topic == Topic::kDeliveryReport)
+      key.receiver = agent_id;
+    return key;
+  };
+  for (TopicKey& key : e.reads) key = qualify(key);
+  std::map<TopicKey, int> qualified;
+  for (const auto& [key, count] : e.expect.writers_per_read_topic) qualified[qualify(key)] = count;
+  e.expect.writers_per_read_topic = qualified;
+  return e;
+}
+
 void join_run(Transport& transport, Role role, int agent_id, int agent_count,
               std::chrono::milliseconds timeout) {
-  const Endpoints endpoints = endpoints_for(role, agent_count);
+  const Endpoints endpoints =
+      role == Role::kAgent ? endpoints_for_agent(agent_id, agent_count) : endpoints_for(role, agent_count);
   transport.open(endpoints.writes, endpoints.reads);
   transport.wait_matched(endpoints.expect, timeout);
   if (role == Role::kCoordinator) return;

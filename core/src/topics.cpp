@@ -4,7 +4,8 @@
 
 namespace resbed {
 
-const char* topic_name(Topic topic) {
+namespace {
+const char* base_name(Topic topic) {
   switch (topic) {
     case Topic::kControl: return "resbed_control";
     case Topic::kAck: return "resbed_ack";
@@ -18,6 +19,13 @@ const char* topic_name(Topic topic) {
     case Topic::kDeliveryReport: return "resbed_delivery_report";
   }
   return "resbed_unknown";
+}
+}  // namespace
+
+std::string topic_name(const TopicKey& key) {
+  std::string name = base_name(key.topic);
+  if (key.receiver == TopicKey::kShared) return name;
+  return name + "_to_" + (key.receiver == node_id::kPlant ? std::string("plant") : std::to_string(key.receiver));
 }
 
 bool message_matches_topic(Topic topic, const AnyMessage& message) {

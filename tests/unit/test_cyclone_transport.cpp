@@ -94,8 +94,8 @@ void expect_message_eq(const AnyMessage& sent, const AnyMessage& got) {
       sent);
 }
 
-std::vector<Topic> all_topics() {
-  std::vector<Topic> topics;
+std::vector<TopicKey> all_topics() {
+  std::vector<TopicKey> topics;
   for (int t = 0; t < kTopicCount; ++t) topics.push_back(static_cast<Topic>(t));
   return topics;
 }
@@ -116,14 +116,14 @@ std::map<Topic, AnyMessage> sample_per_topic() {
   return samples;
 }
 
-MatchExpectation expect_readers(const std::vector<Topic>& topics, int n) {
+MatchExpectation expect_readers(const std::vector<TopicKey>& topics, int n) {
   MatchExpectation e;
-  for (Topic t : topics) e.readers_per_written_topic[t] = n;
+  for (const TopicKey& t : topics) e.readers_per_written_topic[t] = n;
   return e;
 }
-MatchExpectation expect_writers(const std::vector<Topic>& topics, int n) {
+MatchExpectation expect_writers(const std::vector<TopicKey>& topics, int n) {
   MatchExpectation e;
-  for (Topic t : topics) e.writers_per_read_topic[t] = n;
+  for (const TopicKey& t : topics) e.writers_per_read_topic[t] = n;
   return e;
 }
 

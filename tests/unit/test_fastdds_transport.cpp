@@ -123,8 +123,8 @@ std::vector<Case> one_of_each() {
   };
 }
 
-std::vector<Topic> all_topics() {
-  std::vector<Topic> topics;
+std::vector<TopicKey> all_topics() {
+  std::vector<TopicKey> topics;
   for (int i = 0; i < kTopicCount; ++i) topics.push_back(static_cast<Topic>(i));
   return topics;
 }
@@ -135,13 +135,13 @@ TEST(FastDdsTransport, DeliversEveryMessageTypeWithEqualFields) {
   auto reader = make_fastdds_transport(TransportOptions{domain, "test-reader"});
   EXPECT_EQ(writer->backend_name(), "fastdds");
 
-  const std::vector<Topic> topics = all_topics();
+  const std::vector<TopicKey> topics = all_topics();
   writer->open(topics, {});
   reader->open({}, topics);
 
   MatchExpectation writer_expects;
   MatchExpectation reader_expects;
-  for (Topic topic : topics) {
+  for (const TopicKey& topic : topics) {
     writer_expects.readers_per_written_topic[topic] = 1;
     reader_expects.writers_per_read_topic[topic] = 1;
   }

@@ -172,24 +172,27 @@ TEST(DeliveryCollector, MoreSamplesThanReportedIsAProtocolError) {
 }
 
 TEST(Lockstep, EndpointsOfEveryRoleMatchEachOther) {
-  // Every topic some role reads is written by some role, and vice versa.
+  // Every DDS topic some process reads is written by some process, and vice
+  // versa; each agent reads only its own delivered topics.
   const int n = 4;
-  std::map<Topic, int> writers, readers;
-  for (Role role : {Role::kCoordinator, Role::kPlant, Role::kAttacker}) {
-    for (Topic t : endpoints_for(role, n).writes) writers[t]++;
-    for (Topic t : endpoints_for(role, n).reads) readers[t]++;
+  std::vector<Endpoints> all{endpoints_for(Role::kCoordinator, n), endpoints_for(Role::kPlant, n),
+                             endpoints_for(Role::kAttacker, n)};
+  for (int i = 1; i <= n; ++i) all.push_back(endpoints_for_agent(i, n));
+  std::map<TopicKey, int> writers, readers;
+  for (const Endpoints& e : all) {
+    for (const TopicKey& t : e.writes) writers[t]++;
+    for (const TopicKey& t : e.reads) readers[t]++;
   }
-  for (Topic t : endpoints_for(Role::kAgent, n).writes) writers[t] += n;
-  for (Topic t : endpoints_for(Role::kAgent, n).reads) readers[t] += n;
   for (const auto& [topic, count] : readers) EXPECT_GT(writers[topic], 0) << topic_name(topic);
-  for (const auto& [topic, count] : writers)
-    EXPECT_GT(readers[topic], 0) << topic_name(topic);
-  // Expectations never exceed what exists.
-  for (Role role : {Role::kCoordinator, Role::kPlant, Role::kAttacker, Role::kAgent}) {
-    const Endpoints e = endpoints_for(role, n);
+  for (const auto& [topic, count] : writers) EXPECT_GT(readers[topic], 0) << topic_name(topic);
+  for (const Endpoints& e : all) {
     for (const auto& [topic, count] : e.expect.readers_per_written_topic) EXPECT_LE(count, readers[topic]);
     for (const auto& [topic, count] : e.expect.writers_per_read_topic) EXPECT_LE(count, writers[topic]);
   }
+  EXPECT_EQ(readers[TopicKey(Topic::kMessageDelivered, 3)], 1);
+  EXPECT_EQ(topic_name(TopicKey(Topic::kMessageDelivered, 3)), "resbed_message_delivered_to_3");
+  EXPECT_EQ(topic_name(TopicKey(Topic::kDeliveryReport, node_id::kPlant)), "resbed_delivery_report_to_plant");
+  EXPECT_EQ(topic_name(Topic::kControl), "resbed_control");
   EXPECT_EQ(process_ids(n), (std::vector<int32_t>{0, 1, 2, 3, 4, 1000}));
 }
 

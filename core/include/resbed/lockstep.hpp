@@ -43,11 +43,13 @@ std::string node_name_of_id(int32_t id);
 /// Topics a role writes and reads, and the matches it must see before it
 /// declares itself ready. Counts are lower bounds on remote endpoints.
 struct Endpoints {
-  std::vector<Topic> writes;
-  std::vector<Topic> reads;
+  std::vector<TopicKey> writes;
+  std::vector<TopicKey> reads;
   MatchExpectation expect;
 };
 Endpoints endpoints_for(Role role, int agent_count);
+/// The endpoints of agent `agent_id`: its delivered topics are its own.
+Endpoints endpoints_for_agent(int agent_id, int agent_count);
 
 /// Opens the role's endpoints, waits until they are matched, then writes
 /// its Ready sample (the discovery barrier, see Coordinator::wait_ready).

@@ -44,8 +44,24 @@ enum class Topic : int {
 };
 constexpr int kTopicCount = 10;
 
-/// DDS topic name of a topic (identical for both vendors).
-const char* topic_name(Topic topic);
+/// One DDS topic: a Topic, optionally qualified by the node that is its only
+/// reader. The middlebox writes each receiver's delivered samples on that
+/// receiver's own topic (e.g. `resbed_message_delivered_to_3`), so a sample
+/// crosses the network once instead of reaching every agent and being
+/// discarded by all but one. Converts implicitly from an unqualified Topic.
+struct TopicKey {
+  static constexpr int32_t kShared = -2147483647 - 1;  ///< one topic for all readers
+  Topic topic = Topic::kControl;
+  int32_t receiver = kShared;
+  TopicKey() = default;
+  TopicKey(Topic t) : topic(t) {}  // NOLINT(google-explicit-constructor): unqualified topic
+  TopicKey(Topic t, int32_t to) : topic(t), receiver(to) {}
+  auto operator<=>(const TopicKey&) const = default;
+};
+
+/// DDS topic name of a topic (identical for both vendors): the base name,
+/// plus `_to_<receiver id>` (`_to_plant` for the plant) when qualified.
+std::string topic_name(const TopicKey& key);
 
 /// Any message; the alternative must match the topic (see Topic docs).
 using AnyMessage = std::variant<StepCommand, StepAck, Ready, Measurement, AgentMessage, Actuation,
@@ -53,10 +69,13 @@ using AnyMessage = std::variant<StepCommand, StepAck, Ready, Measurement, AgentM
 
 /// Does this message alternative belong on this topic?
 bool message_matches_topic(Topic topic, const AnyMessage& message);
+inline bool message_matches_topic(const TopicKey& key, const AnyMessage& message) {
+  return message_matches_topic(key.topic, message);
+}
 
 /// One received sample.
 struct Received {
-  Topic topic;
+  Topic topic;  ///< the unqualified topic the sample arrived on
   AnyMessage message;
 };
 
@@ -83,8 +102,8 @@ class Inbox {
 /// How many remote endpoints each local endpoint must see before the
 /// process may declare itself ready.
 struct MatchExpectation {
-  std::map<Topic, int> readers_per_written_topic;  ///< matched readers per local writer
-  std::map<Topic, int> writers_per_read_topic;     ///< matched writers per local reader
+  std::map<TopicKey, int> readers_per_written_topic;  ///< matched readers per local writer
+  std::map<TopicKey, int> writers_per_read_topic;     ///< matched writers per local reader
 };
 
 /// Per-process transport. Not copyable; one per node.
@@ -98,11 +117,11 @@ class Transport {
   virtual std::string backend_name() const = 0;
 
   /// Creates the writers and readers of this process. Called once.
-  virtual void open(const std::vector<Topic>& writes, const std::vector<Topic>& reads) = 0;
+  virtual void open(const std::vector<TopicKey>& writes, const std::vector<TopicKey>& reads) = 0;
 
   /// Writes one sample. Throws TransportError if the topic is not opened for
   /// writing, the message does not match the topic, or the write fails.
-  virtual void write(Topic topic, const AnyMessage& message) = 0;
+  virtual void write(const TopicKey& topic, const AnyMessage& message) = 0;
 
   /// Blocks until every local endpoint has at least the expected number of
   /// matched remote endpoints. Throws TransportError naming the topic and

@@ -526,22 +526,22 @@ class CycloneTransport final : public Transport {
 
   std::string backend_name() const override { return "cyclone"; }
 
-  void open(const std::vector<Topic>& writes, const std::vector<Topic>& reads) override {
+  void open(const std::vector<TopicKey>& writes, const std::vector<TopicKey>& reads) override {
     if (opened_) throw TransportError("cyclone: open() called twice on participant " + options_.participant);
     opened_ = true;
-    for (Topic topic : writes) {
+    for (const TopicKey& topic : writes) {
       Endpoint& endpoint = endpoint_for(topic);
       if (endpoint.writer) continue;
-      QosPtr qos = make_endpoint_qos(topic);
+      QosPtr qos = make_endpoint_qos(topic.topic);
       endpoint.writer = EntityHandle(check(dds_create_writer(participant_.get(), endpoint.topic.get(), qos.get(), nullptr),
                                            std::string("dds_create_writer(") + topic_name(topic) + ")"));
       check(dds_set_status_mask(endpoint.writer.get(), DDS_PUBLICATION_MATCHED_STATUS),
             std::string("dds_set_status_mask(writer ") + topic_name(topic) + ")");
     }
-    for (Topic topic : reads) {
+    for (const TopicKey& topic : reads) {
       Endpoint& endpoint = endpoint_for(topic);
       if (endpoint.reader) continue;
-      QosPtr qos = make_endpoint_qos(topic);
+      QosPtr qos = make_endpoint_qos(topic.topic);
       ListenerPtr listener(dds_create_listener(&endpoint));
       if (!listener) throw TransportError(std::string("cyclone: dds_create_listener failed for ") + topic_name(topic));
       dds_lset_data_available(listener.get(), &CycloneTransport::on_data_available);
@@ -559,7 +559,7 @@ class CycloneTransport final : public Transport {
     }
   }
 
-  void write(Topic topic, const AnyMessage& message) override {
+  void write(const TopicKey& topic, const AnyMessage& message) override {
     auto it = endpoints_.find(topic);
     if (it == endpoints_.end() || !it->second->writer)
       throw TransportError(std::string("cyclone: topic ") + topic_name(topic) + " is not opened for writing by " +
@@ -580,7 +580,7 @@ class CycloneTransport final : public Transport {
 
   void wait_matched(const MatchExpectation& expectation, std::chrono::milliseconds timeout) override {
     struct Wanted {
-      Topic topic;
+      TopicKey topic;
       bool writer;  // local writer (counts matched readers) or local reader
       dds_entity_t entity;
       int expected;
@@ -654,7 +654,7 @@ class CycloneTransport final : public Transport {
  private:
   struct Endpoint {
     CycloneTransport* owner = nullptr;
-    Topic topic_id{};
+    TopicKey topic_id{};
     std::size_t alternative = 0;
     EntityHandle topic;
     EntityHandle writer;
@@ -677,7 +677,7 @@ class CycloneTransport final : public Transport {
         try {
           for (dds_return_t i = 0; i < n; ++i) {
             if (!infos[i].valid_data) continue;  // dispose/unregister notification
-            owner->inbox().push(Received{topic_id, message_from_sample(
+            owner->inbox().push(Received{topic_id.topic, message_from_sample(
                                                        alternative, samples[i],
                                                        std::make_index_sequence<std::variant_size_v<AnyMessage>>{})});
           }
@@ -708,16 +708,16 @@ class CycloneTransport final : public Transport {
     }
   }
 
-  Endpoint& endpoint_for(Topic topic) {
+  Endpoint& endpoint_for(const TopicKey& topic) {
     auto found = endpoints_.find(topic);
     if (found == endpoints_.end()) {
       auto endpoint = std::make_unique<Endpoint>();
       endpoint->owner = this;
       endpoint->topic_id = topic;
-      endpoint->alternative = alternative_for(topic);
-      QosPtr qos = make_endpoint_qos(topic);
+      endpoint->alternative = alternative_for(topic.topic);
+      QosPtr qos = make_endpoint_qos(topic.topic);
       endpoint->topic = EntityHandle(check(
-          dds_create_topic(participant_.get(), descriptor_for(endpoint->alternative), topic_name(topic), qos.get(), nullptr),
+          dds_create_topic(participant_.get(), descriptor_for(endpoint->alternative), topic_name(topic).c_str(), qos.get(), nullptr),
           std::string("dds_create_topic(") + topic_name(topic) + ")"));
       found = endpoints_.emplace(topic, std::move(endpoint)).first;
     }
@@ -728,7 +728,7 @@ class CycloneTransport final : public Transport {
   std::shared_ptr<DomainOwner> domain_;  // declared first: outlives the participant
   EntityHandle participant_;
   bool opened_ = false;
-  std::map<Topic, std::unique_ptr<Endpoint>> endpoints_;  // stable addresses (listener args)
+  std::map<TopicKey, std::unique_ptr<Endpoint>> endpoints_;  // stable addresses (listener args)
 };
 
 }  // namespace

@@ -304,7 +304,7 @@ const Codec& codec_for(Topic topic) {
   fail("unknown topic id " + std::to_string(static_cast<int>(topic)));
 }
 
-std::string describe(Topic topic) {
+std::string describe(const TopicKey& topic) {
   return std::string("topic '") + topic_name(topic) + "'";
 }
 
@@ -406,8 +406,8 @@ class FastDdsTransport final : public Transport {
   ~FastDdsTransport() override;
 
   std::string backend_name() const override { return "fastdds"; }
-  void open(const std::vector<Topic>& writes, const std::vector<Topic>& reads) override;
-  void write(Topic topic, const AnyMessage& message) override;
+  void open(const std::vector<TopicKey>& writes, const std::vector<TopicKey>& reads) override;
+  void write(const TopicKey& topic, const AnyMessage& message) override;
   void wait_matched(const MatchExpectation& expectation, std::chrono::milliseconds timeout) override;
 
  private:
@@ -420,7 +420,7 @@ class FastDdsTransport final : public Transport {
 
   class WriterListener final : public dds::DataWriterListener {
    public:
-    WriterListener(FastDdsTransport& owner, Topic topic) : owner_(owner), topic_(topic) {}
+    WriterListener(FastDdsTransport& owner, const TopicKey& topic) : owner_(owner), topic_(topic) {}
     void on_publication_matched(dds::DataWriter*, const dds::PublicationMatchedStatus& status) override {
       owner_.set_matched(owner_.writer_matches_, topic_, status.current_count);
     }
@@ -430,12 +430,12 @@ class FastDdsTransport final : public Transport {
 
    private:
     FastDdsTransport& owner_;
-    Topic topic_;
+    TopicKey topic_;
   };
 
   class ReaderListener final : public dds::DataReaderListener {
    public:
-    ReaderListener(FastDdsTransport& owner, Topic topic) : owner_(owner), topic_(topic) {}
+    ReaderListener(FastDdsTransport& owner, const TopicKey& topic) : owner_(owner), topic_(topic) {}
     void on_subscription_matched(dds::DataReader*, const dds::SubscriptionMatchedStatus& status) override {
       owner_.set_matched(owner_.reader_matches_, topic_, status.current_count);
     }
@@ -447,7 +447,7 @@ class FastDdsTransport final : public Transport {
 
    private:
     FastDdsTransport& owner_;
-    Topic topic_;
+    TopicKey topic_;
   };
 
   struct WriterEndpoint {
@@ -459,10 +459,10 @@ class FastDdsTransport final : public Transport {
     dds::DataReader* reader = nullptr;
   };
 
-  dds::Topic* topic_entity(Topic topic);
-  void set_matched(std::map<Topic, MatchState>& states, Topic topic, int current);
-  void set_incompatible(std::map<Topic, MatchState>& states, Topic topic, dds::QosPolicyId_t policy);
-  void drain(dds::DataReader& reader, Topic topic);
+  dds::Topic* topic_entity(const TopicKey& topic);
+  void set_matched(std::map<TopicKey, MatchState>& states, const TopicKey& topic, int current);
+  void set_incompatible(std::map<TopicKey, MatchState>& states, const TopicKey& topic, dds::QosPolicyId_t policy);
+  void drain(dds::DataReader& reader, const TopicKey& topic);
   void destroy() noexcept;
 
   std::string participant_name_;
@@ -471,15 +471,15 @@ class FastDdsTransport final : public Transport {
   dds::Publisher* publisher_ = nullptr;
   dds::Subscriber* subscriber_ = nullptr;
   std::map<std::string, dds::TypeSupport> types_;  ///< registered, by type name
-  std::map<Topic, dds::Topic*> topics_;
-  std::map<Topic, WriterEndpoint> writers_;
-  std::map<Topic, ReaderEndpoint> readers_;
+  std::map<TopicKey, dds::Topic*> topics_;
+  std::map<TopicKey, WriterEndpoint> writers_;
+  std::map<TopicKey, ReaderEndpoint> readers_;
   bool opened_ = false;
 
   std::mutex match_mutex_;
   std::condition_variable match_changed_;
-  std::map<Topic, MatchState> writer_matches_;
-  std::map<Topic, MatchState> reader_matches_;
+  std::map<TopicKey, MatchState> writer_matches_;
+  std::map<TopicKey, MatchState> reader_matches_;
 };
 
 FastDdsTransport::FastDdsTransport(const TransportOptions& options)
@@ -545,11 +545,11 @@ void FastDdsTransport::destroy() noexcept {
   writers_.clear();
 }
 
-dds::Topic* FastDdsTransport::topic_entity(Topic topic) {
+dds::Topic* FastDdsTransport::topic_entity(const TopicKey& topic) {
   auto found = topics_.find(topic);
   if (found != topics_.end()) return found->second;
 
-  dds::TypeSupport type = codec_for(topic).make_type_support();
+  dds::TypeSupport type = codec_for(topic.topic).make_type_support();
   const std::string type_name = type.get_type_name();
   if (types_.count(type_name) == 0) {
     check(participant_->register_type(type, type_name), "register_type '" + type_name + "' for " + describe(topic));
@@ -561,10 +561,10 @@ dds::Topic* FastDdsTransport::topic_entity(Topic topic) {
   return entity;
 }
 
-void FastDdsTransport::open(const std::vector<Topic>& writes, const std::vector<Topic>& reads) {
+void FastDdsTransport::open(const std::vector<TopicKey>& writes, const std::vector<TopicKey>& reads) {
   if (opened_) fail("open called twice on participant '" + participant_name_ + "'");
   opened_ = true;
-  for (Topic topic : writes) {
+  for (const TopicKey& topic : writes) {
     if (writers_.count(topic) != 0) continue;
     dds::Topic* entity = topic_entity(topic);
     {
@@ -573,10 +573,10 @@ void FastDdsTransport::open(const std::vector<Topic>& writes, const std::vector<
     }
     WriterEndpoint& endpoint = writers_[topic];
     endpoint.listener = std::make_unique<WriterListener>(*this, topic);
-    endpoint.writer = publisher_->create_datawriter(entity, writer_qos(topic), endpoint.listener.get());
+    endpoint.writer = publisher_->create_datawriter(entity, writer_qos(topic.topic), endpoint.listener.get());
     if (endpoint.writer == nullptr) fail("create_datawriter for " + describe(topic) + " failed");
   }
-  for (Topic topic : reads) {
+  for (const TopicKey& topic : reads) {
     if (readers_.count(topic) != 0) continue;
     dds::Topic* entity = topic_entity(topic);
     {
@@ -585,12 +585,12 @@ void FastDdsTransport::open(const std::vector<Topic>& writes, const std::vector<
     }
     ReaderEndpoint& endpoint = readers_[topic];
     endpoint.listener = std::make_unique<ReaderListener>(*this, topic);
-    endpoint.reader = subscriber_->create_datareader(entity, reader_qos(topic), endpoint.listener.get());
+    endpoint.reader = subscriber_->create_datareader(entity, reader_qos(topic.topic), endpoint.listener.get());
     if (endpoint.reader == nullptr) fail("create_datareader for " + describe(topic) + " failed");
   }
 }
 
-void FastDdsTransport::write(Topic topic, const AnyMessage& message) {
+void FastDdsTransport::write(const TopicKey& topic, const AnyMessage& message) {
   auto found = writers_.find(topic);
   if (found == writers_.end() || found->second.writer == nullptr) {
     fail("write on " + describe(topic) + ": not opened for writing by participant '" + participant_name_ + "'");
@@ -599,10 +599,10 @@ void FastDdsTransport::write(Topic topic, const AnyMessage& message) {
     fail("write on " + describe(topic) + ": message alternative #" + std::to_string(message.index()) +
          " does not belong on this topic");
   }
-  check(codec_for(topic).write(*found->second.writer, message), "write on " + describe(topic));
+  check(codec_for(topic.topic).write(*found->second.writer, message), "write on " + describe(topic));
 }
 
-void FastDdsTransport::set_matched(std::map<Topic, MatchState>& states, Topic topic, int current) {
+void FastDdsTransport::set_matched(std::map<TopicKey, MatchState>& states, const TopicKey& topic, int current) {
   {
     std::lock_guard lock(match_mutex_);
     states[topic].current = current;
@@ -610,7 +610,7 @@ void FastDdsTransport::set_matched(std::map<Topic, MatchState>& states, Topic to
   match_changed_.notify_all();
 }
 
-void FastDdsTransport::set_incompatible(std::map<Topic, MatchState>& states, Topic topic,
+void FastDdsTransport::set_incompatible(std::map<TopicKey, MatchState>& states, const TopicKey& topic,
                                         dds::QosPolicyId_t policy) {
   {
     std::lock_guard lock(match_mutex_);
@@ -619,8 +619,8 @@ void FastDdsTransport::set_incompatible(std::map<Topic, MatchState>& states, Top
   match_changed_.notify_all();
 }
 
-void FastDdsTransport::drain(dds::DataReader& reader, Topic topic) {
-  const Codec& codec = codec_for(topic);
+void FastDdsTransport::drain(dds::DataReader& reader, const TopicKey& topic) {
+  const Codec& codec = codec_for(topic.topic);
   std::optional<AnyMessage> message;
   // Errors cannot be thrown into Fast DDS' listener thread; a failing take
   // is reported and ends this round (the next on_data_available retries).
@@ -631,7 +631,7 @@ void FastDdsTransport::drain(dds::DataReader& reader, Topic topic) {
       report(rc, "take_next_sample on " + describe(topic));
       return;
     }
-    if (message) inbox().push(Received{topic, std::move(*message)});
+    if (message) inbox().push(Received{topic.topic, std::move(*message)});
   }
 }
 
@@ -661,7 +661,7 @@ void FastDdsTransport::wait_matched(const MatchExpectation& expectation, std::ch
 
   std::ostringstream out;
   out << "wait_matched: participant '" << participant_name_ << "' timed out after " << timeout.count() << " ms:";
-  auto report = [&](const char* endpoint, const char* remote, Topic topic, int expected, const MatchState& state) {
+  auto report = [&](const char* endpoint, const char* remote, const TopicKey& topic, int expected, const MatchState& state) {
     if (state.current >= expected) return;
     out << " " << endpoint << " " << describe(topic) << " has " << state.current << " matched " << remote
         << ", expected " << expected;

@@ -7,18 +7,18 @@
 
 namespace resbed {
 
-void InprocBus::attach(InprocTransport* transport, const std::vector<Topic>& writes,
-                       const std::vector<Topic>& reads) {
-  std::vector<std::pair<Topic, AnyMessage>> replay;
+void InprocBus::attach(InprocTransport* transport, const std::vector<TopicKey>& writes,
+                       const std::vector<TopicKey>& reads) {
+  std::vector<std::pair<TopicKey, AnyMessage>> replay;
   {
     std::lock_guard lock(mutex_);
-    for (Topic topic : writes) writers_[topic].insert(transport);
-    for (Topic topic : reads) {
+    for (const TopicKey& topic : writes) writers_[topic].insert(transport);
+    for (const TopicKey& topic : reads) {
       readers_[topic].insert(transport);
       for (const auto& [writer, message] : durable_[topic]) replay.emplace_back(topic, message);
     }
   }
-  for (auto& [topic, message] : replay) transport->inbox().push(Received{topic, std::move(message)});
+  for (auto& [topic, message] : replay) transport->inbox().push(Received{topic.topic, std::move(message)});
   changed_.notify_all();
 }
 
@@ -32,16 +32,16 @@ void InprocBus::detach(InprocTransport* transport) {
   changed_.notify_all();
 }
 
-void InprocBus::publish(InprocTransport* writer, Topic topic, const AnyMessage& message) {
+void InprocBus::publish(InprocTransport* writer, const TopicKey& topic, const AnyMessage& message) {
   // Delivery happens under the bus lock so that samples of one writer reach
   // every reader in write order, as with a reliable DDS writer.
   std::lock_guard lock(mutex_);
-  if (topic_qos(topic).durability == Durability::kTransientLocal) durable_[topic][writer] = message;
-  for (InprocTransport* reader : readers_[topic]) reader->inbox().push(Received{topic, message});
+  if (topic_qos(topic.topic).durability == Durability::kTransientLocal) durable_[topic][writer] = message;
+  for (InprocTransport* reader : readers_[topic]) reader->inbox().push(Received{topic.topic, message});
 }
 
-int InprocBus::readers_of(Topic topic) { return static_cast<int>(readers_[topic].size()); }
-int InprocBus::writers_of(Topic topic) { return static_cast<int>(writers_[topic].size()); }
+int InprocBus::readers_of(const TopicKey& topic) { return static_cast<int>(readers_[topic].size()); }
+int InprocBus::writers_of(const TopicKey& topic) { return static_cast<int>(writers_[topic].size()); }
 
 InprocTransport::InprocTransport(InprocBus& bus) : bus_(bus) {}
 
@@ -49,14 +49,14 @@ InprocTransport::~InprocTransport() {
   if (opened_) bus_.detach(this);
 }
 
-void InprocTransport::open(const std::vector<Topic>& writes, const std::vector<Topic>& reads) {
+void InprocTransport::open(const std::vector<TopicKey>& writes, const std::vector<TopicKey>& reads) {
   if (opened_) throw TransportError("inproc: open() called twice");
   writes_.insert(writes.begin(), writes.end());
   opened_ = true;
   bus_.attach(this, writes, reads);
 }
 
-void InprocTransport::write(Topic topic, const AnyMessage& message) {
+void InprocTransport::write(const TopicKey& topic, const AnyMessage& message) {
   if (!writes_.contains(topic))
     throw TransportError(std::string("inproc: topic ") + topic_name(topic) + " is not opened for writing");
   if (!message_matches_topic(topic, message))

@@ -26,18 +26,18 @@ class InprocBus {
 
  private:
   friend class InprocTransport;
-  void attach(InprocTransport* transport, const std::vector<Topic>& writes, const std::vector<Topic>& reads);
+  void attach(InprocTransport* transport, const std::vector<TopicKey>& writes, const std::vector<TopicKey>& reads);
   void detach(InprocTransport* transport);
-  void publish(InprocTransport* writer, Topic topic, const AnyMessage& message);
-  int readers_of(Topic topic);
-  int writers_of(Topic topic);
+  void publish(InprocTransport* writer, const TopicKey& topic, const AnyMessage& message);
+  int readers_of(const TopicKey& topic);
+  int writers_of(const TopicKey& topic);
 
   std::mutex mutex_;
   std::condition_variable changed_;
-  std::map<Topic, std::set<InprocTransport*>> readers_;
-  std::map<Topic, std::set<InprocTransport*>> writers_;
+  std::map<TopicKey, std::set<InprocTransport*>> readers_;
+  std::map<TopicKey, std::set<InprocTransport*>> writers_;
   /// TRANSIENT_LOCAL history: last sample per writer on durable topics.
-  std::map<Topic, std::map<InprocTransport*, AnyMessage>> durable_;
+  std::map<TopicKey, std::map<InprocTransport*, AnyMessage>> durable_;
 };
 
 class InprocTransport final : public Transport {
@@ -45,13 +45,13 @@ class InprocTransport final : public Transport {
   explicit InprocTransport(InprocBus& bus);
   ~InprocTransport() override;
   std::string backend_name() const override { return "inproc"; }
-  void open(const std::vector<Topic>& writes, const std::vector<Topic>& reads) override;
-  void write(Topic topic, const AnyMessage& message) override;
+  void open(const std::vector<TopicKey>& writes, const std::vector<TopicKey>& reads) override;
+  void write(const TopicKey& topic, const AnyMessage& message) override;
   void wait_matched(const MatchExpectation& expectation, std::chrono::milliseconds timeout) override;
 
  private:
   InprocBus& bus_;
-  std::set<Topic> writes_;
+  std::set<TopicKey> writes_;
   bool opened_ = false;
 };
 
