@@ -405,7 +405,7 @@ TEST(Scenario, FlagshipGridLoads) {
     EXPECT_TRUE(a.luenberger.augmented);
     EXPECT_EQ(a.luenberger.K.rows(), 8);
     EXPECT_EQ(a.luenberger.K.cols(), 2);
-    EXPECT_EQ(a.luenberger.L, -Eigen::MatrixXd::Identity(8, 8));
+    EXPECT_EQ(a.luenberger.L, -6.0 * Eigen::MatrixXd::Identity(8, 8));  // designed consensus gain
     EXPECT_EQ(a.luenberger.z0, Eigen::VectorXd::Zero(8));
     EXPECT_TRUE(a.actuations.empty());
   }
