@@ -191,11 +191,14 @@ int run_scenario(const RunOptions& options) {
   Coordinator coordinator(*coordinator_transport, scenario.agent_count(), scenario.step, scenario.steps(), step_timeout);
   ProgressDisplay progress(scenario.name + " [" + options.transport + "]", scenario.steps(), scenario.step,
                            options.progress);
+  std::chrono::steady_clock::time_point stepping_start{}, stepping_end{};
   if (failure.get().empty()) {
     try {
       join_run(*coordinator_transport, Role::kCoordinator, 0, scenario.agent_count(), discovery_timeout);
       coordinator.wait_ready(discovery_timeout);
+      stepping_start = std::chrono::steady_clock::now();
       coordinator.run([&](const Coordinator::Progress& p) { progress.update(p.step); });
+      stepping_end = std::chrono::steady_clock::now();
     } catch (const StopRequested&) {
       failure.set("stopped");
     } catch (const Error& e) {
@@ -235,6 +238,11 @@ int run_scenario(const RunOptions& options) {
   if (!facts.success && facts.failure.empty()) facts.failure = "run ended early";
   nlohmann::json summary = build_summary(scenario, out_dir, facts);
   summary["domain_id"] = domain;
+  if (stepping_end > stepping_start && facts.steps_completed > 0) {
+    // Wall time of the lockstep itself (barrier and shutdown excluded), per step.
+    summary["wall_per_step_s"] =
+        std::chrono::duration<double>(stepping_end - stepping_start).count() / facts.steps_completed;
+  }
   std::ofstream(out_dir + "/summary.json") << summary.dump(2) << "\n";
 
   if (!facts.success) {
