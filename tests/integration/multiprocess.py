@@ -120,6 +120,32 @@ def case_flagship_converges():
     print(f"flagship: mse_tail {mse['mse_tail']:.3g} (mse_mean {mse['mse_mean']:.3g}) in {wall:.1f} s")
 
 
+def case_by_hand():
+    """Processes started by hand (as on several hosts) with the command lines
+    `resbed run --no-spawn` prints give the same traces as a spawned run."""
+    spawned = run_ok("cyclone", "by-hand-reference")
+    path = out_dir("by-hand")
+    cmd = [os.path.join(BIN, "resbed"), "run", FLAGSHIP, "--transport", "cyclone", "--out", path, "--quiet",
+           "--no-spawn", "--domain", "9", *SHORT]
+    launcher = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    children = []
+    for line in launcher.stderr:
+        if line.startswith("resbed: start "):
+            command = line.split(": ", 2)[2].split()
+            children.append(subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL))
+        if len(children) == 6:  # plant, attacker, 4 agents
+            break
+    rest = launcher.stderr.read()
+    launcher.wait(timeout=120)
+    codes = [c.wait(timeout=30) for c in children]
+    if launcher.returncode != 0 or any(codes):
+        fail(f"by-hand run failed: launcher {launcher.returncode}, children {codes}: {rest}")
+    s = summary(path)
+    if s["trace_digest"] != spawned["trace_digest"]:
+        fail(f"by-hand run differs from the spawned run: {s['trace_digest']} vs {spawned['trace_digest']}")
+    print(f"{len(children)} processes started by hand; digest {s['trace_digest']} equals the spawned run")
+
+
 def start_long_run(name, transport="cyclone", extra=()):
     path = out_dir(name)
     cmd = [os.path.join(BIN, "resbed"), "run", FLAGSHIP, "--transport", transport, "--out", path, "--quiet",

@@ -29,6 +29,9 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--set", run.overrides, "override a scenario key: --set duration=5 (repeatable)");
   run_cmd->add_option("--domain", run.domain, "DDS domain id (default derived from the pid)")->check(CLI::Range(0, 232));
   run_cmd->add_flag("--quiet", quiet, "no progress display");
+  bool no_spawn = false;
+  run_cmd->add_flag("--no-spawn", no_spawn,
+                    "start no process: print each process' command line and coordinate the processes started by hand");
 
   try {
     app.parse(argc, argv);
@@ -38,6 +41,7 @@ int main(int argc, char** argv) {
   }
   if (run_cmd->parsed()) {
     run.progress = !quiet;
+    run.spawn = !no_spawn;
     return resbed::run_scenario(run);
   }
   return 2;

@@ -105,6 +105,10 @@ int run_scenario(const RunOptions& options) {
     std::fprintf(stderr, "resbed: %s\n", e.what());
     return 2;
   }
+  if (!options.spawn && options.transport == "inproc") {
+    std::fprintf(stderr, "resbed: --no-spawn needs a DDS transport (cyclone, fastdds or mixed), not inproc\n");
+    return 2;
+  }
   const std::string out_dir = options.out_dir.empty() ? default_out_dir(scenario, options.transport) : options.out_dir;
   const int domain = options.domain >= 0 ? options.domain : 100 + static_cast<int>(::getpid() % 100);
   try {
@@ -179,7 +183,13 @@ int run_scenario(const RunOptions& options) {
           spec.args.push_back("--id");
           spec.args.push_back(std::to_string(member.agent_id));
         }
-        supervisor->spawn(spec);
+        if (options.spawn) {
+          supervisor->spawn(spec);
+          continue;
+        }
+        std::string line = spec.executable;
+        for (const std::string& arg : spec.args) line += " " + arg;
+        std::fprintf(stderr, "resbed: start %s: %s\n", name.c_str(), line.c_str());
       }
     } catch (const Error& e) {
       failure.set(e.what());
@@ -218,6 +228,7 @@ int run_scenario(const RunOptions& options) {
     if (!supervisor->wait_all(std::chrono::seconds(5))) {
       supervisor->signal_all(SIGTERM);
       if (!supervisor->wait_all(std::chrono::seconds(3))) {
+        supervisor->signal_all(SIGCONT);  // a stopped (hung) child only dies by SIGKILL
         supervisor->signal_all(SIGKILL);
         supervisor->wait_all(std::chrono::seconds(3));
       }

@@ -14,6 +14,9 @@ struct RunOptions {
   std::string out_dir;                ///< empty: runs/<name>-<transport>-<date>
   int domain = -1;                    ///< -1: derived from the launcher's pid
   bool progress = true;
+  /// false: start no process; coordinate processes started by hand (each
+  /// with the command line the launcher prints), e.g. on other hosts.
+  bool spawn = true;
   std::string bin_dir;                ///< where resbed-plant etc. live
 };
 
