@@ -35,8 +35,7 @@ class AgentNode final : public Node {
   }
 
   void run() override {
-    const auto timeout = std::chrono::milliseconds(static_cast<int64_t>(scenario_.lockstep.discovery_timeout_s * 1000));
-    join_run(transport_, Role::kAgent, id_, scenario_.agent_count(), timeout);
+    join_run(transport_, Role::kAgent, id_, scenario_.agent_count(), discovery_timeout(scenario_.lockstep));
     make_directories(paths_.traces());
     const std::string suffix = "_agent_" + std::to_string(id_) + ".csv";
     std::vector<std::string> columns{"step", "time"};
@@ -57,11 +56,10 @@ class AgentNode final : public Node {
 
  private:
   void loop() {
-    const auto step_timeout =
-        std::chrono::milliseconds(static_cast<int64_t>(scenario_.lockstep.step_timeout_s * 1000));
+    const auto timeout = step_timeout(scenario_.lockstep);
     const uint32_t steps = scenario_.steps();
     for (uint32_t k = 0; k < steps; ++k) {
-      const auto deadline = std::chrono::steady_clock::now() + step_timeout;
+      const auto deadline = std::chrono::steady_clock::now() + timeout;
       while (!collector_.complete(k))
         file(receive_or_fail(transport_, deadline,
                              "agent-" + std::to_string(id_) + ": step " + std::to_string(k) +
@@ -69,7 +67,7 @@ class AgentNode final : public Node {
       process(k, collector_.take(k));
       completed_ = k + 1;
     }
-    const auto deadline = std::chrono::steady_clock::now() + step_timeout;
+    const auto deadline = std::chrono::steady_clock::now() + timeout;
     for (;;) file(receive_or_fail(transport_, deadline, "agent-" + std::to_string(id_) + ": waiting for the stop command"));
   }
 
@@ -81,14 +79,8 @@ class AgentNode final : public Node {
     collector_.accept(received);
   }
 
-  Header header(uint32_t k) const {
-    Header h;
-    h.step = k;
-    h.sim_time = k * scenario_.step;
-    h.sender = id_;
-    h.delivery_step = k + 1;
-    return h;
-  }
+  /// Header of what this agent writes in step k (consumed in step k+1).
+  Header header(uint32_t k) const { return make_header(k, scenario_.step, id_, k + 1); }
 
   void process(uint32_t k, const DeliveryCollector::StepSet& set) {
     const double t_k = k * scenario_.step;

@@ -34,8 +34,7 @@ class PlantNode final : public Node {
         collector_(node_id::kPlant) {}
 
   void run() override {
-    const auto timeout = std::chrono::milliseconds(static_cast<int64_t>(scenario_.lockstep.discovery_timeout_s * 1000));
-    join_run(transport_, Role::kPlant, 0, scenario_.agent_count(), timeout);
+    join_run(transport_, Role::kPlant, 0, scenario_.agent_count(), discovery_timeout(scenario_.lockstep));
     make_directories(paths_.traces());
     std::vector<std::string> columns{"step", "time"};
     for (const std::string& name : model_->state_names()) columns.push_back(name);
@@ -51,16 +50,15 @@ class PlantNode final : public Node {
 
  private:
   void loop() {
-    const auto step_timeout =
-        std::chrono::milliseconds(static_cast<int64_t>(scenario_.lockstep.step_timeout_s * 1000));
+    const auto timeout = step_timeout(scenario_.lockstep);
     const uint32_t steps = scenario_.steps();
     const int every = scenario_.recording.every;
     for (uint32_t k = 0; k < steps; ++k) {
       const std::string where = "plant: step " + std::to_string(k) + ": ";
-      wait_for_command(k, step_timeout, where);
+      wait_for_command(k, timeout, where);
       const double t_k = k * scenario_.step;
       if (k > 0) {
-        const auto deadline = std::chrono::steady_clock::now() + step_timeout;
+        const auto deadline = std::chrono::steady_clock::now() + timeout;
         while (!collector_.complete(k)) file(receive_or_fail(transport_, deadline, where + "waiting for actuation from attacker"));
         apply_actuation(collector_.take(k));
         simulator_.advance(t_k, u_, w_);
@@ -87,17 +85,10 @@ class PlantNode final : public Node {
       transport_.write(Topic::kAck, ack);
       completed_ = k + 1;
     }
-    wait_for_command(steps, step_timeout, "plant: waiting for the stop command: ");
+    wait_for_command(steps, timeout, "plant: waiting for the stop command: ");
   }
 
-  Header header(uint32_t k) const {
-    Header h;
-    h.step = k;
-    h.sim_time = k * scenario_.step;
-    h.sender = node_id::kPlant;
-    h.delivery_step = k;
-    return h;
-  }
+  Header header(uint32_t k) const { return make_header(k, scenario_.step, node_id::kPlant, k); }
 
   /// Files samples until the coordinator opens step k; throws StopRequested
   /// on the stop command.

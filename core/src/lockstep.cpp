@@ -9,6 +9,23 @@
 
 namespace resbed {
 
+Header make_header(uint32_t step, double step_size, int32_t sender, uint32_t delivery_step) {
+  Header h;
+  h.step = step;
+  h.sim_time = step * step_size;
+  h.sender = sender;
+  h.delivery_step = delivery_step;
+  return h;
+}
+
+std::chrono::milliseconds step_timeout(const LockstepSpec& spec) {
+  return std::chrono::milliseconds(static_cast<int64_t>(spec.step_timeout_s * 1000));
+}
+
+std::chrono::milliseconds discovery_timeout(const LockstepSpec& spec) {
+  return std::chrono::milliseconds(static_cast<int64_t>(spec.discovery_timeout_s * 1000));
+}
+
 std::string node_name(Role role, int agent_id) {
   switch (role) {
     case Role::kCoordinator: return "coordinator";
@@ -228,10 +245,7 @@ uint32_t Coordinator::run(const ProgressFn& progress) {
   const std::vector<int32_t> ids = process_ids(agent_count_);
   for (uint32_t k = 0; k < steps_; ++k) {
     StepCommand command;
-    command.header.step = k;
-    command.header.sim_time = k * step_size_;
-    command.header.sender = node_id::kCoordinator;
-    command.header.delivery_step = k;
+    command.header = make_header(k, step_size_, node_id::kCoordinator, k);
     transport_.write(Topic::kControl, command);
 
     std::set<int32_t> waiting(ids.begin(), ids.end());
@@ -261,10 +275,7 @@ void Coordinator::stop() {
   if (stopped_) return;
   stopped_ = true;
   StepCommand command;
-  command.header.step = completed_;
-  command.header.sim_time = completed_ * step_size_;
-  command.header.sender = node_id::kCoordinator;
-  command.header.delivery_step = completed_;
+  command.header = make_header(completed_, step_size_, node_id::kCoordinator, completed_);
   command.stop = true;
   transport_.write(Topic::kControl, command);
 }

@@ -120,9 +120,7 @@ int run_scenario(const RunOptions& options) {
   }
   const std::string scenario_file = out_dir + "/scenario.yaml";
   const std::vector<Member> members = members_of(scenario, options.transport);
-  const auto discovery_timeout =
-      std::chrono::milliseconds(static_cast<int64_t>(scenario.lockstep.discovery_timeout_s * 1000));
-  const auto step_timeout = std::chrono::milliseconds(static_cast<int64_t>(scenario.lockstep.step_timeout_s * 1000));
+  const auto barrier_timeout = discovery_timeout(scenario.lockstep);
 
   FailureLatch failure;
   std::atomic<bool> run_over{false};
@@ -198,14 +196,14 @@ int run_scenario(const RunOptions& options) {
   }
 
   // 4. Coordinate.
-  Coordinator coordinator(*coordinator_transport, scenario.agent_count(), scenario.step, scenario.steps(), step_timeout);
+  Coordinator coordinator(*coordinator_transport, scenario.agent_count(), scenario.step, scenario.steps(), step_timeout(scenario.lockstep));
   ProgressDisplay progress(scenario.name + " [" + options.transport + "]", scenario.steps(), scenario.step,
                            options.progress);
   std::chrono::steady_clock::time_point stepping_start{}, stepping_end{};
   if (failure.get().empty()) {
     try {
-      join_run(*coordinator_transport, Role::kCoordinator, 0, scenario.agent_count(), discovery_timeout);
-      coordinator.wait_ready(discovery_timeout);
+      join_run(*coordinator_transport, Role::kCoordinator, 0, scenario.agent_count(), barrier_timeout);
+      coordinator.wait_ready(barrier_timeout);
       stepping_start = std::chrono::steady_clock::now();
       coordinator.run([&](const Coordinator::Progress& p) { progress.update(p.step); });
       stepping_end = std::chrono::steady_clock::now();

@@ -27,11 +27,19 @@
 #include <vector>
 
 #include "resbed/messages.hpp"
+#include "resbed/scenario.hpp"
 #include "resbed/transport.hpp"
 
 namespace resbed {
 
 enum class Role { kCoordinator, kPlant, kAgent, kAttacker };
+
+/// Header of a sample written in step k by `sender`: sim_time = k h.
+Header make_header(uint32_t step, double step_size, int32_t sender, uint32_t delivery_step);
+
+/// The scenario's lockstep timeouts as durations (wall time).
+std::chrono::milliseconds step_timeout(const LockstepSpec& spec);
+std::chrono::milliseconds discovery_timeout(const LockstepSpec& spec);
 
 /// "plant", "agent-3", "attacker", "coordinator".
 std::string node_name(Role role, int agent_id = 0);
