@@ -17,4 +17,5 @@ target_link_libraries(resbed_core
   PUBLIC Eigen3::Eigen Threads::Threads spdlog::spdlog nlohmann_json::nlohmann_json CLI11::CLI11
   PRIVATE resbed_transport_fastdds resbed_transport_cyclone
           yaml-cpp muparser::muparser
-          SUNDIALS::cvode SUNDIALS::nvecserial SUNDIALS::sunmatrixdense SUNDIALS::sunlinsoldense)
+          SUNDIALS::cvode SUNDIALS::nvecserial SUNDIALS::sunmatrixdense SUNDIALS::sunlinsoldense
+          sdp lapack blas m)
