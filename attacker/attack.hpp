@@ -1,17 +1,23 @@
 /// @file attack.hpp
 /// Pure attack transforms of the middlebox: no DDS, no clock, no I/O. A
 /// transform sees one link sample at a time (its link, channel, lockstep
-/// step and sim time, and its values) and decides whether it is delivered
-/// unchanged, dropped or altered. The middlebox shell applies the pipeline
-/// in declaration order (docs/attacks.md) and logs every decision.
+/// step and sim time, delivery step and values) and drops it, alters its
+/// values, replaces them by recorded ones, delays it, or leaves it alone.
+/// The pipeline applies the attacks in declaration order (docs/attacks.md);
+/// the middlebox shell logs every action.
 #pragma once
 
+#include <cstdint>
+#include <map>
 #include <memory>
+#include <optional>
 #include <set>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "attacker/dos_schedule.hpp"
+#include "attacker/expression.hpp"
 #include "resbed/scenario.hpp"
 
 namespace resbed {
@@ -24,52 +30,178 @@ struct LinkSample {
   uint32_t step = 0;         ///< step in which it was written
   double time = 0.0;         ///< sim time of that step [s]
   std::vector<double> values;
+  uint32_t delivery_step = 0;  ///< step in which the receiver consumes it (a delay moves it)
 };
 
-enum class Verdict { kDeliver, kDrop, kAlter };
+/// What one attack did to one sample.
+enum class Action { kNone, kDrop, kAlter, kReplay, kDelay };
+/// "dropped", "altered", "replayed", "delayed" ("" for kNone).
+const char* action_name(Action action);
+
+/// Which samples an attack may touch: its links and, on measurement links,
+/// its sensor channels (empty: all).
+struct AttackTarget {
+  std::set<LinkId> links;
+  std::set<int> channels;
+  bool matches(const LinkSample& s) const;
+};
 
 class Attack {
  public:
+  Attack(std::string name, AttackTarget target) : name_(std::move(name)), target_(std::move(target)) {}
   virtual ~Attack() = default;
-  virtual const std::string& name() const = 0;
+  const std::string& name() const { return name_; }
   virtual std::string kind() const = 0;
-  /// Applies the attack to `sample` (may change its values). kDeliver means
-  /// this attack left the sample alone.
-  virtual Verdict apply(LinkSample& sample) const = 0;
-  /// [start, end] windows in which the attack is active [s].
+  /// Applies the attack to `sample` (may change its values or delivery
+  /// step). Stateful only for replay (its recording).
+  virtual Action apply(LinkSample& sample) = 0;
+  /// [start, end] windows in which the attack acts [s], clipped to the run.
   virtual std::vector<std::pair<double, double>> active_windows() const = 0;
+  const AttackTarget& target() const { return target_; }
+
+ protected:
+  std::string name_;
+  AttackTarget target_;
 };
 
-/// DoS on a set of links: while active, no sample crosses them in either
-/// direction (acknowledgements included). Activity is decided on the step
-/// index so that it is exact in logical time (DosSchedule::active_at_step).
+/// Run context every attack needs: step size, run length, root seed.
+struct AttackContext {
+  double step = 1e-3;
+  double duration = 1.0;
+  uint64_t seed = 0;
+};
+
+/// Windows of an activation spec, as half-open [start, end) intervals:
+/// always -> [0, duration + step), from T -> [T, duration + step),
+/// intervals as given, random / periodic generated (see below).
+std::vector<std::pair<double, double>> activation_windows(const AttackSpec& spec, const AttackContext& ctx);
+
+/// Aperiodic random windows: from `start`, alternately a gap uniform in
+/// [min_gap, max_gap] and a window uniform in [min_duration, max_duration],
+/// until `end` (0: ctx duration); the last window is cut at `end`. Draws from
+/// Rng(seed) only, so the same seed gives the same windows. Bounds: at most
+/// one window start per min_gap + min_duration seconds, each window at most
+/// max_duration long.
+std::vector<std::pair<double, double>> random_windows(const ActivationSpec& a, double horizon, uint64_t seed);
+
+/// Periodic jamming: [start + phase + j period, ... + on) for j = 0, 1, ...
+/// while the start is before `end` (0: horizon); the last window is cut at `end`.
+std::vector<std::pair<double, double>> periodic_windows(const ActivationSpec& a, double horizon);
+
+/// Windows clipped to [0, duration] for reporting.
+std::vector<std::pair<double, double>> clip_windows(const std::vector<std::pair<double, double>>& w, double duration);
+
+/// DoS: in its windows no sample of its links crosses, in either direction
+/// (acknowledgements included). With probability p < 1 each sample in a
+/// window is dropped independently with probability p; the draw for a
+/// sample comes from Rng(derive_seed(attack seed, link/channel/step/ack)),
+/// so it does not depend on processing order.
 class DosAttack final : public Attack {
  public:
-  DosAttack(std::string name, std::vector<LinkId> links, DosSchedule schedule, double step_size);
-  const std::string& name() const override { return name_; }
+  DosAttack(std::string name, AttackTarget target, DosSchedule windows, double step, double duration,
+            double probability = 1.0, uint64_t seed = 0);
   std::string kind() const override { return "dos"; }
-  Verdict apply(LinkSample& sample) const override;
-  std::vector<std::pair<double, double>> active_windows() const override { return schedule_.windows(); }
+  Action apply(LinkSample& sample) override;
+  std::vector<std::pair<double, double>> active_windows() const override;
 
  private:
-  std::string name_;
-  std::set<LinkId> links_;
-  DosSchedule schedule_;
-  double step_size_;
+  DosSchedule windows_;
+  double step_, duration_, probability_;
+  uint64_t seed_;
 };
+
+/// Deception on data samples (never on acks): y -> y + b, y + f(t), s * y
+/// or v, elementwise on every value of the sample, while active. Kind "fdi",
+/// or "sparse" for the additive signal on a fixed channel subset (chapter 5).
+class FdiAttack final : public Attack {
+ public:
+  enum class Mode { kBias, kSignal, kScale, kValue };
+  FdiAttack(std::string name, std::string kind, AttackTarget target, DosSchedule windows, double step,
+            double duration, Mode mode, double value, std::optional<TimeExpression> signal);
+  std::string kind() const override { return kind_; }
+  Action apply(LinkSample& sample) override;
+  std::vector<std::pair<double, double>> active_windows() const override;
+
+ private:
+  std::string kind_;
+  DosSchedule windows_;
+  double step_, duration_;
+  Mode mode_;
+  double value_;
+  std::optional<TimeExpression> signal_;
+};
+
+/// Replay: records the data samples of its links during the steps of
+/// [record.first, record.second) and, during as many steps from play_at,
+/// replaces the live values by the recorded ones, in recorded order, per
+/// link and channel. A step with nothing recorded (e.g. dropped before
+/// replay saw it) lets the live sample pass.
+class ReplayAttack final : public Attack {
+ public:
+  ReplayAttack(std::string name, AttackTarget target, std::pair<double, double> record, double play_at, double step,
+               double duration);
+  std::string kind() const override { return "replay"; }
+  Action apply(LinkSample& sample) override;
+  std::vector<std::pair<double, double>> active_windows() const override;
+  /// Steps [begin, end) recorded and played.
+  uint32_t record_begin() const { return rec_begin_; }
+  uint32_t record_end() const { return rec_end_; }
+  uint32_t play_begin() const { return play_begin_; }
+  uint32_t play_end() const { return play_begin_ + (rec_end_ - rec_begin_); }
+
+ private:
+  uint32_t rec_begin_, rec_end_, play_begin_;
+  double step_, duration_;
+  std::map<std::tuple<LinkId, int, uint32_t>, std::vector<double>> recorded_;  // (link, channel, offset)
+};
+
+/// Actuator fault (6.3): from T the applied input on its actuation links
+/// becomes delta * u.
+class ActuatorFaultAttack final : public Attack {
+ public:
+  ActuatorFaultAttack(std::string name, AttackTarget target, double from, double delta, double step, double duration);
+  std::string kind() const override { return "actuator_fault"; }
+  Action apply(LinkSample& sample) override;
+  std::vector<std::pair<double, double>> active_windows() const override;
+
+ private:
+  DosSchedule windows_;
+  double delta_, step_, duration_;
+};
+
+/// Delay: while active, every sample of its links (acks included) is
+/// consumed `steps` lockstep steps later than it would have been.
+class DelayAttack final : public Attack {
+ public:
+  DelayAttack(std::string name, AttackTarget target, DosSchedule windows, uint32_t steps, double step, double duration);
+  std::string kind() const override { return "delay"; }
+  Action apply(LinkSample& sample) override;
+  std::vector<std::pair<double, double>> active_windows() const override;
+
+ private:
+  DosSchedule windows_;
+  uint32_t steps_;
+  double step_, duration_;
+};
+
+/// Builds one attack from its validated spec.
+std::unique_ptr<Attack> make_attack(const AttackSpec& spec, const AttackContext& ctx);
 
 /// The result of running every attack on one sample.
 struct PipelineOutcome {
-  Verdict verdict = Verdict::kDeliver;
-  std::vector<std::string> acted;  ///< names of the attacks that dropped/altered it
+  bool dropped = false;
+  bool altered = false;  ///< values changed (altered or replayed)
+  bool delayed = false;  ///< delivery step moved
+  std::vector<std::pair<std::size_t, Action>> acted;  ///< (attack index, action), in order
 };
 
+/// Every attack of the scenario, applied in declaration order: each sees
+/// the sample as the previous ones left it; a drop ends the pipeline.
 class AttackPipeline {
  public:
-  /// Builds every attack of the scenario, in declaration order.
   explicit AttackPipeline(const Scenario& scenario);
-  /// Applies the attacks in order; a drop ends the pipeline.
-  PipelineOutcome process(LinkSample& sample) const;
+  explicit AttackPipeline(std::vector<std::unique_ptr<Attack>> attacks) : attacks_(std::move(attacks)) {}
+  PipelineOutcome process(LinkSample& sample);
   const std::vector<std::unique_ptr<Attack>>& attacks() const { return attacks_; }
 
  private:

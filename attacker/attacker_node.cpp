@@ -19,7 +19,7 @@ const char* kind_name(LinkKind kind) {
 }
 
 struct LinkCounters {
-  uint64_t sent = 0, delivered = 0, dropped = 0, altered = 0;
+  uint64_t sent = 0, delivered = 0, dropped = 0, altered = 0, delayed = 0;
   uint64_t acks_sent = 0, acks_delivered = 0, acks_dropped = 0;
 };
 
@@ -47,8 +47,8 @@ class AttackerNode final : public Node {
     make_directories(paths_.traces());
     attack_log_ = std::make_unique<CsvTrace>(
         paths_.traces() + "/attack_log.csv",
-        std::vector<std::string>{"step", "time", "attack", "kind", "link", "from", "to", "channel", "action",
-                                 "original", "delivered"});
+        std::vector<std::string>{"step", "time", "attack", "kind", "link", "from", "to", "channel", "ack",
+                                 "action", "delivery_step", "original", "delivered"});
     transmissions_ = std::make_unique<CsvTrace>(
         paths_.traces() + "/transmissions.csv",
         std::vector<std::string>{"step", "time", "kind", "from", "to", "channel", "message", "outcome"});
@@ -176,6 +176,8 @@ class AttackerNode final : public Node {
   }
 
   /// Runs the pipeline on one sample; returns false if it is dropped.
+  /// One attack-log row per attack that acted: its own action, the values
+  /// as sent and as finally delivered, and the final delivery step.
   bool decide(LinkSample& sample) {
     auto counter = counters_.find(sample.link);
     if (counter == counters_.end())
@@ -185,33 +187,46 @@ class AttackerNode final : public Node {
     const PipelineOutcome outcome = pipeline_.process(sample);
     LinkCounters& c = counter->second;
     (sample.is_ack ? c.acks_sent : c.sent)++;
-    const char* action = "delivered";
-    if (outcome.verdict == Verdict::kDrop) {
+    std::string outcome_text = "delivered";
+    if (outcome.dropped) {
       (sample.is_ack ? c.acks_dropped : c.dropped)++;
-      action = "dropped";
+      outcome_text = "dropped";
     } else {
       (sample.is_ack ? c.acks_delivered : c.delivered)++;
-      if (outcome.verdict == Verdict::kAlter) {
+      if (outcome.altered) {
         c.altered++;
-        action = "altered";
+        outcome_text = "altered";
+      }
+      if (outcome.delayed) {
+        c.delayed++;
+        outcome_text += outcome.altered ? "+delayed" : "";
+        if (!outcome.altered) outcome_text = "delayed";
       }
     }
-    for (const std::string& name : outcome.acted) {
-      auto& counts = attack_counts_[name];
-      (outcome.verdict == Verdict::kDrop ? counts.first : counts.second)++;
-      attack_log_->row({std::to_string(sample.step), format_double(sample.time), name, kind_of(name),
+    for (const auto& [index, action] : outcome.acted) {
+      const Attack& attack = *pipeline_.attacks()[index];
+      AttackCounts& counts = attack_counts_[attack.name()];
+      switch (action) {
+        case Action::kDrop: counts.dropped++; break;
+        case Action::kAlter: counts.altered++; break;
+        case Action::kReplay: counts.altered++, counts.replayed++; break;
+        case Action::kDelay: counts.delayed++; break;
+        case Action::kNone: break;
+      }
+      attack_log_->row({std::to_string(sample.step), format_double(sample.time), attack.name(), attack.kind(),
                         kind_name(sample.link.kind), node_name_of_id(sample.link.from),
-                        node_name_of_id(sample.link.to), std::to_string(sample.channel), action,
-                        values_cell(original), outcome.verdict == Verdict::kDrop ? "" : values_cell(sample.values)});
+                        node_name_of_id(sample.link.to), std::to_string(sample.channel), sample.is_ack ? "1" : "0",
+                        action_name(action), outcome.dropped ? "" : std::to_string(sample.delivery_step),
+                        values_cell(original), outcome.dropped ? "" : values_cell(sample.values)});
     }
     if (sample.link.kind != LinkKind::kMeasurement) {
       const bool forward = !sample.is_ack;
       transmissions_->row({std::to_string(sample.step), format_double(sample.time), kind_name(sample.link.kind),
                            node_name_of_id(forward ? sample.link.from : sample.link.to),
                            node_name_of_id(forward ? sample.link.to : sample.link.from),
-                           std::to_string(sample.channel), sample.is_ack ? "ack" : "data", action});
+                           std::to_string(sample.channel), sample.is_ack ? "ack" : "data", outcome_text});
     }
-    return outcome.verdict != Verdict::kDrop;
+    return !outcome.dropped;
   }
 
   std::string kind_of(const std::string& name) const {
@@ -253,9 +268,10 @@ class AttackerNode final : public Node {
     });
     for (Measurement& m : set.measurements) {
       LinkSample sample{LinkId{LinkKind::kMeasurement, node_id::kPlant, m.sensor}, m.channel, false, m.header.step,
-                        m.header.sim_time, m.values};
+                        m.header.sim_time, m.values, m.header.delivery_step};
       if (!decide(sample)) continue;
       m.values = sample.values;
+      m.header.delivery_step = sample.delivery_step;
       transport_.write(TopicKey(Topic::kMeasurementDelivered, m.sensor), m);
       count_delivery(m.header.delivery_step, m.sensor, 0);
     }
@@ -277,9 +293,10 @@ class AttackerNode final : public Node {
       // An ack from j to i travels back on the estimate link i -> j.
       LinkId link = is_ack ? LinkId{LinkKind::kEstimate, m.receiver, m.header.sender}
                            : LinkId{LinkKind::kEstimate, m.header.sender, m.receiver};
-      LinkSample sample{link, -1, is_ack, m.header.step, m.header.sim_time, m.values};
+      LinkSample sample{link, -1, is_ack, m.header.step, m.header.sim_time, m.values, m.header.delivery_step};
       if (!decide(sample)) continue;
       m.values = sample.values;
+      m.header.delivery_step = sample.delivery_step;
       transport_.write(TopicKey(Topic::kMessageDelivered, m.receiver), m);
       count_delivery(m.header.delivery_step, m.receiver, 1);
     }
@@ -288,9 +305,10 @@ class AttackerNode final : public Node {
     });
     for (Actuation& a : set.actuations) {
       LinkSample sample{LinkId{LinkKind::kActuation, a.header.sender, node_id::kPlant, a.channel}, a.channel, false,
-                        a.header.step, a.header.sim_time, a.values};
+                        a.header.step, a.header.sim_time, a.values, a.header.delivery_step};
       if (!decide(sample)) continue;
       a.values = sample.values;
+      a.header.delivery_step = sample.delivery_step;
       transport_.write(Topic::kActuationDelivered, a);
       count_delivery(a.header.delivery_step, node_id::kPlant, 2);
     }
@@ -307,19 +325,22 @@ class AttackerNode final : public Node {
                        {"delivered", c.delivered},
                        {"dropped", c.dropped},
                        {"altered", c.altered},
+                       {"delayed", c.delayed},
                        {"acks_sent", c.acks_sent},
                        {"acks_delivered", c.acks_delivered},
                        {"acks_dropped", c.acks_dropped}});
     }
     nlohmann::json attacks = nlohmann::json::array();
     for (const auto& attack : pipeline_.attacks()) {
-      const auto& counts = attack_counts_.at(attack->name());
+      const AttackCounts& counts = attack_counts_.at(attack->name());
       nlohmann::json windows = nlohmann::json::array();
       for (const auto& [start, end] : attack->active_windows()) windows.push_back({start, end});
       attacks.push_back({{"name", attack->name()},
                          {"kind", attack->kind()},
-                         {"dropped", counts.first},
-                         {"altered", counts.second},
+                         {"dropped", counts.dropped},
+                         {"altered", counts.altered},
+                         {"replayed", counts.replayed},
+                         {"delayed", counts.delayed},
                          {"active_windows", windows}});
     }
     make_directories(paths_.stats());
@@ -336,7 +357,10 @@ class AttackerNode final : public Node {
   std::map<uint32_t, SentSet> sent_;                            // step written -> samples
   std::map<uint32_t, std::map<int32_t, std::array<uint32_t, 3>>> owed_;  // delivery step -> receiver -> counts
   std::map<LinkId, LinkCounters> counters_;
-  std::map<std::string, std::pair<uint64_t, uint64_t>> attack_counts_;  // dropped, altered
+  struct AttackCounts {
+    uint64_t dropped = 0, altered = 0, replayed = 0, delayed = 0;  ///< altered includes replayed
+  };
+  std::map<std::string, AttackCounts> attack_counts_;
   std::unique_ptr<CsvTrace> attack_log_;
   std::unique_ptr<CsvTrace> transmissions_;
 };

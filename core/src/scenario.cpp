@@ -11,6 +11,8 @@
 #include <regex>
 #include <set>
 
+#include <muParser.h>
+
 #include "resbed/errors.hpp"
 #include "resbed/messages.hpp"
 #include "scenario_tree.hpp"
@@ -615,46 +617,227 @@ std::vector<LinkId> resolve_selector(const Node& n, const std::string& path, con
   return {link};
 }
 
+/// Checks that a muparser expression of t parses and evaluates.
+void check_expression(const Node& n, const std::string& path, const std::string& expr) {
+  try {
+    mu::Parser p;
+    double t = 0.0;
+    p.DefineVar("t", &t);
+    p.DefineConst("pi", 3.14159265358979323846);
+    p.SetExpr(expr);
+    (void)p.Eval();
+  } catch (const mu::Parser::exception_type& e) {
+    fail(n, path, "expression '" + expr + "' does not parse: " + std::string(e.GetMsg()) +
+                      " (variables: t [s]; constants: pi)");
+  }
+}
+
+/// Sorted, non-overlapping list of intervals (touching allowed).
+std::vector<std::pair<double, double>> interval_list(const Node& node, const std::string& path) {
+  const Node& iv = seq(node, path, true);
+  std::vector<std::pair<double, double>> out;
+  for (size_t i = 0; i < iv.items.size(); ++i) {
+    const std::string ip = index(path, i);
+    const auto cur = interval(iv.items[i], ip);
+    if (!out.empty()) {
+      const auto& prev = out.back();
+      if (cur.first < prev.first) {
+        fail(iv.items[i], ip, "intervals must be sorted by start: [" + fmt(cur.first) + ", " + fmt(cur.second) +
+                                  "] comes after [" + fmt(prev.first) + ", " + fmt(prev.second) + "]");
+      }
+      if (cur.first < prev.second) {
+        fail(iv.items[i], ip, "interval [" + fmt(cur.first) + ", " + fmt(cur.second) + "] overlaps the previous one [" +
+                                  fmt(prev.first) + ", " + fmt(prev.second) + "]");
+      }
+    }
+    out.push_back(cur);
+  }
+  return out;
+}
+
+/// The per-kind keys of an attack (besides name, kind, links, channels).
+const std::map<std::string, std::vector<std::string>>& attack_keys() {
+  static const std::map<std::string, std::vector<std::string>> keys{
+      {"dos", {"intervals", "from", "random", "periodic", "probability"}},
+      {"fdi", {"intervals", "from", "bias", "signal", "scale", "value"}},
+      {"sparse", {"intervals", "from", "signal"}},
+      {"replay", {"record", "play_at"}},
+      {"actuator_fault", {"from", "delta"}},
+      {"delay", {"intervals", "from", "steps"}},
+  };
+  return keys;
+}
+
 void parse_attacks(const Node* n, Scenario& sc) {
   if (n == nullptr) return;
   const Node& list = seq(*n, "attacks", true);
   const std::vector<LinkId> all = sc.links();
   std::map<std::string, size_t> names;
+  std::string kinds_text;
+  for (const auto& k : attack_kinds()) kinds_text += (kinds_text.empty() ? "" : ", ") + k;
   for (size_t k = 0; k < list.items.size(); ++k) {
     const std::string ap = index("attacks", k);
-    MapReader ar(list.items[k], ap, {"name", "kind", "links", "intervals"});
-    if (!list.items[k].is_map()) fail(list.items[k], ap, "expected a map, got " + list.items[k].describe());
+    const Node& item = list.items[k];
+    if (!item.is_map()) fail(item, ap, "expected a map, got " + item.describe());
+    // The kind decides which keys are allowed, so read it first.
+    const Node* kind_node = item.find("kind");
+    if (kind_node == nullptr) fail(item, child(ap, "kind"), "missing required key 'kind'");
+    const std::string kind = nonempty_text(*kind_node, child(ap, "kind"));
+    const auto kind_keys = attack_keys().find(kind);
+    if (kind_keys == attack_keys().end())
+      fail(*kind_node, child(ap, "kind"), "unknown attack kind '" + kind + "' (supported: " + kinds_text + ")");
+    std::vector<std::string> allowed{"name", "kind", "links", "channels"};
+    allowed.insert(allowed.end(), kind_keys->second.begin(), kind_keys->second.end());
+    MapReader ar(item, ap, allowed);
     AttackSpec at;
+    at.kind = kind;
     at.name = nonempty_text(ar.req("name"), ar.path("name"));
     if (auto it = names.find(at.name); it != names.end()) {
       fail(ar.req("name"), ar.path("name"), "duplicate attack name '" + at.name + "' (also attacks[" + std::to_string(it->second) + "])");
     }
     names[at.name] = k;
-    at.kind = nonempty_text(ar.req("kind"), ar.path("kind"));
-    if (at.kind != "dos") fail(ar.req("kind"), ar.path("kind"), "unknown attack kind '" + at.kind + "' (supported: dos)");
+
+    // Links, and which kinds of link this attack may target.
     const Node& ln = seq(ar.req("links"), ar.path("links"));
     if (ln.items.empty()) fail(ln, ar.path("links"), "an attack needs at least one link selector");
     std::set<LinkId> links;
     for (size_t i = 0; i < ln.items.size(); ++i) {
-      for (const auto& l : resolve_selector(ln.items[i], index(ar.path("links"), i), sc, all)) links.insert(l);
+      const std::string lp = index(ar.path("links"), i);
+      for (const auto& l : resolve_selector(ln.items[i], lp, sc, all)) {
+        if ((kind == "sparse") && l.kind != LinkKind::kMeasurement)
+          fail(ln.items[i], lp, "a sparse sensor attack targets measurement links only, got '" + to_string(l) + "'");
+        if (kind == "actuator_fault" && l.kind != LinkKind::kActuation)
+          fail(ln.items[i], lp, "an actuator fault targets actuation links only, got '" + to_string(l) + "'");
+        links.insert(l);
+      }
     }
     at.links.assign(links.begin(), links.end());
-    const Node& iv = seq(ar.req("intervals"), ar.path("intervals"), true);
-    for (size_t i = 0; i < iv.items.size(); ++i) {
-      const std::string ip = index(ar.path("intervals"), i);
-      const auto cur = interval(iv.items[i], ip);
-      if (!at.dos.intervals.empty()) {
-        const auto& prev = at.dos.intervals.back();
-        if (cur.first < prev.first) {
-          fail(iv.items[i], ip, "intervals must be sorted by start: [" + fmt(cur.first) + ", " + fmt(cur.second) +
-                                    "] comes after [" + fmt(prev.first) + ", " + fmt(prev.second) + "]");
+
+    // Channels of the measurement links.
+    if (const Node* cn = ar.opt("channels")) {
+      const Node& cl = seq(*cn, ar.path("channels"));
+      if (cl.items.empty()) fail(cl, ar.path("channels"), "give at least one channel, or leave 'channels' out for all");
+      std::vector<const LinkId*> meas;
+      for (const auto& l : at.links)
+        if (l.kind == LinkKind::kMeasurement) meas.push_back(&l);
+      if (meas.empty())
+        fail(*cn, ar.path("channels"), "'channels' selects sensor channels, but the attack targets no measurement link");
+      std::set<int> chans;
+      for (size_t i = 0; i < cl.items.size(); ++i) {
+        const std::string cp = index(ar.path("channels"), i);
+        const long long c = integer(cl.items[i], cp);
+        for (const LinkId* l : meas) {
+          const int count = static_cast<int>(sc.plant.linear.sensors.at(static_cast<size_t>(l->to - 1)).channels.size());
+          if (c < 0 || c >= count)
+            fail(cl.items[i], cp, "channel " + std::to_string(c) + " out of range: the sensor of agent " +
+                                      std::to_string(l->to) + " has channels 0.." + std::to_string(count - 1));
         }
-        if (cur.first < prev.second) {
-          fail(iv.items[i], ip, "interval [" + fmt(cur.first) + ", " + fmt(cur.second) + "] overlaps the previous one [" +
-                                    fmt(prev.first) + ", " + fmt(prev.second) + "]");
+        if (!chans.insert(static_cast<int>(c)).second) fail(cl.items[i], cp, "duplicate channel " + std::to_string(c));
+      }
+      at.channels.assign(chans.begin(), chans.end());
+    } else if (kind == "sparse") {
+      fail(item, ar.path("channels"), "missing required key 'channels' (a sparse attack acts on a fixed subset of channels)");
+    }
+
+    // Activation.
+    const char* modes[] = {"intervals", "from", "random", "periodic"};
+    int given = 0;
+    for (const char* m : modes) given += ar.has(m) ? 1 : 0;
+    if (given > 1) fail(item, ap, "give at most one of intervals, from, random, periodic (got " + std::to_string(given) + ")");
+    if (const Node* v = ar.opt("intervals")) {
+      at.activation.mode = ActivationSpec::Mode::kIntervals;
+      at.dos.intervals = interval_list(*v, ar.path("intervals"));
+    } else if (const Node* v = ar.opt("from")) {
+      at.activation.mode = ActivationSpec::Mode::kFrom;
+      at.activation.from = non_negative(*v, ar.path("from"));
+    } else if (const Node* v = ar.opt("random")) {
+      at.activation.mode = ActivationSpec::Mode::kRandom;
+      const std::string rp = ar.path("random");
+      MapReader rr(*v, rp, {"min_duration", "max_duration", "min_gap", "max_gap", "start", "end"});
+      if (!v->is_map()) fail(*v, rp, "expected a map {min_duration, max_duration, min_gap, max_gap[, start, end]}");
+      ActivationSpec& a = at.activation;
+      a.min_duration = positive(rr.req("min_duration"), rr.path("min_duration"));
+      a.max_duration = positive(rr.req("max_duration"), rr.path("max_duration"));
+      if (a.max_duration < a.min_duration)
+        fail(rr.req("max_duration"), rr.path("max_duration"), "must be >= min_duration " + fmt(a.min_duration));
+      a.min_gap = positive(rr.req("min_gap"), rr.path("min_gap"));
+      a.max_gap = positive(rr.req("max_gap"), rr.path("max_gap"));
+      if (a.max_gap < a.min_gap) fail(rr.req("max_gap"), rr.path("max_gap"), "must be >= min_gap " + fmt(a.min_gap));
+      if (const Node* s = rr.opt("start")) a.start = non_negative(*s, rr.path("start"));
+      if (const Node* e = rr.opt("end")) {
+        a.end = positive(*e, rr.path("end"));
+        if (!(a.end > a.start)) fail(*e, rr.path("end"), "must be > start " + fmt(a.start));
+      }
+    } else if (const Node* v = ar.opt("periodic")) {
+      at.activation.mode = ActivationSpec::Mode::kPeriodic;
+      const std::string pp = ar.path("periodic");
+      MapReader pr(*v, pp, {"period", "on", "phase", "start", "end"});
+      if (!v->is_map()) fail(*v, pp, "expected a map {period, on[, phase, start, end]}");
+      ActivationSpec& a = at.activation;
+      a.period = positive(pr.req("period"), pr.path("period"));
+      a.on = positive(pr.req("on"), pr.path("on"));
+      if (!(a.on < a.period))
+        fail(pr.req("on"), pr.path("on"), "must be < period " + fmt(a.period) + " (else the windows overlap)");
+      if (const Node* s = pr.opt("phase")) {
+        a.phase = non_negative(*s, pr.path("phase"));
+        if (!(a.phase < a.period)) fail(*s, pr.path("phase"), "must be < period " + fmt(a.period));
+      }
+      if (const Node* s = pr.opt("start")) a.start = non_negative(*s, pr.path("start"));
+      if (const Node* e = pr.opt("end")) {
+        a.end = positive(*e, pr.path("end"));
+        if (!(a.end > a.start)) fail(*e, pr.path("end"), "must be > start " + fmt(a.start));
+      }
+    } else if (kind == "dos" && !ar.has("probability")) {
+      fail(item, ap, "a dos attack needs one of intervals, from, random, periodic (or probability for the whole run)");
+    } else if (kind == "actuator_fault") {
+      fail(item, ar.path("from"), "missing required key 'from' (the fault time T)");
+    }
+
+    // Per-kind parameters.
+    if (kind == "dos") {
+      if (const Node* v = ar.opt("probability")) {
+        at.drop_probability = number(*v, ar.path("probability"));
+        if (!(at.drop_probability > 0.0 && at.drop_probability <= 1.0))
+          fail(*v, ar.path("probability"), "must be in (0, 1], got " + fmt(at.drop_probability));
+      }
+    } else if (kind == "fdi") {
+      int count = 0;
+      for (const char* m : {"bias", "signal", "scale", "value"}) count += ar.has(m) ? 1 : 0;
+      if (count != 1)
+        fail(item, ap, "an fdi attack needs exactly one of bias, signal, scale, value (got " + std::to_string(count) + ")");
+      for (const char* m : {"bias", "scale", "value"}) {
+        if (const Node* v = ar.opt(m)) {
+          at.fdi_mode = m;
+          at.fdi_value = number(*v, ar.path(m));
         }
       }
-      at.dos.intervals.push_back(cur);
+      if (const Node* v = ar.opt("signal")) {
+        at.fdi_mode = "signal";
+        at.signal = nonempty_text(*v, ar.path("signal"));
+        check_expression(*v, ar.path("signal"), at.signal);
+      }
+    } else if (kind == "sparse") {
+      const Node& v = ar.req("signal");
+      at.fdi_mode = "signal";
+      at.signal = nonempty_text(v, ar.path("signal"));
+      check_expression(v, ar.path("signal"), at.signal);
+    } else if (kind == "replay") {
+      at.record = interval(ar.req("record"), ar.path("record"));
+      const Node& pn = ar.req("play_at");
+      at.play_at = non_negative(pn, ar.path("play_at"));
+      if (at.play_at < at.record.second)
+        fail(pn, ar.path("play_at"), "playback [" + fmt(at.play_at) + ", " + fmt(at.play_at + at.record.second - at.record.first) +
+                                         ") overlaps the recording window [" + fmt(at.record.first) + ", " +
+                                         fmt(at.record.second) + "); play_at must be >= " + fmt(at.record.second));
+    } else if (kind == "actuator_fault") {
+      const Node& dn = ar.req("delta");
+      at.delta = number(dn, ar.path("delta"));
+      if (at.delta == 0.0) fail(dn, ar.path("delta"), "must be non-zero (u -> delta * u; a lost actuator is a dos)");
+    } else if (kind == "delay") {
+      const Node& dn = ar.req("steps");
+      const long long d = integer(dn, ar.path("steps"));
+      if (d < 1 || d > 1000000) fail(dn, ar.path("steps"), "must be in 1..1000000, got " + std::to_string(d));
+      at.delay_steps = static_cast<int>(d);
     }
     sc.attacks.push_back(std::move(at));
   }

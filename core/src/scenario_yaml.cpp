@@ -161,9 +161,51 @@ std::string scenario_to_yaml(const Scenario& sc) {
       e << YAML::Key << "links" << YAML::Value << YAML::Flow << YAML::BeginSeq;
       for (const auto& l : at.links) e << YAML::DoubleQuoted << to_string(l);
       e << YAML::EndSeq;
-      e << YAML::Key << "intervals" << YAML::Value << YAML::Flow << YAML::BeginSeq;
-      for (const auto& [a, b] : at.dos.intervals) emit_interval(e, a, b);
-      e << YAML::EndSeq;
+      if (!at.channels.empty()) {
+        e << YAML::Key << "channels" << YAML::Value << YAML::Flow << YAML::BeginSeq;
+        for (int c : at.channels) e << c;
+        e << YAML::EndSeq;
+      }
+      const ActivationSpec& act = at.activation;
+      switch (act.mode) {
+        case ActivationSpec::Mode::kAlways: break;
+        case ActivationSpec::Mode::kIntervals:
+          e << YAML::Key << "intervals" << YAML::Value << YAML::Flow << YAML::BeginSeq;
+          for (const auto& [a, b] : at.dos.intervals) emit_interval(e, a, b);
+          e << YAML::EndSeq;
+          break;
+        case ActivationSpec::Mode::kFrom: kv_num(e, "from", act.from); break;
+        case ActivationSpec::Mode::kRandom:
+          e << YAML::Key << "random" << YAML::Value << YAML::Flow << YAML::BeginMap;
+          kv_num(e, "min_duration", act.min_duration);
+          kv_num(e, "max_duration", act.max_duration);
+          kv_num(e, "min_gap", act.min_gap);
+          kv_num(e, "max_gap", act.max_gap);
+          kv_num(e, "start", act.start);
+          if (act.end > 0.0) kv_num(e, "end", act.end);
+          e << YAML::EndMap;
+          break;
+        case ActivationSpec::Mode::kPeriodic:
+          e << YAML::Key << "periodic" << YAML::Value << YAML::Flow << YAML::BeginMap;
+          kv_num(e, "period", act.period);
+          kv_num(e, "on", act.on);
+          kv_num(e, "phase", act.phase);
+          kv_num(e, "start", act.start);
+          if (act.end > 0.0) kv_num(e, "end", act.end);
+          e << YAML::EndMap;
+          break;
+      }
+      if (at.kind == "dos" && at.drop_probability != 1.0) kv_num(e, "probability", at.drop_probability);
+      if (at.kind == "fdi" && at.fdi_mode != "signal") kv_num(e, at.fdi_mode.c_str(), at.fdi_value);
+      if ((at.kind == "fdi" || at.kind == "sparse") && at.fdi_mode == "signal")
+        e << YAML::Key << "signal" << YAML::Value << YAML::DoubleQuoted << at.signal;
+      if (at.kind == "replay") {
+        e << YAML::Key << "record" << YAML::Value;
+        emit_interval(e, at.record.first, at.record.second);
+        kv_num(e, "play_at", at.play_at);
+      }
+      if (at.kind == "actuator_fault") kv_num(e, "delta", at.delta);
+      if (at.kind == "delay") kv(e, "steps", at.delay_steps);
       e << YAML::EndMap;
     }
     e << YAML::EndSeq;

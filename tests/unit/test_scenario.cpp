@@ -198,7 +198,7 @@ const std::map<std::string, BadCase> kBadCases = {
     {"negative_dos_start.yaml", {26, "attacks[0].intervals[0][0]", "start must be >= 0, got -0.1"}},
     {"dos_start_after_end.yaml", {26, "attacks[0].intervals[0]", "start must be < end, got [0.3, 0.2]"}},
     {"duplicate_attack_name.yaml", {27, "attacks[1].name", "duplicate attack name 'a' (also attacks[0])"}},
-    {"unknown_attack_kind.yaml", {24, "attacks[0].kind", "unknown attack kind 'fdi' (supported: dos)"}},
+    {"unknown_attack_kind.yaml", {24, "attacks[0].kind", "unknown attack kind 'jam' (supported: dos, fdi, sparse, replay, actuator_fault, delay)"}},
     {"actuation_not_declared.yaml", {25, "attacks[0].links[0]", "agent 1 declares no actuation of input channel 0"}},
     {"yaml_syntax_error.yaml", {9, "yaml", "syntax error"}},
     {"non_numeric_matrix_entry.yaml", {7, "plant.A[0][1]", "expected a number, got 'x'"}},

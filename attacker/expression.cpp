@@ -1,0 +1,31 @@
+/// @file expression.cpp
+#include "attacker/expression.hpp"
+
+#include <muParser.h>
+
+#include "resbed/errors.hpp"
+
+namespace resbed {
+
+TimeExpression::TimeExpression(std::string text)
+    : text_(std::move(text)), t_(std::make_unique<double>(0.0)), parser_(std::make_unique<mu::Parser>()) {
+  try {
+    parser_->DefineVar("t", t_.get());
+    parser_->DefineConst("pi", 3.14159265358979323846);
+    parser_->SetExpr(text_);
+    (void)parser_->Eval();
+  } catch (const mu::Parser::exception_type& e) {
+    throw Error("expression '" + text_ + "' does not parse: " + std::string(e.GetMsg()));
+  }
+}
+
+TimeExpression::~TimeExpression() = default;
+TimeExpression::TimeExpression(TimeExpression&&) noexcept = default;
+TimeExpression& TimeExpression::operator=(TimeExpression&&) noexcept = default;
+
+double TimeExpression::operator()(double t) const {
+  *t_ = t;
+  return parser_->Eval();
+}
+
+}  // namespace resbed

@@ -1,0 +1,32 @@
+/// @file expression.hpp
+/// A scalar time function f(t) given as a muparser expression (t in
+/// seconds, the constant pi defined). Pure: no I/O, same value for the same
+/// t on every run.
+#pragma once
+
+#include <memory>
+#include <string>
+
+namespace mu {
+class Parser;
+}
+
+namespace resbed {
+
+class TimeExpression {
+ public:
+  /// Throws resbed::Error if `text` does not parse or evaluate.
+  explicit TimeExpression(std::string text);
+  ~TimeExpression();
+  TimeExpression(TimeExpression&&) noexcept;
+  TimeExpression& operator=(TimeExpression&&) noexcept;
+  double operator()(double t) const;
+  const std::string& text() const { return text_; }
+
+ private:
+  std::string text_;
+  std::unique_ptr<double> t_;  // muparser binds the variable by address
+  std::unique_ptr<mu::Parser> parser_;
+};
+
+}  // namespace resbed
