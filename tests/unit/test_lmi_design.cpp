@@ -1,0 +1,135 @@
+// LMI design of the distributed Luenberger gains on the flagship grid model.
+#include <gtest/gtest.h>
+
+#include <Eigen/Eigenvalues>
+#include <complex>
+
+#include "agents/luenberger_estimator.hpp"
+#include "resbed/graph.hpp"
+#include "resbed/lmi/luenberger_design.hpp"
+#include "resbed/scenario.hpp"
+
+using namespace resbed;
+using namespace resbed::lmi;
+using Eigen::MatrixXd;
+using Eigen::VectorXd;
+
+namespace {
+const Scenario& flagship() {
+  static const Scenario sc = load_scenario(std::string(RESBED_SOURCE_DIR) + "/scenarios/grid_luenberger.yaml");
+  return sc;
+}
+}  // namespace
+
+TEST(LmiDesign, NetworkModelOfTheFlagship) {
+  const NetworkEstimatorModel m = network_model(flagship());
+  EXPECT_EQ(m.A.rows(), 8);
+  ASSERT_EQ(m.C.size(), 4u);
+  EXPECT_EQ(m.C[0].rows(), 2);
+  EXPECT_EQ(m.noise_input.cols(), 4);
+  EXPECT_EQ(m.L_fixed[0].size(), 2u);  // ring: two neighbours
+}
+
+TEST(LmiDesign, ClosedLoopMatrixMatchesTheEstimatorItself) {
+  // A_cl must be the error dynamics of (1.3) as LuenbergerEstimator implements it:
+  // e_i' = A z - zhat_i' for z' = A z, y_i = C_i z.
+  const Scenario& sc = flagship();
+  const NetworkEstimatorModel m = network_model(sc);
+  const int N = 4, n = 8;
+  std::vector<MatrixXd> K;
+  for (const auto& a : sc.agents) K.push_back(a.luenberger.K);
+  const MatrixXd Acl = closed_loop_matrix(m, K, {});
+  VectorXd z = VectorXd::LinSpaced(n, -1.0, 2.0);
+  std::vector<VectorXd> zh;
+  for (int i = 0; i < N; ++i) zh.push_back(VectorXd::Constant(n, 0.1 * (i + 1)) + 0.05 * VectorXd::LinSpaced(n, 0, i));
+  VectorXd e(N * n), de(N * n);
+  for (int i = 0; i < N; ++i) {
+    const AgentSpec& ag = sc.agents[i];
+    LuenbergerSpec spec = ag.luenberger;
+    spec.z0 = zh[i];
+    LuenbergerEstimator est(sc.plant.linear, ag.id, spec, graph::in_neighbour_weights(sc.topology.adjacency, ag.id),
+                            sc.step);
+    est.set_measurement(m.C[i] * z);
+    for (int j : est.neighbours()) est.set_neighbour(j, zh[j - 1]);
+    e.segment(i * n, n) = z - zh[i];
+    de.segment(i * n, n) = m.A * z - est.derivative();
+  }
+  EXPECT_LT((Acl * e - de).norm(), 1e-9 * (1 + de.norm()));
+}
+
+TEST(LmiDesign, DecayDesignGivesHurwitzErrorDynamicsWithPerAgentGains) {
+  const NetworkEstimatorModel m = network_model(flagship());
+  LuenbergerDesignParams p;
+  p.decay = 0.5;
+  const LuenbergerDesign d = design_luenberger(m, p);
+  ASSERT_TRUE(d.ok()) << to_string(d.solution.status) << " " << d.solution.solver_message << "\n"
+                      << d.verification.summary();
+  ASSERT_EQ(d.agents.size(), 4u);
+  std::vector<MatrixXd> K;
+  for (const auto& g : d.agents) {
+    EXPECT_EQ(g.K.rows(), 8);
+    EXPECT_EQ(g.K.cols(), 2);
+    EXPECT_EQ(g.L.size(), 0);
+    K.push_back(g.K);
+  }
+  // Independent recomputation of the spectrum from the per-agent gains alone.
+  const MatrixXd Acl = closed_loop_matrix(m, K, {});
+  EXPECT_LE(Acl.eigenvalues().real().maxCoeff(), -0.5 + 1e-9);
+  EXPECT_NEAR(d.max_real_eigenvalue, Acl.eigenvalues().real().maxCoeff(), 1e-12);
+  // Without the innovation the network error is not stable at that rate.
+  const MatrixXd A0 = closed_loop_matrix(m, std::vector<MatrixXd>(4, MatrixXd::Zero(8, 2)), {});
+  EXPECT_GT(A0.eigenvalues().real().maxCoeff(), -0.5);
+  EXPECT_GT(d.solution.objective, 0.0);
+  for (const auto& g : d.agents) EXPECT_LE(g.K.norm(), 2.83 * d.solution.objective);  // ||K_i|| <= ||Q_i||, Frobenius <= sqrt(2) ||.||_2
+}
+
+TEST(LmiDesign, DesignedConsensusGainIsPerAgent) {
+  const NetworkEstimatorModel m = network_model(flagship());
+  LuenbergerDesignParams p;
+  p.decay = 1.0;
+  p.design_L = true;
+  const LuenbergerDesign d = design_luenberger(m, p);
+  ASSERT_TRUE(d.ok()) << d.solution.solver_message << "\n" << d.verification.summary();
+  std::vector<MatrixXd> K, L;
+  for (const auto& g : d.agents) {
+    ASSERT_EQ(g.L.rows(), 8);
+    K.push_back(g.K);
+    L.push_back(g.L);
+  }
+  EXPECT_LE(closed_loop_matrix(m, K, L).eigenvalues().real().maxCoeff(), -1.0 + 1e-9);
+}
+
+TEST(LmiDesign, HinfDesignBoundsTheNoiseToErrorGain) {
+  const NetworkEstimatorModel m = network_model(flagship());
+  LuenbergerDesignParams p;
+  p.kind = "luenberger_hinf";
+  p.decay = 0.0;
+  const LuenbergerDesign d = design_luenberger(m, p);
+  ASSERT_TRUE(d.ok()) << d.solution.solver_message << "\n" << d.verification.summary();
+  const double gamma = std::sqrt(d.solution.objective);
+  MatrixXd Gw(32, 4);
+  for (int i = 0; i < 4; ++i) Gw.middleRows(i * 8, 8) = m.noise_input;
+  double peak = 0;
+  for (int k = 0; k <= 4000; ++k) {
+    const double w = 1e-3 * std::pow(10.0, 5.0 * k / 4000.0);
+    const Eigen::MatrixXcd G = (std::complex<double>(0, w) * Eigen::MatrixXcd::Identity(32, 32) -
+                                d.closed_loop.cast<std::complex<double>>())
+                                   .partialPivLu()
+                                   .solve(Gw.cast<std::complex<double>>());
+    peak = std::max(peak, Eigen::JacobiSVD<Eigen::MatrixXcd>(G).singularValues()(0));
+  }
+  EXPECT_LE(peak, gamma * (1 + 1e-6));
+  EXPECT_GT(peak, 0.3 * gamma);  // the bound is not vacuous
+}
+
+TEST(LmiDesign, InfeasibleDesignIsReportedWithItsParameters) {
+  const NetworkEstimatorModel m = network_model(flagship());
+  LuenbergerDesignParams p;
+  p.decay = 50.0;
+  p.bound = 2.0;  // I <= P_i <= 2 I cannot certify a decay rate of 50/s with these bounds
+  const LuenbergerDesign d = design_luenberger(m, p);
+  EXPECT_FALSE(d.ok());
+  EXPECT_NE(d.solution.status, SolveStatus::kSolved);
+  EXPECT_NE(d.describe().find("alpha = 50"), std::string::npos) << d.describe();
+  EXPECT_NE(d.describe().find("mu = 2"), std::string::npos) << d.describe();
+}
