@@ -51,9 +51,10 @@ int node_main(int argc, char** argv, Role role, const NodeFactory& factory) {
     node->run();
     if (watcher.received()) spdlog::info("stopped by signal {}", watcher.signal());
     return 0;
-  } catch (const Error& e) {
+  } catch (const std::exception& e) {
+    // resbed::Error and anything unexpected (a bug) end the process with a
+    // message and exit code 1, never with an abort.
     spdlog::error("{}", e.what());
-    std::fprintf(stderr, "%s: %s\n", name.c_str(), e.what());
     return 1;
   }
 }
