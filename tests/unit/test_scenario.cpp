@@ -185,6 +185,8 @@ const std::map<std::string, BadCase> kBadCases = {
     {"laplacian_row_sum.yaml", {16, "topology.laplacian[1]", "Laplacian rows must sum to 0, row 2 sums to 1"}},
     {"negative_duration.yaml", {2, "duration", "must be > 0, got -1"}},
     {"zero_step.yaml", {3, "step", "must be > 0, got 0"}},
+    {"design_unknown_kind.yaml", {22, "design.kind", "unknown design kind 'luenberger_riccati'"}},
+    {"design_bound_not_above_one.yaml", {24, "design.bound", "must be > 1 (I <= P_i <= bound I), got 0.5"}},
     {"duration_not_multiple.yaml", {2, "duration", "duration 1.05 is not a whole multiple of step 0.1"}},
     {"missing_plant.yaml", {1, "plant", "missing required key 'plant'"}},
     {"duplicate_agent_id.yaml", {20, "agents[1].id", "duplicate agent id 1 (also agents[0])"}},
