@@ -135,3 +135,7 @@ recording:
 lockstep:
   step_timeout: 10
   discovery_timeout: 30
+
+# LMI design of the gains (docs/lmi.md): `resbed design scenarios/grid_luenberger.yaml`
+# (He{P A_cl} + 2 alpha P < -margin I, I <= P_i <= bound I, minimise the gain bound).
+design: {kind: luenberger_decay, decay: 0.5, margin: 1.0e-3, bound: 100}

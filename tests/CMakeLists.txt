@@ -14,3 +14,10 @@ endforeach()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/integration/CMakeLists.txt)
   add_subdirectory(integration)
 endif()
+
+# CVXOPT cross-check of the LMI designs (tools/lmi_crosscheck.py, docs/lmi.md);
+# exit code 77 (CVXOPT not installed) is reported by CTest as skipped.
+add_test(NAME lmi_crosscheck_cvxopt
+         COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tools/lmi_crosscheck.py --resbed $<TARGET_FILE:resbed>
+                 --scenario ${CMAKE_SOURCE_DIR}/scenarios/grid_luenberger.yaml)
+set_tests_properties(lmi_crosscheck_cvxopt PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 LABELS "unit;lmi")

@@ -187,6 +187,10 @@ LuenbergerDesign design_luenberger(const NetworkEstimatorModel& m, const Luenber
   d.params = params;
   d.objective_name = hinf ? "gamma^2" : "kappa";
   d.compiled = pb.compile();
+  d.problem = pb;
+  d.P = P;
+  d.Q = Q;
+  d.R = R;
   d.unknowns = d.compiled.unknowns();
   d.reduced = d.compiled.reduced();
   d.lmis = static_cast<int>(d.compiled.blocks.size());

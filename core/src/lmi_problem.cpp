@@ -204,6 +204,13 @@ Var Problem::scalar(const std::string& name) {
 const std::string& Problem::name(Var v) const { return vars_.at(v.id).name; }
 std::vector<int> Problem::row_blocks(Var v) const { return vars_.at(v.id).rb; }
 std::vector<int> Problem::col_blocks(Var v) const { return vars_.at(v.id).cb; }
+bool Problem::is_symmetric(Var v) const { return vars_.at(v.id).kind == Variable::kSymmetric; }
+std::vector<std::tuple<int, int, int>> Problem::layout(Var v) const {
+  const Variable& var = vars_.at(v.id);
+  std::vector<std::tuple<int, int, int>> out;
+  for (int k = 0; k < var.count; ++k) out.emplace_back(var.entries[k].first, var.entries[k].second, var.offset + k);
+  return out;
+}
 
 Expr Problem::x(Var v) const {
   const Variable& var = vars_.at(v.id);

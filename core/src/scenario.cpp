@@ -843,10 +843,40 @@ void parse_attacks(const Node* n, Scenario& sc) {
   }
 }
 
+/// `design:` {kind, decay, margin, bound, design_L}: an LMI design request.
+void parse_design(const Node* n, Scenario& sc) {
+  if (n == nullptr) return;
+  MapReader dr(*n, "design", {"kind", "decay", "margin", "bound", "design_L"});
+  DesignSpec d;
+  d.kind = nonempty_text(dr.req("kind"), dr.path("kind"));
+  if (d.kind != "luenberger_decay" && d.kind != "luenberger_hinf")
+    fail(dr.req("kind"), dr.path("kind"), "unknown design kind '" + d.kind + "' (supported: luenberger_decay, luenberger_hinf)");
+  if (const Node* v = dr.opt("decay")) d.decay = non_negative(*v, dr.path("decay"));
+  if (const Node* v = dr.opt("margin")) d.margin = positive(*v, dr.path("margin"));
+  if (const Node* v = dr.opt("bound")) {
+    d.bound = number(*v, dr.path("bound"));
+    if (!(d.bound > 1.0)) fail(*v, dr.path("bound"), "must be > 1 (I <= P_i <= bound I), got " + fmt(d.bound));
+  }
+  if (const Node* v = dr.opt("design_L")) d.design_L = boolean(*v, dr.path("design_L"));
+  for (const auto& a : sc.agents)
+    if (a.estimator != "luenberger")
+      fail(dr.req("kind"), dr.path("kind"), "a luenberger design needs luenberger agents; agent " + std::to_string(a.id) +
+                                                " runs '" + a.estimator + "'");
+  if (d.kind == "luenberger_hinf") {
+    const bool aug = !sc.agents.empty() && sc.agents.front().luenberger.augmented;
+    if (!aug || sc.plant.linear.disturbance_size() == 0)
+      fail(dr.req("kind"), dr.path("kind"), "luenberger_hinf needs augmented estimators and an exosystem (n_d > 0)");
+  }
+  for (const auto& a : sc.agents)
+    if (a.luenberger.augmented != sc.agents.front().luenberger.augmented)
+      fail(dr.req("kind"), dr.path("kind"), "a luenberger design needs all agents to agree on luenberger.augmented");
+  sc.design = d;
+}
+
 Scenario build(const Node& root, const std::string& source) {
   if (!root.is_map()) fail(root, "", "a scenario must be a YAML map of top-level keys, got " + root.describe());
   MapReader top(root, "", {"name", "description", "duration", "step", "seed", "plant", "topology", "agent_defaults",
-                           "agents", "attacks", "recording", "lockstep", "metrics"});
+                           "agents", "attacks", "recording", "lockstep", "metrics", "design"});
   Scenario sc;
   sc.source_file = source;
   sc.name = nonempty_text(top.req("name"), "name");
@@ -898,6 +928,7 @@ Scenario build(const Node& root, const std::string& source) {
       }
     }
   }
+  parse_design(top.opt("design"), sc);
   return sc;
 }
 

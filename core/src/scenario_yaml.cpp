@@ -230,6 +230,15 @@ std::string scenario_to_yaml(const Scenario& sc) {
     e << YAML::EndMap;
   }
   e << YAML::EndMap;  // metrics
+  if (sc.design) {
+    e << YAML::Key << "design" << YAML::Value << YAML::BeginMap;
+    kv(e, "kind", sc.design->kind);
+    kv_num(e, "decay", sc.design->decay);
+    kv_num(e, "margin", sc.design->margin);
+    kv_num(e, "bound", sc.design->bound);
+    kv(e, "design_L", sc.design->design_L ? "true" : "false");
+    e << YAML::EndMap;
+  }
   e << YAML::EndMap;
   if (!e.good()) throw Error("scenario_to_yaml: " + e.GetLastError());
   return std::string(e.c_str()) + "\n";

@@ -3,8 +3,10 @@
 
 #include <Eigen/Eigenvalues>
 #include <complex>
+#include <fstream>
 
 #include "agents/luenberger_estimator.hpp"
+#include "resbed/errors.hpp"
 #include "resbed/graph.hpp"
 #include "resbed/lmi/luenberger_design.hpp"
 #include "resbed/scenario.hpp"
@@ -132,4 +134,23 @@ TEST(LmiDesign, InfeasibleDesignIsReportedWithItsParameters) {
   EXPECT_NE(d.solution.status, SolveStatus::kSolved);
   EXPECT_NE(d.describe().find("alpha = 50"), std::string::npos) << d.describe();
   EXPECT_NE(d.describe().find("mu = 2"), std::string::npos) << d.describe();
+}
+
+TEST(LmiDesign, ScenarioDesignSectionLoadsAndRoundTrips) {
+  const Scenario& sc = flagship();
+  ASSERT_TRUE(sc.design.has_value());
+  EXPECT_EQ(sc.design->kind, "luenberger_decay");
+  EXPECT_DOUBLE_EQ(sc.design->decay, 0.5);
+  const std::string path = std::string(RESBED_SOURCE_DIR) + "/scenarios/grid_luenberger.yaml";
+  const std::string resolved =
+      resolved_scenario_yaml(path, {"design.kind=luenberger_hinf", "design.design_L=true", "design.bound=50"});
+  const std::string tmp = testing::TempDir() + "/lmi_design_resolved.yaml";
+  { std::ofstream(tmp) << resolved; }
+  const Scenario b = load_scenario(tmp);
+  ASSERT_TRUE(b.design.has_value());
+  EXPECT_EQ(b.design->kind, "luenberger_hinf");
+  EXPECT_TRUE(b.design->design_L);
+  EXPECT_DOUBLE_EQ(b.design->bound, 50.0);
+  EXPECT_DOUBLE_EQ(b.design->margin, 1e-3);
+  EXPECT_THROW(load_scenario(path, {"design.decay=-1"}), ScenarioError);
 }

@@ -3,6 +3,7 @@
 #include <filesystem>
 
 #include "resbed/signals.hpp"
+#include "design_command.hpp"
 #include "run_command.hpp"
 
 namespace {
@@ -33,12 +34,20 @@ int main(int argc, char** argv) {
   run_cmd->add_flag("--no-spawn", no_spawn,
                     "start no process: print each process' command line and coordinate the processes started by hand");
 
+  resbed::DesignOptions design;
+  CLI::App* design_cmd = app.add_subcommand("design", "design the estimator gains the scenario's design: section asks for (LMIs, CSDP)");
+  design_cmd->add_option("scenario", design.scenario_path, "scenario YAML")->required();
+  design_cmd->add_option("--out", design.out_path, "gains YAML (default <name>.gains.yaml)");
+  design_cmd->add_option("--set", design.overrides, "override a scenario key, e.g. --set design.decay=1 (repeatable)");
+  design_cmd->add_option("--export-sdp", design.export_sdp, "also write the solved SDP as JSON (tools/lmi_crosscheck.py)");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     const int code = app.exit(e);
     return code == 0 ? 0 : 2;
   }
+  if (design_cmd->parsed()) return resbed::design_scenario(design);
   if (run_cmd->parsed()) {
     run.progress = !quiet;
     run.spawn = !no_spawn;

@@ -186,6 +186,16 @@ struct MetricWindow {
   double start = 0.0, end = 0.0;
 };
 
+/// Optional LMI design request (`design:`, docs/lmi.md), run by `resbed design`
+/// (resbed/lmi/luenberger_design.hpp states the LMIs).
+struct DesignSpec {
+  std::string kind;        ///< "luenberger_decay" | "luenberger_hinf"
+  double decay = 0.5;      ///< alpha >= 0 [1/s]: guaranteed decay rate of the error
+  double margin = 1e-3;    ///< delta > 0: strictness margin of the main LMI
+  double bound = 100.0;    ///< mu > 1: I <= P_i <= mu I (and gain bounds of the hinf kind)
+  bool design_L = false;   ///< also design the consensus gains L_i (else the scenario's L_ij)
+};
+
 struct Scenario {
   std::string name;
   std::string description;  ///< free text (optional)
@@ -200,6 +210,7 @@ struct Scenario {
   RecordingSpec recording;
   LockstepSpec lockstep;
   std::vector<MetricWindow> metric_windows;
+  std::optional<DesignSpec> design;  ///< `design:` (optional)
 
   int agent_count() const { return static_cast<int>(agents.size()); }
   /// Number of lockstep steps: round(duration / step) + 1 samples t_0..t_K.

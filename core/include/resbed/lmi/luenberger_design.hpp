@@ -78,6 +78,8 @@ struct LuenbergerDesign {
   bool closed_loop_ok = false;          ///< max Re lambda <= -alpha (+ 1e-9 slack)
   int unknowns = 0, reduced = 0, lmis = 0, largest_block = 0;
   CompiledProblem compiled;             ///< the SDP that was solved (for cross-checks)
+  Problem problem;                      ///< the LMI problem (for cross-checks)
+  Var P, Q, R;                          ///< R only when params.design_L
   /// solution usable: status solved or inaccurate, verification passed, closed loop ok.
   bool ok() const;
   /// One line naming the LMI and the parameters, for error messages.

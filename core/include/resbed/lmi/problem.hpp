@@ -34,6 +34,7 @@
 #include <Eigen/Dense>
 #include <optional>
 #include <string>
+#include <tuple>
 #include <vector>
 
 namespace resbed::lmi {
@@ -195,6 +196,10 @@ class Problem {
   const std::string& name(Var v) const;
   std::vector<int> row_blocks(Var v) const;
   std::vector<int> col_blocks(Var v) const;
+  /// Where the unknowns of v sit: (row, col, index into y); symmetric
+  /// variables list the upper triangle (the mirror entry has the same index).
+  std::vector<std::tuple<int, int, int>> layout(Var v) const;
+  bool is_symmetric(Var v) const;
 
   /// Eliminates the equalities and builds G_b(z). Throws resbed::SolverError
   /// if the equalities are inconsistent (the message names them) or an LMI

@@ -1,0 +1,219 @@
+// `resbed design`: see design_command.hpp.
+#include "design_command.hpp"
+
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "resbed/errors.hpp"
+#include "resbed/lmi/luenberger_design.hpp"
+#include "resbed/scenario.hpp"
+
+namespace resbed {
+
+namespace {
+
+std::string num(double v) {
+  if (!std::isfinite(v)) return std::isnan(v) ? ".nan" : (v > 0 ? ".inf" : "-.inf");
+  char buf[64];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
+}
+
+void write_matrix(std::ostream& os, const std::string& indent, const Eigen::MatrixXd& M) {
+  for (Eigen::Index i = 0; i < M.rows(); ++i) {
+    os << indent << "- [";
+    for (Eigen::Index j = 0; j < M.cols(); ++j) os << (j ? ", " : "") << num(M(i, j));
+    os << "]\n";
+  }
+}
+
+double min_slack(const lmi::Verification& v) {
+  double s = INFINITY;
+  for (const auto& c : v.checks) s = std::min(s, c.slack - c.required);
+  return s;
+}
+
+std::string gains_yaml(const Scenario& sc, const DesignOptions& o, const lmi::LuenbergerDesign& d) {
+  std::ostringstream os;
+  os << "# resbed design " << o.scenario_path << " -- gains of the distributed Luenberger estimator (1.3)\n"
+     << "# " << d.describe() << "\n"
+     << "scenario: " << sc.name << "\n"
+     << "design: {kind: " << d.params.kind << ", decay: " << num(d.params.decay) << ", margin: "
+     << num(d.params.margin) << ", bound: " << num(d.params.bound)
+     << ", design_L: " << (d.params.design_L ? "true" : "false") << "}\n"
+     << "solver: {name: csdp, status: " << lmi::to_string(d.solution.status) << ", code: " << d.solution.solver_code
+     << ", message: \"" << d.solution.solver_message << "\", seconds: " << num(d.solution.seconds) << "}\n"
+     << "objective: {name: \"" << d.objective_name << "\", value: " << num(d.solution.objective) << "}\n"
+     << "problem: {unknowns: " << d.unknowns << ", reduced: " << d.reduced << ", lmis: " << d.lmis
+     << ", largest_block: " << d.largest_block << "}\n"
+     << "margins:\n"
+     << "  verified: " << (d.verification.passed ? "true" : "false") << "\n"
+     << "  min_slack_over_required: " << num(min_slack(d.verification)) << "\n"
+     << "  closed_loop_max_real_eigenvalue: " << num(d.max_real_eigenvalue) << "\n"
+     << "  required_max_real_eigenvalue: " << num(-d.params.decay) << "\n"
+     << "  lmis:\n";
+  for (const auto& c : d.verification.checks)
+    os << "    - {name: \"" << c.name << "\", slack: " << num(c.slack) << ", required: " << num(c.required) << "}\n";
+  os << "agents:\n";
+  for (const auto& g : d.agents) {
+    os << "  - id: " << g.id << "\n    K:\n";
+    write_matrix(os, "      ", g.K);
+    if (g.L.size()) {
+      os << "    L:\n";
+      write_matrix(os, "      ", g.L);
+    }
+  }
+  return os.str();
+}
+
+nlohmann::json matrix_json(const Eigen::MatrixXd& M) {
+  nlohmann::json rows = nlohmann::json::array();
+  for (Eigen::Index i = 0; i < M.rows(); ++i) {
+    nlohmann::json r = nlohmann::json::array();
+    for (Eigen::Index j = 0; j < M.cols(); ++j) r.push_back(M(i, j));
+    rows.push_back(std::move(r));
+  }
+  return rows;
+}
+
+/// The SDP in CSDP's dual form plus what is needed to rebuild the closed loop.
+nlohmann::json sdp_json(const lmi::NetworkEstimatorModel& m, const lmi::LuenbergerDesign& d) {
+  const lmi::CompiledProblem& cp = d.compiled;
+  nlohmann::json j;
+  j["form"] = "minimise c^T z + c0 s.t. G_b0 + sum_j z_j G_bj >= margin_b I; y = y0 + N z";
+  j["nz"] = cp.reduced();
+  j["c"] = std::vector<double>(cp.c.data(), cp.c.data() + cp.c.size());
+  j["c0"] = cp.c0;
+  nlohmann::json blocks = nlohmann::json::array();
+  for (const auto& b : cp.blocks) {
+    nlohmann::json jb;
+    jb["name"] = b.name;
+    jb["size"] = b.size;
+    jb["margin"] = b.margin;
+    jb["g0"] = matrix_json(b.g0);
+    nlohmann::json trip = nlohmann::json::array();  // [z index, row, col, value], both triangles
+    for (int z = 0; z < cp.reduced(); ++z)
+      for (int r = 0; r < b.size * b.size; ++r)
+        if (const double v = b.coef(r, z); v != 0.0) trip.push_back({z, r % b.size, r / b.size, v});
+    jb["coef"] = std::move(trip);
+    blocks.push_back(std::move(jb));
+  }
+  j["blocks"] = std::move(blocks);
+  // Without equalities N = I and y0 = 0 (the only case of this design).
+  const bool identity = cp.N.rows() == cp.N.cols() && cp.N.isIdentity(0.0) && cp.y0.isZero(0.0);
+  if (!identity) throw Error("design: --export-sdp supports problems without equalities only");
+  auto layout = [&](lmi::Var v) {
+    nlohmann::json l = nlohmann::json::array();
+    for (const auto& [r, c, k] : d.problem.layout(v)) l.push_back({r, c, k});
+    return l;
+  };
+  const int N = static_cast<int>(m.ids.size()), n = static_cast<int>(m.A.rows());
+  j["variables"]["P"] = {{"symmetric", true}, {"rows", N * n}, {"cols", N * n}, {"layout", layout(d.P)}};
+  int mt = 0;
+  for (const auto& C : m.C) mt += static_cast<int>(C.rows());
+  j["variables"]["Q"] = {{"symmetric", false}, {"rows", N * n}, {"cols", mt}, {"layout", layout(d.Q)}};
+  if (d.params.design_L)
+    j["variables"]["R"] = {{"symmetric", false}, {"rows", N * n}, {"cols", N * n}, {"layout", layout(d.R)}};
+  // A_cl = A0 - P^-1 Q Cbar (+ P^-1 R T when L is designed).
+  std::vector<Eigen::MatrixXd> K0;
+  for (const auto& C : m.C) K0.push_back(Eigen::MatrixXd::Zero(n, C.rows()));
+  const Eigen::MatrixXd A0 = lmi::closed_loop_matrix(m, K0, {});
+  Eigen::MatrixXd Cbar = Eigen::MatrixXd::Zero(mt, N * n);
+  int r = 0;
+  for (int i = 0; i < N; ++i) {
+    Cbar.block(r, i * n, m.C[i].rows(), n) = m.C[i];
+    r += static_cast<int>(m.C[i].rows());
+  }
+  j["closed_loop"]["A0"] = matrix_json(d.params.design_L ? Eigen::MatrixXd(lmi::closed_loop_matrix(
+                                                               m, K0, std::vector<Eigen::MatrixXd>(N, Eigen::MatrixXd::Zero(n, n))))
+                                                         : A0);
+  j["closed_loop"]["Cbar"] = matrix_json(Cbar);
+  if (d.params.design_L) {
+    const Eigen::MatrixXd T = lmi::closed_loop_matrix(m, K0, std::vector<Eigen::MatrixXd>(N, Eigen::MatrixXd::Identity(n, n))) -
+                              lmi::closed_loop_matrix(m, K0, std::vector<Eigen::MatrixXd>(N, Eigen::MatrixXd::Zero(n, n)));
+    j["closed_loop"]["T"] = matrix_json(T);
+  }
+  j["decay"] = d.params.decay;
+  j["csdp"] = {{"status", lmi::to_string(d.solution.status)},
+               {"code", d.solution.solver_code},
+               {"objective", d.solution.objective},
+               {"seconds", d.solution.seconds},
+               {"max_real_eigenvalue", d.max_real_eigenvalue}};
+  return j;
+}
+
+}  // namespace
+
+int design_scenario(const DesignOptions& o) {
+  Scenario sc;
+  try {
+    sc = load_scenario(o.scenario_path, o.overrides);
+  } catch (const ScenarioError& e) {
+    std::cerr << "resbed design: " << e.what() << "\n";
+    return 2;
+  }
+  if (!sc.design) {
+    std::cerr << "resbed design: " << o.scenario_path << " has no 'design:' section (docs/lmi.md)\n";
+    return 2;
+  }
+  lmi::LuenbergerDesignParams p;
+  p.kind = sc.design->kind;
+  p.decay = sc.design->decay;
+  p.margin = sc.design->margin;
+  p.bound = sc.design->bound;
+  p.design_L = sc.design->design_L;
+  lmi::NetworkEstimatorModel model;
+  lmi::LuenbergerDesign d;
+  try {
+    model = lmi::network_model(sc);
+    d = lmi::design_luenberger(model, p);
+  } catch (const Error& e) {
+    std::cerr << "resbed design: " << e.what() << "\n";
+    return 2;
+  }
+  const int N = static_cast<int>(model.ids.size()), n = static_cast<int>(model.A.rows());
+  std::cout << "design " << sc.name << ": " << p.kind << " (alpha " << p.decay << ", delta " << p.margin << ", mu "
+            << p.bound << ", L " << (p.design_L ? "designed" : "fixed from the scenario") << ")\n"
+            << "  problem:      " << N << " agents, n = " << n << ", " << d.unknowns << " unknowns (" << d.reduced
+            << " after equalities), " << d.lmis << " LMIs, largest block " << d.largest_block << "\n"
+            << "  CSDP:         " << lmi::to_string(d.solution.status) << " (code " << d.solution.solver_code << ": "
+            << d.solution.solver_message << ") in " << d.solution.seconds << " s\n"
+            << "  objective:    " << d.objective_name << " = " << d.solution.objective << "\n"
+            << "  verification: " << (d.verification.passed ? "passed" : "FAILED") << ", min slack over required "
+            << min_slack(d.verification) << "\n"
+            << "  closed loop:  max Re lambda(A_cl) = " << d.max_real_eigenvalue << " (required <= " << -p.decay
+            << ")\n";
+  if (!o.export_sdp.empty()) {
+    try {
+      std::ofstream(o.export_sdp) << sdp_json(model, d).dump() << "\n";
+      std::cout << "  SDP written to " << o.export_sdp << "\n";
+    } catch (const Error& e) {
+      std::cerr << "resbed design: " << e.what() << "\n";
+    }
+  }
+  if (!d.ok()) {
+    std::cerr << "resbed design: no verified design: " << d.describe() << ": solver " << lmi::to_string(d.solution.status)
+              << " (CSDP code " << d.solution.solver_code << ": " << d.solution.solver_message << ")";
+    if (!d.verification.passed && d.solution.status != lmi::SolveStatus::kInfeasible)
+      std::cerr << "; " << d.verification.summary();
+    if (!d.closed_loop_ok && d.solution.status != lmi::SolveStatus::kInfeasible)
+      std::cerr << "; closed loop max Re lambda " << d.max_real_eigenvalue;
+    std::cerr << "\n";
+    return 1;
+  }
+  const std::string out = o.out_path.empty() ? sc.name + ".gains.yaml" : o.out_path;
+  std::ofstream f(out);
+  f << gains_yaml(sc, o, d);
+  if (!f) {
+    std::cerr << "resbed design: cannot write " << out << "\n";
+    return 2;
+  }
+  std::cout << "  gains written to " << out << "\n";
+  return 0;
+}
+
+}  // namespace resbed
