@@ -182,11 +182,16 @@ int design_scenario(const DesignOptions& o) {
             << " after equalities), " << d.lmis << " LMIs, largest block " << d.largest_block << "\n"
             << "  CSDP:         " << lmi::to_string(d.solution.status) << " (code " << d.solution.solver_code << ": "
             << d.solution.solver_message << ") in " << d.solution.seconds << " s\n"
-            << "  objective:    " << d.objective_name << " = " << d.solution.objective << "\n"
-            << "  verification: " << (d.verification.passed ? "passed" : "FAILED") << ", min slack over required "
-            << min_slack(d.verification) << "\n"
-            << "  closed loop:  max Re lambda(A_cl) = " << d.max_real_eigenvalue << " (required <= " << -p.decay
-            << ")\n";
+            ;
+  if (d.solution.status == lmi::SolveStatus::kInfeasible || d.solution.status == lmi::SolveStatus::kUnbounded) {
+    std::cout << "  objective:    none (" << lmi::to_string(d.solution.status) << ")\n";
+  } else {
+    std::cout << "  objective:    " << d.objective_name << " = " << d.solution.objective << "\n"
+              << "  verification: " << (d.verification.passed ? "passed" : "FAILED") << ", min slack over required "
+              << min_slack(d.verification) << "\n"
+              << "  closed loop:  max Re lambda(A_cl) = " << d.max_real_eigenvalue << " (required <= " << -p.decay
+              << ")\n";
+  }
   if (!o.export_sdp.empty()) {
     try {
       std::ofstream(o.export_sdp) << sdp_json(model, d).dump() << "\n";
