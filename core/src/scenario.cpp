@@ -771,13 +771,13 @@ void parse_attacks(const Node* n, Scenario& sc) {
     } else if (const Node* v = ar.opt("periodic")) {
       at.activation.mode = ActivationSpec::Mode::kPeriodic;
       const std::string pp = ar.path("periodic");
-      MapReader pr(*v, pp, {"period", "on", "phase", "start", "end"});
-      if (!v->is_map()) fail(*v, pp, "expected a map {period, on[, phase, start, end]}");
+      MapReader pr(*v, pp, {"period", "on_time", "phase", "start", "end"});
+      if (!v->is_map()) fail(*v, pp, "expected a map {period, on_time[, phase, start, end]}");
       ActivationSpec& a = at.activation;
       a.period = positive(pr.req("period"), pr.path("period"));
-      a.on = positive(pr.req("on"), pr.path("on"));
+      a.on = positive(pr.req("on_time"), pr.path("on_time"));
       if (!(a.on < a.period))
-        fail(pr.req("on"), pr.path("on"), "must be < period " + fmt(a.period) + " (else the windows overlap)");
+        fail(pr.req("on_time"), pr.path("on_time"), "must be < period " + fmt(a.period) + " (else the windows overlap)");
       if (const Node* s = pr.opt("phase")) {
         a.phase = non_negative(*s, pr.path("phase"));
         if (!(a.phase < a.period)) fail(*s, pr.path("phase"), "must be < period " + fmt(a.period));

@@ -188,7 +188,7 @@ std::string scenario_to_yaml(const Scenario& sc) {
         case ActivationSpec::Mode::kPeriodic:
           e << YAML::Key << "periodic" << YAML::Value << YAML::Flow << YAML::BeginMap;
           kv_num(e, "period", act.period);
-          kv_num(e, "on", act.on);
+          kv_num(e, "on_time", act.on);
           kv_num(e, "phase", act.phase);
           kv_num(e, "start", act.start);
           if (act.end > 0.0) kv_num(e, "end", act.end);

@@ -2,7 +2,7 @@
 # inside its own network namespace (tools/netns-run.sh).
 set(RESBED_PY /usr/bin/python3)
 set(RESBED_MP ${CMAKE_CURRENT_SOURCE_DIR}/multiprocess.py)
-foreach(case flagship_converges transports_identical repeat_identical by_hand kill_agent hang_agent interrupt bad_scenario)
+foreach(case flagship_converges transports_identical repeat_identical by_hand kill_agent hang_agent interrupt bad_scenario attack_gallery)
   add_test(NAME mp_${case}
            COMMAND ${CMAKE_SOURCE_DIR}/tools/netns-run.sh ${RESBED_PY} ${RESBED_MP} ${case}
            WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})

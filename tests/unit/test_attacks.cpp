@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <numbers>
 
 #include "attacker/attack.hpp"
@@ -351,6 +353,59 @@ TEST(ActivationWindows, AlwaysAndFromCoverTheLastSample) {
   EXPECT_TRUE(w.active_at_step(2500, h));
   EXPECT_TRUE(w.active_at_step(10000, h));
   EXPECT_EQ(clip_windows(w.windows(), 10.0), (std::vector<std::pair<double, double>>{{2.5, 10.0}}));
+}
+
+// ------------------------------------------------------------ the gallery
+
+TEST(AttackGallery, LoadsEveryKindAndRoundTrips) {
+  const std::string path = std::string(RESBED_SOURCE_DIR) + "/scenarios/attack_gallery.yaml";
+  const Scenario a = load_scenario(path);
+  std::set<std::string> kinds;
+  for (const auto& at : a.attacks) kinds.insert(at.kind);
+  EXPECT_EQ(kinds, (std::set<std::string>{"dos", "fdi", "sparse", "replay", "actuator_fault", "delay"}));
+  const auto by_name = [&](const Scenario& sc, const std::string& n) -> const AttackSpec& {
+    for (const auto& at : sc.attacks)
+      if (at.name == n) return at;
+    throw Error("no attack " + n);
+  };
+  EXPECT_EQ(by_name(a, "dos_random").activation.mode, ActivationSpec::Mode::kRandom);
+  EXPECT_EQ(by_name(a, "dos_bernoulli").drop_probability, 0.3);
+  EXPECT_EQ(by_name(a, "dos_jamming").activation.period, 0.5);
+  EXPECT_EQ(by_name(a, "fdi_bias").channels, std::vector<int>{0});
+  EXPECT_EQ(by_name(a, "fdi_signal").signal, "2 + sin(pi*t + 0.2)");
+  EXPECT_EQ(by_name(a, "sparse_ramp").channels, std::vector<int>{1});
+  EXPECT_EQ(by_name(a, "replay_sensor_4").record, std::make_pair(0.2, 0.7));
+  EXPECT_EQ(by_name(a, "actuator_reversal").delta, -1.0);
+  EXPECT_EQ(by_name(a, "actuator_reversal").links, (std::vector<LinkId>{{LinkKind::kActuation, 1, 0, 0}}));
+  EXPECT_EQ(by_name(a, "delay_50").delay_steps, 50);
+
+  const std::string tmp = (std::filesystem::temp_directory_path() / "resbed_gallery_resolved.yaml").string();
+  std::ofstream(tmp) << scenario_to_yaml(a);
+  const Scenario b = load_scenario(tmp);
+  EXPECT_EQ(scenario_to_yaml(a), scenario_to_yaml(b));
+  ASSERT_EQ(a.attacks.size(), b.attacks.size());
+  for (std::size_t i = 0; i < a.attacks.size(); ++i) {
+    const AttackSpec &x = a.attacks[i], &y = b.attacks[i];
+    SCOPED_TRACE(x.name);
+    EXPECT_EQ(x.name, y.name);
+    EXPECT_EQ(x.kind, y.kind);
+    EXPECT_EQ(x.links, y.links);
+    EXPECT_EQ(x.channels, y.channels);
+    EXPECT_EQ(x.activation.mode, y.activation.mode);
+    EXPECT_EQ(x.dos.intervals, y.dos.intervals);
+    EXPECT_EQ(x.activation.from, y.activation.from);
+    EXPECT_EQ(x.drop_probability, y.drop_probability);
+    EXPECT_EQ(x.fdi_mode, y.fdi_mode);
+    EXPECT_EQ(x.fdi_value, y.fdi_value);
+    EXPECT_EQ(x.signal, y.signal);
+    EXPECT_EQ(x.record, y.record);
+    EXPECT_EQ(x.play_at, y.play_at);
+    EXPECT_EQ(x.delta, y.delta);
+    EXPECT_EQ(x.delay_steps, y.delay_steps);
+    // The same windows, hence the same random draws, after the round trip.
+    const AttackContext ctx{a.step, a.duration, a.seed};
+    EXPECT_EQ(activation_windows(x, ctx), activation_windows(y, ctx));
+  }
 }
 
 }  // namespace
