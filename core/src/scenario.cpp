@@ -979,12 +979,77 @@ int Scenario::estimator_size(int id) const {
 }
 
 namespace scenario_detail {
+/// `gains_file: FILE` (a `resbed design` output, path relative to the
+/// scenario's folder): each of its agents' K (and L, when designed) replaces
+/// agents[...].luenberger.K (L) of the agent with that id. The nodes keep the
+/// gains file as their origin, so shape errors point into it. The key is
+/// consumed here; the resolved scenario carries the gains explicitly.
+void apply_gains_file(Node& root, const std::string& scenario_path) {
+  if (!root.is_map()) return;
+  Node* gf = root.find("gains_file");
+  if (gf == nullptr) return;
+  if (!gf->is_scalar() || gf->scalar.empty())
+    throw ScenarioError(gf->file, gf->line, "gains_file", "expected a file name, got " + gf->describe());
+  std::string gpath = gf->scalar;
+  if (!gpath.empty() && gpath[0] != '/') {
+    const auto slash = scenario_path.find_last_of('/');
+    if (slash != std::string::npos) gpath = scenario_path.substr(0, slash + 1) + gpath;
+  }
+  const Node g = parse_yaml_file(gpath);
+  const Node* gagents = g.is_map() ? g.find("agents") : nullptr;
+  if (gagents == nullptr || !gagents->is_seq())
+    throw ScenarioError(gpath, g.line, "agents", "a gains file needs an 'agents' list (resbed design output)");
+  Node* agents = root.find("agents");
+  if (agents == nullptr || !agents->is_seq())
+    throw ScenarioError(gf->file, gf->line, "gains_file", "the scenario has no 'agents' list to apply the gains to");
+  for (size_t k = 0; k < gagents->items.size(); ++k) {
+    const Node& ga = gagents->items[k];
+    const std::string gp = "agents[" + std::to_string(k) + "]";
+    const Node* id = ga.is_map() ? ga.find("id") : nullptr;
+    if (id == nullptr || !id->is_scalar()) throw ScenarioError(gpath, ga.line, gp + ".id", "missing agent id");
+    Node* target = nullptr;
+    for (auto& a : agents->items)
+      if (const Node* aid = a.is_map() ? a.find("id") : nullptr; aid && aid->is_scalar() && aid->scalar == id->scalar)
+        target = &a;
+    if (target == nullptr)
+      throw ScenarioError(gpath, id->line, gp + ".id", "agent " + id->scalar + " is not an agent of the scenario");
+    Node* lu = target->find("luenberger");
+    if (lu == nullptr) {
+      target->keys.push_back("luenberger");
+      Node m;
+      m.kind = Node::Kind::kMap;
+      m.file = gpath;
+      m.line = ga.line;
+      target->values.push_back(m);
+      lu = &target->values.back();
+    }
+    if (!lu->is_map()) continue;  // build() reports it
+    for (const char* gain : {"K", "L"}) {
+      const Node* v = ga.find(gain);
+      if (v == nullptr) continue;
+      if (Node* old = lu->find(gain)) {
+        *old = *v;
+      } else {
+        lu->keys.push_back(gain);
+        lu->values.push_back(*v);
+      }
+    }
+  }
+  for (size_t i = 0; i < root.keys.size(); ++i)
+    if (root.keys[i] == "gains_file") {
+      root.keys.erase(root.keys.begin() + static_cast<long>(i));
+      root.values.erase(root.values.begin() + static_cast<long>(i));
+      break;
+    }
+}
+
 Node load_tree(const std::string& path, const std::vector<std::string>& overrides) {
   Node root = parse_yaml_file(path);
   for (const auto& o : overrides) {
     if (!root.is_map() && !root.is_null()) break;  // build() reports the bad root
     apply_override(root, o);
   }
+  apply_gains_file(root, path);
   return root;
 }
 }  // namespace scenario_detail

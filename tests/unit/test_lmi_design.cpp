@@ -4,6 +4,7 @@
 #include <Eigen/Eigenvalues>
 #include <complex>
 #include <fstream>
+#include <sstream>
 
 #include "agents/luenberger_estimator.hpp"
 #include "resbed/errors.hpp"
@@ -153,4 +154,62 @@ TEST(LmiDesign, ScenarioDesignSectionLoadsAndRoundTrips) {
   EXPECT_DOUBLE_EQ(b.design->bound, 50.0);
   EXPECT_DOUBLE_EQ(b.design->margin, 1e-3);
   EXPECT_THROW(load_scenario(path, {"design.decay=-1"}), ScenarioError);
+}
+
+namespace {
+std::string write_file(const std::string& name, const std::string& text) {
+  const std::string p = testing::TempDir() + "/" + name;
+  std::ofstream(p) << text;
+  return p;
+}
+std::string flagship_with(const std::string& extra) {
+  std::ifstream f(std::string(RESBED_SOURCE_DIR) + "/scenarios/grid_luenberger.yaml");
+  std::stringstream ss;
+  ss << f.rdbuf() << "\n" << extra << "\n";
+  return ss.str();
+}
+std::string gains_text(int bad_id, int k_rows) {
+  std::ostringstream os;
+  os << "scenario: grid_luenberger\nagents:\n";
+  for (int id = 1; id <= 4; ++id) {
+    os << "  - id: " << (id == 4 && bad_id ? bad_id : id) << "\n    K:\n";
+    for (int r = 0; r < k_rows; ++r) os << "      - [" << 0.5 * id << ", " << r << "]\n";
+  }
+  return os.str();
+}
+}  // namespace
+
+TEST(LmiDesign, ScenarioTakesGainsFromAGainsFile) {
+  const std::string g = write_file("good.gains.yaml", gains_text(0, 8));
+  const Scenario sc = load_scenario(write_file("with_gains.yaml", flagship_with("gains_file: " + g)));
+  for (const auto& a : sc.agents) {
+    ASSERT_EQ(a.luenberger.K.rows(), 8);
+    EXPECT_DOUBLE_EQ(a.luenberger.K(0, 0), 0.5 * a.id);
+    EXPECT_DOUBLE_EQ(a.luenberger.K(7, 1), 7.0);
+  }
+  // The resolved scenario carries the gains explicitly.
+  const std::string resolved = resolved_scenario_yaml(testing::TempDir() + "/with_gains.yaml");
+  EXPECT_EQ(resolved.find("gains_file"), std::string::npos);
+  const Scenario again = load_scenario(write_file("with_gains_resolved.yaml", resolved));
+  EXPECT_EQ(again.agents[2].luenberger.K, sc.agents[2].luenberger.K);
+}
+
+TEST(LmiDesign, GainsFileErrorsPointIntoTheGainsFile) {
+  const std::string g1 = write_file("bad_id.gains.yaml", gains_text(7, 8));
+  try {
+    load_scenario(write_file("bad_id.yaml", flagship_with("gains_file: " + g1)));
+    FAIL() << "no exception";
+  } catch (const ScenarioError& e) {
+    EXPECT_EQ(e.file(), g1);
+    EXPECT_NE(e.reason().find("agent 7 is not an agent"), std::string::npos) << e.what();
+  }
+  const std::string g2 = write_file("bad_shape.gains.yaml", gains_text(0, 3));
+  try {
+    load_scenario(write_file("bad_shape.yaml", flagship_with("gains_file: " + g2)));
+    FAIL() << "no exception";
+  } catch (const ScenarioError& e) {
+    EXPECT_EQ(e.file(), g2) << e.what();
+  }
+  EXPECT_THROW(load_scenario(write_file("missing.yaml", flagship_with("gains_file: /nonexistent.gains.yaml"))),
+               ScenarioError);
 }
