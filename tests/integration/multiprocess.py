@@ -353,8 +353,8 @@ def expected_measurements(sc, true_rows, summary_attacks):
 
 
 def case_attack_gallery():
-    """Every attack kind in the multi-process testbed on both vendors: the same
-    attack log; delivered measurements equal the plant's samples plus exactly
+    """Every attack kind in the multi-process testbed on both vendors (and
+    inproc, mixed): the same attack log; delivered measurements equal the plant's samples plus exactly
     the declared attacks; the summary's counts equal the attack log's."""
     import yaml
     runs = {}
@@ -374,6 +374,15 @@ def case_attack_gallery():
             fail(f"{key} differs between cyclone and fastdds: {s[key]} vs {s2[key]}")
     if s["attacks"] != s2["attacks"]:
         fail("summary attacks differ between cyclone and fastdds")
+    for transport in ["inproc", "mixed"]:
+        other = out_dir("gallery-" + transport)
+        proc, _ = resbed("run", GALLERY, "--transport", transport, "--out", other, "--quiet")
+        if proc.returncode != 0:
+            fail(f"{transport} gallery run exited {proc.returncode}: {proc.stderr}")
+        o = summary(other)
+        if (o["attack_log_digest"], o["trace_digest"], o["attacks"]) != (s["attack_log_digest"], s["trace_digest"], s["attacks"]):
+            fail(f"{transport} gallery run differs from cyclone: {o['attack_log_digest']} vs {s['attack_log_digest']}")
+        print(f"{transport}: attack_log_digest {o['attack_log_digest']}")
 
     with open(os.path.join(path, "scenario.yaml")) as f:
         sc = yaml.safe_load(f)
