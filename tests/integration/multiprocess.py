@@ -73,20 +73,37 @@ def run_ok(transport, name, extra=()):
     return s
 
 
-def case_transports_identical():
+def check_flagship(transport, s):
+    """The flagship's own promises: convergence despite the DoS window, the
+    window applied exactly, and (1.3) sending every step."""
+    mse = s["metrics"]
+    if not (mse["mse_tail"] < 1e-3 and mse["mse_mean"] > 100 * mse["mse_tail"]):
+        fail(f"{transport}: estimates do not converge: {mse}")
+    dos = [l for l in s["links"] if l["dropped"] or l["acks_dropped"]]
+    if len(dos) != 1 or (dos[0]["from"], dos[0]["to"], dos[0]["kind"], dos[0]["dropped"]) != (
+            "agent-1", "agent-2", "estimate", 5000):
+        fail(f"{transport}: the DoS window [10, 15) s on 1->2 did not drop exactly 5000 estimates: {dos}")
+    for agent in s["agents"]:
+        if agent["transmissions"] != s["steps_planned"] or abs(agent["min_inter_event_s"] - 0.001) > 1e-15:
+            fail(f"{transport}: periodic estimator (1.3) should send every step: {agent}")
+
+
+def case_flagship_transports():
+    """The flagship as shipped (30 s at 1 ms) on every transport: it converges
+    despite the DoS, and all four give bit-identical traces."""
     digests = {}
     for transport in ["inproc", "cyclone", "fastdds", "mixed"]:
-        s = run_ok(transport, "transports-" + transport)
+        path = out_dir("flagship-" + transport)
+        proc, wall = resbed("run", FLAGSHIP, "--transport", transport, "--out", path, "--quiet", timeout=900)
+        if proc.returncode != 0:
+            fail(f"{transport}: flagship exited {proc.returncode}: {proc.stderr}")
+        s = summary(path)
+        if not s["success"] or s["steps_completed"] != s["steps_planned"]:
+            fail(f"{transport}: flagship incomplete: {s}")
+        check_flagship(transport, s)
         digests[transport] = (s["trace_digest"], s["true_state_digest"], s["attack_log_digest"])
-        link = [l for l in s["links"] if l["kind"] == "estimate" and l["from"] == "agent-1" and l["to"] == "agent-2"]
-        if len(link) != 1:
-            fail(f"{transport}: no estimate link agent-1 -> agent-2 in summary: {s['links']}")
-        # [1.0, 1.5) at 1 ms: 500 steps dropped on 1->2, and the acks back.
-        if link[0]["dropped"] != 500 or link[0]["acks_dropped"] == 0:
-            fail(f"{transport}: DoS window not applied as declared: {link[0]}")
-        others = [l for l in s["links"] if l is not link[0]]
-        if any(l["dropped"] for l in others):
-            fail(f"{transport}: drops on links outside the attack: {others}")
+        print(f"{transport}: {s['steps_completed']} steps in {wall:.1f} s, mse_tail {s['metrics']['mse_tail']:.3g}, "
+              f"digest {s['trace_digest']}")
     if len(set(digests.values())) != 1:
         fail(f"traces differ between transports: {digests}")
     print("identical digests on all transports:", digests["inproc"])
@@ -100,25 +117,6 @@ def case_repeat_identical():
     c = run_ok("cyclone", "repeat-seed", ["--set", "seed=2"])
     if c["true_state_digest"] == a["true_state_digest"]:
         fail("a different seed gave the same plant noise")
-
-
-def case_flagship_converges():
-    """The full flagship (30 s, 1 ms) in process: the estimates converge despite the DoS."""
-    path = out_dir("flagship")
-    proc, wall = resbed("run", FLAGSHIP, "--transport", "inproc", "--out", path, "--quiet")
-    if proc.returncode != 0:
-        fail(f"flagship exited {proc.returncode}: {proc.stderr}")
-    s = summary(path)
-    mse = s["metrics"]
-    if not (mse["mse_tail"] < 1e-3 and mse["mse_mean"] > 100 * mse["mse_tail"]):
-        fail(f"estimates do not converge: {mse}")
-    dos = [l for l in s["links"] if l["dropped"]]
-    if len(dos) != 1 or (dos[0]["from"], dos[0]["to"], dos[0]["dropped"]) != ("agent-1", "agent-2", 5000):
-        fail(f"the DoS window [10, 15) s on 1->2 did not drop exactly 5000 estimates: {dos}")
-    for agent in s["agents"]:
-        if agent["transmissions"] != s["steps_planned"] or abs(agent["min_inter_event_s"] - 0.001) > 1e-15:
-            fail(f"periodic estimator (1.3) should send every step: {agent}")
-    print(f"flagship: mse_tail {mse['mse_tail']:.3g} (mse_mean {mse['mse_mean']:.3g}) in {wall:.1f} s")
 
 
 def case_by_hand():
