@@ -218,7 +218,8 @@ LuenbergerDesign design_luenberger(const NetworkEstimatorModel& m, const Luenber
   }
   d.closed_loop = closed_loop_matrix(m, Ks, Ls);
   d.max_real_eigenvalue = d.closed_loop.eigenvalues().real().maxCoeff();
-  d.closed_loop_ok = d.closed_loop.allFinite() && d.max_real_eigenvalue <= -params.decay + 1e-9;
+  d.closed_loop_ok =
+      d.closed_loop.allFinite() && d.max_real_eigenvalue < 0.0 && d.max_real_eigenvalue <= -params.decay + 1e-9;
   return d;
 }
 

@@ -75,7 +75,7 @@ struct LuenbergerDesign {
   std::string objective_name;           ///< "kappa" or "gamma^2"
   Eigen::MatrixXd closed_loop;          ///< A_cl with the recovered gains
   double max_real_eigenvalue = 0.0;     ///< of A_cl
-  bool closed_loop_ok = false;          ///< max Re lambda <= -alpha (+ 1e-9 slack)
+  bool closed_loop_ok = false;          ///< Hurwitz and max Re lambda <= -alpha (+ 1e-9 slack)
   int unknowns = 0, reduced = 0, lmis = 0, largest_block = 0;
   CompiledProblem compiled;             ///< the SDP that was solved (for cross-checks)
   Problem problem;                      ///< the LMI problem (for cross-checks)
