@@ -278,3 +278,67 @@ TEST(Lmi, ExpressionShapesAreChecked) {
              Sense::kNegative, 0.0);
   EXPECT_THROW(pb.compile(), resbed::SolverError);
 }
+
+namespace {
+/// The shape of (4.23)-(4.24): He{P A - Q C + R Lt} + R^T R / theta1 + theta3 I < -Theta I
+/// (Schur complement for R^T R), P = diag(P1, P2), P1 F = C1^T W^T eliminated as an equality.
+/// Two agents, each observing the first coordinate of its own copy of an unstable A1.
+struct Thm451 {
+  Problem pb;
+  Var P, Q, R, W;
+  MatrixXd A = MatrixXd::Zero(4, 4), C = MatrixXd::Zero(2, 4), Lt = MatrixXd(4, 4);
+  Thm451(const MatrixXd& F, const MatrixXd& C1) {
+    MatrixXd A1(2, 2);
+    A1 << 0, 1, -1, 0.2;
+    A.topLeftCorner(2, 2) = A1;
+    A.bottomRightCorner(2, 2) = A1;
+    C(0, 0) = 1;
+    C(1, 2) = 1;
+    Lt << 1, 0, -1, 0, 0, 1, 0, -1, -1, 0, 1, 0, 0, -1, 0, 1;  // Laplacian (x) I_2
+    const double theta1 = 1, theta3 = 1, Theta = 0.1;
+    P = pb.symmetric("P", std::vector<int>{2, 2});
+    Q = pb.full("Q", std::vector<int>{2, 2}, std::vector<int>{1, 1});
+    R = pb.full("R", std::vector<int>{2, 2}, std::vector<int>{2, 2});
+    W = pb.full("W", 1, 1);
+    pb.add_eigen_bounds("P", P, 1.0, 100.0);
+    pb.add_norm_bound("Q", Q, 100.0);
+    pb.add_norm_bound("R", R, 100.0);
+    const Expr H = sym(pb.x(P) * A - pb.x(Q) * C + pb.x(R) * Lt) + Expr::identity(4, theta3 + Theta);
+    pb.add_lmi("(4.23)", blocks({{H, pb.x(R).transpose()}, {std::nullopt, Expr::identity(4, -theta1)}}),
+               Sense::kNegative, 1e-3);
+    MatrixXd E1 = MatrixXd::Zero(2, 4);
+    E1.leftCols(2).setIdentity();
+    pb.add_equality("(4.24) P1 F = C1^T W^T", E1 * pb.x(P) * E1.transpose() * F - C1.transpose() * pb.x(W).transpose());
+  }
+};
+}  // namespace
+
+TEST(Lmi, Theorem451ShapedProblemWithEquality) {
+  MatrixXd F(2, 1), C1(1, 2);
+  F << 1, 1;
+  C1 << 1, 1;  // (4.24) forces p11 + p12 = p12 + p22 = w, i.e. p11 = p22
+  Thm451 t(F, C1);
+  const CompiledProblem cp = t.pb.compile();
+  EXPECT_EQ(cp.reduced(), cp.unknowns() - 2);
+  const Solution s = solve_csdp(t.pb);
+  ASSERT_EQ(s.status, SolveStatus::kSolved) << s.solver_message;
+  const Verification v = t.pb.verify(s.y);
+  ASSERT_TRUE(v.passed) << v.summary();
+  const MatrixXd Pv = t.pb.value(t.P, s.y);
+  EXPECT_NEAR(Pv(0, 0), Pv(1, 1), 1e-9);
+  EXPECT_NEAR(t.pb.value(t.W, s.y)(0, 0), Pv(0, 0) + Pv(0, 1), 1e-9);
+  const MatrixXd Pi = Pv.inverse();
+  const MatrixXd Acl = t.A - Pi * t.pb.value(t.Q, s.y) * t.C + Pi * t.pb.value(t.R, s.y) * t.Lt;
+  EXPECT_LT(max_real_eig(Acl), 0.0);
+}
+
+TEST(Lmi, Theorem451ShapedProblemInfeasibleWhenTheEqualityForcesDiagonalP1) {
+  // F = C1^T = e1 forces p12 = 0; then entry (2,2) of He{P1 (A1 - K_1 c)} is
+  // 0.4 p22 > 0 whatever K_1 (K_1 only changes the first column): infeasible.
+  MatrixXd F(2, 1), C1(1, 2);
+  F << 1, 0;
+  C1 << 1, 0;
+  Thm451 t(F, C1);
+  const Solution s = solve_csdp(t.pb);
+  EXPECT_EQ(s.status, SolveStatus::kInfeasible) << s.solver_code << " " << s.solver_message;
+}
