@@ -17,7 +17,6 @@ set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 set(CMAKE_BUILD_RPATH ${CMAKE_BINARY_DIR}/lib)
 
 option(RESBED_BUILD_TESTS "Build the test suite" ON)
-option(RESBED_BUILD_BENCHMARKS "Build the benchmarks" ON)
 
 # Bit-identical results need the same floating point code path everywhere:
 # no fast-math, no FMA contraction differences between translation units.
@@ -39,6 +38,9 @@ if(RESBED_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
 endif()
+
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_SOURCE_DIR}/cmake)
+include(ResbedProcess)
 
 add_subdirectory(idl)
 add_subdirectory(core)
