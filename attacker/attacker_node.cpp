@@ -229,12 +229,6 @@ class AttackerNode final : public Node {
     return !outcome.dropped;
   }
 
-  std::string kind_of(const std::string& name) const {
-    for (const auto& attack : pipeline_.attacks())
-      if (attack->name() == name) return attack->kind();
-    return "?";
-  }
-
   void count_delivery(uint32_t delivery_step, int32_t receiver, int which) {
     auto& counts = owed_[delivery_step][receiver];
     counts[which]++;
