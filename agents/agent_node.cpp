@@ -3,10 +3,13 @@
 #include <fstream>
 #include <algorithm>
 #include <limits>
+#include <map>
 #include <numeric>
+#include <optional>
+#include <set>
 #include <nlohmann/json.hpp>
 
-#include "agents/luenberger_estimator.hpp"
+#include "agents/agent_estimator.hpp"
 #include "resbed/csv_trace.hpp"
 #include "resbed/errors.hpp"
 #include "resbed/graph.hpp"
@@ -23,8 +26,7 @@ class AgentNode final : public Node {
         id_(id),
         spec_(context.scenario.agents.at(id - 1)),
         out_neighbours_(graph::out_neighbours(context.scenario.topology.adjacency, id)),
-        estimator_(context.scenario.plant.linear, id, spec_.luenberger,
-                   graph::in_neighbour_weights(context.scenario.topology.adjacency, id), context.scenario.step),
+        estimator_(make_estimator(context.scenario, id)),
         collector_(id) {
     const SensorSpec& sensor = scenario_.plant.linear.sensors.at(id - 1);
     for (const ChannelSpec& channel : sensor.channels) {
@@ -39,8 +41,13 @@ class AgentNode final : public Node {
     make_directories(paths_.traces());
     const std::string suffix = "_agent_" + std::to_string(id_) + ".csv";
     std::vector<std::string> columns{"step", "time"};
-    for (Eigen::Index i = 0; i < estimator_.estimate().size(); ++i) columns.push_back("z" + std::to_string(i + 1));
+    for (Eigen::Index i = 0; i < estimator_->estimate().size(); ++i) columns.push_back("z" + std::to_string(i + 1));
     estimate_trace_ = std::make_unique<CsvTrace>(paths_.traces() + "/estimate" + suffix, columns);
+    if (const std::vector<std::string> names = estimator_->internal_names(); !names.empty()) {
+      columns = {"step", "time"};
+      columns.insert(columns.end(), names.begin(), names.end());
+      internals_trace_ = std::make_unique<CsvTrace>(paths_.traces() + "/internals" + suffix, columns);
+    }
     columns = {"step", "time"};
     for (std::size_t c = 0; c < channel_sizes_.size(); ++c) {
       columns.push_back("delivered_c" + std::to_string(c));
@@ -101,15 +108,16 @@ class AgentNode final : public Node {
         y.segment(offset, channel.size()) = channel;
         offset += channel.size();
       }
-      estimator_.set_measurement(y);
+      estimator_->set_measurement(y);
     }
     uint32_t sent = 0;
     for (const AgentMessage& m : set.messages) {
       if (m.kind == AgentMessageKind::kAck) {
         ++acks_received_;
+        if (auto it = awaiting_acks_.find(m.acked_step); it != awaiting_acks_.end()) it->second.erase(m.header.sender);
         continue;
       }
-      estimator_.set_neighbour(m.header.sender, Eigen::Map<const Eigen::VectorXd>(m.values.data(), m.values.size()));
+      estimator_->receive(m.header.sender, Eigen::Map<const Eigen::VectorXd>(m.values.data(), m.values.size()));
       AgentMessage ack;
       ack.header = header(k);
       ack.receiver = m.header.sender;
@@ -120,9 +128,19 @@ class AgentNode final : public Node {
       ++acks_sent_;
     }
 
+    // Acknowledgements of the transmission of step k - 2 are due now (the
+    // round trip through the middlebox); any still missing counts as lost.
+    for (auto it = awaiting_acks_.begin(); it != awaiting_acks_.end() && it->first + 2 <= k;) {
+      const bool acknowledged = it->second.empty();
+      if (!acknowledged) ++blocked_;
+      estimator_->transmission_outcome(it->first, acknowledged);
+      it = awaiting_acks_.erase(it);
+    }
+
     const bool record = k % scenario_.recording.every == 0 || k + 1 == scenario_.steps();
     if (record) {
-      estimate_trace_->row(k, t_k, estimator_.estimate());
+      estimate_trace_->row(k, t_k, estimator_->estimate());
+      if (internals_trace_) internals_trace_->row(k, t_k, estimator_->internals());
       std::vector<std::string> cells{std::to_string(k), format_double(t_k)};
       for (std::size_t c = 0; c < held_.size(); ++c) {
         cells.push_back(delivered[c] ? "1" : "0");
@@ -131,18 +149,21 @@ class AgentNode final : public Node {
       measurement_trace_->row(cells);
     }
 
-    estimator_.step();
-    const Eigen::VectorXd& z = estimator_.estimate();
-    for (int j : out_neighbours_) {
-      AgentMessage m;
-      m.header = header(k);
-      m.receiver = j;
-      m.kind = AgentMessageKind::kEstimate;
-      m.values.assign(z.data(), z.data() + z.size());
-      transport_.write(Topic::kMessageSent, m);
-      ++sent;
+    estimator_->advance(k);
+    if (const std::optional<Eigen::VectorXd> value = estimator_->transmission(k);
+        value && !out_neighbours_.empty()) {
+      for (int j : out_neighbours_) {
+        AgentMessage m;
+        m.header = header(k);
+        m.receiver = j;
+        m.kind = AgentMessageKind::kEstimate;
+        m.values.assign(value->data(), value->data() + value->size());
+        transport_.write(Topic::kMessageSent, m);
+        ++sent;
+      }
+      awaiting_acks_[k] = std::set<int>(out_neighbours_.begin(), out_neighbours_.end());
+      note_event(k);
     }
-    if (!out_neighbours_.empty()) note_event(k);
     for (const ActuationSpec& actuation : spec_.actuations) {
       Actuation a;
       a.header = header(k);
@@ -168,13 +189,17 @@ class AgentNode final : public Node {
 
   void write_stats() const {
     nlohmann::json stats{{"id", id_},
+                         {"estimator", spec_.estimator},
                          {"transmissions", transmissions_},
+                         {"blocked", blocked_},
                          {"messages_per_transmission", out_neighbours_.size()},
                          {"acks_sent", acks_sent_},
                          {"acks_received", acks_received_},
                          {"steps_completed", completed_}};
     stats["min_inter_event_s"] =
         transmissions_ > 1 ? nlohmann::json(min_inter_event_steps_ * scenario_.step) : nlohmann::json(nullptr);
+    const nlohmann::json extra = estimator_->final_stats();
+    for (const auto& [key, value] : extra.items()) stats[key] = value;
     make_directories(paths_.stats());
     std::ofstream(paths_.stats() + "/agent-" + std::to_string(id_) + ".json") << stats.dump(2);
   }
@@ -185,13 +210,15 @@ class AgentNode final : public Node {
   int id_;
   const AgentSpec& spec_;
   std::vector<int> out_neighbours_;
-  LuenbergerEstimator estimator_;
+  std::unique_ptr<AgentEstimator> estimator_;
   DeliveryCollector collector_;
   std::vector<int> channel_sizes_;
   std::vector<Eigen::VectorXd> held_;
   std::vector<bool> ever_delivered_;
-  std::unique_ptr<CsvTrace> estimate_trace_, measurement_trace_;
-  uint64_t transmissions_ = 0, acks_sent_ = 0, acks_received_ = 0;
+  std::unique_ptr<CsvTrace> estimate_trace_, measurement_trace_, internals_trace_;
+  /// Own transmissions (by step) still waiting for acknowledgements: the out-neighbours not heard from.
+  std::map<uint32_t, std::set<int>> awaiting_acks_;
+  uint64_t transmissions_ = 0, acks_sent_ = 0, acks_received_ = 0, blocked_ = 0;
   int64_t last_event_step_ = -1;
   int64_t min_inter_event_steps_ = std::numeric_limits<int64_t>::max();
   uint32_t completed_ = 0;

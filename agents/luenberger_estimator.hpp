@@ -28,12 +28,15 @@
 #include <optional>
 #include <vector>
 
+#include "agents/agent_estimator.hpp"
 #include "resbed/scenario.hpp"
 #include "resbed/zoh.hpp"
 
 namespace resbed {
 
-class LuenbergerEstimator {
+/// As an AgentEstimator it transmits its estimate zhat_i to every
+/// out-neighbour in every step (continuous communication, as (1.3) assumes).
+class LuenbergerEstimator final : public AgentEstimator {
  public:
   /// @param plant       the plant model the estimator is designed on
   /// @param agent       agent id i (must own a sensor in plant.sensors)
@@ -49,16 +52,20 @@ class LuenbergerEstimator {
 
   /// Latest delivered measurement y_i (size measurement_size()), held until
   /// replaced. Enables the local innovation term.
-  void set_measurement(const Eigen::VectorXd& y);
+  void set_measurement(const Eigen::VectorXd& y) override;
   /// Latest delivered estimate of in-neighbour j (size state_size()), held
   /// until replaced. Activates j. @pre j is an in-neighbour.
   void set_neighbour(int j, const Eigen::VectorXd& zj);
+  void receive(int from, const Eigen::VectorXd& value) override { set_neighbour(from, value); }
 
   /// Advances the estimate by one period h with the held values.
   void step();
+  void advance(uint32_t) override { step(); }
+  /// Every step: the estimate at t_{k+1}.
+  std::optional<Eigen::VectorXd> transmission(uint32_t) override { return z_; }
 
   /// zhat_i at the current step.
-  const Eigen::VectorXd& estimate() const { return z_; }
+  const Eigen::VectorXd& estimate() const override { return z_; }
   /// Right-hand side of (1.3) at the current estimate and held values
   /// (absent terms omitted as in step()).
   Eigen::VectorXd derivative() const;

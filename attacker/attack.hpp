@@ -17,7 +17,7 @@
 #include <vector>
 
 #include "attacker/dos_schedule.hpp"
-#include "attacker/expression.hpp"
+#include "resbed/time_expression.hpp"
 #include "resbed/scenario.hpp"
 
 namespace resbed {

@@ -91,7 +91,12 @@ nlohmann::json build_summary(const Scenario& scenario, const std::string& out_di
 
   std::vector<std::string> estimate_files;
   for (int i = 1; i <= n_agents; ++i) estimate_files.push_back(traces + "/estimate_agent_" + std::to_string(i) + ".csv");
-  summary["trace_digest"] = digest_files(estimate_files);
+  // Estimates, plus the estimators' internal diagnostics where they write any.
+  std::vector<std::string> digested = estimate_files;
+  for (int i = 1; i <= n_agents; ++i)
+    if (const std::string p = traces + "/internals_agent_" + std::to_string(i) + ".csv"; std::filesystem::exists(p))
+      digested.push_back(p);
+  summary["trace_digest"] = digest_files(digested);
   summary["true_state_digest"] = digest_files({traces + "/true_state.csv"});
   summary["attack_log_digest"] = digest_files({traces + "/attack_log.csv"});
 

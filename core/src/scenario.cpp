@@ -292,6 +292,18 @@ std::pair<double, double> interval(const Node& n, const std::string& path) {
 
 // ---------------------------------------------------------------- sections
 
+void parse_integrator(const Node& n, const std::string& path, IntegratorSpec& I) {
+  MapReader ir(n, path, {"rtol", "atol", "max_internal_step", "max_num_steps"});
+  if (const Node* v = ir.opt("rtol")) I.rtol = positive(*v, ir.path("rtol"));
+  if (const Node* v = ir.opt("atol")) I.atol = positive(*v, ir.path("atol"));
+  if (const Node* v = ir.opt("max_internal_step")) I.max_internal_step = non_negative(*v, ir.path("max_internal_step"));
+  if (const Node* v = ir.opt("max_num_steps")) {
+    const long long k = integer(*v, ir.path("max_num_steps"));
+    if (k < 1 || k > std::numeric_limits<int>::max()) fail(*v, ir.path("max_num_steps"), "must be a positive int, got " + std::to_string(k));
+    I.max_num_steps = static_cast<int>(k);
+  }
+}
+
 Eigen::MatrixXd parse_topology(const Node& n) {
   MapReader t(n, "topology", {"adjacency", "laplacian", "ring"});
   const int forms = int(t.has("adjacency")) + int(t.has("laplacian")) + int(t.has("ring"));
@@ -392,18 +404,7 @@ void parse_plant(const Node& n, int N, PlantSpec& plant) {
     }
   }
 
-  if (const Node* in = p.opt("integrator")) {
-    MapReader ir(*in, p.path("integrator"), {"rtol", "atol", "max_internal_step", "max_num_steps"});
-    IntegratorSpec& I = plant.integrator;
-    if (const Node* v = ir.opt("rtol")) I.rtol = positive(*v, ir.path("rtol"));
-    if (const Node* v = ir.opt("atol")) I.atol = positive(*v, ir.path("atol"));
-    if (const Node* v = ir.opt("max_internal_step")) I.max_internal_step = non_negative(*v, ir.path("max_internal_step"));
-    if (const Node* v = ir.opt("max_num_steps")) {
-      const long long k = integer(*v, ir.path("max_num_steps"));
-      if (k < 1 || k > std::numeric_limits<int>::max()) fail(*v, ir.path("max_num_steps"), "must be a positive int, got " + std::to_string(k));
-      I.max_num_steps = static_cast<int>(k);
-    }
-  }
+  if (const Node* in = p.opt("integrator")) parse_integrator(*in, p.path("integrator"), plant.integrator);
 
   const Node& sl = seq(p.req("sensors"), p.path("sensors"));
   if (static_cast<int>(sl.items.size()) != N) {
@@ -458,14 +459,80 @@ void parse_plant(const Node& n, int N, PlantSpec& plant) {
   std::sort(L.sensors.begin(), L.sensors.end(), [](const SensorSpec& a, const SensorSpec& b) { return a.agent < b.agent; });
 }
 
-const std::vector<std::string> kAgentKeys = {"id", "estimator", "luenberger", "actuations"};
+const std::vector<std::string> kAgentKeys = {"id", "estimator", "luenberger", "event_resilient", "actuations"};
+
+void check_expression(const Node& n, const std::string& path, const std::string& expr);
+
+/// The `event_resilient:` section of an agent (chapter 4, EventResilientSpec).
+void parse_event_resilient(const Node& n, const std::string& path, const LinearExosystemSpec& lin, int m, int nu,
+                           EventResilientSpec& est) {
+  MapReader r(n, path, {"K", "G", "M", "J", "W", "x0", "d0", "eps_hat0", "compensation", "compensation_sign", "a1",
+                        "a2", "epsilon", "phi", "oracle_signal", "oracle_from", "disturbance_observer", "trigger",
+                        "rho", "q", "varsigma", "varpi0", "sigma", "integrator"});
+  if (n.is_null()) fail(n, path, "expected a map, got nothing (null)");
+  const int nx = lin.state_size(), nd = lin.disturbance_size();
+  const std::string ms = "m_i = " + std::to_string(m) + " sensor rows";
+  if (nd == 0) fail(n, path, "the event_resilient estimator needs an exosystem disturbance (plant S with n_d > 0)");
+  if (nu != 1)
+    fail(n, path, "the event_resilient estimator needs a scalar deception input: plant F must be n_x x 1 (got n_u = " +
+                      std::to_string(nu) + ")");
+  est.K = matrix(r.req("K"), r.path("K"), nx, m, "n_x x m_i, " + ms);
+  est.G = matrix(r.req("G"), r.path("G"), nd, m, "n_d x m_i, " + ms);
+  est.M = matrix(r.req("M"), r.path("M"), nx, nx, "n_x x n_x");
+  est.J = matrix(r.req("J"), r.path("J"), nd, nx, "n_d x n_x");
+  est.W = matrix(r.req("W"), r.path("W"), 1, m, "1 x m_i, " + ms);
+  est.x0 = r.has("x0") ? vector(*r.opt("x0"), r.path("x0"), nx, "n_x") : Eigen::VectorXd::Zero(nx);
+  est.d0 = r.has("d0") ? vector(*r.opt("d0"), r.path("d0"), nd, "n_d") : Eigen::VectorXd::Zero(nd);
+  if (const Node* v = r.opt("eps_hat0")) est.eps_hat0 = non_negative(*v, r.path("eps_hat0"));
+  if (const Node* v = r.opt("compensation")) {
+    est.compensation = nonempty_text(*v, r.path("compensation"));
+    if (est.compensation != "adaptive" && est.compensation != "none" && est.compensation != "oracle")
+      fail(*v, r.path("compensation"), "unknown compensation '" + est.compensation + "' (supported: adaptive, none, oracle)");
+  }
+  if (const Node* v = r.opt("compensation_sign")) {
+    est.compensation_sign = number(*v, r.path("compensation_sign"));
+    if (est.compensation_sign != 1.0 && est.compensation_sign != -1.0)
+      fail(*v, r.path("compensation_sign"), "must be -1 (as printed in (4.21)) or 1, got " + fmt(est.compensation_sign));
+  }
+  if (const Node* v = r.opt("a1")) est.a1 = positive(*v, r.path("a1"));
+  if (const Node* v = r.opt("a2")) est.a2 = positive(*v, r.path("a2"));
+  if (const Node* v = r.opt("epsilon")) est.epsilon = positive(*v, r.path("epsilon"));
+  if (const Node* v = r.opt("phi")) {
+    est.phi = nonempty_text(*v, r.path("phi"));
+    check_expression(*v, r.path("phi"), est.phi);
+  }
+  if (const Node* v = r.opt("oracle_signal")) {
+    est.oracle_signal = nonempty_text(*v, r.path("oracle_signal"));
+    check_expression(*v, r.path("oracle_signal"), est.oracle_signal);
+  }
+  if (const Node* v = r.opt("oracle_from")) est.oracle_from = non_negative(*v, r.path("oracle_from"));
+  if (est.compensation == "oracle" && est.oracle_signal.empty())
+    fail(r.req("compensation"), r.path("compensation"), "compensation 'oracle' needs oracle_signal (the true f(t))");
+  if (est.compensation != "oracle" && !est.oracle_signal.empty())
+    fail(*r.opt("oracle_signal"), r.path("oracle_signal"), "oracle_signal is only used with compensation: oracle");
+  if (const Node* v = r.opt("disturbance_observer")) est.disturbance_observer = boolean(*v, r.path("disturbance_observer"));
+  if (const Node* v = r.opt("trigger")) {
+    est.trigger = nonempty_text(*v, r.path("trigger"));
+    if (est.trigger != "event" && est.trigger != "periodic")
+      fail(*v, r.path("trigger"), "unknown trigger '" + est.trigger + "' (supported: event, periodic)");
+  }
+  if (const Node* v = r.opt("rho")) est.rho = positive(*v, r.path("rho"));
+  if (const Node* v = r.opt("q")) est.q = positive(*v, r.path("q"));
+  if (const Node* v = r.opt("varsigma")) est.varsigma = positive(*v, r.path("varsigma"));
+  if (const Node* v = r.opt("varpi0")) est.varpi0 = positive(*v, r.path("varpi0"));
+  if (!(est.varpi0 > est.varsigma / est.rho))
+    fail(r.has("varpi0") ? *r.opt("varpi0") : n, r.path("varpi0"),
+         "(4.8) needs varpi0 > varsigma / rho = " + fmt(est.varsigma / est.rho) + ", got " + fmt(est.varpi0));
+  if (const Node* v = r.opt("sigma")) est.sigma = positive(*v, r.path("sigma"));
+  if (const Node* v = r.opt("integrator")) parse_integrator(*v, r.path("integrator"), est.integrator);
+}
 
 void parse_agents(const Node* defaults, const Node& list, const Eigen::MatrixXd& adj, const PlantSpec& plant,
                   std::vector<AgentSpec>& agents) {
   const int N = static_cast<int>(adj.rows());
   Node def;  // null: no defaults
   if (defaults != nullptr) {
-    MapReader dr(*defaults, "agent_defaults", {"estimator", "luenberger", "actuations", "id"});
+    MapReader dr(*defaults, "agent_defaults", {"estimator", "luenberger", "event_resilient", "actuations", "id"});
     if (const Node* id = dr.opt("id")) fail(*id, "agent_defaults.id", "an agent id cannot have a default");
     def = *defaults;
   }
@@ -493,44 +560,52 @@ void parse_agents(const Node* defaults, const Node& list, const Eigen::MatrixXd&
     seen[static_cast<int>(id)] = k;
     agent.id = static_cast<int>(id);
     if (const Node* e = ar.opt("estimator")) agent.estimator = nonempty_text(*e, ar.path("estimator"));
-    if (agent.estimator != "luenberger") {
-      fail(ar.req("estimator"), ar.path("estimator"), "unknown estimator '" + agent.estimator + "' (supported: luenberger)");
+    if (agent.estimator != "luenberger" && agent.estimator != "event_resilient") {
+      fail(ar.req("estimator"), ar.path("estimator"),
+           "unknown estimator '" + agent.estimator + "' (supported: luenberger, event_resilient)");
     }
-
-    const Node& ln = ar.req("luenberger");
-    MapReader lr(ln, ar.path("luenberger"), {"augmented", "K", "L", "L_per_neighbour", "z0"});
-    if (ln.is_null()) fail(ln, ar.path("luenberger"), "expected a map, got nothing (null)");
-    LuenbergerSpec& est = agent.luenberger;
-    if (const Node* a = lr.opt("augmented")) est.augmented = boolean(*a, lr.path("augmented"));
-    const int n = est.augmented ? nx + nd : nx;
-    const int m = lin.sensors[static_cast<size_t>(id - 1)].output_size();
-    const std::string nwhat = est.augmented ? "n = n_x + n_d = " + std::to_string(n) : "n = n_x = " + std::to_string(n);
-    est.K = matrix(lr.req("K"), lr.path("K"), n, m, "n x m_i with " + nwhat + ", m_i = " + std::to_string(m) + " sensor rows");
-    est.L = matrix(lr.req("L"), lr.path("L"), n, n, "n x n with " + nwhat);
-    if (const Node* pn = lr.opt("L_per_neighbour")) {
-      const std::string pp = lr.path("L_per_neighbour");
-      if (!pn->is_map() && !pn->is_null()) fail(*pn, pp, "expected a map {neighbour id: matrix}, got " + pn->describe());
-      for (size_t i = 0; i < pn->keys.size(); ++i) {
-        const Node& v = pn->values[i];
-        const std::string kp = child(pp, pn->keys[i]);
-        Node keynode = v;
-        keynode.kind = Node::Kind::kScalar;
-        keynode.scalar = pn->keys[i];
-        keynode.quoted = false;
-        const long long j = integer(keynode, kp);
-        if (j < 1 || j > N) fail(v, kp, "neighbour id must be in 1.." + std::to_string(N) + ", got " + std::to_string(j));
-        if (!(adj(id - 1, j - 1) > 0.0)) {
-          fail(v, kp, "agent " + std::to_string(j) + " is not a neighbour of agent " + std::to_string(id) + " (a_" +
-                          std::to_string(id) + std::to_string(j) + " = 0)");
-        }
-        if (est.L_per_neighbour.count(static_cast<int>(j))) fail(v, kp, "duplicate neighbour " + std::to_string(j));
-        est.L_per_neighbour[static_cast<int>(j)] = matrix(v, kp, n, n, "n x n with " + nwhat);
-      }
-    }
-    if (const Node* z = lr.opt("z0")) {
-      est.z0 = vector(*z, lr.path("z0"), n, nwhat);
+    const char* other = agent.estimator == "luenberger" ? "event_resilient" : "luenberger";
+    if (const Node* o = ar.opt(other))
+      fail(*o, ar.path(other), "section '" + std::string(other) + "' does not belong to estimator '" + agent.estimator + "'");
+    const int m_i = lin.sensors[static_cast<size_t>(id - 1)].output_size();
+    if (agent.estimator == "event_resilient") {
+      parse_event_resilient(ar.req("event_resilient"), ar.path("event_resilient"), lin, m_i, nu, agent.event_resilient);
     } else {
-      est.z0 = Eigen::VectorXd::Zero(n);
+      const Node& ln = ar.req("luenberger");
+      MapReader lr(ln, ar.path("luenberger"), {"augmented", "K", "L", "L_per_neighbour", "z0"});
+      if (ln.is_null()) fail(ln, ar.path("luenberger"), "expected a map, got nothing (null)");
+      LuenbergerSpec& est = agent.luenberger;
+      if (const Node* a = lr.opt("augmented")) est.augmented = boolean(*a, lr.path("augmented"));
+      const int n = est.augmented ? nx + nd : nx;
+      const int m = lin.sensors[static_cast<size_t>(id - 1)].output_size();
+      const std::string nwhat = est.augmented ? "n = n_x + n_d = " + std::to_string(n) : "n = n_x = " + std::to_string(n);
+      est.K = matrix(lr.req("K"), lr.path("K"), n, m, "n x m_i with " + nwhat + ", m_i = " + std::to_string(m) + " sensor rows");
+      est.L = matrix(lr.req("L"), lr.path("L"), n, n, "n x n with " + nwhat);
+      if (const Node* pn = lr.opt("L_per_neighbour")) {
+        const std::string pp = lr.path("L_per_neighbour");
+        if (!pn->is_map() && !pn->is_null()) fail(*pn, pp, "expected a map {neighbour id: matrix}, got " + pn->describe());
+        for (size_t i = 0; i < pn->keys.size(); ++i) {
+          const Node& v = pn->values[i];
+          const std::string kp = child(pp, pn->keys[i]);
+          Node keynode = v;
+          keynode.kind = Node::Kind::kScalar;
+          keynode.scalar = pn->keys[i];
+          keynode.quoted = false;
+          const long long j = integer(keynode, kp);
+          if (j < 1 || j > N) fail(v, kp, "neighbour id must be in 1.." + std::to_string(N) + ", got " + std::to_string(j));
+          if (!(adj(id - 1, j - 1) > 0.0)) {
+            fail(v, kp, "agent " + std::to_string(j) + " is not a neighbour of agent " + std::to_string(id) + " (a_" +
+                            std::to_string(id) + std::to_string(j) + " = 0)");
+          }
+          if (est.L_per_neighbour.count(static_cast<int>(j))) fail(v, kp, "duplicate neighbour " + std::to_string(j));
+          est.L_per_neighbour[static_cast<int>(j)] = matrix(v, kp, n, n, "n x n with " + nwhat);
+        }
+      }
+      if (const Node* z = lr.opt("z0")) {
+        est.z0 = vector(*z, lr.path("z0"), n, nwhat);
+      } else {
+        est.z0 = Eigen::VectorXd::Zero(n);
+      }
     }
 
     if (const Node* acts = ar.opt("actuations")) {
@@ -972,6 +1047,7 @@ std::vector<LinkId> Scenario::links() const {
 int Scenario::estimator_size(int id) const {
   for (const auto& a : agents) {
     if (a.id == id) {
+      if (a.estimator == "event_resilient") return plant.linear.state_size() + plant.linear.disturbance_size();
       return plant.linear.state_size() + (a.luenberger.augmented ? plant.linear.disturbance_size() : 0);
     }
   }
@@ -980,8 +1056,9 @@ int Scenario::estimator_size(int id) const {
 
 namespace scenario_detail {
 /// `gains_file: FILE` (a `resbed design` output, path relative to the
-/// scenario's folder): each of its agents' K (and L, when designed) replaces
-/// agents[...].luenberger.K (L) of the agent with that id. The nodes keep the
+/// scenario's folder): each of its agents' gains (K, L, G, M, J, W, whichever
+/// it has) replace those of agents[...].<section> of the agent with that id,
+/// <section> being the file's `section:` (default luenberger). The nodes keep the
 /// gains file as their origin, so shape errors point into it. The key is
 /// consumed here; the resolved scenario carries the gains explicitly.
 void apply_gains_file(Node& root, const std::string& scenario_path) {
@@ -1002,6 +1079,13 @@ void apply_gains_file(Node& root, const std::string& scenario_path) {
   Node* agents = root.find("agents");
   if (agents == nullptr || !agents->is_seq())
     throw ScenarioError(gf->file, gf->line, "gains_file", "the scenario has no 'agents' list to apply the gains to");
+  // The estimator section the gains belong to (resbed design writes it; older files: luenberger).
+  std::string section = "luenberger";
+  if (const Node* sec = g.find("section")) {
+    if (!sec->is_scalar() || (sec->scalar != "luenberger" && sec->scalar != "event_resilient"))
+      throw ScenarioError(gpath, sec->line, "section", "expected luenberger or event_resilient, got " + sec->describe());
+    section = sec->scalar;
+  }
   for (size_t k = 0; k < gagents->items.size(); ++k) {
     const Node& ga = gagents->items[k];
     const std::string gp = "agents[" + std::to_string(k) + "]";
@@ -1013,9 +1097,9 @@ void apply_gains_file(Node& root, const std::string& scenario_path) {
         target = &a;
     if (target == nullptr)
       throw ScenarioError(gpath, id->line, gp + ".id", "agent " + id->scalar + " is not an agent of the scenario");
-    Node* lu = target->find("luenberger");
+    Node* lu = target->find(section);
     if (lu == nullptr) {
-      target->keys.push_back("luenberger");
+      target->keys.push_back(section);
       Node m;
       m.kind = Node::Kind::kMap;
       m.file = gpath;
@@ -1024,7 +1108,7 @@ void apply_gains_file(Node& root, const std::string& scenario_path) {
       lu = &target->values.back();
     }
     if (!lu->is_map()) continue;  // build() reports it
-    for (const char* gain : {"K", "L"}) {
+    for (const char* gain : {"K", "L", "G", "M", "J", "W"}) {
       const Node* v = ga.find(gain);
       if (v == nullptr) continue;
       if (Node* old = lu->find(gain)) {

@@ -118,6 +118,42 @@ std::string scenario_to_yaml(const Scenario& sc) {
     e << YAML::BeginMap;
     kv(e, "id", a.id);
     kv(e, "estimator", a.estimator);
+    if (a.estimator == "event_resilient") {
+      const EventResilientSpec& er = a.event_resilient;
+      e << YAML::Key << "event_resilient" << YAML::Value << YAML::BeginMap;
+      kv_matrix(e, "K", er.K);
+      kv_matrix(e, "G", er.G);
+      kv_matrix(e, "M", er.M);
+      kv_matrix(e, "J", er.J);
+      kv_matrix(e, "W", er.W);
+      kv_vector(e, "x0", er.x0);
+      kv_vector(e, "d0", er.d0);
+      kv_num(e, "eps_hat0", er.eps_hat0);
+      kv(e, "compensation", er.compensation);
+      kv_num(e, "compensation_sign", er.compensation_sign);
+      kv_num(e, "a1", er.a1);
+      kv_num(e, "a2", er.a2);
+      kv_num(e, "epsilon", er.epsilon);
+      kv(e, "phi", er.phi);
+      if (er.compensation == "oracle") {
+        kv(e, "oracle_signal", er.oracle_signal);
+        kv_num(e, "oracle_from", er.oracle_from);
+      }
+      kv(e, "disturbance_observer", er.disturbance_observer ? "true" : "false");
+      kv(e, "trigger", er.trigger);
+      kv_num(e, "rho", er.rho);
+      kv_num(e, "q", er.q);
+      kv_num(e, "varsigma", er.varsigma);
+      kv_num(e, "varpi0", er.varpi0);
+      kv_num(e, "sigma", er.sigma);
+      e << YAML::Key << "integrator" << YAML::Value << YAML::Flow << YAML::BeginMap;
+      kv_num(e, "rtol", er.integrator.rtol);
+      kv_num(e, "atol", er.integrator.atol);
+      kv_num(e, "max_internal_step", er.integrator.max_internal_step);
+      kv(e, "max_num_steps", er.integrator.max_num_steps);
+      e << YAML::EndMap;
+      e << YAML::EndMap;  // event_resilient
+    } else {
     e << YAML::Key << "luenberger" << YAML::Value << YAML::BeginMap;
     kv(e, "augmented", a.luenberger.augmented ? "true" : "false");
     kv_matrix(e, "K", a.luenberger.K);
@@ -132,6 +168,7 @@ std::string scenario_to_yaml(const Scenario& sc) {
     }
     kv_vector(e, "z0", a.luenberger.z0);
     e << YAML::EndMap;  // luenberger
+    }
     e << YAML::Key << "actuations" << YAML::Value;
     if (a.actuations.empty()) {
       e << YAML::Flow << YAML::BeginSeq << YAML::EndSeq;

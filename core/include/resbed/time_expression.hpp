@@ -1,4 +1,4 @@
-/// @file expression.hpp
+/// @file time_expression.hpp
 /// A scalar time function f(t) given as a muparser expression (t in
 /// seconds, the constant pi defined). Pure: no I/O, same value for the same
 /// t on every run.

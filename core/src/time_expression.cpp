@@ -1,5 +1,5 @@
-/// @file expression.cpp
-#include "attacker/expression.hpp"
+/// @file time_expression.cpp
+#include "resbed/time_expression.hpp"
 
 #include <muParser.h>
 
