@@ -4,6 +4,7 @@
 
 #include "resbed/signals.hpp"
 #include "design_command.hpp"
+#include "report_command.hpp"
 #include "run_command.hpp"
 
 namespace {
@@ -41,12 +42,21 @@ int main(int argc, char** argv) {
   design_cmd->add_option("--set", design.overrides, "override a scenario key, e.g. --set design.decay=1 (repeatable)");
   design_cmd->add_option("--export-sdp", design.export_sdp, "also write the solved SDP as JSON (tools/lmi_crosscheck.py)");
 
+  // Everything after `report` goes to tools/report.py unchanged (its own
+  // argparse handles the options and --help).
+  CLI::App* report_cmd = app.add_subcommand(
+      "report", "figures and tables of run directories: RUN_DIR... [--out DIR] [--labels a,b] [--title T] [--json [FILE]]"
+                " (tools/report.py; `resbed report --help` for all options)");
+  report_cmd->prefix_command();
+  report_cmd->set_help_flag();
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     const int code = app.exit(e);
     return code == 0 ? 0 : 2;
   }
+  if (report_cmd->parsed()) return resbed::report_runs({report_cmd->remaining(), own_directory()});
   if (design_cmd->parsed()) return resbed::design_scenario(design);
   if (run_cmd->parsed()) {
     run.progress = !quiet;
