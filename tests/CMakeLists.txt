@@ -21,3 +21,10 @@ add_test(NAME lmi_crosscheck_cvxopt
          COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tools/lmi_crosscheck.py --resbed $<TARGET_FILE:resbed>
                  --scenario ${CMAKE_SOURCE_DIR}/scenarios/grid_luenberger.yaml)
 set_tests_properties(lmi_crosscheck_cvxopt PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 LABELS "unit;lmi")
+
+# tools/report.py on synthetic run directories (chapter 3 and 4 internals, a
+# partial and a broken run), directly and through `resbed report`
+# (docs/report.md); exit code 77 (numpy/matplotlib missing) is a skip.
+add_test(NAME report_py
+         COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tools/test_report.py --resbed $<TARGET_FILE:resbed>)
+set_tests_properties(report_py PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 LABELS unit)

@@ -2,7 +2,7 @@
 """resbed report: figures and tables of one or several run directories.
 
     /usr/bin/python3 tools/report.py RUN_DIR... [--out DIR] [--labels a,b,...]
-                                     [--title T] [--json [FILE]]
+                                     [--title T] [--json]
                                      [--error-scale log|linear]
 
 Reads what `resbed run` leaves in a run directory (summary.json,
@@ -40,14 +40,13 @@ except ImportError as exc:  # pragma: no cover - depends on the interpreter
                      "(Debian: apt-get install python3-numpy python3-matplotlib)\n" % exc)
     sys.exit(3)
 
-# Internals columns with a dedicated figure; every other column goes to the
-# generic internals figure.
+# Internals columns with a dedicated figure (eps_hat and event have theirs
+# too); every column no dedicated figure drew goes to the generic one.
 PAIR_FIGURES = [
     # (figure suffix, signal, threshold, shading column, title)
     ("residue", "residue", "threshold", "alarm", "residue ||r_i|| vs threshold beta (alarm shaded)"),
     ("trigger", "mu_sq", "varpi", "dos_mode", "event trigger: ||mu_i||^2 vs threshold varpi (DoS mode shaded)"),
 ]
-DEDICATED = {"eps_hat", "event", "residue", "threshold", "alarm", "mu_sq", "varpi", "dos_mode"}
 AGENT_KEYS_FIRST = ["id", "transmissions", "periodic_equivalent", "min_inter_event_s", "blocked",
                     "epsilon_hat_final", "detection_times_s", "false_alarms"]
 DIGEST_KEYS = ["trace_digest", "true_state_digest", "attack_log_digest"]
@@ -228,6 +227,7 @@ class Run:
         self.fname = safe_name(label)
         self.problems = []  # why the run is partial/failed, for the table
         self.figures = []   # (title, file name)
+        self.drawn = set()  # internals columns a dedicated figure showed
 
         if not os.path.isdir(path):
             raise InputError("%s: no such directory" % path)
@@ -568,6 +568,7 @@ def fig_eps_hat(run, out_dir):
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8)
     fig.tight_layout()
+    run.drawn.add("eps_hat")
     save(fig, out_dir, "%s_eps_hat.png" % run.fname, run, "adaptive estimate of the attack bound (eps_hat)")
 
 
@@ -597,6 +598,7 @@ def fig_pair(run, out_dir, suffix, signal, threshold, shade, title):
     axes[-1][0].set_xlabel("time [s]")
     fig.suptitle("%s: %s" % (run.name, title))
     fig.tight_layout()
+    run.drawn.update((signal, threshold, shade))
     save(fig, out_dir, "%s_%s.png" % (run.fname, suffix), run, title)
 
 
@@ -625,6 +627,7 @@ def fig_events(run, out_dir):
             t, v = internals_column(run, i, "event")
             if t is not None:
                 sends[i] = t[v > 0.5]
+                run.drawn.add("event")
     if not sends:
         return
     ids = sorted(sends)
@@ -649,7 +652,7 @@ def fig_other_internals(run, out_dir):
     for i in run.agent_ids:
         if i in run.internals:
             for h in run.internals[i][0][2:]:
-                if h not in DEDICATED and h not in names:
+                if h not in run.drawn and h not in names:
                     names.append(h)
     if not names:
         return
@@ -827,8 +830,7 @@ def main(argv=None):
                                  "report/ next to the first run for several)")
     p.add_argument("--labels", help="comma-separated run labels (default: the run directories' names)")
     p.add_argument("--title", help="title of report.md/report.html and of the MSE figure")
-    p.add_argument("--json", nargs="?", const="", metavar="FILE",
-                   help="also write the table as JSON (default FILE: OUT/report.json)")
+    p.add_argument("--json", action="store_true", help="also write the table as JSON to OUT/report.json")
     p.add_argument("--error-scale", choices=["log", "linear"], default="log",
                    help="y scale of the error norm figures (default log)")
     try:
@@ -878,8 +880,8 @@ def main(argv=None):
     write_markdown(os.path.join(out_dir, "report.md"), args.title, runs, rows, mse_fig)
     write_html(os.path.join(out_dir, "report.html"), args.title, runs, rows, mse_fig)
     written = ["report.md", "report.html"] + ([mse_fig] if mse_fig else []) + [f for r in runs for _, f in r.figures]
-    if args.json is not None:
-        json_path = args.json or os.path.join(out_dir, "report.json")
+    if args.json:
+        json_path = os.path.join(out_dir, "report.json")
         doc = {
             "generator": "tools/report.py",
             "title": args.title,
@@ -891,7 +893,7 @@ def main(argv=None):
         with open(json_path, "w") as f:
             json.dump(json_number(doc), f, indent=2)
             f.write("\n")
-        written.append(os.path.relpath(json_path, out_dir) if args.json == "" else json_path)
+        written.append("report.json")
     for run in runs:
         if run.problems:
             sys.stderr.write("report.py: %s: %s\n" % (run.label, run.status()))

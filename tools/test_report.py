@@ -209,6 +209,9 @@ def check_report(out, exp_ch4, exp_ch3, exp_partial, how):
             check(("%.4g" % v) in md, "%s: report.md has %s mse[%s] = %.4g" % (how, name, w, v))
     for f in figures:
         check("](%s)" % f in md, "%s: report.md links %s" % (how, f))
+    check("other estimator internals: gain_norm](ch4_internals.png)" in md, how + ": ch4 generic internals = gain_norm")
+    check("other estimator internals: stage, f_hat1, f_hat2](ch3_internals.png)" in md,
+          how + ": ch3 generic internals = stage, f_hat1, f_hat2")
     check("ch3_residue.png" in open(os.path.join(out, "report.html")).read(), how + ": report.html links the figures")
     check("mismatch" in md and "mse_mean" in md, how + ": report.md flags the wrong mse_mean of ch3")
     check("no summary.json" in md and "traces complete only up to row 60 of 101" in md, how + ": partial run reported")
@@ -281,7 +284,7 @@ def main():
         if args.resbed:
             out2 = os.path.join(root, "out-launcher")
             code, so, se = run([args.resbed, "report", ch4, ch3, partial, broken, "--out", out2, "--json",
-                                os.path.join(out2, "report.json"), "--labels", "ch4,ch3,partial,broken"])
+                                "--labels", "ch4,ch3,partial,broken"])
             check(code == 0, "resbed report exit 0 (got %d): %s" % (code, se.strip()))
             if code == 0:
                 check_report(out2, e4, e3, ep, "resbed report")

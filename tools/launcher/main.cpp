@@ -45,7 +45,7 @@ int main(int argc, char** argv) {
   // Everything after `report` goes to tools/report.py unchanged (its own
   // argparse handles the options and --help).
   CLI::App* report_cmd = app.add_subcommand(
-      "report", "figures and tables of run directories: RUN_DIR... [--out DIR] [--labels a,b] [--title T] [--json [FILE]]"
+      "report", "figures and tables of run directories: RUN_DIR... [--out DIR] [--labels a,b] [--title T] [--json]"
                 " (tools/report.py; `resbed report --help` for all options)");
   report_cmd->prefix_command();
   report_cmd->set_help_flag();

@@ -1,5 +1,5 @@
 /// @file report_command.hpp
-/// `resbed report RUN_DIR... [--out DIR] [--labels a,b] [--title T] [--json [FILE]]`:
+/// `resbed report RUN_DIR... [--out DIR] [--labels a,b] [--title T] [--json]`:
 /// figures and tables of run directories. The work is done by tools/report.py
 /// (matplotlib); this command finds the script and replaces the launcher with
 /// `/usr/bin/python3 report.py ARGS...` (execv, no shell), so the script's
