@@ -447,6 +447,9 @@ class Run:
         for key in ("epsilon_hat_final", "detection_times_s", "false_alarms"):
             if any(key in a for a in agents):
                 row[key] = {str(a["id"]): a.get(key) for a in agents}
+        known = ("mse_tail", "mse_mean", "mse_final", "mse_windows")
+        row["other_metrics"] = {k: v for k, v in (self.summary.get("metrics") or {}).items()
+                                if k not in known and (v is None or isinstance(v, (int, float, str, list)))}
         row["digests"] = {k: self.summary.get(k) for k in DIGEST_KEYS if k in self.summary}
         row["agents"] = agents
         return row
@@ -520,7 +523,7 @@ def fig_error(run, out_dir, scale):
     shade_attacks(ax, run)
     ax.set_yscale(scale)
     ax.set_xlabel("time [s]")
-    ax.set_ylabel(r"$\|x - \hat{x}_i\|$")
+    ax.set_ylabel(r"$\Vert x - \hat{x}_i \Vert$")
     ax.set_title("%s: estimation error norm per agent" % run.name)
     ax.grid(alpha=0.3, which="both")
     ax.legend(fontsize=8)
@@ -686,7 +689,7 @@ def fig_mse(runs, out_dir, title):
         shade_attacks(ax, plotted[0])
     ax.set_yscale("log")
     ax.set_xlabel("time [s]")
-    ax.set_ylabel(r"MSE $=\frac{1}{N}\sum_i \|x - \hat{x}_i\|^2$")
+    ax.set_ylabel(r"MSE $=\frac{1}{N}\sum_i \Vert x - \hat{x}_i \Vert^2$")
     ax.set_title(title or "comparison of mean square errors")
     ax.grid(alpha=0.3, which="both")
     ax.legend(fontsize=8)
@@ -703,11 +706,16 @@ def run_table(rows):
         for w in r["mse_windows"]:
             if w not in windows:
                 windows.append(w)
+    others = []
+    for r in rows:
+        for k in r["other_metrics"]:
+            if k not in others:
+                others.append(k)
     optional = [k for k in ("blocked_total", "epsilon_hat_final", "detection_times_s", "false_alarms")
                 if any(k in r for r in rows)]
     header = (["run", "scenario", "transport", "status", "steps", "mse_tail", "mse_mean", "mse_final"]
               + ["mse[%s]" % w for w in windows]
-              + ["transmissions", "periodic_equivalent", "ratio"] + optional
+              + ["transmissions", "periodic_equivalent", "ratio"] + optional + others
               + ["summary check"] + DIGEST_KEYS)
     body = []
     for r in rows:
@@ -718,7 +726,7 @@ def run_table(rows):
                      r["mse_tail"], r["mse_mean"], r["mse_final"]]
                     + [r["mse_windows"].get(w) for w in windows]
                     + [r["transmissions_total"], r["periodic_equivalent_total"], r["transmission_ratio"]]
-                    + [r.get(k) for k in optional]
+                    + [r.get(k) for k in optional] + [r["other_metrics"].get(k) for k in others]
                     + [r["summary_check"]] + [r["digests"].get(k) for k in DIGEST_KEYS])
     return header, body
 

@@ -134,6 +134,7 @@ def make_run(root, name, nx, nd, agents, internals, summary_extra=None, attacks_
                    "steps_completed": 1001, "step_s": 0.001, "sim_time_s": 1.0,
                    "trace_digest": "00000000deadbeef", "true_state_digest": "0123456789abcdef",
                    "attack_log_digest": "cbf29ce484222325", "metrics": metrics}
+        summary["metrics"].update(summary_extra.pop("metrics_extra", {}))
         summary.update(summary_extra)
         with open(os.path.join(d, "summary.json"), "w") as f:
             json.dump(summary, f, indent=2)
@@ -163,7 +164,8 @@ def build_runs(root):
                      for i in (1, 2)}
     ch3_agents = [{"id": i, "transmissions": 1001, "periodic_equivalent": 1001, "detection_times_s": [0.52],
                    "false_alarms": 0} for i in (1, 2)]
-    ch3 = make_run(root, "ch3", 2, 2, [1, 2], ch3_internals, summary_extra={"agents": ch3_agents, "attacks": []},
+    ch3 = make_run(root, "ch3", 2, 2, [1, 2], ch3_internals, summary_extra={"agents": ch3_agents, "attacks": [],
+                                                                          "metrics_extra": {"detection_delay_s": 0.0234}},
                    attacks_yaml="attacks:\n  - name: bias\n    kind: fdi\n    links: [\"measurement:plant->1\"]\n"
                                 "    intervals: [[0.5, 1]]\n    bias: 5\n  - name: dos\n    kind: dos\n"
                                 "    links: [\"estimate:1->2\"]\n    intervals: [[0.1, 0.2]]\n",
@@ -240,6 +242,8 @@ def check_report(out, exp_ch4, exp_ch3, exp_partial, how):
           how + ": ch3 mismatch of mse_mean")
     check(r3.get("detection_times_s") == {"1": [0.52], "2": [0.52]} and r3.get("false_alarms") == {"1": 0, "2": 0},
           how + ": ch3 detection times / false alarms")
+    check(r3.get("other_metrics") == {"detection_delay_s": 0.0234} and "| detection_delay_s |" in md
+          and "| 0.0234 |" in md, how + ": ch3 extra summary metric as a column")
     rp = runs.get("partial", {})
     check(exp_partial["mse_tail"] is None and rp.get("mse_tail", 0) is None, how + ": partial run has no mse_tail")
     check(rp.get("status", "ok") != "ok" and rp.get("recorded_rows") == 60, how + ": partial run: 60 complete rows")
