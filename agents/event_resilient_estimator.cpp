@@ -70,6 +70,7 @@ EventResilientEstimator::EventResilientEstimator(const LinearExosystemSpec& plan
   sync_estimate();
   s_bar_ = signal();
   s_star_own_ = s_bar_;
+  last_delivered_ = s_bar_;  // s_i(t_i,-1): before any delivery, the initial value stands in
 }
 
 void EventResilientEstimator::sync_estimate() { z_ = w_.head(nx_ + nd_); }
@@ -180,7 +181,7 @@ void EventResilientEstimator::transmission_outcome(uint32_t sent_step, bool ackn
     if (!dos_mode_) ++dos_mode_entries_;
     dos_mode_ = true;
     // (4.13): the neighbours still hold what they last received.
-    if (newest) s_star_own_ = last_delivered_ ? *last_delivered_ : s_star_own_;
+    if (newest) s_star_own_ = *last_delivered_;
   }
   outstanding_.erase(outstanding_.begin(), std::next(it));
 }

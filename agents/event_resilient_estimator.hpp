@@ -15,7 +15,8 @@
 ///   (4.7)  next event: the first step with ||mu_i||^2 >= varpi_i while the
 ///          last event was delivered; t_i,k + sigma while it was blocked (DoS)
 ///   (4.13) s*_j: the last value delivered from neighbour j (held); s*_i: the
-///          own last value known delivered (a blocked transmission reverts it)
+///          own last value known delivered (a blocked transmission reverts it;
+///          before any delivery the initial s_i(t_0) stands in)
 ///   (4.16) xi*_i = sum_j a_ij (s*_i - s*_j)
 ///
 /// with c = EventResilientSpec::compensation_sign (-1 as printed in (4.21);
@@ -121,7 +122,7 @@ class EventResilientEstimator final : public AgentEstimator {
   double t_ = 0.0;
   // Event-based communication state.
   Eigen::VectorXd s_bar_;                          ///< (4.5)
-  std::optional<Eigen::VectorXd> last_delivered_;  ///< own value last known delivered
+  std::optional<Eigen::VectorXd> last_delivered_;  ///< own value last known delivered (initially s(t_0))
   std::map<uint32_t, Eigen::VectorXd> outstanding_;  ///< sent step -> value, outcome unknown
   Eigen::VectorXd s_star_own_;                     ///< (4.13), own entry
   bool dos_mode_ = false;

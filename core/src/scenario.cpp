@@ -5,6 +5,7 @@
 #include "resbed/scenario.hpp"
 
 #include <algorithm>
+#include <filesystem>
 #include <charconv>
 #include <cmath>
 #include <limits>
@@ -1055,6 +1056,11 @@ int Scenario::estimator_size(int id) const {
 }
 
 namespace scenario_detail {
+std::string folder_of(const std::string& path) {
+  const auto slash = path.find_last_of('/');
+  return slash == std::string::npos ? std::string() : path.substr(0, slash + 1);
+}
+
 /// `gains_file: FILE` (a `resbed design` output, path relative to the
 /// scenario's folder): each of its agents' gains (K, L, G, M, J, W, whichever
 /// it has) replace those of agents[...].<section> of the agent with that id,
@@ -1067,11 +1073,9 @@ void apply_gains_file(Node& root, const std::string& scenario_path) {
   if (gf == nullptr) return;
   if (!gf->is_scalar() || gf->scalar.empty())
     throw ScenarioError(gf->file, gf->line, "gains_file", "expected a file name, got " + gf->describe());
+  // Relative to the folder of the file that names it (a base scenario's, under extends:).
   std::string gpath = gf->scalar;
-  if (!gpath.empty() && gpath[0] != '/') {
-    const auto slash = scenario_path.find_last_of('/');
-    if (slash != std::string::npos) gpath = scenario_path.substr(0, slash + 1) + gpath;
-  }
+  if (!gpath.empty() && gpath[0] != '/') gpath = folder_of(gf->file.empty() ? scenario_path : gf->file) + gpath;
   const Node g = parse_yaml_file(gpath);
   const Node* gagents = g.is_map() ? g.find("agents") : nullptr;
   if (gagents == nullptr || !gagents->is_seq())
@@ -1127,8 +1131,39 @@ void apply_gains_file(Node& root, const std::string& scenario_path) {
     }
 }
 
+/// `extends: BASE` (path relative to the extending file's folder): the file
+/// is deep-merged over BASE (itself possibly extending another file). Maps
+/// merge key by key; any other value (lists, scalars) replaces the base's.
+Node resolve_extends(Node root, const std::string& path, std::vector<std::string>& chain) {
+  if (!root.is_map()) return root;
+  const Node* ext = root.find("extends");
+  if (ext == nullptr) return root;
+  if (!ext->is_scalar() || ext->scalar.empty())
+    throw ScenarioError(ext->file, ext->line, "extends", "expected a scenario file name, got " + ext->describe());
+  const std::string base_path = ext->scalar[0] == '/' ? ext->scalar : folder_of(path) + ext->scalar;
+  const std::string canonical = std::filesystem::weakly_canonical(base_path).string();
+  if (std::find(chain.begin(), chain.end(), canonical) != chain.end()) {
+    std::string cycle;
+    for (const auto& c : chain) cycle += c + " -> ";
+    throw ScenarioError(ext->file, ext->line, "extends", "cyclic extends: " + cycle + canonical);
+  }
+  if (!std::filesystem::is_regular_file(base_path))
+    throw ScenarioError(ext->file, ext->line, "extends", "no such scenario file '" + base_path + "'");
+  chain.push_back(canonical);
+  Node base = resolve_extends(parse_yaml_file(base_path), base_path, chain);
+  for (size_t i = 0; i < root.keys.size(); ++i)
+    if (root.keys[i] == "extends") {
+      root.keys.erase(root.keys.begin() + static_cast<long>(i));
+      root.values.erase(root.values.begin() + static_cast<long>(i));
+      break;
+    }
+  if (!base.is_map()) throw ScenarioError(base_path, base.line, "", "the extended scenario must be a map, got " + base.describe());
+  return deep_merge(base, root);
+}
+
 Node load_tree(const std::string& path, const std::vector<std::string>& overrides) {
-  Node root = parse_yaml_file(path);
+  std::vector<std::string> chain{std::filesystem::weakly_canonical(path).string()};
+  Node root = resolve_extends(parse_yaml_file(path), path, chain);
   for (const auto& o : overrides) {
     if (!root.is_map() && !root.is_null()) break;  // build() reports the bad root
     apply_override(root, o);

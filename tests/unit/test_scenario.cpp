@@ -178,6 +178,16 @@ struct BadCase {
 // file (in tests/fixtures/bad) -> expected "file:line: key" and reason part.
 const std::map<std::string, BadCase> kBadCases = {
     {"unknown_top_key.yaml", {22, "recordng", "unknown key (did you mean 'recording'?)"}},
+    {"er_missing_G.yaml", {28, "agents[0].event_resilient.G", "missing required key 'G'"}},
+    {"er_no_deception_input.yaml", {26, "agents[0].event_resilient", "plant F must be n_x x 1 (got n_u = 0)"}},
+    {"er_varpi0_too_small.yaml", {25, "agents[0].event_resilient.varpi0", "(4.8) needs varpi0 > varsigma / rho"}},
+    {"er_unknown_trigger.yaml", {30, "agents[1].event_resilient.trigger", "unknown trigger 'sometimes'"}},
+    {"er_oracle_without_signal.yaml", {30, "agents[1].event_resilient.compensation", "needs oracle_signal"}},
+    {"er_foreign_section.yaml", {30, "agents[1].luenberger", "does not belong to estimator 'event_resilient'"}},
+    {"er_bad_sign.yaml", {25, "agents[0].event_resilient.compensation_sign", "must be -1 (as printed in (4.21)) or 1"}},
+    {"er_bad_phi.yaml", {25, "agents[0].event_resilient.phi", "does not parse"}},
+    {"extends_missing.yaml", {1, "extends", "no such scenario file"}},
+    {"extends_self.yaml", {2, "extends", "cyclic extends"}},
     {"unknown_nested_key.yaml", {19, "agents[0].luenberger.zo", "unknown key (did you mean 'z0'?)"}},
     {"wrong_matrix_size.yaml", {8, "plant.B", "expected 2x1 (n_x x n_d with n_x = 2, n_d = 1), got 1x2"}},
     {"non_square_A.yaml", {7, "plant.A", "expected a square n_x x n_x matrix with n_x >= 1, got 2x3"}},
@@ -437,4 +447,41 @@ TEST(Scenario, FlagshipGridLoads) {
   EXPECT_EQ(sc.attacks[0].dos.intervals, (std::vector<std::pair<double, double>>{{10.0, 15.0}}));
   EXPECT_EQ(sc.recording.every, 10);
   EXPECT_TRUE(sc.metric_windows.empty());
+}
+
+// ------------------------------------------------- chapter 4 and extends:
+
+TEST(Scenario, EventResilientAgentsLoadWithDefaults) {
+  const auto sc = resbed::load_scenario(kFixtures + "/good/ch4_minimal.yaml");
+  ASSERT_EQ(sc.agents.size(), 2u);
+  const auto& e1 = sc.agents[0].event_resilient;
+  EXPECT_EQ(sc.agents[0].estimator, "event_resilient");
+  EXPECT_EQ(e1.trigger, "event");
+  EXPECT_EQ(e1.compensation, "adaptive");
+  EXPECT_EQ(e1.compensation_sign, -1.0);
+  EXPECT_EQ(e1.rho, 1.1);
+  EXPECT_EQ(e1.sigma, 0.05);
+  EXPECT_EQ(e1.x0, Eigen::VectorXd::Zero(2));
+  EXPECT_EQ(sc.agents[1].event_resilient.trigger, "periodic");
+  EXPECT_EQ(sc.agents[1].event_resilient.compensation, "none");
+  EXPECT_EQ(sc.estimator_size(1), 3);  // [xhat; dhat]
+  // The canonical form reloads to the same scenario.
+  const std::string yaml = resbed::scenario_to_yaml(sc);
+  const std::string path = ::testing::TempDir() + "/ch4_minimal_resolved.yaml";
+  std::ofstream(path) << yaml;
+  EXPECT_EQ(resbed::scenario_to_yaml(resbed::load_scenario(path)), yaml);
+}
+
+TEST(Scenario, ExtendsMergesMapsOverTheBase) {
+  const auto base = resbed::load_scenario(kFixtures + "/good/ch4_minimal.yaml");
+  const auto child = resbed::load_scenario(kFixtures + "/good/ch4_minimal_child.yaml");
+  EXPECT_EQ(child.name, "ch4_minimal_child");
+  EXPECT_EQ(base.name, "ch4_minimal");
+  for (std::size_t i = 0; i < 2; ++i) {
+    EXPECT_EQ(child.agents[i].event_resilient.compensation_sign, 1.0);
+    EXPECT_EQ(child.agents[i].event_resilient.K, base.agents[i].event_resilient.K);
+  }
+  EXPECT_EQ(child.agents[1].event_resilient.trigger, "periodic");  // inherited agent key
+  EXPECT_EQ(child.plant.linear.F, base.plant.linear.F);
+  EXPECT_EQ(child.seed, base.seed);
 }
