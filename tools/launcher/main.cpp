@@ -24,7 +24,10 @@ int main(int argc, char** argv) {
   run.bin_dir = own_directory();
   bool quiet = false;
   CLI::App* run_cmd = app.add_subcommand("run", "validate a scenario, spawn its processes, collect the results");
-  run_cmd->add_option("scenario", run.scenario_path, "scenario YAML")->required();
+  std::vector<std::string> scenario_paths;
+  run_cmd->add_option("scenario", scenario_paths,
+                      "scenario YAML; several: run them one after the other, each in --out/<name>")
+      ->required();
   run_cmd->add_option("--transport", run.transport, "cyclone | fastdds | mixed | inproc")
       ->check(CLI::IsMember({"cyclone", "fastdds", "mixed", "inproc"}));
   run_cmd->add_option("--out", run.out_dir, "output directory (default runs/<name>-<transport>-<time>)");
@@ -61,7 +64,7 @@ int main(int argc, char** argv) {
   if (run_cmd->parsed()) {
     run.progress = !quiet;
     run.spawn = !no_spawn;
-    return resbed::run_scenario(run);
+    return resbed::run_scenarios(scenario_paths, run);
   }
   return 2;
 }

@@ -268,4 +268,39 @@ int run_scenario(const RunOptions& options) {
   return 0;
 }
 
+int run_scenarios(const std::vector<std::string>& scenario_paths, const RunOptions& options) {
+  if (scenario_paths.size() == 1) {
+    RunOptions one = options;
+    one.scenario_path = scenario_paths.front();
+    return run_scenario(one);
+  }
+  std::vector<std::string> names;
+  for (const std::string& path : scenario_paths) {
+    try {
+      names.push_back(load_scenario(path, options.overrides).name);
+    } catch (const ScenarioError& e) {
+      std::fprintf(stderr, "resbed: %s\n", e.what());
+      return 2;
+    }
+  }
+  for (std::size_t i = 0; i < names.size(); ++i)
+    for (std::size_t j = 0; j < i; ++j)
+      if (names[i] == names[j] && !options.out_dir.empty()) {
+        std::fprintf(stderr, "resbed: %s and %s have the same name '%s': their outputs would collide in %s\n",
+                     scenario_paths[j].c_str(), scenario_paths[i].c_str(), names[i].c_str(), options.out_dir.c_str());
+        return 2;
+      }
+  for (std::size_t i = 0; i < scenario_paths.size(); ++i) {
+    RunOptions one = options;
+    one.scenario_path = scenario_paths[i];
+    if (!options.out_dir.empty()) one.out_dir = options.out_dir + "/" + names[i];
+    std::fprintf(stderr, "resbed: [%zu/%zu] %s\n", i + 1, scenario_paths.size(), scenario_paths[i].c_str());
+    if (const int code = run_scenario(one); code != 0) {
+      std::fprintf(stderr, "resbed: stopping the set after %s (exit %d)\n", scenario_paths[i].c_str(), code);
+      return code;
+    }
+  }
+  return 0;
+}
+
 }  // namespace resbed

@@ -23,4 +23,11 @@ struct RunOptions {
 /// Exit codes: 0 success, 1 run failure (or interrupted), 2 bad input (nothing started).
 int run_scenario(const RunOptions& options);
 
+/// A set of scenarios (e.g. a method and its ablations), run one after the
+/// other with the same options. All are validated before the first starts
+/// (any bad one: exit 2, nothing started). With several scenarios each run
+/// goes to <out_dir>/<scenario name> (out_dir empty: the default per run), and
+/// the set stops at the first run that fails (its exit code is returned).
+int run_scenarios(const std::vector<std::string>& scenario_paths, const RunOptions& options);
+
 }  // namespace resbed
