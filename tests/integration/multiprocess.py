@@ -17,6 +17,12 @@ import time
 BIN = os.environ.get("RESBED_BIN", "build/bin")
 TMP = os.environ.get("RESBED_TMP", "/tmp/resbed-test-runs")
 FLAGSHIP = "scenarios/grid_luenberger.yaml"
+CH4 = "scenarios/ch4_power_grid.yaml"
+CH4_SET = ["scenarios/ch4_power_grid.yaml", "scenarios/ch4_no_disturbance_rejection.yaml",
+           "scenarios/ch4_no_attack_compensation.yaml", "scenarios/ch4_periodic.yaml",
+           "scenarios/ch4_variant_compensation_sign.yaml", "scenarios/ch4_diagnostic_oracle.yaml"]
+# A shortened chapter-4 run: the DoS intervals H_j up to 4 s, the deception from 2 s.
+CH4_SHORT = ["--set", "duration=4", "--set", "attacks[1].from=2"]
 # A shortened flagship whose DoS window lies inside the run.
 SHORT = ["--set", "duration=3", "--set", "attacks[0].intervals=[[1.0, 1.5]]"]
 
@@ -476,6 +482,46 @@ def case_attack_gallery():
         if attacked_steps == 0:
             fail(f"agent {i}: no measurement attack had any effect")
     print(f"gallery: {len(s['attacks'])} attacks, {len(log)} log rows, identical on cyclone and fastdds")
+
+
+def case_ch4_transports():
+    """Chapter 4 (event triggers, ack-based DoS detection, CVODE in the
+    agents, deception on the actuation link) bit-identical on four transports."""
+    ref = None
+    for transport in ["inproc", "cyclone", "fastdds", "mixed"]:
+        path = out_dir("ch4-" + transport)
+        proc, wall = resbed("run", CH4, "--transport", transport, "--out", path, "--quiet", *CH4_SHORT)
+        if proc.returncode != 0:
+            fail(f"{transport} ch4 run exited {proc.returncode}: {proc.stderr}")
+        s = summary(path)
+        if not s["success"] or s["steps_completed"] != s["steps_planned"]:
+            fail(f"{transport} ch4 run incomplete")
+        got = (s["trace_digest"], s["true_state_digest"], s["attack_log_digest"],
+               [(a["transmissions"], a["blocked"], a["epsilon_hat_final"]) for a in s["agents"]])
+        print(f"{transport}: {s['steps_completed']} steps in {wall:.1f} s, digest {s['trace_digest']}, "
+              f"transmissions {[a['transmissions'] for a in s['agents']]}")
+        if not os.path.exists(os.path.join(path, "traces", "internals_agent_1.csv")):
+            fail("no internals trace")
+        if any(a["blocked"] == 0 for a in s["agents"]):
+            fail(f"{transport}: the DoS intervals blocked no transmission of some agent")
+        if ref is None:
+            ref = got
+        elif got != ref:
+            fail(f"{transport} differs from inproc: {got} vs {ref}")
+
+
+def case_ch4_set():
+    """Section 4.6 and its comparisons, full length, in one command; then the
+    acceptance checks of tools/ch4_results.py."""
+    path = out_dir("ch4-set")
+    proc, wall = resbed("run", *CH4_SET, "--transport", "inproc", "--out", path, "--quiet", timeout=1200)
+    if proc.returncode != 0:
+        fail(f"ch4 set exited {proc.returncode}: {proc.stderr}")
+    print(f"ch4 set: {len(CH4_SET)} runs in {wall:.1f} s")
+    check = subprocess.run(["/usr/bin/python3", "tools/ch4_results.py", path, "--check"], capture_output=True, text=True)
+    print(check.stdout)
+    if check.returncode != 0:
+        fail("ch4 acceptance: " + check.stderr)
 
 
 if __name__ == "__main__":
