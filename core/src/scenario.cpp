@@ -466,7 +466,7 @@ void check_expression(const Node& n, const std::string& path, const std::string&
 
 /// The `event_resilient:` section of an agent (chapter 4, EventResilientSpec).
 void parse_event_resilient(const Node& n, const std::string& path, const LinearExosystemSpec& lin, int m, int nu,
-                           EventResilientSpec& est) {
+                           bool gains_optional, EventResilientSpec& est) {
   MapReader r(n, path, {"K", "G", "M", "J", "W", "x0", "d0", "eps_hat0", "compensation", "compensation_sign", "a1",
                         "a2", "epsilon", "phi", "oracle_signal", "oracle_from", "disturbance_observer", "trigger",
                         "rho", "q", "varsigma", "varpi0", "sigma", "integrator"});
@@ -477,10 +477,15 @@ void parse_event_resilient(const Node& n, const std::string& path, const LinearE
   if (nu != 1)
     fail(n, path, "the event_resilient estimator needs a scalar deception input: plant F must be n_x x 1 (got n_u = " +
                       std::to_string(nu) + ")");
-  est.K = matrix(r.req("K"), r.path("K"), nx, m, "n_x x m_i, " + ms);
-  est.G = matrix(r.req("G"), r.path("G"), nd, m, "n_d x m_i, " + ms);
-  est.M = matrix(r.req("M"), r.path("M"), nx, nx, "n_x x n_x");
-  est.J = matrix(r.req("J"), r.path("J"), nd, nx, "n_d x n_x");
+  // The designed gains (zero when a design is about to compute them).
+  auto gain = [&](const char* key, int rows, int cols, const std::string& what) -> Eigen::MatrixXd {
+    if (gains_optional && !r.has(key)) return Eigen::MatrixXd::Zero(rows, cols);
+    return matrix(r.req(key), r.path(key), rows, cols, what);
+  };
+  est.K = gain("K", nx, m, "n_x x m_i, " + ms);
+  est.G = gain("G", nd, m, "n_d x m_i, " + ms);
+  est.M = gain("M", nx, nx, "n_x x n_x");
+  est.J = gain("J", nd, nx, "n_d x n_x");
   est.W = matrix(r.req("W"), r.path("W"), 1, m, "1 x m_i, " + ms);
   est.x0 = r.has("x0") ? vector(*r.opt("x0"), r.path("x0"), nx, "n_x") : Eigen::VectorXd::Zero(nx);
   est.d0 = r.has("d0") ? vector(*r.opt("d0"), r.path("d0"), nd, "n_d") : Eigen::VectorXd::Zero(nd);
@@ -529,7 +534,7 @@ void parse_event_resilient(const Node& n, const std::string& path, const LinearE
 }
 
 void parse_agents(const Node* defaults, const Node& list, const Eigen::MatrixXd& adj, const PlantSpec& plant,
-                  std::vector<AgentSpec>& agents) {
+                  bool gains_optional, std::vector<AgentSpec>& agents) {
   const int N = static_cast<int>(adj.rows());
   Node def;  // null: no defaults
   if (defaults != nullptr) {
@@ -570,7 +575,8 @@ void parse_agents(const Node* defaults, const Node& list, const Eigen::MatrixXd&
       fail(*o, ar.path(other), "section '" + std::string(other) + "' does not belong to estimator '" + agent.estimator + "'");
     const int m_i = lin.sensors[static_cast<size_t>(id - 1)].output_size();
     if (agent.estimator == "event_resilient") {
-      parse_event_resilient(ar.req("event_resilient"), ar.path("event_resilient"), lin, m_i, nu, agent.event_resilient);
+      parse_event_resilient(ar.req("event_resilient"), ar.path("event_resilient"), lin, m_i, nu, gains_optional,
+                            agent.event_resilient);
     } else {
       const Node& ln = ar.req("luenberger");
       MapReader lr(ln, ar.path("luenberger"), {"augmented", "K", "L", "L_per_neighbour", "z0"});
@@ -580,7 +586,10 @@ void parse_agents(const Node* defaults, const Node& list, const Eigen::MatrixXd&
       const int n = est.augmented ? nx + nd : nx;
       const int m = lin.sensors[static_cast<size_t>(id - 1)].output_size();
       const std::string nwhat = est.augmented ? "n = n_x + n_d = " + std::to_string(n) : "n = n_x = " + std::to_string(n);
-      est.K = matrix(lr.req("K"), lr.path("K"), n, m, "n x m_i with " + nwhat + ", m_i = " + std::to_string(m) + " sensor rows");
+      est.K = gains_optional && !lr.has("K")
+                  ? Eigen::MatrixXd::Zero(n, m)
+                  : matrix(lr.req("K"), lr.path("K"), n, m,
+                           "n x m_i with " + nwhat + ", m_i = " + std::to_string(m) + " sensor rows");
       est.L = matrix(lr.req("L"), lr.path("L"), n, n, "n x n with " + nwhat);
       if (const Node* pn = lr.opt("L_per_neighbour")) {
         const std::string pp = lr.path("L_per_neighbour");
@@ -949,7 +958,7 @@ void parse_design(const Node* n, Scenario& sc) {
   sc.design = d;
 }
 
-Scenario build(const Node& root, const std::string& source) {
+Scenario build(const Node& root, const std::string& source, bool gains_optional = false) {
   if (!root.is_map()) fail(root, "", "a scenario must be a YAML map of top-level keys, got " + root.describe());
   MapReader top(root, "", {"name", "description", "duration", "step", "seed", "plant", "topology", "agent_defaults",
                            "agents", "attacks", "recording", "lockstep", "metrics", "design"});
@@ -976,7 +985,7 @@ Scenario build(const Node& root, const std::string& source) {
   sc.topology.adjacency = parse_topology(top.req("topology"));
   const int N = static_cast<int>(sc.topology.adjacency.rows());
   parse_plant(top.req("plant"), N, sc.plant);
-  parse_agents(top.opt("agent_defaults"), top.req("agents"), sc.topology.adjacency, sc.plant, sc.agents);
+  parse_agents(top.opt("agent_defaults"), top.req("agents"), sc.topology.adjacency, sc.plant, gains_optional, sc.agents);
   parse_attacks(top.opt("attacks"), sc);
 
   if (const Node* r = top.opt("recording")) {
@@ -1161,13 +1170,19 @@ Node resolve_extends(Node root, const std::string& path, std::vector<std::string
   return deep_merge(base, root);
 }
 
-Node load_tree(const std::string& path, const std::vector<std::string>& overrides) {
+/// The scenario tree with extends: resolved and the overrides applied (gains_file: still a key).
+Node merged_tree(const std::string& path, const std::vector<std::string>& overrides) {
   std::vector<std::string> chain{std::filesystem::weakly_canonical(path).string()};
   Node root = resolve_extends(parse_yaml_file(path), path, chain);
   for (const auto& o : overrides) {
     if (!root.is_map() && !root.is_null()) break;  // build() reports the bad root
     apply_override(root, o);
   }
+  return root;
+}
+
+Node load_tree(const std::string& path, const std::vector<std::string>& overrides) {
+  Node root = merged_tree(path, overrides);
   apply_gains_file(root, path);
   return root;
 }
@@ -1175,6 +1190,28 @@ Node load_tree(const std::string& path, const std::vector<std::string>& override
 
 Scenario load_scenario(const std::string& path, const std::vector<std::string>& overrides) {
   return build(scenario_detail::load_tree(path, overrides), path);
+}
+
+std::optional<std::string> missing_gains_file(const std::string& path, const std::vector<std::string>& overrides) {
+  const Node root = scenario_detail::merged_tree(path, overrides);
+  const Node* gf = root.is_map() ? root.find("gains_file") : nullptr;
+  if (gf == nullptr || !gf->is_scalar() || gf->scalar.empty()) return std::nullopt;
+  const std::string gpath =
+      gf->scalar[0] == '/' ? gf->scalar : scenario_detail::folder_of(gf->file.empty() ? path : gf->file) + gf->scalar;
+  if (std::filesystem::exists(gpath)) return std::nullopt;
+  return gpath;
+}
+
+Scenario load_scenario_for_design(const std::string& path, const std::vector<std::string>& overrides) {
+  Node root = scenario_detail::merged_tree(path, overrides);
+  if (root.is_map())
+    for (size_t i = 0; i < root.keys.size(); ++i)
+      if (root.keys[i] == "gains_file") {
+        root.keys.erase(root.keys.begin() + static_cast<long>(i));
+        root.values.erase(root.values.begin() + static_cast<long>(i));
+        break;
+      }
+  return build(root, path, /*gains_optional=*/true);
 }
 
 std::string resolved_scenario_yaml(const std::string& path, const std::vector<std::string>& overrides) {

@@ -267,6 +267,16 @@ struct Scenario {
 /// Throws ScenarioError("file:line: key: reason") on any problem.
 Scenario load_scenario(const std::string& path, const std::vector<std::string>& overrides = {});
 
+/// The gains file the scenario names (`gains_file:`, resolved against the
+/// file that names it), when it does not exist yet; nullopt otherwise.
+/// Throws ScenarioError for an unreadable scenario.
+std::optional<std::string> missing_gains_file(const std::string& path, const std::vector<std::string>& overrides = {});
+
+/// Loads a scenario for an LMI design: `gains_file:` is ignored and the
+/// designed gains that are absent (luenberger K; event_resilient K, G, M, J)
+/// are zero. Everything else is validated as by load_scenario().
+Scenario load_scenario_for_design(const std::string& path, const std::vector<std::string>& overrides = {});
+
 /// Writes the resolved scenario (overrides applied) as YAML.
 /// The output is the canonical form of scenario_to_yaml() (every default
 /// explicit, agent_defaults merged in, topology as adjacency, link selectors
