@@ -843,16 +843,82 @@ void parse_attacks(const Node* n, Scenario& sc) {
   }
 }
 
-/// `design:` {kind, decay, margin, bound, design_L}: an LMI design request.
+/// `design:` an LMI design request. Kinds luenberger_decay / luenberger_hinf:
+/// {kind, decay, margin, bound, design_L}; kind event_resilient (Theorem 4.5.1):
+/// {kind, margin, bound, Theta, theta1_max, theta3_min, theta2, p_min, design_W,
+/// rho, q, sigma, a1, varrho0_ratio, W}. Keys of the other kinds are unknown keys.
 void parse_design(const Node* n, Scenario& sc) {
   if (n == nullptr) return;
-  MapReader dr(*n, "design", {"kind", "decay", "margin", "bound", "design_L"});
+  static const std::vector<std::string> luenberger_keys{"kind", "decay", "margin", "bound", "design_L"};
+  static const std::vector<std::string> resilient_keys{"kind",     "margin", "bound", "Theta", "theta1_max",
+                                                       "theta3_min", "theta2", "p_min", "design_W", "rho",
+                                                       "q",        "sigma",  "a1",    "varrho0_ratio", "W"};
+  const Node* kn = n->is_map() ? n->find("kind") : nullptr;
+  const std::string k0 = kn && kn->is_scalar() ? kn->scalar : "";
+  std::vector<std::string> allowed = k0 == "event_resilient" ? resilient_keys : luenberger_keys;
+  if (k0 != "event_resilient" && k0 != "luenberger_decay" && k0 != "luenberger_hinf")
+    for (const auto& key : resilient_keys)  // unknown kind: report the kind, not its keys
+      if (std::find(allowed.begin(), allowed.end(), key) == allowed.end()) allowed.push_back(key);
+  MapReader dr(*n, "design", allowed);
   DesignSpec d;
   d.kind = nonempty_text(dr.req("kind"), dr.path("kind"));
-  if (d.kind != "luenberger_decay" && d.kind != "luenberger_hinf")
-    fail(dr.req("kind"), dr.path("kind"), "unknown design kind '" + d.kind + "' (supported: luenberger_decay, luenberger_hinf)");
-  if (const Node* v = dr.opt("decay")) d.decay = non_negative(*v, dr.path("decay"));
+  if (d.kind != "luenberger_decay" && d.kind != "luenberger_hinf" && d.kind != "event_resilient")
+    fail(dr.req("kind"), dr.path("kind"),
+         "unknown design kind '" + d.kind + "' (supported: luenberger_decay, luenberger_hinf, event_resilient)");
   if (const Node* v = dr.opt("margin")) d.margin = positive(*v, dr.path("margin"));
+  if (d.kind == "event_resilient") {
+    const LinearExosystemSpec& pl = sc.plant.linear;
+    if (pl.F.cols() != 1)
+      fail(dr.req("kind"), dr.path("kind"),
+           "kind event_resilient needs plant.F of shape n_x x 1 (the deception input matrix of (4.1)), got " +
+               shape(pl.F.rows(), pl.F.cols()));
+    if (pl.disturbance_size() == 0)
+      fail(dr.req("kind"), dr.path("kind"), "kind event_resilient needs an exosystem (n_d > 0)");
+    const std::pair<const char*, double*> positives[] = {{"Theta", &d.Theta},     {"theta1_max", &d.theta1_max},
+                                                         {"theta3_min", &d.theta3_min}, {"theta2", &d.theta2},
+                                                         {"p_min", &d.p_min},     {"rho", &d.rho},
+                                                         {"sigma", &d.sigma},     {"a1", &d.a1}};
+    for (const auto& [key, dst] : positives)
+      if (const Node* v = dr.opt(key)) *dst = positive(*v, dr.path(key));
+    if (const Node* v = dr.opt("q")) d.q = non_negative(*v, dr.path("q"));
+    if (const Node* v = dr.opt("varrho0_ratio")) {
+      d.varrho0_ratio = number(*v, dr.path("varrho0_ratio"));
+      if (!(d.varrho0_ratio > 0.0 && d.varrho0_ratio < 1.0))
+        fail(*v, dr.path("varrho0_ratio"), "must be in (0, 1) (0 < varrho_0 < varrho_1), got " + fmt(d.varrho0_ratio));
+    }
+    if (const Node* v = dr.opt("bound")) {
+      d.bound = number(*v, dr.path("bound"));
+      if (!(d.bound > d.p_min))
+        fail(*v, dr.path("bound"), "must be > p_min " + fmt(d.p_min) + " (p_min I <= P_i <= bound I), got " + fmt(d.bound));
+    } else if (d.bound = 10.0; !(d.bound > d.p_min)) {  // this kind's default bound
+      fail(dr.req("p_min"), dr.path("p_min"), "must be < bound " + fmt(d.bound) + " (p_min I <= P_i <= bound I)");
+    }
+    if (const Node* v = dr.opt("design_W")) d.design_W = boolean(*v, dr.path("design_W"));
+    const Node* wn = dr.opt("W");
+    if (d.design_W && wn != nullptr)
+      fail(*wn, dr.path("W"), "must be absent with design_W: true (the W_i are then unknowns of the LMI)");
+    if (!d.design_W) {
+      if (wn == nullptr)
+        fail(dr.node(), dr.path("W"), "missing required key 'W' (one row W_i, 1 x m_i, per agent; or design_W: true)");
+      const Node& ws = seq(*wn, dr.path("W"));
+      const int N = sc.agent_count();
+      if (static_cast<int>(ws.items.size()) != N)
+        fail(ws, dr.path("W"), "expected one row W_i per agent (N = " + std::to_string(N) + "), got " +
+                                   std::to_string(ws.items.size()));
+      for (int i = 0; i < N; ++i) {
+        const SensorSpec* s = nullptr;
+        for (const auto& ss : pl.sensors)
+          if (ss.agent == i + 1) s = &ss;
+        const int mi = s ? s->output_size() : 0;
+        const Eigen::VectorXd w = vector(ws.items[i], index(dr.path("W"), i), mi,
+                                         "m_i = " + std::to_string(mi) + " sensor rows of agent " + std::to_string(i + 1));
+        d.W.push_back(w.transpose());
+      }
+    }
+    sc.design = d;
+    return;
+  }
+  if (const Node* v = dr.opt("decay")) d.decay = non_negative(*v, dr.path("decay"));
   if (const Node* v = dr.opt("bound")) {
     d.bound = number(*v, dr.path("bound"));
     if (!(d.bound > 1.0)) fail(*v, dr.path("bound"), "must be > 1 (I <= P_i <= bound I), got " + fmt(d.bound));

@@ -188,12 +188,27 @@ struct MetricWindow {
 
 /// Optional LMI design request (`design:`, docs/lmi.md), run by `resbed design`
 /// (resbed/lmi/luenberger_design.hpp states the LMIs).
+/// Kind "event_resilient": Theorem 4.5.1 (resbed/lmi/event_resilient_design.hpp states
+/// the LMI); its keys are rejected for the luenberger kinds and vice versa.
 struct DesignSpec {
-  std::string kind;        ///< "luenberger_decay" | "luenberger_hinf"
+  std::string kind;        ///< "luenberger_decay" | "luenberger_hinf" | "event_resilient"
   double decay = 0.5;      ///< alpha >= 0 [1/s]: guaranteed decay rate of the error
   double margin = 1e-3;    ///< delta > 0: strictness margin of the main LMI
-  double bound = 100.0;    ///< mu > 1: I <= P_i <= mu I (and gain bounds of the hinf kind)
+  double bound = 100.0;    ///< mu > 1: I <= P_i <= mu I (and gain bounds of the hinf kind);
+                           ///< event_resilient: P_i <= bound I, bound > p_min (default 10)
   bool design_L = false;   ///< also design the consensus gains L_i (else the scenario's L_ij)
+  // event_resilient only:
+  double Theta = 0.3;         ///< Theta > 0 of (4.23) [1/s]
+  double theta1_max = 0.05;   ///< theta1 in (0, theta1_max]
+  double theta3_min = 0.01;   ///< theta3 >= theta3_min
+  double theta2 = 0.05;       ///< theta2 of (4.27) (H1 only)
+  double p_min = 0.2;         ///< P_i >= p_min I
+  bool design_W = false;      ///< W_i designed too (then W must be absent)
+  double rho = 1.1, q = 0.2;  ///< rho_i, q_i of (4.25) (same for every agent)
+  double sigma = 0.05;        ///< sigma of (4.26) [s]
+  double a1 = 0.03;           ///< abar_1 of (4.22) [1/s]
+  double varrho0_ratio = 0.5; ///< varrho_0 = ratio * varrho_1, in (0, 1)
+  std::vector<Eigen::MatrixXd> W;  ///< `W: [[...], ...]`: W_i (1 x m_i), one row per agent (by id)
 };
 
 struct Scenario {
