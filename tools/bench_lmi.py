@@ -21,7 +21,8 @@ import lmi_crosscheck as xc  # noqa: E402
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--resbed", required=True)
-    ap.add_argument("--scenario", required=True)
+    ap.add_argument("--scenario", required=True, help="scenario with a luenberger design: section (chapter 3 problems)")
+    ap.add_argument("--ch4-scenario", help="scenario with an event_resilient design: section (chapter 4, Theorem 4.5.1)")
     ap.add_argument("--repeat", type=int, default=3)
     args = ap.parse_args()
     if not xc.load_cvxopt():
@@ -35,10 +36,13 @@ def main():
     print("|---|---|---|---|---|---|---|---|---|---|")
     worst = 0.0
     with tempfile.TemporaryDirectory() as wd:
-        for k, (label, sets) in enumerate(xc.CASES):
+        cases = [("flagship " + label, args.scenario, sets) for label, sets in xc.CASES]
+        if args.ch4_scenario:
+            cases += [(label, args.ch4_scenario, sets) for label, sets in xc.EVENT_RESILIENT_CASES]
+        for k, (label, scenario, sets) in enumerate(cases):
             csdp_t, cvx_t, wall_t = [], [], []
             for r in range(args.repeat):
-                sdp, wall = xc.run_design(args.resbed, args.scenario, sets, wd, "b%d_%d" % (k, r))
+                sdp, wall = xc.run_design(args.resbed, scenario, sets, wd, "b%d_%d" % (k, r))
                 status, obj, _, secs = xc.solve_cvxopt(sdp)
                 csdp_t.append(sdp["csdp"]["seconds"])
                 cvx_t.append(secs)
@@ -48,7 +52,7 @@ def main():
             worst = max(worst, rel)
             c, v = statistics.median(csdp_t), statistics.median(cvx_t)
             blocks = sdp["blocks"]
-            print("| flagship %s | %d | %d (%d) | %.3f | %.3f | %.1fx | %.9g | %.9g | %.1e | %.3f |"
+            print("| %s | %d | %d (%d) | %.3f | %.3f | %.1fx | %.9g | %.9g | %.1e | %.3f |"
                   % (label, sdp["nz"], len(blocks), max(b["size"] for b in blocks), c, v, v / c, ref, obj, rel,
                      statistics.median(wall_t)))
     return 0 if worst <= 1e-6 else 1

@@ -895,6 +895,7 @@ void parse_design(const Node* n, Scenario& sc) {
     }
     if (const Node* v = dr.opt("design_W")) d.design_W = boolean(*v, dr.path("design_W"));
     const Node* wn = dr.opt("W");
+    if (wn != nullptr && wn->is_null()) wn = nullptr;  // `W: null` (e.g. --set design.W=null) reads as absent
     if (d.design_W && wn != nullptr)
       fail(*wn, dr.path("W"), "must be absent with design_W: true (the W_i are then unknowns of the LMI)");
     if (!d.design_W) {
