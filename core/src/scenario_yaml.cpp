@@ -232,11 +232,33 @@ std::string scenario_to_yaml(const Scenario& sc) {
   e << YAML::EndMap;  // metrics
   if (sc.design) {
     e << YAML::Key << "design" << YAML::Value << YAML::BeginMap;
-    kv(e, "kind", sc.design->kind);
-    kv_num(e, "decay", sc.design->decay);
-    kv_num(e, "margin", sc.design->margin);
-    kv_num(e, "bound", sc.design->bound);
-    kv(e, "design_L", sc.design->design_L ? "true" : "false");
+    const DesignSpec& d = *sc.design;
+    kv(e, "kind", d.kind);
+    if (d.kind == "event_resilient") {  // this kind's keys only (the parser rejects the others)
+      kv_num(e, "margin", d.margin);
+      kv_num(e, "bound", d.bound);
+      kv_num(e, "Theta", d.Theta);
+      kv_num(e, "theta1_max", d.theta1_max);
+      kv_num(e, "theta3_min", d.theta3_min);
+      kv_num(e, "theta2", d.theta2);
+      kv_num(e, "p_min", d.p_min);
+      kv(e, "design_W", d.design_W ? "true" : "false");
+      kv_num(e, "rho", d.rho);
+      kv_num(e, "q", d.q);
+      kv_num(e, "sigma", d.sigma);
+      kv_num(e, "a1", d.a1);
+      kv_num(e, "varrho0_ratio", d.varrho0_ratio);
+      if (!d.design_W) {
+        e << YAML::Key << "W" << YAML::Value << YAML::BeginSeq;
+        for (const auto& w : d.W) emit_vector(e, Eigen::VectorXd(w.transpose()));
+        e << YAML::EndSeq;
+      }
+    } else {
+      kv_num(e, "decay", d.decay);
+      kv_num(e, "margin", d.margin);
+      kv_num(e, "bound", d.bound);
+      kv(e, "design_L", d.design_L ? "true" : "false");
+    }
     e << YAML::EndMap;
   }
   e << YAML::EndMap;

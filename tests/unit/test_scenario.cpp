@@ -399,6 +399,27 @@ TEST(ScenarioResolved, RoundTripIsExact) {
   }
 }
 
+TEST(ScenarioResolved, EventResilientDesignRoundTrips) {
+  // The resolved file (what every process of a run reloads) must keep the design section of
+  // kind event_resilient, W_i included, and load again.
+  const std::string src = kFixtures + "/good/ch4_grid_design.yaml";
+  for (const auto& sets : {std::vector<std::string>{"design.q=0.25"},
+                           std::vector<std::string>{"design.design_W=true", "design.W=null"}}) {
+    const auto a = resbed::load_scenario(src, sets);
+    const auto b = resbed::load_scenario(write_temp("resolved_ch4.yaml", resbed::resolved_scenario_yaml(src, sets)));
+    ASSERT_TRUE(a.design && b.design);
+    EXPECT_EQ(b.design->kind, "event_resilient");
+    EXPECT_EQ(a.design->design_W, b.design->design_W);
+    EXPECT_EQ(a.design->q, b.design->q);
+    EXPECT_EQ(a.design->Theta, b.design->Theta);
+    EXPECT_EQ(a.design->bound, b.design->bound);
+    ASSERT_EQ(a.design->W.size(), b.design->W.size());
+    for (size_t i = 0; i < a.design->W.size(); ++i) EXPECT_EQ(a.design->W[i], b.design->W[i]);
+    EXPECT_EQ(resbed::scenario_to_yaml(a), resbed::scenario_to_yaml(b));
+  }
+  EXPECT_EQ(resbed::load_scenario(src, {"design.q=0.25"}).design->W.size(), 4u);
+}
+
 // ---------------------------------------------------------------- flagship
 
 TEST(Scenario, FlagshipGridLoads) {
