@@ -3,6 +3,7 @@
 
 #include <Eigen/Eigenvalues>
 #include <cmath>
+#include <cstdlib>
 
 #include "resbed/errors.hpp"
 #include "resbed/lmi/event_resilient_design.hpp"
@@ -337,4 +338,41 @@ TEST(EventResilient, ScenarioWithoutColumnFIsRejectedByTheBuilder) {
   Scenario sc = load_scenario(std::string(RESBED_FIXTURE_DIR) + "/good/ch4_grid_design.yaml");
   sc.plant.linear.F = MatrixXd(4, 0);
   EXPECT_THROW(event_resilient_model(sc), Error);
+}
+
+TEST(EventResilient, ClosedLoopIsTheErrorDynamicsOfTheEstimatorAsPrinted) {
+  // The sign claim of the header: with (4.17)-(4.18) as printed (xi_i = sum_j a_ij (s_i - s_j),
+  // s_i = xhat_i + B dhat_i), chi' = (Atil - Ktil Ctil + Mtil Ltil) chi. Checked on the estimator
+  // equations themselves, for arbitrary gains and states (no noise, no attack, v = 0, xi* = xi).
+  auto m = section46();
+  m.B(0, 1) = 0.3;  // a non-identity B, so that the Lap (x) B block matters
+  std::srand(7);
+  std::vector<EventResilientAgentGains> g(4);
+  for (auto& a : g) {
+    a.K = MatrixXd::Random(4, 2);
+    a.G = MatrixXd::Random(4, 2);
+    a.M = MatrixXd::Random(4, 4);
+    a.J = MatrixXd::Random(4, 4);
+  }
+  const MatrixXd Acl = event_resilient_closed_loop(m, g);
+  const Eigen::VectorXd x = Eigen::VectorXd::Random(4), dd = Eigen::VectorXd::Random(4);
+  std::vector<Eigen::VectorXd> xh(4), dh(4), s(4);
+  for (int i = 0; i < 4; ++i) {
+    xh[i] = Eigen::VectorXd::Random(4);
+    dh[i] = Eigen::VectorXd::Random(4);
+    s[i] = xh[i] + m.B * dh[i];
+  }
+  Eigen::VectorXd chi(32), dchi(32);
+  for (int i = 0; i < 4; ++i) {
+    const Eigen::VectorXd delta = m.C[i] * x + m.D[i] * dd - m.C[i] * xh[i] - m.D[i] * dh[i];
+    Eigen::VectorXd xi = Eigen::VectorXd::Zero(4);
+    for (int j = 0; j < 4; ++j) xi += m.adjacency(i, j) * (s[i] - s[j]);
+    const Eigen::VectorXd dxh = m.A * xh[i] + g[i].K * delta + g[i].M * xi + m.B * dh[i];
+    const Eigen::VectorXd ddh = m.S * dh[i] + g[i].G * delta + g[i].J * xi;
+    chi.segment(4 * i, 4) = x - xh[i];
+    chi.segment(16 + 4 * i, 4) = dd - dh[i];
+    dchi.segment(4 * i, 4) = (m.A * x + m.B * dd) - dxh;
+    dchi.segment(16 + 4 * i, 4) = m.S * dd - ddh;
+  }
+  EXPECT_LT((Acl * chi - dchi).norm(), 1e-12 * (1 + dchi.norm()));
 }
