@@ -874,10 +874,9 @@ void parse_design(const Node* n, Scenario& sc) {
                shape(pl.F.rows(), pl.F.cols()));
     if (pl.disturbance_size() == 0)
       fail(dr.req("kind"), dr.path("kind"), "kind event_resilient needs an exosystem (n_d > 0)");
-    const std::pair<const char*, double*> positives[] = {{"Theta", &d.Theta},     {"theta1_max", &d.theta1_max},
-                                                         {"theta3_min", &d.theta3_min}, {"theta2", &d.theta2},
-                                                         {"p_min", &d.p_min},     {"rho", &d.rho},
-                                                         {"sigma", &d.sigma},     {"a1", &d.a1}};
+    const std::pair<const char*, double*> positives[] = {
+        {"Theta", &d.Theta}, {"theta1_max", &d.theta1_max}, {"theta3_min", &d.theta3_min}, {"theta2", &d.theta2},
+        {"p_min", &d.p_min}, {"rho", &d.rho},               {"sigma", &d.sigma},           {"a1", &d.a1}};
     for (const auto& [key, dst] : positives)
       if (const Node* v = dr.opt(key)) *dst = positive(*v, dr.path(key));
     if (const Node* v = dr.opt("q")) d.q = non_negative(*v, dr.path("q"));
