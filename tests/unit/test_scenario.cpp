@@ -198,6 +198,8 @@ const std::map<std::string, BadCase> kBadCases = {
     {"design_er_q_negative.yaml", {25, "design.q", "must be >= 0, got -0.2"}},
     {"design_er_varrho0_ratio.yaml", {25, "design.varrho0_ratio", "must be in (0, 1) (0 < varrho_0 < varrho_1), got 1.5"}},
     {"design_er_bound_not_above_p_min.yaml", {26, "design.bound", "must be > p_min 2 (p_min I <= P_i <= bound I), got 1.5"}},
+    {"design_er_luenberger_key.yaml",
+     {25, "design.decay", "unknown key; allowed here: kind, margin, bound, Theta, theta1_max, theta3_min"}},
     {"design_key_not_for_kind.yaml", {25, "design.W", "unknown key; allowed here: kind, decay, margin, bound, design_L"}},
     {"duration_not_multiple.yaml", {2, "duration", "duration 1.05 is not a whole multiple of step 0.1"}},
     {"missing_plant.yaml", {1, "plant", "missing required key 'plant'"}},
