@@ -28,3 +28,8 @@ set_tests_properties(lmi_crosscheck_cvxopt PROPERTIES SKIP_RETURN_CODE 77 TIMEOU
 add_test(NAME report_py
          COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tools/test_report.py --resbed $<TARGET_FILE:resbed>)
 set_tests_properties(report_py PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 LABELS unit)
+# The same cross-check for the chapter-4 design (Theorem 4.5.1, kind event_resilient).
+add_test(NAME lmi_crosscheck_cvxopt_event_resilient
+         COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tools/lmi_crosscheck.py --resbed $<TARGET_FILE:resbed>
+                 --kind event_resilient --scenario ${CMAKE_SOURCE_DIR}/tests/fixtures/good/ch4_grid_design.yaml)
+set_tests_properties(lmi_crosscheck_cvxopt_event_resilient PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 LABELS "unit;lmi")

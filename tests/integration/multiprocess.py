@@ -18,9 +18,13 @@ BIN = os.environ.get("RESBED_BIN", "build/bin")
 TMP = os.environ.get("RESBED_TMP", "/tmp/resbed-test-runs")
 FLAGSHIP = "scenarios/grid_luenberger.yaml"
 CH4 = "scenarios/ch4_power_grid.yaml"
-CH4_SET = ["scenarios/ch4_power_grid.yaml", "scenarios/ch4_no_disturbance_rejection.yaml",
-           "scenarios/ch4_no_attack_compensation.yaml", "scenarios/ch4_periodic.yaml",
-           "scenarios/ch4_variant_compensation_sign.yaml", "scenarios/ch4_diagnostic_oracle.yaml"]
+# Section 4.6 and every comparison (docs/results.md): the thesis as printed,
+# its ablations, the labelled variants with theirs, and the oracle diagnostic.
+CH4_SET = ["scenarios/" + name + ".yaml" for name in [
+    "ch4_power_grid", "ch4_no_disturbance_rejection", "ch4_no_attack_compensation", "ch4_periodic",
+    "ch4_variant_compensation_sign", "ch4_variant_no_disturbance_rejection", "ch4_variant_periodic",
+    "ch4_variant_tuned", "ch4_variant_tuned_no_disturbance_rejection", "ch4_variant_tuned_periodic",
+    "ch4_diagnostic_oracle"]]
 # A shortened chapter-4 run: the DoS intervals H_j up to 4 s, the deception from 2 s.
 CH4_SHORT = ["--set", "duration=4", "--set", "attacks[1].from=2"]
 # A shortened flagship whose DoS window lies inside the run.

@@ -197,6 +197,20 @@ const std::map<std::string, BadCase> kBadCases = {
     {"zero_step.yaml", {3, "step", "must be > 0, got 0"}},
     {"design_unknown_kind.yaml", {22, "design.kind", "unknown design kind 'luenberger_riccati'"}},
     {"design_bound_not_above_one.yaml", {24, "design.bound", "must be > 1 (I <= P_i <= bound I), got 0.5"}},
+    {"design_er_F_not_column.yaml",
+     {24, "design.kind", "kind event_resilient needs plant.F of shape n_x x 1 (the deception input matrix of (4.1)), got 2x2"}},
+    {"design_er_no_exosystem.yaml", {23, "design.kind", "kind event_resilient needs an exosystem (n_d > 0)"}},
+    {"design_er_W_missing.yaml", {23, "design.W", "missing required key 'W' (one row W_i, 1 x m_i, per agent; or design_W: true;"}},
+    {"design_er_W_with_design_W.yaml", {26, "design.W", "must be absent with design_W: true"}},
+    {"design_er_W_row_count.yaml", {25, "design.W", "expected one row W_i per agent (N = 2), got 1"}},
+    {"design_er_W_row_size.yaml", {25, "design.W[1]", "expected 1 entries (m_i = 1 sensor rows of agent 2), got 2"}},
+    {"design_er_theta1_max_zero.yaml", {25, "design.theta1_max", "must be > 0, got 0"}},
+    {"design_er_q_negative.yaml", {25, "design.q", "must be >= 0, got -0.2"}},
+    {"design_er_varrho0_ratio.yaml", {25, "design.varrho0_ratio", "must be in (0, 1) (0 < varrho_0 < varrho_1), got 1.5"}},
+    {"design_er_bound_not_above_p_min.yaml", {26, "design.bound", "must be > p_min 2 (p_min I <= P_i <= bound I), got 1.5"}},
+    {"design_er_luenberger_key.yaml",
+     {25, "design.decay", "unknown key; allowed here: kind, margin, bound, Theta, theta1_max, theta3_min"}},
+    {"design_key_not_for_kind.yaml", {25, "design.W", "unknown key; allowed here: kind, decay, margin, bound, design_L"}},
     {"duration_not_multiple.yaml", {2, "duration", "duration 1.05 is not a whole multiple of step 0.1"}},
     {"missing_plant.yaml", {1, "plant", "missing required key 'plant'"}},
     {"duplicate_agent_id.yaml", {20, "agents[1].id", "duplicate agent id 1 (also agents[0])"}},
@@ -395,6 +409,27 @@ TEST(ScenarioResolved, RoundTripIsExact) {
     EXPECT_EQ(resbed::scenario_to_yaml(resbed::load_scenario(write_temp("resolved2.yaml", resbed::scenario_to_yaml(b)))),
               resbed::scenario_to_yaml(b));
   }
+}
+
+TEST(ScenarioResolved, EventResilientDesignRoundTrips) {
+  // The resolved file (what every process of a run reloads) must keep the design section of
+  // kind event_resilient, W_i included, and load again.
+  const std::string src = kFixtures + "/good/ch4_grid_design.yaml";
+  for (const auto& sets : {std::vector<std::string>{"design.q=0.25"},
+                           std::vector<std::string>{"design.design_W=true", "design.W=null"}}) {
+    const auto a = resbed::load_scenario(src, sets);
+    const auto b = resbed::load_scenario(write_temp("resolved_ch4.yaml", resbed::resolved_scenario_yaml(src, sets)));
+    ASSERT_TRUE(a.design && b.design);
+    EXPECT_EQ(b.design->kind, "event_resilient");
+    EXPECT_EQ(a.design->design_W, b.design->design_W);
+    EXPECT_EQ(a.design->q, b.design->q);
+    EXPECT_EQ(a.design->Theta, b.design->Theta);
+    EXPECT_EQ(a.design->bound, b.design->bound);
+    ASSERT_EQ(a.design->W.size(), b.design->W.size());
+    for (size_t i = 0; i < a.design->W.size(); ++i) EXPECT_EQ(a.design->W[i], b.design->W[i]);
+    EXPECT_EQ(resbed::scenario_to_yaml(a), resbed::scenario_to_yaml(b));
+  }
+  EXPECT_EQ(resbed::load_scenario(src, {"design.q=0.25"}).design->W.size(), 4u);
 }
 
 // ---------------------------------------------------------------- flagship
