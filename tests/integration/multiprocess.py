@@ -528,6 +528,36 @@ def case_ch4_set():
         fail("ch4 acceptance: " + check.stderr)
 
 
+
+def case_design_on_the_fly():
+    """A scenario whose gains file does not exist yet is designed first (its
+    design: section), and the run equals one with the committed gains file
+    (the design is deterministic and scenarios/gains/ is its output)."""
+    work = out_dir("design-on-the-fly")
+    os.makedirs(work)
+    with open(CH4) as f:
+        text = f.read()
+    if "gains_file: gains/ch4_power_grid.yaml" not in text:
+        fail("ch4_power_grid.yaml no longer names gains/ch4_power_grid.yaml")
+    copy = os.path.join(work, "ch4_power_grid.yaml")
+    with open(copy, "w") as f:
+        f.write(text.replace("gains_file: gains/ch4_power_grid.yaml", "gains_file: not_designed_yet.yaml"))
+    runs = {}
+    for name, scenario in [("fly", copy), ("committed", CH4)]:
+        path = os.path.join(work, name)
+        proc, _ = resbed("run", scenario, "--transport", "inproc", "--out", path, "--quiet", "--set", "duration=1")
+        if proc.returncode != 0:
+            fail(f"{name} run exited {proc.returncode}: {proc.stderr}")
+        runs[name] = summary(path)
+    if not os.path.exists(os.path.join(work, "fly", "gains.yaml")):
+        fail("no gains.yaml in the run directory of the on-the-fly design")
+    if os.path.exists(os.path.join(work, "not_designed_yet.yaml")):
+        fail("the on-the-fly design wrote into the scenario's folder")
+    if runs["fly"]["trace_digest"] != runs["committed"]["trace_digest"]:
+        fail(f"on-the-fly design differs from the committed gains: {runs['fly']['trace_digest']} vs "
+             f"{runs['committed']['trace_digest']}")
+    print("digest", runs["fly"]["trace_digest"])
+
 if __name__ == "__main__":
     cases = {name[5:]: fn for name, fn in globals().items() if name.startswith("case_")}
     if len(sys.argv) != 2 or sys.argv[1] not in cases:

@@ -11,8 +11,10 @@
 #include <fstream>
 #include <mutex>
 #include <thread>
+#include <variant>
 
 #include "agents/agent_node.hpp"
+#include "design_command.hpp"
 #include "attacker/attacker_node.hpp"
 #include "inproc/inproc_transport.hpp"
 #include "plant/plant_node.hpp"
@@ -94,7 +96,46 @@ class FailureLatch {
 
 }  // namespace
 
-int run_scenario(const RunOptions& options) {
+namespace {
+/// Designing on the fly: when the scenario names a gains file that does not
+/// exist and has a design: section, the design runs first (resbed design),
+/// its gains go to <out_dir>/gains.yaml, and the run uses them. Returns the
+/// options to run with, or an exit code (1 infeasible, 2 bad input).
+std::variant<RunOptions, int> with_designed_gains(const RunOptions& options) {
+  std::optional<std::string> missing;
+  Scenario for_design;
+  try {
+    missing = missing_gains_file(options.scenario_path, options.overrides);
+    if (!missing) return options;
+    for_design = load_scenario_for_design(options.scenario_path, options.overrides);
+  } catch (const ScenarioError& e) {
+    std::fprintf(stderr, "resbed: %s\n", e.what());
+    return 2;
+  }
+  if (!for_design.design) {
+    std::fprintf(stderr, "resbed: %s: gains_file: %s does not exist, and the scenario has no design: section to compute it\n",
+                 options.scenario_path.c_str(), missing->c_str());
+    return 2;
+  }
+  RunOptions designed = options;
+  if (designed.out_dir.empty()) designed.out_dir = default_out_dir(for_design, options.transport);
+  std::filesystem::create_directories(designed.out_dir);
+  DesignOptions design;
+  design.scenario_path = options.scenario_path;
+  design.overrides = options.overrides;
+  design.out_path = std::filesystem::absolute(designed.out_dir + "/gains.yaml").string();
+  std::fprintf(stderr, "resbed: %s does not exist: designing the gains first (%s)\n", missing->c_str(),
+               design.out_path.c_str());
+  if (const int code = design_scenario(design); code != 0) return code;
+  designed.overrides.push_back("gains_file=" + design.out_path);
+  return designed;
+}
+}  // namespace
+
+int run_scenario(const RunOptions& requested) {
+  const std::variant<RunOptions, int> prepared = with_designed_gains(requested);
+  if (const int* code = std::get_if<int>(&prepared)) return *code;
+  const RunOptions& options = std::get<RunOptions>(prepared);
   // 1. Validate everything before anything starts.
   Scenario scenario;
   std::string resolved;
