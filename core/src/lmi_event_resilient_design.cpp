@@ -1,6 +1,7 @@
 // LMI design of Theorem 4.5.1 (chapter-4 event-triggered resilient estimator).
 // See resbed/lmi/event_resilient_design.hpp.
 #include <Eigen/Eigenvalues>
+
 #include <algorithm>
 #include <cmath>
 #include <sstream>
@@ -8,30 +9,11 @@
 #include "resbed/errors.hpp"
 #include "resbed/lmi/csdp_solver.hpp"
 #include "resbed/lmi/event_resilient_design.hpp"
+#include "resbed/lmi/block_matrix.hpp"
 
 namespace resbed::lmi {
 
 namespace {
-
-Eigen::MatrixXd blkdiag(const std::vector<Eigen::MatrixXd>& bs) {
-  Eigen::Index r = 0, c = 0;
-  for (const auto& b : bs) r += b.rows(), c += b.cols();
-  Eigen::MatrixXd M = Eigen::MatrixXd::Zero(r, c);
-  r = c = 0;
-  for (const auto& b : bs) {
-    M.block(r, c, b.rows(), b.cols()) = b;
-    r += b.rows();
-    c += b.cols();
-  }
-  return M;
-}
-
-Eigen::MatrixXd kron(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
-  Eigen::MatrixXd k(a.rows() * b.rows(), a.cols() * b.cols());
-  for (Eigen::Index i = 0; i < a.rows(); ++i)
-    for (Eigen::Index j = 0; j < a.cols(); ++j) k.block(i * b.rows(), j * b.cols(), b.rows(), b.cols()) = a(i, j) * b;
-  return k;
-}
 
 double spectral_norm(const Eigen::MatrixXd& m) {
   if (m.size() == 0) return 0.0;
@@ -133,10 +115,10 @@ EventResilientStacked event_resilient_stacked(const EventResilientModel& m) {
   EventResilientStacked s;
   const Eigen::MatrixXd IN = Eigen::MatrixXd::Identity(N, N);
   s.Atil = Eigen::MatrixXd::Zero(N * (nx + nd), N * (nx + nd));
-  s.Atil.topLeftCorner(N * nx, N * nx) = kron(IN, m.A);
-  s.Atil.topRightCorner(N * nx, N * nd) = kron(IN, m.B);
-  s.Atil.bottomRightCorner(N * nd, N * nd) = kron(IN, m.S);
-  const Eigen::MatrixXd Cb = blkdiag(m.C), Db = blkdiag(m.D);
+  s.Atil.topLeftCorner(N * nx, N * nx) = kronecker(IN, m.A);
+  s.Atil.topRightCorner(N * nx, N * nd) = kronecker(IN, m.B);
+  s.Atil.bottomRightCorner(N * nd, N * nd) = kronecker(IN, m.S);
+  const Eigen::MatrixXd Cb = block_diagonal(m.C), Db = block_diagonal(m.D);
   s.Ctil.resize(Cb.rows(), N * (nx + nd));
   s.Ctil << Cb, Db;
   s.Lap = Eigen::MatrixXd::Zero(N, N);
@@ -147,10 +129,10 @@ EventResilientStacked event_resilient_stacked(const EventResilientModel& m) {
         s.Lap(i, i) += m.adjacency(i, j);
       }
   s.Ltil.resize(N * nx, N * (nx + nd));
-  s.Ltil << kron(s.Lap, Eigen::MatrixXd::Identity(nx, nx)), kron(s.Lap, m.B);
+  s.Ltil << kronecker(s.Lap, Eigen::MatrixXd::Identity(nx, nx)), kronecker(s.Lap, m.B);
   s.Itil = Eigen::MatrixXd::Zero(N * (nx + nd), N * nd);
   s.Itil.bottomRows(N * nd).setIdentity();
-  s.Fbar = kron(IN, m.F);
+  s.Fbar = kronecker(IN, m.F);
   return s;
 }
 
@@ -165,8 +147,8 @@ Eigen::MatrixXd event_resilient_closed_loop(const EventResilientModel& m,
     J.push_back(a.J);
   }
   Eigen::MatrixXd Kt(s.Atil.rows(), s.Ctil.rows()), Mt(s.Atil.rows(), s.Ltil.rows());
-  Kt << blkdiag(K), blkdiag(G);
-  Mt << blkdiag(M), blkdiag(J);
+  Kt << block_diagonal(K), block_diagonal(G);
+  Mt << block_diagonal(M), block_diagonal(J);
   return s.Atil - Kt * s.Ctil + Mt * s.Ltil;
 }
 
@@ -235,11 +217,11 @@ EventResilientDesign design_event_resilient(const EventResilientModel& m, const 
   pb.add_norm_bound("||Q2_i|| <= kappa", d.Q2, kappa);
   pb.add_norm_bound("||R1_i|| <= kappa", d.R1, kappa);
   pb.add_norm_bound("||R2_i|| <= kappa", d.R2, kappa);
-  const Eigen::MatrixXd CxT = blkdiag(m.C).transpose();  // N nx x sum m_i
+  const Eigen::MatrixXd CxT = block_diagonal(m.C).transpose();  // N nx x sum m_i
   if (params.design_W)
     pb.add_equality("(4.24) P1_i F = C_i^T W_i^T", pb.x(d.P1) * st.Fbar - CxT * pb.x(d.W).transpose());
   else
-    pb.add_equality("(4.24) P1_i F = C_i^T W_i^T", pb.x(d.P1) * st.Fbar - Expr(CxT * blkdiag(m.W).transpose()));
+    pb.add_equality("(4.24) P1_i F = C_i^T W_i^T", pb.x(d.P1) * st.Fbar - Expr(CxT * block_diagonal(m.W).transpose()));
   pb.minimize(pb.x(kappa));
   d.equalities = N * nx;
 
@@ -273,7 +255,7 @@ EventResilientDesign design_event_resilient(const EventResilientModel& m, const 
   const Eigen::VectorXd& y = d.solution.y;
   const Eigen::MatrixXd P1 = pb.value(d.P1, y), P2 = pb.value(d.P2, y), Q1 = pb.value(d.Q1, y),
                         Q2 = pb.value(d.Q2, y), R1 = pb.value(d.R1, y), R2 = pb.value(d.R2, y);
-  const Eigen::MatrixXd Wv = params.design_W ? pb.value(d.W, y) : blkdiag(m.W);
+  const Eigen::MatrixXd Wv = params.design_W ? pb.value(d.W, y) : block_diagonal(m.W);
   d.theta1 = pb.value(theta1, y)(0, 0);
   d.tau3 = pb.value(tau3, y)(0, 0);
   d.theta3 = 1.0 / d.tau3;

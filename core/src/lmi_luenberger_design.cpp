@@ -1,5 +1,6 @@
 // LMI design of the distributed Luenberger estimator gains. See resbed/lmi/luenberger_design.hpp.
 #include <Eigen/Eigenvalues>
+
 #include <algorithm>
 #include <cmath>
 #include <sstream>
@@ -7,6 +8,7 @@
 #include "resbed/errors.hpp"
 #include "resbed/lmi/csdp_solver.hpp"
 #include "resbed/lmi/luenberger_design.hpp"
+#include "resbed/lmi/block_matrix.hpp"
 
 namespace resbed::lmi {
 
@@ -90,19 +92,6 @@ Eigen::MatrixXd fixed_consensus(const NetworkEstimatorModel& m, int n) {
   return T;
 }
 
-Eigen::MatrixXd blkdiag(const std::vector<Eigen::MatrixXd>& bs) {
-  Eigen::Index r = 0, c = 0;
-  for (const auto& b : bs) r += b.rows(), c += b.cols();
-  Eigen::MatrixXd M = Eigen::MatrixXd::Zero(r, c);
-  r = c = 0;
-  for (const auto& b : bs) {
-    M.block(r, c, b.rows(), b.cols()) = b;
-    r += b.rows();
-    c += b.cols();
-  }
-  return M;
-}
-
 }  // namespace
 
 Eigen::MatrixXd closed_loop_matrix(const NetworkEstimatorModel& m, const std::vector<Eigen::MatrixXd>& K,
@@ -112,7 +101,7 @@ Eigen::MatrixXd closed_loop_matrix(const NetworkEstimatorModel& m, const std::ve
   for (int i = 0; i < N; ++i) Acl.block(i * n, i * n, n, n) = m.A - K[i] * m.C[i];
   const bool designed = !L.empty() && L.front().size() > 0;
   if (designed)
-    Acl += blkdiag(L) * laplacian_kron(m, n);
+    Acl += block_diagonal(L) * laplacian_kron(m, n);
   else
     Acl += fixed_consensus(m, n);
   return Acl;
@@ -151,8 +140,8 @@ LuenbergerDesign design_luenberger(const NetworkEstimatorModel& m, const Luenber
   if (params.design_L) R = pb.full("R", nb, nb);
   const Var kappa = pb.scalar("kappa");
 
-  const Eigen::MatrixXd Abar = blkdiag(std::vector<Eigen::MatrixXd>(N, m.A));
-  const Eigen::MatrixXd Cbar = blkdiag(m.C);
+  const Eigen::MatrixXd Abar = block_diagonal(std::vector<Eigen::MatrixXd>(N, m.A));
+  const Eigen::MatrixXd Cbar = block_diagonal(m.C);
   Expr PAcl = pb.x(P) * Abar - pb.x(Q) * Cbar;
   if (params.design_L)
     PAcl += pb.x(R) * laplacian_kron(m, n);

@@ -1,6 +1,8 @@
 // LMI design of Theorem 4.5.1 (chapter-4 resilient estimator gains).
 #include <gtest/gtest.h>
 
+#include "resbed/lmi/block_matrix.hpp"
+
 #include <Eigen/Eigenvalues>
 #include <cmath>
 #include <cstdlib>
@@ -43,19 +45,6 @@ EventResilientModel section46() {
   return m;
 }
 
-
-MatrixXd blkdiag(const std::vector<MatrixXd>& bs) {
-  Eigen::Index r = 0, c = 0;
-  for (const auto& b : bs) r += b.rows(), c += b.cols();
-  MatrixXd M = MatrixXd::Zero(r, c);
-  r = c = 0;
-  for (const auto& b : bs) {
-    M.block(r, c, b.rows(), b.cols()) = b;
-    r += b.rows();
-    c += b.cols();
-  }
-  return M;
-}
 
 double lambda_max_sym(const MatrixXd& m) {
   return Eigen::SelfAdjointEigenSolver<MatrixXd>(0.5 * (m + m.transpose())).eigenvalues().maxCoeff();
@@ -156,11 +145,11 @@ TEST(EventResilient, ClosedLoopIsHurwitzAndTheUnSchuredLmiHolds) {
       Ld.block(4 * i, 4 * j, 4, 4) = lap(i, j) * m.B;
     }
   MatrixXd Atil = MatrixXd::Zero(32, 32), Ctil(8, 32), Ltil(16, 32), Kt(32, 8), Mt(32, 16);
-  Atil << blkdiag(Ab), blkdiag(Bb), MatrixXd::Zero(16, 16), blkdiag(Sb);
-  Ctil << blkdiag(m.C), blkdiag(m.D);
+  Atil << resbed::lmi::block_diagonal(Ab), resbed::lmi::block_diagonal(Bb), MatrixXd::Zero(16, 16), resbed::lmi::block_diagonal(Sb);
+  Ctil << resbed::lmi::block_diagonal(m.C), resbed::lmi::block_diagonal(m.D);
   Ltil << Lx, Ld;
-  Kt << blkdiag(K), blkdiag(G);
-  Mt << blkdiag(M), blkdiag(J);
+  Kt << resbed::lmi::block_diagonal(K), resbed::lmi::block_diagonal(G);
+  Mt << resbed::lmi::block_diagonal(M), resbed::lmi::block_diagonal(J);
   const MatrixXd Acl = Atil - Kt * Ctil + Mt * Ltil;
   EXPECT_LT((Acl - d.closed_loop).cwiseAbs().maxCoeff(), 1e-9);
   const double abscissa = Acl.eigenvalues().real().maxCoeff();
@@ -169,8 +158,8 @@ TEST(EventResilient, ClosedLoopIsHurwitzAndTheUnSchuredLmiHolds) {
   // Lyapunov: H{P A_cl} + (1/theta1) R R^T + theta3 P Itil Itil^T P + Theta I < 0 with R = P Mtil
   // (the dimensionally fixed (4.23)), which also gives the decay V' <= -Theta |chi|^2 without attacks.
   MatrixXd P = MatrixXd::Zero(32, 32);
-  P.topLeftCorner(16, 16) = blkdiag(P1);
-  P.bottomRightCorner(16, 16) = blkdiag(P2);
+  P.topLeftCorner(16, 16) = resbed::lmi::block_diagonal(P1);
+  P.bottomRightCorner(16, 16) = resbed::lmi::block_diagonal(P2);
   const MatrixXd R = P * Mt;
   MatrixXd Itil = MatrixXd::Zero(32, 16);
   Itil.bottomRows(16).setIdentity();

@@ -4,6 +4,7 @@
 #include <charconv>
 #include <cmath>
 #include <fstream>
+#include <functional>
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -16,6 +17,30 @@
 namespace resbed {
 
 namespace {
+
+/// The end of every design: an unverified one exits 1 naming the LMI, its
+/// parameters and what failed; a verified one writes its gains to `out`.
+template <class Design>
+int finish_design(const Design& d, const std::string& out, const std::function<std::string()>& gains_text) {
+  if (!d.ok()) {
+    std::cerr << "resbed design: no verified design: " << d.describe() << ": solver " << lmi::to_string(d.solution.status)
+              << " (CSDP code " << d.solution.solver_code << ": " << d.solution.solver_message << ")";
+    if (!d.verification.passed && d.solution.status != lmi::SolveStatus::kInfeasible)
+      std::cerr << "; " << d.verification.summary();
+    if (!d.closed_loop_ok && d.solution.status != lmi::SolveStatus::kInfeasible)
+      std::cerr << "; closed loop max Re lambda " << d.max_real_eigenvalue;
+    std::cerr << "\n";
+    return 1;
+  }
+  std::ofstream f(out);
+  f << gains_text();
+  if (!f) {
+    std::cerr << "resbed design: cannot write " << out << "\n";
+    return 2;
+  }
+  std::cout << "  gains written to " << out << "\n";
+  return 0;
+}
 
 std::string num(double v) {
   if (!std::isfinite(v)) return std::isnan(v) ? ".nan" : (v > 0 ? ".inf" : "-.inf");
@@ -310,25 +335,8 @@ int design_event_resilient_scenario(const Scenario& sc, const DesignOptions& o) 
     std::ofstream(o.export_sdp) << er_sdp_json(model, d).dump() << "\n";
     std::cout << "  SDP written to " << o.export_sdp << "\n";
   }
-  if (!d.ok()) {
-    std::cerr << "resbed design: no verified design: " << d.describe() << ": solver " << lmi::to_string(d.solution.status)
-              << " (CSDP code " << d.solution.solver_code << ": " << d.solution.solver_message << ")";
-    if (!d.verification.passed && d.solution.status != lmi::SolveStatus::kInfeasible)
-      std::cerr << "; " << d.verification.summary();
-    if (!d.closed_loop_ok && d.solution.status != lmi::SolveStatus::kInfeasible)
-      std::cerr << "; closed loop max Re lambda " << d.max_real_eigenvalue;
-    std::cerr << "\n";
-    return 1;
-  }
-  const std::string out = o.out_path.empty() ? sc.name + ".gains.yaml" : o.out_path;
-  std::ofstream f(out);
-  f << er_gains_yaml(sc, o, d);
-  if (!f) {
-    std::cerr << "resbed design: cannot write " << out << "\n";
-    return 2;
-  }
-  std::cout << "  gains written to " << out << "\n";
-  return 0;
+  return finish_design(d, o.out_path.empty() ? sc.name + ".gains.yaml" : o.out_path,
+                       [&] { return er_gains_yaml(sc, o, d); });
 }
 
 }  // namespace
@@ -386,25 +394,8 @@ int design_scenario(const DesignOptions& o) {
       std::cerr << "resbed design: " << e.what() << "\n";
     }
   }
-  if (!d.ok()) {
-    std::cerr << "resbed design: no verified design: " << d.describe() << ": solver " << lmi::to_string(d.solution.status)
-              << " (CSDP code " << d.solution.solver_code << ": " << d.solution.solver_message << ")";
-    if (!d.verification.passed && d.solution.status != lmi::SolveStatus::kInfeasible)
-      std::cerr << "; " << d.verification.summary();
-    if (!d.closed_loop_ok && d.solution.status != lmi::SolveStatus::kInfeasible)
-      std::cerr << "; closed loop max Re lambda " << d.max_real_eigenvalue;
-    std::cerr << "\n";
-    return 1;
-  }
-  const std::string out = o.out_path.empty() ? sc.name + ".gains.yaml" : o.out_path;
-  std::ofstream f(out);
-  f << gains_yaml(sc, o, d);
-  if (!f) {
-    std::cerr << "resbed design: cannot write " << out << "\n";
-    return 2;
-  }
-  std::cout << "  gains written to " << out << "\n";
-  return 0;
+  return finish_design(d, o.out_path.empty() ? sc.name + ".gains.yaml" : o.out_path,
+                       [&] { return gains_yaml(sc, o, d); });
 }
 
 }  // namespace resbed
