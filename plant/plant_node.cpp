@@ -3,6 +3,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "plant/ch3_multi_disturbance_model.hpp"
 #include "plant/linear_exosystem_model.hpp"
 #include "plant/noise_source.hpp"
 #include "plant/plant_simulator.hpp"
@@ -12,8 +13,10 @@
 
 namespace resbed {
 
-std::shared_ptr<const PlantModel> make_plant_model(const PlantSpec& spec) {
+std::shared_ptr<const PlantModel> make_plant_model(const PlantSpec& spec, double step, uint64_t root_seed) {
   if (spec.model == "linear_exosystem") return std::make_shared<LinearExosystemModel>(spec.linear);
+  if (spec.model == "ch3_multi_disturbance")
+    return std::make_shared<Ch3MultiDisturbanceModel>(spec, step, derive_seed(root_seed, "plant.measurement_noise"));
   throw ScenarioError("scenario", 0, "plant.model", "unknown plant model '" + spec.model + "'");
 }
 
@@ -25,7 +28,7 @@ class PlantNode final : public Node {
       : scenario_(context.scenario),
         transport_(context.transport),
         paths_(context.paths),
-        model_(make_plant_model(context.scenario.plant)),
+        model_(make_plant_model(context.scenario.plant, context.scenario.step, context.scenario.seed)),
         simulator_(model_, context.scenario.plant.integrator, 0.0),
         noise_(context.scenario.plant.linear.noise, model_->noise_size(),
                derive_seed(context.scenario.seed, "plant.noise")),

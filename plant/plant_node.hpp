@@ -8,6 +8,7 @@
 /// derive_seed(root, "plant.noise") and held on [t_k, t_{k+1}).
 #pragma once
 
+#include <cstdint>
 #include <memory>
 
 #include "plant/plant_model.hpp"
@@ -15,8 +16,10 @@
 
 namespace resbed {
 
-/// The model a scenario's plant section describes.
-std::shared_ptr<const PlantModel> make_plant_model(const PlantSpec& spec);
+/// The model a scenario's plant section describes. `step` and `root_seed`
+/// index and seed the chapter-3 measurement noise (stream
+/// "plant.measurement_noise"); the linear model ignores them.
+std::shared_ptr<const PlantModel> make_plant_model(const PlantSpec& spec, double step = 1.0, uint64_t root_seed = 0);
 
 std::unique_ptr<Node> make_plant_node(const NodeContext& context);
 

@@ -6,6 +6,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "resbed/ch3_summary.hpp"
 #include "resbed/errors.hpp"
 #include "resbed/rng.hpp"
 
@@ -88,6 +89,8 @@ nlohmann::json build_summary(const Scenario& scenario, const std::string& out_di
   summary["real_time_factor"] = facts.wall_time_s > 0 ? sim_time / facts.wall_time_s : 0.0;
   summary["seed"] = scenario.seed;
   summary["derived_seeds"] = {{"plant.noise", derive_seed(scenario.seed, "plant.noise")}};
+  if (scenario.plant.model == "ch3_multi_disturbance")
+    summary["derived_seeds"]["plant.measurement_noise"] = derive_seed(scenario.seed, "plant.measurement_noise");
 
   std::vector<std::string> estimate_files;
   for (int i = 1; i <= n_agents; ++i) estimate_files.push_back(traces + "/estimate_agent_" + std::to_string(i) + ".csv");
@@ -150,6 +153,7 @@ nlohmann::json build_summary(const Scenario& scenario, const std::string& out_di
   for (const MetricWindow& w : scenario.metric_windows) windows[w.name] = mean_over(w.start, w.end);
   metrics["mse_windows"] = windows;
   summary["metrics"] = metrics;
+  add_ch3_summary(scenario, summary);  // chapter 3: epsilon, beta, stage switch, alarms (resbed/ch3_summary.hpp)
   return summary;
 }
 

@@ -345,12 +345,113 @@ Eigen::MatrixXd parse_topology(const Node& n) {
   return adj;
 }
 
+void parse_integrator(const Node* in, const std::string& path, IntegratorSpec& I) {
+  if (in == nullptr) return;
+  MapReader ir(*in, path, {"rtol", "atol", "max_internal_step", "max_num_steps"});
+  if (const Node* v = ir.opt("rtol")) I.rtol = positive(*v, ir.path("rtol"));
+  if (const Node* v = ir.opt("atol")) I.atol = positive(*v, ir.path("atol"));
+  if (const Node* v = ir.opt("max_internal_step")) I.max_internal_step = non_negative(*v, ir.path("max_internal_step"));
+  if (const Node* v = ir.opt("max_num_steps")) {
+    const long long k = integer(*v, ir.path("max_num_steps"));
+    if (k < 1 || k > std::numeric_limits<int>::max()) fail(*v, ir.path("max_num_steps"), "must be a positive int, got " + std::to_string(k));
+    I.max_num_steps = static_cast<int>(k);
+  }
+}
+
+/// model: ch3_multi_disturbance, (3.1)-(3.5) (docs/scenarios.md, thesis-notes rows 11-18).
+void parse_ch3_plant(const Node& n, int N, PlantSpec& plant) {
+  MapReader p(n, "plant", {"model", "A", "Bw", "G", "U1", "U2", "g_gain", "h_gain", "omega", "w_bound", "v_bound",
+                           "x0", "integrator", "sensors"});
+  Ch3PlantSpec& c = plant.ch3;
+  LinearExosystemSpec& L = plant.linear;
+  const Node& an = p.req("A");
+  L.A = matrix(an, p.path("A"));
+  if (L.A.rows() == 0 || L.A.rows() != L.A.cols())
+    fail(an, p.path("A"), "expected a square n_x x n_x matrix with n_x >= 1, got " + shape(L.A.rows(), L.A.cols()));
+  const Eigen::Index nx = L.A.rows();
+  const std::string nxs = " with n_x = " + std::to_string(nx);
+  c.Bw = matrix(p.req("Bw"), p.path("Bw"), nx, -1, "n_x x n_w" + nxs);
+  if (const Node* v = p.opt("g_gain")) c.g_gain = number(*v, p.path("g_gain"));
+  if (const Node* v = p.opt("h_gain")) c.h_gain = number(*v, p.path("h_gain"));
+  if (const Node* v = p.opt("omega")) c.omega = non_negative(*v, p.path("omega"));
+  if (const Node* v = p.opt("w_bound")) c.w_bound = non_negative(*v, p.path("w_bound"));
+  if (const Node* v = p.opt("v_bound")) c.v_bound = non_negative(*v, p.path("v_bound"));
+  const Eigen::MatrixXd I = Eigen::MatrixXd::Identity(nx, nx);
+  c.G = p.has("G") ? matrix(*p.opt("G"), p.path("G"), nx, nx, "n_x x n_x" + nxs) : I;
+  c.U1 = p.has("U1") ? matrix(*p.opt("U1"), p.path("U1"), nx, nx, "n_x x n_x" + nxs) : Eigen::MatrixXd(std::abs(c.g_gain) * I);
+  c.U2 = p.has("U2") ? matrix(*p.opt("U2"), p.path("U2"), nx, nx, "n_x x n_x" + nxs) : Eigen::MatrixXd(std::abs(c.h_gain) * I);
+  L.x0 = vector(p.req("x0"), p.path("x0"), nx, "n_x");
+  L.F = Eigen::MatrixXd(nx, 0);
+  L.noise.kind = c.w_bound > 0 && c.Bw.cols() > 0 ? "uniform_ball" : "none";
+  L.noise.bound_sq = L.noise.kind == "none" ? 0.0 : c.w_bound * c.w_bound;
+  parse_integrator(p.opt("integrator"), p.path("integrator"), plant.integrator);
+
+  const Node& sl = seq(p.req("sensors"), p.path("sensors"));
+  if (static_cast<int>(sl.items.size()) != N)
+    fail(sl, p.path("sensors"), "expected one sensor per agent (N = " + std::to_string(N) + " from topology), got " +
+                                    std::to_string(sl.items.size()));
+  std::map<int, size_t> seen;
+  Eigen::Index nv = -1;
+  for (size_t s = 0; s < sl.items.size(); ++s) {
+    const std::string sp = index(p.path("sensors"), s);
+    MapReader sr(sl.items[s], sp, {"agent", "C", "H", "Dv", "D1", "D2", "S", "d0"});
+    if (sl.items[s].is_null()) fail(sl.items[s], sp, "expected a map, got nothing (null)");
+    SensorSpec sensor;
+    const Node& an2 = sr.req("agent");
+    const long long id = integer(an2, sr.path("agent"));
+    if (id < 1 || id > N) fail(an2, sr.path("agent"), "agent id must be in 1.." + std::to_string(N) + ", got " + std::to_string(id));
+    if (auto it = seen.find(static_cast<int>(id)); it != seen.end())
+      fail(an2, sr.path("agent"), "duplicate sensor for agent " + std::to_string(id) + " (also plant.sensors[" + std::to_string(it->second) + "])");
+    seen[static_cast<int>(id)] = s;
+    sensor.agent = static_cast<int>(id);
+    ChannelSpec ch;
+    ch.C = matrix(sr.req("C"), sr.path("C"), -1, nx, "m x n_x" + nxs);
+    if (ch.C.rows() == 0) fail(sr.req("C"), sr.path("C"), "a sensor needs at least one row");
+    const Eigen::Index m = ch.C.rows();
+    const std::string ms = " with m = " + std::to_string(m) + " (rows of C)";
+    Ch3SensorSpec& k = sensor.ch3;
+    k.H = matrix(sr.req("H"), sr.path("H"), m, nx, "m x n_x" + ms + nxs);
+    k.Dv = matrix(sr.req("Dv"), sr.path("Dv"), m, nv, "m x n_v" + ms + (nv >= 0 ? ", n_v of the first sensor" : ""));
+    nv = k.Dv.cols();
+    const Node& sn = sr.req("S");
+    k.S = matrix(sn, sr.path("S"));
+    if (k.S.rows() != k.S.cols()) fail(sn, sr.path("S"), "expected a square p_i x p_i matrix, got " + shape(k.S.rows(), k.S.cols()));
+    const Eigen::Index pi = k.S.rows();
+    k.D1 = matrix(sr.req("D1"), sr.path("D1"), m, pi, "m x p_i" + ms + ", p_i = " + std::to_string(pi) + " (size of S)");
+    k.D2 = matrix(sr.req("D2"), sr.path("D2"), m, -1, "m x n_f" + ms);
+    k.d0 = vector(sr.req("d0"), sr.path("d0"), pi, "p_i = " + std::to_string(pi));
+    sensor.channels.push_back(ch);
+    L.sensors.push_back(std::move(sensor));
+  }
+  std::sort(L.sensors.begin(), L.sensors.end(), [](const SensorSpec& a, const SensorSpec& b) { return a.agent < b.agent; });
+  // The linear part: d = [d_1; ...; d_N], S = diag(S_i), B = 0, channel D = D1_i in d_i's columns.
+  Eigen::Index nd = 0;
+  for (const auto& s : L.sensors) nd += s.ch3.S.rows();
+  L.S = Eigen::MatrixXd::Zero(nd, nd);
+  L.d0 = Eigen::VectorXd::Zero(nd);
+  L.B = Eigen::MatrixXd::Zero(nx, nd);
+  Eigen::Index o = 0;
+  for (auto& s : L.sensors) {
+    const Eigen::Index pi = s.ch3.S.rows();
+    L.S.block(o, o, pi, pi) = s.ch3.S;
+    L.d0.segment(o, pi) = s.ch3.d0;
+    s.channels[0].D = Eigen::MatrixXd::Zero(s.channels[0].C.rows(), nd);
+    s.channels[0].D.middleCols(o, pi) = s.ch3.D1;
+    o += pi;
+  }
+}
+
 void parse_plant(const Node& n, int N, PlantSpec& plant) {
-  MapReader p(n, "plant", {"model", "A", "B", "S", "F", "x0", "d0", "noise", "integrator", "sensors"});
   if (n.is_null()) fail(n, "plant", "expected a map, got nothing (null)");
+  if (const Node* mn = n.is_map() ? n.find("model") : nullptr; mn && mn->is_scalar() && mn->scalar == "ch3_multi_disturbance") {
+    plant.model = mn->scalar;
+    parse_ch3_plant(n, N, plant);
+    return;
+  }
+  MapReader p(n, "plant", {"model", "A", "B", "S", "F", "x0", "d0", "noise", "integrator", "sensors"});
   plant.model = nonempty_text(p.req("model"), p.path("model"));
   if (plant.model != "linear_exosystem") {
-    fail(p.req("model"), p.path("model"), "unknown plant model '" + plant.model + "' (supported: linear_exosystem)");
+    fail(p.req("model"), p.path("model"), "unknown plant model '" + plant.model + "' (supported: linear_exosystem, ch3_multi_disturbance)");
   }
   LinearExosystemSpec& L = plant.linear;
   const Node& an = p.req("A");
@@ -392,18 +493,7 @@ void parse_plant(const Node& n, int N, PlantSpec& plant) {
     }
   }
 
-  if (const Node* in = p.opt("integrator")) {
-    MapReader ir(*in, p.path("integrator"), {"rtol", "atol", "max_internal_step", "max_num_steps"});
-    IntegratorSpec& I = plant.integrator;
-    if (const Node* v = ir.opt("rtol")) I.rtol = positive(*v, ir.path("rtol"));
-    if (const Node* v = ir.opt("atol")) I.atol = positive(*v, ir.path("atol"));
-    if (const Node* v = ir.opt("max_internal_step")) I.max_internal_step = non_negative(*v, ir.path("max_internal_step"));
-    if (const Node* v = ir.opt("max_num_steps")) {
-      const long long k = integer(*v, ir.path("max_num_steps"));
-      if (k < 1 || k > std::numeric_limits<int>::max()) fail(*v, ir.path("max_num_steps"), "must be a positive int, got " + std::to_string(k));
-      I.max_num_steps = static_cast<int>(k);
-    }
-  }
+  parse_integrator(p.opt("integrator"), p.path("integrator"), plant.integrator);
 
   const Node& sl = seq(p.req("sensors"), p.path("sensors"));
   if (static_cast<int>(sl.items.size()) != N) {
@@ -458,14 +548,70 @@ void parse_plant(const Node& n, int N, PlantSpec& plant) {
   std::sort(L.sensors.begin(), L.sensors.end(), [](const SensorSpec& a, const SensorSpec& b) { return a.agent < b.agent; });
 }
 
-const std::vector<std::string> kAgentKeys = {"id", "estimator", "luenberger", "actuations"};
+const std::vector<std::string> kAgentKeys = {"id", "estimator", "luenberger", "three_stage", "hinf_baseline", "actuations"};
+
+/// `three_stage:` / `hinf_baseline:` of an agent (chapter 3 estimators; the
+/// plant must be ch3_multi_disturbance).
+void parse_ch3_agent(const MapReader& ar, const PlantSpec& plant, AgentSpec& agent) {
+  const std::string& kind = agent.estimator;
+  if (plant.model != "ch3_multi_disturbance")
+    fail(ar.req("estimator"), ar.path("estimator"), "estimator '" + kind + "' needs plant.model ch3_multi_disturbance, got '" + plant.model + "'");
+  const SensorSpec& sensor = plant.linear.sensors[static_cast<size_t>(agent.id - 1)];
+  const int nx = plant.linear.state_size(), m = sensor.output_size();
+  const int pi = static_cast<int>(sensor.ch3.S.rows()), nf = static_cast<int>(sensor.ch3.D2.cols());
+  const std::string dims = " with n_x = " + std::to_string(nx) + ", m_i = " + std::to_string(m);
+  const Node& sec = ar.req(kind);
+  if (sec.is_null()) fail(sec, ar.path(kind), "expected a map, got nothing (null)");
+  auto gain = [](const MapReader& r, const char* key, int rows, int cols, const std::string& what) {
+    return r.has(key) ? matrix(*r.opt(key), r.path(key), rows, cols, what) : Eigen::MatrixXd();
+  };
+  auto substeps = [&](const MapReader& r) {
+    if (const Node* v = r.opt("substeps")) {
+      const long long k = integer(*v, r.path("substeps"));
+      if (k < 1 || k > 1000) fail(*v, r.path("substeps"), "must be in 1..1000, got " + std::to_string(k));
+      return static_cast<int>(k);
+    }
+    return 4;
+  };
+  if (kind == "hinf_baseline") {
+    MapReader r(sec, ar.path(kind), {"K", "M", "substeps", "x0"});
+    HinfBaselineSpec& b = agent.hinf_baseline;
+    // Gains are optional here (resbed design loads the scenario before they exist);
+    // the estimator refuses to start without them.
+    b.K = gain(r, "K", nx, m, "n_x x m_i" + dims);
+    b.M = gain(r, "M", nx, nx, "n_x x n_x" + dims);
+    b.substeps = substeps(r);
+    b.x0 = r.has("x0") ? vector(*r.opt("x0"), r.path("x0"), nx, "n_x") : Eigen::VectorXd::Zero(nx);
+    return;
+  }
+  MapReader r(sec, ar.path(kind), {"K", "M", "L", "Kn", "Mn", "J", "threshold", "epsilon", "M2", "switch_window",
+                                   "switch_level", "switch_min_time", "alarm_hold", "substeps", "x0", "d0"});
+  ThreeStageSpec& t = agent.three_stage;
+  const std::string pd = ", p_i = " + std::to_string(pi) + " (size of the sensor's S)", fd = ", n_f = " + std::to_string(nf) + " (columns of D2)";
+  t.K = gain(r, "K", nx, m, "n_x x m_i" + dims);
+  t.M = gain(r, "M", nx, nx, "n_x x n_x" + dims);
+  t.L = gain(r, "L", pi, m, "p_i x m_i" + dims + pd);
+  t.Kn = gain(r, "Kn", nx, m, "n_x x m_i" + dims);
+  t.Mn = gain(r, "Mn", nx, nx, "n_x x n_x" + dims);
+  t.J = gain(r, "J", nf, m, "n_f x m_i" + dims + fd);
+  if (const Node* v = r.opt("threshold")) t.threshold = positive(*v, r.path("threshold"));
+  if (const Node* v = r.opt("epsilon")) t.epsilon = non_negative(*v, r.path("epsilon"));
+  if (const Node* v = r.opt("M2")) t.M2 = positive(*v, r.path("M2"));
+  if (const Node* v = r.opt("switch_window")) t.switch_window = positive(*v, r.path("switch_window"));
+  if (const Node* v = r.opt("switch_level")) t.switch_level = positive(*v, r.path("switch_level"));
+  if (const Node* v = r.opt("switch_min_time")) t.switch_min_time = non_negative(*v, r.path("switch_min_time"));
+  if (const Node* v = r.opt("alarm_hold")) t.alarm_hold = non_negative(*v, r.path("alarm_hold"));
+  t.substeps = substeps(r);
+  t.x0 = r.has("x0") ? vector(*r.opt("x0"), r.path("x0"), nx, "n_x") : Eigen::VectorXd::Zero(nx);
+  t.d0 = r.has("d0") ? vector(*r.opt("d0"), r.path("d0"), pi, "p_i") : Eigen::VectorXd::Zero(pi);
+}
 
 void parse_agents(const Node* defaults, const Node& list, const Eigen::MatrixXd& adj, const PlantSpec& plant,
                   std::vector<AgentSpec>& agents) {
   const int N = static_cast<int>(adj.rows());
   Node def;  // null: no defaults
   if (defaults != nullptr) {
-    MapReader dr(*defaults, "agent_defaults", {"estimator", "luenberger", "actuations", "id"});
+    MapReader dr(*defaults, "agent_defaults", {"estimator", "luenberger", "three_stage", "hinf_baseline", "actuations", "id"});
     if (const Node* id = dr.opt("id")) fail(*id, "agent_defaults.id", "an agent id cannot have a default");
     def = *defaults;
   }
@@ -493,10 +639,16 @@ void parse_agents(const Node* defaults, const Node& list, const Eigen::MatrixXd&
     seen[static_cast<int>(id)] = k;
     agent.id = static_cast<int>(id);
     if (const Node* e = ar.opt("estimator")) agent.estimator = nonempty_text(*e, ar.path("estimator"));
-    if (agent.estimator != "luenberger") {
-      fail(ar.req("estimator"), ar.path("estimator"), "unknown estimator '" + agent.estimator + "' (supported: luenberger)");
+    if (agent.estimator != "luenberger" && agent.estimator != "three_stage" && agent.estimator != "hinf_baseline") {
+      fail(ar.req("estimator"), ar.path("estimator"),
+           "unknown estimator '" + agent.estimator + "' (supported: luenberger, three_stage, hinf_baseline)");
     }
-
+    for (const char* other : {"luenberger", "three_stage", "hinf_baseline"})
+      if (agent.estimator != other && ar.has(other) && !(def.is_map() && def.find(other) && !raw.find(other)))
+        fail(*ar.opt(other), ar.path(other), std::string("section '") + other + "' does not belong to estimator '" + agent.estimator + "'");
+    if (agent.estimator != "luenberger") {
+      parse_ch3_agent(ar, plant, agent);
+    } else {
     const Node& ln = ar.req("luenberger");
     MapReader lr(ln, ar.path("luenberger"), {"augmented", "K", "L", "L_per_neighbour", "z0"});
     if (ln.is_null()) fail(ln, ar.path("luenberger"), "expected a map, got nothing (null)");
@@ -532,6 +684,7 @@ void parse_agents(const Node* defaults, const Node& list, const Eigen::MatrixXd&
     } else {
       est.z0 = Eigen::VectorXd::Zero(n);
     }
+    }  // luenberger
 
     if (const Node* acts = ar.opt("actuations")) {
       seq(*acts, ar.path("actuations"), true);
@@ -843,14 +996,66 @@ void parse_attacks(const Node* n, Scenario& sc) {
   }
 }
 
+/// `design:` of kind ch3_three_stage (Theorems 3.3.1, 3.4.1, 3.5.1) or
+/// ch3_hinf_baseline (resbed/lmi/ch3_design.hpp).
+void parse_ch3_design(const Node& n, Scenario& sc) {
+  MapReader dr(n, "design", {"kind", "gamma", "gamma_n", "gamma_factor", "uncertainty", "decay", "M_inf", "margin",
+                             "bound", "p_min", "varepsilon", "detector_bound", "M2"});
+  DesignSpec d;
+  Ch3DesignSpec& c = d.ch3;
+  d.kind = nonempty_text(dr.req("kind"), dr.path("kind"));
+  if (d.kind != "ch3_three_stage" && d.kind != "ch3_hinf_baseline")
+    fail(dr.req("kind"), dr.path("kind"), "unknown design kind '" + d.kind + "' (supported: luenberger_decay, luenberger_hinf, ch3_three_stage, ch3_hinf_baseline)");
+  if (sc.plant.model != "ch3_multi_disturbance")
+    fail(dr.req("kind"), dr.path("kind"), "a " + d.kind + " design needs plant.model ch3_multi_disturbance");
+  const std::string want = d.kind == "ch3_three_stage" ? "three_stage" : "hinf_baseline";
+  for (const auto& a : sc.agents)
+    if (a.estimator != want)
+      fail(dr.req("kind"), dr.path("kind"), "a " + d.kind + " design needs " + want + " agents; agent " + std::to_string(a.id) + " runs '" + a.estimator + "'");
+  if (const Node* v = dr.opt("gamma")) c.gamma = positive(*v, dr.path("gamma"));
+  if (const Node* v = dr.opt("gamma_n")) c.gamma_n = positive(*v, dr.path("gamma_n"));
+  if (const Node* v = dr.opt("gamma_factor")) {
+    c.gamma_factor = number(*v, dr.path("gamma_factor"));
+    if (!(c.gamma_factor >= 1.0)) fail(*v, dr.path("gamma_factor"), "must be >= 1, got " + fmt(c.gamma_factor));
+  }
+  if (const Node* v = dr.opt("uncertainty")) {
+    c.uncertainty = nonempty_text(*v, dr.path("uncertainty"));
+    if (c.uncertainty != "lipschitz" && c.uncertainty != "polytopic" && c.uncertainty != "nominal")
+      fail(*v, dr.path("uncertainty"), "unknown uncertainty '" + c.uncertainty + "' (lipschitz, polytopic, nominal)");
+  }
+  if (const Node* v = dr.opt("decay")) c.decay = non_negative(*v, dr.path("decay"));
+  const Eigen::Index nx = sc.plant.linear.A.rows();
+  c.M_inf = dr.has("M_inf") ? matrix(*dr.opt("M_inf"), dr.path("M_inf"), -1, nx, "r x n_x")
+                            : Eigen::MatrixXd(Eigen::MatrixXd::Ones(1, nx));
+  if (const Node* v = dr.opt("margin")) d.margin = positive(*v, dr.path("margin"));
+  if (const Node* v = dr.opt("p_min")) c.p_min = positive(*v, dr.path("p_min"));
+  if (const Node* v = dr.opt("bound")) {
+    d.bound = number(*v, dr.path("bound"));
+    if (!(d.bound > c.p_min)) fail(*v, dr.path("bound"), "must be > p_min " + fmt(c.p_min) + ", got " + fmt(d.bound));
+  }
+  if (const Node* v = dr.opt("varepsilon")) c.varepsilon = positive(*v, dr.path("varepsilon"));
+  c.detector_bound = d.bound;
+  if (const Node* v = dr.opt("detector_bound")) {
+    c.detector_bound = number(*v, dr.path("detector_bound"));
+    if (!(c.detector_bound > c.p_min)) fail(*v, dr.path("detector_bound"), "must be > p_min " + fmt(c.p_min) + ", got " + fmt(c.detector_bound));
+  }
+  if (const Node* v = dr.opt("M2")) c.M2 = positive(*v, dr.path("M2"));
+  sc.design = d;
+}
+
 /// `design:` {kind, decay, margin, bound, design_L}: an LMI design request.
 void parse_design(const Node* n, Scenario& sc) {
   if (n == nullptr) return;
+  if (const Node* k = n->is_map() ? n->find("kind") : nullptr; k && k->is_scalar() && k->scalar.rfind("ch3_", 0) == 0) {
+    parse_ch3_design(*n, sc);
+    return;
+  }
   MapReader dr(*n, "design", {"kind", "decay", "margin", "bound", "design_L"});
   DesignSpec d;
   d.kind = nonempty_text(dr.req("kind"), dr.path("kind"));
   if (d.kind != "luenberger_decay" && d.kind != "luenberger_hinf")
-    fail(dr.req("kind"), dr.path("kind"), "unknown design kind '" + d.kind + "' (supported: luenberger_decay, luenberger_hinf)");
+    fail(dr.req("kind"), dr.path("kind"),
+         "unknown design kind '" + d.kind + "' (supported: luenberger_decay, luenberger_hinf, ch3_three_stage, ch3_hinf_baseline)");
   if (const Node* v = dr.opt("decay")) d.decay = non_negative(*v, dr.path("decay"));
   if (const Node* v = dr.opt("margin")) d.margin = positive(*v, dr.path("margin"));
   if (const Node* v = dr.opt("bound")) {
@@ -971,6 +1176,12 @@ std::vector<LinkId> Scenario::links() const {
 
 int Scenario::estimator_size(int id) const {
   for (const auto& a : agents) {
+    if (a.id == id && a.estimator == "hinf_baseline") return plant.linear.state_size();
+    if (a.id == id && a.estimator == "three_stage") {
+      // [xhat; dhat; fhat] (agents/three_stage_estimator.hpp)
+      const Ch3SensorSpec& s = plant.linear.sensors.at(static_cast<size_t>(id - 1)).ch3;
+      return plant.linear.state_size() + static_cast<int>(s.S.rows() + s.D2.cols());
+    }
     if (a.id == id) {
       return plant.linear.state_size() + (a.luenberger.augmented ? plant.linear.disturbance_size() : 0);
     }
@@ -1013,6 +1224,32 @@ void apply_gains_file(Node& root, const std::string& scenario_path) {
         target = &a;
     if (target == nullptr)
       throw ScenarioError(gpath, id->line, gp + ".id", "agent " + id->scalar + " is not an agent of the scenario");
+    // Chapter 3 gains: every key of the gains entry's three_stage / hinf_baseline map
+    // replaces (or adds) the same key of the agent's section.
+    for (const char* section : {"three_stage", "hinf_baseline"}) {
+      const Node* gs = ga.find(section);
+      if (gs == nullptr || !gs->is_map()) continue;
+      Node* ts = target->find(section);
+      if (ts == nullptr) {
+        target->keys.push_back(section);
+        Node m;
+        m.kind = Node::Kind::kMap;
+        m.file = gpath;
+        m.line = gs->line;
+        target->values.push_back(m);
+        ts = &target->values.back();
+      }
+      if (!ts->is_map()) continue;  // build() reports it
+      for (size_t q = 0; q < gs->keys.size(); ++q) {
+        if (Node* old = ts->find(gs->keys[q])) {
+          *old = gs->values[q];
+        } else {
+          ts->keys.push_back(gs->keys[q]);
+          ts->values.push_back(gs->values[q]);
+        }
+      }
+    }
+    if (ga.find("K") == nullptr && ga.find("L") == nullptr) continue;
     Node* lu = target->find("luenberger");
     if (lu == nullptr) {
       target->keys.push_back("luenberger");

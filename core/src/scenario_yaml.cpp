@@ -62,6 +62,76 @@ void emit_interval(YAML::Emitter& e, double a, double b) {
   e << YAML::Flow << YAML::BeginSeq << num(a) << num(b) << YAML::EndSeq;
 }
 
+void emit_integrator(YAML::Emitter& e, const IntegratorSpec& I) {
+  e << YAML::Key << "integrator" << YAML::Value << YAML::BeginMap;
+  kv_num(e, "rtol", I.rtol);
+  kv_num(e, "atol", I.atol);
+  kv_num(e, "max_internal_step", I.max_internal_step);
+  kv(e, "max_num_steps", I.max_num_steps);
+  e << YAML::EndMap;
+}
+
+/// The ch3_multi_disturbance plant in its own (per-sensor) form.
+void emit_ch3_plant(YAML::Emitter& e, const PlantSpec& p) {
+  const Ch3PlantSpec& c = p.ch3;
+  kv_matrix(e, "A", p.linear.A);
+  kv_matrix(e, "Bw", c.Bw);
+  kv_matrix(e, "G", c.G);
+  kv_matrix(e, "U1", c.U1);
+  kv_matrix(e, "U2", c.U2);
+  kv_num(e, "g_gain", c.g_gain);
+  kv_num(e, "h_gain", c.h_gain);
+  kv_num(e, "omega", c.omega);
+  kv_num(e, "w_bound", c.w_bound);
+  kv_num(e, "v_bound", c.v_bound);
+  kv_vector(e, "x0", p.linear.x0);
+  emit_integrator(e, p.integrator);
+  e << YAML::Key << "sensors" << YAML::Value << YAML::BeginSeq;
+  for (const auto& s : p.linear.sensors) {
+    e << YAML::BeginMap;
+    kv(e, "agent", s.agent);
+    kv_matrix(e, "C", s.channels.at(0).C);
+    kv_matrix(e, "H", s.ch3.H);
+    kv_matrix(e, "Dv", s.ch3.Dv);
+    kv_matrix(e, "D1", s.ch3.D1);
+    kv_matrix(e, "D2", s.ch3.D2);
+    kv_matrix(e, "S", s.ch3.S);
+    kv_vector(e, "d0", s.ch3.d0);
+    e << YAML::EndMap;
+  }
+  e << YAML::EndSeq;
+}
+
+void emit_ch3_agent(YAML::Emitter& e, const AgentSpec& a) {
+  if (a.estimator == "hinf_baseline") {
+    const HinfBaselineSpec& b = a.hinf_baseline;
+    e << YAML::Key << "hinf_baseline" << YAML::Value << YAML::BeginMap;
+    if (b.K.size()) kv_matrix(e, "K", b.K);
+    if (b.M.size()) kv_matrix(e, "M", b.M);
+    kv(e, "substeps", b.substeps);
+    kv_vector(e, "x0", b.x0);
+    e << YAML::EndMap;
+    return;
+  }
+  const ThreeStageSpec& t = a.three_stage;
+  e << YAML::Key << "three_stage" << YAML::Value << YAML::BeginMap;
+  // Gains not designed yet stay absent (the loader accepts that; the estimator does not).
+  for (const auto& [key, M] : {std::pair<const char*, const Eigen::MatrixXd*>{"K", &t.K}, {"M", &t.M}, {"L", &t.L},
+                               {"Kn", &t.Kn}, {"Mn", &t.Mn}, {"J", &t.J}})
+    if (M->size()) kv_matrix(e, key, *M);
+  if (t.threshold > 0) kv_num(e, "threshold", t.threshold);
+  kv_num(e, "epsilon", t.epsilon);
+  kv_num(e, "M2", t.M2);
+  kv_num(e, "switch_window", t.switch_window);
+  kv_num(e, "switch_level", t.switch_level);
+  kv_num(e, "switch_min_time", t.switch_min_time);
+  kv_num(e, "alarm_hold", t.alarm_hold);
+  kv(e, "substeps", t.substeps);
+  kv_vector(e, "x0", t.x0);
+  kv_vector(e, "d0", t.d0);
+  e << YAML::EndMap;
+}
+
 }  // namespace
 
 std::string scenario_to_yaml(const Scenario& sc) {
@@ -77,6 +147,8 @@ std::string scenario_to_yaml(const Scenario& sc) {
   const LinearExosystemSpec& L = sc.plant.linear;
   e << YAML::Key << "plant" << YAML::Value << YAML::BeginMap;
   kv(e, "model", sc.plant.model);
+  if (sc.plant.model == "ch3_multi_disturbance") emit_ch3_plant(e, sc.plant);
+  else {
   kv_matrix(e, "A", L.A);
   kv_matrix(e, "B", L.B);
   kv_matrix(e, "S", L.S);
@@ -107,6 +179,7 @@ std::string scenario_to_yaml(const Scenario& sc) {
     e << YAML::EndSeq << YAML::EndMap;
   }
   e << YAML::EndSeq;
+  }  // linear_exosystem
   e << YAML::EndMap;  // plant
 
   e << YAML::Key << "topology" << YAML::Value << YAML::BeginMap;
@@ -118,6 +191,8 @@ std::string scenario_to_yaml(const Scenario& sc) {
     e << YAML::BeginMap;
     kv(e, "id", a.id);
     kv(e, "estimator", a.estimator);
+    if (a.estimator == "three_stage" || a.estimator == "hinf_baseline") emit_ch3_agent(e, a);
+    else {
     e << YAML::Key << "luenberger" << YAML::Value << YAML::BeginMap;
     kv(e, "augmented", a.luenberger.augmented ? "true" : "false");
     kv_matrix(e, "K", a.luenberger.K);
@@ -132,6 +207,7 @@ std::string scenario_to_yaml(const Scenario& sc) {
     }
     kv_vector(e, "z0", a.luenberger.z0);
     e << YAML::EndMap;  // luenberger
+    }
     e << YAML::Key << "actuations" << YAML::Value;
     if (a.actuations.empty()) {
       e << YAML::Flow << YAML::BeginSeq << YAML::EndSeq;
@@ -230,7 +306,24 @@ std::string scenario_to_yaml(const Scenario& sc) {
     e << YAML::EndMap;
   }
   e << YAML::EndMap;  // metrics
-  if (sc.design) {
+  if (sc.design && sc.design->kind.rfind("ch3_", 0) == 0) {
+    const Ch3DesignSpec& c = sc.design->ch3;
+    e << YAML::Key << "design" << YAML::Value << YAML::BeginMap;
+    kv(e, "kind", sc.design->kind);
+    kv_num(e, "gamma", c.gamma);
+    kv_num(e, "gamma_n", c.gamma_n);
+    kv_num(e, "gamma_factor", c.gamma_factor);
+    kv(e, "uncertainty", c.uncertainty);
+    kv_num(e, "decay", c.decay);
+    kv_matrix(e, "M_inf", c.M_inf);
+    kv_num(e, "margin", sc.design->margin);
+    kv_num(e, "bound", sc.design->bound);
+    kv_num(e, "p_min", c.p_min);
+    kv_num(e, "varepsilon", c.varepsilon);
+    kv_num(e, "detector_bound", c.detector_bound);
+    kv_num(e, "M2", c.M2);
+    e << YAML::EndMap;
+  } else if (sc.design) {
     e << YAML::Key << "design" << YAML::Value << YAML::BeginMap;
     kv(e, "kind", sc.design->kind);
     kv_num(e, "decay", sc.design->decay);

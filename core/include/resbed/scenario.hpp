@@ -36,10 +36,26 @@ struct ChannelSpec {
   Eigen::MatrixXd D;  ///< m x n_d (n_d may be 0)
 };
 
+/// Chapter 3 sensor terms of (3.2) beyond C_i x + D_1^i d_i (model
+/// "ch3_multi_disturbance" only; empty otherwise):
+///   y_i = C_i x + H_i h(x,t) + Dv_i v_i + D1_i d_i + D2_i f_i,  d_i' = S_i d_i.
+/// The plant adds H_i h and Dv_i v_i; D2_i f_i is injected by the attacker (a
+/// bias b on the measurement link is D2_i f_i, so f_i = b / D2_i); D2_i is
+/// model knowledge of the estimators.
+struct Ch3SensorSpec {
+  Eigen::MatrixXd H;   ///< m x n_x (h(x,t) has n_x entries)
+  Eigen::MatrixXd Dv;  ///< m x n_v (thesis D_i)
+  Eigen::MatrixXd D1;  ///< m x p_i (thesis D_1^i)
+  Eigen::MatrixXd D2;  ///< m x n_f (thesis D_2^i)
+  Eigen::MatrixXd S;   ///< p_i x p_i exosystem of d_i (3.5)
+  Eigen::VectorXd d0;  ///< d_i(0), p_i entries
+};
+
 /// The sensor of agent `agent` (1..N): one or more channels.
 struct SensorSpec {
   int agent = 0;
   std::vector<ChannelSpec> channels;
+  Ch3SensorSpec ch3;  ///< model ch3_multi_disturbance only
   /// m_i: total number of rows over all channels.
   int output_size() const {
     int m = 0;
@@ -60,11 +76,30 @@ struct LinearExosystemSpec {
   int disturbance_size() const { return static_cast<int>(S.rows()); }  ///< n_d
 };
 
+/// Chapter 3 plant terms of (3.1)-(3.2) (model "ch3_multi_disturbance"):
+///   x' = A x + G g(x,t) + Bw w,   g(x,t) = g_gain sin(omega t) x,
+///   h(x,t) = h_gain sin(omega t) x,
+///   w uniform in the ball ||w|| <= w_bound (beta_1), held per step (plant.noise),
+///   v_i uniform in [-v_bound, v_bound]^n_v per sample (||v_i|| <= beta_2 for n_v = 1).
+/// The linear part (A, x0, the stacked d = [d_1; ...; d_N] with
+/// S = diag(S_i), B = 0, channel D = D1_i in d_i's columns) is kept in
+/// PlantSpec::linear, so everything that reads the linear model works.
+struct Ch3PlantSpec {
+  Eigen::MatrixXd Bw;       ///< n_x x n_w (thesis B)
+  Eigen::MatrixXd G;        ///< n_x x n_x
+  Eigen::MatrixXd U1, U2;   ///< Lipschitz matrices of g and h (Assumption 3.2.2), n_x x n_x
+  double g_gain = 1.0, h_gain = 0.5;
+  double omega = 31.41592653589793;  ///< [rad/s], 10 pi
+  double w_bound = 1.0;     ///< beta_1
+  double v_bound = 1.0;     ///< beta_2
+};
+
 /// The plant process' configuration.
 struct PlantSpec {
-  std::string model;  ///< "linear_exosystem"
+  std::string model;  ///< "linear_exosystem" | "ch3_multi_disturbance"
   IntegratorSpec integrator;
-  LinearExosystemSpec linear;  ///< valid when model == "linear_exosystem"
+  LinearExosystemSpec linear;  ///< the linear part (both models)
+  Ch3PlantSpec ch3;            ///< valid when model == "ch3_multi_disturbance"
   int input_size() const { return static_cast<int>(linear.F.cols()); }
 };
 
@@ -91,10 +126,39 @@ struct ActuationSpec {
   Eigen::VectorXd nominal;      ///< value sent each step
 };
 
+/// The three-stage estimator of chapter 3 (agents/three_stage_estimator.hpp):
+/// stage 1 anti-disturbance estimator (3.6)-(3.7) with K, M, L; the switch to
+/// stages 2-3 on an observable criterion; stage 2 detector rho > threshold;
+/// stage 3 attack-resilient estimator (3.25)-(3.26) with Kn, Mn, J.
+struct ThreeStageSpec {
+  Eigen::MatrixXd K, M, L;     ///< n_x x m, n_x x n_x, p_i x m  (Theorem 3.3.1)
+  Eigen::MatrixXd Kn, Mn, J;   ///< n_x x m, n_x x n_x, n_f x m  (Theorem 3.5.1)
+  double threshold = 0.0;      ///< beta of (3.23) (Theorem 3.4.1); 0: not designed yet
+  double epsilon = 0.0;        ///< epsilon of Theorem 3.4.1 (recorded, not used)
+  double M2 = 1.0;             ///< residue rho_i = |M2 delta_i|
+  double switch_window = 2.0;  ///< [s] window of the switch criterion
+  double switch_level = 0.2;   ///< switch when RMS of delta_i over the window <= this
+  double switch_min_time = 0.0;  ///< [s] no switch before
+  double alarm_hold = 0.0;     ///< [s] alarm stays up this long after rho <= beta (0: as written)
+  int substeps = 4;            ///< RK4 substeps per step
+  Eigen::VectorXd x0, d0;      ///< initial xhat_i, dhat_i (zeros if not given)
+};
+
+/// The generic distributed H-infinity estimator (baseline of Figures 3.2, 3.5):
+///   xhat_i' = A xhat_i + K_i delta_i + M_i sum_j a_ij (xhat_i - xhat_j) + G g(xhat_i, t),
+///   delta_i = y_i - C_i xhat_i - H_i h(xhat_i, t).
+struct HinfBaselineSpec {
+  Eigen::MatrixXd K, M;  ///< n_x x m, n_x x n_x
+  int substeps = 4;
+  Eigen::VectorXd x0;
+};
+
 struct AgentSpec {
   int id = 0;                   ///< 1..N
-  std::string estimator = "luenberger";
+  std::string estimator = "luenberger";  ///< luenberger | three_stage | hinf_baseline
   LuenbergerSpec luenberger;
+  ThreeStageSpec three_stage;
+  HinfBaselineSpec hinf_baseline;
   std::vector<ActuationSpec> actuations;
 };
 
@@ -188,8 +252,24 @@ struct MetricWindow {
 
 /// Optional LMI design request (`design:`, docs/lmi.md), run by `resbed design`
 /// (resbed/lmi/luenberger_design.hpp states the LMIs).
+/// Chapter 3 design parameters (kinds ch3_three_stage, ch3_hinf_baseline;
+/// resbed/lmi/ch3_design.hpp states the LMIs).
+struct Ch3DesignSpec {
+  double gamma = 0.3;            ///< gamma of Omega (3.14)
+  double gamma_n = 0.3;          ///< gamma_n of Omega_2 (3.31) (thesis: not given)
+  double gamma_factor = 1.1;     ///< infeasible gamma: design at factor * gamma_min
+  std::string uncertainty = "lipschitz";  ///< lipschitz (as written) | polytopic | nominal (variants)
+  double decay = 0.0;            ///< alpha: + 2 alpha P (variant; thesis: 0)
+  Eigen::MatrixXd M_inf;         ///< 1 x n_x, thesis M_inf = [1 1]
+  double p_min = 1e-2;
+  double varepsilon = 0.05;      ///< (3.23)
+  double detector_bound = 0.0;   ///< P_i <= this in Omega_1 (0: the design's bound); lambda_max(P) ends on it
+  double M2 = 1.0;               ///< M_2 = M2 I
+};
+
 struct DesignSpec {
-  std::string kind;        ///< "luenberger_decay" | "luenberger_hinf"
+  std::string kind;        ///< "luenberger_decay" | "luenberger_hinf" | "ch3_three_stage" | "ch3_hinf_baseline"
+  Ch3DesignSpec ch3;       ///< ch3_* kinds
   double decay = 0.5;      ///< alpha >= 0 [1/s]: guaranteed decay rate of the error
   double margin = 1e-3;    ///< delta > 0: strictness margin of the main LMI
   double bound = 100.0;    ///< mu > 1: I <= P_i <= mu I (and gain bounds of the hinf kind)
