@@ -1,6 +1,8 @@
 // `resbed design`: see design_command.hpp.
 #include "design_command.hpp"
 
+#include "ch3_design_command.hpp"
+
 #include <charconv>
 #include <cmath>
 #include <fstream>
@@ -160,6 +162,7 @@ int design_scenario(const DesignOptions& o) {
     std::cerr << "resbed design: " << o.scenario_path << " has no 'design:' section (docs/lmi.md)\n";
     return 2;
   }
+  if (sc.design->kind.rfind("ch3_", 0) == 0) return design_ch3_scenario(sc, o);
   lmi::LuenbergerDesignParams p;
   p.kind = sc.design->kind;
   p.decay = sc.design->decay;
