@@ -13,27 +13,28 @@
 #include <string>
 #include <vector>
 
+#include "agents/agent_estimator.hpp"
 #include "agents/ch3_agent_model.hpp"
 #include "resbed/scenario.hpp"
 
 namespace resbed {
 
-class HinfBaselineEstimator {
+class HinfBaselineEstimator final : public AgentEstimator {
  public:
   /// @pre K n_x x m, M n_x x n_x, h > 0 (throws resbed::Error).
   HinfBaselineEstimator(const Ch3AgentModel& model, const HinfBaselineSpec& spec, const std::map<int, double>& in_weights,
                         double h);
-  void set_measurement(const Eigen::VectorXd& y);
-  void receive(int j, const Eigen::VectorXd& value);
-  void advance(uint32_t k);
-  Eigen::VectorXd transmission() const { return x_; }
-  const Eigen::VectorXd& estimate() const { return x_; }
+  void set_measurement(const Eigen::VectorXd& y) override;
+  void receive(int j, const Eigen::VectorXd& value) override;
+  void advance(uint32_t k) override;
+  std::optional<Eigen::VectorXd> transmission(uint32_t) override { return x_; }
+  const Eigen::VectorXd& estimate() const override { return x_; }
   /// delta_i at the current estimate with the sample instant t_sample.
   Eigen::VectorXd innovation(double t_sample) const;
   Eigen::VectorXd derivative(double t, const Eigen::VectorXd& x, double t_sample) const;
   /// internals(): residue |delta_i(t_k)| (recorded for comparison, no detector).
-  std::vector<std::string> internal_names() const { return {"residue"}; }
-  Eigen::VectorXd internals() const { return Eigen::VectorXd::Constant(1, residue_); }
+  std::vector<std::string> internal_names() const override { return {"residue"}; }
+  Eigen::VectorXd internals() const override { return Eigen::VectorXd::Constant(1, residue_); }
 
  private:
   Ch3AgentModel md_;

@@ -35,12 +35,13 @@
 #include <string>
 #include <vector>
 
+#include "agents/agent_estimator.hpp"
 #include "agents/ch3_agent_model.hpp"
 #include "resbed/scenario.hpp"
 
 namespace resbed {
 
-class ThreeStageEstimator {
+class ThreeStageEstimator final : public AgentEstimator {
  public:
   /// @pre gains shaped as ThreeStageSpec states for `model`; h > 0;
   ///      in_weights: j -> a_ij > 0. Violations throw resbed::Error.
@@ -48,16 +49,16 @@ class ThreeStageEstimator {
                       double h);
 
   /// y_i(t_k) (size m), held until replaced.
-  void set_measurement(const Eigen::VectorXd& y);
+  void set_measurement(const Eigen::VectorXd& y) override;
   /// xhat_j(t_k) of in-neighbour j (its first n_x entries are used).
-  void receive(int j, const Eigen::VectorXd& value);
+  void receive(int j, const Eigen::VectorXd& value) override;
   /// Residue, switch and alarm at t_k = k h, then integrate to t_{k+1}.
-  void advance(uint32_t k);
+  void advance(uint32_t k) override;
   /// The value sent to out-neighbours: xhat_i (chi_i after the switch).
-  Eigen::VectorXd transmission() const { return x_; }
+  std::optional<Eigen::VectorXd> transmission(uint32_t) override { return x_; }
 
   /// [xhat_i; dhat_i; fhat_i] (n_x + p + n_f).
-  const Eigen::VectorXd& estimate() const { return z_; }
+  const Eigen::VectorXd& estimate() const override { return z_; }
   /// delta_i (stage 1) or delta^n_i (after the switch) at time t with the held values.
   Eigen::VectorXd innovation(double t_sample) const;
   /// Right-hand side of the current stage's equations at (t, state [x; d; f]) with the
@@ -65,12 +66,12 @@ class ThreeStageEstimator {
   Eigen::VectorXd derivative(double t, const Eigen::VectorXd& state, double t_sample) const;
 
   /// internals(): residue, threshold, alarm, stage, residue_rms, f_hat1.., bias_hat1..
-  std::vector<std::string> internal_names() const;
+  std::vector<std::string> internal_names() const override;
   /// At t_k: the residue, alarm and stage that drive step k.
-  Eigen::VectorXd internals() const;
+  Eigen::VectorXd internals() const override;
   /// stage_switch_s, detection_times_s (alarm onsets), f_hat_final, bias_hat_final,
   /// epsilon, beta.
-  nlohmann::json final_stats() const;
+  nlohmann::json final_stats() const override;
 
   int stage() const { return stage_; }
   bool alarm() const { return alarm_; }

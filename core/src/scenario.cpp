@@ -5,6 +5,7 @@
 #include "resbed/scenario.hpp"
 
 #include <algorithm>
+#include <filesystem>
 #include <charconv>
 #include <cmath>
 #include <limits>
@@ -292,6 +293,18 @@ std::pair<double, double> interval(const Node& n, const std::string& path) {
 
 // ---------------------------------------------------------------- sections
 
+void parse_integrator(const Node& n, const std::string& path, IntegratorSpec& I) {
+  MapReader ir(n, path, {"rtol", "atol", "max_internal_step", "max_num_steps"});
+  if (const Node* v = ir.opt("rtol")) I.rtol = positive(*v, ir.path("rtol"));
+  if (const Node* v = ir.opt("atol")) I.atol = positive(*v, ir.path("atol"));
+  if (const Node* v = ir.opt("max_internal_step")) I.max_internal_step = non_negative(*v, ir.path("max_internal_step"));
+  if (const Node* v = ir.opt("max_num_steps")) {
+    const long long k = integer(*v, ir.path("max_num_steps"));
+    if (k < 1 || k > std::numeric_limits<int>::max()) fail(*v, ir.path("max_num_steps"), "must be a positive int, got " + std::to_string(k));
+    I.max_num_steps = static_cast<int>(k);
+  }
+}
+
 Eigen::MatrixXd parse_topology(const Node& n) {
   MapReader t(n, "topology", {"adjacency", "laplacian", "ring"});
   const int forms = int(t.has("adjacency")) + int(t.has("laplacian")) + int(t.has("ring"));
@@ -345,19 +358,6 @@ Eigen::MatrixXd parse_topology(const Node& n) {
   return adj;
 }
 
-void parse_integrator(const Node* in, const std::string& path, IntegratorSpec& I) {
-  if (in == nullptr) return;
-  MapReader ir(*in, path, {"rtol", "atol", "max_internal_step", "max_num_steps"});
-  if (const Node* v = ir.opt("rtol")) I.rtol = positive(*v, ir.path("rtol"));
-  if (const Node* v = ir.opt("atol")) I.atol = positive(*v, ir.path("atol"));
-  if (const Node* v = ir.opt("max_internal_step")) I.max_internal_step = non_negative(*v, ir.path("max_internal_step"));
-  if (const Node* v = ir.opt("max_num_steps")) {
-    const long long k = integer(*v, ir.path("max_num_steps"));
-    if (k < 1 || k > std::numeric_limits<int>::max()) fail(*v, ir.path("max_num_steps"), "must be a positive int, got " + std::to_string(k));
-    I.max_num_steps = static_cast<int>(k);
-  }
-}
-
 /// model: ch3_multi_disturbance, (3.1)-(3.5) (docs/scenarios.md, thesis-notes rows 11-18).
 void parse_ch3_plant(const Node& n, int N, PlantSpec& plant) {
   MapReader p(n, "plant", {"model", "A", "Bw", "G", "U1", "U2", "g_gain", "h_gain", "omega", "w_bound", "v_bound",
@@ -384,7 +384,7 @@ void parse_ch3_plant(const Node& n, int N, PlantSpec& plant) {
   L.F = Eigen::MatrixXd(nx, 0);
   L.noise.kind = c.w_bound > 0 && c.Bw.cols() > 0 ? "uniform_ball" : "none";
   L.noise.bound_sq = L.noise.kind == "none" ? 0.0 : c.w_bound * c.w_bound;
-  parse_integrator(p.opt("integrator"), p.path("integrator"), plant.integrator);
+  if (const Node* in = p.opt("integrator")) parse_integrator(*in, p.path("integrator"), plant.integrator);
 
   const Node& sl = seq(p.req("sensors"), p.path("sensors"));
   if (static_cast<int>(sl.items.size()) != N)
@@ -493,7 +493,7 @@ void parse_plant(const Node& n, int N, PlantSpec& plant) {
     }
   }
 
-  parse_integrator(p.opt("integrator"), p.path("integrator"), plant.integrator);
+  if (const Node* in = p.opt("integrator")) parse_integrator(*in, p.path("integrator"), plant.integrator);
 
   const Node& sl = seq(p.req("sensors"), p.path("sensors"));
   if (static_cast<int>(sl.items.size()) != N) {
@@ -548,7 +548,74 @@ void parse_plant(const Node& n, int N, PlantSpec& plant) {
   std::sort(L.sensors.begin(), L.sensors.end(), [](const SensorSpec& a, const SensorSpec& b) { return a.agent < b.agent; });
 }
 
-const std::vector<std::string> kAgentKeys = {"id", "estimator", "luenberger", "three_stage", "hinf_baseline", "actuations"};
+const std::vector<std::string> kAgentKeys = {"id", "estimator", "luenberger", "event_resilient", "three_stage", "hinf_baseline", "actuations"};
+
+void check_expression(const Node& n, const std::string& path, const std::string& expr);
+
+/// The `event_resilient:` section of an agent (chapter 4, EventResilientSpec).
+void parse_event_resilient(const Node& n, const std::string& path, const LinearExosystemSpec& lin, int m, int nu,
+                           EventResilientSpec& est) {
+  MapReader r(n, path, {"K", "G", "M", "J", "W", "x0", "d0", "eps_hat0", "compensation", "compensation_sign", "a1",
+                        "a2", "epsilon", "phi", "oracle_signal", "oracle_from", "disturbance_observer", "trigger",
+                        "rho", "q", "varsigma", "varpi0", "sigma", "integrator"});
+  if (n.is_null()) fail(n, path, "expected a map, got nothing (null)");
+  const int nx = lin.state_size(), nd = lin.disturbance_size();
+  const std::string ms = "m_i = " + std::to_string(m) + " sensor rows";
+  if (nd == 0) fail(n, path, "the event_resilient estimator needs an exosystem disturbance (plant S with n_d > 0)");
+  if (nu != 1)
+    fail(n, path, "the event_resilient estimator needs a scalar deception input: plant F must be n_x x 1 (got n_u = " +
+                      std::to_string(nu) + ")");
+  est.K = matrix(r.req("K"), r.path("K"), nx, m, "n_x x m_i, " + ms);
+  est.G = matrix(r.req("G"), r.path("G"), nd, m, "n_d x m_i, " + ms);
+  est.M = matrix(r.req("M"), r.path("M"), nx, nx, "n_x x n_x");
+  est.J = matrix(r.req("J"), r.path("J"), nd, nx, "n_d x n_x");
+  est.W = matrix(r.req("W"), r.path("W"), 1, m, "1 x m_i, " + ms);
+  est.x0 = r.has("x0") ? vector(*r.opt("x0"), r.path("x0"), nx, "n_x") : Eigen::VectorXd::Zero(nx);
+  est.d0 = r.has("d0") ? vector(*r.opt("d0"), r.path("d0"), nd, "n_d") : Eigen::VectorXd::Zero(nd);
+  if (const Node* v = r.opt("eps_hat0")) est.eps_hat0 = non_negative(*v, r.path("eps_hat0"));
+  if (const Node* v = r.opt("compensation")) {
+    est.compensation = nonempty_text(*v, r.path("compensation"));
+    if (est.compensation != "adaptive" && est.compensation != "none" && est.compensation != "oracle")
+      fail(*v, r.path("compensation"), "unknown compensation '" + est.compensation + "' (supported: adaptive, none, oracle)");
+  }
+  if (const Node* v = r.opt("compensation_sign")) {
+    est.compensation_sign = number(*v, r.path("compensation_sign"));
+    if (est.compensation_sign != 1.0 && est.compensation_sign != -1.0)
+      fail(*v, r.path("compensation_sign"), "must be -1 (as printed in (4.21)) or 1, got " + fmt(est.compensation_sign));
+  }
+  if (const Node* v = r.opt("a1")) est.a1 = positive(*v, r.path("a1"));
+  if (const Node* v = r.opt("a2")) est.a2 = positive(*v, r.path("a2"));
+  if (const Node* v = r.opt("epsilon")) est.epsilon = positive(*v, r.path("epsilon"));
+  if (const Node* v = r.opt("phi")) {
+    est.phi = nonempty_text(*v, r.path("phi"));
+    check_expression(*v, r.path("phi"), est.phi);
+  }
+  if (const Node* v = r.opt("oracle_signal")) {
+    est.oracle_signal = nonempty_text(*v, r.path("oracle_signal"));
+    check_expression(*v, r.path("oracle_signal"), est.oracle_signal);
+  }
+  if (const Node* v = r.opt("oracle_from")) est.oracle_from = non_negative(*v, r.path("oracle_from"));
+  if (est.compensation == "oracle" && est.oracle_signal.empty())
+    fail(r.req("compensation"), r.path("compensation"), "compensation 'oracle' needs oracle_signal (the true f(t))");
+  if (est.compensation != "oracle" && !est.oracle_signal.empty())
+    fail(*r.opt("oracle_signal"), r.path("oracle_signal"), "oracle_signal is only used with compensation: oracle");
+  if (const Node* v = r.opt("disturbance_observer")) est.disturbance_observer = boolean(*v, r.path("disturbance_observer"));
+  if (const Node* v = r.opt("trigger")) {
+    est.trigger = nonempty_text(*v, r.path("trigger"));
+    if (est.trigger != "event" && est.trigger != "periodic")
+      fail(*v, r.path("trigger"), "unknown trigger '" + est.trigger + "' (supported: event, periodic)");
+  }
+  if (const Node* v = r.opt("rho")) est.rho = positive(*v, r.path("rho"));
+  if (const Node* v = r.opt("q")) est.q = positive(*v, r.path("q"));
+  if (const Node* v = r.opt("varsigma")) est.varsigma = positive(*v, r.path("varsigma"));
+  if (const Node* v = r.opt("varpi0")) est.varpi0 = positive(*v, r.path("varpi0"));
+  if (!(est.varpi0 > est.varsigma / est.rho))
+    fail(r.has("varpi0") ? *r.opt("varpi0") : n, r.path("varpi0"),
+         "(4.8) needs varpi0 > varsigma / rho = " + fmt(est.varsigma / est.rho) + ", got " + fmt(est.varpi0));
+  if (const Node* v = r.opt("sigma")) est.sigma = positive(*v, r.path("sigma"));
+  if (const Node* v = r.opt("integrator")) parse_integrator(*v, r.path("integrator"), est.integrator);
+}
+
 
 /// `three_stage:` / `hinf_baseline:` of an agent (chapter 3 estimators; the
 /// plant must be ch3_multi_disturbance).
@@ -611,7 +678,7 @@ void parse_agents(const Node* defaults, const Node& list, const Eigen::MatrixXd&
   const int N = static_cast<int>(adj.rows());
   Node def;  // null: no defaults
   if (defaults != nullptr) {
-    MapReader dr(*defaults, "agent_defaults", {"estimator", "luenberger", "three_stage", "hinf_baseline", "actuations", "id"});
+    MapReader dr(*defaults, "agent_defaults", {"estimator", "luenberger", "event_resilient", "three_stage", "hinf_baseline", "actuations", "id"});
     if (const Node* id = dr.opt("id")) fail(*id, "agent_defaults.id", "an agent id cannot have a default");
     def = *defaults;
   }
@@ -639,52 +706,57 @@ void parse_agents(const Node* defaults, const Node& list, const Eigen::MatrixXd&
     seen[static_cast<int>(id)] = k;
     agent.id = static_cast<int>(id);
     if (const Node* e = ar.opt("estimator")) agent.estimator = nonempty_text(*e, ar.path("estimator"));
-    if (agent.estimator != "luenberger" && agent.estimator != "three_stage" && agent.estimator != "hinf_baseline") {
+    if (agent.estimator != "luenberger" && agent.estimator != "event_resilient" && agent.estimator != "three_stage" &&
+        agent.estimator != "hinf_baseline") {
       fail(ar.req("estimator"), ar.path("estimator"),
-           "unknown estimator '" + agent.estimator + "' (supported: luenberger, three_stage, hinf_baseline)");
+           "unknown estimator '" + agent.estimator + "' (supported: luenberger, event_resilient, three_stage, hinf_baseline)");
     }
-    for (const char* other : {"luenberger", "three_stage", "hinf_baseline"})
-      if (agent.estimator != other && ar.has(other) && !(def.is_map() && def.find(other) && !raw.find(other)))
-        fail(*ar.opt(other), ar.path(other), std::string("section '") + other + "' does not belong to estimator '" + agent.estimator + "'");
-    if (agent.estimator != "luenberger") {
+    for (const char* other : {"luenberger", "event_resilient", "three_stage", "hinf_baseline"})
+      if (agent.estimator != other)
+        if (const Node* o = ar.opt(other))
+          fail(*o, ar.path(other), "section '" + std::string(other) + "' does not belong to estimator '" + agent.estimator + "'");
+    const int m_i = lin.sensors[static_cast<size_t>(id - 1)].output_size();
+    if (agent.estimator == "three_stage" || agent.estimator == "hinf_baseline") {
       parse_ch3_agent(ar, plant, agent);
+    } else if (agent.estimator == "event_resilient") {
+      parse_event_resilient(ar.req("event_resilient"), ar.path("event_resilient"), lin, m_i, nu, agent.event_resilient);
     } else {
-    const Node& ln = ar.req("luenberger");
-    MapReader lr(ln, ar.path("luenberger"), {"augmented", "K", "L", "L_per_neighbour", "z0"});
-    if (ln.is_null()) fail(ln, ar.path("luenberger"), "expected a map, got nothing (null)");
-    LuenbergerSpec& est = agent.luenberger;
-    if (const Node* a = lr.opt("augmented")) est.augmented = boolean(*a, lr.path("augmented"));
-    const int n = est.augmented ? nx + nd : nx;
-    const int m = lin.sensors[static_cast<size_t>(id - 1)].output_size();
-    const std::string nwhat = est.augmented ? "n = n_x + n_d = " + std::to_string(n) : "n = n_x = " + std::to_string(n);
-    est.K = matrix(lr.req("K"), lr.path("K"), n, m, "n x m_i with " + nwhat + ", m_i = " + std::to_string(m) + " sensor rows");
-    est.L = matrix(lr.req("L"), lr.path("L"), n, n, "n x n with " + nwhat);
-    if (const Node* pn = lr.opt("L_per_neighbour")) {
-      const std::string pp = lr.path("L_per_neighbour");
-      if (!pn->is_map() && !pn->is_null()) fail(*pn, pp, "expected a map {neighbour id: matrix}, got " + pn->describe());
-      for (size_t i = 0; i < pn->keys.size(); ++i) {
-        const Node& v = pn->values[i];
-        const std::string kp = child(pp, pn->keys[i]);
-        Node keynode = v;
-        keynode.kind = Node::Kind::kScalar;
-        keynode.scalar = pn->keys[i];
-        keynode.quoted = false;
-        const long long j = integer(keynode, kp);
-        if (j < 1 || j > N) fail(v, kp, "neighbour id must be in 1.." + std::to_string(N) + ", got " + std::to_string(j));
-        if (!(adj(id - 1, j - 1) > 0.0)) {
-          fail(v, kp, "agent " + std::to_string(j) + " is not a neighbour of agent " + std::to_string(id) + " (a_" +
-                          std::to_string(id) + std::to_string(j) + " = 0)");
+      const Node& ln = ar.req("luenberger");
+      MapReader lr(ln, ar.path("luenberger"), {"augmented", "K", "L", "L_per_neighbour", "z0"});
+      if (ln.is_null()) fail(ln, ar.path("luenberger"), "expected a map, got nothing (null)");
+      LuenbergerSpec& est = agent.luenberger;
+      if (const Node* a = lr.opt("augmented")) est.augmented = boolean(*a, lr.path("augmented"));
+      const int n = est.augmented ? nx + nd : nx;
+      const int m = lin.sensors[static_cast<size_t>(id - 1)].output_size();
+      const std::string nwhat = est.augmented ? "n = n_x + n_d = " + std::to_string(n) : "n = n_x = " + std::to_string(n);
+      est.K = matrix(lr.req("K"), lr.path("K"), n, m, "n x m_i with " + nwhat + ", m_i = " + std::to_string(m) + " sensor rows");
+      est.L = matrix(lr.req("L"), lr.path("L"), n, n, "n x n with " + nwhat);
+      if (const Node* pn = lr.opt("L_per_neighbour")) {
+        const std::string pp = lr.path("L_per_neighbour");
+        if (!pn->is_map() && !pn->is_null()) fail(*pn, pp, "expected a map {neighbour id: matrix}, got " + pn->describe());
+        for (size_t i = 0; i < pn->keys.size(); ++i) {
+          const Node& v = pn->values[i];
+          const std::string kp = child(pp, pn->keys[i]);
+          Node keynode = v;
+          keynode.kind = Node::Kind::kScalar;
+          keynode.scalar = pn->keys[i];
+          keynode.quoted = false;
+          const long long j = integer(keynode, kp);
+          if (j < 1 || j > N) fail(v, kp, "neighbour id must be in 1.." + std::to_string(N) + ", got " + std::to_string(j));
+          if (!(adj(id - 1, j - 1) > 0.0)) {
+            fail(v, kp, "agent " + std::to_string(j) + " is not a neighbour of agent " + std::to_string(id) + " (a_" +
+                            std::to_string(id) + std::to_string(j) + " = 0)");
+          }
+          if (est.L_per_neighbour.count(static_cast<int>(j))) fail(v, kp, "duplicate neighbour " + std::to_string(j));
+          est.L_per_neighbour[static_cast<int>(j)] = matrix(v, kp, n, n, "n x n with " + nwhat);
         }
-        if (est.L_per_neighbour.count(static_cast<int>(j))) fail(v, kp, "duplicate neighbour " + std::to_string(j));
-        est.L_per_neighbour[static_cast<int>(j)] = matrix(v, kp, n, n, "n x n with " + nwhat);
+      }
+      if (const Node* z = lr.opt("z0")) {
+        est.z0 = vector(*z, lr.path("z0"), n, nwhat);
+      } else {
+        est.z0 = Eigen::VectorXd::Zero(n);
       }
     }
-    if (const Node* z = lr.opt("z0")) {
-      est.z0 = vector(*z, lr.path("z0"), n, nwhat);
-    } else {
-      est.z0 = Eigen::VectorXd::Zero(n);
-    }
-    }  // luenberger
 
     if (const Node* acts = ar.opt("actuations")) {
       seq(*acts, ar.path("actuations"), true);
@@ -1183,6 +1255,7 @@ int Scenario::estimator_size(int id) const {
       return plant.linear.state_size() + static_cast<int>(s.S.rows() + s.D2.cols());
     }
     if (a.id == id) {
+      if (a.estimator == "event_resilient") return plant.linear.state_size() + plant.linear.disturbance_size();
       return plant.linear.state_size() + (a.luenberger.augmented ? plant.linear.disturbance_size() : 0);
     }
   }
@@ -1190,9 +1263,15 @@ int Scenario::estimator_size(int id) const {
 }
 
 namespace scenario_detail {
+std::string folder_of(const std::string& path) {
+  const auto slash = path.find_last_of('/');
+  return slash == std::string::npos ? std::string() : path.substr(0, slash + 1);
+}
+
 /// `gains_file: FILE` (a `resbed design` output, path relative to the
-/// scenario's folder): each of its agents' K (and L, when designed) replaces
-/// agents[...].luenberger.K (L) of the agent with that id. The nodes keep the
+/// scenario's folder): each of its agents' gains (K, L, G, M, J, W, whichever
+/// it has) replace those of agents[...].<section> of the agent with that id,
+/// <section> being the file's `section:` (default luenberger). The nodes keep the
 /// gains file as their origin, so shape errors point into it. The key is
 /// consumed here; the resolved scenario carries the gains explicitly.
 void apply_gains_file(Node& root, const std::string& scenario_path) {
@@ -1201,11 +1280,9 @@ void apply_gains_file(Node& root, const std::string& scenario_path) {
   if (gf == nullptr) return;
   if (!gf->is_scalar() || gf->scalar.empty())
     throw ScenarioError(gf->file, gf->line, "gains_file", "expected a file name, got " + gf->describe());
+  // Relative to the folder of the file that names it (a base scenario's, under extends:).
   std::string gpath = gf->scalar;
-  if (!gpath.empty() && gpath[0] != '/') {
-    const auto slash = scenario_path.find_last_of('/');
-    if (slash != std::string::npos) gpath = scenario_path.substr(0, slash + 1) + gpath;
-  }
+  if (!gpath.empty() && gpath[0] != '/') gpath = folder_of(gf->file.empty() ? scenario_path : gf->file) + gpath;
   const Node g = parse_yaml_file(gpath);
   const Node* gagents = g.is_map() ? g.find("agents") : nullptr;
   if (gagents == nullptr || !gagents->is_seq())
@@ -1213,6 +1290,15 @@ void apply_gains_file(Node& root, const std::string& scenario_path) {
   Node* agents = root.find("agents");
   if (agents == nullptr || !agents->is_seq())
     throw ScenarioError(gf->file, gf->line, "gains_file", "the scenario has no 'agents' list to apply the gains to");
+  // The estimator section the gains belong to (resbed design writes it; older files: luenberger).
+  std::string section = "luenberger";
+  if (const Node* sec = g.find("section")) {
+    if (!sec->is_scalar() || (sec->scalar != "luenberger" && sec->scalar != "event_resilient" &&
+                              sec->scalar != "three_stage" && sec->scalar != "hinf_baseline"))
+      throw ScenarioError(gpath, sec->line, "section",
+                          "expected luenberger, event_resilient, three_stage or hinf_baseline, got " + sec->describe());
+    section = sec->scalar;
+  }
   for (size_t k = 0; k < gagents->items.size(); ++k) {
     const Node& ga = gagents->items[k];
     const std::string gp = "agents[" + std::to_string(k) + "]";
@@ -1224,35 +1310,9 @@ void apply_gains_file(Node& root, const std::string& scenario_path) {
         target = &a;
     if (target == nullptr)
       throw ScenarioError(gpath, id->line, gp + ".id", "agent " + id->scalar + " is not an agent of the scenario");
-    // Chapter 3 gains: every key of the gains entry's three_stage / hinf_baseline map
-    // replaces (or adds) the same key of the agent's section.
-    for (const char* section : {"three_stage", "hinf_baseline"}) {
-      const Node* gs = ga.find(section);
-      if (gs == nullptr || !gs->is_map()) continue;
-      Node* ts = target->find(section);
-      if (ts == nullptr) {
-        target->keys.push_back(section);
-        Node m;
-        m.kind = Node::Kind::kMap;
-        m.file = gpath;
-        m.line = gs->line;
-        target->values.push_back(m);
-        ts = &target->values.back();
-      }
-      if (!ts->is_map()) continue;  // build() reports it
-      for (size_t q = 0; q < gs->keys.size(); ++q) {
-        if (Node* old = ts->find(gs->keys[q])) {
-          *old = gs->values[q];
-        } else {
-          ts->keys.push_back(gs->keys[q]);
-          ts->values.push_back(gs->values[q]);
-        }
-      }
-    }
-    if (ga.find("K") == nullptr && ga.find("L") == nullptr) continue;
-    Node* lu = target->find("luenberger");
+    Node* lu = target->find(section);
     if (lu == nullptr) {
-      target->keys.push_back("luenberger");
+      target->keys.push_back(section);
       Node m;
       m.kind = Node::Kind::kMap;
       m.file = gpath;
@@ -1261,7 +1321,7 @@ void apply_gains_file(Node& root, const std::string& scenario_path) {
       lu = &target->values.back();
     }
     if (!lu->is_map()) continue;  // build() reports it
-    for (const char* gain : {"K", "L"}) {
+    for (const char* gain : {"K", "L", "G", "M", "J", "W", "Kn", "Mn", "threshold", "epsilon"}) {
       const Node* v = ga.find(gain);
       if (v == nullptr) continue;
       if (Node* old = lu->find(gain)) {
@@ -1280,8 +1340,39 @@ void apply_gains_file(Node& root, const std::string& scenario_path) {
     }
 }
 
+/// `extends: BASE` (path relative to the extending file's folder): the file
+/// is deep-merged over BASE (itself possibly extending another file). Maps
+/// merge key by key; any other value (lists, scalars) replaces the base's.
+Node resolve_extends(Node root, const std::string& path, std::vector<std::string>& chain) {
+  if (!root.is_map()) return root;
+  const Node* ext = root.find("extends");
+  if (ext == nullptr) return root;
+  if (!ext->is_scalar() || ext->scalar.empty())
+    throw ScenarioError(ext->file, ext->line, "extends", "expected a scenario file name, got " + ext->describe());
+  const std::string base_path = ext->scalar[0] == '/' ? ext->scalar : folder_of(path) + ext->scalar;
+  const std::string canonical = std::filesystem::weakly_canonical(base_path).string();
+  if (std::find(chain.begin(), chain.end(), canonical) != chain.end()) {
+    std::string cycle;
+    for (const auto& c : chain) cycle += c + " -> ";
+    throw ScenarioError(ext->file, ext->line, "extends", "cyclic extends: " + cycle + canonical);
+  }
+  if (!std::filesystem::is_regular_file(base_path))
+    throw ScenarioError(ext->file, ext->line, "extends", "no such scenario file '" + base_path + "'");
+  chain.push_back(canonical);
+  Node base = resolve_extends(parse_yaml_file(base_path), base_path, chain);
+  for (size_t i = 0; i < root.keys.size(); ++i)
+    if (root.keys[i] == "extends") {
+      root.keys.erase(root.keys.begin() + static_cast<long>(i));
+      root.values.erase(root.values.begin() + static_cast<long>(i));
+      break;
+    }
+  if (!base.is_map()) throw ScenarioError(base_path, base.line, "", "the extended scenario must be a map, got " + base.describe());
+  return deep_merge(base, root);
+}
+
 Node load_tree(const std::string& path, const std::vector<std::string>& overrides) {
-  Node root = parse_yaml_file(path);
+  std::vector<std::string> chain{std::filesystem::weakly_canonical(path).string()};
+  Node root = resolve_extends(parse_yaml_file(path), path, chain);
   for (const auto& o : overrides) {
     if (!root.is_map() && !root.is_null()) break;  // build() reports the bad root
     apply_override(root, o);

@@ -142,6 +142,7 @@ int design_ch3_scenario(const Scenario& sc, const DesignOptions& o) {
   std::istringstream lines(rep.str());
   for (std::string l; std::getline(lines, l);) os << "# " << l << "\n";
   os << "scenario: " << sc.name << "\n"
+     << "section: " << (three ? "three_stage" : "hinf_baseline") << "\n"
      << "report:\n"
      << yaml_hinf(three ? "omega" : "baseline", s1);
   if (three) {
@@ -153,21 +154,15 @@ int design_ch3_scenario(const Scenario& sc, const DesignOptions& o) {
   os << "agents:\n";
   for (size_t i = 0; i < model.ids.size(); ++i) {
     os << "  - id: " << model.ids[i] << "\n";
-    if (three) {
-      os << "    three_stage:\n"
-         << "      K: " << flow(s1.agents[i].K) << "\n"
-         << "      M: " << flow(s1.agents[i].M) << "\n"
-         << "      L: " << flow(s1.agents[i].Kp) << "\n"
-         << "      Kn: " << flow(s3.agents[i].K) << "\n"
-         << "      Mn: " << flow(s3.agents[i].M) << "\n"
-         << "      J: " << flow(s3.agents[i].Kp) << "\n"
-         << "      threshold: " << num(det.beta) << "\n"
-         << "      epsilon: " << num(det.epsilon) << "\n";
-    } else {
-      os << "    hinf_baseline:\n"
-         << "      K: " << flow(s1.agents[i].K) << "\n"
-         << "      M: " << flow(s1.agents[i].M) << "\n";
-    }
+    os << "    K: " << flow(s1.agents[i].K) << "\n"
+       << "    M: " << flow(s1.agents[i].M) << "\n";
+    if (three)
+      os << "    L: " << flow(s1.agents[i].Kp) << "\n"
+         << "    Kn: " << flow(s3.agents[i].K) << "\n"
+         << "    Mn: " << flow(s3.agents[i].M) << "\n"
+         << "    J: " << flow(s3.agents[i].Kp) << "\n"
+         << "    threshold: " << num(det.beta) << "\n"
+         << "    epsilon: " << num(det.epsilon) << "\n";
   }
   const std::string out = o.out_path.empty() ? sc.name + ".gains.yaml" : o.out_path;
   std::ofstream f(out);

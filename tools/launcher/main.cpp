@@ -4,6 +4,7 @@
 
 #include "resbed/signals.hpp"
 #include "design_command.hpp"
+#include "report_command.hpp"
 #include "run_command.hpp"
 
 namespace {
@@ -23,7 +24,10 @@ int main(int argc, char** argv) {
   run.bin_dir = own_directory();
   bool quiet = false;
   CLI::App* run_cmd = app.add_subcommand("run", "validate a scenario, spawn its processes, collect the results");
-  run_cmd->add_option("scenario", run.scenario_path, "scenario YAML")->required();
+  std::vector<std::string> scenario_paths;
+  run_cmd->add_option("scenario", scenario_paths,
+                      "scenario YAML; several: run them one after the other, each in --out/<name>")
+      ->required();
   run_cmd->add_option("--transport", run.transport, "cyclone | fastdds | mixed | inproc")
       ->check(CLI::IsMember({"cyclone", "fastdds", "mixed", "inproc"}));
   run_cmd->add_option("--out", run.out_dir, "output directory (default runs/<name>-<transport>-<time>)");
@@ -41,17 +45,26 @@ int main(int argc, char** argv) {
   design_cmd->add_option("--set", design.overrides, "override a scenario key, e.g. --set design.decay=1 (repeatable)");
   design_cmd->add_option("--export-sdp", design.export_sdp, "also write the solved SDP as JSON (tools/lmi_crosscheck.py)");
 
+  // Everything after `report` goes to tools/report.py unchanged (its own
+  // argparse handles the options and --help).
+  CLI::App* report_cmd = app.add_subcommand(
+      "report", "figures and tables of run directories: RUN_DIR... [--out DIR] [--labels a,b] [--title T] [--json]"
+                " (tools/report.py; `resbed report --help` for all options)");
+  report_cmd->prefix_command();
+  report_cmd->set_help_flag();
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     const int code = app.exit(e);
     return code == 0 ? 0 : 2;
   }
+  if (report_cmd->parsed()) return resbed::report_runs({report_cmd->remaining(), own_directory()});
   if (design_cmd->parsed()) return resbed::design_scenario(design);
   if (run_cmd->parsed()) {
     run.progress = !quiet;
     run.spawn = !no_spawn;
-    return resbed::run_scenario(run);
+    return resbed::run_scenarios(scenario_paths, run);
   }
   return 2;
 }
