@@ -524,6 +524,53 @@ def case_ch4_set():
         fail("ch4 acceptance: " + check.stderr)
 
 
+CH3 = ["scenarios/ch3_fdi.yaml", "scenarios/ch3_hinf_baseline.yaml", "scenarios/ch3_variant_alarm_hold.yaml"]
+# Shortened chapter 3: 30 s, sensors 2-4 attacked from 22 s, sensor 1 from 26 s.
+CH3_SHORT = ["--set", "duration=30", "--set", "attacks[0].from=22", "--set", "attacks[1].from=26"]
+
+
+def case_ch3_transports():
+    """Chapter 3 (CVODE plant with sin(10 pi t) terms, seeded measurement noise,
+    FDI biases, stage switch and alarms in the agents) bit-identical on
+    inproc, cyclone and fastdds, for the method and the baseline."""
+    for scenario in CH3[:2]:
+        ref = None
+        for transport in ["inproc", "cyclone", "fastdds"]:
+            path = out_dir(os.path.basename(scenario)[:-5] + "-" + transport)
+            proc, wall = resbed("run", scenario, "--transport", transport, "--out", path, "--quiet", *CH3_SHORT)
+            if proc.returncode != 0:
+                fail(f"{transport} {scenario} exited {proc.returncode}: {proc.stderr}")
+            s = summary(path)
+            if not s["success"] or s["steps_completed"] != s["steps_planned"]:
+                fail(f"{transport} {scenario} incomplete")
+            digests = [s["trace_digest"], s["true_state_digest"], s["attack_log_digest"]]
+            for a in s["agents"]:
+                p = os.path.join(path, "traces", f"internals_agent_{a['id']}.csv")
+                digests.append(open(p).read() if os.path.exists(p) else None)
+            got = (digests, [(a.get("detection_times_s"), a.get("stage_switch_s"), a.get("f_hat_final")) for a in s["agents"]])
+            print(f"{transport} {scenario}: {s['steps_completed']} steps in {wall:.1f} s, digest {s['trace_digest']}, "
+                  f"alarms {[a.get('detection_times_s', [])[:2] for a in s['agents']]}")
+            if ref is None:
+                ref = got
+            elif got != ref:
+                fail(f"{transport} {scenario} differs from inproc")
+
+
+def case_ch3_set():
+    """Section 3.6 full length (100 s) on inproc: the method as written, the
+    baseline and the alarm_hold variant in one command, then the acceptance
+    checks of tools/ch3_results.py."""
+    path = out_dir("ch3-set")
+    proc, wall = resbed("run", *CH3, "--transport", "inproc", "--out", path, "--quiet", timeout=1200)
+    if proc.returncode != 0:
+        fail(f"ch3 set exited {proc.returncode}: {proc.stderr}")
+    print(f"ch3 set: {len(CH3)} runs in {wall:.1f} s")
+    check = subprocess.run(["/usr/bin/python3", "tools/ch3_results.py", path, "--check"], capture_output=True, text=True)
+    print(check.stdout)
+    if check.returncode != 0:
+        fail("ch3 acceptance: " + check.stderr)
+
+
 if __name__ == "__main__":
     cases = {name[5:]: fn for name, fn in globals().items() if name.startswith("case_")}
     if len(sys.argv) != 2 or sys.argv[1] not in cases:
