@@ -532,10 +532,10 @@ CH3_SHORT = ["--set", "duration=30", "--set", "attacks[0].from=22", "--set", "at
 def case_ch3_transports():
     """Chapter 3 (CVODE plant with sin(10 pi t) terms, seeded measurement noise,
     FDI biases, stage switch and alarms in the agents) bit-identical on
-    inproc, cyclone and fastdds, for the method and the baseline."""
+    inproc, cyclone, fastdds and mixed, for the method and the baseline."""
     for scenario in CH3[:2]:
         ref = None
-        for transport in ["inproc", "cyclone", "fastdds"]:
+        for transport in ["inproc", "cyclone", "fastdds", "mixed"]:
             path = out_dir(os.path.basename(scenario)[:-5] + "-" + transport)
             proc, wall = resbed("run", scenario, "--transport", transport, "--out", path, "--quiet", *CH3_SHORT)
             if proc.returncode != 0:
@@ -559,7 +559,18 @@ def case_ch3_transports():
 def case_ch3_set():
     """Section 3.6 full length (100 s) on inproc: the method as written, the
     baseline and the alarm_hold variant in one command, then the acceptance
-    checks of tools/ch3_results.py."""
+    checks of tools/ch3_results.py. First: resbed design reproduces the
+    committed gains files exactly (the gains are designed, not tuned)."""
+    for name in ["ch3_fdi", "ch3_hinf_baseline"]:
+        regen = os.path.join(out_dir("ch3-design-" + name), "gains.yaml")
+        os.makedirs(os.path.dirname(regen), exist_ok=True)
+        proc, _ = resbed("design", f"scenarios/{name}.yaml", "--out", regen)
+        if proc.returncode != 0:
+            fail(f"resbed design {name} exited {proc.returncode}: {proc.stderr}")
+        strip = lambda p: [l for l in open(p).read().splitlines() if not l.startswith("#")]
+        if strip(regen) != strip(f"scenarios/{name}.gains.yaml"):
+            fail(f"resbed design {name} does not reproduce scenarios/{name}.gains.yaml")
+        print(proc.stdout)
     path = out_dir("ch3-set")
     proc, wall = resbed("run", *CH3, "--transport", "inproc", "--out", path, "--quiet", timeout=1200)
     if proc.returncode != 0:

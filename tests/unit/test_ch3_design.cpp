@@ -4,6 +4,7 @@
 #include <Eigen/Eigenvalues>
 #include <cmath>
 #include <iostream>
+#include <Eigen/Eigenvalues>
 
 #include "resbed/errors.hpp"
 #include "resbed/lmi/ch3_design.hpp"
@@ -101,17 +102,58 @@ TEST(Ch3Design, ThresholdFormula323) {
   EXPECT_GT(ch3_threshold(0.0, 0.5681, 0.05, 1.0), 0.748);
 }
 
-TEST(Ch3Design, Explore) {
-  Ch3NetworkModel m = section_3_6();
-  if (getenv("XG")) { m.g_gain = atof(getenv("XG")); m.U1 = m.g_gain * MatrixXd::Identity(2, 2); }
-  if (getenv("XH")) { m.h_gain = atof(getenv("XH")); m.U2 = m.h_gain * MatrixXd::Identity(2, 2); }
-  for (const char* u : {"lipschitz", "polytopic", "nominal"})
-    for (Ch3Stage s : {Ch3Stage::kAntiDisturbance, Ch3Stage::kAttackResilient, Ch3Stage::kBaseline})
-      { auto p = params(u, s); if (getenv("XB")) p.bound = atof(getenv("XB")); if (getenv("XP")) p.p_min = atof(getenv("XP")); if (getenv("XA")) p.decay = atof(getenv("XA"));
-        if (getenv("XNOMP")) p.M_p = MatrixXd(); auto d = design_ch3_hinf(m, s, p); report(d);
-        std::cout << "   min code " << d.min_solution.solver_code << " " << d.min_solution.solver_message << "\n"; }
-  Ch3DetectorParams dp; if (getenv("XB")) dp.bound = atof(getenv("XB"));
-  const Ch3DetectorDesign det = design_ch3_detector(m, dp);
-  std::cout << "detector: " << to_string(det.solution.status) << " eps " << det.epsilon << " lmaxP " << det.lambda_max_P
-            << " beta " << det.beta << " verified " << det.verification.passed << "\n";
+TEST(Ch3Design, OmegaAsWrittenIsInfeasibleOnSection36ForEveryGamma) {
+  // docs/thesis-notes.md row 19: the Lipschitz S-procedure (and its polytopic
+  // sharpening) admits A + Delta, ||Delta|| <= 1, and A + I is unstable.
+  const Ch3NetworkModel m = section_3_6();
+  for (const char* u : {"lipschitz", "polytopic"})
+    for (Ch3Stage s : {Ch3Stage::kAntiDisturbance, Ch3Stage::kAttackResilient}) {
+      const Ch3HinfDesign d = design_ch3_hinf(m, s, params(u, s));
+      report(d);
+      EXPECT_FALSE(d.gamma_min_found) << u << " " << to_string(s);
+      EXPECT_EQ(d.min_solution.status, SolveStatus::kInfeasible);
+      EXPECT_FALSE(d.ok());
+    }
+  // A + I really is unstable (the reason):
+  EXPECT_GT((m.A + MatrixXd::Identity(2, 2)).eigenvalues().real().maxCoeff(), 0.0);
+}
+
+TEST(Ch3Design, NominalVariantDesignsVerifyAndTheGainsGiveTheGuaranteedDecay) {
+  const Ch3NetworkModel m = section_3_6();
+  for (Ch3Stage s : {Ch3Stage::kAntiDisturbance, Ch3Stage::kAttackResilient, Ch3Stage::kBaseline}) {
+    Ch3HinfParams p = params("nominal", s);
+    p.decay = 0.2;
+    const Ch3HinfDesign d = design_ch3_hinf(m, s, p);
+    report(d);
+    ASSERT_TRUE(d.ok()) << d.describe();
+    ASSERT_TRUE(d.gamma_min_found);
+    EXPECT_EQ(d.requested_feasible, d.gamma_min <= 0.3);
+    EXPECT_DOUBLE_EQ(d.gamma_design, d.requested_feasible ? 0.3 : 1.1 * d.gamma_min);
+    // Independent check from the per-agent gains alone: spectral abscissa <= -decay.
+    const MatrixXd At = ch3_error_matrix(m, s, d.agents);
+    EXPECT_LE(At.eigenvalues().real().maxCoeff(), -0.2 + 1e-9);
+    for (const auto& g : d.agents) {
+      EXPECT_EQ(g.K.rows(), 2);
+      EXPECT_EQ(g.M.rows(), 2);
+      EXPECT_EQ(g.Kp.rows(), s == Ch3Stage::kAntiDisturbance ? 2 : s == Ch3Stage::kAttackResilient ? 1 : 0);
+    }
+  }
+}
+
+TEST(Ch3Design, DetectorEpsilonIsMinimisedAndBetaFollows323) {
+  const Ch3NetworkModel m = section_3_6();
+  Ch3DetectorParams p;
+  p.bound = 10.0;
+  const Ch3DetectorDesign d = design_ch3_detector(m, p);
+  ASSERT_TRUE(d.ok());
+  EXPECT_GT(d.epsilon, 0.0);
+  // Pi22 = D1^T D1 - eps I < 0 needs eps > max ||D1_i||^2 = 0.22^2 + 0.24^2.
+  EXPECT_GT(d.epsilon, 0.22 * 0.22 + 0.24 * 0.24);
+  EXPECT_NEAR(d.lambda_max_P, 10.0, 1e-3);  // minimising eps pushes P onto its bound
+  EXPECT_DOUBLE_EQ(d.beta, ch3_threshold(d.lambda_max_P, d.epsilon, 0.05, 1.0));
+  // A larger eps is still feasible, a smaller one is not (the minimum):
+  p.bound = 100.0;
+  const Ch3DetectorDesign wide = design_ch3_detector(m, p);
+  ASSERT_TRUE(wide.ok());
+  EXPECT_LE(wide.epsilon, d.epsilon + 1e-6);  // a larger feasible set cannot raise the minimum
 }
