@@ -1,6 +1,6 @@
 /// @file three_stage_estimator.hpp
 /// The three-stage resilient estimator of thesis chapter 3, one agent i
-/// (docs/thesis-notes.md rows 11-26 for the readings).
+/// (docs/thesis-notes.md rows 22-38 for the readings).
 ///
 /// Stage 1, anti-disturbance estimator (3.6)-(3.7):
 ///   xhat_i' = A xhat_i + K_i delta_i + M_i sum_j a_ij (xhat_i - xhat_j) + G g(xhat_i, t),

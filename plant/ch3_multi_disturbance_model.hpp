@@ -1,6 +1,6 @@
 /// @file ch3_multi_disturbance_model.hpp
 /// The plant of thesis chapter 3, (3.1)-(3.5), with section 3.6's
-/// nonlinearities (docs/thesis-notes.md rows 11-18):
+/// nonlinearities (docs/thesis-notes.md rows 22-29):
 ///   x'  = A x + G g(x,t) + Bw w,        g(x,t) = g_gain sin(omega t) x,
 ///   d_i' = S_i d_i                      (one harmonic exosystem per sensor),
 ///   y_i = C_i x + H_i h(x,t) + Dv_i v_i + D1_i d_i,   h(x,t) = h_gain sin(omega t) x.

@@ -1,6 +1,6 @@
 # Thesis chapter 3, section 3.6: three-stage resilient distributed estimation
 # under multiple disturbances and FDI attacks (docs/results-ch3.md).
-# Readings of the garbled text: docs/thesis-notes.md rows 11-27.
+# Readings of the garbled text: docs/thesis-notes.md rows 22-38.
 # Gains: `resbed design scenarios/ch3_fdi.yaml --out scenarios/ch3_fdi.gains.yaml`.
 name: ch3_fdi
 description: "Section 3.6: anti-disturbance estimator, optimal detector, detection-triggered attack-resilient estimator; FDI bias 5 on sensors 2-4 from 25 s, 10 on sensor 1 from 50 s"

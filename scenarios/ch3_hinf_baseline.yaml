@@ -1,6 +1,6 @@
 # Thesis chapter 3, section 3.6, the baseline of Figures 3.2 and 3.5 next to the three-stage resilient distributed estimation
 # under multiple disturbances and FDI attacks (docs/results-ch3.md).
-# Readings of the garbled text: docs/thesis-notes.md rows 11-27.
+# Readings of the garbled text: docs/thesis-notes.md rows 22-38.
 # Gains: `resbed design scenarios/ch3_hinf_baseline.yaml --out scenarios/ch3_hinf_baseline.gains.yaml`.
 name: ch3_hinf_baseline
 description: "Section 3.6 baseline (Figures 3.2, 3.5): generic distributed H-infinity estimator, same plant, seed and attacks as ch3_fdi"

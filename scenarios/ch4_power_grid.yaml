@@ -59,7 +59,7 @@ topology:
     - [ 0, -1,  2, -1]
     - [-1,  0, -1,  2]
 
-gains_file: ch4_power_grid.gains.yaml   # K, G, M, J per agent (resbed design)
+gains_file: gains/ch4_power_grid.yaml   # K, G, M, J per agent (resbed design, Theorem 4.5.1)
 
 # Merged into every agent (agent keys win).
 agent_defaults:
@@ -119,3 +119,7 @@ lockstep:
   discovery_timeout: 30
 
 
+# LMI design of K_i, G_i, M_i, J_i: Theorem 4.5.1, (4.23) with the equality
+# (4.24) for the agents' W_i (docs/lmi.md). Regenerate the gains file with
+#   resbed design scenarios/ch4_power_grid.yaml --out scenarios/gains/ch4_power_grid.yaml
+design: {kind: event_resilient}

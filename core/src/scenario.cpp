@@ -358,7 +358,7 @@ Eigen::MatrixXd parse_topology(const Node& n) {
   return adj;
 }
 
-/// model: ch3_multi_disturbance, (3.1)-(3.5) (docs/scenarios.md, thesis-notes rows 11-18).
+/// model: ch3_multi_disturbance, (3.1)-(3.5) (docs/scenarios.md, thesis-notes rows 22-29).
 void parse_ch3_plant(const Node& n, int N, PlantSpec& plant) {
   MapReader p(n, "plant", {"model", "A", "Bw", "G", "U1", "U2", "g_gain", "h_gain", "omega", "w_bound", "v_bound",
                            "x0", "integrator", "sensors"});
@@ -554,7 +554,7 @@ void check_expression(const Node& n, const std::string& path, const std::string&
 
 /// The `event_resilient:` section of an agent (chapter 4, EventResilientSpec).
 void parse_event_resilient(const Node& n, const std::string& path, const LinearExosystemSpec& lin, int m, int nu,
-                           EventResilientSpec& est) {
+                           bool gains_optional, EventResilientSpec& est) {
   MapReader r(n, path, {"K", "G", "M", "J", "W", "x0", "d0", "eps_hat0", "compensation", "compensation_sign", "a1",
                         "a2", "epsilon", "phi", "oracle_signal", "oracle_from", "disturbance_observer", "trigger",
                         "rho", "q", "varsigma", "varpi0", "sigma", "integrator"});
@@ -565,10 +565,15 @@ void parse_event_resilient(const Node& n, const std::string& path, const LinearE
   if (nu != 1)
     fail(n, path, "the event_resilient estimator needs a scalar deception input: plant F must be n_x x 1 (got n_u = " +
                       std::to_string(nu) + ")");
-  est.K = matrix(r.req("K"), r.path("K"), nx, m, "n_x x m_i, " + ms);
-  est.G = matrix(r.req("G"), r.path("G"), nd, m, "n_d x m_i, " + ms);
-  est.M = matrix(r.req("M"), r.path("M"), nx, nx, "n_x x n_x");
-  est.J = matrix(r.req("J"), r.path("J"), nd, nx, "n_d x n_x");
+  // The designed gains (zero when a design is about to compute them).
+  auto gain = [&](const char* key, int rows, int cols, const std::string& what) -> Eigen::MatrixXd {
+    if (gains_optional && !r.has(key)) return Eigen::MatrixXd::Zero(rows, cols);
+    return matrix(r.req(key), r.path(key), rows, cols, what);
+  };
+  est.K = gain("K", nx, m, "n_x x m_i, " + ms);
+  est.G = gain("G", nd, m, "n_d x m_i, " + ms);
+  est.M = gain("M", nx, nx, "n_x x n_x");
+  est.J = gain("J", nd, nx, "n_d x n_x");
   est.W = matrix(r.req("W"), r.path("W"), 1, m, "1 x m_i, " + ms);
   est.x0 = r.has("x0") ? vector(*r.opt("x0"), r.path("x0"), nx, "n_x") : Eigen::VectorXd::Zero(nx);
   est.d0 = r.has("d0") ? vector(*r.opt("d0"), r.path("d0"), nd, "n_d") : Eigen::VectorXd::Zero(nd);
@@ -674,7 +679,7 @@ void parse_ch3_agent(const MapReader& ar, const PlantSpec& plant, AgentSpec& age
 }
 
 void parse_agents(const Node* defaults, const Node& list, const Eigen::MatrixXd& adj, const PlantSpec& plant,
-                  std::vector<AgentSpec>& agents) {
+                  bool gains_optional, std::vector<AgentSpec>& agents) {
   const int N = static_cast<int>(adj.rows());
   Node def;  // null: no defaults
   if (defaults != nullptr) {
@@ -719,7 +724,8 @@ void parse_agents(const Node* defaults, const Node& list, const Eigen::MatrixXd&
     if (agent.estimator == "three_stage" || agent.estimator == "hinf_baseline") {
       parse_ch3_agent(ar, plant, agent);
     } else if (agent.estimator == "event_resilient") {
-      parse_event_resilient(ar.req("event_resilient"), ar.path("event_resilient"), lin, m_i, nu, agent.event_resilient);
+      parse_event_resilient(ar.req("event_resilient"), ar.path("event_resilient"), lin, m_i, nu, gains_optional,
+                            agent.event_resilient);
     } else {
       const Node& ln = ar.req("luenberger");
       MapReader lr(ln, ar.path("luenberger"), {"augmented", "K", "L", "L_per_neighbour", "z0"});
@@ -729,7 +735,10 @@ void parse_agents(const Node* defaults, const Node& list, const Eigen::MatrixXd&
       const int n = est.augmented ? nx + nd : nx;
       const int m = lin.sensors[static_cast<size_t>(id - 1)].output_size();
       const std::string nwhat = est.augmented ? "n = n_x + n_d = " + std::to_string(n) : "n = n_x = " + std::to_string(n);
-      est.K = matrix(lr.req("K"), lr.path("K"), n, m, "n x m_i with " + nwhat + ", m_i = " + std::to_string(m) + " sensor rows");
+      est.K = gains_optional && !lr.has("K")
+                  ? Eigen::MatrixXd::Zero(n, m)
+                  : matrix(lr.req("K"), lr.path("K"), n, m,
+                           "n x m_i with " + nwhat + ", m_i = " + std::to_string(m) + " sensor rows");
       est.L = matrix(lr.req("L"), lr.path("L"), n, n, "n x n with " + nwhat);
       if (const Node* pn = lr.opt("L_per_neighbour")) {
         const std::string pp = lr.path("L_per_neighbour");
@@ -1115,21 +1124,92 @@ void parse_ch3_design(const Node& n, Scenario& sc) {
   sc.design = d;
 }
 
-/// `design:` {kind, decay, margin, bound, design_L}: an LMI design request.
+/// `design:` an LMI design request. Kinds luenberger_decay / luenberger_hinf:
+/// {kind, decay, margin, bound, design_L}; kind event_resilient (Theorem 4.5.1):
+/// {kind, margin, bound, Theta, theta1_max, theta3_min, theta2, p_min, design_W,
+/// rho, q, sigma, a1, varrho0_ratio, W}. Keys of the other kinds are unknown keys.
 void parse_design(const Node* n, Scenario& sc) {
   if (n == nullptr) return;
   if (const Node* k = n->is_map() ? n->find("kind") : nullptr; k && k->is_scalar() && k->scalar.rfind("ch3_", 0) == 0) {
-    parse_ch3_design(*n, sc);
+    parse_ch3_design(*n, sc);  // chapter 3 kinds
     return;
   }
-  MapReader dr(*n, "design", {"kind", "decay", "margin", "bound", "design_L"});
+  static const std::vector<std::string> luenberger_keys{"kind", "decay", "margin", "bound", "design_L"};
+  static const std::vector<std::string> resilient_keys{"kind",     "margin", "bound", "Theta", "theta1_max",
+                                                       "theta3_min", "theta2", "p_min", "design_W", "rho",
+                                                       "q",        "sigma",  "a1",    "varrho0_ratio", "W"};
+  const Node* kn = n->is_map() ? n->find("kind") : nullptr;
+  const std::string k0 = kn && kn->is_scalar() ? kn->scalar : "";
+  std::vector<std::string> allowed = k0 == "event_resilient" ? resilient_keys : luenberger_keys;
+  if (k0 != "event_resilient" && k0 != "luenberger_decay" && k0 != "luenberger_hinf")
+    for (const auto& key : resilient_keys)  // unknown kind: report the kind, not its keys
+      if (std::find(allowed.begin(), allowed.end(), key) == allowed.end()) allowed.push_back(key);
+  MapReader dr(*n, "design", allowed);
   DesignSpec d;
   d.kind = nonempty_text(dr.req("kind"), dr.path("kind"));
-  if (d.kind != "luenberger_decay" && d.kind != "luenberger_hinf")
+  if (d.kind != "luenberger_decay" && d.kind != "luenberger_hinf" && d.kind != "event_resilient")
     fail(dr.req("kind"), dr.path("kind"),
-         "unknown design kind '" + d.kind + "' (supported: luenberger_decay, luenberger_hinf, ch3_three_stage, ch3_hinf_baseline)");
-  if (const Node* v = dr.opt("decay")) d.decay = non_negative(*v, dr.path("decay"));
+         "unknown design kind '" + d.kind + "' (supported: luenberger_decay, luenberger_hinf, event_resilient, ch3_three_stage, ch3_hinf_baseline)");
   if (const Node* v = dr.opt("margin")) d.margin = positive(*v, dr.path("margin"));
+  if (d.kind == "event_resilient") {
+    const LinearExosystemSpec& pl = sc.plant.linear;
+    if (pl.F.cols() != 1)
+      fail(dr.req("kind"), dr.path("kind"),
+           "kind event_resilient needs plant.F of shape n_x x 1 (the deception input matrix of (4.1)), got " +
+               shape(pl.F.rows(), pl.F.cols()));
+    if (pl.disturbance_size() == 0)
+      fail(dr.req("kind"), dr.path("kind"), "kind event_resilient needs an exosystem (n_d > 0)");
+    const std::pair<const char*, double*> positives[] = {
+        {"Theta", &d.Theta}, {"theta1_max", &d.theta1_max}, {"theta3_min", &d.theta3_min}, {"theta2", &d.theta2},
+        {"p_min", &d.p_min}, {"rho", &d.rho},               {"sigma", &d.sigma},           {"a1", &d.a1}};
+    for (const auto& [key, dst] : positives)
+      if (const Node* v = dr.opt(key)) *dst = positive(*v, dr.path(key));
+    if (const Node* v = dr.opt("q")) d.q = non_negative(*v, dr.path("q"));
+    if (const Node* v = dr.opt("varrho0_ratio")) {
+      d.varrho0_ratio = number(*v, dr.path("varrho0_ratio"));
+      if (!(d.varrho0_ratio > 0.0 && d.varrho0_ratio < 1.0))
+        fail(*v, dr.path("varrho0_ratio"), "must be in (0, 1) (0 < varrho_0 < varrho_1), got " + fmt(d.varrho0_ratio));
+    }
+    if (const Node* v = dr.opt("bound")) {
+      d.bound = number(*v, dr.path("bound"));
+      if (!(d.bound > d.p_min))
+        fail(*v, dr.path("bound"), "must be > p_min " + fmt(d.p_min) + " (p_min I <= P_i <= bound I), got " + fmt(d.bound));
+    } else if (d.bound = 10.0; !(d.bound > d.p_min)) {  // this kind's default bound
+      fail(dr.req("p_min"), dr.path("p_min"), "must be < bound " + fmt(d.bound) + " (p_min I <= P_i <= bound I)");
+    }
+    if (const Node* v = dr.opt("design_W")) d.design_W = boolean(*v, dr.path("design_W"));
+    const Node* wn = dr.opt("W");
+    if (wn != nullptr && wn->is_null()) wn = nullptr;  // `W: null` (e.g. --set design.W=null) reads as absent
+    if (d.design_W && wn != nullptr)
+      fail(*wn, dr.path("W"), "must be absent with design_W: true (the W_i are then unknowns of the LMI)");
+    const bool agents_have_W = std::all_of(sc.agents.begin(), sc.agents.end(),
+                                           [](const AgentSpec& a) { return a.estimator == "event_resilient"; });
+    if (!d.design_W && wn == nullptr && agents_have_W) {
+      for (const AgentSpec& a : sc.agents) d.W.push_back(a.event_resilient.W);  // the agents' own W_i
+    } else if (!d.design_W) {
+      if (wn == nullptr)
+        fail(dr.node(), dr.path("W"),
+             "missing required key 'W' (one row W_i, 1 x m_i, per agent; or design_W: true; event_resilient agents "
+             "give their own W)");
+      const Node& ws = seq(*wn, dr.path("W"));
+      const int N = sc.agent_count();
+      if (static_cast<int>(ws.items.size()) != N)
+        fail(ws, dr.path("W"), "expected one row W_i per agent (N = " + std::to_string(N) + "), got " +
+                                   std::to_string(ws.items.size()));
+      for (int i = 0; i < N; ++i) {
+        const SensorSpec* s = nullptr;
+        for (const auto& ss : pl.sensors)
+          if (ss.agent == i + 1) s = &ss;
+        const int mi = s ? s->output_size() : 0;
+        const Eigen::VectorXd w = vector(ws.items[i], index(dr.path("W"), i), mi,
+                                         "m_i = " + std::to_string(mi) + " sensor rows of agent " + std::to_string(i + 1));
+        d.W.push_back(w.transpose());
+      }
+    }
+    sc.design = d;
+    return;
+  }
+  if (const Node* v = dr.opt("decay")) d.decay = non_negative(*v, dr.path("decay"));
   if (const Node* v = dr.opt("bound")) {
     d.bound = number(*v, dr.path("bound"));
     if (!(d.bound > 1.0)) fail(*v, dr.path("bound"), "must be > 1 (I <= P_i <= bound I), got " + fmt(d.bound));
@@ -1150,7 +1230,7 @@ void parse_design(const Node* n, Scenario& sc) {
   sc.design = d;
 }
 
-Scenario build(const Node& root, const std::string& source) {
+Scenario build(const Node& root, const std::string& source, bool gains_optional = false) {
   if (!root.is_map()) fail(root, "", "a scenario must be a YAML map of top-level keys, got " + root.describe());
   MapReader top(root, "", {"name", "description", "duration", "step", "seed", "plant", "topology", "agent_defaults",
                            "agents", "attacks", "recording", "lockstep", "metrics", "design"});
@@ -1177,7 +1257,7 @@ Scenario build(const Node& root, const std::string& source) {
   sc.topology.adjacency = parse_topology(top.req("topology"));
   const int N = static_cast<int>(sc.topology.adjacency.rows());
   parse_plant(top.req("plant"), N, sc.plant);
-  parse_agents(top.opt("agent_defaults"), top.req("agents"), sc.topology.adjacency, sc.plant, sc.agents);
+  parse_agents(top.opt("agent_defaults"), top.req("agents"), sc.topology.adjacency, sc.plant, gains_optional, sc.agents);
   parse_attacks(top.opt("attacks"), sc);
 
   if (const Node* r = top.opt("recording")) {
@@ -1370,13 +1450,19 @@ Node resolve_extends(Node root, const std::string& path, std::vector<std::string
   return deep_merge(base, root);
 }
 
-Node load_tree(const std::string& path, const std::vector<std::string>& overrides) {
+/// The scenario tree with extends: resolved and the overrides applied (gains_file: still a key).
+Node merged_tree(const std::string& path, const std::vector<std::string>& overrides) {
   std::vector<std::string> chain{std::filesystem::weakly_canonical(path).string()};
   Node root = resolve_extends(parse_yaml_file(path), path, chain);
   for (const auto& o : overrides) {
     if (!root.is_map() && !root.is_null()) break;  // build() reports the bad root
     apply_override(root, o);
   }
+  return root;
+}
+
+Node load_tree(const std::string& path, const std::vector<std::string>& overrides) {
+  Node root = merged_tree(path, overrides);
   apply_gains_file(root, path);
   return root;
 }
@@ -1384,6 +1470,28 @@ Node load_tree(const std::string& path, const std::vector<std::string>& override
 
 Scenario load_scenario(const std::string& path, const std::vector<std::string>& overrides) {
   return build(scenario_detail::load_tree(path, overrides), path);
+}
+
+std::optional<std::string> missing_gains_file(const std::string& path, const std::vector<std::string>& overrides) {
+  const Node root = scenario_detail::merged_tree(path, overrides);
+  const Node* gf = root.is_map() ? root.find("gains_file") : nullptr;
+  if (gf == nullptr || !gf->is_scalar() || gf->scalar.empty()) return std::nullopt;
+  const std::string gpath =
+      gf->scalar[0] == '/' ? gf->scalar : scenario_detail::folder_of(gf->file.empty() ? path : gf->file) + gf->scalar;
+  if (std::filesystem::exists(gpath)) return std::nullopt;
+  return gpath;
+}
+
+Scenario load_scenario_for_design(const std::string& path, const std::vector<std::string>& overrides) {
+  Node root = scenario_detail::merged_tree(path, overrides);
+  if (root.is_map())
+    for (size_t i = 0; i < root.keys.size(); ++i)
+      if (root.keys[i] == "gains_file") {
+        root.keys.erase(root.keys.begin() + static_cast<long>(i));
+        root.values.erase(root.values.begin() + static_cast<long>(i));
+        break;
+      }
+  return build(root, path, /*gains_optional=*/true);
 }
 
 std::string resolved_scenario_yaml(const std::string& path, const std::vector<std::string>& overrides) {

@@ -18,9 +18,13 @@ BIN = os.environ.get("RESBED_BIN", "build/bin")
 TMP = os.environ.get("RESBED_TMP", "/tmp/resbed-test-runs")
 FLAGSHIP = "scenarios/grid_luenberger.yaml"
 CH4 = "scenarios/ch4_power_grid.yaml"
-CH4_SET = ["scenarios/ch4_power_grid.yaml", "scenarios/ch4_no_disturbance_rejection.yaml",
-           "scenarios/ch4_no_attack_compensation.yaml", "scenarios/ch4_periodic.yaml",
-           "scenarios/ch4_variant_compensation_sign.yaml", "scenarios/ch4_diagnostic_oracle.yaml"]
+# Section 4.6 and every comparison (docs/results.md): the thesis as printed,
+# its ablations, the labelled variants with theirs, and the oracle diagnostic.
+CH4_SET = ["scenarios/" + name + ".yaml" for name in [
+    "ch4_power_grid", "ch4_no_disturbance_rejection", "ch4_no_attack_compensation", "ch4_periodic",
+    "ch4_variant_compensation_sign", "ch4_variant_no_disturbance_rejection", "ch4_variant_periodic",
+    "ch4_variant_tuned", "ch4_variant_tuned_no_disturbance_rejection", "ch4_variant_tuned_periodic",
+    "ch4_diagnostic_oracle"]]
 # A shortened chapter-4 run: the DoS intervals H_j up to 4 s, the deception from 2 s.
 CH4_SHORT = ["--set", "duration=4", "--set", "attacks[1].from=2"]
 # A shortened flagship whose DoS window lies inside the run.
@@ -581,6 +585,35 @@ def case_ch3_set():
     if check.returncode != 0:
         fail("ch3 acceptance: " + check.stderr)
 
+
+def case_design_on_the_fly():
+    """A scenario whose gains file does not exist yet is designed first (its
+    design: section), and the run equals one with the committed gains file
+    (the design is deterministic and scenarios/gains/ is its output)."""
+    work = out_dir("design-on-the-fly")
+    os.makedirs(work)
+    with open(CH4) as f:
+        text = f.read()
+    if "gains_file: gains/ch4_power_grid.yaml" not in text:
+        fail("ch4_power_grid.yaml no longer names gains/ch4_power_grid.yaml")
+    copy = os.path.join(work, "ch4_power_grid.yaml")
+    with open(copy, "w") as f:
+        f.write(text.replace("gains_file: gains/ch4_power_grid.yaml", "gains_file: not_designed_yet.yaml"))
+    runs = {}
+    for name, scenario in [("fly", copy), ("committed", CH4)]:
+        path = os.path.join(work, name)
+        proc, _ = resbed("run", scenario, "--transport", "inproc", "--out", path, "--quiet", "--set", "duration=1")
+        if proc.returncode != 0:
+            fail(f"{name} run exited {proc.returncode}: {proc.stderr}")
+        runs[name] = summary(path)
+    if not os.path.exists(os.path.join(work, "fly", "gains.yaml")):
+        fail("no gains.yaml in the run directory of the on-the-fly design")
+    if os.path.exists(os.path.join(work, "not_designed_yet.yaml")):
+        fail("the on-the-fly design wrote into the scenario's folder")
+    if runs["fly"]["trace_digest"] != runs["committed"]["trace_digest"]:
+        fail(f"on-the-fly design differs from the committed gains: {runs['fly']['trace_digest']} vs "
+             f"{runs['committed']['trace_digest']}")
+    print("digest", runs["fly"]["trace_digest"])
 
 if __name__ == "__main__":
     cases = {name[5:]: fn for name, fn in globals().items() if name.startswith("case_")}

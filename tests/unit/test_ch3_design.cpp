@@ -22,7 +22,7 @@ MatrixXd row(std::initializer_list<double> v) {
   return r;
 }
 
-/// Section 3.6 (readings: docs/thesis-notes.md rows 11-26).
+/// Section 3.6 (readings: docs/thesis-notes.md rows 22-38).
 Ch3NetworkModel section_3_6() {
   Ch3NetworkModel m;
   m.A.resize(2, 2);
@@ -103,7 +103,7 @@ TEST(Ch3Design, ThresholdFormula323) {
 }
 
 TEST(Ch3Design, OmegaAsWrittenIsInfeasibleOnSection36ForEveryGamma) {
-  // docs/thesis-notes.md row 19: the Lipschitz S-procedure (and its polytopic
+  // docs/thesis-notes.md row 30: the Lipschitz S-procedure (and its polytopic
   // sharpening) admits A + Delta, ||Delta|| <= 1, and A + I is unstable.
   const Ch3NetworkModel m = section_3_6();
   for (const char* u : {"lipschitz", "polytopic"})

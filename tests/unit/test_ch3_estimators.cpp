@@ -174,7 +174,9 @@ TEST(ThreeStage, SwitchesOnTheObservableCriterionThenDetectsAndTracksABias) {
     const bool alarm = e.alarm();
     e.advance(k);
     const double f = e.estimate()(4);
-    if (!alarm) EXPECT_EQ(f, f_prev);  // fhat frozen without an alarm (3.25)
+    if (!alarm) {
+      EXPECT_EQ(f, f_prev);  // fhat frozen without an alarm (3.25)
+    }
     f_prev = f;
   }
   ASSERT_FALSE(e.alarm_onsets().empty());

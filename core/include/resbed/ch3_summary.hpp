@@ -10,7 +10,7 @@
 ///                                            active on measurement:plant->i;
 ///   agents[i].attack_onsets_s                onsets of the FDI bias on that link;
 ///   agents[i].bias_injected_final            the bias on y_i at the end (scenario ground truth);
-///   agents[i].f_injected_final               f_i = bias / D2_i (thesis-notes row 14),
+///   agents[i].f_injected_final               f_i = bias / D2_i (thesis-notes row 25),
 ///                                            next to the agent's own f_hat_final.
 /// The attack schedule is read here, by the launcher, never by the agents.
 #pragma once

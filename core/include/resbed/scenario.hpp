@@ -305,13 +305,28 @@ struct Ch3DesignSpec {
   double M2 = 1.0;               ///< M_2 = M2 I
 };
 
+/// Kind "event_resilient": Theorem 4.5.1 (resbed/lmi/event_resilient_design.hpp states
+/// the LMI); its keys are rejected for the luenberger kinds and vice versa.
 struct DesignSpec {
-  std::string kind;        ///< "luenberger_decay" | "luenberger_hinf" | "ch3_three_stage" | "ch3_hinf_baseline"
-  Ch3DesignSpec ch3;       ///< ch3_* kinds
+  std::string kind;        ///< "luenberger_decay" | "luenberger_hinf" | "event_resilient" | "ch3_three_stage" | "ch3_hinf_baseline"
+  Ch3DesignSpec ch3;       ///< ch3_* kinds (Ch3DesignSpec); the fields below do not apply to them except margin, bound
   double decay = 0.5;      ///< alpha >= 0 [1/s]: guaranteed decay rate of the error
   double margin = 1e-3;    ///< delta > 0: strictness margin of the main LMI
-  double bound = 100.0;    ///< mu > 1: I <= P_i <= mu I (and gain bounds of the hinf kind)
+  double bound = 100.0;    ///< mu > 1: I <= P_i <= mu I (and gain bounds of the hinf kind);
+                           ///< event_resilient: P_i <= bound I, bound > p_min (default 10)
   bool design_L = false;   ///< also design the consensus gains L_i (else the scenario's L_ij)
+  // event_resilient only:
+  double Theta = 0.3;         ///< Theta > 0 of (4.23) [1/s]
+  double theta1_max = 0.05;   ///< theta1 in (0, theta1_max]
+  double theta3_min = 0.01;   ///< theta3 >= theta3_min
+  double theta2 = 0.05;       ///< theta2 of (4.27) (H1 only)
+  double p_min = 0.2;         ///< P_i >= p_min I
+  bool design_W = false;      ///< W_i designed too (then W must be absent)
+  double rho = 1.1, q = 0.2;  ///< rho_i, q_i of (4.25) (same for every agent)
+  double sigma = 0.05;        ///< sigma of (4.26) [s]
+  double a1 = 0.03;           ///< abar_1 of (4.22) [1/s]
+  double varrho0_ratio = 0.5; ///< varrho_0 = ratio * varrho_1, in (0, 1)
+  std::vector<Eigen::MatrixXd> W;  ///< `W: [[...], ...]`: W_i (1 x m_i), one row per agent (by id)
 };
 
 struct Scenario {
@@ -346,6 +361,16 @@ struct Scenario {
 /// the YAML tree before validation, so they get the same checks.
 /// Throws ScenarioError("file:line: key: reason") on any problem.
 Scenario load_scenario(const std::string& path, const std::vector<std::string>& overrides = {});
+
+/// The gains file the scenario names (`gains_file:`, resolved against the
+/// file that names it), when it does not exist yet; nullopt otherwise.
+/// Throws ScenarioError for an unreadable scenario.
+std::optional<std::string> missing_gains_file(const std::string& path, const std::vector<std::string>& overrides = {});
+
+/// Loads a scenario for an LMI design: `gains_file:` is ignored and the
+/// designed gains that are absent (luenberger K; event_resilient K, G, M, J)
+/// are zero. Everything else is validated as by load_scenario().
+Scenario load_scenario_for_design(const std::string& path, const std::vector<std::string>& overrides = {});
 
 /// Writes the resolved scenario (overrides applied) as YAML.
 /// The output is the canonical form of scenario_to_yaml() (every default

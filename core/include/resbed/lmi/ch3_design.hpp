@@ -1,5 +1,5 @@
 /// @file ch3_design.hpp
-/// LMI designs of thesis chapter 3 (docs/thesis-notes.md rows 11-26 give the
+/// LMI designs of thesis chapter 3 (docs/thesis-notes.md rows 22-38 give the
 /// readings of the garbled text):
 ///
 ///  * Theorem 3.3.1, LMI Omega (3.14): gains K_i, M_i, L_i of the
