@@ -1,7 +1,10 @@
 #include "agents/agent_estimator.hpp"
 
+#include "agents/ch3_agent_model.hpp"
 #include "agents/event_resilient_estimator.hpp"
+#include "agents/hinf_baseline_estimator.hpp"
 #include "agents/luenberger_estimator.hpp"
+#include "agents/three_stage_estimator.hpp"
 #include "resbed/errors.hpp"
 #include "resbed/graph.hpp"
 
@@ -16,6 +19,12 @@ std::unique_ptr<AgentEstimator> make_estimator(const Scenario& scenario, int age
   if (spec.estimator == "event_resilient")
     return std::make_unique<EventResilientEstimator>(scenario.plant.linear, agent_id, spec.event_resilient,
                                                      weights, scenario.step);
+  if (spec.estimator == "three_stage")  // chapter 3
+    return std::make_unique<ThreeStageEstimator>(ch3_agent_model(scenario, agent_id), spec.three_stage, weights,
+                                                 scenario.step);
+  if (spec.estimator == "hinf_baseline")
+    return std::make_unique<HinfBaselineEstimator>(ch3_agent_model(scenario, agent_id), spec.hinf_baseline, weights,
+                                                   scenario.step);
   throw Error("agent " + std::to_string(agent_id) + ": unknown estimator '" + spec.estimator + "'");
 }
 

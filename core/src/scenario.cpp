@@ -358,12 +358,100 @@ Eigen::MatrixXd parse_topology(const Node& n) {
   return adj;
 }
 
+/// model: ch3_multi_disturbance, (3.1)-(3.5) (docs/scenarios.md, thesis-notes rows 22-29).
+void parse_ch3_plant(const Node& n, int N, PlantSpec& plant) {
+  MapReader p(n, "plant", {"model", "A", "Bw", "G", "U1", "U2", "g_gain", "h_gain", "omega", "w_bound", "v_bound",
+                           "x0", "integrator", "sensors"});
+  Ch3PlantSpec& c = plant.ch3;
+  LinearExosystemSpec& L = plant.linear;
+  const Node& an = p.req("A");
+  L.A = matrix(an, p.path("A"));
+  if (L.A.rows() == 0 || L.A.rows() != L.A.cols())
+    fail(an, p.path("A"), "expected a square n_x x n_x matrix with n_x >= 1, got " + shape(L.A.rows(), L.A.cols()));
+  const Eigen::Index nx = L.A.rows();
+  const std::string nxs = " with n_x = " + std::to_string(nx);
+  c.Bw = matrix(p.req("Bw"), p.path("Bw"), nx, -1, "n_x x n_w" + nxs);
+  if (const Node* v = p.opt("g_gain")) c.g_gain = number(*v, p.path("g_gain"));
+  if (const Node* v = p.opt("h_gain")) c.h_gain = number(*v, p.path("h_gain"));
+  if (const Node* v = p.opt("omega")) c.omega = non_negative(*v, p.path("omega"));
+  if (const Node* v = p.opt("w_bound")) c.w_bound = non_negative(*v, p.path("w_bound"));
+  if (const Node* v = p.opt("v_bound")) c.v_bound = non_negative(*v, p.path("v_bound"));
+  const Eigen::MatrixXd I = Eigen::MatrixXd::Identity(nx, nx);
+  c.G = p.has("G") ? matrix(*p.opt("G"), p.path("G"), nx, nx, "n_x x n_x" + nxs) : I;
+  c.U1 = p.has("U1") ? matrix(*p.opt("U1"), p.path("U1"), nx, nx, "n_x x n_x" + nxs) : Eigen::MatrixXd(std::abs(c.g_gain) * I);
+  c.U2 = p.has("U2") ? matrix(*p.opt("U2"), p.path("U2"), nx, nx, "n_x x n_x" + nxs) : Eigen::MatrixXd(std::abs(c.h_gain) * I);
+  L.x0 = vector(p.req("x0"), p.path("x0"), nx, "n_x");
+  L.F = Eigen::MatrixXd(nx, 0);
+  L.noise.kind = c.w_bound > 0 && c.Bw.cols() > 0 ? "uniform_ball" : "none";
+  L.noise.bound_sq = L.noise.kind == "none" ? 0.0 : c.w_bound * c.w_bound;
+  if (const Node* in = p.opt("integrator")) parse_integrator(*in, p.path("integrator"), plant.integrator);
+
+  const Node& sl = seq(p.req("sensors"), p.path("sensors"));
+  if (static_cast<int>(sl.items.size()) != N)
+    fail(sl, p.path("sensors"), "expected one sensor per agent (N = " + std::to_string(N) + " from topology), got " +
+                                    std::to_string(sl.items.size()));
+  std::map<int, size_t> seen;
+  Eigen::Index nv = -1;
+  for (size_t s = 0; s < sl.items.size(); ++s) {
+    const std::string sp = index(p.path("sensors"), s);
+    MapReader sr(sl.items[s], sp, {"agent", "C", "H", "Dv", "D1", "D2", "S", "d0"});
+    if (sl.items[s].is_null()) fail(sl.items[s], sp, "expected a map, got nothing (null)");
+    SensorSpec sensor;
+    const Node& an2 = sr.req("agent");
+    const long long id = integer(an2, sr.path("agent"));
+    if (id < 1 || id > N) fail(an2, sr.path("agent"), "agent id must be in 1.." + std::to_string(N) + ", got " + std::to_string(id));
+    if (auto it = seen.find(static_cast<int>(id)); it != seen.end())
+      fail(an2, sr.path("agent"), "duplicate sensor for agent " + std::to_string(id) + " (also plant.sensors[" + std::to_string(it->second) + "])");
+    seen[static_cast<int>(id)] = s;
+    sensor.agent = static_cast<int>(id);
+    ChannelSpec ch;
+    ch.C = matrix(sr.req("C"), sr.path("C"), -1, nx, "m x n_x" + nxs);
+    if (ch.C.rows() == 0) fail(sr.req("C"), sr.path("C"), "a sensor needs at least one row");
+    const Eigen::Index m = ch.C.rows();
+    const std::string ms = " with m = " + std::to_string(m) + " (rows of C)";
+    Ch3SensorSpec& k = sensor.ch3;
+    k.H = matrix(sr.req("H"), sr.path("H"), m, nx, "m x n_x" + ms + nxs);
+    k.Dv = matrix(sr.req("Dv"), sr.path("Dv"), m, nv, "m x n_v" + ms + (nv >= 0 ? ", n_v of the first sensor" : ""));
+    nv = k.Dv.cols();
+    const Node& sn = sr.req("S");
+    k.S = matrix(sn, sr.path("S"));
+    if (k.S.rows() != k.S.cols()) fail(sn, sr.path("S"), "expected a square p_i x p_i matrix, got " + shape(k.S.rows(), k.S.cols()));
+    const Eigen::Index pi = k.S.rows();
+    k.D1 = matrix(sr.req("D1"), sr.path("D1"), m, pi, "m x p_i" + ms + ", p_i = " + std::to_string(pi) + " (size of S)");
+    k.D2 = matrix(sr.req("D2"), sr.path("D2"), m, -1, "m x n_f" + ms);
+    k.d0 = vector(sr.req("d0"), sr.path("d0"), pi, "p_i = " + std::to_string(pi));
+    sensor.channels.push_back(ch);
+    L.sensors.push_back(std::move(sensor));
+  }
+  std::sort(L.sensors.begin(), L.sensors.end(), [](const SensorSpec& a, const SensorSpec& b) { return a.agent < b.agent; });
+  // The linear part: d = [d_1; ...; d_N], S = diag(S_i), B = 0, channel D = D1_i in d_i's columns.
+  Eigen::Index nd = 0;
+  for (const auto& s : L.sensors) nd += s.ch3.S.rows();
+  L.S = Eigen::MatrixXd::Zero(nd, nd);
+  L.d0 = Eigen::VectorXd::Zero(nd);
+  L.B = Eigen::MatrixXd::Zero(nx, nd);
+  Eigen::Index o = 0;
+  for (auto& s : L.sensors) {
+    const Eigen::Index pi = s.ch3.S.rows();
+    L.S.block(o, o, pi, pi) = s.ch3.S;
+    L.d0.segment(o, pi) = s.ch3.d0;
+    s.channels[0].D = Eigen::MatrixXd::Zero(s.channels[0].C.rows(), nd);
+    s.channels[0].D.middleCols(o, pi) = s.ch3.D1;
+    o += pi;
+  }
+}
+
 void parse_plant(const Node& n, int N, PlantSpec& plant) {
-  MapReader p(n, "plant", {"model", "A", "B", "S", "F", "x0", "d0", "noise", "integrator", "sensors"});
   if (n.is_null()) fail(n, "plant", "expected a map, got nothing (null)");
+  if (const Node* mn = n.is_map() ? n.find("model") : nullptr; mn && mn->is_scalar() && mn->scalar == "ch3_multi_disturbance") {
+    plant.model = mn->scalar;
+    parse_ch3_plant(n, N, plant);
+    return;
+  }
+  MapReader p(n, "plant", {"model", "A", "B", "S", "F", "x0", "d0", "noise", "integrator", "sensors"});
   plant.model = nonempty_text(p.req("model"), p.path("model"));
   if (plant.model != "linear_exosystem") {
-    fail(p.req("model"), p.path("model"), "unknown plant model '" + plant.model + "' (supported: linear_exosystem)");
+    fail(p.req("model"), p.path("model"), "unknown plant model '" + plant.model + "' (supported: linear_exosystem, ch3_multi_disturbance)");
   }
   LinearExosystemSpec& L = plant.linear;
   const Node& an = p.req("A");
@@ -460,7 +548,7 @@ void parse_plant(const Node& n, int N, PlantSpec& plant) {
   std::sort(L.sensors.begin(), L.sensors.end(), [](const SensorSpec& a, const SensorSpec& b) { return a.agent < b.agent; });
 }
 
-const std::vector<std::string> kAgentKeys = {"id", "estimator", "luenberger", "event_resilient", "actuations"};
+const std::vector<std::string> kAgentKeys = {"id", "estimator", "luenberger", "event_resilient", "three_stage", "hinf_baseline", "actuations"};
 
 void check_expression(const Node& n, const std::string& path, const std::string& expr);
 
@@ -533,12 +621,69 @@ void parse_event_resilient(const Node& n, const std::string& path, const LinearE
   if (const Node* v = r.opt("integrator")) parse_integrator(*v, r.path("integrator"), est.integrator);
 }
 
+
+/// `three_stage:` / `hinf_baseline:` of an agent (chapter 3 estimators; the
+/// plant must be ch3_multi_disturbance).
+void parse_ch3_agent(const MapReader& ar, const PlantSpec& plant, AgentSpec& agent) {
+  const std::string& kind = agent.estimator;
+  if (plant.model != "ch3_multi_disturbance")
+    fail(ar.req("estimator"), ar.path("estimator"), "estimator '" + kind + "' needs plant.model ch3_multi_disturbance, got '" + plant.model + "'");
+  const SensorSpec& sensor = plant.linear.sensors[static_cast<size_t>(agent.id - 1)];
+  const int nx = plant.linear.state_size(), m = sensor.output_size();
+  const int pi = static_cast<int>(sensor.ch3.S.rows()), nf = static_cast<int>(sensor.ch3.D2.cols());
+  const std::string dims = " with n_x = " + std::to_string(nx) + ", m_i = " + std::to_string(m);
+  const Node& sec = ar.req(kind);
+  if (sec.is_null()) fail(sec, ar.path(kind), "expected a map, got nothing (null)");
+  auto gain = [](const MapReader& r, const char* key, int rows, int cols, const std::string& what) {
+    return r.has(key) ? matrix(*r.opt(key), r.path(key), rows, cols, what) : Eigen::MatrixXd();
+  };
+  auto substeps = [&](const MapReader& r) {
+    if (const Node* v = r.opt("substeps")) {
+      const long long k = integer(*v, r.path("substeps"));
+      if (k < 1 || k > 1000) fail(*v, r.path("substeps"), "must be in 1..1000, got " + std::to_string(k));
+      return static_cast<int>(k);
+    }
+    return 4;
+  };
+  if (kind == "hinf_baseline") {
+    MapReader r(sec, ar.path(kind), {"K", "M", "substeps", "x0"});
+    HinfBaselineSpec& b = agent.hinf_baseline;
+    // Gains are optional here (resbed design loads the scenario before they exist);
+    // the estimator refuses to start without them.
+    b.K = gain(r, "K", nx, m, "n_x x m_i" + dims);
+    b.M = gain(r, "M", nx, nx, "n_x x n_x" + dims);
+    b.substeps = substeps(r);
+    b.x0 = r.has("x0") ? vector(*r.opt("x0"), r.path("x0"), nx, "n_x") : Eigen::VectorXd::Zero(nx);
+    return;
+  }
+  MapReader r(sec, ar.path(kind), {"K", "M", "L", "Kn", "Mn", "J", "threshold", "epsilon", "M2", "switch_window",
+                                   "switch_level", "switch_min_time", "alarm_hold", "substeps", "x0", "d0"});
+  ThreeStageSpec& t = agent.three_stage;
+  const std::string pd = ", p_i = " + std::to_string(pi) + " (size of the sensor's S)", fd = ", n_f = " + std::to_string(nf) + " (columns of D2)";
+  t.K = gain(r, "K", nx, m, "n_x x m_i" + dims);
+  t.M = gain(r, "M", nx, nx, "n_x x n_x" + dims);
+  t.L = gain(r, "L", pi, m, "p_i x m_i" + dims + pd);
+  t.Kn = gain(r, "Kn", nx, m, "n_x x m_i" + dims);
+  t.Mn = gain(r, "Mn", nx, nx, "n_x x n_x" + dims);
+  t.J = gain(r, "J", nf, m, "n_f x m_i" + dims + fd);
+  if (const Node* v = r.opt("threshold")) t.threshold = positive(*v, r.path("threshold"));
+  if (const Node* v = r.opt("epsilon")) t.epsilon = non_negative(*v, r.path("epsilon"));
+  if (const Node* v = r.opt("M2")) t.M2 = positive(*v, r.path("M2"));
+  if (const Node* v = r.opt("switch_window")) t.switch_window = positive(*v, r.path("switch_window"));
+  if (const Node* v = r.opt("switch_level")) t.switch_level = positive(*v, r.path("switch_level"));
+  if (const Node* v = r.opt("switch_min_time")) t.switch_min_time = non_negative(*v, r.path("switch_min_time"));
+  if (const Node* v = r.opt("alarm_hold")) t.alarm_hold = non_negative(*v, r.path("alarm_hold"));
+  t.substeps = substeps(r);
+  t.x0 = r.has("x0") ? vector(*r.opt("x0"), r.path("x0"), nx, "n_x") : Eigen::VectorXd::Zero(nx);
+  t.d0 = r.has("d0") ? vector(*r.opt("d0"), r.path("d0"), pi, "p_i") : Eigen::VectorXd::Zero(pi);
+}
+
 void parse_agents(const Node* defaults, const Node& list, const Eigen::MatrixXd& adj, const PlantSpec& plant,
                   bool gains_optional, std::vector<AgentSpec>& agents) {
   const int N = static_cast<int>(adj.rows());
   Node def;  // null: no defaults
   if (defaults != nullptr) {
-    MapReader dr(*defaults, "agent_defaults", {"estimator", "luenberger", "event_resilient", "actuations", "id"});
+    MapReader dr(*defaults, "agent_defaults", {"estimator", "luenberger", "event_resilient", "three_stage", "hinf_baseline", "actuations", "id"});
     if (const Node* id = dr.opt("id")) fail(*id, "agent_defaults.id", "an agent id cannot have a default");
     def = *defaults;
   }
@@ -566,15 +711,19 @@ void parse_agents(const Node* defaults, const Node& list, const Eigen::MatrixXd&
     seen[static_cast<int>(id)] = k;
     agent.id = static_cast<int>(id);
     if (const Node* e = ar.opt("estimator")) agent.estimator = nonempty_text(*e, ar.path("estimator"));
-    if (agent.estimator != "luenberger" && agent.estimator != "event_resilient") {
+    if (agent.estimator != "luenberger" && agent.estimator != "event_resilient" && agent.estimator != "three_stage" &&
+        agent.estimator != "hinf_baseline") {
       fail(ar.req("estimator"), ar.path("estimator"),
-           "unknown estimator '" + agent.estimator + "' (supported: luenberger, event_resilient)");
+           "unknown estimator '" + agent.estimator + "' (supported: luenberger, event_resilient, three_stage, hinf_baseline)");
     }
-    const char* other = agent.estimator == "luenberger" ? "event_resilient" : "luenberger";
-    if (const Node* o = ar.opt(other))
-      fail(*o, ar.path(other), "section '" + std::string(other) + "' does not belong to estimator '" + agent.estimator + "'");
+    for (const char* other : {"luenberger", "event_resilient", "three_stage", "hinf_baseline"})
+      if (agent.estimator != other)
+        if (const Node* o = ar.opt(other))
+          fail(*o, ar.path(other), "section '" + std::string(other) + "' does not belong to estimator '" + agent.estimator + "'");
     const int m_i = lin.sensors[static_cast<size_t>(id - 1)].output_size();
-    if (agent.estimator == "event_resilient") {
+    if (agent.estimator == "three_stage" || agent.estimator == "hinf_baseline") {
+      parse_ch3_agent(ar, plant, agent);
+    } else if (agent.estimator == "event_resilient") {
       parse_event_resilient(ar.req("event_resilient"), ar.path("event_resilient"), lin, m_i, nu, gains_optional,
                             agent.event_resilient);
     } else {
@@ -928,12 +1077,63 @@ void parse_attacks(const Node* n, Scenario& sc) {
   }
 }
 
+/// `design:` of kind ch3_three_stage (Theorems 3.3.1, 3.4.1, 3.5.1) or
+/// ch3_hinf_baseline (resbed/lmi/ch3_design.hpp).
+void parse_ch3_design(const Node& n, Scenario& sc) {
+  MapReader dr(n, "design", {"kind", "gamma", "gamma_n", "gamma_factor", "uncertainty", "decay", "M_inf", "margin",
+                             "bound", "p_min", "varepsilon", "detector_bound", "M2"});
+  DesignSpec d;
+  Ch3DesignSpec& c = d.ch3;
+  d.kind = nonempty_text(dr.req("kind"), dr.path("kind"));
+  if (d.kind != "ch3_three_stage" && d.kind != "ch3_hinf_baseline")
+    fail(dr.req("kind"), dr.path("kind"), "unknown design kind '" + d.kind + "' (supported: luenberger_decay, luenberger_hinf, ch3_three_stage, ch3_hinf_baseline)");
+  if (sc.plant.model != "ch3_multi_disturbance")
+    fail(dr.req("kind"), dr.path("kind"), "a " + d.kind + " design needs plant.model ch3_multi_disturbance");
+  const std::string want = d.kind == "ch3_three_stage" ? "three_stage" : "hinf_baseline";
+  for (const auto& a : sc.agents)
+    if (a.estimator != want)
+      fail(dr.req("kind"), dr.path("kind"), "a " + d.kind + " design needs " + want + " agents; agent " + std::to_string(a.id) + " runs '" + a.estimator + "'");
+  if (const Node* v = dr.opt("gamma")) c.gamma = positive(*v, dr.path("gamma"));
+  if (const Node* v = dr.opt("gamma_n")) c.gamma_n = positive(*v, dr.path("gamma_n"));
+  if (const Node* v = dr.opt("gamma_factor")) {
+    c.gamma_factor = number(*v, dr.path("gamma_factor"));
+    if (!(c.gamma_factor >= 1.0)) fail(*v, dr.path("gamma_factor"), "must be >= 1, got " + fmt(c.gamma_factor));
+  }
+  if (const Node* v = dr.opt("uncertainty")) {
+    c.uncertainty = nonempty_text(*v, dr.path("uncertainty"));
+    if (c.uncertainty != "lipschitz" && c.uncertainty != "polytopic" && c.uncertainty != "nominal")
+      fail(*v, dr.path("uncertainty"), "unknown uncertainty '" + c.uncertainty + "' (lipschitz, polytopic, nominal)");
+  }
+  if (const Node* v = dr.opt("decay")) c.decay = non_negative(*v, dr.path("decay"));
+  const Eigen::Index nx = sc.plant.linear.A.rows();
+  c.M_inf = dr.has("M_inf") ? matrix(*dr.opt("M_inf"), dr.path("M_inf"), -1, nx, "r x n_x")
+                            : Eigen::MatrixXd(Eigen::MatrixXd::Ones(1, nx));
+  if (const Node* v = dr.opt("margin")) d.margin = positive(*v, dr.path("margin"));
+  if (const Node* v = dr.opt("p_min")) c.p_min = positive(*v, dr.path("p_min"));
+  if (const Node* v = dr.opt("bound")) {
+    d.bound = number(*v, dr.path("bound"));
+    if (!(d.bound > c.p_min)) fail(*v, dr.path("bound"), "must be > p_min " + fmt(c.p_min) + ", got " + fmt(d.bound));
+  }
+  if (const Node* v = dr.opt("varepsilon")) c.varepsilon = positive(*v, dr.path("varepsilon"));
+  c.detector_bound = d.bound;
+  if (const Node* v = dr.opt("detector_bound")) {
+    c.detector_bound = number(*v, dr.path("detector_bound"));
+    if (!(c.detector_bound > c.p_min)) fail(*v, dr.path("detector_bound"), "must be > p_min " + fmt(c.p_min) + ", got " + fmt(c.detector_bound));
+  }
+  if (const Node* v = dr.opt("M2")) c.M2 = positive(*v, dr.path("M2"));
+  sc.design = d;
+}
+
 /// `design:` an LMI design request. Kinds luenberger_decay / luenberger_hinf:
 /// {kind, decay, margin, bound, design_L}; kind event_resilient (Theorem 4.5.1):
 /// {kind, margin, bound, Theta, theta1_max, theta3_min, theta2, p_min, design_W,
 /// rho, q, sigma, a1, varrho0_ratio, W}. Keys of the other kinds are unknown keys.
 void parse_design(const Node* n, Scenario& sc) {
   if (n == nullptr) return;
+  if (const Node* k = n->is_map() ? n->find("kind") : nullptr; k && k->is_scalar() && k->scalar.rfind("ch3_", 0) == 0) {
+    parse_ch3_design(*n, sc);  // chapter 3 kinds
+    return;
+  }
   static const std::vector<std::string> luenberger_keys{"kind", "decay", "margin", "bound", "design_L"};
   static const std::vector<std::string> resilient_keys{"kind",     "margin", "bound", "Theta", "theta1_max",
                                                        "theta3_min", "theta2", "p_min", "design_W", "rho",
@@ -949,7 +1149,7 @@ void parse_design(const Node* n, Scenario& sc) {
   d.kind = nonempty_text(dr.req("kind"), dr.path("kind"));
   if (d.kind != "luenberger_decay" && d.kind != "luenberger_hinf" && d.kind != "event_resilient")
     fail(dr.req("kind"), dr.path("kind"),
-         "unknown design kind '" + d.kind + "' (supported: luenberger_decay, luenberger_hinf, event_resilient)");
+         "unknown design kind '" + d.kind + "' (supported: luenberger_decay, luenberger_hinf, event_resilient, ch3_three_stage, ch3_hinf_baseline)");
   if (const Node* v = dr.opt("margin")) d.margin = positive(*v, dr.path("margin"));
   if (d.kind == "event_resilient") {
     const LinearExosystemSpec& pl = sc.plant.linear;
@@ -1128,6 +1328,12 @@ std::vector<LinkId> Scenario::links() const {
 
 int Scenario::estimator_size(int id) const {
   for (const auto& a : agents) {
+    if (a.id == id && a.estimator == "hinf_baseline") return plant.linear.state_size();
+    if (a.id == id && a.estimator == "three_stage") {
+      // [xhat; dhat; fhat] (agents/three_stage_estimator.hpp)
+      const Ch3SensorSpec& s = plant.linear.sensors.at(static_cast<size_t>(id - 1)).ch3;
+      return plant.linear.state_size() + static_cast<int>(s.S.rows() + s.D2.cols());
+    }
     if (a.id == id) {
       if (a.estimator == "event_resilient") return plant.linear.state_size() + plant.linear.disturbance_size();
       return plant.linear.state_size() + (a.luenberger.augmented ? plant.linear.disturbance_size() : 0);
@@ -1167,8 +1373,10 @@ void apply_gains_file(Node& root, const std::string& scenario_path) {
   // The estimator section the gains belong to (resbed design writes it; older files: luenberger).
   std::string section = "luenberger";
   if (const Node* sec = g.find("section")) {
-    if (!sec->is_scalar() || (sec->scalar != "luenberger" && sec->scalar != "event_resilient"))
-      throw ScenarioError(gpath, sec->line, "section", "expected luenberger or event_resilient, got " + sec->describe());
+    if (!sec->is_scalar() || (sec->scalar != "luenberger" && sec->scalar != "event_resilient" &&
+                              sec->scalar != "three_stage" && sec->scalar != "hinf_baseline"))
+      throw ScenarioError(gpath, sec->line, "section",
+                          "expected luenberger, event_resilient, three_stage or hinf_baseline, got " + sec->describe());
     section = sec->scalar;
   }
   for (size_t k = 0; k < gagents->items.size(); ++k) {
@@ -1193,7 +1401,7 @@ void apply_gains_file(Node& root, const std::string& scenario_path) {
       lu = &target->values.back();
     }
     if (!lu->is_map()) continue;  // build() reports it
-    for (const char* gain : {"K", "L", "G", "M", "J", "W"}) {
+    for (const char* gain : {"K", "L", "G", "M", "J", "W", "Kn", "Mn", "threshold", "epsilon"}) {
       const Node* v = ga.find(gain);
       if (v == nullptr) continue;
       if (Node* old = lu->find(gain)) {
