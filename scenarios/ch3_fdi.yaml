@@ -1,7 +1,7 @@
 # Thesis chapter 3, section 3.6: three-stage resilient distributed estimation
-# under multiple disturbances and FDI attacks (docs/results-ch3.md).
+# under multiple disturbances and FDI attacks (docs/results.md).
 # Readings of the garbled text: docs/thesis-notes.md rows 22-38.
-# Gains: `resbed design scenarios/ch3_fdi.yaml --out scenarios/ch3_fdi.gains.yaml`.
+# Gains: `resbed design scenarios/ch3_fdi.yaml --out scenarios/gains/ch3_fdi.yaml`.
 name: ch3_fdi
 description: "Section 3.6: anti-disturbance estimator, optimal detector, detection-triggered attack-resilient estimator; FDI bias 5 on sensors 2-4 from 25 s, 10 on sensor 1 from 50 s"
 duration: 100
@@ -38,7 +38,7 @@ agent_defaults:
     M2: 1.0                  # M_2 = I (not given)
     switch_window: 2.0       # observable switch: RMS of delta_i over 2 s ...
     switch_level: 0.15       # ... <= 0.15 (noise alone: D_i beta_2 / sqrt(3) <= 0.104)
-    switch_min_time: 18.0     # gate: the RMS criterion alone holds from ~6.7 s, too early (docs/results-ch3.md)
+    switch_min_time: 18.0     # gate: the RMS criterion alone holds from ~6.7 s, too early (docs/results.md)
     alarm_hold: 0.0          # the detection logic of section 3.4 as written
     substeps: 4
 agents: [{id: 1}, {id: 2}, {id: 3}, {id: 4}]
@@ -65,4 +65,4 @@ design:
   detector_bound: 10
   varepsilon: 0.05
   M2: 1.0
-gains_file: ch3_fdi.gains.yaml
+gains_file: gains/ch3_fdi.yaml

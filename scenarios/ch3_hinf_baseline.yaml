@@ -1,7 +1,7 @@
 # Thesis chapter 3, section 3.6, the baseline of Figures 3.2 and 3.5 next to the three-stage resilient distributed estimation
-# under multiple disturbances and FDI attacks (docs/results-ch3.md).
+# under multiple disturbances and FDI attacks (docs/results.md).
 # Readings of the garbled text: docs/thesis-notes.md rows 22-38.
-# Gains: `resbed design scenarios/ch3_hinf_baseline.yaml --out scenarios/ch3_hinf_baseline.gains.yaml`.
+# Gains: `resbed design scenarios/ch3_hinf_baseline.yaml --out scenarios/gains/ch3_hinf_baseline.yaml`.
 name: ch3_hinf_baseline
 description: "Section 3.6 baseline (Figures 3.2, 3.5): generic distributed H-infinity estimator, same plant, seed and attacks as ch3_fdi"
 duration: 100
@@ -59,4 +59,4 @@ design:
   detector_bound: 10
   varepsilon: 0.05
   M2: 1.0
-gains_file: ch3_hinf_baseline.gains.yaml
+gains_file: gains/ch3_hinf_baseline.yaml

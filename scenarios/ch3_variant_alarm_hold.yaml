@@ -2,7 +2,7 @@
 # 1000 s after the last exceedance, i.e. once raised it is latched for the
 # run, so the attack observer f_hat' = J delta^n keeps running and converges
 # to the injected bias instead of stopping at rho <= beta
-# (docs/thesis-notes.md row 35, docs/results-ch3.md). Same plant, seed,
+# (docs/thesis-notes.md row 35, docs/results.md). Same plant, seed,
 # attacks and gains.
 extends: ch3_fdi.yaml
 name: ch3_variant_alarm_hold

@@ -572,8 +572,8 @@ def case_ch3_set():
         if proc.returncode != 0:
             fail(f"resbed design {name} exited {proc.returncode}: {proc.stderr}")
         strip = lambda p: [l for l in open(p).read().splitlines() if not l.startswith("#")]
-        if strip(regen) != strip(f"scenarios/{name}.gains.yaml"):
-            fail(f"resbed design {name} does not reproduce scenarios/{name}.gains.yaml")
+        if strip(regen) != strip(f"scenarios/gains/{name}.yaml"):
+            fail(f"resbed design {name} does not reproduce scenarios/gains/{name}.yaml")
         print(proc.stdout)
     path = out_dir("ch3-set")
     proc, wall = resbed("run", *CH3, "--transport", "inproc", "--out", path, "--quiet", timeout=1200)
