@@ -280,6 +280,7 @@ Ch3HinfDesign design_ch3_hinf(const Ch3NetworkModel& model, Ch3Stage stage, cons
   // 1. Smallest feasible gamma under the bounds.
   {
     Built b = build_hinf(L, Mref, params, -1.0);
+    d.min_compiled = b.pb.compile();
     d.min_solution = solve_csdp(b.pb);
     if (usable(d.min_solution) && b.pb.verify(d.min_solution.y).passed) {
       d.gamma_min_found = true;
@@ -361,7 +362,8 @@ Ch3DetectorDesign design_ch3_detector(const Ch3NetworkModel& md, const Ch3Detect
   pb.minimize(pb.x(eps));
   Ch3DetectorDesign d;
   d.params = prm;
-  const CompiledProblem cp = pb.compile();
+  d.compiled = pb.compile();
+  const CompiledProblem& cp = d.compiled;
   d.unknowns = cp.unknowns();
   d.lmis = static_cast<int>(cp.blocks.size());
   for (const auto& blk : cp.blocks) d.largest_block = std::max(d.largest_block, blk.size);

@@ -1,6 +1,10 @@
 // `resbed design` for the chapter-3 kinds. See ch3_design_command.hpp.
 #include "ch3_design_command.hpp"
 
+#include <nlohmann/json.hpp>
+
+#include "sdp_export.hpp"
+
 #include <charconv>
 #include <cmath>
 #include <fstream>
@@ -128,6 +132,23 @@ int design_ch3_scenario(const Scenario& sc, const DesignOptions& o) {
     print_hinf(rep, s3);
   }
   std::cout << rep.str();
+  if (!o.export_sdp.empty()) {
+    // The SDPs with an optimum to compare: the gamma^2 minimisations and Omega_1's epsilon.
+    nlohmann::json problems = nlohmann::json::array();
+    auto add = [&](const std::string& label, const lmi::CompiledProblem& cp, const lmi::Solution& sol) {
+      if (cp.blocks.empty()) return;
+      nlohmann::json j = solved_sdp_json(cp, sol);
+      j["label"] = label;
+      problems.push_back(std::move(j));
+    };
+    add(three ? "ch3 Omega (3.14), min gamma^2" : "ch3 H-infinity baseline, min gamma^2", s1.min_compiled, s1.min_solution);
+    if (three) {
+      add("ch3 Omega_1 (Thm 3.4.1), min epsilon", det.compiled, det.solution);
+      add("ch3 Omega_2 (3.31), min gamma^2", s3.min_compiled, s3.min_solution);
+    }
+    std::ofstream(o.export_sdp) << nlohmann::json{{"kind", "ch3"}, {"problems", problems}}.dump() << "\n";
+    std::cout << "  SDPs written to " << o.export_sdp << "\n";
+  }
   const bool ok = s1.ok() && (!three || (det.ok() && s3.ok()));
   if (!ok) {
     std::cerr << "resbed design: no verified design:";

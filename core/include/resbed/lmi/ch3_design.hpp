@@ -124,6 +124,7 @@ struct Ch3HinfDesign {
   bool gamma_min_found = false;
   double gamma_min = 0.0;            ///< smallest feasible gamma under the bounds
   Solution min_solution;             ///< the gamma-minimising solve
+  CompiledProblem min_compiled;      ///< its SDP (benchmarks, cross-checks)
   bool requested_feasible = false;   ///< gamma_min <= params.gamma
   double gamma_design = 0.0;         ///< gamma the gains are designed at
   Solution solution;                 ///< the feasibility solve at gamma_design
@@ -168,6 +169,7 @@ struct Ch3DetectorParams {
 struct Ch3DetectorDesign {
   Ch3DetectorParams params;
   Solution solution;
+  CompiledProblem compiled;  ///< the SDP solved (benchmarks, cross-checks)
   Verification verification;
   double epsilon = 0.0;
   double lambda_max_P = 0.0;
