@@ -36,9 +36,9 @@ agent_defaults:
   estimator: three_stage
   three_stage:
     M2: 1.0                  # M_2 = I (not given)
-    switch_window: 2.0       # observable switch: RMS of delta_i over 2 s ...
+    switch_window: 10.0      # observable switch: RMS of delta_i over the last 10 s ...
     switch_level: 0.15       # ... <= 0.15 (noise alone: D_i beta_2 / sqrt(3) <= 0.104)
-    switch_min_time: 18.0     # gate: the RMS criterion alone holds from ~6.7 s, too early (docs/results.md)
+    switch_min_time: 0.0     # no time gate (a 2 s window alone switched at ~6.7 s, too early: docs/results.md)
     alarm_hold: 0.0          # the detection logic of section 3.4 as written
     substeps: 4
 agents: [{id: 1}, {id: 2}, {id: 3}, {id: 4}]

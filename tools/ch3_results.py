@@ -11,9 +11,8 @@ internals_agent_<i>) and computes the acceptance checks of the chapter-3
 issue. --t1/--t2 are the attack onsets (sensors 2-4, sensor 1), for
 shortened runs. Windows: pre-attack [t1 - 5, t1), after the first attack
 [t2 - 5, t2), after the second [end - 10, end]. With --check it exits 1 when
-an enforced acceptance check fails: the f_hat tracking checks of the method as written are reported, not
-enforced (they need the labelled variant alarm_hold, whose checks are all
-enforced). Standard library only.
+any acceptance check fails (the method as written, the baseline and the
+labelled variant alarm_hold alike). Standard library only.
 """
 import argparse
 import csv
@@ -174,11 +173,7 @@ def main():
     failed = []
     for name, ok, val in m["checks"] + bchecks + (v["checks"] if v else []):
         L.append(f"| {name} | {'PASS' if ok else 'FAIL'} | {val} |")
-        # Enforced: the baseline, the method as written except f_hat tracking
-        # (which needs the labelled variant), and every check of the variant.
-        enforced = name.startswith("baseline") or name.startswith("variant") or (
-            name.startswith("as written") and "f_hat" not in name)
-        if not ok and enforced:
+        if not ok:
             failed.append(name)
     text = "\n".join(L)
     print(text)
