@@ -22,4 +22,18 @@ Eigen::MatrixXd kronecker(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
   return k;
 }
 
+Eigen::MatrixXd laplacian_kron(const Eigen::MatrixXd& adjacency, const std::vector<int>& ids, int n) {
+  const int N = static_cast<int>(ids.size());
+  Eigen::MatrixXd T = Eigen::MatrixXd::Zero(N * n, N * n);
+  const Eigen::MatrixXd I = Eigen::MatrixXd::Identity(n, n);
+  for (int i = 0; i < N; ++i)
+    for (int j = 0; j < N; ++j) {
+      const double a = adjacency(ids[i] - 1, ids[j] - 1);
+      if (i == j || a <= 0) continue;
+      T.block(i * n, i * n, n, n) += a * I;
+      T.block(i * n, j * n, n, n) -= a * I;
+    }
+  return T;
+}
+
 }  // namespace resbed::lmi

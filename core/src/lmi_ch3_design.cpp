@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "resbed/errors.hpp"
+#include "resbed/lmi/block_matrix.hpp"
 #include "resbed/lmi/ch3_design.hpp"
 #include "resbed/lmi/csdp_solver.hpp"
 
@@ -14,35 +15,7 @@ namespace {
 
 using Eigen::MatrixXd;
 
-MatrixXd blkdiag(const std::vector<MatrixXd>& bs) {
-  Eigen::Index r = 0, c = 0;
-  for (const auto& b : bs) r += b.rows(), c += b.cols();
-  MatrixXd M = MatrixXd::Zero(r, c);
-  r = c = 0;
-  for (const auto& b : bs) {
-    M.block(r, c, b.rows(), b.cols()) = b;
-    r += b.rows();
-    c += b.cols();
-  }
-  return M;
-}
-
-MatrixXd kron_eye(int N, const MatrixXd& X) { return blkdiag(std::vector<MatrixXd>(N, X)); }
-
-/// Lap (x) I_n, Lap_ii = sum_j a_ij, Lap_ij = -a_ij (agents in model order).
-MatrixXd laplacian_kron(const Ch3NetworkModel& m, int n) {
-  const int N = static_cast<int>(m.ids.size());
-  MatrixXd T = MatrixXd::Zero(N * n, N * n);
-  const MatrixXd I = MatrixXd::Identity(n, n);
-  for (int i = 0; i < N; ++i)
-    for (int j = 0; j < N; ++j) {
-      const double a = m.adjacency(m.ids[i] - 1, m.ids[j] - 1);
-      if (i == j || a <= 0) continue;
-      T.block(i * n, i * n, n, n) += a * I;
-      T.block(i * n, j * n, n, n) -= a * I;
-    }
-  return T;
-}
+MatrixXd kron_eye(int N, const MatrixXd& X) { return block_diagonal(std::vector<MatrixXd>(N, X)); }
 
 /// Sizes and constant matrices of the augmented error model of one stage.
 struct Layout {
@@ -121,7 +94,7 @@ Layout layout(const Ch3NetworkModel& md, Ch3Stage stage) {
   L.Gt = L.Ex * kron_eye(L.N, md.G);
   L.U1b = kron_eye(L.N, md.U1) * L.Ex.transpose();
   L.U2b = kron_eye(L.N, md.U2) * L.Ex.transpose();
-  L.Lk = laplacian_kron(md, L.n);
+  L.Lk = laplacian_kron(md.adjacency, md.ids, L.n);
   if (md.G.rows() == L.n && md.G.cols() == L.n && L.nh == L.n) {
     L.Gx = md.g_gain * L.Ex * kron_eye(L.N, md.G) * L.Ex.transpose();
     L.Hx = md.h_gain * L.Hbar * L.Ex.transpose();
@@ -141,7 +114,7 @@ MatrixXd reference_output(const Layout& L, const Ch3HinfParams& p) {
       bs.push_back(MatrixXd::Zero(0, L.p[i]));
     }
   }
-  return blkdiag(bs);
+  return block_diagonal(bs);
 }
 
 std::vector<int> p_blocks(const Layout& L) {
@@ -257,10 +230,10 @@ MatrixXd ch3_error_matrix(const Ch3NetworkModel& model, Ch3Stage stage, const st
     Ks.push_back(K);
     Ms.push_back(gains[i].M);
   }
-  MatrixXd At = L.Abar - blkdiag(Ks) * L.Cbar + L.Ex * blkdiag(Ms) * L.Lk * L.Ex.transpose();
+  MatrixXd At = L.Abar - block_diagonal(Ks) * L.Cbar + L.Ex * block_diagonal(Ms) * L.Lk * L.Ex.transpose();
   if (a != 0.0) {
     if (L.Gx.size() == 0) throw Error("ch3_error_matrix: a != 0 needs the polytopic form");
-    At += a * L.Gx - a * blkdiag(Ks) * L.Hx;
+    At += a * L.Gx - a * block_diagonal(Ks) * L.Hx;
   }
   return At;
 }
@@ -338,8 +311,8 @@ Ch3DetectorDesign design_ch3_detector(const Ch3NetworkModel& md, const Ch3Detect
   if (L.nw != L.nv)
     throw Error("ch3 detector: Omega_1 as written drives Bbar and Dbar with the same vbar, so n_w (" +
                 std::to_string(L.nw) + ") must equal n_v (" + std::to_string(L.nv) + ")");
-  const MatrixXd Abar = kron_eye(N, md.A), Bbar = kron_eye(N, md.Bw), Lt = laplacian_kron(md, n);
-  const MatrixXd Cbar = blkdiag(md.C), D1 = blkdiag(md.D1), Dv = blkdiag(md.Dv), Hb = blkdiag(md.H);
+  const MatrixXd Abar = kron_eye(N, md.A), Bbar = kron_eye(N, md.Bw), Lt = laplacian_kron(md.adjacency, md.ids, n);
+  const MatrixXd Cbar = block_diagonal(md.C), D1 = block_diagonal(md.D1), Dv = block_diagonal(md.Dv), Hb = block_diagonal(md.H);
   const MatrixXd Ch = Cbar + Hb * kron_eye(N, md.U2);
   const MatrixXd W = prm.M2 * prm.M2 * MatrixXd::Identity(L.msum, L.msum);
   const Eigen::Index nd = D1.cols(), nv = Dv.cols();

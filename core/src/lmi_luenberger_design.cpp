@@ -64,20 +64,6 @@ NetworkEstimatorModel network_model(const Scenario& sc) {
 
 namespace {
 
-Eigen::MatrixXd laplacian_kron(const NetworkEstimatorModel& m, int n) {
-  const int N = static_cast<int>(m.ids.size());
-  Eigen::MatrixXd T = Eigen::MatrixXd::Zero(N * n, N * n);
-  const Eigen::MatrixXd I = Eigen::MatrixXd::Identity(n, n);
-  for (int i = 0; i < N; ++i)
-    for (int j = 0; j < N; ++j) {
-      const double a = m.adjacency(m.ids[i] - 1, m.ids[j] - 1);
-      if (i == j || a <= 0) continue;
-      T.block(i * n, i * n, n, n) += a * I;
-      T.block(i * n, j * n, n, n) -= a * I;
-    }
-  return T;
-}
-
 Eigen::MatrixXd fixed_consensus(const NetworkEstimatorModel& m, int n) {
   const int N = static_cast<int>(m.ids.size());
   Eigen::MatrixXd T = Eigen::MatrixXd::Zero(N * n, N * n);
@@ -101,7 +87,7 @@ Eigen::MatrixXd closed_loop_matrix(const NetworkEstimatorModel& m, const std::ve
   for (int i = 0; i < N; ++i) Acl.block(i * n, i * n, n, n) = m.A - K[i] * m.C[i];
   const bool designed = !L.empty() && L.front().size() > 0;
   if (designed)
-    Acl += block_diagonal(L) * laplacian_kron(m, n);
+    Acl += block_diagonal(L) * laplacian_kron(m.adjacency, m.ids, n);
   else
     Acl += fixed_consensus(m, n);
   return Acl;
@@ -144,7 +130,7 @@ LuenbergerDesign design_luenberger(const NetworkEstimatorModel& m, const Luenber
   const Eigen::MatrixXd Cbar = block_diagonal(m.C);
   Expr PAcl = pb.x(P) * Abar - pb.x(Q) * Cbar;
   if (params.design_L)
-    PAcl += pb.x(R) * laplacian_kron(m, n);
+    PAcl += pb.x(R) * laplacian_kron(m.adjacency, m.ids, n);
   else
     PAcl += pb.x(P) * fixed_consensus(m, n);
   const Expr lyap = sym(PAcl) + 2.0 * params.decay * pb.x(P);
