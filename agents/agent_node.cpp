@@ -1,21 +1,41 @@
 #include "agents/agent_node.hpp"
 
-#include <fstream>
 #include <algorithm>
+#include <cmath>
+#include <fstream>
 #include <limits>
 #include <map>
-#include <numeric>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <set>
-#include <nlohmann/json.hpp>
 
-#include "agents/agent_estimator.hpp"
+#include "resbed/agent_algorithm.hpp"
+#include "resbed/agent_setup.hpp"
 #include "resbed/csv_trace.hpp"
 #include "resbed/errors.hpp"
-#include "resbed/graph.hpp"
+#include "resbed/held_channels.hpp"
+#include "resbed/registry.hpp"
 
 namespace resbed {
 namespace {
+
+std::unique_ptr<AgentAlgorithm> make_algorithm(const Scenario& scenario, int id) {
+  const AgentSpec& spec = scenario.agent(id);
+  const AgentKindEntry* kind = registry().agent(spec.estimator);
+  if (kind == nullptr) throw Error("agent " + std::to_string(id) + ": agent kind '" + spec.estimator + "' is not registered");
+  return kind->make(spec.spec, AgentSetup::of(scenario, id));
+}
+
+/// Throws RunError naming the agent and the quantity if `v` is not finite.
+void require_finite(const Eigen::VectorXd& v, const std::vector<std::string>& names, const std::string& what,
+                    const std::string& who, uint32_t k) {
+  for (Eigen::Index i = 0; i < v.size(); ++i)
+    if (!std::isfinite(v[i]))
+      throw RunError(who + ": step " + std::to_string(k) + ": " + what + " " +
+                     (static_cast<std::size_t>(i) < names.size() ? names[static_cast<std::size_t>(i)]
+                                                                 : "entry " + std::to_string(i + 1)) +
+                     " is not finite (" + format_double(v[i]) + ")");
+}
 
 class AgentNode final : public Node {
  public:
@@ -24,36 +44,38 @@ class AgentNode final : public Node {
         transport_(context.transport),
         paths_(context.paths),
         id_(id),
-        spec_(context.scenario.agents.at(id - 1)),
-        out_neighbours_(graph::out_neighbours(context.scenario.topology.adjacency, id)),
-        estimator_(make_estimator(context.scenario, id)),
-        collector_(id) {
-    const SensorSpec& sensor = scenario_.plant.linear.sensors.at(id - 1);
-    for (const ChannelSpec& channel : sensor.channels) {
-      channel_sizes_.push_back(static_cast<int>(channel.C.rows()));
-      held_.push_back(Eigen::VectorXd::Zero(channel.C.rows()));
-      ever_delivered_.push_back(false);
-    }
-  }
+        name_("agent-" + std::to_string(id)),
+        spec_(context.scenario.agent(id)),
+        out_neighbours_(AgentSetup::of(context.scenario, id).out_neighbours),
+        algorithm_(make_algorithm(context.scenario, id)),
+        held_(AgentSetup::of(context.scenario, id).channel_sizes),
+        collector_(id) {}
 
   void run() override {
     join_run(transport_, Role::kAgent, id_, scenario_.agent_count(), discovery_timeout(scenario_.lockstep));
     make_directories(paths_.traces());
     const std::string suffix = "_agent_" + std::to_string(id_) + ".csv";
     std::vector<std::string> columns{"step", "time"};
-    for (Eigen::Index i = 0; i < estimator_->estimate().size(); ++i) columns.push_back("z" + std::to_string(i + 1));
+    for (Eigen::Index i = 0; i < algorithm_->record().size(); ++i) {
+      record_names_.push_back("z" + std::to_string(i + 1));
+      columns.push_back(record_names_.back());
+    }
     estimate_trace_ = std::make_unique<CsvTrace>(paths_.traces() + "/estimate" + suffix, columns);
-    if (const std::vector<std::string> names = estimator_->internal_names(); !names.empty()) {
+    for (const InternalColumn& c : algorithm_->internal_columns()) internal_names_.push_back(c.name);
+    if (!internal_names_.empty()) {
       columns = {"step", "time"};
-      columns.insert(columns.end(), names.begin(), names.end());
+      columns.insert(columns.end(), internal_names_.begin(), internal_names_.end());
       internals_trace_ = std::make_unique<CsvTrace>(paths_.traces() + "/internals" + suffix, columns);
     }
-    columns = {"step", "time"};
-    for (std::size_t c = 0; c < channel_sizes_.size(); ++c) {
-      columns.push_back("delivered_c" + std::to_string(c));
-      for (int r = 0; r < channel_sizes_[c]; ++r) columns.push_back("y_c" + std::to_string(c) + "_" + std::to_string(r + 1));
+    if (held_.channel_count() > 0) {
+      columns = {"step", "time"};
+      for (int c = 0; c < held_.channel_count(); ++c) {
+        columns.push_back("delivered_c" + std::to_string(c));
+        for (int r = 0; r < held_.sizes()[static_cast<std::size_t>(c)]; ++r)
+          columns.push_back("y_c" + std::to_string(c) + "_" + std::to_string(r + 1));
+      }
+      measurement_trace_ = std::make_unique<CsvTrace>(paths_.traces() + "/measurements" + suffix, columns);
     }
-    measurement_trace_ = std::make_unique<CsvTrace>(paths_.traces() + "/measurements" + suffix, columns);
     try {
       loop();
     } catch (const StopRequested&) {
@@ -68,14 +90,12 @@ class AgentNode final : public Node {
     for (uint32_t k = 0; k < steps; ++k) {
       const auto deadline = std::chrono::steady_clock::now() + timeout;
       while (!collector_.complete(k))
-        file(receive_or_fail(transport_, deadline,
-                             "agent-" + std::to_string(id_) + ": step " + std::to_string(k) +
-                                 ": waiting for the attacker's delivery"));
+        file(receive_or_fail(transport_, deadline, name_ + ": step " + std::to_string(k) + ": waiting for the attacker's delivery"));
       process(k, collector_.take(k));
       completed_ = k + 1;
     }
     const auto deadline = std::chrono::steady_clock::now() + timeout;
-    for (;;) file(receive_or_fail(transport_, deadline, "agent-" + std::to_string(id_) + ": waiting for the stop command"));
+    for (;;) file(receive_or_fail(transport_, deadline, name_ + ": waiting for the stop command"));
   }
 
   void file(const Received& received) {
@@ -91,25 +111,13 @@ class AgentNode final : public Node {
 
   void process(uint32_t k, const DeliveryCollector::StepSet& set) {
     const double t_k = k * scenario_.step;
-    std::vector<bool> delivered(channel_sizes_.size(), false);
-    for (const Measurement& m : set.measurements) {
-      if (m.channel < 0 || m.channel >= static_cast<int>(held_.size()) ||
-          static_cast<int>(m.values.size()) != channel_sizes_[m.channel])
-        throw RunError("agent-" + std::to_string(id_) + ": measurement channel " + std::to_string(m.channel) +
-                       " does not fit the scenario's sensor");
-      held_[m.channel] = Eigen::Map<const Eigen::VectorXd>(m.values.data(), m.values.size());
-      delivered[m.channel] = true;
-      ever_delivered_[m.channel] = true;
-    }
-    if (std::all_of(ever_delivered_.begin(), ever_delivered_.end(), [](bool b) { return b; })) {
-      Eigen::VectorXd y(std::accumulate(channel_sizes_.begin(), channel_sizes_.end(), 0));
-      Eigen::Index offset = 0;
-      for (const Eigen::VectorXd& channel : held_) {
-        y.segment(offset, channel.size()) = channel;
-        offset += channel.size();
-      }
-      estimator_->set_measurement(y);
-    }
+    StepInputs inputs;
+    inputs.k = k;
+    inputs.t = t_k;
+    for (const Measurement& m : set.measurements)
+      inputs.measure(m.channel, Eigen::Map<const Eigen::VectorXd>(m.values.data(), static_cast<Eigen::Index>(m.values.size())));
+    held_.file(inputs.measurements, name_);
+
     uint32_t sent = 0;
     for (const AgentMessage& m : set.messages) {
       if (m.kind == AgentMessageKind::kAck) {
@@ -117,7 +125,7 @@ class AgentNode final : public Node {
         if (auto it = awaiting_acks_.find(m.acked_step); it != awaiting_acks_.end()) it->second.erase(m.header.sender);
         continue;
       }
-      estimator_->receive(m.header.sender, Eigen::Map<const Eigen::VectorXd>(m.values.data(), m.values.size()));
+      inputs.from(m.header.sender, Eigen::Map<const Eigen::VectorXd>(m.values.data(), static_cast<Eigen::Index>(m.values.size())));
       AgentMessage ack;
       ack.header = header(k);
       ack.receiver = m.header.sender;
@@ -133,25 +141,31 @@ class AgentNode final : public Node {
     for (auto it = awaiting_acks_.begin(); it != awaiting_acks_.end() && it->first + 2 <= k;) {
       const bool acknowledged = it->second.empty();
       if (!acknowledged) ++blocked_;
-      estimator_->transmission_outcome(it->first, acknowledged);
+      inputs.outcome(it->first, acknowledged);
       it = awaiting_acks_.erase(it);
     }
 
+    algorithm_->update(inputs);
+    const std::vector<ActuationOutput> actuation = algorithm_->actuation();
+
     const bool record = k % scenario_.recording.every == 0 || k + 1 == scenario_.steps();
     if (record) {
-      estimate_trace_->row(k, t_k, estimator_->estimate());
-      if (internals_trace_) internals_trace_->row(k, t_k, estimator_->internals());
-      std::vector<std::string> cells{std::to_string(k), format_double(t_k)};
-      for (std::size_t c = 0; c < held_.size(); ++c) {
-        cells.push_back(delivered[c] ? "1" : "0");
-        for (Eigen::Index r = 0; r < held_[c].size(); ++r) cells.push_back(format_double(held_[c][r]));
+      require_finite(algorithm_->record(), record_names_, "recorded entry", name_, k);
+      estimate_trace_->row(k, t_k, algorithm_->record());
+      if (internals_trace_) internals_trace_->row(k, t_k, algorithm_->internals());
+      if (measurement_trace_) {
+        std::vector<std::string> cells{std::to_string(k), format_double(t_k)};
+        for (int c = 0; c < held_.channel_count(); ++c) {
+          cells.push_back(held_.delivered_now(c) ? "1" : "0");
+          for (Eigen::Index r = 0; r < held_.held(c).size(); ++r) cells.push_back(format_double(held_.held(c)[r]));
+        }
+        measurement_trace_->row(cells);
       }
-      measurement_trace_->row(cells);
     }
 
-    estimator_->advance(k);
-    if (const std::optional<Eigen::VectorXd> value = estimator_->transmission(k);
-        value && !out_neighbours_.empty()) {
+    algorithm_->advance(k);
+    if (const std::optional<Eigen::VectorXd> value = algorithm_->transmission(k); value && !out_neighbours_.empty()) {
+      require_finite(*value, {}, "transmitted entry", name_, k);
       for (int j : out_neighbours_) {
         AgentMessage m;
         m.header = header(k);
@@ -164,11 +178,12 @@ class AgentNode final : public Node {
       awaiting_acks_[k] = std::set<int>(out_neighbours_.begin(), out_neighbours_.end());
       note_event(k);
     }
-    for (const ActuationSpec& actuation : spec_.actuations) {
+    for (const ActuationOutput& out : actuation) {
+      require_finite(out.value, {}, "actuation of input channel " + std::to_string(out.channel) + ",", name_, k);
       Actuation a;
       a.header = header(k);
-      a.channel = actuation.channel;
-      a.values.assign(actuation.nominal.data(), actuation.nominal.data() + actuation.nominal.size());
+      a.channel = out.channel;
+      a.values.assign(out.value.data(), out.value.data() + out.value.size());
       transport_.write(Topic::kActuationSent, a);
       ++sent;
     }
@@ -198,7 +213,14 @@ class AgentNode final : public Node {
                          {"steps_completed", completed_}};
     stats["min_inter_event_s"] =
         transmissions_ > 1 ? nlohmann::json(min_inter_event_steps_ * scenario_.step) : nlohmann::json(nullptr);
-    const nlohmann::json extra = estimator_->final_stats();
+    nlohmann::json columns = nlohmann::json::array();
+    for (const InternalColumn& c : algorithm_->internal_columns()) {
+      nlohmann::json col{{"name", c.name}, {"role", to_string(c.role)}};
+      if (!c.paired_with.empty()) col["paired_with"] = c.paired_with;
+      columns.push_back(col);
+    }
+    stats["internal_columns"] = columns;
+    const nlohmann::json extra = algorithm_->final_stats();
     for (const auto& [key, value] : extra.items()) stats[key] = value;
     make_directories(paths_.stats());
     std::ofstream(paths_.stats() + "/agent-" + std::to_string(id_) + ".json") << stats.dump(2);
@@ -208,13 +230,13 @@ class AgentNode final : public Node {
   Transport& transport_;
   RunPaths paths_;
   int id_;
+  std::string name_;
   const AgentSpec& spec_;
   std::vector<int> out_neighbours_;
-  std::unique_ptr<AgentEstimator> estimator_;
+  std::unique_ptr<AgentAlgorithm> algorithm_;
+  HeldChannels held_;  ///< what was delivered, for the measurement trace
   DeliveryCollector collector_;
-  std::vector<int> channel_sizes_;
-  std::vector<Eigen::VectorXd> held_;
-  std::vector<bool> ever_delivered_;
+  std::vector<std::string> record_names_, internal_names_;
   std::unique_ptr<CsvTrace> estimate_trace_, measurement_trace_, internals_trace_;
   /// Own transmissions (by step) still waiting for acknowledgements: the out-neighbours not heard from.
   std::map<uint32_t, std::set<int>> awaiting_acks_;

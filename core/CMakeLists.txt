@@ -1,12 +1,13 @@
-# resbed_core: scenario model, transport interface and backends, lockstep
-# protocol, CVODE wrapper, LMI layer, recording. Sources are picked up by
-# folder so that a file per concept needs no CMake edit.
+# resbed_core: the generic parts only (transport interface and backends,
+# lockstep, CVODE wrapper, LMI problem layer and CSDP backend, scenario loader
+# framework and kind registry, recording, run summary). Sources are found
+# recursively, so a new file in any folder below src/ builds without a CMake
+# edit; core names no chapter.
 add_subdirectory(transport/fastdds)
 add_subdirectory(transport/cyclone)
 
-file(GLOB RESBED_CORE_SOURCES CONFIGURE_DEPENDS
+file(GLOB_RECURSE RESBED_CORE_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/transport/*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/transport/inproc/*.cpp)
 
 add_library(resbed_core SHARED ${RESBED_CORE_SOURCES})

@@ -8,7 +8,7 @@
 #include <string>
 
 #include "resbed/rng.hpp"
-#include "resbed/scenario.hpp"
+#include "resbed/plant_descriptor.hpp"
 
 namespace resbed {
 

@@ -3,21 +3,35 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "plant/ch3_multi_disturbance_model.hpp"
-#include "plant/linear_exosystem_model.hpp"
 #include "plant/noise_source.hpp"
 #include "plant/plant_simulator.hpp"
 #include "resbed/csv_trace.hpp"
 #include "resbed/errors.hpp"
+#include "resbed/registry.hpp"
 #include "resbed/rng.hpp"
 
 namespace resbed {
 
-std::shared_ptr<const PlantModel> make_plant_model(const PlantSpec& spec, double step, uint64_t root_seed) {
-  if (spec.model == "linear_exosystem") return std::make_shared<LinearExosystemModel>(spec.linear);
-  if (spec.model == "ch3_multi_disturbance")
-    return std::make_shared<Ch3MultiDisturbanceModel>(spec, step, derive_seed(root_seed, "plant.measurement_noise"));
-  throw ScenarioError("scenario", 0, "plant.model", "unknown plant model '" + spec.model + "'");
+std::shared_ptr<const PlantModel> make_plant_model(const Scenario& scenario) {
+  const PlantSpec& spec = scenario.plant;
+  const PlantKindEntry* kind = registry().plant(spec.model);
+  if (kind == nullptr) throw Error("plant: plant kind '" + spec.model + "' is not registered");
+  std::shared_ptr<const PlantModel> model =
+      kind->make_model(spec.spec, PlantSetup{scenario.step, scenario.duration, scenario.seed});
+  // The descriptor is what the rest of the run was told: the model must match it.
+  const PlantDescriptor& d = spec.descriptor;
+  auto mismatch = [&](const std::string& what) {
+    throw Error("plant: model '" + spec.model + "' does not match its descriptor: " + what);
+  };
+  if (model->state_names() != d.state_names) mismatch("state names");
+  if (model->input_size() != d.input_size()) mismatch("input size");
+  std::vector<int> ids;
+  for (const SensorDescriptor& s : d.sensors) {
+    ids.push_back(s.agent);
+    if (model->channel_sizes(s.agent) != s.channel_sizes) mismatch("channels of sensor " + std::to_string(s.agent));
+  }
+  if (model->sensor_ids() != ids) mismatch("sensor ids");
+  return model;
 }
 
 namespace {
@@ -28,13 +42,20 @@ class PlantNode final : public Node {
       : scenario_(context.scenario),
         transport_(context.transport),
         paths_(context.paths),
-        model_(make_plant_model(context.scenario.plant, context.scenario.step, context.scenario.seed)),
+        model_(make_plant_model(context.scenario)),
         simulator_(model_, context.scenario.plant.integrator, 0.0),
-        noise_(context.scenario.plant.linear.noise, model_->noise_size(),
+        noise_(context.scenario.plant.descriptor.noise, model_->noise_size(),
                derive_seed(context.scenario.seed, "plant.noise")),
         u_(Eigen::VectorXd::Zero(model_->input_size())),
         w_(Eigen::VectorXd::Zero(model_->noise_size())),
-        collector_(node_id::kPlant) {}
+        collector_(node_id::kPlant) {
+    int offset = 0;
+    for (int size : context.scenario.plant.descriptor.input_channel_sizes) {
+      input_offsets_.push_back(offset);
+      input_sizes_.push_back(size);
+      offset += size;
+    }
+  }
 
   void run() override {
     join_run(transport_, Role::kPlant, 0, scenario_.agent_count(), discovery_timeout(scenario_.lockstep));
@@ -111,13 +132,16 @@ class PlantNode final : public Node {
   }
 
   void apply_actuation(const DeliveryCollector::StepSet& set) {
-    // Input channels are laid out one entry per channel (PlantSpec.F columns).
+    // u stacks the input channels in channel order (PlantDescriptor::input_channel_sizes).
     for (const Actuation& a : set.actuations) {
-      if (a.channel < 0 || a.channel >= u_.size() || a.values.size() != 1)
+      const int channels = static_cast<int>(input_sizes_.size());
+      if (a.channel < 0 || a.channel >= channels ||
+          static_cast<int>(a.values.size()) != input_sizes_[static_cast<std::size_t>(a.channel)])
         throw RunError("plant: actuation on channel " + std::to_string(a.channel) + " with " +
                        std::to_string(a.values.size()) + " values does not fit the plant's " +
-                       std::to_string(u_.size()) + " inputs");
-      u_[a.channel] = a.values[0];
+                       std::to_string(channels) + " input channels");
+      const int offset = input_offsets_[static_cast<std::size_t>(a.channel)];
+      for (std::size_t r = 0; r < a.values.size(); ++r) u_[offset + static_cast<Eigen::Index>(r)] = a.values[r];
     }
   }
 
@@ -129,6 +153,7 @@ class PlantNode final : public Node {
   NoiseSource noise_;
   Eigen::VectorXd u_, w_;
   DeliveryCollector collector_;
+  std::vector<int> input_offsets_, input_sizes_;
   std::unique_ptr<CsvTrace> trace_;
   int64_t opened_ = -1;
   uint32_t completed_ = 0;

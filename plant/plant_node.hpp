@@ -11,15 +11,16 @@
 #include <cstdint>
 #include <memory>
 
-#include "plant/plant_model.hpp"
+#include "resbed/plant_model.hpp"
 #include "resbed/node.hpp"
 
 namespace resbed {
 
-/// The model a scenario's plant section describes. `step` and `root_seed`
-/// index and seed the chapter-3 measurement noise (stream
-/// "plant.measurement_noise"); the linear model ignores them.
-std::shared_ptr<const PlantModel> make_plant_model(const PlantSpec& spec, double step = 1.0, uint64_t root_seed = 0);
+/// The model a scenario's plant section describes (its kind's factory),
+/// checked against the plant descriptor the rest of the run was told.
+/// @throws resbed::Error if the kind is not registered or the model does not
+///         match the descriptor.
+std::shared_ptr<const PlantModel> make_plant_model(const Scenario& scenario);
 
 std::unique_ptr<Node> make_plant_node(const NodeContext& context);
 

@@ -7,9 +7,9 @@
 #include <Eigen/Dense>
 #include <memory>
 
-#include "plant/plant_model.hpp"
+#include "resbed/plant_model.hpp"
 #include "resbed/cvode_integrator.hpp"
-#include "resbed/scenario.hpp"
+#include "resbed/integrator_spec.hpp"
 
 namespace resbed {
 

@@ -42,11 +42,44 @@ except ImportError as exc:  # pragma: no cover - depends on the interpreter
 
 # Internals columns with a dedicated figure (eps_hat and event have theirs
 # too); every column no dedicated figure drew goes to the generic one.
-PAIR_FIGURES = [
-    # (figure suffix, signal, threshold, shading column, title)
-    ("residue", "residue", "threshold", "alarm", "residue ||r_i|| vs threshold beta (alarm shaded)"),
-    ("trigger", "mu_sq", "varpi", "dos_mode", "event trigger: ||mu_i||^2 vs threshold varpi (DoS mode shaded)"),
-]
+# Signal/threshold pairs come from the roles the agents declare
+# (summary.json agents[].internal_columns: a threshold names the signal it
+# bounds, a flag the threshold whose figure it shades); these are the titles
+# of the known pairs, and the pairs of run directories written before roles
+# were recorded.
+PAIR_TITLES = {
+    "threshold": ("residue", "residue ||r_i|| vs threshold beta (alarm shaded)"),
+    "varpi": ("trigger", "event trigger: ||mu_i||^2 vs threshold varpi (DoS mode shaded)"),
+}
+LEGACY_PAIRS = [("residue", "threshold", "alarm"), ("mu_sq", "varpi", "dos_mode")]
+
+
+def pair_figures(run):
+    """(figure suffix, signal, threshold, shading column, title) for every
+    threshold column of the run's agents."""
+    declared = []
+    for a in run.summary.get("agents", []) or []:
+        cols = a.get("internal_columns") if isinstance(a, dict) else None
+        if isinstance(cols, list):
+            declared.extend(c for c in cols if isinstance(c, dict) and isinstance(c.get("name"), str))
+    pairs = []
+    if declared:
+        for c in declared:
+            if c.get("role") != "threshold" or not isinstance(c.get("paired_with"), str):
+                continue
+            shade = next((f["name"] for f in declared if f.get("role") == "flag" and f.get("paired_with") == c["name"]), None)
+            pairs.append((c["paired_with"], c["name"], shade))
+    else:
+        pairs = LEGACY_PAIRS
+    out, seen = [], set()
+    for signal, threshold, shade in pairs:
+        if threshold in seen:
+            continue
+        seen.add(threshold)
+        suffix, title = PAIR_TITLES.get(threshold, (threshold, "%s vs threshold %s%s" % (
+            signal, threshold, " (%s shaded)" % shade if shade else "")))
+        out.append((suffix, signal, threshold, shade, title))
+    return out
 AGENT_KEYS_FIRST = ["id", "transmissions", "periodic_equivalent", "min_inter_event_s", "blocked",
                     "epsilon_hat_final", "detection_times_s", "false_alarms"]
 DIGEST_KEYS = ["trace_digest", "true_state_digest", "attack_log_digest"]
@@ -589,7 +622,7 @@ def fig_pair(run, out_dir, suffix, signal, threshold, shade, title):
         t, v = internals_column(run, i, threshold)
         if t is not None:
             ax.plot(t, v, color="tab:orange", lw=1.2, ls="--", label=threshold)
-        t, v = internals_column(run, i, shade)
+        t, v = internals_column(run, i, shade) if shade else (None, None)
         if t is not None:
             for s, e in spans_where(t, v):
                 ax.axvspan(s, e, color="tab:red", alpha=0.15, lw=0,
@@ -879,7 +912,7 @@ def main(argv=None):
         fig_states(run, out_dir)
         fig_error(run, out_dir, args.error_scale)
         fig_eps_hat(run, out_dir)
-        for suffix, signal, threshold, shade, title in PAIR_FIGURES:
+        for suffix, signal, threshold, shade, title in pair_figures(run):
             fig_pair(run, out_dir, suffix, signal, threshold, shade, title)
         fig_events(run, out_dir)
         fig_other_internals(run, out_dir)

@@ -6,8 +6,8 @@
 #include <fstream>
 #include <sstream>
 
-#include "resbed/ch3_summary.hpp"
 #include "resbed/errors.hpp"
+#include "resbed/registry.hpp"
 #include "resbed/rng.hpp"
 
 namespace resbed {
@@ -73,7 +73,7 @@ nlohmann::json build_summary(const Scenario& scenario, const std::string& out_di
   const std::string traces = out_dir + "/traces";
   const std::string stats = out_dir + "/stats";
   const int n_agents = scenario.agent_count();
-  const int n_x = static_cast<int>(scenario.plant.linear.A.rows());
+  const int n_x = scenario.plant.descriptor.compared_state_size;
   const double sim_time = facts.steps_completed > 0 ? (facts.steps_completed - 1) * scenario.step : 0.0;
 
   nlohmann::json summary;
@@ -89,8 +89,10 @@ nlohmann::json build_summary(const Scenario& scenario, const std::string& out_di
   summary["real_time_factor"] = facts.wall_time_s > 0 ? sim_time / facts.wall_time_s : 0.0;
   summary["seed"] = scenario.seed;
   summary["derived_seeds"] = {{"plant.noise", derive_seed(scenario.seed, "plant.noise")}};
-  if (scenario.plant.model == "ch3_multi_disturbance")
-    summary["derived_seeds"]["plant.measurement_noise"] = derive_seed(scenario.seed, "plant.measurement_noise");
+  for (const std::string& name : scenario.plant.descriptor.derived_seeds)
+    summary["derived_seeds"][name] = derive_seed(scenario.seed, name);
+  for (const AgentSpec& a : scenario.agents)
+    summary["derived_seeds"]["agent-" + std::to_string(a.id)] = derive_seed(scenario.seed, "agent-" + std::to_string(a.id));
 
   std::vector<std::string> estimate_files;
   for (int i = 1; i <= n_agents; ++i) estimate_files.push_back(traces + "/estimate_agent_" + std::to_string(i) + ".csv");
@@ -118,10 +120,16 @@ nlohmann::json build_summary(const Scenario& scenario, const std::string& out_di
   }
   summary["agents"] = agents;
 
-  // Metrics from the traces (rows are recorded on the same steps by all).
+  // Metrics from the traces (rows are recorded on the same steps by all), over
+  // the agents whose kind estimates the plant state.
   const CsvTable truth = read_numeric_csv(traces + "/true_state.csv");
   std::vector<CsvTable> estimates;
-  for (const std::string& path : estimate_files) estimates.push_back(read_numeric_csv(path));
+  for (const AgentSpec& a : scenario.agents) {
+    const AgentKindEntry* kind = registry().agent(a.estimator);
+    if (kind && kind->estimates_plant_state && n_x > 0)
+      estimates.push_back(read_numeric_csv(traces + "/estimate_agent_" + std::to_string(a.id) + ".csv"));
+  }
+  const int n_estimators = static_cast<int>(estimates.size());
   std::vector<double> times, mse;
   for (std::size_t r = 0; r < truth.steps.size(); ++r) {
     double sum = 0.0;
@@ -136,9 +144,9 @@ nlohmann::json build_summary(const Scenario& scenario, const std::string& out_di
         sum += e * e;
       }
     }
-    if (!complete) break;
+    if (!complete || n_estimators == 0) break;
     times.push_back(truth.times[r]);
-    mse.push_back(sum / n_agents);
+    mse.push_back(sum / n_estimators);
   }
   auto mean_over = [&](double start, double end) -> nlohmann::json {
     double sum = 0.0;
@@ -158,7 +166,7 @@ nlohmann::json build_summary(const Scenario& scenario, const std::string& out_di
   for (const MetricWindow& w : scenario.metric_windows) windows[w.name] = mean_over(w.start, w.end);
   metrics["mse_windows"] = windows;
   summary["metrics"] = metrics;
-  add_ch3_summary(scenario, summary);  // chapter 3: epsilon, beta, stage switch, alarms (resbed/ch3_summary.hpp)
+  for (const SummarySection& section : registry().summary_sections()) section.add(scenario, out_dir, summary);
   return summary;
 }
 

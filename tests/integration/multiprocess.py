@@ -516,13 +516,13 @@ def case_ch4_transports():
 
 def case_ch4_set():
     """Section 4.6 and its comparisons, full length, in one command; then the
-    acceptance checks of tools/ch4_results.py."""
+    acceptance checks of chapters/ch4/ch4_results.py."""
     path = out_dir("ch4-set")
     proc, wall = resbed("run", *CH4_SET, "--transport", "inproc", "--out", path, "--quiet", timeout=1200)
     if proc.returncode != 0:
         fail(f"ch4 set exited {proc.returncode}: {proc.stderr}")
     print(f"ch4 set: {len(CH4_SET)} runs in {wall:.1f} s")
-    check = subprocess.run(["/usr/bin/python3", "tools/ch4_results.py", path, "--check"], capture_output=True, text=True)
+    check = subprocess.run(["/usr/bin/python3", "chapters/ch4/ch4_results.py", path, "--check"], capture_output=True, text=True)
     print(check.stdout)
     if check.returncode != 0:
         fail("ch4 acceptance: " + check.stderr)
@@ -563,7 +563,7 @@ def case_ch3_transports():
 def case_ch3_set():
     """Section 3.6 full length (100 s) on inproc: the method as written, the
     baseline and the alarm_hold variant in one command, then the acceptance
-    checks of tools/ch3_results.py. First: resbed design reproduces the
+    checks of chapters/ch3/ch3_results.py. First: resbed design reproduces the
     committed gains files exactly (the gains are designed, not tuned)."""
     for name in ["ch3_fdi", "ch3_hinf_baseline"]:
         regen = os.path.join(out_dir("ch3-design-" + name), "gains.yaml")
@@ -580,7 +580,7 @@ def case_ch3_set():
     if proc.returncode != 0:
         fail(f"ch3 set exited {proc.returncode}: {proc.stderr}")
     print(f"ch3 set: {len(CH3)} runs in {wall:.1f} s")
-    check = subprocess.run(["/usr/bin/python3", "tools/ch3_results.py", path, "--check"], capture_output=True, text=True)
+    check = subprocess.run(["/usr/bin/python3", "chapters/ch3/ch3_results.py", path, "--check"], capture_output=True, text=True)
     print(check.stdout)
     if check.returncode != 0:
         fail("ch3 acceptance: " + check.stderr)

@@ -8,8 +8,9 @@
 #include <memory>
 #include <vector>
 
-#include "agents/luenberger_estimator.hpp"
-#include "plant/linear_exosystem_model.hpp"
+#include "agents/luenberger/luenberger_estimator.hpp"
+#include "tests/support/agent_test_setup.hpp"
+#include "plant/linear_exosystem/linear_exosystem_model.hpp"
 #include "plant/plant_simulator.hpp"
 #include "resbed/graph.hpp"
 
@@ -86,13 +87,14 @@ TEST(FlagshipEstimation, GridRingConvergesWithDesignedGains) {
   const double h = 1e-3;
   const Eigen::MatrixXd adj = graph::ring(4);
   const std::vector<Eigen::MatrixXd> K = gains();
-  std::vector<LuenbergerEstimator> est;
+  std::vector<std::unique_ptr<LuenbergerEstimator>> est;
   for (int i = 1; i <= 4; ++i) {
     LuenbergerSpec g;
     g.augmented = true;
     g.K = K[i - 1];
     g.L = -6.0 * Eigen::MatrixXd::Identity(8, 8);
-    est.emplace_back(spec, i, g, graph::in_neighbour_weights(adj, i), h);
+    est.push_back(std::make_unique<LuenbergerEstimator>(
+        spec, g, test_support::agent_setup(spec, i, graph::in_neighbour_weights(adj, i), h)));
   }
   const auto model = std::make_shared<const LinearExosystemModel>(spec);
   PlantSimulator plant(model, IntegratorSpec{});
@@ -100,18 +102,20 @@ TEST(FlagshipEstimation, GridRingConvergesWithDesignedGains) {
 
   auto rms_error = [&] {
     double s = 0.0;
-    for (const auto& e : est) s += (e.estimate() - plant.state()).squaredNorm();
+    for (const auto& e : est) s += (e->estimate() - plant.state()).squaredNorm();
     return std::sqrt(s / 4.0);
   };
   const double e0 = rms_error();
   double e5 = 0.0;
   for (int k = 0; k < 10000; ++k) {
     std::vector<Eigen::VectorXd> z;
-    for (const auto& e : est) z.push_back(e.estimate());
+    for (const auto& e : est) z.push_back(e->estimate());
     for (int i = 1; i <= 4; ++i) {
-      est[i - 1].set_measurement(plant.measure(i, 0));
-      for (int j : graph::in_neighbours(adj, i)) est[i - 1].set_neighbour(j, z[j - 1]);
-      est[i - 1].step();
+      StepInputs in;
+      in.measure(0, plant.measure(i, 0));
+      for (int j : graph::in_neighbours(adj, i)) in.from(j, z[j - 1]);
+      est[i - 1]->update(in);
+      est[i - 1]->step();
     }
     plant.advance((k + 1) * h, u, w);
     if (k + 1 == 5000) e5 = rms_error();

@@ -5,11 +5,14 @@
 #include <cmath>
 #include <unsupported/Eigen/MatrixFunctions>
 
-#include "agents/luenberger_estimator.hpp"
+#include "agents/luenberger/luenberger_estimator.hpp"
+#include "tests/support/agent_test_setup.hpp"
 #include "resbed/errors.hpp"
 
 namespace resbed {
 namespace {
+
+using test_support::agent_setup;
 
 // n_x = 1, n_d = 1:  x' = -x + d,  d' = 0,  agent 1: y = x + 0.5 d.
 // Estimator model A_e = [[-1, 1], [0, 0]], C_e = [1, 0.5].
@@ -46,20 +49,20 @@ Eigen::VectorXd vec(std::initializer_list<double> v) {
 }
 
 TEST(LuenbergerEstimator, DerivativeByHand) {
-  LuenbergerEstimator est(tiny_plant(), 1, tiny_gains(), {{2, 1.0}, {3, 0.5}}, 1e-3);
+  LuenbergerEstimator est(tiny_plant(), tiny_gains(), agent_setup(tiny_plant(), 1, {{2, 1.0}, {3, 0.5}}, 1e-3));
   Eigen::MatrixXd Ae(2, 2), Ce(1, 2);
   Ae << -1, 1, 0, 0;
   Ce << 1, 0.5;
   EXPECT_EQ(est.A(), Ae);
   EXPECT_EQ(est.C(), Ce);
-  EXPECT_EQ(est.neighbours(), (std::vector<int>{2, 3}));
+  EXPECT_EQ(est.neighbour_ids(), (std::vector<int>{2, 3}));
 
   // Nothing delivered: zhat' = A_e zhat = [-1 + 2, 0] = [1, 0].
   EXPECT_LT((est.derivative() - vec({1.0, 0.0})).norm(), 1e-15);
 
   // Only neighbour 2 (a = 1, L = -3 I), zhat_2 = [0, 1]:
   //   [1, 0] + 1 * (-3) * ([1, 2] - [0, 1]) = [1 - 3, 0 - 3] = [-2, -3].
-  est.set_neighbour(2, vec({0.0, 1.0}));
+  est.update(StepInputs{}.from(2, vec({0.0, 1.0})));
   EXPECT_LT((est.derivative() - vec({-2.0, -3.0})).norm(), 1e-15);
 
   // Everything: y = 3, zhat_3 = [2, 0] (a = 0.5, L = diag(-1, -2)):
@@ -68,8 +71,7 @@ TEST(LuenbergerEstimator, DerivativeByHand) {
   //   a_12 L (zhat - zhat_2)            = [-3,   -3  ]
   //   a_13 L_13 (zhat - zhat_3) = 0.5 * diag(-1, -2) * [-1, 2] = [0.5, -2]
   //   sum                               = [ 0.5, -4  ]
-  est.set_measurement(vec({3.0}));
-  est.set_neighbour(3, vec({2.0, 0.0}));
+  est.update(StepInputs{}.measure(0, vec({3.0})).from(3, vec({2.0, 0.0})));
   EXPECT_LT((est.derivative() - vec({0.5, -4.0})).norm(), 1e-15);
 }
 
@@ -84,7 +86,7 @@ TEST(LuenbergerEstimator, ScalarStepIsTheExactZohSolution) {
   g.K = Eigen::MatrixXd::Constant(1, 1, k);
   g.L = Eigen::MatrixXd::Constant(1, 1, l);
   g.z0 = Eigen::VectorXd::Constant(1, 1.0);
-  LuenbergerEstimator est(p, 2, g, {{1, w}}, h);
+  LuenbergerEstimator est(p, g, agent_setup(p, 2, {{1, w}}, h));
 
   // Nothing delivered: z' = a z.
   est.step();
@@ -94,8 +96,7 @@ TEST(LuenbergerEstimator, ScalarStepIsTheExactZohSolution) {
   // y and z_1 held: z' = m z + (k y - w l z1), m = a - k c + w l,
   // z(h) = e^{m h} z + (e^{m h} - 1) / m (k y - w l z1).
   const double y = 0.7, z1 = -0.3;
-  est.set_measurement(Eigen::VectorXd::Constant(1, y));
-  est.set_neighbour(1, Eigen::VectorXd::Constant(1, z1));
+  est.update(StepInputs{}.measure(0, Eigen::VectorXd::Constant(1, y)).from(1, Eigen::VectorXd::Constant(1, z1)));
   const double m = a - k * c + w * l;
   for (int i = 0; i < 5; ++i) {
     est.step();
@@ -125,14 +126,12 @@ TEST(LuenbergerEstimator, TwoAgentsNeedConsensusAndConverge) {
     return g;
   };
   const double h = 1e-3;
-  LuenbergerEstimator e1(p, 1, gains(C1), {{2, 1.0}}, h), e2(p, 2, gains(C2), {{1, 1.0}}, h);
+  LuenbergerEstimator e1(p, gains(C1), agent_setup(p, 1, {{2, 1.0}}, h)), e2(p, gains(C2), agent_setup(p, 2, {{1, 1.0}}, h));
   const double e0 = x.norm();
   for (int k = 0; k < 20000; ++k) {
-    e1.set_measurement(C1 * x);
-    e2.set_measurement(C2 * x);
     const Eigen::VectorXd z1 = e1.estimate(), z2 = e2.estimate();
-    e1.set_neighbour(2, z2);
-    e2.set_neighbour(1, z1);
+    e1.update(StepInputs{}.measure(0, C1 * x).from(2, z2));
+    e2.update(StepInputs{}.measure(0, C2 * x).from(1, z1));
     e1.step();
     e2.step();
   }
@@ -140,9 +139,9 @@ TEST(LuenbergerEstimator, TwoAgentsNeedConsensusAndConverge) {
   EXPECT_LT((e2.estimate() - x).norm(), 1e-8 * e0);
 
   // Without the consensus term, agent 1 never learns x3, x4.
-  LuenbergerEstimator alone(p, 1, gains(C1), {}, h);
+  LuenbergerEstimator alone(p, gains(C1), agent_setup(p, 1, {}, h));
   for (int k = 0; k < 20000; ++k) {
-    alone.set_measurement(C1 * x);
+    alone.update(StepInputs{}.measure(0, C1 * x));
     alone.step();
   }
   EXPECT_NEAR(alone.estimate()[2], 0.0, 1e-12);
@@ -170,16 +169,14 @@ TEST(LuenbergerEstimator, TwoAgentsTrackOscillators) {
     return g;
   };
   const double h = 1e-3;
-  LuenbergerEstimator e1(p, 1, gains(C1), {{2, 1.0}}, h), e2(p, 2, gains(C2), {{1, 1.0}}, h);
+  LuenbergerEstimator e1(p, gains(C1), agent_setup(p, 1, {{2, 1.0}}, h)), e2(p, gains(C2), agent_setup(p, 2, {{1, 1.0}}, h));
   const Eigen::MatrixXd Phi = (p.A * h).exp();
   Eigen::VectorXd x = vec({1.0, 0.0, 0.0, 1.0});
   double early = 0.0;
   for (int k = 0; k < 30000; ++k) {
-    e1.set_measurement(C1 * x);
-    e2.set_measurement(C2 * x);
     const Eigen::VectorXd z1 = e1.estimate(), z2 = e2.estimate();
-    e1.set_neighbour(2, z2);
-    e2.set_neighbour(1, z1);
+    e1.update(StepInputs{}.measure(0, C1 * x).from(2, z2));
+    e2.update(StepInputs{}.measure(0, C2 * x).from(1, z1));
     e1.step();
     e2.step();
     x = Phi * x;
@@ -192,15 +189,15 @@ TEST(LuenbergerEstimator, TwoAgentsTrackOscillators) {
 
 TEST(LuenbergerEstimator, RejectsBadShapesAndStrangers) {
   LuenbergerSpec g = tiny_gains();
-  EXPECT_THROW(LuenbergerEstimator(tiny_plant(), 2, g, {}, 1e-3), Error);  // no sensor
+  EXPECT_THROW(LuenbergerEstimator(tiny_plant(), g, agent_setup(tiny_plant(), 2, {}, 1e-3)), Error);  // no sensor
   g.K.resize(1, 1);
-  EXPECT_THROW(LuenbergerEstimator(tiny_plant(), 1, g, {{3, 1.0}}, 1e-3), Error);
+  EXPECT_THROW(LuenbergerEstimator(tiny_plant(), g, agent_setup(tiny_plant(), 1, {{3, 1.0}}, 1e-3)), Error);
   g = tiny_gains();
-  EXPECT_THROW(LuenbergerEstimator(tiny_plant(), 1, g, {{2, 1.0}}, 1e-3), Error);  // L override for non-neighbour 3
-  LuenbergerEstimator est(tiny_plant(), 1, g, {{3, 1.0}}, 1e-3);
-  EXPECT_THROW(est.set_neighbour(2, vec({0, 0})), Error);
-  EXPECT_THROW(est.set_neighbour(3, vec({0})), Error);
-  EXPECT_THROW(est.set_measurement(vec({0, 0})), Error);
+  EXPECT_THROW(LuenbergerEstimator(tiny_plant(), g, agent_setup(tiny_plant(), 1, {{2, 1.0}}, 1e-3)), Error);  // L override for non-neighbour 3
+  LuenbergerEstimator est(tiny_plant(), g, agent_setup(tiny_plant(), 1, {{3, 1.0}}, 1e-3));
+  EXPECT_THROW(est.update(StepInputs{}.from(2, vec({0, 0}))), Error);  // not an in-neighbour
+  EXPECT_THROW(est.update(StepInputs{}.from(3, vec({0}))), Error);     // wrong size
+  EXPECT_THROW(est.update(StepInputs{}.measure(0, vec({0, 0}))), Error);
 }
 
 }  // namespace

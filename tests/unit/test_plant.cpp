@@ -5,7 +5,7 @@
 #include <memory>
 #include <unsupported/Eigen/MatrixFunctions>
 
-#include "plant/linear_exosystem_model.hpp"
+#include "plant/linear_exosystem/linear_exosystem_model.hpp"
 #include "plant/noise_source.hpp"
 #include "plant/plant_simulator.hpp"
 #include "resbed/errors.hpp"

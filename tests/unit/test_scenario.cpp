@@ -9,40 +9,26 @@
 #include <map>
 #include <set>
 
+#include "agents/luenberger/luenberger_spec.hpp"
+#include "plant/linear_exosystem/linear_exosystem_spec.hpp"
 #include "resbed/errors.hpp"
 #include "resbed/scenario.hpp"
+#include "tests/support/scenario_test_support.hpp"
 
 namespace fs = std::filesystem;
+using resbed::LinearExosystemSpec;
 using resbed::LinkId;
 using resbed::LinkKind;
+using resbed::LuenbergerSpec;
 using resbed::ScenarioError;
+using resbed::test_support::expect_error;
+using resbed::test_support::write_temp;
 
 namespace {
 
 const std::string kFixtures = RESBED_FIXTURE_DIR;
 const std::string kGood = kFixtures + "/good/grid_minimal.yaml";
 const std::string kFlagship = std::string(RESBED_SOURCE_DIR) + "/scenarios/grid_luenberger.yaml";
-
-/// Runs `f`, expects a ScenarioError and returns it.
-template <typename F>
-ScenarioError expect_error(F&& f) {
-  try {
-    f();
-  } catch (const ScenarioError& e) {
-    return e;
-  } catch (const std::exception& e) {
-    ADD_FAILURE() << "expected ScenarioError, got other exception: " << e.what();
-    return ScenarioError("", 0, "", "");
-  }
-  ADD_FAILURE() << "expected ScenarioError, nothing thrown";
-  return ScenarioError("", 0, "", "");
-}
-
-std::string write_temp(const std::string& name, const std::string& text) {
-  const fs::path p = fs::temp_directory_path() / ("resbed_test_scenario_" + name);
-  std::ofstream(p) << text;
-  return p.string();
-}
 
 }  // namespace
 
@@ -58,11 +44,11 @@ TEST(Scenario, GoodFixtureLoads) {
   EXPECT_EQ(sc.seed, 42u);
   ASSERT_EQ(sc.agent_count(), 3);
 
-  const auto& lin = sc.plant.linear;
+  const auto& lin = sc.plant.as<LinearExosystemSpec>();
   EXPECT_EQ(sc.plant.model, "linear_exosystem");
   EXPECT_EQ(lin.state_size(), 2);
   EXPECT_EQ(lin.disturbance_size(), 1);
-  EXPECT_EQ(sc.plant.input_size(), 1);
+  EXPECT_EQ(sc.plant.descriptor.input_size(), 1);
   EXPECT_DOUBLE_EQ(lin.A(0, 1), 0.5);
   EXPECT_EQ(lin.x0, Eigen::Vector2d(1, 2));
   EXPECT_EQ(lin.d0.size(), 1);
@@ -80,15 +66,15 @@ TEST(Scenario, GoodFixtureLoads) {
 
   // Agents are sorted by id; agent_defaults merged, agent keys win.
   for (int i = 0; i < 3; ++i) EXPECT_EQ(sc.agents[i].id, i + 1);
-  const auto& a1 = sc.agents[0].luenberger;
+  const auto& a1 = sc.agents[0].as<LuenbergerSpec>();
   EXPECT_FALSE(a1.augmented);
   EXPECT_EQ(a1.K.rows(), 2);
   EXPECT_EQ(a1.K.cols(), 1);
   EXPECT_EQ(a1.L, -0.5 * Eigen::MatrixXd::Identity(2, 2));
   EXPECT_EQ(a1.z0, Eigen::Vector2d(0.5, 0.5));
-  const auto& a2 = sc.agents[1].luenberger;
+  const auto& a2 = sc.agents[1].as<LuenbergerSpec>();
   EXPECT_TRUE(a2.augmented);
-  EXPECT_EQ(sc.estimator_size(2), 3);
+  EXPECT_EQ(sc.record_size(2), 3);
   EXPECT_EQ(a2.K.rows(), 3);
   EXPECT_EQ(a2.K.cols(), 2);
   EXPECT_EQ(a2.L, -Eigen::MatrixXd::Identity(3, 3));
@@ -147,9 +133,9 @@ attacks:
 )";
   const auto sc = resbed::load_scenario(write_temp("wild.yaml", yaml));
   EXPECT_EQ(sc.seed, 18446744073709551615ull);
-  EXPECT_EQ(sc.plant.linear.disturbance_size(), 0);
-  EXPECT_EQ(sc.plant.linear.B.rows(), 1);
-  EXPECT_EQ(sc.plant.linear.B.cols(), 0);
+  EXPECT_EQ(sc.plant.as<LinearExosystemSpec>().disturbance_size(), 0);
+  EXPECT_EQ(sc.plant.as<LinearExosystemSpec>().B.rows(), 1);
+  EXPECT_EQ(sc.plant.as<LinearExosystemSpec>().B.cols(), 0);
   EXPECT_EQ(sc.steps(), 5u);
   Eigen::MatrixXd ring(4, 4);
   ring << 0, 1, 0, 1, 1, 0, 1, 0, 0, 1, 0, 1, 1, 0, 1, 0;
@@ -169,23 +155,10 @@ TEST(Scenario, LaplacianIsConvertedToAdjacency) {
 // ---------------------------------------------------------- bad fixtures
 
 namespace {
-struct BadCase {
-  int line;
-  std::string key;
-  std::string reason;  ///< substring of the reason
-};
-
 // file (in tests/fixtures/bad) -> expected "file:line: key" and reason part.
-const std::map<std::string, BadCase> kBadCases = {
+// Chapters list their own fixtures (chapters/chN/tests/fixtures/bad).
+const std::map<std::string, resbed::test_support::ExpectedError> kBadCases = {
     {"unknown_top_key.yaml", {22, "recordng", "unknown key (did you mean 'recording'?)"}},
-    {"er_missing_G.yaml", {28, "agents[0].event_resilient.G", "missing required key 'G'"}},
-    {"er_no_deception_input.yaml", {26, "agents[0].event_resilient", "plant F must be n_x x 1 (got n_u = 0)"}},
-    {"er_varpi0_too_small.yaml", {25, "agents[0].event_resilient.varpi0", "(4.8) needs varpi0 > varsigma / rho"}},
-    {"er_unknown_trigger.yaml", {30, "agents[1].event_resilient.trigger", "unknown trigger 'sometimes'"}},
-    {"er_oracle_without_signal.yaml", {30, "agents[1].event_resilient.compensation", "needs oracle_signal"}},
-    {"er_foreign_section.yaml", {30, "agents[1].luenberger", "does not belong to estimator 'event_resilient'"}},
-    {"er_bad_sign.yaml", {25, "agents[0].event_resilient.compensation_sign", "must be -1 (as printed in (4.21)) or 1"}},
-    {"er_bad_phi.yaml", {25, "agents[0].event_resilient.phi", "does not parse"}},
     {"extends_missing.yaml", {1, "extends", "no such scenario file"}},
     {"extends_self.yaml", {2, "extends", "cyclic extends"}},
     {"unknown_nested_key.yaml", {19, "agents[0].luenberger.zo", "unknown key (did you mean 'z0'?)"}},
@@ -197,19 +170,6 @@ const std::map<std::string, BadCase> kBadCases = {
     {"zero_step.yaml", {3, "step", "must be > 0, got 0"}},
     {"design_unknown_kind.yaml", {22, "design.kind", "unknown design kind 'luenberger_riccati'"}},
     {"design_bound_not_above_one.yaml", {24, "design.bound", "must be > 1 (I <= P_i <= bound I), got 0.5"}},
-    {"design_er_F_not_column.yaml",
-     {24, "design.kind", "kind event_resilient needs plant.F of shape n_x x 1 (the deception input matrix of (4.1)), got 2x2"}},
-    {"design_er_no_exosystem.yaml", {23, "design.kind", "kind event_resilient needs an exosystem (n_d > 0)"}},
-    {"design_er_W_missing.yaml", {23, "design.W", "missing required key 'W' (one row W_i, 1 x m_i, per agent; or design_W: true;"}},
-    {"design_er_W_with_design_W.yaml", {26, "design.W", "must be absent with design_W: true"}},
-    {"design_er_W_row_count.yaml", {25, "design.W", "expected one row W_i per agent (N = 2), got 1"}},
-    {"design_er_W_row_size.yaml", {25, "design.W[1]", "expected 1 entries (m_i = 1 sensor rows of agent 2), got 2"}},
-    {"design_er_theta1_max_zero.yaml", {25, "design.theta1_max", "must be > 0, got 0"}},
-    {"design_er_q_negative.yaml", {25, "design.q", "must be >= 0, got -0.2"}},
-    {"design_er_varrho0_ratio.yaml", {25, "design.varrho0_ratio", "must be in (0, 1) (0 < varrho_0 < varrho_1), got 1.5"}},
-    {"design_er_bound_not_above_p_min.yaml", {26, "design.bound", "must be > p_min 2 (p_min I <= P_i <= bound I), got 1.5"}},
-    {"design_er_luenberger_key.yaml",
-     {25, "design.decay", "unknown key; allowed here: kind, margin, bound, Theta, theta1_max, theta3_min"}},
     {"design_key_not_for_kind.yaml", {25, "design.W", "unknown key; allowed here: kind, decay, margin, bound, design_L"}},
     {"duration_not_multiple.yaml", {2, "duration", "duration 1.05 is not a whole multiple of step 0.1"}},
     {"missing_plant.yaml", {1, "plant", "missing required key 'plant'"}},
@@ -263,8 +223,6 @@ const std::map<std::string, BadCase> kBadCases = {
     {"actuation_without_inputs.yaml", {22, "agents[1].actuations[0].channel", "the plant has no inputs"}},
     {"D_wrong_shape.yaml",
      {13, "plant.sensors[0].D", "expected 1x1 (m x n_d with m = 1 (rows of C), n_d = 1), got 1x2"}},
-    {"ch3_D1_wrong_shape.yaml", {13, "plant.sensors[1].D1", "expected 1x2 (m x p_i with m = 1 (rows of C), p_i = 2 (size of S)), got 1x1"}},
-    {"ch3_estimator_on_linear_plant.yaml", {17, "agents[0].estimator", "estimator 'three_stage' needs plant.model ch3_multi_disturbance"}},
     {"unknown_plant_model.yaml", {6, "plant.model", "unknown plant model 'nonlinear' (supported: linear_exosystem, ch3_multi_disturbance)"}},
     {"negative_seed.yaml", {4, "seed", "expected a non-negative integer"}},
     {"unknown_noise_kind.yaml", {12, "plant.noise.kind", "unknown noise kind 'gaussian'"}},
@@ -276,25 +234,8 @@ const std::map<std::string, BadCase> kBadCases = {
 }  // namespace
 
 TEST(Scenario, EveryBadFixtureIsRejectedPrecisely) {
-  std::set<std::string> seen;
-  for (const auto& entry : fs::directory_iterator(kFixtures + "/bad")) {
-    if (entry.path().extension() != ".yaml") continue;
-    const std::string file = entry.path().filename().string();
-    seen.insert(file);
-    SCOPED_TRACE(file);
-    const auto it = kBadCases.find(file);
-    ASSERT_NE(it, kBadCases.end()) << "fixture " << file << " has no entry in kBadCases";
-    const std::string path = entry.path().string();
-    const ScenarioError e = expect_error([&] { resbed::load_scenario(path); });
-    const std::string prefix = path + ":" + std::to_string(it->second.line) + ": " + it->second.key + ": ";
-    EXPECT_EQ(std::string(e.what()).substr(0, prefix.size()), prefix) << e.what();
-    EXPECT_EQ(e.file(), path);
-    EXPECT_EQ(e.line(), it->second.line) << e.what();
-    EXPECT_EQ(e.key(), it->second.key) << e.what();
-    EXPECT_NE(e.reason().find(it->second.reason), std::string::npos) << e.what();
-  }
-  for (const auto& [file, c] : kBadCases) EXPECT_TRUE(seen.count(file)) << "missing fixture " << file;
-  EXPECT_GE(seen.size(), 15u);
+  resbed::test_support::expect_bad_fixtures(kFixtures + "/bad", kBadCases);
+  EXPECT_GE(kBadCases.size(), 15u);
 }
 
 TEST(Scenario, MissingFileIsAScenarioError) {
@@ -313,14 +254,14 @@ TEST(ScenarioOverrides, ValidOverridesChangeValues) {
   EXPECT_DOUBLE_EQ(sc.duration, 600.0);
   EXPECT_EQ(sc.steps(), 6001u);
   EXPECT_EQ(sc.seed, 7u);
-  EXPECT_EQ(sc.plant.linear.noise.kind, "uniform_ball");
-  EXPECT_DOUBLE_EQ(sc.plant.linear.noise.bound_sq, 0.25);
+  EXPECT_EQ(sc.plant.as<LinearExosystemSpec>().noise.kind, "uniform_ball");
+  EXPECT_DOUBLE_EQ(sc.plant.as<LinearExosystemSpec>().noise.bound_sq, 0.25);
   // agents[k] is the k-th list entry (the file lists ids 3, 1, 2), not agent id k.
-  EXPECT_EQ(sc.agents[0].luenberger.z0, Eigen::Vector2d(0.5, 0.5));
-  EXPECT_EQ(sc.agents[0].luenberger.K, Eigen::Vector2d(1, 0));
-  EXPECT_EQ(sc.agents[0].luenberger.L, -3 * Eigen::MatrixXd::Identity(2, 2));  // defaults override
-  EXPECT_EQ(sc.agents[1].luenberger.z0, Eigen::Vector3d(1, 2, 3));
-  EXPECT_EQ(sc.agents[2].luenberger.K, Eigen::Vector2d(2, 3));                 // list entry 0 is id 3
+  EXPECT_EQ(sc.agents[0].as<LuenbergerSpec>().z0, Eigen::Vector2d(0.5, 0.5));
+  EXPECT_EQ(sc.agents[0].as<LuenbergerSpec>().K, Eigen::Vector2d(1, 0));
+  EXPECT_EQ(sc.agents[0].as<LuenbergerSpec>().L, -3 * Eigen::MatrixXd::Identity(2, 2));  // defaults override
+  EXPECT_EQ(sc.agents[1].as<LuenbergerSpec>().z0, Eigen::Vector3d(1, 2, 3));
+  EXPECT_EQ(sc.agents[2].as<LuenbergerSpec>().K, Eigen::Vector2d(2, 3));                 // list entry 0 is id 3
   ASSERT_EQ(sc.attacks[0].dos.intervals.size(), 1u);
   EXPECT_EQ(sc.attacks[0].dos.intervals[0], std::make_pair(1.0, 2.0));
   EXPECT_EQ(sc.recording.every, 5);
@@ -392,8 +333,8 @@ TEST(ScenarioResolved, RoundTripIsExact) {
     const auto b = resbed::load_scenario(again_path);
     EXPECT_EQ(resbed::scenario_to_yaml(a), resbed::scenario_to_yaml(b));
     EXPECT_EQ(b.seed, 9u);
-    EXPECT_EQ(a.plant.linear.x0, b.plant.linear.x0);  // bit-exact doubles
-    EXPECT_EQ(a.plant.linear.A, b.plant.linear.A);
+    EXPECT_EQ(a.plant.as<LinearExosystemSpec>().x0, b.plant.as<LinearExosystemSpec>().x0);  // bit-exact doubles
+    EXPECT_EQ(a.plant.as<LinearExosystemSpec>().A, b.plant.as<LinearExosystemSpec>().A);
     EXPECT_EQ(a.topology.adjacency, b.topology.adjacency);
     EXPECT_EQ(a.links(), b.links());
     ASSERT_EQ(a.attacks.size(), b.attacks.size());
@@ -402,36 +343,15 @@ TEST(ScenarioResolved, RoundTripIsExact) {
       EXPECT_EQ(a.attacks[i].dos.intervals, b.attacks[i].dos.intervals);
     }
     for (size_t i = 0; i < a.agents.size(); ++i) {
-      EXPECT_EQ(a.agents[i].luenberger.K, b.agents[i].luenberger.K);
-      EXPECT_EQ(a.agents[i].luenberger.L, b.agents[i].luenberger.L);
-      EXPECT_EQ(a.agents[i].luenberger.z0, b.agents[i].luenberger.z0);
-      EXPECT_EQ(a.agents[i].luenberger.L_per_neighbour.size(), b.agents[i].luenberger.L_per_neighbour.size());
+      EXPECT_EQ(a.agents[i].as<LuenbergerSpec>().K, b.agents[i].as<LuenbergerSpec>().K);
+      EXPECT_EQ(a.agents[i].as<LuenbergerSpec>().L, b.agents[i].as<LuenbergerSpec>().L);
+      EXPECT_EQ(a.agents[i].as<LuenbergerSpec>().z0, b.agents[i].as<LuenbergerSpec>().z0);
+      EXPECT_EQ(a.agents[i].as<LuenbergerSpec>().L_per_neighbour.size(), b.agents[i].as<LuenbergerSpec>().L_per_neighbour.size());
     }
     // Resolving the resolved file is a fixed point.
     EXPECT_EQ(resbed::scenario_to_yaml(resbed::load_scenario(write_temp("resolved2.yaml", resbed::scenario_to_yaml(b)))),
               resbed::scenario_to_yaml(b));
   }
-}
-
-TEST(ScenarioResolved, EventResilientDesignRoundTrips) {
-  // The resolved file (what every process of a run reloads) must keep the design section of
-  // kind event_resilient, W_i included, and load again.
-  const std::string src = kFixtures + "/good/ch4_grid_design.yaml";
-  for (const auto& sets : {std::vector<std::string>{"design.q=0.25"},
-                           std::vector<std::string>{"design.design_W=true", "design.W=null"}}) {
-    const auto a = resbed::load_scenario(src, sets);
-    const auto b = resbed::load_scenario(write_temp("resolved_ch4.yaml", resbed::resolved_scenario_yaml(src, sets)));
-    ASSERT_TRUE(a.design && b.design);
-    EXPECT_EQ(b.design->kind, "event_resilient");
-    EXPECT_EQ(a.design->design_W, b.design->design_W);
-    EXPECT_EQ(a.design->q, b.design->q);
-    EXPECT_EQ(a.design->Theta, b.design->Theta);
-    EXPECT_EQ(a.design->bound, b.design->bound);
-    ASSERT_EQ(a.design->W.size(), b.design->W.size());
-    for (size_t i = 0; i < a.design->W.size(); ++i) EXPECT_EQ(a.design->W[i], b.design->W[i]);
-    EXPECT_EQ(resbed::scenario_to_yaml(a), resbed::scenario_to_yaml(b));
-  }
-  EXPECT_EQ(resbed::load_scenario(src, {"design.q=0.25"}).design->W.size(), 4u);
 }
 
 // ---------------------------------------------------------------- flagship
@@ -444,10 +364,10 @@ TEST(Scenario, FlagshipGridLoads) {
   EXPECT_DOUBLE_EQ(sc.step, 0.001);
   EXPECT_EQ(sc.steps(), 30001u);
   EXPECT_EQ(sc.seed, 1u);
-  const auto& lin = sc.plant.linear;
+  const auto& lin = sc.plant.as<LinearExosystemSpec>();
   EXPECT_EQ(lin.state_size(), 4);
   EXPECT_EQ(lin.disturbance_size(), 4);
-  EXPECT_EQ(sc.plant.input_size(), 0);
+  EXPECT_EQ(sc.plant.descriptor.input_size(), 0);
   EXPECT_DOUBLE_EQ(lin.A(0, 1), 0.5427);
   EXPECT_DOUBLE_EQ(lin.A(3, 3), -0.9556);
   EXPECT_EQ(lin.B, Eigen::MatrixXd::Identity(4, 4));
@@ -471,11 +391,11 @@ TEST(Scenario, FlagshipGridLoads) {
     EXPECT_EQ(s.channels[0].C.sum(), 2.0);
   }
   for (const auto& a : sc.agents) {
-    EXPECT_TRUE(a.luenberger.augmented);
-    EXPECT_EQ(a.luenberger.K.rows(), 8);
-    EXPECT_EQ(a.luenberger.K.cols(), 2);
-    EXPECT_EQ(a.luenberger.L, -6.0 * Eigen::MatrixXd::Identity(8, 8));  // designed consensus gain
-    EXPECT_EQ(a.luenberger.z0, Eigen::VectorXd::Zero(8));
+    EXPECT_TRUE(a.as<LuenbergerSpec>().augmented);
+    EXPECT_EQ(a.as<LuenbergerSpec>().K.rows(), 8);
+    EXPECT_EQ(a.as<LuenbergerSpec>().K.cols(), 2);
+    EXPECT_EQ(a.as<LuenbergerSpec>().L, -6.0 * Eigen::MatrixXd::Identity(8, 8));  // designed consensus gain
+    EXPECT_EQ(a.as<LuenbergerSpec>().z0, Eigen::VectorXd::Zero(8));
     EXPECT_TRUE(a.actuations.empty());
   }
   EXPECT_EQ(sc.links().size(), 4u + 8u);
@@ -484,41 +404,4 @@ TEST(Scenario, FlagshipGridLoads) {
   EXPECT_EQ(sc.attacks[0].dos.intervals, (std::vector<std::pair<double, double>>{{10.0, 15.0}}));
   EXPECT_EQ(sc.recording.every, 10);
   EXPECT_TRUE(sc.metric_windows.empty());
-}
-
-// ------------------------------------------------- chapter 4 and extends:
-
-TEST(Scenario, EventResilientAgentsLoadWithDefaults) {
-  const auto sc = resbed::load_scenario(kFixtures + "/good/ch4_minimal.yaml");
-  ASSERT_EQ(sc.agents.size(), 2u);
-  const auto& e1 = sc.agents[0].event_resilient;
-  EXPECT_EQ(sc.agents[0].estimator, "event_resilient");
-  EXPECT_EQ(e1.trigger, "event");
-  EXPECT_EQ(e1.compensation, "adaptive");
-  EXPECT_EQ(e1.compensation_sign, -1.0);
-  EXPECT_EQ(e1.rho, 1.1);
-  EXPECT_EQ(e1.sigma, 0.05);
-  EXPECT_EQ(e1.x0, Eigen::VectorXd::Zero(2));
-  EXPECT_EQ(sc.agents[1].event_resilient.trigger, "periodic");
-  EXPECT_EQ(sc.agents[1].event_resilient.compensation, "none");
-  EXPECT_EQ(sc.estimator_size(1), 3);  // [xhat; dhat]
-  // The canonical form reloads to the same scenario.
-  const std::string yaml = resbed::scenario_to_yaml(sc);
-  const std::string path = ::testing::TempDir() + "/ch4_minimal_resolved.yaml";
-  std::ofstream(path) << yaml;
-  EXPECT_EQ(resbed::scenario_to_yaml(resbed::load_scenario(path)), yaml);
-}
-
-TEST(Scenario, ExtendsMergesMapsOverTheBase) {
-  const auto base = resbed::load_scenario(kFixtures + "/good/ch4_minimal.yaml");
-  const auto child = resbed::load_scenario(kFixtures + "/good/ch4_minimal_child.yaml");
-  EXPECT_EQ(child.name, "ch4_minimal_child");
-  EXPECT_EQ(base.name, "ch4_minimal");
-  for (std::size_t i = 0; i < 2; ++i) {
-    EXPECT_EQ(child.agents[i].event_resilient.compensation_sign, 1.0);
-    EXPECT_EQ(child.agents[i].event_resilient.K, base.agents[i].event_resilient.K);
-  }
-  EXPECT_EQ(child.agents[1].event_resilient.trigger, "periodic");  // inherited agent key
-  EXPECT_EQ(child.plant.linear.F, base.plant.linear.F);
-  EXPECT_EQ(child.seed, base.seed);
 }

@@ -21,7 +21,7 @@ const resbed::Scenario& flagship() {
 
 const resbed::Scenario& ch4() {
   static const resbed::Scenario sc =
-      resbed::load_scenario(std::string(RESBED_SOURCE_DIR) + "/tests/fixtures/good/ch4_grid_design.yaml");
+      resbed::load_scenario(std::string(RESBED_SOURCE_DIR) + "/chapters/ch4/tests/fixtures/good/ch4_grid_design.yaml");
   return sc;
 }
 

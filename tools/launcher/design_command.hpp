@@ -1,8 +1,8 @@
 /// @file design_command.hpp
 /// `resbed design SCENARIO [--out FILE] [--export-sdp FILE]`: runs the LMI
-/// design the scenario's `design:` section asks for
-/// (resbed/lmi/luenberger_design.hpp), prints a short report and writes the
-/// gains as YAML (docs/lmi.md).
+/// design the scenario's `design:` section asks for (its design kind,
+/// registry.hpp), prints the kind's report and writes the gains file
+/// (gains_file_yaml(), docs/lmi.md).
 #pragma once
 
 #include <string>

@@ -2,6 +2,7 @@
 #include <CLI/CLI.hpp>
 #include <filesystem>
 
+#include "chapters/all.hpp"
 #include "resbed/signals.hpp"
 #include "design_command.hpp"
 #include "report_command.hpp"
@@ -17,6 +18,7 @@ std::string own_directory() {
 
 int main(int argc, char** argv) {
   resbed::SignalWatcher::block_signals();
+  resbed::chapters::register_all();
   CLI::App app{"resbed: a deterministic multi-process DDS testbed for resilient estimation and control"};
   app.require_subcommand(1);
 

@@ -11,7 +11,7 @@
 #include <memory>
 
 #include "resbed/ode_system.hpp"
-#include "resbed/scenario.hpp"
+#include "resbed/integrator_spec.hpp"
 
 namespace resbed {
 

@@ -1,0 +1,32 @@
+# One library per chapter folder chapters/chN (every *.cpp below it except
+# tests/, found recursively: a new file builds without a CMake edit), its
+# unit tests (chapters/chN/tests/test_*.cpp), and resbed_chapters (all.cpp),
+# which registers the reference kinds and every chapter's kinds. A new
+# chapter folder needs no edit here either: it must hold register.cpp with
+# its register_kinds() and be listed in all.cpp.
+file(GLOB chapter_dirs LIST_DIRECTORIES true CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/ch*)
+set(chapter_libs)
+foreach(dir ${chapter_dirs})
+  if(NOT IS_DIRECTORY ${dir})
+    continue()
+  endif()
+  get_filename_component(name ${dir} NAME)
+  file(GLOB_RECURSE sources CONFIGURE_DEPENDS ${dir}/*.cpp)
+  list(FILTER sources EXCLUDE REGEX "/tests/")
+  add_library(resbed_${name} STATIC ${sources})
+  target_include_directories(resbed_${name} PUBLIC ${CMAKE_SOURCE_DIR})
+  target_link_libraries(resbed_${name} PUBLIC resbed_plant_lib resbed_agents_lib resbed_core)
+  list(APPEND chapter_libs resbed_${name})
+  if(RESBED_BUILD_TESTS)
+    file(GLOB tests CONFIGURE_DEPENDS ${dir}/tests/test_*.cpp)
+    resbed_unit_tests(${tests})
+    # Further tests of the chapter (CVXOPT cross-checks, results scripts).
+    if(EXISTS ${dir}/tests/tests.cmake)
+      include(${dir}/tests/tests.cmake)
+    endif()
+  endif()
+endforeach()
+
+add_library(resbed_chapters STATIC all.cpp)
+target_include_directories(resbed_chapters PUBLIC ${CMAKE_SOURCE_DIR})
+target_link_libraries(resbed_chapters PUBLIC ${chapter_libs} resbed_plant_lib resbed_agents_lib resbed_core)

@@ -1,0 +1,172 @@
+/// @file luenberger_design_kind.cpp
+/// Design kinds `luenberger_decay` and `luenberger_hinf` (luenberger_design.hpp
+/// states the LMIs): their `design:` keys, parse, canonical YAML, and the run
+/// that `resbed design` prints and writes as a gains file (section luenberger).
+#include <cmath>
+#include <sstream>
+
+#include "agents/luenberger/luenberger_spec.hpp"
+#include "chapters/ch1/design_kinds.hpp"
+#include "chapters/ch1/network_model.hpp"
+#include "plant/linear_exosystem/linear_exosystem_spec.hpp"
+#include "resbed/lmi/sdp_export.hpp"
+#include "resbed/registry.hpp"
+
+namespace resbed::ch1 {
+
+namespace {
+
+using namespace spec;
+
+lmi::LuenbergerDesignParams parse(const MapReader& dr, const DesignParseContext& ctx) {
+  const Scenario& sc = ctx.scenario;
+  lmi::LuenbergerDesignParams d;
+  d.kind = ctx.kind;
+  d.decay = dr.non_negative_or("decay", d.decay);
+  d.margin = dr.positive_or("margin", d.margin);
+  if (const Node* v = dr.opt("bound")) {
+    d.bound = number(*v, dr.path("bound"));
+    if (!(d.bound > 1.0)) fail(*v, dr.path("bound"), "must be > 1 (I <= P_i <= bound I), got " + fmt(d.bound));
+  }
+  d.design_L = dr.boolean_or("design_L", d.design_L);
+  for (const auto& a : sc.agents)
+    if (a.estimator != "luenberger")
+      ctx.fail("a luenberger design needs luenberger agents; agent " + std::to_string(a.id) + " runs '" + a.estimator + "'");
+  const bool aug = !sc.agents.empty() && sc.agents.front().as<LuenbergerSpec>().augmented;
+  if (d.kind == "luenberger_hinf" &&
+      (!aug || sc.plant.model != "linear_exosystem" || sc.plant.as<LinearExosystemSpec>().disturbance_size() == 0))
+    ctx.fail("luenberger_hinf needs augmented estimators and an exosystem (n_d > 0)");
+  for (const auto& a : sc.agents)
+    if (a.as<LuenbergerSpec>().augmented != aug)
+      ctx.fail("a luenberger design needs all agents to agree on luenberger.augmented");
+  return d;
+}
+
+void write(Writer& w, const lmi::LuenbergerDesignParams& d) {
+  w.number("decay", d.decay);
+  w.number("margin", d.margin);
+  w.number("bound", d.bound);
+  w.boolean("design_L", d.design_L);
+}
+
+double min_slack(const lmi::Verification& v) {
+  double s = INFINITY;
+  for (const auto& c : v.checks) s = std::min(s, c.slack - c.required);
+  return s;
+}
+
+/// The SDP in CSDP's dual form plus what is needed to rebuild the closed loop
+/// (tools/lmi_crosscheck.py).
+nlohmann::json sdp_json(const lmi::NetworkEstimatorModel& m, const lmi::LuenbergerDesign& d) {
+  const lmi::CompiledProblem& cp = d.compiled;
+  nlohmann::json j = lmi::compiled_json(cp);
+  j["kind"] = "luenberger";
+  // Without equalities N = I and y0 = 0 (the only case of this design).
+  const bool identity = cp.N.rows() == cp.N.cols() && cp.N.isIdentity(0.0) && cp.y0.isZero(0.0);
+  if (!identity) return nlohmann::json();
+  auto layout = [&](lmi::Var v) {
+    nlohmann::json l = nlohmann::json::array();
+    for (const auto& [r, c, k] : d.problem.layout(v)) l.push_back({r, c, k});
+    return l;
+  };
+  const int N = static_cast<int>(m.ids.size()), n = static_cast<int>(m.A.rows());
+  j["variables"]["P"] = {{"symmetric", true}, {"rows", N * n}, {"cols", N * n}, {"layout", layout(d.P)}};
+  int mt = 0;
+  for (const auto& C : m.C) mt += static_cast<int>(C.rows());
+  j["variables"]["Q"] = {{"symmetric", false}, {"rows", N * n}, {"cols", mt}, {"layout", layout(d.Q)}};
+  if (d.params.design_L)
+    j["variables"]["R"] = {{"symmetric", false}, {"rows", N * n}, {"cols", N * n}, {"layout", layout(d.R)}};
+  // A_cl = A0 - P^-1 Q Cbar (+ P^-1 R T when L is designed).
+  std::vector<Eigen::MatrixXd> K0;
+  for (const auto& C : m.C) K0.push_back(Eigen::MatrixXd::Zero(n, C.rows()));
+  const std::vector<Eigen::MatrixXd> L0(N, Eigen::MatrixXd::Zero(n, n)), L1(N, Eigen::MatrixXd::Identity(n, n));
+  const Eigen::MatrixXd A0 = lmi::closed_loop_matrix(m, K0, {});
+  Eigen::MatrixXd Cbar = Eigen::MatrixXd::Zero(mt, N * n);
+  int r = 0;
+  for (int i = 0; i < N; ++i) {
+    Cbar.block(r, i * n, m.C[i].rows(), n) = m.C[i];
+    r += static_cast<int>(m.C[i].rows());
+  }
+  j["closed_loop"]["A0"] = lmi::matrix_json(d.params.design_L ? lmi::closed_loop_matrix(m, K0, L0) : A0);
+  j["closed_loop"]["Cbar"] = lmi::matrix_json(Cbar);
+  if (d.params.design_L)
+    j["closed_loop"]["T"] = lmi::matrix_json(lmi::closed_loop_matrix(m, K0, L1) - lmi::closed_loop_matrix(m, K0, L0));
+  j["decay"] = d.params.decay;
+  j["csdp"] = {{"status", lmi::to_string(d.solution.status)},
+               {"code", d.solution.solver_code},
+               {"objective", d.solution.objective},
+               {"seconds", d.solution.seconds},
+               {"max_real_eigenvalue", d.max_real_eigenvalue}};
+  return j;
+}
+
+DesignOutcome run(const Scenario& sc, const lmi::LuenbergerDesignParams& p) {
+  const lmi::NetworkEstimatorModel model = lmi::network_model(sc);
+  const lmi::LuenbergerDesign d = lmi::design_luenberger(model, p);
+  const int N = static_cast<int>(model.ids.size()), n = static_cast<int>(model.A.rows());
+  std::ostringstream os;
+  os << "design " << sc.name << ": " << p.kind << " (alpha " << p.decay << ", delta " << p.margin << ", mu " << p.bound
+     << ", L " << (p.design_L ? "designed" : "fixed from the scenario") << ")\n"
+     << "  problem:      " << N << " agents, n = " << n << ", " << d.unknowns << " unknowns (" << d.reduced
+     << " after equalities), " << d.lmis << " LMIs, largest block " << d.largest_block << "\n"
+     << "  CSDP:         " << lmi::to_string(d.solution.status) << " (code " << d.solution.solver_code << ": "
+     << d.solution.solver_message << ") in " << d.solution.seconds << " s\n";
+  if (d.solution.status == lmi::SolveStatus::kInfeasible || d.solution.status == lmi::SolveStatus::kUnbounded) {
+    os << "  objective:    none (" << lmi::to_string(d.solution.status) << ")\n";
+  } else {
+    os << "  objective:    " << d.objective_name << " = " << d.solution.objective << "\n"
+       << "  verification: " << (d.verification.passed ? "passed" : "FAILED") << ", min slack over required "
+       << min_slack(d.verification) << "\n"
+       << "  closed loop:  max Re lambda(A_cl) = " << d.max_real_eigenvalue << " (required <= " << -p.decay << ")\n";
+  }
+  DesignOutcome out;
+  out.ok = d.ok();
+  out.report = os.str();
+  if (!out.ok) {
+    out.failure = d.describe() + ": solver " + lmi::to_string(d.solution.status) + " (CSDP code " +
+                  std::to_string(d.solution.solver_code) + ": " + d.solution.solver_message + ")";
+    if (!d.verification.passed && d.solution.status != lmi::SolveStatus::kInfeasible)
+      out.failure += "; " + d.verification.summary();
+    if (!d.closed_loop_ok && d.solution.status != lmi::SolveStatus::kInfeasible)
+      out.failure += "; closed loop max Re lambda " + std::to_string(d.max_real_eigenvalue);
+  }
+  out.title = "gains of the distributed Luenberger estimator (1.3)";
+  out.comments = {d.describe()};
+  out.section = "luenberger";
+  out.facts["design"] = {{"kind", p.kind}, {"decay", p.decay}, {"margin", p.margin}, {"bound", p.bound},
+                         {"design_L", p.design_L}};
+  out.facts["solver"] = {{"name", "csdp"},
+                         {"status", lmi::to_string(d.solution.status)},
+                         {"code", d.solution.solver_code},
+                         {"message", d.solution.solver_message}};
+  out.facts["objective"] = {{"name", d.objective_name}, {"value", d.solution.objective}};
+  out.facts["problem"] = {{"unknowns", d.unknowns}, {"reduced", d.reduced}, {"lmis", d.lmis},
+                          {"largest_block", d.largest_block}};
+  nlohmann::ordered_json lmis = nlohmann::ordered_json::array();
+  for (const auto& c : d.verification.checks) lmis.push_back({{"name", c.name}, {"slack", c.slack}, {"required", c.required}});
+  out.facts["margins"] = {{"verified", d.verification.passed},
+                          {"min_slack_over_required", min_slack(d.verification)},
+                          {"closed_loop_max_real_eigenvalue", d.max_real_eigenvalue},
+                          {"required_max_real_eigenvalue", -p.decay},
+                          {"lmis", lmis}};
+  for (const auto& g : d.agents) {
+    AgentGainSet a{g.id, {{"K", GainValue::matrix(g.K)}}};
+    if (g.L.size()) a.gains.push_back({"L", GainValue::matrix(g.L)});
+    out.agents.push_back(std::move(a));
+  }
+  out.sdp = sdp_json(model, d);
+  return out;
+}
+
+DesignKind<lmi::LuenbergerDesignParams> kind(const std::string& name, const std::string& summary) {
+  return {name, summary, {"decay", "margin", "bound", "design_L"}, parse, write, run};
+}
+
+}  // namespace
+
+void register_luenberger_designs(Registry& registry) {
+  registry.add_design(kind("luenberger_decay", "LMI decay-rate design of K_i (and L_i) of the Luenberger estimator (1.3)"));
+  registry.add_design(kind("luenberger_hinf", "LMI H-infinity design of K_i (and L_i) of the Luenberger estimator (1.3)"));
+}
+
+}  // namespace resbed::ch1

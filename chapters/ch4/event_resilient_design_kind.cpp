@@ -1,0 +1,309 @@
+/// @file event_resilient_design_kind.cpp
+/// Design kind `event_resilient` (Theorem 4.5.1; event_resilient_design.hpp
+/// states the LMI): its `design:` keys, parse, canonical YAML, the model of a
+/// scenario, and the run that `resbed design` prints and writes as a gains
+/// file (section event_resilient).
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "chapters/ch4/event_resilient_design_kind.hpp"
+#include "chapters/ch4/event_resilient_spec.hpp"
+#include "chapters/ch4/kinds.hpp"
+#include "plant/linear_exosystem/linear_exosystem_spec.hpp"
+#include "resbed/lmi/sdp_export.hpp"
+#include "resbed/registry.hpp"
+
+namespace resbed {
+
+namespace lmi {
+
+EventResilientModel event_resilient_model(const Scenario& sc) {
+  if (!sc.design || sc.design->kind != "event_resilient") throw Error("design: the scenario has no design of kind event_resilient");
+  const EventResilientDesignSpec& spec = sc.design->as<EventResilientDesignSpec>();
+  if (sc.plant.model != "linear_exosystem") throw Error("design: the plant model must be linear_exosystem");
+  if (sc.agents.empty()) throw Error("design: the scenario has no agents");
+  const LinearExosystemSpec& pl = sc.plant.as<LinearExosystemSpec>();
+  EventResilientModel m;
+  m.A = pl.A;
+  m.B = pl.B;
+  m.S = pl.S;
+  m.F = pl.F;
+  if (m.F.cols() != 1)
+    throw Error("design: kind event_resilient needs plant.F of shape n_x x 1 (the deception input matrix), got " +
+                std::to_string(m.F.rows()) + "x" + std::to_string(m.F.cols()));
+  const int N = static_cast<int>(sc.agents.size());
+  m.adjacency = Eigen::MatrixXd::Zero(N, N);
+  for (int i = 0; i < N; ++i)
+    for (int j = 0; j < N; ++j) m.adjacency(i, j) = sc.topology.adjacency(sc.agents[i].id - 1, sc.agents[j].id - 1);
+  const bool design_W = spec.params.design_W;
+  for (int k = 0; k < N; ++k) {
+    const auto& a = sc.agents[k];
+    const SensorSpec* s = nullptr;
+    for (const auto& ss : pl.sensors)
+      if (ss.agent == a.id) s = &ss;
+    if (!s) throw Error("design: agent " + std::to_string(a.id) + " has no sensor");
+    Eigen::MatrixXd Ci(s->output_size(), pl.state_size()), Di(s->output_size(), pl.disturbance_size());
+    int r = 0;
+    for (const auto& ch : s->channels) {
+      const int mr = static_cast<int>(ch.C.rows());
+      Ci.middleRows(r, mr) = ch.C;
+      if (Di.cols() > 0) Di.middleRows(r, mr) = ch.D;
+      r += mr;
+    }
+    m.ids.push_back(a.id);
+    m.C.push_back(Ci);
+    m.D.push_back(Di);
+    if (!design_W) {
+      if (spec.W.size() != static_cast<size_t>(N))
+        throw Error("design: kind event_resilient needs design.W (one row W_i per agent) or design_W: true");
+      m.W.push_back(spec.W[static_cast<size_t>(a.id - 1)]);
+    }
+  }
+  return m;
+}
+
+}  // namespace lmi
+
+namespace ch4 {
+
+namespace {
+
+using namespace spec;
+
+EventResilientDesignSpec parse(const MapReader& dr, const DesignParseContext& ctx) {
+  const Scenario& sc = ctx.scenario;
+  EventResilientDesignSpec spec;
+  lmi::EventResilientDesignParams& d = spec.params;
+  d.margin = dr.positive_or("margin", d.margin);
+  if (sc.plant.model != "linear_exosystem") ctx.fail("kind event_resilient needs plant.model linear_exosystem");
+  const LinearExosystemSpec& pl = sc.plant.as<LinearExosystemSpec>();
+  if (pl.F.cols() != 1)
+    ctx.fail("kind event_resilient needs plant.F of shape n_x x 1 (the deception input matrix of (4.1)), got " +
+             shape(pl.F.rows(), pl.F.cols()));
+  if (pl.disturbance_size() == 0) ctx.fail("kind event_resilient needs an exosystem (n_d > 0)");
+  double rho = d.rho.front(), q = d.q.front();
+  const std::pair<const char*, double*> positives[] = {
+      {"Theta", &d.Theta}, {"theta1_max", &d.theta1_max}, {"theta3_min", &d.theta3_min}, {"theta2", &d.theta2},
+      {"p_min", &d.p_min}, {"rho", &rho},                 {"sigma", &d.sigma},           {"a1", &d.a1}};
+  for (const auto& [key, dst] : positives) *dst = dr.positive_or(key, *dst);
+  q = dr.non_negative_or("q", q);
+  d.rho = {rho};
+  d.q = {q};
+  if (const Node* v = dr.opt("varrho0_ratio")) {
+    d.varrho0_ratio = number(*v, dr.path("varrho0_ratio"));
+    if (!(d.varrho0_ratio > 0.0 && d.varrho0_ratio < 1.0))
+      fail(*v, dr.path("varrho0_ratio"), "must be in (0, 1) (0 < varrho_0 < varrho_1), got " + fmt(d.varrho0_ratio));
+  }
+  if (const Node* v = dr.opt("bound")) {
+    d.bound = number(*v, dr.path("bound"));
+    if (!(d.bound > d.p_min))
+      fail(*v, dr.path("bound"), "must be > p_min " + fmt(d.p_min) + " (p_min I <= P_i <= bound I), got " + fmt(d.bound));
+  } else if (d.bound = 10.0; !(d.bound > d.p_min)) {  // this kind's default bound
+    fail(dr.req("p_min"), dr.path("p_min"), "must be < bound " + fmt(d.bound) + " (p_min I <= P_i <= bound I)");
+  }
+  d.design_W = dr.boolean_or("design_W", d.design_W);
+  const Node* wn = dr.opt("W");
+  if (wn != nullptr && wn->is_null()) wn = nullptr;  // `W: null` (e.g. --set design.W=null) reads as absent
+  if (d.design_W && wn != nullptr)
+    fail(*wn, dr.path("W"), "must be absent with design_W: true (the W_i are then unknowns of the LMI)");
+  const bool agents_have_W = std::all_of(sc.agents.begin(), sc.agents.end(),
+                                         [](const AgentSpec& a) { return a.estimator == "event_resilient"; });
+  if (!d.design_W && wn == nullptr && agents_have_W) {
+    for (const AgentSpec& a : sc.agents) spec.W.push_back(a.as<EventResilientSpec>().W);  // the agents' own W_i
+  } else if (!d.design_W) {
+    if (wn == nullptr)
+      fail(dr.node(), dr.path("W"),
+           "missing required key 'W' (one row W_i, 1 x m_i, per agent; or design_W: true; event_resilient agents "
+           "give their own W)");
+    const Node& ws = seq(*wn, dr.path("W"));
+    const int N = sc.agent_count();
+    if (static_cast<int>(ws.items.size()) != N)
+      fail(ws, dr.path("W"), "expected one row W_i per agent (N = " + std::to_string(N) + "), got " +
+                                 std::to_string(ws.items.size()));
+    for (int i = 0; i < N; ++i) {
+      const SensorDescriptor* s = sc.plant.descriptor.sensor_of(i + 1);
+      const int mi = s ? s->output_size() : 0;
+      const Eigen::VectorXd w = vector(ws.items[static_cast<size_t>(i)], index(dr.path("W"), static_cast<size_t>(i)), mi,
+                                       "m_i = " + std::to_string(mi) + " sensor rows of agent " + std::to_string(i + 1));
+      spec.W.push_back(w.transpose());
+    }
+  }
+  return spec;
+}
+
+void write(Writer& w, const EventResilientDesignSpec& spec) {
+  const lmi::EventResilientDesignParams& d = spec.params;
+  w.number("margin", d.margin);
+  w.number("bound", d.bound);
+  w.number("Theta", d.Theta);
+  w.number("theta1_max", d.theta1_max);
+  w.number("theta3_min", d.theta3_min);
+  w.number("theta2", d.theta2);
+  w.number("p_min", d.p_min);
+  w.boolean("design_W", d.design_W);
+  w.number("rho", d.rho.front());
+  w.number("q", d.q.front());
+  w.number("sigma", d.sigma);
+  w.number("a1", d.a1);
+  w.number("varrho0_ratio", d.varrho0_ratio);
+  if (!d.design_W) {
+    w.key("W");
+    w.begin_seq();
+    for (const auto& row : spec.W) w.vector(Eigen::VectorXd(row.transpose()));
+    w.end_seq();
+  }
+}
+
+double min_slack(const lmi::Verification& v) {
+  double s = INFINITY;
+  for (const auto& c : v.checks) s = std::min(s, c.slack - c.required);
+  return s;
+}
+
+/// Theorem 4.5.1's SDP plus y = y0 + N z (the equality (4.24) is eliminated),
+/// the variable layouts and the closed-loop ingredients Atil, Ctil, Ltil.
+nlohmann::json sdp_json(const lmi::EventResilientModel& m, const lmi::EventResilientDesign& d) {
+  const lmi::CompiledProblem& cp = d.compiled;
+  nlohmann::json j = lmi::compiled_json(cp);
+  j["kind"] = "event_resilient";
+  j["ny"] = cp.unknowns();
+  j["y0"] = std::vector<double>(cp.y0.data(), cp.y0.data() + cp.y0.size());
+  nlohmann::json Nt = nlohmann::json::array();  // [y index, z index, value]
+  for (Eigen::Index r = 0; r < cp.N.rows(); ++r)
+    for (Eigen::Index c = 0; c < cp.N.cols(); ++c)
+      if (const double v = cp.N(r, c); v != 0.0) Nt.push_back({r, c, v});
+  j["N"] = std::move(Nt);
+  const int N = static_cast<int>(m.ids.size()), nx = static_cast<int>(m.A.rows()), nd = static_cast<int>(m.S.rows());
+  int mt = 0;
+  for (const auto& C : m.C) mt += static_cast<int>(C.rows());
+  auto var = [&](lmi::Var v, bool sym, int rows, int cols) {
+    nlohmann::json l = nlohmann::json::array();
+    for (const auto& [r, c, k] : d.problem.layout(v)) l.push_back({r, c, k});
+    return nlohmann::json{{"symmetric", sym}, {"rows", rows}, {"cols", cols}, {"layout", std::move(l)}};
+  };
+  j["variables"]["P1"] = var(d.P1, true, N * nx, N * nx);
+  j["variables"]["P2"] = var(d.P2, true, N * nd, N * nd);
+  j["variables"]["Q1"] = var(d.Q1, false, N * nx, mt);
+  j["variables"]["Q2"] = var(d.Q2, false, N * nd, mt);
+  j["variables"]["R1"] = var(d.R1, false, N * nx, N * nx);
+  j["variables"]["R2"] = var(d.R2, false, N * nd, N * nx);
+  const lmi::EventResilientStacked st = lmi::event_resilient_stacked(m);
+  j["closed_loop"]["Atil"] = lmi::matrix_json(st.Atil);
+  j["closed_loop"]["Ctil"] = lmi::matrix_json(st.Ctil);
+  j["closed_loop"]["Ltil"] = lmi::matrix_json(st.Ltil);
+  j["decay"] = 0.0;  // required: max Re lambda(A_cl) < 0
+  j["csdp"] = {{"status", lmi::to_string(d.solution.status)},
+               {"code", d.solution.solver_code},
+               {"objective", d.solution.objective},
+               {"seconds", d.solution.seconds},
+               {"max_real_eigenvalue", d.max_real_eigenvalue}};
+  return j;
+}
+
+DesignOutcome run(const Scenario& sc, const EventResilientDesignSpec& spec) {
+  const lmi::EventResilientDesignParams& p = spec.params;
+  const lmi::EventResilientModel model = lmi::event_resilient_model(sc);
+  const lmi::EventResilientDesign d = lmi::design_event_resilient(model, p);
+  const int N = static_cast<int>(model.ids.size());
+  std::ostringstream os;
+  os << "design " << sc.name << ": event_resilient (Theorem 4.5.1; Theta " << p.Theta << ", theta1 <= "
+            << p.theta1_max << ", theta3 >= " << p.theta3_min << ", margin " << p.margin << ", P_i in [" << p.p_min
+            << ", " << p.bound << "], W " << (p.design_W ? "designed" : "fixed from design.W") << ")\n"
+            << "  problem:      " << N << " agents, n_x = " << model.A.rows() << ", n_d = " << model.S.rows() << ", "
+            << d.unknowns << " unknowns (" << d.reduced << " after " << d.equalities << " equalities (4.24)), " << d.lmis
+            << " LMIs, largest block " << d.largest_block << "\n";
+  if (!d.failure.empty()) os << "  not solved:   " << d.failure << "\n";
+  os << "  CSDP:         " << lmi::to_string(d.solution.status) << " (code " << d.solution.solver_code << ": "
+            << d.solution.solver_message << ") in " << d.solution.seconds << " s\n";
+  if (!d.params.design_W)
+    for (const auto& g : d.agents)
+      os << "  agent " << g.id << ":      F^T C_i^T W_i^T = " << g.FtCtWt
+                << (g.FtCtWt > 0 ? " > 0" : " <= 0: (4.24) has no solution with P1_i > 0") << "\n";
+  if (d.solution.status == lmi::SolveStatus::kInfeasible || d.solution.status == lmi::SolveStatus::kUnbounded) {
+    os << "  objective:    none (" << lmi::to_string(d.solution.status) << ")\n";
+  } else {
+    const auto& b = d.bounds;
+    os << "  objective:    kappa = " << d.solution.objective << " (theta1 = " << d.theta1 << ", theta3 = " << d.theta3
+              << ", Theta = " << d.Theta << ")\n"
+              << "  verification: " << (d.verification.passed ? "passed" : "FAILED") << ", min slack over required "
+              << min_slack(d.verification) << "\n";
+    for (const auto& g : d.agents)
+      os << "  (4.25) agent " << g.id << ": rho = " << g.condition_425_lhs << (g.condition_425 ? " > " : " <= ")
+                << g.condition_425_rhs << " = theta1 ||Lap||^2 - q" << (g.condition_425 ? "" : "  VIOLATED") << "; |K| "
+                << g.K.norm() << ", |G| " << g.G.norm() << ", |M| " << g.M.norm() << ", |J| " << g.J.norm()
+                << ", residual (4.24) " << g.equality_residual << "\n";
+    os << "  (4.26):       ||Lap|| = " << b.lap_norm << ", lambda(P) in [" << b.lambda_min_P << ", "
+              << b.lambda_max_P << "], lambda_max(H1) = " << b.lambda_max_H1 << ", Lambda = " << b.Lambda << "\n"
+              << "                varrho1 = " << b.varrho1 << ", varrho2 = " << b.varrho2 << ", varrho0 = " << b.varrho0
+              << " -> DoS frequency bound ell(j) <= " << b.ell_max << " 1/s (sigma " << p.sigma << " s)\n"
+              << "  closed loop:  max Re lambda(Atil - Ktil Ctil + Mtil Ltil) = " << d.max_real_eigenvalue
+              << " (required < 0)\n";
+  }
+  DesignOutcome out;
+  out.ok = d.ok();
+  out.report = os.str();
+  if (!out.ok) {
+    out.failure = d.describe() + ": solver " + lmi::to_string(d.solution.status) + " (CSDP code " +
+                  std::to_string(d.solution.solver_code) + ": " + d.solution.solver_message + ")";
+    if (!d.verification.passed && d.solution.status != lmi::SolveStatus::kInfeasible)
+      out.failure += "; " + d.verification.summary();
+    if (!d.closed_loop_ok && d.solution.status != lmi::SolveStatus::kInfeasible)
+      out.failure += "; closed loop max Re lambda " + std::to_string(d.max_real_eigenvalue);
+  }
+  out.title = "gains of the chapter-4 event-triggered resilient estimator (4.17)-(4.18), Theorem 4.5.1";
+  out.comments = {d.describe()};
+  out.section = "event_resilient";
+  out.facts["design"] = {{"kind", "event_resilient"}, {"Theta", p.Theta},       {"theta1_max", p.theta1_max},
+                         {"theta3_min", p.theta3_min}, {"theta2", p.theta2},     {"margin", p.margin},
+                         {"p_min", p.p_min},           {"bound", p.bound},       {"design_W", p.design_W},
+                         {"rho", p.rho.front()},       {"q", p.q.front()},       {"sigma", p.sigma},
+                         {"a1", p.a1},                 {"varrho0_ratio", p.varrho0_ratio}};
+  out.facts["solver"] = {{"name", "csdp"},
+                         {"status", lmi::to_string(d.solution.status)},
+                         {"code", d.solution.solver_code},
+                         {"message", d.solution.solver_message}};
+  out.facts["objective"] = {{"name", "kappa"}, {"value", d.solution.objective}};
+  out.facts["problem"] = {{"unknowns", d.unknowns}, {"reduced", d.reduced}, {"lmis", d.lmis},
+                          {"largest_block", d.largest_block}, {"equalities", d.equalities}};
+  out.facts["lmi_values"] = {{"Theta", d.Theta}, {"theta1", d.theta1}, {"theta3", d.theta3}, {"kappa", d.kappa}};
+  const auto& b = d.bounds;
+  out.facts["theorem_4_5_1"] = {{"lap_norm", b.lap_norm},         {"conditions_4_25", d.conditions_425},
+                                {"lambda_min_P", b.lambda_min_P}, {"lambda_max_P", b.lambda_max_P},
+                                {"lambda_max_H1", b.lambda_max_H1}, {"Lambda", b.Lambda},
+                                {"varrho1", b.varrho1},           {"varrho2", b.varrho2},
+                                {"varrho0", b.varrho0},           {"dos_frequency_bound", b.ell_max}};
+  nlohmann::ordered_json lmis = nlohmann::ordered_json::array();
+  for (const auto& c : d.verification.checks) lmis.push_back({{"name", c.name}, {"slack", c.slack}, {"required", c.required}});
+  out.facts["margins"] = {{"verified", d.verification.passed},
+                          {"min_slack_over_required", min_slack(d.verification)},
+                          {"closed_loop_max_real_eigenvalue", d.max_real_eigenvalue},
+                          {"required_max_real_eigenvalue", 0},
+                          {"lmis", lmis}};
+  for (const auto& g : d.agents)
+    out.agents.push_back({g.id,
+                          {{"K", GainValue::matrix(g.K)},
+                           {"G", GainValue::matrix(g.G)},
+                           {"M", GainValue::matrix(g.M)},
+                           {"J", GainValue::matrix(g.J)},
+                           {"W", GainValue::matrix(g.W)}}});
+  if (d.failure.empty()) out.sdp = sdp_json(model, d);
+  return out;
+}
+
+}  // namespace
+
+void register_event_resilient_design(Registry& registry) {
+  registry.add_design(DesignKind<EventResilientDesignSpec>{
+      "event_resilient",
+      "Theorem 4.5.1: K_i, G_i, M_i, J_i (and W_i) of the event-triggered resilient estimator (chapter 4)",
+      {"margin", "bound", "Theta", "theta1_max", "theta3_min", "theta2", "p_min", "design_W", "rho", "q", "sigma",
+       "a1", "varrho0_ratio", "W"},
+      parse,
+      write,
+      run,
+  });
+}
+
+}  // namespace ch4
+}  // namespace resbed

@@ -1,0 +1,278 @@
+/// @file loader.cpp
+/// The scenario loader: YAML tree -> validated Scenario. The generic parts
+/// (timing, topology, agents' ids and actuations, attacks, recording,
+/// lockstep, metrics) are read here and in the other files of this folder;
+/// the plant, each agent's algorithm section and the design are read by
+/// their kinds (registry.hpp). Every problem becomes a
+/// ScenarioError(file, line, key.path, reason) naming the offending node.
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <limits>
+#include <map>
+
+#include "loader_parts.hpp"
+#include "resbed/registry.hpp"
+#include "resbed/spec/reader.hpp"
+
+namespace resbed {
+
+using namespace spec;
+
+namespace {
+
+void parse_plant(const Node& n, const PlantParseContext& ctx, PlantSpec& plant) {
+  if (n.is_null()) fail(n, "plant", "expected a map, got nothing (null)");
+  if (!n.is_map()) fail(n, "plant", "expected a map, got " + n.describe());
+  const Node* mn = n.find("model");
+  if (mn == nullptr) fail(n, "plant.model", "missing required key 'model'");
+  plant.model = nonempty_text(*mn, "plant.model");
+  const Registry& reg = registry();
+  const PlantKindEntry* kind = reg.plant(plant.model);
+  if (kind == nullptr)
+    fail(*mn, "plant.model",
+         "unknown plant model '" + plant.model + "'" + suggestion(plant.model, reg.plant_kinds()) +
+             " (supported: " + join(reg.plant_kinds()) + ")");
+  std::vector<std::string> allowed{"model"};
+  allowed.insert(allowed.end(), kind->keys.begin(), kind->keys.end());
+  allowed.push_back("integrator");
+  MapReader p(n, "plant", allowed);
+  if (const Node* in = p.opt("integrator")) parse_integrator(*in, p.path("integrator"), plant.integrator);
+  plant.spec = kind->parse(p, ctx);
+  plant.descriptor = kind->describe(plant.spec);
+}
+
+/// The agent map's keys: id, estimator, every agent kind's section, actuations.
+std::vector<std::string> agent_keys() {
+  std::vector<std::string> keys{"id", "estimator"};
+  for (const std::string& k : registry().agent_kinds()) keys.push_back(k);
+  keys.push_back("actuations");
+  return keys;
+}
+
+void parse_actuations(const MapReader& ar, const PlantDescriptor& plant, std::map<int, int>& channel_owner,
+                      AgentSpec& agent) {
+  const Node* acts = ar.opt("actuations");
+  if (acts == nullptr) return;
+  seq(*acts, ar.path("actuations"), true);
+  const int channels = static_cast<int>(plant.input_channel_sizes.size());
+  for (size_t c = 0; c < acts->items.size(); ++c) {
+    const std::string cp = index(ar.path("actuations"), c);
+    MapReader cr(acts->items[c], cp, {"channel", "nominal"});
+    if (acts->items[c].is_null()) fail(acts->items[c], cp, "expected a map, got nothing (null)");
+    const Node& chn = cr.req("channel");
+    const long long ch = integer(chn, cr.path("channel"));
+    if (channels == 0) fail(chn, cr.path("channel"), "the plant has no inputs (no actuation channels)");
+    if (ch < 0 || ch >= channels)
+      fail(chn, cr.path("channel"),
+           "input channel must be in 0.." + std::to_string(channels - 1) + " (n_u = " + std::to_string(channels) +
+               " input channels), got " + std::to_string(ch));
+    if (auto it = channel_owner.find(static_cast<int>(ch)); it != channel_owner.end())
+      fail(chn, cr.path("channel"),
+           "input channel " + std::to_string(ch) + " is already driven by agent " + std::to_string(it->second));
+    channel_owner[static_cast<int>(ch)] = agent.id;
+    ActuationSpec act;
+    act.channel = static_cast<int>(ch);
+    const int size = plant.input_channel_sizes[static_cast<size_t>(ch)];
+    act.nominal = cr.vector_or_zero("nominal", size,
+                                    size == 1 ? "one input channel"
+                                              : "input channel " + std::to_string(ch) + " has " + std::to_string(size) + " entries");
+    agent.actuations.push_back(std::move(act));
+  }
+  std::sort(agent.actuations.begin(), agent.actuations.end(),
+            [](const ActuationSpec& a, const ActuationSpec& b) { return a.channel < b.channel; });
+}
+
+void parse_agents(const Node* defaults, const Node& list, bool gains_optional, Scenario& sc) {
+  const int N = static_cast<int>(sc.topology.adjacency.rows());
+  const Registry& reg = registry();
+  const std::vector<std::string> keys = agent_keys();
+  Node def;  // null: no defaults
+  if (defaults != nullptr) {
+    MapReader dr(*defaults, "agent_defaults", keys);
+    if (const Node* id = dr.opt("id")) fail(*id, "agent_defaults.id", "an agent id cannot have a default");
+    def = *defaults;
+  }
+  seq(list, "agents");
+  if (static_cast<int>(list.items.size()) != N)
+    fail(list, "agents", "expected " + std::to_string(N) + " agents (N from topology), got " + std::to_string(list.items.size()));
+  std::map<int, size_t> seen;
+  std::map<int, int> channel_owner;
+  for (size_t k = 0; k < list.items.size(); ++k) {
+    const std::string ap = index("agents", k);
+    const Node& raw = list.items[k];
+    if (!raw.is_map()) fail(raw, ap, "expected a map, got " + raw.describe());
+    const Node merged = def.is_map() ? deep_merge(def, raw) : raw;
+    MapReader ar(merged, ap, keys);
+    AgentSpec agent;
+    const Node& idn = ar.req("id");
+    const long long id = integer(idn, ar.path("id"));
+    if (id < 1 || id > N)
+      fail(idn, ar.path("id"), "agent id must be in 1.." + std::to_string(N) + " (N from topology), got " + std::to_string(id));
+    if (auto it = seen.find(static_cast<int>(id)); it != seen.end())
+      fail(idn, ar.path("id"), "duplicate agent id " + std::to_string(id) + " (also agents[" + std::to_string(it->second) + "])");
+    seen[static_cast<int>(id)] = k;
+    agent.id = static_cast<int>(id);
+
+    // The kind, and no section of another kind.
+    const Node* en = ar.opt("estimator");
+    const AgentKindEntry* kind = en ? nullptr : reg.default_agent();
+    if (en != nullptr) {
+      agent.estimator = nonempty_text(*en, ar.path("estimator"));
+      kind = reg.agent(agent.estimator);
+      if (kind == nullptr)
+        fail(*en, ar.path("estimator"),
+             "unknown estimator '" + agent.estimator + "'" + suggestion(agent.estimator, reg.agent_kinds()) +
+                 " (supported: " + join(reg.agent_kinds()) + ")");
+    } else if (kind == nullptr) {
+      fail(merged, ar.path("estimator"), "missing required key 'estimator'");
+    } else {
+      agent.estimator = kind->name;
+    }
+    for (const std::string& other : reg.agent_kinds())
+      if (other != agent.estimator)
+        if (const Node* o = ar.opt(other))
+          fail(*o, ar.path(other), "section '" + other + "' does not belong to estimator '" + agent.estimator + "'");
+
+    // Its sensor.
+    const SensorDescriptor* sensor = sc.plant.descriptor.sensor_of(agent.id);
+    const Node& kind_node = en ? *en : merged;
+    const std::string kind_path = ar.path("estimator");
+    if (kind->needs_sensor && sensor == nullptr)
+      fail(kind_node, kind_path,
+           "estimator '" + agent.estimator + "' needs a sensor, but plant model '" + sc.plant.model +
+               "' has none for agent " + std::to_string(agent.id));
+    if (!kind->needs_sensor && sensor != nullptr)
+      fail(kind_node, kind_path,
+           "estimator '" + agent.estimator + "' takes no measurements, but plant model '" + sc.plant.model +
+               "' has a sensor for agent " + std::to_string(agent.id));
+
+    // Its section.
+    const Node* sec = ar.opt(agent.estimator);
+    if (sec == nullptr && kind->section_required) ar.req(agent.estimator);
+    const Node empty;
+    const Node& section = sec ? *sec : empty;
+    MapReader kr(section, ar.path(agent.estimator), kind->keys);
+    if (sec != nullptr && sec->is_null() && kind->section_required)
+      fail(*sec, ar.path(agent.estimator), "expected a map, got nothing (null)");
+    const AgentParseContext ctx{sc, agent.id, sensor, gains_optional, agent.estimator, kind_node, kind_path};
+    agent.spec = kind->parse(kr, ctx);
+    agent.record_size = kind->record_size(agent.spec, ctx);
+
+    parse_actuations(ar, sc.plant.descriptor, channel_owner, agent);
+    sc.agents.push_back(std::move(agent));
+  }
+  std::sort(sc.agents.begin(), sc.agents.end(), [](const AgentSpec& a, const AgentSpec& b) { return a.id < b.id; });
+}
+
+void parse_design(const Node* n, Scenario& sc) {
+  if (n == nullptr) return;
+  if (!n->is_map()) fail(*n, "design", "expected a map, got " + n->describe());
+  const Node* kn = n->find("kind");
+  if (kn == nullptr) fail(*n, "design.kind", "missing required key 'kind'");
+  DesignSpec d;
+  d.kind = nonempty_text(*kn, "design.kind");
+  const Registry& reg = registry();
+  const DesignKindEntry* kind = reg.design(d.kind);
+  if (kind == nullptr)
+    fail(*kn, "design.kind",
+         "unknown design kind '" + d.kind + "'" + suggestion(d.kind, reg.design_kinds()) + " (supported: " +
+             join(reg.design_kinds()) + ")");
+  std::vector<std::string> allowed{"kind"};
+  allowed.insert(allowed.end(), kind->keys.begin(), kind->keys.end());
+  MapReader dr(*n, "design", allowed);
+  d.spec = kind->parse(dr, DesignParseContext{sc, d.kind, *kn});
+  sc.design = std::move(d);
+}
+
+void parse_timing(const MapReader& top, Scenario& sc) {
+  const Node& dn = top.req("duration");
+  sc.duration = positive(dn, "duration");
+  const Node& stn = top.req("step");
+  sc.step = positive(stn, "step");
+  if (sc.step > sc.duration) fail(stn, "step", "step " + fmt(sc.step) + " exceeds duration " + fmt(sc.duration));
+  const double ratio = sc.duration / sc.step;
+  const double k = std::round(ratio);
+  if (std::abs(k * sc.step - sc.duration) > 1e-9 * sc.duration)
+    fail(dn, "duration", "duration " + fmt(sc.duration) + " is not a whole multiple of step " + fmt(sc.step) +
+                             " (ratio " + fmt(ratio) + ")");
+  if (k + 1.0 > static_cast<double>(std::numeric_limits<uint32_t>::max()))
+    fail(dn, "duration", "too many steps (" + fmt(k) + "); at most 2^32 - 2");
+}
+
+void parse_run_settings(const MapReader& top, Scenario& sc) {
+  if (const Node* r = top.opt("recording")) {
+    MapReader rr(*r, "recording", {"every"});
+    sc.recording.every = static_cast<int>(rr.integer_in("every", 1, std::numeric_limits<int>::max(), 1));
+  }
+  if (const Node* l = top.opt("lockstep")) {
+    MapReader lr(*l, "lockstep", {"step_timeout", "discovery_timeout"});
+    sc.lockstep.step_timeout_s = lr.positive_or("step_timeout", sc.lockstep.step_timeout_s);
+    sc.lockstep.discovery_timeout_s = lr.positive_or("discovery_timeout", sc.lockstep.discovery_timeout_s);
+  }
+  if (const Node* m = top.opt("metrics")) {
+    MapReader mr(*m, "metrics", {"windows"});
+    if (const Node* w = mr.opt("windows")) {
+      if (!w->is_map() && !w->is_null()) fail(*w, "metrics.windows", "expected a map {name: [start, end]}, got " + w->describe());
+      for (size_t i = 0; i < w->keys.size(); ++i) {
+        const std::string wp = child("metrics.windows", w->keys[i]);
+        if (w->keys[i].empty()) fail(w->values[i], wp, "window name must not be empty");
+        const auto iv = interval(w->values[i], wp);
+        sc.metric_windows.push_back({w->keys[i], iv.first, iv.second});
+      }
+    }
+  }
+}
+
+Scenario build(const Node& root, const std::string& source, bool gains_optional = false) {
+  if (!root.is_map()) fail(root, "", "a scenario must be a YAML map of top-level keys, got " + root.describe());
+  MapReader top(root, "", {"name", "description", "duration", "step", "seed", "plant", "topology", "agent_defaults",
+                           "agents", "attacks", "recording", "lockstep", "metrics", "design"});
+  Scenario sc;
+  sc.source_file = source;
+  sc.name = nonempty_text(top.req("name"), "name");
+  if (const Node* d = top.opt("description")) sc.description = text(*d, "description");
+  parse_timing(top, sc);
+  sc.seed = unsigned64(top.req("seed"), "seed");
+  sc.topology.adjacency = loader::parse_topology(top.req("topology"));
+  const int N = static_cast<int>(sc.topology.adjacency.rows());
+  parse_plant(top.req("plant"), PlantParseContext{N, sc.step}, sc.plant);
+  parse_agents(top.opt("agent_defaults"), top.req("agents"), gains_optional, sc);
+  loader::parse_attacks(top.opt("attacks"), sc);
+  parse_run_settings(top, sc);
+  parse_design(top.opt("design"), sc);
+  return sc;
+}
+
+}  // namespace
+
+Scenario load_scenario(const std::string& path, const std::vector<std::string>& overrides) {
+  Node root = loader::merged_tree(path, overrides);
+  loader::apply_gains_file(root, path);
+  return build(root, path);
+}
+
+std::optional<std::string> missing_gains_file(const std::string& path, const std::vector<std::string>& overrides) {
+  const Node root = loader::merged_tree(path, overrides);
+  const Node* gf = root.is_map() ? root.find("gains_file") : nullptr;
+  if (gf == nullptr || !gf->is_scalar() || gf->scalar.empty()) return std::nullopt;
+  const std::string gpath =
+      gf->scalar[0] == '/' ? gf->scalar : loader::folder_of(gf->file.empty() ? path : gf->file) + gf->scalar;
+  if (std::filesystem::exists(gpath)) return std::nullopt;
+  return gpath;
+}
+
+Scenario load_scenario_for_design(const std::string& path, const std::vector<std::string>& overrides) {
+  Node root = loader::merged_tree(path, overrides);
+  loader::remove_key(root, "gains_file");
+  return build(root, path, /*gains_optional=*/true);
+}
+
+std::string resolved_scenario_yaml(const std::string& path, const std::vector<std::string>& overrides) {
+  const Scenario sc = load_scenario(path, overrides);
+  std::string out = "# resolved scenario (canonical form, every default explicit)\n# source: " + path + "\n";
+  for (const auto& o : overrides) out += "# --set " + o + "\n";
+  return out + scenario_to_yaml(sc);
+}
+
+}  // namespace resbed

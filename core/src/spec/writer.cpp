@@ -1,0 +1,76 @@
+/// @file writer.cpp
+#include "resbed/spec/writer.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include "resbed/errors.hpp"
+#include "resbed/spec/reader.hpp"
+
+namespace resbed::spec {
+
+struct Writer::Impl {
+  YAML::Emitter e;
+};
+
+Writer::Writer() : impl_(std::make_unique<Impl>()) { impl_->e.SetIndent(2); }
+Writer::~Writer() = default;
+
+void Writer::begin_map(bool flow) {
+  if (flow) impl_->e << YAML::Flow;
+  impl_->e << YAML::BeginMap;
+}
+void Writer::end_map() { impl_->e << YAML::EndMap; }
+void Writer::begin_seq(bool flow) {
+  if (flow) impl_->e << YAML::Flow;
+  impl_->e << YAML::BeginSeq;
+}
+void Writer::end_seq() { impl_->e << YAML::EndSeq; }
+void Writer::key(const std::string& k) { impl_->e << YAML::Key << k << YAML::Value; }
+
+void Writer::number(double v) { impl_->e << fmt(v); }
+void Writer::integer(long long v) { impl_->e << v; }
+void Writer::text(const std::string& s) { impl_->e << s; }
+void Writer::quoted(const std::string& s) { impl_->e << YAML::DoubleQuoted << s; }
+void Writer::boolean(bool b) { impl_->e << b; }
+
+void Writer::vector(const Eigen::VectorXd& v) {
+  impl_->e << YAML::Flow << YAML::BeginSeq;
+  for (Eigen::Index i = 0; i < v.size(); ++i) impl_->e << fmt(v(i));
+  impl_->e << YAML::EndSeq;
+}
+
+void Writer::matrix(const Eigen::MatrixXd& M) {
+  YAML::Emitter& e = impl_->e;
+  if (M.rows() == 0 || M.cols() == 0) {
+    e << YAML::Flow << YAML::BeginMap << YAML::Key << "zeros" << YAML::Value << YAML::Flow << YAML::BeginSeq
+      << M.rows() << M.cols() << YAML::EndSeq << YAML::EndMap;
+    return;
+  }
+  if (M.rows() == 1) e << YAML::Flow;
+  e << YAML::BeginSeq;
+  for (Eigen::Index i = 0; i < M.rows(); ++i) vector(M.row(i).transpose());
+  e << YAML::EndSeq;
+}
+
+void Writer::interval(double start, double end) {
+  impl_->e << YAML::Flow << YAML::BeginSeq << fmt(start) << fmt(end) << YAML::EndSeq;
+}
+
+void Writer::integrator(const std::string& k, const IntegratorSpec& spec) {
+  key(k);
+  begin_map();
+  number("rtol", spec.rtol);
+  number("atol", spec.atol);
+  number("max_internal_step", spec.max_internal_step);
+  integer("max_num_steps", spec.max_num_steps);
+  end_map();
+}
+
+void Writer::comment(const std::string& text) { impl_->e << YAML::Comment(text); }
+
+std::string Writer::str() const {
+  if (!impl_->e.good()) throw Error("YAML emitter: " + impl_->e.GetLastError());
+  return impl_->e.c_str();
+}
+
+}  // namespace resbed::spec

@@ -1,0 +1,80 @@
+#!/usr/bin/python3
+"""Runs every committed scenario (or the given ones) on a transport and
+prints their digests as JSON, to check that a change keeps every run
+bit-identical.
+
+  tools/scenario_digests.py --transport inproc --out /tmp/before.json
+  tools/scenario_digests.py --transport cyclone --compare /tmp/before.json
+
+Run DDS transports inside a private network namespace (tools/netns-run.sh).
+Exit codes: 0 all runs done (and, with --compare, every digest equal), 1 a
+run failed or a digest differs, 2 bad arguments.
+"""
+import argparse
+import glob
+import json
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+
+DIGESTS = ("trace_digest", "true_state_digest", "attack_log_digest")
+
+
+def main():
+    here = os.path.dirname(os.path.abspath(__file__))
+    root = os.path.dirname(here)
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("scenarios", nargs="*", help="scenario files (default: scenarios/*.yaml)")
+    parser.add_argument("--resbed", default=os.path.join(root, "build", "bin", "resbed"))
+    parser.add_argument("--transport", default="inproc")
+    parser.add_argument("--set", action="append", default=[], help="override passed to every run")
+    parser.add_argument("--out", help="write the digests here (JSON)")
+    parser.add_argument("--compare", help="digests JSON to compare against")
+    args = parser.parse_args()
+    scenarios = args.scenarios or sorted(glob.glob(os.path.join(root, "scenarios", "*.yaml")))
+    work = tempfile.mkdtemp(prefix="resbed-digests-")
+    results, failed = {}, False
+    try:
+        for path in scenarios:
+            name = os.path.splitext(os.path.basename(path))[0]
+            out = os.path.join(work, name)
+            cmd = [args.resbed, "run", path, "--transport", args.transport, "--out", out, "--quiet"]
+            for s in args.set:
+                cmd += ["--set", s]
+            proc = subprocess.run(cmd, capture_output=True, text=True)
+            if proc.returncode != 0:
+                print(f"{name}: exit {proc.returncode}: {proc.stderr.strip()}", file=sys.stderr)
+                results[name] = {"error": proc.returncode}
+                failed = True
+                continue
+            with open(os.path.join(out, "summary.json")) as f:
+                summary = json.load(f)
+            results[name] = {key: summary[key] for key in DIGESTS}
+            print(f"{name}: " + " ".join(results[name][k] for k in DIGESTS), file=sys.stderr)
+    finally:
+        shutil.rmtree(work, ignore_errors=True)
+    if args.out:
+        with open(args.out, "w") as f:
+            json.dump(results, f, indent=2, sort_keys=True)
+            f.write("\n")
+    else:
+        print(json.dumps(results, indent=2, sort_keys=True))
+    if args.compare:
+        with open(args.compare) as f:
+            before = json.load(f)
+        for name, digests in results.items():
+            if name not in before:
+                print(f"{name}: not in {args.compare}", file=sys.stderr)
+                continue
+            if digests != before[name]:
+                print(f"DIFFERS {name}: {before[name]} -> {digests}", file=sys.stderr)
+                failed = True
+        if not failed:
+            print(f"all {len(results)} digests equal to {args.compare}", file=sys.stderr)
+    return 1 if failed else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
