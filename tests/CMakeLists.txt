@@ -21,3 +21,13 @@ set_tests_properties(lmi_crosscheck_cvxopt PROPERTIES SKIP_RETURN_CODE 77 TIMEOU
 add_test(NAME report_py
          COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tools/test_report.py --resbed $<TARGET_FILE:resbed>)
 set_tests_properties(report_py PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 LABELS unit)
+
+# The toy chapter (tests/toy_chapter/toy_kinds.hpp): kinds registered by the
+# test itself, run through the real shells on the inproc bus.
+add_library(resbed_toy_chapter STATIC ${CMAKE_CURRENT_SOURCE_DIR}/toy_chapter/toy_kinds.cpp)
+target_include_directories(resbed_toy_chapter PUBLIC ${CMAKE_SOURCE_DIR})
+target_link_libraries(resbed_toy_chapter PUBLIC resbed_core)
+add_executable(test_toy_chapter ${CMAKE_CURRENT_SOURCE_DIR}/toy_chapter/test_toy_chapter.cpp)
+target_link_libraries(test_toy_chapter PRIVATE resbed_toy_chapter resbed_launcher resbed_test_main GTest::gtest)
+target_compile_definitions(test_toy_chapter PRIVATE RESBED_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+gtest_discover_tests(test_toy_chapter DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)

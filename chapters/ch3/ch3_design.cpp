@@ -1,4 +1,4 @@
-// LMI designs of thesis chapter 3. See resbed/lmi/ch3_design.hpp.
+// LMI designs of thesis chapter 3. See chapters/ch3/ch3_design.hpp.
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>

@@ -3,7 +3,7 @@
 /// thesis Figures 3.2 and 3.5 (no disturbance observer, no attack observer):
 ///   xhat_i' = A xhat_i + K_i delta_i + M_i sum_j a_ij (xhat_i - xhat_j) + G g(xhat_i, t),
 ///   delta_i = y_i - C_i xhat_i - H_i h(xhat_i, t_k),
-/// gains from the distributed H-infinity LMI (resbed/lmi/ch3_design.hpp, stage
+/// gains from the distributed H-infinity LMI (chapters/ch3/ch3_design.hpp, stage
 /// hinf_baseline). Sampled data as in three_stage_estimator.hpp. Pure.
 #pragma once
 

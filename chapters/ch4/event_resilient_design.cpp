@@ -1,5 +1,5 @@
 // LMI design of Theorem 4.5.1 (chapter-4 event-triggered resilient estimator).
-// See resbed/lmi/event_resilient_design.hpp.
+// See chapters/ch4/event_resilient_design.hpp.
 #include <Eigen/Eigenvalues>
 
 #include <algorithm>

@@ -39,4 +39,20 @@ bool Inbox::closed() const {
   std::lock_guard lock(mutex_);
   return closed_;
 }
+std::string match_timeout_message(const std::string& backend, const std::string& participant,
+                                  std::chrono::milliseconds timeout, const std::vector<EndpointMatch>& endpoints) {
+  std::string out = backend + ": participant '" + participant + "' timed out after " + std::to_string(timeout.count()) +
+                    " ms waiting for matches:";
+  bool first = true;
+  for (const EndpointMatch& e : endpoints) {
+    if (e.matched >= e.expected) continue;
+    out += std::string(first ? " " : "; ") + (e.local_writer ? "writer " : "reader ") + topic_name(e.topic) + ": " +
+           std::to_string(e.matched) + " of " + std::to_string(e.expected) + " matched " +
+           (e.local_writer ? "readers" : "writers");
+    if (!e.note.empty()) out += " (" + e.note + ")";
+    first = false;
+  }
+  return out;
+}
+
 }  // namespace resbed

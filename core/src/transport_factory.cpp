@@ -11,7 +11,7 @@ std::unique_ptr<Transport> make_transport(const std::string& backend, const Tran
   if (backend == "cyclone") return make_cyclone_transport(options);
   if (backend == "inproc") {
     if (bus == nullptr) throw TransportError("inproc transport needs the process' InprocBus");
-    return std::make_unique<InprocTransport>(*bus);
+    return std::make_unique<InprocTransport>(*bus, options.participant);
   }
   throw TransportError("unknown transport backend '" + backend + "' (expected fastdds, cyclone or inproc)");
 }

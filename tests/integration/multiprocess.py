@@ -36,6 +36,24 @@ def fail(message):
     sys.exit(1)
 
 
+# The digests every committed scenario gave when this file was last written
+# (tools/scenario_digests.py --out): a full-length run that gives others has
+# changed the results. A change that means to change them rewrites the file
+# and says so in its commit.
+COMMITTED_DIGESTS = os.path.join(os.path.dirname(os.path.abspath(__file__)), "committed_digests.json")
+
+
+def check_committed(name, s):
+    """The full-length run of committed scenario `name` gives its committed digests."""
+    with open(COMMITTED_DIGESTS) as f:
+        want = json.load(f).get(name)
+    if want is None:
+        fail(f"{name} has no entry in {COMMITTED_DIGESTS}")
+    got = {k: s[k] for k in want}
+    if got != want:
+        fail(f"{name}: digests {got} differ from the committed {want}")
+
+
 def out_dir(name):
     path = os.path.join(TMP, name)
     shutil.rmtree(path, ignore_errors=True)
@@ -111,6 +129,7 @@ def case_flagship_transports():
         if not s["success"] or s["steps_completed"] != s["steps_planned"]:
             fail(f"{transport}: flagship incomplete: {s}")
         check_flagship(transport, s)
+        check_committed("grid_luenberger", s)
         digests[transport] = (s["trace_digest"], s["true_state_digest"], s["attack_log_digest"])
         print(f"{transport}: {s['steps_completed']} steps in {wall:.1f} s, mse_tail {s['metrics']['mse_tail']:.3g}, "
               f"digest {s['trace_digest']}")
@@ -377,6 +396,7 @@ def case_attack_gallery():
         runs[transport] = (path, s)
         print(f"{transport}: {s['steps_completed']} steps in {wall:.1f} s, attack_log_digest {s['attack_log_digest']}")
     (path, s), (_, s2) = runs["cyclone"], runs["fastdds"]
+    check_committed("attack_gallery", s)
     for key in ["attack_log_digest", "trace_digest", "true_state_digest"]:
         if s[key] != s2[key]:
             fail(f"{key} differs between cyclone and fastdds: {s[key]} vs {s2[key]}")
@@ -522,6 +542,9 @@ def case_ch4_set():
     if proc.returncode != 0:
         fail(f"ch4 set exited {proc.returncode}: {proc.stderr}")
     print(f"ch4 set: {len(CH4_SET)} runs in {wall:.1f} s")
+    for scenario in CH4_SET:
+        name = os.path.basename(scenario)[:-5]
+        check_committed(name, summary(os.path.join(path, name)))
     check = subprocess.run(["/usr/bin/python3", "chapters/ch4/ch4_results.py", path, "--check"], capture_output=True, text=True)
     print(check.stdout)
     if check.returncode != 0:
@@ -580,6 +603,9 @@ def case_ch3_set():
     if proc.returncode != 0:
         fail(f"ch3 set exited {proc.returncode}: {proc.stderr}")
     print(f"ch3 set: {len(CH3)} runs in {wall:.1f} s")
+    for scenario in CH3:
+        name = os.path.basename(scenario)[:-5]
+        check_committed(name, summary(os.path.join(path, name)))
     check = subprocess.run(["/usr/bin/python3", "chapters/ch3/ch3_results.py", path, "--check"], capture_output=True, text=True)
     print(check.stdout)
     if check.returncode != 0:

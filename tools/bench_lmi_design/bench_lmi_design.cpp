@@ -8,8 +8,9 @@
 
 #include <string>
 
-#include "resbed/lmi/event_resilient_design.hpp"
-#include "resbed/lmi/luenberger_design.hpp"
+#include "chapters/all.hpp"
+#include "chapters/ch1/network_model.hpp"
+#include "chapters/ch4/event_resilient_design_kind.hpp"
 #include "resbed/scenario.hpp"
 
 namespace {
@@ -45,10 +46,11 @@ void luenberger(benchmark::State& state) {
 
 void event_resilient(benchmark::State& state) {
   resbed::Scenario sc = ch4();
-  if (state.range(0) != 0) sc.design->design_W = true;
+  resbed::EventResilientDesignSpec& spec = sc.design->spec.as_mut<resbed::EventResilientDesignSpec>();
+  if (state.range(0) != 0) spec.params.design_W = true;
   const auto model = resbed::lmi::event_resilient_model(sc);
   resbed::lmi::EventResilientDesignParams p;
-  p.design_W = sc.design->design_W;
+  p.design_W = spec.params.design_W;
   double solver = 0.0, kappa = 0.0;
   bool ok = true;
   for (auto _ : state) {
@@ -66,4 +68,11 @@ void event_resilient(benchmark::State& state) {
 
 BENCHMARK(luenberger)->ArgName("design_L")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK(event_resilient)->ArgName("design_W")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->Iterations(3);
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  resbed::chapters::register_all();
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

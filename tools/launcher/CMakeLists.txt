@@ -1,8 +1,15 @@
-# resbed: the launcher/CLI. Links every node library and every chapter so
-# that the inproc transport can run all nodes as threads of this one process.
+# resbed: the launcher/CLI. resbed_launcher holds the commands (run, design,
+# report) and links every node library and every chapter, so that the inproc
+# transport can run all nodes as threads of this one process; tests link it
+# to run whole scenarios in-process.
 file(GLOB RESBED_LAUNCHER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-add_executable(resbed ${RESBED_LAUNCHER_SOURCES})
-target_include_directories(resbed PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(resbed PRIVATE resbed_chapters resbed_plant_lib resbed_agents_lib resbed_attacker_lib resbed_core CLI11::CLI11)
+list(REMOVE_ITEM RESBED_LAUNCHER_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp)
+add_library(resbed_launcher STATIC ${RESBED_LAUNCHER_SOURCES})
+target_include_directories(resbed_launcher PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(resbed_launcher PUBLIC resbed_chapters resbed_plant_lib resbed_agents_lib resbed_attacker_lib
+                      resbed_core CLI11::CLI11)
 # `resbed report` runs tools/report.py of this source tree (report_command.hpp).
-target_compile_definitions(resbed PRIVATE RESBED_TOOLS_DIR="${CMAKE_SOURCE_DIR}/tools")
+target_compile_definitions(resbed_launcher PRIVATE RESBED_TOOLS_DIR="${CMAKE_SOURCE_DIR}/tools")
+
+add_executable(resbed main.cpp)
+target_link_libraries(resbed PRIVATE resbed_launcher)

@@ -5,6 +5,7 @@
 #include "chapters/all.hpp"
 #include "resbed/signals.hpp"
 #include "design_command.hpp"
+#include "kinds_command.hpp"
 #include "report_command.hpp"
 #include "run_command.hpp"
 
@@ -47,6 +48,9 @@ int main(int argc, char** argv) {
   design_cmd->add_option("--set", design.overrides, "override a scenario key, e.g. --set design.decay=1 (repeatable)");
   design_cmd->add_option("--export-sdp", design.export_sdp, "also write the solved SDP as JSON (tools/lmi_crosscheck.py)");
 
+  CLI::App* kinds_cmd =
+      app.add_subcommand("kinds", "list the registered plant, agent and design kinds and summary sections, with their keys");
+
   // Everything after `report` goes to tools/report.py unchanged (its own
   // argparse handles the options and --help).
   CLI::App* report_cmd = app.add_subcommand(
@@ -61,6 +65,7 @@ int main(int argc, char** argv) {
     const int code = app.exit(e);
     return code == 0 ? 0 : 2;
   }
+  if (kinds_cmd->parsed()) return resbed::print_kinds();
   if (report_cmd->parsed()) return resbed::report_runs({report_cmd->remaining(), own_directory()});
   if (design_cmd->parsed()) return resbed::design_scenario(design);
   if (run_cmd->parsed()) {

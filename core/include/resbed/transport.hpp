@@ -106,6 +106,22 @@ struct MatchExpectation {
   std::map<TopicKey, int> writers_per_read_topic;     ///< matched writers per local reader
 };
 
+/// One local endpoint of a wait_matched() expectation and what it has seen.
+struct EndpointMatch {
+  TopicKey topic;
+  bool local_writer = true;  ///< a writer counts matched readers, a reader matched writers
+  int matched = 0;
+  int expected = 0;
+  std::string note;          ///< backend detail (e.g. an incompatible QoS), may be empty
+};
+
+/// The TransportError text of a wait_matched() timeout, the same for every
+/// backend: "<backend>: participant '<name>' timed out after <ms> ms waiting
+/// for matches: writer <topic>: 0 of 1 matched readers; reader <topic>: ..."
+/// listing the endpoints short of their expectation.
+std::string match_timeout_message(const std::string& backend, const std::string& participant,
+                                  std::chrono::milliseconds timeout, const std::vector<EndpointMatch>& endpoints);
+
 /// Per-process transport. Not copyable; one per node.
 class Transport {
  public:

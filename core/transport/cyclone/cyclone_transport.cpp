@@ -634,17 +634,11 @@ class CycloneTransport final : public Transport {
     while (!satisfied()) {
       const auto remaining = deadline - std::chrono::steady_clock::now();
       if (remaining <= std::chrono::steady_clock::duration::zero()) {
-        std::string missing;
-        for (const Wanted& w : wanted) {
-          if (w.current >= w.expected) continue;
-          if (!missing.empty()) missing += "; ";
-          missing += std::string(topic_name(w.topic)) + (w.writer ? " writer: " : " reader: ") +
-                     std::to_string(w.current) + " of " + std::to_string(w.expected) + " matched " +
-                     (w.writer ? "readers" : "writers");
-        }
-        throw TransportError("cyclone: wait_matched timed out after " + std::to_string(timeout.count()) +
-                             " ms for participant " + options_.participant + " (domain " +
-                             std::to_string(options_.domain_id) + "): " + missing);
+        std::vector<EndpointMatch> report;
+        for (const Wanted& w : wanted) report.push_back({w.topic, w.writer, w.current, w.expected, ""});
+        throw TransportError(match_timeout_message("cyclone", options_.participant + " (domain " +
+                                                                  std::to_string(options_.domain_id) + ")",
+                                                   timeout, report));
       }
       const dds_duration_t wait_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(remaining).count();
       check(dds_waitset_wait(waitset.get(), triggered.data(), triggered.size(), wait_ns), "dds_waitset_wait");

@@ -659,22 +659,16 @@ void FastDdsTransport::wait_matched(const MatchExpectation& expectation, std::ch
   std::unique_lock lock(match_mutex_);
   if (match_changed_.wait_until(lock, deadline, satisfied)) return;
 
-  std::ostringstream out;
-  out << "wait_matched: participant '" << participant_name_ << "' timed out after " << timeout.count() << " ms:";
-  auto report = [&](const char* endpoint, const char* remote, const TopicKey& topic, int expected, const MatchState& state) {
-    if (state.current >= expected) return;
-    out << " " << endpoint << " " << describe(topic) << " has " << state.current << " matched " << remote
-        << ", expected " << expected;
-    if (!state.incompatible_qos.empty()) out << " (" << state.incompatible_qos << ")";
-    out << ";";
-  };
+  std::vector<EndpointMatch> report;
   for (const auto& [topic, expected] : expectation.readers_per_written_topic) {
-    report("writer on", "readers", topic, expected, writer_matches_[topic]);
+    const MatchState& state = writer_matches_[topic];
+    report.push_back({topic, true, state.current, expected, state.incompatible_qos});
   }
   for (const auto& [topic, expected] : expectation.writers_per_read_topic) {
-    report("reader on", "writers", topic, expected, reader_matches_[topic]);
+    const MatchState& state = reader_matches_[topic];
+    report.push_back({topic, false, state.current, expected, state.incompatible_qos});
   }
-  fail(out.str());
+  throw TransportError(match_timeout_message("fastdds", participant_name_, timeout, report));
 }
 
 }  // namespace

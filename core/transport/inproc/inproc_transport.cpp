@@ -43,7 +43,8 @@ void InprocBus::publish(InprocTransport* writer, const TopicKey& topic, const An
 int InprocBus::readers_of(const TopicKey& topic) { return static_cast<int>(readers_[topic].size()); }
 int InprocBus::writers_of(const TopicKey& topic) { return static_cast<int>(writers_[topic].size()); }
 
-InprocTransport::InprocTransport(InprocBus& bus) : bus_(bus) {}
+InprocTransport::InprocTransport(InprocBus& bus, std::string participant)
+    : bus_(bus), participant_(std::move(participant)) {}
 
 InprocTransport::~InprocTransport() {
   if (opened_) bus_.detach(this);
@@ -52,6 +53,7 @@ InprocTransport::~InprocTransport() {
 void InprocTransport::open(const std::vector<TopicKey>& writes, const std::vector<TopicKey>& reads) {
   if (opened_) throw TransportError("inproc: open() called twice");
   writes_.insert(writes.begin(), writes.end());
+  reads_.insert(reads.begin(), reads.end());
   opened_ = true;
   bus_.attach(this, writes, reads);
 }
@@ -65,27 +67,27 @@ void InprocTransport::write(const TopicKey& topic, const AnyMessage& message) {
 }
 
 void InprocTransport::wait_matched(const MatchExpectation& expectation, std::chrono::milliseconds timeout) {
+  for (const auto& [topic, count] : expectation.readers_per_written_topic)
+    if (!writes_.contains(topic))
+      throw TransportError(std::string("inproc: wait_matched: topic ") + topic_name(topic) + " is not opened for writing");
+  for (const auto& [topic, count] : expectation.writers_per_read_topic)
+    if (!reads_.contains(topic))
+      throw TransportError(std::string("inproc: wait_matched: topic ") + topic_name(topic) + " is not opened for reading");
   std::unique_lock lock(bus_.mutex_);
-  std::string missing;
   auto satisfied = [&] {
-    for (const auto& [topic, count] : expectation.readers_per_written_topic) {
-      if (bus_.readers_of(topic) < count) {
-        missing = std::string("writer on ") + topic_name(topic) + " has " + std::to_string(bus_.readers_of(topic)) +
-                  " of " + std::to_string(count) + " readers";
-        return false;
-      }
-    }
-    for (const auto& [topic, count] : expectation.writers_per_read_topic) {
-      if (bus_.writers_of(topic) < count) {
-        missing = std::string("reader on ") + topic_name(topic) + " has " + std::to_string(bus_.writers_of(topic)) +
-                  " of " + std::to_string(count) + " writers";
-        return false;
-      }
-    }
+    for (const auto& [topic, count] : expectation.readers_per_written_topic)
+      if (bus_.readers_of(topic) < count) return false;
+    for (const auto& [topic, count] : expectation.writers_per_read_topic)
+      if (bus_.writers_of(topic) < count) return false;
     return true;
   };
-  if (!bus_.changed_.wait_for(lock, timeout, satisfied))
-    throw TransportError("inproc: discovery timed out: " + missing);
+  if (bus_.changed_.wait_for(lock, timeout, satisfied)) return;
+  std::vector<EndpointMatch> report;
+  for (const auto& [topic, count] : expectation.readers_per_written_topic)
+    report.push_back({topic, true, bus_.readers_of(topic), count, ""});
+  for (const auto& [topic, count] : expectation.writers_per_read_topic)
+    report.push_back({topic, false, bus_.writers_of(topic), count, ""});
+  throw TransportError(match_timeout_message("inproc", participant_, timeout, report));
 }
 
 }  // namespace resbed

@@ -42,7 +42,7 @@ class InprocBus {
 
 class InprocTransport final : public Transport {
  public:
-  explicit InprocTransport(InprocBus& bus);
+  explicit InprocTransport(InprocBus& bus, std::string participant = "inproc");
   ~InprocTransport() override;
   std::string backend_name() const override { return "inproc"; }
   void open(const std::vector<TopicKey>& writes, const std::vector<TopicKey>& reads) override;
@@ -51,7 +51,8 @@ class InprocTransport final : public Transport {
 
  private:
   InprocBus& bus_;
-  std::set<TopicKey> writes_;
+  std::string participant_;
+  std::set<TopicKey> writes_, reads_;
   bool opened_ = false;
 };
 

@@ -1,5 +1,6 @@
-// The in-process backend: same contract as the DDS backends (reliable, in
-// order per writer, TRANSIENT_LOCAL replay of Ready, matching, errors).
+// The lockstep building blocks on the in-process backend: the inbox, the
+// delivery collector, the role endpoints, and the inproc bus' matching of late
+// joiners. The contract every backend meets is test_transport_contract.cpp.
 #include <gtest/gtest.h>
 
 #include <thread>
@@ -17,50 +18,6 @@ Received pop(Transport& t) {
   auto r = t.inbox().pop_until(std::chrono::steady_clock::now() + milliseconds(500));
   if (!r) throw std::runtime_error("nothing received");
   return *r;
-}
-
-TEST(InprocTransport, DeliversInWriteOrderToEveryReader) {
-  InprocBus bus;
-  InprocTransport writer(bus), reader_a(bus), reader_b(bus);
-  writer.open({Topic::kMeasurementSent}, {});
-  reader_a.open({}, {Topic::kMeasurementSent});
-  reader_b.open({}, {Topic::kMeasurementSent});
-  for (uint32_t k = 0; k < 100; ++k) {
-    Measurement m;
-    m.header.step = k;
-    m.header.sim_time = 0.001 * k;
-    m.sensor = 3;
-    m.channel = 1;
-    m.values = {1.5 * k, -2.0};
-    writer.write(Topic::kMeasurementSent, m);
-  }
-  for (Transport* reader : {static_cast<Transport*>(&reader_a), static_cast<Transport*>(&reader_b)}) {
-    for (uint32_t k = 0; k < 100; ++k) {
-      Received r = pop(*reader);
-      ASSERT_EQ(r.topic, Topic::kMeasurementSent);
-      const auto& m = std::get<Measurement>(r.message);
-      EXPECT_EQ(m.header.step, k);
-      EXPECT_EQ(m.sensor, 3);
-      EXPECT_EQ(m.channel, 1);
-      EXPECT_EQ(m.values, (std::vector<double>{1.5 * k, -2.0}));
-    }
-    EXPECT_EQ(reader->inbox().size(), 0u);
-  }
-}
-
-TEST(InprocTransport, ReplaysReadyToLateReaders) {
-  InprocBus bus;
-  InprocTransport early(bus);
-  early.open({Topic::kReady}, {});
-  Ready ready;
-  ready.header.sender = 7;
-  ready.role = "agent-7";
-  early.write(Topic::kReady, ready);
-  InprocTransport late(bus);
-  late.open({}, {Topic::kReady});
-  const auto& got = std::get<Ready>(pop(late).message);
-  EXPECT_EQ(got.role, "agent-7");
-  EXPECT_EQ(got.header.sender, 7);
 }
 
 TEST(InprocTransport, WaitMatchedSeesLateJoinersAndTimesOutNamingTheTopic) {
@@ -86,15 +43,6 @@ TEST(InprocTransport, WaitMatchedSeesLateJoinersAndTimesOutNamingTheTopic) {
   });
   writer.wait_matched(expect, milliseconds(2000));
   joiner.join();
-}
-
-TEST(InprocTransport, RejectsMisuse) {
-  InprocBus bus;
-  InprocTransport t(bus);
-  t.open({Topic::kAck}, {});
-  EXPECT_THROW(t.write(Topic::kControl, StepCommand{}), TransportError);  // not opened for writing
-  EXPECT_THROW(t.write(Topic::kAck, StepCommand{}), TransportError);      // wrong type for the topic
-  EXPECT_THROW(t.open({}, {}), TransportError);                           // twice
 }
 
 TEST(InboxTest, CloseWakesAWaiterAndReportsClosed) {

@@ -1,0 +1,272 @@
+/// @file test_transport_contract.cpp
+/// The one Transport contract, run on every backend and on both mixed-vendor
+/// pairings (writer on one vendor, reader on the other, over RTPS): every
+/// message type round-trips with equal fields; KEEP_ALL/RELIABLE delivers a
+/// burst in order; Ready reaches a late joiner (TRANSIENT_LOCAL);
+/// receiver-qualified topics reach only their reader; writes are checked;
+/// wait_matched() times out naming the participant, the topics and the counts.
+///
+/// Run it in a private network namespace (multicast on lo) and on the plain
+/// host loopback; ctest runs it as is.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <map>
+#include <memory>
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "inproc/inproc_transport.hpp"
+#include "resbed/errors.hpp"
+#include "resbed/transport.hpp"
+#include "resbed/transport_factory.hpp"
+
+namespace resbed {
+namespace {
+
+using namespace std::chrono_literals;
+
+/// A writer backend and a reader backend (equal except for the mixed pairs).
+struct Pairing {
+  std::string name;
+  std::string writer;
+  std::string reader;
+};
+
+std::ostream& operator<<(std::ostream& os, const Pairing& p) { return os << p.name; }
+
+/// A fresh DDS domain per test, so that tests never see each other's participants.
+int fresh_domain() {
+  static std::atomic<int> next{0};
+  return 20 + static_cast<int>((getpid() * 7 + next++) % 200);
+}
+
+class TransportContract : public ::testing::TestWithParam<Pairing> {
+ protected:
+  std::unique_ptr<Transport> make(const std::string& backend, const std::string& participant) {
+    return make_transport(backend, TransportOptions{domain_, participant}, &bus_);
+  }
+  std::unique_ptr<Transport> writer(const std::string& participant) { return make(GetParam().writer, participant); }
+  std::unique_ptr<Transport> reader(const std::string& participant) { return make(GetParam().reader, participant); }
+
+  InprocBus bus_;
+  int domain_ = fresh_domain();
+};
+
+Header header(uint32_t step, int32_t sender) {
+  Header h;
+  h.step = step;
+  h.sim_time = 0.01 * step + 1e-13;
+  h.sender = sender;
+  h.delivery_step = step + 1;
+  return h;
+}
+
+void expect_equal(const AnyMessage& sent, const AnyMessage& got) {
+  ASSERT_EQ(sent.index(), got.index());
+  std::visit(
+      [&](const auto& s) {
+        using Msg = std::decay_t<decltype(s)>;
+        const Msg& g = std::get<Msg>(got);
+        EXPECT_EQ(s.header.step, g.header.step);
+        EXPECT_EQ(s.header.sim_time, g.header.sim_time);
+        EXPECT_EQ(s.header.sender, g.header.sender);
+        EXPECT_EQ(s.header.delivery_step, g.header.delivery_step);
+        if constexpr (std::is_same_v<Msg, Measurement>) {
+          EXPECT_EQ(s.sensor, g.sensor);
+          EXPECT_EQ(s.channel, g.channel);
+          EXPECT_EQ(s.values, g.values);
+        } else if constexpr (std::is_same_v<Msg, AgentMessage>) {
+          EXPECT_EQ(s.receiver, g.receiver);
+          EXPECT_EQ(s.kind, g.kind);
+          EXPECT_EQ(s.acked_step, g.acked_step);
+          EXPECT_EQ(s.values, g.values);
+        } else if constexpr (std::is_same_v<Msg, Actuation>) {
+          EXPECT_EQ(s.channel, g.channel);
+          EXPECT_EQ(s.values, g.values);
+        } else if constexpr (std::is_same_v<Msg, StepCommand>) {
+          EXPECT_EQ(s.stop, g.stop);
+        } else if constexpr (std::is_same_v<Msg, StepAck>) {
+          EXPECT_EQ(s.sent, g.sent);
+        } else if constexpr (std::is_same_v<Msg, DeliveryReport>) {
+          EXPECT_EQ(s.receiver, g.receiver);
+          EXPECT_EQ(s.measurements, g.measurements);
+          EXPECT_EQ(s.messages, g.messages);
+          EXPECT_EQ(s.actuations, g.actuations);
+        } else if constexpr (std::is_same_v<Msg, Ready>) {
+          EXPECT_EQ(s.role, g.role);
+        }
+      },
+      sent);
+}
+
+std::vector<TopicKey> all_topics() {
+  std::vector<TopicKey> topics;
+  for (int t = 0; t < kTopicCount; ++t) topics.push_back(static_cast<Topic>(t));
+  return topics;
+}
+
+/// One distinct sample per topic, every field non-default (extreme doubles, empty and long payloads).
+std::map<Topic, AnyMessage> sample_per_topic() {
+  std::map<Topic, AnyMessage> samples;
+  samples[Topic::kControl] = StepCommand{header(7, node_id::kCoordinator), true};
+  samples[Topic::kAck] = StepAck{header(8, 3), 42};
+  samples[Topic::kReady] = Ready{header(0, 2), "agent"};
+  samples[Topic::kMeasurementSent] = Measurement{header(9, node_id::kPlant), 2, 1, {1.5, -2.25, 1e300, -0.0, 5e-324}};
+  samples[Topic::kMeasurementDelivered] = Measurement{header(10, node_id::kPlant), 3, 0, {}};
+  samples[Topic::kMessageSent] = AgentMessage{header(11, 4), 5, AgentMessageKind::kEstimate, 0, {0.1, 0.2}};
+  samples[Topic::kMessageDelivered] = AgentMessage{header(12, 5), 4, AgentMessageKind::kAck, 11, {}};
+  samples[Topic::kActuationSent] = Actuation{header(13, 1), 2, {-0.5}};
+  samples[Topic::kActuationDelivered] = Actuation{header(14, 1), 0, std::vector<double>(300, 3.25)};
+  samples[Topic::kDeliveryReport] = DeliveryReport{header(15, node_id::kAttacker), 2, 3, 4, 5};
+  return samples;
+}
+
+MatchExpectation readers_of(const std::vector<TopicKey>& topics, int n) {
+  MatchExpectation e;
+  for (const TopicKey& t : topics) e.readers_per_written_topic[t] = n;
+  return e;
+}
+MatchExpectation writers_of(const std::vector<TopicKey>& topics, int n) {
+  MatchExpectation e;
+  for (const TopicKey& t : topics) e.writers_per_read_topic[t] = n;
+  return e;
+}
+
+TEST_P(TransportContract, BackendNamesItself) {
+  EXPECT_EQ(writer("w")->backend_name(), GetParam().writer);
+  EXPECT_EQ(reader("r")->backend_name(), GetParam().reader);
+}
+
+TEST_P(TransportContract, EveryMessageTypeRoundTripsWithEqualFields) {
+  auto w = writer("writer");
+  auto r = reader("reader");
+  w->open(all_topics(), {});
+  r->open({}, all_topics());
+  w->wait_matched(readers_of(all_topics(), 1), 10s);
+  r->wait_matched(writers_of(all_topics(), 1), 10s);
+  const auto samples = sample_per_topic();
+  for (const auto& [topic, message] : samples) w->write(topic, message);
+  std::map<Topic, AnyMessage> received;
+  const auto deadline = std::chrono::steady_clock::now() + 10s;
+  while (received.size() < samples.size()) {
+    auto got = r->inbox().pop_until(deadline);
+    ASSERT_TRUE(got.has_value()) << "received only " << received.size() << " of " << samples.size();
+    EXPECT_TRUE(received.emplace(got->topic, got->message).second) << "duplicate on " << topic_name(got->topic);
+  }
+  for (const auto& [topic, message] : samples) {
+    SCOPED_TRACE(topic_name(topic));
+    ASSERT_TRUE(received.count(topic));
+    expect_equal(message, received.at(topic));
+  }
+  EXPECT_EQ(w->inbox().size(), 0u);
+}
+
+TEST_P(TransportContract, KeepAllDeliversABurstInOrder) {
+  auto w = writer("burst-writer");
+  auto r = reader("burst-reader");
+  w->open({Topic::kMeasurementSent}, {});
+  r->open({}, {Topic::kMeasurementSent});
+  w->wait_matched(readers_of({Topic::kMeasurementSent}, 1), 10s);
+  r->wait_matched(writers_of({Topic::kMeasurementSent}, 1), 10s);
+  constexpr uint32_t kCount = 500;
+  for (uint32_t k = 0; k < kCount; ++k) w->write(Topic::kMeasurementSent, Measurement{header(k, 0), 1, 0, {double(k)}});
+  const auto deadline = std::chrono::steady_clock::now() + 10s;
+  for (uint32_t k = 0; k < kCount; ++k) {
+    auto got = r->inbox().pop_until(deadline);
+    ASSERT_TRUE(got.has_value()) << "sample " << k << " missing";
+    EXPECT_EQ(std::get<Measurement>(got->message).header.step, k);
+  }
+}
+
+TEST_P(TransportContract, ReadyReachesALateJoiner) {
+  auto early = writer("early");
+  early->open({Topic::kReady}, {});
+  early->write(Topic::kReady, Ready{header(0, 7), "plant"});
+  auto late = reader("late");
+  late->open({}, {Topic::kReady});
+  late->wait_matched(writers_of({Topic::kReady}, 1), 10s);
+  auto got = late->inbox().pop_until(std::chrono::steady_clock::now() + 10s);
+  ASSERT_TRUE(got.has_value());
+  EXPECT_EQ(got->topic, Topic::kReady);
+  EXPECT_EQ(std::get<Ready>(got->message).role, "plant");
+  EXPECT_EQ(std::get<Ready>(got->message).header.sender, 7);
+}
+
+TEST_P(TransportContract, QualifiedTopicsReachOnlyTheirReader) {
+  const TopicKey to2(Topic::kMessageDelivered, 2), to3(Topic::kMessageDelivered, 3);
+  auto w = writer("middlebox");
+  auto r2 = reader("agent-2");
+  auto r3 = reader("agent-3");
+  w->open({to2, to3}, {});
+  r2->open({}, {to2});
+  r3->open({}, {to3});
+  w->wait_matched(readers_of({to2, to3}, 1), 10s);
+  r2->wait_matched(writers_of({to2}, 1), 10s);
+  r3->wait_matched(writers_of({to3}, 1), 10s);
+  w->write(to2, AgentMessage{header(1, 1), 2, AgentMessageKind::kEstimate, 0, {2.0}});
+  w->write(to3, AgentMessage{header(1, 1), 3, AgentMessageKind::kEstimate, 0, {3.0}});
+  const auto deadline = std::chrono::steady_clock::now() + 10s;
+  auto got2 = r2->inbox().pop_until(deadline);
+  auto got3 = r3->inbox().pop_until(deadline);
+  ASSERT_TRUE(got2 && got3);
+  EXPECT_EQ(got2->topic, Topic::kMessageDelivered);  // the unqualified topic of the sample
+  EXPECT_EQ(std::get<AgentMessage>(got2->message).values, std::vector<double>{2.0});
+  EXPECT_EQ(std::get<AgentMessage>(got3->message).values, std::vector<double>{3.0});
+  EXPECT_FALSE(r2->inbox().pop_until(std::chrono::steady_clock::now() + 100ms).has_value());
+  EXPECT_FALSE(r3->inbox().pop_until(std::chrono::steady_clock::now() + 100ms).has_value());
+}
+
+TEST_P(TransportContract, WritesAreChecked) {
+  auto t = writer("checker");
+  t->open({Topic::kAck}, {Topic::kControl});
+  EXPECT_THROW(t->write(Topic::kControl, StepCommand{}), TransportError);  // opened for reading only
+  EXPECT_THROW(t->write(Topic::kAck, StepCommand{}), TransportError);      // wrong type for the topic
+  try {
+    t->write(Topic::kMeasurementSent, Measurement{});
+    FAIL() << "no TransportError";
+  } catch (const TransportError& e) {
+    EXPECT_NE(std::string(e.what()).find("resbed_measurement_sent"), std::string::npos) << e.what();
+  }
+  EXPECT_NO_THROW(t->write(Topic::kAck, StepAck{}));
+  EXPECT_THROW(t->open({}, {}), TransportError);  // open once only
+  MatchExpectation unknown;                         // a topic that is not opened is an error right away
+  unknown.readers_per_written_topic[Topic::kControl] = 1;
+  EXPECT_THROW(t->wait_matched(unknown, 10ms), TransportError);
+}
+
+TEST_P(TransportContract, WaitMatchedWithoutPeerTimesOutNamingTopicsAndCounts) {
+  auto t = writer("lonely");
+  t->open({Topic::kControl}, {Topic::kAck});
+  MatchExpectation e;
+  e.readers_per_written_topic[Topic::kControl] = 1;
+  e.writers_per_read_topic[Topic::kAck] = 2;
+  const auto start = std::chrono::steady_clock::now();
+  try {
+    t->wait_matched(e, 300ms);
+    FAIL() << "no TransportError";
+  } catch (const TransportError& err) {
+    const std::string what = err.what();
+    EXPECT_NE(what.find("writer resbed_control: 0 of 1 matched readers"), std::string::npos) << what;
+    EXPECT_NE(what.find("reader resbed_ack: 0 of 2 matched writers"), std::string::npos) << what;
+    EXPECT_NE(what.find("lonely"), std::string::npos) << what;
+    EXPECT_NE(what.find("300 ms"), std::string::npos) << what;
+  }
+  const auto elapsed = std::chrono::steady_clock::now() - start;
+  EXPECT_GE(elapsed, 290ms);
+  EXPECT_LT(elapsed, 3s);
+}
+
+INSTANTIATE_TEST_SUITE_P(Backends, TransportContract,
+                         ::testing::Values(Pairing{"inproc", "inproc", "inproc"},
+                                           Pairing{"cyclone", "cyclone", "cyclone"},
+                                           Pairing{"fastdds", "fastdds", "fastdds"},
+                                           Pairing{"cyclone_to_fastdds", "cyclone", "fastdds"},
+                                           Pairing{"fastdds_to_cyclone", "fastdds", "cyclone"}),
+                         [](const ::testing::TestParamInfo<Pairing>& info) { return info.param.name; });
+
+}  // namespace
+}  // namespace resbed
