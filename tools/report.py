@@ -23,11 +23,14 @@ Needs only the standard library, numpy and matplotlib (Agg backend).
 import argparse
 import csv
 import html
+import io
 import json
 import math
 import os
 import re
+import stat
 import sys
+import warnings
 
 try:
     import numpy as np
@@ -106,69 +109,225 @@ def safe_name(label):
 
 
 # --------------------------------------------------------------------------- reading
+#
+# A run directory may be anything (issue 15: a killed run, a full disk, a
+# hand-edited or corrupted file). Every reader below returns its data or a
+# problem that names the file, and never raises for bad content: a malformed
+# directory becomes a row with its errors. Limits (docs/report.md):
+
+MAX_JSON_BYTES = 16 << 20      # summary.json
+MAX_YAML_BYTES = 16 << 20      # scenario.yaml
+MAX_TRACE_BYTES = 256 << 20    # each traces/*.csv
+MAX_JSON_DEPTH = 64            # nesting of summary.json (the run writes 4)
+MAX_JSON_INT = 2 ** 63         # integers of summary.json are in (-2^63, 2^63)
+MAX_AGENT_ID = 2 ** 31 - 1
+MAX_SUBPLOTS = 32              # per figure; further coordinates/columns are not drawn
+MAX_FIGURE_TEXT = 80           # characters of a name in a figure title or legend
 
 
-def read_csv(path):
-    """(header, data) with data a 2-D float array (rows x columns), or None if
-    the file is missing or has no header. Cells that do not parse are nan; a
-    truncated last line (fewer cells) is dropped."""
-    if not os.path.isfile(path):
+class Unreadable(Exception):
+    """A file of a run directory that cannot be used; the message names it."""
+
+
+def read_text(path, rel, limit):
+    """The text of the regular file `path` (shown as `rel`), or None if it
+    does not exist. Raises Unreadable for a directory, a FIFO, a device, a
+    file over `limit` bytes, an OS error, bytes that are not UTF-8 or a NUL
+    byte. Special files are never opened, so a FIFO cannot block."""
+    try:
+        st = os.stat(path)
+    except FileNotFoundError:
+        if os.path.islink(path):
+            raise Unreadable("%s is a dangling symbolic link" % rel)
         return None
-    with open(path, newline="") as f:
-        reader = csv.reader(f)
-        try:
-            header = [h.strip() for h in next(reader)]
-        except StopIteration:
-            return None
-        rows = []
-        for cells in reader:
-            if not cells:
-                continue
-            if len(cells) < len(header):
-                continue
-            row = []
-            for c in cells[:len(header)]:
-                try:
-                    row.append(float(c))
-                except ValueError:
-                    row.append(float("nan"))
-            rows.append(row)
-    data = np.array(rows, dtype=float).reshape(len(rows), len(header))
-    return header, data
+    except OSError as exc:
+        raise Unreadable("%s: cannot read: %s" % (rel, exc.strerror or exc))
+    if stat.S_ISDIR(st.st_mode):
+        raise Unreadable("%s is a directory, not a file" % rel)
+    if not stat.S_ISREG(st.st_mode):
+        raise Unreadable("%s is not a regular file (a FIFO, socket or device)" % rel)
+    if st.st_size > limit:
+        raise Unreadable("%s is %d bytes, more than the limit of %d" % (rel, st.st_size, limit))
+    try:
+        with open(path, "rb") as f:
+            data = f.read(limit + 1)
+    except OSError as exc:
+        raise Unreadable("%s: cannot read: %s" % (rel, exc.strerror or exc))
+    if len(data) > limit:
+        raise Unreadable("%s is more than the limit of %d bytes" % (rel, limit))
+    try:
+        text = data.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        line = data.count(b"\n", 0, exc.start) + 1
+        raise Unreadable("%s:%d: not UTF-8 text (byte 0x%02x at offset %d)" % (rel, line, data[exc.start], exc.start))
+    nul = text.find("\0")
+    if nul >= 0:
+        raise Unreadable("%s:%d: a NUL byte (offset %d)" % (rel, text.count("\n", 0, nul) + 1, nul))
+    return text
 
 
-def read_text_csv(path):
-    """List of dicts (strings), or None if missing."""
-    if not os.path.isfile(path):
+def to_float(cell):
+    """(value, why): a CSV cell as a float, and None or why it is not one:
+    not a number, or a finite literal out of the double range (a huge
+    integer), which is inf."""
+    try:
+        v = float(cell)
+    except ValueError:
+        return float("nan"), "is not a number"
+    if math.isinf(v) and "inf" not in cell.lower():
+        return v, "is out of the double range"
+    return v, None
+
+
+class Trace:
+    """A numeric trace `step,time,<columns>...`: header (list) and data (rows
+    x columns float array), plus the problems found reading it."""
+
+    def __init__(self, header, data, problems):
+        self.header, self.data, self.problems = header, data, problems
+
+    def __iter__(self):  # header, data = trace
+        return iter((self.header, self.data))
+
+    def __getitem__(self, k):  # trace[0] is the header, trace[1] the data
+        return (self.header, self.data)[k]
+
+
+def csv_rows(text, rel):
+    """The rows of a CSV text; Unreadable on a malformed file (a field over
+    the csv module's limit, ...)."""
+    try:
+        return list(csv.reader(io.StringIO(text, newline="")))
+    except csv.Error as exc:
+        raise Unreadable("%s: not CSV: %s" % (rel, exc))
+
+
+def read_csv(path, rel):
+    """A Trace, or None if the file does not exist. Raises Unreadable when
+    the file cannot be used at all (see read_text; empty; a header that does
+    not start with step,time; no complete row). Cells that are not numbers
+    become nan and rows with fewer cells than the header are skipped; both
+    are listed in Trace.problems, except a short last row (the run was cut
+    while writing it)."""
+    text = read_text(path, rel, MAX_TRACE_BYTES)
+    if text is None:
         return None
-    with open(path, newline="") as f:
-        return list(csv.DictReader(f))
+    rows = csv_rows(text, rel)
+    if not rows:
+        raise Unreadable("%s is empty" % rel)
+    header = [h.strip() for h in rows[0]]
+    if header[:2] != ["step", "time"]:
+        raise Unreadable("%s: the header must start with step,time (got %s)" % (rel, ",".join(header[:4])[:80]))
+    problems = []
+    data = []
+    short = []
+    bad_cells = 0
+    first_bad = None
+    body = [(n + 2, cells) for n, cells in enumerate(rows[1:]) if cells]
+    for k, (line, cells) in enumerate(body):
+        if len(cells) < len(header):
+            short.append(line)
+            continue
+        row = []
+        for col, c in enumerate(cells[:len(header)]):
+            v, why = to_float(c)
+            if why:
+                bad_cells += 1
+                if first_bad is None:
+                    first_bad = "%s:%d: column %s %s: %s" % (rel, line, header[col][:40], why, c[:40])
+            row.append(v)
+        data.append(row)
+    if body and short and short[-1] == body[-1][0]:
+        short.pop()  # a truncated last line: the run stopped while writing it
+    if short:
+        problems.append("%s:%d: %d row%s with fewer cells than the %d of the header, skipped"
+                        % (rel, short[0], len(short), "" if len(short) == 1 else "s", len(header)))
+    if bad_cells:
+        problems.append("%s (%d such cell%s)" % (first_bad, bad_cells, "" if bad_cells == 1 else "s"))
+    if body and not data:
+        raise Unreadable("%s: no complete row (%d rows, all with fewer cells than the %d of the header)"
+                         % (rel, len(body), len(header)))
+    return Trace(header, np.array(data, dtype=float).reshape(len(data), len(header)), problems)
+
+
+def read_text_csv(path, rel, required):
+    """(list of dicts of strings, problems), or (None, []) if missing."""
+    text = read_text(path, rel, MAX_TRACE_BYTES)
+    if text is None:
+        return None, []
+    rows = csv_rows(text, rel)
+    if not rows:
+        raise Unreadable("%s is empty" % rel)
+    header = [h.strip() for h in rows[0]]
+    missing = [c for c in required if c not in header]
+    if missing:
+        raise Unreadable("%s: no column %s (header %s)" % (rel, ", ".join(missing), ",".join(header)[:80]))
+    out, bad = [], None
+    for n, cells in enumerate(rows[1:]):
+        if not cells:
+            continue
+        rec = dict(zip(header, cells))
+        for c in ("step", "time"):
+            why = to_float(rec[c])[1] if c in rec else None
+            if why and bad is None:
+                bad = "%s:%d: %s %s: %s" % (rel, n + 2, c, why, rec[c][:40])
+        out.append(rec)
+    return out, [bad] if bad else []
+
+
+def flow_depth(text):
+    """Bracket nesting depth of a YAML flow value (quotes ignored), without
+    recursion."""
+    depth = best = 0
+    for ch in text:
+        if ch in "[{":
+            depth += 1
+            best = max(best, depth)
+        elif ch in "]}":
+            depth -= 1
+    return best
 
 
 def scalar(text):
     text = text.strip()
     if len(text) >= 2 and text[0] == text[-1] and text[0] in "\"'":
         return text[1:-1]
+    if flow_depth(text) > MAX_JSON_DEPTH:
+        raise ValueError("nested deeper than %d levels" % MAX_JSON_DEPTH)
     try:
         return json.loads(text)
-    except ValueError:
+    except (ValueError, RecursionError):
         return text
 
 
-def parse_scenario_yaml(path):
-    """The few keys the report needs from the resolved scenario.yaml written
-    by `resbed run` (yaml-cpp's block style): name, duration, step,
-    metrics.windows and the attacks (name, kind, intervals, from). No general
-    YAML parser is needed (nor available without PyPI)."""
+def finite(v):
+    return isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)
+
+
+def is_interval(w):
+    return isinstance(w, list) and len(w) == 2 and all(finite(x) for x in w)
+
+
+def parse_scenario_yaml(text, rel="scenario.yaml"):
+    """(info, problems): the few keys the report needs from the resolved
+    scenario.yaml written by `resbed run` (yaml-cpp's block style): name,
+    duration, step, metrics.windows and the attacks (name, kind, intervals,
+    from). No general YAML parser is needed (nor available without PyPI). A
+    value of the wrong type is left out and named in problems."""
     info = {"name": None, "duration": None, "step": None, "windows": {}, "attacks": [], "agents": []}
-    if not os.path.isfile(path):
-        return None
-    with open(path) as f:
-        lines = [ln.rstrip("\n") for ln in f]
+    problems = []
     section = None
     sub = None
     attack = None
-    for ln in lines:
+
+    def value_of(lineno, key, raw):
+        try:
+            return scalar(raw)
+        except ValueError as exc:
+            problems.append("%s:%d: %s: %s" % (rel, lineno, key, exc))
+            return None
+
+    for lineno, ln in enumerate(text.split("\n"), 1):
         if not ln.strip() or ln.lstrip().startswith("#"):
             continue
         indent = len(ln) - len(ln.lstrip(" "))
@@ -178,14 +337,24 @@ def parse_scenario_yaml(path):
             key, _, value = body.partition(":")
             value = value.strip()
             if key in ("name", "duration", "step") and value:
-                info[key] = scalar(value)
+                v = value_of(lineno, key, value)
+                if key == "name":
+                    info[key] = v if isinstance(v, str) else value
+                elif finite(v) and v > 0:
+                    info[key] = float(v)
+                elif v is not None:
+                    problems.append("%s:%d: %s: not a positive number: %s" % (rel, lineno, key, value[:40]))
             elif key in ("attacks", "metrics", "agents"):
                 section = key
             continue
         if section == "agents":
-            m = re.fullmatch(r"- id: *(\d+)", body)
+            m = re.fullmatch(r"- id: *(\S+)", body)
             if m and indent <= 2:
-                info["agents"].append(int(m.group(1)))
+                if re.fullmatch(r"\d{1,10}", m.group(1)) and 0 < int(m.group(1)) <= MAX_AGENT_ID:
+                    info["agents"].append(int(m.group(1)))
+                else:
+                    problems.append("%s:%d: agents: id %s is not an agent id (1..%d)"
+                                    % (rel, lineno, m.group(1)[:40], MAX_AGENT_ID))
             continue
         if section == "attacks":
             if body.startswith("- "):
@@ -196,26 +365,275 @@ def parse_scenario_yaml(path):
                 continue
             key, _, value = body.partition(":")
             if key in ("name", "kind", "intervals", "from") and value.strip():
-                attack[key] = scalar(value)
+                v = value_of(lineno, "attacks." + key, value)
+                if key in ("name", "kind"):
+                    attack[key] = v if isinstance(v, str) else value.strip()
+                elif key == "intervals":
+                    if isinstance(v, list) and all(is_interval(w) for w in v):
+                        attack[key] = v
+                    elif v is not None:
+                        problems.append("%s:%d: attacks.intervals: not a list of [start, end]: %s"
+                                        % (rel, lineno, value.strip()[:40]))
+                elif finite(v):
+                    attack[key] = v
+                elif v is not None:
+                    problems.append("%s:%d: attacks.from: not a number: %s" % (rel, lineno, value.strip()[:40]))
         elif section == "metrics":
             key, _, value = body.partition(":")
             if indent <= 2:
                 sub = key
             elif sub == "windows" and value.strip():
-                w = scalar(value)
-                if isinstance(w, list) and len(w) == 2:
+                w = value_of(lineno, "metrics.windows." + key, value)
+                if is_interval(w):
                     info["windows"][key] = w
-    return info
+                elif w is not None:
+                    problems.append("%s:%d: metrics.windows.%s: not [start, end]: %s"
+                                    % (rel, lineno, key[:40], value.strip()[:40]))
+    return info, problems
 
 
-def read_json(path):
-    if not os.path.isfile(path):
-        return None, None
+def json_depth(doc):
+    """Nesting depth of a parsed JSON document, without recursion."""
+    best, stack = 0, [(doc, 1)]
+    while stack:
+        v, d = stack.pop()
+        if isinstance(v, (list, dict)):
+            best = max(best, d)
+            if d <= MAX_JSON_DEPTH:
+                stack.extend((x, d + 1) for x in (v.values() if isinstance(v, dict) else v))
+    return best
+
+
+def clean_strings(v, where, problems):
+    """v with every string (and key) that is not valid Unicode (a lone
+    surrogate from a \\ud800 escape) made printable; depth <= MAX_JSON_DEPTH."""
+    if isinstance(v, str):
+        try:
+            v.encode("utf-8")
+            return v
+        except UnicodeEncodeError:
+            problems.append("summary.json: %s: a string that is not valid Unicode (lone surrogate)" % (where or "(root)"))
+            return v.encode("utf-8", "backslashreplace").decode("utf-8")
+    if isinstance(v, list):
+        return [clean_strings(x, "%s[%d]" % (where, k), problems) for k, x in enumerate(v)]
+    if isinstance(v, dict):
+        return {clean_strings(k, where, problems): clean_strings(x, (where + "." if where else "") + str(k), problems)
+                for k, x in v.items()}
+    return v
+
+
+def json_type(v):
+    if v is None:
+        return "null"
+    if isinstance(v, bool):
+        return "boolean"
+    if isinstance(v, (int, float)):
+        return "number"
+    if isinstance(v, str):
+        return "string"
+    return "array" if isinstance(v, list) else "object"
+
+
+class SummaryChecker:
+    """summary.json as report.py needs it: every key it reads has its type,
+    every number is in range; what does not is dropped and named."""
+
+    def __init__(self):
+        self.problems = []
+
+    def bad(self, where, what, v):
+        shown = json.dumps(v)[:40] if json_depth(v) <= 2 else json_type(v)
+        self.problems.append("summary.json: %s: %s, got %s" % (where, what, shown))
+
+    def number(self, v, where, integer=False, minimum=None, null=False):
+        """v if it is a number in range (an int if integer), else None."""
+        if v is None and null:
+            return None
+        if isinstance(v, bool) or not isinstance(v, (int, float)) or (integer and not isinstance(v, int)):
+            self.bad(where, "expected %s" % ("an integer" if integer else "a number"), v)
+            return None
+        if isinstance(v, int) and not -MAX_JSON_INT < v < MAX_JSON_INT:
+            self.problems.append("summary.json: %s: integer of %d digits out of range" % (where, len(str(abs(v)))))
+            return None
+        if isinstance(v, float) and not math.isfinite(v) and not null:
+            self.bad(where, "expected a finite number", v)
+            return None
+        if minimum is not None and v < minimum:
+            self.bad(where, "expected a number >= %s" % minimum, v)
+            return None
+        return v
+
+    def string(self, v, where):
+        if isinstance(v, str):
+            return v
+        self.bad(where, "expected a string", v)
+        return None
+
+    def plain(self, v, where):
+        """An extra value shown as is: a number in range, a string, a bool,
+        null, or a list/object of those (numbers out of range dropped)."""
+        if isinstance(v, (int, float)) and not isinstance(v, bool):
+            return self.number(v, where, null=True)
+        if isinstance(v, list):
+            return [self.plain(x, "%s[%d]" % (where, k)) for k, x in enumerate(v)]
+        if isinstance(v, dict):
+            return {k: self.plain(x, "%s.%s" % (where, k)) for k, x in v.items()}
+        return v
+
+    def check(self, doc):
+        if not isinstance(doc, dict):
+            self.problems.append("summary.json: expected a JSON object, got %s" % json_type(doc))
+            return {}
+        out = {}
+        for key in ("scenario", "transport", "failure") + tuple(DIGEST_KEYS):
+            if key in doc:
+                v = self.string(doc[key], key)
+                if v is not None:
+                    out[key] = v
+        if "success" in doc:
+            if isinstance(doc["success"], bool):
+                out["success"] = doc["success"]
+            else:
+                self.bad("success", "expected true or false", doc["success"])
+        for key in ("steps_planned", "steps_completed"):
+            if key in doc:
+                v = self.number(doc[key], key, integer=True, minimum=0)
+                if v is not None:
+                    out[key] = v
+        for key in ("sim_time_s", "step_s"):
+            if key in doc:
+                v = self.number(doc[key], key, minimum=0)
+                if v is not None:
+                    out[key] = v
+        if "metrics" in doc:
+            out["metrics"] = self.metrics(doc["metrics"])
+        if "agents" in doc:
+            out["agents"] = self.agents(doc["agents"])
+        if "attacks" in doc:
+            out["attacks"] = self.attacks(doc["attacks"])
+        return out
+
+    def metrics(self, m):
+        if not isinstance(m, dict):
+            self.bad("metrics", "expected an object", m)
+            return {}
+        out = {}
+        for k, v in m.items():
+            if k in ("mse_tail", "mse_mean", "mse_final"):
+                out[k] = self.number(v, "metrics." + k, null=True)
+            elif k == "mse_windows":
+                if not isinstance(v, dict):
+                    self.bad("metrics.mse_windows", "expected an object", v)
+                    continue
+                out[k] = {name: self.number(w, "metrics.mse_windows." + name, null=True) for name, w in v.items()}
+            else:
+                out[k] = self.plain(v, "metrics." + k)
+        return out
+
+    def agents(self, agents):
+        if not isinstance(agents, list):
+            self.bad("agents", "expected an array", agents)
+            return []
+        out = []
+        for n, a in enumerate(agents):
+            where = "agents[%d]" % n
+            if not isinstance(a, dict):
+                self.bad(where, "expected an object", a)
+                continue
+            i = self.number(a.get("id"), where + ".id", integer=True, minimum=1)
+            if i is None:
+                continue
+            if i > MAX_AGENT_ID:
+                self.bad(where + ".id", "expected an agent id <= %d" % MAX_AGENT_ID, i)
+                continue
+            rec = {"id": i}
+            for k, v in a.items():
+                if k == "id":
+                    continue
+                if k in ("transmissions", "periodic_equivalent", "blocked", "false_alarms"):
+                    rec[k] = self.number(v, "%s.%s" % (where, k), integer=True, minimum=0, null=True)
+                elif k in ("min_inter_event_s", "epsilon_hat_final"):
+                    rec[k] = self.number(v, "%s.%s" % (where, k), null=True)
+                elif k == "detection_times_s" and not isinstance(v, list) and v is not None:
+                    self.bad(where + "." + k, "expected an array", v)
+                else:
+                    rec[k] = self.plain(v, "%s.%s" % (where, k))
+            out.append(rec)
+        return out
+
+    def attacks(self, attacks):
+        if not isinstance(attacks, list):
+            self.bad("attacks", "expected an array", attacks)
+            return []
+        out = []
+        for n, a in enumerate(attacks):
+            where = "attacks[%d]" % n
+            if not isinstance(a, dict):
+                self.bad(where, "expected an object", a)
+                continue
+            rec = {"name": "?", "kind": "?", "active_windows": []}
+            for k in ("name", "kind"):
+                if k in a:
+                    v = self.string(a[k], "%s.%s" % (where, k))
+                    if v is not None:
+                        rec[k] = v
+            w = a.get("active_windows", [])
+            if w is None:
+                w = []
+            if not isinstance(w, list):
+                self.bad(where + ".active_windows", "expected an array", w)
+                w = []
+            for m, pair in enumerate(w):
+                if not (isinstance(pair, list) and len(pair) == 2 and all(
+                        isinstance(x, (int, float)) and not isinstance(x, bool) for x in pair)):
+                    self.bad("%s.active_windows[%d]" % (where, m), "expected [start, end]", pair)
+                    continue
+                s = self.number(pair[0], "%s.active_windows[%d][0]" % (where, m))
+                e = self.number(pair[1], "%s.active_windows[%d][1]" % (where, m))
+                if s is not None and e is not None:
+                    rec["active_windows"].append((float(s), float(e)))
+            out.append(rec)
+        return out
+
+
+def read_summary(path):
+    """(summary dict, problems); ({}, []) if the file does not exist."""
     try:
-        with open(path) as f:
-            return json.load(f), None
-    except (ValueError, OSError) as exc:
-        return None, "unreadable %s (%s)" % (os.path.basename(path), exc)
+        text = read_text(path, "summary.json", MAX_JSON_BYTES)
+    except Unreadable as exc:
+        return {}, [str(exc)]
+    if text is None:
+        return {}, []
+    constants = []
+
+    def constant(name):  # NaN, Infinity, -Infinity: Python's json accepts them, JSON does not
+        constants.append(name)
+        return float(name.replace("Infinity", "inf"))
+
+    try:
+        doc = json.loads(text, parse_constant=constant)
+    except RecursionError:
+        return {}, ["summary.json: nested deeper than %d levels" % MAX_JSON_DEPTH]
+    except ValueError as exc:  # includes json.JSONDecodeError and integers of > 4300 digits
+        msg = str(exc)
+        if "integer string conversion" in msg:
+            msg = "an integer of more than 4300 digits"
+        return {}, ["summary.json: not valid JSON: %s" % msg[:200]]
+    if json_depth(doc) > MAX_JSON_DEPTH:
+        return {}, ["summary.json: nested deeper than %d levels" % MAX_JSON_DEPTH]
+    problems = ["summary.json: %s is not JSON (read as a number)" % c for c in sorted(set(constants))]
+    doc = clean_strings(doc, "", problems)
+    checker = SummaryChecker()
+    summary = checker.check(doc)
+    return summary, problems + checker.problems
+
+
+def same_value(a, b):
+    """a and b agree to a relative 1e-9 (nan equals nan, inf equals inf)."""
+    a, b = float(a), float(b)
+    if a == b or (math.isnan(a) and math.isnan(b)):
+        return True
+    return abs(a - b) <= 1e-9 * max(abs(a), abs(b)) + 1e-300
 
 
 class Run:
@@ -231,63 +649,120 @@ class Run:
 
         if not os.path.isdir(path):
             raise InputError("%s: no such directory" % path)
-        has_summary = os.path.isfile(os.path.join(path, "summary.json"))
-        has_scenario = os.path.isfile(os.path.join(path, "scenario.yaml"))
         traces = os.path.join(path, "traces")
-        if not (has_summary or has_scenario or os.path.isdir(traces)):
+        # lexists: a summary.json that is a directory, a FIFO or a dangling
+        # link makes a (malformed) run directory, reported with its error.
+        if not any(os.path.lexists(os.path.join(path, f)) for f in ("summary.json", "scenario.yaml", "traces")):
             raise InputError("%s is not a run directory (no summary.json, scenario.yaml or traces/; "
                              "expected the --out directory of `resbed run`)" % path)
+        self._clear()
+        try:
+            self._load(path, traces)
+        except Exception as exc:  # a bug of this script, not of the run: still a row, never a traceback
+            self._clear()
+            self.problems.append("unexpected error reading %s (%s: %s); please report it as a bug of tools/report.py"
+                                 % (path, type(exc).__name__, str(exc)[:200]))
 
-        self.summary, err = read_json(os.path.join(path, "summary.json"))
-        if err:
-            self.problems.append(err)
-        elif self.summary is None:
+    def _clear(self):
+        """The state of a run about which nothing is known."""
+        self.summary, self.scenario = {}, {}
+        self.name = os.path.basename(os.path.abspath(self.path))
+        self.transport = None
+        self.truth, self.nx, self.nd = None, 0, 0
+        self.agent_ids, self.estimates, self.internals = [], {}, {}
+        self.transmissions = None
+        self.times, self.mse, self.err_sq = np.zeros(0), np.zeros(0), {}
+        self.check = "no summary.json"
+
+    def _read(self, reader, *args):
+        """reader(*args), or None with the Unreadable message in problems."""
+        try:
+            return reader(*args)
+        except Unreadable as exc:
+            self.problems.append(str(exc))
+            return None
+
+    def _trace(self, traces, name):
+        t = self._read(read_csv, os.path.join(traces, name), "traces/" + name)
+        if t is not None:
+            self.problems.extend(t.problems)
+        return t
+
+    def _load(self, path, traces):
+        self.summary, problems = read_summary(os.path.join(path, "summary.json"))
+        self.problems.extend(problems)
+        if not os.path.lexists(os.path.join(path, "summary.json")):
             self.problems.append("no summary.json")
-        self.summary = self.summary or {}
-        self.scenario = parse_scenario_yaml(os.path.join(path, "scenario.yaml")) or {}
-        if not self.scenario:
+        text = self._read(read_text, os.path.join(path, "scenario.yaml"), "scenario.yaml", MAX_YAML_BYTES)
+        if text is not None and not text.strip():
+            self.problems.append("scenario.yaml is empty")
+        elif text is not None:
+            self.scenario, problems = parse_scenario_yaml(text)
+            self.problems.extend(problems)
+        elif os.path.lexists(os.path.join(path, "scenario.yaml")):
+            pass  # unreadable: named by _read
+        else:
             self.problems.append("no scenario.yaml")
         self.name = self.summary.get("scenario") or self.scenario.get("name") or os.path.basename(path)
         self.transport = self.summary.get("transport")
-        if self.summary and self.summary.get("success") is False:
-            self.problems.insert(0, "failed: %s" % (self.summary.get("failure") or "unknown failure"))
+        if self.summary.get("success") is False:
+            failure = self.summary.get("failure") or "unknown failure"
+            self.problems.insert(0, "failed: %s" % (failure if len(failure) <= 500 else failure[:500] + "..."))
 
         # Traces.
-        self.truth = read_csv(os.path.join(traces, "true_state.csv"))
+        if os.path.lexists(traces) and not os.path.isdir(traces):
+            self.problems.append("traces is not a directory")
+            self._check_summary()
+            return
+        self.truth = self._trace(traces, "true_state.csv")
         if self.truth is None:
-            self.problems.append("no traces/true_state.csv")
-            self.nx, self.nd = 0, 0
+            if not os.path.lexists(os.path.join(traces, "true_state.csv")):
+                self.problems.append("no traces/true_state.csv")
         else:
-            header = self.truth[0]
+            header = self.truth.header
             self.nx = sum(1 for h in header if re.fullmatch(r"x\d+", h))
             self.nd = sum(1 for h in header if re.fullmatch(r"d\d+", h))
+            expected = ["x%d" % (c + 1) for c in range(self.nx)]
+            if self.nx == 0 or header[2:2 + self.nx] != expected:
+                self.problems.append("traces/true_state.csv: expected the columns step,time,x1..x<n_x>,d1..., got %s"
+                                     % ",".join(header)[:80])
+                self.truth, self.nx, self.nd = None, 0, 0
         self.agent_ids = self._agent_ids(traces)
-        self.estimates = {}
         for i in self.agent_ids:
-            t = read_csv(os.path.join(traces, "estimate_agent_%d.csv" % i))
-            if t is None:
-                self.problems.append("no traces/estimate_agent_%d.csv" % i)
-            else:
+            name = "estimate_agent_%d.csv" % i
+            t = self._trace(traces, name)
+            if t is not None:
                 self.estimates[i] = t
-        self.internals = {}
+            elif not os.path.lexists(os.path.join(traces, name)):
+                self.problems.append("no traces/" + name)
         for i in self.agent_ids:
-            t = read_csv(os.path.join(traces, "internals_agent_%d.csv" % i))
+            t = self._trace(traces, "internals_agent_%d.csv" % i)
             if t is not None:
                 self.internals[i] = t
-        self.transmissions = read_text_csv(os.path.join(traces, "transmissions.csv"))
+        got = self._read(read_text_csv, os.path.join(traces, "transmissions.csv"), "traces/transmissions.csv",
+                         ["step", "time", "kind", "from", "message"])
+        if got is not None:
+            self.transmissions, problems = got
+            self.problems.extend(problems)
         self._compute_mse()
         self._check_summary()
 
     def _agent_ids(self, traces):
         ids = set(self.scenario.get("agents", []))
-        for a in self.summary.get("agents", []) or []:
-            if isinstance(a, dict) and isinstance(a.get("id"), int):
-                ids.add(a["id"])
+        for a in self.summary.get("agents", []):
+            ids.add(a["id"])
         if os.path.isdir(traces):
-            for f in os.listdir(traces):
+            try:
+                names = sorted(os.listdir(traces))
+            except OSError as exc:
+                self.problems.append("traces: cannot list: %s" % (exc.strerror or exc))
+                names = []
+            for f in names:
                 m = re.fullmatch(r"(?:estimate|internals|measurements)_agent_(\d+)\.csv", f)
-                if m:
+                if m and len(m.group(1)) <= 10 and 0 < int(m.group(1)) <= MAX_AGENT_ID:
                     ids.add(int(m.group(1)))
+                elif m:
+                    self.problems.append("traces/%s: agent id out of range (1..%d), ignored" % (f[:120], MAX_AGENT_ID))
         return sorted(ids)
 
     # ---- metrics
@@ -312,30 +787,39 @@ class Run:
             return
         th, td = self.truth
         rows = td.shape[0]
+        longest = td.shape[0]
+        limit = "traces/true_state.csv has %d rows" % rows
         for i in sorted(self.estimates):
             eh, ed = self.estimates[i]
             if ed.shape[1] - 2 < self.nx:
-                self.problems.append("estimate_agent_%d.csv has fewer than n_x = %d entries" % (i, self.nx))
+                self.problems.append("traces/estimate_agent_%d.csv has fewer than n_x = %d entries" % (i, self.nx))
                 return
+            longest = max(longest, ed.shape[0])
             n = min(ed.shape[0], td.shape[0])
             same = ed[:n, 0] == td[:n, 0]
-            rows = min(rows, n if same.all() else int(np.argmin(same)))
+            here = n if same.all() else int(np.argmin(same))
+            if here < rows or (here == rows and ed.shape[0] < td.shape[0]):
+                rows = here
+                limit = ("traces/estimate_agent_%d.csv has %d rows" % (i, ed.shape[0]) if same.all() else
+                         "traces/estimate_agent_%d.csv row %d is not the step of traces/true_state.csv" % (i, here + 1))
         x = td[:rows, 2:2 + self.nx]
         total = np.zeros(rows)
-        for i in sorted(self.estimates):
-            ed = self.estimates[i][1]
-            e = np.sum((x - ed[:rows, 2:2 + self.nx]) ** 2, axis=1)
-            self.err_sq[i] = e
-            total = total + e
+        with np.errstate(over="ignore", invalid="ignore"):  # inf/nan in a diverged run are data, not warnings
+            for i in sorted(self.estimates):
+                ed = self.estimates[i][1]
+                e = np.sum((x - ed[:rows, 2:2 + self.nx]) ** 2, axis=1)
+                self.err_sq[i] = e
+                total = total + e
         self.times = td[:rows, 1]
-        if rows < td.shape[0]:
-            self.problems.append("traces complete only up to row %d of %d" % (rows, td.shape[0]))
+        if rows < longest:
+            self.problems.append("traces complete only up to row %d of %d (%s)" % (rows, longest, limit))
         if len(self.estimates) == len(self.agent_ids):
             self.mse = total / len(self.agent_ids)
 
     def mean_over(self, start, end):
-        sel = (self.times >= start - 1e-12) & (self.times <= end + 1e-12)
-        return float(np.mean(self.mse[sel])) if sel.any() else None
+        with np.errstate(over="ignore", invalid="ignore"):
+            sel = (self.times >= start - 1e-12) & (self.times <= end + 1e-12)
+            return float(np.mean(self.mse[sel])) if sel.any() else None
 
     def metrics(self):
         """mse_tail, mse_mean, mse_final, mse_windows from the traces."""
@@ -368,7 +852,7 @@ class Run:
         for key, a, b in pairs:
             if a is None and b is None:
                 continue
-            if a is None or b is None or abs(a - b) > 1e-9 * max(abs(a), abs(b)) + 1e-300:
+            if a is None or b is None or not same_value(a, b):
                 bad.append("%s %s vs %s" % (key, fmt(a), fmt(b)))
         self.check = "ok" if not bad else "mismatch (traces vs summary.json): " + "; ".join(bad)
 
@@ -382,20 +866,27 @@ class Run:
         (the middlebox's own account), else scenario.yaml intervals / from."""
         out = []
         attacks = self.summary.get("attacks")
-        if isinstance(attacks, list) and attacks:
-            for a in attacks:
-                w = [(float(s), float(e)) for s, e in a.get("active_windows", []) or []]
-                out.append((a.get("name", "?"), a.get("kind", "?"), w))
-            return out
+        if attacks:
+            return [(a["name"], a["kind"], list(a["active_windows"])) for a in attacks]
         dur = self.duration()
         for a in self.scenario.get("attacks", []):
             w = []
             if isinstance(a.get("intervals"), list):
                 w = [(float(s), float(e)) for s, e in a["intervals"]]
-            elif isinstance(a.get("from"), (int, float)) and dur is not None:
+            elif finite(a.get("from")) and dur is not None:
                 w = [(float(a["from"]), dur)]
             out.append((a.get("name", "?"), a.get("kind", "?"), w))
         return out
+
+    def time_span(self):
+        """(first, last) finite time of the traces, or None."""
+        ts = [t.data[:, 1] for t in [self.truth] + list(self.estimates.values()) + list(self.internals.values())
+              if t is not None and t.data.shape[0]]
+        ts = [t[np.isfinite(t)] for t in ts]
+        ts = [t for t in ts if t.size]
+        if not ts:
+            return None
+        return float(min(t.min() for t in ts)), float(max(t.max() for t in ts))
 
     # ---- agents
 
@@ -458,16 +949,42 @@ class Run:
 # --------------------------------------------------------------------------- figures
 
 
+def txt(s):
+    """A name from the run as literal text for a figure: '$' would start
+    mathtext (and a malformed formula fails savefig), control characters are
+    not drawable, and a long name is cut to MAX_FIGURE_TEXT characters."""
+    s = "".join(c if c.isprintable() else "?" for c in str(s)[:MAX_FIGURE_TEXT + 1])
+    if len(s) > MAX_FIGURE_TEXT:
+        s = s[:MAX_FIGURE_TEXT - 3] + "..."
+    return s.replace("$", r"\$")
+
+
+def first(items, what):
+    """At most MAX_SUBPLOTS items, and a title suffix if some were left out."""
+    items = list(items)
+    if len(items) <= MAX_SUBPLOTS:
+        return items, ""
+    return items[:MAX_SUBPLOTS], " (first %d of %d %s)" % (MAX_SUBPLOTS, len(items), what)
+
+
 def shade_attacks(ax, run, legend=True):
-    """Grey spans for DoS windows, red dashed lines at the onsets of the others."""
+    """Grey spans for DoS windows, red dashed lines at the onsets of the
+    others, both clipped to the time span of the traces."""
+    span = run.time_span()
+    if span is None:
+        return
+    lo, hi = span
     used = set()
     for name, kind, windows in run.attack_windows():
         if kind == "dos":
             for s, e in windows:
+                s, e = max(s, lo), min(e, hi)
+                if s >= e:
+                    continue
                 ax.axvspan(s, e, color="0.6", alpha=0.25, lw=0, label=None if "dos" in used or not legend else "DoS")
                 used.add("dos")
         else:
-            for s, _ in windows[:50]:
+            for s, _ in [w for w in windows if lo <= w[0] <= hi][:50]:
                 ax.axvline(s, color="tab:red", ls="--", lw=0.9,
                            label=None if "onset" in used or not legend else "attack onset")
                 used.add("onset")
@@ -492,12 +1009,13 @@ def fig_states(run, out_dir):
         return
     th, td = run.truth
     colors = agent_colors(run.agent_ids)
-    fig, axes = plt.subplots(run.nx, 1, figsize=(9, 1.9 * run.nx + 0.8), sharex=True, squeeze=False)
-    for c in range(run.nx):
+    coords, more = first(range(run.nx), "state coordinates")
+    fig, axes = plt.subplots(len(coords), 1, figsize=(9, 1.9 * len(coords) + 0.8), sharex=True, squeeze=False)
+    for c in coords:
         ax = axes[c][0]
         ax.plot(td[:, 1], td[:, 2 + c], color="black", lw=1.8, label="x (true)")
         for i in run.agent_ids:
-            if i in run.estimates:
+            if i in run.estimates and run.estimates[i][1].shape[1] > 2 + c:
                 ed = run.estimates[i][1]
                 ax.plot(ed[:, 1], ed[:, 2 + c], color=colors[i], lw=0.9, ls="--", label="agent %d" % i)
         shade_attacks(ax, run, legend=(c == 0))
@@ -505,7 +1023,7 @@ def fig_states(run, out_dir):
         ax.grid(alpha=0.3)
     axes[0][0].legend(loc="upper right", fontsize=7, ncol=min(6, len(run.agent_ids) + 3))
     axes[-1][0].set_xlabel("time [s]")
-    fig.suptitle("%s: states and estimates" % run.name)
+    fig.suptitle("%s: states and estimates%s" % (txt(run.name), more))
     fig.tight_layout()
     save(fig, out_dir, "%s_states.png" % run.fname, run, "states and estimates")
 
@@ -524,7 +1042,7 @@ def fig_error(run, out_dir, scale):
     ax.set_yscale(scale)
     ax.set_xlabel("time [s]")
     ax.set_ylabel(r"$\Vert x - \hat{x}_i \Vert$")
-    ax.set_title("%s: estimation error norm per agent" % run.name)
+    ax.set_title("%s: estimation error norm per agent" % txt(run.name))
     ax.grid(alpha=0.3, which="both")
     ax.legend(fontsize=8)
     fig.tight_layout()
@@ -567,7 +1085,7 @@ def fig_eps_hat(run, out_dir):
     shade_attacks(ax, run)
     ax.set_xlabel("time [s]")
     ax.set_ylabel(r"$\hat{\varepsilon}_i$")
-    ax.set_title("%s: adaptive estimate of the attack bound" % run.name)
+    ax.set_title("%s: adaptive estimate of the attack bound" % txt(run.name))
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8)
     fig.tight_layout()
@@ -580,6 +1098,7 @@ def fig_pair(run, out_dir, suffix, signal, threshold, shade, title):
            if internals_column(run, i, signal)[0] is not None or internals_column(run, i, threshold)[0] is not None]
     if not ids:
         return
+    ids, more = first(ids, "agents")
     fig, axes = plt.subplots(len(ids), 1, figsize=(9, 1.9 * len(ids) + 0.8), sharex=True, squeeze=False)
     for k, i in enumerate(ids):
         ax = axes[k][0]
@@ -599,7 +1118,7 @@ def fig_pair(run, out_dir, suffix, signal, threshold, shade, title):
         ax.grid(alpha=0.3)
         ax.legend(loc="upper right", fontsize=7)
     axes[-1][0].set_xlabel("time [s]")
-    fig.suptitle("%s: %s" % (run.name, title))
+    fig.suptitle("%s: %s%s" % (txt(run.name), title, more))
     fig.tight_layout()
     run.drawn.update((signal, threshold, shade))
     save(fig, out_dir, "%s_%s.png" % (run.fname, suffix), run, title)
@@ -633,7 +1152,7 @@ def fig_events(run, out_dir):
                 run.drawn.add("event")
     if not sends:
         return
-    ids = sorted(sends)
+    ids, more = first(sorted(sends), "agents")
     colors = agent_colors(run.agent_ids)
     fig, ax = plt.subplots(figsize=(9, 0.6 * len(ids) + 1.6))
     ax.eventplot([sends[i] for i in ids], lineoffsets=list(range(len(ids))), linelengths=0.8,
@@ -642,7 +1161,7 @@ def fig_events(run, out_dir):
     ax.set_yticks(range(len(ids)))
     ax.set_yticklabels(["agent %d (%d)" % (i, len(sends[i])) for i in ids])
     ax.set_xlabel("time [s]")
-    ax.set_title("%s: transmissions per agent (from %s)" % (run.name, source))
+    ax.set_title("%s: transmissions per agent (from %s)%s" % (txt(run.name), source, more))
     handles, labels = ax.get_legend_handles_labels()
     if handles:
         ax.legend(fontsize=7, loc="upper right")
@@ -659,22 +1178,23 @@ def fig_other_internals(run, out_dir):
                     names.append(h)
     if not names:
         return
+    shown, more = first(names, "columns")
     colors = agent_colors(run.agent_ids)
-    fig, axes = plt.subplots(len(names), 1, figsize=(9, 1.8 * len(names) + 0.8), sharex=True, squeeze=False)
-    for k, name in enumerate(names):
+    fig, axes = plt.subplots(len(shown), 1, figsize=(9, 1.8 * len(shown) + 0.8), sharex=True, squeeze=False)
+    for k, name in enumerate(shown):
         ax = axes[k][0]
         for i in run.agent_ids:
             t, v = internals_column(run, i, name)
             if t is not None:
                 ax.plot(t, v, color=colors[i], lw=1, label="agent %d" % i, drawstyle="steps-post")
         shade_attacks(ax, run, legend=False)
-        ax.set_ylabel(name, fontsize=8)
+        ax.set_ylabel(txt(name), fontsize=8)
         ax.grid(alpha=0.3)
     axes[0][0].legend(loc="upper right", fontsize=7, ncol=min(6, len(run.agent_ids)))
     axes[-1][0].set_xlabel("time [s]")
-    fig.suptitle("%s: other estimator internals" % run.name)
+    fig.suptitle("%s: other estimator internals%s" % (txt(run.name), more))
     fig.tight_layout()
-    save(fig, out_dir, "%s_internals.png" % run.fname, run, "other estimator internals: " + ", ".join(names))
+    save(fig, out_dir, "%s_internals.png" % run.fname, run, "other estimator internals: " + ", ".join(shown) + more)
 
 
 def fig_mse(runs, out_dir, title):
@@ -684,7 +1204,7 @@ def fig_mse(runs, out_dir, title):
     fig, ax = plt.subplots(figsize=(9, 4.5))
     for r in plotted:
         y = np.where(r.mse > 0, r.mse, np.nan)
-        ax.plot(r.times, y, lw=1.1, label="%s (%s)" % (r.label, r.name) if r.label != r.name else r.label)
+        ax.plot(r.times, y, lw=1.1, label=txt("%s (%s)" % (r.label, r.name) if r.label != r.name else r.label))
     if len(plotted) == 1:
         shade_attacks(ax, plotted[0])
     ax.set_yscale("log")
@@ -783,8 +1303,7 @@ def write_markdown(path, title, runs, rows, mse_fig):
         for t, f in run.figures:
             out.append("![%s: %s](%s)" % (run.label, t, f))
             out.append("")
-    with open(path, "w") as f:
-        f.write("\n".join(out).rstrip() + "\n")
+    write_text(path, "\n".join(out).rstrip() + "\n")
 
 
 def write_html(path, title, runs, rows, mse_fig):
@@ -815,11 +1334,55 @@ def write_html(path, title, runs, rows, mse_fig):
         for t, f in run.figures:
             out.append("<p><img src='%s' alt='%s'></p>" % (esc(f), esc(run.label + ": " + t)))
     out.append("</body></html>")
-    with open(path, "w") as f:
-        f.write("\n".join(out) + "\n")
+    write_text(path, "\n".join(out) + "\n")
 
 
 # --------------------------------------------------------------------------- main
+
+
+class WriteError(Exception):
+    """An output file that could not be written (exit code 1)."""
+
+
+def write_text(path, text):
+    """Writes text to path; every failure (ENOSPC, EIO, ...) is a WriteError
+    naming the file. Names from the run that are not valid Unicode are
+    written escaped."""
+    try:
+        with open(path, "w", encoding="utf-8", errors="backslashreplace") as f:
+            f.write(text)
+    except OSError as exc:
+        raise WriteError("cannot write %s: %s" % (path, exc.strerror or exc))
+
+
+FIGURES = [  # (file suffix, draw(run, out_dir, args))
+    ("states", lambda run, out, args: fig_states(run, out)),
+    ("error_norm", lambda run, out, args: fig_error(run, out, args.error_scale)),
+    ("eps_hat", lambda run, out, args: fig_eps_hat(run, out)),
+] + [(suffix, lambda run, out, args, f=(suffix, signal, threshold, shade, title): fig_pair(run, out, *f))
+     for suffix, signal, threshold, shade, title in PAIR_FIGURES] + [
+    ("events", lambda run, out, args: fig_events(run, out)),
+    ("internals", lambda run, out, args: fig_other_internals(run, out)),
+]
+
+
+def draw(what, fname, run, draw_figure):
+    """draw_figure(); a failure to write the PNG is a WriteError, any other
+    failure (matplotlib on extreme data) a problem of the run, never a
+    traceback."""
+    try:
+        with np.errstate(all="ignore"), warnings.catch_warnings():
+            warnings.simplefilter("ignore")  # tight_layout and log-scale notes on extreme data
+            return draw_figure()
+    except OSError as exc:
+        raise WriteError("cannot write %s: %s" % (fname, exc.strerror or exc))
+    except Exception as exc:
+        plt.close("all")
+        if run is not None:
+            run.problems.append("%s not drawn (%s: %s)" % (fname, type(exc).__name__, str(exc)[:200]))
+        else:
+            sys.stderr.write("report.py: %s not drawn (%s: %s)\n" % (fname, type(exc).__name__, str(exc)[:200]))
+        return None
 
 
 def default_out(paths):
@@ -828,6 +1391,38 @@ def default_out(paths):
     if len(paths) == 1:
         return os.path.join(first, "report")
     return os.path.join(os.path.dirname(first), "report")
+
+
+def write_report(runs, out_dir, args):
+    """Figures, report.md, report.html (and report.json); the files written."""
+    for run in runs:
+        for suffix, draw_figure in FIGURES:
+            draw(suffix, "%s_%s.png" % (run.fname, suffix), run, lambda: draw_figure(run, out_dir, args))
+    mse_fig = draw("mse", "mse_comparison.png", None, lambda: fig_mse(runs, out_dir, args.title))
+    rows = []
+    for run in runs:
+        try:
+            rows.append(run.row())
+        except Exception as exc:  # a bug of this script: the run still gets a row
+            run.problems.append("unexpected error making the row of %s (%s: %s); please report it as a bug of "
+                                "tools/report.py" % (run.path, type(exc).__name__, str(exc)[:200]))
+            run._clear()
+            rows.append(run.row())
+    write_markdown(os.path.join(out_dir, "report.md"), args.title, runs, rows, mse_fig)
+    write_html(os.path.join(out_dir, "report.html"), args.title, runs, rows, mse_fig)
+    written = ["report.md", "report.html"] + ([mse_fig] if mse_fig else []) + [f for r in runs for _, f in r.figures]
+    if args.json:
+        doc = {
+            "generator": "tools/report.py",
+            "title": args.title,
+            "out_dir": os.path.abspath(out_dir),
+            "mse_figure": mse_fig,
+            "runs": [dict(row, figures=[{"title": t, "file": f} for t, f in run.figures])
+                     for run, row in zip(runs, rows)],
+        }
+        write_text(os.path.join(out_dir, "report.json"), json.dumps(json_number(doc), indent=2) + "\n")
+        written.append("report.json")
+    return written
 
 
 def main(argv=None):
@@ -841,6 +1436,9 @@ def main(argv=None):
     p.add_argument("--json", action="store_true", help="also write the table as JSON to OUT/report.json")
     p.add_argument("--error-scale", choices=["log", "linear"], default="log",
                    help="y scale of the error norm figures (default log)")
+    for stream in (sys.stdout, sys.stderr):  # names that are not valid Unicode are printed escaped
+        if hasattr(stream, "reconfigure"):
+            stream.reconfigure(errors="backslashreplace")
     try:
         args = p.parse_args(argv)
     except SystemExit as exc:
@@ -874,34 +1472,18 @@ def main(argv=None):
             return 2
 
     out_dir = args.out or default_out(paths)
-    os.makedirs(out_dir, exist_ok=True)
-    for run in runs:
-        fig_states(run, out_dir)
-        fig_error(run, out_dir, args.error_scale)
-        fig_eps_hat(run, out_dir)
-        for suffix, signal, threshold, shade, title in PAIR_FIGURES:
-            fig_pair(run, out_dir, suffix, signal, threshold, shade, title)
-        fig_events(run, out_dir)
-        fig_other_internals(run, out_dir)
-    mse_fig = fig_mse(runs, out_dir, args.title)
-    rows = [run.row() for run in runs]
-    write_markdown(os.path.join(out_dir, "report.md"), args.title, runs, rows, mse_fig)
-    write_html(os.path.join(out_dir, "report.html"), args.title, runs, rows, mse_fig)
-    written = ["report.md", "report.html"] + ([mse_fig] if mse_fig else []) + [f for r in runs for _, f in r.figures]
-    if args.json:
-        json_path = os.path.join(out_dir, "report.json")
-        doc = {
-            "generator": "tools/report.py",
-            "title": args.title,
-            "out_dir": os.path.abspath(out_dir),
-            "mse_figure": mse_fig,
-            "runs": [dict(row, figures=[{"title": t, "file": f} for t, f in run.figures])
-                     for run, row in zip(runs, rows)],
-        }
-        with open(json_path, "w") as f:
-            json.dump(json_number(doc), f, indent=2)
-            f.write("\n")
-        written.append("report.json")
+    try:
+        os.makedirs(out_dir, exist_ok=True)
+        if not os.path.isdir(out_dir):
+            raise NotADirectoryError(20, "not a directory")
+    except OSError as exc:
+        sys.stderr.write("report.py: --out %s: cannot create the output directory: %s\n" % (out_dir, exc.strerror or exc))
+        return 2
+    try:
+        written = write_report(runs, out_dir, args)
+    except WriteError as exc:
+        sys.stderr.write("report.py: %s\n" % exc)
+        return 1
     for run in runs:
         if run.problems:
             sys.stderr.write("report.py: %s: %s\n" % (run.label, run.status()))

@@ -9,7 +9,13 @@ estimate trace) -- runs report.py on them and checks the figures, report.md,
 report.json and the error exits. The expected MSE values are computed here
 from the synthetic data, independently of report.py.
 
-    /usr/bin/python3 tools/test_report.py [--resbed BUILD/bin/resbed]
+Then (issue 15, item 6) about 120 malformed run directories generated from
+--seed: every one must become a row naming the bad file, with no Python
+traceback and exit code 0; output errors exit 2 (--out unusable) or 1 (a
+failed write). docs/report.md, section "Test", lists them.
+
+    /usr/bin/python3 tools/test_report.py [--resbed BUILD/bin/resbed] [--seed N]
+                                          [--random-mutants N] [--only-malformed]
 
 With --resbed the same report is also made through `resbed report`.
 Exit 0 pass, 1 fail, 77 skipped (numpy/matplotlib missing).
@@ -18,6 +24,8 @@ import argparse
 import json
 import math
 import os
+import random
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -98,11 +106,11 @@ def scenario_yaml(name, agents, attacks_yaml="attacks: []\n"):
 
 
 def make_run(root, name, nx, nd, agents, internals, summary_extra=None, attacks_yaml="attacks: []\n",
-             corrupt=None, partial=False, missing=None):
+             corrupt=None, partial=False, missing=None, rows=ROWS):
     """Writes a run directory; returns the expected metrics."""
     d = os.path.join(root, name)
-    tr = [truth_row(k, nx, nd) for k in range(ROWS)]
-    est = {i: [estimate_row(k, nx, nd, i) for k in range(ROWS)] for i in agents}
+    tr = [truth_row(k, nx, nd) for k in range(rows)]
+    est = {i: [estimate_row(k, nx, nd, i) for k in range(rows)] for i in agents}
     if partial:  # agent 1 stopped at row 60
         est[agents[0]] = est[agents[0]][:60]
     write_csv(os.path.join(d, "traces", "true_state.csv"),
@@ -113,8 +121,8 @@ def make_run(root, name, nx, nd, agents, internals, summary_extra=None, attacks_
         write_csv(os.path.join(d, "traces", "estimate_agent_%d.csv" % i),
                   ["step", "time"] + ["z%d" % (c + 1) for c in range(nx + nd)], est[i])
     for i, cols in internals.items():
-        rows = [[k * 10, k * DT] + [f(k * DT, i) for f in cols.values()] for k in range(ROWS)]
-        write_csv(os.path.join(d, "traces", "internals_agent_%d.csv" % i), ["step", "time"] + list(cols), rows)
+        table = [[k * 10, k * DT] + [f(k * DT, i) for f in cols.values()] for k in range(rows)]
+        write_csv(os.path.join(d, "traces", "internals_agent_%d.csv" % i), ["step", "time"] + list(cols), table)
     with open(os.path.join(d, "scenario.yaml"), "w") as f:
         f.write(scenario_yaml(name, agents, attacks_yaml))
     if missing is not None:  # the MSE over all agents is undefined
@@ -175,6 +183,375 @@ def build_runs(root):
     return ch4, ch3, partial, broken
 
 
+# --------------------------------------------------------------------------- malformed run directories
+#
+# Issue 15, item 6: `resbed report` must never end in a Python traceback. A
+# malformed run directory is a row whose status names the file and the error;
+# the other directories are still reported, and the exit code stays 0
+# (docs/report.md). The mutants are generated from one seed (--seed): a fixed
+# catalogue that covers every class the issue names, plus seeded random
+# mutations of a random file of a complete run.
+
+MUTANT_ROWS = 21  # a short run keeps 100 reports fast
+RUN_FILES = ["summary.json", "scenario.yaml", "traces/true_state.csv", "traces/estimate_agent_1.csv",
+             "traces/estimate_agent_2.csv", "traces/internals_agent_1.csv", "traces/transmissions.csv"]
+EXTRA_FILES = ["traces/internals_agent_1.csv", "traces/transmissions.csv"]  # only in base_run(extras=True)
+# summary.json keys report.py reads, with a value of the right type (the
+# random retype mutation replaces one of them by a value of another type).
+SUMMARY_KEYS = [(["scenario"], str), (["transport"], str), (["success"], bool), (["steps_planned"], int),
+                (["steps_completed"], int), (["sim_time_s"], float), (["trace_digest"], str),
+                (["metrics"], dict), (["metrics", "mse_tail"], float), (["metrics", "mse_windows"], dict),
+                (["metrics", "mse_windows", "early"], float), (["agents"], list), (["agents", 0], dict),
+                (["agents", 0, "id"], int), (["agents", 1, "transmissions"], int), (["attacks"], list),
+                (["attacks", 0], dict), (["attacks", 0, "name"], str), (["attacks", 0, "active_windows"], list),
+                (["attacks", 0, "active_windows", 0], list)]
+DEEP = 100000
+
+
+def base_run(root, name, extras=False, rows=MUTANT_ROWS):
+    """A complete, consistent two-agent run (summary, scenario, traces; with
+    extras also an internals trace and transmissions.csv, which cost two more
+    figures)."""
+    internals = {1: {"eps_hat": lambda t, i: 1.0 + t}} if extras else {}
+    agents = [{"id": i, "transmissions": 7 * i, "periodic_equivalent": 1001, "min_inter_event_s": 0.03,
+               "detection_times_s": [0.1]} for i in (1, 2)]
+    d, _ = make_run(root, name, 1, 1, [1, 2], internals, summary_extra={
+        "agents": agents, "attacks": [{"name": "dos_links", "kind": "dos", "active_windows": [[0.05, 0.1]]},
+                                      {"name": "fdi", "kind": "fdi", "active_windows": [[0.1, 0.2]]}]},
+        attacks_yaml="attacks:\n  - name: dos_links\n    kind: dos\n    links: [\"estimate:*\"]\n"
+                     "    intervals: [[0.05, 0.1]]\n", rows=rows)
+    if not extras:
+        return d
+    with open(os.path.join(d, "traces", "transmissions.csv"), "w") as f:
+        f.write("step,time,kind,from,to,channel,message,outcome\n")
+        for k in range(0, rows, 2):
+            f.write("%d,%r,estimate,agent_1,agent_2,0,data,delivered\n" % (k * 10, k * DT))
+    return d
+
+
+def _path(d, rel):
+    return os.path.join(d, *rel.split("/"))
+
+
+def put(d, rel, data):
+    p = _path(d, rel)
+    remove(p)
+    os.makedirs(os.path.dirname(p), exist_ok=True)
+    with open(p, "wb") as f:
+        f.write(data if isinstance(data, bytes) else data.encode("utf-8", "surrogatepass"))
+
+
+def remove(p):
+    if os.path.islink(p) or os.path.isfile(p) or (os.path.exists(p) and not os.path.isdir(p)):
+        os.unlink(p)
+    elif os.path.isdir(p):
+        shutil.rmtree(p)
+
+
+def get(d, rel):
+    with open(_path(d, rel), "rb") as f:
+        return f.read()
+
+
+def replace_by_dir(d, rel):
+    p = _path(d, rel)
+    remove(p)
+    os.makedirs(os.path.join(p, "inner"))
+
+
+def replace_by_fifo(d, rel):
+    p = _path(d, rel)
+    remove(p)
+    os.mkfifo(p)
+
+
+def replace_by_link(d, rel, target):
+    p = _path(d, rel)
+    remove(p)
+    os.symlink(target, p)
+
+
+def set_json(d, keys, raw):
+    """summary.json with the value at keys replaced by the JSON text raw
+    (raw text, so that it can hold what json.dumps cannot: huge integers,
+    100 000-deep nesting, lone surrogates, NaN)."""
+    doc = json.loads(get(d, "summary.json"))
+    node = doc
+    for k in keys[:-1]:
+        node = node[k]
+    node[keys[-1]] = "@@RAW@@"
+    put(d, "summary.json", json.dumps(doc, indent=1).replace('"@@RAW@@"', raw))
+
+
+def edit_text(d, rel, old, new):
+    text = get(d, rel).decode()
+    assert old in text, (rel, old)
+    put(d, rel, text.replace(old, new, 1))
+
+
+def csv_lines(d, rel):
+    return get(d, rel).decode().splitlines()
+
+
+def deep_list(n):
+    return "[" * n + "]" * n
+
+
+WRONG_TYPE_VALUES = {str: ['"text"', "[1, 2]", '{"a": 1}'], bool: ['"false"', "0", "null"],
+                     int: ['"12"', "1.5", "[1]", "true", "-3", "1e400"], float: ['"0.5"', "[0.5]", "true", "{}"],
+                     dict: ["[1, 2]", '"map"', "3"], list: ['{"id": 1}', '"list"', "7"]}
+
+
+def catalogue():
+    """(name, mutate(d), fragment the status must contain). Every class of
+    malformation issue 15 lists has at least one entry."""
+    huge = "9" * 400       # a JSON integer far beyond 2^63 (and beyond float)
+    huger = "9" * 5000     # beyond Python's 4300-digit int conversion limit
+    S = "summary.json"
+    Y = "scenario.yaml"
+    T = "traces/true_state.csv"
+    E = "traces/estimate_agent_1.csv"
+    I = "traces/internals_agent_1.csv"
+    X = "traces/transmissions.csv"
+    c = [
+        # summary.json: wrong JSON type or shape
+        ("summary_list", lambda d: put(d, S, "[1, 2, 3]"), S),
+        ("summary_string", lambda d: put(d, S, '"summary"'), S),
+        ("summary_number", lambda d: put(d, S, "42"), S),
+        ("summary_null", lambda d: put(d, S, "null"), S),
+        ("summary_agents_object", lambda d: set_json(d, ["agents"], '{"id": 1}'), S),
+        ("summary_agents_scalars", lambda d: set_json(d, ["agents"], '[1, "x", null]'), S),
+        ("summary_agent_id_string", lambda d: set_json(d, ["agents", 0, "id"], '"one"'), S),
+        ("summary_attacks_string", lambda d: set_json(d, ["attacks"], '"dos"'), S),
+        ("summary_window_one_number", lambda d: set_json(d, ["attacks", 0, "active_windows"], "[[1]]"), S),
+        ("summary_window_text", lambda d: set_json(d, ["attacks", 0, "active_windows"], '[[0.1, "x"]]'), S),
+        ("summary_window_infinite", lambda d: set_json(d, ["attacks", 0, "active_windows"], "[[1e999, 2]]"), S),
+        ("summary_metrics_list", lambda d: set_json(d, ["metrics"], "[1, 2]"), S),
+        ("summary_mse_windows_string", lambda d: set_json(d, ["metrics", "mse_windows"], '"abc"'), S),
+        ("summary_mse_window_string", lambda d: set_json(d, ["metrics", "mse_windows", "early"], '"x"'), S),
+        ("summary_success_string", lambda d: set_json(d, ["success"], '"false"'), S),
+        ("summary_scenario_object", lambda d: set_json(d, ["scenario"], '{"a": 1}'), S),
+        ("summary_digest_list", lambda d: set_json(d, ["trace_digest"], "[1]"), S),
+        ("summary_steps_negative", lambda d: set_json(d, ["steps_completed"], "-5"), S),
+        ("summary_nan_token", lambda d: set_json(d, ["metrics", "mse_final"], "NaN"), S),
+        ("summary_lone_surrogate", lambda d: set_json(d, ["scenario"], '"\\ud800abc"'), S),
+        # 100 000-deep nesting
+        ("summary_deep_array", lambda d: put(d, S, deep_list(DEEP)), S),
+        ("summary_deep_object", lambda d: put(d, S, '{"a":' * DEEP + "1" + "}" * DEEP), S),
+        ("summary_deep_metric", lambda d: set_json(d, ["metrics", "mse_tail"], deep_list(DEEP)), S),
+        ("summary_nested_agent_key", lambda d: set_json(d, ["agents", 0, "extra"], deep_list(500)), S),
+        ("summary_nested_metric", lambda d: set_json(d, ["metrics", "extra"], deep_list(500)), S),
+        # huge integers
+        ("summary_huge_steps", lambda d: set_json(d, ["steps_completed"], huge), S),
+        ("summary_huger_steps", lambda d: set_json(d, ["steps_completed"], huger), S),
+        ("summary_huge_mse", lambda d: set_json(d, ["metrics", "mse_tail"], huge), S),
+        ("summary_huge_transmissions", lambda d: set_json(d, ["agents", 1, "transmissions"], huge), S),
+        ("summary_huge_agent_id", lambda d: set_json(d, ["agents", 0, "id"], huge), S),
+        # unreadable, empty, binary, special files
+        ("summary_truncated", lambda d: put(d, S, get(d, S)[:40]), S),
+        ("summary_empty", lambda d: put(d, S, b""), S),
+        ("summary_binary", lambda d: put(d, S, b"\xff\xfe\x00\x89PNG garbage"), S),
+        ("summary_directory", lambda d: replace_by_dir(d, S), S),
+        ("summary_fifo", lambda d: replace_by_fifo(d, S), S),
+        ("summary_dev_zero", lambda d: replace_by_link(d, S, "/dev/zero"), S),
+        ("summary_symlink_loop", lambda d: replace_by_link(d, S, "summary.json"), S),
+        ("summary_too_large", lambda d: os.truncate(_path(d, S), 17 * 1024 * 1024), S),
+        # scenario.yaml
+        ("yaml_invalid_utf8", lambda d: put(d, Y, get(d, Y).replace(b"synthetic", b"synth\xff\xfetic")), Y),
+        ("yaml_nul", lambda d: put(d, Y, get(d, Y).replace(b"duration", b"dura\x00tion")), Y),
+        ("yaml_deep_intervals", lambda d: edit_text(d, Y, "intervals: [[0.05, 0.1]]", "intervals: " + deep_list(DEEP)), Y),
+        ("yaml_huge_duration", lambda d: edit_text(d, Y, "duration: 1.0", "duration: " + huger), Y),
+        ("yaml_duration_text", lambda d: edit_text(d, Y, "duration: 1.0", "duration: long"), Y),
+        ("yaml_duration_negative", lambda d: edit_text(d, Y, "duration: 1.0", "duration: -1"), Y),
+        ("yaml_interval_flat", lambda d: edit_text(d, Y, "intervals: [[0.05, 0.1]]", "intervals: [1, 2]"), Y),
+        ("yaml_window_text", lambda d: edit_text(d, Y, "early: [0, 0.25]", "early: [a, b]"), Y),
+        ("yaml_agent_id_huge", lambda d: edit_text(d, Y, "- id: 1\n", "- id: %s\n" % huger), Y),
+        ("yaml_directory", lambda d: replace_by_dir(d, Y), Y),
+        ("yaml_empty", lambda d: put(d, Y, b""), Y),
+        ("yaml_fifo", lambda d: replace_by_fifo(d, Y), Y),
+        # traces: binary bytes, too few columns, huge numbers, special files
+        ("truth_binary", lambda d: put(d, T, get(d, T)[:60] + b"\xc3\x28\xff" + get(d, T)[60:]), T),
+        ("truth_nul", lambda d: put(d, T, get(d, T)[:60] + b"\x00" + get(d, T)[60:]), T),
+        ("truth_one_column", lambda d: put(d, T, "step\n" + "\n".join(str(10 * k) for k in range(MUTANT_ROWS)) + "\n"), T),
+        ("truth_no_state_columns", lambda d: put(d, T, "step,time\n0,0\n10,0.01\n"), T),
+        ("truth_columns_out_of_order", lambda d: put(d, T, "x1,d1,step,time\n1,2,0,0\n1,2,10,0.01\n"), T),
+        ("truth_short_row_inside", lambda d: put(d, T, "\n".join(csv_lines(d, T)[:5] + ["40,0.04"] + csv_lines(d, T)[5:]) + "\n"), T),
+        ("truth_all_rows_short", lambda d: put(d, T, "\n".join([csv_lines(d, T)[0]] + [",".join(l.split(",")[:3]) for l in csv_lines(d, T)[1:]]) + "\n"), T),
+        ("truth_directory", lambda d: replace_by_dir(d, T), T),
+        ("truth_shorter_than_estimates", lambda d: put(d, T, "\n".join(csv_lines(d, T)[:8]) + "\n"), T),
+        ("traces_is_a_file", lambda d: (shutil.rmtree(_path(d, "traces")), put(d, "traces", "not a directory\n")), "traces"),
+        ("estimate_one_column", lambda d: put(d, E, "step\n0\n10\n"), E),
+        ("estimate_huge_integers", lambda d: put(d, E, "\n".join(csv_lines(d, E)[:3] + ["20,0.02,%s,1" % huge] + csv_lines(d, E)[4:]) + "\n"), E),
+        ("estimate_huger_integers", lambda d: put(d, E, "\n".join(csv_lines(d, E)[:3] + ["20,0.02,%s,1" % huger] + csv_lines(d, E)[4:]) + "\n"), E),
+        ("estimate_text_cell", lambda d: put(d, E, "\n".join(csv_lines(d, E)[:3] + ["20,0.02,abc,1"] + csv_lines(d, E)[4:]) + "\n"), E),
+        ("estimate_empty", lambda d: put(d, E, b""), E),
+        ("estimate_huge_field", lambda d: put(d, E, csv_lines(d, E)[0] + "\n" + "7" * 200000 + "\n"), E),
+        ("estimate_dev_zero", lambda d: replace_by_link(d, E, "/dev/zero"), E),
+        ("estimate_huge_agent_id", lambda d: shutil.copy(_path(d, E), _path(d, "traces/estimate_agent_99999999999999999999.csv")),
+         "estimate_agent_99999999999999999999.csv"),
+        ("internals_one_column", lambda d: put(d, I, "step\n0\n10\n"), I),
+        ("internals_binary_header", lambda d: put(d, I, b"step,time,\xff\xfe\n0,0,1\n"), I),
+        ("transmissions_binary", lambda d: put(d, X, get(d, X) + b"\x80\x81\x82\n"), X),
+        ("transmissions_directory", lambda d: replace_by_dir(d, X), X),
+        ("transmissions_nul", lambda d: put(d, X, get(d, X) + b"10,0.1,estimate,agent_1\x00,agent_2,0,data,ok\n"), X),
+    ]
+    return c
+
+
+def extreme_but_valid():
+    """Directories that are not malformed but stress the report (no traceback,
+    no hang; the status may be ok)."""
+    E = "traces/estimate_agent_1.csv"
+    mathtext = "$\\frac{$x_^ {broken"
+    return [
+        ("name_mathtext", lambda d: (set_json(d, ["scenario"], json.dumps(mathtext)),
+                                     edit_text(d, "scenario.yaml", "name: name_mathtext", "name: '%s'" % mathtext))),
+        ("name_one_megabyte", lambda d: set_json(d, ["scenario"], json.dumps("n" * (1 << 20)))),
+        ("estimate_1e308", lambda d: put(d, E, "\n".join(csv_lines(d, E)[:3] + ["20,0.02,1e308,-1e308"] + csv_lines(d, E)[4:]) + "\n")),
+        ("estimate_inf_nan", lambda d: put(d, E, "\n".join(csv_lines(d, E)[:3] + ["20,0.02,inf,nan"] + csv_lines(d, E)[4:]) + "\n")),
+        ("internals_many_columns", lambda d: put(d, "traces/internals_agent_1.csv",
+                                                 "step,time," + ",".join("$c_%d" % k for k in range(200)) + "\n"
+                                                 + "".join("%d,%r,%s\n" % (10 * k, k * DT, ",".join(["1"] * 200)) for k in range(MUTANT_ROWS)))),
+        ("window_far_outside", lambda d: set_json(d, ["attacks", 0, "active_windows"], "[[1e300, 1.5e300], [-1e300, 0.5]]")),
+    ]
+
+
+def random_mutation(d, rng, rel):
+    """One seeded mutation of the file rel of the run; returns what it did."""
+    kinds = ["binary", "nul", "empty", "directory", "fifo", "dev_zero"]
+    if rel == "summary.json":
+        kinds += ["retype", "retype", "retype", "huge_int", "deep"]
+    elif rel == "scenario.yaml":
+        kinds += ["deep_value"]
+    else:
+        kinds += ["few_columns", "bad_cell"]
+    kind = rng.choice(kinds)
+    data = get(d, rel)
+    if kind == "binary":  # bytes that are never valid UTF-8 at a random offset
+        at = rng.randrange(len(data) + 1)
+        junk = bytes([rng.choice([0xff, 0xfe, 0xc0, 0xc1, 0xf5])]) + bytes(rng.randrange(256) for _ in range(rng.randrange(8)))
+        put(d, rel, data[:at] + junk + data[at:])
+    elif kind == "nul":
+        at = rng.randrange(1, len(data))
+        put(d, rel, data[:at] + b"\x00" + data[at:])
+    elif kind == "empty":
+        put(d, rel, b"")
+    elif kind == "directory":
+        replace_by_dir(d, rel)
+    elif kind == "fifo":
+        replace_by_fifo(d, rel)
+    elif kind == "dev_zero":
+        replace_by_link(d, rel, "/dev/zero")
+    elif kind == "retype":
+        keys, typ = rng.choice(SUMMARY_KEYS)
+        set_json(d, keys, rng.choice(WRONG_TYPE_VALUES[typ]))
+    elif kind == "huge_int":
+        keys, _ = rng.choice([k for k in SUMMARY_KEYS if k[1] in (int, float)])
+        set_json(d, keys, "9" * rng.choice([20, 400, 5000]))
+    elif kind == "deep":
+        keys, _ = rng.choice(SUMMARY_KEYS)
+        set_json(d, keys, deep_list(rng.choice([100, 5000, DEEP])))
+    elif kind == "deep_value":
+        key = rng.choice(["duration: 1.0", "intervals: [[0.05, 0.1]]", "early: [0, 0.25]"])
+        edit_text(d, rel, key, key.split(":")[0] + ": " + deep_list(rng.choice([2000, DEEP])))
+    elif kind == "few_columns":
+        lines = data.decode().splitlines()
+        put(d, rel, "\n".join(",".join(l.split(",")[:1]) for l in lines) + "\n")
+    elif kind == "bad_cell":
+        lines = data.decode().splitlines()
+        r = rng.randrange(1, len(lines))
+        cells = lines[r].split(",")
+        cells[rng.randrange(min(len(cells), 2))] = rng.choice(["abc", "9" * 400, "1.2.3", "--"])
+        lines[r] = ",".join(cells)
+        put(d, rel, "\n".join(lines) + "\n")
+    return "%s (%s)" % (rel, kind)
+
+
+def build_malformed(root, seed, n_random):
+    """[(dir, description, fragment or None)]: the catalogue, the valid
+    extremes and n_random seeded mutations, each in its own directory."""
+    rng = random.Random(seed)
+    out = []
+    for name, mutate, fragment in catalogue():
+        d = base_run(root, name, extras=fragment in (EXTRA_FILES))
+        mutate(d)
+        out.append((d, name, fragment))
+    for name, mutate in extreme_but_valid():
+        d = base_run(root, name, extras=True)
+        mutate(d)
+        out.append((d, name, None))
+    for k in range(n_random):
+        rel = rng.choice(RUN_FILES)
+        d = base_run(root, "random_%02d" % k, extras=rel in EXTRA_FILES)
+        what = random_mutation(d, rng, rel)
+        out.append((d, "random_%02d: %s" % (k, what), rel))
+    return out
+
+
+def check_malformed(root, seed, n_random, resbed=None):
+    """Every malformed directory becomes a row naming its file; no traceback;
+    exit 0 (some runs partial or failed is not an error, docs/report.md)."""
+    mroot = os.path.join(root, "malformed")
+    os.makedirs(mroot)
+    good = base_run(mroot, "good")
+    mutants = build_malformed(mroot, seed, n_random)
+    dirs = [good] + [d for d, _, _ in mutants]
+    out = os.path.join(root, "out-malformed")
+    code, so, se = run([sys.executable, REPORT] + dirs + ["--out", out, "--json"], timeout=600)
+    check("Traceback" not in se and "Traceback" not in so, "malformed: no Python traceback (seed %d):\n%s" % (seed, se[-3000:]))
+    check(code == 0, "malformed: exit 0 with %d directories (got %d): %s" % (len(dirs), code, se[-2000:]))
+    try:
+        doc = json.load(open(os.path.join(out, "report.json")))
+    except (OSError, ValueError) as exc:
+        check(False, "malformed: report.json written (%s)" % exc)
+        return
+    rows = {r["label"]: r for r in doc["runs"]}
+    check(len(doc["runs"]) == len(dirs), "malformed: one row per directory (%d rows, %d directories)"
+          % (len(doc["runs"]), len(dirs)))
+    check(rows.get("good", {}).get("status") == "ok" and rows.get("good", {}).get("summary_check") == "ok",
+          "malformed: the good run beside the bad ones is still ok: %s" % rows.get("good", {}).get("status"))
+    md = open(os.path.join(out, "report.md")).read()
+    for d, what, fragment in mutants:
+        label = os.path.basename(d)
+        r = rows.get(label)
+        if not check(r is not None, "malformed: %s has a row" % what):
+            continue
+        status = r.get("status", "")
+        check("unexpected error" not in status, "malformed: %s is handled by a named check, not the catch-all: %s"
+              % (what, status[:300]))
+        if fragment is None:
+            continue
+        check(status != "ok" and fragment in status, "malformed: %s: the status names %s: %s" % (what, fragment, status[:300]))
+        check("report.py: %s: " % label in se, "malformed: %s: a line on stderr" % what)
+        check("| %s |" % label in md, "malformed: %s: a row of report.md" % what)
+    # One malformed directory alone (a FIFO as summary.json must not block),
+    # through the launcher when given.
+    fifo_dir = [d for d, what, _ in mutants if what == "summary_fifo"][0]
+    cmd = ([resbed, "report"] if resbed else [sys.executable, REPORT]) + [fifo_dir, "--out", os.path.join(root, "out-fifo")]
+    code, so, se = run(cmd, timeout=60)
+    check(code == 0 and "Traceback" not in se and "summary.json" in se,
+          "malformed: a FIFO as summary.json alone: exit 0 and a line naming it (got %d: %s)" % (code, se.strip()[-500:]))
+    # A directory whose only entry is a malformed summary.json is a (failed) run, not "not a run directory".
+    only = os.path.join(mroot, "only_summary_dir")
+    os.makedirs(os.path.join(only, "summary.json"))
+    code, so, se = run([sys.executable, REPORT, only, "--out", os.path.join(root, "out-only")], timeout=60)
+    check(code == 0 and "summary.json" in se and "Traceback" not in se,
+          "malformed: summary.json a directory, nothing else: exit 0 naming it (got %d: %s)" % (code, se.strip()[-500:]))
+    # Output errors: --out that is a file is bad input (2); a failed write
+    # (ENOSPC through a link to /dev/full) fails the report (1), naming the file.
+    a_file = os.path.join(root, "a_file")
+    open(a_file, "w").close()
+    code, so, se = run([sys.executable, REPORT, good, "--out", a_file], timeout=60)
+    check(code == 2 and "Traceback" not in se and a_file in se, "--out is a file: exit 2 naming it (got %d: %s)" % (code, se.strip()))
+    if os.path.exists("/dev/full"):
+        full = os.path.join(root, "out-full")
+        os.makedirs(full)
+        os.symlink("/dev/full", os.path.join(full, "report.md"))
+        code, so, se = run([sys.executable, REPORT, good, "--out", full], timeout=120)
+        check(code == 1 and "Traceback" not in se and "report.md" in se and "No space left" in se,
+              "a write that fails (ENOSPC): exit 1 naming report.md and the OS error (got %d: %s)" % (code, se.strip()))
+
+
 # --------------------------------------------------------------------------- checks
 
 
@@ -186,8 +563,13 @@ def is_png(path):
         return False
 
 
-def run(cmd):
-    p = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, universal_newlines=True)
+def run(cmd, timeout=300):
+    """(exit code, stdout, stderr); a hang past timeout is exit code -1000."""
+    try:
+        p = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, universal_newlines=True,
+                           errors="backslashreplace", timeout=timeout)
+    except subprocess.TimeoutExpired as exc:
+        return -1000, "", "timed out after %s s: %s" % (timeout, exc)
     return p.returncode, p.stdout, p.stderr
 
 
@@ -256,6 +638,10 @@ def check_report(out, exp_ch4, exp_ch3, exp_partial, how):
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--resbed", help="the resbed launcher, to test `resbed report` too")
+    ap.add_argument("--seed", type=int, default=15, help="seed of the random malformed run directories (default 15)")
+    ap.add_argument("--random-mutants", type=int, default=40,
+                    help="number of random malformed run directories besides the fixed catalogue (default 40)")
+    ap.add_argument("--only-malformed", action="store_true", help="run only the malformed-directory checks")
     args = ap.parse_args()
     try:
         import numpy  # noqa: F401
@@ -265,6 +651,9 @@ def main():
         return 77
 
     with tempfile.TemporaryDirectory(prefix="resbed-report-test-") as root:
+        check_malformed(root, args.seed, args.random_mutants, args.resbed)
+        if args.only_malformed:
+            return finish()
         (ch4, e4), (ch3, e3), (partial, ep), (broken, _) = build_runs(root)
         out = os.path.join(root, "out")
         code, so, se = run([sys.executable, REPORT, ch4, ch3, partial, broken, "--out", out, "--json", "--title", "synthetic"])
@@ -297,6 +686,10 @@ def main():
             code, so, se = run([args.resbed, "report", "--help"])
             check(code == 0 and "--labels" in so, "resbed report --help shows report.py's options")
 
+    return finish()
+
+
+def finish():
     if failures:
         print("%d check(s) failed" % len(failures))
         return 1
