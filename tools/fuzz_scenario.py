@@ -585,6 +585,19 @@ def top_blocks(text):
     return blocks
 
 
+def shape(text, overrides):
+    """A minimised reproducer with names, numbers, comments and long runs
+    abstracted: two findings of one shape are taken for one bug (e.g. a
+    self-referencing alias under any key, any index beyond 2^64)."""
+    t = text + b"\n" + b"\n".join(o.encode("utf-8", "surrogateescape") for o in overrides)
+    t = re.sub(rb"(?m)#.*$", b"", t)
+    t = re.sub(rb"[A-Za-z_][A-Za-z0-9_]*", b"k", t)
+    t = re.sub(rb"\d+(?:\.\d+)?(?:[eE][-+]?\d+)?", b"0", t)
+    t = re.sub(rb"\s+", b" ", t).strip()
+    t = re.sub(rb"(.{1,3}?)\1{7,}", rb"\1\1\1...", t)
+    return t[:400]
+
+
 # --------------------------------------------------------------------------- the session
 
 
@@ -598,7 +611,7 @@ class Session:
         self.counts = {}
         self.runs = 0
         self.seen = set()
-        self.reproducers = {}  # (mode, source, minimised text, overrides) -> finding id
+        self.reproducers = {}  # (mode, class, detail, shape of the minimised reproducer) -> finding id
         self._copy_sources()
         self.special = self._special_files()
         self.mutator = Mutator(self.rng, self.special)
@@ -696,14 +709,12 @@ class Session:
             text, overrides = self.minimise(mode, source, text, overrides, cls, detail)
             rec["minimised_bytes"] = len(text)
         rec["overrides"] = overrides
-        same = self.reproducers.get((mode, source if b"extends" in text or b"gains_file" in text else "", text,
-                                     tuple(overrides)))
-        if same:  # minimised to a reproducer already written
-            rec["duplicate_of"] = same
+        sig = (mode, cls, detail, shape(text, overrides))
+        if sig in self.reproducers:  # minimised to the shape of a reproducer already written
+            rec["duplicate_of"] = self.reproducers[sig]
             self.findings.append(rec)
             return
-        self.reproducers[(mode, source if b"extends" in text or b"gains_file" in text else "", text,
-                          tuple(overrides))] = rec["id"]
+        self.reproducers[sig] = rec["id"]
         rec["reproducer"] = self.write_reproducer(rec, mode, source, text, overrides)
         self.findings.append(rec)
 
