@@ -124,6 +124,32 @@ def _tail(path):
     return data[:OUTPUT_CAP] + (b"\n[... output cut ...]\n" if len(data) > OUTPUT_CAP else b"")
 
 
+class ProgressScan:
+    """Watches a growing stderr file for the launcher's progress line,
+    reading only what is new (the line may follow a label of megabytes)."""
+
+    def __init__(self, path):
+        self.path, self.offset, self.carry, self.found = path, 0, b"", False
+
+    def seen(self):
+        if self.found:
+            return True
+        try:
+            with open(self.path, "rb") as f:
+                f.seek(self.offset)
+                while not self.found:
+                    data = f.read(1 << 20)
+                    if not data:
+                        break
+                    self.offset += len(data)
+                    chunk = self.carry + data
+                    self.found = bool(PROGRESS_RE.search(chunk))
+                    self.carry = chunk[-64:]
+        except OSError:
+            pass
+        return self.found
+
+
 def run_limited(argv, cwd, seconds, memory_mib, file_mib=1024, step_grace=None, env=None):
     """Runs argv in its own session (process group) with RLIMIT_AS =
     memory_mib MiB and RLIMIT_FSIZE = file_mib MiB, stdin from /dev/null,
@@ -140,12 +166,13 @@ def run_limited(argv, cwd, seconds, memory_mib, file_mib=1024, step_grace=None, 
                                     start_new_session=True, preexec_fn=_limits(memory_mib, file_mib))
             stepping_since = None
             status = rusage = None
+            scan = ProgressScan(se_path)
             while True:
                 pid, status, rusage = os.wait4(proc.pid, os.WNOHANG)
                 if pid:
                     break
                 now = time.monotonic()
-                if step_grace is not None and stepping_since is None and PROGRESS_RE.search(_tail(se_path)):
+                if step_grace is not None and stepping_since is None and scan.seen():
                     stepping_since = now
                     out.stepping = True
                 if now - start > seconds or (stepping_since is not None and now - stepping_since > step_grace):
@@ -159,8 +186,8 @@ def run_limited(argv, cwd, seconds, memory_mib, file_mib=1024, step_grace=None, 
             proc.returncode = os.waitstatus_to_exitcode(status)  # reaped by wait4: tell Popen
             _kill_group(proc.pid)  # anything the command left behind in its group
         out.stdout, out.stderr = _tail(so_path), _tail(se_path)
-    if not out.stepping and PROGRESS_RE.search(out.stderr):
-        out.stepping = True
+        if not out.stepping and scan.seen():
+            out.stepping = True
     if os.WIFSIGNALED(status):
         out.signal = os.WTERMSIG(status)
     else:
@@ -777,7 +804,7 @@ class Session:
         if special["fifo"] or special["dir"] or special["files"]:
             desc["special"] = {k: v for k, v in special.items() if v}
         with open(os.path.join(self.args.out, name + ".json"), "w") as f:
-            json.dump(desc, f, indent=2, ensure_ascii=False)
+            json.dump(desc, f, indent=2)  # ASCII: an override's invalid UTF-8 is kept as \udcXX
             f.write("\n")
         return name
 
@@ -798,7 +825,7 @@ class Session:
         with open(os.path.join(self.args.out, "findings.json"), "w") as f:
             json.dump({"seed": self.args.seed, "runs": self.runs, "resbed": self.args.resbed,
                        "counts": [{"class": c, "detail": d, "runs": n} for (c, d), n in sorted(self.counts.items())],
-                       "findings": self.findings}, f, indent=2, ensure_ascii=False, default=str)
+                       "findings": self.findings}, f, indent=2, default=str)
             f.write("\n")
 
     def close(self):
