@@ -850,7 +850,7 @@ def main(argv=None):
     p.add_argument("--out", default="fuzz-findings", help="directory of the reproducers (default ./fuzz-findings)")
     p.add_argument("--max-findings", type=int, default=20, help="minimise and write at most this many distinct findings")
     p.add_argument("--no-minimize", action="store_true", help="write the findings as found")
-    p.add_argument("--minimize-budget", type=float, default=60.0, help="seconds of minimisation per finding (default 60)")
+    p.add_argument("--minimize-budget", type=float, default=30.0, help="seconds of minimisation per finding (default 30)")
     p.add_argument("--source-dir", default=REPO, help="repository whose scenarios are mutated (default: this one)")
     p.add_argument("--verbose", action="store_true", help="one line per run")
     try:
