@@ -180,13 +180,14 @@ std::vector<std::pair<double, double>> ReplayAttack::active_windows() const {
 // ----------------------------------------------------------- actuator fault
 
 ActuatorFaultAttack::ActuatorFaultAttack(std::string name, AttackTarget target, double from, double delta,
-                                         double step, double duration)
+                                         double step, double duration, std::vector<int> elements)
     : Attack(std::move(name), std::move(target)),
       windows_(from < duration + step ? std::vector<std::pair<double, double>>{{from, duration + step}}
                                       : std::vector<std::pair<double, double>>{}),
       delta_(delta),
       step_(step),
-      duration_(duration) {
+      duration_(duration),
+      elements_(std::move(elements)) {
   if (delta_ == 0.0) throw Error("ActuatorFaultAttack '" + name_ + "': delta must be non-zero");
 }
 
@@ -194,8 +195,17 @@ Action ActuatorFaultAttack::apply(LinkSample& sample) {
   if (sample.link.kind != LinkKind::kActuation || !target_.matches(sample) ||
       !windows_.active_at_step(sample.step, step_))
     return Action::kNone;
-  for (double& v : sample.values) v = delta_ * v;
-  return Action::kAlter;
+  if (elements_.empty()) {
+    for (double& v : sample.values) v = delta_ * v;
+    return Action::kAlter;
+  }
+  bool altered = false;
+  for (int e : elements_)
+    if (e >= 0 && static_cast<std::size_t>(e) < sample.values.size()) {
+      sample.values[static_cast<std::size_t>(e)] *= delta_;
+      altered = true;
+    }
+  return altered ? Action::kAlter : Action::kNone;
 }
 
 std::vector<std::pair<double, double>> ActuatorFaultAttack::active_windows() const {
@@ -238,7 +248,8 @@ std::unique_ptr<Attack> make_attack(const AttackSpec& spec, const AttackContext&
   }
   if (spec.kind == "replay") return std::make_unique<ReplayAttack>(spec.name, target, spec.record, spec.play_at, h, T);
   if (spec.kind == "actuator_fault")
-    return std::make_unique<ActuatorFaultAttack>(spec.name, target, spec.activation.from, spec.delta, h, T);
+    return std::make_unique<ActuatorFaultAttack>(spec.name, target, spec.activation.from, spec.delta, h, T,
+                                                 spec.elements);
   if (spec.kind == "delay")
     return std::make_unique<DelayAttack>(spec.name, target, DosSchedule(activation_windows(spec, ctx)),
                                          static_cast<uint32_t>(spec.delay_steps), h, T);

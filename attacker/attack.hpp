@@ -156,10 +156,13 @@ class ReplayAttack final : public Attack {
 };
 
 /// Actuator fault (6.3): from T the applied input on its actuation links
-/// becomes delta * u.
+/// becomes delta * u, on every entry of the sample or on the listed entries
+/// only (one actuator of a multi-input channel: u_e -> delta u_e).
 class ActuatorFaultAttack final : public Attack {
  public:
-  ActuatorFaultAttack(std::string name, AttackTarget target, double from, double delta, double step, double duration);
+  /// @param elements  the entries of each actuation sample it scales (empty: every entry)
+  ActuatorFaultAttack(std::string name, AttackTarget target, double from, double delta, double step, double duration,
+                      std::vector<int> elements = {});
   std::string kind() const override { return "actuator_fault"; }
   Action apply(LinkSample& sample) override;
   std::vector<std::pair<double, double>> active_windows() const override;
@@ -167,6 +170,7 @@ class ActuatorFaultAttack final : public Attack {
  private:
   DosSchedule windows_;
   double delta_, step_, duration_;
+  std::vector<int> elements_;
 };
 
 /// Delay: while active, every sample of its links (acks included) is

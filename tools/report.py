@@ -1388,9 +1388,49 @@ def write_text(path, text):
         raise WriteError("cannot write %s: %s" % (path, exc.strerror or exc))
 
 
+CHAPTERS_DIR = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "chapters")
+
+
+def chapter_figure_modules():
+    """The chapters' figure plugins: every chapters/<ch>/report_figures.py. A
+    plugin defines figures(run, report) -> [(file suffix, draw(run, out_dir,
+    args))], where `report` is this module (save, shade_attacks,
+    internals_column, plt, np, ... to draw with); it returns [] for a run of
+    another chapter. A plugin that fails to load is reported, never fatal."""
+    if hasattr(chapter_figure_modules, "cache"):
+        return chapter_figure_modules.cache
+    import importlib.util
+    modules = []
+    if os.path.isdir(CHAPTERS_DIR):
+        for chapter in sorted(os.listdir(CHAPTERS_DIR)):
+            path = os.path.join(CHAPTERS_DIR, chapter, "report_figures.py")
+            if not os.path.isfile(path):
+                continue
+            try:
+                spec = importlib.util.spec_from_file_location("resbed_%s_report_figures" % chapter, path)
+                module = importlib.util.module_from_spec(spec)
+                spec.loader.exec_module(module)
+                modules.append((chapter, module))
+            except Exception as exc:
+                sys.stderr.write("report.py: %s not loaded (%s: %s)\n" % (path, type(exc).__name__, str(exc)[:200]))
+    chapter_figure_modules.cache = modules
+    return modules
+
+
+def chapter_figures(run):
+    out = []
+    for chapter, module in chapter_figure_modules():
+        try:
+            out.extend(module.figures(run, sys.modules[__name__]))
+        except Exception as exc:  # a plugin bug: the run says so, the report goes on
+            run.problems.append("%s figures not drawn (%s: %s)" % (chapter, type(exc).__name__, str(exc)[:200]))
+    return out
+
+
 def figures_of(run):
     """(file suffix, draw(run, out_dir, args)) of every figure of a run; the
-    signal/threshold pairs follow the roles its agents declare (pair_figures)."""
+    signal/threshold pairs follow the roles its agents declare (pair_figures),
+    and the chapters add theirs (chapter_figures)."""
     pairs = []
     try:
         pairs = pair_figures(run)
@@ -1403,6 +1443,7 @@ def figures_of(run):
     ] + [(suffix, lambda run, out, args, f=(suffix, signal, threshold, shade, title): fig_pair(run, out, *f))
          for suffix, signal, threshold, shade, title in pairs] + [
         ("events", lambda run, out, args: fig_events(run, out)),
+    ] + chapter_figures(run) + [
         ("internals", lambda run, out, args: fig_other_internals(run, out)),
     ]
 

@@ -9,6 +9,7 @@
 #include "chapters/ch1/design_kinds.hpp"
 #include "chapters/ch1/network_model.hpp"
 #include "plant/linear_exosystem/linear_exosystem_spec.hpp"
+#include "resbed/lmi/design_report.hpp"
 #include "resbed/lmi/sdp_export.hpp"
 #include "resbed/registry.hpp"
 
@@ -47,12 +48,6 @@ void write(Writer& w, const lmi::LuenbergerDesignParams& d) {
   w.number("margin", d.margin);
   w.number("bound", d.bound);
   w.boolean("design_L", d.design_L);
-}
-
-double min_slack(const lmi::Verification& v) {
-  double s = INFINITY;
-  for (const auto& c : v.checks) s = std::min(s, c.slack - c.required);
-  return s;
 }
 
 /// The SDP in CSDP's dual form plus what is needed to rebuild the closed loop
@@ -116,39 +111,24 @@ DesignOutcome run(const Scenario& sc, const lmi::LuenbergerDesignParams& p) {
   } else {
     os << "  objective:    " << d.objective_name << " = " << d.solution.objective << "\n"
        << "  verification: " << (d.verification.passed ? "passed" : "FAILED") << ", min slack over required "
-       << min_slack(d.verification) << "\n"
+       << d.verification.min_slack_over_required() << "\n"
        << "  closed loop:  max Re lambda(A_cl) = " << d.max_real_eigenvalue << " (required <= " << -p.decay << ")\n";
   }
   DesignOutcome out;
   out.ok = d.ok();
   out.report = os.str();
-  if (!out.ok) {
-    out.failure = d.describe() + ": solver " + lmi::to_string(d.solution.status) + " (CSDP code " +
-                  std::to_string(d.solution.solver_code) + ": " + d.solution.solver_message + ")";
-    if (!d.verification.passed && d.solution.status != lmi::SolveStatus::kInfeasible)
-      out.failure += "; " + d.verification.summary();
-    if (!d.closed_loop_ok && d.solution.status != lmi::SolveStatus::kInfeasible)
-      out.failure += "; closed loop max Re lambda " + std::to_string(d.max_real_eigenvalue);
-  }
+  if (!out.ok)
+    out.failure = lmi::design_failure(d.describe(), d.solution, d.verification, d.closed_loop_ok, d.max_real_eigenvalue);
   out.title = "gains of the distributed Luenberger estimator (1.3)";
   out.comments = {d.describe()};
   out.section = "luenberger";
   out.facts["design"] = {{"kind", p.kind}, {"decay", p.decay}, {"margin", p.margin}, {"bound", p.bound},
                          {"design_L", p.design_L}};
-  out.facts["solver"] = {{"name", "csdp"},
-                         {"status", lmi::to_string(d.solution.status)},
-                         {"code", d.solution.solver_code},
-                         {"message", d.solution.solver_message}};
+  out.facts["solver"] = lmi::solver_facts(d.solution);
   out.facts["objective"] = {{"name", d.objective_name}, {"value", d.solution.objective}};
   out.facts["problem"] = {{"unknowns", d.unknowns}, {"reduced", d.reduced}, {"lmis", d.lmis},
                           {"largest_block", d.largest_block}};
-  nlohmann::ordered_json lmis = nlohmann::ordered_json::array();
-  for (const auto& c : d.verification.checks) lmis.push_back({{"name", c.name}, {"slack", c.slack}, {"required", c.required}});
-  out.facts["margins"] = {{"verified", d.verification.passed},
-                          {"min_slack_over_required", min_slack(d.verification)},
-                          {"closed_loop_max_real_eigenvalue", d.max_real_eigenvalue},
-                          {"required_max_real_eigenvalue", -p.decay},
-                          {"lmis", lmis}};
+  out.facts["margins"] = lmi::margin_facts(d.verification, d.max_real_eigenvalue, -p.decay);
   for (const auto& g : d.agents) {
     AgentGainSet a{g.id, {{"K", GainValue::matrix(g.K)}}};
     if (g.L.size()) a.gains.push_back({"L", GainValue::matrix(g.L)});

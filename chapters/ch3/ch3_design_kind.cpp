@@ -9,6 +9,7 @@
 #include "chapters/ch3/ch3_agent_specs.hpp"
 #include "chapters/ch3/ch3_design_kind.hpp"
 #include "chapters/ch3/kinds.hpp"
+#include "resbed/lmi/design_report.hpp"
 #include "resbed/lmi/sdp_export.hpp"
 #include "resbed/registry.hpp"
 
@@ -108,12 +109,6 @@ std::string num(double v) {
   return fmt(v);
 }
 
-double min_slack(const lmi::Verification& v) {
-  double s = INFINITY;
-  for (const auto& c : v.checks) s = std::min(s, c.slack - c.required);
-  return s;
-}
-
 void print_hinf(std::ostream& os, const lmi::Ch3HinfDesign& d) {
   os << "  " << d.lmi_name << ", uncertainty " << d.params.uncertainty << ", decay " << d.params.decay << ":\n"
      << "    size:          " << d.unknowns << " unknowns, " << d.lmis << " LMIs, largest block " << d.largest_block << "\n"
@@ -126,7 +121,7 @@ void print_hinf(std::ostream& os, const lmi::Ch3HinfDesign& d) {
      << "    CSDP:          " << lmi::to_string(d.solution.status) << " (code " << d.solution.solver_code << ") in "
      << d.solution.seconds << " s\n"
      << "    verification:  " << (d.verification.passed ? "passed" : "FAILED") << ", min slack over required "
-     << min_slack(d.verification) << "\n"
+     << d.verification.min_slack_over_required() << "\n"
      << "    error system:  max Re lambda = " << d.max_real_eigenvalue << (d.closed_loop_ok ? " (Hurwitz)" : " (NOT Hurwitz)")
      << "\n";
 }
@@ -141,7 +136,7 @@ nlohmann::ordered_json hinf_facts(const lmi::Ch3HinfDesign& d) {
           {"gamma_design", d.gamma_design},
           {"status", lmi::to_string(d.solution.status)},
           {"verified", d.verification.passed},
-          {"min_slack_over_required", min_slack(d.verification)},
+          {"min_slack_over_required", d.verification.min_slack_over_required()},
           {"max_real_eigenvalue", d.max_real_eigenvalue}};
 }
 

@@ -11,6 +11,7 @@
 #include "chapters/ch4/event_resilient_spec.hpp"
 #include "chapters/ch4/kinds.hpp"
 #include "plant/linear_exosystem/linear_exosystem_spec.hpp"
+#include "resbed/lmi/design_report.hpp"
 #include "resbed/lmi/sdp_export.hpp"
 #include "resbed/registry.hpp"
 
@@ -155,12 +156,6 @@ void write(Writer& w, const EventResilientDesignSpec& spec) {
   }
 }
 
-double min_slack(const lmi::Verification& v) {
-  double s = INFINITY;
-  for (const auto& c : v.checks) s = std::min(s, c.slack - c.required);
-  return s;
-}
-
 /// Theorem 4.5.1's SDP plus y = y0 + N z (the equality (4.24) is eliminated),
 /// the variable layouts and the closed-loop ingredients Atil, Ctil, Ltil.
 nlohmann::json sdp_json(const lmi::EventResilientModel& m, const lmi::EventResilientDesign& d) {
@@ -227,7 +222,7 @@ DesignOutcome run(const Scenario& sc, const EventResilientDesignSpec& spec) {
     os << "  objective:    kappa = " << d.solution.objective << " (theta1 = " << d.theta1 << ", theta3 = " << d.theta3
               << ", Theta = " << d.Theta << ")\n"
               << "  verification: " << (d.verification.passed ? "passed" : "FAILED") << ", min slack over required "
-              << min_slack(d.verification) << "\n";
+              << d.verification.min_slack_over_required() << "\n";
     for (const auto& g : d.agents)
       os << "  (4.25) agent " << g.id << ": rho = " << g.condition_425_lhs << (g.condition_425 ? " > " : " <= ")
                 << g.condition_425_rhs << " = theta1 ||Lap||^2 - q" << (g.condition_425 ? "" : "  VIOLATED") << "; |K| "
@@ -243,14 +238,8 @@ DesignOutcome run(const Scenario& sc, const EventResilientDesignSpec& spec) {
   DesignOutcome out;
   out.ok = d.ok();
   out.report = os.str();
-  if (!out.ok) {
-    out.failure = d.describe() + ": solver " + lmi::to_string(d.solution.status) + " (CSDP code " +
-                  std::to_string(d.solution.solver_code) + ": " + d.solution.solver_message + ")";
-    if (!d.verification.passed && d.solution.status != lmi::SolveStatus::kInfeasible)
-      out.failure += "; " + d.verification.summary();
-    if (!d.closed_loop_ok && d.solution.status != lmi::SolveStatus::kInfeasible)
-      out.failure += "; closed loop max Re lambda " + std::to_string(d.max_real_eigenvalue);
-  }
+  if (!out.ok)
+    out.failure = lmi::design_failure(d.describe(), d.solution, d.verification, d.closed_loop_ok, d.max_real_eigenvalue);
   out.title = "gains of the chapter-4 event-triggered resilient estimator (4.17)-(4.18), Theorem 4.5.1";
   out.comments = {d.describe()};
   out.section = "event_resilient";
@@ -259,10 +248,7 @@ DesignOutcome run(const Scenario& sc, const EventResilientDesignSpec& spec) {
                          {"p_min", p.p_min},           {"bound", p.bound},       {"design_W", p.design_W},
                          {"rho", p.rho.front()},       {"q", p.q.front()},       {"sigma", p.sigma},
                          {"a1", p.a1},                 {"varrho0_ratio", p.varrho0_ratio}};
-  out.facts["solver"] = {{"name", "csdp"},
-                         {"status", lmi::to_string(d.solution.status)},
-                         {"code", d.solution.solver_code},
-                         {"message", d.solution.solver_message}};
+  out.facts["solver"] = lmi::solver_facts(d.solution);
   out.facts["objective"] = {{"name", "kappa"}, {"value", d.solution.objective}};
   out.facts["problem"] = {{"unknowns", d.unknowns}, {"reduced", d.reduced}, {"lmis", d.lmis},
                           {"largest_block", d.largest_block}, {"equalities", d.equalities}};
@@ -273,13 +259,7 @@ DesignOutcome run(const Scenario& sc, const EventResilientDesignSpec& spec) {
                                 {"lambda_max_H1", b.lambda_max_H1}, {"Lambda", b.Lambda},
                                 {"varrho1", b.varrho1},           {"varrho2", b.varrho2},
                                 {"varrho0", b.varrho0},           {"dos_frequency_bound", b.ell_max}};
-  nlohmann::ordered_json lmis = nlohmann::ordered_json::array();
-  for (const auto& c : d.verification.checks) lmis.push_back({{"name", c.name}, {"slack", c.slack}, {"required", c.required}});
-  out.facts["margins"] = {{"verified", d.verification.passed},
-                          {"min_slack_over_required", min_slack(d.verification)},
-                          {"closed_loop_max_real_eigenvalue", d.max_real_eigenvalue},
-                          {"required_max_real_eigenvalue", 0},
-                          {"lmis", lmis}};
+  out.facts["margins"] = lmi::margin_facts(d.verification, d.max_real_eigenvalue, 0);
   for (const auto& g : d.agents)
     out.agents.push_back({g.id,
                           {{"K", GainValue::matrix(g.K)},

@@ -2,6 +2,7 @@
 #include <Eigen/Eigenvalues>
 #include <Eigen/SVD>
 #include <algorithm>
+#include <limits>
 #include <cmath>
 #include <sstream>
 
@@ -475,6 +476,12 @@ Verification Problem::verify(const Eigen::VectorXd& y, double tol_rel) const {
     v.checks.push_back(ch);
   }
   return v;
+}
+
+double Verification::min_slack_over_required() const {
+  double s = std::numeric_limits<double>::infinity();
+  for (const auto& c : checks) s = std::min(s, c.slack - c.required);
+  return s;
 }
 
 std::string Verification::summary() const {

@@ -277,6 +277,18 @@ TEST(ActuatorFault, ScalesFromTWithEitherSign) {
   EXPECT_THROW(ActuatorFaultAttack("z", target({kAct1}), 0.5, 0.0, h, 10.0), Error);
 }
 
+TEST(ActuatorFault, ScalesOnlyTheListedElementsOfAMultiInputChannel) {
+  // (6.3) per actuator: delta_{i,2} = 0.7 on the second torque of a 2-input channel.
+  ActuatorFaultAttack f("a", target({kAct1}), 0.5, 0.7, h, 10.0, {1});
+  auto at = sample(kAct1, 0, 600, {2.0, -4.0});
+  EXPECT_EQ(f.apply(at), Action::kAlter);
+  EXPECT_EQ(at.values[0], 2.0);
+  EXPECT_EQ(at.values[1], -4.0 * 0.7);
+  auto before = sample(kAct1, 0, 400, {2.0, -4.0});
+  EXPECT_EQ(f.apply(before), Action::kNone);
+  EXPECT_EQ(before.values, (std::vector<double>{2.0, -4.0}));
+}
+
 // -------------------------------------------------------------------- delay
 
 TEST(DelayAttack, MovesDeliveryStepInWindow) {

@@ -23,6 +23,7 @@
 #include "resbed/errors.hpp"
 #include "resbed/transport.hpp"
 #include "resbed/transport_factory.hpp"
+#include "tests/support/message_equality.hpp"
 
 extern char** environ;
 
@@ -49,48 +50,6 @@ Header header(uint32_t step, int32_t sender) {
   h.sender = sender;
   h.delivery_step = step + 1;
   return h;
-}
-
-void expect_header_eq(const Header& a, const Header& b) {
-  EXPECT_EQ(a.step, b.step);
-  EXPECT_EQ(a.sim_time, b.sim_time);
-  EXPECT_EQ(a.sender, b.sender);
-  EXPECT_EQ(a.delivery_step, b.delivery_step);
-}
-
-void expect_message_eq(const AnyMessage& sent, const AnyMessage& got) {
-  ASSERT_EQ(sent.index(), got.index());
-  std::visit(
-      [&](const auto& s) {
-        using Msg = std::decay_t<decltype(s)>;
-        const Msg& g = std::get<Msg>(got);
-        expect_header_eq(s.header, g.header);
-        if constexpr (std::is_same_v<Msg, Measurement>) {
-          EXPECT_EQ(s.sensor, g.sensor);
-          EXPECT_EQ(s.channel, g.channel);
-          EXPECT_EQ(s.values, g.values);
-        } else if constexpr (std::is_same_v<Msg, AgentMessage>) {
-          EXPECT_EQ(s.receiver, g.receiver);
-          EXPECT_EQ(s.kind, g.kind);
-          EXPECT_EQ(s.acked_step, g.acked_step);
-          EXPECT_EQ(s.values, g.values);
-        } else if constexpr (std::is_same_v<Msg, Actuation>) {
-          EXPECT_EQ(s.channel, g.channel);
-          EXPECT_EQ(s.values, g.values);
-        } else if constexpr (std::is_same_v<Msg, StepCommand>) {
-          EXPECT_EQ(s.stop, g.stop);
-        } else if constexpr (std::is_same_v<Msg, StepAck>) {
-          EXPECT_EQ(s.sent, g.sent);
-        } else if constexpr (std::is_same_v<Msg, DeliveryReport>) {
-          EXPECT_EQ(s.receiver, g.receiver);
-          EXPECT_EQ(s.measurements, g.measurements);
-          EXPECT_EQ(s.messages, g.messages);
-          EXPECT_EQ(s.actuations, g.actuations);
-        } else if constexpr (std::is_same_v<Msg, Ready>) {
-          EXPECT_EQ(s.role, g.role);
-        }
-      },
-      sent);
 }
 
 MatchExpectation expect_readers(const std::vector<TopicKey>& topics, int n) {
@@ -154,7 +113,7 @@ TEST(CycloneTransport, CrossProcessEcho) {
       auto r = t->inbox().pop_until(deadline);
       ASSERT_TRUE(r.has_value()) << "echo of step " << k << " missing";
       EXPECT_EQ(r->topic, Topic::kMeasurementDelivered);
-      expect_message_eq(Measurement{header(k, 0), 1, 2, std::vector<double>(k, 0.5 * k)}, r->message);
+      test_support::expect_messages_equal(Measurement{header(k, 0), 1, 2, std::vector<double>(k, 0.5 * k)}, r->message);
     }
   }
   int status = 0;

@@ -195,6 +195,8 @@ const std::map<std::string, resbed::test_support::ExpectedError> kBadCases = {
     {"replay_play_overlaps_record.yaml",
      {27, "attacks[0].play_at", "overlaps the recording window [0.2, 0.6); play_at must be >= 0.6"}},
     {"actuator_fault_zero_delta.yaml", {29, "attacks[0].delta", "must be non-zero"}},
+    {"actuator_fault_element_out_of_range.yaml",
+     {30, "attacks[0].elements[0]", "element 1 out of range: input channel 0 has entries 0..0"}},
     {"actuator_fault_not_actuation.yaml",
      {27, "attacks[0].links[1]", "an actuator fault targets actuation links only, got 'estimate:1->2'"}},
     {"actuator_fault_without_from.yaml", {25, "attacks[0].from", "missing required key 'from'"}},

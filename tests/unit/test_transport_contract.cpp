@@ -23,6 +23,7 @@
 #include "resbed/errors.hpp"
 #include "resbed/transport.hpp"
 #include "resbed/transport_factory.hpp"
+#include "tests/support/message_equality.hpp"
 
 namespace resbed {
 namespace {
@@ -63,44 +64,6 @@ Header header(uint32_t step, int32_t sender) {
   h.sender = sender;
   h.delivery_step = step + 1;
   return h;
-}
-
-void expect_equal(const AnyMessage& sent, const AnyMessage& got) {
-  ASSERT_EQ(sent.index(), got.index());
-  std::visit(
-      [&](const auto& s) {
-        using Msg = std::decay_t<decltype(s)>;
-        const Msg& g = std::get<Msg>(got);
-        EXPECT_EQ(s.header.step, g.header.step);
-        EXPECT_EQ(s.header.sim_time, g.header.sim_time);
-        EXPECT_EQ(s.header.sender, g.header.sender);
-        EXPECT_EQ(s.header.delivery_step, g.header.delivery_step);
-        if constexpr (std::is_same_v<Msg, Measurement>) {
-          EXPECT_EQ(s.sensor, g.sensor);
-          EXPECT_EQ(s.channel, g.channel);
-          EXPECT_EQ(s.values, g.values);
-        } else if constexpr (std::is_same_v<Msg, AgentMessage>) {
-          EXPECT_EQ(s.receiver, g.receiver);
-          EXPECT_EQ(s.kind, g.kind);
-          EXPECT_EQ(s.acked_step, g.acked_step);
-          EXPECT_EQ(s.values, g.values);
-        } else if constexpr (std::is_same_v<Msg, Actuation>) {
-          EXPECT_EQ(s.channel, g.channel);
-          EXPECT_EQ(s.values, g.values);
-        } else if constexpr (std::is_same_v<Msg, StepCommand>) {
-          EXPECT_EQ(s.stop, g.stop);
-        } else if constexpr (std::is_same_v<Msg, StepAck>) {
-          EXPECT_EQ(s.sent, g.sent);
-        } else if constexpr (std::is_same_v<Msg, DeliveryReport>) {
-          EXPECT_EQ(s.receiver, g.receiver);
-          EXPECT_EQ(s.measurements, g.measurements);
-          EXPECT_EQ(s.messages, g.messages);
-          EXPECT_EQ(s.actuations, g.actuations);
-        } else if constexpr (std::is_same_v<Msg, Ready>) {
-          EXPECT_EQ(s.role, g.role);
-        }
-      },
-      sent);
 }
 
 std::vector<TopicKey> all_topics() {
@@ -160,7 +123,7 @@ TEST_P(TransportContract, EveryMessageTypeRoundTripsWithEqualFields) {
   for (const auto& [topic, message] : samples) {
     SCOPED_TRACE(topic_name(topic));
     ASSERT_TRUE(received.count(topic));
-    expect_equal(message, received.at(topic));
+    test_support::expect_messages_equal(message, received.at(topic));
   }
   EXPECT_EQ(w->inbox().size(), 0u);
 }

@@ -64,6 +64,9 @@ struct AttackSpec {
   std::pair<double, double> record{0.0, 0.0};
   double play_at = 0.0;
   double delta = 1.0;           ///< actuator_fault: u -> delta * u from activation.from
+  /// actuator_fault: the entries (0-based) of each actuation sample it scales
+  /// (one actuator of a multi-input channel, (6.3)); empty: every entry.
+  std::vector<int> elements;
   int delay_steps = 0;          ///< delay: delivery moves this many steps later
 };
 

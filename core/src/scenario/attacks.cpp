@@ -83,7 +83,7 @@ const std::map<std::string, std::vector<std::string>>& attack_keys() {
       {"fdi", {"intervals", "from", "bias", "signal", "scale", "value"}},
       {"sparse", {"intervals", "from", "signal"}},
       {"replay", {"record", "play_at"}},
-      {"actuator_fault", {"from", "delta"}},
+      {"actuator_fault", {"from", "delta", "elements"}},
       {"delay", {"intervals", "from", "steps"}},
   };
   return keys;
@@ -258,6 +258,23 @@ void parse_attacks(const Node* n, Scenario& sc) {
       const Node& dn = ar.req("delta");
       at.delta = number(dn, ar.path("delta"));
       if (at.delta == 0.0) fail(dn, ar.path("delta"), "must be non-zero (u -> delta * u; a lost actuator is a dos)");
+      if (const Node* en = ar.opt("elements")) {
+        const Node& el = seq(*en, ar.path("elements"));
+        if (el.items.empty()) fail(el, ar.path("elements"), "give at least one element, or leave 'elements' out for all");
+        std::set<int> chosen;
+        for (size_t i = 0; i < el.items.size(); ++i) {
+          const std::string ep = index(ar.path("elements"), i);
+          const long long e = integer(el.items[i], ep);
+          for (const LinkId& l : at.links) {
+            const int size = sc.plant.descriptor.input_channel_sizes.at(static_cast<size_t>(l.channel));
+            if (e < 0 || e >= size)
+              fail(el.items[i], ep, "element " + std::to_string(e) + " out of range: input channel " +
+                                        std::to_string(l.channel) + " has entries 0.." + std::to_string(size - 1));
+          }
+          if (!chosen.insert(static_cast<int>(e)).second) fail(el.items[i], ep, "duplicate element " + std::to_string(e));
+        }
+        at.elements.assign(chosen.begin(), chosen.end());
+      }
     } else if (kind == "delay") {
       const Node& dn = ar.req("steps");
       const long long d = integer(dn, ar.path("steps"));
@@ -326,6 +343,12 @@ void write_attacks(Writer& w, const std::vector<AttackSpec>& attacks) {
       w.number("play_at", at.play_at);
     }
     if (at.kind == "actuator_fault") w.number("delta", at.delta);
+    if (at.kind == "actuator_fault" && !at.elements.empty()) {
+      w.key("elements");
+      w.begin_seq(true);
+      for (int e : at.elements) w.integer(e);
+      w.end_seq();
+    }
     if (at.kind == "delay") w.integer("steps", at.delay_steps);
     w.end_map();
   }

@@ -156,6 +156,8 @@ struct Verification {
   bool passed = false;
   std::vector<ConstraintCheck> checks;
   std::string summary() const;  ///< one line per failed check, or "all N constraints hold"
+  /// min over the checks of slack - required (+inf without checks).
+  double min_slack_over_required() const;
 };
 
 /// An LMI problem (see file comment).
