@@ -6,6 +6,9 @@ file(GLOB RESBED_LAUNCHER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/
 list(REMOVE_ITEM RESBED_LAUNCHER_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp)
 add_library(resbed_launcher STATIC ${RESBED_LAUNCHER_SOURCES})
 target_include_directories(resbed_launcher PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+# Boost.Math (header-only): the Student t quantiles of `resbed sweep`'s intervals (sweep_table.hpp).
+find_package(Boost 1.74 REQUIRED CONFIG)
+target_link_libraries(resbed_launcher PRIVATE Boost::headers)
 target_link_libraries(resbed_launcher PUBLIC resbed_chapters resbed_plant_lib resbed_agents_lib resbed_attacker_lib
                       resbed_core CLI11::CLI11)
 # `resbed report` runs tools/report.py of this source tree (report_command.hpp).

@@ -8,6 +8,7 @@
 #include "kinds_command.hpp"
 #include "report_command.hpp"
 #include "run_command.hpp"
+#include "sweep_command.hpp"
 
 namespace {
 std::string own_directory() {
@@ -41,6 +42,30 @@ int main(int argc, char** argv) {
   run_cmd->add_flag("--no-spawn", no_spawn,
                     "start no process: print each process' command line and coordinate the processes started by hand");
 
+  resbed::SweepOptions sweep;
+  sweep.bin_dir = run.bin_dir;
+  bool sweep_quiet = false;
+  CLI::App* sweep_cmd = app.add_subcommand(
+      "sweep", "run scenarios x --grid cells x --seeds, each run its own `resbed run` process (docs/sweeps.md)");
+  sweep_cmd->add_option("scenario", sweep.scenario_paths, "scenario YAML files (each swept over the same grid and seeds)")
+      ->required();
+  sweep_cmd->add_option("--seeds", sweep.seeds, "seeds: 1-20, or 1,5,9-11 (default 1)");
+  sweep_cmd->add_option("--grid", sweep.grid,
+                        "a swept key: key=v1,v2,... (repeatable; the cross product is run; values may be YAML lists)");
+  sweep_cmd->add_option("--set", sweep.overrides, "override a key in every run (repeatable)");
+  sweep_cmd->add_option("--transport", sweep.transport, "cyclone | fastdds | mixed | inproc")
+      ->check(CLI::IsMember({"cyclone", "fastdds", "mixed", "inproc"}));
+  sweep_cmd->add_option("--jobs,-j", sweep.jobs, "runs at a time (default 1)")->check(CLI::Range(1, 233));
+  sweep_cmd->add_option("--out", sweep.out_dir, "sweep directory: runs/<id>/, runs.csv, runs.json, aggregate.csv")
+      ->required();
+  sweep_cmd->add_option("--domains", sweep.domains, "DDS domains handed out by run index (default 1-99)");
+  sweep_cmd->add_option("--isolation", sweep.isolation,
+                        "auto (a private network namespace per DDS run where available) | netns | none")
+      ->check(CLI::IsMember({"auto", "netns", "none"}));
+  sweep_cmd->add_flag("--dry-run", sweep.dry_run, "print every run's command line (for GNU parallel, Slurm), run nothing");
+  sweep_cmd->add_flag("--collect", sweep.collect_only, "run nothing: tabulate the runs that exist");
+  sweep_cmd->add_flag("--quiet", sweep_quiet, "no progress display");
+
   resbed::DesignOptions design;
   CLI::App* design_cmd = app.add_subcommand("design", "design the estimator gains the scenario's design: section asks for (LMIs, CSDP)");
   design_cmd->add_option("scenario", design.scenario_path, "scenario YAML")->required();
@@ -68,6 +93,10 @@ int main(int argc, char** argv) {
   if (kinds_cmd->parsed()) return resbed::print_kinds();
   if (report_cmd->parsed()) return resbed::report_runs({report_cmd->remaining(), own_directory()});
   if (design_cmd->parsed()) return resbed::design_scenario(design);
+  if (sweep_cmd->parsed()) {
+    sweep.progress = !sweep_quiet;
+    return resbed::sweep_scenarios(sweep);
+  }
   if (run_cmd->parsed()) {
     run.progress = !quiet;
     run.spawn = !no_spawn;

@@ -1,0 +1,440 @@
+// `resbed sweep`: see sweep_command.hpp and docs/sweeps.md.
+#include "sweep_command.hpp"
+
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/prctl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
+#include <thread>
+
+#include "resbed/errors.hpp"
+#include "resbed/scenario.hpp"
+#include "resbed/signals.hpp"
+#include "sweep_plan.hpp"
+#include "sweep_table.hpp"
+
+namespace resbed {
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+std::string read_text(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return {};
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+/// Writes through a temporary file and a rename, so a reader never sees half a table.
+void write_file(const std::string& path, const std::string& text) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    out << text;
+    out.flush();
+    if (!out) throw Error("cannot write " + tmp);
+  }
+  fs::rename(tmp, path);
+}
+
+std::pair<int, int> parse_domains(const std::string& text) {
+  const auto dash = text.find('-');
+  try {
+    if (dash == std::string::npos) {
+      const int d = std::stoi(text);
+      return {d, d};
+    }
+    return {std::stoi(text.substr(0, dash)), std::stoi(text.substr(dash + 1))};
+  } catch (const std::exception&) {
+    throw Error("--domains " + text + ": expected FIRST-LAST, e.g. 1-99");
+  }
+}
+
+/// tools/netns-run.sh, looked up like tools/report.py (report_command.hpp).
+std::string locate_netns_wrapper(const std::string& bin_dir) {
+  std::vector<fs::path> candidates;
+  if (const char* env = std::getenv("RESBED_TOOLS_DIR"); env && *env) candidates.push_back(fs::path(env) / "netns-run.sh");
+  candidates.push_back(fs::path(bin_dir) / "netns-run.sh");
+  candidates.push_back(fs::path(bin_dir) / ".." / "share" / "resbed" / "tools" / "netns-run.sh");
+#ifdef RESBED_TOOLS_DIR
+  candidates.push_back(fs::path(RESBED_TOOLS_DIR) / "netns-run.sh");
+#endif
+  for (const fs::path& p : candidates) {
+    std::error_code ec;
+    if (fs::is_regular_file(p, ec) && ::access(p.c_str(), X_OK) == 0) return fs::weakly_canonical(p).string();
+  }
+  return {};
+}
+
+bool private_netns_available() {
+  return ::getuid() == 0 && std::system("unshare --net true >/dev/null 2>&1") == 0;
+}
+
+/// A child `resbed run` of the sweep.
+struct Child {
+  std::size_t run = 0;
+  Clock::time_point started;
+};
+
+/// fork + exec with the child in its own process group, SIGTERM when the
+/// sweep dies, no blocked signals, stdin from /dev/null and stdout/stderr to
+/// `log_path`. Returns the pid, or -1 (errno set) when fork fails.
+pid_t spawn(const std::vector<std::string>& argv, const std::string& log_path) {
+  std::vector<char*> args;
+  std::vector<std::string> copy = argv;
+  for (std::string& a : copy) args.push_back(a.data());
+  args.push_back(nullptr);
+  const pid_t parent = ::getpid();
+  const pid_t pid = ::fork();
+  if (pid != 0) return pid;
+  // Child: async-signal-safe calls only.
+  ::setpgid(0, 0);
+  ::prctl(PR_SET_PDEATHSIG, SIGTERM);
+  if (::getppid() != parent) ::_exit(127);
+  sigset_t none;
+  sigemptyset(&none);
+  ::sigprocmask(SIG_SETMASK, &none, nullptr);
+  const int in = ::open("/dev/null", O_RDONLY);
+  const int out = ::open(log_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (in >= 0) ::dup2(in, STDIN_FILENO);
+  if (out >= 0) {
+    ::dup2(out, STDOUT_FILENO);
+    ::dup2(out, STDERR_FILENO);
+  }
+  ::execv(args[0], args.data());
+  static const char kMessage[] = "resbed sweep: cannot execute the run's command\n";
+  (void)!::write(STDERR_FILENO, kMessage, sizeof kMessage - 1);
+  ::_exit(127);
+}
+
+std::string last_line(const std::string& text) {
+  std::string line;
+  std::stringstream ss(text);
+  std::string l;
+  while (std::getline(ss, l))
+    if (!l.empty()) line = l;
+  return line;
+}
+
+/// What became of a run of the plan.
+struct Outcome {
+  enum class State { kPending, kSkipped, kSucceeded, kFailed, kNotRun } state = State::kPending;
+  int exit_code = 0;
+  double wall_s = 0.0;  ///< as measured by the sweep (skipped: from summary.json)
+  std::string failure;
+};
+
+}  // namespace
+
+int sweep_scenarios(const SweepOptions& options) {
+  // 1. The plan; every cell of every scenario is validated before anything starts.
+  sweep::SweepSpec spec;
+  std::vector<sweep::GridCell> cells;
+  std::vector<sweep::PlannedRun> runs;
+  try {
+    if (options.out_dir.empty()) throw Error("--out DIR is required");
+    if (options.jobs < 1) throw Error("--jobs must be at least 1");
+    spec.seeds = sweep::parse_seeds(options.seeds);
+    for (const std::string& g : options.grid) spec.axes.push_back(sweep::parse_grid_axis(g));
+    std::tie(spec.domain_first, spec.domain_last) = parse_domains(options.domains);
+    spec.transport = options.transport;
+    spec.overrides = options.overrides;
+    spec.out_dir = fs::absolute(options.out_dir).lexically_normal().string();
+    spec.resbed_path = fs::absolute(fs::path(options.bin_dir) / "resbed").lexically_normal().string();
+    for (const std::string& path : options.scenario_paths) {
+      spec.scenario_paths.push_back(fs::absolute(path).lexically_normal().string());
+      spec.scenario_names.push_back(load_scenario(spec.scenario_paths.back(), options.overrides).name);
+    }
+    if (options.isolation != "auto" && options.isolation != "netns" && options.isolation != "none")
+      throw Error("--isolation " + options.isolation + ": expected auto, netns or none");
+    const bool dds = options.transport != "inproc";
+    if (dds && options.isolation != "none") {
+      const std::string wrapper = locate_netns_wrapper(options.bin_dir);
+      const bool available = !wrapper.empty() && private_netns_available();
+      if (options.isolation == "netns" && !available)
+        throw Error("--isolation netns: no private network namespace here (needs root, unshare and tools/netns-run.sh)");
+      if (available || (options.isolation == "auto" && options.dry_run && !wrapper.empty()))
+        spec.wrapper = {wrapper};
+    }
+    runs = sweep::expand_sweep(spec, &cells);
+    const int span = spec.domain_last - spec.domain_first + 1;
+    if (options.jobs > span)
+      throw Error("--jobs " + std::to_string(options.jobs) + " exceeds the " + std::to_string(span) +
+                  " DDS domains of --domains " + options.domains);
+    for (std::size_t s = 0; s < spec.scenario_paths.size(); ++s)
+      for (const sweep::GridCell& cell : cells) {
+        std::vector<std::string> overrides = {"seed=" + std::to_string(spec.seeds.front())};
+        overrides.insert(overrides.end(), options.overrides.begin(), options.overrides.end());
+        for (const auto& [key, value] : cell.assignments) overrides.push_back(key + "=" + value);
+        try {
+          load_scenario(spec.scenario_paths[s], overrides);
+        } catch (const ScenarioError& e) {
+          throw Error(std::string(e.what()) + (cell.label.empty() ? "" : " (grid cell " + cell.label + ")"));
+        }
+      }
+  } catch (const Error& e) {
+    std::fprintf(stderr, "resbed sweep: %s\n", e.what());
+    return 2;
+  }
+
+  if (options.dry_run) {
+    for (const sweep::PlannedRun& run : runs) std::printf("%s\n", sweep::shell_line(run.argv).c_str());
+    std::fflush(stdout);
+    std::fprintf(stderr, "resbed sweep: %zu runs (%zu scenarios x %zu cells x %zu seeds)%s\n", runs.size(),
+                 spec.scenario_paths.size(), cells.size(), spec.seeds.size(),
+                 spec.wrapper.empty() ? "" : ", each in a private network namespace (tools/netns-run.sh)");
+    return 0;
+  }
+
+  // 2. The plan on disk, and what a previous call already completed.
+  std::vector<std::string> expected(runs.size());
+  std::vector<Outcome> outcomes(runs.size());
+  try {
+    fs::create_directories(spec.out_dir + "/runs");
+    nlohmann::json plan;
+    plan["generator"] = "resbed sweep";
+    plan["scenarios"] = spec.scenario_paths;
+    plan["scenario_names"] = spec.scenario_names;
+    plan["seeds"] = spec.seeds;
+    plan["transport"] = spec.transport;
+    plan["overrides"] = spec.overrides;
+    plan["domains"] = {spec.domain_first, spec.domain_last};
+    plan["isolation"] = spec.wrapper.empty() ? "domain" : "domain + network namespace";
+    plan["grid"] = nlohmann::json::array();
+    for (const sweep::GridAxis& axis : spec.axes) plan["grid"].push_back({{"key", axis.key}, {"values", axis.values}});
+    plan["runs"] = nlohmann::json::array();
+    for (const sweep::PlannedRun& run : runs)
+      plan["runs"].push_back({{"index", run.index}, {"id", run.id}, {"dir", "runs/" + run.id},
+                              {"command", sweep::shell_line(run.argv)}});
+    write_file(spec.out_dir + "/sweep.json", plan.dump(2) + "\n");
+    for (const sweep::PlannedRun& run : runs) {
+      expected[run.index] = resolved_scenario_yaml(spec.scenario_paths[run.scenario], run.overrides);
+      if (sweep::run_is_complete(run, expected[run.index], spec.transport)) {
+        outcomes[run.index].state = Outcome::State::kSkipped;
+        const nlohmann::json s = nlohmann::json::parse(read_text(run.out_dir + "/summary.json"), nullptr, false);
+        outcomes[run.index].wall_s = s.is_object() ? s.value("wall_time_s", 0.0) : 0.0;
+      }
+    }
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "resbed sweep: %s\n", e.what());
+    return 2;
+  }
+  std::size_t skipped = 0;
+  for (const Outcome& o : outcomes) skipped += o.state == Outcome::State::kSkipped;
+
+  // 3. Run what is pending, `jobs` at a time.
+  std::mutex mutex;
+  std::map<pid_t, Child> children;
+  std::atomic<bool> stop{false};
+  SignalWatcher watcher([&](int signo) {
+    stop.store(true);
+    std::lock_guard lock(mutex);
+    std::fprintf(stderr, "\nresbed sweep: %s: stopping the running runs\n", strsignal(signo));
+    for (const auto& [pid, child] : children) ::kill(-pid, SIGTERM);
+  });
+  std::vector<std::size_t> pending;
+  for (const sweep::PlannedRun& run : runs)
+    if (outcomes[run.index].state == Outcome::State::kPending) pending.push_back(run.index);
+  if (options.collect_only) {
+    for (const std::size_t r : pending) {
+      outcomes[r].state = Outcome::State::kNotRun;
+      outcomes[r].failure = "not run";
+    }
+    pending.clear();
+  }
+  const bool tty = ::isatty(STDERR_FILENO) != 0;
+  const auto start = Clock::now();
+  std::size_t finished = 0, failed = 0;
+  const std::size_t total = runs.size();
+  auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - start).count(); };
+  std::size_t next = 0;  // position in `pending`: the runs before it were started
+  auto draw = [&](bool newline) {
+    if (!options.progress) return;
+    const std::size_t remaining = (pending.size() - std::min(next, pending.size())) + children.size();
+    const std::string line = sweep::progress_line(skipped + finished, total, failed, children.size(), elapsed(),
+                                                  sweep::eta_seconds(elapsed(), finished, remaining));
+    std::fprintf(stderr, "%sresbed sweep %s%s", tty ? "\r\033[K" : "", line.c_str(), newline || !tty ? "\n" : "");
+    std::fflush(stderr);
+  };
+  if (options.progress && !pending.empty())
+    std::fprintf(stderr, "resbed sweep: %zu runs, %zu already complete, %zu to run, %d at a time%s\n", total, skipped,
+                 pending.size(), options.jobs,
+                 spec.wrapper.empty() ? "" : ", each in a private network namespace");
+  // A child ended: its outcome from its exit status and the files it left.
+  auto finish_child = [&](pid_t pid, int status, bool interrupted) {
+    const auto it = children.find(pid);
+    if (it == children.end()) return;
+    const Child child = it->second;
+    children.erase(it);
+    const sweep::PlannedRun& run = runs[child.run];
+    Outcome& o = outcomes[child.run];
+    o.wall_s = std::chrono::duration<double>(Clock::now() - child.started).count();
+    o.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    const nlohmann::json s = nlohmann::json::parse(read_text(run.out_dir + "/summary.json"), nullptr, false);
+    const bool ok = o.exit_code == 0 && sweep::run_is_complete(run, expected[child.run], spec.transport);
+    o.state = ok ? Outcome::State::kSucceeded : Outcome::State::kFailed;
+    if (!ok) {
+      if (s.is_object() && s.contains("failure") && s["failure"].is_string())
+        o.failure = s["failure"].get<std::string>();
+      else if (WIFSIGNALED(status))
+        o.failure = std::string("killed by ") + strsignal(WTERMSIG(status));
+      else
+        o.failure = "exit " + std::to_string(o.exit_code) + ": " + last_line(read_text(run.out_dir + "/launcher.log"));
+      if (interrupted) o.failure = "interrupted: " + o.failure;
+      ++failed;
+    }
+    ++finished;
+    if (!ok || !tty) {
+      if (tty) std::fprintf(stderr, "\r\033[K");
+      std::fprintf(stderr, "resbed sweep: %s %s in %.1f s%s%s\n", run.id.c_str(), ok ? "ok" : "FAILED", o.wall_s,
+                   ok ? "" : ": ", o.failure.c_str());
+    }
+    if (!tty) draw(false);
+  };
+  auto last_draw = Clock::now() - std::chrono::seconds(1);
+  while (!stop.load() && (next < pending.size() || !children.empty())) {
+    // Launch: the next pending run whose domain no running run uses.
+    while (children.size() < static_cast<std::size_t>(options.jobs) && next < pending.size()) {
+      std::lock_guard lock(mutex);
+      if (stop.load()) break;
+      std::set<int> busy;
+      for (const auto& [pid, child] : children) busy.insert(runs[child.run].domain);
+      std::size_t pick = next;
+      while (pick < pending.size() && busy.count(runs[pending[pick]].domain)) ++pick;
+      if (pick == pending.size()) break;
+      std::swap(pending[next], pending[pick]);
+      const sweep::PlannedRun& run = runs[pending[next]];
+      std::error_code ec;
+      fs::create_directories(run.out_dir, ec);
+      const pid_t pid = spawn(run.argv, run.out_dir + "/launcher.log");
+      if (pid < 0) {
+        outcomes[run.index] = {Outcome::State::kFailed, -1, 0.0, std::string("cannot fork: ") + std::strerror(errno)};
+        ++finished;
+        ++failed;
+      } else {
+        children[pid] = {run.index, Clock::now()};
+      }
+      ++next;
+    }
+    // Reap.
+    int status = 0;
+    const pid_t pid = ::waitpid(-1, &status, WNOHANG);
+    if (pid > 0) {
+      std::lock_guard lock(mutex);
+      finish_child(pid, status, false);
+      continue;
+    }
+    if (tty && Clock::now() - last_draw > std::chrono::milliseconds(500)) {
+      draw(false);
+      last_draw = Clock::now();
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  // Interrupted: the running children got SIGTERM; wait for them.
+  while (!children.empty()) {
+    int status = 0;
+    const pid_t pid = ::waitpid(-1, &status, 0);
+    std::lock_guard lock(mutex);
+    if (pid < 0) {
+      for (auto& [p, child] : children) {
+        outcomes[child.run].state = Outcome::State::kFailed;
+        outcomes[child.run].failure = "interrupted (lost track of the process)";
+        ++failed;
+      }
+      children.clear();
+      break;
+    }
+    finish_child(pid, status, true);
+  }
+  for (std::size_t i = next; i < pending.size(); ++i) {
+    outcomes[pending[i]].state = Outcome::State::kNotRun;
+    outcomes[pending[i]].failure = "not run (sweep interrupted)";
+  }
+  if (tty && options.progress) draw(true);
+
+  // 4. The tables.
+  std::vector<std::string> identity = {"run", "scenario", "scenario_path", "cell"};
+  for (const sweep::GridAxis& axis : spec.axes) identity.push_back(axis.key);
+  for (const char* c : {"seed", "transport", "status", "exit_code", "failure", "sweep_wall_s", "domain", "dir"})
+    identity.push_back(c);
+  std::vector<sweep::Row> rows;
+  nlohmann::json rows_json = nlohmann::json::array();
+  std::size_t ok_count = 0, failed_count = 0, not_run = 0;
+  for (const sweep::PlannedRun& run : runs) {
+    const Outcome& o = outcomes[run.index];
+    sweep::Row row;
+    row.emplace_back("run", run.id);
+    row.emplace_back("scenario", spec.scenario_names[run.scenario]);
+    row.emplace_back("scenario_path", spec.scenario_paths[run.scenario]);
+    row.emplace_back("cell", cells[run.cell].label);
+    for (const auto& [key, value] : cells[run.cell].assignments) row.emplace_back(key, value);
+    row.emplace_back("seed", run.seed);
+    row.emplace_back("transport", spec.transport);
+    const bool ok = o.state == Outcome::State::kSucceeded || o.state == Outcome::State::kSkipped;
+    const char* status = ok ? "ok" : o.state == Outcome::State::kNotRun ? "not run" : "failed";
+    ok_count += ok;
+    failed_count += o.state == Outcome::State::kFailed;
+    not_run += o.state == Outcome::State::kNotRun;
+    row.emplace_back("status", status);
+    row.emplace_back("exit_code", o.state == Outcome::State::kSkipped ? 0 : o.exit_code);
+    row.emplace_back("failure", o.failure);
+    row.emplace_back("sweep_wall_s", o.wall_s);
+    row.emplace_back("domain", run.domain);
+    row.emplace_back("dir", "runs/" + run.id);
+    const nlohmann::json summary = nlohmann::json::parse(read_text(run.out_dir + "/summary.json"), nullptr, false);
+    for (auto& kv : sweep::flatten_summary(summary)) {
+      if (kv.first == "failure") continue;  // the sweep's failure column says it
+      row.push_back(std::move(kv));
+    }
+    if (std::none_of(row.begin(), row.end(), [](const auto& kv) { return kv.first == "success"; }))
+      row.emplace_back("success", false);
+    else if (!ok)
+      for (auto& kv : row)
+        if (kv.first == "success") kv.second = false;
+    nlohmann::json object = nlohmann::json::object();
+    for (const auto& [key, value] : row) object[key] = value;
+    rows_json.push_back(object);
+    rows.push_back(std::move(row));
+  }
+  std::vector<std::string> cell_columns = {"scenario", "cell"};
+  for (const sweep::GridAxis& axis : spec.axes) cell_columns.push_back(axis.key);
+  std::vector<std::string> not_metrics = identity;
+  for (const char* c : {"steps_planned", "domain_id", "step_s"}) not_metrics.push_back(c);
+  const std::vector<std::string> metrics = sweep::metric_columns(rows, not_metrics);
+  const std::vector<sweep::Row> aggregate = sweep::aggregate(rows, cell_columns, metrics);
+  std::vector<std::string> aggregate_columns = cell_columns;
+  for (const char* c : {"metric", "n", "mean", "std", "median", "min", "max", "ci95_low", "ci95_high"})
+    aggregate_columns.push_back(c);
+  try {
+    write_file(spec.out_dir + "/runs.csv", sweep::to_csv(rows, sweep::columns_of(rows, identity)));
+    write_file(spec.out_dir + "/runs.json", rows_json.dump(1) + "\n");
+    write_file(spec.out_dir + "/aggregate.csv", sweep::to_csv(aggregate, aggregate_columns));
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "resbed sweep: %s\n", e.what());
+    return 1;
+  }
+  std::fprintf(stderr,
+               "resbed sweep: %zu runs: %zu ok (%zu complete before this call), %zu failed, %zu not run; %.1f s\n"
+               "resbed sweep: tables in %s/{runs.csv,runs.json,aggregate.csv}\n",
+               total, ok_count, skipped, failed_count, not_run, elapsed(), spec.out_dir.c_str());
+  return ok_count == total ? 0 : 1;
+}
+
+}  // namespace resbed
