@@ -42,7 +42,43 @@ std::vector<double> onsets(const Scenario& sc, int agent) {
   return out;
 }
 
+/// Times at which the FDI bias on agent's measurement link can change.
+std::vector<double> bias_breakpoints(const Scenario& sc, int agent) {
+  std::vector<double> out = {0.0};
+  for (const AttackSpec& a : sc.attacks) {
+    if (a.kind != "fdi" || a.fdi_mode != "bias") continue;
+    for (const LinkId& l : a.links) {
+      if (l.kind != LinkKind::kMeasurement || l.to != agent) continue;
+      if (a.activation.mode == ActivationSpec::Mode::kFrom) out.push_back(a.activation.from);
+      if (a.activation.mode == ActivationSpec::Mode::kIntervals)
+        for (const auto& [s, e] : a.dos.intervals) {
+          out.push_back(s);
+          out.push_back(e);
+        }
+    }
+  }
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+  return out;
+}
+
 }  // namespace
+
+nlohmann::json ch3_bias_phases(const Scenario& sc, int agent, double t_end) {
+  nlohmann::json phases = nlohmann::json::array();
+  const std::vector<double> points = bias_breakpoints(sc, agent);
+  for (std::size_t k = 0; k < points.size() && points[k] <= t_end; ++k) {
+    const double start = points[k];
+    const double end = k + 1 < points.size() ? std::min(points[k + 1], t_end) : t_end;
+    const double bias = ch3_injected_bias(sc, agent, start);
+    if (!phases.empty() && phases.back()[2].get<double>() == bias) {
+      phases.back()[1] = end;
+      continue;
+    }
+    if (end > start || phases.empty()) phases.push_back({start, end, bias});
+  }
+  return phases;
+}
 
 double ch3_injected_bias(const Scenario& sc, int agent, double t) {
   double b = 0.0;
@@ -55,6 +91,14 @@ double ch3_injected_bias(const Scenario& sc, int agent, double t) {
 }
 
 void add_ch3_summary(const Scenario& sc, nlohmann::json& summary) {
+  if (sc.plant.model == "ch3_multi_disturbance") {
+    // The injected bias of every agent (also the baseline's), for the results script.
+    const double t_end = summary.value("sim_time_s", sc.duration);
+    for (auto& agent : summary["agents"]) {
+      const int id = agent.value("id", 0);
+      if (id >= 1 && id <= sc.agent_count()) agent["bias_phases"] = ch3_bias_phases(sc, id, t_end);
+    }
+  }
   if (std::none_of(sc.agents.begin(), sc.agents.end(), [](const AgentSpec& a) { return a.estimator == "three_stage"; }))
     return;
   const double t_end = summary.value("sim_time_s", sc.duration);
