@@ -16,3 +16,10 @@ target_compile_definitions(resbed_launcher PRIVATE RESBED_TOOLS_DIR="${CMAKE_SOU
 
 add_executable(resbed main.cpp)
 target_link_libraries(resbed PRIVATE resbed_launcher)
+
+# The pure parts of `resbed sweep` (plan, resumption, progress, statistics).
+if(RESBED_BUILD_TESTS)
+  add_executable(test_sweep tests/test_sweep.cpp)
+  target_link_libraries(test_sweep PRIVATE resbed_launcher resbed_test_main GTest::gtest)
+  gtest_discover_tests(test_sweep DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+endif()
