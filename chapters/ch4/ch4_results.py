@@ -2,21 +2,31 @@
 """Chapter 4 results: acceptance checks and the thesis-claims table.
 
     ch4_results.py SET_DIR [--markdown FILE] [--check]
+    ch4_results.py --sweep SWEEP_DIR [--markdown FILE] [--check]
 
 SET_DIR holds the runs of `resbed run scenarios/ch4_*.yaml --out SET_DIR`
 (one sub-directory per scenario name). The tool reads each run's
 summary.json and traces, computes the acceptance checks of the chapter-4
 issue and the comparisons behind the claims of thesis section 4.6, and
-prints them as Markdown (docs/results.md's chapter-4 section is this
-output). With --check it exits 1 when an acceptance check fails (the thesis
-claims are reported, not enforced: resbed says where they do not hold).
-Standard library and python3-yaml.
+prints them as Markdown (docs/results.md's chapter-4 tables are this
+output). Every family (the method as printed, VARIANT sign, VARIANT tuned,
+each with its ablations) gets the same checks; with --check it exits 1 when
+a check of the family CHECKED_FAMILY fails (the others, and the thesis
+claims, are reported, not enforced: resbed says where they do not hold).
+
+--sweep SWEEP_DIR reads a `resbed sweep` directory (runs.json) of the
+random-DoS scenarios (scenarios/ch4_random_dos_*.yaml, or the thesis ones):
+the runs of one grid cell and seed form a set, and the tool tables per
+family and check in how many seeds it holds and the median and range of
+its metric. With --check it exits 1 when a check of CHECKED_FAMILY fails in
+any seed. Standard library and python3-yaml.
 """
 import argparse
 import csv
 import json
 import math
 import os
+import statistics
 import sys
 
 import yaml  # python3-yaml
@@ -54,7 +64,13 @@ LABELS = {
 def load_run(path):
     with open(os.path.join(path, "summary.json")) as f:
         s = json.load(f)
-    internals = {}
+    if not s.get("success"):
+        raise InputError(f"{path}: the run failed: {s.get('failure')}")
+    with open(os.path.join(path, "scenario.yaml")) as f:
+        resolved = yaml.safe_load(f)
+    agents_spec = {a["id"]: a.get("event_resilient", {}) for a in resolved["agents"]}
+    B = resolved["plant"]["B"]
+    internals, s_rate = {}, {}
     for a in s["agents"]:
         p = os.path.join(path, "traces", f"internals_agent_{a['id']}.csv")
         if os.path.exists(p):
@@ -62,10 +78,33 @@ def load_run(path):
                 rows = list(csv.DictReader(f))
             internals[a["id"]] = [(float(r["time"]), float(r["eps_hat"]), float(r["mu_sq"]), float(r["varpi"]))
                                   for r in rows]
-    with open(os.path.join(path, "scenario.yaml")) as f:
-        resolved = yaml.safe_load(f)
-    agents_spec = {a["id"]: a.get("event_resilient", {}) for a in resolved["agents"]}
-    return {"summary": s, "internals": internals, "agents_spec": agents_spec}
+        s_rate[a["id"]] = max_signal_rate(os.path.join(path, "traces", f"estimate_agent_{a['id']}.csv"), B)
+    return {"summary": s, "internals": internals, "agents_spec": agents_spec, "s_rate": s_rate, "path": path}
+
+
+class InputError(Exception):
+    pass
+
+
+def max_signal_rate(path, B):
+    """max ||s(t_{k+1}) - s(t_k)|| / (t_{k+1} - t_k) over the recorded rows of the
+    estimate trace [xhat; dhat], s = xhat + B dhat (4.4). An estimate of
+    sup ||s'|| from the traces (at the recording interval: a lower estimate
+    of the true supremum)."""
+    n = len(B)
+    best, prev = 0.0, None
+    with open(path) as f:
+        for r in csv.DictReader(f):
+            z = [float(r[f"z{k + 1}"]) for k in range(n + len(B[0]))]
+            sig = [z[i] + sum(B[i][j] * z[n + j] for j in range(len(B[0]))) for i in range(n)]
+            t = float(r["time"])
+            if prev is not None and t > prev[0]:
+                rate = math.sqrt(sum((a - b) ** 2 for a, b in zip(sig, prev[1]))) / (t - prev[0])
+                if not math.isfinite(rate):
+                    return math.inf
+                best = max(best, rate)
+            prev = (t, sig)
+    return best
 
 
 def fmt(v):
@@ -94,90 +133,154 @@ def totals(run):
 
 def eps_hat_bounded(run):
     """Finite, and no sustained growth: max over the last sixth of the run
-    at most 1.5x the max over the sixth before it (+ 1)."""
+    at most 1.5x the max over the sixth before it (+ 1). agent -> (ok, max, growth)."""
     end = run["summary"]["sim_time_s"]
     verdicts = {}
     for agent, rows in run["internals"].items():
         series = [(t, e) for t, e, _, _ in rows]
         values = [v for _, v in series]
         if not values or not all(math.isfinite(v) for v in values):
-            verdicts[agent] = (False, float("nan"))
+            verdicts[agent] = (False, float("nan"), float("inf"))
             continue
         last = [v for t, v in series if t >= end - end / 6]
         before = [v for t, v in series if end - end / 3 <= t < end - end / 6]
-        ok = max(last) <= 1.5 * max(before) + 1.0 if before else True
-        verdicts[agent] = (ok, max(values))
+        growth = max(last) / (1.5 * max(before) + 1.0) if before else 0.0
+        ok = growth <= 1.0
+        verdicts[agent] = (ok, max(values), growth)
     return verdicts
 
 
+def zeno_bounds(run):
+    """(4.60) per agent: t_i,k+1 - t_i,k >= varsigma / (rbar (rho + q)).
+
+    rbar bounds |d ||mu_i||^2 / dt| = |2 mu_i^T s_i'| <= 2 ||mu_i|| ||s_i'||.
+    From the design constants: in event mode ||mu_i||^2 < varpi_i, and (4.8)
+    gives varpi_i' <= -rho varpi_i + varsigma, so varpi_i <= varpi_max =
+    max(varpi_i(0), varsigma/rho) for all t. ESTIMATED from the traces:
+    sup ||s_i'|| (max_signal_rate). So rbar = 2 sqrt(varpi_max) sup||s_i'||.
+    Returns agent -> (bound [s], varpi_max, sup||s'||)."""
+    out = {}
+    for agent, er in run["agents_spec"].items():
+        rho, q, vs, v0 = er["rho"], er["q"], er["varsigma"], er["varpi0"]
+        varpi_max = max(v0, vs / rho)
+        rate = run["s_rate"].get(agent)
+        if rate is None:
+            continue
+        rbar = 2.0 * math.sqrt(varpi_max) * rate
+        bound = vs / (rbar * (rho + q)) if rbar > 0 and math.isfinite(rbar) else (0.0 if rbar else math.inf)
+        out[agent] = (bound, varpi_max, rate)
+    return out
+
+
 def zeno_bound(run):
-    """(4.60): t_i,k+1 - t_i,k >= varsigma / (rbar (rho + q)), rbar a bound of
-    |d ||mu_i||^2 / dt|, estimated here as the largest growth rate of mu_sq
-    between recorded rows (resets at events excluded). None without internals."""
-    bounds = []
-    for agent, rows in run["internals"].items():
-        er = run["agents_spec"][agent]
-        rbar = 0.0
-        for (t0, _, m0, _), (t1, _, m1, _) in zip(rows, rows[1:]):
-            if m1 >= m0 and t1 > t0:
-                rbar = max(rbar, (m1 - m0) / (t1 - t0))
-        if rbar > 0:
-            bounds.append(er["varsigma"] / (rbar * (er["rho"] + er["q"])))
+    bounds = [b for b, _, _ in zeno_bounds(run).values()]
     return min(bounds) if bounds else None
+
+
+def check(what, measured, ok, metric, unit):
+    return {"name": what, "value": measured, "ok": bool(ok), "metric": metric, "unit": unit}
 
 
 def acceptance(method, no_dr, periodic):
     checks = []
     pre_m, pre_nodr = window(method, "pre_attack"), window(no_dr, "pre_attack")
-    checks.append(("disturbance rejection: pre_attack MSE at least 100x below the no-disturbance-rejection run's",
-                   f"{fmt(pre_m)} vs {fmt(pre_nodr)} (x{fmt(pre_nodr / pre_m)})", pre_nodr >= 100 * pre_m))
+    checks.append(check("disturbance rejection: pre_attack MSE at least 100x below the no-disturbance-rejection run's",
+                        f"{fmt(pre_m)} vs {fmt(pre_nodr)} (x{fmt(pre_nodr / pre_m)})", pre_nodr >= 100 * pre_m,
+                        pre_nodr / pre_m, "factor"))
     tx_m, _, _ = totals(method)
     tx_p, _, _ = totals(periodic)
     tail_m, tail_p = method["summary"]["metrics"]["mse_tail"], periodic["summary"]["metrics"]["mse_tail"]
-    checks.append(("event-triggered transmissions at most 20% of the periodic run's",
-                   f"{tx_m} / {tx_p} = {fmt(tx_m / tx_p)}", tx_m <= 0.2 * tx_p))
-    checks.append(("event-triggered mse_tail within 2x of the periodic run's (at most twice it)",
-                   f"{fmt(tail_m)} vs {fmt(tail_p)} (ratio {fmt(tail_m / tail_p)})", tail_m <= 2 * tail_p))
-    mins = [a.get("min_inter_event_s") for a in method["summary"]["agents"]]
-    checks.append(("no Zeno behaviour: min_inter_event_s per agent positive",
-                   ", ".join(fmt(m) for m in mins), all(m is not None and m > 0 for m in mins)))
+    checks.append(check("event-triggered transmissions at most 20% of the periodic run's",
+                        f"{tx_m} / {tx_p} = {fmt(tx_m / tx_p)}", tx_m <= 0.2 * tx_p, tx_m / tx_p, "ratio"))
+    checks.append(check("event-triggered mse_tail within 2x of the periodic run's (at most twice it)",
+                        f"{fmt(tail_m)} vs {fmt(tail_p)} (ratio {fmt(tail_m / tail_p)})", tail_m <= 2 * tail_p,
+                        tail_m / tail_p, "ratio"))
+    h = method["summary"]["step_s"]
+    mins = {a["id"]: a.get("min_inter_event_event_mode_s") for a in method["summary"]["agents"]}
+    bounds = zeno_bounds(method)
+    parts, ok, steps = [], bool(mins), []
+    for agent in sorted(mins):
+        m = mins[agent]
+        b = bounds.get(agent, (None, None, None))[0]
+        agent_ok = m is not None and m > 1.5 * h and b is not None and m >= b
+        ok = ok and agent_ok
+        steps.append(m / h if m is not None else math.nan)
+        parts.append(f"{agent}: {fmt(m)} vs {fmt(b)}")
+    checks.append(check("no Zeno behaviour: every agent's minimum event-mode inter-event time is more than one step "
+                        "and at least the (4.60) bound (varpi_max from the design constants, sup||s'|| estimated "
+                        "from the traces)", "; ".join(parts), ok, min(steps) if steps else math.nan,
+                        "steps (min over agents)"))
     verdicts = eps_hat_bounded(method)
-    checks.append(("epsilon-hat_i bounded (finite; no sustained growth over the last 5 s)",
-                   ", ".join(f"agent {a}: max {fmt(m)}" for a, (_, m) in sorted(verdicts.items())),
-                   bool(verdicts) and all(ok for ok, _ in verdicts.values())))
+    checks.append(check("epsilon-hat_i bounded (finite; no sustained growth over the last 5 s)",
+                        ", ".join(f"agent {a}: max {fmt(m)}" for a, (_, m, _) in sorted(verdicts.items())),
+                        bool(verdicts) and all(ok for ok, _, _ in verdicts.values()),
+                        max((g for _, _, g in verdicts.values()), default=math.nan),
+                        "max last 5 s / (1.5 max 5 s before + 1), holds <= 1"))
     return checks
 
 
-def main():
-    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("set_dir")
-    ap.add_argument("--markdown", help="also write the Markdown to this file")
-    ap.add_argument("--check", action="store_true", help="exit 1 if an acceptance check fails")
-    args = ap.parse_args()
+def claims(family_runs, no_comp, checks):
+    """The claims of section 4.6 for a family: {method, no_dr, periodic} runs and the no-compensation run."""
+    post = {k: window(r, "post_attack") for k, r in family_runs.items()}
+    pre = {k: window(r, "pre_attack") for k, r in family_runs.items()}
+    post["no_comp"], pre["no_comp"] = window(no_comp, "post_attack"), window(no_comp, "pre_attack")
+    lowest = min(("method", "no_dr", "no_comp"), key=lambda k: post[k])
+    names = {"method": "the method", "no_dr": "no disturbance rejection", "no_comp": "no attack compensation"}
+    other = min(post["no_dr"], post["no_comp"])
+    return [
+        check("Fig. 4.3: the estimates track the states despite DoS and deception (post_attack MSE within 10x of pre_attack)",
+              f"post_attack {fmt(post['method'])}, pre_attack {fmt(pre['method'])}", post["method"] < 10 * pre["method"],
+              post["method"] / pre["method"], "post/pre"),
+        check("Fig. 4.4: without disturbance rejection the estimates are worse",
+              f"pre_attack {fmt(pre['no_dr'])} vs {fmt(pre['method'])}", pre["no_dr"] > pre["method"],
+              pre["no_dr"] / pre["method"], "factor"),
+        check("Fig. 4.5: without attack compensation the estimates are worse after 20 s",
+              f"post_attack {fmt(post['no_comp'])} vs {fmt(post['method'])}", post["no_comp"] > post["method"],
+              post["no_comp"] / post["method"], "factor"),
+        check("Fig. 4.6: epsilon-hat_i bounded", checks[-1]["value"], checks[-1]["ok"], checks[-1]["metric"],
+              checks[-1]["unit"]),
+        check("Fig. 4.7: the method has the lowest MSE after the deception attack starts",
+              f"lowest post_attack MSE: {names[lowest]}", lowest == "method", post["method"] / other,
+              "method / best ablation"),
+    ]
 
+
+def family_tables(runs):
+    """runs: scenario name (thesis names) -> loaded run. Returns
+    [(family, members, checks, claims)] for every family whose runs are all there."""
+    out = []
+    for family, members in FAMILIES.items():
+        if not all(m in runs for m in members.values()) or NO_COMP not in runs:
+            continue
+        fr = {k: runs[m] for k, m in members.items()}
+        checks = acceptance(fr["method"], fr["no_dr"], fr["periodic"])
+        out.append((family, members, checks, claims(fr, runs[NO_COMP], checks)))
+    return out
+
+
+def single_set(set_dir, check_mode):
     runs = {}
     for name in LABELS:
-        path = os.path.join(args.set_dir, name)
+        path = os.path.join(set_dir, name)
         if os.path.exists(os.path.join(path, "summary.json")):
             runs[name] = load_run(path)
-    required = [LITERAL, NO_COMP] + list(FAMILIES[CHECKED_FAMILY].values()) if args.check else [LITERAL, NO_COMP]
+    required = [LITERAL, NO_COMP] + list(FAMILIES[CHECKED_FAMILY].values()) if check_mode else [LITERAL, NO_COMP]
     missing = [n for n in required if n not in runs]
     if missing:
-        print(f"ch4_results: missing runs in {args.set_dir}: {', '.join(missing)}", file=sys.stderr)
-        return 2
-
+        raise InputError(f"missing runs in {set_dir}: {', '.join(missing)}")
     out = []
     lit = runs[LITERAL]
     transports = sorted({r["summary"]["transport"] for r in runs.values()})
     out.append(f"Runs: {len(runs)} scenarios (transport {', '.join(transports)}, seed {lit['summary']['seed']}, "
                f"{lit['summary']['steps_completed']} steps of {lit['summary']['step_s']} s).\n")
     out.append("| run | MSE pre_attack [10,20] s | MSE post_attack [20,30] s | mse_tail | transmissions | "
-               "periodic equivalent | ratio | blocked | min inter-event [s] | (4.60) bound [s] | epsilon-hat final (agents 1-4) | trace digest |")
+               "periodic equivalent | ratio | blocked | min event-mode inter-event [s] | (4.60) bound [s] | "
+               "epsilon-hat final (agents 1-4) | trace digest |")
     out.append("|---|---|---|---|---|---|---|---|---|---|---|---|")
     for name, run in runs.items():
         s = run["summary"]
         tx, periodic, blocked = totals(run)
-        mins = [a.get("min_inter_event_s") for a in s["agents"]]
+        mins = [a.get("min_inter_event_event_mode_s") for a in s["agents"]]
         eps = [a.get("epsilon_hat_final") for a in s["agents"]]
         known = [m for m in mins if m is not None]
         out.append(f"| {LABELS[name]} (`{name}`) | {fmt(window(run, 'pre_attack'))} | {fmt(window(run, 'post_attack'))} | "
@@ -185,57 +288,129 @@ def main():
                    f"{blocked} | {fmt(min(known) if known else None)} | {fmt(zeno_bound(run))} | "
                    f"{', '.join(fmt(e) for e in eps)} | `{s['trace_digest']}` |")
     out.append("")
-
-    failed_checked = False
-    for family, members in FAMILIES.items():
-        if not all(m in runs for m in members.values()):
-            continue
-        method, no_dr, per = (runs[members[k]] for k in ("method", "no_dr", "periodic"))
-        checks = acceptance(method, no_dr, per)
-        out.append(f"Acceptance checks, {family} (`{members['method']}` with its ablations):\n")
+    out.append("(4.60) bound: varsigma / (rbar (rho + q)) with rbar = 2 sqrt(varpi_max) sup||s_i'||, varpi_max = "
+               "max(varpi_i(0), varsigma/rho) from the design constants and sup||s_i'|| ESTIMATED from the estimate "
+               "traces (finite differences over the recorded rows); minimum over the agents.\n")
+    failed = []
+    for family, members, checks, cl in family_tables(runs):
+        enforced = family == CHECKED_FAMILY
+        out.append(f"Acceptance checks, {family} (`{members['method']}` with its ablations; "
+                   f"{'enforced by --check and CTest' if enforced else 'reported, not enforced'}):\n")
         out.append("| acceptance check | measured | holds |")
         out.append("|---|---|---|")
-        for what, measured, ok in checks:
-            out.append(f"| {what} | {measured} | {'yes' if ok else '**no**'} |")
+        for c in checks:
+            out.append(f"| {c['name']} | {c['value']} | {'yes' if c['ok'] else '**no**'} |")
+            if enforced and not c["ok"]:
+                failed.append(f"{family}: {c['name']}")
         out.append("")
-        if family == CHECKED_FAMILY and not all(ok for _, _, ok in checks):
-            failed_checked = True
-
-        post = {k: window(runs[m], "post_attack") for k, m in members.items()}
-        pre = {k: window(runs[m], "pre_attack") for k, m in members.items()}
-        post["no_comp"], pre["no_comp"] = window(runs[NO_COMP], "post_attack"), window(runs[NO_COMP], "pre_attack")
-        lowest = min(("method", "no_dr", "no_comp"), key=lambda k: post[k])
-        names = {"method": "the method", "no_dr": "no disturbance rejection", "no_comp": "no attack compensation"}
-        claims = [
-            ("Fig. 4.3: the estimates track the states despite DoS and deception (post_attack MSE within 10x of pre_attack)",
-             f"post_attack {fmt(post['method'])}, pre_attack {fmt(pre['method'])}", post["method"] < 10 * pre["method"]),
-            ("Fig. 4.4: without disturbance rejection the estimates are worse",
-             f"pre_attack {fmt(pre['no_dr'])} vs {fmt(pre['method'])}", pre["no_dr"] > pre["method"]),
-            ("Fig. 4.5: without attack compensation the estimates are worse after 20 s",
-             f"post_attack {fmt(post['no_comp'])} vs {fmt(post['method'])}", post["no_comp"] > post["method"]),
-            ("Fig. 4.6: epsilon-hat_i bounded", checks[-1][1], checks[-1][2]),
-            ("Fig. 4.7: the method has the lowest MSE after the deception attack starts",
-             f"lowest post_attack MSE: {names[lowest]}", lowest == "method"),
-        ]
-        out.append(f"Claims of section 4.6, {family}:\n")
+        out.append(f"Claims of section 4.6, {family} (reported, never enforced):\n")
         out.append("| claim | resbed measures | holds |")
         out.append("|---|---|---|")
-        for what, measured, ok in claims:
-            out.append(f"| {what} | {measured} | {'yes' if ok else '**no**'} |")
+        for c in cl:
+            out.append(f"| {c['name']} | {c['value']} | {'yes' if c['ok'] else '**no**'} |")
         out.append("")
     if ORACLE in runs:
         o = runs[ORACLE]
         out.append(f"Diagnostic: with the true f(t) as compensation, post_attack MSE {fmt(window(o, 'post_attack'))} "
                    f"(pre_attack {fmt(window(o, 'pre_attack'))}): the gains and the event-based scheme cope with the "
                    f"attack once v_i is right.\n")
+    return "\n".join(out), failed
 
-    text = "\n".join(out)
+
+RANDOM_PREFIX = "ch4_random_dos_"
+
+
+def thesis_name(scenario):
+    """ch4_random_dos_X -> ch4_X; thesis names unchanged; None for others."""
+    name = "ch4_" + scenario[len(RANDOM_PREFIX):] if scenario.startswith(RANDOM_PREFIX) else scenario
+    return name if name in LABELS else None
+
+
+def fmt_metric(x):
+    if x is None or (isinstance(x, float) and math.isnan(x)):
+        return "-"
+    if isinstance(x, float) and math.isinf(x):
+        return "inf"
+    return f"{x:.3g}"
+
+
+def sweep_tables(sweep_dir):
+    with open(os.path.join(sweep_dir, "runs.json")) as f:
+        rows = json.load(f)
+    groups = {}
+    for r in rows:
+        name = thesis_name(r["scenario"])
+        if name:
+            groups.setdefault(r.get("cell", ""), {}).setdefault(r["seed"], {})[name] = r
+    out, failed = [], []
+    for cell, by_seed in groups.items():
+        seeds = sorted(by_seed)
+        results = {}  # (family, kind, name) -> [(seed, ok, metric, unit)]
+        unusable = []
+        for seed in seeds:
+            try:
+                runs = {}
+                for name, r in by_seed[seed].items():
+                    if r["status"] != "ok":
+                        raise InputError(f"{r['run']}: {r['status']}: {r.get('failure')}")
+                    runs[name] = load_run(os.path.join(sweep_dir, r["dir"]))
+                tables = family_tables(runs)
+            except (InputError, OSError, KeyError) as e:
+                unusable.append((seed, str(e)))
+                continue
+            for family, _, checks, cl in tables:
+                for kind, items in (("check", checks), ("claim", cl)):
+                    for c in items:
+                        results.setdefault((family, kind, c["name"]), []).append((seed, c["ok"], c["metric"], c["unit"]))
+        where = f"cell `{cell}`, " if cell else ""
+        for family in FAMILIES:
+            for kind in ("check", "claim"):
+                keys = [k for k in results if k[0] == family and k[1] == kind]
+                if not keys:
+                    continue
+                enforced = kind == "check" and family == CHECKED_FAMILY
+                head = "Acceptance checks" if kind == "check" else "Claims of section 4.6"
+                out.append(f"{head}, {family}, over {len(seeds)} seeds ({where}seeds {seeds[0]}-{seeds[-1]}; "
+                           f"{'enforced' if enforced else 'reported, not enforced'}):\n")
+                out.append(f"| {'acceptance check' if kind == 'check' else 'claim'} | holds in | metric | median | range |")
+                out.append("|---|---|---|---|---|")
+                for key in keys:
+                    res = results[key]
+                    held = sum(1 for _, ok, _, _ in res if ok)
+                    metrics = [m for _, _, m, _ in res if m is not None and not math.isnan(m)]
+                    med = statistics.median(metrics) if metrics else None
+                    out.append(f"| {key[2]} | {held}/{len(seeds)} | {res[0][3]} | {fmt_metric(med)} | "
+                               f"[{fmt_metric(min(metrics) if metrics else None)}, "
+                               f"{fmt_metric(max(metrics) if metrics else None)}] |")
+                    if enforced and held < len(seeds):
+                        failed.append(f"{family}: {key[2]}: fails in seeds {[sd for sd, ok, _, _ in res if not ok]}")
+                out.append("")
+        for seed, why in unusable:
+            out.append(f"seed {seed}: not evaluated ({why})\n")
+            failed.append(f"seed {seed} not evaluated")
+    return "\n".join(out), failed
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("set_dir", nargs="?")
+    ap.add_argument("--sweep", help="a `resbed sweep` directory: the multi-seed tables")
+    ap.add_argument("--markdown", help="also write the Markdown to this file")
+    ap.add_argument("--check", action="store_true", help=f"exit 1 if an acceptance check of {CHECKED_FAMILY} fails")
+    args = ap.parse_args()
+    if bool(args.set_dir) == bool(args.sweep):
+        ap.error("give SET_DIR or --sweep SWEEP_DIR")
+    try:
+        text, failed = sweep_tables(args.sweep) if args.sweep else single_set(args.set_dir, args.check)
+    except (InputError, OSError) as e:
+        print(f"ch4_results: {e}", file=sys.stderr)
+        return 2
     print(text)
     if args.markdown:
         with open(args.markdown, "w") as f:
             f.write(text + "\n")
-    if args.check and failed_checked:
-        print(f"ch4_results: acceptance checks of '{CHECKED_FAMILY}' failed", file=sys.stderr)
+    if args.check and failed:
+        print(f"ch4_results: acceptance checks of '{CHECKED_FAMILY}' failed: " + "; ".join(failed), file=sys.stderr)
         return 1
     return 0
 
