@@ -55,6 +55,7 @@ std::string digest_files(const std::vector<std::string>& paths) {
   uint64_t hash = 0xCBF29CE484222325ULL;
   for (const std::string& path : paths) {
     std::ifstream in(path, std::ios::binary);
+    if (!in) throw RunError("cannot digest " + path + ": the file is missing or unreadable");
     char buffer[1 << 16];
     while (in) {
       in.read(buffer, sizeof buffer);
@@ -63,6 +64,7 @@ std::string digest_files(const std::vector<std::string>& paths) {
         hash *= 0x100000001B3ULL;
       }
     }
+    if (in.bad()) throw RunError("cannot digest " + path + ": read error");
   }
   char hex[17];
   std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(hash));
@@ -101,9 +103,19 @@ nlohmann::json build_summary(const Scenario& scenario, const std::string& out_di
   for (int i = 1; i <= n_agents; ++i)
     if (const std::string p = traces + "/internals_agent_" + std::to_string(i) + ".csv"; std::filesystem::exists(p))
       digested.push_back(p);
-  summary["trace_digest"] = digest_files(digested);
-  summary["true_state_digest"] = digest_files({traces + "/true_state.csv"});
-  summary["attack_log_digest"] = digest_files({traces + "/attack_log.csv"});
+  // A missing trace fails its digest (null) and the run (the first failure stays the reported one).
+  auto digest_or_fail = [&](const char* key, const std::vector<std::string>& files) {
+    try {
+      summary[key] = digest_files(files);
+    } catch (const RunError& e) {
+      summary[key] = nullptr;
+      summary["success"] = false;
+      if (!summary.contains("failure")) summary["failure"] = e.what();
+    }
+  };
+  digest_or_fail("trace_digest", digested);
+  digest_or_fail("true_state_digest", {traces + "/true_state.csv"});
+  digest_or_fail("attack_log_digest", {traces + "/attack_log.csv"});
 
   // Links and attacks from the middlebox.
   const nlohmann::json attacker = read_json(stats + "/attacker.json");

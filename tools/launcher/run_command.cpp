@@ -295,9 +295,10 @@ int run_scenario(const RunOptions& requested) {
   }
   std::ofstream(out_dir + "/summary.json") << summary.dump(2) << "\n";
 
-  if (!facts.success) {
+  if (!facts.success || !summary.value("success", false)) {  // the summary fails a run whose traces are missing
     std::fprintf(stderr, "resbed: run failed after %u of %u steps: %s\nresbed: outputs in %s\n",
-                 facts.steps_completed, scenario.steps(), facts.failure.c_str(), out_dir.c_str());
+                 facts.steps_completed, scenario.steps(), summary.value("failure", facts.failure).c_str(),
+                 out_dir.c_str());
     return 1;
   }
   const auto& metrics = summary["metrics"];

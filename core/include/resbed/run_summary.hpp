@@ -27,6 +27,9 @@ struct RunFacts {
 };
 
 /// 64-bit FNV-1a over the bytes of the files, in order, as 16 hex digits.
+/// Throws RunError naming the file when one is missing or unreadable (a
+/// digest of fewer files would look like a valid, different run).
+/// build_summary() then writes a null digest and marks the run failed.
 std::string digest_files(const std::vector<std::string>& paths);
 
 nlohmann::json build_summary(const Scenario& scenario, const std::string& out_dir, const RunFacts& facts);
