@@ -10,12 +10,16 @@ packages=(
   libfastrtps-dev fastddsgen fastdds-tools cyclonedds-dev cyclonedds-tools
   # numerics
   libeigen3-dev libsundials-dev libsdp-dev liblapack-dev libblas-dev
+  # statistics of resbed sweep (Boost.Math, header-only: Student t quantiles)
+  libboost-dev
   # configuration, CLI, logging, serialization, expressions
   libyaml-cpp-dev libcli11-dev libspdlog-dev nlohmann-json3-dev libmuparser-dev
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
   # plots, the LMI cross-check, network namespaces for multi-process tests
   python3-matplotlib python3-numpy python3-cvxopt iproute2 util-linux
+  # GNU parallel: runs the command lines of `resbed sweep --dry-run` (its test; docs/sweeps.md)
+  parallel
 )
 
 missing=()

@@ -1477,6 +1477,8 @@ def main(argv=None):
     p.add_argument("--json", action="store_true", help="also write the table as JSON to OUT/report.json")
     p.add_argument("--error-scale", choices=["log", "linear"], default="log",
                    help="y scale of the error norm figures (default log)")
+    p.add_argument("--metrics", help="a sweep directory only: comma-separated runs.csv columns to draw "
+                                     "(default mse_tail, the mse windows and the wall time; docs/sweeps.md)")
     for stream in (sys.stdout, sys.stderr):  # names that are not valid Unicode are printed escaped
         if hasattr(stream, "reconfigure"):
             stream.reconfigure(errors="backslashreplace")
@@ -1486,6 +1488,11 @@ def main(argv=None):
         return 0 if exc.code == 0 else 2
 
     paths = [os.path.normpath(r) for r in args.runs]
+    if len(paths) == 1 and os.path.isfile(os.path.join(paths[0], "sweep.json")):  # a `resbed sweep` directory
+        sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+        import sweep_report
+        return sweep_report.report_sweep(paths[0], args.out, args.title,
+                                         args.metrics.split(",") if args.metrics else None, main)
     if args.labels is not None:
         labels = [x.strip() for x in args.labels.split(",")]
         if len(labels) != len(paths) or not all(labels):
