@@ -695,7 +695,7 @@ def case_sweep():
                       ("ci95_high", mean + half)]:
         if abs(float(a[key]) - want) > 1e-9 * (1 + abs(want)):
             fail(f"aggregate.csv mse_tail {key} = {a[key]}, computed from the summaries {want}")
-    if agg["success"]["mean"] != "1":
+    if float(agg["success"]["mean"]) != 1.0:
         fail(f"success rate {agg['success']['mean']}")
     # 2. A second call skips every completed run.
     stamps = [os.path.getmtime(os.path.join(path, r["dir"], "summary.json")) for r in rows]
