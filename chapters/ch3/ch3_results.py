@@ -43,16 +43,20 @@ ROLES = {"ch3_fdi": "method", "ch3_hinf_baseline": "baseline", "ch3_variant_alar
 LABELS = {"method": "as written", "variant": "variant alarm_hold"}
 
 # Margins of the recovery and baseline checks, derived from the multi-seed
-# spread (docs/results.md, "Chapter 3 over 20 seeds"): over seeds 1-20 of
-# ch3_fdi the error after an attack was at most RECOVERY_WORST times the
-# pre-attack error of the same run, and the baseline's at least
-# BASELINE_LEAST times the method's pre-attack error. The margins sit at the
-# geometric mean of the two populations' edges, so that a method as bad as
-# halfway (in log scale) to the baseline fails, and each is stated with its
-# distance to both populations. They are checked on seeds 21-40 as well.
-RECOVERY_WORST = 2.91     # max over seeds 1-20 and both windows of error_after / error_pre (method as written)
-BASELINE_LEAST = 27.3     # min over seeds 1-20 and both windows of baseline error_after / method error_pre
-MARGIN = round(math.sqrt(RECOVERY_WORST * BASELINE_LEAST), 1)   # 8.9: method below it, baseline above it
+# spread (docs/results.md, "Chapter 3 over 40 seeds"). Over seeds 1-20 of the
+# committed scenarios (resbed sweep ... --seeds 1-20), the method's RMS error
+# in a window after an attack was at most RECOVERY_WORST times its own
+# pre-attack RMS error, and the baseline's at least BASELINE_LEAST times the
+# method's. Each margin lies a factor SPREAD_FACTOR beyond that extreme: a
+# method 1.5x worse than its worst seed, or a baseline 1.5x better than its
+# best seed, fails. Seeds 21-40 (which include the thesis seed 36) were not
+# used to set them and are the check: method at most 3.53, baseline at
+# least 16.3.
+RECOVERY_WORST = 4.29     # max over seeds 1-20 and both windows: method error_after / error_pre
+BASELINE_LEAST = 19.4     # min over seeds 1-20 and both windows: baseline error_after / method error_pre
+SPREAD_FACTOR = 1.5
+RECOVERY_MARGIN = round(SPREAD_FACTOR * RECOVERY_WORST, 1)    # 6.4
+BASELINE_MARGIN = round(BASELINE_LEAST / SPREAD_FACTOR, 1)    # 12.9
 DETECTION_WINDOW = 2.0    # s: an attacked agent must be in alarm within this time of its attack's onset
 TRACKING_TOLERANCE = 0.10  # relative: D2 f_hat within 10% of the injected bias
 
@@ -204,7 +208,8 @@ def analyse_method(run, label):
     for i in sorted(agents):
         fa = agents[i].get("false_alarms")
         checks.append(check(f"{label}: agent {i}: no false alarm (no alarm onset while its own sensor is clean)",
-                            fa == 0, f"{fa} false of {len(agents[i].get('detection_times_s', []))} onsets", fa))
+                            fa == 0, f"{fa} false of {len(agents[i].get('detection_times_s', []))} onsets", fa,
+                            "false alarms"))
     for i in sorted(agents):
         for a, b, bias in run["phases"][i]:
             if bias == 0:
@@ -219,8 +224,8 @@ def analyse_method(run, label):
     for wlabel, a, b in windows:
         e = rms(E, a, b)
         after.append((wlabel, a, b, e))
-        checks.append(check(f"{label}: error {wlabel} < {MARGIN:g}x pre-attack", e < MARGIN * pre,
-                            f"{e:.3g} vs {MARGIN:g} x {pre:.3g}", e / pre, "x pre-attack"))
+        checks.append(check(f"{label}: error {wlabel} < {RECOVERY_MARGIN:g}x pre-attack", e < RECOVERY_MARGIN * pre,
+                            f"{e:.3g} vs {RECOVERY_MARGIN:g} x {pre:.3g}", e / pre, "x pre-attack"))
     track = []
     for wlabel, a, b in windows:
         at = min(b, end) - 0.1 if b <= end else end
@@ -247,8 +252,8 @@ def analyse_baseline(run, method):
     for wlabel, a, b in windows:
         e = rms(E, a, b)
         after.append(e)
-        checks.append(check(f"baseline: error {wlabel} does not return (> {MARGIN:g}x the method's pre-attack level)",
-                            e > MARGIN * method["pre"], f"{e:.3g} vs {MARGIN:g} x {method['pre']:.3g}",
+        checks.append(check(f"baseline: error {wlabel} does not return (> {BASELINE_MARGIN:g}x the method's pre-attack level)",
+                            e > BASELINE_MARGIN * method["pre"], f"{e:.3g} vs {BASELINE_MARGIN:g} x {method['pre']:.3g}",
                             e / method["pre"], "x method pre-attack"))
     return {"pre": pre, "after": after, "checks": checks, "mse_tail": run["summary"]["metrics"].get("mse_tail")}
 
@@ -309,10 +314,18 @@ def fmt_metric(x):
     return f"{x:.3g}"
 
 
-def sweep_report(sweep_dir):
+def parse_seed_range(text):
+    """'1-20' or '3' -> the set of seeds (None: all)."""
+    if not text:
+        return None
+    a, _, b = text.partition('-')
+    return set(range(int(a), int(b or a) + 1))
+
+
+def sweep_report(sweep_dir, seeds=None):
     """Per grid cell: each check's count of seeds in which it holds, its metric's median and range."""
     with open(os.path.join(sweep_dir, "runs.json")) as f:
-        rows = json.load(f)
+        rows = [r for r in json.load(f) if seeds is None or r["seed"] in seeds]
     groups = {}  # (cell, seed) -> role -> row
     for r in rows:
         role = ROLES.get(r["scenario"])
@@ -368,12 +381,13 @@ def main():
     ap.add_argument("set_dir", nargs="?")
     ap.add_argument("--sweep", help="a `resbed sweep` directory: the multi-seed table")
     ap.add_argument("--markdown", help="also write the Markdown to this file")
+    ap.add_argument("--seeds", help="--sweep only: the seeds to table, e.g. 1-20 (default: all)")
     ap.add_argument("--check", action="store_true", help="exit 1 if an acceptance check fails")
     o = ap.parse_args()
     if bool(o.set_dir) == bool(o.sweep):
         ap.error("give SET_DIR or --sweep SWEEP_DIR")
     try:
-        text, failed = sweep_report(o.sweep) if o.sweep else single_set_report(o.set_dir)
+        text, failed = sweep_report(o.sweep, parse_seed_range(o.seeds)) if o.sweep else single_set_report(o.set_dir)
     except (InputError, OSError) as e:
         print(f"ch3_results: {e}", file=sys.stderr)
         return 2

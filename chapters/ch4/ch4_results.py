@@ -334,9 +334,17 @@ def fmt_metric(x):
     return f"{x:.3g}"
 
 
-def sweep_tables(sweep_dir):
+def parse_seed_range(text):
+    """'1-20' or '3' -> the set of seeds (None: all)."""
+    if not text:
+        return None
+    a, _, b = text.partition('-')
+    return set(range(int(a), int(b or a) + 1))
+
+
+def sweep_tables(sweep_dir, seeds=None):
     with open(os.path.join(sweep_dir, "runs.json")) as f:
-        rows = json.load(f)
+        rows = [r for r in json.load(f) if seeds is None or r["seed"] in seeds]
     groups = {}
     for r in rows:
         name = thesis_name(r["scenario"])
@@ -396,12 +404,13 @@ def main():
     ap.add_argument("set_dir", nargs="?")
     ap.add_argument("--sweep", help="a `resbed sweep` directory: the multi-seed tables")
     ap.add_argument("--markdown", help="also write the Markdown to this file")
+    ap.add_argument("--seeds", help="--sweep only: the seeds to table, e.g. 1-20 (default: all)")
     ap.add_argument("--check", action="store_true", help=f"exit 1 if an acceptance check of {CHECKED_FAMILY} fails")
     args = ap.parse_args()
     if bool(args.set_dir) == bool(args.sweep):
         ap.error("give SET_DIR or --sweep SWEEP_DIR")
     try:
-        text, failed = sweep_tables(args.sweep) if args.sweep else single_set(args.set_dir, args.check)
+        text, failed = sweep_tables(args.sweep, parse_seed_range(args.seeds)) if args.sweep else single_set(args.set_dir, args.check)
     except (InputError, OSError) as e:
         print(f"ch4_results: {e}", file=sys.stderr)
         return 2

@@ -700,7 +700,7 @@ def case_sweep():
     # 2. A second call skips every completed run.
     stamps = [os.path.getmtime(os.path.join(path, r["dir"], "summary.json")) for r in rows]
     proc, _ = resbed(*args, timeout=120)
-    if proc.returncode != 0 or "4 already complete, 0 to run" not in proc.stderr:
+    if proc.returncode != 0 or "4 ok (4 complete before this call)" not in proc.stderr:
         fail(f"second call did not skip the completed runs: {proc.returncode} {proc.stderr}")
     if stamps != [os.path.getmtime(os.path.join(path, r["dir"], "summary.json")) for r in rows]:
         fail("the second call ran a completed run again")
@@ -721,7 +721,7 @@ def case_sweep():
     if par.returncode != 0:
         fail(f"GNU parallel exited {par.returncode}: {par.stderr}")
     proc, _ = resbed(*grid, "--out", by_parallel, "--collect")
-    if proc.returncode != 0 or "4 already complete" not in proc.stderr:
+    if proc.returncode != 0 or "4 ok (4 complete before this call)" not in proc.stderr:
         fail(f"--collect after GNU parallel: {proc.returncode} {proc.stderr}")
     if timing_free(read_runs_csv(by_jobs)) != timing_free(read_runs_csv(by_parallel)):
         fail("the runs of GNU parallel differ from those of --jobs 2")
