@@ -549,11 +549,54 @@ def case_ch4_set():
     print(check.stdout)
     if check.returncode != 0:
         fail("ch4 acceptance: " + check.stderr)
+    if "| no Zeno behaviour" not in check.stdout or check.stdout.count("| no Zeno behaviour") != 3:
+        fail("the Zeno check is not reported for the three families")
+    as_printed = check.stdout.split("Acceptance checks, as printed")[1].split("Claims")[0]
+    if not any(l.startswith("| no Zeno") and l.endswith("| **no** |") for l in as_printed.splitlines()):
+        fail("the Zeno check holds for the method as printed, which fires in consecutive steps")
+    # The checks can fail: a trigger that fires in consecutive steps in the enforced family.
+    def one_step(s):
+        s["agents"][1]["min_inter_event_event_mode_s"] = s["step_s"]
+    expect_check_fails("chapters/ch4/ch4_results.py", mutated_set(path, "ch4_variant_tuned", edit_summary(one_step)), 1,
+                       "no Zeno behaviour")
 
 
 CH3 = ["scenarios/ch3_fdi.yaml", "scenarios/ch3_hinf_baseline.yaml", "scenarios/ch3_variant_alarm_hold.yaml"]
 # Shortened chapter 3: 30 s, sensors 2-4 attacked from 22 s, sensor 1 from 26 s.
 CH3_SHORT = ["--set", "duration=30", "--set", "attacks[0].from=22", "--set", "attacks[1].from=26"]
+
+
+def mutated_set(set_dir, name, mutate):
+    """A copy of a result set whose run `name` is copied and changed by mutate(run_dir);
+    the other runs are symbolic links."""
+    path = out_dir(os.path.basename(set_dir) + "-mutated")
+    os.makedirs(path)
+    for run in os.listdir(set_dir):
+        if run == name:
+            shutil.copytree(os.path.join(set_dir, run), os.path.join(path, run))
+            mutate(os.path.join(path, run))
+        elif os.path.isdir(os.path.join(set_dir, run)):
+            os.symlink(os.path.abspath(os.path.join(set_dir, run)), os.path.join(path, run))
+    return path
+
+
+def edit_summary(change):
+    def mutate(run_dir):
+        p = os.path.join(run_dir, "summary.json")
+        with open(p) as f:
+            s = json.load(f)
+        change(s)
+        with open(p, "w") as f:
+            json.dump(s, f)
+    return mutate
+
+
+def expect_check_fails(script, set_dir, code, must_name):
+    proc = subprocess.run(["/usr/bin/python3", script, set_dir, "--check"], capture_output=True, text=True)
+    if proc.returncode != code or must_name not in proc.stderr:
+        fail(f"{script} on a mutated set: exit {proc.returncode} (expected {code}), stderr does not name "
+             f"'{must_name}': {proc.stderr}")
+    print(f"mutated set: {script} exits {code}: {proc.stderr.strip()[:160]}")
 
 
 def case_ch3_transports():
@@ -610,6 +653,21 @@ def case_ch3_set():
     print(check.stdout)
     if check.returncode != 0:
         fail("ch3 acceptance: " + check.stderr)
+    # The checks can fail: a false alarm on a clean sensor, and an attack log that contradicts the summary.
+    def false_alarm(s):
+        s["agents"][0]["false_alarms"] = 1
+    expect_check_fails("chapters/ch3/ch3_results.py", mutated_set(path, "ch3_fdi", edit_summary(false_alarm)), 1,
+                       "agent 1: no false alarm")
+    def forged_log(run_dir):
+        p = os.path.join(run_dir, "traces", "attack_log.csv")
+        with open(p) as f:
+            lines = f.read().splitlines()
+        cells = lines[1].split(",")
+        cells[-1] = repr(float(cells[-1]) + 1.0)  # one delivered value 1 off
+        lines[1] = ",".join(cells)
+        with open(p, "w") as f:
+            f.write("\n".join(lines) + "\n")
+    expect_check_fails("chapters/ch3/ch3_results.py", mutated_set(path, "ch3_fdi", forged_log), 2, "attack_log.csv")
 
 
 def case_design_on_the_fly():
