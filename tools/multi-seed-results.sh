@@ -20,6 +20,6 @@ $resbed sweep scenarios/ch3_sweep_fdi.yaml scenarios/ch3_sweep_hinf_baseline.yam
 /usr/bin/python3 chapters/ch3/ch3_results.py --sweep "$out"/ch3-set --seeds 1-20 --markdown "$out"/ch3-seeds-1-20.md > /dev/null || true
 /usr/bin/python3 chapters/ch3/ch3_results.py --sweep "$out"/ch3-set --seeds 21-40 --markdown "$out"/ch3-seeds-21-40.md > /dev/null || true
 /usr/bin/python3 chapters/ch3/ch3_results.py --sweep "$out"/ch3-set --markdown "$out"/ch3-seeds.md > /dev/null || true
-/usr/bin/python3 chapters/ch3/ch3_results.py --sweep "$out"/ch3-grid --markdown "$out"/ch3-grid.md > /dev/null || true
+/usr/bin/python3 chapters/ch3/ch3_results.py --sweep "$out"/ch3-grid --compact --markdown "$out"/ch3-grid.md > /dev/null || true
 /usr/bin/python3 chapters/ch4/ch4_results.py --sweep "$out"/ch4-random-dos --markdown "$out"/ch4-random-dos.md > /dev/null || true
 echo "tables in $out/*.md"

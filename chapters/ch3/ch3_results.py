@@ -322,7 +322,22 @@ def parse_seed_range(text):
     return set(range(int(a), int(b or a) + 1))
 
 
-def sweep_report(sweep_dir, seeds=None):
+CATEGORIES = [("no alarm before the first attack", "no early alarm"),
+              ("no false alarm", "no false alarm, every agent"),
+              ("in alarm within", "detection, every attacked agent"),
+              ("D2 f_hat within", "tracking, every attacked agent"),
+              ("baseline: error", "stays biased, every window"),
+              ("error ", "recovery, every window")]
+
+
+def category(name):
+    for key, label in CATEGORIES:
+        if key in name:
+            return label
+    return name
+
+
+def sweep_report(sweep_dir, seeds=None, compact=False):
     """Per grid cell: each check's count of seeds in which it holds, its metric's median and range."""
     with open(os.path.join(sweep_dir, "runs.json")) as f:
         rows = [r for r in json.load(f) if seeds is None or r["seed"] in seeds]
@@ -334,7 +349,7 @@ def sweep_report(sweep_dir, seeds=None):
     cells = {}
     for (cell, seed), members in sorted(groups.items(), key=lambda kv: (kv[0][0], kv[0][1])):
         cells.setdefault(cell, []).append((seed, members))
-    L, failed = [], []
+    L, failed, compact_cols = [], [], []
     for cell, sets in cells.items():
         seeds = [seed for seed, _ in sets]
         results = {}   # check name -> [(seed, ok, metric)]
@@ -352,6 +367,31 @@ def sweep_report(sweep_dir, seeds=None):
                 continue
             for c in checks:
                 results.setdefault(c["name"], []).append((seed, c["ok"], c["metric"], c["unit"]))
+        if compact:
+            # One row per cell: per check category, the seeds in which every check of the category holds.
+            per_seed = {}
+            for name, res in results.items():
+                role = name.split(":")[0] if ":" in name else ""
+                key = (role, category(name))
+                for seed, ok, _, _ in res:
+                    per_seed.setdefault(key, {}).setdefault(seed, True)
+                    per_seed[key][seed] = per_seed[key][seed] and ok
+            if not L:
+                cols = list(dict.fromkeys(k for k in per_seed))
+                L.append("| cell | seeds | " + " | ".join(f"{r}: {c}" for r, c in cols) + " |")
+                L.append("|---|---|" + "---|" * len(cols))
+                compact_cols = cols
+            row = [f"`{cell}`" if cell else "as committed", str(len(seeds))]
+            for key in compact_cols:
+                got = per_seed.get(key)
+                row.append(f"{sum(got.values())}/{len(seeds)}" if got else "-")
+            L.append("| " + " | ".join(row) + " |")
+            for seed, why in unusable:
+                failed.append(f"{cell or 'committed'}: seed {seed} not evaluated ({why})")
+            for name, res in results.items():
+                if any(not ok for _, ok, _, _ in res):
+                    failed.append(f"{cell or 'committed'}: {name}: fails in seeds {[sd for sd, ok, _, _ in res if not ok]}")
+            continue
         title = f"cell `{cell}`" if cell else "the scenarios as committed"
         L.append(f"Chapter 3 over {len(seeds)} seeds ({title}; seeds {min(seeds)}-{max(seeds)}):\n")
         L.append("| acceptance check | holds in | metric | median | range |")
@@ -382,12 +422,14 @@ def main():
     ap.add_argument("--sweep", help="a `resbed sweep` directory: the multi-seed table")
     ap.add_argument("--markdown", help="also write the Markdown to this file")
     ap.add_argument("--seeds", help="--sweep only: the seeds to table, e.g. 1-20 (default: all)")
+    ap.add_argument("--compact", action="store_true",
+                    help="--sweep only: one row per grid cell, per check category the seeds in which all its checks hold")
     ap.add_argument("--check", action="store_true", help="exit 1 if an acceptance check fails")
     o = ap.parse_args()
     if bool(o.set_dir) == bool(o.sweep):
         ap.error("give SET_DIR or --sweep SWEEP_DIR")
     try:
-        text, failed = sweep_report(o.sweep, parse_seed_range(o.seeds)) if o.sweep else single_set_report(o.set_dir)
+        text, failed = sweep_report(o.sweep, parse_seed_range(o.seeds), o.compact) if o.sweep else single_set_report(o.set_dir)
     except (InputError, OSError) as e:
         print(f"ch3_results: {e}", file=sys.stderr)
         return 2
