@@ -755,6 +755,19 @@ def case_sweep():
             fail(f"aggregate.csv mse_tail {key} = {a[key]}, computed from the summaries {want}")
     if float(agg["success"]["mean"]) != 1.0:
         fail(f"success rate {agg['success']['mean']}")
+    # resbed report SWEEP_DIR: the distributions per cell, the aggregate table, the median run's report.
+    proc, _ = resbed("report", path)
+    rep = os.path.join(path, "report")
+    figures = ["dist_metrics.mse_tail.png", "dist_metrics.mse_windows.pre_attack.png", "dist_sweep_wall_s.png"]
+    if proc.returncode != 0 or not all(os.path.getsize(os.path.join(rep, f)) > 1000 for f in figures):
+        fail(f"resbed report of the sweep: {proc.returncode} {proc.stderr}; {os.listdir(rep) if os.path.isdir(rep) else None}")
+    with open(os.path.join(rep, "report.md")) as f:
+        text = f.read()
+    median_seed = sorted(zip(tails, [r["seed"] for r in rows]))[1][1]  # the lower middle of 4
+    if "| ch3_fdi | metrics.mse_tail | 4 |" not in text:
+        fail("report.md lacks the aggregate row of mse_tail")
+    if f"ch3_fdi: seed {median_seed}" not in text or not os.path.exists(os.path.join(rep, "runs", "report.md")):
+        fail(f"report.md does not give the median run (seed {median_seed}): {text[-400:]}")
     # 2. A second call skips every completed run.
     stamps = [os.path.getmtime(os.path.join(path, r["dir"], "summary.json")) for r in rows]
     proc, _ = resbed(*args, timeout=120)
