@@ -301,7 +301,7 @@ int sweep_scenarios(const SweepOptions& options) {
       ++failed;
     }
     ++finished;
-    if (!ok || !tty) {
+    if (!ok || (!tty && options.progress)) {  // failures always; successes as progress lines
       if (tty) std::fprintf(stderr, "\r\033[K");
       std::fprintf(stderr, "resbed sweep: %s %s in %.1f s%s%s\n", run.id.c_str(), ok ? "ok" : "FAILED", o.wall_s,
                    ok ? "" : ": ", o.failure.c_str());
