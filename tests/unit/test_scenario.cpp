@@ -158,6 +158,15 @@ namespace {
 // file (in tests/fixtures/bad) -> expected "file:line: key" and reason part.
 // Chapters list their own fixtures (chapters/chN/tests/fixtures/bad).
 const std::map<std::string, resbed::test_support::ExpectedError> kBadCases = {
+    {"network_peer_not_address.yaml", {25, "network.peers[1]", "'host-b' is not an IPv4 address"}},
+    {"network_multicast_unknown.yaml", {24, "network.multicast", "unknown multicast mode 'sometimes' (supported: auto, on, off)"}},
+    {"hosts_unknown_process.yaml", {27, "hosts.A.processes[1]", "unknown process 'agent-3' (processes are plant, attacker, agent-1..agent-2)"}},
+    {"hosts_process_placed_twice.yaml", {31, "hosts.B.processes[1]", "process 'plant' is already placed on host A"}},
+    {"hosts_spawn_without_cmd.yaml", {26, "hosts.A.spawn", "'ssh {host}' has no {cmd}"}},
+    {"hosts_spawn_unknown_placeholder.yaml", {26, "hosts.A.spawn", "unknown placeholder {hots} in 'ssh {hots} {cmd}' (known: {cmd}, {host}, {address})"}},
+    {"hosts_copy_without_out_dir.yaml", {27, "hosts.A.copy", "copy and out_dir go together"}},
+    {"hosts_address_not_ipv4.yaml", {25, "hosts.A.address", "'host-a.lab' is not an IPv4 address"}},
+    {"hosts_address_twice.yaml", {29, "hosts.B.address", "address 10.77.0.1 is given to two hosts"}},
     {"unknown_top_key.yaml", {22, "recordng", "unknown key (did you mean 'recording'?)"}},
     {"extends_missing.yaml", {1, "extends", "no such scenario file"}},
     {"extends_self.yaml", {2, "extends", "cyclic extends"}},
@@ -354,6 +363,46 @@ TEST(ScenarioResolved, RoundTripIsExact) {
     EXPECT_EQ(resbed::scenario_to_yaml(resbed::load_scenario(write_temp("resolved2.yaml", resbed::scenario_to_yaml(b)))),
               resbed::scenario_to_yaml(b));
   }
+}
+
+// ------------------------------------------------------ network and hosts
+
+TEST(ScenarioDeployment, DefaultIsLoopbackOnOneHostAndIsNotWritten) {
+  const auto sc = resbed::load_scenario(kGood);
+  EXPECT_TRUE(sc.deployment.is_default());
+  EXPECT_EQ(sc.deployment.network.interface, "lo");
+  EXPECT_EQ(sc.deployment.host_of("plant"), nullptr);
+  EXPECT_EQ(resbed::scenario_to_yaml(sc).find("hosts:"), std::string::npos);
+  EXPECT_EQ(resbed::scenario_to_yaml(sc).find("network:"), std::string::npos);
+}
+
+TEST(ScenarioDeployment, ThreeHostsPlaceEveryProcessAndPeerWithEachOther) {
+  const std::string path = kFixtures + "/hosts/grid_three_hosts.yaml";
+  const auto sc = resbed::load_scenario(path);
+  ASSERT_EQ(sc.deployment.hosts.size(), 3u);
+  EXPECT_EQ(sc.deployment.host_of("plant")->name, "A");
+  EXPECT_EQ(sc.deployment.host_of("attacker")->name, "A");
+  EXPECT_EQ(sc.deployment.host_of("agent-2")->name, "B");
+  EXPECT_EQ(sc.deployment.host_of("agent-4")->name, "C");
+  const resbed::NetworkOptions agent3 = sc.deployment.network_of("agent-3");
+  EXPECT_EQ(agent3.interface, "10.77.0.3");
+  EXPECT_EQ(agent3.peers, (std::vector<std::string>{"10.77.0.1", "10.77.0.2", "10.77.0.3", "10.77.0.254"}));
+  const resbed::NetworkOptions launcher = sc.deployment.network_of("coordinator");
+  EXPECT_EQ(launcher.interface, "10.77.0.254");
+  EXPECT_EQ(launcher.peers, agent3.peers);
+  // The canonical YAML keeps the deployment, and reloading it is exact.
+  const auto again = resbed::load_scenario(write_temp("hosts_resolved.yaml", resbed::scenario_to_yaml(sc)));
+  EXPECT_EQ(resbed::scenario_to_yaml(again), resbed::scenario_to_yaml(sc));
+  EXPECT_EQ(again.deployment.hosts[1].spawn, "ip netns exec resbed-B {cmd}");
+}
+
+TEST(ScenarioDeployment, TemplatesExpandAndQuote) {
+  EXPECT_EQ(resbed::expand_template("ssh {host} {cmd} {{x}}", {{"host", "b1"}, {"cmd", "'a' 'b'"}}),
+            "ssh b1 'a' 'b' {x}");
+  EXPECT_EQ(resbed::shell_quote({"resbed-agent", "--out", "/tmp/it's here"}),
+            "'resbed-agent' '--out' '/tmp/it'\\''s here'");
+  EXPECT_THROW(resbed::expand_template("ssh {host", {{"host", "b"}}), std::invalid_argument);
+  EXPECT_THROW(resbed::expand_template("ssh host}", {}), std::invalid_argument);
 }
 
 // ---------------------------------------------------------------- flagship

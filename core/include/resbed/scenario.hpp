@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "resbed/attack_spec.hpp"
+#include "resbed/deployment_spec.hpp"
 #include "resbed/integrator_spec.hpp"
 #include "resbed/link.hpp"
 #include "resbed/plant_descriptor.hpp"
@@ -111,6 +112,7 @@ struct Scenario {
   LockstepSpec lockstep;
   std::vector<MetricWindow> metric_windows;
   std::optional<DesignSpec> design;  ///< `design:` (optional)
+  DeploymentSpec deployment;         ///< `network:` and `hosts:` (optional; default loopback, one host)
 
   int agent_count() const { return static_cast<int>(agents.size()); }
   /// Number of lockstep steps: round(duration / step) + 1 samples t_0..t_K.

@@ -227,7 +227,7 @@ void parse_run_settings(const MapReader& top, Scenario& sc) {
 Scenario build(const Node& root, const std::string& source, bool gains_optional = false) {
   if (!root.is_map()) fail(root, "", "a scenario must be a YAML map of top-level keys, got " + root.describe());
   MapReader top(root, "", {"name", "description", "duration", "step", "seed", "plant", "topology", "agent_defaults",
-                           "agents", "attacks", "recording", "lockstep", "metrics", "design"});
+                           "agents", "attacks", "recording", "lockstep", "metrics", "design", "network", "hosts"});
   Scenario sc;
   sc.source_file = source;
   sc.name = nonempty_text(top.req("name"), "name");
@@ -241,6 +241,7 @@ Scenario build(const Node& root, const std::string& source, bool gains_optional 
   loader::parse_attacks(top.opt("attacks"), sc);
   parse_run_settings(top, sc);
   parse_design(top.opt("design"), sc);
+  loader::parse_deployment(top.opt("network"), top.opt("hosts"), sc);
   return sc;
 }
 

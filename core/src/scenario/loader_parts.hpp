@@ -20,6 +20,11 @@ Eigen::MatrixXd parse_topology(const spec::Node& n);
 void parse_attacks(const spec::Node* n, Scenario& sc);
 void write_attacks(spec::Writer& w, const std::vector<AttackSpec>& attacks);
 
+/// `network:` and `hosts:` (deployment.cpp; sc.agents must be final).
+void parse_deployment(const spec::Node* network, const spec::Node* hosts, Scenario& sc);
+/// Written only when not the default (loopback, one host).
+void write_deployment(spec::Writer& w, const DeploymentSpec& deployment);
+
 /// The folder of a file path, with its trailing '/' ("" for a bare name).
 std::string folder_of(const std::string& path);
 

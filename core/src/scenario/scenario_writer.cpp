@@ -90,6 +90,7 @@ std::string scenario_to_yaml(const Scenario& sc) {
   }
   w.end_map();
   w.end_map();
+  loader::write_deployment(w, sc.deployment);
   if (sc.design) {
     const DesignKindEntry& design = kind_or_throw(registry().design(sc.design->kind), "design kind", sc.design->kind);
     w.key("design");

@@ -1,0 +1,64 @@
+/// @file deployment_spec.hpp
+/// Where a run's processes execute and how their DDS traffic travels: the
+/// scenario's `network:` and `hosts:` sections (docs/hosts.md). Neither
+/// changes what a run computes; a run split across hosts is bit-identical to
+/// the single-host run.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "resbed/network_options.hpp"
+
+namespace resbed {
+
+/// One named host of `hosts:`.
+struct HostSpec {
+  std::string name;     ///< identifier, e.g. "A"
+  std::string address;  ///< its IPv4 address: the interface its processes bind to, and a peer of everyone
+  /// How the launcher starts a process there: a shell command template with
+  /// {cmd} (the process's command line, shell-quoted), and optionally {host}
+  /// and {address}. E.g. "ssh {host} {cmd}", "ip netns exec {host} {cmd}".
+  std::string spawn;
+  /// How the launcher fetches the host's output folder after the run: a
+  /// template with {remote} (out_dir) and {local} (the run directory), e.g.
+  /// "scp -r {host}:{remote}/. {local}". Empty: the host shares the run
+  /// directory (same file system); out_dir must then be empty too.
+  std::string copy;
+  /// Folder the host's processes write their traces, stats and logs to;
+  /// empty: the run directory itself.
+  std::string out_dir;
+  /// Processes placed there: "plant", "attacker", "agent-<id>".
+  std::vector<std::string> processes;
+};
+
+/// `network:` and `hosts:` of a scenario.
+struct DeploymentSpec {
+  /// The launcher's own interface (its coordinator) and that of every
+  /// process not placed on a host; peers and multicast apply to all.
+  NetworkOptions network;
+  std::vector<HostSpec> hosts;
+
+  bool is_default() const { return network.is_default() && hosts.empty(); }
+  /// The host a process ("plant", "attacker", "agent-3") is placed on, or
+  /// nullptr if it runs beside the launcher.
+  const HostSpec* host_of(const std::string& process) const;
+  /// The network options of a process: on a host, its interface is the
+  /// host's address; every process gets every host's address (and the
+  /// launcher's, if it is an address) as unicast peers.
+  NetworkOptions network_of(const std::string& process) const;
+};
+
+/// Expands a command template: every {name} in `text` is replaced by its
+/// value from `values` (pairs of name, value); "{{" and "}}" stand for
+/// literal braces. Throws std::invalid_argument naming an unknown {name} or
+/// an unbalanced brace.
+std::string expand_template(const std::string& text,
+                            const std::vector<std::pair<std::string, std::string>>& values);
+
+/// A POSIX-shell single-quoted form of `argv` joined by spaces
+/// ("'a' 'b c' 'it'\''s'"), for {cmd}.
+std::string shell_quote(const std::vector<std::string>& argv);
+
+}  // namespace resbed
