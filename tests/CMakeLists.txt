@@ -8,6 +8,14 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/integration/CMakeLists.txt)
   add_subdirectory(integration)
 endif()
 
+# The fuzz regression corpus of issue 15 (tests/fixtures/fuzz/, docs/failure-modes.md):
+# every entry ends in its expected exit code and file:line: key message, under
+# RLIMIT_AS and a wall-time limit per entry, never in a signal, an uncaught
+# exception, a hang or memory exhaustion. A fixed build takes a few seconds.
+add_test(NAME fuzz_corpus
+         COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/fuzz_corpus.py --resbed $<TARGET_FILE:resbed>)
+set_tests_properties(fuzz_corpus PROPERTIES TIMEOUT 300 LABELS "unit;fuzz")
+
 # CVXOPT cross-check of the LMI designs (tools/lmi_crosscheck.py, docs/lmi.md);
 # exit code 77 (CVXOPT not installed) is reported by CTest as skipped.
 add_test(NAME lmi_crosscheck_cvxopt

@@ -3,6 +3,8 @@
 /// (tests/fixtures/bad/*.yaml, every file must be listed in kBadCases),
 /// overrides, the resolved (canonical) YAML round trip and the flagship.
 #include <gtest/gtest.h>
+#include <stdlib.h>
+#include <sys/stat.h>
 
 #include <filesystem>
 #include <fstream>
@@ -230,6 +232,36 @@ const std::map<std::string, resbed::test_support::ExpectedError> kBadCases = {
     {"bool_not_bool.yaml", {19, "agents[0].luenberger.augmented", "expected true or false, got 'maybe'"}},
     {"agent_defaults_id.yaml", {22, "agent_defaults.id", "an agent id cannot have a default"}},
     {"empty_file.yaml", {1, "(root)", "a scenario must be a YAML map"}},
+    // The input limits (docs/scenarios.md, "Limits"; issue 15).
+    {"self_alias.yaml", {3, "description", "alias *s refers to its own anchor"}},
+    {"alias_bomb.yaml", {7, "a4", "alias expansion exceeds 100000 nodes (alias *a3 of 11111 nodes)"}},
+    {"nested_too_deep.yaml", {3, "description", "nested deeper than 64 levels"}},
+    {"tagged_number.yaml", {3, "duration", "expected a plain (untagged) number, got a tagged scalar (!!str '0.5')"}},
+    {"extends_nul_byte.yaml", {2, "extends", "path contains a NUL byte"}},
+    {"extends_long_name.yaml", {2, "extends", "file name too long (305 bytes, at most 255)"}},
+    {"extends_list_base.yaml", {2, "extends", "is not a scenario map (its top level is a list)"}},
+    {"not_a_map.yaml", {2, "(root)", "a scenario must be a YAML map of top-level keys, got a list"}},
+    {"name_not_identifier.yaml",
+     {3, "name", "a name may hold only letters, digits, '_', '.' and '-', got '../escape'"}},
+    {"attack_name_invalid_utf8.yaml", {4, "attacks[0].name", "not valid UTF-8: 'dos_\\xff\\xfe'"}},
+    {"description_invalid_utf8.yaml", {3, "description", "not valid UTF-8: the string \"caf\\xe9\""}},
+    {"string_too_long.yaml", {3, "description", "string of 5000 bytes, more than the limit of 4096"}},
+    {"agent_defaults_section_scalar.yaml", {4, "agent_defaults.luenberger", "expected a map, got '5'"}},
+    {"step_timeout_too_large.yaml", {3, "lockstep.step_timeout", "must be in (0, 3600] s, got 1e+10"}},
+    {"discovery_timeout_zero.yaml", {3, "lockstep.discovery_timeout", "must be in (0, 600] s, got 0"}},
+    {"matrix_too_large.yaml",
+     {4, "plant.A", "2000x2000 matrix: 4000000 entries, more than the limit of 1000000 (and at most 4096 rows or columns)"}},
+    {"too_many_agents.yaml", {7, "topology.ring", "ring size must be in 2..256, got 300"}},
+    {"too_many_attacks.yaml", {3, "attacks", "257 attacks, more than the limit of 256"}},
+    {"integer_out_of_range.yaml",
+     {3, "recording.every", "integer out of range: '99999999999999999999' does not fit in 64 bits"}},
+    {"number_out_of_range.yaml", {3, "duration", "not a finite number: '1e400' is out of the range of a double"}},
+    {"link_selector_too_long.yaml", {6, "attacks[0].links[0]", "link selector longer than 256 characters (312)"}},
+    {"link_selector_channel_overflow.yaml",
+     {6, "attacks[0].links[0]",
+      "'actuation:3->plant#2147483648': channel 2147483648 out of range (the plant has 1 input channel)"}},
+    {"design_number_too_large.yaml",
+     {3, "design.decay", "must be at most 1e+100 in magnitude (the design's LMI data must stay finite), got 1e+200"}},
 };
 }  // namespace
 
@@ -241,6 +273,141 @@ TEST(Scenario, EveryBadFixtureIsRejectedPrecisely) {
 TEST(Scenario, MissingFileIsAScenarioError) {
   const auto e = expect_error([] { resbed::load_scenario(kFixtures + "/does_not_exist.yaml"); });
   EXPECT_EQ(e.key(), "file");
+}
+
+// ------------------------------------------------------- limits (issue 15)
+
+namespace {
+
+/// A fresh private folder for files that cannot be fixtures (FIFOs, folders, big files).
+std::string temp_folder() {
+  std::string pattern = (fs::temp_directory_path() / "resbed_limits_XXXXXX").string();
+  if (::mkdtemp(pattern.data()) == nullptr) ADD_FAILURE() << "mkdtemp failed";
+  return pattern;
+}
+
+void expect_message(const ScenarioError& e, const std::string& file, int line, const std::string& key,
+                    const std::string& reason) {
+  EXPECT_EQ(e.file(), file) << e.what();
+  EXPECT_EQ(e.line(), line) << e.what();
+  EXPECT_EQ(e.key(), key) << e.what();
+  EXPECT_EQ(e.reason(), reason) << e.what();
+}
+
+}  // namespace
+
+TEST(ScenarioLimits, OnlyRegularFilesAreRead) {
+  const std::string dir = temp_folder();
+  const std::string fifo = dir + "/fifo.yaml";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  fs::create_directory(dir + "/folder.yaml");
+  // Never opened for reading, so a FIFO cannot block and /dev/zero cannot be read without end.
+  expect_message(expect_error([&] { resbed::load_scenario(fifo); }), fifo, 0, "file",
+                 "is not a regular file (a FIFO)");
+  expect_message(expect_error([&] { resbed::load_scenario(dir + "/folder.yaml"); }), dir + "/folder.yaml", 0, "file",
+                 "is a directory, not a scenario file");
+  expect_message(expect_error([&] { resbed::load_scenario("/dev/zero"); }), "/dev/zero", 0, "file",
+                 "is not a regular file (a character device)");
+  const std::string gains = dir + "/gains.yaml";
+  std::ofstream(gains) << "extends: " << kGood << "\ngains_file: fifo.yaml\n";
+  expect_message(expect_error([&] { resbed::load_scenario(gains); }), gains, 2, "gains_file",
+                 "'" + fifo + "' is not a regular file (a FIFO)");
+  const std::string zero = dir + "/zero.yaml";
+  std::ofstream(zero) << "extends: /dev/zero\n";
+  expect_message(expect_error([&] { resbed::load_scenario(zero); }), zero, 1, "extends",
+                 "'/dev/zero' is not a regular file (a character device)");
+  const std::string folder = dir + "/extends_folder.yaml";
+  std::ofstream(folder) << "extends: folder.yaml\n";
+  expect_message(expect_error([&] { resbed::load_scenario(folder); }), folder, 1, "extends",
+                 "'" + dir + "/folder.yaml' is a directory, not a scenario file");
+  fs::remove_all(dir);
+}
+
+TEST(ScenarioLimits, FileSizeAndNodeCount) {
+  const std::string dir = temp_folder();
+  const std::string big = dir + "/big.yaml";
+  { std::ofstream(big) << "name: big\n"; }
+  fs::resize_file(big, 17u << 20);  // sparse: nothing is written
+  expect_message(expect_error([&] { resbed::load_scenario(big); }), big, 0, "file",
+                 "has 17825792 bytes, more than the limit of 16777216");
+  // 100 000 nodes of plain YAML (no alias) are the most one document may hold.
+  const std::string many = dir + "/many.yaml";
+  {
+    std::ofstream out(many);
+    out << "extends: " << kGood << "\ndescription: [x";
+    for (int i = 0; i < 100000; ++i) out << ",x";
+    out << "]\n";
+  }
+  expect_message(expect_error([&] { resbed::load_scenario(many); }), many, 2, "description",
+                 "more than 100000 YAML nodes in one document");
+  fs::remove_all(dir);
+}
+
+TEST(ScenarioLimits, ExtendsChainAndPaths) {
+  const std::string dir = temp_folder();
+  // 17 files, each extending the next: the chain is cut at 16.
+  for (int i = 0; i < 17; ++i) {
+    std::ofstream out(dir + "/c" + std::to_string(i) + ".yaml");
+    if (i < 16) out << "extends: c" << i + 1 << ".yaml\n";
+    else out << "extends: " << kGood << "\n";
+  }
+  expect_message(expect_error([&] { resbed::load_scenario(dir + "/c0.yaml"); }), dir + "/c15.yaml", 1, "extends",
+                 "extends chain longer than 16 files");
+  // A path longer than PATH_MAX is rejected before any file system call.
+  const std::string deep = dir + "/deep.yaml";
+  std::string dots;
+  for (int i = 0; i < 2000; ++i) dots += "../";
+  std::ofstream(deep) << "extends: " << kGood << "\ngains_file: \"" << dots << "x.yaml\"\n";
+  expect_message(expect_error([&] { resbed::load_scenario(deep); }), deep, 2, "gains_file",
+                 "path too long (6006 bytes, at most 4096)");
+  fs::remove_all(dir);
+}
+
+TEST(ScenarioLimits, OverridesWithinLimits) {
+  struct Case {
+    std::string set, key, reason;
+  };
+  const std::vector<Case> cases = {
+      {"agents[99999999999999999999].id=1", "agents[99999999999999999999]",
+       "list index out of range (the list has 3 entries; use [3] to append)"},
+      {"description=&s [1, *s]", "description", "alias *s refers to its own anchor"},
+      {"plant.A={eye: 100000}", "plant.A",
+       "100000x100000 matrix: 10000000000 entries, more than the limit of 1000000 (and at most 4096 rows or columns)"},
+      {"plant.A={zeros: [1, 4294967297]}", "plant.A",
+       "1x4294967297 matrix: 4294967297 entries, more than the limit of 1000000 (and at most 4096 rows or columns)"},
+      {"lockstep.step_timeout=1e308", "lockstep.step_timeout", "must be in (0, 3600] s, got 1e+308"},
+      {"attacks[0].links=['actuation:3->plant#99999999999999999999']", "attacks[0].links[0]",
+       "'actuation:3->plant#99999999999999999999': channel 99999999999999999999 out of range (the plant has 1 input "
+       "channel)"},
+      {"attacks[0].links=['estimate:99999999999999999999->2']", "attacks[0].links[0]",
+       "'estimate:99999999999999999999->2': agent 99999999999999999999 does not exist (agents are 1..3)"},
+      {"duration=!!float 1", "duration", "expected a plain (untagged) number, got a tagged scalar (!!float '1')"},
+  };
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.set);
+    expect_message(expect_error([&] { resbed::load_scenario(kGood, {c.set}); }), "--set", 1, c.key, c.reason);
+  }
+}
+
+TEST(ScenarioLimits, MessagesAreBoundedAndPrintable) {
+  // A 30 000-character selector and a NUL byte: the message quotes at most
+  // 200 bytes, escaped, and is never cut at the NUL.
+  const auto e = expect_error([] {
+    resbed::load_scenario(kGood, {"attacks[0].links=['estimat:" + std::string(30000, '7') + "']"});
+  });
+  EXPECT_LT(std::string(e.what()).size(), 700u) << e.what();
+  const auto n = expect_error([] { resbed::load_scenario(kGood, {"name=\"a\\0b\""}); });
+  EXPECT_EQ(n.reason(), "a name may hold only letters, digits, '_', '.' and '-', got 'a\\0b'");
+  EXPECT_EQ(std::string(n.what()).find('\0'), std::string::npos);
+}
+
+TEST(ScenarioLimits, CommittedScenariosAreFarWithinTheLimits) {
+  // Every committed scenario loads (with its gains files): the limits never bite them.
+  for (const auto& entry : fs::directory_iterator(std::string(RESBED_SOURCE_DIR) + "/scenarios")) {
+    if (entry.path().extension() != ".yaml") continue;
+    SCOPED_TRACE(entry.path().string());
+    EXPECT_NO_THROW(resbed::load_scenario(entry.path().string()));
+  }
 }
 
 // -------------------------------------------------------------- overrides

@@ -16,20 +16,35 @@ class Error : public std::runtime_error {
 };
 
 /// A scenario that cannot be run. what() reads "file:line: key: reason".
+/// The parts are made printable (control characters, NUL bytes and invalid
+/// UTF-8 escaped) and bounded (a file of at most 4096 bytes, a key of 256,
+/// a reason of 2000), so a hostile input can neither cut the message nor
+/// make it huge.
 class ScenarioError : public Error {
  public:
   ScenarioError(std::string file, int line, std::string key, std::string reason)
-      : Error(file + ":" + std::to_string(line) + ": " + key + ": " + reason),
-        file_(std::move(file)),
-        line_(line),
-        key_(std::move(key)),
-        reason_(std::move(reason)) {}
+      : ScenarioError(Parts{message_part(file, 4096), line, message_part(key, 256), message_part(reason, 2000)}) {}
   const std::string& file() const { return file_; }
   int line() const { return line_; }
   const std::string& key() const { return key_; }
   const std::string& reason() const { return reason_; }
 
  private:
+  struct Parts {
+    std::string file;
+    int line;
+    std::string key;
+    std::string reason;
+  };
+  explicit ScenarioError(Parts p)
+      : Error(p.file + ":" + std::to_string(p.line) + ": " + p.key + ": " + p.reason),
+        file_(std::move(p.file)),
+        line_(p.line),
+        key_(std::move(p.key)),
+        reason_(std::move(p.reason)) {}
+  /// `text` escaped and cut to at most `max_bytes` (spec::printable).
+  static std::string message_part(const std::string& text, std::size_t max_bytes);
+
   std::string file_;
   int line_;
   std::string key_;

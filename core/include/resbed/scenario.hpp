@@ -89,6 +89,8 @@ struct MetricWindow {
 struct DesignSpec {
   std::string kind;  ///< design kind
   AnySpec spec;      ///< the kind's own parameters
+  std::string file;  ///< where `design:` was written (for the messages of a design that fails on its data)
+  int line = 0;
 
   template <class T>
   const T& as() const {

@@ -3,12 +3,13 @@
 /// (docs/attacks.md), and their canonical YAML.
 #include <algorithm>
 #include <charconv>
+#include <limits>
 #include <map>
-#include <regex>
 #include <set>
 
 #include "loader_parts.hpp"
 #include "resbed/messages.hpp"
+#include "resbed/spec/limits.hpp"
 #include "resbed/spec/reader.hpp"
 
 namespace resbed::loader {
@@ -19,57 +20,116 @@ namespace {
 
 constexpr int node_id_plant = node_id::kPlant;
 
+/// A link selector taken apart by hand (no std::regex: its backtracking
+/// recurses once per character and overflows the stack on long input).
+/// Grammar, with optional whitespace around every token:
+///   KIND ':' ( '*' | J '->' I | 'plant' '->' I | I '->' 'plant' '#' C ),  KIND in measurement|estimate|actuation
+class SelectorText {
+ public:
+  explicit SelectorText(const std::string& s) : s_(s) {}
+  void skip_space() {
+    while (i_ < s_.size() && (s_[i_] == ' ' || s_[i_] == '\t' || s_[i_] == '\n' || s_[i_] == '\v' ||
+                              s_[i_] == '\f' || s_[i_] == '\r'))
+      ++i_;
+  }
+  bool literal(const char* text) {
+    skip_space();
+    const std::size_t n = std::char_traits<char>::length(text);
+    if (s_.compare(i_, n, text) != 0) return false;
+    i_ += n;
+    return true;
+  }
+  /// Digits as text ("" if none).
+  std::string digits() {
+    skip_space();
+    const std::size_t start = i_;
+    while (i_ < s_.size() && s_[i_] >= '0' && s_[i_] <= '9') ++i_;
+    return s_.substr(start, i_ - start);
+  }
+  bool at_end() {
+    skip_space();
+    return i_ == s_.size();
+  }
+
+ private:
+  const std::string& s_;
+  std::size_t i_ = 0;
+};
+
+/// The value of a digit string, or -1 if it does not fit in 63 bits.
+long long count_of(const std::string& digits) {
+  long long v = 0;
+  const auto res = std::from_chars(digits.data(), digits.data() + digits.size(), v);
+  return res.ec == std::errc() && res.ptr == digits.data() + digits.size() ? v : -1;
+}
+
 /// Resolves one link selector against the scenario's links.
 std::vector<LinkId> resolve_selector(const Node& n, const std::string& path, const Scenario& sc,
                                      const std::vector<LinkId>& all) {
+  if (n.is_scalar() && n.scalar.size() > limits::kSelectorBytes)
+    fail(n, path, "link selector longer than " + std::to_string(limits::kSelectorBytes) + " characters (" +
+                      std::to_string(n.scalar.size()) + ")");
   const std::string s = text(n, path);
-  static const std::regex kind_re(R"(^\s*(measurement|estimate|actuation)\s*:\s*(.*?)\s*$)");
-  static const std::regex est_re(R"(^(\d+)\s*->\s*(\d+)$)");
-  static const std::regex meas_re(R"(^plant\s*->\s*(\d+)$)");
-  static const std::regex act_re(R"(^(\d+)\s*->\s*plant\s*#\s*(\d+)$)");
+  const std::string shown = "'" + printable(s) + "'";
   const std::string usage =
       " (expected estimate:J->I, measurement:plant->I, actuation:I->plant#C, or estimate:*, measurement:*, actuation:*)";
-  std::smatch m;
-  if (!std::regex_match(s, m, kind_re)) fail(n, path, "unknown link selector '" + s + "'" + usage);
-  const std::string kind = m[1], spec = m[2];
+  auto unknown = [&]() { fail(n, path, "unknown link selector " + shown + usage); };
+  SelectorText in(s);
+  std::string kind;
+  for (const char* k : {"measurement", "estimate", "actuation"})
+    if (kind.empty() && in.literal(k)) kind = k;
+  if (kind.empty() || !in.literal(":")) unknown();
   const int N = sc.agent_count();
   const LinkKind lk = kind == "measurement" ? LinkKind::kMeasurement : kind == "estimate" ? LinkKind::kEstimate : LinkKind::kActuation;
-  if (spec == "*") {
+  if (in.literal("*")) {
+    if (!in.at_end()) unknown();
     std::vector<LinkId> out;
     for (const auto& l : all) {
       if (l.kind == lk) out.push_back(l);
     }
-    if (out.empty()) fail(n, path, "'" + s + "' selects no link (the scenario has no " + kind + " links)");
+    if (out.empty()) fail(n, path, shown + " selects no link (the scenario has no " + kind + " links)");
     return out;
   }
   auto agent_id = [&](const std::string& t) {
-    long long v = 0;
-    std::from_chars(t.data(), t.data() + t.size(), v);
-    if (v < 1 || v > N) fail(n, path, "'" + s + "': agent " + t + " does not exist (agents are 1.." + std::to_string(N) + ")");
+    const long long v = count_of(t);
+    if (v < 1 || v > N)
+      fail(n, path, shown + ": agent " + printable(t, 24) + " does not exist (agents are 1.." + std::to_string(N) + ")");
     return static_cast<int>(v);
   };
-  std::smatch a;
   LinkId link;
   link.kind = lk;
   if (lk == LinkKind::kEstimate) {
-    if (!std::regex_match(spec, a, est_re)) fail(n, path, "unknown link selector '" + s + "'" + usage);
-    link.from = agent_id(a[1]);
-    link.to = agent_id(a[2]);
+    const std::string from = in.digits();
+    if (from.empty() || !in.literal("->")) unknown();
+    const std::string to = in.digits();
+    if (to.empty() || !in.at_end()) unknown();
+    link.from = agent_id(from);
+    link.to = agent_id(to);
     if (link.from == link.to || !(sc.topology.adjacency(link.to - 1, link.from - 1) > 0.0)) {
-      fail(n, path, "'" + s + "' is not a link: agent " + std::to_string(link.to) + " does not receive from agent " +
+      fail(n, path, shown + " is not a link: agent " + std::to_string(link.to) + " does not receive from agent " +
                         std::to_string(link.from) + " (a_" + std::to_string(link.to) + std::to_string(link.from) + " = 0)");
     }
   } else if (lk == LinkKind::kMeasurement) {
-    if (!std::regex_match(spec, a, meas_re)) fail(n, path, "unknown link selector '" + s + "'" + usage);
+    if (!in.literal("plant") || !in.literal("->")) unknown();
+    const std::string to = in.digits();
+    if (to.empty() || !in.at_end()) unknown();
     link.from = node_id_plant;
-    link.to = agent_id(a[1]);
+    link.to = agent_id(to);
   } else {
-    if (!std::regex_match(spec, a, act_re)) fail(n, path, "unknown link selector '" + s + "'" + usage);
-    link.from = agent_id(a[1]);
+    const std::string from = in.digits();
+    if (from.empty() || !in.literal("->") || !in.literal("plant") || !in.literal("#")) unknown();
+    const std::string channel = in.digits();
+    if (channel.empty() || !in.at_end()) unknown();
+    link.from = agent_id(from);
     link.to = node_id_plant;
-    link.channel = std::stoi(a[2]);
+    const long long inputs = static_cast<long long>(sc.plant.descriptor.input_channel_sizes.size());
+    const long long c = count_of(channel);
+    if (c < 0 || c > std::numeric_limits<int>::max())
+      fail(n, path, shown + ": channel " + printable(channel, 24) + " out of range (the plant has " +
+                        std::to_string(inputs) + " input channel" + (inputs == 1 ? "" : "s") + ")");
+    link.channel = static_cast<int>(c);
     if (std::find(all.begin(), all.end(), link) == all.end()) {
-      fail(n, path, "'" + s + "' is not a link: agent " + std::to_string(link.from) + " declares no actuation of input channel " +
+      fail(n, path, shown + " is not a link: agent " + std::to_string(link.from) + " declares no actuation of input channel " +
                         std::to_string(link.channel));
     }
   }
@@ -95,6 +155,9 @@ const std::map<std::string, std::vector<std::string>>& attack_keys() {
 void parse_attacks(const Node* n, Scenario& sc) {
   if (n == nullptr) return;
   const Node& list = seq(*n, "attacks", true);
+  if (list.items.size() > limits::kAttacks)
+    fail(list, "attacks", std::to_string(list.items.size()) + " attacks, more than the limit of " +
+                              std::to_string(limits::kAttacks));
   const std::vector<LinkId> all = sc.links();
   std::map<std::string, size_t> names;
   std::string kinds_text;
@@ -109,15 +172,15 @@ void parse_attacks(const Node* n, Scenario& sc) {
     const std::string kind = nonempty_text(*kind_node, child(ap, "kind"));
     const auto kind_keys = attack_keys().find(kind);
     if (kind_keys == attack_keys().end())
-      fail(*kind_node, child(ap, "kind"), "unknown attack kind '" + kind + "' (supported: " + kinds_text + ")");
+      fail(*kind_node, child(ap, "kind"), "unknown attack kind '" + printable(kind) + "' (supported: " + kinds_text + ")");
     std::vector<std::string> allowed{"name", "kind", "links", "channels"};
     allowed.insert(allowed.end(), kind_keys->second.begin(), kind_keys->second.end());
     MapReader ar(item, ap, allowed);
     AttackSpec at;
     at.kind = kind;
-    at.name = nonempty_text(ar.req("name"), ar.path("name"));
+    at.name = identifier(ar.req("name"), ar.path("name"));
     if (auto it = names.find(at.name); it != names.end()) {
-      fail(ar.req("name"), ar.path("name"), "duplicate attack name '" + at.name + "' (also attacks[" + std::to_string(it->second) + "])");
+      fail(ar.req("name"), ar.path("name"), "duplicate attack name '" + printable(at.name) + "' (also attacks[" + std::to_string(it->second) + "])");
     }
     names[at.name] = k;
 

@@ -11,6 +11,7 @@
 #include "loader_parts.hpp"
 #include "resbed/errors.hpp"
 #include "resbed/registry.hpp"
+#include "resbed/spec/limits.hpp"
 #include "resbed/spec/reader.hpp"
 
 namespace resbed::loader {
@@ -21,17 +22,22 @@ void apply_gains_file(Node& root, const std::string& scenario_path) {
   if (!root.is_map()) return;
   Node* gf = root.find("gains_file");
   if (gf == nullptr) return;
-  if (!gf->is_scalar() || gf->scalar.empty())
-    throw ScenarioError(gf->file, gf->line, "gains_file", "expected a file name, got " + gf->describe());
-  std::string gpath = gf->scalar;
-  if (gpath[0] != '/') gpath = folder_of(gf->file.empty() ? scenario_path : gf->file) + gpath;
-  const Node g = spec::parse_yaml_file(gpath);
+  const std::string gpath = referenced_path(*gf, "gains_file", gf->file.empty() ? scenario_path : gf->file);
+  const Node g = parse_referenced_file(*gf, "gains_file", gpath, "gains file");
   const Node* gagents = g.is_map() ? g.find("agents") : nullptr;
   if (gagents == nullptr || !gagents->is_seq())
     throw ScenarioError(gpath, g.line, "agents", "a gains file needs an 'agents' list (resbed design output)");
   Node* agents = root.find("agents");
   if (agents == nullptr || !agents->is_seq())
     throw ScenarioError(gf->file, gf->line, "gains_file", "the scenario has no 'agents' list to apply the gains to");
+  if (gagents->items.size() > static_cast<std::size_t>(spec::limits::kAgents))
+    throw ScenarioError(gpath, gagents->line, "agents",
+                        std::to_string(gagents->items.size()) + " agents, more than the limit of " +
+                            std::to_string(spec::limits::kAgents));
+  if (agents->items.size() > static_cast<std::size_t>(spec::limits::kAgents))
+    throw ScenarioError(agents->file, agents->line, "agents",
+                        std::to_string(agents->items.size()) + " agents, more than the limit of " +
+                            std::to_string(spec::limits::kAgents));
   const Registry& reg = registry();
   const AgentKindEntry* kind = reg.default_agent();
   if (const Node* sec = g.find("section")) {
@@ -49,14 +55,14 @@ void apply_gains_file(Node& root, const std::string& scenario_path) {
     if (id == nullptr || !id->is_scalar()) throw ScenarioError(gpath, ga.line, gp + ".id", "missing agent id");
     for (size_t i = 0; i < ga.keys.size(); ++i)
       if (ga.keys[i] != "id" && std::find(kind->gain_keys.begin(), kind->gain_keys.end(), ga.keys[i]) == kind->gain_keys.end())
-        throw ScenarioError(gpath, ga.values[i].line, gp + "." + ga.keys[i],
+        throw ScenarioError(gpath, ga.values[i].line, gp + "." + spec::printable(ga.keys[i], 64),
                             "not a gain of agent kind '" + section + "' (gains: " + spec::join(kind->gain_keys) + ")");
     Node* target = nullptr;
     for (auto& a : agents->items)
       if (const Node* aid = a.is_map() ? a.find("id") : nullptr; aid && aid->is_scalar() && aid->scalar == id->scalar)
         target = &a;
     if (target == nullptr)
-      throw ScenarioError(gpath, id->line, gp + ".id", "agent " + id->scalar + " is not an agent of the scenario");
+      throw ScenarioError(gpath, id->line, gp + ".id", "agent " + spec::printable(id->scalar) + " is not an agent of the scenario");
     Node* sec = target->find(section);
     if (sec == nullptr) {
       target->keys.push_back(section);

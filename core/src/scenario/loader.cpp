@@ -6,6 +6,7 @@
 /// their kinds (registry.hpp). Every problem becomes a
 /// ScenarioError(file, line, key.path, reason) naming the offending node.
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <filesystem>
 #include <limits>
@@ -13,6 +14,7 @@
 
 #include "loader_parts.hpp"
 #include "resbed/registry.hpp"
+#include "resbed/spec/limits.hpp"
 #include "resbed/spec/reader.hpp"
 
 namespace resbed {
@@ -20,6 +22,8 @@ namespace resbed {
 using namespace spec;
 
 namespace {
+
+constexpr double kDesignMagnitude = 1e100;
 
 void parse_plant(const Node& n, const PlantParseContext& ctx, PlantSpec& plant) {
   if (n.is_null()) fail(n, "plant", "expected a map, got nothing (null)");
@@ -31,7 +35,7 @@ void parse_plant(const Node& n, const PlantParseContext& ctx, PlantSpec& plant) 
   const PlantKindEntry* kind = reg.plant(plant.model);
   if (kind == nullptr)
     fail(*mn, "plant.model",
-         "unknown plant model '" + plant.model + "'" + suggestion(plant.model, reg.plant_kinds()) +
+         "unknown plant model '" + printable(plant.model) + "'" + suggestion(plant.model, reg.plant_kinds()) +
              " (supported: " + join(reg.plant_kinds()) + ")");
   std::vector<std::string> allowed{"model"};
   allowed.insert(allowed.end(), kind->keys.begin(), kind->keys.end());
@@ -91,6 +95,13 @@ void parse_agents(const Node* defaults, const Node& list, bool gains_optional, S
   if (defaults != nullptr) {
     MapReader dr(*defaults, "agent_defaults", keys);
     if (const Node* id = dr.opt("id")) fail(*id, "agent_defaults.id", "an agent id cannot have a default");
+    // A section that is not a map would be replaced by the agent's own map
+    // in the merge, without a word: reject it here.
+    for (const std::string& k : reg.agent_kinds())
+      if (const Node* v = dr.opt(k); v && !v->is_map())
+        fail(*v, dr.path(k), "expected a map, got " + v->describe());
+    if (const Node* v = dr.opt("actuations"); v && !v->is_seq())
+      fail(*v, dr.path("actuations"), "expected a list, got " + v->describe());
     def = *defaults;
   }
   seq(list, "agents");
@@ -122,7 +133,7 @@ void parse_agents(const Node* defaults, const Node& list, bool gains_optional, S
       kind = reg.agent(agent.estimator);
       if (kind == nullptr)
         fail(*en, ar.path("estimator"),
-             "unknown estimator '" + agent.estimator + "'" + suggestion(agent.estimator, reg.agent_kinds()) +
+             "unknown estimator '" + printable(agent.estimator) + "'" + suggestion(agent.estimator, reg.agent_kinds()) +
                  " (supported: " + join(reg.agent_kinds()) + ")");
     } else if (kind == nullptr) {
       fail(merged, ar.path("estimator"), "missing required key 'estimator'");
@@ -165,6 +176,25 @@ void parse_agents(const Node* defaults, const Node& list, bool gains_optional, S
   std::sort(sc.agents.begin(), sc.agents.end(), [](const AgentSpec& a, const AgentSpec& b) { return a.id < b.id; });
 }
 
+/// The numbers of a design: section enter the LMI data in products (Theta I
+/// + P A, ...): beyond 1e100 in magnitude such a product is no longer a
+/// finite double and the solver could only say "non-finite data" without
+/// naming the key. Such a number is rejected here, at its key.
+void check_design_magnitudes(const Node& n, const std::string& path) {
+  if (n.is_plain_scalar()) {
+    double v = 0.0;
+    const std::string& s = n.scalar;
+    const char* begin = s.data() + (!s.empty() && s[0] == '+' ? 1 : 0);
+    const auto res = std::from_chars(begin, s.data() + s.size(), v);
+    if (res.ec == std::errc() && res.ptr == s.data() + s.size() && std::isfinite(v) && std::abs(v) > kDesignMagnitude)
+      fail(n, path, "must be at most " + fmt(kDesignMagnitude) + " in magnitude (the design's LMI data must stay finite), got " +
+                        fmt(v));
+    return;
+  }
+  for (std::size_t i = 0; i < n.items.size(); ++i) check_design_magnitudes(n.items[i], index(path, i));
+  for (std::size_t i = 0; i < n.keys.size(); ++i) check_design_magnitudes(n.values[i], child(path, n.keys[i]));
+}
+
 void parse_design(const Node* n, Scenario& sc) {
   if (n == nullptr) return;
   if (!n->is_map()) fail(*n, "design", "expected a map, got " + n->describe());
@@ -176,12 +206,15 @@ void parse_design(const Node* n, Scenario& sc) {
   const DesignKindEntry* kind = reg.design(d.kind);
   if (kind == nullptr)
     fail(*kn, "design.kind",
-         "unknown design kind '" + d.kind + "'" + suggestion(d.kind, reg.design_kinds()) + " (supported: " +
+         "unknown design kind '" + printable(d.kind) + "'" + suggestion(d.kind, reg.design_kinds()) + " (supported: " +
              join(reg.design_kinds()) + ")");
   std::vector<std::string> allowed{"kind"};
   allowed.insert(allowed.end(), kind->keys.begin(), kind->keys.end());
   MapReader dr(*n, "design", allowed);
+  check_design_magnitudes(*n, "design");
   d.spec = kind->parse(dr, DesignParseContext{sc, d.kind, *kn});
+  d.file = n->file;
+  d.line = n->line;
   sc.design = std::move(d);
 }
 
@@ -207,16 +240,26 @@ void parse_run_settings(const MapReader& top, Scenario& sc) {
   }
   if (const Node* l = top.opt("lockstep")) {
     MapReader lr(*l, "lockstep", {"step_timeout", "discovery_timeout"});
-    sc.lockstep.step_timeout_s = lr.positive_or("step_timeout", sc.lockstep.step_timeout_s);
-    sc.lockstep.discovery_timeout_s = lr.positive_or("discovery_timeout", sc.lockstep.discovery_timeout_s);
+    // The timeouts become millisecond counts and wall-clock deadlines: an
+    // hour per step (ten minutes for discovery) is the most that is not a hang.
+    auto timeout = [&](const char* key, double fallback, double max) {
+      const Node* v = lr.opt(key);
+      if (v == nullptr) return fallback;
+      const double t = number(*v, lr.path(key));
+      if (!(t > 0.0 && t <= max)) fail(*v, lr.path(key), "must be in (0, " + fmt(max) + "] s, got " + fmt(t));
+      return t;
+    };
+    sc.lockstep.step_timeout_s = timeout("step_timeout", sc.lockstep.step_timeout_s, limits::kStepTimeoutSeconds);
+    sc.lockstep.discovery_timeout_s =
+        timeout("discovery_timeout", sc.lockstep.discovery_timeout_s, limits::kDiscoveryTimeoutSeconds);
   }
   if (const Node* m = top.opt("metrics")) {
     MapReader mr(*m, "metrics", {"windows"});
     if (const Node* w = mr.opt("windows")) {
       if (!w->is_map() && !w->is_null()) fail(*w, "metrics.windows", "expected a map {name: [start, end]}, got " + w->describe());
       for (size_t i = 0; i < w->keys.size(); ++i) {
-        const std::string wp = child("metrics.windows", w->keys[i]);
-        if (w->keys[i].empty()) fail(w->values[i], wp, "window name must not be empty");
+        const std::string wp = child("metrics.windows", printable(w->keys[i], limits::kNameBytes));
+        require_identifier(w->keys[i], w->values[i], wp);  // a window name is written to summary.json
         const auto iv = interval(w->values[i], wp);
         sc.metric_windows.push_back({w->keys[i], iv.first, iv.second});
       }
@@ -230,7 +273,7 @@ Scenario build(const Node& root, const std::string& source, bool gains_optional 
                            "agents", "attacks", "recording", "lockstep", "metrics", "design"});
   Scenario sc;
   sc.source_file = source;
-  sc.name = nonempty_text(top.req("name"), "name");
+  sc.name = identifier(top.req("name"), "name");
   if (const Node* d = top.opt("description")) sc.description = text(*d, "description");
   parse_timing(top, sc);
   sc.seed = unsigned64(top.req("seed"), "seed");
@@ -255,10 +298,12 @@ Scenario load_scenario(const std::string& path, const std::vector<std::string>& 
 std::optional<std::string> missing_gains_file(const std::string& path, const std::vector<std::string>& overrides) {
   const Node root = loader::merged_tree(path, overrides);
   const Node* gf = root.is_map() ? root.find("gains_file") : nullptr;
-  if (gf == nullptr || !gf->is_scalar() || gf->scalar.empty()) return std::nullopt;
-  const std::string gpath =
-      gf->scalar[0] == '/' ? gf->scalar : loader::folder_of(gf->file.empty() ? path : gf->file) + gf->scalar;
-  if (std::filesystem::exists(gpath)) return std::nullopt;
+  if (gf == nullptr) return std::nullopt;
+  // A value that is no usable path is reported here, as by load_scenario().
+  const std::string gpath = loader::referenced_path(*gf, "gains_file", gf->file.empty() ? path : gf->file);
+  std::error_code ec;
+  const bool exists = std::filesystem::symlink_status(gpath, ec).type() != std::filesystem::file_type::not_found;
+  if (exists || (ec && ec != std::errc::no_such_file_or_directory)) return std::nullopt;
   return gpath;
 }
 

@@ -23,6 +23,16 @@ void write_attacks(spec::Writer& w, const std::vector<AttackSpec>& attacks);
 /// The folder of a file path, with its trailing '/' ("" for a bare name).
 std::string folder_of(const std::string& path);
 
+/// The path a file-name value (`extends:`, `gains_file:`) refers to, relative
+/// to the folder of `referring_file`; a value that is no usable path (empty,
+/// a NUL byte, too long) throws ScenarioError at the value, under `key`.
+std::string referenced_path(const spec::Node& value, const std::string& key, const std::string& referring_file);
+/// Reads and parses the file `path` named by `value`; a file that cannot be
+/// read (missing, a directory, a FIFO, a device, too large) throws
+/// ScenarioError at the value, under `key`, calling it a `what`.
+spec::Node parse_referenced_file(const spec::Node& value, const std::string& key, const std::string& path,
+                                 const std::string& what);
+
 /// The scenario tree with `extends:` resolved and the overrides applied
 /// (`gains_file:` still a key).
 spec::Node merged_tree(const std::string& path, const std::vector<std::string>& overrides);

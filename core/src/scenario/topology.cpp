@@ -2,6 +2,7 @@
 /// `topology:`: the communication graph as an adjacency, a Laplacian or a ring.
 #include "loader_parts.hpp"
 
+#include "resbed/spec/limits.hpp"
 #include "resbed/spec/reader.hpp"
 
 namespace resbed::loader {
@@ -16,7 +17,8 @@ Eigen::MatrixXd parse_topology(const Node& n) {
 
   if (const Node* r = t.opt("ring")) {
     const long long N = integer(*r, t.path("ring"));
-    if (N < 2 || N > 10000) fail(*r, t.path("ring"), "ring size must be in 2..10000, got " + std::to_string(N));
+    if (N < 2 || N > limits::kAgents)
+      fail(*r, t.path("ring"), "ring size must be in 2.." + std::to_string(limits::kAgents) + ", got " + std::to_string(N));
     Eigen::MatrixXd adj = Eigen::MatrixXd::Zero(N, N);
     for (long long i = 0; i < N; ++i) {
       adj(i, (i + 1) % N) = 1.0;
@@ -31,6 +33,9 @@ Eigen::MatrixXd parse_topology(const Node& n) {
   const Eigen::MatrixXd M = matrix(mn, path);
   if (M.rows() == 0) fail(mn, path, "the graph needs at least one agent");
   if (M.rows() != M.cols()) fail(mn, path, "expected a square N x N matrix, got " + shape(M.rows(), M.cols()));
+  if (M.rows() > limits::kAgents)
+    fail(mn, path, std::to_string(M.rows()) + " agents, more than the limit of " + std::to_string(limits::kAgents) +
+                       " (every agent is a process)");
   const MatrixNode at{mn, path, mn.is_seq()};
   const Eigen::Index N = M.rows();
   Eigen::MatrixXd adj = Eigen::MatrixXd::Zero(N, N);

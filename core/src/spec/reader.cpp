@@ -5,11 +5,13 @@
 #include <muParser.h>
 
 #include <algorithm>
+#include <cctype>
 #include <charconv>
 #include <cmath>
 #include <limits>
 
 #include "resbed/errors.hpp"
+#include "resbed/spec/limits.hpp"
 
 namespace resbed::spec {
 
@@ -47,6 +49,7 @@ size_t edit_distance(const std::string& a, const std::string& b) {
 
 
 std::string suggestion(const std::string& word, const std::vector<std::string>& candidates) {
+  if (word.size() > 64) return "";  // no key is that long; and the distance is quadratic
   std::string best;
   size_t best_d = std::numeric_limits<size_t>::max();
   for (const auto& a : candidates) {
@@ -72,7 +75,7 @@ MapReader::MapReader(const Node& n, std::string path, std::vector<std::string> a
   for (size_t i = 0; i < n.keys.size(); ++i) {
     const std::string& k = n.keys[i];
     if (std::find(allowed_.begin(), allowed_.end(), k) != allowed_.end()) continue;
-    fail(n.values[i], child(path_, k), "unknown key" + suggestion(k, allowed_) + "; allowed here: " + join(allowed_));
+    fail(n.values[i], child(path_, printable(k, 64)), "unknown key" + suggestion(k, allowed_) + "; allowed here: " + join(allowed_));
   }
 }
 
@@ -123,7 +126,7 @@ std::string MapReader::choice_or(const std::string& key, const std::vector<std::
   if (v == nullptr) return fallback;
   const std::string s = nonempty_text(*v, path(key));
   if (std::find(choices.begin(), choices.end(), s) == choices.end())
-    fail(*v, path(key), "unknown " + what + " '" + s + "' (supported: " + join(choices) + ")");
+    fail(*v, path(key), "unknown " + what + " '" + printable(s) + "' (supported: " + join(choices) + ")");
   return s;
 }
 Eigen::MatrixXd MapReader::matrix(const std::string& key, Eigen::Index rows, Eigen::Index cols,
@@ -149,12 +152,24 @@ std::string MapReader::expression_or(const std::string& key, const std::string& 
 
 // ------------------------------------------------------------------ values
 
+namespace {
+/// A tagged scalar is never a number, an integer or a bool (`!!str 0.5` is a
+/// string by its tag; any other tag is not ours to interpret).
+void require_plain(const Node& n, const std::string& path, const char* what) {
+  if (n.is_scalar() && !n.tag.empty())
+    fail(n, path, std::string("expected a plain (untagged) ") + what + ", got " + n.describe());
+}
+}  // namespace
+
 double number(const Node& n, const std::string& path) {
-  if (!n.is_scalar() || n.quoted) fail(n, path, "expected a number, got " + n.describe());
+  require_plain(n, path, "number");
+  if (!n.is_plain_scalar()) fail(n, path, "expected a number, got " + n.describe());
   std::string s = n.scalar;
   if (!s.empty() && s[0] == '+') s.erase(0, 1);
   double v = 0.0;
   const auto res = std::from_chars(s.data(), s.data() + s.size(), v);
+  if (!s.empty() && res.ec == std::errc::result_out_of_range && res.ptr == s.data() + s.size())
+    fail(n, path, "not a finite number: " + n.describe() + " is out of the range of a double");
   if (s.empty() || res.ec != std::errc() || res.ptr != s.data() + s.size()) {
     fail(n, path, "expected a number, got " + n.describe());
   }
@@ -163,11 +178,14 @@ double number(const Node& n, const std::string& path) {
 }
 
 long long integer(const Node& n, const std::string& path) {
-  if (!n.is_scalar() || n.quoted) fail(n, path, "expected an integer, got " + n.describe());
+  require_plain(n, path, "integer");
+  if (!n.is_plain_scalar()) fail(n, path, "expected an integer, got " + n.describe());
   std::string s = n.scalar;
   if (!s.empty() && s[0] == '+') s.erase(0, 1);
   long long v = 0;
   const auto res = std::from_chars(s.data(), s.data() + s.size(), v);
+  if (!s.empty() && res.ec == std::errc::result_out_of_range && res.ptr == s.data() + s.size())
+    fail(n, path, "integer out of range: " + n.describe() + " does not fit in 64 bits");
   if (s.empty() || res.ec != std::errc() || res.ptr != s.data() + s.size()) {
     fail(n, path, "expected an integer, got " + n.describe());
   }
@@ -175,7 +193,8 @@ long long integer(const Node& n, const std::string& path) {
 }
 
 uint64_t unsigned64(const Node& n, const std::string& path) {
-  if (!n.is_scalar() || n.quoted) fail(n, path, "expected a non-negative integer, got " + n.describe());
+  require_plain(n, path, "integer");
+  if (!n.is_plain_scalar()) fail(n, path, "expected a non-negative integer, got " + n.describe());
   const std::string& s = n.scalar;
   uint64_t v = 0;
   const auto res = std::from_chars(s.data(), s.data() + s.size(), v);
@@ -186,7 +205,8 @@ uint64_t unsigned64(const Node& n, const std::string& path) {
 }
 
 bool boolean(const Node& n, const std::string& path) {
-  if (n.is_scalar() && !n.quoted) {
+  require_plain(n, path, "bool");
+  if (n.is_plain_scalar()) {
     if (n.scalar == "true" || n.scalar == "True" || n.scalar == "TRUE") return true;
     if (n.scalar == "false" || n.scalar == "False" || n.scalar == "FALSE") return false;
   }
@@ -195,6 +215,29 @@ bool boolean(const Node& n, const std::string& path) {
 
 std::string text(const Node& n, const std::string& path) {
   if (!n.is_scalar()) fail(n, path, "expected a string, got " + n.describe());
+  if (!n.tag.empty() && n.tag != "!!str") fail(n, path, "expected a string, got " + n.describe());
+  if (n.scalar.size() > limits::kStringBytes)
+    fail(n, path, "string of " + std::to_string(n.scalar.size()) + " bytes, more than the limit of " +
+                      std::to_string(limits::kStringBytes));
+  if (!valid_utf8(n.scalar)) fail(n, path, "not valid UTF-8: " + n.describe());
+  return n.scalar;
+}
+
+void require_identifier(const std::string& s, const Node& n, const std::string& path) {
+  if (s.empty()) fail(n, path, "must not be empty");
+  if (s.size() > limits::kNameBytes)
+    fail(n, path, "a name of " + std::to_string(s.size()) + " bytes, more than the limit of " +
+                      std::to_string(limits::kNameBytes));
+  if (!valid_utf8(s)) fail(n, path, "not valid UTF-8: '" + printable(s) + "'");
+  for (char c : s)
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '.' || c == '-'))
+      fail(n, path, "a name may hold only letters, digits, '_', '.' and '-', got '" + printable(s) + "'");
+}
+
+std::string identifier(const Node& n, const std::string& path) {
+  if (!n.is_scalar()) fail(n, path, "expected a name, got " + n.describe());
+  if (!n.tag.empty() && n.tag != "!!str") fail(n, path, "expected a name, got " + n.describe());
+  require_identifier(n.scalar, n, path);
   return n.scalar;
 }
 
@@ -231,6 +274,19 @@ std::string MatrixNode::path_at(Eigen::Index i, Eigen::Index j) const {
 const Node& MatrixNode::row(Eigen::Index i) const { return rows_form ? node.items[static_cast<size_t>(i)] : node; }
 std::string MatrixNode::path_row(Eigen::Index i) const { return rows_form ? index(path, static_cast<size_t>(i)) : path; }
 
+void check_matrix_size(const Node& n, const std::string& path, long long rows, long long cols) {
+  unsigned long long entries = 0;
+  const bool overflow = __builtin_mul_overflow(static_cast<unsigned long long>(rows),
+                                               static_cast<unsigned long long>(cols), &entries);
+  if (!overflow && rows <= limits::kMatrixDimension && cols <= limits::kMatrixDimension &&
+      entries <= static_cast<unsigned long long>(limits::kMatrixEntries))
+    return;
+  fail(n, path, std::to_string(rows) + "x" + std::to_string(cols) + " matrix: " +
+                    (overflow ? std::string("more than 2^64") : std::to_string(entries)) +
+                    " entries, more than the limit of " + std::to_string(limits::kMatrixEntries) + " (and at most " +
+                    std::to_string(limits::kMatrixDimension) + " rows or columns)");
+}
+
 /// A matrix: list of rows, or {eye: n[, scale: s]}, {zeros: n | [r, c]}, {diag: [..]}.
 Eigen::MatrixXd matrix(const Node& n, const std::string& path) {
   if (n.is_seq()) {
@@ -251,6 +307,7 @@ Eigen::MatrixXd matrix(const Node& n, const std::string& path) {
       }
       cols = c;
     }
+    check_matrix_size(n, path, rows, cols);
     Eigen::MatrixXd M(rows, cols);
     for (Eigen::Index i = 0; i < rows; ++i) {
       for (Eigen::Index j = 0; j < cols; ++j) {
@@ -267,11 +324,12 @@ Eigen::MatrixXd matrix(const Node& n, const std::string& path) {
     if (m.has("scale") && !m.has("eye")) fail(*m.opt("scale"), m.path("scale"), "scale is only allowed with eye");
     auto dim = [&](const Node& d, const std::string& p) {
       const long long v = integer(d, p);
-      if (v < 0 || v > 100000) fail(d, p, "dimension must be in 0..100000, got " + std::to_string(v));
-      return static_cast<Eigen::Index>(v);
+      if (v < 0) fail(d, p, "dimension must be >= 0, got " + std::to_string(v));
+      return v;
     };
     if (const Node* e = m.opt("eye")) {
-      const Eigen::Index k = dim(*e, m.path("eye"));
+      const long long k = dim(*e, m.path("eye"));
+      check_matrix_size(n, path, k, k);
       const double s = m.has("scale") ? number(*m.opt("scale"), m.path("scale")) : 1.0;
       Eigen::MatrixXd M = Eigen::MatrixXd::Zero(k, k);  // not s * I: no -0 off the diagonal
       M.diagonal().setConstant(s);
@@ -280,13 +338,17 @@ Eigen::MatrixXd matrix(const Node& n, const std::string& path) {
     if (const Node* z = m.opt("zeros")) {
       if (z->is_seq()) {
         if (z->items.size() != 2) fail(*z, m.path("zeros"), "expected [rows, cols]");
-        return Eigen::MatrixXd::Zero(dim(z->items[0], index(m.path("zeros"), 0)),
-                                     dim(z->items[1], index(m.path("zeros"), 1)));
+        const long long r = dim(z->items[0], index(m.path("zeros"), 0));
+        const long long c = dim(z->items[1], index(m.path("zeros"), 1));
+        check_matrix_size(n, path, r, c);
+        return Eigen::MatrixXd::Zero(r, c);
       }
-      const Eigen::Index k = dim(*z, m.path("zeros"));
+      const long long k = dim(*z, m.path("zeros"));
+      check_matrix_size(n, path, k, k);
       return Eigen::MatrixXd::Zero(k, k);
     }
     const Node& d = seq(m.req("diag"), m.path("diag"));
+    check_matrix_size(n, path, static_cast<long long>(d.items.size()), static_cast<long long>(d.items.size()));
     Eigen::VectorXd v(static_cast<Eigen::Index>(d.items.size()));
     for (size_t i = 0; i < d.items.size(); ++i) v(static_cast<Eigen::Index>(i)) = number(d.items[i], index(m.path("diag"), i));
     return v.asDiagonal();
@@ -358,7 +420,7 @@ void check_expression(const Node& n, const std::string& path, const std::string&
     p.SetExpr(expr);
     (void)p.Eval();
   } catch (const mu::Parser::exception_type& e) {
-    fail(n, path, "expression '" + expr + "' does not parse: " + std::string(e.GetMsg()) +
+    fail(n, path, "expression '" + printable(expr) + "' does not parse: " + printable(e.GetMsg()) +
                       " (variables: t [s]; constants: pi)");
   }
 }

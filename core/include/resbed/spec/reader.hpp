@@ -75,12 +75,23 @@ class MapReader {
   std::vector<std::string> allowed_;
 };
 
+/// A plain (unquoted, untagged) finite number.
 double number(const Node& n, const std::string& path);
 long long integer(const Node& n, const std::string& path);
 uint64_t unsigned64(const Node& n, const std::string& path);
 bool boolean(const Node& n, const std::string& path);
+/// A string: any scalar (untagged, quoted or !!str) of at most
+/// limits::kStringBytes bytes of valid UTF-8.
 std::string text(const Node& n, const std::string& path);
 std::string nonempty_text(const Node& n, const std::string& path);
+/// A name: 1 to limits::kNameBytes bytes of [A-Za-z0-9_.-] (written to
+/// file names and JSON, so never anything else).
+std::string identifier(const Node& n, const std::string& path);
+/// Throws at `n` unless `s` is a name (as identifier()).
+void require_identifier(const std::string& s, const Node& n, const std::string& path);
+/// Throws unless a rows x cols matrix is within limits::kMatrixEntries and
+/// limits::kMatrixDimension (checked before anything is allocated).
+void check_matrix_size(const Node& n, const std::string& path, long long rows, long long cols);
 double positive(const Node& n, const std::string& path);
 double non_negative(const Node& n, const std::string& path);
 /// The node as a list (null: an empty list if `null_is_empty`).
