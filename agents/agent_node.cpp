@@ -14,6 +14,7 @@
 #include "resbed/csv_trace.hpp"
 #include "resbed/errors.hpp"
 #include "resbed/held_channels.hpp"
+#include "resbed/output_file.hpp"
 #include "resbed/registry.hpp"
 
 namespace resbed {
@@ -223,7 +224,9 @@ class AgentNode final : public Node {
     const nlohmann::json extra = algorithm_->final_stats();
     for (const auto& [key, value] : extra.items()) stats[key] = value;
     make_directories(paths_.stats());
-    std::ofstream(paths_.stats() + "/agent-" + std::to_string(id_) + ".json") << stats.dump(2);
+    // Checked and atomic (output_file.hpp); invalid UTF-8 cannot abort the dump.
+    write_file_atomically(paths_.stats() + "/agent-" + std::to_string(id_) + ".json",
+                          stats.dump(2, ' ', false, nlohmann::json::error_handler_t::replace));
   }
 
   const Scenario& scenario_;

@@ -5,6 +5,7 @@
 #include <spdlog/spdlog.h>
 
 #include "resbed/errors.hpp"
+#include "resbed/output_file.hpp"
 
 namespace resbed {
 namespace {
@@ -338,7 +339,10 @@ class AttackerNode final : public Node {
                          {"active_windows", windows}});
     }
     make_directories(paths_.stats());
-    std::ofstream(paths_.stats() + "/attacker.json") << nlohmann::json{{"links", links}, {"attacks", attacks}}.dump(2);
+    // Checked and atomic (output_file.hpp); invalid UTF-8 cannot abort the dump.
+    write_file_atomically(paths_.stats() + "/attacker.json",
+                          nlohmann::json{{"links", links}, {"attacks", attacks}}.dump(
+                              2, ' ', false, nlohmann::json::error_handler_t::replace));
   }
 
   const Scenario& scenario_;

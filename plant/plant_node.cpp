@@ -7,6 +7,7 @@
 #include "plant/plant_simulator.hpp"
 #include "resbed/csv_trace.hpp"
 #include "resbed/errors.hpp"
+#include "resbed/output_file.hpp"
 #include "resbed/registry.hpp"
 #include "resbed/rng.hpp"
 
@@ -68,8 +69,8 @@ class PlantNode final : public Node {
     } catch (const StopRequested&) {
     }
     make_directories(paths_.stats());
-    std::ofstream(paths_.stats() + "/plant.json")
-        << nlohmann::json{{"steps_completed", completed_}, {"sim_time_s", simulator_.time()}}.dump(2);
+    write_file_atomically(paths_.stats() + "/plant.json",
+                          nlohmann::json{{"steps_completed", completed_}, {"sim_time_s", simulator_.time()}}.dump(2));
   }
 
  private:

@@ -2,7 +2,9 @@
 /// A CSV trace file with a header row. Doubles are written with %.17g, so a
 /// trace round-trips exactly and two runs can be compared byte for byte.
 /// Every row is flushed to the kernel as it is written: a run that is
-/// stopped keeps every row up to its last completed step.
+/// stopped keeps every row up to its last completed step. Every write is
+/// checked: a failure (a full disk, EIO, EFBIG) throws OutputError naming
+/// the file and the OS error, never passes silently.
 #pragma once
 
 #include <cstdint>
@@ -21,22 +23,32 @@ class CsvTrace {
   CsvTrace(const CsvTrace&) = delete;
   CsvTrace& operator=(const CsvTrace&) = delete;
 
-  /// step, time, then the values.
+  /// step, time, then the values. Throws OutputError if the write fails.
   void row(uint32_t step, double time, const Eigen::VectorXd& values);
-  /// A row of already formatted cells.
+  /// A row of already formatted cells. Throws OutputError if the write fails.
   void row(const std::vector<std::string>& cells);
 
   const std::string& path() const { return path_; }
 
  private:
+  void write(const std::string& line);
+
   std::string path_;
-  std::FILE* file_ = nullptr;
+  int fd_ = -1;
+  int failed_ = 0;  ///< errno of the first failed write
 };
+
+/// Cuts a trace back to whole rows of steps < `steps` (its header kept): a
+/// row of an unfinished step, and a last line without its newline (a write
+/// cut short by a full disk or a kill), are removed. Rows are in step order,
+/// so only the end of the file is read. A file whose first column is not a
+/// step is left alone. Throws OutputError if the file cannot be cut.
+void cut_trace_to_steps(const std::string& path, uint32_t steps);
 
 /// %.17g of a double.
 std::string format_double(double value);
 
-/// Creates a directory and its parents; throws resbed::Error on failure.
+/// Creates a directory and its parents; throws OutputError on failure.
 void make_directories(const std::string& path);
 
 }  // namespace resbed
