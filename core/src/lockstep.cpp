@@ -130,7 +130,28 @@ void join_run(Transport& transport, Role role, int agent_id, int agent_count,
   const Endpoints endpoints =
       role == Role::kAgent ? endpoints_for_agent(agent_id, agent_count) : endpoints_for(role, agent_count);
   transport.open(endpoints.writes, endpoints.reads);
-  transport.wait_matched(endpoints.expect, timeout);
+  // Waits in slices of at most 100 ms, so that a closed inbox (a signal, or
+  // the launcher seeing another process die) ends discovery at once instead
+  // of after the whole timeout (docs/failure-modes.md).
+  const auto start = std::chrono::steady_clock::now();
+  const auto deadline = start + timeout;
+  for (;;) {
+    if (transport.inbox().closed()) throw StopRequested{};
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
+    try {
+      transport.wait_matched(endpoints.expect, std::clamp(left, std::chrono::milliseconds(0), std::chrono::milliseconds(100)));
+      break;
+    } catch (const TransportError& e) {
+      if (std::chrono::steady_clock::now() < deadline) continue;
+      // The message of the last slice, with the whole wait in it.
+      std::string text = e.what();
+      const std::string after = " timed out after ";
+      if (const auto at = text.find(after); at != std::string::npos)
+        if (const auto end = text.find(" ms", at + after.size()); end != std::string::npos)
+          text.replace(at + after.size(), end - at - after.size(), std::to_string(timeout.count()));
+      throw TransportError(text);
+    }
+  }
   if (role == Role::kCoordinator) return;
   Ready ready;
   ready.header.sender = node_id_of(role, agent_id);

@@ -1,5 +1,9 @@
+#include <unistd.h>
+
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <exception>
+#include <new>
 #include <spdlog/spdlog.h>
 
 #include "resbed/errors.hpp"
@@ -10,7 +14,14 @@
 namespace resbed {
 
 int node_main(int argc, char** argv, Role role, const NodeFactory& factory) {
+  // Signals from the first line on. Until the transport exists there is
+  // nothing to stop in order: a signal ends the process at once (exit 1).
   SignalWatcher::block_signals();
+  SignalWatcher watcher([](int signo) {
+    std::fprintf(stderr, "interrupted by %s while starting\n", signal_name(signo).c_str());
+    std::fflush(stderr);
+    ::_exit(1);
+  });
   std::string scenario_path, out_dir = ".", backend = "cyclone";
   int domain = 0, agent_id = 0;
   std::vector<std::string> overrides;
@@ -38,23 +49,44 @@ int node_main(int argc, char** argv, Role role, const NodeFactory& factory) {
   } catch (const ScenarioError& e) {
     spdlog::error("{}", e.what());
     return 2;
+  } catch (const std::exception& e) {
+    spdlog::error("cannot load {}: {}", scenario_path, e.what());
+    return 1;
   }
 
+  std::unique_ptr<Transport> transport;
+  // Resets the watcher's callback before `transport` goes (declared after it).
+  struct CallbackReset {
+    SignalWatcher& watcher;
+    ~CallbackReset() { watcher.set_callback([](int) {}); }
+  } reset{watcher};
   try {
     TransportOptions options;
     options.domain_id = domain;
     options.participant = name;
-    std::unique_ptr<Transport> transport = make_transport(backend, options);
-    SignalWatcher watcher([&transport](int) { transport->inbox().close(); });
+    transport = make_transport(backend, options);
+    // From here a signal stops the node in order: its inbox closes, the wait
+    // in progress (discovery included) returns, traces and stats are kept.
+    watcher.set_callback([t = transport.get()](int) { t->inbox().close(); });
     RunPaths paths{out_dir};
-    std::unique_ptr<Node> node = factory(NodeContext{*scenario, *transport, paths}, agent_id);
-    node->run();
-    if (watcher.received()) spdlog::info("stopped by signal {}", watcher.signal());
+    try {
+      std::unique_ptr<Node> node = factory(NodeContext{*scenario, *transport, paths}, agent_id);
+      node->run();
+    } catch (const StopRequested&) {
+      // Stopped before the node's own loop began (during discovery).
+    }
+    if (watcher.received()) spdlog::info("stopped by {}", signal_name(watcher.signal()));
     return 0;
+  } catch (const std::bad_alloc&) {
+    std::fputs("out of memory\n", stderr);  // spdlog itself may need memory
+    return 1;
   } catch (const std::exception& e) {
     // resbed::Error and anything unexpected (a bug) end the process with a
     // message and exit code 1, never with an abort.
     spdlog::error("{}", e.what());
+    return 1;
+  } catch (...) {
+    spdlog::error("unknown exception");
     return 1;
   }
 }

@@ -2,7 +2,10 @@
 # inside its own network namespace (tools/netns-run.sh).
 set(RESBED_PY /usr/bin/python3)
 set(RESBED_MP ${CMAKE_CURRENT_SOURCE_DIR}/multiprocess.py)
-foreach(case flagship_transports repeat_identical by_hand kill_agent hang_agent interrupt bad_scenario attack_gallery
+# The fault tests (docs/failure-modes.md): kill_plant kill_attacker kill_agent
+# stop_agent interrupt full_disk concurrent_runs startup_failure.
+foreach(case flagship_transports repeat_identical by_hand kill_agent kill_plant kill_attacker stop_agent interrupt
+             full_disk concurrent_runs startup_failure bad_scenario attack_gallery
              ch4_transports ch4_set design_on_the_fly ch3_transports ch3_set)
   add_test(NAME mp_${case}
            COMMAND ${CMAKE_SOURCE_DIR}/tools/netns-run.sh ${RESBED_PY} ${RESBED_MP} ${case}
@@ -10,6 +13,12 @@ foreach(case flagship_transports repeat_identical by_hand kill_agent hang_agent 
   set_tests_properties(mp_${case} PROPERTIES LABELS multiprocess TIMEOUT 600
                        ENVIRONMENT "RESBED_BIN=${CMAKE_BINARY_DIR}/bin;RESBED_TMP=${CMAKE_BINARY_DIR}/test-runs")
 endforeach()
+# The short multi-process run of the sanitizer build (test preset asan).
+add_test(NAME mp_asan_smoke
+         COMMAND ${CMAKE_SOURCE_DIR}/tools/netns-run.sh ${RESBED_PY} ${RESBED_MP} asan_smoke
+         WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+set_tests_properties(mp_asan_smoke PROPERTIES LABELS "multiprocess;asan" TIMEOUT 600
+                     ENVIRONMENT "RESBED_BIN=${CMAKE_BINARY_DIR}/bin;RESBED_TMP=${CMAKE_BINARY_DIR}/test-runs")
 # The full flagship on four transports takes several minutes on 2 cores.
 set_tests_properties(mp_flagship_transports PROPERTIES TIMEOUT 1500)
 set_tests_properties(mp_ch4_set PROPERTIES TIMEOUT 1500)

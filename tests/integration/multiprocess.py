@@ -174,11 +174,14 @@ def case_by_hand():
     print(f"{len(children)} processes started by hand; digest {s['trace_digest']} equals the spawned run")
 
 
-def start_long_run(name, transport="cyclone", extra=()):
+def start_long_run(name, transport="cyclone", extra=(), env=None, step_timeout=10):
+    """A 600 s flagship run, returned once it is stepping. The step timeout
+    is generous (a loaded machine must not fail a run), except where a test
+    waits for it."""
     path = out_dir(name)
     cmd = [os.path.join(BIN, "resbed"), "run", FLAGSHIP, "--transport", transport, "--out", path, "--quiet",
-           "--set", "duration=600", "--set", "lockstep.step_timeout=3", *extra]
-    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+           "--set", "duration=600", "--set", f"lockstep.step_timeout={step_timeout}", *extra]
+    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env)
     # Wait until the run is really stepping (the true-state trace grows).
     trace = os.path.join(path, "traces", "true_state.csv")
     deadline = time.monotonic() + 60
@@ -192,7 +195,40 @@ def start_long_run(name, transport="cyclone", extra=()):
     fail("run did not start stepping within 60 s")
 
 
-def expect_failure(proc, path, within, must_name):
+def trace_steps(path):
+    """{trace file: (last step, ends with a newline)} of a run directory."""
+    steps = {}
+    traces = os.path.join(path, "traces")
+    for name in sorted(os.listdir(traces)):
+        if not name.endswith(".csv"):
+            continue
+        with open(os.path.join(traces, name), "rb") as f:
+            data = f.read()
+        rows = data.split(b"\n")
+        whole = data.endswith(b"\n")
+        body = [r for r in rows[1:] if r]
+        steps[name] = (int(body[-1].split(b",")[0]) if body else -1, whole)
+    return steps
+
+
+def check_trace_steps(path, completed, exact=("true_state.csv", "estimate_agent_"), require=True):
+    """Every trace ends with a whole row of a completed step (no row of the
+    unfinished one, no row cut short); the plant's and the agents' traces
+    (recorded every step) end exactly at the last completed step."""
+    steps = trace_steps(path)
+    if not steps and require:
+        fail("no traces")
+    for name, (last, whole) in steps.items():
+        if not whole:
+            fail(f"{name} ends with a row cut short")
+        if last >= completed:
+            fail(f"{name} holds a row of step {last}, but only {completed} steps completed")
+        if any(name.startswith(e) for e in exact) and last != completed - 1:
+            fail(f"{name} ends at step {last}, expected the last completed step {completed - 1}")
+    return steps
+
+
+def expect_failure(proc, path, within, must_name, every_step=False):
     started = time.monotonic()
     try:
         _, stderr = proc.communicate(timeout=within + 10)
@@ -213,38 +249,221 @@ def expect_failure(proc, path, within, must_name):
             os.kill(int(pid), signal.SIGKILL)
         fail(f"processes outlived the launcher: {left}")
     s = summary(path)
-    if s["success"] or s["steps_completed"] == 0:
+    if s["success"] or s["steps_completed"] == 0 or must_name not in s.get("failure", ""):
         fail(f"summary does not record the failure: {s}")
     with open(os.path.join(path, "traces", "true_state.csv")) as f:
         rows = sum(1 for _ in f) - 1
     if rows < 1:
         fail("true-state trace lost")
+    if every_step:
+        check_trace_steps(path, s["steps_completed"])
     print(f"exit 1 after {took:.1f} s naming {must_name}; {s['steps_completed']} steps completed, "
           f"{rows} true-state rows kept; message: {stderr.strip().splitlines()[0]}")
+    return s, stderr
 
 
 def case_kill_agent():
-    proc, path = start_long_run("kill-agent")
-    victims = [pid for pid, cmd in leftover_processes(path) if "resbed-agent" in cmd and "--id 2" in cmd]
-    if len(victims) != 1:
-        fail(f"cannot find agent 2: {leftover_processes(path)}")
-    os.kill(int(victims[0]), signal.SIGKILL)
-    expect_failure(proc, path, within=10, must_name="agent-2")
-
-
-def case_hang_agent():
-    proc, path = start_long_run("hang-agent")
-    victims = [pid for pid, cmd in leftover_processes(path) if "resbed-agent" in cmd and "--id 3" in cmd]
-    if len(victims) != 1:
-        fail(f"cannot find agent 3: {leftover_processes(path)}")
-    os.kill(int(victims[0]), signal.SIGSTOP)  # alive but silent
-    expect_failure(proc, path, within=20, must_name="agent-3")
+    proc, path = start_long_run("kill-agent", extra=EVERY_STEP)
+    os.kill(find_process(path, "resbed-agent", "--id 2"), signal.SIGKILL)
+    expect_failure(proc, path, within=10, must_name="agent-2", every_step=True)
 
 
 def case_interrupt():
-    proc, path = start_long_run("interrupt", transport="fastdds")
+    proc, path = start_long_run("interrupt", transport="fastdds", extra=EVERY_STEP)
     proc.send_signal(signal.SIGINT)
-    expect_failure(proc, path, within=10, must_name="interrupted")
+    expect_failure(proc, path, within=10, must_name="interrupted by SIGINT", every_step=True)
+
+
+# ---------------------------------------------------------------- fault tests (issue 15, docs/failure-modes.md)
+
+EVERY_STEP = ["--set", "recording.every=1"]
+
+
+def find_process(path, binary, marker=""):
+    """The pid of the run's process `binary` (resbed-plant, ...) whose command line holds `marker`."""
+    found = [pid for pid, cmd in leftover_processes(path) if binary in cmd and marker in cmd]
+    if len(found) != 1:
+        fail(f"cannot find {binary} {marker}: {leftover_processes(path)}")
+    return int(found[0])
+
+
+def case_kill_plant():
+    """The plant killed while stepping: exit 1 naming it and its signal, the
+    traces whole up to the last completed step, nothing left running."""
+    proc, path = start_long_run("kill-plant", extra=EVERY_STEP)
+    os.kill(find_process(path, "resbed-plant"), signal.SIGKILL)
+    expect_failure(proc, path, within=10, must_name="plant (pid", every_step=True)
+    s = summary(path)
+    if "killed by SIGKILL" not in s["failure"]:
+        fail(f"the failure does not name the signal: {s['failure']}")
+
+
+def case_kill_attacker():
+    proc, path = start_long_run("kill-attacker", transport="fastdds", extra=EVERY_STEP)
+    os.kill(find_process(path, "resbed-attacker"), signal.SIGKILL)
+    expect_failure(proc, path, within=10, must_name="attacker (pid", every_step=True)
+    s = summary(path)
+    if "killed by SIGKILL" not in s["failure"]:
+        fail(f"the failure does not name the signal: {s['failure']}")
+
+
+def case_stop_agent():
+    """A SIGSTOPped agent: the step times out (lockstep.step_timeout = 3 s)
+    naming the agent, and the stopped process goes too."""
+    proc, path = start_long_run("stop-agent", extra=EVERY_STEP, step_timeout=3)
+    os.kill(find_process(path, "resbed-agent", "--id 3"), signal.SIGSTOP)
+    s, _ = expect_failure(proc, path, within=15, must_name="agent-3", every_step=True)
+    if "no acknowledgement from agent-3" not in s["failure"]:
+        fail(f"the failure does not name the silent agent: {s['failure']}")
+
+
+def case_full_disk():
+    """A run whose output folder fills up (a 1 MiB tmpfs mounted in this
+    test's own mount namespace, inside its network namespace)."""
+    if os.environ.get("RESBED_IN_MOUNT_NS") != "1":
+        env = dict(os.environ, RESBED_IN_MOUNT_NS="1")
+        code = subprocess.call(["unshare", "--mount", "--propagation", "private", sys.executable,
+                                os.path.abspath(__file__), "full_disk"], env=env)
+        sys.exit(code)
+    mount = out_dir("full-disk")
+    os.makedirs(mount)
+    subprocess.check_call(["mount", "-t", "tmpfs", "-o", "size=1m", "tmpfs", mount])
+    try:
+        path = os.path.join(mount, "run")
+        started = time.monotonic()
+        proc, _ = resbed("run", FLAGSHIP, "--transport", "cyclone", "--out", path, "--quiet", "--set", "duration=600",
+                         *EVERY_STEP, timeout=120)
+        took = time.monotonic() - started
+        if proc.returncode != 1:
+            fail(f"expected exit 1 on a full disk, got {proc.returncode}: {proc.stderr}")
+        if "done" in proc.stderr or "digest" in proc.stderr:
+            fail(f"a full disk reported success: {proc.stderr}")
+        if "write failed: No space left on device" not in proc.stderr or ".csv" not in proc.stderr:
+            fail(f"the message does not name the trace and the OS error: {proc.stderr}")
+        time.sleep(0.5)
+        if leftover_processes(path):
+            fail(f"processes outlived the launcher: {leftover_processes(path)}")
+        # The space reserved at the start holds the summary (written atomically: no .tmp left).
+        s = summary(path)
+        if s["success"] or "No space left on device" not in s["failure"] or s["steps_completed"] == 0:
+            fail(f"summary does not record the failure: {s}")
+        if os.path.exists(os.path.join(path, "summary.json.tmp")):
+            fail("summary.json.tmp left behind")
+        check_trace_steps(path, s["steps_completed"])
+        print(f"full disk: exit 1 after {took:.1f} s, {s['steps_completed']} steps kept whole; "
+              f"message: {proc.stderr.strip().splitlines()[0]}")
+    finally:
+        subprocess.call(["umount", "-l", mount])
+
+
+def lock_file(lock_dir, domain):
+    netns = os.readlink("/proc/self/ns/net").split("[")[1].rstrip("]")
+    return os.path.join(lock_dir, "resbed", f"domain-{domain}.net-{netns}.lock")
+
+
+def case_concurrent_runs():
+    """Two runs on one machine never share a DDS domain: a --domain that is
+    taken is rejected before anything starts (naming the run that holds it);
+    without --domain a run takes a free id; with none free it says so."""
+    import fcntl
+    lock_dir = out_dir("concurrent-locks")
+    os.makedirs(lock_dir)
+    env = dict(os.environ, XDG_RUNTIME_DIR=lock_dir)
+    first, first_path = start_long_run("concurrent-a", extra=["--domain", "41", *EVERY_STEP], env=env)
+    second_path = out_dir("concurrent-b")
+    proc = subprocess.run([os.path.join(BIN, "resbed"), "run", FLAGSHIP, "--out", second_path, "--quiet",
+                           "--domain", "41", *SHORT], capture_output=True, text=True, env=env, timeout=60)
+    if proc.returncode != 2 or f"domain 41 is in use by another resbed run (pid {first.pid})" not in proc.stderr:
+        fail(f"a taken --domain was not rejected naming its run: {proc.returncode} {proc.stderr}")
+    if os.path.exists(second_path) or leftover_processes(second_path):
+        fail("the rejected run started something")
+    # Hold every id but 77: a run without --domain must take 77, beside the first run.
+    held = []
+    for domain in range(1, 233):
+        if domain in (41, 77):
+            continue
+        f = open(lock_file(lock_dir, domain), "a+")
+        fcntl.flock(f, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        held.append(f)
+    third_path = out_dir("concurrent-c")
+    proc = subprocess.run([os.path.join(BIN, "resbed"), "run", FLAGSHIP, "--out", third_path, "--quiet", *SHORT],
+                          capture_output=True, text=True, env=env, timeout=300)
+    if proc.returncode != 0 or summary(third_path)["domain_id"] != 77:
+        fail(f"the run without --domain did not take the free id 77: {proc.returncode} {proc.stderr}")
+    # No id free at all: said so, nothing started.
+    f = open(lock_file(lock_dir, 77), "a+")
+    fcntl.flock(f, fcntl.LOCK_EX | fcntl.LOCK_NB)
+    held.append(f)
+    fourth_path = out_dir("concurrent-d")
+    proc = subprocess.run([os.path.join(BIN, "resbed"), "run", FLAGSHIP, "--out", fourth_path, "--quiet", *SHORT],
+                          capture_output=True, text=True, env=env, timeout=60)
+    if proc.returncode != 1 or "no free DDS domain" not in proc.stderr or os.path.exists(fourth_path):
+        fail(f"a run without a free domain: {proc.returncode} {proc.stderr}")
+    for f in held:
+        f.close()
+    # The first run went on undisturbed until it is stopped.
+    first.send_signal(signal.SIGINT)
+    s, _ = expect_failure(first, first_path, within=10, must_name="interrupted by SIGINT", every_step=True)
+    if s["domain_id"] != 41:
+        fail(f"the first run did not keep domain 41: {s['domain_id']}")
+    print("taken domain rejected naming pid", first.pid, "; free id 77 taken; no free id reported")
+
+
+def case_startup_failure():
+    """Failures before the first step end the run at once, not after the
+    discovery timeout: an agent killed during discovery, and SIGINT while a
+    stopped agent holds discovery up."""
+    for name, action in [("startup-kill", "kill"), ("startup-interrupt", "interrupt")]:
+        path = out_dir(name)
+        cmd = [os.path.join(BIN, "resbed"), "run", FLAGSHIP, "--transport", "cyclone", "--out", path, "--quiet",
+               "--set", "lockstep.discovery_timeout=120", *SHORT]
+        proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        victim = None
+        deadline = time.monotonic() + 30
+        while victim is None and time.monotonic() < deadline:
+            found = [pid for pid, c in leftover_processes(path) if "resbed-agent" in c and "--id 1" in c]
+            if found:
+                victim = int(found[0])
+            time.sleep(0.005)
+        if victim is None:
+            proc.kill()
+            fail(f"{name}: agent 1 never started")
+        os.kill(victim, signal.SIGKILL if action == "kill" else signal.SIGSTOP)
+        started = time.monotonic()
+        if action == "interrupt":
+            time.sleep(0.3)
+            proc.send_signal(signal.SIGINT)
+        _, stderr = proc.communicate(timeout=60)
+        took = time.monotonic() - started
+        must = "agent-1 (pid" if action == "kill" else "interrupted by SIGINT"
+        if proc.returncode != 1 or must not in stderr or took > 5:
+            fail(f"{name}: exit {proc.returncode} after {took:.1f} s: {stderr}")
+        time.sleep(0.5)
+        if leftover_processes(path):
+            fail(f"{name}: processes outlived the launcher: {leftover_processes(path)}")
+        s = summary(path)
+        if s["success"] or must not in s["failure"]:
+            fail(f"{name}: summary does not record the failure: {s}")
+        check_trace_steps(path, s["steps_completed"], exact=(), require=False)
+        print(f"{name}: exit 1 after {took:.1f} s; {stderr.strip().splitlines()[0]}")
+    # Every agent exits at once (chapter 3 without its designed gains): the
+    # first one's message, at once.
+    work = out_dir("startup-no-gains")
+    os.makedirs(work)
+    copy = os.path.join(work, "ch3_no_gains.yaml")
+    with open("scenarios/ch3_fdi.yaml") as f:
+        lines = [l for l in f if not l.startswith("gains_file:")]
+    with open(copy, "w") as f:
+        f.writelines(lines)
+    path = os.path.join(work, "run")
+    proc, took = resbed("run", copy, "--transport", "cyclone", "--out", path, "--quiet",
+                        "--set", "lockstep.discovery_timeout=120", timeout=120)
+    if proc.returncode != 1 or "no designed gains/threshold" not in proc.stderr or took > 10:
+        fail(f"agents failing at start-up: exit {proc.returncode} after {took:.1f} s: {proc.stderr}")
+    time.sleep(0.5)
+    if leftover_processes(path):
+        fail(f"processes outlived the launcher: {leftover_processes(path)}")
+    print(f"agents without gains: exit 1 after {took:.1f} s; {proc.stderr.strip().splitlines()[0]}")
 
 
 def case_bad_scenario():
@@ -267,6 +486,32 @@ def case_bad_scenario():
     if proc.returncode != 2 or "duration" not in proc.stderr:
         fail(f"bad override not rejected: {proc.returncode} {proc.stderr}")
     print(f"{len(bad)} bad fixtures and a bad override rejected with exit 2, nothing started")
+
+
+SANITIZER_REPORT = ("ERROR: AddressSanitizer", "ERROR: LeakSanitizer", "runtime error:", "SUMMARY: UndefinedBehaviorSanitizer")
+
+
+def case_asan_smoke():
+    """The short multi-process run of the sanitizer build (tools/run-tests.sh):
+    the flagship for 1 s on both vendors at once (mixed) and in-process, equal
+    digests, and no sanitizer report in any log or on stderr."""
+    digests = {}
+    for transport in ["mixed", "inproc"]:
+        path = out_dir("asan-smoke-" + transport)
+        proc, wall = resbed("run", FLAGSHIP, "--transport", transport, "--out", path, "--quiet",
+                            "--set", "duration=1", "--set", "attacks[0].intervals=[[0.2, 0.5]]")
+        logs = proc.stderr
+        for name in os.listdir(os.path.join(path, "logs")):
+            with open(os.path.join(path, "logs", name), errors="replace") as f:
+                logs += f.read()
+        found = [r for r in SANITIZER_REPORT if r in logs]
+        if proc.returncode != 0 or found:
+            fail(f"{transport}: exit {proc.returncode}, sanitizer reports {found}: {logs[-4000:]}")
+        s = summary(path)
+        digests[transport] = (s["trace_digest"], s["true_state_digest"], s["attack_log_digest"])
+        print(f"{transport}: {s['steps_completed']} steps in {wall:.1f} s, no sanitizer report")
+    if len(set(digests.values())) != 1:
+        fail(f"digests differ: {digests}")
 
 
 GALLERY = "scenarios/attack_gallery.yaml"

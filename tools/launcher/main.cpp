@@ -1,9 +1,15 @@
 // resbed: the launcher and command line of the testbed.
+#include <unistd.h>
+
 #include <CLI/CLI.hpp>
+#include <cstdio>
 #include <filesystem>
+#include <new>
 
 #include "chapters/all.hpp"
+#include "resbed/errors.hpp"
 #include "resbed/signals.hpp"
+#include "resbed/spec/node.hpp"
 #include "design_command.hpp"
 #include "kinds_command.hpp"
 #include "report_command.hpp"
@@ -17,14 +23,47 @@ std::string own_directory() {
 }
 }  // namespace
 
+namespace {
+int launcher_main(int argc, char** argv, resbed::SignalWatcher& signals);
+}  // namespace
+
 int main(int argc, char** argv) {
+  // Signals from the first line on. Until a run has processes to stop in
+  // order (run_command.cpp swaps in its own callback), a signal ends the
+  // program at once: loading a scenario or designing has nothing to save.
   resbed::SignalWatcher::block_signals();
+  resbed::SignalWatcher signals([](int signo) {
+    std::fprintf(stderr, "resbed: interrupted by %s\n", resbed::signal_name(signo).c_str());
+    std::fflush(stderr);
+    ::_exit(1);
+  });
+  // Every exception becomes an exit code with a message, never an abort.
+  try {
+    return launcher_main(argc, argv, signals);
+  } catch (const resbed::ScenarioError& e) {
+    std::fprintf(stderr, "resbed: %s\n", e.what());
+    return 2;
+  } catch (const std::bad_alloc&) {
+    std::fputs("resbed: out of memory\n", stderr);
+    return 1;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "resbed: internal error: %s\n", resbed::spec::printable(e.what(), 4000).c_str());
+    return 1;
+  } catch (...) {
+    std::fputs("resbed: internal error: unknown exception\n", stderr);
+    return 1;
+  }
+}
+
+namespace {
+int launcher_main(int argc, char** argv, resbed::SignalWatcher& signals) {
   resbed::chapters::register_all();
   CLI::App app{"resbed: a deterministic multi-process DDS testbed for resilient estimation and control"};
   app.require_subcommand(1);
 
   resbed::RunOptions run;
   run.bin_dir = own_directory();
+  run.signals = &signals;
   bool quiet = false;
   CLI::App* run_cmd = app.add_subcommand("run", "validate a scenario, spawn its processes, collect the results");
   std::vector<std::string> scenario_paths;
@@ -75,3 +114,4 @@ int main(int argc, char** argv) {
   }
   return 2;
 }
+}  // namespace

@@ -1,6 +1,7 @@
 #include "process_supervisor.hpp"
 
 #include <fcntl.h>
+#include <poll.h>
 #include <signal.h>
 #include <sys/prctl.h>
 #include <sys/wait.h>
@@ -10,23 +11,55 @@
 #include <cstring>
 
 #include "resbed/errors.hpp"
+#include "resbed/output_file.hpp"
+#include "resbed/signals.hpp"
 
 namespace resbed {
 
+namespace {
+
+constexpr std::size_t kLineBytes = 1000;  ///< kept of a child's line for messages
+
+/// `line` without spdlog's "[time] [name] [level] " prefix.
+std::string without_log_prefix(const std::string& line) {
+  std::size_t at = 0;
+  for (int group = 0; group < 3 && at < line.size() && line[at] == '['; ++group) {
+    const std::size_t close = line.find("] ", at);
+    if (close == std::string::npos) break;
+    at = close + 2;
+  }
+  return line.substr(at);
+}
+
+}  // namespace
+
 std::string ChildExit::describe() const {
-  if (signal != 0) return name + " (pid " + std::to_string(pid) + ") was killed by signal " + std::to_string(signal) +
-                          " (" + strsignal(signal) + ")";
+  if (signal != 0) return name + " (pid " + std::to_string(pid) + ") was killed by " + signal_name(signal);
   return name + " (pid " + std::to_string(pid) + ") exited with code " + std::to_string(exit_code);
 }
 
-ProcessSupervisor::ProcessSupervisor(ExitFn on_exit) : on_exit_(std::move(on_exit)) {}
+ProcessSupervisor::ProcessSupervisor(ExitFn on_exit) : on_exit_(std::move(on_exit)) {
+  if (::pipe2(wake_, O_CLOEXEC) != 0) throw Error(std::string("pipe failed: ") + std::strerror(errno));
+}
 
 ProcessSupervisor::~ProcessSupervisor() {
   if (!running().empty()) {
+    signal_all(SIGCONT);
     signal_all(SIGKILL);
     wait_all(std::chrono::seconds(5));
   }
   if (reaper_.joinable()) reaper_.join();
+  if (pump_.joinable()) {
+    const char byte = 0;
+    (void)!::write(wake_[1], &byte, 1);
+    pump_.join();
+  }
+  for (auto& [pid, out] : outputs_) {
+    if (out.pipe >= 0) ::close(out.pipe);
+    if (out.log >= 0) ::close(out.log);
+  }
+  ::close(wake_[0]);
+  ::close(wake_[1]);
 }
 
 void ProcessSupervisor::spawn(const ChildSpec& spec) {
@@ -35,12 +68,21 @@ void ProcessSupervisor::spawn(const ChildSpec& spec) {
   for (const std::string& arg : spec.args) argv.push_back(const_cast<char*>(arg.c_str()));
   argv.push_back(nullptr);
   const int log = ::open(spec.log_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (log < 0) throw Error("cannot open log " + spec.log_path + ": " + std::strerror(errno));
+  if (log < 0) throw Error(output_failure(spec.log_path, "open", errno));
+  int out[2];
+  if (::pipe2(out, O_CLOEXEC) != 0) {
+    const int err = errno;
+    ::close(log);
+    throw Error("pipe failed for " + spec.name + ": " + std::strerror(err));
+  }
   const pid_t parent = ::getpid();
   const pid_t pid = ::fork();
   if (pid < 0) {
+    const int err = errno;
     ::close(log);
-    throw Error("fork failed for " + spec.name + ": " + std::strerror(errno));
+    ::close(out[0]);
+    ::close(out[1]);
+    throw Error("fork failed for " + spec.name + ": " + std::strerror(err));
   }
   if (pid == 0) {
     // Child: only async-signal-safe calls until exec.
@@ -50,20 +92,101 @@ void ProcessSupervisor::spawn(const ChildSpec& spec) {
     sigset_t none;
     sigemptyset(&none);
     ::sigprocmask(SIG_SETMASK, &none, nullptr);
-    ::dup2(log, STDOUT_FILENO);
-    ::dup2(log, STDERR_FILENO);
+    ::dup2(out[1], STDOUT_FILENO);
+    ::dup2(out[1], STDERR_FILENO);
     const int devnull = ::open("/dev/null", O_RDONLY);
     if (devnull >= 0) ::dup2(devnull, STDIN_FILENO);
     ::execv(spec.executable.c_str(), argv.data());
+    static const char kExecFailed[] = "resbed: exec failed\n";
+    (void)!::write(STDERR_FILENO, kExecFailed, sizeof kExecFailed - 1);
     ::_exit(127);
   }
   ::setpgid(pid, pid);  // also from the parent, so signal_all never races the child
-  ::close(log);
+  ::close(out[1]);
   std::lock_guard lock(mutex_);
   running_[pid] = spec.name;
+  Output& o = outputs_[pid];
+  o.name = spec.name;
+  o.pipe = out[0];
+  o.log = log;
+  o.log_path = spec.log_path;
+}
+
+void ProcessSupervisor::take_line(Output& out, const std::string& line) {
+  if (line.find_first_not_of(" \t\r") == std::string::npos) return;
+  out.last_line = without_log_prefix(line);
+  if (line.find("] [error] ") != std::string::npos || line.find("] [critical] ") != std::string::npos)
+    out.last_error = out.last_line;
+}
+
+void ProcessSupervisor::pump() {
+  char buffer[1 << 16];
+  for (;;) {
+    std::vector<pollfd> fds{{wake_[0], POLLIN, 0}};
+    std::vector<pid_t> owners{0};
+    {
+      std::lock_guard lock(mutex_);
+      for (const auto& [pid, out] : outputs_)
+        if (out.pipe >= 0) {
+          fds.push_back({out.pipe, POLLIN, 0});
+          owners.push_back(pid);
+        }
+    }
+    if (fds.size() == 1) return;  // every child's output is at its end
+    if (::poll(fds.data(), fds.size(), -1) < 0) {
+      if (errno == EINTR) continue;
+      return;
+    }
+    if (fds[0].revents != 0) return;
+    for (std::size_t i = 1; i < fds.size(); ++i) {
+      if (fds[i].revents == 0) continue;
+      const ssize_t n = ::read(fds[i].fd, buffer, sizeof buffer);
+      if (n < 0 && (errno == EINTR || errno == EAGAIN)) continue;
+      std::lock_guard lock(mutex_);
+      Output& out = outputs_[owners[i]];
+      if (n <= 0) {
+        ::close(out.pipe);
+        out.pipe = -1;
+        if (!out.partial.empty()) take_line(out, out.partial);
+        out.partial.clear();
+        changed_.notify_all();
+        continue;
+      }
+      if (!out.log_failed) {
+        std::size_t done = 0;
+        while (done < static_cast<std::size_t>(n)) {
+          const ssize_t w = ::write(out.log, buffer + done, static_cast<std::size_t>(n) - done);
+          if (w < 0 && errno == EINTR) continue;
+          if (w <= 0) {
+            out.log_failed = true;
+            if (log_failure_.empty()) log_failure_ = output_failure(out.log_path, "write", w < 0 ? errno : EIO);
+            break;
+          }
+          done += static_cast<std::size_t>(w);
+        }
+      }
+      for (ssize_t k = 0; k < n; ++k) {
+        if (buffer[k] == '\n') {
+          take_line(out, out.partial);
+          out.partial.clear();
+        } else if (out.partial.size() < kLineBytes) {
+          out.partial += buffer[k];
+        }
+      }
+    }
+  }
+}
+
+std::string ProcessSupervisor::drained_message(pid_t pid) {
+  std::unique_lock lock(mutex_);
+  auto it = outputs_.find(pid);
+  if (it == outputs_.end()) return "";
+  changed_.wait_for(lock, std::chrono::seconds(1), [&] { return it->second.pipe < 0; });
+  return it->second.last_error.empty() ? it->second.last_line : it->second.last_error;
 }
 
 void ProcessSupervisor::start_reaping() {
+  pump_ = std::thread([this] { pump(); });
   reaper_ = std::thread([this] {
     for (;;) {
       {
@@ -85,7 +208,12 @@ void ProcessSupervisor::start_reaping() {
         auto it = running_.find(pid);
         if (it == running_.end()) continue;
         exit.name = it->second;
-        running_.erase(it);
+      }
+      // Its last words first (the pipe reaches EOF with the process), then the report.
+      exit.last_message = drained_message(pid);
+      {
+        std::lock_guard lock(mutex_);
+        running_.erase(pid);
         exits_.push_back(exit);
       }
       changed_.notify_all();
@@ -114,6 +242,11 @@ std::vector<std::string> ProcessSupervisor::running() const {
 std::vector<ChildExit> ProcessSupervisor::exits() const {
   std::lock_guard lock(mutex_);
   return exits_;
+}
+
+std::string ProcessSupervisor::log_failure() const {
+  std::lock_guard lock(mutex_);
+  return log_failure_;
 }
 
 }  // namespace resbed

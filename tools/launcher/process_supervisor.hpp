@@ -3,8 +3,13 @@
 /// own process group (so a terminal Ctrl-C reaches only the launcher, which
 /// then shuts the run down in order) and PR_SET_PDEATHSIG = SIGKILL (so no
 /// child outlives the launcher, even if the launcher is killed). A reaper
-/// thread blocks in waitpid(); the first unexpected exit is reported
-/// through the callback.
+/// thread blocks in waitpid(); every exit is reported through the callback.
+///
+/// A child's stdout and stderr go into a pipe that a pump thread copies to
+/// the child's log file with checked writes. So the launcher knows the last
+/// line a child wrote (its error message) even when the log cannot be
+/// written (a full disk), a child never blocks on a full log, and a failed
+/// log write is reported (log_failure()) instead of being lost.
 #pragma once
 
 #include <sys/types.h>
@@ -32,6 +37,10 @@ struct ChildExit {
   pid_t pid = 0;
   int exit_code = -1;  ///< -1 if killed by a signal
   int signal = 0;
+  /// The child's last error line (spdlog's "[error]"), else its last line,
+  /// without spdlog's "[time] [name] [level] " prefix; "" if it wrote none.
+  std::string last_message;
+  /// "plant (pid 12) was killed by SIGKILL", "agent-1 (pid 13) exited with code 1".
   std::string describe() const;
 };
 
@@ -41,9 +50,9 @@ class ProcessSupervisor {
   explicit ProcessSupervisor(ExitFn on_exit);
   ~ProcessSupervisor();  ///< kills and reaps whatever is still running
 
-  /// Starts a child; throws resbed::Error if fork/exec fails.
+  /// Starts a child; throws resbed::Error if its log, pipe, fork or exec fails.
   void spawn(const ChildSpec& spec);
-  /// Starts the reaper thread once every child is spawned.
+  /// Starts the reaper and pump threads once every child is spawned.
   void start_reaping();
 
   /// Waits until every child has exited or `timeout` passed; true if all exited.
@@ -53,14 +62,36 @@ class ProcessSupervisor {
   /// Running children's names.
   std::vector<std::string> running() const;
   std::vector<ChildExit> exits() const;
+  /// The first failed write of a log file ("DIR/logs/plant.log: write failed:
+  /// No space left on device"), or "".
+  std::string log_failure() const;
 
  private:
+  struct Output {
+    std::string name;
+    int pipe = -1;  ///< read end; -1 once at EOF
+    int log = -1;   ///< the log file
+    std::string log_path;
+    bool log_failed = false;
+    std::string partial;       ///< the line being received
+    std::string last_line;     ///< the last complete non-empty line
+    std::string last_error;    ///< the last complete "[error]" line
+  };
+  void pump();
+  void take_line(Output& out, const std::string& line);
+  /// Waits (bounded) until the output of `pid` reached EOF; its last message.
+  std::string drained_message(pid_t pid);
+
   ExitFn on_exit_;
   mutable std::mutex mutex_;
   std::condition_variable changed_;
   std::map<pid_t, std::string> running_;
+  std::map<pid_t, Output> outputs_;
   std::vector<ChildExit> exits_;
+  std::string log_failure_;
+  int wake_[2] = {-1, -1};  ///< self-pipe: ends the pump early
   std::thread reaper_;
+  std::thread pump_;
 };
 
 }  // namespace resbed

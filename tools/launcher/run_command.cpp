@@ -14,8 +14,9 @@
 #include <variant>
 
 #include "agents/agent_node.hpp"
-#include "design_command.hpp"
 #include "attacker/attacker_node.hpp"
+#include "design_command.hpp"
+#include "domain_claim.hpp"
 #include "inproc/inproc_transport.hpp"
 #include "plant/plant_node.hpp"
 #include "process_supervisor.hpp"
@@ -23,8 +24,10 @@
 #include "resbed/csv_trace.hpp"
 #include "resbed/errors.hpp"
 #include "resbed/lockstep.hpp"
+#include "resbed/output_file.hpp"
 #include "resbed/run_summary.hpp"
 #include "resbed/signals.hpp"
+#include "resbed/spec/node.hpp"
 #include "resbed/transport_factory.hpp"
 
 namespace resbed {
@@ -69,12 +72,44 @@ std::string default_out_dir(const Scenario& scenario, const std::string& transpo
   return "runs/" + scenario.name + "-" + transport + "-" + stamp;
 }
 
+/// Empties (or creates) the run's output folders; throws OutputError.
 void prepare_out_dir(const std::string& out_dir) {
-  for (const char* sub : {"traces", "stats", "logs"}) std::filesystem::remove_all(out_dir + "/" + sub);
-  std::filesystem::remove(out_dir + "/summary.json");
+  std::error_code ec;
+  for (const char* sub : {"traces", "stats", "logs"}) {
+    std::filesystem::remove_all(out_dir + "/" + sub, ec);
+    if (ec) throw OutputError(out_dir + "/" + sub + ": cannot remove the previous run's files: " + ec.message());
+  }
+  for (const char* file : {"summary.json", "summary.json.tmp"}) {
+    std::filesystem::remove(out_dir + "/" + file, ec);
+    if (ec) throw OutputError(out_dir + "/" + file + ": cannot remove the previous run's file: " + ec.message());
+  }
   make_directories(out_dir + "/traces");
   make_directories(out_dir + "/stats");
   make_directories(out_dir + "/logs");
+}
+
+/// Cuts every trace back to whole rows of the completed steps (no row of
+/// the step a failure or Ctrl-C interrupted, no row cut short); returns the
+/// first error, or "".
+std::string cut_traces(const std::string& out_dir, uint32_t steps_completed) {
+  std::error_code ec;
+  std::string error;
+  for (std::filesystem::directory_iterator it(out_dir + "/traces", ec), end; !ec && it != end; it.increment(ec)) {
+    if (it->path().extension() != ".csv") continue;
+    try {
+      cut_trace_to_steps(it->path().string(), steps_completed);
+    } catch (const OutputError& e) {
+      if (error.empty()) error = e.what();
+    }
+  }
+  return error;
+}
+
+/// Space kept for summary.json from the start, so it can be written even
+/// when the run has filled the disk (a summary is a few kB per agent).
+std::size_t summary_reservation(const Scenario& scenario) {
+  return 64 * 1024 + 8 * 1024 * static_cast<std::size_t>(scenario.agent_count()) +
+         512 * scenario.attacks.size();
 }
 
 /// First failure wins; later ones are consequences.
@@ -113,26 +148,32 @@ std::variant<RunOptions, int> with_designed_gains(const RunOptions& options) {
     return 2;
   }
   if (!for_design.design) {
-    std::fprintf(stderr, "resbed: %s: gains_file: %s does not exist, and the scenario has no design: section to compute it\n",
-                 options.scenario_path.c_str(), missing->c_str());
+    std::fprintf(stderr, "resbed: %s:0: gains_file: %s does not exist, and the scenario has no design: section to compute it\n",
+                 spec::printable(options.scenario_path, 4096).c_str(), spec::printable(*missing, 4096).c_str());
     return 2;
   }
   RunOptions designed = options;
   if (designed.out_dir.empty()) designed.out_dir = default_out_dir(for_design, options.transport);
-  std::filesystem::create_directories(designed.out_dir);
+  try {
+    make_directories(designed.out_dir);
+  } catch (const OutputError& e) {
+    std::fprintf(stderr, "resbed: %s\n", e.what());
+    return 1;
+  }
   DesignOptions design;
   design.scenario_path = options.scenario_path;
   design.overrides = options.overrides;
-  design.out_path = std::filesystem::absolute(designed.out_dir + "/gains.yaml").string();
-  std::fprintf(stderr, "resbed: %s does not exist: designing the gains first (%s)\n", missing->c_str(),
-               design.out_path.c_str());
+  std::error_code ec;
+  design.out_path = std::filesystem::absolute(designed.out_dir + "/gains.yaml", ec).string();
+  if (ec) design.out_path = designed.out_dir + "/gains.yaml";
+  std::fprintf(stderr, "resbed: %s does not exist: designing the gains first (%s)\n",
+               spec::printable(*missing, 4096).c_str(), spec::printable(design.out_path, 4096).c_str());
   if (const int code = design_scenario(design); code != 0) return code;
   designed.overrides.push_back("gains_file=" + design.out_path);
   return designed;
 }
-}  // namespace
 
-int run_scenario(const RunOptions& requested) {
+int run_one(const RunOptions& requested, SignalWatcher& watcher) {
   const std::variant<RunOptions, int> prepared = with_designed_gains(requested);
   if (const int* code = std::get_if<int>(&prepared)) return *code;
   const RunOptions& options = std::get<RunOptions>(prepared);
@@ -151,13 +192,28 @@ int run_scenario(const RunOptions& requested) {
     return 2;
   }
   const std::string out_dir = options.out_dir.empty() ? default_out_dir(scenario, options.transport) : options.out_dir;
-  const int domain = options.domain >= 0 ? options.domain : 100 + static_cast<int>(::getpid() % 100);
+  // A run on DDS claims its domain for as long as it runs, so no concurrent
+  // run can share it (domain_claim.hpp); inproc uses none.
+  std::optional<DomainClaim> claim;
+  if (options.transport != "inproc") {
+    try {
+      claim.emplace(DomainClaim::claim(options.domain));
+    } catch (const DomainInUse& e) {
+      std::fprintf(stderr, "resbed: %s\n", e.what());
+      return 2;
+    } catch (const Error& e) {
+      std::fprintf(stderr, "resbed: %s\n", e.what());
+      return 1;
+    }
+  }
+  const int domain = claim ? claim->id() : options.domain >= 0 ? options.domain : 100 + static_cast<int>(::getpid() % 100);
   try {
     prepare_out_dir(out_dir);
-    std::ofstream(out_dir + "/scenario.yaml") << resolved;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "resbed: cannot prepare %s: %s\n", out_dir.c_str(), e.what());
-    return 2;
+    write_file(out_dir + "/scenario.yaml", resolved);
+    reserve_file(out_dir + "/summary.json", summary_reservation(scenario));
+  } catch (const OutputError& e) {
+    std::fprintf(stderr, "resbed: cannot prepare %s: %s\n", spec::printable(out_dir, 4096).c_str(), e.what());
+    return 1;
   }
   const std::string scenario_file = out_dir + "/scenario.yaml";
   const std::vector<Member> members = members_of(scenario, options.transport);
@@ -179,10 +235,16 @@ int run_scenario(const RunOptions& requested) {
     std::fprintf(stderr, "resbed: %s\n", e.what());
     return 1;
   }
-  SignalWatcher watcher([&](int signo) {
-    failure.set(std::string("interrupted by ") + strsignal(signo));
-    coordinator_transport->inbox().close();
-  });
+  // From here a signal stops the run in order (the previous callback, the
+  // start-up one, comes back when this run is over).
+  struct CallbackRestore {
+    SignalWatcher& watcher;
+    std::function<void(int)> previous;
+    ~CallbackRestore() { watcher.set_callback(std::move(previous)); }
+  } restore{watcher, watcher.set_callback([&](int signo) {
+              failure.set("interrupted by " + signal_name(signo));
+              coordinator_transport->inbox().close();
+            })};
 
   // 3. Start the nodes: threads on the bus, or child processes.
   std::vector<std::unique_ptr<Transport>> inproc_transports;
@@ -197,6 +259,8 @@ int run_scenario(const RunOptions& requested) {
         try {
           std::unique_ptr<Node> node = make_node(member, NodeContext{scenario, *transport, RunPaths{out_dir}});
           node->run();
+        } catch (const StopRequested&) {
+          // stopped during discovery (the run failed elsewhere)
         } catch (const std::exception& e) {
           failure.set(name + " failed: " + e.what());
           coordinator_transport->inbox().close();
@@ -206,7 +270,10 @@ int run_scenario(const RunOptions& requested) {
   } else {
     supervisor = std::make_unique<ProcessSupervisor>([&](const ChildExit& exit) {
       if (run_over.load() && exit.exit_code == 0) return;
-      failure.set(exit.describe() + " (see " + out_dir + "/logs/" + exit.name + ".log)");
+      // The child's own last error line (it reaches the launcher through a
+      // pipe, so even a full disk cannot swallow it).
+      failure.set(exit.describe() + (exit.last_message.empty() ? "" : ": " + exit.last_message) + " (see " + out_dir +
+                  "/logs/" + exit.name + ".log)");
       coordinator_transport->inbox().close();
     });
     try {
@@ -241,16 +308,18 @@ int run_scenario(const RunOptions& requested) {
   ProgressDisplay progress(scenario.name + " [" + options.transport + "]", scenario.steps(), scenario.step,
                            options.progress);
   std::chrono::steady_clock::time_point stepping_start{}, stepping_end{};
+  bool barrier_passed = false;
   if (failure.get().empty()) {
     try {
       join_run(*coordinator_transport, Role::kCoordinator, 0, scenario.agent_count(), barrier_timeout);
       coordinator.wait_ready(barrier_timeout);
+      barrier_passed = true;
       stepping_start = std::chrono::steady_clock::now();
       coordinator.run([&](const Coordinator::Progress& p) { progress.update(p.step); });
       stepping_end = std::chrono::steady_clock::now();
     } catch (const StopRequested&) {
       failure.set("stopped");
-    } catch (const Error& e) {
+    } catch (const std::exception& e) {
       failure.set(e.what());
     }
   }
@@ -264,21 +333,32 @@ int run_scenario(const RunOptions& requested) {
     // The transport may be unusable after a failure; the signals below still work.
   }
   if (supervisor) {
-    if (!supervisor->wait_all(std::chrono::seconds(5))) {
+    // Past the barrier every child has the stop command and exits at once
+    // (writing its stats); before it, a child may still be in discovery,
+    // where only a signal reaches it (it then stops within 100 ms).
+    if (!supervisor->wait_all(barrier_passed ? std::chrono::seconds(3) : std::chrono::seconds(0))) {
       supervisor->signal_all(SIGTERM);
-      if (!supervisor->wait_all(std::chrono::seconds(3))) {
-        supervisor->signal_all(SIGCONT);  // a stopped (hung) child only dies by SIGKILL
+      supervisor->signal_all(SIGCONT);  // a stopped child handles its SIGTERM too
+      if (!supervisor->wait_all(std::chrono::seconds(2))) {
         supervisor->signal_all(SIGKILL);
         supervisor->wait_all(std::chrono::seconds(3));
       }
     }
     for (const ChildExit& exit : supervisor->exits())
-      if (exit.exit_code != 0 && failure.get().empty()) failure.set(exit.describe());
+      if (exit.exit_code != 0 && failure.get().empty())
+        failure.set(exit.describe() + (exit.last_message.empty() ? "" : ": " + exit.last_message));
+    if (const std::string log = supervisor->log_failure(); !log.empty() && failure.get().empty()) failure.set(log);
   }
+  // inproc: a node still in discovery learns of the failure from its inbox.
+  if (!failure.get().empty())
+    for (const std::unique_ptr<Transport>& transport : inproc_transports) transport->inbox().close();
   for (std::thread& thread : inproc_threads) thread.join();
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
 
-  // 6. Collect.
+  // 6. Collect. No trace keeps a row of a step that did not complete.
+  if (coordinator.completed_steps() < scenario.steps())
+    if (const std::string error = cut_traces(out_dir, coordinator.completed_steps()); !error.empty() && failure.get().empty())
+      failure.set(error);
   RunFacts facts;
   facts.transport = options.transport;
   facts.steps_completed = coordinator.completed_steps();
@@ -293,11 +373,25 @@ int run_scenario(const RunOptions& requested) {
     summary["wall_per_step_s"] =
         std::chrono::duration<double>(stepping_end - stepping_start).count() / facts.steps_completed;
   }
-  std::ofstream(out_dir + "/summary.json") << summary.dump(2) << "\n";
-
+  // Atomic (a reader never sees a part), into the space reserved at the start.
+  std::string summary_error;
+  try {
+    write_file_atomically(out_dir + "/summary.json",
+                          summary.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
+  } catch (const OutputError& e) {
+    summary_error = e.what();
+  }
+  const std::string shown_out = spec::printable(out_dir, 4096);
   if (!facts.success) {
-    std::fprintf(stderr, "resbed: run failed after %u of %u steps: %s\nresbed: outputs in %s\n",
-                 facts.steps_completed, scenario.steps(), facts.failure.c_str(), out_dir.c_str());
+    std::fprintf(stderr, "resbed: run failed after %u of %u steps: %s\n", facts.steps_completed, scenario.steps(),
+                 spec::printable(facts.failure, 4000).c_str());
+    if (!summary_error.empty()) std::fprintf(stderr, "resbed: %s; there is no summary.json\n", summary_error.c_str());
+    std::fprintf(stderr, "resbed: outputs in %s\n", shown_out.c_str());
+    return 1;
+  }
+  if (!summary_error.empty()) {
+    std::fprintf(stderr, "resbed: run failed after %u of %u steps: %s; there is no summary.json\nresbed: outputs in %s\n",
+                 facts.steps_completed, scenario.steps(), summary_error.c_str(), shown_out.c_str());
     return 1;
   }
   const auto& metrics = summary["metrics"];
@@ -305,8 +399,28 @@ int run_scenario(const RunOptions& requested) {
                        "resbed: outputs in %s\n",
                scenario.name.c_str(), facts.steps_completed, summary["sim_time_s"].get<double>(), wall,
                summary["real_time_factor"].get<double>(), metrics["mse_tail"].dump().c_str(),
-               summary["trace_digest"].get<std::string>().c_str(), out_dir.c_str());
+               summary["trace_digest"].get<std::string>().c_str(), shown_out.c_str());
   return 0;
+}
+
+}  // namespace
+
+int run_scenario(const RunOptions& options) {
+  try {
+    if (options.signals != nullptr) return run_one(options, *options.signals);
+    // Called without the program's watcher (tests): a watcher of its own.
+    SignalWatcher own([](int signo) {
+      std::fprintf(stderr, "resbed: interrupted by %s\n", signal_name(signo).c_str());
+      ::_exit(1);
+    });
+    return run_one(options, own);
+  } catch (const ScenarioError& e) {
+    std::fprintf(stderr, "resbed: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "resbed: run failed: %s\n", spec::printable(e.what(), 4000).c_str());
+    return 1;
+  }
 }
 
 int run_scenarios(const std::vector<std::string>& scenario_paths, const RunOptions& options) {

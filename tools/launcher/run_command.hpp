@@ -7,6 +7,8 @@
 
 namespace resbed {
 
+class SignalWatcher;
+
 struct RunOptions {
   std::string scenario_path;
   std::vector<std::string> overrides;
@@ -18,9 +20,13 @@ struct RunOptions {
   /// with the command line the launcher prints), e.g. on other hosts.
   bool spawn = true;
   std::string bin_dir;                ///< where resbed-plant etc. live
+  /// The program's signal watcher (started first thing in main()); a run
+  /// swaps in its own callback while it runs. nullptr: the run starts one.
+  SignalWatcher* signals = nullptr;
 };
 
-/// Exit codes: 0 success, 1 run failure (or interrupted), 2 bad input (nothing started).
+/// Exit codes: 0 success, 1 run failure (or interrupted, or an output that
+/// could not be written), 2 bad input (nothing started). Never throws.
 int run_scenario(const RunOptions& options);
 
 /// A set of scenarios (e.g. a method and its ablations), run one after the

@@ -1,0 +1,99 @@
+#include "domain_claim.hpp"
+
+#include <fcntl.h>
+#include <sys/file.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdlib>
+#include <cstring>
+
+namespace resbed {
+
+namespace {
+
+constexpr int kMaxDomain = 232;
+
+/// The folder of the lock files, created private (0700) if needed; it must
+/// be a directory of ours, not a link.
+std::string lock_folder() {
+  std::string dir;
+  if (const char* xdg = std::getenv("XDG_RUNTIME_DIR"); xdg && *xdg && xdg[0] == '/')
+    dir = std::string(xdg) + "/resbed";
+  else
+    dir = "/tmp/resbed-" + std::to_string(::getuid());
+  if (::mkdir(dir.c_str(), 0700) != 0 && errno != EEXIST)
+    throw Error("cannot claim a DDS domain: cannot create " + dir + ": " + std::strerror(errno));
+  struct stat st {};
+  if (::lstat(dir.c_str(), &st) != 0 || !S_ISDIR(st.st_mode) || st.st_uid != ::getuid())
+    throw Error("cannot claim a DDS domain: " + dir + " is not a directory owned by this user");
+  return dir;
+}
+
+/// The inode of this process' network namespace ("4026531840"), or "0".
+std::string network_namespace() {
+  char target[64] = {};
+  const ssize_t n = ::readlink("/proc/self/ns/net", target, sizeof target - 1);
+  if (n <= 0) return "0";
+  std::string t(target, static_cast<std::size_t>(n));  // "net:[4026531840]"
+  const auto open = t.find('['), close = t.find(']');
+  return open != std::string::npos && close != std::string::npos ? t.substr(open + 1, close - open - 1) : "0";
+}
+
+/// The pid written in a held lock file (0 if unreadable).
+long holder_of(int fd) {
+  char text[32] = {};
+  const ssize_t n = ::pread(fd, text, sizeof text - 1, 0);
+  return n > 0 ? std::strtol(text, nullptr, 10) : 0;
+}
+
+}  // namespace
+
+DomainClaim DomainClaim::claim(int requested) {
+  const std::string dir = lock_folder();
+  const std::string netns = network_namespace();
+  auto try_claim = [&](int id, long& holder) -> int {
+    const std::string path = dir + "/domain-" + std::to_string(id) + ".net-" + netns + ".lock";
+    const int fd = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC | O_NOFOLLOW, 0600);
+    if (fd < 0) throw Error("cannot claim DDS domain " + std::to_string(id) + ": " + path + ": " + std::strerror(errno));
+    if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
+      holder = holder_of(fd);
+      ::close(fd);
+      return -1;
+    }
+    const std::string pid = std::to_string(::getpid()) + "\n";
+    if (::ftruncate(fd, 0) != 0 || ::pwrite(fd, pid.data(), pid.size(), 0) != static_cast<ssize_t>(pid.size())) {
+      // The lock holds without the pid; only the message of a rival loses it.
+    }
+    return fd;
+  };
+  auto path_of = [&](int id) { return dir + "/domain-" + std::to_string(id) + ".net-" + netns + ".lock"; };
+  if (requested >= 0) {
+    long holder = 0;
+    const int fd = try_claim(requested, holder);
+    if (fd < 0)
+      throw DomainInUse("domain " + std::to_string(requested) + " is in use by another resbed run" +
+                        (holder > 0 ? " (pid " + std::to_string(holder) + ")" : std::string()) +
+                        "; choose another --domain, or leave it out to take a free one");
+    return DomainClaim(requested, fd, path_of(requested));
+  }
+  const int first = 100 + static_cast<int>(::getpid() % 100);
+  for (int i = 0; i < kMaxDomain; ++i) {
+    const int id = (first - 1 + i) % kMaxDomain + 1;  // 1..232, starting at `first`
+    long holder = 0;
+    if (const int fd = try_claim(id, holder); fd >= 0) return DomainClaim(id, fd, path_of(id));
+  }
+  throw Error("no free DDS domain: every id 1.." + std::to_string(kMaxDomain) + " is held by another resbed run (" +
+              dir + ")");
+}
+
+DomainClaim::DomainClaim(DomainClaim&& other) noexcept : id_(other.id_), fd_(other.fd_), path_(std::move(other.path_)) {
+  other.fd_ = -1;
+}
+
+DomainClaim::~DomainClaim() {
+  if (fd_ >= 0) ::close(fd_);  // releases the lock; the file stays for the next run
+}
+
+}  // namespace resbed
