@@ -6,7 +6,7 @@ set(RESBED_MP ${CMAKE_CURRENT_SOURCE_DIR}/multiprocess.py)
 # stop_agent interrupt full_disk concurrent_runs startup_failure.
 foreach(case flagship_transports repeat_identical by_hand kill_agent kill_plant kill_attacker stop_agent interrupt
              full_disk concurrent_runs startup_failure bad_scenario attack_gallery
-             ch4_transports ch4_set design_on_the_fly ch3_transports ch3_set)
+             ch4_transports ch4_set design_on_the_fly ch3_transports ch3_set sweep full_length_dds)
   add_test(NAME mp_${case}
            COMMAND ${CMAKE_SOURCE_DIR}/tools/netns-run.sh ${RESBED_PY} ${RESBED_MP} ${case}
            WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
@@ -23,3 +23,4 @@ set_tests_properties(mp_asan_smoke PROPERTIES LABELS "multiprocess;asan" TIMEOUT
 set_tests_properties(mp_flagship_transports PROPERTIES TIMEOUT 1500)
 set_tests_properties(mp_ch4_set PROPERTIES TIMEOUT 1500)
 set_tests_properties(mp_ch3_set PROPERTIES TIMEOUT 1500)
+set_tests_properties(mp_sweep mp_full_length_dds PROPERTIES TIMEOUT 1500)

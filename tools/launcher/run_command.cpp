@@ -382,9 +382,9 @@ int run_one(const RunOptions& requested, SignalWatcher& watcher) {
     summary_error = e.what();
   }
   const std::string shown_out = spec::printable(out_dir, 4096);
-  if (!facts.success) {
+  if (!facts.success || !summary.value("success", false)) {  // the summary fails a run whose traces are missing
     std::fprintf(stderr, "resbed: run failed after %u of %u steps: %s\n", facts.steps_completed, scenario.steps(),
-                 spec::printable(facts.failure, 4000).c_str());
+                 spec::printable(summary.value("failure", facts.failure), 4000).c_str());
     if (!summary_error.empty()) std::fprintf(stderr, "resbed: %s; there is no summary.json\n", summary_error.c_str());
     std::fprintf(stderr, "resbed: outputs in %s\n", shown_out.c_str());
     return 1;
