@@ -83,6 +83,7 @@ int launcher_main(int argc, char** argv, resbed::SignalWatcher& signals) {
 
   resbed::SweepOptions sweep;
   sweep.bin_dir = run.bin_dir;
+  sweep.signals = &signals;
   bool sweep_quiet = false;
   CLI::App* sweep_cmd = app.add_subcommand(
       "sweep", "run scenarios x --grid cells x --seeds, each run its own `resbed run` process (docs/sweeps.md)");

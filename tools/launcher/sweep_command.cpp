@@ -17,12 +17,15 @@
 #include <fstream>
 #include <map>
 #include <mutex>
+#include <optional>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
 #include <thread>
 
 #include "resbed/errors.hpp"
+#include "resbed/output_file.hpp"
 #include "resbed/scenario.hpp"
 #include "resbed/signals.hpp"
 #include "sweep_plan.hpp"
@@ -42,17 +45,9 @@ std::string read_text(const std::string& path) {
   return ss.str();
 }
 
-/// Writes through a temporary file and a rename, so a reader never sees half a table.
-void write_file(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    out << text;
-    out.flush();
-    if (!out) throw Error("cannot write " + tmp);
-  }
-  fs::rename(tmp, path);
-}
+/// Writes through a temporary file and a rename, so a reader never sees half a
+/// table; every call checked (OutputError names the file and the OS error).
+void write_table(const std::string& path, const std::string& text) { write_file_atomically(path, text); }
 
 std::pair<int, int> parse_domains(const std::string& text) {
   const auto dash = text.find('-');
@@ -223,7 +218,7 @@ int sweep_scenarios(const SweepOptions& options) {
     for (const sweep::PlannedRun& run : runs)
       plan["runs"].push_back({{"index", run.index}, {"id", run.id}, {"dir", "runs/" + run.id},
                               {"command", sweep::shell_line(run.argv)}});
-    write_file(spec.out_dir + "/sweep.json", plan.dump(2) + "\n");
+    write_table(spec.out_dir + "/sweep.json", plan.dump(2) + "\n");
     for (const sweep::PlannedRun& run : runs) {
       expected[run.index] = resolved_scenario_yaml(spec.scenario_paths[run.scenario], run.overrides);
       if (sweep::run_is_complete(run, expected[run.index], spec.transport)) {
@@ -243,12 +238,27 @@ int sweep_scenarios(const SweepOptions& options) {
   std::mutex mutex;
   std::map<pid_t, Child> children;
   std::atomic<bool> stop{false};
-  SignalWatcher watcher([&](int signo) {
+  auto on_signal = [&](int signo) {
     stop.store(true);
     std::lock_guard lock(mutex);
     std::fprintf(stderr, "\nresbed sweep: %s: stopping the running runs\n", strsignal(signo));
     for (const auto& [pid, child] : children) ::kill(-pid, SIGTERM);
-  });
+  };
+  // One sigwait thread per program: with the program's watcher (started in
+  // main) a second one would take the signal only sometimes. Its callback
+  // is swapped in for the sweep and restored after it.
+  std::optional<SignalWatcher> own_watcher;
+  struct CallbackRestore {
+    SignalWatcher* watcher;
+    std::function<void(int)> previous;
+    ~CallbackRestore() {
+      if (watcher != nullptr) watcher->set_callback(std::move(previous));
+    }
+  } restore{options.signals, nullptr};
+  if (options.signals != nullptr)
+    restore.previous = options.signals->set_callback(on_signal);
+  else
+    own_watcher.emplace(on_signal);
   std::vector<std::size_t> pending;
   for (const sweep::PlannedRun& run : runs)
     if (outcomes[run.index].state == Outcome::State::kPending) pending.push_back(run.index);
@@ -423,9 +433,9 @@ int sweep_scenarios(const SweepOptions& options) {
   for (const char* c : {"metric", "n", "mean", "std", "median", "min", "max", "ci95_low", "ci95_high"})
     aggregate_columns.push_back(c);
   try {
-    write_file(spec.out_dir + "/runs.csv", sweep::to_csv(rows, sweep::columns_of(rows, identity)));
-    write_file(spec.out_dir + "/runs.json", rows_json.dump(1) + "\n");
-    write_file(spec.out_dir + "/aggregate.csv", sweep::to_csv(aggregate, aggregate_columns));
+    write_table(spec.out_dir + "/runs.csv", sweep::to_csv(rows, sweep::columns_of(rows, identity)));
+    write_table(spec.out_dir + "/runs.json", rows_json.dump(1) + "\n");
+    write_table(spec.out_dir + "/aggregate.csv", sweep::to_csv(aggregate, aggregate_columns));
   } catch (const std::exception& e) {
     std::fprintf(stderr, "resbed sweep: %s\n", e.what());
     return 1;

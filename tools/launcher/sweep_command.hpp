@@ -11,6 +11,8 @@
 
 namespace resbed {
 
+class SignalWatcher;
+
 struct SweepOptions {
   std::vector<std::string> scenario_paths;
   std::string seeds = "1";                  ///< "1-20", "1,4,7-9"
@@ -25,6 +27,9 @@ struct SweepOptions {
   bool collect_only = false;                ///< run nothing; tabulate what exists
   bool progress = true;
   std::string bin_dir;                      ///< where `resbed` lives
+  /// The program's signal watcher (started first thing in main()); the
+  /// sweep swaps in its own callback while it runs. nullptr: it starts one.
+  SignalWatcher* signals = nullptr;
 };
 
 /// Exit codes: 0 every run succeeded (or --dry-run); 1 some run failed, was
