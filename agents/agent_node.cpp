@@ -37,12 +37,10 @@ void require_finite(const Eigen::VectorXd& v, const std::vector<std::string>& na
                      " is not finite (" + format_double(v[i]) + ")");
 }
 
-class AgentNode final : public Node {
+class AgentNode final : public LockstepNode {
  public:
   AgentNode(const NodeContext& context, int id)
-      : scenario_(context.scenario),
-        transport_(context.transport),
-        paths_(context.paths),
+      : LockstepNode(context, Role::kAgent, id),
         id_(id),
         name_("agent-" + std::to_string(id)),
         spec_(context.scenario.agent(id)),
@@ -51,8 +49,7 @@ class AgentNode final : public Node {
         held_(AgentSetup::of(context.scenario, id).channel_sizes),
         collector_(id) {}
 
-  void run() override {
-    join_run(transport_, Role::kAgent, id_, scenario_.agent_count(), discovery_timeout(scenario_.lockstep));
+  void begin() override {
     make_directories(paths_.traces());
     const std::string suffix = "_agent_" + std::to_string(id_) + ".csv";
     std::vector<std::string> columns{"step", "time"};
@@ -76,35 +73,30 @@ class AgentNode final : public Node {
       }
       measurement_trace_ = std::make_unique<CsvTrace>(paths_.traces() + "/measurements" + suffix, columns);
     }
-    try {
-      loop();
-    } catch (const StopRequested&) {
-    }
-    write_stats();
   }
 
- private:
-  void loop() {
-    const auto timeout = step_timeout(scenario_.lockstep);
-    const uint32_t steps = scenario_.steps();
-    for (uint32_t k = 0; k < steps; ++k) {
-      const auto deadline = std::chrono::steady_clock::now() + timeout;
-      while (!collector_.complete(k))
-        file(receive_or_fail(transport_, deadline, name_ + ": step " + std::to_string(k) + ": waiting for the attacker's delivery"));
-      process(k, collector_.take(k));
-      completed_ = k + 1;
-    }
-    const auto deadline = std::chrono::steady_clock::now() + timeout;
-    for (;;) file(receive_or_fail(transport_, deadline, name_ + ": waiting for the stop command"));
-  }
-
-  void file(const Received& received) {
+  void on_receive(const Received& received) override {
     if (received.topic == Topic::kControl) {
       if (std::get<StepCommand>(received.message).stop) throw StopRequested{};
       return;
     }
     collector_.accept(received);
+    while (completed_ < steps_ && collector_.complete(completed_)) {
+      process(completed_, collector_.take(completed_));
+      completed_ = completed_ + 1;
+    }
   }
+
+  uint32_t completed() const override { return completed_; }
+
+  std::string waiting_for() const override {
+    if (completed_ >= steps_) return "the stop command";
+    return "the attacker's frame of step " + std::to_string(completed_);
+  }
+
+  void end() override { write_stats(); }
+
+ private:
 
   /// Header of what this agent writes in step k (consumed in step k+1).
   Header header(uint32_t k) const { return make_header(k, scenario_.step, id_, k + 1); }
@@ -118,7 +110,9 @@ class AgentNode final : public Node {
       inputs.measure(m.channel, Eigen::Map<const Eigen::VectorXd>(m.values.data(), static_cast<Eigen::Index>(m.values.size())));
     held_.file(inputs.measurements, name_);
 
-    uint32_t sent = 0;
+    StepFrame frame;  // everything this agent sends in step k, in one sample
+    frame.header = header(k);
+    frame.receiver = node_id::kAttacker;
     for (const AgentMessage& m : set.messages) {
       if (m.kind == AgentMessageKind::kAck) {
         ++acks_received_;
@@ -131,8 +125,7 @@ class AgentNode final : public Node {
       ack.receiver = m.header.sender;
       ack.kind = AgentMessageKind::kAck;
       ack.acked_step = m.header.step;
-      transport_.write(Topic::kMessageSent, ack);
-      ++sent;
+      frame.messages.push_back(std::move(ack));
       ++acks_sent_;
     }
 
@@ -172,8 +165,7 @@ class AgentNode final : public Node {
         m.receiver = j;
         m.kind = AgentMessageKind::kEstimate;
         m.values.assign(value->data(), value->data() + value->size());
-        transport_.write(Topic::kMessageSent, m);
-        ++sent;
+        frame.messages.push_back(std::move(m));
       }
       awaiting_acks_[k] = std::set<int>(out_neighbours_.begin(), out_neighbours_.end());
       note_event(k);
@@ -184,14 +176,9 @@ class AgentNode final : public Node {
       a.header = header(k);
       a.channel = out.channel;
       a.values.assign(out.value.data(), out.value.data() + out.value.size());
-      transport_.write(Topic::kActuationSent, a);
-      ++sent;
+      frame.actuations.push_back(std::move(a));
     }
-    StepAck ack;
-    ack.header = header(k);
-    ack.header.delivery_step = k;
-    ack.sent = sent;
-    transport_.write(Topic::kAck, ack);
+    transport_.write(Topic::kFrameSent, frame);
   }
 
   /// Inter-event times are counted in whole steps, then scaled, so that
@@ -226,9 +213,6 @@ class AgentNode final : public Node {
     std::ofstream(paths_.stats() + "/agent-" + std::to_string(id_) + ".json") << stats.dump(2);
   }
 
-  const Scenario& scenario_;
-  Transport& transport_;
-  RunPaths paths_;
   int id_;
   std::string name_;
   const AgentSpec& spec_;
@@ -248,7 +232,7 @@ class AgentNode final : public Node {
 
 }  // namespace
 
-std::unique_ptr<Node> make_agent_node(const NodeContext& context, int agent_id) {
+std::unique_ptr<LockstepNode> make_agent_node(const NodeContext& context, int agent_id) {
   return std::make_unique<AgentNode>(context, agent_id);
 }
 

@@ -10,10 +10,10 @@
 
 #include <memory>
 
-#include "resbed/node.hpp"
+#include "resbed/lockstep_node.hpp"
 
 namespace resbed {
 
-std::unique_ptr<Node> make_agent_node(const NodeContext& context, int agent_id);
+std::unique_ptr<LockstepNode> make_agent_node(const NodeContext& context, int agent_id);
 
 }  // namespace resbed

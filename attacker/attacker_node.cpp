@@ -29,21 +29,17 @@ std::string values_cell(const std::vector<double>& values) {
   return cell;
 }
 
-class AttackerNode final : public Node {
+class AttackerNode final : public LockstepNode {
  public:
   explicit AttackerNode(const NodeContext& context)
-      : scenario_(context.scenario),
-        transport_(context.transport),
-        paths_(context.paths),
+      : LockstepNode(context, Role::kAttacker, 0),
         pipeline_(context.scenario),
         agents_(context.scenario.agent_count()) {
     for (const LinkId& link : scenario_.links()) counters_[link];
     for (const auto& attack : pipeline_.attacks()) attack_counts_[attack->name()];
   }
 
-  void run() override {
-    const auto timeout = std::chrono::milliseconds(static_cast<int64_t>(scenario_.lockstep.discovery_timeout_s * 1000));
-    join_run(transport_, Role::kAttacker, 0, agents_, timeout);
+  void begin() override {
     make_directories(paths_.traces());
     attack_log_ = std::make_unique<CsvTrace>(
         paths_.traces() + "/attack_log.csv",
@@ -52,50 +48,52 @@ class AttackerNode final : public Node {
     transmissions_ = std::make_unique<CsvTrace>(
         paths_.traces() + "/transmissions.csv",
         std::vector<std::string>{"step", "time", "kind", "from", "to", "channel", "message", "outcome"});
-    try {
-      loop();
-    } catch (const StopRequested&) {
-    }
-    write_stats();
   }
+
+  void on_receive(const Received& received) override {
+    if (received.topic == Topic::kControl) {
+      if (std::get<StepCommand>(received.message).stop) throw StopRequested{};
+      return;
+    }
+    if (received.topic != Topic::kFrameSent) return;
+    const auto& frame = std::get<StepFrame>(received.message);
+    const uint32_t k = frame.header.step;
+    const bool fresh = frame.header.sender == node_id::kPlant
+                           ? plant_frames_.emplace(k, frame).second
+                           : agent_frames_[k].emplace(frame.header.sender, frame).second;
+    if (!fresh)
+      throw RunError("attacker: step " + std::to_string(k) + ": a second frame from " +
+                     node_name_of_id(frame.header.sender));
+    // Phase (a) of step k needs the plant's frame of k; phase (b) the frames of all N agents.
+    while (completed_ < steps_) {
+      if (!phase_b_ && plant_frames_.contains(completed_)) {
+        forward_measurements(completed_);
+        phase_b_ = true;
+      } else if (phase_b_ && agent_frames_[completed_].size() == static_cast<std::size_t>(agents_)) {
+        forward_agent_samples(completed_);
+        phase_b_ = false;
+        ++completed_;
+      } else {
+        break;
+      }
+    }
+  }
+
+  uint32_t completed() const override { return completed_; }
+
+  std::string waiting_for() const override {
+    if (completed_ >= steps_) return "the stop command";
+    if (!phase_b_) return "the plant's frame of step " + std::to_string(completed_);
+    std::string names;
+    auto frames = agent_frames_.find(completed_);
+    for (int i = 1; i <= agents_; ++i)
+      if (frames == agent_frames_.end() || !frames->second.contains(i)) names += (names.empty() ? "" : ", ") + node_name_of_id(i);
+    return "the frames of step " + std::to_string(completed_) + " from " + names;
+  }
+
+  void end() override { write_stats(); }
 
  private:
-  void loop() {
-    const auto step_timeout =
-        std::chrono::milliseconds(static_cast<int64_t>(scenario_.lockstep.step_timeout_s * 1000));
-    const uint32_t steps = scenario_.steps();
-    uint32_t k = 0;
-    bool phase_b = false;  // false: waiting for the plant's step k; true: the agents' step k
-    while (k < steps) {
-      if (!phase_b && plant_ready(k)) {
-        forward_measurements(k);
-        phase_b = true;
-        continue;
-      }
-      if (phase_b && agents_ready(k)) {
-        forward_agent_samples(k);
-        StepAck ack;
-        ack.header = header(k);
-        ack.sent = 0;
-        transport_.write(Topic::kAck, ack);
-        phase_b = false;
-        ++k;
-        continue;
-      }
-      Received received = receive_or_fail(transport_, std::chrono::steady_clock::now() + step_timeout,
-                                          "attacker: step " + std::to_string(k) + ": waiting for " +
-                                              (phase_b ? missing_agents(k) : std::string("plant")));
-      file(received);
-      if (stop_) return;
-    }
-    // Wait for the coordinator's stop so that the shell exits with the run.
-    while (!stop_) {
-      Received received = receive_or_fail(transport_, std::chrono::steady_clock::now() + step_timeout,
-                                          "attacker: waiting for the stop command");
-      file(received);
-    }
-  }
-
   Header header(uint32_t k) const {
     Header h;
     h.step = k;
@@ -103,76 +101,6 @@ class AttackerNode final : public Node {
     h.sender = node_id::kAttacker;
     h.delivery_step = k;
     return h;
-  }
-
-  void file(const Received& received) {
-    switch (received.topic) {
-      case Topic::kControl:
-        if (std::get<StepCommand>(received.message).stop) stop_ = true;
-        break;
-      case Topic::kAck: {
-        const auto& ack = std::get<StepAck>(received.message);
-        if (ack.header.sender == node_id::kAttacker) break;  // our own ack, matched locally
-        acks_[ack.header.step][ack.header.sender] = ack.sent;
-        break;
-      }
-      case Topic::kMeasurementSent: {
-        const auto& m = std::get<Measurement>(received.message);
-        sent_[m.header.step].measurements.push_back(m);
-        break;
-      }
-      case Topic::kMessageSent: {
-        const auto& m = std::get<AgentMessage>(received.message);
-        sent_[m.header.step].messages.push_back(m);
-        break;
-      }
-      case Topic::kActuationSent: {
-        const auto& a = std::get<Actuation>(received.message);
-        sent_[a.header.step].actuations.push_back(a);
-        break;
-      }
-      default:
-        break;
-    }
-  }
-
-  struct SentSet {
-    std::vector<Measurement> measurements;
-    std::vector<AgentMessage> messages;
-    std::vector<Actuation> actuations;
-  };
-
-  bool plant_ready(uint32_t k) const {
-    auto acks = acks_.find(k);
-    if (acks == acks_.end()) return false;
-    auto plant = acks->second.find(node_id::kPlant);
-    if (plant == acks->second.end()) return false;
-    auto sent = sent_.find(k);
-    const std::size_t have = sent == sent_.end() ? 0 : sent->second.measurements.size();
-    return have == plant->second;
-  }
-
-  bool agents_ready(uint32_t k) const {
-    auto acks = acks_.find(k);
-    if (acks == acks_.end()) return false;
-    uint64_t expected = 0;
-    for (int i = 1; i <= agents_; ++i) {
-      auto it = acks->second.find(i);
-      if (it == acks->second.end()) return false;
-      expected += it->second;
-    }
-    auto sent = sent_.find(k);
-    const std::size_t have =
-        sent == sent_.end() ? 0 : sent->second.messages.size() + sent->second.actuations.size();
-    return have == expected;
-  }
-
-  std::string missing_agents(uint32_t k) const {
-    std::string names;
-    auto acks = acks_.find(k);
-    for (int i = 1; i <= agents_; ++i)
-      if (acks == acks_.end() || !acks->second.contains(i)) names += (names.empty() ? "" : ", ") + node_name_of_id(i);
-    return names.empty() ? "link samples announced by the agents" : names;
   }
 
   /// Runs the pipeline on one sample; returns false if it is dropped.
@@ -229,60 +157,64 @@ class AttackerNode final : public Node {
     return !outcome.dropped;
   }
 
-  void count_delivery(uint32_t delivery_step, int32_t receiver, int which) {
-    auto& counts = owed_[delivery_step][receiver];
-    counts[which]++;
+  /// The frame the middlebox delivers to `receiver` for `delivery_step`
+  /// (filled as samples are decided; a delayed sample waits in its frame).
+  StepFrame& outbox(uint32_t delivery_step, int32_t receiver) {
+    StepFrame& frame = outbox_[delivery_step][receiver];
+    frame.receiver = receiver;
+    return frame;
   }
 
-  void send_report(uint32_t delivery_step, int32_t receiver, uint32_t written_in_step) {
-    DeliveryReport report;
-    report.header = header(written_in_step);
-    report.header.step = delivery_step;
-    report.header.delivery_step = delivery_step;
-    report.receiver = receiver;
-    auto step_it = owed_.find(delivery_step);
-    if (step_it != owed_.end()) {
-      auto it = step_it->second.find(receiver);
-      if (it != step_it->second.end()) {
-        report.measurements = it->second[0];
-        report.messages = it->second[1];
-        report.actuations = it->second[2];
+  /// Writes the delivered frame of `delivery_step` to `receiver` (empty if
+  /// nothing was delivered to it: the frame is still its input set).
+  void send_frame(uint32_t delivery_step, int32_t receiver) {
+    StepFrame frame;
+    if (auto step_it = outbox_.find(delivery_step); step_it != outbox_.end()) {
+      if (auto it = step_it->second.find(receiver); it != step_it->second.end()) {
+        frame = std::move(it->second);
         step_it->second.erase(it);
       }
-      if (step_it->second.empty()) owed_.erase(step_it);
+      if (step_it->second.empty()) outbox_.erase(step_it);
     }
-    transport_.write(TopicKey(Topic::kDeliveryReport, receiver), report);
+    frame.header = header(delivery_step);
+    frame.receiver = receiver;
+    transport_.write(TopicKey(Topic::kFrameDelivered, receiver), frame);
   }
 
   // Phase (a) of step k: the plant's measurements sampled at t_k.
   void forward_measurements(uint32_t k) {
-    SentSet& set = sent_[k];
-    std::sort(set.measurements.begin(), set.measurements.end(), [](const Measurement& a, const Measurement& b) {
+    auto node = plant_frames_.extract(k);
+    std::vector<Measurement>& measurements = node.mapped().measurements;
+    std::sort(measurements.begin(), measurements.end(), [](const Measurement& a, const Measurement& b) {
       return std::tie(a.sensor, a.channel) < std::tie(b.sensor, b.channel);
     });
-    for (Measurement& m : set.measurements) {
+    for (Measurement& m : measurements) {
       LinkSample sample{LinkId{LinkKind::kMeasurement, node_id::kPlant, m.sensor}, m.channel, false, m.header.step,
                         m.header.sim_time, m.values, m.header.delivery_step};
       if (!decide(sample)) continue;
       m.values = sample.values;
       m.header.delivery_step = sample.delivery_step;
-      transport_.write(TopicKey(Topic::kMeasurementDelivered, m.sensor), m);
-      count_delivery(m.header.delivery_step, m.sensor, 0);
+      outbox(m.header.delivery_step, m.sensor).measurements.push_back(std::move(m));
     }
-    set.measurements.clear();
-    for (int i = 1; i <= agents_; ++i) send_report(k, i, k);
+    for (int i = 1; i <= agents_; ++i) send_frame(k, i);
   }
 
   // Phase (b) of step k: the agents' messages and actuation of step k.
   void forward_agent_samples(uint32_t k) {
-    SentSet set = std::move(sent_[k]);
-    sent_.erase(k);
-    acks_.erase(k);
-    std::sort(set.messages.begin(), set.messages.end(), [](const AgentMessage& a, const AgentMessage& b) {
+    std::vector<AgentMessage> messages;
+    std::vector<Actuation> actuations;
+    {
+      auto node = agent_frames_.extract(k);
+      for (auto& [sender, frame] : node.mapped()) {
+        for (AgentMessage& m : frame.messages) messages.push_back(std::move(m));
+        for (Actuation& a : frame.actuations) actuations.push_back(std::move(a));
+      }
+    }
+    std::sort(messages.begin(), messages.end(), [](const AgentMessage& a, const AgentMessage& b) {
       return std::tuple(a.header.sender, a.receiver, static_cast<int>(a.kind), a.acked_step) <
              std::tuple(b.header.sender, b.receiver, static_cast<int>(b.kind), b.acked_step);
     });
-    for (AgentMessage& m : set.messages) {
+    for (AgentMessage& m : messages) {
       const bool is_ack = m.kind == AgentMessageKind::kAck;
       // An ack from j to i travels back on the estimate link i -> j.
       LinkId link = is_ack ? LinkId{LinkKind::kEstimate, m.receiver, m.header.sender}
@@ -291,22 +223,20 @@ class AttackerNode final : public Node {
       if (!decide(sample)) continue;
       m.values = sample.values;
       m.header.delivery_step = sample.delivery_step;
-      transport_.write(TopicKey(Topic::kMessageDelivered, m.receiver), m);
-      count_delivery(m.header.delivery_step, m.receiver, 1);
+      outbox(m.header.delivery_step, m.receiver).messages.push_back(std::move(m));
     }
-    std::sort(set.actuations.begin(), set.actuations.end(), [](const Actuation& a, const Actuation& b) {
+    std::sort(actuations.begin(), actuations.end(), [](const Actuation& a, const Actuation& b) {
       return std::tie(a.channel, a.header.sender) < std::tie(b.channel, b.header.sender);
     });
-    for (Actuation& a : set.actuations) {
+    for (Actuation& a : actuations) {
       LinkSample sample{LinkId{LinkKind::kActuation, a.header.sender, node_id::kPlant, a.channel}, a.channel, false,
                         a.header.step, a.header.sim_time, a.values, a.header.delivery_step};
       if (!decide(sample)) continue;
       a.values = sample.values;
       a.header.delivery_step = sample.delivery_step;
-      transport_.write(Topic::kActuationDelivered, a);
-      count_delivery(a.header.delivery_step, node_id::kPlant, 2);
+      outbox(a.header.delivery_step, node_id::kPlant).actuations.push_back(std::move(a));
     }
-    send_report(k + 1, node_id::kPlant, k);
+    send_frame(k + 1, node_id::kPlant);
   }
 
   void write_stats() const {
@@ -341,15 +271,13 @@ class AttackerNode final : public Node {
     std::ofstream(paths_.stats() + "/attacker.json") << nlohmann::json{{"links", links}, {"attacks", attacks}}.dump(2);
   }
 
-  const Scenario& scenario_;
-  Transport& transport_;
-  RunPaths paths_;
   AttackPipeline pipeline_;
   int agents_;
-  bool stop_ = false;
-  std::map<uint32_t, std::map<int32_t, uint32_t>> acks_;        // step -> sender -> samples announced
-  std::map<uint32_t, SentSet> sent_;                            // step written -> samples
-  std::map<uint32_t, std::map<int32_t, std::array<uint32_t, 3>>> owed_;  // delivery step -> receiver -> counts
+  uint32_t completed_ = 0;
+  bool phase_b_ = false;  // false: waiting for the plant's frame of step completed_; true: the agents'
+  std::map<uint32_t, StepFrame> plant_frames_;                          // step written -> plant frame
+  std::map<uint32_t, std::map<int32_t, StepFrame>> agent_frames_;       // step written -> agent -> frame
+  std::map<uint32_t, std::map<int32_t, StepFrame>> outbox_;             // delivery step -> receiver -> frame
   std::map<LinkId, LinkCounters> counters_;
   struct AttackCounts {
     uint64_t dropped = 0, altered = 0, replayed = 0, delayed = 0;  ///< altered includes replayed
@@ -361,7 +289,7 @@ class AttackerNode final : public Node {
 
 }  // namespace
 
-std::unique_ptr<Node> make_attacker_node(const NodeContext& context) {
+std::unique_ptr<LockstepNode> make_attacker_node(const NodeContext& context) {
   return std::make_unique<AttackerNode>(context);
 }
 

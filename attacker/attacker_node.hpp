@@ -12,10 +12,10 @@
 
 #include "attacker/attack.hpp"
 #include "resbed/csv_trace.hpp"
-#include "resbed/node.hpp"
+#include "resbed/lockstep_node.hpp"
 
 namespace resbed {
 
-std::unique_ptr<Node> make_attacker_node(const NodeContext& context);
+std::unique_ptr<LockstepNode> make_attacker_node(const NodeContext& context);
 
 }  // namespace resbed

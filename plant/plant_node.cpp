@@ -36,12 +36,10 @@ std::shared_ptr<const PlantModel> make_plant_model(const Scenario& scenario) {
 
 namespace {
 
-class PlantNode final : public Node {
+class PlantNode final : public LockstepNode {
  public:
   explicit PlantNode(const NodeContext& context)
-      : scenario_(context.scenario),
-        transport_(context.transport),
-        paths_(context.paths),
+      : LockstepNode(context, Role::kPlant, 0),
         model_(make_plant_model(context.scenario)),
         simulator_(model_, context.scenario.plant.integrator, 0.0),
         noise_(context.scenario.plant.descriptor.noise, model_->noise_size(),
@@ -55,81 +53,68 @@ class PlantNode final : public Node {
       input_sizes_.push_back(size);
       offset += size;
     }
+    for (int sensor : model_->sensor_ids()) channels_.emplace_back(sensor, static_cast<int>(model_->channel_sizes(sensor).size()));
   }
 
-  void run() override {
-    join_run(transport_, Role::kPlant, 0, scenario_.agent_count(), discovery_timeout(scenario_.lockstep));
+  void begin() override {
     make_directories(paths_.traces());
     std::vector<std::string> columns{"step", "time"};
     for (const std::string& name : model_->state_names()) columns.push_back(name);
     trace_ = std::make_unique<CsvTrace>(paths_.traces() + "/true_state.csv", columns);
-    try {
-      loop();
-    } catch (const StopRequested&) {
+  }
+
+  void on_receive(const Received& received) override {
+    if (received.topic == Topic::kControl) {
+      if (std::get<StepCommand>(received.message).stop) throw StopRequested{};
+      started_ = true;
+    } else {
+      collector_.accept(received);
     }
+    // Step k > 0 needs the actuation the middlebox delivered for it.
+    while (started_ && completed_ < steps_ && (completed_ == 0 || collector_.complete(completed_))) step(completed_);
+  }
+
+  uint32_t completed() const override { return completed_; }
+
+  std::string waiting_for() const override {
+    if (!started_) return "the coordinator's start";
+    if (completed_ >= steps_) return "the stop command";
+    return "the attacker's actuation frame of step " + std::to_string(completed_);
+  }
+
+  void end() override {
     make_directories(paths_.stats());
     std::ofstream(paths_.stats() + "/plant.json")
         << nlohmann::json{{"steps_completed", completed_}, {"sim_time_s", simulator_.time()}}.dump(2);
   }
 
  private:
-  void loop() {
-    const auto timeout = step_timeout(scenario_.lockstep);
-    const uint32_t steps = scenario_.steps();
-    const int every = scenario_.recording.every;
-    for (uint32_t k = 0; k < steps; ++k) {
-      const std::string where = "plant: step " + std::to_string(k) + ": ";
-      wait_for_command(k, timeout, where);
-      const double t_k = k * scenario_.step;
-      if (k > 0) {
-        const auto deadline = std::chrono::steady_clock::now() + timeout;
-        while (!collector_.complete(k)) file(receive_or_fail(transport_, deadline, where + "waiting for actuation from attacker"));
-        apply_actuation(collector_.take(k));
-        simulator_.advance(t_k, u_, w_);
-      }
-      if (k % every == 0 || k + 1 == steps) trace_->row(k, t_k, simulator_.state());
-      uint32_t sent = 0;
-      for (int sensor : model_->sensor_ids()) {
-        const std::vector<int> sizes = model_->channel_sizes(sensor);
-        for (int channel = 0; channel < static_cast<int>(sizes.size()); ++channel) {
-          Measurement m;
-          m.header = header(k);
-          m.sensor = sensor;
-          m.channel = channel;
-          const Eigen::VectorXd y = simulator_.measure(sensor, channel);
-          m.values.assign(y.data(), y.data() + y.size());
-          transport_.write(Topic::kMeasurementSent, m);
-          ++sent;
-        }
-      }
-      w_ = noise_.draw();
-      StepAck ack;
-      ack.header = header(k);
-      ack.sent = sent;
-      transport_.write(Topic::kAck, ack);
-      completed_ = k + 1;
+  void step(uint32_t k) {
+    const double t_k = k * scenario_.step;
+    if (k > 0) {
+      apply_actuation(collector_.take(k));
+      simulator_.advance(t_k, u_, w_);
     }
-    wait_for_command(steps, timeout, "plant: waiting for the stop command: ");
+    if (k % scenario_.recording.every == 0 || k + 1 == steps_) trace_->row(k, t_k, simulator_.state());
+    StepFrame frame;
+    frame.header = header(k);
+    frame.receiver = node_id::kAttacker;
+    for (const auto& [sensor, channels] : channels_) {
+      for (int channel = 0; channel < channels; ++channel) {
+        Measurement& m = frame.measurements.emplace_back();
+        m.header = header(k);
+        m.sensor = sensor;
+        m.channel = channel;
+        const Eigen::VectorXd y = simulator_.measure(sensor, channel);
+        m.values.assign(y.data(), y.data() + y.size());
+      }
+    }
+    transport_.write(Topic::kFrameSent, frame);
+    w_ = noise_.draw();
+    completed_ = k + 1;
   }
 
   Header header(uint32_t k) const { return make_header(k, scenario_.step, node_id::kPlant, k); }
-
-  /// Files samples until the coordinator opens step k; throws StopRequested
-  /// on the stop command.
-  void wait_for_command(uint32_t k, std::chrono::milliseconds timeout, const std::string& where) {
-    const auto deadline = std::chrono::steady_clock::now() + timeout;
-    while (opened_ < static_cast<int64_t>(k)) file(receive_or_fail(transport_, deadline, where + "waiting for the coordinator"));
-  }
-
-  void file(const Received& received) {
-    if (received.topic == Topic::kControl) {
-      const auto& command = std::get<StepCommand>(received.message);
-      if (command.stop) throw StopRequested{};
-      opened_ = std::max<int64_t>(opened_, command.header.step);
-      return;
-    }
-    collector_.accept(received);
-  }
 
   void apply_actuation(const DeliveryCollector::StepSet& set) {
     // u stacks the input channels in channel order (PlantDescriptor::input_channel_sizes).
@@ -145,22 +130,20 @@ class PlantNode final : public Node {
     }
   }
 
-  const Scenario& scenario_;
-  Transport& transport_;
-  RunPaths paths_;
   std::shared_ptr<const PlantModel> model_;
   PlantSimulator simulator_;
   NoiseSource noise_;
   Eigen::VectorXd u_, w_;
   DeliveryCollector collector_;
   std::vector<int> input_offsets_, input_sizes_;
+  std::vector<std::pair<int, int>> channels_;  ///< (sensor, channel count), in sensor order
   std::unique_ptr<CsvTrace> trace_;
-  int64_t opened_ = -1;
+  bool started_ = false;
   uint32_t completed_ = 0;
 };
 
 }  // namespace
 
-std::unique_ptr<Node> make_plant_node(const NodeContext& context) { return std::make_unique<PlantNode>(context); }
+std::unique_ptr<LockstepNode> make_plant_node(const NodeContext& context) { return std::make_unique<PlantNode>(context); }
 
 }  // namespace resbed

@@ -12,7 +12,7 @@
 #include <memory>
 
 #include "resbed/plant_model.hpp"
-#include "resbed/node.hpp"
+#include "resbed/lockstep_node.hpp"
 
 namespace resbed {
 
@@ -22,6 +22,6 @@ namespace resbed {
 ///         match the descriptor.
 std::shared_ptr<const PlantModel> make_plant_model(const Scenario& scenario);
 
-std::unique_ptr<Node> make_plant_node(const NodeContext& context);
+std::unique_ptr<LockstepNode> make_plant_node(const NodeContext& context);
 
 }  // namespace resbed

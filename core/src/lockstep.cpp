@@ -1,6 +1,7 @@
 #include "resbed/lockstep.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <set>
 #include <sstream>
 #include <tuple>
@@ -60,6 +61,10 @@ std::vector<int32_t> process_ids(int agent_count) {
   return ids;
 }
 
+std::chrono::milliseconds progress_interval(std::chrono::milliseconds step_timeout) {
+  return std::clamp(step_timeout / 20, std::chrono::milliseconds(1), std::chrono::milliseconds(100));
+}
+
 Endpoints endpoints_for(Role role, int agent_count) {
   const int n = agent_count;
   Endpoints e;
@@ -68,43 +73,26 @@ Endpoints endpoints_for(Role role, int agent_count) {
   switch (role) {
     case Role::kCoordinator:
       e.writes = {Topic::kControl};
-      e.reads = {Topic::kAck, Topic::kReady};
+      e.reads = {Topic::kProgress, Topic::kReady};
       wr[Topic::kControl] = n + 2;
-      rd[Topic::kAck] = n + 2;
+      rd[Topic::kProgress] = n + 2;
       rd[Topic::kReady] = n + 2;
       break;
     case Role::kPlant:
-      e.writes = {Topic::kMeasurementSent, Topic::kAck, Topic::kReady};
-      e.reads = {Topic::kControl, Topic::kActuationDelivered, TopicKey(Topic::kDeliveryReport, node_id::kPlant)};
-      wr[Topic::kMeasurementSent] = 1;
-      wr[Topic::kAck] = 2;
-      wr[Topic::kReady] = 1;
-      for (const TopicKey& t : e.reads) rd[t] = 1;
-      break;
     case Role::kAgent:
-      // Agent endpoints are qualified per agent id by endpoints_for_agent().
-      e.writes = {Topic::kMessageSent, Topic::kActuationSent, Topic::kAck, Topic::kReady};
-      e.reads = {Topic::kControl, Topic::kMeasurementDelivered, Topic::kMessageDelivered, Topic::kDeliveryReport};
-      wr[Topic::kMessageSent] = 1;
-      wr[Topic::kActuationSent] = 1;
-      wr[Topic::kAck] = 2;
-      wr[Topic::kReady] = 1;
+      // An agent's delivered topic is qualified by endpoints_for_agent().
+      e.writes = {Topic::kFrameSent, Topic::kProgress, Topic::kReady};
+      e.reads = {Topic::kControl, TopicKey(Topic::kFrameDelivered, node_id::kPlant)};
+      for (const TopicKey& t : e.writes) wr[t] = 1;
       for (const TopicKey& t : e.reads) rd[t] = 1;
       break;
     case Role::kAttacker:
-      e.writes = {Topic::kActuationDelivered, TopicKey(Topic::kDeliveryReport, node_id::kPlant), Topic::kAck,
-                  Topic::kReady};
-      for (int i = 1; i <= n; ++i)
-        for (Topic t : {Topic::kMeasurementDelivered, Topic::kMessageDelivered, Topic::kDeliveryReport})
-          e.writes.emplace_back(t, i);
-      e.reads = {Topic::kControl, Topic::kMeasurementSent, Topic::kMessageSent, Topic::kActuationSent,
-                 Topic::kAck};
+      e.writes = {TopicKey(Topic::kFrameDelivered, node_id::kPlant), Topic::kProgress, Topic::kReady};
+      for (int i = 1; i <= n; ++i) e.writes.emplace_back(Topic::kFrameDelivered, i);
+      e.reads = {Topic::kControl, Topic::kFrameSent};
       for (const TopicKey& t : e.writes) wr[t] = 1;
       rd[Topic::kControl] = 1;
-      rd[Topic::kMeasurementSent] = 1;
-      rd[Topic::kMessageSent] = n;
-      rd[Topic::kActuationSent] = n;
-      rd[Topic::kAck] = n + 1;
+      rd[Topic::kFrameSent] = n + 1;
       break;
   }
   return e;
@@ -113,9 +101,7 @@ Endpoints endpoints_for(Role role, int agent_count) {
 Endpoints endpoints_for_agent(int agent_id, int agent_count) {
   Endpoints e = endpoints_for(Role::kAgent, agent_count);
   auto qualify = [agent_id](TopicKey key) {
-    if (key.topic == Topic::kMeasurementDelivered || key.topic == Topic::kMessageDelivered ||
-        key.topic == Topic::kDeliveryReport)
-      key.receiver = agent_id;
+    if (key.topic == Topic::kFrameDelivered) key.receiver = agent_id;
     return key;
   };
   for (TopicKey& key : e.reads) key = qualify(key);
@@ -125,11 +111,19 @@ Endpoints endpoints_for_agent(int agent_id, int agent_count) {
   return e;
 }
 
+Endpoints endpoints_of(Role role, int agent_id, int agent_count) {
+  return role == Role::kAgent ? endpoints_for_agent(agent_id, agent_count) : endpoints_for(role, agent_count);
+}
+
 void join_run(Transport& transport, Role role, int agent_id, int agent_count,
               std::chrono::milliseconds timeout) {
-  const Endpoints endpoints =
-      role == Role::kAgent ? endpoints_for_agent(agent_id, agent_count) : endpoints_for(role, agent_count);
+  const Endpoints endpoints = endpoints_of(role, agent_id, agent_count);
   transport.open(endpoints.writes, endpoints.reads);
+  finish_join(transport, endpoints, role, agent_id, timeout);
+}
+
+void finish_join(Transport& transport, const Endpoints& endpoints, Role role, int agent_id,
+                 std::chrono::milliseconds timeout) {
   transport.wait_matched(endpoints.expect, timeout);
   if (role == Role::kCoordinator) return;
   Ready ready;
@@ -138,69 +132,26 @@ void join_run(Transport& transport, Role role, int agent_id, int agent_count,
   transport.write(Topic::kReady, ready);
 }
 
-Received receive_or_fail(Transport& transport, std::chrono::steady_clock::time_point deadline,
-                         const std::string& what) {
-  std::optional<Received> received = transport.inbox().pop_until(deadline);
-  if (received) return std::move(*received);
-  if (transport.inbox().closed()) throw StopRequested{};
-  throw RunError("timed out " + what);
-}
-
 // ---------------------------------------------------------------- collector
 
 bool DeliveryCollector::accept(const Received& received) {
-  if (received.topic == Topic::kMeasurementDelivered) {
-    const auto& m = std::get<Measurement>(received.message);
-    if (m.sensor != receiver_) return false;
-    pending_[m.header.delivery_step].measurements.push_back(m);
-    return true;
-  }
-  if (received.topic == Topic::kMessageDelivered) {
-    const auto& m = std::get<AgentMessage>(received.message);
-    if (m.receiver != receiver_) return false;
-    pending_[m.header.delivery_step].messages.push_back(m);
-    return true;
-  }
-  if (received.topic == Topic::kActuationDelivered) {
-    if (receiver_ != node_id::kPlant) return false;
-    const auto& a = std::get<Actuation>(received.message);
-    pending_[a.header.delivery_step].actuations.push_back(a);
-    return true;
-  }
-  if (received.topic == Topic::kDeliveryReport) {
-    const auto& r = std::get<DeliveryReport>(received.message);
-    if (r.receiver != receiver_) return false;
-    reports_[r.header.step] = r;
-    return true;
-  }
-  return false;
-}
-
-bool DeliveryCollector::complete(uint32_t step) const {
-  auto report = reports_.find(step);
-  if (report == reports_.end()) return false;
-  auto pending = pending_.find(step);
-  const std::size_t have_m = pending == pending_.end() ? 0 : pending->second.measurements.size();
-  const std::size_t have_g = pending == pending_.end() ? 0 : pending->second.messages.size();
-  const std::size_t have_a = pending == pending_.end() ? 0 : pending->second.actuations.size();
-  const auto& r = report->second;
-  if (have_m > r.measurements || have_g > r.messages || have_a > r.actuations) {
-    std::ostringstream os;
-    os << node_name_of_id(receiver_) << ": step " << step << ": received more samples than reported ("
-       << have_m << "/" << r.measurements << " measurements, " << have_g << "/" << r.messages << " messages, "
-       << have_a << "/" << r.actuations << " actuations)";
-    throw RunError(os.str());
-  }
-  return have_m == r.measurements && have_g == r.messages && have_a == r.actuations;
+  if (received.topic != Topic::kFrameDelivered) return false;
+  const auto& frame = std::get<StepFrame>(received.message);
+  if (frame.receiver != receiver_) return false;
+  if (!frames_.emplace(frame.header.step, frame).second)
+    throw RunError(node_name_of_id(receiver_) + ": step " + std::to_string(frame.header.step) +
+                   ": a second delivered frame arrived for the same step");
+  return true;
 }
 
 DeliveryCollector::StepSet DeliveryCollector::take(uint32_t step) {
   StepSet set;
-  if (auto it = pending_.find(step); it != pending_.end()) {
-    set = std::move(it->second);
-    pending_.erase(it);
+  if (auto it = frames_.find(step); it != frames_.end()) {
+    set.measurements = std::move(it->second.measurements);
+    set.messages = std::move(it->second.messages);
+    set.actuations = std::move(it->second.actuations);
+    frames_.erase(it);
   }
-  reports_.erase(step);
   std::sort(set.measurements.begin(), set.measurements.end(), [](const Measurement& a, const Measurement& b) {
     return std::tie(a.sensor, a.channel, a.header.step) < std::tie(b.sensor, b.channel, b.header.step);
   });
@@ -222,51 +173,99 @@ Coordinator::Coordinator(Transport& transport, int agent_count, double step_size
       agent_count_(agent_count),
       step_size_(step_size),
       steps_(steps),
-      step_timeout_(step_timeout) {}
+      step_timeout_(step_timeout) {
+  for (int32_t id : process_ids(agent_count_)) {
+    seen_[id] = Seen{};
+    waiting_ready_[id] = true;
+  }
+}
+
+void Coordinator::on_receive(const Received& received, const ProgressFn& progress) {
+  if (received.topic == Topic::kReady) {
+    waiting_ready_.erase(std::get<Ready>(received.message).header.sender);
+    return;
+  }
+  if (received.topic != Topic::kProgress) return;
+  const auto& report = std::get<resbed::Progress>(received.message);
+  auto it = seen_.find(report.header.sender);
+  if (it == seen_.end()) return;
+  const auto now = std::chrono::steady_clock::now();
+  it->second.completed = std::max(it->second.completed, report.header.step);
+  it->second.waiting = report.waiting;
+  it->second.heard = now;
+  uint32_t least = steps_;
+  for (const auto& [id, seen] : seen_) least = std::min(least, seen.completed);
+  if (least != completed_) {
+    completed_ = least;
+    advanced_ = now;
+    if (progress && completed_ > 0)
+      progress(Progress{completed_ - 1, steps_, (completed_ - 1) * step_size_});
+  }
+}
+
+void Coordinator::start() {
+  if (started_) return;
+  started_ = true;
+  const auto now = std::chrono::steady_clock::now();
+  advanced_ = now;
+  for (auto& [id, seen] : seen_) seen.heard = now;
+  StepCommand command;
+  command.header = make_header(0, step_size_, node_id::kCoordinator, 0);
+  transport_.write(Topic::kControl, command);
+}
+
+std::string Coordinator::stall_message(std::chrono::steady_clock::time_point now, const std::string& why) const {
+  const uint32_t k = completed_;
+  std::string silent, stuck;
+  for (const auto& [id, seen] : seen_) {
+    if (seen.completed == steps_) continue;
+    if (now - seen.heard >= step_timeout_ / 2) silent += (silent.empty() ? "" : ", ") + node_name_of_id(id);
+    if (seen.completed == k)
+      stuck += (stuck.empty() ? "" : ", ") + node_name_of_id(id) +
+               (seen.waiting.empty() ? std::string() : " (waiting for " + seen.waiting + ")");
+  }
+  std::ostringstream os;
+  os << "step " << k << " (t = " << k * step_size_ << " s) " << why << ": ";
+  if (!silent.empty())
+    os << "no acknowledgement from " << silent;
+  else
+    os << "no progress from " << stuck;
+  return os.str();
+}
+
+void Coordinator::check_stall(std::chrono::steady_clock::time_point now) const {
+  if (!started_ || done() || now - advanced_ < step_timeout_) return;
+  std::ostringstream why;
+  why << "did not complete within " << step_timeout_.count() / 1000.0 << " s";
+  throw RunError(stall_message(now, why.str()));
+}
 
 void Coordinator::wait_ready(std::chrono::milliseconds timeout) {
   const auto deadline = std::chrono::steady_clock::now() + timeout;
-  std::set<int32_t> waiting;
-  for (int32_t id : process_ids(agent_count_)) waiting.insert(id);
-  while (!waiting.empty()) {
+  while (!all_ready()) {
     std::optional<Received> received = transport_.inbox().pop_until(deadline);
     if (!received) {
       if (transport_.inbox().closed()) throw StopRequested{};
       std::string names;
-      for (int32_t id : waiting) names += (names.empty() ? "" : ", ") + node_name_of_id(id);
+      for (const auto& [id, waiting] : waiting_ready_) names += (names.empty() ? "" : ", ") + node_name_of_id(id);
       throw RunError("discovery barrier timed out: never ready: " + names);
     }
-    if (received->topic == Topic::kReady) waiting.erase(std::get<Ready>(received->message).header.sender);
-    // Acks cannot arrive before step 0 is opened; anything else is ignored.
+    on_receive(*received, nullptr);
   }
 }
 
 uint32_t Coordinator::run(const ProgressFn& progress) {
-  const std::vector<int32_t> ids = process_ids(agent_count_);
-  for (uint32_t k = 0; k < steps_; ++k) {
-    StepCommand command;
-    command.header = make_header(k, step_size_, node_id::kCoordinator, k);
-    transport_.write(Topic::kControl, command);
-
-    std::set<int32_t> waiting(ids.begin(), ids.end());
-    const auto deadline = std::chrono::steady_clock::now() + step_timeout_;
-    while (!waiting.empty()) {
-      std::optional<Received> received = transport_.inbox().pop_until(deadline);
-      if (!received) {
-        if (transport_.inbox().closed()) throw StopRequested{};
-        std::string names;
-        for (int32_t id : waiting) names += (names.empty() ? "" : ", ") + node_name_of_id(id);
-        std::ostringstream os;
-        os << "step " << k << " (t = " << command.header.sim_time << " s) did not complete within "
-           << step_timeout_.count() / 1000.0 << " s: no acknowledgement from " << names;
-        throw RunError(os.str());
-      }
-      if (received->topic != Topic::kAck) continue;
-      const auto& ack = std::get<StepAck>(received->message);
-      if (ack.header.step == k) waiting.erase(ack.header.sender);
+  start();
+  // Wake at least every progress interval to look for a stall.
+  const auto poll = progress_interval(step_timeout_);
+  while (!done()) {
+    std::optional<Received> received = transport_.inbox().pop_until(std::chrono::steady_clock::now() + poll);
+    if (received) {
+      on_receive(*received, progress);
+      continue;
     }
-    completed_ = k + 1;
-    if (progress) progress(Progress{k, steps_, command.header.sim_time});
+    if (transport_.inbox().closed()) throw StopRequested{};
+    check_stall(std::chrono::steady_clock::now());
   }
   return completed_;
 }

@@ -11,15 +11,25 @@ namespace resbed {
 //    the topic is unkeyed, so a depth-1 reader history would keep one
 //    sample in all, and a burst of readies from several writers would lose
 //    all but the last.
-//  - Heartbeats every 10 ms: Fast DDS's 3 s default would turn one lost
-//    packet into a multi-second stall.
+//  - Repair tuned for loss (issue 11). In lockstep a writer has nothing more
+//    to send until the step completes, so a lost packet is only noticed at the
+//    writer's next heartbeat: one lost sample costs a heartbeat period plus
+//    the NACK/heartbeat response delays. Hence a 1 ms heartbeat (Fast DDS
+//    default 3 s; Cyclone 100 ms) and zero response delays (Fast DDS default
+//    5 ms each; Cyclone's NackDelay 100 ms). Heartbeats go out only while a
+//    writer has unacknowledged data, so a loss-free run pays little for them.
+//    RELIABLE/KEEP_ALL are untouched: this changes how fast repair happens,
+//    never whether it does. Cyclone configures heartbeats per domain, so its
+//    backend takes the shortest period and the shortest delays of this table.
 //  - Fast DDS data sharing off, so both vendors take the same network path.
 TopicQos topic_qos(Topic topic) {
   TopicQos qos;
   qos.reliable = true;
   qos.keep_all = true;
   qos.max_samples = 100000;
-  qos.heartbeat = std::chrono::milliseconds(10);
+  qos.heartbeat = std::chrono::microseconds(1000);
+  qos.nack_response_delay = std::chrono::microseconds(0);
+  qos.heartbeat_response_delay = std::chrono::microseconds(0);
   qos.data_sharing = false;
   if (topic == Topic::kReady) qos.durability = Durability::kTransientLocal;
   return qos;

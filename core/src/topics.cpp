@@ -8,15 +8,10 @@ namespace {
 const char* base_name(Topic topic) {
   switch (topic) {
     case Topic::kControl: return "resbed_control";
-    case Topic::kAck: return "resbed_ack";
+    case Topic::kProgress: return "resbed_progress";
     case Topic::kReady: return "resbed_ready";
-    case Topic::kMeasurementSent: return "resbed_measurement_sent";
-    case Topic::kMeasurementDelivered: return "resbed_measurement_delivered";
-    case Topic::kMessageSent: return "resbed_message_sent";
-    case Topic::kMessageDelivered: return "resbed_message_delivered";
-    case Topic::kActuationSent: return "resbed_actuation_sent";
-    case Topic::kActuationDelivered: return "resbed_actuation_delivered";
-    case Topic::kDeliveryReport: return "resbed_delivery_report";
+    case Topic::kFrameSent: return "resbed_frame_sent";
+    case Topic::kFrameDelivered: return "resbed_frame_delivered";
   }
   return "resbed_unknown";
 }
@@ -31,15 +26,10 @@ std::string topic_name(const TopicKey& key) {
 bool message_matches_topic(Topic topic, const AnyMessage& message) {
   switch (topic) {
     case Topic::kControl: return std::holds_alternative<StepCommand>(message);
-    case Topic::kAck: return std::holds_alternative<StepAck>(message);
+    case Topic::kProgress: return std::holds_alternative<Progress>(message);
     case Topic::kReady: return std::holds_alternative<Ready>(message);
-    case Topic::kMeasurementSent:
-    case Topic::kMeasurementDelivered: return std::holds_alternative<Measurement>(message);
-    case Topic::kMessageSent:
-    case Topic::kMessageDelivered: return std::holds_alternative<AgentMessage>(message);
-    case Topic::kActuationSent:
-    case Topic::kActuationDelivered: return std::holds_alternative<Actuation>(message);
-    case Topic::kDeliveryReport: return std::holds_alternative<DeliveryReport>(message);
+    case Topic::kFrameSent:
+    case Topic::kFrameDelivered: return std::holds_alternative<StepFrame>(message);
   }
   return false;
 }

@@ -8,6 +8,7 @@ RESBED_TMP (scratch directory for run outputs).
 import json
 import math
 import os
+import shlex
 import shutil
 import signal
 import subprocess
@@ -640,6 +641,44 @@ def case_design_on_the_fly():
         fail(f"on-the-fly design differs from the committed gains: {runs['fly']['trace_digest']} vs "
              f"{runs['committed']['trace_digest']}")
     print("digest", runs["fly"]["trace_digest"])
+
+def lossy_command(argv, percent):
+    """argv in a fresh network namespace (lo only, multicast on) that drops
+    `percent` % of every incoming UDP packet (nftables; netem is not
+    available on these kernels). The DDS repair must make up for it."""
+    script = ("ip link set lo up && ip link set lo multicast on && nft add table inet loss"
+              " && nft add chain inet loss in '{ type filter hook input priority 0; }'"
+              f" && nft add rule inet loss in udp dport != 0 numgen random mod 100 '<' {int(percent)} drop"
+              " && exec " + " ".join(shlex.quote(a) for a in argv))
+    return ["unshare", "--net", "sh", "-c", script]
+
+
+def case_loss():
+    """A short flagship with 5% of every UDP packet dropped, on Cyclone and on
+    Fast DDS: reliable repair makes every run complete with the digests and the
+    per-link accounting of the loss-free inproc run (behaviour, not time)."""
+    if shutil.which("nft") is None:
+        fail("nft not found (tools/install-deps.sh installs nftables)")
+    ref = run_ok("inproc", "loss-inproc")
+    keys = ("trace_digest", "true_state_digest", "attack_log_digest")
+    for transport in ["cyclone", "fastdds"]:
+        path = out_dir("loss-" + transport)
+        argv = [os.path.join(BIN, "resbed"), "run", FLAGSHIP, "--transport", transport, "--out", path, "--quiet", *SHORT]
+        started = time.monotonic()
+        proc = subprocess.run(lossy_command(argv, 5), capture_output=True, text=True, timeout=600)
+        wall = time.monotonic() - started
+        if proc.returncode != 0:
+            fail(f"{transport} at 5% loss exited {proc.returncode}: {proc.stderr}")
+        s = summary(path)
+        if not s["success"] or s["steps_completed"] != s["steps_planned"]:
+            fail(f"{transport} at 5% loss incomplete: {s}")
+        got, want = {k: s[k] for k in keys}, {k: ref[k] for k in keys}
+        if got != want:
+            fail(f"{transport} at 5% loss: digests {got} differ from inproc {want}")
+        if s["links"] != ref["links"]:
+            fail(f"{transport} at 5% loss: link accounting differs from inproc: {s['links']} vs {ref['links']}")
+        print(f"{transport} at 5% UDP loss: {s['steps_completed']} steps in {wall:.1f} s, digests and links equal inproc")
+
 
 if __name__ == "__main__":
     cases = {name[5:]: fn for name, fn in globals().items() if name.startswith("case_")}

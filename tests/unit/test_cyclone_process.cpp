@@ -23,6 +23,7 @@
 #include "resbed/errors.hpp"
 #include "resbed/transport.hpp"
 #include "resbed/transport_factory.hpp"
+#include "tests/support/message_equality.hpp"
 
 extern char** environ;
 
@@ -51,46 +52,14 @@ Header header(uint32_t step, int32_t sender) {
   return h;
 }
 
-void expect_header_eq(const Header& a, const Header& b) {
-  EXPECT_EQ(a.step, b.step);
-  EXPECT_EQ(a.sim_time, b.sim_time);
-  EXPECT_EQ(a.sender, b.sender);
-  EXPECT_EQ(a.delivery_step, b.delivery_step);
-}
-
-void expect_message_eq(const AnyMessage& sent, const AnyMessage& got) {
-  ASSERT_EQ(sent.index(), got.index());
-  std::visit(
-      [&](const auto& s) {
-        using Msg = std::decay_t<decltype(s)>;
-        const Msg& g = std::get<Msg>(got);
-        expect_header_eq(s.header, g.header);
-        if constexpr (std::is_same_v<Msg, Measurement>) {
-          EXPECT_EQ(s.sensor, g.sensor);
-          EXPECT_EQ(s.channel, g.channel);
-          EXPECT_EQ(s.values, g.values);
-        } else if constexpr (std::is_same_v<Msg, AgentMessage>) {
-          EXPECT_EQ(s.receiver, g.receiver);
-          EXPECT_EQ(s.kind, g.kind);
-          EXPECT_EQ(s.acked_step, g.acked_step);
-          EXPECT_EQ(s.values, g.values);
-        } else if constexpr (std::is_same_v<Msg, Actuation>) {
-          EXPECT_EQ(s.channel, g.channel);
-          EXPECT_EQ(s.values, g.values);
-        } else if constexpr (std::is_same_v<Msg, StepCommand>) {
-          EXPECT_EQ(s.stop, g.stop);
-        } else if constexpr (std::is_same_v<Msg, StepAck>) {
-          EXPECT_EQ(s.sent, g.sent);
-        } else if constexpr (std::is_same_v<Msg, DeliveryReport>) {
-          EXPECT_EQ(s.receiver, g.receiver);
-          EXPECT_EQ(s.measurements, g.measurements);
-          EXPECT_EQ(s.messages, g.messages);
-          EXPECT_EQ(s.actuations, g.actuations);
-        } else if constexpr (std::is_same_v<Msg, Ready>) {
-          EXPECT_EQ(s.role, g.role);
-        }
-      },
-      sent);
+/// A frame of step k whose payload depends on k (k doubles in one measurement).
+StepFrame frame_of(uint32_t k) {
+  StepFrame f;
+  f.header = header(k, 0);
+  f.receiver = 1000;
+  f.measurements.push_back(Measurement{header(k, 0), 1, 2, std::vector<double>(k, 0.5 * k)});
+  if (k % 2 == 0) f.messages.push_back(AgentMessage{header(k, 3), 4, AgentMessageKind::kAck, k, {}});
+  return f;
 }
 
 MatchExpectation expect_readers(const std::vector<TopicKey>& topics, int n) {
@@ -107,20 +76,21 @@ MatchExpectation expect_writers(const std::vector<TopicKey>& topics, int n) {
 // --- second process --------------------------------------------------------
 
 /// Peer side (only active when re-executed by CrossProcessEcho): echoes
-/// every Measurement from kMeasurementSent to kMeasurementDelivered.
+/// every StepFrame from kFrameSent to kFrameDelivered (qualified for agent 1).
 TEST(CyclonePeer, Echo) {
   const char* domain_env = std::getenv(kPeerEnv);
   if (domain_env == nullptr) GTEST_SKIP() << "only run as the peer process of CrossProcessEcho";
   auto t = make("echo-peer", std::atoi(domain_env));
-  t->open({Topic::kMeasurementDelivered}, {Topic::kMeasurementSent});
-  t->wait_matched(expect_readers({Topic::kMeasurementDelivered}, 1), 10s);
-  t->wait_matched(expect_writers({Topic::kMeasurementSent}, 1), 10s);
+  const TopicKey to1(Topic::kFrameDelivered, 1);
+  t->open({to1}, {Topic::kFrameSent});
+  t->wait_matched(expect_readers({to1}, 1), 10s);
+  t->wait_matched(expect_writers({Topic::kFrameSent}, 1), 10s);
   const auto deadline = std::chrono::steady_clock::now() + 10s;
   for (;;) {
     auto r = t->inbox().pop_until(deadline);
     ASSERT_TRUE(r.has_value());
-    auto m = std::get<Measurement>(r->message);
-    t->write(Topic::kMeasurementDelivered, m);
+    auto m = std::get<StepFrame>(r->message);
+    t->write(to1, m);
     if (m.header.step == 0) break;  // last one
   }
   // Deleting the writer lingers until the reliable echoes are acknowledged
@@ -143,18 +113,19 @@ TEST(CycloneTransport, CrossProcessEcho) {
 
   {
     auto t = make("echo-parent", domain);
-    t->open({Topic::kMeasurementSent}, {Topic::kMeasurementDelivered});
-    t->wait_matched(expect_readers({Topic::kMeasurementSent}, 1), 10s);
-    t->wait_matched(expect_writers({Topic::kMeasurementDelivered}, 1), 10s);
+    const TopicKey to1(Topic::kFrameDelivered, 1);
+    t->open({Topic::kFrameSent}, {to1});
+    t->wait_matched(expect_readers({Topic::kFrameSent}, 1), 10s);
+    t->wait_matched(expect_writers({to1}, 1), 10s);
     constexpr uint32_t kCount = 20;
     for (uint32_t k = kCount; k-- > 0;)  // steps kCount-1 .. 0; 0 ends the peer
-      t->write(Topic::kMeasurementSent, Measurement{header(k, 0), 1, 2, std::vector<double>(k, 0.5 * k)});
+      t->write(Topic::kFrameSent, frame_of(k));
     const auto deadline = std::chrono::steady_clock::now() + 10s;
     for (uint32_t k = kCount; k-- > 0;) {
       auto r = t->inbox().pop_until(deadline);
       ASSERT_TRUE(r.has_value()) << "echo of step " << k << " missing";
-      EXPECT_EQ(r->topic, Topic::kMeasurementDelivered);
-      expect_message_eq(Measurement{header(k, 0), 1, 2, std::vector<double>(k, 0.5 * k)}, r->message);
+      EXPECT_EQ(r->topic, Topic::kFrameDelivered);
+      test_support::expect_message_eq(frame_of(k), r->message);
     }
   }
   int status = 0;

@@ -59,69 +59,136 @@ TEST(InboxTest, CloseWakesAWaiterAndReportsClosed) {
 
 // --- DeliveryCollector: the receiver's side of the lockstep protocol.
 
-Received measurement(int sensor, int channel, uint32_t step) {
+Measurement measurement(int sensor, int channel, uint32_t step) {
   Measurement m;
   m.header.step = step;
   m.header.delivery_step = step;
   m.sensor = sensor;
   m.channel = channel;
   m.values = {double(channel)};
-  return {Topic::kMeasurementDelivered, m};
+  return m;
 }
 
-Received estimate(int from, int to, uint32_t sent_step) {
+AgentMessage estimate(int from, int to, uint32_t sent_step) {
   AgentMessage m;
   m.header.step = sent_step;
   m.header.sender = from;
   m.header.delivery_step = sent_step + 1;
   m.receiver = to;
-  return {Topic::kMessageDelivered, m};
+  return m;
 }
 
-Received report(int receiver, uint32_t step, uint32_t measurements, uint32_t messages) {
-  DeliveryReport r;
-  r.header.step = step;
-  r.receiver = receiver;
-  r.measurements = measurements;
-  r.messages = messages;
-  return {Topic::kDeliveryReport, r};
+Received frame(int receiver, uint32_t step, std::vector<Measurement> measurements, std::vector<AgentMessage> messages) {
+  StepFrame f;
+  f.header.step = step;
+  f.header.sender = node_id::kAttacker;
+  f.receiver = receiver;
+  f.measurements = std::move(measurements);
+  f.messages = std::move(messages);
+  return {Topic::kFrameDelivered, f};
 }
 
-TEST(DeliveryCollector, CompleteOnlyWhenReportAndAllSamplesArrivedInAnyOrder) {
+TEST(DeliveryCollector, CompleteWhenItsFrameArrivedAndTakenInCanonicalOrder) {
   DeliveryCollector c(2);
-  EXPECT_TRUE(c.accept(report(2, 5, 2, 1)));  // report first
   EXPECT_FALSE(c.complete(5));
-  EXPECT_TRUE(c.accept(measurement(2, 1, 5)));
-  EXPECT_FALSE(c.accept(measurement(3, 0, 5)));  // someone else's
-  EXPECT_TRUE(c.accept(estimate(1, 2, 4)));
+  EXPECT_FALSE(c.accept(frame(3, 5, {measurement(3, 0, 5)}, {})));  // someone else's
   EXPECT_FALSE(c.complete(5));
-  EXPECT_TRUE(c.accept(measurement(2, 0, 5)));
+  // Arrival order inside the frame: channel 1 before 0, a delayed sample of step 3 last.
+  EXPECT_TRUE(c.accept(frame(2, 5, {measurement(2, 1, 5), measurement(2, 0, 5), measurement(2, 0, 3)},
+                             {estimate(4, 2, 4), estimate(1, 2, 4)})));
   EXPECT_TRUE(c.complete(5));
+  EXPECT_FALSE(c.complete(6));
   const auto set = c.take(5);
-  ASSERT_EQ(set.measurements.size(), 2u);
+  ASSERT_EQ(set.measurements.size(), 3u);
   EXPECT_EQ(set.measurements[0].channel, 0);  // canonical order, not arrival order
-  EXPECT_EQ(set.measurements[1].channel, 1);
-  ASSERT_EQ(set.messages.size(), 1u);
+  EXPECT_EQ(set.measurements[0].header.step, 3u);
+  EXPECT_EQ(set.measurements[1].channel, 0);
+  EXPECT_EQ(set.measurements[1].header.step, 5u);
+  EXPECT_EQ(set.measurements[2].channel, 1);
+  ASSERT_EQ(set.messages.size(), 2u);
+  EXPECT_EQ(set.messages[0].header.sender, 1);
+  EXPECT_EQ(set.messages[1].header.sender, 4);
   EXPECT_FALSE(c.complete(5));  // taken
 }
 
-TEST(DeliveryCollector, ZeroReportedMeansNothingIsOwed) {
+TEST(DeliveryCollector, AnEmptyFrameIsACompleteSetWithNothingDelivered) {
   DeliveryCollector c(1);
-  c.accept(report(1, 0, 0, 0));
+  c.accept(frame(1, 0, {}, {}));
   EXPECT_TRUE(c.complete(0));
+  const auto set = c.take(0);
+  EXPECT_TRUE(set.measurements.empty() && set.messages.empty() && set.actuations.empty());
 }
 
-TEST(DeliveryCollector, MoreSamplesThanReportedIsAProtocolError) {
+TEST(DeliveryCollector, ASecondFrameForTheSameStepIsAProtocolError) {
   DeliveryCollector c(1);
-  c.accept(measurement(1, 0, 3));
-  c.accept(measurement(1, 1, 3));
-  c.accept(report(1, 3, 1, 0));
-  EXPECT_THROW(c.complete(3), RunError);
+  c.accept(frame(1, 3, {measurement(1, 0, 3)}, {}));
+  EXPECT_THROW(c.accept(frame(1, 3, {}, {})), RunError);
+}
+
+// --- Coordinator: off the critical path, but it names a silent process.
+
+Received progress_of(int32_t sender, uint32_t completed, const std::string& waiting) {
+  Progress p;
+  p.header.sender = sender;
+  p.header.step = completed;
+  p.waiting = waiting;
+  return {Topic::kProgress, p};
+}
+
+TEST(Coordinator, FollowsTheLeastProgressedProcessAndFinishesWhenAllAreDone) {
+  InprocBus bus;
+  InprocTransport t(bus, "coordinator");
+  t.open({Topic::kControl}, {});
+  Coordinator c(t, 1, 0.001, 10, milliseconds(1000));
+  for (int32_t id : process_ids(1)) c.on_receive({Topic::kReady, Ready{Header{0, 0.0, id, 0}, "x"}}, nullptr);
+  EXPECT_TRUE(c.all_ready());
+  c.start();
+  std::vector<uint32_t> seen;
+  auto progress = [&](const Coordinator::Progress& p) { seen.push_back(p.step); };
+  c.on_receive(progress_of(0, 10, ""), progress);
+  c.on_receive(progress_of(1000, 4, "agent-1"), progress);
+  EXPECT_EQ(c.completed_steps(), 0u);  // agent-1 has not reported yet
+  c.on_receive(progress_of(1, 3, "x"), progress);
+  EXPECT_EQ(c.completed_steps(), 3u);
+  EXPECT_FALSE(c.done());
+  c.on_receive(progress_of(1, 10, ""), progress);
+  c.on_receive(progress_of(1000, 10, ""), progress);
+  EXPECT_TRUE(c.done());
+  EXPECT_EQ(seen, (std::vector<uint32_t>{2, 3, 9}));  // the last completed step, whenever the least one advanced
+}
+
+TEST(Coordinator, AStallNamesTheSilentProcessOrWhatTheStuckOnesWaitFor) {
+  InprocBus bus;
+  InprocTransport t(bus, "coordinator");
+  t.open({Topic::kControl}, {});
+  Coordinator c(t, 2, 0.5, 100, milliseconds(60));
+  c.start();
+  const auto started = std::chrono::steady_clock::now();
+  EXPECT_NO_THROW(c.check_stall(started));
+  // Everyone reaches step 7; then agent 2 falls silent while the others keep reporting as they wait.
+  for (int32_t id : {0, 1, 2, 1000}) c.on_receive(progress_of(id, 7, "the attacker's frame of step 7"), nullptr);
+  EXPECT_EQ(c.completed_steps(), 7u);
+  std::this_thread::sleep_for(milliseconds(70));  // test only: let the step timeout pass
+  for (int32_t id : {0, 1, 1000}) c.on_receive(progress_of(id, 7, "something"), nullptr);
+  try {
+    c.check_stall(std::chrono::steady_clock::now());
+    FAIL() << "no stall detected";
+  } catch (const RunError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("step 7 (t = 3.5 s) did not complete within 0.06 s: no acknowledgement from agent-2"),
+              std::string::npos) << what;
+    EXPECT_EQ(what.find("agent-1"), std::string::npos) << what;
+  }
+  // Everyone alive but stuck: the message says what they wait for.
+  c.on_receive(progress_of(2, 7, "the attacker's frame of step 7"), nullptr);
+  const std::string stuck = c.stall_message(std::chrono::steady_clock::now(), "cannot complete");
+  EXPECT_NE(stuck.find("no progress from"), std::string::npos) << stuck;
+  EXPECT_NE(stuck.find("agent-2 (waiting for the attacker's frame of step 7)"), std::string::npos) << stuck;
 }
 
 TEST(Lockstep, EndpointsOfEveryRoleMatchEachOther) {
   // Every DDS topic some process reads is written by some process, and vice
-  // versa; each agent reads only its own delivered topics.
+  // versa; each agent reads only its own delivered topic.
   const int n = 4;
   std::vector<Endpoints> all{endpoints_for(Role::kCoordinator, n), endpoints_for(Role::kPlant, n),
                              endpoints_for(Role::kAttacker, n)};
@@ -137,9 +204,10 @@ TEST(Lockstep, EndpointsOfEveryRoleMatchEachOther) {
     for (const auto& [topic, count] : e.expect.readers_per_written_topic) EXPECT_LE(count, readers[topic]);
     for (const auto& [topic, count] : e.expect.writers_per_read_topic) EXPECT_LE(count, writers[topic]);
   }
-  EXPECT_EQ(readers[TopicKey(Topic::kMessageDelivered, 3)], 1);
-  EXPECT_EQ(topic_name(TopicKey(Topic::kMessageDelivered, 3)), "resbed_message_delivered_to_3");
-  EXPECT_EQ(topic_name(TopicKey(Topic::kDeliveryReport, node_id::kPlant)), "resbed_delivery_report_to_plant");
+  EXPECT_EQ(readers[TopicKey(Topic::kFrameDelivered, 3)], 1);
+  EXPECT_EQ(writers[Topic::kFrameSent], n + 1);
+  EXPECT_EQ(topic_name(TopicKey(Topic::kFrameDelivered, 3)), "resbed_frame_delivered_to_3");
+  EXPECT_EQ(topic_name(TopicKey(Topic::kFrameDelivered, node_id::kPlant)), "resbed_frame_delivered_to_plant");
   EXPECT_EQ(topic_name(Topic::kControl), "resbed_control");
   EXPECT_EQ(process_ids(n), (std::vector<int32_t>{0, 1, 2, 3, 4, 1000}));
 }

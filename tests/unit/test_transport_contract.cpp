@@ -23,6 +23,7 @@
 #include "resbed/errors.hpp"
 #include "resbed/transport.hpp"
 #include "resbed/transport_factory.hpp"
+#include "tests/support/message_equality.hpp"
 
 namespace resbed {
 namespace {
@@ -65,43 +66,7 @@ Header header(uint32_t step, int32_t sender) {
   return h;
 }
 
-void expect_equal(const AnyMessage& sent, const AnyMessage& got) {
-  ASSERT_EQ(sent.index(), got.index());
-  std::visit(
-      [&](const auto& s) {
-        using Msg = std::decay_t<decltype(s)>;
-        const Msg& g = std::get<Msg>(got);
-        EXPECT_EQ(s.header.step, g.header.step);
-        EXPECT_EQ(s.header.sim_time, g.header.sim_time);
-        EXPECT_EQ(s.header.sender, g.header.sender);
-        EXPECT_EQ(s.header.delivery_step, g.header.delivery_step);
-        if constexpr (std::is_same_v<Msg, Measurement>) {
-          EXPECT_EQ(s.sensor, g.sensor);
-          EXPECT_EQ(s.channel, g.channel);
-          EXPECT_EQ(s.values, g.values);
-        } else if constexpr (std::is_same_v<Msg, AgentMessage>) {
-          EXPECT_EQ(s.receiver, g.receiver);
-          EXPECT_EQ(s.kind, g.kind);
-          EXPECT_EQ(s.acked_step, g.acked_step);
-          EXPECT_EQ(s.values, g.values);
-        } else if constexpr (std::is_same_v<Msg, Actuation>) {
-          EXPECT_EQ(s.channel, g.channel);
-          EXPECT_EQ(s.values, g.values);
-        } else if constexpr (std::is_same_v<Msg, StepCommand>) {
-          EXPECT_EQ(s.stop, g.stop);
-        } else if constexpr (std::is_same_v<Msg, StepAck>) {
-          EXPECT_EQ(s.sent, g.sent);
-        } else if constexpr (std::is_same_v<Msg, DeliveryReport>) {
-          EXPECT_EQ(s.receiver, g.receiver);
-          EXPECT_EQ(s.measurements, g.measurements);
-          EXPECT_EQ(s.messages, g.messages);
-          EXPECT_EQ(s.actuations, g.actuations);
-        } else if constexpr (std::is_same_v<Msg, Ready>) {
-          EXPECT_EQ(s.role, g.role);
-        }
-      },
-      sent);
-}
+void expect_equal(const AnyMessage& sent, const AnyMessage& got) { test_support::expect_message_eq(sent, got); }
 
 std::vector<TopicKey> all_topics() {
   std::vector<TopicKey> topics;
@@ -109,19 +74,28 @@ std::vector<TopicKey> all_topics() {
   return topics;
 }
 
-/// One distinct sample per topic, every field non-default (extreme doubles, empty and long payloads).
+/// A frame with every kind of link sample, every field non-default
+/// (extreme doubles, empty and long payloads).
+StepFrame full_frame(uint32_t step, int32_t sender, int32_t receiver) {
+  StepFrame f;
+  f.header = header(step, sender);
+  f.receiver = receiver;
+  f.measurements = {Measurement{header(9, node_id::kPlant), 2, 1, {1.5, -2.25, 1e300, -0.0, 5e-324}},
+                    Measurement{header(10, node_id::kPlant), 3, 0, {}}};
+  f.messages = {AgentMessage{header(11, 4), 5, AgentMessageKind::kEstimate, 0, {0.1, 0.2}},
+                AgentMessage{header(12, 5), 4, AgentMessageKind::kAck, 11, {}}};
+  f.actuations = {Actuation{header(13, 1), 2, {-0.5}}, Actuation{header(14, 1), 0, std::vector<double>(300, 3.25)}};
+  return f;
+}
+
+/// One distinct sample per topic.
 std::map<Topic, AnyMessage> sample_per_topic() {
   std::map<Topic, AnyMessage> samples;
   samples[Topic::kControl] = StepCommand{header(7, node_id::kCoordinator), true};
-  samples[Topic::kAck] = StepAck{header(8, 3), 42};
+  samples[Topic::kProgress] = Progress{header(8, 3), "the attacker's frame of step 8"};
   samples[Topic::kReady] = Ready{header(0, 2), "agent"};
-  samples[Topic::kMeasurementSent] = Measurement{header(9, node_id::kPlant), 2, 1, {1.5, -2.25, 1e300, -0.0, 5e-324}};
-  samples[Topic::kMeasurementDelivered] = Measurement{header(10, node_id::kPlant), 3, 0, {}};
-  samples[Topic::kMessageSent] = AgentMessage{header(11, 4), 5, AgentMessageKind::kEstimate, 0, {0.1, 0.2}};
-  samples[Topic::kMessageDelivered] = AgentMessage{header(12, 5), 4, AgentMessageKind::kAck, 11, {}};
-  samples[Topic::kActuationSent] = Actuation{header(13, 1), 2, {-0.5}};
-  samples[Topic::kActuationDelivered] = Actuation{header(14, 1), 0, std::vector<double>(300, 3.25)};
-  samples[Topic::kDeliveryReport] = DeliveryReport{header(15, node_id::kAttacker), 2, 3, 4, 5};
+  samples[Topic::kFrameSent] = full_frame(15, 3, node_id::kAttacker);
+  samples[Topic::kFrameDelivered] = StepFrame{header(16, node_id::kAttacker), 2, {}, {}, {}};  // an empty frame
   return samples;
 }
 
@@ -168,17 +142,19 @@ TEST_P(TransportContract, EveryMessageTypeRoundTripsWithEqualFields) {
 TEST_P(TransportContract, KeepAllDeliversABurstInOrder) {
   auto w = writer("burst-writer");
   auto r = reader("burst-reader");
-  w->open({Topic::kMeasurementSent}, {});
-  r->open({}, {Topic::kMeasurementSent});
-  w->wait_matched(readers_of({Topic::kMeasurementSent}, 1), 10s);
-  r->wait_matched(writers_of({Topic::kMeasurementSent}, 1), 10s);
+  w->open({Topic::kFrameSent}, {});
+  r->open({}, {Topic::kFrameSent});
+  w->wait_matched(readers_of({Topic::kFrameSent}, 1), 10s);
+  r->wait_matched(writers_of({Topic::kFrameSent}, 1), 10s);
   constexpr uint32_t kCount = 500;
-  for (uint32_t k = 0; k < kCount; ++k) w->write(Topic::kMeasurementSent, Measurement{header(k, 0), 1, 0, {double(k)}});
+  for (uint32_t k = 0; k < kCount; ++k)
+    w->write(Topic::kFrameSent, StepFrame{header(k, 0), 1000, {Measurement{header(k, 0), 1, 0, {double(k)}}}, {}, {}});
   const auto deadline = std::chrono::steady_clock::now() + 10s;
   for (uint32_t k = 0; k < kCount; ++k) {
     auto got = r->inbox().pop_until(deadline);
     ASSERT_TRUE(got.has_value()) << "sample " << k << " missing";
-    EXPECT_EQ(std::get<Measurement>(got->message).header.step, k);
+    EXPECT_EQ(std::get<StepFrame>(got->message).header.step, k);
+    EXPECT_EQ(std::get<StepFrame>(got->message).measurements.at(0).values, std::vector<double>{double(k)});
   }
 }
 
@@ -197,7 +173,7 @@ TEST_P(TransportContract, ReadyReachesALateJoiner) {
 }
 
 TEST_P(TransportContract, QualifiedTopicsReachOnlyTheirReader) {
-  const TopicKey to2(Topic::kMessageDelivered, 2), to3(Topic::kMessageDelivered, 3);
+  const TopicKey to2(Topic::kFrameDelivered, 2), to3(Topic::kFrameDelivered, 3);
   auto w = writer("middlebox");
   auto r2 = reader("agent-2");
   auto r3 = reader("agent-3");
@@ -207,31 +183,31 @@ TEST_P(TransportContract, QualifiedTopicsReachOnlyTheirReader) {
   w->wait_matched(readers_of({to2, to3}, 1), 10s);
   r2->wait_matched(writers_of({to2}, 1), 10s);
   r3->wait_matched(writers_of({to3}, 1), 10s);
-  w->write(to2, AgentMessage{header(1, 1), 2, AgentMessageKind::kEstimate, 0, {2.0}});
-  w->write(to3, AgentMessage{header(1, 1), 3, AgentMessageKind::kEstimate, 0, {3.0}});
+  w->write(to2, StepFrame{header(1, 1000), 2, {}, {AgentMessage{header(1, 1), 2, AgentMessageKind::kEstimate, 0, {2.0}}}, {}});
+  w->write(to3, StepFrame{header(1, 1000), 3, {}, {AgentMessage{header(1, 1), 3, AgentMessageKind::kEstimate, 0, {3.0}}}, {}});
   const auto deadline = std::chrono::steady_clock::now() + 10s;
   auto got2 = r2->inbox().pop_until(deadline);
   auto got3 = r3->inbox().pop_until(deadline);
   ASSERT_TRUE(got2 && got3);
-  EXPECT_EQ(got2->topic, Topic::kMessageDelivered);  // the unqualified topic of the sample
-  EXPECT_EQ(std::get<AgentMessage>(got2->message).values, std::vector<double>{2.0});
-  EXPECT_EQ(std::get<AgentMessage>(got3->message).values, std::vector<double>{3.0});
+  EXPECT_EQ(got2->topic, Topic::kFrameDelivered);  // the unqualified topic of the sample
+  EXPECT_EQ(std::get<StepFrame>(got2->message).messages.at(0).values, std::vector<double>{2.0});
+  EXPECT_EQ(std::get<StepFrame>(got3->message).messages.at(0).values, std::vector<double>{3.0});
   EXPECT_FALSE(r2->inbox().pop_until(std::chrono::steady_clock::now() + 100ms).has_value());
   EXPECT_FALSE(r3->inbox().pop_until(std::chrono::steady_clock::now() + 100ms).has_value());
 }
 
 TEST_P(TransportContract, WritesAreChecked) {
   auto t = writer("checker");
-  t->open({Topic::kAck}, {Topic::kControl});
+  t->open({Topic::kProgress}, {Topic::kControl});
   EXPECT_THROW(t->write(Topic::kControl, StepCommand{}), TransportError);  // opened for reading only
-  EXPECT_THROW(t->write(Topic::kAck, StepCommand{}), TransportError);      // wrong type for the topic
+  EXPECT_THROW(t->write(Topic::kProgress, StepCommand{}), TransportError); // wrong type for the topic
   try {
-    t->write(Topic::kMeasurementSent, Measurement{});
+    t->write(Topic::kFrameSent, StepFrame{});
     FAIL() << "no TransportError";
   } catch (const TransportError& e) {
-    EXPECT_NE(std::string(e.what()).find("resbed_measurement_sent"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("resbed_frame_sent"), std::string::npos) << e.what();
   }
-  EXPECT_NO_THROW(t->write(Topic::kAck, StepAck{}));
+  EXPECT_NO_THROW(t->write(Topic::kProgress, Progress{}));
   EXPECT_THROW(t->open({}, {}), TransportError);  // open once only
   MatchExpectation unknown;                         // a topic that is not opened is an error right away
   unknown.readers_per_written_topic[Topic::kControl] = 1;
@@ -240,10 +216,10 @@ TEST_P(TransportContract, WritesAreChecked) {
 
 TEST_P(TransportContract, WaitMatchedWithoutPeerTimesOutNamingTopicsAndCounts) {
   auto t = writer("lonely");
-  t->open({Topic::kControl}, {Topic::kAck});
+  t->open({Topic::kControl}, {Topic::kProgress});
   MatchExpectation e;
   e.readers_per_written_topic[Topic::kControl] = 1;
-  e.writers_per_read_topic[Topic::kAck] = 2;
+  e.writers_per_read_topic[Topic::kProgress] = 2;
   const auto start = std::chrono::steady_clock::now();
   try {
     t->wait_matched(e, 300ms);
@@ -251,7 +227,7 @@ TEST_P(TransportContract, WaitMatchedWithoutPeerTimesOutNamingTopicsAndCounts) {
   } catch (const TransportError& err) {
     const std::string what = err.what();
     EXPECT_NE(what.find("writer resbed_control: 0 of 1 matched readers"), std::string::npos) << what;
-    EXPECT_NE(what.find("reader resbed_ack: 0 of 2 matched writers"), std::string::npos) << what;
+    EXPECT_NE(what.find("reader resbed_progress: 0 of 2 matched writers"), std::string::npos) << what;
     EXPECT_NE(what.find("lonely"), std::string::npos) << what;
     EXPECT_NE(what.find("300 ms"), std::string::npos) << what;
   }

@@ -16,6 +16,7 @@
 #include "agents/agent_node.hpp"
 #include "design_command.hpp"
 #include "attacker/attacker_node.hpp"
+#include "inproc/inproc_scheduler.hpp"
 #include "inproc/inproc_transport.hpp"
 #include "plant/plant_node.hpp"
 #include "process_supervisor.hpp"
@@ -52,7 +53,7 @@ std::vector<Member> members_of(const Scenario& scenario, const std::string& tran
   return members;
 }
 
-std::unique_ptr<Node> make_node(const Member& member, const NodeContext& context) {
+std::unique_ptr<LockstepNode> make_node(const Member& member, const NodeContext& context) {
   switch (member.role) {
     case Role::kPlant: return make_plant_node(context);
     case Role::kAttacker: return make_attacker_node(context);
@@ -184,24 +185,20 @@ int run_scenario(const RunOptions& requested) {
     coordinator_transport->inbox().close();
   });
 
-  // 3. Start the nodes: threads on the bus, or child processes.
+  // 3. Start the nodes: cooperative tasks on the bus (inproc_scheduler.hpp), or child processes.
   std::vector<std::unique_ptr<Transport>> inproc_transports;
-  std::vector<std::thread> inproc_threads;
+  std::vector<std::unique_ptr<LockstepNode>> inproc_nodes;
   std::unique_ptr<ProcessSupervisor> supervisor;
   if (options.transport == "inproc") {
     for (const Member& member : members) {
       const std::string name = node_name(member.role, member.agent_id);
       inproc_transports.push_back(make_transport("inproc", {domain, name}, &bus));
-      Transport* transport = inproc_transports.back().get();
-      inproc_threads.emplace_back([&, member, transport, name] {
-        try {
-          std::unique_ptr<Node> node = make_node(member, NodeContext{scenario, *transport, RunPaths{out_dir}});
-          node->run();
-        } catch (const std::exception& e) {
-          failure.set(name + " failed: " + e.what());
-          coordinator_transport->inbox().close();
-        }
-      });
+      try {
+        inproc_nodes.push_back(make_node(member, NodeContext{scenario, *inproc_transports.back(), RunPaths{out_dir}}));
+      } catch (const std::exception& e) {
+        failure.set(name + " failed: " + e.what());
+        break;
+      }
     }
   } else {
     supervisor = std::make_unique<ProcessSupervisor>([&](const ChildExit& exit) {
@@ -243,10 +240,24 @@ int run_scenario(const RunOptions& requested) {
   std::chrono::steady_clock::time_point stepping_start{}, stepping_end{};
   if (failure.get().empty()) {
     try {
-      join_run(*coordinator_transport, Role::kCoordinator, 0, scenario.agent_count(), barrier_timeout);
-      coordinator.wait_ready(barrier_timeout);
-      stepping_start = std::chrono::steady_clock::now();
-      coordinator.run([&](const Coordinator::Progress& p) { progress.update(p.step); });
+      const Coordinator::ProgressFn on_progress = [&](const Coordinator::Progress& p) { progress.update(p.step); };
+      if (options.transport == "inproc") {
+        std::vector<LockstepNode*> nodes;
+        for (const auto& node : inproc_nodes) nodes.push_back(node.get());
+        InprocScheduler scheduler(nodes, *coordinator_transport, coordinator);
+        try {
+          scheduler.run(scenario.agent_count(), on_progress);
+        } catch (...) {
+          stepping_start = scheduler.started_at();
+          throw;
+        }
+        stepping_start = scheduler.started_at();
+      } else {
+        join_run(*coordinator_transport, Role::kCoordinator, 0, scenario.agent_count(), barrier_timeout);
+        coordinator.wait_ready(barrier_timeout);
+        stepping_start = std::chrono::steady_clock::now();
+        coordinator.run(on_progress);
+      }
       stepping_end = std::chrono::steady_clock::now();
     } catch (const StopRequested&) {
       failure.set("stopped");
@@ -275,7 +286,6 @@ int run_scenario(const RunOptions& requested) {
     for (const ChildExit& exit : supervisor->exits())
       if (exit.exit_code != 0 && failure.get().empty()) failure.set(exit.describe());
   }
-  for (std::thread& thread : inproc_threads) thread.join();
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
 
   // 6. Collect.

@@ -1,22 +1,26 @@
 /// @file lockstep.hpp
 /// The lockstep logical-time protocol (docs/lockstep.md). Logical time only:
 /// no process reads the wall clock to decide anything about the simulation;
-/// wall time is used solely for timeouts that fail a run.
+/// wall time is used solely for timeouts that fail a run and for progress
+/// reports.
 ///
-/// Per step k (t_k = k h):
-///  1. the coordinator writes StepCommand{k};
-///  2. the plant consumes the actuation delivered for step k (computed by the
-///     agents in step k-1), integrates [t_{k-1}, t_k), writes the
-///     measurements sampled at t_k and StepAck{k};
-///  3. the middlebox forwards those measurements and reports to each agent
-///     how many samples it delivered for step k (measurements of step k and
-///     agent messages of step k-1);
-///  4. each agent consumes its complete delivery set, records, computes, and
-///     writes its messages (delivered in k+1), actuation (held by the plant
-///     on [t_k, t_{k+1})) and StepAck{k};
-///  5. once every agent acknowledged, the middlebox forwards their samples,
-///     reports to the plant, and acknowledges;
-///  6. the coordinator opens k+1 once all N+2 acknowledgements are in.
+/// Link samples travel in step frames (messages.hpp StepFrame): one DDS
+/// sample per sender, receiver and phase. Per step k (t_k = k h):
+///  1. the plant consumes its delivered frame of step k (the actuation the
+///     agents computed in step k-1; nothing for k = 0), integrates
+///     [t_{k-1}, t_k), and writes one frame with every measurement sampled at
+///     t_k;
+///  2. the middlebox decides on every measurement of that frame and writes
+///     each agent i its delivered frame of step k: the measurements and the
+///     agent messages delivered to i for step k;
+///  3. each agent consumes its frame, records, computes, and writes one
+///     frame with its messages (delivered in k+1) and actuation (held by the
+///     plant on [t_k, t_{k+1}));
+///  4. once it holds the frames of all N agents, the middlebox decides on
+///     their samples and writes the plant its delivered frame of step k+1.
+/// Every process advances as soon as its input of a step is complete. The
+/// coordinator only starts the run, watches the processes' Progress reports
+/// (off the critical path) and stops the run.
 #pragma once
 
 #include <chrono>
@@ -40,6 +44,9 @@ Header make_header(uint32_t step, double step_size, int32_t sender, uint32_t del
 /// The scenario's lockstep timeouts as durations (wall time).
 std::chrono::milliseconds step_timeout(const LockstepSpec& spec);
 std::chrono::milliseconds discovery_timeout(const LockstepSpec& spec);
+/// How often a process reports its progress while it runs or waits:
+/// step_timeout / 20, between 1 ms and 100 ms.
+std::chrono::milliseconds progress_interval(std::chrono::milliseconds step_timeout);
 
 /// "plant", "agent-3", "attacker", "coordinator".
 std::string node_name(Role role, int agent_id = 0);
@@ -56,52 +63,62 @@ struct Endpoints {
   MatchExpectation expect;
 };
 Endpoints endpoints_for(Role role, int agent_count);
-/// The endpoints of agent `agent_id`: its delivered topics are its own.
+/// The endpoints of agent `agent_id`: its delivered topic is its own.
 Endpoints endpoints_for_agent(int agent_id, int agent_count);
+/// endpoints_for_agent() for agents, endpoints_for() otherwise.
+Endpoints endpoints_of(Role role, int agent_id, int agent_count);
 
 /// Opens the role's endpoints, waits until they are matched, then writes
 /// its Ready sample (the discovery barrier, see Coordinator::wait_ready).
 void join_run(Transport& transport, Role role, int agent_id, int agent_count,
               std::chrono::milliseconds timeout);
+/// The second half of join_run (after Transport::open): wait for the
+/// matches, then write Ready. The inproc scheduler opens every node first.
+void finish_join(Transport& transport, const Endpoints& endpoints, Role role, int agent_id,
+                 std::chrono::milliseconds timeout);
 
 /// Thrown inside a node loop when the run is stopped (stop command or
 /// closed inbox); the node then flushes its traces and exits cleanly.
 struct StopRequested {};
 
-/// Blocks on the transport inbox until `deadline`; throws RunError(what)
-/// on timeout and StopRequested if the inbox was closed.
-Received receive_or_fail(Transport& transport, std::chrono::steady_clock::time_point deadline,
-                         const std::string& what);
-
-/// Collects the link samples a receiver is owed for each delivery step and
-/// says when a step's set is complete: the DeliveryReport of that step has
-/// arrived and as many samples as it announces.
+/// The delivered frames of one receiver, by delivery step. A step's input
+/// set is complete when its frame has arrived (the frame is its own count).
 class DeliveryCollector {
  public:
   explicit DeliveryCollector(int32_t receiver) : receiver_(receiver) {}
 
-  /// Files a received sample if it is addressed to this receiver; returns
-  /// true if it was a link sample or report for us.
+  /// Files a received sample if it is a delivered frame addressed to this
+  /// receiver; returns true if it was. A second frame for the same step is a
+  /// protocol error (RunError).
   bool accept(const Received& received);
 
-  bool complete(uint32_t step) const;
+  bool complete(uint32_t step) const { return frames_.contains(step); }
 
   struct StepSet {
-    std::vector<Measurement> measurements;  ///< sorted by (sensor, channel)
-    std::vector<AgentMessage> messages;     ///< sorted by (sender, kind, step)
-    std::vector<Actuation> actuations;      ///< sorted by channel
+    std::vector<Measurement> measurements;  ///< sorted by (sensor, channel, step)
+    std::vector<AgentMessage> messages;     ///< sorted by (sender, kind, step, acked_step)
+    std::vector<Actuation> actuations;      ///< sorted by (channel, sender, step)
   };
-  /// Removes and returns the complete set of `step`, in canonical order so
-  /// that arrival order never influences results.
+  /// Removes and returns the set of `step` (empty if it never arrived), in
+  /// canonical order so that arrival order never influences results.
   StepSet take(uint32_t step);
 
  private:
   int32_t receiver_;
-  std::map<uint32_t, DeliveryReport> reports_;
-  std::map<uint32_t, StepSet> pending_;
+  std::map<uint32_t, StepFrame> frames_;
 };
 
-/// The coordinator: runs the barrier, then opens steps one by one.
+/// The coordinator: runs the barrier, starts the run, watches progress.
+///
+/// It is off the critical path: processes advance on their own inputs and
+/// report Progress to it now and then. A step "does not complete" when the
+/// least progressed process has not advanced for step_timeout; the error
+/// names the processes that fell silent (no report for half the step
+/// timeout), or else those stuck at that step and what they wait for.
+///
+/// Two drivers share one state: the blocking wait_ready()/run() of a
+/// launcher with its own thread (DDS transports), and on_receive()/poll()
+/// for the inproc scheduler, which owns the only thread.
 class Coordinator {
  public:
   struct Progress {
@@ -118,23 +135,48 @@ class Coordinator {
   /// Throws RunError naming the processes that never became ready.
   void wait_ready(std::chrono::milliseconds timeout);
 
-  /// Runs every step. Returns the number of completed steps (== steps on
-  /// success). Throws RunError naming the silent process on a step timeout
-  /// and StopRequested if the inbox was closed (Ctrl-C, child death).
+  /// Starts the run and watches it to its end. Returns the number of
+  /// completed steps (== steps on success). Throws RunError naming the
+  /// silent process on a step timeout and StopRequested if the inbox was
+  /// closed (Ctrl-C, child death).
   uint32_t run(const ProgressFn& progress);
 
   /// Tells every process that the run is over (idempotent).
   void stop();
 
+  /// Steps every process has completed.
   uint32_t completed_steps() const { return completed_; }
 
+  // --- the reactive core (used by run(), and directly by the inproc scheduler)
+  /// Files a Ready or Progress sample; calls `progress` when the run advanced.
+  void on_receive(const Received& received, const ProgressFn& progress);
+  bool all_ready() const { return waiting_ready_.empty(); }
+  /// Writes the start command (once every process is ready).
+  void start();
+  bool started() const { return started_; }
+  /// Every process has reported all steps.
+  bool done() const { return completed_ == steps_; }
+  /// Throws RunError if the run has not advanced for step_timeout.
+  void check_stall(std::chrono::steady_clock::time_point now) const;
+  /// The failure message of a stall now (names the processes).
+  std::string stall_message(std::chrono::steady_clock::time_point now, const std::string& why) const;
+
  private:
+  struct Seen {
+    uint32_t completed = 0;
+    std::string waiting;
+    std::chrono::steady_clock::time_point heard{};
+  };
   Transport& transport_;
   int agent_count_;
   double step_size_;
   uint32_t steps_;
   std::chrono::milliseconds step_timeout_;
+  std::map<int32_t, Seen> seen_;  ///< per process id
+  std::map<int32_t, bool> waiting_ready_;
   uint32_t completed_ = 0;
+  std::chrono::steady_clock::time_point advanced_{};  ///< when completed_ last changed (or the start)
+  bool started_ = false;
   bool stopped_ = false;
 };
 

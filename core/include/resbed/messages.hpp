@@ -64,28 +64,39 @@ struct Actuation {
   std::vector<double> values;
 };
 
-/// Lockstep control: the coordinator opens step k (or ends the run).
+/// Lockstep control: the coordinator starts the run (step 0) once every
+/// process is ready, or ends it. It does not open the steps one by one: a
+/// process advances as soon as its input set of a step is complete.
 struct StepCommand {
-  Header header;       ///< sender = coordinator
+  Header header;       ///< sender = coordinator; header.step: 0 (start) or the steps completed (stop)
   bool stop = false;   ///< true: the run is over (or aborted); exit cleanly
 };
 
-/// A process has finished its work of step k.
-struct StepAck {
-  Header header;
-  uint32_t sent = 0;  ///< number of link samples this process wrote in step k
+/// Progress report of a process to the coordinator, off the critical path:
+/// written when the process has completed its last step, and otherwise at
+/// most every lockstep.progress interval of wall time (also while it waits),
+/// so that the coordinator sees every live process and names a silent one.
+struct Progress {
+  Header header;          ///< sender = the reporting process; header.step = steps completed
+  std::string waiting;    ///< what it waits for now ("" once done), for failure messages
 };
 
-/// The attacker tells a receiver how many samples it delivered to it for a
-/// delivery step, so the receiver knows when its input set is complete
-/// (equivalent to a real receiver's deadline expiring; it carries no
-/// information about why samples are missing).
-struct DeliveryReport {
-  Header header;         ///< header.step = delivery step, sender = attacker
-  int32_t receiver = 0;  ///< node id of the receiver
-  uint32_t measurements = 0;
-  uint32_t messages = 0;
-  uint32_t actuations = 0;
+/// One DDS sample per sender, receiver and phase: every link sample of one
+/// step that goes from `header.sender` to `receiver` (docs/lockstep.md).
+///  - sent frames (plant -> middlebox, agent i -> middlebox): header.step = k,
+///    the step in which they were written; all of the sender's samples of k.
+///  - delivered frames (middlebox -> agent i, middlebox -> plant):
+///    header.step = the delivery step d; every sample the middlebox delivers
+///    to `receiver` for step d, and nothing else. A receiver's input set for
+///    d is exactly its one frame of d: the frame is its own count.
+/// The per-link accounting stays per sample (the middlebox decides on every
+/// sample of a frame on its own link).
+struct StepFrame {
+  Header header;
+  int32_t receiver = 0;  ///< node id of the receiver (node_id::kAttacker for sent frames)
+  std::vector<Measurement> measurements;
+  std::vector<AgentMessage> messages;
+  std::vector<Actuation> actuations;
 };
 
 /// Discovery barrier: written (TRANSIENT_LOCAL) once all of a process'

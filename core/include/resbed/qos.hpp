@@ -17,7 +17,12 @@ struct TopicQos {
   bool keep_all = true;                      ///< KEEP_ALL (true) or KEEP_LAST(depth)
   int depth = 1;                             ///< history depth for KEEP_LAST
   int max_samples = 100000;                  ///< resource limit for KEEP_ALL
-  std::chrono::milliseconds heartbeat{10};   ///< reliable writer heartbeat period
+  /// Repair timing of a reliable writer/reader pair (see qos.cpp). A lost
+  /// packet is found when the reader sees the writer's next heartbeat, so it
+  /// costs about one heartbeat period plus the two response delays.
+  std::chrono::microseconds heartbeat{1000};          ///< writer heartbeat period (while data is unacknowledged)
+  std::chrono::microseconds nack_response_delay{0};   ///< writer: NACK -> retransmission
+  std::chrono::microseconds heartbeat_response_delay{0};  ///< reader: HEARTBEAT -> ACKNACK/NACK
   bool data_sharing = false;                 ///< Fast DDS data sharing (always off)
 };
 

@@ -27,26 +27,22 @@
 
 namespace resbed {
 
-/// Every DDS topic of resbed. Link traffic has a "sent" side (written by
-/// plant/agents, read by the attacker middlebox) and a "delivered" side
-/// (written by the middlebox, read by the receivers).
+/// Every DDS topic of resbed. Link traffic travels in step frames
+/// (messages.hpp StepFrame): a "sent" side (written by the plant and the
+/// agents, read by the attacker middlebox) and a "delivered" side (written by
+/// the middlebox, one topic per receiver).
 enum class Topic : int {
-  kControl = 0,           ///< StepCommand, coordinator -> all
-  kAck,                   ///< StepAck, all -> coordinator and attacker
-  kReady,                 ///< Ready, all -> all (TRANSIENT_LOCAL)
-  kMeasurementSent,       ///< Measurement, plant -> attacker
-  kMeasurementDelivered,  ///< Measurement, attacker -> agents
-  kMessageSent,           ///< AgentMessage, agents -> attacker
-  kMessageDelivered,      ///< AgentMessage, attacker -> agents
-  kActuationSent,         ///< Actuation, agents -> attacker
-  kActuationDelivered,    ///< Actuation, attacker -> plant
-  kDeliveryReport,        ///< DeliveryReport, attacker -> receivers
+  kControl = 0,      ///< StepCommand, coordinator -> all (start, stop)
+  kProgress,         ///< Progress, all -> coordinator
+  kReady,            ///< Ready, all -> coordinator (TRANSIENT_LOCAL)
+  kFrameSent,        ///< StepFrame, plant and agents -> attacker
+  kFrameDelivered,   ///< StepFrame, attacker -> each receiver (qualified by receiver)
 };
-constexpr int kTopicCount = 10;
+constexpr int kTopicCount = 5;
 
 /// One DDS topic: a Topic, optionally qualified by the node that is its only
-/// reader. The middlebox writes each receiver's delivered samples on that
-/// receiver's own topic (e.g. `resbed_message_delivered_to_3`), so a sample
+/// reader. The middlebox writes each receiver's delivered frames on that
+/// receiver's own topic (e.g. `resbed_frame_delivered_to_3`), so a sample
 /// crosses the network once instead of reaching every agent and being
 /// discarded by all but one. Converts implicitly from an unqualified Topic.
 struct TopicKey {
@@ -64,8 +60,7 @@ struct TopicKey {
 std::string topic_name(const TopicKey& key);
 
 /// Any message; the alternative must match the topic (see Topic docs).
-using AnyMessage = std::variant<StepCommand, StepAck, Ready, Measurement, AgentMessage, Actuation,
-                                DeliveryReport>;
+using AnyMessage = std::variant<StepCommand, Progress, Ready, StepFrame>;
 
 /// Does this message alternative belong on this topic?
 bool message_matches_topic(Topic topic, const AnyMessage& message);

@@ -29,7 +29,7 @@ add_custom_command(
   COMMENT "idlc -x final ${RESBED_IDL_FILE} (Cyclone DDS C types)"
   VERBATIM)
 
-add_library(resbed_transport_cyclone STATIC cyclone_transport.cpp ${RESBED_CYCLONE_GENERATED})
+add_library(resbed_transport_cyclone STATIC cyclone_transport.cpp cyclone_wire.cpp ${RESBED_CYCLONE_GENERATED})
 set_target_properties(resbed_transport_cyclone PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_include_directories(resbed_transport_cyclone PRIVATE
   ${CMAKE_SOURCE_DIR}/core/include

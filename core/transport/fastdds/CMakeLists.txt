@@ -29,6 +29,7 @@ add_custom_command(
 
 add_library(resbed_transport_fastdds STATIC
   fastdds_transport.cpp
+  fastdds_wire.cpp
   ${RESBED_FASTDDS_GEN_SOURCES})
 set_target_properties(resbed_transport_fastdds PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_include_directories(resbed_transport_fastdds PRIVATE

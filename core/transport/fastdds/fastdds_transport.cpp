@@ -13,7 +13,7 @@
 /// - Match counts are tracked from the matched listeners; wait_matched blocks
 ///   on a condition variable fed by them.
 ///
-/// The fastddsgen-generated types (module resbed_wire) never leave this file.
+/// The fastddsgen-generated types (module resbed_wire) stay in fastdds_wire.cpp.
 
 #include <algorithm>
 #include <chrono>
@@ -55,11 +55,13 @@
 #include "resbed/qos.hpp"
 #include "resbed/transport.hpp"
 #include "resbed/transport_factory.hpp"
-#include "resbedPubSubTypes.h"
+#include "fastdds_wire.hpp"
 
 namespace resbed {
 namespace {
 
+using fastdds_wire::Codec;
+using fastdds_wire::codec_for;
 namespace dds = eprosima::fastdds::dds;
 namespace rtps = eprosima::fastrtps::rtps;
 using eprosima::fastrtps::types::ReturnCode_t;
@@ -105,203 +107,6 @@ void report(const ReturnCode_t& rc, const std::string& what) noexcept {
   if (rc != ReturnCode_t::RETCODE_OK) {
     std::cerr << "resbed fastdds: " << what << " failed: " << retcode_name(rc) << std::endl;
   }
-}
-
-// ---------------------------------------------------------------------------
-// Conversion between resbed:: structs and the generated resbed_wire:: types,
-// field by field in IDL order.
-
-resbed_wire::Header to_wire(const Header& h) {
-  resbed_wire::Header w;
-  w.step(h.step);
-  w.sim_time(h.sim_time);
-  w.sender(h.sender);
-  w.delivery_step(h.delivery_step);
-  return w;
-}
-
-Header from_wire(const resbed_wire::Header& w) {
-  Header h;
-  h.step = w.step();
-  h.sim_time = w.sim_time();
-  h.sender = w.sender();
-  h.delivery_step = w.delivery_step();
-  return h;
-}
-
-resbed_wire::Measurement to_wire(const Measurement& m) {
-  resbed_wire::Measurement w;
-  w.header(to_wire(m.header));
-  w.sensor(m.sensor);
-  w.channel(m.channel);
-  w.values(m.values);
-  return w;
-}
-
-Measurement from_wire(const resbed_wire::Measurement& w) {
-  Measurement m;
-  m.header = from_wire(w.header());
-  m.sensor = w.sensor();
-  m.channel = w.channel();
-  m.values = w.values();
-  return m;
-}
-
-resbed_wire::AgentMessage to_wire(const AgentMessage& m) {
-  resbed_wire::AgentMessage w;
-  w.header(to_wire(m.header));
-  w.receiver(m.receiver);
-  w.kind(static_cast<int32_t>(m.kind));
-  w.acked_step(m.acked_step);
-  w.values(m.values);
-  return w;
-}
-
-AgentMessage from_wire(const resbed_wire::AgentMessage& w) {
-  AgentMessage m;
-  m.header = from_wire(w.header());
-  m.receiver = w.receiver();
-  m.kind = static_cast<AgentMessageKind>(w.kind());
-  m.acked_step = w.acked_step();
-  m.values = w.values();
-  return m;
-}
-
-resbed_wire::Actuation to_wire(const Actuation& m) {
-  resbed_wire::Actuation w;
-  w.header(to_wire(m.header));
-  w.channel(m.channel);
-  w.values(m.values);
-  return w;
-}
-
-Actuation from_wire(const resbed_wire::Actuation& w) {
-  Actuation m;
-  m.header = from_wire(w.header());
-  m.channel = w.channel();
-  m.values = w.values();
-  return m;
-}
-
-resbed_wire::StepCommand to_wire(const StepCommand& m) {
-  resbed_wire::StepCommand w;
-  w.header(to_wire(m.header));
-  w.stop(m.stop);
-  return w;
-}
-
-StepCommand from_wire(const resbed_wire::StepCommand& w) {
-  StepCommand m;
-  m.header = from_wire(w.header());
-  m.stop = w.stop();
-  return m;
-}
-
-resbed_wire::StepAck to_wire(const StepAck& m) {
-  resbed_wire::StepAck w;
-  w.header(to_wire(m.header));
-  w.sent(m.sent);
-  return w;
-}
-
-StepAck from_wire(const resbed_wire::StepAck& w) {
-  StepAck m;
-  m.header = from_wire(w.header());
-  m.sent = w.sent();
-  return m;
-}
-
-resbed_wire::DeliveryReport to_wire(const DeliveryReport& m) {
-  resbed_wire::DeliveryReport w;
-  w.header(to_wire(m.header));
-  w.receiver(m.receiver);
-  w.measurements(m.measurements);
-  w.messages(m.messages);
-  w.actuations(m.actuations);
-  return w;
-}
-
-DeliveryReport from_wire(const resbed_wire::DeliveryReport& w) {
-  DeliveryReport m;
-  m.header = from_wire(w.header());
-  m.receiver = w.receiver();
-  m.measurements = w.measurements();
-  m.messages = w.messages();
-  m.actuations = w.actuations();
-  return m;
-}
-
-resbed_wire::Ready to_wire(const Ready& m) {
-  resbed_wire::Ready w;
-  w.header(to_wire(m.header));
-  w.role(m.role);
-  return w;
-}
-
-Ready from_wire(const resbed_wire::Ready& w) {
-  Ready m;
-  m.header = from_wire(w.header());
-  m.role = w.role();
-  return m;
-}
-
-// ---------------------------------------------------------------------------
-// Per message type: its TypeSupport, write and take. Type-erased so that the
-// transport handles every topic the same way.
-
-class Codec {
- public:
-  virtual ~Codec() = default;
-  virtual dds::TypeSupport make_type_support() const = 0;
-  /// Converts and writes; `message` must hold this codec's alternative.
-  virtual ReturnCode_t write(dds::DataWriter& writer, const AnyMessage& message) const = 0;
-  /// Takes one sample. RETCODE_OK with `out` set for valid data, RETCODE_OK
-  /// with `out` empty for an info-only sample, RETCODE_NO_DATA when empty.
-  virtual ReturnCode_t take(dds::DataReader& reader, std::optional<AnyMessage>& out) const = 0;
-};
-
-template <typename Plain, typename Wire, typename PubSubType>
-class CodecOf final : public Codec {
- public:
-  dds::TypeSupport make_type_support() const override { return dds::TypeSupport(new PubSubType()); }
-
-  ReturnCode_t write(dds::DataWriter& writer, const AnyMessage& message) const override {
-    Wire sample = to_wire(std::get<Plain>(message));
-    return writer.write(&sample, dds::HANDLE_NIL);
-  }
-
-  ReturnCode_t take(dds::DataReader& reader, std::optional<AnyMessage>& out) const override {
-    Wire sample;
-    dds::SampleInfo info;
-    ReturnCode_t rc = reader.take_next_sample(&sample, &info);
-    out.reset();
-    if (rc == ReturnCode_t::RETCODE_OK && info.valid_data) out.emplace(from_wire(sample));
-    return rc;
-  }
-};
-
-const Codec& codec_for(Topic topic) {
-  static const CodecOf<Measurement, resbed_wire::Measurement, resbed_wire::MeasurementPubSubType> measurement;
-  static const CodecOf<AgentMessage, resbed_wire::AgentMessage, resbed_wire::AgentMessagePubSubType> agent_message;
-  static const CodecOf<Actuation, resbed_wire::Actuation, resbed_wire::ActuationPubSubType> actuation;
-  static const CodecOf<StepCommand, resbed_wire::StepCommand, resbed_wire::StepCommandPubSubType> step_command;
-  static const CodecOf<StepAck, resbed_wire::StepAck, resbed_wire::StepAckPubSubType> step_ack;
-  static const CodecOf<DeliveryReport, resbed_wire::DeliveryReport, resbed_wire::DeliveryReportPubSubType>
-      delivery_report;
-  static const CodecOf<Ready, resbed_wire::Ready, resbed_wire::ReadyPubSubType> ready;
-  switch (topic) {
-    case Topic::kControl: return step_command;
-    case Topic::kAck: return step_ack;
-    case Topic::kReady: return ready;
-    case Topic::kMeasurementSent:
-    case Topic::kMeasurementDelivered: return measurement;
-    case Topic::kMessageSent:
-    case Topic::kMessageDelivered: return agent_message;
-    case Topic::kActuationSent:
-    case Topic::kActuationDelivered: return actuation;
-    case Topic::kDeliveryReport: return delivery_report;
-  }
-  fail("unknown topic id " + std::to_string(static_cast<int>(topic)));
 }
 
 std::string describe(const TopicKey& topic) {
@@ -378,22 +183,39 @@ void apply_topic_qos(EndpointQos& qos, const resbed::TopicQos& profile) {
   qos.data_sharing().off();
 }
 
+eprosima::fastrtps::Duration_t duration_of(std::chrono::microseconds us) {
+  eprosima::fastrtps::Duration_t d;
+  d.seconds = static_cast<int32_t>(us.count() / 1000000);
+  d.nanosec = static_cast<uint32_t>((us.count() % 1000000) * 1000);
+  return d;
+}
+
+// Repair timing from topic_qos() (see qos.cpp): the writer heartbeats every
+// profile.heartbeat while it has unacknowledged data and answers a NACK
+// after nack_response_delay (Fast DDS default 5 ms); the reader answers a
+// heartbeat after heartbeat_response_delay (default 5 ms). Positive ACKs stay
+// on, so RELIABLE keeps its meaning. The history of a frame topic is sized
+// from the actual samples (dynamic reusable payloads), not from the type's
+// maximum size.
 dds::DataWriterQos writer_qos(Topic topic) {
   const resbed::TopicQos profile = topic_qos(topic);
   dds::DataWriterQos qos;
   apply_topic_qos(qos, profile);
-  const auto ms = profile.heartbeat.count();
-  eprosima::fastrtps::Duration_t period;
-  period.seconds = static_cast<int32_t>(ms / 1000);
-  period.nanosec = static_cast<uint32_t>((ms % 1000) * 1000000);
+  eprosima::fastrtps::Duration_t period = duration_of(profile.heartbeat);
   if (period.seconds == 0 && period.nanosec == 0) period.nanosec = 1000000;  // never 0
   qos.reliable_writer_qos().times.heartbeatPeriod = period;
+  qos.reliable_writer_qos().times.nackResponseDelay = duration_of(profile.nack_response_delay);
+  qos.reliable_writer_qos().times.nackSupressionDuration = duration_of(std::chrono::microseconds(0));
+  qos.endpoint().history_memory_policy = eprosima::fastrtps::rtps::DYNAMIC_REUSABLE_MEMORY_MODE;
   return qos;
 }
 
 dds::DataReaderQos reader_qos(Topic topic) {
+  const resbed::TopicQos profile = topic_qos(topic);
   dds::DataReaderQos qos;
-  apply_topic_qos(qos, topic_qos(topic));
+  apply_topic_qos(qos, profile);
+  qos.reliable_reader_qos().times.heartbeatResponseDelay = duration_of(profile.heartbeat_response_delay);
+  qos.endpoint().history_memory_policy = eprosima::fastrtps::rtps::DYNAMIC_REUSABLE_MEMORY_MODE;
   return qos;
 }
 

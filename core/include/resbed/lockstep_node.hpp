@@ -1,0 +1,67 @@
+/// @file lockstep_node.hpp
+/// A process of the run written as a reactor: the lockstep state machine of
+/// the plant, the middlebox or an agent, driven by the samples it receives.
+///
+/// The same object runs two ways:
+///  - run() (its own process, DDS): join the run, then pump its own inbox,
+///    reporting Progress to the coordinator now and then (off the critical
+///    path) and failing when it waits longer than twice the step timeout;
+///  - as a cooperative task of the inproc scheduler (inproc_scheduler.hpp),
+///    which owns the only thread and hands every sample to on_receive()
+///    without a thread hand-off or a wake-up.
+/// A derived node implements begin(), on_receive(), completed(),
+/// waiting_for() and end(); it never blocks.
+#pragma once
+
+#include <chrono>
+#include <string>
+
+#include "resbed/lockstep.hpp"
+#include "resbed/node.hpp"
+
+namespace resbed {
+
+class LockstepNode : public Node {
+ public:
+  LockstepNode(const NodeContext& context, Role role, int agent_id);
+
+  /// Process mode: join_run(), begin(), the pump, end() (on every exit path
+  /// after the barrier).
+  void run() override;
+
+  Role role() const { return role_; }
+  int agent_id() const { return agent_id_; }
+  const std::string& name() const { return name_; }
+  Transport& transport() { return transport_; }
+
+  // --- the reactor, called by run() or by the inproc scheduler
+  /// After the barrier: open traces.
+  virtual void begin() = 0;
+  /// Files one received sample and does every step it completes (writing
+  /// this node's frames). Throws StopRequested on the stop command.
+  virtual void on_receive(const Received& received) = 0;
+  /// Steps done so far.
+  virtual uint32_t completed() const = 0;
+  /// What the node waits for now ("the attacker's frame of step 12").
+  virtual std::string waiting_for() const = 0;
+  /// Writes the node's stats; called once at the end.
+  virtual void end() = 0;
+
+  bool finished() const { return completed() >= steps_; }
+  /// Writes a Progress sample now.
+  void report_progress();
+
+ protected:
+  const Scenario& scenario_;
+  Transport& transport_;
+  RunPaths paths_;
+  uint32_t steps_;
+
+ private:
+  void pump();
+  Role role_;
+  int agent_id_;
+  std::string name_;
+};
+
+}  // namespace resbed

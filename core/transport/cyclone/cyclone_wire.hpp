@@ -1,0 +1,31 @@
+/// @file cyclone_wire.hpp
+/// Conversion between the plain resbed:: messages (messages.hpp) and the C
+/// types idlc generates from idl/resbed.idl, field by field in IDL order.
+/// The generated types (resbed_wire_*) never leave the Cyclone backend: this
+/// interface speaks only of AnyMessage, variant alternatives and opaque
+/// samples.
+#pragma once
+
+#include <dds/dds.h>
+
+#include <cstddef>
+
+#include "resbed/transport.hpp"
+
+namespace resbed::cyclone_wire {
+
+/// Index of the AnyMessage alternative that belongs on `topic` (derived
+/// from message_matches_topic(), so the topic/type table exists once).
+std::size_t alternative_for(Topic topic);
+
+/// Topic descriptor of the wire type of alternative `index`.
+const dds_topic_descriptor_t* descriptor_for(std::size_t index);
+
+/// Converts `message` to its wire type and writes it with dds_write (the
+/// wire sample borrows the message's buffers for the call).
+dds_return_t write(dds_entity_t writer, const AnyMessage& message);
+
+/// Converts a received (loaned) wire sample of alternative `index`.
+AnyMessage from_sample(std::size_t index, const void* sample);
+
+}  // namespace resbed::cyclone_wire

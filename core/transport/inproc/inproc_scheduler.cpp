@@ -1,0 +1,107 @@
+#include "inproc/inproc_scheduler.hpp"
+
+#include <chrono>
+#include <optional>
+#include <string>
+
+#include "resbed/errors.hpp"
+
+namespace resbed {
+
+InprocScheduler::InprocScheduler(std::vector<LockstepNode*> nodes, Transport& coordinator_transport,
+                                 Coordinator& coordinator)
+    : nodes_(std::move(nodes)),
+      begun_(nodes_.size(), false),
+      coordinator_transport_(coordinator_transport),
+      coordinator_(coordinator) {}
+
+namespace {
+std::optional<Received> try_pop(Transport& transport) {
+  return transport.inbox().pop_until(std::chrono::steady_clock::time_point::min());
+}
+}  // namespace
+
+std::size_t InprocScheduler::deliver_all(const Coordinator::ProgressFn& progress) {
+  std::size_t delivered = 0;
+  if (coordinator_transport_.inbox().closed()) throw StopRequested{};
+  while (std::optional<Received> received = try_pop(coordinator_transport_)) {
+    coordinator_.on_receive(*received, progress);
+    ++delivered;
+  }
+  for (LockstepNode* node : nodes_) {
+    while (std::optional<Received> received = try_pop(node->transport())) {
+      const uint32_t before = node->completed();
+      try {
+        node->on_receive(*received);
+      } catch (const StopRequested&) {
+        throw;
+      } catch (const std::exception& e) {
+        throw RunError(node->name() + " failed: " + e.what());
+      }
+      ++delivered;
+      // The coordinator hears of every step the moment it is done (no wall clock needed here).
+      if (node->completed() != before && (node->finished() || node->completed() % 64 == 0)) node->report_progress();
+    }
+  }
+  return delivered;
+}
+
+void InprocScheduler::end_all() noexcept {
+  for (std::size_t i = 0; i < nodes_.size(); ++i) {
+    if (!begun_[i]) continue;
+    begun_[i] = false;
+    try {
+      nodes_[i]->end();
+    } catch (...) {
+      // Stats of a failed node are best effort; the run's failure is reported already.
+    }
+  }
+}
+
+void InprocScheduler::run(int agent_count, const Coordinator::ProgressFn& progress) {
+  try {
+    // Open every endpoint first: on one thread, matching can only complete
+    // once every node is attached to the bus.
+    const Endpoints coordinator_endpoints = endpoints_of(Role::kCoordinator, 0, agent_count);
+    coordinator_transport_.open(coordinator_endpoints.writes, coordinator_endpoints.reads);
+    std::vector<Endpoints> endpoints;
+    for (LockstepNode* node : nodes_) {
+      endpoints.push_back(endpoints_of(node->role(), node->agent_id(), agent_count));
+      node->transport().open(endpoints.back().writes, endpoints.back().reads);
+    }
+    const auto immediately = std::chrono::milliseconds(1000);
+    finish_join(coordinator_transport_, coordinator_endpoints, Role::kCoordinator, 0, immediately);
+    for (std::size_t i = 0; i < nodes_.size(); ++i) {
+      finish_join(nodes_[i]->transport(), endpoints[i], nodes_[i]->role(), nodes_[i]->agent_id(), immediately);
+      nodes_[i]->begin();
+      begun_[i] = true;
+    }
+    while (!coordinator_.all_ready()) {
+      if (deliver_all(progress) == 0) throw RunError("inproc: discovery barrier: not every node became ready");
+    }
+    started_at_ = std::chrono::steady_clock::now();
+    coordinator_.start();
+    while (!coordinator_.done()) {
+      if (deliver_all(progress) > 0) continue;
+      // Deadlock: let the coordinator hear where everyone stands, then name them.
+      for (LockstepNode* node : nodes_) node->report_progress();
+      while (std::optional<Received> received = try_pop(coordinator_transport_)) coordinator_.on_receive(*received, progress);
+      throw RunError(coordinator_.stall_message(std::chrono::steady_clock::now(), "cannot complete") +
+                     " (no inproc node can advance)");
+    }
+    coordinator_.stop();
+    // Let every node see the stop command (each throws StopRequested on it).
+    for (LockstepNode* node : nodes_) {
+      try {
+        while (std::optional<Received> received = try_pop(node->transport())) node->on_receive(*received);
+      } catch (const StopRequested&) {
+      }
+    }
+  } catch (...) {
+    end_all();
+    throw;
+  }
+  end_all();
+}
+
+}  // namespace resbed
