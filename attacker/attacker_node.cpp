@@ -149,10 +149,12 @@ class AttackerNode final : public LockstepNode {
     }
     if (sample.link.kind != LinkKind::kMeasurement) {
       const bool forward = !sample.is_ack;
-      transmissions_->row({std::to_string(sample.step), format_double(sample.time), kind_name(sample.link.kind),
-                           node_name_of_id(forward ? sample.link.from : sample.link.to),
-                           node_name_of_id(forward ? sample.link.to : sample.link.from),
-                           std::to_string(sample.channel), sample.is_ack ? "ack" : "data", outcome_text});
+      // Written once per phase (flush_transmissions()): one write for a step's rows.
+      pending_transmissions_.push_back({std::to_string(sample.step), format_double(sample.time),
+                                        kind_name(sample.link.kind),
+                                        node_name_of_id(forward ? sample.link.from : sample.link.to),
+                                        node_name_of_id(forward ? sample.link.to : sample.link.from),
+                                        std::to_string(sample.channel), sample.is_ack ? "ack" : "data", outcome_text});
     }
     return !outcome.dropped;
   }
@@ -236,6 +238,8 @@ class AttackerNode final : public LockstepNode {
       a.header.delivery_step = sample.delivery_step;
       outbox(a.header.delivery_step, node_id::kPlant).actuations.push_back(std::move(a));
     }
+    transmissions_->rows(pending_transmissions_);
+    pending_transmissions_.clear();
     send_frame(k + 1, node_id::kPlant);
   }
 
@@ -285,6 +289,7 @@ class AttackerNode final : public LockstepNode {
   std::map<std::string, AttackCounts> attack_counts_;
   std::unique_ptr<CsvTrace> attack_log_;
   std::unique_ptr<CsvTrace> transmissions_;
+  std::vector<std::vector<std::string>> pending_transmissions_;  ///< rows of the phase being decided
 };
 
 }  // namespace

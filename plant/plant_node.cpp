@@ -70,16 +70,28 @@ class PlantNode final : public LockstepNode {
     } else {
       collector_.accept(received);
     }
-    // Step k > 0 needs the actuation the middlebox delivered for it.
-    while (started_ && completed_ < steps_ && (completed_ == 0 || collector_.complete(completed_))) step(completed_);
+    while (started_ && completed_ < steps_ && inputs_ready(completed_)) step(completed_);
   }
+
+  /// Step k > 0 needs the actuation the middlebox delivered for it. A plant
+  /// without input channels needs nothing of the agents, so it runs up to
+  /// kLookahead steps ahead of the frames it is delivered (every frame is
+  /// still consumed, and must be empty): its numbers cannot depend on them,
+  /// and the lockstep's critical path loses the plant's two hops.
+  bool inputs_ready(uint32_t k) const {
+    if (k == 0) return true;
+    if (!input_sizes_.empty()) return collector_.complete(k);
+    return k <= kLookahead || collector_.complete(k - kLookahead);
+  }
+  static constexpr uint32_t kLookahead = 4;
 
   uint32_t completed() const override { return completed_; }
 
   std::string waiting_for() const override {
     if (!started_) return "the coordinator's start";
     if (completed_ >= steps_) return "the stop command";
-    return "the attacker's actuation frame of step " + std::to_string(completed_);
+    const uint32_t needed = input_sizes_.empty() ? completed_ - kLookahead : completed_;
+    return "the attacker's actuation frame of step " + std::to_string(needed);
   }
 
   void end() override {
@@ -92,7 +104,11 @@ class PlantNode final : public LockstepNode {
   void step(uint32_t k) {
     const double t_k = k * scenario_.step;
     if (k > 0) {
-      apply_actuation(collector_.take(k));
+      if (!input_sizes_.empty()) {
+        apply_actuation(collector_.take(k));
+      } else if (k > kLookahead) {
+        apply_actuation(collector_.take(k - kLookahead));  // throws for any actuation: there are no channels
+      }
       simulator_.advance(t_k, u_, w_);
     }
     if (k % scenario_.recording.every == 0 || k + 1 == steps_) trace_->row(k, t_k, simulator_.state());

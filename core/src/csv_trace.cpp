@@ -1,6 +1,7 @@
 #include "resbed/csv_trace.hpp"
 
 #include <cerrno>
+#include <charconv>
 #include <cstring>
 #include <filesystem>
 
@@ -10,8 +11,8 @@ namespace resbed {
 
 std::string format_double(double value) {
   char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.17g", value);
-  return buffer;
+  const std::to_chars_result r = std::to_chars(buffer, buffer + sizeof buffer, value, std::chars_format::general, 17);
+  return std::string(buffer, r.ptr);
 }
 
 void make_directories(const std::string& path) {
@@ -43,6 +44,17 @@ void CsvTrace::row(const std::vector<std::string>& cells) {
   for (std::size_t i = 0; i < cells.size(); ++i) line += (i ? "," : "") + cells[i];
   line += "\n";
   std::fputs(line.c_str(), file_);
+  std::fflush(file_);
+}
+
+void CsvTrace::rows(const std::vector<std::vector<std::string>>& rows) {
+  if (rows.empty()) return;
+  std::string text;
+  for (const std::vector<std::string>& cells : rows) {
+    for (std::size_t i = 0; i < cells.size(); ++i) text += (i ? "," : "") + cells[i];
+    text += "\n";
+  }
+  std::fputs(text.c_str(), file_);
   std::fflush(file_);
 }
 

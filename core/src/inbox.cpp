@@ -35,6 +35,24 @@ std::size_t Inbox::size() const {
 }  // namespace resbed
 
 namespace resbed {
+void Transport::set_handler(Handler handler) {
+  std::lock_guard lock(handler_mutex_);
+  if (handler)
+    while (std::optional<Received> queued = inbox_.pop_until(std::chrono::steady_clock::time_point::min())) handler(*queued);
+  handler_ = std::move(handler);
+}
+
+void Transport::deliver(Received received) {
+  {
+    std::lock_guard lock(handler_mutex_);
+    if (handler_) {
+      handler_(received);
+      return;
+    }
+  }
+  inbox_.push(std::move(received));
+}
+
 bool Inbox::closed() const {
   std::lock_guard lock(mutex_);
   return closed_;

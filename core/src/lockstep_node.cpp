@@ -1,5 +1,6 @@
 #include "resbed/lockstep_node.hpp"
 
+#include <cstdlib>
 #include <optional>
 
 #include "resbed/errors.hpp"
@@ -19,7 +20,12 @@ void LockstepNode::run() {
   join_run(transport_, role_, agent_id_, scenario_.agent_count(), discovery_timeout(scenario_.lockstep));
   begin();
   try {
-    pump();
+    // RESBED_DIRECT_DELIVERY=0 keeps the inbox hand-off (to measure the difference).
+    const char* direct = std::getenv("RESBED_DIRECT_DELIVERY");
+    if (transport_.supports_direct_delivery() && !(direct != nullptr && std::string(direct) == "0"))
+      watch_direct();
+    else
+      pump();
   } catch (const StopRequested&) {
   } catch (...) {
     end();
@@ -69,6 +75,68 @@ void LockstepNode::pump() {
       last_report = now;
       final_reported = finished();
     }
+  }
+}
+
+void LockstepNode::handle(const Received& received) noexcept {
+  bool wake = false;
+  {
+    std::lock_guard lock(mutex_);
+    if (stopped_ || failure_) return;  // the run is over for this node; the rest is ignored
+    try {
+      on_receive(received);
+      wake = finished();
+    } catch (const StopRequested&) {
+      stopped_ = true;
+      wake = true;
+    } catch (...) {
+      failure_ = std::current_exception();
+      wake = true;
+    }
+  }
+  // Only the last step, a stop or a failure wake the main thread, never an ordinary step.
+  if (wake) changed_.notify_one();
+}
+
+// The main thread of a node under direct delivery: it wakes every progress
+// interval (or when the node finished, stopped or failed), reports progress
+// and fails the node when it has not advanced for twice the step timeout.
+void LockstepNode::watch_direct() {
+  using clock = std::chrono::steady_clock;
+  const auto timeout = 2 * step_timeout(scenario_.lockstep);
+  const auto interval = progress_interval(step_timeout(scenario_.lockstep));
+  std::unique_lock lock(mutex_);
+  report_progress();
+  lock.unlock();
+  transport_.set_handler([this](const Received& received) { handle(received); });
+  // On every way out: no listener may call into this node any more (the
+  // reset waits for a running handler; the node lock must not be held then).
+  struct Detach {
+    Transport& transport;
+    std::unique_lock<std::mutex>& lock;
+    ~Detach() {
+      if (lock.owns_lock()) lock.unlock();
+      transport.set_handler(nullptr);
+    }
+  } detach{transport_, lock};
+  lock.lock();
+  uint32_t last_completed = completed();
+  auto step_deadline = clock::now() + timeout;
+  bool final_reported = false;
+  for (;;) {
+    changed_.wait_for(lock, interval, [&] { return stopped_ || failure_ || (finished() && !final_reported); });
+    if (failure_) std::rethrow_exception(failure_);
+    if (stopped_) throw StopRequested{};
+    const auto now = clock::now();
+    if (transport_.inbox().closed()) throw StopRequested{};  // a signal
+    if (completed() != last_completed) {
+      last_completed = completed();
+      step_deadline = now + timeout;
+    } else if (now >= step_deadline) {
+      throw RunError(name_ + ": step " + std::to_string(completed()) + ": timed out waiting for " + waiting_for());
+    }
+    report_progress();
+    final_reported = finished();
   }
 }
 

@@ -25,6 +25,8 @@ class CsvTrace {
   void row(uint32_t step, double time, const Eigen::VectorXd& values);
   /// A row of already formatted cells.
   void row(const std::vector<std::string>& cells);
+  /// Several rows of formatted cells (e.g. one step's), flushed once.
+  void rows(const std::vector<std::vector<std::string>>& rows);
 
   const std::string& path() const { return path_; }
 
@@ -33,7 +35,8 @@ class CsvTrace {
   std::FILE* file_ = nullptr;
 };
 
-/// %.17g of a double.
+/// %.17g of a double (std::to_chars with precision 17, which is specified
+/// to give exactly what printf("%.17g") gives in the C locale, faster).
 std::string format_double(double value);
 
 /// Creates a directory and its parents; throws resbed::Error on failure.

@@ -3,9 +3,12 @@
 /// the plant, the middlebox or an agent, driven by the samples it receives.
 ///
 /// The same object runs two ways:
-///  - run() (its own process, DDS): join the run, then pump its own inbox,
-///    reporting Progress to the coordinator now and then (off the critical
-///    path) and failing when it waits longer than twice the step timeout;
+///  - run() (its own process, DDS): join the run, then react to every sample
+///    right on the DDS listener thread (Transport::set_handler(), no hand-off
+///    to a second thread) or, where the backend cannot, by pumping the inbox;
+///    the main thread reports Progress to the coordinator now and then (off
+///    the critical path) and fails the node when it has not advanced for
+///    twice the step timeout;
 ///  - as a cooperative task of the inproc scheduler (inproc_scheduler.hpp),
 ///    which owns the only thread and hands every sample to on_receive()
 ///    without a thread hand-off or a wake-up.
@@ -14,6 +17,9 @@
 #pragma once
 
 #include <chrono>
+#include <condition_variable>
+#include <exception>
+#include <mutex>
 #include <string>
 
 #include "resbed/lockstep.hpp"
@@ -59,9 +65,16 @@ class LockstepNode : public Node {
 
  private:
   void pump();
+  void watch_direct();
+  void handle(const Received& received) noexcept;
   Role role_;
   int agent_id_;
   std::string name_;
+  // Direct delivery: the listener thread runs the reactor, the main thread watches.
+  std::mutex mutex_;                 ///< guards the reactor state between the two threads
+  std::condition_variable changed_;  ///< finished, stopped or failed
+  bool stopped_ = false;
+  std::exception_ptr failure_;
 };
 
 }  // namespace resbed

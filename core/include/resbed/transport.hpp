@@ -15,6 +15,7 @@
 #include <chrono>
 #include <condition_variable>
 #include <deque>
+#include <functional>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -142,11 +143,29 @@ class Transport {
   /// Samples received on the topics opened for reading.
   Inbox& inbox() { return inbox_; }
 
+  /// Direct delivery: from now on every received sample is handed to
+  /// `handler` on the backend's receiving thread (a DDS listener), one at a
+  /// time and in arrival order, instead of being queued in the inbox; what
+  /// the inbox holds already is handed over first. This saves the hand-off
+  /// and the wake-up of a second thread per sample. The handler must not
+  /// block and must not throw. Only the DDS backends support it
+  /// (supports_direct_delivery()); inproc keeps the inbox, whose scheduler
+  /// needs no hand-off. set_handler(nullptr) returns to the inbox, after any
+  /// running handler call has returned.
+  using Handler = std::function<void(const Received&)>;
+  virtual bool supports_direct_delivery() const { return false; }
+  void set_handler(Handler handler);
+
  protected:
   Transport() = default;
+  /// Backends call this for every received sample: to the handler if one is
+  /// set, else into the inbox.
+  void deliver(Received received);
 
  private:
   Inbox inbox_;
+  std::mutex handler_mutex_;  ///< serialises handler calls (several listener threads)
+  Handler handler_;
 };
 
 /// Options shared by all backends.

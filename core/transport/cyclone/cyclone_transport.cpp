@@ -171,6 +171,11 @@ const char* loopback_multicast() {
 ///    AutoReschedNackDelay (a reader re-NACKs a missing sample the writer did
 ///    not resend) = the heartbeat period too, so repair keeps going under
 ///    heavy loss instead of waiting Cyclone's 10 ms / 3 s defaults.
+///    Watermarks: a writer throttles (dds_write blocks) only beyond 8 MB of
+///    unacknowledged data, not at the adaptive 30..500 kB. Nodes write from
+///    the listener thread (direct delivery), and a write blocked on acks that
+///    only that same thread can process would wait for its full
+///    max_blocking_time; in lockstep a writer has a few frames unacknowledged.
 ///
 /// The resulting XML (heartbeat 1 ms, zero delays, plain host loopback):
 ///   <CycloneDDS><Domain Id="any">
@@ -188,6 +193,7 @@ const char* loopback_multicast() {
 ///       <HeartbeatInterval min="1000 us" minsched="1000 us" max="8 s">1000 us</HeartbeatInterval>
 ///       <NackDelay>0 us</NackDelay><AckDelay>1000 us</AckDelay>
 ///       <AutoReschedNackDelay>1000 us</AutoReschedNackDelay>
+///       <Watermarks><WhcAdaptive>false</WhcAdaptive><WhcHigh>8 MB</WhcHigh><WhcHighInit>8 MB</WhcHighInit></Watermarks>
 ///     </Internal>
 ///   </Domain></CycloneDDS>
 std::string default_config_xml() {
@@ -213,6 +219,7 @@ std::string default_config_xml() {
       << "<NackDelay>" << repair.heartbeat_response_delay.count() << " us</NackDelay>"
       << "<AckDelay>" << hb << " us</AckDelay>"
       << "<AutoReschedNackDelay>" << hb << " us</AutoReschedNackDelay>"
+      << "<Watermarks><WhcAdaptive>false</WhcAdaptive><WhcHigh>8 MB</WhcHigh><WhcHighInit>8 MB</WhcHighInit></Watermarks>"
       << "</Internal>"
       << "</Domain></CycloneDDS>";
   return xml.str();
@@ -331,6 +338,7 @@ class CycloneTransport final : public Transport {
   }
 
   std::string backend_name() const override { return "cyclone"; }
+  bool supports_direct_delivery() const override { return true; }
 
   void open(const std::vector<TopicKey>& writes, const std::vector<TopicKey>& reads) override {
     if (opened_) throw TransportError("cyclone: open() called twice on participant " + options_.participant);
@@ -469,7 +477,7 @@ class CycloneTransport final : public Transport {
         try {
           for (dds_return_t i = 0; i < n; ++i) {
             if (!infos[i].valid_data) continue;  // dispose/unregister notification
-            owner->inbox().push(Received{topic_id.topic, cyclone_wire::from_sample(alternative, samples[i])});
+            owner->deliver(Received{topic_id.topic, cyclone_wire::from_sample(alternative, samples[i])});
           }
         } catch (...) {
           (void)dds_return_loan(reader, samples.data(), n);

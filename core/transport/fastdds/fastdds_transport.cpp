@@ -228,6 +228,7 @@ class FastDdsTransport final : public Transport {
   ~FastDdsTransport() override;
 
   std::string backend_name() const override { return "fastdds"; }
+  bool supports_direct_delivery() const override { return true; }
   void open(const std::vector<TopicKey>& writes, const std::vector<TopicKey>& reads) override;
   void write(const TopicKey& topic, const AnyMessage& message) override;
   void wait_matched(const MatchExpectation& expectation, std::chrono::milliseconds timeout) override;
@@ -453,7 +454,7 @@ void FastDdsTransport::drain(dds::DataReader& reader, const TopicKey& topic) {
       report(rc, "take_next_sample on " + describe(topic));
       return;
     }
-    if (message) inbox().push(Received{topic.topic, std::move(*message)});
+    if (message) deliver(Received{topic.topic, std::move(*message)});
   }
 }
 
