@@ -110,6 +110,44 @@ MatchExpectation writers_of(const std::vector<TopicKey>& topics, int n) {
   return e;
 }
 
+/// Brings reader `r` in step with writer `w` on `topics` before a test's
+/// samples are written: probes (steps kProbeStep + i) until one arrives, then
+/// a last probe, and everything up to it is drained. Matching on both sides
+/// is not enough across vendors: a Cyclone reader that matched a non-Cyclone
+/// volatile writer starts at the sequence number after the writer's first
+/// heartbeat it receives, so samples written after matching but before that
+/// heartbeat are skipped (Cyclone's handling of the first heartbeat, see
+/// eclipse-cyclonedds issue #165 and ros2/rmw_cyclonedds issue #367). Once a
+/// sample of the writer has arrived, RELIABLE/KEEP_ALL holds from there on.
+constexpr uint32_t kProbeStep = 4000000000u;
+AnyMessage probe(const AnyMessage& like, uint32_t step) {
+  AnyMessage m = like;
+  std::visit([step](auto& message) { message.header.step = step; }, m);
+  return m;
+}
+uint32_t step_of(const AnyMessage& m) {
+  return std::visit([](const auto& message) { return message.header.step; }, m);
+}
+void bring_in_step(Transport& w, Transport& r, const std::map<TopicKey, AnyMessage>& probes) {
+  const auto deadline = std::chrono::steady_clock::now() + 10s;
+  for (const auto& [topic, like] : probes) {
+    bool arrived = false;
+    for (uint32_t i = 0; !arrived; ++i) {
+      ASSERT_LT(std::chrono::steady_clock::now(), deadline) << "no probe arrived on " << topic_name(topic.topic);
+      w.write(topic, probe(like, kProbeStep + i));
+      arrived = r.inbox().pop_until(std::chrono::steady_clock::now() + 20ms).has_value();
+    }
+    const uint32_t last = kProbeStep + 100000000u;
+    w.write(topic, probe(like, last));
+    for (;;) {
+      auto got = r.inbox().pop_until(deadline);
+      ASSERT_TRUE(got.has_value()) << "the last probe did not arrive on " << topic_name(topic.topic);
+      ASSERT_GE(step_of(got->message), kProbeStep) << "a sample that is not a probe";
+      if (step_of(got->message) == last) break;
+    }
+  }
+}
+
 TEST_P(TransportContract, BackendNamesItself) {
   EXPECT_EQ(writer("w")->backend_name(), GetParam().writer);
   EXPECT_EQ(reader("r")->backend_name(), GetParam().reader);
@@ -123,6 +161,9 @@ TEST_P(TransportContract, EveryMessageTypeRoundTripsWithEqualFields) {
   w->wait_matched(readers_of(all_topics(), 1), 10s);
   r->wait_matched(writers_of(all_topics(), 1), 10s);
   const auto samples = sample_per_topic();
+  std::map<TopicKey, AnyMessage> probes;
+  for (const auto& [topic, message] : samples) probes[topic] = message;
+  ASSERT_NO_FATAL_FAILURE(bring_in_step(*w, *r, probes));
   for (const auto& [topic, message] : samples) w->write(topic, message);
   std::map<Topic, AnyMessage> received;
   const auto deadline = std::chrono::steady_clock::now() + 10s;
@@ -146,6 +187,7 @@ TEST_P(TransportContract, KeepAllDeliversABurstInOrder) {
   r->open({}, {Topic::kFrameSent});
   w->wait_matched(readers_of({Topic::kFrameSent}, 1), 10s);
   r->wait_matched(writers_of({Topic::kFrameSent}, 1), 10s);
+  ASSERT_NO_FATAL_FAILURE(bring_in_step(*w, *r, {{Topic::kFrameSent, StepFrame{header(0, 0), 1000, {}, {}, {}}}}));
   constexpr uint32_t kCount = 500;
   for (uint32_t k = 0; k < kCount; ++k)
     w->write(Topic::kFrameSent, StepFrame{header(k, 0), 1000, {Measurement{header(k, 0), 1, 0, {double(k)}}}, {}, {}});
@@ -183,6 +225,8 @@ TEST_P(TransportContract, QualifiedTopicsReachOnlyTheirReader) {
   w->wait_matched(readers_of({to2, to3}, 1), 10s);
   r2->wait_matched(writers_of({to2}, 1), 10s);
   r3->wait_matched(writers_of({to3}, 1), 10s);
+  ASSERT_NO_FATAL_FAILURE(bring_in_step(*w, *r2, {{to2, StepFrame{header(0, 1000), 2, {}, {}, {}}}}));
+  ASSERT_NO_FATAL_FAILURE(bring_in_step(*w, *r3, {{to3, StepFrame{header(0, 1000), 3, {}, {}, {}}}}));
   w->write(to2, StepFrame{header(1, 1000), 2, {}, {AgentMessage{header(1, 1), 2, AgentMessageKind::kEstimate, 0, {2.0}}}, {}});
   w->write(to3, StepFrame{header(1, 1000), 3, {}, {AgentMessage{header(1, 1), 3, AgentMessageKind::kEstimate, 0, {3.0}}}, {}});
   const auto deadline = std::chrono::steady_clock::now() + 10s;
