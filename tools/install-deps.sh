@@ -10,6 +10,8 @@ packages=(
   libfastrtps-dev fastddsgen fastdds-tools cyclonedds-dev cyclonedds-tools
   # numerics
   libeigen3-dev libsundials-dev libsdp-dev liblapack-dev libblas-dev
+  # statistics of resbed sweep (Boost.Math, header-only: Student t quantiles)
+  libboost-dev
   # configuration, CLI, logging, serialization, expressions
   libyaml-cpp-dev libcli11-dev libspdlog-dev nlohmann-json3-dev libmuparser-dev
   # tests and benchmarks
@@ -17,6 +19,8 @@ packages=(
   # plots, the LMI cross-check, network namespaces for multi-process tests,
   # packet loss inside them (nftables: mp_loss, tools/bench_step_cost.py)
   python3-matplotlib python3-numpy python3-cvxopt iproute2 util-linux nftables
+  # GNU parallel: runs the command lines of `resbed sweep --dry-run` (its test; docs/sweeps.md)
+  parallel
 )
 
 missing=()

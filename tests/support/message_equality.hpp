@@ -43,7 +43,7 @@ void expect_all_eq(const std::vector<T>& s, const std::vector<T>& g) {
   for (std::size_t i = 0; i < s.size(); ++i) expect_eq(s[i], g[i]);
 }
 
-inline void expect_message_eq(const AnyMessage& sent, const AnyMessage& got) {
+inline void expect_messages_equal(const AnyMessage& sent, const AnyMessage& got) {
   ASSERT_EQ(sent.index(), got.index());
   std::visit(
       [&](const auto& s) {

@@ -125,7 +125,7 @@ TEST(CycloneTransport, CrossProcessEcho) {
       auto r = t->inbox().pop_until(deadline);
       ASSERT_TRUE(r.has_value()) << "echo of step " << k << " missing";
       EXPECT_EQ(r->topic, Topic::kFrameDelivered);
-      test_support::expect_message_eq(frame_of(k), r->message);
+      test_support::expect_messages_equal(frame_of(k), r->message);
     }
   }
   int status = 0;

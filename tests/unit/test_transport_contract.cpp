@@ -66,8 +66,6 @@ Header header(uint32_t step, int32_t sender) {
   return h;
 }
 
-void expect_equal(const AnyMessage& sent, const AnyMessage& got) { test_support::expect_message_eq(sent, got); }
-
 std::vector<TopicKey> all_topics() {
   std::vector<TopicKey> topics;
   for (int t = 0; t < kTopicCount; ++t) topics.push_back(static_cast<Topic>(t));
@@ -175,7 +173,7 @@ TEST_P(TransportContract, EveryMessageTypeRoundTripsWithEqualFields) {
   for (const auto& [topic, message] : samples) {
     SCOPED_TRACE(topic_name(topic));
     ASSERT_TRUE(received.count(topic));
-    expect_equal(message, received.at(topic));
+    test_support::expect_messages_equal(message, received.at(topic));
   }
   EXPECT_EQ(w->inbox().size(), 0u);
 }
