@@ -1,6 +1,10 @@
 #include "plant/plant_node.hpp"
 
+#include <chrono>
+#include <cstdio>
 #include <fstream>
+#include <optional>
+#include <thread>
 #include <nlohmann/json.hpp>
 
 #include "plant/noise_source.hpp"
@@ -47,7 +51,9 @@ class PlantNode final : public LockstepNode {
                derive_seed(context.scenario.seed, "plant.noise")),
         u_(Eigen::VectorXd::Zero(model_->input_size())),
         w_(Eigen::VectorXd::Zero(model_->noise_size())),
-        collector_(node_id::kPlant) {
+        collector_(node_id::kPlant),
+        realtime_(context.realtime) {
+    if (realtime_.enabled()) schedule_.emplace(context.scenario.step, realtime_.factor);
     int offset = 0;
     for (int size : context.scenario.plant.descriptor.input_channel_sizes) {
       input_offsets_.push_back(offset);
@@ -67,6 +73,7 @@ class PlantNode final : public LockstepNode {
   void on_receive(const Received& received) override {
     if (received.topic == Topic::kControl) {
       if (std::get<StepCommand>(received.message).stop) throw StopRequested{};
+      if (!started_) start_time_ = std::chrono::steady_clock::now();
       started_ = true;
     } else {
       collector_.accept(received);
@@ -81,7 +88,7 @@ class PlantNode final : public LockstepNode {
   /// and the lockstep's critical path loses the plant's two hops.
   bool inputs_ready(uint32_t k) const {
     if (k == 0) return true;
-    if (!input_sizes_.empty()) return collector_.complete(k);
+    if (!input_sizes_.empty() || schedule_) return collector_.complete(k);  // paced: no lookahead
     return k <= kLookahead || collector_.complete(k - kLookahead);
   }
   static constexpr uint32_t kLookahead = 4;
@@ -91,21 +98,58 @@ class PlantNode final : public LockstepNode {
   std::string waiting_for() const override {
     if (!started_) return "the coordinator's start";
     if (completed_ >= steps_) return "the stop command";
-    const uint32_t needed = input_sizes_.empty() ? completed_ - kLookahead : completed_;
+    const uint32_t needed = input_sizes_.empty() && !schedule_ ? completed_ - kLookahead : completed_;
     return "the attacker's actuation frame of step " + std::to_string(needed);
   }
 
   void end() override {
     make_directories(paths_.stats());
-    write_file_atomically(paths_.stats() + "/plant.json",
-                          nlohmann::json{{"steps_completed", completed_}, {"sim_time_s", simulator_.time()}}.dump(2));
+    nlohmann::json stats{{"steps_completed", completed_}, {"sim_time_s", simulator_.time()}};
+    if (schedule_) {
+      const LatenessSummary late = deadlines_.summary();
+      stats["realtime"] = {{"factor", realtime_.factor},
+                           {"overrun", realtime_.overrun == OverrunPolicy::kFail
+                                           ? "fail:" + std::to_string(realtime_.max_misses)
+                                           : std::string("continue")},
+                           {"steps_timed", late.steps},
+                           {"deadline_misses", late.misses},
+                           {"longest_miss_run", late.longest_miss_run},
+                           {"lateness_p50_s", late.p50_s},
+                           {"lateness_p99_s", late.p99_s},
+                           {"lateness_max_s", late.max_s}};
+    }
+    write_file_atomically(paths_.stats() + "/plant.json", stats.dump(2));
   }
 
  private:
+  /// Real-time mode: step k-1's work ended now (its actuation frame is
+  /// here); its lateness is now - d_{k-1}. Then wait for the release r_k
+  /// (an absolute deadline: no drift). Only when, never what: a paced run's
+  /// numbers are the unpaced ones.
+  void pace(uint32_t k) {
+    if (k > 0) {
+      const auto late = std::chrono::steady_clock::now() - (start_time_ + schedule_->deadline_offset(k - 1));
+      deadlines_.record(k - 1, std::chrono::duration_cast<std::chrono::nanoseconds>(late));
+      if (deadlines_.must_fail(realtime_))
+        throw RunError("plant: real time at factor " + short_number(realtime_.factor) + " not held: " +
+                       std::to_string(deadlines_.misses()) + " deadline misses by step " + std::to_string(k - 1) +
+                       " (t = " + short_number((k - 1) * scenario_.step) + " s; --overrun fail:" +
+                       std::to_string(realtime_.max_misses) + ")");
+    }
+    std::this_thread::sleep_until(start_time_ + schedule_->release_offset(k));
+  }
+
+  static std::string short_number(double v) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%g", v);
+    return text;
+  }
+
   void step(uint32_t k) {
     const double t_k = k * scenario_.step;
+    if (schedule_) pace(k);
     if (k > 0) {
-      if (!input_sizes_.empty()) {
+      if (!input_sizes_.empty() || schedule_) {
         apply_actuation(collector_.take(k));
       } else if (k > kLookahead) {
         apply_actuation(collector_.take(k - kLookahead));  // throws for any actuation: there are no channels
@@ -157,6 +201,10 @@ class PlantNode final : public LockstepNode {
   std::unique_ptr<CsvTrace> trace_;
   bool started_ = false;
   uint32_t completed_ = 0;
+  RealtimeOptions realtime_;
+  std::optional<RealtimeSchedule> schedule_;  ///< set in real-time mode
+  DeadlineRecord deadlines_;
+  std::chrono::steady_clock::time_point start_time_{};
 };
 
 }  // namespace

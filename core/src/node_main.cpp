@@ -25,12 +25,24 @@ int node_main(int argc, char** argv, Role role, const NodeFactory& factory) {
   std::string scenario_path, out_dir = ".", backend = "cyclone";
   int domain = 0, agent_id = 0;
   std::vector<std::string> overrides;
+  NetworkOptions network;
+  std::string multicast = "auto";
+  RealtimeOptions realtime;
+  std::string overrun = "continue";
   CLI::App app{"resbed " + node_name(role) + " process"};
   app.add_option("--scenario", scenario_path, "scenario YAML (the run's resolved scenario)")->required();
   app.add_option("--out", out_dir, "run output directory");
   app.add_option("--transport", backend, "fastdds | cyclone")->check(CLI::IsMember({"fastdds", "cyclone"}));
   app.add_option("--domain", domain, "DDS domain id")->check(CLI::Range(0, 232));
   app.add_option("--set", overrides, "scenario override key=value");
+  app.add_option("--interface", network.interface, "network interface (name or IPv4 address; default lo)");
+  app.add_option("--peer", network.peers, "unicast discovery peer address (repeatable)");
+  app.add_option("--multicast", multicast, "auto | on | off")->check(CLI::IsMember({"auto", "on", "off"}));
+  if (role == Role::kPlant) {
+    app.add_option("--realtime", realtime.factor, "pace the run at FACTOR x real time (docs/hosts.md)")
+        ->check(CLI::PositiveNumber);
+    app.add_option("--overrun", overrun, "continue | fail | fail:N (real-time deadline misses)");
+  }
   if (role == Role::kAgent) app.add_option("--id", agent_id, "agent id (1..N)")->required();
   try {
     app.parse(argc, argv);
@@ -39,6 +51,20 @@ int node_main(int argc, char** argv, Role role, const NodeFactory& factory) {
   }
   const std::string name = node_name(role, agent_id);
   spdlog::set_pattern(std::string("[%H:%M:%S.%e] [") + name + "] [%l] %v");
+  // A bad interface or peer is bad input: named, exit 2, before anything starts.
+  try {
+    network.multicast = parse_multicast_mode(multicast);
+    resolve_network(network);
+  } catch (const NetworkConfigError& e) {
+    spdlog::error("network: {}", e.what());
+    return 2;
+  }
+  try {
+    parse_overrun_policy(overrun, realtime);
+  } catch (const std::invalid_argument& e) {
+    spdlog::error("--overrun: {}", e.what());
+    return 2;
+  }
 
   std::unique_ptr<Scenario> scenario;
   try {
@@ -64,13 +90,14 @@ int node_main(int argc, char** argv, Role role, const NodeFactory& factory) {
     TransportOptions options;
     options.domain_id = domain;
     options.participant = name;
+    options.network = network;
     transport = make_transport(backend, options);
     // From here a signal stops the node in order: its inbox closes, the wait
     // in progress (discovery included) returns, traces and stats are kept.
     watcher.set_callback([t = transport.get()](int) { t->inbox().close(); });
     RunPaths paths{out_dir};
     try {
-      std::unique_ptr<Node> node = factory(NodeContext{*scenario, *transport, paths}, agent_id);
+      std::unique_ptr<Node> node = factory(NodeContext{*scenario, *transport, paths, realtime}, agent_id);
       node->run();
     } catch (const StopRequested&) {
       // Stopped before the node's own loop began (during discovery).

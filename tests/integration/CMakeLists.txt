@@ -24,3 +24,18 @@ set_tests_properties(mp_flagship_transports PROPERTIES TIMEOUT 1500)
 set_tests_properties(mp_ch4_set PROPERTIES TIMEOUT 1500)
 set_tests_properties(mp_ch3_set PROPERTIES TIMEOUT 1500)
 set_tests_properties(mp_sweep mp_full_length_dds PROPERTIES TIMEOUT 1500)
+# Issue 14: a run split across three network namespaces joined by a bridge
+# (tests/integration/three_hosts.py makes its own namespaces), with multicast
+# discovery and with unicast peers only; the real-time mode's pacing.
+foreach(mode on off)
+  add_test(NAME mp_three_hosts_multicast_${mode}
+           COMMAND ${RESBED_PY} ${CMAKE_CURRENT_SOURCE_DIR}/three_hosts.py --multicast ${mode}
+           WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+  set_tests_properties(mp_three_hosts_multicast_${mode} PROPERTIES LABELS multiprocess TIMEOUT 600 SKIP_RETURN_CODE 77
+                       ENVIRONMENT "RESBED_BIN=${CMAKE_BINARY_DIR}/bin;RESBED_TMP=${CMAKE_BINARY_DIR}/test-runs")
+endforeach()
+add_test(NAME mp_realtime
+         COMMAND ${CMAKE_SOURCE_DIR}/tools/netns-run.sh ${RESBED_PY} ${CMAKE_CURRENT_SOURCE_DIR}/realtime.py
+         WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+set_tests_properties(mp_realtime PROPERTIES LABELS multiprocess TIMEOUT 600
+                     ENVIRONMENT "RESBED_BIN=${CMAKE_BINARY_DIR}/bin;RESBED_TMP=${CMAKE_BINARY_DIR}/test-runs")

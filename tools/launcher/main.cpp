@@ -76,6 +76,17 @@ int launcher_main(int argc, char** argv, resbed::SignalWatcher& signals) {
   run_cmd->add_option("--out", run.out_dir, "output directory (default runs/<name>-<transport>-<time>)");
   run_cmd->add_option("--set", run.overrides, "override a scenario key: --set duration=5 (repeatable)");
   run_cmd->add_option("--domain", run.domain, "DDS domain id (default derived from the pid)")->check(CLI::Range(0, 232));
+  std::string interface, multicast, overrun = "continue";
+  double realtime = 0.0;
+  run_cmd->add_flag("--realtime{1}", realtime,
+                    "pace step k to start no earlier than k h / FACTOR after the start (--realtime=FACTOR, default 1)")
+      ->check(CLI::PositiveNumber);
+  run_cmd->add_option("--overrun", overrun, "real-time deadline misses: continue (count them) | fail | fail:N");
+  std::vector<std::string> peers;
+  run_cmd->add_option("--interface", interface,
+                      "network interface of the DDS traffic, name or IPv4 address (default: the scenario's network:, else lo)");
+  run_cmd->add_option("--peer", peers, "unicast discovery peer address (repeatable; replaces the scenario's peers)");
+  run_cmd->add_option("--multicast", multicast, "auto | on | off")->check(CLI::IsMember({"auto", "on", "off"}));
   run_cmd->add_flag("--quiet", quiet, "no progress display");
   bool no_spawn = false;
   run_cmd->add_flag("--no-spawn", no_spawn,
@@ -140,6 +151,16 @@ int launcher_main(int argc, char** argv, resbed::SignalWatcher& signals) {
   if (run_cmd->parsed()) {
     run.progress = !quiet;
     run.spawn = !no_spawn;
+    if (!interface.empty()) run.network.interface = interface;
+    run.realtime.factor = realtime;
+    try {
+      resbed::parse_overrun_policy(overrun, run.realtime);
+    } catch (const std::invalid_argument& e) {
+      std::fprintf(stderr, "resbed: --overrun: %s\n", e.what());
+      return 2;
+    }
+    run.network.peers = peers;
+    if (!multicast.empty()) run.network.multicast = multicast;
     return resbed::run_scenarios(scenario_paths, run);
   }
   return 2;

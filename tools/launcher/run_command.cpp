@@ -174,6 +174,34 @@ std::variant<RunOptions, int> with_designed_gains(const RunOptions& options) {
   return designed;
 }
 
+/// The plant alone is paced (realtime_pacing.hpp); the rest follows the lockstep.
+RealtimeOptions plant_realtime(const Member& member, const RealtimeOptions& realtime) {
+  return member.role == Role::kPlant ? realtime : RealtimeOptions{};
+}
+
+std::string overrun_text(const RealtimeOptions& realtime) {
+  return realtime.overrun == OverrunPolicy::kFail ? "fail:" + std::to_string(realtime.max_misses) : "continue";
+}
+
+std::vector<std::string> realtime_arguments(const RealtimeOptions& realtime) {
+  char factor[32];
+  std::snprintf(factor, sizeof factor, "%.17g", realtime.factor);
+  return {"--realtime", factor, "--overrun", overrun_text(realtime)};
+}
+
+/// summary.json `realtime`: the plant's lateness record (stats/plant.json),
+/// or the options with "recorded": false if the plant wrote none.
+nlohmann::json realtime_record(const std::string& out_dir, const RealtimeOptions& realtime) {
+  nlohmann::json record{{"factor", realtime.factor}, {"overrun", overrun_text(realtime)}, {"recorded", false}};
+  std::ifstream in(out_dir + "/stats/plant.json");
+  const nlohmann::json stats = nlohmann::json::parse(in, nullptr, false);
+  if (!stats.is_discarded() && stats.contains("realtime") && stats["realtime"].is_object()) {
+    record = stats["realtime"];
+    record["recorded"] = true;
+  }
+  return record;
+}
+
 int run_one(const RunOptions& requested, SignalWatcher& watcher) {
   const std::variant<RunOptions, int> prepared = with_designed_gains(requested);
   if (const int* code = std::get_if<int>(&prepared)) return *code;
@@ -190,6 +218,18 @@ int run_one(const RunOptions& requested, SignalWatcher& watcher) {
   }
   if (!options.spawn && options.transport == "inproc") {
     std::fprintf(stderr, "resbed: --no-spawn needs a DDS transport (cyclone, fastdds or mixed), not inproc\n");
+    return 2;
+  }
+  DeploymentSpec deployment;
+  try {
+    deployment = effective_deployment(scenario, options.network);
+  } catch (const NetworkConfigError& e) {
+    std::fprintf(stderr, "resbed: %s: network: %s\n", spec::printable(options.scenario_path, 4096).c_str(), e.what());
+    return 2;
+  }
+  if (!deployment.hosts.empty() && options.transport == "inproc") {
+    std::fprintf(stderr, "resbed: %s: hosts: a run split across hosts needs a DDS transport (cyclone, fastdds or mixed), not inproc\n",
+                 spec::printable(options.scenario_path, 4096).c_str());
     return 2;
   }
   const std::string out_dir = options.out_dir.empty() ? default_out_dir(scenario, options.transport) : options.out_dir;
@@ -227,6 +267,7 @@ int run_one(const RunOptions& requested, SignalWatcher& watcher) {
   // 2. The coordinator's transport (inproc: the shared bus).
   InprocBus bus;
   TransportOptions coordinator_options{domain, "coordinator"};
+  coordinator_options.network = deployment.network_of("coordinator");
   const std::string coordinator_backend =
       options.transport == "mixed" ? "cyclone" : options.transport;
   std::unique_ptr<Transport> coordinator_transport;
@@ -256,7 +297,8 @@ int run_one(const RunOptions& requested, SignalWatcher& watcher) {
       const std::string name = node_name(member.role, member.agent_id);
       inproc_transports.push_back(make_transport("inproc", {domain, name}, &bus));
       try {
-        inproc_nodes.push_back(make_node(member, NodeContext{scenario, *inproc_transports.back(), RunPaths{out_dir}}));
+        inproc_nodes.push_back(make_node(member, NodeContext{scenario, *inproc_transports.back(), RunPaths{out_dir},
+                                                                plant_realtime(member, options.realtime)}));
       } catch (const std::exception& e) {
         failure.set(name + " failed: " + e.what());
         break;
@@ -272,18 +314,29 @@ int run_one(const RunOptions& requested, SignalWatcher& watcher) {
       coordinator_transport->inbox().close();
     });
     try {
+      if (options.spawn)
+        for (const HostSpec& host : deployment.hosts)
+          if (!host.out_dir.empty()) push_scenario(host, resolved);
       for (const Member& member : members) {
         const std::string name = node_name(member.role, member.agent_id);
         std::string executable = options.bin_dir + "/resbed-" +
                                  (member.role == Role::kAgent ? std::string("agent") : name);
+        // A process on a host with its own out_dir reads its scenario there
+        // and writes there; the launcher copies the outputs back at the end.
+        const std::string process_dir = process_out_dir(deployment, name, out_dir);
         ChildSpec spec{name, executable,
-                       {"--scenario", scenario_file, "--out", out_dir, "--transport", member.backend, "--domain",
-                        std::to_string(domain)},
+                       {"--scenario", process_dir == out_dir ? scenario_file : process_dir + "/scenario.yaml", "--out",
+                        process_dir, "--transport", member.backend, "--domain", std::to_string(domain)},
                        out_dir + "/logs/" + name + ".log"};
         if (member.role == Role::kAgent) {
           spec.args.push_back("--id");
           spec.args.push_back(std::to_string(member.agent_id));
         }
+        if (member.role == Role::kPlant && options.realtime.enabled())
+          for (std::string& arg : realtime_arguments(options.realtime)) spec.args.push_back(std::move(arg));
+        if (!deployment.is_default())
+          for (std::string& arg : network_arguments(deployment.network_of(name))) spec.args.push_back(std::move(arg));
+        if (const HostSpec* host = deployment.host_of(name)) spec = remote_child(*host, spec);
         if (options.spawn) {
           supervisor->spawn(spec);
           continue;
@@ -360,7 +413,14 @@ int run_one(const RunOptions& requested, SignalWatcher& watcher) {
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
 
-  // 6. Collect. No trace keeps a row of a step that did not complete.
+  // 6. Collect: the outputs of hosts with their own out_dir first (also
+  // after a failure: their traces up to the last step count), then no trace
+  // keeps a row of a step that did not complete.
+  if (supervisor && options.spawn)
+    for (const HostSpec& host : deployment.hosts)
+      if (const std::string error = collect_outputs(host, out_dir); !error.empty() && failure.get().empty())
+        failure.set(error);
+
   if (coordinator.completed_steps() < scenario.steps())
     if (const std::string error = cut_traces(out_dir, coordinator.completed_steps()); !error.empty() && failure.get().empty())
       failure.set(error);
@@ -373,6 +433,7 @@ int run_one(const RunOptions& requested, SignalWatcher& watcher) {
   if (!facts.success && facts.failure.empty()) facts.failure = "run ended early";
   nlohmann::json summary = build_summary(scenario, out_dir, facts);
   summary["domain_id"] = domain;
+  if (options.realtime.enabled()) summary["realtime"] = realtime_record(out_dir, options.realtime);
   if (stepping_end > stepping_start && facts.steps_completed > 0) {
     // Wall time of the lockstep itself (barrier and shutdown excluded), per step.
     summary["wall_per_step_s"] =
@@ -398,6 +459,13 @@ int run_one(const RunOptions& requested, SignalWatcher& watcher) {
     std::fprintf(stderr, "resbed: run failed after %u of %u steps: %s; there is no summary.json\nresbed: outputs in %s\n",
                  facts.steps_completed, scenario.steps(), summary_error.c_str(), shown_out.c_str());
     return 1;
+  }
+  if (summary.contains("realtime") && summary["realtime"].value("recorded", false)) {
+    const auto& rt = summary["realtime"];
+    std::fprintf(stderr, "resbed: real time at %gx: %s deadline misses (longest run %s), lateness p50 %.1f us, p99 %.1f us, max %.1f us\n",
+                 rt.value("factor", 0.0), rt["deadline_misses"].dump().c_str(), rt["longest_miss_run"].dump().c_str(),
+                 rt.value("lateness_p50_s", 0.0) * 1e6, rt.value("lateness_p99_s", 0.0) * 1e6,
+                 rt.value("lateness_max_s", 0.0) * 1e6);
   }
   const auto& metrics = summary["metrics"];
   std::fprintf(stderr, "resbed: %s done: %u steps, %.3f s sim in %.2f s wall (RTF %.2fx); mse_tail = %s; digest %s\n"

@@ -2,6 +2,8 @@
 /// `resbed run`: validate, spawn, supervise, collect.
 #pragma once
 
+#include "host_deployment.hpp"
+#include "resbed/realtime_pacing.hpp"
 #include <string>
 #include <vector>
 
@@ -20,6 +22,10 @@ struct RunOptions {
   /// with the command line the launcher prints), e.g. on other hosts.
   bool spawn = true;
   std::string bin_dir;                ///< where resbed-plant etc. live
+  /// --interface/--peer/--multicast over the scenario's `network:`.
+  NetworkOverride network;
+  /// --realtime[=FACTOR] and --overrun: pace the plant against the wall clock.
+  RealtimeOptions realtime;
   /// The program's signal watcher (started first thing in main()); a run
   /// swaps in its own callback while it runs. nullptr: the run starts one.
   SignalWatcher* signals = nullptr;

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "resbed/lockstep.hpp"
+#include "resbed/realtime_pacing.hpp"
 #include "resbed/scenario.hpp"
 #include "resbed/transport.hpp"
 
@@ -37,6 +38,9 @@ struct NodeContext {
   const Scenario& scenario;
   Transport& transport;
   RunPaths paths;
+  /// --realtime: paces the plant against the wall clock (realtime_pacing.hpp);
+  /// the other processes follow the lockstep. Off by default.
+  RealtimeOptions realtime{};
 };
 
 using NodeFactory = std::function<std::unique_ptr<Node>(const NodeContext&, int agent_id)>;

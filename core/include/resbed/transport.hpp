@@ -25,6 +25,7 @@
 #include <vector>
 
 #include "resbed/messages.hpp"
+#include "resbed/network_options.hpp"
 
 namespace resbed {
 
@@ -172,6 +173,10 @@ class Transport {
 struct TransportOptions {
   int domain_id = 0;        ///< DDS domain (ignored by inproc)
   std::string participant;  ///< participant name, e.g. "agent-3"
+  /// Interface, peers and multicast of the DDS backends (ignored by inproc);
+  /// the default is loopback only. A backend resolves it (resolve_network)
+  /// and throws NetworkConfigError for a bad one.
+  NetworkOptions network;
 };
 
 }  // namespace resbed

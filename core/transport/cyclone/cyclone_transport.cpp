@@ -4,10 +4,13 @@
 /// - One explicitly created DDS domain per domain id and process
 ///   (dds_create_domain refuses a second instance of the same id, so all
 ///   transports of a process share it through a refcounted owner), configured
-///   by an XML string built in code: pinned to the loopback interface, with
-///   multicast discovery where `lo` is multicast-capable (network namespaces
-///   with `ip link set lo multicast on`) and unicast discovery to 127.0.0.1
-///   on the standard RTPS port mapping otherwise (see cyclone_config_xml()).
+///   by an XML string built in code: pinned to the one interface of
+///   options.network (default the loopback interface), with multicast
+///   discovery where that interface is multicast-capable and the network's
+///   multicast mode allows it (network namespaces with `ip link set lo
+///   multicast on`), and unicast discovery to the network's peers (default
+///   127.0.0.1) on the standard RTPS port mapping (see cyclone_config_xml()
+///   and docs/hosts.md).
 /// - One participant per transport, named options.participant.
 /// - One topic, writer and/or reader per resbed::Topic; QoS only from
 ///   resbed::topic_qos(). Received samples are taken in the reader's
@@ -15,7 +18,6 @@
 /// - The IDL-generated C types (resbed_wire_*) stay in cyclone_wire.cpp.
 #include <dds/dds.h>
 #include <net/if.h>
-#include <sys/ioctl.h>
 #include <sys/socket.h>
 #include <unistd.h>
 
@@ -130,23 +132,10 @@ DomainRepair domain_repair() {
   return r;
 }
 
-/// Value of NetworkInterface[@multicast] for `lo`: its MULTICAST flag, read
-/// here rather than left to Cyclone's "default" (same decision, but without
-/// Cyclone's "not multicast-capable" warning on every start on hosts).
-const char* loopback_multicast() {
-  const int fd = ::socket(AF_INET, SOCK_DGRAM, 0);
-  if (fd < 0) return "default";
-  struct ifreq request;
-  std::memset(&request, 0, sizeof request);
-  std::strncpy(request.ifr_name, "lo", IFNAMSIZ - 1);
-  const int rc = ::ioctl(fd, SIOCGIFFLAGS, &request);
-  ::close(fd);
-  if (rc != 0) return "default";
-  return (request.ifr_flags & IFF_MULTICAST) != 0 ? "true" : "false";
-}
-
 /// The built-in domain configuration (Cyclone DDS 0.10 element names):
-///  - General/Interfaces: only `lo`. Multicast follows lo's MULTICAST flag:
+///  - General/Interfaces: only the network's interface (default `lo`; the
+///    example below is the default). Multicast follows its MULTICAST flag
+///    (multicast auto) or the network's mode:
 ///    inside a test network namespace (`ip link set lo multicast on`)
 ///    AllowMulticast is "spdp": participant discovery goes to 239.255.0.1 on
 ///    lo, everything else (SEDP, data) is unicast. Advertising multicast data
@@ -155,9 +144,10 @@ const char* loopback_multicast() {
 ///    On a host where lo has no MULTICAST flag, multicast is off
 ///    (AllowMulticast false, which also keeps Cyclone from warning about it)
 ///    and discovery uses the unicast peers below.
-///  - DontRoute: never send through a gateway (loopback is directly
-///    reachable; anything not on lo is not).
-///  - Discovery/ParticipantIndex auto + Peers 127.0.0.1 (no port): unicast
+///  - DontRoute on loopback: never send through a gateway (loopback is
+///    directly reachable; anything not on lo is not). Off on any other
+///    interface (hosts may be behind a router).
+///  - Discovery/ParticipantIndex auto + Peers (default 127.0.0.1, no port): unicast
 ///    SPDP to the standard RTPS ports 7400 + 250*domain + 10 + 2*index for
 ///    index 0..MaxAutoParticipantIndex. 31 leaves room for the ~12 processes
 ///    of a run plus Fast DDS participants sharing the same port space (Fast
@@ -196,22 +186,29 @@ const char* loopback_multicast() {
 ///       <Watermarks><WhcAdaptive>false</WhcAdaptive><WhcHigh>8 MB</WhcHigh><WhcHighInit>8 MB</WhcHighInit></Watermarks>
 ///     </Internal>
 ///   </Domain></CycloneDDS>
-std::string default_config_xml() {
+/// <Peer address="..."/> for every peer of the network (its own address first).
+std::string peers_xml(const ResolvedNetwork& network) {
+  std::string xml;
+  for (const std::string& address : network.peers) xml += "<Peer address=\"" + address + "\"/>";
+  return xml;
+}
+
+std::string default_config_xml(const ResolvedNetwork& network) {
   const DomainRepair repair = domain_repair();
   const long hb = static_cast<long>(repair.heartbeat.count());
-  const char* multicast = loopback_multicast();
+  const char* multicast = network.multicast ? "true" : "false";
   std::ostringstream xml;
   xml << "<CycloneDDS><Domain Id=\"any\">"
       << "<General>"
-      << "<Interfaces><NetworkInterface name=\"lo\" multicast=\"" << multicast
+      << "<Interfaces><NetworkInterface name=\"" << network.interface_name << "\" multicast=\"" << multicast
       << "\" presence_required=\"true\"/></Interfaces>"
       << "<AllowMulticast>" << (multicast == std::string("false") ? "false" : "spdp") << "</AllowMulticast>"
-      << "<DontRoute>true</DontRoute>"
+      << "<DontRoute>" << (network.loopback ? "true" : "false") << "</DontRoute>"
       << "</General>"
       << "<Discovery>"
       << "<ParticipantIndex>auto</ParticipantIndex>"
       << "<MaxAutoParticipantIndex>31</MaxAutoParticipantIndex>"
-      << "<Peers><Peer address=\"127.0.0.1\"/></Peers>"
+      << "<Peers>" << peers_xml(network) << "</Peers>"
       << "</Discovery>"
       << "<Internal>"
       << "<HeartbeatInterval min=\"" << hb << " us\" minsched=\"" << hb << " us\" max=\"8 s\">" << hb
@@ -230,23 +227,25 @@ std::string default_config_xml() {
 /// string or a "file://..." URI, anything dds_create_domain accepts). The
 /// replacement is taken as is: it is then the expert's responsibility to keep
 /// all traffic on loopback. CYCLONEDDS_URI is ignored by this backend.
-std::string cyclone_config_xml() {
+std::string cyclone_config_xml(const ResolvedNetwork& network) {
   if (const char* env = std::getenv("RESBED_CYCLONE_CONFIG"); env != nullptr && *env != '\0') return env;
-  return default_config_xml();
+  return default_config_xml(network);
 }
 
 /// One Cyclone domain instance of this process, shared by all transports
 /// with the same domain id; deleted with the last one.
 class DomainOwner {
  public:
-  explicit DomainOwner(int domain_id) {
-    const std::string config = cyclone_config_xml();
+  DomainOwner(int domain_id, const ResolvedNetwork& network) {
+    const std::string config = cyclone_config_xml(network);
     const dds_entity_t domain = dds_create_domain(static_cast<dds_domainid_t>(domain_id), config.c_str());
     if (domain < 0) fail("dds_create_domain(" + std::to_string(domain_id) + ")", domain);
     handle_ = EntityHandle(domain);
   }
 
-  static std::shared_ptr<DomainOwner> acquire(int domain_id) {
+  /// The network of the first transport of a domain configures it (a
+  /// process has one network).
+  static std::shared_ptr<DomainOwner> acquire(int domain_id, const NetworkOptions& options) {
     Registry& registry = Registry::instance();
     std::unique_lock lock(registry.mutex);
     for (;;) {
@@ -257,7 +256,7 @@ class DomainOwner {
       // the same id can only be created once that is finished.
       registry.erased.wait(lock);
     }
-    std::shared_ptr<DomainOwner> created(new DomainOwner(domain_id), [domain_id](DomainOwner* owner) {
+    std::shared_ptr<DomainOwner> created(new DomainOwner(domain_id, resolve_network(options)), [domain_id](DomainOwner* owner) {
       Registry& reg = Registry::instance();
       delete owner;  // dds_delete(domain) outside the lock
       std::lock_guard guard(reg.mutex);
@@ -319,7 +318,7 @@ QosPtr make_endpoint_qos(Topic topic) {
 class CycloneTransport final : public Transport {
  public:
   explicit CycloneTransport(const TransportOptions& options)
-      : options_(options), domain_(DomainOwner::acquire(options.domain_id)) {
+      : options_(options), domain_(DomainOwner::acquire(options.domain_id, options.network)) {
     QosPtr qos = make_qos("participant " + options.participant);
     dds_qset_entity_name(qos.get(), options.participant.c_str());
     participant_ = EntityHandle(check(

@@ -2,8 +2,9 @@
 /// Fast DDS 2.9 backend of resbed::Transport.
 ///
 /// - One DomainParticipant per Transport, QoS built in code (no XML): only a
-///   UDPv4 transport whitelisted to 127.0.0.1 (builtin transports, and thus
-///   SHM, off), unicast initial peers on 127.0.0.1 covering
+///   UDPv4 transport whitelisted to the address of options.network's
+///   interface, default 127.0.0.1 (builtin transports, and thus SHM, off),
+///   unicast initial peers on the network's peers (default 127.0.0.1) covering
 ///   kMaxParticipantsPerHost participant ids (discovery works when `lo` has
 ///   no MULTICAST flag) plus the standard SPDP multicast group, sent and
 ///   received on loopback only (works inside a namespace with multicast on).
@@ -70,7 +71,6 @@ using eprosima::fastrtps::types::ReturnCode_t;
 /// resbed run has ~12 processes per domain; leave headroom for Fast DDS
 /// moving a participant to the next port pair when one is taken.
 constexpr uint32_t kMaxParticipantsPerHost = 32;
-constexpr const char* kLoopback = "127.0.0.1";
 constexpr const char* kSpdpMulticastGroup = "239.255.0.1";
 
 // ---------------------------------------------------------------------------
@@ -123,10 +123,12 @@ dds::DomainParticipantQos participant_qos(const TransportOptions& options) {
   dds::DomainParticipantQos qos;
   qos.name(options.participant.empty() ? std::string("resbed") : options.participant);
 
-  // Only UDPv4 on 127.0.0.1: no SHM, no other interface. Sockets of the
-  // whitelisted transport are bound/sent on loopback only, multicast included.
+  // Only UDPv4 on the one interface of options.network (default 127.0.0.1):
+  // no SHM, no other interface. Sockets of the whitelisted transport are
+  // bound/sent on that interface only, multicast included.
+  const ResolvedNetwork network = resolve_network(options.network);
   auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
-  udp->interfaceWhiteList = {kLoopback};
+  udp->interfaceWhiteList = {network.interface_address};
   udp->maxInitialPeersRange = kMaxParticipantsPerHost;
   qos.transport().use_builtin_transports = false;
   qos.transport().user_transports.clear();
@@ -140,22 +142,29 @@ dds::DomainParticipantQos participant_qos(const TransportOptions& options) {
   // Unicast initial peers: 127.0.0.1 with port 0, which the UDP transport
   // expands to the SPDP unicast ports of participant ids
   // 0..maxInitialPeersRange-1 of this domain.
+  // Every peer of options.network gets the same (its own address first).
   builtin.initialPeersList.clear();
-  rtps::Locator_t unicast_peer;
-  unicast_peer.kind = LOCATOR_KIND_UDPv4;
-  eprosima::fastrtps::rtps::IPLocator::setIPv4(unicast_peer, kLoopback);
-  unicast_peer.port = 0;
-  builtin.initialPeersList.push_back(unicast_peer);
+  for (const std::string& address : network.peers) {
+    rtps::Locator_t unicast_peer;
+    unicast_peer.kind = LOCATOR_KIND_UDPv4;
+    eprosima::fastrtps::rtps::IPLocator::setIPv4(unicast_peer, address);
+    unicast_peer.port = 0;
+    builtin.initialPeersList.push_back(unicast_peer);
+  }
 
   // Multicast SPDP as well (used where loopback has MULTICAST, e.g. in a
   // network namespace). Explicit port: port 0 would be expanded to unicast
   // ports. Metatraffic multicast reception keeps its default locator.
-  rtps::Locator_t multicast_peer;
-  multicast_peer.kind = LOCATOR_KIND_UDPv4;
-  eprosima::fastrtps::rtps::IPLocator::setIPv4(multicast_peer, kSpdpMulticastGroup);
-  multicast_peer.port =
-      qos.wire_protocol().port.getMulticastPort(static_cast<uint32_t>(options.domain_id));
-  builtin.initialPeersList.push_back(multicast_peer);
+  // With the network's multicast off (--multicast off, or an interface
+  // without MULTICAST) discovery is unicast to the peers only.
+  if (network.multicast) {
+    rtps::Locator_t multicast_peer;
+    multicast_peer.kind = LOCATOR_KIND_UDPv4;
+    eprosima::fastrtps::rtps::IPLocator::setIPv4(multicast_peer, kSpdpMulticastGroup);
+    multicast_peer.port =
+        qos.wire_protocol().port.getMulticastPort(static_cast<uint32_t>(options.domain_id));
+    builtin.initialPeersList.push_back(multicast_peer);
+  }
   return qos;
 }
 
