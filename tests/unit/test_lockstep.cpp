@@ -14,12 +14,6 @@ namespace {
 
 using std::chrono::milliseconds;
 
-Received pop(Transport& t) {
-  auto r = t.inbox().pop_until(std::chrono::steady_clock::now() + milliseconds(500));
-  if (!r) throw std::runtime_error("nothing received");
-  return *r;
-}
-
 TEST(InprocTransport, WaitMatchedSeesLateJoinersAndTimesOutNamingTheTopic) {
   InprocBus bus;
   InprocTransport writer(bus);
