@@ -409,10 +409,14 @@ def case_concurrent_runs():
     print("taken domain rejected naming pid", first.pid, "; free id 77 taken; no free id reported")
 
 
+STARTUP_LIMIT_S = 30  # far below the discovery timeout of 120 s these runs are given
+
+
 def case_startup_failure():
     """Failures before the first step end the run at once, not after the
-    discovery timeout: an agent killed during discovery, and SIGINT while a
-    stopped agent holds discovery up."""
+    discovery timeout: an agent killed during discovery, SIGINT while a
+    stopped agent holds discovery up, every agent exiting at start-up, and
+    SIGINT while designing."""
     for name, action in [("startup-kill", "kill"), ("startup-interrupt", "interrupt")]:
         path = out_dir(name)
         cmd = [os.path.join(BIN, "resbed"), "run", FLAGSHIP, "--transport", "cyclone", "--out", path, "--quiet",
@@ -436,7 +440,9 @@ def case_startup_failure():
         _, stderr = proc.communicate(timeout=60)
         took = time.monotonic() - started
         must = "agent-1 (pid" if action == "kill" else "interrupted by SIGINT"
-        if proc.returncode != 1 or must not in stderr or took > 5:
+        # The discovery timeout is 120 s: waiting for it is the failure. 30 s
+        # leaves room for a loaded machine (start-up of six DDS processes).
+        if proc.returncode != 1 or must not in stderr or took > STARTUP_LIMIT_S:
             fail(f"{name}: exit {proc.returncode} after {took:.1f} s: {stderr}")
         time.sleep(0.5)
         if leftover_processes(path):
@@ -458,12 +464,41 @@ def case_startup_failure():
     path = os.path.join(work, "run")
     proc, took = resbed("run", copy, "--transport", "cyclone", "--out", path, "--quiet",
                         "--set", "lockstep.discovery_timeout=120", timeout=120)
-    if proc.returncode != 1 or "no designed gains/threshold" not in proc.stderr or took > 10:
+    if proc.returncode != 1 or "no designed gains/threshold" not in proc.stderr or took > STARTUP_LIMIT_S:
         fail(f"agents failing at start-up: exit {proc.returncode} after {took:.1f} s: {proc.stderr}")
     time.sleep(0.5)
     if leftover_processes(path):
         fail(f"processes outlived the launcher: {leftover_processes(path)}")
     print(f"agents without gains: exit 1 after {took:.1f} s; {proc.stderr.strip().splitlines()[0]}")
+    # SIGINT while designing (before any process exists; the chapter 4 LMI
+    # design takes several seconds): the program ends at once, writes no
+    # gains file, and leaves no temporary file.
+    work = out_dir("startup-design-interrupt")
+    os.makedirs(work)
+    gains = os.path.join(work, "gains.yaml")
+    proc = subprocess.Popen([os.path.join(BIN, "resbed"), "design", "scenarios/ch4_power_grid.yaml", "--out", gains],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    # main() has begun once SIGINT is blocked (SigBlk of /proc/PID/status);
+    # before that the signal's default action applies to any program.
+    deadline = time.monotonic() + 30
+    while time.monotonic() < deadline and proc.poll() is None:
+        with open(f"/proc/{proc.pid}/status") as f:
+            blocked = [int(l.split()[1], 16) for l in f if l.startswith("SigBlk:")]
+        if blocked and blocked[0] & (1 << (signal.SIGINT - 1)):
+            break
+        time.sleep(0.01)
+    time.sleep(0.5)  # into the design
+    if proc.poll() is not None:
+        fail(f"the design ended before the signal: {proc.returncode} {proc.stderr.read()}")
+    started = time.monotonic()
+    proc.send_signal(signal.SIGINT)
+    _, stderr = proc.communicate(timeout=60)
+    took = time.monotonic() - started
+    if proc.returncode != 1 or "resbed: interrupted by SIGINT" not in stderr or took > 5:
+        fail(f"SIGINT while designing: exit {proc.returncode} after {took:.1f} s: {stderr}")
+    if os.listdir(work):
+        fail(f"SIGINT while designing left files: {os.listdir(work)}")
+    print(f"SIGINT while designing: exit 1 after {took:.2f} s; {stderr.strip()}")
 
 
 def case_bad_scenario():
