@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <charconv>
 #include <cstdio>
 #include <cstring>
 #include <algorithm>
@@ -17,8 +18,8 @@ namespace resbed {
 
 std::string format_double(double value) {
   char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.17g", value);
-  return buffer;
+  const std::to_chars_result r = std::to_chars(buffer, buffer + sizeof buffer, value, std::chars_format::general, 17);
+  return std::string(buffer, r.ptr);
 }
 
 void make_directories(const std::string& path) {
@@ -122,6 +123,17 @@ void cut_trace_to_steps(const std::string& path, uint32_t steps) {
   }
   if (keep == 0) return;  // not even a whole header: leave it
   if (keep < size && ::ftruncate(fd, keep) != 0) throw OutputError(output_failure(path, "truncate", errno));
+}
+
+void CsvTrace::rows(const std::vector<std::vector<std::string>>& rows) {
+  if (rows.empty()) return;
+  std::string text;
+  for (const std::vector<std::string>& cells : rows) {
+    for (std::size_t i = 0; i < cells.size(); ++i) text += (i ? "," : "") + cells[i];
+    text += "\n";
+  }
+  std::fputs(text.c_str(), file_);
+  std::fflush(file_);
 }
 
 }  // namespace resbed

@@ -3,10 +3,10 @@
 set(RESBED_PY /usr/bin/python3)
 set(RESBED_MP ${CMAKE_CURRENT_SOURCE_DIR}/multiprocess.py)
 # The fault tests (docs/failure-modes.md): kill_plant kill_attacker kill_agent
-# stop_agent interrupt full_disk concurrent_runs startup_failure.
+# stop_agent interrupt full_disk concurrent_runs startup_failure; loss (issue 11).
 foreach(case flagship_transports repeat_identical by_hand kill_agent kill_plant kill_attacker stop_agent interrupt
              full_disk concurrent_runs startup_failure bad_scenario attack_gallery
-             ch4_transports ch4_set design_on_the_fly ch3_transports ch3_set sweep full_length_dds)
+             ch4_transports ch4_set design_on_the_fly ch3_transports ch3_set sweep full_length_dds loss)
   add_test(NAME mp_${case}
            COMMAND ${CMAKE_SOURCE_DIR}/tools/netns-run.sh ${RESBED_PY} ${RESBED_MP} ${case}
            WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})

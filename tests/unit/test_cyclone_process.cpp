@@ -52,6 +52,16 @@ Header header(uint32_t step, int32_t sender) {
   return h;
 }
 
+/// A frame of step k whose payload depends on k (k doubles in one measurement).
+StepFrame frame_of(uint32_t k) {
+  StepFrame f;
+  f.header = header(k, 0);
+  f.receiver = 1000;
+  f.measurements.push_back(Measurement{header(k, 0), 1, 2, std::vector<double>(k, 0.5 * k)});
+  if (k % 2 == 0) f.messages.push_back(AgentMessage{header(k, 3), 4, AgentMessageKind::kAck, k, {}});
+  return f;
+}
+
 MatchExpectation expect_readers(const std::vector<TopicKey>& topics, int n) {
   MatchExpectation e;
   for (const TopicKey& t : topics) e.readers_per_written_topic[t] = n;
@@ -66,20 +76,21 @@ MatchExpectation expect_writers(const std::vector<TopicKey>& topics, int n) {
 // --- second process --------------------------------------------------------
 
 /// Peer side (only active when re-executed by CrossProcessEcho): echoes
-/// every Measurement from kMeasurementSent to kMeasurementDelivered.
+/// every StepFrame from kFrameSent to kFrameDelivered (qualified for agent 1).
 TEST(CyclonePeer, Echo) {
   const char* domain_env = std::getenv(kPeerEnv);
   if (domain_env == nullptr) GTEST_SKIP() << "only run as the peer process of CrossProcessEcho";
   auto t = make("echo-peer", std::atoi(domain_env));
-  t->open({Topic::kMeasurementDelivered}, {Topic::kMeasurementSent});
-  t->wait_matched(expect_readers({Topic::kMeasurementDelivered}, 1), 10s);
-  t->wait_matched(expect_writers({Topic::kMeasurementSent}, 1), 10s);
+  const TopicKey to1(Topic::kFrameDelivered, 1);
+  t->open({to1}, {Topic::kFrameSent});
+  t->wait_matched(expect_readers({to1}, 1), 10s);
+  t->wait_matched(expect_writers({Topic::kFrameSent}, 1), 10s);
   const auto deadline = std::chrono::steady_clock::now() + 10s;
   for (;;) {
     auto r = t->inbox().pop_until(deadline);
     ASSERT_TRUE(r.has_value());
-    auto m = std::get<Measurement>(r->message);
-    t->write(Topic::kMeasurementDelivered, m);
+    auto m = std::get<StepFrame>(r->message);
+    t->write(to1, m);
     if (m.header.step == 0) break;  // last one
   }
   // Deleting the writer lingers until the reliable echoes are acknowledged
@@ -102,18 +113,19 @@ TEST(CycloneTransport, CrossProcessEcho) {
 
   {
     auto t = make("echo-parent", domain);
-    t->open({Topic::kMeasurementSent}, {Topic::kMeasurementDelivered});
-    t->wait_matched(expect_readers({Topic::kMeasurementSent}, 1), 10s);
-    t->wait_matched(expect_writers({Topic::kMeasurementDelivered}, 1), 10s);
+    const TopicKey to1(Topic::kFrameDelivered, 1);
+    t->open({Topic::kFrameSent}, {to1});
+    t->wait_matched(expect_readers({Topic::kFrameSent}, 1), 10s);
+    t->wait_matched(expect_writers({to1}, 1), 10s);
     constexpr uint32_t kCount = 20;
     for (uint32_t k = kCount; k-- > 0;)  // steps kCount-1 .. 0; 0 ends the peer
-      t->write(Topic::kMeasurementSent, Measurement{header(k, 0), 1, 2, std::vector<double>(k, 0.5 * k)});
+      t->write(Topic::kFrameSent, frame_of(k));
     const auto deadline = std::chrono::steady_clock::now() + 10s;
     for (uint32_t k = kCount; k-- > 0;) {
       auto r = t->inbox().pop_until(deadline);
       ASSERT_TRUE(r.has_value()) << "echo of step " << k << " missing";
-      EXPECT_EQ(r->topic, Topic::kMeasurementDelivered);
-      test_support::expect_messages_equal(Measurement{header(k, 0), 1, 2, std::vector<double>(k, 0.5 * k)}, r->message);
+      EXPECT_EQ(r->topic, Topic::kFrameDelivered);
+      test_support::expect_messages_equal(frame_of(k), r->message);
     }
   }
   int status = 0;

@@ -72,19 +72,28 @@ std::vector<TopicKey> all_topics() {
   return topics;
 }
 
-/// One distinct sample per topic, every field non-default (extreme doubles, empty and long payloads).
+/// A frame with every kind of link sample, every field non-default
+/// (extreme doubles, empty and long payloads).
+StepFrame full_frame(uint32_t step, int32_t sender, int32_t receiver) {
+  StepFrame f;
+  f.header = header(step, sender);
+  f.receiver = receiver;
+  f.measurements = {Measurement{header(9, node_id::kPlant), 2, 1, {1.5, -2.25, 1e300, -0.0, 5e-324}},
+                    Measurement{header(10, node_id::kPlant), 3, 0, {}}};
+  f.messages = {AgentMessage{header(11, 4), 5, AgentMessageKind::kEstimate, 0, {0.1, 0.2}},
+                AgentMessage{header(12, 5), 4, AgentMessageKind::kAck, 11, {}}};
+  f.actuations = {Actuation{header(13, 1), 2, {-0.5}}, Actuation{header(14, 1), 0, std::vector<double>(300, 3.25)}};
+  return f;
+}
+
+/// One distinct sample per topic.
 std::map<Topic, AnyMessage> sample_per_topic() {
   std::map<Topic, AnyMessage> samples;
   samples[Topic::kControl] = StepCommand{header(7, node_id::kCoordinator), true};
-  samples[Topic::kAck] = StepAck{header(8, 3), 42};
+  samples[Topic::kProgress] = Progress{header(8, 3), "the attacker's frame of step 8"};
   samples[Topic::kReady] = Ready{header(0, 2), "agent"};
-  samples[Topic::kMeasurementSent] = Measurement{header(9, node_id::kPlant), 2, 1, {1.5, -2.25, 1e300, -0.0, 5e-324}};
-  samples[Topic::kMeasurementDelivered] = Measurement{header(10, node_id::kPlant), 3, 0, {}};
-  samples[Topic::kMessageSent] = AgentMessage{header(11, 4), 5, AgentMessageKind::kEstimate, 0, {0.1, 0.2}};
-  samples[Topic::kMessageDelivered] = AgentMessage{header(12, 5), 4, AgentMessageKind::kAck, 11, {}};
-  samples[Topic::kActuationSent] = Actuation{header(13, 1), 2, {-0.5}};
-  samples[Topic::kActuationDelivered] = Actuation{header(14, 1), 0, std::vector<double>(300, 3.25)};
-  samples[Topic::kDeliveryReport] = DeliveryReport{header(15, node_id::kAttacker), 2, 3, 4, 5};
+  samples[Topic::kFrameSent] = full_frame(15, 3, node_id::kAttacker);
+  samples[Topic::kFrameDelivered] = StepFrame{header(16, node_id::kAttacker), 2, {}, {}, {}};  // an empty frame
   return samples;
 }
 
@@ -97,6 +106,44 @@ MatchExpectation writers_of(const std::vector<TopicKey>& topics, int n) {
   MatchExpectation e;
   for (const TopicKey& t : topics) e.writers_per_read_topic[t] = n;
   return e;
+}
+
+/// Brings reader `r` in step with writer `w` on `topics` before a test's
+/// samples are written: probes (steps kProbeStep + i) until one arrives, then
+/// a last probe, and everything up to it is drained. Matching on both sides
+/// is not enough across vendors: a Cyclone reader that matched a non-Cyclone
+/// volatile writer starts at the sequence number after the writer's first
+/// heartbeat it receives, so samples written after matching but before that
+/// heartbeat are skipped (Cyclone's handling of the first heartbeat, see
+/// eclipse-cyclonedds issue #165 and ros2/rmw_cyclonedds issue #367). Once a
+/// sample of the writer has arrived, RELIABLE/KEEP_ALL holds from there on.
+constexpr uint32_t kProbeStep = 4000000000u;
+AnyMessage probe(const AnyMessage& like, uint32_t step) {
+  AnyMessage m = like;
+  std::visit([step](auto& message) { message.header.step = step; }, m);
+  return m;
+}
+uint32_t step_of(const AnyMessage& m) {
+  return std::visit([](const auto& message) { return message.header.step; }, m);
+}
+void bring_in_step(Transport& w, Transport& r, const std::map<TopicKey, AnyMessage>& probes) {
+  const auto deadline = std::chrono::steady_clock::now() + 10s;
+  for (const auto& [topic, like] : probes) {
+    bool arrived = false;
+    for (uint32_t i = 0; !arrived; ++i) {
+      ASSERT_LT(std::chrono::steady_clock::now(), deadline) << "no probe arrived on " << topic_name(topic.topic);
+      w.write(topic, probe(like, kProbeStep + i));
+      arrived = r.inbox().pop_until(std::chrono::steady_clock::now() + 20ms).has_value();
+    }
+    const uint32_t last = kProbeStep + 100000000u;
+    w.write(topic, probe(like, last));
+    for (;;) {
+      auto got = r.inbox().pop_until(deadline);
+      ASSERT_TRUE(got.has_value()) << "the last probe did not arrive on " << topic_name(topic.topic);
+      ASSERT_GE(step_of(got->message), kProbeStep) << "a sample that is not a probe";
+      if (step_of(got->message) == last) break;
+    }
+  }
 }
 
 TEST_P(TransportContract, BackendNamesItself) {
@@ -112,6 +159,9 @@ TEST_P(TransportContract, EveryMessageTypeRoundTripsWithEqualFields) {
   w->wait_matched(readers_of(all_topics(), 1), 10s);
   r->wait_matched(writers_of(all_topics(), 1), 10s);
   const auto samples = sample_per_topic();
+  std::map<TopicKey, AnyMessage> probes;
+  for (const auto& [topic, message] : samples) probes[topic] = message;
+  ASSERT_NO_FATAL_FAILURE(bring_in_step(*w, *r, probes));
   for (const auto& [topic, message] : samples) w->write(topic, message);
   std::map<Topic, AnyMessage> received;
   const auto deadline = std::chrono::steady_clock::now() + 10s;
@@ -131,17 +181,20 @@ TEST_P(TransportContract, EveryMessageTypeRoundTripsWithEqualFields) {
 TEST_P(TransportContract, KeepAllDeliversABurstInOrder) {
   auto w = writer("burst-writer");
   auto r = reader("burst-reader");
-  w->open({Topic::kMeasurementSent}, {});
-  r->open({}, {Topic::kMeasurementSent});
-  w->wait_matched(readers_of({Topic::kMeasurementSent}, 1), 10s);
-  r->wait_matched(writers_of({Topic::kMeasurementSent}, 1), 10s);
+  w->open({Topic::kFrameSent}, {});
+  r->open({}, {Topic::kFrameSent});
+  w->wait_matched(readers_of({Topic::kFrameSent}, 1), 10s);
+  r->wait_matched(writers_of({Topic::kFrameSent}, 1), 10s);
+  ASSERT_NO_FATAL_FAILURE(bring_in_step(*w, *r, {{Topic::kFrameSent, StepFrame{header(0, 0), 1000, {}, {}, {}}}}));
   constexpr uint32_t kCount = 500;
-  for (uint32_t k = 0; k < kCount; ++k) w->write(Topic::kMeasurementSent, Measurement{header(k, 0), 1, 0, {double(k)}});
+  for (uint32_t k = 0; k < kCount; ++k)
+    w->write(Topic::kFrameSent, StepFrame{header(k, 0), 1000, {Measurement{header(k, 0), 1, 0, {double(k)}}}, {}, {}});
   const auto deadline = std::chrono::steady_clock::now() + 10s;
   for (uint32_t k = 0; k < kCount; ++k) {
     auto got = r->inbox().pop_until(deadline);
     ASSERT_TRUE(got.has_value()) << "sample " << k << " missing";
-    EXPECT_EQ(std::get<Measurement>(got->message).header.step, k);
+    EXPECT_EQ(std::get<StepFrame>(got->message).header.step, k);
+    EXPECT_EQ(std::get<StepFrame>(got->message).measurements.at(0).values, std::vector<double>{double(k)});
   }
 }
 
@@ -160,7 +213,7 @@ TEST_P(TransportContract, ReadyReachesALateJoiner) {
 }
 
 TEST_P(TransportContract, QualifiedTopicsReachOnlyTheirReader) {
-  const TopicKey to2(Topic::kMessageDelivered, 2), to3(Topic::kMessageDelivered, 3);
+  const TopicKey to2(Topic::kFrameDelivered, 2), to3(Topic::kFrameDelivered, 3);
   auto w = writer("middlebox");
   auto r2 = reader("agent-2");
   auto r3 = reader("agent-3");
@@ -170,31 +223,33 @@ TEST_P(TransportContract, QualifiedTopicsReachOnlyTheirReader) {
   w->wait_matched(readers_of({to2, to3}, 1), 10s);
   r2->wait_matched(writers_of({to2}, 1), 10s);
   r3->wait_matched(writers_of({to3}, 1), 10s);
-  w->write(to2, AgentMessage{header(1, 1), 2, AgentMessageKind::kEstimate, 0, {2.0}});
-  w->write(to3, AgentMessage{header(1, 1), 3, AgentMessageKind::kEstimate, 0, {3.0}});
+  ASSERT_NO_FATAL_FAILURE(bring_in_step(*w, *r2, {{to2, StepFrame{header(0, 1000), 2, {}, {}, {}}}}));
+  ASSERT_NO_FATAL_FAILURE(bring_in_step(*w, *r3, {{to3, StepFrame{header(0, 1000), 3, {}, {}, {}}}}));
+  w->write(to2, StepFrame{header(1, 1000), 2, {}, {AgentMessage{header(1, 1), 2, AgentMessageKind::kEstimate, 0, {2.0}}}, {}});
+  w->write(to3, StepFrame{header(1, 1000), 3, {}, {AgentMessage{header(1, 1), 3, AgentMessageKind::kEstimate, 0, {3.0}}}, {}});
   const auto deadline = std::chrono::steady_clock::now() + 10s;
   auto got2 = r2->inbox().pop_until(deadline);
   auto got3 = r3->inbox().pop_until(deadline);
   ASSERT_TRUE(got2 && got3);
-  EXPECT_EQ(got2->topic, Topic::kMessageDelivered);  // the unqualified topic of the sample
-  EXPECT_EQ(std::get<AgentMessage>(got2->message).values, std::vector<double>{2.0});
-  EXPECT_EQ(std::get<AgentMessage>(got3->message).values, std::vector<double>{3.0});
+  EXPECT_EQ(got2->topic, Topic::kFrameDelivered);  // the unqualified topic of the sample
+  EXPECT_EQ(std::get<StepFrame>(got2->message).messages.at(0).values, std::vector<double>{2.0});
+  EXPECT_EQ(std::get<StepFrame>(got3->message).messages.at(0).values, std::vector<double>{3.0});
   EXPECT_FALSE(r2->inbox().pop_until(std::chrono::steady_clock::now() + 100ms).has_value());
   EXPECT_FALSE(r3->inbox().pop_until(std::chrono::steady_clock::now() + 100ms).has_value());
 }
 
 TEST_P(TransportContract, WritesAreChecked) {
   auto t = writer("checker");
-  t->open({Topic::kAck}, {Topic::kControl});
+  t->open({Topic::kProgress}, {Topic::kControl});
   EXPECT_THROW(t->write(Topic::kControl, StepCommand{}), TransportError);  // opened for reading only
-  EXPECT_THROW(t->write(Topic::kAck, StepCommand{}), TransportError);      // wrong type for the topic
+  EXPECT_THROW(t->write(Topic::kProgress, StepCommand{}), TransportError); // wrong type for the topic
   try {
-    t->write(Topic::kMeasurementSent, Measurement{});
+    t->write(Topic::kFrameSent, StepFrame{});
     FAIL() << "no TransportError";
   } catch (const TransportError& e) {
-    EXPECT_NE(std::string(e.what()).find("resbed_measurement_sent"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("resbed_frame_sent"), std::string::npos) << e.what();
   }
-  EXPECT_NO_THROW(t->write(Topic::kAck, StepAck{}));
+  EXPECT_NO_THROW(t->write(Topic::kProgress, Progress{}));
   EXPECT_THROW(t->open({}, {}), TransportError);  // open once only
   MatchExpectation unknown;                         // a topic that is not opened is an error right away
   unknown.readers_per_written_topic[Topic::kControl] = 1;
@@ -203,10 +258,10 @@ TEST_P(TransportContract, WritesAreChecked) {
 
 TEST_P(TransportContract, WaitMatchedWithoutPeerTimesOutNamingTopicsAndCounts) {
   auto t = writer("lonely");
-  t->open({Topic::kControl}, {Topic::kAck});
+  t->open({Topic::kControl}, {Topic::kProgress});
   MatchExpectation e;
   e.readers_per_written_topic[Topic::kControl] = 1;
-  e.writers_per_read_topic[Topic::kAck] = 2;
+  e.writers_per_read_topic[Topic::kProgress] = 2;
   const auto start = std::chrono::steady_clock::now();
   try {
     t->wait_matched(e, 300ms);
@@ -214,7 +269,7 @@ TEST_P(TransportContract, WaitMatchedWithoutPeerTimesOutNamingTopicsAndCounts) {
   } catch (const TransportError& err) {
     const std::string what = err.what();
     EXPECT_NE(what.find("writer resbed_control: 0 of 1 matched readers"), std::string::npos) << what;
-    EXPECT_NE(what.find("reader resbed_ack: 0 of 2 matched writers"), std::string::npos) << what;
+    EXPECT_NE(what.find("reader resbed_progress: 0 of 2 matched writers"), std::string::npos) << what;
     EXPECT_NE(what.find("lonely"), std::string::npos) << what;
     EXPECT_NE(what.find("300 ms"), std::string::npos) << what;
   }

@@ -1,0 +1,143 @@
+#include "resbed/lockstep_node.hpp"
+
+#include <cstdlib>
+#include <optional>
+
+#include "resbed/errors.hpp"
+
+namespace resbed {
+
+LockstepNode::LockstepNode(const NodeContext& context, Role role, int agent_id)
+    : scenario_(context.scenario),
+      transport_(context.transport),
+      paths_(context.paths),
+      steps_(context.scenario.steps()),
+      role_(role),
+      agent_id_(agent_id),
+      name_(node_name(role, agent_id)) {}
+
+void LockstepNode::run() {
+  join_run(transport_, role_, agent_id_, scenario_.agent_count(), discovery_timeout(scenario_.lockstep));
+  begin();
+  try {
+    // RESBED_DIRECT_DELIVERY=0 keeps the inbox hand-off (to measure the difference).
+    const char* direct = std::getenv("RESBED_DIRECT_DELIVERY");
+    if (transport_.supports_direct_delivery() && !(direct != nullptr && std::string(direct) == "0"))
+      watch_direct();
+    else
+      pump();
+  } catch (const StopRequested&) {
+  } catch (...) {
+    end();
+    throw;
+  }
+  end();
+}
+
+void LockstepNode::report_progress() {
+  Progress progress;
+  progress.header = make_header(completed(), scenario_.step, node_id_of(role_, agent_id_), completed());
+  if (!finished()) progress.waiting = waiting_for();
+  transport_.write(Topic::kProgress, progress);
+}
+
+// Progress goes out when the last step is done, and otherwise at most every
+// progress interval (also while waiting), so the coordinator hears from every
+// live process. A node that waits twice the step timeout for its input
+// fails on its own: the coordinator, which watches the whole run, normally
+// names the culprit first, after one step timeout.
+void LockstepNode::pump() {
+  using clock = std::chrono::steady_clock;
+  const auto timeout = 2 * step_timeout(scenario_.lockstep);
+  const auto interval = progress_interval(step_timeout(scenario_.lockstep));
+  auto now = clock::now();
+  auto last_report = now;
+  auto step_deadline = now + timeout;
+  uint32_t last_completed = completed();
+  report_progress();
+  bool final_reported = false;
+  for (;;) {
+    std::optional<Received> received = transport_.inbox().pop_until(std::min(step_deadline, last_report + interval));
+    now = clock::now();
+    if (received) {
+      on_receive(*received);
+      if (completed() != last_completed) {
+        last_completed = completed();
+        step_deadline = now + timeout;
+      }
+    } else {
+      if (transport_.inbox().closed()) throw StopRequested{};
+      if (now >= step_deadline)
+        throw RunError(name_ + ": step " + std::to_string(completed()) + ": timed out waiting for " + waiting_for());
+    }
+    if ((finished() && !final_reported) || now >= last_report + interval) {
+      report_progress();
+      last_report = now;
+      final_reported = finished();
+    }
+  }
+}
+
+void LockstepNode::handle(const Received& received) noexcept {
+  bool wake = false;
+  {
+    std::lock_guard lock(mutex_);
+    if (stopped_ || failure_) return;  // the run is over for this node; the rest is ignored
+    try {
+      on_receive(received);
+      wake = finished();
+    } catch (const StopRequested&) {
+      stopped_ = true;
+      wake = true;
+    } catch (...) {
+      failure_ = std::current_exception();
+      wake = true;
+    }
+  }
+  // Only the last step, a stop or a failure wake the main thread, never an ordinary step.
+  if (wake) changed_.notify_one();
+}
+
+// The main thread of a node under direct delivery: it wakes every progress
+// interval (or when the node finished, stopped or failed), reports progress
+// and fails the node when it has not advanced for twice the step timeout.
+void LockstepNode::watch_direct() {
+  using clock = std::chrono::steady_clock;
+  const auto timeout = 2 * step_timeout(scenario_.lockstep);
+  const auto interval = progress_interval(step_timeout(scenario_.lockstep));
+  std::unique_lock lock(mutex_);
+  report_progress();
+  lock.unlock();
+  transport_.set_handler([this](const Received& received) { handle(received); });
+  // On every way out: no listener may call into this node any more (the
+  // reset waits for a running handler; the node lock must not be held then).
+  struct Detach {
+    Transport& transport;
+    std::unique_lock<std::mutex>& lock;
+    ~Detach() {
+      if (lock.owns_lock()) lock.unlock();
+      transport.set_handler(nullptr);
+    }
+  } detach{transport_, lock};
+  lock.lock();
+  uint32_t last_completed = completed();
+  auto step_deadline = clock::now() + timeout;
+  bool final_reported = false;
+  for (;;) {
+    changed_.wait_for(lock, interval, [&] { return stopped_ || failure_ || (finished() && !final_reported); });
+    if (failure_) std::rethrow_exception(failure_);
+    if (stopped_) throw StopRequested{};
+    const auto now = clock::now();
+    if (transport_.inbox().closed()) throw StopRequested{};  // a signal
+    if (completed() != last_completed) {
+      last_completed = completed();
+      step_deadline = now + timeout;
+    } else if (now >= step_deadline) {
+      throw RunError(name_ + ": step " + std::to_string(completed()) + ": timed out waiting for " + waiting_for());
+    }
+    report_progress();
+    final_reported = finished();
+  }
+}
+
+}  // namespace resbed
