@@ -132,8 +132,7 @@ void CsvTrace::rows(const std::vector<std::vector<std::string>>& rows) {
     for (std::size_t i = 0; i < cells.size(); ++i) text += (i ? "," : "") + cells[i];
     text += "\n";
   }
-  std::fputs(text.c_str(), file_);
-  std::fflush(file_);
+  write(text);  // one checked write for the step's rows (throws OutputError)
 }
 
 }  // namespace resbed

@@ -27,7 +27,8 @@ class CsvTrace {
   void row(uint32_t step, double time, const Eigen::VectorXd& values);
   /// A row of already formatted cells. Throws OutputError if the write fails.
   void row(const std::vector<std::string>& cells);
-  /// Several rows of formatted cells (e.g. one step's), flushed once.
+  /// Several rows of formatted cells (e.g. one step's), in one checked
+  /// write. Throws OutputError if the write fails.
   void rows(const std::vector<std::vector<std::string>>& rows);
 
   const std::string& path() const { return path_; }
