@@ -28,7 +28,12 @@ void LockstepNode::run() {
       pump();
   } catch (const StopRequested&) {
   } catch (...) {
-    end();
+    // The first failure is the one to report (a full disk fails a trace
+    // write first, then the stats); a failure of end() must not replace it.
+    try {
+      end();
+    } catch (const std::exception&) {
+    }
     throw;
   }
   end();
