@@ -1,0 +1,24 @@
+# Chapter 5: secure estimation and control of the robot arm under sparse
+# sensor attacks (thesis sections 5.2-5.5). Pure classes in the static
+# library resbed_ch5 (every *.cpp here except *_main.cpp), the in-process
+# closed-loop tool resbed-ch5-inprocess, and one GoogleTest executable per
+# tests/test_*.cpp.
+file(GLOB RESBED_CH5_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+list(FILTER RESBED_CH5_SOURCES EXCLUDE REGEX ".*_main\\.cpp$")
+add_library(resbed_ch5 STATIC ${RESBED_CH5_SOURCES})
+# "ch5/x.hpp" for the chapter, "plant/plant_model.hpp" while PlantModel still
+# lives in plant/ (it moves to core unchanged; robot_arm_model.hpp takes either).
+target_include_directories(resbed_ch5 PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/.. ${CMAKE_SOURCE_DIR})
+target_link_libraries(resbed_ch5 PUBLIC resbed_core)
+
+if(RESBED_BUILD_TESTS)
+  include(GoogleTest)
+  file(GLOB RESBED_CH5_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_*.cpp)
+  foreach(test_source ${RESBED_CH5_TESTS})
+    get_filename_component(test_name ${test_source} NAME_WE)
+    set(test_target ch5_${test_name})
+    add_executable(${test_target} ${test_source})
+    target_link_libraries(${test_target} PRIVATE resbed_ch5 GTest::gtest_main)
+    gtest_discover_tests(${test_target} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit;ch5")
+  endforeach()
+endif()
