@@ -11,6 +11,9 @@ add_library(resbed_ch5 STATIC ${RESBED_CH5_SOURCES})
 target_include_directories(resbed_ch5 PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/.. ${CMAKE_SOURCE_DIR})
 target_link_libraries(resbed_ch5 PUBLIC resbed_core)
 
+add_executable(resbed-ch5-inprocess ch5_inprocess_main.cpp)
+target_link_libraries(resbed-ch5-inprocess PRIVATE resbed_ch5 CLI11::CLI11)
+
 if(RESBED_BUILD_TESTS)
   include(GoogleTest)
   file(GLOB RESBED_CH5_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_*.cpp)
