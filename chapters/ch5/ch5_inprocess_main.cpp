@@ -61,13 +61,13 @@ int main(int argc, char** argv) {
     for (const std::string& n : names) cases.push_back(study_case(n));
   }
   std::cout << "| case | seeds | switchings | switch times of seed 1 [s] | final mode drops | identified at [s] "
-               "| max tail ‖x̃‖ | (5.25) bound | (5.24) holds | max tail \\|x1−x1d\\| | u rms [N m] | max \\|x2\\| [rad/s] |\n"
-            << "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+               "| max tail ‖x̃‖ | (5.25) bound | (5.24) holds | max tail \\|x1−x1d\\| | u rms [N m] | max \\|u\\| [N m] | max \\|x2\\| [rad/s] | max tail \\|r\\| / ρ |\n"
+            << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (ClosedLoopCase c : cases) {
     if (duration > 0.0) c.duration = duration;
     std::set<std::string> counts, dropped, identified;
     std::string times;
-    double err = 0, bound = 0, track = -1, urms = 0, x2max = 0;
+    double err = 0, bound = 0, track = -1, urms = 0, umax = 0, x2max = 0, rtail = 0;
     bool mu_ok = false;
     for (int i = 1; i <= seeds; ++i) {
       c.seed = derive_seed(root, "ch5.seed" + std::to_string(i));
@@ -87,6 +87,8 @@ int main(int argc, char** argv) {
       if (r.tracking_error_tail) track = std::max(track, *r.tracking_error_tail);
       urms = std::max(urms, r.control_rms);
       x2max = std::max(x2max, r.max_abs_x2);
+      umax = std::max(umax, r.max_abs_u);
+      if (r.residual_floor > 0) rtail = std::max(rtail, r.residual_tail / r.residual_floor);
       if (c.keep_trace) {
         std::ofstream out(trace_file);
         out << "t,x1,x2,xhat1,xhat2,u,y_eta,x1d,psi,varpi,residual,eta,switched\n";
@@ -100,7 +102,7 @@ int main(int argc, char** argv) {
     std::cout << "| " << c.name << " | " << seeds << " | " << joined(counts) << " | " << times << " | "
               << joined(dropped) << " | " << joined(identified) << " | " << fmt(err) << " | " << fmt(bound) << " | "
               << (mu_ok ? "yes" : "no") << " | " << (track < 0 ? "—" : fmt(track)) << " | " << fmt(urms) << " | "
-              << fmt(x2max) << " |" << std::endl;
+              << fmt(umax) << " | " << fmt(x2max) << " | " << (rtail > 0 ? fmt(rtail) : "—") << " |" << std::endl;
   }
   return 0;
 }

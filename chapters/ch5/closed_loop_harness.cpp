@@ -64,9 +64,11 @@ ClosedLoopResult run_closed_loop(const ClosedLoopCase& c) {
     const Eigen::VectorXd xhat = agent.estimator().estimate();
     const double e1 = x(0) - xhat(0), e2 = x(1) - xhat(1);
     r.max_abs_x2 = std::max(r.max_abs_x2, std::abs(x(1)));
+    r.max_abs_u = std::max(r.max_abs_u, std::abs(u));
     if (t >= tail_start) {
       r.error_tail = std::max(r.error_tail, std::hypot(e1, e2));
       r.error_tail_x1 = std::max(r.error_tail_x1, std::abs(e1));
+      r.residual_tail = std::max(r.residual_tail, std::abs(agent.estimator().residual()));
       if (control) track_tail = std::max(track_tail, std::abs(x(0) - agent.desired_angle(t)));
     }
     if (c.keep_trace) {

@@ -59,6 +59,8 @@ struct ClosedLoopResult {
   double control_rms = 0.0;              ///< sqrt(mean u^2) over the run [N m]
   double residual_floor = 0.0;           ///< rho of the model-residual monitoring [rad]
   double max_abs_x2 = 0.0;               ///< max |x2| over the run (against the velocity bound)
+  double max_abs_u = 0.0;                ///< max |u| over the run [N m]
+  double residual_tail = 0.0;            ///< max |r| (the monitored residual) over the last 20% [rad]
   std::vector<TraceRow> trace;           ///< every step if keep_trace
 };
 

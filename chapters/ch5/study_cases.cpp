@@ -82,6 +82,27 @@ std::vector<ClosedLoopCase> study_cases() {
       out.push_back(z);
     }
   }
+  // Robustness beyond section 5.5's single set-up: other initial angles,
+  // attack sizes and desired trajectories.
+  auto robust = [&](ClosedLoopCase c, const std::string& name, auto&& edit) {
+    c.name = name;
+    edit(c);
+    out.push_back(c);
+  };
+  robust(simulation_study_case(), "sim_x0_1.0", [](ClosedLoopCase& c) { c.arm.x0 = Eigen::Vector2d(1.0, 0.0); });
+  robust(simulation_study_case(), "sim_x0_-0.3", [](ClosedLoopCase& c) { c.arm.x0 = Eigen::Vector2d(-0.3, 0.0); });
+  robust(simulation_study_case(), "sim_attack_1", [](ClosedLoopCase& c) { c.attack->offset = 1.0; });
+  robust(simulation_study_case(), "sim_attack_-3", [](ClosedLoopCase& c) { c.attack->offset = -3.0; });
+  robust(experiment2_attacked_case(), "exp2_attack_1", [](ClosedLoopCase& c) { c.attack->offset = 1.0; });
+  robust(experiment2_attacked_case(), "exp2_attack_-3", [](ClosedLoopCase& c) { c.attack->offset = -3.0; });
+  robust(experiment2_attacked_case(), "exp2_x1d_0.1", [](ClosedLoopCase& c) { c.agent.desired.amplitude = 0.1; });
+  robust(experiment2_attacked_case(), "exp2_x1d_1.0_2t", [](ClosedLoopCase& c) {
+    c.agent.desired.amplitude = 1.0;
+    c.agent.desired.angular_frequency = 2.0;
+  });
+  robust(experiment2_attacked_case(), "exp2_x1d_step_0.5", [](ClosedLoopCase& c) {
+    c.agent.desired = Sinusoid{0.5, 0.0, 1.0, 0.0};  // constant x1d = 0.5 rad
+  });
   return out;
 }
 

@@ -14,6 +14,9 @@
 ///     exp2_attack_free, exp2, exp2_diagnostic, exp2_printed_floor, exp2_torque,
 ///     exp2_h1ms, exp2_no_switching, exp2_mu5, exp2_z1_estimate, exp2_s3,
 ///     exp2_s3_three_attacked, exp2_ramp, exp2_late_attack
+///   robustness: sim_x0_1.0, sim_x0_-0.3, sim_attack_1, sim_attack_-3,
+///     exp2_attack_1, exp2_attack_-3, exp2_x1d_0.1, exp2_x1d_1.0_2t,
+///     exp2_x1d_step_0.5 (constant x1d)
 #pragma once
 
 #include <string>
