@@ -1,6 +1,7 @@
 /// @file monitoring_function.cpp
 #include "ch5/monitoring_function.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "resbed/errors.hpp"
@@ -33,6 +34,8 @@ void MonitoringParameters::validate() const {
   if (!(velocity_bound >= 0.0) || !std::isfinite(velocity_bound))
     throw Error("MonitoringParameters: velocity_bound must be >= 0");
   if (!(step > 0.0) || !std::isfinite(step)) throw Error("MonitoringParameters: step must be > 0");
+  if (!(encoder_noise_bound >= 0.0) || !std::isfinite(encoder_noise_bound))
+    throw Error("MonitoringParameters: encoder_noise_bound must be >= 0");
 }
 
 MonitoringFunction::MonitoringFunction(const ChainFormSystem& system, const KFilterDesign& design,
@@ -68,6 +71,13 @@ void MonitoringFunction::anchor(int q, double t_anchor, double residual, const E
 double MonitoringFunction::transient(double t) const {
   if (q_ < 1) throw Error("MonitoringFunction: anchor() was never called");
   return std::pow(mu_, 2 * n_ - 2) * std::exp(-rate_ * (t - t_anchor_)) * lmax_ * bracket_;
+}
+
+double MonitoringFunction::monitored(double residual, double spread) const {
+  double m = std::abs(residual);
+  if (params_.quantity == MonitoringQuantity::kModelResidual && params_.kept_set_consistency)
+    m = std::max(m, std::max(0.0, spread - 2.0 * params_.encoder_noise_bound));
+  return m;
 }
 
 double MonitoringFunction::floor() const {

@@ -56,6 +56,22 @@
 ///   for r, which the gravity term provides unless the arm rests where
 ///   sin(x1 + c) = sin(x1).
 ///
+/// Kept-set consistency (kModelResidual only, on by default): the encoders a
+///   mode keeps must agree, since in the attack-free mode each reads x1. With
+///   spread = max_{i,j kept} |y_i - y_j| and the encoder noise bound nu (0 for
+///   the thesis' noise-free encoders), the monitored value becomes
+///     varpi = lmin max(r^2, max(0, spread - 2 nu)^2),
+///   which is unchanged in the attack-free mode (spread <= 2 nu), so the bound
+///   above still rules out a switch there. It exposes modes whose kept
+///   encoders carry different injections even where the gravity term cannot:
+///   at rest at x1 = (pi - c)/2, a bias c gives sin(x1 + c) = sin(x1) and r -> 0
+///   (tests/test_monitoring.cpp, and exp2_x1d_stealthy in NOTES.md). It adds
+///   nothing for s = l - 1 (one kept encoder) or for kept encoders that are
+///   all attacked with the same injection: there only the dynamics tell.
+///   Such a mode is indistinguishable from the attack-free one at rest when
+///   the biased reading is gravity-consistent: a fundamental limit that
+///   Assumption 5.3.1 excludes.
+///
 /// Units: r in rad, psi and varpi in rad^2 (lmin, lmax are dimensionless
 /// because P0 solves A0^T P0 + P0 A0 = -2 I with the dimensionless A0).
 #pragma once
@@ -86,6 +102,10 @@ struct MonitoringParameters {
   double velocity_bound = 20.0;
   /// Sample step h [s] of the held measurement (> 0); kModelResidual only.
   double step = 1e-4;
+  /// kModelResidual only: also monitor the disagreement of the kept encoders.
+  bool kept_set_consistency = true;
+  /// nu [rad]: |encoder noise| <= nu (0: the thesis' noise-free encoders).
+  double encoder_noise_bound = 0.0;
   /// Throws resbed::Error unless alpha is positive and increasing, bounds >= 0, step > 0.
   void validate() const;
 };
@@ -106,6 +126,9 @@ class MonitoringFunction {
   double psi(double t) const;
   /// varpi = lmin r^2.
   double varpi(double residual) const { return lmin_ * residual * residual; }
+  /// The monitored magnitude: |r|, or with kept-set consistency
+  /// max(|r|, max(0, spread - 2 nu)). @param spread max pairwise |y_i - y_j| of the kept encoders.
+  double monitored(double residual, double spread) const;
   /// The constant term: lmax f / (2mu-1) (printed variants) or lmin rho^2 (kModelResidual).
   double floor() const;
   /// rho [rad] of kModelResidual (0 for the printed variants).

@@ -1,6 +1,7 @@
 /// @file secure_estimator.cpp
 #include "ch5/secure_estimator.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "resbed/errors.hpp"
@@ -34,6 +35,16 @@ double SecureEstimator::residual_for(double y_eta, const Eigen::VectorXd& xhat,
   return y_eta - xhat(0);
 }
 
+double SecureEstimator::spread_of(const Eigen::VectorXd& y, int eta) const {
+  const std::vector<int> kept = modes_.kept(eta);
+  double lo = y(kept.front() - 1), hi = lo;
+  for (int i : kept) {
+    lo = std::min(lo, y(i - 1));
+    hi = std::max(hi, y(i - 1));
+  }
+  return hi - lo;
+}
+
 void SecureEstimator::update(double t, const Eigen::VectorXd& y, std::optional<double> true_x1) {
   if (y.size() != modes_.sensors()) throw Error("SecureEstimator::update: y must have l entries");
   if (!y.allFinite()) throw Error("SecureEstimator::update: non-finite measurement");
@@ -42,22 +53,25 @@ void SecureEstimator::update(double t, const Eigen::VectorXd& y, std::optional<d
   switched_ = false;
   y_eta_ = modes_.switched_measurement(y, eta_);
   residual_ = residual_for(y_eta_, xhat, true_x1);
+  spread_ = spread_of(y, eta_);
   if (!started_) {
     monitor_.anchor(1, t, residual_, xhat);  // t_0 := first sample instant
     started_ = true;
-  } else if (config_.switching_enabled && monitor_.varpi(residual_) >= monitor_.psi(t)) {
+  } else if (config_.switching_enabled &&
+             monitor_.varpi(monitor_.monitored(residual_, spread_)) >= monitor_.psi(t)) {
     psi_left_ = monitor_.psi(t);
     const int q = monitor_.q() + 1;
     eta_ = modes_.index_for(q);
     y_eta_ = modes_.switched_measurement(y, eta_);
     residual_ = residual_for(y_eta_, xhat, true_x1);
+    spread_ = spread_of(y, eta_);
     monitor_.anchor(q, t, residual_, xhat);
     switched_ = true;
     switch_times_.push_back(t);
   }
   psi_ = monitor_.psi(t);
   if (!switched_) psi_left_ = psi_;
-  varpi_ = monitor_.varpi(residual_);
+  varpi_ = monitor_.varpi(monitor_.monitored(residual_, spread_));
   t_ = t;
   updated_ = true;
 }

@@ -5,10 +5,12 @@
 /// function psi against varpi (monitoring_function.hpp) and the switching law
 ///   t_q = inf{t > t_{q-1} : varpi(t) = psi(t^-)}                           (5.23)
 /// evaluated at the sample instants t_k = k h: the first t_k > t_{q-1} with
-/// varpi(t_k) >= psi(t_k) (psi of the current interval) is t_q. At a switch,
+/// varpi(t_k) >= psi(t_k) (psi of the current interval) is t_q, where
+/// varpi = lmin m^2 with m = MonitoringFunction::monitored(r, spread). At a switch,
 /// q <- q + 1, eta <- mod(q - 1, C) + 1 and psi is re-anchored at t_q with the
-/// residual of the new mode, so psi(t_q) >= mu^{2n-2} lmax r^2 > lmin r^2 =
-/// varpi(t_q): at most one switch per sample.
+/// residual of the new mode, so psi(t_q) >= mu^{2n-2} lmax (r^2 + alpha(q-1))
+/// > lmin r^2: the new mode is not left at t_q on its own residual. The law is
+/// evaluated once per sample, so there is at most one switch per sample.
 ///
 /// Per step k the driver calls, in this order:
 ///   update(t_k, y_k)   files the held encoder samples y(t_k) (l entries, rad)
@@ -64,6 +66,8 @@ class SecureEstimator {
   double y_eta() const { return y_eta_; }
   /// The monitored residual r(t_k) (y_eta - xhat1, or x1 - xhat1 in the diagnostic).
   double residual() const { return residual_; }
+  /// max pairwise |y_i - y_j| over the encoders the current mode keeps.
+  double kept_spread() const { return spread_; }
   double psi() const { return psi_; }
   double varpi() const { return varpi_; }
   /// psi(t_k^-) before a switch at t_k (= psi() when no switch happened).
@@ -86,6 +90,7 @@ class SecureEstimator {
 
  private:
   double residual_for(double y_eta, const Eigen::VectorXd& xhat, std::optional<double> true_x1) const;
+  double spread_of(const Eigen::VectorXd& y, int eta) const;
 
   SecureEstimatorConfig config_;
   KFilterDesign design_;
@@ -94,7 +99,7 @@ class SecureEstimator {
   MonitoringFunction monitor_;
   int eta_ = 1;
   bool started_ = false, updated_ = false, switched_ = false;
-  double t_ = 0.0, y_eta_ = 0.0, residual_ = 0.0, psi_ = 0.0, psi_left_ = 0.0, varpi_ = 0.0;
+  double t_ = 0.0, y_eta_ = 0.0, residual_ = 0.0, spread_ = 0.0, psi_ = 0.0, psi_left_ = 0.0, varpi_ = 0.0;
   std::vector<double> switch_times_;
 };
 

@@ -103,6 +103,11 @@ std::vector<ClosedLoopCase> study_cases() {
   robust(experiment2_attacked_case(), "exp2_x1d_step_0.5", [](ClosedLoopCase& c) {
     c.agent.desired = Sinusoid{0.5, 0.0, 1.0, 0.0};  // constant x1d = 0.5 rad
   });
+  // A constant x1d = (pi + 2.5) / 2 = 2.82 rad makes the first mode (bias c = 2.5)
+  // gravity-consistent at rest: sin(x1 + c) = sin(x1) at x1 = (pi - c) / 2.
+  robust(experiment2_attacked_case(), "exp2_x1d_stealthy", [](ClosedLoopCase& c) {
+    c.agent.desired = Sinusoid{(3.141592653589793 + 2.5) / 2.0, 0.0, 1.0, 0.0};
+  });
   return out;
 }
 

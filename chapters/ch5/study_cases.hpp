@@ -16,7 +16,8 @@
 ///     exp2_s3_three_attacked, exp2_ramp, exp2_late_attack
 ///   robustness: sim_x0_1.0, sim_x0_-0.3, sim_attack_1, sim_attack_-3,
 ///     exp2_attack_1, exp2_attack_-3, exp2_x1d_0.1, exp2_x1d_1.0_2t,
-///     exp2_x1d_step_0.5 (constant x1d)
+///     exp2_x1d_step_0.5 (constant x1d), exp2_x1d_stealthy (constant
+///     x1d = (pi + 2.5)/2, where the first wrong mode is gravity-consistent)
 #pragma once
 
 #include <string>

@@ -119,3 +119,55 @@ TEST(Monitoring, SwitchingDisabledAndDiagnosticNeedsTruth) {
 
 }  // namespace
 }  // namespace resbed::ch5
+
+namespace resbed::ch5 {
+namespace {
+
+/// The arm at rest at x1* = (pi - 2.5)/2, held there by u = m g phi sin x1*:
+/// the first mode's y_eta = x1* + 2.5 satisfies sin(y_eta) = sin(x1*), so its
+/// model residual vanishes. Only the kept encoders' disagreement exposes it.
+SecureEstimator run_gravity_consistent_rest(bool consistency) {
+  const RobotArmParameters arm;
+  const ChainFormSystem sys = robot_arm_chain_form(arm);
+  SecureEstimatorConfig c;
+  c.monitoring.kept_set_consistency = consistency;
+  SecureEstimator e(sys, c);
+  const double x1 = (3.141592653589793 - 2.5) / 2.0;
+  const double u = arm.m * arm.g * arm.phi * std::sin(x1);
+  const Eigen::Vector4d y(x1, x1 + 5, x1, x1 + 5);
+  const double h = 1e-4;
+  for (int k = 0; k * h <= 6.0; ++k) {
+    e.update(k * h, y);
+    e.advance(u);
+  }
+  return e;
+}
+
+TEST(Monitoring, GravityConsistentWrongModeNeedsKeptSetConsistency) {
+  const SecureEstimator without = run_gravity_consistent_rest(false);
+  EXPECT_EQ(without.switch_count(), 0);  // the residual alone is blind here
+  EXPECT_EQ(without.mode(), 1);
+  EXPECT_LT(std::abs(without.residual()), 1e-6);
+  EXPECT_NEAR(without.estimate()(0), (3.141592653589793 + 2.5) / 2.0, 1e-5);  // off by 2.5 rad
+  const SecureEstimator with = run_gravity_consistent_rest(true);
+  EXPECT_EQ(with.switch_count(), 4);
+  EXPECT_EQ(with.excluded_sensors(), (std::vector<int>{2, 4}));
+  EXPECT_NEAR(with.estimate()(0), (3.141592653589793 - 2.5) / 2.0, 1e-6);
+}
+
+TEST(Monitoring, KeptSetConsistencyIsSilentInTheAttackFreeMode) {
+  ArmFixture s;
+  MonitoringParameters p;
+  MonitoringFunction m(s.sys, s.design, p);
+  EXPECT_DOUBLE_EQ(m.monitored(-0.01, 0.0), 0.01);
+  EXPECT_DOUBLE_EQ(m.monitored(0.01, 5.0), 5.0);
+  p.encoder_noise_bound = 1e-3;  // spread <= 2 nu is noise, not evidence
+  MonitoringFunction noisy(s.sys, s.design, p);
+  EXPECT_DOUBLE_EQ(noisy.monitored(1e-4, 1.5e-3), 1e-4);
+  EXPECT_NEAR(noisy.monitored(1e-4, 1.0), 0.998, 1e-15);
+  p.quantity = MonitoringQuantity::kOutputResidualPrintedFloor;  // the ablation ignores it
+  EXPECT_DOUBLE_EQ(MonitoringFunction(s.sys, s.design, p).monitored(0.01, 5.0), 0.01);
+}
+
+}  // namespace
+}  // namespace resbed::ch5
