@@ -41,14 +41,14 @@ void SecureArmAgent::advance() { estimator_.advance(u_); }
 std::vector<std::string> SecureArmAgent::record_names() { return {"xhat1", "xhat2", "u", "y_eta", "x1d"}; }
 
 Eigen::VectorXd SecureArmAgent::internals() const {
-  Eigen::VectorXd v(6);
-  v << estimator_.psi(), estimator_.varpi(), estimator_.residual(), estimator_.mode(),
+  Eigen::VectorXd v(7);
+  v << estimator_.psi(), estimator_.varpi(), estimator_.residual(), estimator_.kept_spread(), estimator_.mode(),
       estimator_.switched() ? 1.0 : 0.0, estimator_.switch_count();
   return v;
 }
 
 std::vector<std::string> SecureArmAgent::internal_names() {
-  return {"psi", "varpi", "residual", "eta", "switched", "switch_count"};
+  return {"psi", "varpi", "residual", "kept_spread", "eta", "switched", "switch_count"};
 }
 
 }  // namespace resbed::ch5

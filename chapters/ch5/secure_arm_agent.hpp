@@ -52,7 +52,7 @@ class SecureArmAgent {
   /// [xhat1, xhat2, u, y_eta, x1d] at t_k (x1d = 0 without the control law).
   const Eigen::VectorXd& record() const { return record_; }
   static std::vector<std::string> record_names();
-  /// [psi, varpi, residual, eta, switched (0/1), switch_count] at t_k.
+  /// [psi, varpi, residual, kept_spread, eta, switched (0/1), switch_count] at t_k.
   Eigen::VectorXd internals() const;
   static std::vector<std::string> internal_names();
 

@@ -24,7 +24,7 @@ TEST(SecureArmAgent, OpenLoopInputOfTheSimulationStudy) {
   }
   EXPECT_EQ(SecureArmAgent::record_names().size(), 5u);
   EXPECT_EQ(agent.internals().size(), static_cast<Eigen::Index>(SecureArmAgent::internal_names().size()));
-  EXPECT_DOUBLE_EQ(agent.internals()(3), agent.estimator().mode());
+  EXPECT_DOUBLE_EQ(agent.internals()(4), agent.estimator().mode());
 }
 
 TEST(SecureArmAgent, BacksteppingComputesUFromTheEstimate) {
