@@ -2,7 +2,7 @@
 # sensor attacks (thesis sections 5.2-5.5). Pure classes in the static
 # library resbed_ch5 (every *.cpp here except *_main.cpp), the in-process
 # closed-loop tool resbed-ch5-inprocess, and one GoogleTest executable per
-# tests/test_*.cpp.
+# tests/test_*.cpp (CTest names "ch5.<Suite>.<Test>", label unit: ctest -R "^ch5\.").
 file(GLOB RESBED_CH5_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 list(FILTER RESBED_CH5_SOURCES EXCLUDE REGEX ".*_main\\.cpp$")
 add_library(resbed_ch5 STATIC ${RESBED_CH5_SOURCES})
@@ -22,6 +22,6 @@ if(RESBED_BUILD_TESTS)
     set(test_target ch5_${test_name})
     add_executable(${test_target} ${test_source})
     target_link_libraries(${test_target} PRIVATE resbed_ch5 GTest::gtest_main)
-    gtest_discover_tests(${test_target} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit;ch5")
+    gtest_discover_tests(${test_target} TEST_PREFIX "ch5." DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
   endforeach()
 endif()

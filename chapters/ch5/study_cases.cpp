@@ -29,6 +29,7 @@ std::vector<ClosedLoopCase> variants(const ClosedLoopCase& base, const std::stri
   add("", [](ClosedLoopCase&) {});
   add("_diagnostic",
       [](ClosedLoopCase& c) { c.agent.estimator.monitoring.quantity = MonitoringQuantity::kTrueStateDiagnostic; });
+  add("_residual_only", [](ClosedLoopCase& c) { c.agent.estimator.monitoring.kept_set_consistency = false; });
   add("_printed_floor", [](ClosedLoopCase& c) {
     c.agent.estimator.monitoring.quantity = MonitoringQuantity::kOutputResidualPrintedFloor;
   });
@@ -107,6 +108,10 @@ std::vector<ClosedLoopCase> study_cases() {
   // gravity-consistent at rest: sin(x1 + c) = sin(x1) at x1 = (pi - c) / 2.
   robust(experiment2_attacked_case(), "exp2_x1d_stealthy", [](ClosedLoopCase& c) {
     c.agent.desired = Sinusoid{(3.141592653589793 + 2.5) / 2.0, 0.0, 1.0, 0.0};
+  });
+  robust(experiment2_attacked_case(), "exp2_x1d_stealthy_residual_only", [](ClosedLoopCase& c) {
+    c.agent.desired = Sinusoid{(3.141592653589793 + 2.5) / 2.0, 0.0, 1.0, 0.0};
+    c.agent.estimator.monitoring.kept_set_consistency = false;
   });
   return out;
 }
