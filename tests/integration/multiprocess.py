@@ -36,6 +36,24 @@ def fail(message):
     sys.exit(1)
 
 
+# The digests every committed scenario gave when this file was last written
+# (tools/scenario_digests.py --out): a full-length run that gives others has
+# changed the results. A change that means to change them rewrites the file
+# and says so in its commit.
+COMMITTED_DIGESTS = os.path.join(os.path.dirname(os.path.abspath(__file__)), "committed_digests.json")
+
+
+def check_committed(name, s):
+    """The full-length run of committed scenario `name` gives its committed digests."""
+    with open(COMMITTED_DIGESTS) as f:
+        want = json.load(f).get(name)
+    if want is None:
+        fail(f"{name} has no entry in {COMMITTED_DIGESTS}")
+    got = {k: s[k] for k in want}
+    if got != want:
+        fail(f"{name}: digests {got} differ from the committed {want}")
+
+
 def out_dir(name):
     path = os.path.join(TMP, name)
     shutil.rmtree(path, ignore_errors=True)
@@ -111,6 +129,7 @@ def case_flagship_transports():
         if not s["success"] or s["steps_completed"] != s["steps_planned"]:
             fail(f"{transport}: flagship incomplete: {s}")
         check_flagship(transport, s)
+        check_committed("grid_luenberger", s)
         digests[transport] = (s["trace_digest"], s["true_state_digest"], s["attack_log_digest"])
         print(f"{transport}: {s['steps_completed']} steps in {wall:.1f} s, mse_tail {s['metrics']['mse_tail']:.3g}, "
               f"digest {s['trace_digest']}")
@@ -377,6 +396,7 @@ def case_attack_gallery():
         runs[transport] = (path, s)
         print(f"{transport}: {s['steps_completed']} steps in {wall:.1f} s, attack_log_digest {s['attack_log_digest']}")
     (path, s), (_, s2) = runs["cyclone"], runs["fastdds"]
+    check_committed("attack_gallery", s)
     for key in ["attack_log_digest", "trace_digest", "true_state_digest"]:
         if s[key] != s2[key]:
             fail(f"{key} differs between cyclone and fastdds: {s[key]} vs {s2[key]}")
@@ -516,21 +536,67 @@ def case_ch4_transports():
 
 def case_ch4_set():
     """Section 4.6 and its comparisons, full length, in one command; then the
-    acceptance checks of tools/ch4_results.py."""
+    acceptance checks of chapters/ch4/ch4_results.py."""
     path = out_dir("ch4-set")
     proc, wall = resbed("run", *CH4_SET, "--transport", "inproc", "--out", path, "--quiet", timeout=1200)
     if proc.returncode != 0:
         fail(f"ch4 set exited {proc.returncode}: {proc.stderr}")
     print(f"ch4 set: {len(CH4_SET)} runs in {wall:.1f} s")
-    check = subprocess.run(["/usr/bin/python3", "tools/ch4_results.py", path, "--check"], capture_output=True, text=True)
+    for scenario in CH4_SET:
+        name = os.path.basename(scenario)[:-5]
+        check_committed(name, summary(os.path.join(path, name)))
+    check = subprocess.run(["/usr/bin/python3", "chapters/ch4/ch4_results.py", path, "--check"], capture_output=True, text=True)
     print(check.stdout)
     if check.returncode != 0:
         fail("ch4 acceptance: " + check.stderr)
+    if "| no Zeno behaviour" not in check.stdout or check.stdout.count("| no Zeno behaviour") != 3:
+        fail("the Zeno check is not reported for the three families")
+    as_printed = check.stdout.split("Acceptance checks, as printed")[1].split("Claims")[0]
+    if not any(l.startswith("| no Zeno") and l.endswith("| **no** |") for l in as_printed.splitlines()):
+        fail("the Zeno check holds for the method as printed, which fires in consecutive steps")
+    # The checks can fail: a trigger that fires in consecutive steps in the enforced family.
+    def one_step(s):
+        s["agents"][1]["min_inter_event_event_mode_s"] = s["step_s"]
+    expect_check_fails("chapters/ch4/ch4_results.py", mutated_set(path, "ch4_variant_tuned", edit_summary(one_step)), 1,
+                       "no Zeno behaviour")
 
 
 CH3 = ["scenarios/ch3_fdi.yaml", "scenarios/ch3_hinf_baseline.yaml", "scenarios/ch3_variant_alarm_hold.yaml"]
 # Shortened chapter 3: 30 s, sensors 2-4 attacked from 22 s, sensor 1 from 26 s.
 CH3_SHORT = ["--set", "duration=30", "--set", "attacks[0].from=22", "--set", "attacks[1].from=26"]
+
+
+def mutated_set(set_dir, name, mutate):
+    """A copy of a result set whose run `name` is copied and changed by mutate(run_dir);
+    the other runs are symbolic links."""
+    path = out_dir(os.path.basename(set_dir) + "-mutated")
+    os.makedirs(path)
+    for run in os.listdir(set_dir):
+        if run == name:
+            shutil.copytree(os.path.join(set_dir, run), os.path.join(path, run))
+            mutate(os.path.join(path, run))
+        elif os.path.isdir(os.path.join(set_dir, run)):
+            os.symlink(os.path.abspath(os.path.join(set_dir, run)), os.path.join(path, run))
+    return path
+
+
+def edit_summary(change):
+    def mutate(run_dir):
+        p = os.path.join(run_dir, "summary.json")
+        with open(p) as f:
+            s = json.load(f)
+        change(s)
+        with open(p, "w") as f:
+            json.dump(s, f)
+    return mutate
+
+
+def expect_check_fails(script, set_dir, code, must_name):
+    proc = subprocess.run(["/usr/bin/python3", script, set_dir, "--check"], capture_output=True, text=True)
+    if proc.returncode != code or must_name not in proc.stderr:
+        fail(f"{script} on a mutated set: exit {proc.returncode} (expected {code}), stderr does not name "
+             f"'{must_name}': {proc.stderr}")
+    print(f"mutated set: {script} exits {code}: {proc.stderr.strip()[:160]}")
 
 
 def case_ch3_transports():
@@ -563,7 +629,7 @@ def case_ch3_transports():
 def case_ch3_set():
     """Section 3.6 full length (100 s) on inproc: the method as written, the
     baseline and the alarm_hold variant in one command, then the acceptance
-    checks of tools/ch3_results.py. First: resbed design reproduces the
+    checks of chapters/ch3/ch3_results.py. First: resbed design reproduces the
     committed gains files exactly (the gains are designed, not tuned)."""
     for name in ["ch3_fdi", "ch3_hinf_baseline"]:
         regen = os.path.join(out_dir("ch3-design-" + name), "gains.yaml")
@@ -580,10 +646,28 @@ def case_ch3_set():
     if proc.returncode != 0:
         fail(f"ch3 set exited {proc.returncode}: {proc.stderr}")
     print(f"ch3 set: {len(CH3)} runs in {wall:.1f} s")
-    check = subprocess.run(["/usr/bin/python3", "tools/ch3_results.py", path, "--check"], capture_output=True, text=True)
+    for scenario in CH3:
+        name = os.path.basename(scenario)[:-5]
+        check_committed(name, summary(os.path.join(path, name)))
+    check = subprocess.run(["/usr/bin/python3", "chapters/ch3/ch3_results.py", path, "--check"], capture_output=True, text=True)
     print(check.stdout)
     if check.returncode != 0:
         fail("ch3 acceptance: " + check.stderr)
+    # The checks can fail: a false alarm on a clean sensor, and an attack log that contradicts the summary.
+    def false_alarm(s):
+        s["agents"][0]["false_alarms"] = 1
+    expect_check_fails("chapters/ch3/ch3_results.py", mutated_set(path, "ch3_fdi", edit_summary(false_alarm)), 1,
+                       "agent 1: no false alarm")
+    def forged_log(run_dir):
+        p = os.path.join(run_dir, "traces", "attack_log.csv")
+        with open(p) as f:
+            lines = f.read().splitlines()
+        cells = lines[1].split(",")
+        cells[-1] = repr(float(cells[-1]) + 1.0)  # one delivered value 1 off
+        lines[1] = ",".join(cells)
+        with open(p, "w") as f:
+            f.write("\n".join(lines) + "\n")
+    expect_check_fails("chapters/ch3/ch3_results.py", mutated_set(path, "ch3_fdi", forged_log), 2, "attack_log.csv")
 
 
 def case_design_on_the_fly():
@@ -614,6 +698,164 @@ def case_design_on_the_fly():
         fail(f"on-the-fly design differs from the committed gains: {runs['fly']['trace_digest']} vs "
              f"{runs['committed']['trace_digest']}")
     print("digest", runs["fly"]["trace_digest"])
+
+def read_runs_csv(path):
+    import csv
+    with open(os.path.join(path, "runs.csv"), newline="") as f:
+        return list(csv.DictReader(f))
+
+
+def timing_free(rows):
+    """runs.csv rows without the columns that measure wall time (everything else is deterministic)."""
+    return [{k: v for k, v in r.items() if "wall" not in k and k != "real_time_factor"} for r in rows]
+
+
+def case_sweep():
+    """resbed sweep: a 4-run sweep of the full-length chapter-3 method on cyclone with --jobs 2,
+    each run in its own domain and network namespace; the thesis seed gives the committed (inproc)
+    digests; runs.csv/aggregate.csv agree with the runs' summaries; a second call skips every run;
+    the --dry-run command lines run by GNU parallel give the same tables as --jobs 2; a failed run
+    is a row; an interrupted sweep resumes."""
+    import csv
+    # 1. Full length on a DDS transport, two at a time.
+    path = out_dir("sweep-ch3")
+    args = ["sweep", CH3[0], "--seeds", "36,1-3", "--transport", "cyclone", "--jobs", "2", "--out", path]
+    proc, wall = resbed(*args, timeout=900)
+    if proc.returncode != 0:
+        fail(f"sweep exited {proc.returncode}: {proc.stderr}")
+    print(f"4-run full-length ch3 sweep on cyclone, --jobs 2: {wall:.1f} s")
+    if "4/4 runs" not in proc.stderr or "ETA" not in proc.stderr:
+        fail(f"no progress with runs done and ETA: {proc.stderr}")
+    rows = read_runs_csv(path)
+    if [r["seed"] for r in rows] != ["36", "1", "2", "3"] or any(r["status"] != "ok" for r in rows):
+        fail(f"runs.csv: {[(r['seed'], r['status'], r['failure']) for r in rows]}")
+    domains = [int(r["domain"]) for r in rows]
+    if len(set(domains)) != 4:
+        fail(f"runs shared DDS domains: {domains}")
+    summaries = [summary(os.path.join(path, r["dir"])) for r in rows]
+    for r, s in zip(rows, summaries):
+        if s["domain_id"] != int(r["domain"]) or s["transport"] != "cyclone" or s["seed"] != int(r["seed"]):
+            fail(f"{r['run']}: summary says domain {s['domain_id']}, transport {s['transport']}, seed {s['seed']}")
+        if r["trace_digest"] != s["trace_digest"] or float(r["metrics.mse_tail"]) != s["metrics"]["mse_tail"]:
+            fail(f"{r['run']}: runs.csv does not hold the run's summary")
+    check_committed("ch3_fdi", summaries[0])  # full length, cyclone == the committed inproc digests
+    if len({s["true_state_digest"] for s in summaries}) != 4:
+        fail("different seeds gave the same plant noise")
+    with open(os.path.join(path, "aggregate.csv"), newline="") as f:
+        agg = {r["metric"]: r for r in csv.DictReader(f)}
+    tails = [s["metrics"]["mse_tail"] for s in summaries]
+    mean = sum(tails) / 4
+    std = math.sqrt(sum((t - mean) ** 2 for t in tails) / 3)
+    half = 3.182446305284263 * std / 2  # t_{0.975,3} * std / sqrt(4)
+    a = agg["metrics.mse_tail"]
+    for key, want in [("n", 4), ("mean", mean), ("std", std), ("min", min(tails)), ("max", max(tails)),
+                      ("median", sorted(tails)[1] / 2 + sorted(tails)[2] / 2), ("ci95_low", mean - half),
+                      ("ci95_high", mean + half)]:
+        if abs(float(a[key]) - want) > 1e-9 * (1 + abs(want)):
+            fail(f"aggregate.csv mse_tail {key} = {a[key]}, computed from the summaries {want}")
+    if float(agg["success"]["mean"]) != 1.0:
+        fail(f"success rate {agg['success']['mean']}")
+    # resbed report SWEEP_DIR: the distributions per cell, the aggregate table, the median run's report.
+    proc, _ = resbed("report", path)
+    rep = os.path.join(path, "report")
+    figures = ["dist_metrics.mse_tail.png", "dist_metrics.mse_windows.pre_attack.png", "dist_sweep_wall_s.png"]
+    if proc.returncode != 0 or not all(os.path.getsize(os.path.join(rep, f)) > 1000 for f in figures):
+        fail(f"resbed report of the sweep: {proc.returncode} {proc.stderr}; {os.listdir(rep) if os.path.isdir(rep) else None}")
+    with open(os.path.join(rep, "report.md")) as f:
+        text = f.read()
+    median_seed = sorted(zip(tails, [r["seed"] for r in rows]))[1][1]  # the lower middle of 4
+    if "| ch3_fdi | metrics.mse_tail | 4 |" not in text:
+        fail("report.md lacks the aggregate row of mse_tail")
+    if f"ch3_fdi: seed {median_seed}" not in text or not os.path.exists(os.path.join(rep, "runs", "report.md")):
+        fail(f"report.md does not give the median run (seed {median_seed}): {text[-400:]}")
+    # 2. A second call skips every completed run.
+    stamps = [os.path.getmtime(os.path.join(path, r["dir"], "summary.json")) for r in rows]
+    proc, _ = resbed(*args, timeout=120)
+    if proc.returncode != 0 or "4 ok (4 complete before this call)" not in proc.stderr:
+        fail(f"second call did not skip the completed runs: {proc.returncode} {proc.stderr}")
+    if stamps != [os.path.getmtime(os.path.join(path, r["dir"], "summary.json")) for r in rows]:
+        fail("the second call ran a completed run again")
+
+    # 3. --dry-run through GNU parallel == --jobs 2 (a shortened sweep).
+    short = ["--set", "duration=30", "--set", "attacks[0].from=22", "--set", "attacks[1].from=26"]
+    grid = ["sweep", CH3[0], CH3[1], "--seeds", "4-5", "--transport", "cyclone", *short]
+    by_jobs, by_parallel = out_dir("sweep-jobs"), out_dir("sweep-parallel")
+    proc, _ = resbed(*grid, "--jobs", "2", "--out", by_jobs)
+    if proc.returncode != 0:
+        fail(f"--jobs 2 sweep exited {proc.returncode}: {proc.stderr}")
+    proc, _ = resbed(*grid, "--out", by_parallel, "--dry-run")
+    commands = proc.stdout.splitlines()
+    if proc.returncode != 0 or len(commands) != 4 or not all("--domain" in c and " run " in c for c in commands):
+        fail(f"--dry-run printed {commands}: {proc.stderr}")
+    par = subprocess.run(["parallel", "--will-cite", "-j", "2"], input=proc.stdout, capture_output=True, text=True,
+                         timeout=600)
+    if par.returncode != 0:
+        fail(f"GNU parallel exited {par.returncode}: {par.stderr}")
+    proc, _ = resbed(*grid, "--out", by_parallel, "--collect")
+    if proc.returncode != 0 or "4 ok (4 complete before this call)" not in proc.stderr:
+        fail(f"--collect after GNU parallel: {proc.returncode} {proc.stderr}")
+    if timing_free(read_runs_csv(by_jobs)) != timing_free(read_runs_csv(by_parallel)):
+        fail("the runs of GNU parallel differ from those of --jobs 2")
+    with open(os.path.join(by_jobs, "aggregate.csv")) as f1, open(os.path.join(by_parallel, "aggregate.csv")) as f2:
+        strip = lambda rows: [r for r in rows if "wall" not in r and "real_time_factor" not in r]
+        if strip(f1.read().splitlines()) != strip(f2.read().splitlines()):
+            fail("aggregate.csv of GNU parallel differs from --jobs 2")
+    print("GNU parallel ran the 4 printed command lines; runs.csv and aggregate.csv equal those of --jobs 2")
+
+    # 4. A failed run is a row with its failure; the others still run.
+    work = out_dir("sweep-failure")
+    os.makedirs(work)
+    nogains = os.path.join(work, "ch3_nogains.yaml")
+    with open(CH3[0]) as f:
+        text = f.read()
+    with open(nogains, "w") as f:
+        f.write("\n".join(l for l in text.splitlines() if not l.startswith("gains_file:"))
+                .replace("name: ch3_fdi", "name: ch3_nogains"))
+    proc, _ = resbed("sweep", CH3[0], nogains, "--seeds", "1", "--transport", "inproc", "--set", "duration=2",
+                     "--out", os.path.join(work, "sweep"), "--jobs", "2")
+    rows = {r["scenario"]: r for r in read_runs_csv(os.path.join(work, "sweep"))}
+    if proc.returncode != 1 or rows["ch3_fdi"]["status"] != "ok" or rows["ch3_nogains"]["status"] != "failed" or \
+            "no designed gains" not in rows["ch3_nogains"]["failure"]:
+        fail(f"failed run: exit {proc.returncode}, rows {rows}")
+    print("failed run row:", rows["ch3_nogains"]["failure"])
+
+    # 5. Interrupted, then resumed.
+    inter = out_dir("sweep-interrupt")
+    cmd = [os.path.join(BIN, "resbed"), "sweep", CH3[0], "--seeds", "1-4", "--transport", "inproc",
+           "--set", "duration=20", "--jobs", "1", "--out", inter]
+    p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    deadline = time.monotonic() + 120
+    while time.monotonic() < deadline and not os.path.exists(os.path.join(inter, "runs/ch3_fdi/seed-2/launcher.log")):
+        time.sleep(0.1)
+    p.send_signal(signal.SIGINT)
+    try:
+        _, err = p.communicate(timeout=60)
+    except subprocess.TimeoutExpired:
+        p.kill()
+        fail("the interrupted sweep did not end")
+    states = [r["status"] for r in read_runs_csv(inter)]
+    if p.returncode != 1 or states[0] != "ok" or "not run" not in states or "ok" in states[2:]:
+        fail(f"interrupted sweep: exit {p.returncode}, states {states}: {err}")
+    proc, _ = resbed(*cmd[1:])
+    if proc.returncode != 0 or "1 already complete, 3 to run" not in proc.stderr:
+        fail(f"resumed sweep: {proc.returncode} {proc.stderr}")
+    print("interrupted after the first run:", states, "; resumed: 3 runs to go, all ok")
+
+
+def case_full_length_dds():
+    """The full-length chapter-4 tuned variant (30 s, 30001 steps) on cyclone gives the committed
+    digests, which full-length inproc runs produced (mp_ch4_set checks those): bit-identity across
+    transports for a full-length run, not only for the shortened ones of mp_ch4_transports."""
+    path = out_dir("ch4-variant-tuned-cyclone")
+    proc, wall = resbed("run", "scenarios/ch4_variant_tuned.yaml", "--transport", "cyclone", "--out", path, "--quiet",
+                        timeout=1200)
+    if proc.returncode != 0:
+        fail(f"cyclone ch4_variant_tuned exited {proc.returncode}: {proc.stderr}")
+    s = summary(path)
+    check_committed("ch4_variant_tuned", s)
+    print(f"ch4_variant_tuned full length on cyclone in {wall:.1f} s: digests {s['trace_digest']}, "
+          f"{s['true_state_digest']}, {s['attack_log_digest']} equal the committed ones")
+
 
 if __name__ == "__main__":
     cases = {name[5:]: fn for name, fn in globals().items() if name.startswith("case_")}

@@ -1,7 +1,25 @@
-# resbed: the launcher/CLI. Links every node library so that the inproc
-# transport can run all nodes as threads of this one process.
-add_executable(resbed main.cpp run_command.cpp design_command.cpp ch3_design_command.cpp sdp_export.cpp report_command.cpp process_supervisor.cpp progress.cpp)
-target_include_directories(resbed PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(resbed PRIVATE resbed_plant_lib resbed_agents_lib resbed_attacker_lib resbed_core CLI11::CLI11)
+# resbed: the launcher/CLI. resbed_launcher holds the commands (run, design,
+# report) and links every node library and every chapter, so that the inproc
+# transport can run all nodes as threads of this one process; tests link it
+# to run whole scenarios in-process.
+file(GLOB RESBED_LAUNCHER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+list(REMOVE_ITEM RESBED_LAUNCHER_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp)
+add_library(resbed_launcher STATIC ${RESBED_LAUNCHER_SOURCES})
+target_include_directories(resbed_launcher PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+# Boost.Math (header-only): the Student t quantiles of `resbed sweep`'s intervals (sweep_table.hpp).
+find_package(Boost 1.74 REQUIRED CONFIG)
+target_link_libraries(resbed_launcher PRIVATE Boost::headers)
+target_link_libraries(resbed_launcher PUBLIC resbed_chapters resbed_plant_lib resbed_agents_lib resbed_attacker_lib
+                      resbed_core CLI11::CLI11)
 # `resbed report` runs tools/report.py of this source tree (report_command.hpp).
-target_compile_definitions(resbed PRIVATE RESBED_TOOLS_DIR="${CMAKE_SOURCE_DIR}/tools")
+target_compile_definitions(resbed_launcher PRIVATE RESBED_TOOLS_DIR="${CMAKE_SOURCE_DIR}/tools")
+
+add_executable(resbed main.cpp)
+target_link_libraries(resbed PRIVATE resbed_launcher)
+
+# The pure parts of `resbed sweep` (plan, resumption, progress, statistics).
+if(RESBED_BUILD_TESTS)
+  add_executable(test_sweep tests/test_sweep.cpp)
+  target_link_libraries(test_sweep PRIVATE resbed_launcher resbed_test_main GTest::gtest)
+  gtest_discover_tests(test_sweep DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+endif()
