@@ -1,5 +1,5 @@
 /// @file attack_modes.cpp
-#include "ch5/attack_modes.hpp"
+#include "chapters/ch5/attack_modes.hpp"
 
 #include <algorithm>
 #include <functional>

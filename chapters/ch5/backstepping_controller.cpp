@@ -1,5 +1,5 @@
 /// @file backstepping_controller.cpp
-#include "ch5/backstepping_controller.hpp"
+#include "chapters/ch5/backstepping_controller.hpp"
 
 #include "resbed/errors.hpp"
 

@@ -25,9 +25,9 @@
 #include <Eigen/Dense>
 #include <string>
 
-#include "ch5/chain_form_system.hpp"
-#include "ch5/kfilter_design.hpp"
-#include "ch5/sinusoid.hpp"
+#include "chapters/ch5/chain_form_system.hpp"
+#include "chapters/ch5/kfilter_design.hpp"
+#include "chapters/ch5/sinusoid.hpp"
 
 namespace resbed::ch5 {
 

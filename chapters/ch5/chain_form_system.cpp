@@ -1,5 +1,5 @@
 /// @file chain_form_system.cpp
-#include "ch5/chain_form_system.hpp"
+#include "chapters/ch5/chain_form_system.hpp"
 
 #include <cmath>
 

@@ -1,15 +1,15 @@
 /// @file closed_loop_harness.hpp
 /// In-process sampled-data run of the chapter-5 loop, without DDS, for the
 /// chapter's acceptance tests and the results table of NOTES.md:
-///   plant (5.4) integrated by CVODE (resbed::CvodeIntegrator) from t_k to
-///   t_{k+1} with u_k and the disturbance w_k held; w_k uniform on
-///   [-disturbance_bound, disturbance_bound], one draw per step from
-///   Rng(derive_seed(seed, "plant.noise")) ("white noise upper bounded by
-///   0.1"); encoder samples y_i(t_k) = x1(t_k) + a_i(t_k) (sparse_attack.hpp);
+///   plant (5.4) integrated by the plant node's PlantSimulator (CVODE) from
+///   t_k to t_{k+1} with u_k and the disturbance w_k held; w_k uniform on
+///   [-disturbance_bound, disturbance_bound] from the plant node's NoiseSource
+///   ("uniform_ball" with n = 1, stream derive_seed(seed, "plant.noise"):
+///   "white noise upper bounded by 0.1"); samples k = 0 .. duration/h as in
+///   the lockstep shells, so a DDS run of the same case is sample-identical; encoder samples y_i(t_k) = x1(t_k) + a_i(t_k) (sparse_attack.hpp);
 ///   the agent (secure_arm_agent.hpp) updated with them at t_k, its u_k applied
 ///   on [t_k, t_{k+1}) (no transport delay, as in a lockstep step).
-/// CVODE is restarted at every t_k because w_k (and u_k) jump there
-/// (plant/plant_simulator.hpp does the same). Tolerances rtol = 1e-10,
+/// CVODE is restarted at t_k whenever u_k or w_k changes (PlantSimulator). Tolerances rtol = 1e-10,
 /// atol = 1e-12: integration errors ~1e-10 rad, far below the smallest level
 /// compared (the residual floor rho ~ 3e-3 rad).
 /// Pure: no clock, no I/O; the result is a deterministic function of the case.
@@ -21,9 +21,9 @@
 #include <string>
 #include <vector>
 
-#include "ch5/robot_arm_model.hpp"
-#include "ch5/secure_arm_agent.hpp"
-#include "ch5/sparse_attack.hpp"
+#include "chapters/ch5/robot_arm_model.hpp"
+#include "chapters/ch5/secure_arm_agent.hpp"
+#include "chapters/ch5/sparse_attack.hpp"
 #include "resbed/cvode_integrator.hpp"  // IntegratorSpec
 
 namespace resbed::ch5 {

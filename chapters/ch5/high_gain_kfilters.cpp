@@ -1,5 +1,5 @@
 /// @file high_gain_kfilters.cpp
-#include "ch5/high_gain_kfilters.hpp"
+#include "chapters/ch5/high_gain_kfilters.hpp"
 
 #include <cmath>
 

@@ -21,8 +21,8 @@
 
 #include <Eigen/Dense>
 
-#include "ch5/chain_form_system.hpp"
-#include "ch5/kfilter_design.hpp"
+#include "chapters/ch5/chain_form_system.hpp"
+#include "chapters/ch5/kfilter_design.hpp"
 
 namespace resbed::ch5 {
 

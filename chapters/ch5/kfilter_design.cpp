@@ -1,5 +1,5 @@
 /// @file kfilter_design.cpp
-#include "ch5/kfilter_design.hpp"
+#include "chapters/ch5/kfilter_design.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -28,7 +28,7 @@
 
 #include <Eigen/Dense>
 
-#include "ch5/chain_form_system.hpp"
+#include "chapters/ch5/chain_form_system.hpp"
 
 namespace resbed::ch5 {
 

@@ -1,5 +1,5 @@
 /// @file monitoring_function.cpp
-#include "ch5/monitoring_function.hpp"
+#include "chapters/ch5/monitoring_function.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -79,8 +79,8 @@
 #include <Eigen/Dense>
 #include <string>
 
-#include "ch5/chain_form_system.hpp"
-#include "ch5/kfilter_design.hpp"
+#include "chapters/ch5/chain_form_system.hpp"
+#include "chapters/ch5/kfilter_design.hpp"
 
 namespace resbed::ch5 {
 

@@ -1,5 +1,5 @@
 /// @file robot_arm_model.cpp
-#include "ch5/robot_arm_model.hpp"
+#include "chapters/ch5/robot_arm_model.hpp"
 
 #include <cmath>
 #include <string>
@@ -59,13 +59,13 @@ void RobotArmModel::derivatives(double /*t*/, const Eigen::VectorXd& x, const Ei
 std::vector<int> RobotArmModel::channel_sizes(int sensor) const {
   if (sensor != params_.sensor_agent)
     throw Error("RobotArmModel: no sensor of agent " + std::to_string(sensor));
-  return std::vector<int>(static_cast<size_t>(params_.encoder_count), 1);
+  return std::vector<int>(static_cast<size_t>(params_.encoder_count + (params_.true_angle_channel ? 1 : 0)), 1);
 }
 
 Eigen::VectorXd RobotArmModel::measure(double /*t*/, const Eigen::VectorXd& x, int sensor, int channel) const {
   if (sensor != params_.sensor_agent)
     throw Error("RobotArmModel: no sensor of agent " + std::to_string(sensor));
-  if (channel < 0 || channel >= params_.encoder_count)
+  if (channel < 0 || channel >= params_.encoder_count + (params_.true_angle_channel ? 1 : 0))
     throw Error("RobotArmModel: encoder channel " + std::to_string(channel) + " out of range");
   if (x.size() != 2) throw Error("RobotArmModel::measure: expected x of size 2");
   return Eigen::VectorXd::Constant(1, x(0));

@@ -24,11 +24,7 @@
 #include <string>
 #include <vector>
 
-#if __has_include("resbed/plant_model.hpp")
 #include "resbed/plant_model.hpp"
-#else
-#include "plant/plant_model.hpp"
-#endif
 
 namespace resbed::ch5 {
 
@@ -52,6 +48,10 @@ struct RobotArmParameters {
   Eigen::Vector2d x0{0.6, 0.0};    ///< [x1(0) rad, x2(0) rad/s]
   int encoder_count = 4;           ///< l of (5.2) (>= 1)
   int sensor_agent = 1;            ///< agent id owning the encoders
+  /// Diagnostic only (MonitoringQuantity::kTrueStateDiagnostic): one more
+  /// channel after the encoders carrying the true angle x1, never attacked,
+  /// read by the labelled diagnostic monitoring and nothing else.
+  bool true_angle_channel = false;
 
   /// m g phi / J [1/s^2]: the gravity coefficient of varphi.
   double gravity_coefficient() const { return m * g * phi / J; }
@@ -81,9 +81,10 @@ class RobotArmModel final : public PlantModel {
 
   /// {sensor_agent}.
   std::vector<int> sensor_ids() const override { return {params_.sensor_agent}; }
-  /// encoder_count channels of size 1.
+  /// encoder_count channels of size 1 (+ 1 with true_angle_channel).
   std::vector<int> channel_sizes(int sensor) const override;
-  /// Encoder `channel` (0-based; thesis sensor channel + 1): y = x1 [rad].
+  /// Encoder `channel` (0-based; thesis sensor channel + 1): y = x1 [rad];
+  /// channel encoder_count (true_angle_channel only): x1.
   Eigen::VectorXd measure(double t, const Eigen::VectorXd& x, int sensor, int channel) const override;
 
   /// gamma [N m] for the held noise value w.
@@ -96,7 +97,7 @@ class RobotArmModel final : public PlantModel {
 
 }  // namespace resbed::ch5
 
-#include "ch5/chain_form_system.hpp"
+#include "chapters/ch5/chain_form_system.hpp"
 
 namespace resbed::ch5 {
 

@@ -1,5 +1,5 @@
 /// @file secure_arm_agent.cpp
-#include "ch5/secure_arm_agent.hpp"
+#include "chapters/ch5/secure_arm_agent.hpp"
 
 #include <cmath>
 
@@ -7,7 +7,20 @@
 
 namespace resbed::ch5 {
 
-const char* to_string(ControlLaw law) { return law == ControlLaw::kOpenLoop ? "open_loop" : "backstepping"; }
+const char* to_string(ControlLaw law) {
+  switch (law) {
+    case ControlLaw::kOpenLoop: return "open_loop";
+    case ControlLaw::kBackstepping: return "backstepping";
+    case ControlLaw::kFeedforward: return "feedforward";
+  }
+  return "?";
+}
+
+ControlLaw control_law_from_string(const std::string& name) {
+  for (ControlLaw law : {ControlLaw::kOpenLoop, ControlLaw::kBackstepping, ControlLaw::kFeedforward})
+    if (name == to_string(law)) return law;
+  throw Error("unknown control law '" + name + "' (supported: open_loop, backstepping, feedforward)");
+}
 
 SecureArmAgent::SecureArmAgent(const RobotArmParameters& arm, const SecureArmAgentConfig& config)
     : config_(config), system_(robot_arm_chain_form(arm)), estimator_(system_, config.estimator) {
@@ -18,7 +31,7 @@ SecureArmAgent::SecureArmAgent(const RobotArmParameters& arm, const SecureArmAge
 }
 
 double SecureArmAgent::desired_angle(double t) const {
-  return config_.law == ControlLaw::kBackstepping ? config_.desired.value(t) : 0.0;
+  return config_.law == ControlLaw::kOpenLoop ? 0.0 : config_.desired.value(t);
 }
 
 void SecureArmAgent::update(double t, const Eigen::VectorXd& y, std::optional<double> true_x1) {
@@ -27,6 +40,9 @@ void SecureArmAgent::update(double t, const Eigen::VectorXd& y, std::optional<do
     const HighGainKFilters& f = estimator_.filters();
     terms_ = controller_->evaluate(t, f.xi1(), f.xi2(), f.xi3(), estimator_.y_eta());
     u_ = terms_.u;
+  } else if (config_.law == ControlLaw::kFeedforward) {
+    const double x1d = config_.desired.value(t);
+    u_ = (config_.desired.second_derivative(t) - system_.varphi(x1d)(1)) / system_.bbar;
   } else {
     u_ = config_.open_loop_input.value(t);
   }

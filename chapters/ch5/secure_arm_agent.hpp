@@ -18,15 +18,24 @@
 #include <string>
 #include <vector>
 
-#include "ch5/backstepping_controller.hpp"
-#include "ch5/robot_arm_model.hpp"
-#include "ch5/secure_estimator.hpp"
-#include "ch5/sinusoid.hpp"
+#include "chapters/ch5/backstepping_controller.hpp"
+#include "chapters/ch5/robot_arm_model.hpp"
+#include "chapters/ch5/secure_estimator.hpp"
+#include "chapters/ch5/sinusoid.hpp"
 
 namespace resbed::ch5 {
 
-enum class ControlLaw { kOpenLoop, kBackstepping };
+/// kOpenLoop: u = open_loop_input(t) (section 5.5's u = 0.004 sin t).
+/// kFeedforward: the trajectory program of Experiment 1 ("the manipulator is
+///   programmed to follow a desired trajectory"; the program is not printed):
+///   the computed-torque feedforward of (5.4) along x1d, without feedback,
+///     u = (x1d'' - varphi_2(x1d)) / bbar = J x1d'' + m g phi sin(x1d),
+///   which keeps the disturbance-free arm on x1d exactly when x(0) = [x1d(0), x1d'(0)].
+/// kBackstepping: (5.32)-(5.36) on the estimate (Experiment 2).
+enum class ControlLaw { kOpenLoop, kBackstepping, kFeedforward };
 const char* to_string(ControlLaw law);
+/// "open_loop", "backstepping", "feedforward"; anything else throws resbed::Error.
+ControlLaw control_law_from_string(const std::string& name);
 
 struct SecureArmAgentConfig {
   SecureEstimatorConfig estimator;

@@ -1,5 +1,5 @@
 /// @file secure_estimator.cpp
-#include "ch5/secure_estimator.hpp"
+#include "chapters/ch5/secure_estimator.hpp"
 
 #include <algorithm>
 #include <cmath>

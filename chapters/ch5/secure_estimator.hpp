@@ -26,11 +26,11 @@
 #include <optional>
 #include <vector>
 
-#include "ch5/attack_modes.hpp"
-#include "ch5/chain_form_system.hpp"
-#include "ch5/high_gain_kfilters.hpp"
-#include "ch5/kfilter_design.hpp"
-#include "ch5/monitoring_function.hpp"
+#include "chapters/ch5/attack_modes.hpp"
+#include "chapters/ch5/chain_form_system.hpp"
+#include "chapters/ch5/high_gain_kfilters.hpp"
+#include "chapters/ch5/kfilter_design.hpp"
+#include "chapters/ch5/monitoring_function.hpp"
 
 namespace resbed::ch5 {
 

@@ -1,5 +1,5 @@
 /// @file sparse_attack.cpp
-#include "ch5/sparse_attack.hpp"
+#include "chapters/ch5/sparse_attack.hpp"
 
 #include "resbed/errors.hpp"
 

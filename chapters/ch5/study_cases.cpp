@@ -1,5 +1,5 @@
 /// @file study_cases.cpp
-#include "ch5/study_cases.hpp"
+#include "chapters/ch5/study_cases.hpp"
 
 #include "resbed/errors.hpp"
 

@@ -24,7 +24,7 @@
 #include <string>
 #include <vector>
 
-#include "ch5/closed_loop_harness.hpp"
+#include "chapters/ch5/closed_loop_harness.hpp"
 
 namespace resbed::ch5 {
 

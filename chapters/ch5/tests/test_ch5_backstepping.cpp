@@ -9,9 +9,9 @@
 // After Eigen/Dense: AutoDiff needs Eigen/Core first.
 #include <unsupported/Eigen/AutoDiff>
 
-#include "ch5/backstepping_controller.hpp"
-#include "ch5/high_gain_kfilters.hpp"
-#include "ch5/robot_arm_model.hpp"
+#include "chapters/ch5/backstepping_controller.hpp"
+#include "chapters/ch5/high_gain_kfilters.hpp"
+#include "chapters/ch5/robot_arm_model.hpp"
 #include "resbed/errors.hpp"
 #include "resbed/rng.hpp"
 

@@ -5,9 +5,9 @@
 
 #include <cmath>
 
-#include "ch5/high_gain_kfilters.hpp"
-#include "ch5/kfilter_design.hpp"
-#include "ch5/robot_arm_model.hpp"
+#include "chapters/ch5/high_gain_kfilters.hpp"
+#include "chapters/ch5/kfilter_design.hpp"
+#include "chapters/ch5/robot_arm_model.hpp"
 #include "resbed/cvode_integrator.hpp"
 #include "resbed/errors.hpp"
 #include "resbed/rng.hpp"

@@ -3,7 +3,7 @@
 
 #include <cmath>
 
-#include "ch5/robot_arm_model.hpp"
+#include "chapters/ch5/robot_arm_model.hpp"
 #include "resbed/errors.hpp"
 
 namespace resbed::ch5 {

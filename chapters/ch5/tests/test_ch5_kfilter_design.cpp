@@ -3,8 +3,8 @@
 
 #include <cmath>
 
-#include "ch5/kfilter_design.hpp"
-#include "ch5/robot_arm_model.hpp"
+#include "chapters/ch5/kfilter_design.hpp"
+#include "chapters/ch5/robot_arm_model.hpp"
 #include "resbed/errors.hpp"
 
 namespace resbed::ch5 {

@@ -3,7 +3,7 @@
 
 #include <cmath>
 
-#include "ch5/secure_arm_agent.hpp"
+#include "chapters/ch5/secure_arm_agent.hpp"
 #include "resbed/errors.hpp"
 
 namespace resbed::ch5 {

@@ -8,7 +8,7 @@
 
 #include <string>
 
-#include "ch5/study_cases.hpp"
+#include "chapters/ch5/study_cases.hpp"
 #include "resbed/rng.hpp"
 
 namespace resbed::ch5 {

@@ -5,9 +5,9 @@
 
 #include <cmath>
 
-#include "ch5/monitoring_function.hpp"
-#include "ch5/robot_arm_model.hpp"
-#include "ch5/secure_estimator.hpp"
+#include "chapters/ch5/monitoring_function.hpp"
+#include "chapters/ch5/robot_arm_model.hpp"
+#include "chapters/ch5/secure_estimator.hpp"
 #include "resbed/errors.hpp"
 
 namespace resbed::ch5 {

@@ -5,6 +5,7 @@
 ///   resbed-ch5-inprocess [--case NAME]... [--seeds N] [--root R] [--duration S]
 ///                        [--trace NAME --trace-file PATH]
 /// Seed i (1..N) of the disturbance is derive_seed(R, "ch5.seed<i>").
+#include <optional>
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cstdio>
@@ -15,8 +16,8 @@
 #include <string>
 #include <vector>
 
-#include "ch5/attack_modes.hpp"
-#include "ch5/study_cases.hpp"
+#include "chapters/ch5/attack_modes.hpp"
+#include "chapters/ch5/study_cases.hpp"
 #include "resbed/rng.hpp"
 
 using namespace resbed;
@@ -51,6 +52,8 @@ int main(int argc, char** argv) {
   app.add_option("--root", root, "root seed");
   app.add_option("--duration", duration, "override the duration [s]");
   app.add_option("--trace", trace_case, "case whose first-seed trace is written");
+  std::optional<uint64_t> seed;
+  app.add_option("--seed", seed, "use this disturbance seed (the scenario's root seed) instead of --seeds/--root");
   app.add_option("--trace-file", trace_file, "CSV file for --trace");
   CLI11_PARSE(app, argc, argv);
 
@@ -70,7 +73,7 @@ int main(int argc, char** argv) {
     double err = 0, bound = 0, track = -1, urms = 0, umax = 0, x2max = 0, rtail = 0;
     bool mu_ok = false;
     for (int i = 1; i <= seeds; ++i) {
-      c.seed = derive_seed(root, "ch5.seed" + std::to_string(i));
+      c.seed = seed ? *seed : derive_seed(root, "ch5.seed" + std::to_string(i));
       c.keep_trace = (i == 1 && c.name == trace_case && !trace_file.empty());
       const ClosedLoopResult r = run_closed_loop(c);
       counts.insert(std::to_string(r.switch_count));
@@ -92,7 +95,7 @@ int main(int argc, char** argv) {
       if (c.keep_trace) {
         std::ofstream out(trace_file);
         out << "t,x1,x2,xhat1,xhat2,u,y_eta,x1d,psi,varpi,residual,eta,switched\n";
-        out.precision(10);
+        out.precision(17);
         for (const TraceRow& row : r.trace)
           out << row.t << ',' << row.x1 << ',' << row.x2 << ',' << row.xhat1 << ',' << row.xhat2 << ',' << row.u << ','
               << row.y_eta << ',' << row.x1d << ',' << row.psi << ',' << row.varpi << ',' << row.residual << ','

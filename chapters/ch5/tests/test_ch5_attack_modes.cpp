@@ -1,7 +1,7 @@
 // The attack modes of section 5.3: enumeration, (5.5) and (5.6).
 #include <gtest/gtest.h>
 
-#include "ch5/attack_modes.hpp"
+#include "chapters/ch5/attack_modes.hpp"
 #include "resbed/errors.hpp"
 
 namespace resbed::ch5 {
