@@ -13,7 +13,7 @@
 /// elements, i.e. MATLAB's nchoosek(1:l, s): for l = 4, s = 2,
 ///   {1,2}, {1,3}, {1,4}, {2,3}, {2,4}, {3,4},
 /// so a = [0 5 0 5] is removed by eta = 5, after four switchings (the thesis'
-/// Figure 5.3 shows three; chapters/ch5/NOTES.md, row "mode order").
+/// Figure 5.3 shows three; docs/thesis-notes.md row 103).
 /// kColexicographic orders by the largest element first ({1,2}, {1,3}, {2,3},
 /// {1,4}, ...); an explicit list gives any other order.
 /// s = 0 is allowed: one mode that keeps every sensor (y_eta is the mean of

@@ -10,7 +10,7 @@
 ///                        <= -2 min(c1, c2) V2 + 2 x~2^2,  V2 = (z1^2 + z2^2) / 2.
 /// sigma is xhat2' - bbar u (from (5.7)-(5.9)) minus the known part of omega'.
 ///
-/// Readings (chapters/ch5/NOTES.md):
+/// Readings (docs/thesis-notes.md rows 111-112):
 ///  - z1 = x1 - x1d needs the true angle. Z1Source::kSwitchedMeasurement
 ///    (default) uses z1 = y_eta - x1d, which equals x1 - x1d in the attack-free
 ///    mode (y_eta = x1 by (5.6)), so (5.32)-(5.36) hold verbatim there;

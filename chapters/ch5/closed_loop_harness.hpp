@@ -1,6 +1,6 @@
 /// @file closed_loop_harness.hpp
 /// In-process sampled-data run of the chapter-5 loop, without DDS, for the
-/// chapter's acceptance tests and the results table of NOTES.md:
+/// chapter's acceptance tests and the in-process table of chapters/ch5/README.md:
 ///   plant (5.4) integrated by the plant node's PlantSimulator (CVODE) from
 ///   t_k to t_{k+1} with u_k and the disturbance w_k held; w_k uniform on
 ///   [-disturbance_bound, disturbance_bound] from the plant node's NoiseSource

@@ -65,7 +65,7 @@
 ///   above still rules out a switch there. It exposes modes whose kept
 ///   encoders carry different injections even where the gravity term cannot:
 ///   at rest at x1 = (pi - c)/2, a bias c gives sin(x1 + c) = sin(x1) and r -> 0
-///   (tests/test_monitoring.cpp, and exp2_x1d_stealthy in NOTES.md). It adds
+///   (tests/test_ch5_monitoring.cpp, and exp2_x1d_stealthy in chapters/ch5/README.md). It adds
 ///   nothing for s = l - 1 (one kept encoder) or for kept encoders that are
 ///   all attacked with the same injection: there only the dynamics tell.
 ///   Such a mode is indistinguishable from the attack-free one at rest when

@@ -14,7 +14,7 @@
 /// The disturbance is the held noise input w (size 1, |w| <= disturbance_bound
 /// drawn by the plant's noise source). Section 5.5 prints "gamma(t) is set as
 /// a white noise upper bounded by 0.1", which is read two ways
-/// (chapters/ch5/NOTES.md, row "gamma scale"):
+/// (docs/thesis-notes.md row 101):
 ///   DisturbanceScale::kTorque:          gamma = w          [N m],
 ///   DisturbanceScale::kPerUnitInertia:  gamma = J w, i.e. gamma / J = w [rad/s^2].
 /// So x2' = -(m g phi / J) sin x1 + (u - gamma) / J.

@@ -42,7 +42,7 @@ struct SecureArmAgentConfig {
   ControlLaw law = ControlLaw::kOpenLoop;
   Sinusoid open_loop_input{0.0, 0.004, 1.0, 0.0};  ///< u = 0.004 sin t [N m] (section 5.5)
   BacksteppingGains gains;                          ///< c1 = c2 = 2 (Experiment 2)
-  Sinusoid desired{0.0, 0.5, 1.0, 0.0};             ///< x1d [rad] (not printed: NOTES.md)
+  Sinusoid desired{0.0, 0.5, 1.0, 0.0};             ///< x1d [rad] (not printed: docs/thesis-notes.md row 113)
 };
 
 class SecureArmAgent {

@@ -1,7 +1,7 @@
 /// @file study_cases.hpp
 /// The named in-process cases of chapter 5 (section 5.5, its ablations and
 /// the cases beyond the thesis), shared by the acceptance tests and
-/// resbed-ch5-inprocess. Every case uses the section-5.5 constants unless its
+/// ch5_inprocess. Every case uses the section-5.5 constants unless its
 /// name says otherwise: J, m, phi, g of the arm, mu = 50, k1 = 2, k2 = 1,
 /// alpha(j) = j + 1, l = 4, s = 2, lexicographic modes, a = [0 5 0 5] from
 /// t = 0, gamma per unit inertia with bound 0.1, beta = 0.1 rad, velocity bound

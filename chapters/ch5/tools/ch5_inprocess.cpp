@@ -1,8 +1,8 @@
 /// @file ch5_inprocess_main.cpp
-/// resbed-ch5-inprocess: runs the named chapter-5 cases (study_cases.hpp) in
+/// ch5_inprocess: runs the named chapter-5 cases (study_cases.hpp) in
 /// process over several disturbance seeds and prints a Markdown table (the
-/// results table of chapters/ch5/NOTES.md), optionally one case's trace as CSV.
-///   resbed-ch5-inprocess [--case NAME]... [--seeds N] [--root R] [--duration S]
+/// in-process table of chapters/ch5/README.md), optionally one case's trace as CSV.
+///   ch5_inprocess [--case NAME]... [--seeds N] [--root R] [--duration S]
 ///                        [--trace NAME --trace-file PATH]
 /// Seed i (1..N) of the disturbance is derive_seed(R, "ch5.seed<i>").
 #include <optional>
