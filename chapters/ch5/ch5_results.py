@@ -3,11 +3,14 @@
 ablation and beyond-the-thesis rows, and acceptance checks that can fail.
 
     ch5_results.py SET_DIR [SET_DIR ...] [--markdown FILE] [--check]
+    ch5_results.py --sweep SWEEP_DIR [--markdown FILE] [--check]
 
 Each SET_DIR holds the runs of `resbed run scenarios/ch5_*.yaml --out SET_DIR`
 (one sub-directory per scenario name), typically one SET_DIR per root seed
 (`--set seed=N`): a row then lists every distinct value over the seeds (one
-value: all seeds agree) and the worst case of the continuous metrics. The
+value: all seeds agree) and the worst case of the continuous metrics.
+--sweep reads a `resbed sweep scenarios/ch5_*.yaml --seeds ...` directory
+(SWEEP_DIR/runs/<scenario>/seed-<S>/summary.json, no grid): one set per seed. The
 numbers are read from each run's summary.json (metrics of the chapter-5
 summary section, chapters/ch5/ch5_summary.hpp); nothing is typed in.
 
@@ -74,6 +77,27 @@ def load_set(path):
     return runs
 
 
+def load_sweep(path):
+    """{seed: {scenario: summary}} of a sweep directory without grid cells."""
+    by_seed = {}
+    root = os.path.join(path, "runs")
+    if not os.path.isdir(root):
+        raise InputError(f"{path}: no runs/ directory (not a resbed sweep directory)")
+    for name in sorted(os.listdir(root)):
+        for seed_dir in sorted(os.listdir(os.path.join(root, name))):
+            p = os.path.join(root, name, seed_dir, "summary.json")
+            if not seed_dir.startswith("seed-") or not os.path.exists(p):
+                continue
+            with open(p) as f:
+                s = json.load(f)
+            if "ch5_agent" not in s.get("metrics", {}):
+                continue
+            if not s.get("success"):
+                raise InputError(f"{p}: the run failed: {s.get('failure')}")
+            by_seed.setdefault(seed_dir[5:], {})[s.get("scenario") or name] = s
+    return [by_seed[k] for k in sorted(by_seed, key=lambda x: int(x) if x.isdigit() else x)]
+
+
 def fmt(v, digits=3):
     if v is None:
         return "—"
@@ -121,8 +145,8 @@ def row(name, runs):
 
 
 HEADER = ["scenario", "what", "seeds", "switchings", "switch times, first seed [s]", "final mode drops", "attacked",
-          "identified at (latest) [s]", "max tail ‖x̃‖", "(5.25) bound", "(5.24) holds", "max tail |x1 − x1d| [rad]",
-          "max u rms [N m]", "max |u| [N m]", "max |x2| [rad/s]"]
+          "identified at (latest) [s]", "max tail ‖x̃‖", "(5.25) bound", "(5.24) holds", "max tail \\|x1 − x1d\\| [rad]",
+          "max u rms [N m]", "max \\|u\\| [N m]", "max \\|x2\\| [rad/s]"]
 
 
 def table(rows):
@@ -161,13 +185,13 @@ def checks(sets):
     def a3(runs):
         sw = [r["metrics"]["switch_count"] == 0 for r in runs]
         tr = [(r["metrics"].get("tracking_error_tail") or 1e9) <= TRACK_TOL for r in runs]
-        return all(sw) and all(tr), (f"no switching in {sum(sw)} of {len(runs)}; tail |x1 − x1d| ≤ {TRACK_TOL} in "
+        return all(sw) and all(tr), (f"no switching in {sum(sw)} of {len(runs)}; tail \\|x1 − x1d\\| ≤ {TRACK_TOL} in "
                                      f"{sum(tr)} of {len(runs)} (max {fmt(worst(r['metrics'].get('tracking_error_tail') for r in runs))})")
 
     def a4(runs):
         ok1, w1 = check_exact(runs, [2, 4])
         tr = [(r["metrics"].get("tracking_error_tail") or 1e9) <= TRACK_TOL for r in runs]
-        return ok1 and all(tr), w1 + (f"; tail |x1 − x1d| ≤ {TRACK_TOL} in {sum(tr)} of {len(runs)} "
+        return ok1 and all(tr), w1 + (f"; tail \\|x1 − x1d\\| ≤ {TRACK_TOL} in {sum(tr)} of {len(runs)} "
                                       f"(max {fmt(worst(r['metrics'].get('tracking_error_tail') for r in runs))})")
 
     def a5(runs):
@@ -211,24 +235,27 @@ def claims(sets):
     claim("Experiment 1: estimates the trajectory after switching (Fig. 5.5)", "ch5_experiment1",
           "error_within_bound", lambda v: all(x is True for x in v),
           lambda v: f"max tail ‖x̃‖ {fmt(worst(m('ch5_experiment1', 'error_tail')))}")
-    claim(f"Experiment 2 (attack-free): x1 tracks x1d (Fig. 5.7; criterion tail |x1 − x1d| ≤ {TRACK_TOL} rad)",
+    claim(f"Experiment 2 (attack-free): x1 tracks x1d (Fig. 5.7; criterion tail \\|x1 − x1d\\| ≤ {TRACK_TOL} rad)",
           "ch5_experiment2", "tracking_error_tail", lambda v: all(x is not None and x <= TRACK_TOL for x in v),
-          lambda v: f"max tail |x1 − x1d| {fmt(worst(v))} rad")
+          lambda v: f"max tail \\|x1 − x1d\\| {fmt(worst(v))} rad")
     claim(f"(not in the thesis) Experiment 2 under the attack tracks x1d after identification", "ch5_experiment2_attacked",
           "tracking_error_tail", lambda v: all(x is not None and x <= TRACK_TOL for x in v),
-          lambda v: f"max tail |x1 − x1d| {fmt(worst(v))} rad, identified by "
+          lambda v: f"max tail \\|x1 − x1d\\| {fmt(worst(v))} rad, identified by "
                     f"{fmt(worst(m('ch5_experiment2_attacked', 'identified_at_s') or []))} s")
     return rows
 
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    ap.add_argument("sets", nargs="+", help="set directories (one per seed)")
+    ap.add_argument("sets", nargs="*", help="set directories (one per seed)")
+    ap.add_argument("--sweep", help="a resbed sweep directory instead of set directories")
     ap.add_argument("--markdown", help="also write the Markdown here")
     ap.add_argument("--check", action="store_true", help="exit 1 if an acceptance check fails")
     a = ap.parse_args()
     try:
-        sets = [load_set(p) for p in a.sets]
+        sets = [load_set(p) for p in a.sets] + (load_sweep(a.sweep) if a.sweep else [])
+        if not sets:
+            raise InputError("no set directory and no --sweep given")
     except (InputError, OSError, json.JSONDecodeError) as e:
         print(f"ch5_results: {e}", file=sys.stderr)
         return 2

@@ -20,6 +20,10 @@ def _agent(run):
     return _metrics(run).get("ch5_agent")
 
 
+def _g(v):
+    return "%.3g" % v if isinstance(v, (int, float)) and not isinstance(v, bool) else str(v)
+
+
 def _fmt_set(ids):
     return "{" + ",".join(str(i) for i in ids) + "}" if ids else "{}"
 
@@ -130,7 +134,7 @@ def _tracking(run, out_dir, report, i):
     axes[1].set_xlabel("time [s]")
     m = _metrics(run)
     fig.suptitle("%s: tracking (Fig. 5.7), tail |x1 - x1d| = %s; %s" % (
-        run.name, m.get("tracking_error_tail"), _attack_note(run)), fontsize=9)
+        run.name, _g(m.get("tracking_error_tail")), _attack_note(run)), fontsize=9)
     fig.tight_layout()
     report.save(fig, out_dir, "%s_ch5_tracking.png" % run.fname, run, "chapter 5: tracking")
 
@@ -146,6 +150,6 @@ def _input(run, out_dir, report, i):
     ax.set_xlabel("time [s]")
     ax.grid(alpha=0.3)
     m = _metrics(run)
-    ax.set_title("%s: input (%s), max |u| = %s N m" % (run.name, m.get("control_law"), m.get("max_abs_u")), fontsize=9)
+    ax.set_title("%s: input (%s), max |u| = %s N m" % (run.name, m.get("control_law"), _g(m.get("max_abs_u"))), fontsize=9)
     fig.tight_layout()
     report.save(fig, out_dir, "%s_ch5_input.png" % run.fname, run, "chapter 5: input u")
