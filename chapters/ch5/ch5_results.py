@@ -42,7 +42,7 @@ LABELS = {
     "ch5_simulation_printed_floor": "ablation: y_η − x̂1 against ψ as printed (5.21)",
     "ch5_simulation_no_switching": "ablation: no switching, four encoders averaged",
     "ch5_simulation_mu5": "ablation: μ = 5, violates (5.24)",
-    "ch5_simulation_torque": "VARIANT reading 101: γ a torque (|γ| ≤ 0.1 N m)",
+    "ch5_simulation_torque": "VARIANT reading 101: γ a torque (\\|γ\\| ≤ 0.1 N m)",
     "ch5_simulation_s3": "beyond: s = 3 assumed, {2,4} attacked",
     "ch5_simulation_s3_three_attacked": "beyond: s = 3, {2,3,4} attacked",
     "ch5_simulation_ramp": "beyond: ramp a_i = 5 + 2t",
