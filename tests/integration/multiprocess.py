@@ -928,20 +928,21 @@ def case_ch5_harness():
 
 
 def case_ch5_results():
-    """Shortened simulation study and attacked Experiment 2 on cyclone: the
-    final mode drops exactly the attacked encoders {2, 4} (chapters/ch5/
-    ch5_results.py --check on them, A1 and A4 with a 2.5 s run), and the check
+    """Shortened simulation study (2.5 s) and attacked Experiment 2 (6 s: the
+    tracking recovers within about 1.5 s of the identification at 1.47 s) on
+    cyclone: the final mode drops exactly the attacked encoders {2, 4}, checks
+    A1 and A4 of chapters/ch5/ch5_results.py pass on them, and the check
     fails on a mutated summary (a final mode that keeps encoder 4)."""
     set_dir = out_dir("ch5-set")
-    for scenario in [CH5_SIM, CH5_EXP2A]:
+    for scenario, duration in [(CH5_SIM, "2.5"), (CH5_EXP2A, "6")]:
         name = os.path.basename(scenario)[:-5]
         path = os.path.join(set_dir, name)
         proc, wall = resbed("run", scenario, "--transport", "cyclone", "--out", path, "--quiet",
-                            "--set", "duration=2.5")
+                            "--set", "duration=" + duration)
         if proc.returncode != 0:
             fail(f"{name}: exited {proc.returncode}: {proc.stderr}")
         m = summary(path)["metrics"]
-        print(f"{name}: 25000 steps in {wall:.1f} s: switch times {m['switch_times_s']}, "
+        print(f"{name}: {duration} s in {wall:.1f} s: switch times {m['switch_times_s']}, "
               f"final mode drops {m['final_excluded_sensors']}, identified at {m['identified_at_s']}")
         if m["final_excluded_sensors"] != [2, 4] or m["attacked_sensors"] != [2, 4]:
             fail(f"{name}: the final mode does not drop exactly the attacked encoders: {m}")
