@@ -1,0 +1,6 @@
+# Chapter 5 tests beyond the GoogleTest executables (included by chapters/CMakeLists.txt).
+# The report figure plugin on two short inproc runs (no network: inproc transport).
+add_test(NAME ch5_report_figures
+         COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/chapters/ch5/tests/check_report_figures.py
+                 --resbed $<TARGET_FILE:resbed>)
+set_tests_properties(ch5_report_figures PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 LABELS unit)
