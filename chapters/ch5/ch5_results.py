@@ -125,6 +125,11 @@ def worst(values):
     return max(vals) if vals else None
 
 
+def span(values):
+    lo, hi = min(values), max(values)
+    return f"{lo:.4g}" if lo == hi else f"{lo:.4g}–{hi:.4g}"
+
+
 def row(name, runs):
     ms = [r["metrics"] for r in runs]
     first = ms[0]
@@ -134,7 +139,7 @@ def row(name, runs):
         ", ".join(f"{t:.3f}" for t in (first.get("switch_times_s") or [])[:6]) or "—",
         distinct(fset(m.get("final_excluded_sensors") or []) for m in ms),
         distinct(fset(m.get("attacked_sensors") or []) for m in ms),
-        fmt(worst(m.get("identified_at_s") for m in ms)) if all(m.get("identified_at_s") is not None for m in ms)
+        span([m.get("identified_at_s") for m in ms]) if all(m.get("identified_at_s") is not None for m in ms)
         else ("—" if all(m.get("identified_at_s") is None for m in ms) else "not in every seed"),
         fmt(worst(m.get("error_tail") for m in ms)), fmt(first.get("error_bound")),
         fmt(first.get("mu_condition_524")),
@@ -145,7 +150,7 @@ def row(name, runs):
 
 
 HEADER = ["scenario", "what", "seeds", "switchings", "switch times, first seed [s]", "final mode drops", "attacked",
-          "identified at (latest) [s]", "max tail ‖x̃‖", "(5.25) bound", "(5.24) holds", "max tail \\|x1 − x1d\\| [rad]",
+          "identified at (range over seeds) [s]", "max tail ‖x̃‖", "(5.25) bound", "(5.24) holds", "max tail \\|x1 − x1d\\| [rad]",
           "max u rms [N m]", "max \\|u\\| [N m]", "max \\|x2\\| [rad/s]"]
 
 
