@@ -4,13 +4,19 @@ ablation and beyond-the-thesis rows, and acceptance checks that can fail.
 
     ch5_results.py SET_DIR [SET_DIR ...] [--markdown FILE] [--check]
     ch5_results.py --sweep SWEEP_DIR [--markdown FILE] [--check]
+    ch5_results.py --grid-sweep SWEEP_DIR [--markdown FILE] [--check]
 
 Each SET_DIR holds the runs of `resbed run scenarios/ch5_*.yaml --out SET_DIR`
 (one sub-directory per scenario name), typically one SET_DIR per root seed
 (`--set seed=N`): a row then lists every distinct value over the seeds (one
 value: all seeds agree) and the worst case of the continuous metrics.
 --sweep reads a `resbed sweep scenarios/ch5_*.yaml --seeds ...` directory
-(SWEEP_DIR/runs/<scenario>/seed-<S>/summary.json, no grid): one set per seed. The
+(SWEEP_DIR/runs/<scenario>/seed-<S>/summary.json, no grid): one set per seed.
+--grid-sweep reads a `resbed sweep ... --grid ...` directory (robustness over
+initial angles, attack sizes, ...): one row per run with its grid values
+(from sweep.json) and the check G1: in every run the final mode drops
+exactly the attacked encoders (and, with a control law, the tail tracking
+error is <= TRACK_TOL). The
 numbers are read from each run's summary.json (metrics of the chapter-5
 summary section, chapters/ch5/ch5_summary.hpp); nothing is typed in.
 
@@ -250,13 +256,65 @@ def claims(sets):
     return rows
 
 
+def grid_report(path):
+    """(markdown, ok) for a sweep with grid cells."""
+    import shlex
+    with open(os.path.join(path, "sweep.json")) as f:
+        sweep = json.load(f)
+    keys = [g["key"] for g in sweep.get("grid", [])]
+    lines = ["| scenario | " + " | ".join(f"`{k}`" for k in keys) + " | seed | switchings | final mode drops | attacked "
+             "| identified at [s] | max tail ‖x̃‖ | within (5.25) | max tail \\|x1 − x1d\\| | max \\|u\\| | G1 |",
+             "|" + "---|" * (len(keys) + 11)]
+    passed = total = 0
+    for run in sweep["runs"]:
+        p = os.path.join(path, run["dir"], "summary.json")
+        sets = {}
+        words = shlex.split(run["command"])
+        for i, w in enumerate(words[:-1]):
+            if w == "--set":
+                k, _, v = words[i + 1].partition("=")
+                sets[k] = v
+        name = run["id"].split("/")[0]
+        cells = [sets.get(k, "") .replace("|", "\\|") for k in keys]
+        if not os.path.exists(p):
+            lines.append(f"| `{name}` | " + " | ".join(cells) + " | " + sets.get("seed", "") + " | not run |" + " |" * 9)
+            total += 1
+            continue
+        with open(p) as f:
+            m = json.load(f).get("metrics", {})
+        ok = (sorted(m.get("final_excluded_sensors") or []) == sorted(m.get("attacked_sensors") or [])
+              and (m.get("tracking_error_tail") is None or m["tracking_error_tail"] <= TRACK_TOL))
+        total += 1
+        passed += ok
+        lines.append(f"| `{name}` | " + " | ".join(cells) + f" | {sets.get('seed', '')} | {m.get('switch_count')} | "
+                     f"{fset(m.get('final_excluded_sensors') or [])} | {fset(m.get('attacked_sensors') or [])} | "
+                     f"{fmt(m.get('identified_at_s'), 4)} | {fmt(m.get('error_tail'))} | {fmt(m.get('error_within_bound'))} | "
+                     f"{fmt(m.get('tracking_error_tail'))} | {fmt(m.get('max_abs_u'))} | {'pass' if ok else 'FAIL'} |")
+    head = [f"Chapter 5 robustness grid (tool output of chapters/ch5/ch5_results.py --grid-sweep): "
+            f"G1 holds in {passed} of {total} runs.", "", "Common overrides: " +
+            (", ".join(f"`{o}`" for o in sweep.get("overrides", [])) or "none"), ""]
+    return "\n".join(head + lines) + "\n", passed == total
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("sets", nargs="*", help="set directories (one per seed)")
     ap.add_argument("--sweep", help="a resbed sweep directory instead of set directories")
+    ap.add_argument("--grid-sweep", help="a resbed sweep directory with --grid cells (robustness table)")
     ap.add_argument("--markdown", help="also write the Markdown here")
     ap.add_argument("--check", action="store_true", help="exit 1 if an acceptance check fails")
     a = ap.parse_args()
+    if a.grid_sweep:
+        try:
+            text, ok = grid_report(a.grid_sweep)
+        except (OSError, KeyError, json.JSONDecodeError) as e:
+            print(f"ch5_results: {a.grid_sweep}: {e}", file=sys.stderr)
+            return 2
+        print(text)
+        if a.markdown:
+            with open(a.markdown, "w") as f:
+                f.write(text)
+        return 1 if a.check and not ok else 0
     try:
         sets = [load_set(p) for p in a.sets] + (load_sweep(a.sweep) if a.sweep else [])
         if not sets:
