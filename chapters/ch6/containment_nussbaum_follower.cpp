@@ -25,6 +25,12 @@ class FollowerOde final : public OdeSystem {
   const FollowerHeldInputs& held_;
 };
 
+std::string number(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  return buf;
+}
+
 std::string vector_text(const Eigen::VectorXd& v) {
   std::string out = "[";
   for (int k = 0; k < v.size(); ++k) {
@@ -66,22 +72,22 @@ void ContainmentNussbaumFollower::fail(const std::string& what) const {
   const FollowerStateLayout& L = law_.layout();
   Eigen::Index largest = 0;
   s_.cwiseAbs().maxCoeff(&largest);
-  throw SolverError(what + " [" + law_.who() + " at t_k = " + std::to_string(t_) + " s: beta = " +
+  throw SolverError(what + " [" + law_.who() + " at t_k = " + number(t_) + " s: beta = " +
                     vector_text(s_.segment(L.beta, L.q)) + ", u = " + vector_text(u_) + ", largest state " +
-                    L.names()[static_cast<size_t>(largest)] + " = " + std::to_string(s_[largest]) + "]");
+                    L.names()[static_cast<size_t>(largest)] + " = " + number(s_[largest]) + "]");
 }
 
 void ContainmentNussbaumFollower::check_state(double t) const {
   const FollowerStateLayout& L = law_.layout();
   for (int k = 0; k < s_.size(); ++k)
     if (!std::isfinite(s_[k]))
-      fail(law_.who() + " at t = " + std::to_string(t) + " s: state " + L.names()[static_cast<size_t>(k)] +
+      fail(law_.who() + " at t = " + number(t) + " s: state " + L.names()[static_cast<size_t>(k)] +
            " is not finite (numeric blow-up)");
   for (int j = 0; j < L.q; ++j)
     if (std::abs(s_[L.beta + j]) > law_.params().beta_limit)
-      fail(law_.who() + " at t = " + std::to_string(t) + " s: beta" + std::to_string(j + 1) + " = " +
-           std::to_string(s_[L.beta + j]) + " exceeds beta_limit " + std::to_string(law_.params().beta_limit) +
-           " (Nussbaum gain ~ e^{beta^2} = " + std::to_string(std::exp(s_[L.beta + j] * s_[L.beta + j])) + ")");
+      fail(law_.who() + " at t = " + number(t) + " s: beta" + std::to_string(j + 1) + " = " + number(s_[L.beta + j]) +
+           " exceeds beta_limit " + number(law_.params().beta_limit) + " (Nussbaum gain ~ e^{beta^2} = " +
+           number(std::exp(s_[L.beta + j] * s_[L.beta + j])) + ")");
 }
 
 void ContainmentNussbaumFollower::sample(double t, const Eigen::VectorXd& y,
@@ -149,7 +155,7 @@ void ContainmentNussbaumFollower::advance(double t_next) {
     integrator_.reset(t_, s_);
     integrator_.advance_to(ode, t_next, s_);
   } catch (const SolverError& e) {
-    fail(law_.who() + " while integrating [" + std::to_string(t_) + ", " + std::to_string(t_next) + "] s: " + e.what());
+    fail(law_.who() + " while integrating [" + number(t_) + ", " + number(t_next) + "] s: " + e.what());
   }
   t_ = t_next;
   sampled_ = false;

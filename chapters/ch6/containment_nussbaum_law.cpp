@@ -227,7 +227,9 @@ void ContainmentNussbaumLaw::derivatives(double t, const Eigen::VectorXd& s, con
   s_dot[L.phi] = params_.g * a.z1.squaredNorm();
   for (int j = 1; j <= q; ++j) {
     s_dot.segment(L.Theta + (j - 1) * qbar, qbar) = params_.Xi[static_cast<size_t>(j - 1)] * a.mu1 * a.z1[j - 1];
-    s_dot[L.beta + j - 1] = params_.gamma_bar[j - 1] * a.z1[j - 1] * a.alpha_bar[j - 1];
+    // (6.53); frozen in the fixed-sign ablation, where β_{i,j} is not part of the law
+    s_dot[L.beta + j - 1] =
+        params_.gain_mode == GainMode::kNussbaum ? params_.gamma_bar[j - 1] * a.z1[j - 1] * a.alpha_bar[j - 1] : 0.0;
   }
   for (int j = 1; j < q; ++j)
     s_dot.segment(L.theta_offset(j), q - j) =

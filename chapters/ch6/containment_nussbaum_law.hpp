@@ -33,7 +33,8 @@
 /// depend on ξ_i, hence not on ū_i: no algebraic loop.
 ///
 /// Variants (NOTES.md): GainMode::kFixedSign replaces H_j(β_{i,j}) by a fixed
-/// sign s_j (the ablation "Nussbaum replaced by +1": s_j = +1).
+/// sign s_j (the ablation "Nussbaum replaced by +1": s_j = +1); β_{i,j} is
+/// then frozen at its initial value (β̇ = 0).
 ///
 /// Controller state s (FollowerStateLayout): [η_1..η_ρ, ω_0, ω_1..ω_ν, ξ, φ̂,
 /// Θ̂_1..Θ̂_q, θ̂_1..θ̂_{q−1}, β_1..β_q, Ω̂_1..Ω̂_q]; 48 entries for the pendulum.

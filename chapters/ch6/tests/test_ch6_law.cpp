@@ -177,6 +177,16 @@ TEST(ContainmentLaw, AdaptiveLawsAndFilters) {
   }
 }
 
+TEST(ContainmentLaw, FixedSignAblationFreezesBeta) {
+  const ContainmentNussbaumLaw law = thesis_law(GainMode::kFixedSign);
+  const FollowerStateLayout& L = law.layout();
+  Eigen::VectorXd sd;
+  law.derivatives(0.0, generic_state(L), held_inputs(), sd);
+  EXPECT_EQ(sd[L.beta], 0.0);
+  EXPECT_EQ(sd[L.beta + 1], 0.0);
+  EXPECT_NE(sd[L.phi], 0.0);  // the other adaptive laws run
+}
+
 TEST(ContainmentLaw, ControlComposedAsInEquation658) {
   // ū = −(c_2 + ¼) z_2 + ϖ_2 − J Ω̂ μ_2 − γ_2 J Jᵀ z_2, ϖ_2 = k̄_2 ξ_1 + J ω_{0,2} + ∂α/∂Ψ Ψ̇,
   // rebuilt with finite-difference derivatives (independent of AutoDiff).

@@ -9,7 +9,9 @@
 // continuous (every agent transmits every step), fixed_plus (H_j replaced by
 // +1, faults), fixed_plus_no_faults, fixed_minus (H_j replaced by −1, the
 // pre-fault direction of (6.77), faults), double_reversal (§6.5 faults, but
-// follower 2's faults replaced by δ̄_{2,1} = δ̄_{2,2} = −1 at 10 s).
+// follower 2's faults replaced by δ̄_{2,1} = δ̄_{2,2} = −1 at 10 s),
+// double_reversal_only (only those two faults), no_reversals (§6.5 faults
+// with δ̄ > 0 only), continuous_no_faults.
 #include <CLI/CLI.hpp>
 #include <chrono>
 #include <cmath>
@@ -57,6 +59,24 @@ HarnessConfig variant_config(const std::string& v) {
     if (v == "fixed_plus_no_faults") c.faults = ActuatorFaultSchedule();
     return c;
   }
+  if (v == "continuous_no_faults") {
+    c.follower.communication = EventTrigger::Mode::kContinuous;
+    c.leader_communication = EventTrigger::Mode::kContinuous;
+    c.faults = ActuatorFaultSchedule();
+    return c;
+  }
+  if (v == "no_reversals") {  // §6.5 faults without the two reverse ones (δ̄_{1,1}, δ̄_{3,1} = −1)
+    std::vector<ActuatorFault> f;
+    const ActuatorFaultSchedule thesis = ActuatorFaultSchedule::thesis_section_6_5();
+    for (const auto& fault : thesis.faults())
+      if (fault.factor > 0) f.push_back(fault);
+    c.faults = ActuatorFaultSchedule(f);
+    return c;
+  }
+  if (v == "double_reversal_only") {  // only follower 2, both actuators reversed at 10 s
+    c.faults = ActuatorFaultSchedule({{2, 1, 10.0, -1.0}, {2, 2, 10.0, -1.0}});
+    return c;
+  }
   if (v == "double_reversal") {
     std::vector<ActuatorFault> f;
     const ActuatorFaultSchedule thesis = ActuatorFaultSchedule::thesis_section_6_5();
@@ -75,12 +95,13 @@ HarnessConfig variant_config(const std::string& v) {
 int main(int argc, char** argv) {
   CLI::App app{"thesis §6.5 closed loop in one process"};
   std::string variant = "nominal", trace_path, json_path, leader_start = "zero";
-  double duration = 60.0, step = 1e-3, rtol = -1, atol = -1;
+  double duration = 60.0, step = 1e-3, rtol = -1, atol = -1, sigma = -1;
   int trace_every = 10, max_steps = -1;
   bool continuous_control = false;
   app.add_option("--variant", variant);
   app.add_option("--duration", duration);
   app.add_option("--step", step);
+  app.add_option("--sigma", sigma, "σ of every agent (default 1, §6.5)");
   app.add_option("--rtol", rtol, "controller CVODE rtol (default: the library's)");
   app.add_option("--atol", atol, "controller CVODE atol");
   app.add_option("--max-steps", max_steps, "controller CVODE internal steps per sample interval");
@@ -98,6 +119,7 @@ int main(int argc, char** argv) {
     if (rtol > 0) c.follower.integrator.rtol = rtol;
     if (atol > 0) c.follower.integrator.atol = atol;
     if (max_steps > 0) c.follower.integrator.max_num_steps = max_steps;
+    if (sigma > 0) c.follower.sigma = sigma;
     c.leader_start = leader_start == "steady" ? LeaderStart::kSteadyState : LeaderStart::kZero;
     c.trace_every = trace_path.empty() ? 0 : trace_every;
     c.continuous_control = continuous_control;
@@ -107,6 +129,7 @@ int main(int argc, char** argv) {
     nlohmann::json out = {{"variant", variant},
                           {"duration_s", duration},
                           {"step_s", step},
+                          {"sigma", c.follower.sigma},
                           {"controller_rtol", c.follower.integrator.rtol},
                           {"controller_atol", c.follower.integrator.atol},
                           {"leader_start", leader_start},
