@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <memory>
 
@@ -81,7 +82,10 @@ AgentEventStats event_stats(int agent, const EventTrigger& trigger) {
   s.decisions = trigger.decisions();
   s.min_inter_event = trigger.min_inter_event();
   s.iota_estimate = trigger.iota_estimate();
-  s.bound = inter_event_lower_bound(trigger.lambda(), trigger.sigma(), trigger.iota_estimate());
+  // Lemma 6.3.1 is about the event rule; with continuous communication there is no bound to compare.
+  s.bound = trigger.mode() == EventTrigger::Mode::kEvent
+                ? inter_event_lower_bound(trigger.lambda(), trigger.sigma(), trigger.iota_estimate())
+                : std::numeric_limits<double>::quiet_NaN();
   s.max_psi_rate = trigger.max_rate();
   return s;
 }

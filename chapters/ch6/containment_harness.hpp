@@ -58,7 +58,7 @@ struct AgentEventStats {
   long decisions = 0;          ///< = steps: what continuous communication would send
   double min_inter_event = 0;  ///< [s] (+inf: fewer than two events)
   double iota_estimate = 0;    ///< ι̂_j from the sample instants (estimated)
-  double bound = 0;            ///< λ²/(σ² ι̂_j) [s] (estimated, Lemma 6.3.1)
+  double bound = 0;            ///< λ²/(σ² ι̂_j) [s] (estimated, Lemma 6.3.1); NaN with continuous communication
   double max_psi_rate = 0;
 };
 

@@ -211,7 +211,8 @@ void ContainmentNussbaumLaw::derivatives(double t, const Eigen::VectorXd& s, con
   const int q = L.q, qbar = L.qbar;
   if (s.size() != L.size || held.y.size() != q || held.u.size() != q || held.weighted.size() != q)
     throw Error(who() + ": derivatives: wrong sizes");
-  check_finite(t, s, "state", &names_);  // a CVODE trial state after an overflow
+  // A non-finite state can only be a CVODE trial point after an earlier overflow.
+  check_finite(t, s, "CVODE trial state", &names_);
   s_dot.resize(L.size);
   // (6.11), (6.15)
   Eigen::VectorXd part;
