@@ -14,7 +14,8 @@
 /// In the form (6.1) (q = 2, n_i = 2, m_i = 0, ν_i = 2):
 ///   A_{i,1} = M̃_1 I_2, A_{i,2} = M̃_3 I_2, B_{i,0} = −M̃_2 I_2,
 ///   f_{i,1}(y) = [0, 0, sin y_1, sin y_2],  f_{i,2}(y) = [0, 0, ρ̃_1(y), ρ̃_2(y)]
-/// (pendulum_regressors() below; the controller knows f_{i,p}, not A, B).
+/// (DoublePendulumRegressors in output_regressors.hpp; the controller knows
+/// f_{i,p}, not A, B).
 /// Pure, const: the state is data.
 #pragma once
 

@@ -63,7 +63,7 @@ TEST(ClosedLoop, BitIdenticalRepeatedRuns) {
 TEST(ClosedLoop, ThesisFaultsEndTheRunWithANamedError) {
   // The measured behaviour of §6.5 with its faults (NOTES.md, results): the
   // reverse fault δ̄_{1,1} = −1 at 1 s drives follower 1 into a blow-up near
-  // 2.9 s, before its Nussbaum gain H_1(β_{1,1}) changes sign (|β| ≈ 2.95).
+  // 2.9 s, before its Nussbaum gain H_1(β_{1,1}) changes sign (at β = −2.98).
   // The run must end with an error naming the agent, not with NaN traces.
   const HarnessResult r = run_containment(short_run(3.5));
   EXPECT_FALSE(r.completed);

@@ -8,7 +8,7 @@
 // Variants: nominal (faults of §6.5, events, Nussbaum), no_faults,
 // continuous (every agent transmits every step), fixed_plus (H_j replaced by
 // +1, faults), fixed_plus_no_faults, fixed_minus (H_j replaced by −1, the
-// pre-fault direction of (6.77), faults), double_reversal (§6.5 faults, but
+// pre-fault direction of (6.77), faults), fixed_minus_no_faults, double_reversal (§6.5 faults, but
 // follower 2's faults replaced by δ̄_{2,1} = δ̄_{2,2} = −1 at 10 s),
 // double_reversal_only (only those two faults), no_reversals (§6.5 faults
 // with δ̄ > 0 only), continuous_no_faults.
@@ -53,10 +53,10 @@ HarnessConfig variant_config(const std::string& v) {
     c.leader_communication = EventTrigger::Mode::kContinuous;
     return c;
   }
-  if (v == "fixed_plus" || v == "fixed_plus_no_faults" || v == "fixed_minus") {
+  if (v == "fixed_plus" || v == "fixed_plus_no_faults" || v == "fixed_minus" || v == "fixed_minus_no_faults") {
     c.follower.gain_mode = GainMode::kFixedSign;
-    c.follower.fixed_sign = Eigen::VectorXd::Constant(2, v == "fixed_minus" ? -1.0 : 1.0);
-    if (v == "fixed_plus_no_faults") c.faults = ActuatorFaultSchedule();
+    c.follower.fixed_sign = Eigen::VectorXd::Constant(2, v.rfind("fixed_minus", 0) == 0 ? -1.0 : 1.0);
+    if (v.ends_with("_no_faults")) c.faults = ActuatorFaultSchedule();
     return c;
   }
   if (v == "continuous_no_faults") {
