@@ -2,14 +2,15 @@
 # heterogeneous MIMO agents with unknown-direction actuator faults.
 # resbed_ch6: the pure classes (models, filters, design, metrics, in-process
 # harness); every tests/test_*.cpp is its own GoogleTest executable;
-# tools/ch6_inprocess runs the closed loop in one process.
+# tests/tests.cmake builds ch6_inprocess (the closed loop in one process).
+# Same layout as the folder-globbing chapters/CMakeLists.txt of the new
+# architecture, so that this file and the top-level add_subdirectory line can
+# simply be dropped there.
 file(GLOB RESBED_CH6_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(resbed_ch6 STATIC ${RESBED_CH6_SOURCES})
 target_include_directories(resbed_ch6 PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(resbed_ch6 PUBLIC resbed_core)
-
-add_executable(ch6_inprocess ${CMAKE_CURRENT_SOURCE_DIR}/tools/ch6_inprocess.cpp)
-target_link_libraries(ch6_inprocess PRIVATE resbed_ch6)
+include(${CMAKE_CURRENT_SOURCE_DIR}/tests/tests.cmake)
 
 if(RESBED_BUILD_TESTS)
   include(GoogleTest)

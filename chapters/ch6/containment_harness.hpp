@@ -17,7 +17,7 @@
 /// Metrics (containment_metrics.hpp) are taken at every t_k from the true
 /// plant outputs and the leaders' outputs: r(t_k) of (6.10), ||y_i − r_i||,
 /// y_i in the leaders' hull Z(t_k). "Tail" is t >= (1 − tail_fraction) T.
-/// Pure: no clock, no I/O (the tool chapters/ch6/tools/ch6_inprocess.cpp
+/// Pure: no clock, no I/O (the tool chapters/ch6/tests/ch6_inprocess.cpp
 /// writes files). A numeric failure ends the run early with completed =
 /// false and the error text in `failure`; statistics cover the steps run.
 #pragma once
