@@ -1,0 +1,125 @@
+// Cyclone DDS backend across processes: one exchange with a second process
+// (the test binary re-executed as a peer), so that discovery and the loopback
+// pinning are exercised between processes over real sockets. The contract
+// every backend meets is test_transport_contract.cpp.
+//
+// Run both inside a network namespace with a multicast-capable lo and on the
+// host loopback (no MULTICAST flag):
+//   unshare --net sh -c 'ip link set lo up; ip link set lo multicast on; ./test_cyclone_transport'
+//   ./test_cyclone_transport
+#include <gtest/gtest.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <map>
+#include <set>
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "resbed/errors.hpp"
+#include "resbed/transport.hpp"
+#include "resbed/transport_factory.hpp"
+#include "tests/support/message_equality.hpp"
+
+extern char** environ;
+
+namespace resbed {
+namespace {
+
+using namespace std::chrono_literals;
+
+constexpr const char* kPeerEnv = "RESBED_CYCLONE_TEST_PEER_DOMAIN";
+
+int test_domain() { return static_cast<int>(getpid() % 200) + 10; }
+
+std::unique_ptr<Transport> make(const std::string& name, int domain = test_domain()) {
+  TransportOptions options;
+  options.domain_id = domain;
+  options.participant = name;
+  return make_cyclone_transport(options);
+}
+
+Header header(uint32_t step, int32_t sender) {
+  Header h;
+  h.step = step;
+  h.sim_time = 0.01 * step + 1e-13;
+  h.sender = sender;
+  h.delivery_step = step + 1;
+  return h;
+}
+
+MatchExpectation expect_readers(const std::vector<TopicKey>& topics, int n) {
+  MatchExpectation e;
+  for (const TopicKey& t : topics) e.readers_per_written_topic[t] = n;
+  return e;
+}
+MatchExpectation expect_writers(const std::vector<TopicKey>& topics, int n) {
+  MatchExpectation e;
+  for (const TopicKey& t : topics) e.writers_per_read_topic[t] = n;
+  return e;
+}
+
+// --- second process --------------------------------------------------------
+
+/// Peer side (only active when re-executed by CrossProcessEcho): echoes
+/// every Measurement from kMeasurementSent to kMeasurementDelivered.
+TEST(CyclonePeer, Echo) {
+  const char* domain_env = std::getenv(kPeerEnv);
+  if (domain_env == nullptr) GTEST_SKIP() << "only run as the peer process of CrossProcessEcho";
+  auto t = make("echo-peer", std::atoi(domain_env));
+  t->open({Topic::kMeasurementDelivered}, {Topic::kMeasurementSent});
+  t->wait_matched(expect_readers({Topic::kMeasurementDelivered}, 1), 10s);
+  t->wait_matched(expect_writers({Topic::kMeasurementSent}, 1), 10s);
+  const auto deadline = std::chrono::steady_clock::now() + 10s;
+  for (;;) {
+    auto r = t->inbox().pop_until(deadline);
+    ASSERT_TRUE(r.has_value());
+    auto m = std::get<Measurement>(r->message);
+    t->write(Topic::kMeasurementDelivered, m);
+    if (m.header.step == 0) break;  // last one
+  }
+  // Deleting the writer lingers until the reliable echoes are acknowledged
+  // (Cyclone's WriterLingerDuration), so the peer can simply exit.
+}
+
+TEST(CycloneTransport, CrossProcessEcho) {
+  const int domain = test_domain();
+  const std::string env_entry = std::string(kPeerEnv) + "=" + std::to_string(domain);
+  std::vector<std::string> env_strings{env_entry};
+  for (char** e = environ; *e != nullptr; ++e) env_strings.emplace_back(*e);
+  std::vector<char*> envp;
+  for (auto& s : env_strings) envp.push_back(s.data());
+  envp.push_back(nullptr);
+  std::string exe = "/proc/self/exe";
+  std::string filter = "--gtest_filter=CyclonePeer.Echo";
+  char* argv[] = {exe.data(), filter.data(), nullptr};
+  pid_t child = 0;
+  ASSERT_EQ(posix_spawn(&child, exe.c_str(), nullptr, nullptr, argv, envp.data()), 0);
+
+  {
+    auto t = make("echo-parent", domain);
+    t->open({Topic::kMeasurementSent}, {Topic::kMeasurementDelivered});
+    t->wait_matched(expect_readers({Topic::kMeasurementSent}, 1), 10s);
+    t->wait_matched(expect_writers({Topic::kMeasurementDelivered}, 1), 10s);
+    constexpr uint32_t kCount = 20;
+    for (uint32_t k = kCount; k-- > 0;)  // steps kCount-1 .. 0; 0 ends the peer
+      t->write(Topic::kMeasurementSent, Measurement{header(k, 0), 1, 2, std::vector<double>(k, 0.5 * k)});
+    const auto deadline = std::chrono::steady_clock::now() + 10s;
+    for (uint32_t k = kCount; k-- > 0;) {
+      auto r = t->inbox().pop_until(deadline);
+      ASSERT_TRUE(r.has_value()) << "echo of step " << k << " missing";
+      EXPECT_EQ(r->topic, Topic::kMeasurementDelivered);
+      test_support::expect_messages_equal(Measurement{header(k, 0), 1, 2, std::vector<double>(k, 0.5 * k)}, r->message);
+    }
+  }
+  int status = 0;
+  ASSERT_EQ(waitpid(child, &status, 0), child);
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "peer process failed, status " << status;
+}
+
+}  // namespace
+}  // namespace resbed
