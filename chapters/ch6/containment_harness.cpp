@@ -6,7 +6,7 @@
 #include <map>
 #include <memory>
 
-#include "chapters/ch6/composite_plant_model.hpp"
+#include "plant/composite_plant_model.hpp"
 #include "chapters/ch6/containment_graph.hpp"
 #include "chapters/ch6/containment_metrics.hpp"
 #include "chapters/ch6/containment_nussbaum_follower.hpp"

@@ -38,9 +38,9 @@ Eigen::VectorXd LeaderReference::value(double t) const {
 LeaderReference thesis_leader_reference(int leader) {
   constexpr double pi = std::numbers::pi;
   switch (leader) {
-    case 4: return {{1.0, 1.0}, {0.3, 0.3}, {0.0, pi / 2}};
-    case 5: return {{1.4, 1.0}, {0.3, 0.3}, {0.15 * pi, 0.15 * pi + pi / 2}};
-    case 6: return {{1.6, 1.6}, {0.3, 0.3}, {0.0, pi / 2}};
+    case 4: return {{1.0, 1.0}, {0.3, 0.3}, {0.0, 0.5 * pi}};
+    case 5: return {{1.4, 1.0}, {0.3, 0.3}, {0.15 * pi, 0.65 * pi}};
+    case 6: return {{1.6, 1.6}, {0.3, 0.3}, {0.0, 0.5 * pi}};
     default: throw Error("thesis_leader_reference: §6.5 has leaders 4-6, not " + std::to_string(leader));
   }
 }

@@ -23,7 +23,7 @@
 #include <string>
 #include <vector>
 
-#include "chapters/ch6/plant_model_include.hpp"
+#include "resbed/plant_model.hpp"
 
 namespace resbed::ch6 {
 

@@ -1,7 +1,9 @@
-# ch6_inprocess: the §6.5 closed loop in one process (containment_harness.hpp).
-# Lives under tests/ so that a folder-globbing chapter build (every *.cpp of
-# chapters/ch6 except tests/ into resbed_ch6) does not pick up its main().
-if(NOT TARGET ch6_inprocess)
-  add_executable(ch6_inprocess ${CMAKE_CURRENT_LIST_DIR}/ch6_inprocess.cpp)
-  target_link_libraries(ch6_inprocess PRIVATE resbed_ch6 CLI11::CLI11)
-endif()
+# Chapter 6 tests beyond the GoogleTest executables (included by chapters/CMakeLists.txt).
+# The shells (resbed run --transport inproc) against the in-process harness.
+add_executable(ch6_shells_vs_harness ${CMAKE_CURRENT_LIST_DIR}/shells_vs_harness.cpp)
+target_link_libraries(ch6_shells_vs_harness PRIVATE resbed_launcher resbed_test_main GTest::gtest)
+target_compile_definitions(ch6_shells_vs_harness PRIVATE RESBED_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+gtest_discover_tests(ch6_shells_vs_harness DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+# The results script's acceptance checks on synthetic summaries (they must be able to fail).
+add_test(NAME ch6_results_selftest COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/chapters/ch6/ch6_results.py --self-test)
+set_tests_properties(ch6_results_selftest PROPERTIES LABELS unit TIMEOUT 60)

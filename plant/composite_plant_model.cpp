@@ -1,11 +1,11 @@
-#include "chapters/ch6/composite_plant_model.hpp"
+#include "plant/composite_plant_model.hpp"
 
 #include <set>
 #include <utility>
 
 #include "resbed/errors.hpp"
 
-namespace resbed::ch6 {
+namespace resbed {
 
 CompositePlantModel::CompositePlantModel(std::vector<Body> bodies) : bodies_(std::move(bodies)) {
   if (bodies_.empty()) throw Error("CompositePlantModel: no bodies");
@@ -92,4 +92,4 @@ CompositePlantModel::InputChannel CompositePlantModel::input_channel(int b) cons
 
 int CompositePlantModel::body_of_sensor(int agent) const { return route(agent).body; }
 
-}  // namespace resbed::ch6
+}  // namespace resbed

@@ -1,6 +1,6 @@
 /// @file composite_plant_model.hpp
-/// A PlantModel made of N independent body PlantModels (e.g. the three
-/// followers of thesis §6.5 run by one plant process):
+/// A PlantModel made of N independent body PlantModels (e.g. several agents'
+/// own plants run by one plant process):
 ///
 ///   x = [x^(0); …; x^(N−1)],  u = [u^(0); …; u^(N−1)],  w = [w^(0); …; w^(N−1)]
 ///   ẋ^(b) = f^(b)(t, x^(b), u^(b), w^(b))
@@ -19,9 +19,9 @@
 #include <string>
 #include <vector>
 
-#include "chapters/ch6/plant_model_include.hpp"
+#include "resbed/plant_model.hpp"
 
-namespace resbed::ch6 {
+namespace resbed {
 
 class CompositePlantModel final : public PlantModel {
  public:
@@ -72,4 +72,4 @@ class CompositePlantModel final : public PlantModel {
   std::map<int, Route> routes_;
 };
 
-}  // namespace resbed::ch6
+}  // namespace resbed
