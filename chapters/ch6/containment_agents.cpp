@@ -52,6 +52,7 @@ void ContainmentFollowerAgent::on_sample(uint32_t, double t) {
   for (const auto& [j, n] : neighbours())
     if (n.value) held.push_back({j, *n.value});
   follower_.sample(t, measurement(), held);
+  pending_ = follower_.transmission();  // the pure class answers only until advance()
   const FollowerDiagnostics& d = follower_.diagnostics();
   internals_ << d.gap, follower_.trigger().threshold(), d.event ? 1.0 : 0.0, d.gain[0], d.gain[1], d.phi_hat;
   max_abs_u_ = std::max(max_abs_u_, d.u.cwiseAbs().maxCoeff());
@@ -67,7 +68,9 @@ std::vector<ActuationOutput> ContainmentFollowerAgent::driven_actuation() const 
 
 void ContainmentFollowerAgent::advance(uint32_t k) { follower_.advance((k + 1) * h()); }
 
-std::optional<Eigen::VectorXd> ContainmentFollowerAgent::transmission(uint32_t) { return follower_.transmission(); }
+std::optional<Eigen::VectorXd> ContainmentFollowerAgent::transmission(uint32_t) {
+  return std::exchange(pending_, std::nullopt);
+}
 
 std::vector<InternalColumn> ContainmentFollowerAgent::internal_columns() const {
   return {{"psi_gap", InternalRole::kSignal, ""},
@@ -100,6 +103,7 @@ ContainmentLeaderAgent::ContainmentLeaderAgent(const ContainmentLeaderSpec& spec
 
 void ContainmentLeaderAgent::on_sample(uint32_t, double t) {
   leader_.sample(t);
+  pending_ = leader_.transmission();  // the pure class answers only until advance()
   const bool event = leader_.trigger().last_was_event();
   record_ << leader_.output(), leader_.output_rate(), leader_.psi(), event ? 1.0 : 0.0;
   internals_ << leader_.trigger().last_gap(), leader_.trigger().threshold(), event ? 1.0 : 0.0;

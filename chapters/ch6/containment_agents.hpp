@@ -33,6 +33,7 @@
 #include <Eigen/Dense>
 #include <memory>
 #include <optional>
+#include <utility>
 #include <vector>
 
 #include "chapters/ch6/ch6_specs.hpp"
@@ -63,6 +64,7 @@ class ContainmentFollowerAgent final : public SampledAgent {
   std::vector<ActuationOutput> driven_actuation() const override;
 
   ContainmentNussbaumFollower follower_;
+  std::optional<Eigen::VectorXd> pending_;  ///< ψ_i(t_k) if t_k was an event (decided in on_sample)
   int channel_ = -1;
   Eigen::VectorXd internals_;
   double max_abs_u_ = 0.0, max_abs_gain_ = 0.0, phi_hat_max_ = 0.0;
@@ -74,7 +76,7 @@ class ContainmentLeaderAgent final : public SampledAgent {
   ContainmentLeaderAgent(const ContainmentLeaderSpec& spec, const AgentSetup& setup);
 
   void advance(uint32_t k) override;
-  std::optional<Eigen::VectorXd> transmission(uint32_t) override { return leader_.transmission(); }
+  std::optional<Eigen::VectorXd> transmission(uint32_t) override { return std::exchange(pending_, std::nullopt); }
   const Eigen::VectorXd& record() const override { return record_; }
   std::vector<InternalColumn> internal_columns() const override;
   Eigen::VectorXd internals() const override { return internals_; }
@@ -84,6 +86,7 @@ class ContainmentLeaderAgent final : public SampledAgent {
   void on_sample(uint32_t k, double t) override;
 
   ContainmentLeader leader_;
+  std::optional<Eigen::VectorXd> pending_;  ///< ψ_j(t_k) if t_k was an event (decided in on_sample)
   Eigen::VectorXd record_, internals_;
 };
 
