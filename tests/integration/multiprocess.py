@@ -857,6 +857,76 @@ def case_full_length_dds():
           f"{s['true_state_digest']}, {s['attack_log_digest']} equal the committed ones")
 
 
+# Chapter 6 (scenarios/ch6_containment.yaml): 1.5 s contains the reversal
+# delta_{1,1} = -1 at 1 s and 0.5 s of the loop after it; the run as printed
+# fails at 2.938 s with a SolverError of agent 1 (docs/results.md, chapter 6).
+CH6 = "scenarios/ch6_containment.yaml"
+CH6_SHORT = ["--set", "duration=1.5"]
+
+
+def case_ch6_transports():
+    """Chapter 6 (eight processes: plant, middlebox, three Nussbaum followers with
+    CVODE and event triggers, three sensorless leaders; per-element actuator
+    faults in the middlebox) bit-identical on four transports, and the
+    followers' transmissions a measured fraction of continuous communication."""
+    ref = None
+    for transport in ["inproc", "cyclone", "fastdds", "mixed"]:
+        path = out_dir("ch6-" + transport)
+        proc, wall = resbed("run", CH6, "--transport", transport, "--out", path, "--quiet", *CH6_SHORT)
+        if proc.returncode != 0:
+            fail(f"{transport} ch6 run exited {proc.returncode}: {proc.stderr}")
+        s = summary(path)
+        if not s["success"] or s["steps_completed"] != s["steps_planned"]:
+            fail(f"{transport} ch6 run incomplete")
+        got = (s["trace_digest"], s["true_state_digest"], s["attack_log_digest"],
+               [(a["transmissions"], a.get("max_abs_u"), a.get("beta_max")) for a in s["agents"]])
+        print(f"{transport}: {s['steps_completed']} steps in {wall:.1f} s, digests {s['trace_digest']} "
+              f"{s['true_state_digest']} {s['attack_log_digest']}, transmissions {[a['transmissions'] for a in s['agents']]}")
+        ch6 = s.get("ch6") or fail("no ch6 section in summary.json")
+        frac = ch6["transmissions_fraction"]
+        if not (0 < frac["followers"] < 0.2 and 0 < frac["leaders"] < 0.2):
+            fail(f"{transport}: transmissions are not a small measured fraction of continuous: {frac}")
+        altered = [l for l in s["links"] if l["kind"] == "actuation" and l.get("altered", 0) > 0]
+        if sorted(l["from"] for l in altered) != ["agent-1"]:
+            fail(f"{transport}: only follower 1's actuation (delta_1,1 from 1 s) should be faulted by 1.5 s: {s['links']}")
+        if ref is None:
+            ref = got
+        elif got != ref:
+            fail(f"{transport} differs from inproc: {got} vs {ref}")
+
+
+def case_ch6_failure():
+    """Section 6.5 as printed over Cyclone DDS: the eight processes run until
+    follower 1's controller fails after the reversal delta_{1,1} = -1 at 1 s;
+    the launcher exits 1 naming agent 1 and the quantity, at the same step as
+    the in-process run, and summary.json records the failure."""
+    steps = {}
+    for transport in ["inproc", "cyclone"]:
+        path = out_dir("ch6-failure-" + transport)
+        proc, wall = resbed("run", CH6, "--transport", transport, "--out", path, "--quiet", "--set", "duration=4")
+        if proc.returncode != 1:
+            fail(f"{transport}: expected exit 1 (the named failure), got {proc.returncode}: {proc.stderr[-2000:]}")
+        s = summary(path)
+        if s["success"]:
+            fail(f"{transport}: summary does not record the failure")
+        text = proc.stderr + s.get("failure", "")
+        if transport != "inproc":  # a DDS run names the process; its log has the agent's error
+            if "agent-1" not in text:
+                fail(f"{transport}: the failure does not name agent-1: {text[-2000:]}")
+            with open(os.path.join(path, "logs", "agent-1.log")) as f:
+                text = f.read()
+        for word in ["agent 1", "beta", "numeric blow-up"]:
+            if word not in text:
+                fail(f"{transport}: the failure does not name '{word}': {text[-2000:]}")
+        steps[transport] = s["steps_completed"]
+        t_fail = s["steps_completed"] * s["step_s"]
+        if not 2.5 < t_fail < 3.5:
+            fail(f"{transport}: failed at {t_fail} s, expected about 2.94 s")
+        print(f"{transport}: exit 1 after {wall:.1f} s at t = {t_fail:.3f} s; {s['failure'][:200]}")
+    if steps["inproc"] != steps["cyclone"]:
+        fail(f"the failure step differs: {steps}")
+
+
 if __name__ == "__main__":
     cases = {name[5:]: fn for name, fn in globals().items() if name.startswith("case_")}
     if len(sys.argv) != 2 or sys.argv[1] not in cases:
