@@ -756,7 +756,9 @@ class Run:
             self.nx = sum(1 for h in header if re.fullmatch(r"x\d+", h))
             self.nd = sum(1 for h in header if re.fullmatch(r"d\d+", h))
             expected = ["x%d" % (c + 1) for c in range(self.nx)]
-            if self.nx == 0 or header[2:2 + self.nx] != expected:
+            if self.nx == 0 and self.nd == 0 and len(header) > 2 and not any(h.startswith(("x", "d")) for h in header[2:]):
+                pass  # a plant kind with its own state names (e.g. f1.y1): kept for chapter figures, no MSE
+            elif self.nx == 0 or header[2:2 + self.nx] != expected:
                 self.problems.append("traces/true_state.csv: expected the columns step,time,x1..x<n_x>,d1..., got %s"
                                      % ",".join(header)[:80])
                 self.truth, self.nx, self.nd = None, 0, 0

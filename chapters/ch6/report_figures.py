@@ -14,11 +14,27 @@ Fault instants (actuator_fault attacks) are the red dashed lines of
 report.shade_attacks. Returns [] for runs of other chapters.
 """
 
+import json
 import os
 
 
+def _ch6(run):
+    """summary.json's ch6 section, read here: report.py's checked summary keeps
+    only the generic fields."""
+    if not hasattr(run, "_ch6_section"):
+        run._ch6_section = None
+        try:
+            with open(os.path.join(run.path, "summary.json")) as f:
+                sec = json.load(f).get("ch6")
+            if isinstance(sec, dict) and sec.get("followers"):
+                run._ch6_section = sec
+        except (OSError, ValueError, AttributeError):
+            pass
+    return run._ch6_section
+
+
 def _is_ch6(run):
-    return isinstance(run.summary.get("ch6"), dict) and run.summary["ch6"].get("followers")
+    return _ch6(run) is not None
 
 
 def _truth(run, report):
@@ -28,7 +44,7 @@ def _truth(run, report):
     t = run.truth if run.truth is not None else report.read_csv(path, "traces/true_state.csv")
     header, data = t.header, t.data
     out = {}
-    for i in run.summary["ch6"]["followers"]:
+    for i in _ch6(run)["followers"]:
         a, b = "f%d.y1" % i, "f%d.y2" % i
         if a in header and b in header:
             out[i] = (data[:, header.index(a)], data[:, header.index(b)])
@@ -37,7 +53,7 @@ def _truth(run, report):
 
 def _leaders(run):
     out = {}
-    for j in run.summary["ch6"].get("leaders", []):
+    for j in _ch6(run).get("leaders", []):
         if j in run.estimates and run.estimates[j].data.shape[1] >= 4:
             d = run.estimates[j].data
             out[j] = (d[:, 1], d[:, 2], d[:, 3])
@@ -76,7 +92,7 @@ def _plane(run, out_dir, args, report):
         ax.plot(a, b, color=colors[i], lw=1.2, label="follower %d" % i)
         ax.plot(a[:1], b[:1], "o", color=colors[i], ms=4)
     n = min([len(t)] + [len(v[0]) for v in leaders.values()])
-    tail = run.summary["ch6"].get("tail_start_s")
+    tail = _ch6(run).get("tail_start_s")
     marks = [n - 1]
     if tail is not None and n:
         k = int(np.searchsorted(leaders[min(leaders)][0][:n], tail)) if leaders else 0
@@ -106,7 +122,7 @@ def _errors(run, out_dir, args, report):
     plt, np = report.plt, report.np
     t, ys = _truth(run, report)
     leaders = _leaders(run)
-    W = np.array(run.summary["ch6"].get("containment_weights") or [])
+    W = np.array(_ch6(run).get("containment_weights") or [])
     fig, ax = plt.subplots(figsize=(8, 4))
     js = sorted(leaders)
     if W.size and js:
@@ -128,7 +144,7 @@ def _errors(run, out_dir, args, report):
 
 def _inputs(run, out_dir, args, report):
     plt = report.plt
-    ids = [i for i in run.summary["ch6"]["followers"] if i in run.estimates]
+    ids = [i for i in _ch6(run)["followers"] if i in run.estimates]
     fig, axes = plt.subplots(len(ids) or 1, 1, figsize=(8, 2.2 * max(1, len(ids))), sharex=True, squeeze=False)
     for row, i in enumerate(ids):
         d = run.estimates[i].data  # step, time, eta1 (2), z1 (2), u (2), beta (2), psi (2), event
@@ -146,7 +162,7 @@ def _inputs(run, out_dir, args, report):
 
 def _events(run, out_dir, args, report):
     plt, np = report.plt, report.np
-    ch6 = run.summary["ch6"]
+    ch6 = _ch6(run)
     ids = [i for i in ch6["followers"] + ch6.get("leaders", []) if i in run.estimates]
     fig, ax = plt.subplots(figsize=(8, 3))
     for i in ids:
