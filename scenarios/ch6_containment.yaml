@@ -5,7 +5,7 @@
 # §6.5 applied by the middlebox (`actuator_fault` with `elements:`: one
 # torque of a follower's two-torque actuation channel; the agents never see
 # them). Duration 60 s: 40 s after the last fault (20 s) and 2.9 leader
-# periods (reading 201-N21); h = 1 ms (201-N19).
+# periods (thesis-notes row 221); h = 1 ms (row 219).
 #
 # As printed, this run FAILS: follower 1's Nussbaum gain cannot follow the
 # reversal δ̄_{1,1} = -1 at 1 s and the agent ends the run at t = 2.938 s with

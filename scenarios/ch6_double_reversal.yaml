@@ -1,5 +1,5 @@
 # Case the thesis does not run: both actuators of follower 2 reversed at 10 s, no other fault
-# (reading 201-N22; with the other §6.5 faults the run already fails at 2.938 s).
+# (thesis-notes row 222; with the other §6.5 faults the run already fails at 2.938 s).
 extends: ch6_containment.yaml
 name: ch6_double_reversal
 description: >-

@@ -1,4 +1,4 @@
-# Ablation: the Nussbaum gain H_j(beta) replaced by the fixed sign +1 (reading 201-N18: for (6.77) the
+# Ablation: the Nussbaum gain H_j(beta) replaced by the fixed sign +1 (thesis-notes row 218: for (6.77) the
 # true direction is -1, so +1 is wrong from t = 0 and the run fails at 0.263 s, with or without faults).
 extends: ch6_containment.yaml
 name: ch6_fixed_sign

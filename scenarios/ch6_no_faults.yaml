@@ -1,4 +1,4 @@
-# Ablation: §6.5 without the actuator faults (completes; reading 201-N21 duration).
+# Ablation: §6.5 without the actuator faults (completes; thesis-notes row 221 duration).
 extends: ch6_containment.yaml
 name: ch6_no_faults
 description: >-

@@ -9,7 +9,7 @@
 ///
 /// so that ψ̇_i = −σ Σ_j a_ij Δ_{i,j}. The neighbours enter only through the
 /// held sums  degree = Σ_j a_ij  and  weighted = Σ_j a_ij ψ_j(t_{j,p})  over
-/// the neighbours whose first value has arrived (NOTES.md, reading N6).
+/// the neighbours whose first value has arrived (docs/thesis-notes.md row 206).
 /// State η = [η_{i,1}; …; η_{i,ρ}] (ρ q entries). σ [1/s] > 0.
 #pragma once
 

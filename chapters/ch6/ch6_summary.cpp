@@ -6,7 +6,7 @@
 /// f<i>.y1, f<i>.y2), the leaders' outputs y_j (their records' first q
 /// entries), r = (W ⊗ I_q) Y with W = −L1⁻¹L2 of the scenario's graph
 /// (6.10), and the leaders' convex hull Z(t_k) (6.7) with a 1e-9 rad tolerance
-/// (reading 201-N16). Per follower in agents[]:
+/// (thesis-notes row 216). Per follower in agents[]:
 ///   containment_error_tail    max ||y_i − r_i|| over the last 20 % of the run [rad]
 ///   containment_error_final   ||y_i − r_i|| at the last recorded step [rad]
 ///   in_hull_fraction_tail     fraction of the tail's recorded steps with y_i ∈ Z

@@ -6,7 +6,7 @@
 ///   on_sample(k, t_k)  follower: y_i(t_k) (the own angles, held) and the last
 ///                      ψ_j delivered from every in-neighbour (a neighbour
 ///                      enters the filter once its first value arrived,
-///                      reading 201-N6); decides the event of t_k on ψ_i(t_k)
+///                      thesis-notes row 206); decides the event of t_k on ψ_i(t_k)
 ///                      (6.13) and computes ū_i(t_k) (6.65);
 ///                      leader: decides the event of t_k on ψ_j(t_k);
 ///   driven_actuation() follower: ū_i(t_k) on its one declared actuation
@@ -23,7 +23,7 @@
 /// (or s_j) and φ̂_i. final_stats: transmissions, continuous_equivalent
 /// (decisions), min_inter_event_s, iota_estimated and
 /// inter_event_bound_estimated_s = λ²/(σ² ι̂) (Lemma 6.3.1, estimated from the
-/// sample instants, reading 201-N17; null with continuous communication);
+/// sample instants, thesis-notes row 217; null with continuous communication);
 /// followers also max_abs_u, beta_max, beta_min_j/beta_max_j per element,
 /// max_abs_gain, phi_hat_max.
 /// A numeric blow-up throws resbed::SolverError naming the agent, t and the

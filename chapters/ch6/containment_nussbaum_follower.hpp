@@ -17,7 +17,7 @@
 /// The agent sees only its own output, its own command and what its
 /// in-neighbours transmitted; never the plant state, the faults (6.3) or the
 /// leaders' trajectories. A neighbour enters Σ_j a_ij Δ_{i,j} once its first
-/// value has arrived (NOTES.md, reading N6).
+/// value has arrived (docs/thesis-notes.md row 206).
 ///
 /// Failures: a non-finite derivative or control, |β_{i,j}| above
 /// params.beta_limit, or a CVODE failure throw resbed::SolverError whose

@@ -32,7 +32,7 @@
 /// outside Ψ_{i,1}, so ∂α/∂s ṡ = ∂α/∂Ψ Ψ̇). For m_i = 0, α_{i,1} does not
 /// depend on ξ_i, hence not on ū_i: no algebraic loop.
 ///
-/// Variants (NOTES.md): GainMode::kFixedSign replaces H_j(β_{i,j}) by a fixed
+/// Variants (docs/thesis-notes.md row 218): GainMode::kFixedSign replaces H_j(β_{i,j}) by a fixed
 /// sign s_j (the ablation "Nussbaum replaced by +1": s_j = +1); β_{i,j} is
 /// then frozen at its initial value (β̇ = 0).
 ///
@@ -82,7 +82,7 @@ struct ContainmentNussbaumParams {
   EventTrigger::Mode communication = EventTrigger::Mode::kEvent;
   /// |β_{i,j}| above this ends the run with SolverError (e^{β²} ~ 5e173 at 20).
   double beta_limit = 20.0;
-  /// CVODE for the controller state between samples (NOTES.md, "tolerances").
+  /// CVODE for the controller state between samples (docs/thesis-notes.md row 220).
   IntegratorSpec integrator{1e-8, 1e-10, 0.0, 100000};
 
   /// §6.5 for q = 2, ν = 2: k̄ = (2, 1), c = 5, γ = γ̄ = 1, g = 5, Γ_1 = 2,

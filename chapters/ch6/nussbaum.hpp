@@ -14,7 +14,7 @@
 /// double precision e^{β²} overflows for |β| > 26.6.
 ///
 /// The offset ϱ̄ is printed with b_{i,j} itself, not its sign; resbed reads
-/// sign(b_{i,j}) (chapters/ch6/NOTES.md, reading N2): ϱ̄ is an angle, the
+/// sign(b_{i,j}) (docs/thesis-notes.md row 202): ϱ̄ is an angle, the
 /// lemma holds for "any nonzero constants", and only the sign reading makes
 /// it true (tests/test_ch6_nussbaum.cpp checks every sign pattern).
 #pragma once

@@ -1,5 +1,5 @@
 // The in-process closed loop of §6.5 (containment_harness.hpp), shortened.
-// The full runs and their table are in chapters/ch6/NOTES.md (tool
+// The full runs and their table are in chapters/ch6/README.md (tool
 // ch6_inprocess); these tests pin what a short run must show.
 #include <gtest/gtest.h>
 
@@ -61,7 +61,7 @@ TEST(ClosedLoop, BitIdenticalRepeatedRuns) {
 }
 
 TEST(ClosedLoop, ThesisFaultsEndTheRunWithANamedError) {
-  // The measured behaviour of §6.5 with its faults (NOTES.md, results): the
+  // The measured behaviour of §6.5 with its faults (chapters/ch6/README.md, in-process results): the
   // reverse fault δ̄_{1,1} = −1 at 1 s drives follower 1 into a blow-up near
   // 2.9 s, before its Nussbaum gain H_1(β_{1,1}) changes sign (at β = −2.98).
   // The run must end with an error naming the agent, not with NaN traces.
