@@ -89,7 +89,15 @@ def completed(s):
 
 
 def fail_time(s):
+    """t at which the run ended: the failing step's t_k (steps 0..k-1 completed), or the end."""
+    if completed(s):
+        return s.get("sim_time_s", (s.get("steps_completed", 1) - 1) * s.get("step_s", 0.0))
     return s.get("steps_completed", 0) * s.get("step_s", 0.0)
+
+
+def cell(text):
+    """A Markdown table cell: | escaped."""
+    return str(text).replace("|", "\\|")
 
 
 def fmt(v, digits=3):
@@ -154,7 +162,8 @@ def acceptance(runs):
         if s is None:
             out.append((name, "run present", False, "no run"))
             continue
-        out.append((name, "completes", completed(s), "t_end = %.3f s" % fail_time(s)))
+        out.append((name, "completes", completed(s), "t_end = %.3f s" % fail_time(s) if completed(s)
+                    else "fails at %.3f s" % fail_time(s)))
         errs = [a.get("containment_error_tail") for a in followers(s)]
         ok = completed(s) and errs and all(e is not None and e < RESIDUAL for e in errs)
         out.append((name, "tail containment error < %g rad" % RESIDUAL, bool(ok), per(followers(s), "containment_error_tail")))
@@ -243,7 +252,7 @@ def claim_rows(runs):
                  "the initial direction: yes; a direction change: no"))
     lines = ["| claim of section 6.5 | measured | holds? |", "|---|---|---|"]
     for c, m, h in rows:
-        lines.append("| %s | %s | %s |" % (c, m, h))
+        lines.append("| %s | %s | %s |" % (cell(c), cell(m), cell(h)))
     return lines
 
 
@@ -253,7 +262,7 @@ def report(runs):
     checks = acceptance(runs)
     lines += ["", "### Acceptance checks (tool output)", "", "| run | check | result | evidence |", "|---|---|---|---|"]
     for name, what, ok, ev in checks:
-        lines.append("| %s | %s | %s | %s |" % (name, what, "pass" if ok else "**FAIL**", ev))
+        lines.append("| %s | %s | %s | %s |" % (name, cell(what), "pass" if ok else "**FAIL**", cell(ev)))
     return lines, checks
 
 
