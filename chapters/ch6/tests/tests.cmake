@@ -7,3 +7,6 @@ gtest_discover_tests(ch6_shells_vs_harness DISCOVERY_TIMEOUT 60 PROPERTIES LABEL
 # The results script's acceptance checks on synthetic summaries (they must be able to fail).
 add_test(NAME ch6_results_selftest COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/chapters/ch6/ch6_results.py --self-test)
 set_tests_properties(ch6_results_selftest PROPERTIES LABELS unit TIMEOUT 60)
+# report_figures.py through tools/report.py on a synthetic chapter-6 run (77: numpy/matplotlib missing).
+add_test(NAME ch6_report_figures COMMAND /usr/bin/python3 ${CMAKE_CURRENT_LIST_DIR}/test_report_figures.py)
+set_tests_properties(ch6_report_figures PROPERTIES LABELS unit TIMEOUT 300 SKIP_RETURN_CODE 77)
