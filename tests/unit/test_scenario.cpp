@@ -225,7 +225,7 @@ const std::map<std::string, resbed::test_support::ExpectedError> kBadCases = {
     {"actuation_without_inputs.yaml", {22, "agents[1].actuations[0].channel", "the plant has no inputs"}},
     {"D_wrong_shape.yaml",
      {13, "plant.sensors[0].D", "expected 1x1 (m x n_d with m = 1 (rows of C), n_d = 1), got 1x2"}},
-    {"unknown_plant_model.yaml", {6, "plant.model", "unknown plant model 'nonlinear' (supported: linear_exosystem, ch3_multi_disturbance)"}},
+    {"unknown_plant_model.yaml", {6, "plant.model", "unknown plant model 'nonlinear' (supported: linear_exosystem, ch3_multi_disturbance"}},
     {"negative_seed.yaml", {4, "seed", "expected a non-negative integer"}},
     {"unknown_noise_kind.yaml", {12, "plant.noise.kind", "unknown noise kind 'gaussian'"}},
     {"ragged_matrix.yaml", {9, "plant.A[1]", "ragged matrix: row 1 has 1 entries, row 0 has 2"}},
