@@ -152,6 +152,9 @@ def _inputs(run, out_dir, args, report):
         ax.plot(d[:, 1], d[:, 6], lw=0.8, label="u_%d,1" % i)
         ax.plot(d[:, 1], d[:, 7], lw=0.8, label="u_%d,2" % i)
         report.shade_attacks(ax, run, legend=row == 0)
+        finite = d[:, 6:8][report.np.isfinite(d[:, 6:8])]
+        if finite.size and abs(finite).max() > 1e3:  # a blow-up: show the growth over decades
+            ax.set_yscale("symlog", linthresh=1.0)
         ax.set_ylabel("torque")
         ax.legend(fontsize=7, loc="upper right")
     axes[-1][0].set_xlabel("t [s]")
