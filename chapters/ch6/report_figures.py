@@ -16,6 +16,7 @@ report.shade_attacks. Returns [] for runs of other chapters.
 
 import json
 import os
+import stat
 
 
 def _ch6(run):
@@ -24,7 +25,13 @@ def _ch6(run):
     if not hasattr(run, "_ch6_section"):
         run._ch6_section = None
         try:
-            with open(os.path.join(run.path, "summary.json")) as f:
+            path = os.path.join(run.path, "summary.json")
+            st = os.stat(path)
+            # Only a regular file of sane size: a FIFO would block the report
+            # (tests/fixtures of tools/test_report.py have one), a device never ends.
+            if not stat.S_ISREG(st.st_mode) or st.st_size > (16 << 20):
+                return None
+            with open(path) as f:
                 sec = json.load(f).get("ch6")
             if isinstance(sec, dict) and sec.get("followers"):
                 run._ch6_section = sec
