@@ -46,6 +46,8 @@ def check_paced(name, summary, factor):
     rt = summary.get("realtime")
     if not rt or not rt.get("recorded"):
         fail(f"{name}: summary.json has no recorded realtime section: {rt}")
+    if rt["factor"] != factor:
+        fail(f"{name}: summary records factor {rt['factor']}, asked for {factor}")
     steps = summary["steps_completed"]
     if rt["steps_timed"] != steps - 1:
         fail(f"{name}: {rt['steps_timed']} steps timed, expected {steps - 1}")
@@ -70,7 +72,7 @@ def main():
         fail(f"unpaced inproc run: exit {proc.returncode}\n{proc.stderr}")
     if "realtime" in reference:
         fail("an unpaced run records a realtime section")
-    for transport, factor in (("inproc", 1.0), ("cyclone", 2.0)):
+    for transport, factor in (("inproc", 1.0), ("cyclone", 1.5)):  # 1.5: a fractional factor is kept exactly
         name = f"{transport}_x{factor:g}"
         proc, summary = run(name, "--transport", transport, f"--realtime={factor:g}")
         if proc.returncode != 0:
@@ -87,6 +89,9 @@ def main():
         fail(f"--realtime=1000 --overrun fail:1 exited {proc.returncode}, expected 1\n{proc.stderr}")
     if "plant" not in proc.stderr or "not held" not in proc.stderr or "fail:1" not in proc.stderr:
         fail(f"the failed real-time run does not name the plant and the policy:\n{proc.stderr}")
+    proc, _ = run("bad_factor", "--transport", "inproc", "--realtime=-1")
+    if proc.returncode != 2 or "'-1'" not in proc.stderr:
+        fail(f"--realtime=-1: exit {proc.returncode}, expected 2 naming '-1'\n{proc.stderr}")
     proc, _ = run("bad_policy", "--transport", "inproc", "--realtime", "--overrun", "stop")
     if proc.returncode != 2 or "'stop'" not in proc.stderr:
         fail(f"--overrun stop: exit {proc.returncode}, expected 2 naming 'stop'\n{proc.stderr}")

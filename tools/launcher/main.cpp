@@ -1,4 +1,6 @@
 // resbed: the launcher and command line of the testbed.
+#include <cmath>
+#include <cstdlib>
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
@@ -77,10 +79,9 @@ int launcher_main(int argc, char** argv, resbed::SignalWatcher& signals) {
   run_cmd->add_option("--set", run.overrides, "override a scenario key: --set duration=5 (repeatable)");
   run_cmd->add_option("--domain", run.domain, "DDS domain id (default derived from the pid)")->check(CLI::Range(0, 232));
   std::string interface, multicast, overrun = "continue";
-  double realtime = 0.0;
+  std::string realtime;  // text: a flag's numeric value would be parsed as an integer (2.5 -> 2)
   run_cmd->add_flag("--realtime{1}", realtime,
-                    "pace step k to start no earlier than k h / FACTOR after the start (--realtime=FACTOR, default 1)")
-      ->check(CLI::PositiveNumber);
+                    "pace step k to start no earlier than k h / FACTOR after the start (--realtime=FACTOR, default 1)");
   run_cmd->add_option("--overrun", overrun, "real-time deadline misses: continue (count them) | fail | fail:N");
   std::vector<std::string> peers;
   run_cmd->add_option("--interface", interface,
@@ -152,7 +153,14 @@ int launcher_main(int argc, char** argv, resbed::SignalWatcher& signals) {
     run.progress = !quiet;
     run.spawn = !no_spawn;
     if (!interface.empty()) run.network.interface = interface;
-    run.realtime.factor = realtime;
+    if (!realtime.empty()) {
+      char* end = nullptr;
+      run.realtime.factor = std::strtod(realtime.c_str(), &end);
+      if (end == realtime.c_str() || *end != '\0' || !(run.realtime.factor > 0.0) || !std::isfinite(run.realtime.factor)) {
+        std::fprintf(stderr, "resbed: --realtime: '%s' is not a positive number\n", realtime.c_str());
+        return 2;
+      }
+    }
     try {
       resbed::parse_overrun_policy(overrun, run.realtime);
     } catch (const std::invalid_argument& e) {
