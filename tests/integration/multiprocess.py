@@ -1323,9 +1323,14 @@ def case_ch6_transports():
 def case_ch6_failure():
     """Section 6.5 as printed over Cyclone DDS: the eight processes run until
     follower 1's controller fails after the reversal delta_{1,1} = -1 at 1 s;
-    the launcher exits 1 naming agent 1 and the quantity, at the same step as
-    the in-process run, and summary.json records the failure."""
-    steps = {}
+    the launcher exits 1 naming agent 1 and the quantity, over the same
+    integration interval as the in-process run, and summary.json records the
+    failure. The traces end at the last step every process completed as the
+    coordinator saw it (its Progress reports lag the failing agent by a
+    timing-dependent number of steps since the coordinator is off the
+    critical path), so only that it is not after the failure is checked."""
+    import re
+    intervals = {}
     for transport in ["inproc", "cyclone"]:
         path = out_dir("ch6-failure-" + transport)
         proc, wall = resbed("run", CH6, "--transport", transport, "--out", path, "--quiet", "--set", "duration=4")
@@ -1343,13 +1348,20 @@ def case_ch6_failure():
         for word in ["agent 1", "beta", "numeric blow-up"]:
             if word not in text:
                 fail(f"{transport}: the failure does not name '{word}': {text[-2000:]}")
-        steps[transport] = s["steps_completed"]
-        t_fail = s["steps_completed"] * s["step_s"]
+        m = re.search(r"while integrating \[([0-9.e+-]+), ([0-9.e+-]+)\] s", text)
+        if not m:
+            fail(f"{transport}: the failure does not name the integration interval: {text[-2000:]}")
+        intervals[transport] = (m.group(1), m.group(2))
+        t_fail = float(m.group(1))
         if not 2.5 < t_fail < 3.5:
             fail(f"{transport}: failed at {t_fail} s, expected about 2.94 s")
-        print(f"{transport}: exit 1 after {wall:.1f} s at t = {t_fail:.3f} s; {s['failure'][:200]}")
-    if steps["inproc"] != steps["cyclone"]:
-        fail(f"the failure step differs: {steps}")
+        t_cut = s["steps_completed"] * s["step_s"]
+        if t_cut > t_fail + s["step_s"] * 1.5:
+            fail(f"{transport}: traces kept up to t = {t_cut} s, after the failure at {t_fail} s")
+        print(f"{transport}: exit 1 after {wall:.1f} s, failure while integrating [{m.group(1)}, {m.group(2)}] s, "
+              f"traces to t = {t_cut:.3f} s")
+    if intervals["inproc"] != intervals["cyclone"]:
+        fail(f"the failure interval differs: {intervals}")
 
 
 if __name__ == "__main__":
