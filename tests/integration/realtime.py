@@ -95,6 +95,13 @@ def main():
     proc, _ = run("bad_policy", "--transport", "inproc", "--realtime", "--overrun", "stop")
     if proc.returncode != 2 or "'stop'" not in proc.stderr:
         fail(f"--overrun stop: exit {proc.returncode}, expected 2 naming 'stop'\n{proc.stderr}")
+    # Bad network flags are bad input too (docs/hosts.md), named, nothing started.
+    for flags, named in ((["--interface", "resbed-none0"], "no such interface 'resbed-none0'"),
+                         (["--peer", "host-b"], "--peer 'host-b' is not an IPv4 address"),
+                         (["--multicast", "sometimes"], "sometimes")):
+        proc, summary = run("bad_network", "--transport", "cyclone", *flags)
+        if proc.returncode != 2 or named not in proc.stderr or summary is not None:
+            fail(f"{flags}: exit {proc.returncode}, expected 2 naming {named!r} with no summary\n{proc.stderr}")
     print("realtime: paced runs equal the unpaced digests; misses recorded; fail policy enforced")
 
 

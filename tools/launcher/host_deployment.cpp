@@ -14,6 +14,8 @@ DeploymentSpec effective_deployment(const Scenario& scenario, const NetworkOverr
   DeploymentSpec deployment = scenario.deployment;
   NetworkOptions& network = deployment.network;
   if (override_flags.interface) network.interface = *override_flags.interface;
+  for (const auto& peer : override_flags.peers)
+    if (!is_ipv4_address(peer)) throw NetworkConfigError("--peer '" + peer + "' is not an IPv4 address");
   if (!override_flags.peers.empty()) network.peers = override_flags.peers;
   if (override_flags.multicast) network.multicast = parse_multicast_mode(*override_flags.multicast);
   // The launcher's own participant (the coordinator) runs here: check it now.
