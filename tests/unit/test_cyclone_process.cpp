@@ -23,6 +23,7 @@
 #include "resbed/errors.hpp"
 #include "resbed/transport.hpp"
 #include "resbed/transport_factory.hpp"
+#include "tests/support/match_expectation.hpp"
 #include "tests/support/message_equality.hpp"
 
 extern char** environ;
@@ -31,6 +32,8 @@ namespace resbed {
 namespace {
 
 using namespace std::chrono_literals;
+using test_support::readers_of;
+using test_support::writers_of;
 
 constexpr const char* kPeerEnv = "RESBED_CYCLONE_TEST_PEER_DOMAIN";
 
@@ -62,16 +65,6 @@ StepFrame frame_of(uint32_t k) {
   return f;
 }
 
-MatchExpectation expect_readers(const std::vector<TopicKey>& topics, int n) {
-  MatchExpectation e;
-  for (const TopicKey& t : topics) e.readers_per_written_topic[t] = n;
-  return e;
-}
-MatchExpectation expect_writers(const std::vector<TopicKey>& topics, int n) {
-  MatchExpectation e;
-  for (const TopicKey& t : topics) e.writers_per_read_topic[t] = n;
-  return e;
-}
 
 // --- second process --------------------------------------------------------
 
@@ -83,8 +76,8 @@ TEST(CyclonePeer, Echo) {
   auto t = make("echo-peer", std::atoi(domain_env));
   const TopicKey to1(Topic::kFrameDelivered, 1);
   t->open({to1}, {Topic::kFrameSent});
-  t->wait_matched(expect_readers({to1}, 1), 10s);
-  t->wait_matched(expect_writers({Topic::kFrameSent}, 1), 10s);
+  t->wait_matched(readers_of({to1}, 1), 10s);
+  t->wait_matched(writers_of({Topic::kFrameSent}, 1), 10s);
   const auto deadline = std::chrono::steady_clock::now() + 10s;
   for (;;) {
     auto r = t->inbox().pop_until(deadline);
@@ -115,8 +108,8 @@ TEST(CycloneTransport, CrossProcessEcho) {
     auto t = make("echo-parent", domain);
     const TopicKey to1(Topic::kFrameDelivered, 1);
     t->open({Topic::kFrameSent}, {to1});
-    t->wait_matched(expect_readers({Topic::kFrameSent}, 1), 10s);
-    t->wait_matched(expect_writers({to1}, 1), 10s);
+    t->wait_matched(readers_of({Topic::kFrameSent}, 1), 10s);
+    t->wait_matched(writers_of({to1}, 1), 10s);
     constexpr uint32_t kCount = 20;
     for (uint32_t k = kCount; k-- > 0;)  // steps kCount-1 .. 0; 0 ends the peer
       t->write(Topic::kFrameSent, frame_of(k));

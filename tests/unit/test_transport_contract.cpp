@@ -23,12 +23,15 @@
 #include "resbed/errors.hpp"
 #include "resbed/transport.hpp"
 #include "resbed/transport_factory.hpp"
+#include "tests/support/match_expectation.hpp"
 #include "tests/support/message_equality.hpp"
 
 namespace resbed {
 namespace {
 
 using namespace std::chrono_literals;
+using test_support::readers_of;
+using test_support::writers_of;
 
 /// A writer backend and a reader backend (equal except for the mixed pairs).
 struct Pairing {
@@ -97,16 +100,6 @@ std::map<Topic, AnyMessage> sample_per_topic() {
   return samples;
 }
 
-MatchExpectation readers_of(const std::vector<TopicKey>& topics, int n) {
-  MatchExpectation e;
-  for (const TopicKey& t : topics) e.readers_per_written_topic[t] = n;
-  return e;
-}
-MatchExpectation writers_of(const std::vector<TopicKey>& topics, int n) {
-  MatchExpectation e;
-  for (const TopicKey& t : topics) e.writers_per_read_topic[t] = n;
-  return e;
-}
 
 /// Brings reader `r` in step with writer `w` on `topics` before a test's
 /// samples are written: probes (steps kProbeStep + i) until one arrives, then
