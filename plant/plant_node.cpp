@@ -1,7 +1,6 @@
 #include "plant/plant_node.hpp"
 
 #include <chrono>
-#include <cstdio>
 #include <fstream>
 #include <optional>
 #include <thread>
@@ -14,6 +13,7 @@
 #include "resbed/output_file.hpp"
 #include "resbed/registry.hpp"
 #include "resbed/rng.hpp"
+#include "resbed/spec/reader.hpp"
 
 namespace resbed {
 
@@ -108,9 +108,7 @@ class PlantNode final : public LockstepNode {
     if (schedule_) {
       const LatenessSummary late = deadlines_.summary();
       stats["realtime"] = {{"factor", realtime_.factor},
-                           {"overrun", realtime_.overrun == OverrunPolicy::kFail
-                                           ? "fail:" + std::to_string(realtime_.max_misses)
-                                           : std::string("continue")},
+                           {"overrun", overrun_policy_text(realtime_)},
                            {"steps_timed", late.steps},
                            {"deadline_misses", late.misses},
                            {"longest_miss_run", late.longest_miss_run},
@@ -131,18 +129,12 @@ class PlantNode final : public LockstepNode {
       const auto late = std::chrono::steady_clock::now() - (start_time_ + schedule_->deadline_offset(k - 1));
       deadlines_.record(k - 1, std::chrono::duration_cast<std::chrono::nanoseconds>(late));
       if (deadlines_.must_fail(realtime_))
-        throw RunError("plant: real time at factor " + short_number(realtime_.factor) + " not held: " +
+        throw RunError("plant: real time at factor " + spec::fmt(realtime_.factor) + " not held: " +
                        std::to_string(deadlines_.misses()) + " deadline misses by step " + std::to_string(k - 1) +
-                       " (t = " + short_number((k - 1) * scenario_.step) + " s; --overrun fail:" +
-                       std::to_string(realtime_.max_misses) + ")");
+                       " (t = " + spec::fmt((k - 1) * scenario_.step) + " s; --overrun " +
+                       overrun_policy_text(realtime_) + ")");
     }
     std::this_thread::sleep_until(start_time_ + schedule_->release_offset(k));
-  }
-
-  static std::string short_number(double v) {
-    char text[32];
-    std::snprintf(text, sizeof text, "%g", v);
-    return text;
   }
 
   void step(uint32_t k) {

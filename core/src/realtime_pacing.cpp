@@ -32,6 +32,10 @@ void parse_overrun_policy(const std::string& text, RealtimeOptions& options) {
                               "': expected continue, fail or fail:N with N >= 1");
 }
 
+std::string overrun_policy_text(const RealtimeOptions& options) {
+  return options.overrun == OverrunPolicy::kFail ? "fail:" + std::to_string(options.max_misses) : "continue";
+}
+
 RealtimeSchedule::RealtimeSchedule(double step_size, double factor) {
   if (!(step_size > 0.0) || !std::isfinite(step_size))
     throw std::invalid_argument("real-time schedule: step size must be positive and finite");

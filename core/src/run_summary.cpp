@@ -122,6 +122,12 @@ nlohmann::json build_summary(const Scenario& scenario, const std::string& out_di
   summary["links"] = attacker.contains("links") ? attacker["links"] : nlohmann::json::array();
   summary["attacks"] = attacker.contains("attacks") ? attacker["attacks"] : nlohmann::json::array();
 
+  // Real-time mode: the plant's lateness record (plant_node.cpp), if it paced the run.
+  if (const nlohmann::json plant = read_json(stats + "/plant.json"); plant.contains("realtime") && plant["realtime"].is_object()) {
+    summary["realtime"] = plant["realtime"];
+    summary["realtime"]["recorded"] = true;
+  }
+
   // Agents.
   nlohmann::json agents = nlohmann::json::array();
   for (int i = 1; i <= n_agents; ++i) {

@@ -179,27 +179,8 @@ RealtimeOptions plant_realtime(const Member& member, const RealtimeOptions& real
   return member.role == Role::kPlant ? realtime : RealtimeOptions{};
 }
 
-std::string overrun_text(const RealtimeOptions& realtime) {
-  return realtime.overrun == OverrunPolicy::kFail ? "fail:" + std::to_string(realtime.max_misses) : "continue";
-}
-
 std::vector<std::string> realtime_arguments(const RealtimeOptions& realtime) {
-  char factor[32];
-  std::snprintf(factor, sizeof factor, "%.17g", realtime.factor);
-  return {"--realtime", factor, "--overrun", overrun_text(realtime)};
-}
-
-/// summary.json `realtime`: the plant's lateness record (stats/plant.json),
-/// or the options with "recorded": false if the plant wrote none.
-nlohmann::json realtime_record(const std::string& out_dir, const RealtimeOptions& realtime) {
-  nlohmann::json record{{"factor", realtime.factor}, {"overrun", overrun_text(realtime)}, {"recorded", false}};
-  std::ifstream in(out_dir + "/stats/plant.json");
-  const nlohmann::json stats = nlohmann::json::parse(in, nullptr, false);
-  if (!stats.is_discarded() && stats.contains("realtime") && stats["realtime"].is_object()) {
-    record = stats["realtime"];
-    record["recorded"] = true;
-  }
-  return record;
+  return {"--realtime", format_double(realtime.factor), "--overrun", overrun_policy_text(realtime)};
 }
 
 int run_one(const RunOptions& requested, SignalWatcher& watcher) {
@@ -433,7 +414,12 @@ int run_one(const RunOptions& requested, SignalWatcher& watcher) {
   if (!facts.success && facts.failure.empty()) facts.failure = "run ended early";
   nlohmann::json summary = build_summary(scenario, out_dir, facts);
   summary["domain_id"] = domain;
-  if (options.realtime.enabled()) summary["realtime"] = realtime_record(out_dir, options.realtime);
+  // build_summary() copies the plant's lateness record; a paced run whose
+  // plant wrote none (it died) still says what was asked.
+  if (options.realtime.enabled() && !summary.contains("realtime"))
+    summary["realtime"] = {{"factor", options.realtime.factor},
+                           {"overrun", overrun_policy_text(options.realtime)},
+                           {"recorded", false}};
   if (stepping_end > stepping_start && facts.steps_completed > 0) {
     // Wall time of the lockstep itself (barrier and shutdown excluded), per step.
     summary["wall_per_step_s"] =

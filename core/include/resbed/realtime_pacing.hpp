@@ -44,6 +44,9 @@ struct RealtimeOptions {
 /// (N >= 1 misses). Throws std::invalid_argument naming the bad text.
 void parse_overrun_policy(const std::string& text, RealtimeOptions& options);
 
+/// The text parse_overrun_policy() reads back: "continue" or "fail:N".
+std::string overrun_policy_text(const RealtimeOptions& options);
+
 /// The release instants of a paced run, as offsets from its start t0.
 class RealtimeSchedule {
  public:
