@@ -9,7 +9,6 @@
 #include <cerrno>
 #include <cstring>
 #include <memory>
-#include <set>
 
 namespace resbed {
 
@@ -107,13 +106,10 @@ ResolvedNetwork resolve_network(const NetworkOptions& options) {
   resolved.loopback = (it->flags & IFF_LOOPBACK) != 0;
   resolved.multicast = options.multicast == MulticastMode::kOn ||
                        (options.multicast == MulticastMode::kAuto && capable);
-  std::set<std::string> seen;
-  for (const auto& peer : [&] {
-         std::vector<std::string> all{it->address};
-         all.insert(all.end(), options.peers.begin(), options.peers.end());
-         return all;
-       }())
-    if (seen.insert(peer).second) resolved.peers.push_back(peer);
+  resolved.peers.push_back(it->address);
+  for (const auto& peer : options.peers)
+    if (std::find(resolved.peers.begin(), resolved.peers.end(), peer) == resolved.peers.end())
+      resolved.peers.push_back(peer);
   return resolved;
 }
 
