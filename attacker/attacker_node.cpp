@@ -275,7 +275,7 @@ class AttackerNode final : public LockstepNode {
     make_directories(paths_.stats());
     // Checked and atomic (output_file.hpp); invalid UTF-8 cannot abort the dump.
     write_file_atomically(paths_.stats() + "/attacker.json",
-                          nlohmann::json{{"links", links}, {"attacks", attacks}}.dump(
+                          nlohmann::json{{"steps_completed", completed_}, {"links", links}, {"attacks", attacks}}.dump(
                               2, ' ', false, nlohmann::json::error_handler_t::replace));
   }
 

@@ -224,6 +224,11 @@ void Coordinator::on_receive(const Received& received, const ProgressFn& progres
   }
 }
 
+uint32_t Coordinator::completed_by(int32_t id) const {
+  const auto it = seen_.find(id);
+  return it == seen_.end() ? 0 : it->second.completed;
+}
+
 void Coordinator::start() {
   if (started_) return;
   started_ = true;
@@ -277,15 +282,19 @@ void Coordinator::wait_ready(std::chrono::milliseconds timeout) {
 
 uint32_t Coordinator::run(const ProgressFn& progress) {
   start();
-  // Wake at least every progress interval to look for a stall.
+  // Wake at least every progress interval to look for a stall, and look
+  // after every message too: the live processes' heartbeats (one per
+  // progress interval each) arrive more often than the poll expires, so a
+  // stall check only on an empty inbox would never run while one process
+  // is silent and the others keep reporting that they wait for it.
   const auto poll = progress_interval(step_timeout_);
   while (!done()) {
     std::optional<Received> received = transport_.inbox().pop_until(std::chrono::steady_clock::now() + poll);
     if (received) {
       on_receive(*received, progress);
-      continue;
+    } else if (transport_.inbox().closed()) {
+      throw StopRequested{};
     }
-    if (transport_.inbox().closed()) throw StopRequested{};
     check_stall(std::chrono::steady_clock::now());
   }
   return completed_;

@@ -188,6 +188,10 @@ def start_long_run(name, transport="cyclone", extra=(), env=None, step_timeout=1
     deadline = time.monotonic() + 60
     while time.monotonic() < deadline:
         if os.path.exists(trace) and os.path.getsize(trace) > 20000:
+            # Five progress intervals (100 ms each): the coordinator has
+            # heard every process report completed steps, so a process
+            # killed now leaves a known number of them (steps_completed > 0).
+            time.sleep(0.5)
             return proc, path
         if proc.poll() is not None:
             fail(f"run ended early: {proc.communicate()}")
@@ -471,9 +475,12 @@ def case_startup_failure():
     if leftover_processes(path):
         fail(f"processes outlived the launcher: {leftover_processes(path)}")
     print(f"agents without gains: exit 1 after {took:.1f} s; {proc.stderr.strip().splitlines()[0]}")
-    # SIGINT while designing (before any process exists; the chapter 4 LMI
-    # design takes several seconds): the program ends at once, writes no
-    # gains file, and leaves no temporary file.
+    # SIGINT while designing (before any process exists): the program ends
+    # at once, writes no gains file, and leaves no temporary file. The
+    # chapter 4 design takes well under a second on a fast machine, so the
+    # process is frozen (SIGSTOP) as soon as its main() has begun, the
+    # SIGINT is queued while it cannot run, and SIGCONT lets it go on: the
+    # signal then always arrives before the design is done.
     work = out_dir("startup-design-interrupt")
     os.makedirs(work)
     gains = os.path.join(work, "gains.yaml")
@@ -486,13 +493,14 @@ def case_startup_failure():
         with open(f"/proc/{proc.pid}/status") as f:
             blocked = [int(l.split()[1], 16) for l in f if l.startswith("SigBlk:")]
         if blocked and blocked[0] & (1 << (signal.SIGINT - 1)):
+            proc.send_signal(signal.SIGSTOP)
             break
-        time.sleep(0.01)
-    time.sleep(0.5)  # into the design
+        time.sleep(0.001)
     if proc.poll() is not None:
         fail(f"the design ended before the signal: {proc.returncode} {proc.stderr.read()}")
-    started = time.monotonic()
     proc.send_signal(signal.SIGINT)
+    started = time.monotonic()
+    proc.send_signal(signal.SIGCONT)
     _, stderr = proc.communicate(timeout=60)
     took = time.monotonic() - started
     if proc.returncode != 1 or "resbed: interrupted by SIGINT" not in stderr or took > 5:
@@ -1325,10 +1333,10 @@ def case_ch6_failure():
     follower 1's controller fails after the reversal delta_{1,1} = -1 at 1 s;
     the launcher exits 1 naming agent 1 and the quantity, over the same
     integration interval as the in-process run, and summary.json records the
-    failure. The traces end at the last step every process completed as the
-    coordinator saw it (its Progress reports lag the failing agent by a
-    timing-dependent number of steps since the coordinator is off the
-    critical path), so only that it is not after the failure is checked."""
+    failure. The traces end at the last step every process completed (each
+    process writes its count on its way out, the failing agent too), which
+    is the step of the failure: not after it, and not the coordinator's
+    lagging view of the run, some dozens of steps before it."""
     import re
     intervals = {}
     for transport in ["inproc", "cyclone"]:
@@ -1356,8 +1364,8 @@ def case_ch6_failure():
         if not 2.5 < t_fail < 3.5:
             fail(f"{transport}: failed at {t_fail} s, expected about 2.94 s")
         t_cut = s["steps_completed"] * s["step_s"]
-        if t_cut > t_fail + s["step_s"] * 1.5:
-            fail(f"{transport}: traces kept up to t = {t_cut} s, after the failure at {t_fail} s")
+        if abs(t_cut - t_fail) > s["step_s"] * 1.5:
+            fail(f"{transport}: traces kept up to t = {t_cut} s, not up to the failure at {t_fail} s")
         print(f"{transport}: exit 1 after {wall:.1f} s, failure while integrating [{m.group(1)}, {m.group(2)}] s, "
               f"traces to t = {t_cut:.3f} s")
     if intervals["inproc"] != intervals["cyclone"]:

@@ -2,6 +2,7 @@
 // delivery collector, the role endpoints, and the inproc bus' matching of late
 // joiners. The contract every backend meets is test_transport_contract.cpp.
 #include <gtest/gtest.h>
+#include <atomic>
 
 #include <thread>
 
@@ -178,6 +179,42 @@ TEST(Coordinator, AStallNamesTheSilentProcessOrWhatTheStuckOnesWaitFor) {
   const std::string stuck = c.stall_message(std::chrono::steady_clock::now(), "cannot complete");
   EXPECT_NE(stuck.find("no progress from"), std::string::npos) << stuck;
   EXPECT_NE(stuck.find("agent-2 (waiting for the attacker's frame of step 7)"), std::string::npos) << stuck;
+}
+
+TEST(Coordinator, RunFindsAStallWhileTheLiveProcessesKeepReporting) {
+  // The live processes' heartbeats arrive far more often than the
+  // coordinator's poll interval (100 ms here): run() must still notice that
+  // agent-2 fell silent, and throw while the heartbeats go on.
+  InprocBus bus;
+  InprocTransport coordinator_transport(bus, "coordinator");
+  coordinator_transport.open({Topic::kControl}, {Topic::kProgress});
+  InprocTransport others(bus, "others");
+  others.open({Topic::kProgress}, {});
+  Coordinator c(coordinator_transport, 2, 0.5, 100, milliseconds(2000));
+  std::atomic<bool> coordinator_returned{false};
+  std::atomic<bool> heartbeats_ended{false};
+  std::thread heartbeats([&] {
+    const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+    while (!coordinator_returned && std::chrono::steady_clock::now() < until) {
+      for (int32_t id : {0, 1, 1000}) {
+        const Received r = progress_of(id, 7, "agent-2's estimate of step 7");
+        others.write(Topic::kProgress, std::get<Progress>(r.message));
+      }
+      std::this_thread::sleep_for(milliseconds(10));
+    }
+    heartbeats_ended = true;
+  });
+  std::string error;
+  try {
+    c.run(nullptr);
+  } catch (const RunError& e) {
+    error = e.what();
+  }
+  const bool heartbeats_were_running = !heartbeats_ended;
+  coordinator_returned = true;
+  heartbeats.join();
+  EXPECT_TRUE(heartbeats_were_running) << "the stall was found only after the heartbeats stopped";
+  EXPECT_NE(error.find("no acknowledgement from agent-2"), std::string::npos) << error;
 }
 
 TEST(Lockstep, EndpointsOfEveryRoleMatchEachOther) {

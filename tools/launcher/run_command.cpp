@@ -9,9 +9,12 @@
 #include <ctime>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <mutex>
 #include <thread>
 #include <variant>
+
+#include <nlohmann/json.hpp>
 
 #include "agents/agent_node.hpp"
 #include "attacker/attacker_node.hpp"
@@ -104,6 +107,28 @@ std::string cut_traces(const std::string& out_dir, uint32_t steps_completed) {
     }
   }
   return error;
+}
+
+/// The last step every process is known to have completed once they have
+/// all exited: for each process the later of the coordinator's last report
+/// from it and the `steps_completed` of the stats it wrote on its way out
+/// (a process that was killed wrote none); the least over the processes.
+/// Every process writes a step's trace rows before it completes the step,
+/// so each trace holds whole rows up to this step (csv_trace.hpp). The
+/// coordinator's own count lags the processes by a progress interval.
+uint32_t steps_known_completed(const std::string& out_dir, const Coordinator& coordinator, int agent_count) {
+  uint32_t least = std::numeric_limits<uint32_t>::max();
+  for (int32_t id : process_ids(agent_count)) {
+    uint32_t known = coordinator.completed_by(id);
+    std::ifstream in(out_dir + "/stats/" + node_name_of_id(id) + ".json");
+    if (in) {
+      const nlohmann::json stats = nlohmann::json::parse(in, nullptr, false);
+      if (stats.is_object() && stats.contains("steps_completed") && stats["steps_completed"].is_number_unsigned())
+        known = std::max(known, stats["steps_completed"].get<uint32_t>());
+    }
+    least = std::min(least, known);
+  }
+  return std::max(least, coordinator.completed_steps());
 }
 
 /// Space kept for summary.json from the start, so it can be written even
@@ -402,12 +427,13 @@ int run_one(const RunOptions& requested, SignalWatcher& watcher) {
       if (const std::string error = collect_outputs(host, out_dir); !error.empty() && failure.get().empty())
         failure.set(error);
 
-  if (coordinator.completed_steps() < scenario.steps())
-    if (const std::string error = cut_traces(out_dir, coordinator.completed_steps()); !error.empty() && failure.get().empty())
+  const uint32_t steps_completed = std::min(scenario.steps(), steps_known_completed(out_dir, coordinator, scenario.agent_count()));
+  if (steps_completed < scenario.steps())
+    if (const std::string error = cut_traces(out_dir, steps_completed); !error.empty() && failure.get().empty())
       failure.set(error);
   RunFacts facts;
   facts.transport = options.transport;
-  facts.steps_completed = coordinator.completed_steps();
+  facts.steps_completed = steps_completed;
   facts.wall_time_s = wall;
   facts.failure = failure.get();
   facts.success = facts.failure.empty() && facts.steps_completed == scenario.steps();

@@ -144,8 +144,13 @@ class Coordinator {
   /// Tells every process that the run is over (idempotent).
   void stop();
 
-  /// Steps every process has completed.
+  /// Steps every process has completed, as far as their Progress reports
+  /// have arrived (this lags the processes by up to a progress interval).
   uint32_t completed_steps() const { return completed_; }
+
+  /// Steps the process `id` (plant, attacker or agent) last reported as
+  /// completed; 0 before its first report or for an unknown id.
+  uint32_t completed_by(int32_t id) const;
 
   // --- the reactive core (used by run(), and directly by the inproc scheduler)
   /// Files a Ready or Progress sample; calls `progress` when the run advanced.
