@@ -94,6 +94,7 @@ class PlantNode final : public LockstepNode {
   static constexpr uint32_t kLookahead = 4;
 
   uint32_t completed() const override { return completed_; }
+  uint32_t deadline_misses() const override { return static_cast<uint32_t>(deadlines_.misses()); }
 
   std::string waiting_for() const override {
     if (!started_) return "the coordinator's start";

@@ -214,13 +214,14 @@ void Coordinator::on_receive(const Received& received, const ProgressFn& progres
   it->second.completed = std::max(it->second.completed, report.header.step);
   it->second.waiting = report.waiting;
   it->second.heard = now;
+  deadline_misses_ = std::max(deadline_misses_, report.deadline_misses);
   uint32_t least = steps_;
   for (const auto& [id, seen] : seen_) least = std::min(least, seen.completed);
   if (least != completed_) {
     completed_ = least;
     advanced_ = now;
     if (progress && completed_ > 0)
-      progress(Progress{completed_ - 1, steps_, (completed_ - 1) * step_size_});
+      progress(Progress{completed_ - 1, steps_, (completed_ - 1) * step_size_, deadline_misses_});
   }
 }
 

@@ -43,6 +43,7 @@ void LockstepNode::report_progress() {
   Progress progress;
   progress.header = make_header(completed(), scenario_.step, node_id_of(role_, agent_id_), completed());
   if (!finished()) progress.waiting = waiting_for();
+  progress.deadline_misses = deadline_misses();
   transport_.write(Topic::kProgress, progress);
 }
 

@@ -7,6 +7,9 @@
    (steps - 1) h / FACTOR.
  * summary.json records the lateness (p50, p99, max), the deadline misses
    and the longest run of misses for every step but the last.
+ * The progress line of a paced run counts the deadline misses as they
+   happen (the plant reports them to the coordinator); an unpaced run's
+   line has no such count.
  * --overrun fail:1 at a factor no machine can hold (1 us per step) fails
    the run, naming the plant and the policy; a bad --overrun is bad input.
 Run inside a private network namespace (tools/netns-run.sh).
@@ -30,10 +33,11 @@ def fail(message):
     sys.exit(1)
 
 
-def run(name, *args):
+def run(name, *args, quiet=True):
     out = os.path.join(TMP, "realtime_" + name)
     shutil.rmtree(out, ignore_errors=True)
-    proc = subprocess.run([os.path.join(BIN, "resbed"), "run", FLAGSHIP, *SHORT, "--out", out, "--quiet", *args],
+    proc = subprocess.run([os.path.join(BIN, "resbed"), "run", FLAGSHIP, *SHORT, "--out", out,
+                           *(["--quiet"] if quiet else []), *args],
                           capture_output=True, text=True, timeout=600)
     summary = None
     if os.path.exists(os.path.join(out, "summary.json")):
@@ -83,6 +87,23 @@ def main():
         check_paced(name, summary, factor)
         if "real time at" not in proc.stderr:
             fail(f"{name}: no real-time line in the launcher's output:\n{proc.stderr}")
+
+    # Progress lines (one per 10 % when stderr is not a terminal) of a run
+    # no machine can pace (1 us per step): the misses grow, never shrink,
+    # and never exceed what summary.json records.
+    proc, summary = run("progress_misses", "--transport", "inproc", "--realtime=1000", quiet=False)
+    if proc.returncode != 0:
+        fail(f"--realtime=1000 (continue): exit {proc.returncode}\n{proc.stderr}")
+    import re
+    counts = [int(m) for m in re.findall(r"RTF [0-9.]+x  ([0-9]+) deadline misses", proc.stderr)]
+    if len(counts) < 5 or counts != sorted(counts) or counts[-1] == 0:
+        fail(f"progress lines do not count growing deadline misses: {counts}\n{proc.stderr}")
+    if counts[-1] > summary["realtime"]["deadline_misses"]:
+        fail(f"the progress line shows {counts[-1]} misses, summary.json {summary['realtime']['deadline_misses']}")
+    proc, _ = run("progress_unpaced", "--transport", "inproc", quiet=False)
+    if proc.returncode != 0 or "RTF" not in proc.stderr or "deadline misses" in proc.stderr:
+        fail(f"an unpaced run's progress lines: exit {proc.returncode}\n{proc.stderr}")
+    print(f"progress lines of a paced run: deadline misses {counts}")
 
     proc, summary = run("impossible", "--transport", "cyclone", "--realtime=1000", "--overrun", "fail:1")
     if proc.returncode != 1:

@@ -54,6 +54,7 @@ inline void expect_messages_equal(const AnyMessage& sent, const AnyMessage& got)
           EXPECT_EQ(s.stop, g.stop);
         } else if constexpr (std::is_same_v<Msg, Progress>) {
           EXPECT_EQ(s.waiting, g.waiting);
+          EXPECT_EQ(s.deadline_misses, g.deadline_misses);
         } else if constexpr (std::is_same_v<Msg, Ready>) {
           EXPECT_EQ(s.role, g.role);
         } else if constexpr (std::is_same_v<Msg, StepFrame>) {

@@ -122,11 +122,12 @@ TEST(DeliveryCollector, ASecondFrameForTheSameStepIsAProtocolError) {
 
 // --- Coordinator: off the critical path, but it names a silent process.
 
-Received progress_of(int32_t sender, uint32_t completed, const std::string& waiting) {
+Received progress_of(int32_t sender, uint32_t completed, const std::string& waiting, uint32_t deadline_misses = 0) {
   Progress p;
   p.header.sender = sender;
   p.header.step = completed;
   p.waiting = waiting;
+  p.deadline_misses = deadline_misses;
   return {Topic::kProgress, p};
 }
 
@@ -150,6 +151,28 @@ TEST(Coordinator, FollowsTheLeastProgressedProcessAndFinishesWhenAllAreDone) {
   c.on_receive(progress_of(1000, 10, ""), progress);
   EXPECT_TRUE(c.done());
   EXPECT_EQ(seen, (std::vector<uint32_t>{2, 3, 9}));  // the last completed step, whenever the least one advanced
+}
+
+TEST(Coordinator, PassesOnTheMostDeadlineMissesAnyProcessReported) {
+  // Real-time mode: the plant counts the steps that missed their deadline
+  // and says so in every Progress; the launcher's progress line shows it.
+  InprocBus bus;
+  InprocTransport t(bus, "coordinator");
+  t.open({Topic::kControl}, {});
+  Coordinator c(t, 1, 0.001, 10, milliseconds(1000));
+  c.start();
+  std::vector<uint32_t> misses;
+  auto progress = [&](const Coordinator::Progress& p) { misses.push_back(p.deadline_misses); };
+  c.on_receive(progress_of(1, 3, ""), progress);
+  c.on_receive(progress_of(1000, 3, ""), progress);
+  c.on_receive(progress_of(0, 3, "", 2), progress);  // the last one to step 3: progress, 2 misses
+  EXPECT_EQ(c.deadline_misses(), 2u);
+  c.on_receive(progress_of(0, 5, "", 7), progress);  // no advance (the others are at 3), but counted
+  EXPECT_EQ(c.deadline_misses(), 7u);
+  c.on_receive(progress_of(0, 6, "", 5), progress);  // an older report arriving late never lowers it
+  for (int32_t id : {1, 1000}) c.on_receive(progress_of(id, 6, ""), progress);
+  EXPECT_EQ(misses, (std::vector<uint32_t>{2, 7}));  // at steps 3 and 6, when the least advanced
+  EXPECT_EQ(c.deadline_misses(), 7u);
 }
 
 TEST(Coordinator, AStallNamesTheSilentProcessOrWhatTheStuckOnesWaitFor) {

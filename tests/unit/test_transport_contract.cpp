@@ -51,7 +51,7 @@ int fresh_domain() {
 class TransportContract : public ::testing::TestWithParam<Pairing> {
  protected:
   std::unique_ptr<Transport> make(const std::string& backend, const std::string& participant) {
-    return make_transport(backend, TransportOptions{domain_, participant}, &bus_);
+    return make_transport(backend, TransportOptions{domain_, participant, {}}, &bus_);
   }
   std::unique_ptr<Transport> writer(const std::string& participant) { return make(GetParam().writer, participant); }
   std::unique_ptr<Transport> reader(const std::string& participant) { return make(GetParam().reader, participant); }
@@ -93,7 +93,7 @@ StepFrame full_frame(uint32_t step, int32_t sender, int32_t receiver) {
 std::map<Topic, AnyMessage> sample_per_topic() {
   std::map<Topic, AnyMessage> samples;
   samples[Topic::kControl] = StepCommand{header(7, node_id::kCoordinator), true};
-  samples[Topic::kProgress] = Progress{header(8, 3), "the attacker's frame of step 8"};
+  samples[Topic::kProgress] = Progress{header(8, 3), "the attacker's frame of step 8", 4000000000u};
   samples[Topic::kReady] = Ready{header(0, 2), "agent"};
   samples[Topic::kFrameSent] = full_frame(15, 3, node_id::kAttacker);
   samples[Topic::kFrameDelivered] = StepFrame{header(16, node_id::kAttacker), 2, {}, {}, {}};  // an empty frame

@@ -6,17 +6,20 @@
 
 namespace resbed {
 
-ProgressDisplay::ProgressDisplay(std::string label, uint32_t steps, double step_size, bool enabled)
+ProgressDisplay::ProgressDisplay(std::string label, uint32_t steps, double step_size, bool enabled,
+                                 bool show_deadline_misses)
     : label_(std::move(label)),
       steps_(steps),
       step_size_(step_size),
       enabled_(enabled),
+      show_deadline_misses_(show_deadline_misses),
       tty_(::isatty(STDERR_FILENO) != 0),
       start_(std::chrono::steady_clock::now()),
       last_draw_(start_) {}
 
-void ProgressDisplay::update(uint32_t step) {
+void ProgressDisplay::update(uint32_t step, uint32_t deadline_misses) {
   if (!enabled_) return;
+  deadline_misses_ = deadline_misses;
   const auto now = std::chrono::steady_clock::now();
   if (tty_) {
     if (now - last_draw_ < std::chrono::milliseconds(100)) return;
@@ -31,8 +34,9 @@ void ProgressDisplay::update(uint32_t step) {
   }
 }
 
-void ProgressDisplay::finish(uint32_t completed) {
+void ProgressDisplay::finish(uint32_t completed, uint32_t deadline_misses) {
   if (!enabled_) return;
+  deadline_misses_ = deadline_misses;
   if (tty_) {
     draw(completed > 0 ? completed - 1 : 0, true);
   }
@@ -48,8 +52,10 @@ void ProgressDisplay::draw(uint32_t step, bool final_line) {
   const int filled = static_cast<int>(kWidth * percent / 100.0);
   std::string bar(filled, '#');
   bar.resize(kWidth, '.');
-  std::fprintf(stderr, "%s%s [%s] %5.1f%%  t = %.3f / %.3f s  RTF %.2fx%s", tty_ ? "\r" : "", label_.c_str(),
-               bar.c_str(), percent, sim, total, rtf, final_line ? "\n" : "");
+  const std::string misses =
+      show_deadline_misses_ ? "  " + std::to_string(deadline_misses_) + " deadline misses" : std::string();
+  std::fprintf(stderr, "%s%s [%s] %5.1f%%  t = %.3f / %.3f s  RTF %.2fx%s%s", tty_ ? "\r" : "", label_.c_str(),
+               bar.c_str(), percent, sim, total, rtf, misses.c_str(), final_line ? "\n" : "");
   std::fflush(stderr);
 }
 

@@ -272,7 +272,7 @@ int run_one(const RunOptions& requested, SignalWatcher& watcher) {
 
   // 2. The coordinator's transport (inproc: the shared bus).
   InprocBus bus;
-  TransportOptions coordinator_options{domain, "coordinator"};
+  TransportOptions coordinator_options{domain, "coordinator", {}};
   coordinator_options.network = deployment.network_of("coordinator");
   const std::string coordinator_backend =
       options.transport == "mixed" ? "cyclone" : options.transport;
@@ -301,7 +301,7 @@ int run_one(const RunOptions& requested, SignalWatcher& watcher) {
   if (options.transport == "inproc") {
     for (const Member& member : members) {
       const std::string name = node_name(member.role, member.agent_id);
-      inproc_transports.push_back(make_transport("inproc", {domain, name}, &bus));
+      inproc_transports.push_back(make_transport("inproc", {domain, name, {}}, &bus));
       try {
         inproc_nodes.push_back(make_node(member, NodeContext{scenario, *inproc_transports.back(), RunPaths{out_dir},
                                                                 plant_realtime(member, options.realtime)}));
@@ -360,12 +360,12 @@ int run_one(const RunOptions& requested, SignalWatcher& watcher) {
   // 4. Coordinate.
   Coordinator coordinator(*coordinator_transport, scenario.agent_count(), scenario.step, scenario.steps(), step_timeout(scenario.lockstep));
   ProgressDisplay progress(scenario.name + " [" + options.transport + "]", scenario.steps(), scenario.step,
-                           options.progress);
+                           options.progress, options.realtime.enabled());
   std::chrono::steady_clock::time_point stepping_start{}, stepping_end{};
   bool barrier_passed = false;
   if (failure.get().empty()) {
     try {
-      const Coordinator::ProgressFn on_progress = [&](const Coordinator::Progress& p) { progress.update(p.step); };
+      const Coordinator::ProgressFn on_progress = [&](const Coordinator::Progress& p) { progress.update(p.step, p.deadline_misses); };
       if (options.transport == "inproc") {
         std::vector<LockstepNode*> nodes;
         for (const auto& node : inproc_nodes) nodes.push_back(node.get());
@@ -392,7 +392,7 @@ int run_one(const RunOptions& requested, SignalWatcher& watcher) {
     }
   }
   run_over.store(true);
-  progress.finish(coordinator.completed_steps());
+  progress.finish(coordinator.completed_steps(), coordinator.deadline_misses());
 
   // 5. Shut down in order: stop command, grace period, SIGTERM, SIGKILL.
   try {

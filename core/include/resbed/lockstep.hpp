@@ -125,6 +125,7 @@ class Coordinator {
     uint32_t step;
     uint32_t steps;
     double sim_time;
+    uint32_t deadline_misses = 0;  ///< the most any process has reported (real-time mode)
   };
   using ProgressFn = std::function<void(const Progress&)>;
 
@@ -151,6 +152,9 @@ class Coordinator {
   /// Steps the process `id` (plant, attacker or agent) last reported as
   /// completed; 0 before its first report or for an unknown id.
   uint32_t completed_by(int32_t id) const;
+
+  /// The most deadline misses any process has reported (real-time mode).
+  uint32_t deadline_misses() const { return deadline_misses_; }
 
   // --- the reactive core (used by run(), and directly by the inproc scheduler)
   /// Files a Ready or Progress sample; calls `progress` when the run advanced.
@@ -180,6 +184,7 @@ class Coordinator {
   std::map<int32_t, Seen> seen_;  ///< per process id
   std::map<int32_t, bool> waiting_ready_;
   uint32_t completed_ = 0;
+  uint32_t deadline_misses_ = 0;  ///< the most any process has reported
   std::chrono::steady_clock::time_point advanced_{};  ///< when completed_ last changed (or the start)
   bool started_ = false;
   bool stopped_ = false;

@@ -52,6 +52,9 @@ class LockstepNode : public Node {
   virtual std::string waiting_for() const = 0;
   /// Writes the node's stats; called once at the end.
   virtual void end() = 0;
+  /// Steps this node finished after their real-time deadline (only a paced
+  /// node has deadlines; the others report 0). Goes out with every Progress.
+  virtual uint32_t deadline_misses() const { return 0; }
 
   bool finished() const { return completed() >= steps_; }
   /// Writes a Progress sample now.

@@ -79,6 +79,7 @@ struct StepCommand {
 struct Progress {
   Header header;          ///< sender = the reporting process; header.step = steps completed
   std::string waiting;    ///< what it waits for now ("" once done), for failure messages
+  uint32_t deadline_misses = 0;  ///< steps it finished after their real-time deadline (0 unless paced)
 };
 
 /// One DDS sample per sender, receiver and phase: every link sample of one

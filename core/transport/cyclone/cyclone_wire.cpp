@@ -124,6 +124,7 @@ struct Outgoing {
   void convert(const Progress& in) {
     to_wire(in.header, sample.header);
     sample.waiting = const_cast<char*>(in.waiting.c_str());  // read-only during dds_write
+    sample.deadline_misses = in.deadline_misses;
   }
   void convert(const Ready& in) {
     to_wire(in.header, sample.header);
@@ -160,6 +161,7 @@ Progress from_wire(const resbed_wire_Progress& in) {
   Progress out;
   out.header = from_wire(in.header);
   out.waiting = in.waiting != nullptr ? in.waiting : "";
+  out.deadline_misses = in.deadline_misses;
   return out;
 }
 Ready from_wire(const resbed_wire_Ready& in) {

@@ -106,6 +106,7 @@ resbed_wire::Progress to_wire(const Progress& m) {
   resbed_wire::Progress w;
   w.header(to_wire(m.header));
   w.waiting(m.waiting);
+  w.deadline_misses(m.deadline_misses);
   return w;
 }
 
@@ -113,6 +114,7 @@ Progress from_wire(const resbed_wire::Progress& w) {
   Progress m;
   m.header = from_wire(w.header());
   m.waiting = w.waiting();
+  m.deadline_misses = w.deadline_misses();
   return m;
 }
 
