@@ -12,7 +12,10 @@ the launcher on the bridge (10.77.0.254). It checks that
    veth, both directions, and of every bridge port);
  * nothing left any host for another interface: an nftables counter of
    every UDP packet a host sends out of an interface other than lo and its
-   veth stays 0, and each host has no interface but those two.
+   veth stays 0, and each host has no interface but those two;
+ * in the mixed-vendor run host C's processes start from its own `bin_dir`
+   (a folder of wrappers that log their command line and exec the build's
+   executables), the others from the launcher's folder.
 Environment: RESBED_BIN (build/bin), RESBED_TMP (scratch directory).
 """
 import json
@@ -123,8 +126,25 @@ def main():
     before = {name: link_stats("resbed-" + name, "v" + name) for name in HOSTS}
     split = run([SCENARIO, "--transport", "cyclone", "--multicast", multicast, *SHORT], os.path.join(root, "split"),
                 "three-host run (cyclone)")
-    mixed = run([SCENARIO, "--transport", "mixed", "--multicast", multicast, *SHORT], os.path.join(root, "mixed"),
-                "three-host run (mixed)")
+    # Host C keeps its executables in a folder of its own (bin_dir).
+    bin_c = os.path.join(root, "host-c-bin")
+    os.makedirs(bin_c)
+    started_c = os.path.join(root, "host-c-started.txt")
+    for name in ("resbed-plant", "resbed-agent", "resbed-attacker"):
+        wrapper = os.path.join(bin_c, name)
+        with open(wrapper, "w") as f:
+            f.write(f'#!/bin/sh\necho "{name} $*" >> {started_c}\nexec {os.path.abspath(BIN)}/{name} "$@"\n')
+        os.chmod(wrapper, 0o755)
+    scenario_c = os.path.join(root, "grid_three_hosts_bin_dir.yaml")
+    with open(scenario_c, "w") as f:
+        f.write(f"extends: {os.path.abspath(SCENARIO)}\nhosts:\n  C:\n    bin_dir: {bin_c}\n")
+    mixed = run([scenario_c, "--transport", "mixed", "--multicast", multicast, *SHORT], os.path.join(root, "mixed"),
+                "three-host run (mixed, host C with its own bin_dir)")
+    with open(started_c) as f:
+        started = sorted(line.split()[0] + (" " + line.split("--id ")[1].split()[0] if "--id " in line else "")
+                         for line in f)
+    if started != ["resbed-agent 3", "resbed-agent 4"]:
+        fail(f"host C's bin_dir started {started}, expected agents 3 and 4 only")
     for label, s in (("cyclone", split), ("mixed", mixed)):
         for key in DIGEST_KEYS:
             if s.get(key) != reference.get(key):

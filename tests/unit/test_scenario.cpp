@@ -167,6 +167,7 @@ const std::map<std::string, resbed::test_support::ExpectedError> kBadCases = {
     {"hosts_spawn_without_cmd.yaml", {26, "hosts.A.spawn", "'ssh {host}' has no {cmd}"}},
     {"hosts_spawn_unknown_placeholder.yaml", {26, "hosts.A.spawn", "unknown placeholder {hots} in 'ssh {hots} {cmd}' (known: {cmd}, {host}, {address})"}},
     {"hosts_copy_without_out_dir.yaml", {27, "hosts.A.copy", "copy and out_dir go together"}},
+    {"hosts_bin_dir_relative.yaml", {27, "hosts.A.bin_dir", "'opt/resbed/bin' is not an absolute path"}},
     {"hosts_address_not_ipv4.yaml", {25, "hosts.A.address", "'host-a.lab' is not an IPv4 address"}},
     {"hosts_address_twice.yaml", {29, "hosts.B.address", "address 10.77.0.1 is given to two hosts"}},
     {"unknown_top_key.yaml", {22, "recordng", "unknown key (did you mean 'recording'?)"}},
@@ -561,6 +562,19 @@ TEST(ScenarioDeployment, ThreeHostsPlaceEveryProcessAndPeerWithEachOther) {
   const auto again = resbed::load_scenario(write_temp("hosts_resolved.yaml", resbed::scenario_to_yaml(sc)));
   EXPECT_EQ(resbed::scenario_to_yaml(again), resbed::scenario_to_yaml(sc));
   EXPECT_EQ(again.deployment.hosts[1].spawn, "ip netns exec resbed-B {cmd}");
+  EXPECT_TRUE(again.deployment.hosts[2].bin_dir.empty());
+}
+
+TEST(ScenarioDeployment, AHostsBinDirIsKeptAndWritten) {
+  // Host C keeps its executables elsewhere; the others use the launcher's folder.
+  const std::string base = std::filesystem::absolute(kFixtures + "/hosts/grid_three_hosts.yaml").string();
+  const auto sc = resbed::load_scenario(
+      write_temp("hosts_bin_dir.yaml", "extends: " + base + "\nhosts:\n  C:\n    bin_dir: /opt/resbed/bin\n"));
+  EXPECT_EQ(sc.deployment.host_of("agent-3")->bin_dir, "/opt/resbed/bin");
+  EXPECT_TRUE(sc.deployment.host_of("agent-1")->bin_dir.empty());
+  const auto again = resbed::load_scenario(write_temp("hosts_bin_dir_resolved.yaml", resbed::scenario_to_yaml(sc)));
+  EXPECT_EQ(again.deployment.host_of("agent-4")->bin_dir, "/opt/resbed/bin");
+  EXPECT_EQ(resbed::scenario_to_yaml(again), resbed::scenario_to_yaml(sc));
 }
 
 TEST(ScenarioDeployment, TemplatesExpandAndQuote) {

@@ -22,4 +22,8 @@ if(RESBED_BUILD_TESTS)
   add_executable(test_sweep tests/test_sweep.cpp)
   target_link_libraries(test_sweep PRIVATE resbed_launcher resbed_test_main GTest::gtest)
   gtest_discover_tests(test_sweep DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+  # Where a process placed on a host is started from (host_deployment.hpp).
+  add_executable(test_host_deployment tests/test_host_deployment.cpp)
+  target_link_libraries(test_host_deployment PRIVATE resbed_launcher resbed_test_main GTest::gtest)
+  gtest_discover_tests(test_host_deployment DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 endif()

@@ -56,7 +56,12 @@ std::string describe_status(int status) {
 }  // namespace
 
 ChildSpec remote_child(const HostSpec& host, const ChildSpec& local) {
-  std::vector<std::string> argv{local.executable};
+  std::string executable = local.executable;
+  if (!host.bin_dir.empty()) {
+    const size_t slash = executable.rfind('/');
+    executable = host.bin_dir + "/" + (slash == std::string::npos ? executable : executable.substr(slash + 1));
+  }
+  std::vector<std::string> argv{executable};
   argv.insert(argv.end(), local.args.begin(), local.args.end());
   auto values = host_values(host);
   values.emplace_back("cmd", shell_quote(argv));

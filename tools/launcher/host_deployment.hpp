@@ -38,8 +38,10 @@ std::string process_out_dir(const DeploymentSpec& deployment, const std::string&
 
 /// The child the launcher supervises for a process placed on `host`:
 /// `/bin/sh -c "exec <spawn>"` with {cmd} the shell-quoted command line of
-/// `local` ({host}, {address} the host's). Its name and log stay the local
-/// ones, so a dead or silent remote process is named like a local one.
+/// `local` ({host}, {address} the host's), its executable taken from the
+/// host's bin_dir when it has one (same file name). Its name and log stay
+/// the local ones, so a dead or silent remote process is named like a local
+/// one.
 ChildSpec remote_child(const HostSpec& host, const ChildSpec& local);
 
 /// For a host with its own out_dir: creates out_dir (and logs/, traces/,

@@ -29,6 +29,9 @@ struct HostSpec {
   /// Folder the host's processes write their traces, stats and logs to;
   /// empty: the run directory itself.
   std::string out_dir;
+  /// Folder of resbed-plant, resbed-agent and resbed-attacker on that host
+  /// (absolute); empty: the launcher's own folder, at the same path there.
+  std::string bin_dir;
   /// Processes placed there: "plant", "attacker", "agent-<id>".
   std::vector<std::string> processes;
 };

@@ -59,7 +59,7 @@ std::vector<std::string> process_names(int agent_count) {
 }
 
 HostSpec parse_host(const std::string& name, const Node& n, const std::string& path, int agent_count) {
-  MapReader r(n, path, {"address", "spawn", "copy", "out_dir", "processes"});
+  MapReader r(n, path, {"address", "spawn", "copy", "out_dir", "bin_dir", "processes"});
   HostSpec host;
   host.name = name;
   const Node& address = r.req("address");
@@ -76,6 +76,10 @@ HostSpec parse_host(const std::string& name, const Node& n, const std::string& p
   if (const Node* o = r.opt("out_dir")) {
     host.out_dir = nonempty_text(*o, r.path("out_dir"));
     if (host.out_dir[0] != '/') fail(*o, r.path("out_dir"), "'" + host.out_dir + "' is not an absolute path");
+  }
+  if (const Node* b = r.opt("bin_dir")) {
+    host.bin_dir = nonempty_text(*b, r.path("bin_dir"));
+    if (host.bin_dir[0] != '/') fail(*b, r.path("bin_dir"), "'" + host.bin_dir + "' is not an absolute path");
   }
   if (host.copy.empty() != host.out_dir.empty())
     r.fail_at(host.copy.empty() ? "out_dir" : "copy",
@@ -149,6 +153,7 @@ void write_deployment(Writer& w, const DeploymentSpec& deployment) {
       w.quoted("copy", host.copy);
       w.text("out_dir", host.out_dir);
     }
+    if (!host.bin_dir.empty()) w.text("bin_dir", host.bin_dir);
     w.key("processes");
     w.begin_seq(true);
     for (const auto& p : host.processes) w.text(p);
