@@ -3,6 +3,7 @@
 acceptance checks.
 
     ch6_results.py SET_DIR [--markdown FILE] [--check]
+    ch6_results.py --grid-sweep SWEEP_DIR [--markdown FILE] [--check]
     ch6_results.py --self-test
 
 SET_DIR holds one run directory per scenario name (`resbed run
@@ -266,6 +267,109 @@ def report(runs):
     return lines, checks
 
 
+def grid_cells(sweep_dir):
+    """[(sets {key: value}, summary or None)] of a `resbed sweep --grid` directory."""
+    import shlex
+    with open(os.path.join(sweep_dir, "sweep.json")) as f:
+        sweep = json.load(f)
+    out = []
+    for run in sweep["runs"]:
+        sets, words = {}, shlex.split(run["command"])
+        for i, w in enumerate(words[:-1]):
+            if w == "--set":
+                k, _, v = words[i + 1].partition("=")
+                sets[k] = v
+        p = os.path.join(sweep_dir, run["dir"], "summary.json")
+        summary = None
+        if os.path.isfile(p):
+            with open(p) as f:
+                summary = json.load(f)
+        out.append((sets, summary))
+    return sweep, out
+
+
+def named_failure(s):
+    """The run ended in a failure an agent named (its quantity), not NaN in a trace or a crash."""
+    msg = s.get("failure", "")
+    return "agent" in msg and ("blow-up" in msg or "not finite" in msg or "CVODE" in msg)
+
+
+def fault_deltas(s):
+    return [f.get("delta") for f in (s.get("ch6") or {}).get("faults", [])]
+
+
+def grid_report(sweep_dir):
+    """(markdown, ok) for a sweep over fault patterns and initial states.
+
+    Every cell's faults come from its summary (ch6.faults: agent, delta,
+    onset), never from the cell's name. Claims, counted over the cells:
+      * a reversal (some delta < 0) ends the run in a named failure of an
+        agent within the horizon (reported: the thesis claims the opposite);
+      * with only loss-of-effectiveness faults (every delta > 0) the run
+        completes with bounded signals (checked: G6).
+    Every run must either complete with bounded signals or end in a named
+    failure of an agent (checked: G6-named): never NaN in the traces.
+    """
+    sweep, cells = grid_cells(sweep_dir)
+    keys = [g["key"] for g in sweep.get("grid", [])]
+    lines = ["| " + " | ".join("`%s`" % k for k in keys) + " | faults (agent: delta from t) | outcome | "
+             "after the first reversal [s] | max \\|u\\| F1/F2/F3 | tail containment error F1/F2/F3 [rad] |",
+             "|" + "---|" * (len(keys) + 5)]
+    reversal = {"n": 0, "failed": 0, "after": []}
+    loe = {"n": 0, "bounded": 0}
+    unnamed, missing = [], 0
+    for sets, s in cells:
+        cols = [cell(sets.get(k, "")) for k in keys]
+        if s is None:
+            missing += 1
+            lines.append("| " + " | ".join(cols) + " | — | not run | — | — | — |")
+            continue
+        faults = (s.get("ch6") or {}).get("faults", [])
+        ftext = ", ".join("%s: %s from %s s" % (f.get("agent"), fmt(f.get("delta")), fmt(f.get("from_s"))) for f in faults) or "none"
+        deltas = fault_deltas(s)
+        reversals = [f.get("from_s") for f in faults if (f.get("delta") or 0) < 0]
+        fs = followers(s)
+        umax = max((a.get("max_abs_u") or math.inf) for a in fs) if fs else math.inf
+        done = completed(s)
+        if done:
+            outcome = "completes (%.0f s)" % fail_time(s)
+        elif named_failure(s):
+            outcome = "**fails at %.3f s** (%s)" % (fail_time(s), s.get("failure", "").split(":")[0])
+        else:
+            outcome = "**fails at %.3f s, not named**: %s" % (fail_time(s), s.get("failure", "")[:80])
+            unnamed.append(sets)
+        if done and not umax < U_MAX:
+            unnamed.append(sets)
+        after = "—"
+        if reversals:
+            reversal["n"] += 1
+            if not done:
+                reversal["failed"] += 1
+                reversal["after"].append(fail_time(s) - min(reversals))
+                after = fmt(fail_time(s) - min(reversals))
+        elif deltas and all(d > 0 for d in deltas):
+            loe["n"] += 1
+            loe["bounded"] += done and umax < U_MAX
+        lines.append("| " + " | ".join(cols) + " | %s | %s | %s | %s | %s |" % (
+            cell(ftext), cell(outcome), after, per(fs, "max_abs_u"),
+            per(fs, "containment_error_tail") if done else "—"))
+    after = reversal["after"]
+    head = ["Chapter 6 over a grid of fault patterns and initial states (tool output of "
+            "chapters/ch6/ch6_results.py --grid-sweep), %d runs%s." % (len(cells), ", %d not run" % missing if missing else ""),
+            "", "Common overrides: " + (", ".join("`%s`" % o for o in sweep.get("overrides", [])) or "none"), "",
+            "| claim | measured | holds? |", "|---|---|---|",
+            "| a reversal (delta < 0) is survived (Theorem 6.4.1) | %d of %d runs with a reversal fail%s | %s |" % (
+                reversal["failed"], reversal["n"],
+                " (named), %s-%s s after the reversal" % (fmt(min(after)), fmt(max(after))) if after else "",
+                "no" if reversal["failed"] else ("yes" if reversal["n"] else "—")),
+            "| G6: loss of effectiveness only (delta > 0): completes, max \\|u\\| < %g | %d of %d | %s |" % (
+                U_MAX, loe["bounded"], loe["n"], "yes" if loe["n"] and loe["bounded"] == loe["n"] else "no"),
+            "| G6-named: every run completes bounded or ends in a named agent failure | %d of %d | %s |" % (
+                len(cells) - missing - len(unnamed), len(cells) - missing, "yes" if not unnamed else "no"), ""]
+    ok = not unnamed and not missing and loe["bounded"] == loe["n"]
+    return "\n".join(head + lines) + "\n", ok
+
+
 def synthetic():
     """A passing set: the shape of real summaries, values of the no-fault runs."""
     def agent(i, follower, frac_tx=350, err=0.3, hull=1.0, m=0.1, b=0.05):
@@ -287,6 +391,44 @@ def synthetic():
     return runs
 
 
+def grid_self_test():
+    """The grid checks pass on a synthetic sweep directory and fail on each mutation; returns the misses."""
+    import tempfile
+    def run_summary(delta, success, steps, failure="", umax=22.0):
+        r = synthetic()["ch6_no_faults"]
+        r.update({"success": success, "steps_completed": steps, "failure": failure})
+        r["ch6"]["faults"] = [{"agent": 1, "delta": delta, "from_s": 1.0, "elements": [0]}]
+        r["agents"][0]["max_abs_u"] = umax
+        return r
+    good = [run_summary(-1, False, 2938, "agent-1 failed: agent 1 ... numeric blow-up ..."), run_summary(0.5, True, 60001)]
+    def m_loe_fails(c): c[1] = run_summary(0.5, False, 100, "agent-1 failed: agent 1 ... numeric blow-up ...")
+    def m_loe_unbounded(c): c[1] = run_summary(0.5, True, 60001, umax=5e3)
+    def m_unnamed(c): c[0] = run_summary(-1, False, 2938, "plant: trace value is nan")
+    def m_missing(c): c[1] = None
+    misses = 0
+    for mutate in [None, m_loe_fails, m_loe_unbounded, m_unnamed, m_missing]:
+        cells = copy.deepcopy(good)
+        if mutate:
+            mutate(cells)
+        with tempfile.TemporaryDirectory() as d:
+            runs = []
+            for i, c in enumerate(cells):
+                runs.append({"dir": "runs/c%d" % i, "command": "resbed run x --set attacks[0].delta=%s" % fault_deltas(good[i])[0]})
+                os.makedirs(os.path.join(d, "runs/c%d" % i))
+                if c is not None:
+                    with open(os.path.join(d, "runs/c%d" % i, "summary.json"), "w") as f:
+                        json.dump(c, f)
+            with open(os.path.join(d, "sweep.json"), "w") as f:
+                json.dump({"grid": [{"key": "attacks[0].delta"}], "overrides": [], "runs": runs}, f)
+            _, ok = grid_report(d)
+        if ok != (mutate is None):
+            print("self-test: grid %s: ok = %s" % (mutate.__name__ if mutate else "unmutated set", ok))
+            misses += 1
+        elif mutate:
+            print("self-test: grid %s caught" % mutate.__name__)
+    return misses
+
+
 def self_test():
     base = synthetic()
     _, checks = report(base)
@@ -302,7 +444,7 @@ def self_test():
     def m_incomplete(r): r["ch6_no_faults"]["steps_completed"] = 100; r["ch6_no_faults"]["success"] = False
     def m_nan(r): r[LITERAL]["failure"] = "summary: trace value is nan"
     def m_missing(r): del r["ch6_sigma5_no_faults"]
-    bad = 0
+    bad = grid_self_test()
     for mutate in [m_u, m_tx, m_zeno, m_bound, m_err, m_hull, m_incomplete, m_nan, m_missing]:
         r = copy.deepcopy(base)
         mutate(r)
@@ -321,9 +463,21 @@ def main():
     ap.add_argument("--markdown", help="also write the Markdown to this file")
     ap.add_argument("--check", action="store_true", help="exit 1 if an acceptance check fails")
     ap.add_argument("--self-test", action="store_true", help="every check must fail on its mutation")
+    ap.add_argument("--grid-sweep", help="a resbed sweep directory with --grid cells (fault patterns, initial states)")
     a = ap.parse_args()
     if a.self_test:
         return self_test()
+    if a.grid_sweep:
+        try:
+            text, ok = grid_report(a.grid_sweep)
+        except (OSError, ValueError, KeyError) as e:
+            print("ch6_results: %s: %s" % (a.grid_sweep, e), file=sys.stderr)
+            return 2
+        sys.stdout.write(text)
+        if a.markdown:
+            with open(a.markdown, "w") as f:
+                f.write(text)
+        return 1 if a.check and not ok else 0
     if not a.set_dir:
         ap.error("SET_DIR or --self-test")
     runs = load(a.set_dir)
