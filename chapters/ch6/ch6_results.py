@@ -7,8 +7,8 @@ acceptance checks.
     ch6_results.py --self-test
 
 SET_DIR holds one run directory per scenario name (`resbed run
-scenarios/ch6_<name>.yaml --out SET_DIR/ch6_<name>`, one at a time: a run that
-fails stops a multi-scenario `resbed run`). The tool reads each run's
+scenarios/ch6_*.yaml --out SET_DIR`: a run that fails does not stop the set,
+which exits 1 listing the failed runs). The tool reads each run's
 summary.json (the chapter-6 fields of the summary section `ch6` and the
 agents' final stats) and prints Markdown: one row per run (status, the
 failure if any, per-follower tail containment error, in-hull fraction, time

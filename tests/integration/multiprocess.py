@@ -1336,7 +1336,8 @@ def case_ch6_failure():
     failure. The traces end at the last step every process completed (each
     process writes its count on its way out, the failing agent too), which
     is the step of the failure: not after it, and not the coordinator's
-    lagging view of the run, some dozens of steps before it."""
+    lagging view of the run, some dozens of steps before it. A set whose
+    first run fails still runs the next one."""
     import re
     intervals = {}
     for transport in ["inproc", "cyclone"]:
@@ -1370,6 +1371,17 @@ def case_ch6_failure():
               f"traces to t = {t_cut:.3f} s")
     if intervals["inproc"] != intervals["cyclone"]:
         fail(f"the failure interval differs: {intervals}")
+    # A failing run does not stop a set: the run after it still runs, and
+    # the set exits 1 naming the failed one.
+    path = out_dir("ch6-failure-set")
+    proc, wall = resbed("run", CH6, "scenarios/ch6_no_faults.yaml", "--transport", "inproc", "--out", path,
+                        "--quiet", "--set", "duration=4")
+    if proc.returncode != 1 or "1 of 2 runs failed: ch6_containment" not in proc.stderr:
+        fail(f"set with a failing run: exit {proc.returncode}, expected 1 naming ch6_containment: {proc.stderr[-2000:]}")
+    after = summary(os.path.join(path, "ch6_no_faults"))
+    if not after["success"] or after["steps_completed"] != after["steps_planned"]:
+        fail(f"the run after the failing one did not complete: {after.get('failure')}")
+    print(f"set: ch6_containment fails, ch6_no_faults still runs to 4 s; exit 1 after {wall:.1f} s")
 
 
 if __name__ == "__main__":

@@ -530,17 +530,28 @@ int run_scenarios(const std::vector<std::string>& scenario_paths, const RunOptio
                      scenario_paths[j].c_str(), scenario_paths[i].c_str(), names[i].c_str(), options.out_dir.c_str());
         return 2;
       }
+  // A run that fails (exit 1: the scheme blew up, a process died) is a
+  // result like any other, so the set goes on; a signal or bad input
+  // (exit 2) ends it.
+  std::vector<std::string> failed;
   for (std::size_t i = 0; i < scenario_paths.size(); ++i) {
     RunOptions one = options;
     one.scenario_path = scenario_paths[i];
     if (!options.out_dir.empty()) one.out_dir = options.out_dir + "/" + names[i];
     std::fprintf(stderr, "resbed: [%zu/%zu] %s\n", i + 1, scenario_paths.size(), scenario_paths[i].c_str());
-    if (const int code = run_scenario(one); code != 0) {
+    const int code = run_scenario(one);
+    if (code == 0) continue;
+    if (code != 1 || (options.signals != nullptr && options.signals->received())) {
       std::fprintf(stderr, "resbed: stopping the set after %s (exit %d)\n", scenario_paths[i].c_str(), code);
       return code;
     }
+    failed.push_back(names[i]);
   }
-  return 0;
+  if (failed.empty()) return 0;
+  std::string list;
+  for (const std::string& name : failed) list += (list.empty() ? "" : ", ") + name;
+  std::fprintf(stderr, "resbed: %zu of %zu runs failed: %s\n", failed.size(), scenario_paths.size(), list.c_str());
+  return 1;
 }
 
 }  // namespace resbed

@@ -38,8 +38,10 @@ int run_scenario(const RunOptions& options);
 /// A set of scenarios (e.g. a method and its ablations), run one after the
 /// other with the same options. All are validated before the first starts
 /// (any bad one: exit 2, nothing started). With several scenarios each run
-/// goes to <out_dir>/<scenario name> (out_dir empty: the default per run), and
-/// the set stops at the first run that fails (its exit code is returned).
+/// goes to <out_dir>/<scenario name> (out_dir empty: the default per run). A
+/// run that fails (exit 1) does not stop the set: the others still run, the
+/// failed ones are listed at the end, and the set exits 1. A signal (Ctrl-C)
+/// or an exit 2 stops the set at once with that exit code.
 int run_scenarios(const std::vector<std::string>& scenario_paths, const RunOptions& options);
 
 }  // namespace resbed
