@@ -74,8 +74,11 @@ ChildSpec remote_child(const HostSpec& host, const ChildSpec& local) {
 void push_scenario(const HostSpec& host, const std::string& scenario_text) {
   const std::string dir = shell_quote({host.out_dir});
   auto values = host_values(host);
-  values.emplace_back("cmd", "sh -c " + shell_quote({"mkdir -p " + dir + "/logs " + dir + "/traces " + dir +
-                                                     "/stats && cat > " + dir + "/scenario.yaml"}));
+  // Like the local run directory, the host's folders start empty: a trace
+  // or stats file of an earlier run must not be copied back as this one's.
+  const std::string folders = dir + "/logs " + dir + "/traces " + dir + "/stats";
+  values.emplace_back("cmd", "sh -c " + shell_quote({"rm -rf " + folders + " && mkdir -p " + folders + " && cat > " +
+                                                     dir + "/scenario.yaml"}));
   const std::string command = expand_template(host.spawn, values);
   std::FILE* pipe = ::popen(command.c_str(), "w");
   if (pipe == nullptr)

@@ -45,7 +45,8 @@ std::string process_out_dir(const DeploymentSpec& deployment, const std::string&
 ChildSpec remote_child(const HostSpec& host, const ChildSpec& local);
 
 /// For a host with its own out_dir: creates out_dir (and logs/, traces/,
-/// stats/) there and writes the resolved scenario to out_dir/scenario.yaml,
+/// stats/, emptied of an earlier run's files, as the local run directory
+/// is) there and writes the resolved scenario to out_dir/scenario.yaml,
 /// through the spawn template (the file goes on standard input of `cat`).
 /// Throws RunError naming the host and the command.
 void push_scenario(const HostSpec& host, const std::string& scenario_text);

@@ -3,6 +3,12 @@
 // lines.
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <unistd.h>
+
 #include "host_deployment.hpp"
 
 namespace resbed {
@@ -38,6 +44,39 @@ TEST(RemoteChild, TakesTheExecutableFromTheHostsBinDir) {
   const ChildSpec remote = remote_child(host, local_agent());
   ASSERT_EQ(remote.args.size(), 2u);
   EXPECT_EQ(remote.args[1], "exec ssh -tt lab-B '/opt/resbed/bin/resbed-agent' '--id' '1' '--out' '/runs/it'\\''s here'");
+}
+
+std::string read_all(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+TEST(HostOutputs, TheScenarioGoesOutTheOutputsComeBackAndNothingStale) {
+  // A "host" that is this machine: spawn runs the command as it is, copy is cp.
+  namespace fs = std::filesystem;
+  const fs::path root = fs::temp_directory_path() / ("resbed-host-outputs-" + std::to_string(::getpid()));
+  fs::remove_all(root);
+  const fs::path remote = root / "remote", local = root / "run";
+  fs::create_directories(remote / "stats");
+  fs::create_directories(local);
+  std::ofstream(remote / "stats" / "agent-9.json") << "{\"steps_completed\": 600001}";  // an earlier run's
+  HostSpec host = host_b();
+  host.spawn = "{cmd}";
+  host.copy = "cp -r {remote}/. {local}";
+  host.out_dir = remote.string();
+  push_scenario(host, "name: pushed\n");
+  EXPECT_EQ(read_all(remote / "scenario.yaml"), "name: pushed\n");
+  EXPECT_FALSE(fs::exists(remote / "stats" / "agent-9.json"));
+  for (const char* sub : {"logs", "traces", "stats"}) EXPECT_TRUE(fs::is_directory(remote / sub)) << sub;
+  std::ofstream(remote / "stats" / "agent-1.json") << "{}";
+  EXPECT_EQ(collect_outputs(host, local.string()), "");
+  EXPECT_TRUE(fs::exists(local / "stats" / "agent-1.json"));
+  // A copy that fails is reported, naming the host.
+  host.copy = "false {remote} {local}";
+  EXPECT_NE(collect_outputs(host, local.string()).find("B"), std::string::npos);
+  fs::remove_all(root);
 }
 
 }  // namespace
