@@ -88,9 +88,14 @@ TEST(ToyChapter, RegisteredWithOneLineAndRunThroughTheShells) {
   ASSERT_EQ(summary["links"].size(), 3u);  // measurement:plant->1, estimate:2->1, actuation:1->plant#0
   for (const auto& link : summary["links"]) {
     EXPECT_NE(link["to"], "agent-2") << link;
-    if (link["kind"] == "estimate") EXPECT_EQ(link["dropped"], 3) << link;
-    if (link["kind"] == "actuation") EXPECT_EQ(link["dropped"], 2) << link;
-    if (link["kind"] == "measurement") EXPECT_EQ(link["dropped"], 0) << link;
+    if (link["kind"] == "estimate") {
+      EXPECT_EQ(link["dropped"], 3) << link;
+    } else if (link["kind"] == "actuation") {
+      EXPECT_EQ(link["dropped"], 2) << link;
+    } else {
+      EXPECT_EQ(link["kind"], "measurement") << link;
+      EXPECT_EQ(link["dropped"], 0) << link;
+    }
   }
   // Transmissions of agent 2 whose message (steps 5..7) or ack (written in 5..7) was dropped.
   int blocked = 0;
