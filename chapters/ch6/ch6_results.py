@@ -133,6 +133,12 @@ def zeno_ok(a, h):
     return m > h * 1.5 and (b is None or m >= b)
 
 
+def named_failure(s):
+    """The run ended in a failure an agent named (its quantity), not NaN in a trace or a crash."""
+    msg = s.get("failure", "")
+    return "agent" in msg and ("blow-up" in msg or "not finite" in msg or "CVODE" in msg)
+
+
 def acceptance(runs):
     """[(name, check, ok, evidence)]"""
     out = []
@@ -141,7 +147,7 @@ def acceptance(runs):
         out.append((LITERAL, "run present", False, "no run"))
     elif not completed(s):
         msg = s.get("failure", "")
-        named = "agent" in msg and ("blow-up" in msg or "not finite" in msg or "CVODE" in msg or "exited" in msg)
+        named = named_failure(s) or ("agent" in msg and "exited" in msg)
         out.append((LITERAL, "ends in a named failure of an agent (not NaN in the traces)", named,
                     "t = %.3f s: %s" % (fail_time(s), msg[:160])))
     for name, s in runs.items():
@@ -286,12 +292,6 @@ def grid_cells(sweep_dir):
                 summary = json.load(f)
         out.append((sets, summary))
     return sweep, out
-
-
-def named_failure(s):
-    """The run ended in a failure an agent named (its quantity), not NaN in a trace or a crash."""
-    msg = s.get("failure", "")
-    return "agent" in msg and ("blow-up" in msg or "not finite" in msg or "CVODE" in msg)
 
 
 def fault_deltas(s):

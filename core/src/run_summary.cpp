@@ -39,6 +39,8 @@ CsvTable read_numeric_csv(const std::string& path) {
   return table;
 }
 
+}  // namespace
+
 nlohmann::json read_json(const std::string& path) {
   std::ifstream in(path);
   if (!in) return nlohmann::json();
@@ -48,8 +50,6 @@ nlohmann::json read_json(const std::string& path) {
     return nlohmann::json();
   }
 }
-
-}  // namespace
 
 std::string digest_files(const std::vector<std::string>& paths) {
   uint64_t hash = 0xCBF29CE484222325ULL;

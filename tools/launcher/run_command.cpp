@@ -8,7 +8,6 @@
 #include <cstdio>
 #include <ctime>
 #include <filesystem>
-#include <fstream>
 #include <limits>
 #include <mutex>
 #include <thread>
@@ -120,12 +119,9 @@ uint32_t steps_known_completed(const std::string& out_dir, const Coordinator& co
   uint32_t least = std::numeric_limits<uint32_t>::max();
   for (int32_t id : process_ids(agent_count)) {
     uint32_t known = coordinator.completed_by(id);
-    std::ifstream in(out_dir + "/stats/" + node_name_of_id(id) + ".json");
-    if (in) {
-      const nlohmann::json stats = nlohmann::json::parse(in, nullptr, false);
-      if (stats.is_object() && stats.contains("steps_completed") && stats["steps_completed"].is_number_unsigned())
-        known = std::max(known, stats["steps_completed"].get<uint32_t>());
-    }
+    const nlohmann::json stats = read_json(out_dir + "/stats/" + node_name_of_id(id) + ".json");
+    if (stats.is_object() && stats.contains("steps_completed") && stats["steps_completed"].is_number_unsigned())
+      known = std::max(known, stats["steps_completed"].get<uint32_t>());
     least = std::min(least, known);
   }
   return std::max(least, coordinator.completed_steps());

@@ -32,6 +32,10 @@ struct RunFacts {
 /// build_summary() then writes a null digest and marks the run failed.
 std::string digest_files(const std::vector<std::string>& paths);
 
+/// The JSON document in `path` (a process's stats file); null if the file
+/// is missing or not valid JSON (a process that was killed wrote none).
+nlohmann::json read_json(const std::string& path);
+
 nlohmann::json build_summary(const Scenario& scenario, const std::string& out_dir, const RunFacts& facts);
 
 }  // namespace resbed
