@@ -323,7 +323,7 @@ def case_stop_agent():
 
 
 def case_full_disk():
-    """A run whose output folder fills up (a 1 MiB tmpfs mounted in this
+    """A run whose output folder fills up (an 8 MiB tmpfs mounted in this
     test's own mount namespace, inside its network namespace)."""
     if os.environ.get("RESBED_IN_MOUNT_NS") != "1":
         env = dict(os.environ, RESBED_IN_MOUNT_NS="1")
@@ -332,7 +332,11 @@ def case_full_disk():
         sys.exit(code)
     mount = out_dir("full-disk")
     os.makedirs(mount)
-    subprocess.check_call(["mount", "-t", "tmpfs", "-o", "size=1m", "tmpfs", mount])
+    # 8 MiB: the run fills it in about a second, several progress intervals
+    # (100 ms), so the coordinator has heard completed steps from every
+    # process before the disk is full (1 MiB filled in 0.16 s on a fast
+    # machine, before the first report: steps_completed 0).
+    subprocess.check_call(["mount", "-t", "tmpfs", "-o", "size=8m", "tmpfs", mount])
     try:
         path = os.path.join(mount, "run")
         started = time.monotonic()
