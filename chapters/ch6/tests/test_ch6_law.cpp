@@ -48,7 +48,8 @@ FollowerHeldInputs held_inputs() {
 }
 
 TEST(ContainmentLaw, LayoutOfThePendulumFollower) {
-  const FollowerStateLayout& L = thesis_law().layout();
+  const ContainmentNussbaumLaw law = thesis_law();  // layout() refers into the law: keep it alive
+  const FollowerStateLayout& L = law.layout();
   EXPECT_EQ(L.qbar, 6);
   EXPECT_EQ(L.size, 48);
   EXPECT_EQ(L.omega0, 4);
