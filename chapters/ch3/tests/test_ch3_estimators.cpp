@@ -156,7 +156,7 @@ TEST(ThreeStage, SwitchesOnTheObservableCriterionThenDetectsAndTracksABias) {
   ThreeStageEstimator e(md, sp, test_support::agent_setup(1, 0.1, {}, {1}));
   uint32_t k = 0;
   for (; k < 30; ++k) {
-    e.update(StepInputs{k, 0.1 * k}.measure(0, VectorXd::Zero(1)));
+    e.update(StepInputs{}.at(k, 0.1 * k).measure(0, VectorXd::Zero(1)));
     e.advance(k);
   }
   ASSERT_TRUE(e.switch_time().has_value());
@@ -166,7 +166,7 @@ TEST(ThreeStage, SwitchesOnTheObservableCriterionThenDetectsAndTracksABias) {
   // Bias b = 3 > threshold 1 from t = 3.0: alarm at that very sample.
   double f_prev = 0.0;
   for (; k < 400; ++k) {
-    e.update(StepInputs{k, 0.1 * k}.measure(0, VectorXd::Constant(1, 3.0)));
+    e.update(StepInputs{}.at(k, 0.1 * k).measure(0, VectorXd::Constant(1, 3.0)));
     const Eigen::VectorXd in = e.internals();  // at t_k, before advance(k)
     if (k == 30) {
       EXPECT_NEAR(in(0), 3.0, 1e-12);  // residue
@@ -185,7 +185,7 @@ TEST(ThreeStage, SwitchesOnTheObservableCriterionThenDetectsAndTracksABias) {
   EXPECT_NEAR(e.alarm_onsets().front(), 3.0, 1e-12);
   // As written (no hold) the observer stops once rho <= beta: the residue
   // left over is at most the threshold.
-  e.update(StepInputs{k, 0.1 * k}.measure(0, VectorXd::Constant(1, 3.0)));
+  e.update(StepInputs{}.at(k, 0.1 * k).measure(0, VectorXd::Constant(1, 3.0)));
   EXPECT_LE(e.internals()(0), sp.threshold + 1e-9);
   EXPECT_GT(e.estimate()(4), 0.0);
 }
@@ -198,7 +198,7 @@ TEST(ThreeStage, AlarmHoldKeepsTheAttackObserverRunningToTheExactBias) {
   sp.alarm_hold = 1000.0;
   ThreeStageEstimator e(md, sp, test_support::agent_setup(1, 0.1, {}, {1}));
   for (uint32_t k = 0; k < 3000; ++k) {
-    e.update(StepInputs{k, 0.1 * k}.measure(0, VectorXd::Constant(1, k >= 30 ? 3.0 : 0.0)));
+    e.update(StepInputs{}.at(k, 0.1 * k).measure(0, VectorXd::Constant(1, k >= 30 ? 3.0 : 0.0)));
     e.advance(k);
   }
   EXPECT_NEAR(0.5 * e.estimate()(4), 3.0, 1e-6);  // D2 fhat = bias

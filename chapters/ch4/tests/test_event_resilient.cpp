@@ -133,7 +133,7 @@ TEST(EventResilientEstimator, UnacknowledgedTransmissionSwitchesToFixedInterval)
   const double s_sent = (*first)(0);
   est.advance(1);
   EXPECT_FALSE(est.transmission(1).has_value());
-  est.update(StepInputs{2, 2 * kH}.outcome(0, false));  // acks missing in step 2
+  est.update(StepInputs{}.at(2, 2 * kH).outcome(0, false));  // acks missing in step 2
   EXPECT_TRUE(est.dos_mode());
   // (4.13): nothing of ours was ever delivered, so s*_own reverts to the
   // initial s(t_0) = 1 + 0.5 = 1.5, not the value sent.
@@ -149,7 +149,7 @@ TEST(EventResilientEstimator, UnacknowledgedTransmissionSwitchesToFixedInterval)
   ASSERT_TRUE(second.has_value());
   est.advance(6);
   EXPECT_FALSE(est.transmission(6).has_value());
-  est.update(StepInputs{7, 7 * kH}.outcome(5, true));
+  est.update(StepInputs{}.at(7, 7 * kH).outcome(5, true));
   EXPECT_FALSE(est.dos_mode());
   // Delivered: xi* = a (s*_own - s_2) = s_sent_at_t6 - 0.
   EXPECT_DOUBLE_EQ(est.xi_star()(0), (*second)(0));

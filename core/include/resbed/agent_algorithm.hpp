@@ -62,8 +62,13 @@ struct StepInputs {
   std::vector<NeighbourSample> messages;
   std::vector<TransmissionOutcome> outcomes;
 
-  /// Builders (tests, shells): append a delivery, keeping the canonical order
-  /// is the caller's business.
+  /// Builders (tests, shells): the step and its time, then append a
+  /// delivery (keeping the canonical order is the caller's business).
+  StepInputs& at(uint32_t step, double time) {
+    k = step;
+    t = time;
+    return *this;
+  }
   StepInputs& measure(int channel, Eigen::VectorXd values) {
     measurements.push_back({channel, std::move(values)});
     return *this;
