@@ -62,18 +62,19 @@ std::string expand_template(const std::string& text,
   return out;
 }
 
-std::string shell_quote(const std::vector<std::string>& argv) {
-  std::string out;
-  for (const auto& arg : argv) {
-    if (!out.empty()) out += ' ';
-    out += '\'';
-    for (const char c : arg) {
-      if (c == '\'') out += "'\\''";
-      else out += c;
-    }
-    out += '\'';
-  }
-  return out;
+std::string shell_word(const std::string& word) {
+  if (!word.empty() && word.find_first_not_of("ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789"
+                                              "_-./=:@%+,") == std::string::npos)
+    return word;
+  std::string out = "'";
+  for (const char c : word) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
+std::string shell_line(const std::vector<std::string>& argv) {
+  std::string line;
+  for (const std::string& arg : argv) line += (line.empty() ? "" : " ") + shell_word(arg);
+  return line;
 }
 
 }  // namespace resbed

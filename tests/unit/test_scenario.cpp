@@ -580,8 +580,13 @@ TEST(ScenarioDeployment, AHostsBinDirIsKeptAndWritten) {
 TEST(ScenarioDeployment, TemplatesExpandAndQuote) {
   EXPECT_EQ(resbed::expand_template("ssh {host} {cmd} {{x}}", {{"host", "b1"}, {"cmd", "'a' 'b'"}}),
             "ssh b1 'a' 'b' {x}");
-  EXPECT_EQ(resbed::shell_quote({"resbed-agent", "--out", "/tmp/it's here"}),
-            "'resbed-agent' '--out' '/tmp/it'\\''s here'");
+  EXPECT_EQ(resbed::shell_line({"resbed-agent", "--out", "/tmp/it's here"}), "resbed-agent --out '/tmp/it'\\''s here'");
+  EXPECT_EQ(resbed::shell_word("seed=2"), "seed=2");
+  EXPECT_EQ(resbed::shell_word("/a/b-c_d.yaml"), "/a/b-c_d.yaml");
+  EXPECT_EQ(resbed::shell_word("a b"), "'a b'");
+  EXPECT_EQ(resbed::shell_word("attacks[0].bias=5"), "'attacks[0].bias=5'");
+  EXPECT_EQ(resbed::shell_word(""), "''");
+  EXPECT_EQ(resbed::shell_line({"resbed", "run", "x y.yaml"}), "resbed run 'x y.yaml'");
   EXPECT_THROW(resbed::expand_template("ssh {host", {{"host", "b"}}), std::invalid_argument);
   EXPECT_THROW(resbed::expand_template("ssh host}", {}), std::invalid_argument);
 }

@@ -64,7 +64,7 @@ ChildSpec remote_child(const HostSpec& host, const ChildSpec& local) {
   std::vector<std::string> argv{executable};
   argv.insert(argv.end(), local.args.begin(), local.args.end());
   auto values = host_values(host);
-  values.emplace_back("cmd", shell_quote(argv));
+  values.emplace_back("cmd", shell_line(argv));
   ChildSpec remote = local;
   remote.executable = "/bin/sh";
   remote.args = {"-c", "exec " + expand_template(host.spawn, values)};
@@ -72,13 +72,13 @@ ChildSpec remote_child(const HostSpec& host, const ChildSpec& local) {
 }
 
 void push_scenario(const HostSpec& host, const std::string& scenario_text) {
-  const std::string dir = shell_quote({host.out_dir});
+  const std::string dir = shell_word(host.out_dir);
   auto values = host_values(host);
   // Like the local run directory, the host's folders start empty: a trace
   // or stats file of an earlier run must not be copied back as this one's.
   const std::string folders = dir + "/logs " + dir + "/traces " + dir + "/stats";
-  values.emplace_back("cmd", "sh -c " + shell_quote({"rm -rf " + folders + " && mkdir -p " + folders + " && cat > " +
-                                                     dir + "/scenario.yaml"}));
+  values.emplace_back("cmd", "sh -c " + shell_word("rm -rf " + folders + " && mkdir -p " + folders + " && cat > " +
+                                                    dir + "/scenario.yaml"));
   const std::string command = expand_template(host.spawn, values);
   std::FILE* pipe = ::popen(command.c_str(), "w");
   if (pipe == nullptr)
@@ -93,8 +93,8 @@ void push_scenario(const HostSpec& host, const std::string& scenario_text) {
 std::string collect_outputs(const HostSpec& host, const std::string& run_dir) {
   if (host.copy.empty()) return "";
   auto values = host_values(host);
-  values.emplace_back("remote", host.out_dir);
-  values.emplace_back("local", run_dir);
+  values.emplace_back("remote", shell_word(host.out_dir));
+  values.emplace_back("local", shell_word(run_dir));
   const std::string command = expand_template(host.copy, values);
   const int status = std::system(command.c_str());
   if (status == 0) return "";

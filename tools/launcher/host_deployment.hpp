@@ -51,7 +51,8 @@ ChildSpec remote_child(const HostSpec& host, const ChildSpec& local);
 /// Throws RunError naming the host and the command.
 void push_scenario(const HostSpec& host, const std::string& scenario_text);
 
-/// Runs the host's copy template ({remote} = out_dir, {local} = run_dir);
+/// Runs the host's copy template ({remote} = out_dir, {local} = run_dir,
+/// both shell-quoted);
 /// returns "" or the failure ("copying the outputs of host B failed: exit 1
 /// (scp -r ...)"). A host without copy shares the run directory: "".
 std::string collect_outputs(const HostSpec& host, const std::string& run_dir);

@@ -24,6 +24,7 @@
 #include <sstream>
 #include <thread>
 
+#include "resbed/deployment_spec.hpp"
 #include "resbed/errors.hpp"
 #include "resbed/output_file.hpp"
 #include "resbed/scenario.hpp"
@@ -190,7 +191,7 @@ int sweep_scenarios(const SweepOptions& options) {
   }
 
   if (options.dry_run) {
-    for (const sweep::PlannedRun& run : runs) std::printf("%s\n", sweep::shell_line(run.argv).c_str());
+    for (const sweep::PlannedRun& run : runs) std::printf("%s\n", shell_line(run.argv).c_str());
     std::fflush(stdout);
     std::fprintf(stderr, "resbed sweep: %zu runs (%zu scenarios x %zu cells x %zu seeds)%s\n", runs.size(),
                  spec.scenario_paths.size(), cells.size(), spec.seeds.size(),
@@ -217,7 +218,7 @@ int sweep_scenarios(const SweepOptions& options) {
     plan["runs"] = nlohmann::json::array();
     for (const sweep::PlannedRun& run : runs)
       plan["runs"].push_back({{"index", run.index}, {"id", run.id}, {"dir", "runs/" + run.id},
-                              {"command", sweep::shell_line(run.argv)}});
+                              {"command", shell_line(run.argv)}});
     write_table(spec.out_dir + "/sweep.json", plan.dump(2) + "\n");
     for (const sweep::PlannedRun& run : runs) {
       expected[run.index] = resolved_scenario_yaml(spec.scenario_paths[run.scenario], run.overrides);

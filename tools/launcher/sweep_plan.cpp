@@ -219,21 +219,6 @@ std::vector<PlannedRun> expand_sweep(const SweepSpec& spec, std::vector<GridCell
   return runs;
 }
 
-std::string shell_quote(const std::string& word) {
-  if (!word.empty() && word.find_first_not_of("ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789"
-                                              "_-./=:@%+,") == std::string::npos)
-    return word;
-  std::string out = "'";
-  for (const char c : word) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return out + "'";
-}
-
-std::string shell_line(const std::vector<std::string>& argv) {
-  std::string line;
-  for (const std::string& a : argv) line += (line.empty() ? "" : " ") + shell_quote(a);
-  return line;
-}
-
 bool completed_from_texts(const std::string& summary_json, const std::string& scenario_yaml,
                           const std::string& expected_resolved_yaml, const std::string& transport) {
   if (summary_json.empty() || scenario_yaml != expected_resolved_yaml) return false;

@@ -93,10 +93,6 @@ struct PlannedRun {
 /// outside 0..232.
 std::vector<PlannedRun> expand_sweep(const SweepSpec& spec, std::vector<GridCell>* cells_out = nullptr);
 
-/// POSIX shell quoting of one word ('...' with ' as '\''; plain words as they are).
-std::string shell_quote(const std::string& word);
-/// The command line as one shell-ready line.
-std::string shell_line(const std::vector<std::string>& argv);
 
 /// Whether a previous call already completed this run, from the files the
 /// run left: `summary.json` says success and the transport of the plan, and

@@ -22,7 +22,8 @@ struct HostSpec {
   /// and {address}. E.g. "ssh {host} {cmd}", "ip netns exec {host} {cmd}".
   std::string spawn;
   /// How the launcher fetches the host's output folder after the run: a
-  /// template with {remote} (out_dir) and {local} (the run directory), e.g.
+  /// template with {remote} (out_dir) and {local} (the run directory), both
+  /// shell-quoted (shell_word), e.g.
   /// "scp -r {host}:{remote}/. {local}". Empty: the host shares the run
   /// directory (same file system); out_dir must then be empty too.
   std::string copy;
@@ -60,8 +61,11 @@ struct DeploymentSpec {
 std::string expand_template(const std::string& text,
                             const std::vector<std::pair<std::string, std::string>>& values);
 
-/// A POSIX-shell single-quoted form of `argv` joined by spaces
-/// ("'a' 'b c' 'it'\''s'"), for {cmd}.
-std::string shell_quote(const std::vector<std::string>& argv);
+/// POSIX shell quoting of one word: a word of letters, digits and _-./=:@%+,
+/// as it is, anything else (the empty word too) in '...' with ' as '\''.
+std::string shell_word(const std::string& word);
+/// A command line as one shell-ready line: shell_word of every argument,
+/// joined by spaces ("resbed run 'x y.yaml'"), for {cmd} and `resbed sweep`.
+std::string shell_line(const std::vector<std::string>& argv);
 
 }  // namespace resbed

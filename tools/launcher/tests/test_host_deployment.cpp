@@ -34,8 +34,7 @@ TEST(RemoteChild, RunsTheSpawnTemplateWithTheQuotedCommandLine) {
   EXPECT_EQ(remote.executable, "/bin/sh");
   ASSERT_EQ(remote.args.size(), 2u);
   EXPECT_EQ(remote.args[0], "-c");
-  EXPECT_EQ(remote.args[1],
-            "exec ssh -tt lab-B '/work/build/bin/resbed-agent' '--id' '1' '--out' '/runs/it'\\''s here'");
+  EXPECT_EQ(remote.args[1], "exec ssh -tt lab-B /work/build/bin/resbed-agent --id 1 --out '/runs/it'\\''s here'");
 }
 
 TEST(RemoteChild, TakesTheExecutableFromTheHostsBinDir) {
@@ -43,7 +42,7 @@ TEST(RemoteChild, TakesTheExecutableFromTheHostsBinDir) {
   host.bin_dir = "/opt/resbed/bin";
   const ChildSpec remote = remote_child(host, local_agent());
   ASSERT_EQ(remote.args.size(), 2u);
-  EXPECT_EQ(remote.args[1], "exec ssh -tt lab-B '/opt/resbed/bin/resbed-agent' '--id' '1' '--out' '/runs/it'\\''s here'");
+  EXPECT_EQ(remote.args[1], "exec ssh -tt lab-B /opt/resbed/bin/resbed-agent --id 1 --out '/runs/it'\\''s here'");
 }
 
 std::string read_all(const std::filesystem::path& path) {
@@ -54,9 +53,11 @@ std::string read_all(const std::filesystem::path& path) {
 }
 
 TEST(HostOutputs, TheScenarioGoesOutTheOutputsComeBackAndNothingStale) {
-  // A "host" that is this machine: spawn runs the command as it is, copy is cp.
+  // A "host" that is this machine: spawn runs the command as it is, copy is
+  // cp. The folders' names hold a space and a quote: every path reaches the
+  // shell quoted ({cmd}, {remote}, {local}).
   namespace fs = std::filesystem;
-  const fs::path root = fs::temp_directory_path() / ("resbed-host-outputs-" + std::to_string(::getpid()));
+  const fs::path root = fs::temp_directory_path() / ("resbed host's outputs-" + std::to_string(::getpid()));
   fs::remove_all(root);
   const fs::path remote = root / "remote", local = root / "run";
   fs::create_directories(remote / "stats");

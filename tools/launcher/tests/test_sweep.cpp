@@ -147,16 +147,6 @@ TEST(SweepPlan, RejectsCollidingNamesRepeatedKeysSeedAxisAndBadDomains) {
   EXPECT_THROW(expand_sweep(no_seeds), Error);
 }
 
-TEST(SweepPlan, ShellQuoting) {
-  EXPECT_EQ(shell_quote("seed=2"), "seed=2");
-  EXPECT_EQ(shell_quote("/a/b-c_d.yaml"), "/a/b-c_d.yaml");
-  EXPECT_EQ(shell_quote("a b"), "'a b'");
-  EXPECT_EQ(shell_quote("attacks[0].bias=5"), "'attacks[0].bias=5'");
-  EXPECT_EQ(shell_quote("it's"), "'it'\\''s'");
-  EXPECT_EQ(shell_quote(""), "''");
-  EXPECT_EQ(shell_line({"resbed", "run", "x y.yaml"}), "resbed run 'x y.yaml'");
-}
-
 // ---------------------------------------------------------------- resumption
 
 TEST(SweepResume, CompleteOnlyWithSuccessTheSameTransportAndTheSameResolvedScenario) {
