@@ -58,4 +58,11 @@ add_subdirectory(chapters)
 add_subdirectory(tools)
 if(RESBED_BUILD_TESTS)
   add_subdirectory(tests)
+  # What CI builds under the sanitizers (build preset asan): the processes,
+  # the launcher, the unit tests of RESBED_SANITIZER_UNIT_TESTS
+  # (cmake/ResbedProcess.cmake) and the canary of mp_asan_smoke; a misspelt
+  # name fails at generate time.
+  add_custom_target(sanitizer_subset)
+  add_dependencies(sanitizer_subset resbed resbed-plant resbed-agent resbed-attacker sanitizer_canary
+                   ${RESBED_SANITIZER_UNIT_TESTS})
 endif()

@@ -16,6 +16,32 @@ function(resbed_process)
   target_link_libraries(${ARG_EXECUTABLE} PRIVATE ${ARG_LIBRARY} resbed_chapters CLI11::CLI11)
 endfunction()
 
+# The sanitizer subset: the unit-test executables that CI also builds and runs
+# under AddressSanitizer and UndefinedBehaviorSanitizer (preset asan, target
+# sanitizer_subset, tools/run-tests.sh, docs/failure-modes.md). The whole tree
+# under the sanitizers does not fit CI's time; these are the tests of the
+# parts that own C handles, parse input, move bytes or run the protocol
+# (transports, lockstep, scenario loader, CVODE and CSDP adapters, recording,
+# attacks, the shells through the toy chapter) and one agent algorithm per
+# chapter (not the chapters' closed loops: minutes at -O0 under the
+# sanitizers). Their GoogleTest cases carry the label unit-sanitizer (one label:
+# gtest_discover_tests cannot pass a list), which the label filters "unit"
+# and "sanitizer" both match.
+set(RESBED_SANITIZER_UNIT_TESTS
+    test_transport_contract test_cyclone_process test_lockstep test_scenario test_failure_modes
+    test_cvode test_lmi test_run_summary test_attacks test_dos test_network_options test_registry
+    test_plant test_composite_plant test_toy_chapter test_sweep
+    test_ch3_estimators test_event_resilient test_ch5_secure_arm_agent test_ch6_law)
+
+# The label of a unit-test executable's GoogleTest cases.
+function(resbed_unit_test_label test_name out_var)
+  if(test_name IN_LIST RESBED_SANITIZER_UNIT_TESTS)
+    set(${out_var} unit-sanitizer PARENT_SCOPE)
+  else()
+    set(${out_var} unit PARENT_SCOPE)
+  endif()
+endfunction()
+
 # resbed_unit_tests(SOURCES...): every test_*.cpp is its own GoogleTest
 # executable, run with the kinds of every chapter registered (tests/test_main.cpp).
 function(resbed_unit_tests)
@@ -26,6 +52,7 @@ function(resbed_unit_tests)
                           resbed_attacker_lib resbed_core GTest::gtest GTest::gmock)
     target_compile_definitions(${test_name} PRIVATE
       RESBED_SOURCE_DIR="${CMAKE_SOURCE_DIR}" RESBED_FIXTURE_DIR="${CMAKE_SOURCE_DIR}/tests/fixtures")
-    gtest_discover_tests(${test_name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+    resbed_unit_test_label(${test_name} label)
+    gtest_discover_tests(${test_name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${label})
   endforeach()
 endfunction()

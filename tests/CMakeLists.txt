@@ -14,7 +14,7 @@ endif()
 # exception, a hang or memory exhaustion. A fixed build takes a few seconds.
 add_test(NAME fuzz_corpus
          COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/fuzz_corpus.py --resbed $<TARGET_FILE:resbed>)
-set_tests_properties(fuzz_corpus PROPERTIES TIMEOUT 300 LABELS "unit;fuzz")
+set_tests_properties(fuzz_corpus PROPERTIES TIMEOUT 300 LABELS "unit;fuzz;sanitizer")
 
 # CVXOPT cross-check of the LMI designs (tools/lmi_crosscheck.py, docs/lmi.md);
 # exit code 77 (CVXOPT not installed) is reported by CTest as skipped.
@@ -30,6 +30,9 @@ add_test(NAME report_py
          COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tools/test_report.py --resbed $<TARGET_FILE:resbed>)
 set_tests_properties(report_py PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 LABELS unit)
 
+# Deliberate defects for the sanitizer pass (tests/sanitizer_canary.cpp, mp_asan_smoke).
+add_executable(sanitizer_canary ${CMAKE_CURRENT_SOURCE_DIR}/sanitizer_canary.cpp)
+
 # The toy chapter (tests/toy_chapter/toy_kinds.hpp): kinds registered by the
 # test itself, run through the real shells on the inproc bus.
 add_library(resbed_toy_chapter STATIC ${CMAKE_CURRENT_SOURCE_DIR}/toy_chapter/toy_kinds.cpp)
@@ -38,4 +41,5 @@ target_link_libraries(resbed_toy_chapter PUBLIC resbed_core)
 add_executable(test_toy_chapter ${CMAKE_CURRENT_SOURCE_DIR}/toy_chapter/test_toy_chapter.cpp)
 target_link_libraries(test_toy_chapter PRIVATE resbed_toy_chapter resbed_launcher resbed_test_main GTest::gtest)
 target_compile_definitions(test_toy_chapter PRIVATE RESBED_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-gtest_discover_tests(test_toy_chapter DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+resbed_unit_test_label(test_toy_chapter toy_label)
+gtest_discover_tests(test_toy_chapter DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${toy_label})

@@ -34,12 +34,13 @@ An entry runs as
     resbed run SCENARIO --transport inproc --out {{tmp}}/out [--set ...]
     resbed design SCENARIO --out {{tmp}}/gains.yaml [--set ...]
 
-from {{tmp}}, in its own process group, with RLIMIT_AS (memory_mib) and a
-wall-time limit (seconds; the group is killed at the limit), stdin from
-/dev/null. Verdicts:
+from {{tmp}}, in its own process group, with RLIMIT_AS (memory_mib; for a
+resbed built with AddressSanitizer the sanitizer's hard_rss_limit_mb instead,
+see tools/fuzz_scenario.py) and a wall-time limit (seconds; the group is
+killed at the limit), stdin from /dev/null. Verdicts:
 
     ok          the expected outcome
-    VIOLATION   a signal, an uncaught C++ exception ("terminate called"),
+    VIOLATION   a sanitizer report, a signal, an uncaught C++ exception ("terminate called"),
                 memory exhaustion (std::bad_alloc, ... under the limit), a hang
                 (killed at the time limit), a Python traceback, exit 1/2 without
                 a message, or any other exit code. Never acceptable.

@@ -18,8 +18,13 @@ through {eye: N}; extends:/gains_file: to special files), or adds malformed
     resbed design MUTANT --out FILE [--set ...]                   (mode design)
 
 in its own process group under an address-space limit (RLIMIT_AS,
---memory-mib, set in a preexec_fn) and a wall-time limit (--timeout). Every
-outcome is classified:
+--memory-mib, set in a preexec_fn) and a wall-time limit (--timeout). A
+resbed built with AddressSanitizer (the asan preset) reserves terabytes of
+address space for its shadow memory, so it runs instead under the
+sanitizer's own resident-memory cap (ASAN_OPTIONS hard_rss_limit_mb, three
+times --memory-mib for the shadow and the quarantine; allocator_may_return_null=1
+so that an allocation too large still throws std::bad_alloc as it does
+under RLIMIT_AS). Every outcome is classified:
 
     fine      exit 0; exit 1 or 2 with a message on stderr; a valid run still
               stepping after --step-grace seconds (stopped: the loader is done)
@@ -27,7 +32,8 @@ outcome is classified:
               ("terminate called"); memory exhaustion (std::bad_alloc, out of
               memory, or killed at the limit); a hang (the wall-time limit
               reached before the first step); exit 1/2 without a message; any
-              other exit code; a Python traceback
+              other exit code; a Python traceback; a sanitizer report
+              (AddressSanitizer, LeakSanitizer, UndefinedBehaviorSanitizer)
 
 A finding is minimised by delta debugging (ddmin over the top-level blocks,
 then the lines of the mutant, then its overrides) while its class stays the
@@ -48,6 +54,7 @@ Exit code: 0 no finding, 1 findings (listed), 2 bad usage.
 Standard library only (/usr/bin/python3).
 """
 import argparse
+import functools
 import glob
 import json
 import os
@@ -67,7 +74,9 @@ REPO = os.path.dirname(HERE)
 # --------------------------------------------------------------------------- running one command under limits
 
 PROGRESS_RE = re.compile(rb"\[[#.]{8,}\]\s+[\d.]+%")  # the launcher's progress line: the run is stepping
-MEMORY_RE = re.compile(rb"bad_alloc|out of memory|Cannot allocate memory|std::length_error", re.I)
+MEMORY_RE = re.compile(rb"bad_alloc|out of memory|Cannot allocate memory|std::length_error|rss limit exhausted", re.I)
+SANITIZER_RE = re.compile(rb"ERROR: (?:AddressSanitizer|LeakSanitizer)|runtime error: |"
+                          rb"SUMMARY: (?:AddressSanitizer|LeakSanitizer|UndefinedBehaviorSanitizer)")
 TERMINATE_RE = re.compile(rb"terminate called|what\(\):")
 OUTPUT_CAP = 1 << 16  # bytes of stdout/stderr kept per run
 
@@ -103,9 +112,32 @@ def signal_name(num):
         return str(num)
 
 
-def _limits(memory_mib, file_mib):
+@functools.lru_cache(maxsize=None)
+def is_sanitized(binary):
+    """True when the executable carries AddressSanitizer (its runtime's entry
+    point is named in the file, linked dynamically or statically); read once
+    per path."""
+    try:
+        with open(binary, "rb") as f:
+            return b"__asan_init" in f.read()
+    except OSError:
+        return False
+
+
+def sanitizer_env(env, memory_mib):
+    """env (or os.environ) with ASAN_OPTIONS extended by the resident-memory
+    cap that replaces RLIMIT_AS under AddressSanitizer."""
+    env = dict(os.environ if env is None else env)
+    caps = "allocator_may_return_null=1"
+    if memory_mib:
+        caps += ":hard_rss_limit_mb=%d" % (3 * memory_mib)
+    env["ASAN_OPTIONS"] = (env["ASAN_OPTIONS"] + ":" if env.get("ASAN_OPTIONS") else "") + caps
+    return env
+
+
+def _limits(memory_mib, file_mib, address_space=True):
     def apply():
-        if memory_mib:
+        if memory_mib and address_space:
             lim = memory_mib << 20
             resource.setrlimit(resource.RLIMIT_AS, (lim, lim))
         if file_mib:
@@ -152,18 +184,23 @@ class ProgressScan:
 
 def run_limited(argv, cwd, seconds, memory_mib, file_mib=1024, step_grace=None, env=None):
     """Runs argv in its own session (process group) with RLIMIT_AS =
-    memory_mib MiB and RLIMIT_FSIZE = file_mib MiB, stdin from /dev/null,
+    memory_mib MiB (under AddressSanitizer: hard_rss_limit_mb, see
+    sanitizer_env) and RLIMIT_FSIZE = file_mib MiB, stdin from /dev/null,
     output to files (so that a chatty child cannot fill our memory). Kills
     the group with SIGKILL at `seconds`, or `step_grace` seconds after the
     launcher's first progress line when step_grace is not None. Returns an
     Outcome (with the peak RSS from wait4)."""
     out = Outcome()
+    sanitized = is_sanitized(argv[0])
+    if sanitized:
+        env = sanitizer_env(env, memory_mib)
     with tempfile.TemporaryDirectory(prefix="resbed-fuzz-io-") as io_dir:
         so_path, se_path = os.path.join(io_dir, "stdout"), os.path.join(io_dir, "stderr")
         with open(so_path, "wb") as so, open(se_path, "wb") as se, open(os.devnull, "rb") as devnull:
             start = time.monotonic()
             proc = subprocess.Popen(argv, cwd=cwd, stdin=devnull, stdout=so, stderr=se, env=env,
-                                    start_new_session=True, preexec_fn=_limits(memory_mib, file_mib))
+                                    start_new_session=True,
+                                    preexec_fn=_limits(memory_mib, file_mib, address_space=not sanitized))
             stepping_since = None
             status = rusage = None
             scan = ProgressScan(se_path)
@@ -208,9 +245,12 @@ FINE = "fine"
 
 def classify(out, memory_mib):
     """(class, detail). class FINE for the outcomes the issue allows, else
-    one of: signal, uncaught-exception, memory, hang, silent-exit,
-    bad-exit-code, traceback."""
+    one of: sanitizer, signal, uncaught-exception, memory, hang,
+    silent-exit, bad-exit-code, traceback."""
     err = out.stderr
+    if SANITIZER_RE.search(err):
+        m = SANITIZER_RE.search(err)
+        return "sanitizer", err[m.start():].split(b"\n", 1)[0].decode("utf-8", "replace")[:200]
     if out.stopped:
         return FINE, "valid run, stopped while stepping"
     if MEMORY_RE.search(err) or (out.signal == signal.SIGKILL and not out.timed_out):

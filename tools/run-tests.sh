@@ -1,14 +1,17 @@
 #!/usr/bin/env bash
-# The README's second command (and .ci/run): install, build, run every test.
-# RESBED_ASAN=1 also builds the sanitizer preset (ASan+UBSan, build-asan/)
-# and runs its test preset: the unit tests, the fuzz corpus and
-# mp_asan_smoke (CMakePresets.json, docs/failure-modes.md).
+# The README's second command (and .ci/run): install, build, run every test,
+# then the sanitizer subset: the four programs and the unit tests of
+# RESBED_SANITIZER_UNIT_TESTS (cmake/ResbedProcess.cmake) built under
+# AddressSanitizer and UndefinedBehaviorSanitizer into build-asan/ (presets
+# asan), and their tests, the fuzz corpus and mp_asan_smoke run there
+# (docs/failure-modes.md). RESBED_SANITIZERS=0 skips the sanitizer pass.
+# Arguments go to the first ctest (for example -R or -L).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 tools/build.sh
 (cd build && ctest --output-on-failure --timeout 900 "$@")
-if [[ "${RESBED_ASAN:-0}" == 1 ]]; then
+if [[ "${RESBED_SANITIZERS:-1}" == 1 ]]; then
   cmake --preset asan
-  cmake --build build-asan -j "$(nproc)"
+  cmake --build --preset asan -j "$(nproc)"
   ctest --preset asan --timeout 900
 fi

@@ -14,11 +14,11 @@ foreach(case flagship_transports repeat_identical by_hand kill_agent kill_plant 
   set_tests_properties(mp_${case} PROPERTIES LABELS multiprocess TIMEOUT 600
                        ENVIRONMENT "RESBED_BIN=${CMAKE_BINARY_DIR}/bin;RESBED_TMP=${CMAKE_BINARY_DIR}/test-runs")
 endforeach()
-# The short multi-process run of the sanitizer build (test preset asan).
+# The short multi-process run of the sanitizer subset (test preset asan).
 add_test(NAME mp_asan_smoke
          COMMAND ${CMAKE_SOURCE_DIR}/tools/netns-run.sh ${RESBED_PY} ${RESBED_MP} asan_smoke
          WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
-set_tests_properties(mp_asan_smoke PROPERTIES LABELS "multiprocess;asan" TIMEOUT 600
+set_tests_properties(mp_asan_smoke PROPERTIES LABELS "multiprocess;sanitizer" TIMEOUT 600
                      ENVIRONMENT "RESBED_BIN=${CMAKE_BINARY_DIR}/bin;RESBED_TMP=${CMAKE_BINARY_DIR}/test-runs")
 # The full flagship on four transports takes several minutes on 2 cores.
 set_tests_properties(mp_flagship_transports PROPERTIES TIMEOUT 1500)

@@ -13,6 +13,7 @@ import shutil
 import signal
 import subprocess
 import sys
+import tempfile
 import time
 
 BIN = os.environ.get("RESBED_BIN", "build/bin")
@@ -539,10 +540,48 @@ def case_bad_scenario():
 SANITIZER_REPORT = ("ERROR: AddressSanitizer", "ERROR: LeakSanitizer", "runtime error:", "SUMMARY: UndefinedBehaviorSanitizer")
 
 
+def check_sanitizer_pass():
+    """In the sanitizer pass (RESBED_SANITIZED=1, set by the test preset
+    asan): the four programs carry AddressSanitizer, and the canary's
+    deliberate defects are reported and fail (so a clean pass means
+    something). Returns whether it checked."""
+    if os.environ.get("RESBED_SANITIZED") != "1":
+        return False
+    for program in ["resbed", "resbed-plant", "resbed-agent", "resbed-attacker"]:
+        with open(os.path.join(BIN, program), "rb") as f:
+            if b"__asan_init" not in f.read():
+                fail(f"{program} in {BIN} is not built with AddressSanitizer")
+    canary = os.path.join(BIN, "sanitizer_canary")
+    for option, report in [("--heap-overflow", "ERROR: AddressSanitizer: heap-buffer-overflow"),
+                           ("--signed-overflow", "runtime error: signed integer overflow")]:
+        proc = subprocess.run([canary, option], capture_output=True, text=True, timeout=60)
+        if proc.returncode == 0 or report not in proc.stderr:
+            fail(f"sanitizer_canary {option}: exit {proc.returncode} without '{report}': {proc.stderr[-2000:]}")
+    proc = subprocess.run([canary, "--clean"], capture_output=True, text=True, timeout=60)
+    if proc.returncode != 0 or any(r in proc.stderr for r in SANITIZER_REPORT):
+        fail(f"sanitizer_canary --clean: exit {proc.returncode}: {proc.stderr[-2000:]}")
+    # The fuzz harness (tools/fuzz_scenario.py, tests/fuzz_corpus.py) runs a
+    # sanitized program under its RSS cap instead of RLIMIT_AS and calls a
+    # report a finding.
+    sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "tools"))
+    from fuzz_scenario import FINE, classify, run_limited
+    with tempfile.TemporaryDirectory() as cwd:
+        for option, expected in [("--heap-overflow", "sanitizer"), ("--clean", FINE)]:
+            verdict, detail = classify(run_limited([canary, option], cwd, 60, 1024), 1024)
+            if verdict != expected:
+                fail(f"fuzz harness on sanitizer_canary {option}: {verdict} ({detail}), expected {expected}")
+    print("sanitized programs; the canary's heap overflow and signed overflow are reported and fail, "
+          "also through the fuzz harness")
+    return True
+
+
 def case_asan_smoke():
     """The short multi-process run of the sanitizer build (tools/run-tests.sh):
     the flagship for 1 s on both vendors at once (mixed) and in-process, equal
-    digests, and no sanitizer report in any log or on stderr."""
+    digests, and no sanitizer report in any log or on stderr. In the
+    sanitizer pass also check_sanitizer_pass()."""
+    if not check_sanitizer_pass():
+        print("default build (RESBED_SANITIZED unset): the runs only")
     digests = {}
     for transport in ["mixed", "inproc"]:
         path = out_dir("asan-smoke-" + transport)
