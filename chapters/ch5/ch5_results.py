@@ -258,7 +258,6 @@ def claims(sets):
 
 def grid_report(path):
     """(markdown, ok) for a sweep with grid cells."""
-    import shlex
     with open(os.path.join(path, "sweep.json")) as f:
         sweep = json.load(f)
     keys = [g["key"] for g in sweep.get("grid", [])]
@@ -268,12 +267,7 @@ def grid_report(path):
     passed = total = 0
     for run in sweep["runs"]:
         p = os.path.join(path, run["dir"], "summary.json")
-        sets = {}
-        words = shlex.split(run["command"])
-        for i, w in enumerate(words[:-1]):
-            if w == "--set":
-                k, _, v = words[i + 1].partition("=")
-                sets[k] = v
+        sets = dict(o.partition("=")[::2] for o in run["overrides"])  # seed first, then common, then the cell
         name = run["id"].split("/")[0]
         cells = [sets.get(k, "") .replace("|", "\\|") for k in keys]
         if not os.path.exists(p):

@@ -275,16 +275,11 @@ def report(runs):
 
 def grid_cells(sweep_dir):
     """[(sets {key: value}, summary or None)] of a `resbed sweep --grid` directory."""
-    import shlex
     with open(os.path.join(sweep_dir, "sweep.json")) as f:
         sweep = json.load(f)
     out = []
     for run in sweep["runs"]:
-        sets, words = {}, shlex.split(run["command"])
-        for i, w in enumerate(words[:-1]):
-            if w == "--set":
-                k, _, v = words[i + 1].partition("=")
-                sets[k] = v
+        sets = dict(o.partition("=")[::2] for o in run["overrides"])  # seed first, then common, then the cell
         p = os.path.join(sweep_dir, run["dir"], "summary.json")
         summary = None
         if os.path.isfile(p):
@@ -413,7 +408,7 @@ def grid_self_test():
         with tempfile.TemporaryDirectory() as d:
             runs = []
             for i, c in enumerate(cells):
-                runs.append({"dir": "runs/c%d" % i, "command": "resbed run x --set attacks[0].delta=%s" % fault_deltas(good[i])[0]})
+                runs.append({"dir": "runs/c%d" % i, "overrides": ["attacks[0].delta=%s" % fault_deltas(good[i])[0]]})
                 os.makedirs(os.path.join(d, "runs/c%d" % i))
                 if c is not None:
                     with open(os.path.join(d, "runs/c%d" % i, "summary.json"), "w") as f:

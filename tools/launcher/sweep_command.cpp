@@ -218,7 +218,7 @@ int sweep_scenarios(const SweepOptions& options) {
     plan["runs"] = nlohmann::json::array();
     for (const sweep::PlannedRun& run : runs)
       plan["runs"].push_back({{"index", run.index}, {"id", run.id}, {"dir", "runs/" + run.id},
-                              {"command", shell_line(run.argv)}});
+                              {"seed", run.seed}, {"overrides", run.overrides}, {"command", shell_line(run.argv)}});
     write_table(spec.out_dir + "/sweep.json", plan.dump(2) + "\n");
     for (const sweep::PlannedRun& run : runs) {
       expected[run.index] = resolved_scenario_yaml(spec.scenario_paths[run.scenario], run.overrides);
