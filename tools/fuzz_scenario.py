@@ -75,7 +75,7 @@ REPO = os.path.dirname(HERE)
 
 PROGRESS_RE = re.compile(rb"\[[#.]{8,}\]\s+[\d.]+%")  # the launcher's progress line: the run is stepping
 MEMORY_RE = re.compile(rb"bad_alloc|out of memory|Cannot allocate memory|std::length_error|rss limit exhausted", re.I)
-SANITIZER_RE = re.compile(rb"ERROR: (?:AddressSanitizer|LeakSanitizer)|runtime error: |"
+SANITIZER_RE = re.compile(rb"ERROR: (?:AddressSanitizer|LeakSanitizer)|runtime error:|"
                           rb"SUMMARY: (?:AddressSanitizer|LeakSanitizer|UndefinedBehaviorSanitizer)")
 TERMINATE_RE = re.compile(rb"terminate called|what\(\):")
 OUTPUT_CAP = 1 << 16  # bytes of stdout/stderr kept per run
@@ -248,9 +248,9 @@ def classify(out, memory_mib):
     one of: sanitizer, signal, uncaught-exception, memory, hang,
     silent-exit, bad-exit-code, traceback."""
     err = out.stderr
-    if SANITIZER_RE.search(err):
-        m = SANITIZER_RE.search(err)
-        return "sanitizer", err[m.start():].split(b"\n", 1)[0].decode("utf-8", "replace")[:200]
+    report = SANITIZER_RE.search(err)
+    if report:
+        return "sanitizer", err[report.start():].split(b"\n", 1)[0].decode("utf-8", "replace")[:200]
     if out.stopped:
         return FINE, "valid run, stopped while stepping"
     if MEMORY_RE.search(err) or (out.signal == signal.SIGKILL and not out.timed_out):

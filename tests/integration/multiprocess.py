@@ -16,6 +16,9 @@ import sys
 import tempfile
 import time
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "tools"))
+from fuzz_scenario import FINE, SANITIZER_RE, classify, is_sanitized, run_limited  # noqa: E402
+
 BIN = os.environ.get("RESBED_BIN", "build/bin")
 TMP = os.environ.get("RESBED_TMP", "/tmp/resbed-test-runs")
 FLAGSHIP = "scenarios/grid_luenberger.yaml"
@@ -537,9 +540,6 @@ def case_bad_scenario():
     print(f"{len(bad)} bad fixtures and a bad override rejected with exit 2, nothing started")
 
 
-SANITIZER_REPORT = ("ERROR: AddressSanitizer", "ERROR: LeakSanitizer", "runtime error:", "SUMMARY: UndefinedBehaviorSanitizer")
-
-
 def check_sanitizer_pass():
     """In the sanitizer pass (RESBED_SANITIZED=1, set by the test preset
     asan): the four programs carry AddressSanitizer, and the canary's
@@ -548,9 +548,8 @@ def check_sanitizer_pass():
     if os.environ.get("RESBED_SANITIZED") != "1":
         return False
     for program in ["resbed", "resbed-plant", "resbed-agent", "resbed-attacker"]:
-        with open(os.path.join(BIN, program), "rb") as f:
-            if b"__asan_init" not in f.read():
-                fail(f"{program} in {BIN} is not built with AddressSanitizer")
+        if not is_sanitized(os.path.join(BIN, program)):
+            fail(f"{program} in {BIN} is not built with AddressSanitizer")
     canary = os.path.join(BIN, "sanitizer_canary")
     for option, report in [("--heap-overflow", "ERROR: AddressSanitizer: heap-buffer-overflow"),
                            ("--signed-overflow", "runtime error: signed integer overflow")]:
@@ -558,13 +557,11 @@ def check_sanitizer_pass():
         if proc.returncode == 0 or report not in proc.stderr:
             fail(f"sanitizer_canary {option}: exit {proc.returncode} without '{report}': {proc.stderr[-2000:]}")
     proc = subprocess.run([canary, "--clean"], capture_output=True, text=True, timeout=60)
-    if proc.returncode != 0 or any(r in proc.stderr for r in SANITIZER_REPORT):
+    if proc.returncode != 0 or SANITIZER_RE.search(proc.stderr.encode()):
         fail(f"sanitizer_canary --clean: exit {proc.returncode}: {proc.stderr[-2000:]}")
     # The fuzz harness (tools/fuzz_scenario.py, tests/fuzz_corpus.py) runs a
     # sanitized program under its RSS cap instead of RLIMIT_AS and calls a
     # report a finding.
-    sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "tools"))
-    from fuzz_scenario import FINE, classify, run_limited
     with tempfile.TemporaryDirectory() as cwd:
         for option, expected in [("--heap-overflow", "sanitizer"), ("--clean", FINE)]:
             verdict, detail = classify(run_limited([canary, option], cwd, 60, 1024), 1024)
@@ -591,7 +588,7 @@ def case_asan_smoke():
         for name in os.listdir(os.path.join(path, "logs")):
             with open(os.path.join(path, "logs", name), errors="replace") as f:
                 logs += f.read()
-        found = [r for r in SANITIZER_REPORT if r in logs]
+        found = SANITIZER_RE.findall(logs.encode(errors="replace"))
         if proc.returncode != 0 or found:
             fail(f"{transport}: exit {proc.returncode}, sanitizer reports {found}: {logs[-4000:]}")
         s = summary(path)
