@@ -145,15 +145,16 @@ class AgentNode final : public LockstepNode {
     const bool record = k % scenario_.recording.every == 0 || k + 1 == scenario_.steps();
     if (record) {
       require_finite(algorithm_->record(), record_names_, "recorded entry", name_, k);
-      estimate_trace_->row(k, t_k, algorithm_->record());
-      if (internals_trace_) internals_trace_->row(k, t_k, algorithm_->internals());
+      // Staged now (the values of t_k), written once the frame is out.
+      estimate_trace_->stage(k, t_k, algorithm_->record());
+      if (internals_trace_) internals_trace_->stage(k, t_k, algorithm_->internals());
       if (measurement_trace_) {
         std::vector<std::string> cells{std::to_string(k), format_double(t_k)};
         for (int c = 0; c < held_.channel_count(); ++c) {
           cells.push_back(held_.delivered_now(c) ? "1" : "0");
           for (Eigen::Index r = 0; r < held_.held(c).size(); ++r) cells.push_back(format_double(held_.held(c)[r]));
         }
-        measurement_trace_->row(cells);
+        measurement_trace_->stage(cells);
       }
     }
 
@@ -180,6 +181,14 @@ class AgentNode final : public LockstepNode {
       frame.actuations.push_back(std::move(a));
     }
     transport_.write(Topic::kFrameSent, frame);
+    // The trace rows of step k leave the critical path: the middlebox and
+    // the other agents wait for the frame, nobody waits for the rows. They
+    // are written before the step counts as completed.
+    if (record) {
+      estimate_trace_->flush();
+      if (internals_trace_) internals_trace_->flush();
+      if (measurement_trace_) measurement_trace_->flush();
+    }
   }
 
   /// Inter-event times are counted in whole steps, then scaled, so that

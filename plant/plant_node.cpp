@@ -149,7 +149,8 @@ class PlantNode final : public LockstepNode {
       }
       simulator_.advance(t_k, u_, w_);
     }
-    if (k % scenario_.recording.every == 0 || k + 1 == steps_) trace_->row(k, t_k, simulator_.state());
+    const bool record = k % scenario_.recording.every == 0 || k + 1 == steps_;
+    if (record) trace_->stage(k, t_k, simulator_.state());  // written once the frame is out
     StepFrame frame;
     frame.header = header(k);
     frame.receiver = node_id::kAttacker;
@@ -164,6 +165,7 @@ class PlantNode final : public LockstepNode {
       }
     }
     transport_.write(Topic::kFrameSent, frame);
+    if (record) trace_->flush();
     w_ = noise_.draw();
     completed_ = k + 1;
   }

@@ -17,9 +17,15 @@
 namespace resbed {
 
 std::string format_double(double value) {
+  std::string out;
+  append_double(out, value);
+  return out;
+}
+
+void append_double(std::string& out, double value) {
   char buffer[32];
   const std::to_chars_result r = std::to_chars(buffer, buffer + sizeof buffer, value, std::chars_format::general, 17);
-  return std::string(buffer, r.ptr);
+  out.append(buffer, r.ptr);
 }
 
 void make_directories(const std::string& path) {
@@ -44,17 +50,40 @@ CsvTrace::~CsvTrace() {
 }
 
 void CsvTrace::row(uint32_t step, double time, const Eigen::VectorXd& values) {
-  std::string line = std::to_string(step) + "," + format_double(time);
-  for (Eigen::Index i = 0; i < values.size(); ++i) line += "," + format_double(values[i]);
-  line += "\n";
-  write(line);
+  stage(step, time, values);
+  flush();
 }
 
 void CsvTrace::row(const std::vector<std::string>& cells) {
-  std::string line;
-  for (std::size_t i = 0; i < cells.size(); ++i) line += (i ? "," : "") + cells[i];
-  line += "\n";
-  write(line);
+  stage(cells);
+  flush();
+}
+
+void CsvTrace::stage(uint32_t step, double time, const Eigen::VectorXd& values) {
+  char buffer[16];
+  const std::to_chars_result r = std::to_chars(buffer, buffer + sizeof buffer, step);
+  staged_.append(buffer, r.ptr);
+  staged_ += ',';
+  append_double(staged_, time);
+  for (Eigen::Index i = 0; i < values.size(); ++i) {
+    staged_ += ',';
+    append_double(staged_, values[i]);
+  }
+  staged_ += '\n';
+}
+
+void CsvTrace::stage(const std::vector<std::string>& cells) {
+  for (std::size_t i = 0; i < cells.size(); ++i) {
+    if (i) staged_ += ',';
+    staged_ += cells[i];
+  }
+  staged_ += '\n';
+}
+
+void CsvTrace::flush() {
+  if (staged_.empty()) return;
+  write(staged_);
+  staged_.clear();
 }
 
 void CsvTrace::write(const std::string& line) {
@@ -126,13 +155,8 @@ void cut_trace_to_steps(const std::string& path, uint32_t steps) {
 }
 
 void CsvTrace::rows(const std::vector<std::vector<std::string>>& rows) {
-  if (rows.empty()) return;
-  std::string text;
-  for (const std::vector<std::string>& cells : rows) {
-    for (std::size_t i = 0; i < cells.size(); ++i) text += (i ? "," : "") + cells[i];
-    text += "\n";
-  }
-  write(text);  // one checked write for the step's rows (throws OutputError)
+  for (const std::vector<std::string>& cells : rows) stage(cells);
+  flush();  // one checked write for the step's rows (throws OutputError)
 }
 
 }  // namespace resbed

@@ -76,6 +76,29 @@ TEST(CheckedOutput, TraceRowsAreWrittenWholeAndAtOnce) {
   fs::remove_all(dir);
 }
 
+// A process stages its rows before it changes the values and writes them
+// after its frame is out: nothing reaches the file before flush(), the rows
+// come out in staging order and formatted as row() formats them, and rows
+// never flushed (a step that did not complete) are dropped.
+TEST(CheckedOutput, StagedRowsReachTheFileOnlyAtFlushInOrder) {
+  const std::string dir = temp_folder();
+  const std::string path = dir + "/t.csv";
+  {
+    CsvTrace trace(path, {"step", "t", "x"});
+    Eigen::VectorXd x = Eigen::VectorXd::Constant(1, 0.5);
+    trace.stage(7, 0.007, x);
+    x[0] = -1e-300;  // the row holds the staged value, not the vector
+    trace.stage({"8", "a b", "c"});
+    EXPECT_EQ(read(path), "step,t,x\n");
+    trace.flush();
+    EXPECT_EQ(read(path), "step,t,x\n7,0.0070000000000000001,0.5\n8,a b,c\n");
+    trace.flush();  // nothing staged: nothing written
+    trace.stage(9, 0.009, x);
+  }
+  EXPECT_EQ(read(path), "step,t,x\n7,0.0070000000000000001,0.5\n8,a b,c\n");
+  fs::remove_all(dir);
+}
+
 TEST(AtomicOutput, ReplacesTheFileWholeAndLeavesNoTemporary) {
   const std::string dir = temp_folder();
   const std::string path = dir + "/summary.json";

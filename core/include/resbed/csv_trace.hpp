@@ -31,12 +31,23 @@ class CsvTrace {
   /// write. Throws OutputError if the write fails.
   void rows(const std::vector<std::vector<std::string>>& rows);
 
+  /// Formats a row now and keeps it for flush(), so that a process can take
+  /// its values before it changes them and write them after it has sent
+  /// its frame (the write then leaves the step's critical path). Rows
+  /// staged and never flushed (a step that did not complete) are dropped.
+  void stage(uint32_t step, double time, const Eigen::VectorXd& values);
+  void stage(const std::vector<std::string>& cells);
+  /// Writes every staged row in one checked write (nothing if none).
+  /// Throws OutputError if the write fails.
+  void flush();
+
   const std::string& path() const { return path_; }
 
  private:
   void write(const std::string& line);
 
   std::string path_;
+  std::string staged_;  ///< rows formatted by stage(), not yet written
   int fd_ = -1;
   int failed_ = 0;  ///< errno of the first failed write
 };
@@ -51,6 +62,8 @@ void cut_trace_to_steps(const std::string& path, uint32_t steps);
 /// %.17g of a double (std::to_chars with precision 17, which is specified
 /// to give exactly what printf("%.17g") gives in the C locale, faster).
 std::string format_double(double value);
+/// format_double(value) appended to `out`, without a temporary string.
+void append_double(std::string& out, double value);
 
 /// Creates a directory and its parents; throws OutputError on failure.
 void make_directories(const std::string& path);
