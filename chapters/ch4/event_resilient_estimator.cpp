@@ -13,7 +13,9 @@ class EventResilientEstimator::Dynamics final : public OdeSystem {
  public:
   explicit Dynamics(const EventResilientEstimator& e) : e_(e) {}
   int size() const override { return static_cast<int>(e_.w_.size()); }
-  void rhs(double t, const Eigen::VectorXd& w, Eigen::VectorXd& wdot) const override { wdot = e_.derivative(t, w); }
+  void rhs(double t, const Eigen::VectorXd& w, Eigen::VectorXd& wdot) const override {
+    e_.derivative_into(t, w, e_.xi_held_, wdot);
+  }
 
  private:
   const EventResilientEstimator& e_;
@@ -44,6 +46,7 @@ EventResilientEstimator::EventResilientEstimator(const LinearExosystemSpec& plan
   require(spec.x0.size() == nx_ && spec.d0.size() == nd_, "x0/d0 sizes");
   require(D_.rows() == m_ && D_.cols() == nd_, "D must be m_i x n_d");
   if (spec.compensation == "oracle") oracle_.emplace(spec.oracle_signal);
+  adaptive_ = spec.compensation == "adaptive";
   use_cvode(nx_ + nd_ + 2, spec.integrator);
   w_ = Eigen::VectorXd::Zero(nx_ + nd_ + 2);
   w_.head(nx_) = spec.x0;
@@ -84,28 +87,53 @@ double EventResilientEstimator::compensation(double t) const {
 }
 
 Eigen::VectorXd EventResilientEstimator::derivative(double t, const Eigen::VectorXd& w) const {
+  Eigen::VectorXd wdot(w.size());
+  derivative_into(t, w, xi_star(), wdot);
+  return wdot;
+}
+
+// Each product is evaluated on its own into a scratch vector, exactly as
+// Eigen evaluates a product nested in a coefficient-wise expression into a
+// temporary, and the sums keep their order, so the result is bit-identical
+// to the expressions in the comments (the committed ch4 digests pin this).
+void EventResilientEstimator::derivative_into(double t, const Eigen::VectorXd& w, const Eigen::VectorXd& xi,
+                                              Eigen::VectorXd& wdot) const {
+  Scratch& s = scratch_;
   const auto xh = w.head(nx_);
   const auto dh = w.segment(nx_, nd_);
   const double eh = w(nx_ + nd_), vp = w(nx_ + nd_ + 1);
-  Eigen::VectorXd delta = Eigen::VectorXd::Zero(m_);
-  if (has_measurement()) delta = measurement() - C_ * xh - D_ * dh;
-  const double wd = (spec_.W * delta)(0);
-  const Eigen::VectorXd xi = xi_star();
-  Eigen::VectorXd wdot(w.size());
-  wdot.head(nx_) = A_ * xh + spec_.K * delta + spec_.M * xi + B_ * dh + F_.col(0) * v_of(t, wd, eh);
+  // delta = y - C xhat - D dhat (0 before the first measurement)
+  s.delta.resize(m_);
+  if (has_measurement()) {
+    s.delta.noalias() = measurement() - C_ * xh - D_ * dh;
+  } else {
+    s.delta.setZero();
+  }
+  s.wd.noalias() = spec_.W * s.delta;
+  const double wd = s.wd(0);
+  // xhat' = A xhat + K delta + M xi + B dhat + F v
+  s.Axh.noalias() = A_ * xh;
+  s.Kdelta.noalias() = spec_.K * s.delta;
+  s.Mxi.noalias() = spec_.M * xi;
+  s.Bdh.noalias() = B_ * dh;
+  wdot.resize(w.size());
+  wdot.head(nx_) = s.Axh + s.Kdelta + s.Mxi + s.Bdh + F_.col(0) * v_of(t, wd, eh);
   if (spec_.disturbance_observer) {
-    wdot.segment(nx_, nd_) = S_ * dh + spec_.G * delta + spec_.J * xi;
+    // dhat' = S dhat + G delta + J xi
+    s.disturbance.noalias() = S_ * dh + spec_.G * s.delta + spec_.J * xi;
+    wdot.segment(nx_, nd_) = s.disturbance;
   } else {
     wdot.segment(nx_, nd_).setZero();
   }
-  wdot(nx_ + nd_) = spec_.compensation == "adaptive" ? -spec_.a1 * eh + 2.0 * spec_.a2 * phi(t) * std::abs(wd) : 0.0;
-  const Eigen::VectorXd mu = xh + B_ * dh - s_bar_;
-  wdot(nx_ + nd_ + 1) = -spec_.rho * vp - spec_.q * mu.squaredNorm() + spec_.varsigma;
-  return wdot;
+  wdot(nx_ + nd_) = adaptive_ ? -spec_.a1 * eh + 2.0 * spec_.a2 * phi(t) * std::abs(wd) : 0.0;
+  // mu = xhat + B dhat - sbar
+  s.mu.noalias() = xh + s.Bdh - s_bar_;
+  wdot(nx_ + nd_ + 1) = -spec_.rho * vp - spec_.q * s.mu.squaredNorm() + spec_.varsigma;
 }
 
 void EventResilientEstimator::advance(uint32_t k) {
   const double t0 = k * h(), t1 = (k + 1) * h();
+  xi_held_ = xi_star();  // held over [t_k, t_{k+1})
   const Dynamics dynamics(*this);
   integrate(dynamics, t0, t1, w_);
   t_ = t1;

@@ -91,6 +91,11 @@ class EventResilientEstimator final : public SampledAgent {
   double compensation(double t) const;
   /// dw/dt of the ODE at (t, w) with the inputs held now (for tests).
   Eigen::VectorXd derivative(double t, const Eigen::VectorXd& w) const;
+  /// derivative() with xi*_i given (it is held over a step) and written into
+  /// wdot (resized to w.size()); allocation-free once the scratch is sized.
+  /// Bit-identical to derivative(): the same Eigen expressions, evaluated
+  /// into preallocated vectors instead of temporaries.
+  void derivative_into(double t, const Eigen::VectorXd& w, const Eigen::VectorXd& xi, Eigen::VectorXd& wdot) const;
   const Eigen::VectorXd& ode_state() const { return w_; }
 
  private:
@@ -102,6 +107,12 @@ class EventResilientEstimator final : public SampledAgent {
   double v_of(double t, double wd, double eps_hat) const;
   void sync_estimate();
 
+  /// The temporaries of derivative_into(), kept so that CVODE's right-hand
+  /// side calls (tens per step) allocate nothing.
+  struct Scratch {
+    Eigen::VectorXd delta, wd, Axh, Kdelta, Mxi, Bdh, mu, disturbance;
+  };
+
   int nx_ = 0, nd_ = 0, m_ = 0;
   EventResilientSpec spec_;
   Eigen::MatrixXd A_, B_, S_, F_, C_, D_;
@@ -109,12 +120,15 @@ class EventResilientEstimator final : public SampledAgent {
   std::optional<TimeExpression> oracle_;
   Eigen::VectorXd w_, z_;
   double t_ = 0.0;
+  Eigen::VectorXd xi_held_;  ///< xi*_i over the step being integrated (advance())
+  mutable Scratch scratch_;
   // Event-based communication state.
   Eigen::VectorXd s_bar_;                          ///< (4.5)
   std::optional<Eigen::VectorXd> last_delivered_;  ///< own value last known delivered (initially s(t_0))
   std::map<uint32_t, Eigen::VectorXd> outstanding_;  ///< sent step -> value, outcome unknown
   Eigen::VectorXd s_star_own_;                     ///< (4.13), own entry
   bool dos_mode_ = false;
+  bool adaptive_ = false;  ///< spec_.compensation == "adaptive", decided once
   int64_t last_event_index_ = -1;  ///< step index of the instant of the last event
   int64_t sigma_steps_ = 1;
   // Statistics.

@@ -68,6 +68,26 @@ TEST(EventResilientEstimator, DerivativeByHand) {
   EXPECT_NEAR(w(3), -0.006, 1e-15);
 }
 
+// CVODE calls the right-hand side through derivative_into(), which keeps its
+// temporaries between calls: a call must not depend on the one before.
+TEST(EventResilientEstimator, DerivativeIntoCarriesNothingFromTheCallBefore) {
+  EventResilientEstimator est(scalar_plant(), scalar_spec(), test_support::agent_setup(scalar_plant(), 1, {{2, 1.0}}, kH));
+  // Before any measurement delta = 0: xhat' = -1 + 0 + (-1) * 0 + 0.5 + 0 (v = 0 at delta = 0), no neighbour yet.
+  Eigen::VectorXd out;
+  est.derivative_into(0.0, est.ode_state(), est.xi_star(), out);
+  ASSERT_EQ(out.size(), 4);
+  EXPECT_NEAR(out(0), -0.5, 1e-15);
+  EXPECT_NEAR(out(2), -0.03, 1e-15);  // epshat' = -a1 epshat
+  est.update(StepInputs{}.measure(0, vec1(3.0)).from(2, vec1(0.5)));
+  const Eigen::VectorXd w = est.ode_state();
+  const Eigen::VectorXd other = 2.0 * w + Eigen::VectorXd::Constant(4, 0.3);
+  est.derivative_into(0.2, other, est.xi_star(), out);
+  est.derivative_into(0.0, w, est.xi_star(), out);
+  const Eigen::VectorXd fresh = est.derivative(0.0, w);
+  for (int i = 0; i < 4; ++i) EXPECT_EQ(out(i), fresh(i)) << i;  // bit for bit
+  EXPECT_NEAR(out(0), 2.0 - 0.961523947640823, 1e-14);  // DerivativeByHand
+}
+
 TEST(EventResilientEstimator, SignAsProofNeedsFlipsCompensation) {
   EventResilientSpec spec = scalar_spec();
   spec.compensation_sign = 1.0;
