@@ -1,5 +1,7 @@
 #include "attacker/attacker_node.hpp"
 
+#include <algorithm>
+#include <array>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
@@ -36,7 +38,23 @@ class AttackerNode final : public LockstepNode {
       : LockstepNode(context, Role::kAttacker, 0),
         pipeline_(context.scenario),
         agents_(context.scenario.agent_count()) {
-    for (const LinkId& link : scenario_.links()) counters_[link];
+    for (const LinkId& link : scenario_.links()) {
+      counters_[link];
+      if (link.kind == LinkKind::kActuation) actuators_.push_back(link.from);
+      if (link.kind != LinkKind::kEstimate) continue;
+      senders_to_[link.to].push_back(link.from);  // its estimates
+      senders_to_[link.from].push_back(link.to);  // its acks
+    }
+    std::sort(actuators_.begin(), actuators_.end());
+    actuators_.erase(std::unique(actuators_.begin(), actuators_.end()), actuators_.end());
+    for (int i = 1; i <= agents_; ++i) {
+      all_agents_.push_back(i);
+      auto& senders = senders_to_[i];
+      std::sort(senders.begin(), senders.end());
+      senders.erase(std::unique(senders.begin(), senders.end()), senders.end());
+      decided_[i] = 0;
+      sent_[i] = 0;
+    }
     for (const auto& attack : pipeline_.attacks()) attack_counts_[attack->name()];
   }
 
@@ -59,42 +77,70 @@ class AttackerNode final : public LockstepNode {
     if (received.topic != Topic::kFrameSent) return;
     const auto& frame = std::get<StepFrame>(received.message);
     const uint32_t k = frame.header.step;
-    const bool fresh = frame.header.sender == node_id::kPlant
-                           ? plant_frames_.emplace(k, frame).second
-                           : agent_frames_[k].emplace(frame.header.sender, frame).second;
+    const int32_t sender = frame.header.sender;
+    if (sender != node_id::kPlant && !known_agent(sender))
+      throw RunError("attacker: step " + std::to_string(k) + ": a frame from " + node_name_of_id(sender) +
+                     ", which is not in the scenario");
+    const bool fresh = sender == node_id::kPlant
+                           ? k >= measured_ && plant_frames_.emplace(k, frame).second
+                           : k >= decided_[sender] && agent_frames_[sender].emplace(k, frame).second;
     if (!fresh)
-      throw RunError("attacker: step " + std::to_string(k) + ": a second frame from " +
-                     node_name_of_id(frame.header.sender));
-    // Phase (a) of step k needs the plant's frame of k; phase (b) the frames of all N agents.
-    while (completed_ < steps_) {
-      if (!phase_b_ && plant_frames_.contains(completed_)) {
-        forward_measurements(completed_);
-        phase_b_ = true;
-      } else if (phase_b_ && agent_frames_[completed_].size() == static_cast<std::size_t>(agents_)) {
-        forward_agent_samples(completed_);
-        phase_b_ = false;
-        ++completed_;
-      } else {
-        break;
-      }
+      throw RunError("attacker: step " + std::to_string(k) + ": a second frame from " + node_name_of_id(sender));
+    // Every sample is decided as soon as its frame is here (each sender's
+    // frames in step order); a receiver's frame goes out as soon as every
+    // sample it can contain is decided. Decisions do not depend on the order
+    // of the links (attack.hpp), and the rows are written per step in
+    // canonical order (flush_completed_steps()), so no arrival order reaches
+    // any output.
+    while (plant_frames_.contains(measured_)) decide_plant_frame();
+    if (sender != node_id::kPlant) {
+      auto& frames = agent_frames_[sender];
+      while (frames.contains(decided_[sender])) decide_agent_frame(sender);
     }
+    send_ready_frames();
+    flush_completed_steps();
   }
 
   uint32_t completed() const override { return completed_; }
 
   std::string waiting_for() const override {
     if (completed_ >= steps_) return "the stop command";
-    if (!phase_b_) return "the plant's frame of step " + std::to_string(completed_);
+    if (measured_ <= completed_) return "the plant's frame of step " + std::to_string(completed_);
     std::string names;
-    auto frames = agent_frames_.find(completed_);
     for (int i = 1; i <= agents_; ++i)
-      if (frames == agent_frames_.end() || !frames->second.contains(i)) names += (names.empty() ? "" : ", ") + node_name_of_id(i);
+      if (decided_.at(i) <= completed_) names += (names.empty() ? "" : ", ") + node_name_of_id(i);
     return "the frames of step " + std::to_string(completed_) + " from " + names;
   }
 
   void end() override { write_stats(); }
 
  private:
+  /// One row of transmissions.csv: a link sample that is not a measurement,
+  /// in the direction it travelled (an ack from the estimate's receiver).
+  struct TransmissionRow {
+    uint32_t step;
+    double time;
+    LinkKind kind;
+    int32_t from, to;
+    int channel;
+    bool is_ack;
+    const char* outcome;  ///< delivered | dropped | altered | delayed | altered+delayed
+  };
+  /// The rows one or more decisions produced, not yet written.
+  struct DecisionRows {
+    std::vector<std::vector<std::string>> attack_log;
+    std::vector<TransmissionRow> transmissions;
+  };
+  /// The rows of one agent sample, with its place in the step's canonical order.
+  struct KeyedRows {
+    std::array<int64_t, 5> key{};
+    DecisionRows rows;
+  };
+  struct StepRows {
+    DecisionRows measurements;    ///< phase (a), already in canonical order
+    std::vector<KeyedRows> agents;  ///< phase (b), sorted when written
+  };
+
   Header header(uint32_t k) const {
     Header h;
     h.step = k;
@@ -106,8 +152,9 @@ class AttackerNode final : public LockstepNode {
 
   /// Runs the pipeline on one sample; returns false if it is dropped.
   /// One attack-log row per attack that acted: its own action, the values
-  /// as sent and as finally delivered, and the final delivery step.
-  bool decide(LinkSample& sample) {
+  /// as sent and as finally delivered, and the final delivery step; they and
+  /// the sample's transmissions row are added to `rows`.
+  bool decide(LinkSample& sample, DecisionRows& rows) {
     auto counter = counters_.find(sample.link);
     if (counter == counters_.end())
       throw RunError("attacker: sample on a link that is not in the scenario: " + std::string(kind_name(sample.link.kind)) +
@@ -116,7 +163,7 @@ class AttackerNode final : public LockstepNode {
     const PipelineOutcome outcome = pipeline_.process(sample);
     LinkCounters& c = counter->second;
     (sample.is_ack ? c.acks_sent : c.sent)++;
-    std::string outcome_text = "delivered";
+    const char* outcome_text = "delivered";
     if (outcome.dropped) {
       (sample.is_ack ? c.acks_dropped : c.dropped)++;
       outcome_text = "dropped";
@@ -128,8 +175,7 @@ class AttackerNode final : public LockstepNode {
       }
       if (outcome.delayed) {
         c.delayed++;
-        outcome_text += outcome.altered ? "+delayed" : "";
-        if (!outcome.altered) outcome_text = "delayed";
+        outcome_text = outcome.altered ? "altered+delayed" : "delayed";
       }
     }
     for (const auto& [index, action] : outcome.acted) {
@@ -142,7 +188,7 @@ class AttackerNode final : public LockstepNode {
         case Action::kDelay: counts.delayed++; break;
         case Action::kNone: break;
       }
-      attack_log_->row({std::to_string(sample.step), format_double(sample.time), attack.name(), attack.kind(),
+      rows.attack_log.push_back({std::to_string(sample.step), format_double(sample.time), attack.name(), attack.kind(),
                         kind_name(sample.link.kind), node_name_of_id(sample.link.from),
                         node_name_of_id(sample.link.to), std::to_string(sample.channel), sample.is_ack ? "1" : "0",
                         action_name(action), outcome.dropped ? "" : std::to_string(sample.delivery_step),
@@ -150,12 +196,11 @@ class AttackerNode final : public LockstepNode {
     }
     if (sample.link.kind != LinkKind::kMeasurement) {
       const bool forward = !sample.is_ack;
-      // Written once per phase (flush_transmissions()): one write for a step's rows.
-      pending_transmissions_.push_back({std::to_string(sample.step), format_double(sample.time),
-                                        kind_name(sample.link.kind),
-                                        node_name_of_id(forward ? sample.link.from : sample.link.to),
-                                        node_name_of_id(forward ? sample.link.to : sample.link.from),
-                                        std::to_string(sample.channel), sample.is_ack ? "ack" : "data", outcome_text});
+      // Formatted and written with the step's rows (flush_completed_steps()).
+      rows.transmissions.push_back({sample.step, sample.time, sample.link.kind,
+                                        forward ? sample.link.from : sample.link.to,
+                                        forward ? sample.link.to : sample.link.from, sample.channel, sample.is_ack,
+                                        outcome_text});
     }
     return !outcome.dropped;
   }
@@ -184,64 +229,136 @@ class AttackerNode final : public LockstepNode {
     transport_.write(TopicKey(Topic::kFrameDelivered, receiver), frame);
   }
 
-  // Phase (a) of step k: the plant's measurements sampled at t_k.
-  void forward_measurements(uint32_t k) {
+  bool known_agent(int32_t id) const { return id >= 1 && id <= agents_; }
+
+  /// Phase (a) of step measured_: the plant's measurements sampled then.
+  void decide_plant_frame() {
+    const uint32_t k = measured_;
     auto node = plant_frames_.extract(k);
     std::vector<Measurement>& measurements = node.mapped().measurements;
     std::sort(measurements.begin(), measurements.end(), [](const Measurement& a, const Measurement& b) {
       return std::tie(a.sensor, a.channel) < std::tie(b.sensor, b.channel);
     });
+    StepRows& rows = step_rows_[k];
     for (Measurement& m : measurements) {
       LinkSample sample{LinkId{LinkKind::kMeasurement, node_id::kPlant, m.sensor}, m.channel, false, m.header.step,
                         m.header.sim_time, m.values, m.header.delivery_step};
-      if (!decide(sample)) continue;
+      if (!decide(sample, rows.measurements)) continue;
       m.values = sample.values;
       m.header.delivery_step = sample.delivery_step;
       outbox(m.header.delivery_step, m.sensor).measurements.push_back(std::move(m));
     }
-    for (int i = 1; i <= agents_; ++i) send_frame(k, i);
+    ++measured_;
   }
 
-  // Phase (b) of step k: the agents' messages and actuation of step k.
-  void forward_agent_samples(uint32_t k) {
-    std::vector<AgentMessage> messages;
-    std::vector<Actuation> actuations;
-    {
-      auto node = agent_frames_.extract(k);
-      for (auto& [sender, frame] : node.mapped()) {
-        for (AgentMessage& m : frame.messages) messages.push_back(std::move(m));
-        for (Actuation& a : frame.actuations) actuations.push_back(std::move(a));
-      }
-    }
-    std::sort(messages.begin(), messages.end(), [](const AgentMessage& a, const AgentMessage& b) {
-      return std::tuple(a.header.sender, a.receiver, static_cast<int>(a.kind), a.acked_step) <
-             std::tuple(b.header.sender, b.receiver, static_cast<int>(b.kind), b.acked_step);
-    });
-    for (AgentMessage& m : messages) {
+  /// Phase (b), for one agent: its messages and actuation of step
+  /// decided_[sender], each with its canonical place among the step's.
+  void decide_agent_frame(int32_t sender) {
+    const uint32_t k = decided_[sender];
+    auto node = agent_frames_[sender].extract(k);
+    StepFrame& frame = node.mapped();
+    std::vector<KeyedRows>& rows = step_rows_[k].agents;
+    for (AgentMessage& m : frame.messages) {
       const bool is_ack = m.kind == AgentMessageKind::kAck;
       // An ack from j to i travels back on the estimate link i -> j.
       LinkId link = is_ack ? LinkId{LinkKind::kEstimate, m.receiver, m.header.sender}
                            : LinkId{LinkKind::kEstimate, m.header.sender, m.receiver};
       LinkSample sample{link, -1, is_ack, m.header.step, m.header.sim_time, m.values, m.header.delivery_step};
-      if (!decide(sample)) continue;
+      KeyedRows& keyed = rows.emplace_back();
+      keyed.key = {0, m.header.sender, m.receiver, static_cast<int64_t>(m.kind), m.acked_step};
+      if (!decide(sample, keyed.rows)) continue;
       m.values = sample.values;
       m.header.delivery_step = sample.delivery_step;
       outbox(m.header.delivery_step, m.receiver).messages.push_back(std::move(m));
     }
-    std::sort(actuations.begin(), actuations.end(), [](const Actuation& a, const Actuation& b) {
-      return std::tie(a.channel, a.header.sender) < std::tie(b.channel, b.header.sender);
-    });
-    for (Actuation& a : actuations) {
+    for (Actuation& a : frame.actuations) {
       LinkSample sample{LinkId{LinkKind::kActuation, a.header.sender, node_id::kPlant, a.channel}, a.channel, false,
                         a.header.step, a.header.sim_time, a.values, a.header.delivery_step};
-      if (!decide(sample)) continue;
+      KeyedRows& keyed = rows.emplace_back();
+      keyed.key = {1, a.channel, a.header.sender, 0, 0};
+      if (!decide(sample, keyed.rows)) continue;
       a.values = sample.values;
       a.header.delivery_step = sample.delivery_step;
       outbox(a.header.delivery_step, node_id::kPlant).actuations.push_back(std::move(a));
     }
-    transmissions_->rows(pending_transmissions_);
-    pending_transmissions_.clear();
-    send_frame(k + 1, node_id::kPlant);
+    ++decided_[sender];
+  }
+
+  /// Agent j's frame of delivery step s can hold the measurements of s and
+  /// what was sent in steps < s by the agents it shares a link with (their
+  /// estimates, or their acks of its own); a delay only moves a sample later.
+  /// So it is complete once phase (a) of s and those agents' frames of s - 1
+  /// are decided.
+  bool agent_frame_ready(int32_t j, uint32_t s) const {
+    if (s >= steps_ || measured_ <= s) return false;
+    if (s == 0) return true;
+    for (int32_t i : senders_to_.at(j))
+      if (decided_.at(i) < s) return false;
+    return true;
+  }
+
+  /// The plant's frame of delivery step s holds the actuation of s - 1, so
+  /// it needs the frames of s - 1 of the agents that actuate. A plant
+  /// without inputs gets it once every agent's frame of s - 1 is decided:
+  /// its frames are then only the pace that keeps it a few steps ahead.
+  bool plant_frame_ready(uint32_t s) const {
+    if (s > steps_) return false;
+    for (int32_t i : actuators_.empty() ? all_agents_ : actuators_)
+      if (decided_.at(i) < s) return false;
+    return true;
+  }
+
+  bool step_decided(uint32_t k) const {
+    if (measured_ <= k) return false;
+    for (int i = 1; i <= agents_; ++i)
+      if (decided_.at(i) <= k) return false;
+    return true;
+  }
+
+  /// Sends every frame that is complete. A plant that waits for its frame
+  /// (it has not sent the measurements of that step) gets it first; a plant
+  /// that runs ahead waits for nothing, so the agents' frames go first.
+  void send_ready_frames() {
+    const bool plant_waits = measured_ <= plant_sent_ && plant_frames_.empty();
+    if (plant_waits) send_ready_plant_frames();
+    for (int j = 1; j <= agents_; ++j)
+      while (agent_frame_ready(j, sent_[j])) send_frame(sent_[j]++, j);
+    send_ready_plant_frames();
+  }
+
+  void send_ready_plant_frames() {
+    while (plant_frame_ready(plant_sent_)) send_frame(plant_sent_++, node_id::kPlant);
+  }
+
+  /// Writes the rows of every step whose samples are all decided and whose
+  /// frames are all sent, in step order: per step, the measurements' rows
+  /// (phase a), then the agents' samples' in canonical order (sender,
+  /// receiver, kind, acked step; then actuation by channel and sender), as
+  /// if all of them had been decided at once. One write per file and call.
+  void flush_completed_steps() {
+    std::vector<std::string> cells;
+    while (completed_ < steps_ && step_decided(completed_) && plant_sent_ > completed_ + 1) {
+      auto node = step_rows_.extract(completed_);
+      if (!node.empty()) {
+        StepRows& rows = node.mapped();
+        write_rows(rows.measurements, cells);
+        std::sort(rows.agents.begin(), rows.agents.end(),
+                  [](const KeyedRows& a, const KeyedRows& b) { return a.key < b.key; });
+        for (const KeyedRows& keyed : rows.agents) write_rows(keyed.rows, cells);
+      }
+      ++completed_;
+    }
+    attack_log_->flush();
+    transmissions_->flush();
+  }
+
+  void write_rows(const DecisionRows& rows, std::vector<std::string>& cells) {
+    for (const std::vector<std::string>& row : rows.attack_log) attack_log_->stage(row);
+    for (const TransmissionRow& r : rows.transmissions) {
+      cells = {std::to_string(r.step), format_double(r.time), kind_name(r.kind), node_name_of_id(r.from),
+               node_name_of_id(r.to), std::to_string(r.channel), r.is_ack ? "ack" : "data", r.outcome};
+      transmissions_->stage(cells);
+    }
   }
 
   void write_stats() const {
@@ -281,11 +398,19 @@ class AttackerNode final : public LockstepNode {
 
   AttackPipeline pipeline_;
   int agents_;
-  uint32_t completed_ = 0;
-  bool phase_b_ = false;  // false: waiting for the plant's frame of step completed_; true: the agents'
-  std::map<uint32_t, StepFrame> plant_frames_;                          // step written -> plant frame
-  std::map<uint32_t, std::map<int32_t, StepFrame>> agent_frames_;       // step written -> agent -> frame
-  std::map<uint32_t, std::map<int32_t, StepFrame>> outbox_;             // delivery step -> receiver -> frame
+  /// Agent j -> the agents whose frames can hold samples for j: those with
+  /// an estimate link to j, and those j has one to (their acks).
+  std::map<int32_t, std::vector<int32_t>> senders_to_;
+  std::vector<int32_t> actuators_;  ///< agents with an actuation link
+  std::vector<int32_t> all_agents_;
+  uint32_t completed_ = 0;  ///< steps whose samples are decided, frames sent and rows written
+  uint32_t measured_ = 0;   ///< steps whose plant frame is decided (phase a)
+  std::map<int32_t, uint32_t> decided_;  ///< agent -> steps whose frame is decided (phase b)
+  std::map<int32_t, uint32_t> sent_;     ///< agent -> next delivery step of its frame
+  uint32_t plant_sent_ = 1;               ///< next delivery step of the plant's frame
+  std::map<uint32_t, StepFrame> plant_frames_;                     // step written -> plant frame, not yet decided
+  std::map<int32_t, std::map<uint32_t, StepFrame>> agent_frames_;  // agent -> step written -> frame, not yet decided
+  std::map<uint32_t, std::map<int32_t, StepFrame>> outbox_;        // delivery step -> receiver -> frame
   std::map<LinkId, LinkCounters> counters_;
   struct AttackCounts {
     uint64_t dropped = 0, altered = 0, replayed = 0, delayed = 0;  ///< altered includes replayed
@@ -293,7 +418,7 @@ class AttackerNode final : public LockstepNode {
   std::map<std::string, AttackCounts> attack_counts_;
   std::unique_ptr<CsvTrace> attack_log_;
   std::unique_ptr<CsvTrace> transmissions_;
-  std::vector<std::vector<std::string>> pending_transmissions_;  ///< rows of the phase being decided
+  std::map<uint32_t, StepRows> step_rows_;  ///< step -> rows not yet written
 };
 
 }  // namespace
