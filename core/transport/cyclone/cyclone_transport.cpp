@@ -120,11 +120,11 @@ struct DomainRepair {
   std::chrono::microseconds heartbeat, nack_response_delay, heartbeat_response_delay;
 };
 DomainRepair domain_repair() {
-  DomainRepair r{topic_qos(static_cast<Topic>(0)).heartbeat, topic_qos(static_cast<Topic>(0)).nack_response_delay,
+  DomainRepair r{topic_qos(static_cast<Topic>(0)).cyclone_heartbeat, topic_qos(static_cast<Topic>(0)).nack_response_delay,
                  topic_qos(static_cast<Topic>(0)).heartbeat_response_delay};
   for (int t = 1; t < kTopicCount; ++t) {
     const TopicQos q = topic_qos(static_cast<Topic>(t));
-    r.heartbeat = std::min(r.heartbeat, q.heartbeat);
+    r.heartbeat = std::min(r.heartbeat, q.cyclone_heartbeat);
     r.nack_response_delay = std::min(r.nack_response_delay, q.nack_response_delay);
     r.heartbeat_response_delay = std::min(r.heartbeat_response_delay, q.heartbeat_response_delay);
   }
@@ -167,7 +167,7 @@ DomainRepair domain_repair() {
 ///    only that same thread can process would wait for its full
 ///    max_blocking_time; in lockstep a writer has a few frames unacknowledged.
 ///
-/// The resulting XML (heartbeat 1 ms, zero delays, plain host loopback):
+/// The resulting XML (heartbeat 0.5 ms, zero delays, plain host loopback):
 ///   <CycloneDDS><Domain Id="any">
 ///     <General>
 ///       <Interfaces><NetworkInterface name="lo" multicast="false" presence_required="true"/></Interfaces>
@@ -180,9 +180,9 @@ DomainRepair domain_repair() {
 ///       <Peers><Peer address="127.0.0.1"/></Peers>
 ///     </Discovery>
 ///     <Internal>
-///       <HeartbeatInterval min="1000 us" minsched="1000 us" max="8 s">1000 us</HeartbeatInterval>
-///       <NackDelay>0 us</NackDelay><AckDelay>1000 us</AckDelay>
-///       <AutoReschedNackDelay>1000 us</AutoReschedNackDelay>
+///       <HeartbeatInterval min="500 us" minsched="500 us" max="8 s">500 us</HeartbeatInterval>
+///       <NackDelay>0 us</NackDelay><AckDelay>500 us</AckDelay>
+///       <AutoReschedNackDelay>500 us</AutoReschedNackDelay>
 ///       <Watermarks><WhcAdaptive>false</WhcAdaptive><WhcHigh>8 MB</WhcHigh><WhcHighInit>8 MB</WhcHighInit></Watermarks>
 ///     </Internal>
 ///   </Domain></CycloneDDS>
@@ -307,7 +307,7 @@ QosPtr make_endpoint_qos(Topic topic) {
   // silently switch the encoding.
   const dds_data_representation_id_t xcdr1 = DDS_DATA_REPRESENTATION_XCDR1;
   dds_qset_data_representation(qos.get(), 1, &xcdr1);
-  // q.heartbeat and the response delays: domain-wide, see default_config_xml(). q.data_sharing: Fast
+  // q.cyclone_heartbeat and the response delays: domain-wide, see default_config_xml(). q.data_sharing: Fast
   // DDS only (Cyclone's shared memory is not configured, i.e. off).
   return qos;
 }
