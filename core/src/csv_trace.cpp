@@ -154,9 +154,4 @@ void cut_trace_to_steps(const std::string& path, uint32_t steps) {
   if (keep < size && ::ftruncate(fd, keep) != 0) throw OutputError(output_failure(path, "truncate", errno));
 }
 
-void CsvTrace::rows(const std::vector<std::vector<std::string>>& rows) {
-  for (const std::vector<std::string>& cells : rows) stage(cells);
-  flush();  // one checked write for the step's rows (throws OutputError)
-}
-
 }  // namespace resbed

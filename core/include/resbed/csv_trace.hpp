@@ -27,10 +27,6 @@ class CsvTrace {
   void row(uint32_t step, double time, const Eigen::VectorXd& values);
   /// A row of already formatted cells. Throws OutputError if the write fails.
   void row(const std::vector<std::string>& cells);
-  /// Several rows of formatted cells (e.g. one step's), in one checked
-  /// write. Throws OutputError if the write fails.
-  void rows(const std::vector<std::vector<std::string>>& rows);
-
   /// Formats a row now and keeps it for flush(), so that a process can take
   /// its values before it changes them and write them after it has sent
   /// its frame (the write then leaves the step's critical path). Rows
