@@ -40,13 +40,13 @@ class AttackerNode final : public LockstepNode {
         agents_(context.scenario.agent_count()) {
     for (const LinkId& link : scenario_.links()) {
       counters_[link];
-      if (link.kind == LinkKind::kActuation) actuators_.push_back(link.from);
+      if (link.kind == LinkKind::kActuation) pacing_agents_.push_back(link.from);
       if (link.kind != LinkKind::kEstimate) continue;
       senders_to_[link.to].push_back(link.from);  // its estimates
       senders_to_[link.from].push_back(link.to);  // its acks
     }
-    std::sort(actuators_.begin(), actuators_.end());
-    actuators_.erase(std::unique(actuators_.begin(), actuators_.end()), actuators_.end());
+    std::sort(pacing_agents_.begin(), pacing_agents_.end());
+    pacing_agents_.erase(std::unique(pacing_agents_.begin(), pacing_agents_.end()), pacing_agents_.end());
     for (int i = 1; i <= agents_; ++i) {
       all_agents_.push_back(i);
       auto& senders = senders_to_[i];
@@ -55,6 +55,7 @@ class AttackerNode final : public LockstepNode {
       decided_[i] = 0;
       sent_[i] = 0;
     }
+    if (pacing_agents_.empty()) pacing_agents_ = all_agents_;  // a plant without inputs
     for (const auto& attack : pipeline_.attacks()) attack_counts_[attack->name()];
   }
 
@@ -290,11 +291,7 @@ class AttackerNode final : public LockstepNode {
   /// So it is complete once phase (a) of s and those agents' frames of s - 1
   /// are decided.
   bool agent_frame_ready(int32_t j, uint32_t s) const {
-    if (s >= steps_ || measured_ <= s) return false;
-    if (s == 0) return true;
-    for (int32_t i : senders_to_.at(j))
-      if (decided_.at(i) < s) return false;
-    return true;
+    return s < steps_ && measured_ > s && decided_through(senders_to_.at(j), s);
   }
 
   /// The plant's frame of delivery step s holds the actuation of s - 1, so
@@ -302,17 +299,14 @@ class AttackerNode final : public LockstepNode {
   /// without inputs gets it once every agent's frame of s - 1 is decided:
   /// its frames are then only the pace that keeps it a few steps ahead.
   bool plant_frame_ready(uint32_t s) const {
-    if (s > steps_) return false;
-    for (int32_t i : actuators_.empty() ? all_agents_ : actuators_)
-      if (decided_.at(i) < s) return false;
-    return true;
+    return s <= steps_ && decided_through(pacing_agents_, s);
   }
 
-  bool step_decided(uint32_t k) const {
-    if (measured_ <= k) return false;
-    for (int i = 1; i <= agents_; ++i)
-      if (decided_.at(i) <= k) return false;
-    return true;
+  bool step_decided(uint32_t k) const { return measured_ > k && decided_through(all_agents_, k + 1); }
+
+  /// Every one of `agents` has its frames of steps < `steps` decided.
+  bool decided_through(const std::vector<int32_t>& agents, uint32_t steps) const {
+    return std::all_of(agents.begin(), agents.end(), [&](int32_t i) { return decided_.at(i) >= steps; });
   }
 
   /// Sends every frame that is complete. A plant that waits for its frame
@@ -401,8 +395,10 @@ class AttackerNode final : public LockstepNode {
   /// Agent j -> the agents whose frames can hold samples for j: those with
   /// an estimate link to j, and those j has one to (their acks).
   std::map<int32_t, std::vector<int32_t>> senders_to_;
-  std::vector<int32_t> actuators_;  ///< agents with an actuation link
-  std::vector<int32_t> all_agents_;
+  std::vector<int32_t> all_agents_;     ///< 1..N
+  /// Whose frames of s - 1 the plant's frame of s waits for: the agents with
+  /// an actuation link, or every agent for a plant without inputs.
+  std::vector<int32_t> pacing_agents_;
   uint32_t completed_ = 0;  ///< steps whose samples are decided, frames sent and rows written
   uint32_t measured_ = 0;   ///< steps whose plant frame is decided (phase a)
   std::map<int32_t, uint32_t> decided_;  ///< agent -> steps whose frame is decided (phase b)
