@@ -79,6 +79,7 @@ class PlantNode final : public LockstepNode {
       collector_.accept(received);
     }
     while (started_ && completed_ < steps_ && inputs_ready(completed_)) step(completed_);
+    if (started_ && completed_ < steps_ && !inputs_ready(completed_)) speculate(completed_);
   }
 
   /// Step k > 0 needs the actuation the middlebox delivered for it. A plant
@@ -138,12 +139,26 @@ class PlantNode final : public LockstepNode {
     std::this_thread::sleep_until(start_time_ + schedule_->release_offset(k));
   }
 
+  /// While the actuation of step k is on its way (the agents are at work on
+  /// the measurements of step k - 1), the interval [t_{k-1}, t_k] is
+  /// integrated on the guess that u has not changed, when it did not change
+  /// at the last step either. A right guess takes the plant's integration
+  /// off the step's critical path (agent -> middlebox -> plant ->
+  /// middlebox -> agent); a wrong one costs the work and nothing else
+  /// (PlantSimulator::speculate): the numbers are those of a run without it.
+  void speculate(uint32_t k) {
+    if (input_sizes_.empty() || !input_held_ || simulator_.speculating()) return;
+    simulator_.speculate(k * scenario_.step, w_);
+  }
+
   void step(uint32_t k) {
     const double t_k = k * scenario_.step;
     if (schedule_) pace(k);
     if (k > 0) {
       if (!input_sizes_.empty() || schedule_) {
+        const Eigen::VectorXd last_u = u_;
         apply_actuation(collector_.take(k));
+        input_held_ = u_ == last_u;
       } else if (k > kLookahead) {
         apply_actuation(collector_.take(k - kLookahead));  // throws for any actuation: there are no channels
       }
@@ -195,6 +210,7 @@ class PlantNode final : public LockstepNode {
   std::vector<std::pair<int, int>> channels_;  ///< (sensor, channel count), in sensor order
   std::unique_ptr<CsvTrace> trace_;
   bool started_ = false;
+  bool input_held_ = false;  ///< the last actuation left u as it was (speculate() guesses it again)
   uint32_t completed_ = 0;
   RealtimeOptions realtime_;
   std::optional<RealtimeSchedule> schedule_;  ///< set in real-time mode

@@ -5,7 +5,9 @@
 #pragma once
 
 #include <Eigen/Dense>
+#include <exception>
 #include <memory>
+#include <optional>
 
 #include "resbed/plant_model.hpp"
 #include "resbed/cvode_integrator.hpp"
@@ -33,7 +35,35 @@ class PlantSimulator {
   /// the integration continues without re-initialisation.
   /// @pre t_next >= time(), u.size() == input_size(), w.size() == noise_size()
   ///      (throws resbed::Error); integration failures throw SolverError.
+  ///
+  /// After speculate(): if (t_next, u, w) are the guessed interval bit for
+  /// bit, its result is taken without integrating again; otherwise CVODE is
+  /// restarted at (time(), state()), which is what the interval would have
+  /// done anyway (see speculate()), and integrates as above. Either way the
+  /// result is the one advance() without speculate() gives, bit for bit.
   void advance(double t_next, const Eigen::VectorXd& u, const Eigen::VectorXd& w);
+
+  /// Integrates the next interval [time(), t_next] ahead of its input, on
+  /// the guess that u stays what it was over the last interval, with w the
+  /// noise of that interval (known ahead), and keeps the result aside:
+  /// time(), state() and measure() do not change. The next advance() takes
+  /// the result if the guess was right bit for bit.
+  ///
+  /// It speculates only where w differs from the last interval's, so that
+  /// the guessed interval restarts CVODE at (time(), state()), and returns
+  /// false (doing nothing) otherwise, or when no interval has been
+  /// integrated since the last reset() (no last u). A restarted integration
+  /// depends on (t, x, u, w) only, so a wrong guess on u costs the work and
+  /// nothing else: the actual interval restarts at the same point. A
+  /// speculative integration that fails is not reported here; the advance()
+  /// of the same interval reports it.
+  /// @pre t_next > time(), w.size() == noise_size(), no interval speculated
+  ///      already (throws resbed::Error); the advance() that follows must
+  ///      have this w (else it throws resbed::Error where the interval
+  ///      cannot be reproduced).
+  bool speculate(double t_next, const Eigen::VectorXd& w);
+  /// Whether a speculated interval waits for its advance().
+  bool speculating() const { return speculation_.has_value(); }
 
   const Eigen::VectorXd& state() const { return x_; }
   double time() const { return t_; }
@@ -49,6 +79,18 @@ class PlantSimulator {
   Eigen::VectorXd x_;
   bool fresh_ = true;        ///< no interval integrated since the last (re)start
   Eigen::VectorXd u_, w_;    ///< inputs of the last interval
+  /// A speculated interval (u = u_ held): CVODE has integrated it.
+  struct Speculation {
+    double t_next;
+    Eigen::VectorXd u, w, x_next;  ///< the guessed inputs and the result
+    Eigen::VectorXd last_w;        ///< w of the interval before it
+    std::exception_ptr failure;    ///< set when the speculative integration failed
+  };
+  std::optional<Speculation> speculation_;
+
+  /// Integrates [t_, t_next] with (u, w) from (t_, x_) into x_out, restarting
+  /// CVODE first where the inputs changed; sets u_, w_, fresh_.
+  void integrate(double t_next, const Eigen::VectorXd& u, const Eigen::VectorXd& w, Eigen::VectorXd& x_out);
 };
 
 }  // namespace resbed

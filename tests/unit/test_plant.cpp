@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <memory>
 #include <unsupported/Eigen/MatrixFunctions>
 
@@ -158,6 +159,115 @@ TEST(PlantSimulator, RejectsWrongInputSizes) {
   EXPECT_THROW(sim.advance(0.1, Eigen::VectorXd::Zero(1), Eigen::VectorXd::Zero(1)), Error);
   sim.advance(0.1, Eigen::VectorXd::Zero(1), Eigen::VectorXd::Zero(2));
   EXPECT_THROW(sim.advance(0.05, Eigen::VectorXd::Zero(1), Eigen::VectorXd::Zero(2)), Error);
+}
+
+bool same_bits(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), sizeof(double) * static_cast<size_t>(a.size())) == 0;
+}
+
+// The input of step k of a run whose u is held for a stretch, then jumps:
+// the pattern of an actuation that a deception attack switches on.
+Eigen::VectorXd input_of(int k) {
+  Eigen::VectorXd u(1);
+  // ... and at the end a +0 -> -0 switch: equal as numbers, not as bits.
+  u << (k < 40 ? 0.0 : k < 80 ? std::sin(0.3 * k) : k < 120 ? 1.5 : k < 140 ? 0.0 : -0.0);
+  return u;
+}
+
+// Speculating on every interval (right on held stretches, wrong at every
+// jump) leaves every state bit for bit that of a run that never speculates.
+TEST(PlantSimulator, SpeculationLeavesEveryStateBitForBitUnchanged) {
+  const auto model = std::make_shared<const LinearExosystemModel>(small_spec());
+  PlantSimulator plain(model, tight()), guessing(model, tight());
+  Rng rng(11);
+  const double h = 0.01;
+  int speculated = 0;
+  for (int k = 0; k < 160; ++k) {
+    Eigen::VectorXd w(2);
+    w << rng.uniform(-0.3, 0.3), rng.uniform(-0.3, 0.3);
+    if (k > 0) {
+      const double before = guessing.time();
+      const Eigen::VectorXd x_before = guessing.state();
+      if (guessing.speculate((k + 1) * h, w)) ++speculated;
+      ASSERT_TRUE(guessing.speculating());
+      ASSERT_EQ(guessing.time(), before) << "speculation must not show";
+      ASSERT_TRUE(same_bits(guessing.state(), x_before));
+    }
+    plain.advance((k + 1) * h, input_of(k), w);
+    guessing.advance((k + 1) * h, input_of(k), w);
+    ASSERT_FALSE(guessing.speculating());
+    ASSERT_EQ(guessing.time(), plain.time());
+    ASSERT_TRUE(same_bits(guessing.state(), plain.state())) << "step " << k;
+  }
+  EXPECT_EQ(speculated, 159);  // every interval after the first: the noise changes at each
+}
+
+// Without noise the next interval would continue CVODE's history, which a
+// speculation would overwrite: it does not speculate then, nor before the
+// first interval (no u to keep).
+TEST(PlantSimulator, SpeculatesOnlyWhereTheIntervalRestartsAnyway) {
+  const auto model = std::make_shared<const LinearExosystemModel>(small_spec());
+  PlantSimulator sim(model, tight());
+  const Eigen::VectorXd u = Eigen::VectorXd::Ones(1), w = Eigen::VectorXd::Zero(2);
+  EXPECT_FALSE(sim.speculate(0.01, w));
+  sim.advance(0.01, u, w);
+  EXPECT_FALSE(sim.speculate(0.02, w));  // same w: no restart to rely on
+  EXPECT_FALSE(sim.speculating());
+  EXPECT_THROW(sim.speculate(0.01, Eigen::VectorXd::Ones(2)), Error);  // not after time()
+  EXPECT_THROW(sim.speculate(0.02, Eigen::VectorXd::Ones(3)), Error);  // wrong size
+  ASSERT_TRUE(sim.speculate(0.02, Eigen::VectorXd::Ones(2)));
+  EXPECT_THROW(sim.speculate(0.02, Eigen::VectorXd::Ones(2)), Error);  // one at a time
+}
+
+// An advance() with the last interval's u and w after a speculation with
+// another w would have continued the history the speculation overwrote:
+// refused, not silently different.
+TEST(PlantSimulator, AnIntervalThatCannotBeReproducedIsRefused) {
+  const auto model = std::make_shared<const LinearExosystemModel>(small_spec());
+  PlantSimulator sim(model, tight());
+  const Eigen::VectorXd u = Eigen::VectorXd::Ones(1), w = Eigen::VectorXd::Zero(2);
+  sim.advance(0.01, u, w);
+  ASSERT_TRUE(sim.speculate(0.02, Eigen::VectorXd::Ones(2)));
+  EXPECT_THROW(sim.advance(0.02, u, w), Error);
+}
+
+// A model whose right-hand side fails for u + w > 2: a speculation that
+// holds u = 1 into an interval with w = 1.5 fails quietly; the advance() of
+// that interval reports the failure, and one with another u integrates.
+class FailsAboveTwo final : public PlantModel {
+ public:
+  int state_size() const override { return 1; }
+  int input_size() const override { return 1; }
+  int noise_size() const override { return 1; }
+  std::vector<std::string> state_names() const override { return {"x"}; }
+  Eigen::VectorXd initial_state() const override { return Eigen::VectorXd::Ones(1); }
+  void derivatives(double, const Eigen::VectorXd& x, const Eigen::VectorXd& u, const Eigen::VectorXd& w,
+                   Eigen::VectorXd& xdot) const override {
+    if (u(0) + w(0) > 2.0) throw Error("u + w above two");
+    xdot.resize(1);
+    xdot(0) = -x(0) + u(0) + w(0);
+  }
+  std::vector<int> sensor_ids() const override { return {}; }
+  std::vector<int> channel_sizes(int) const override { return {}; }
+  Eigen::VectorXd measure(double, const Eigen::VectorXd&, int, int) const override { return {}; }
+};
+
+TEST(PlantSimulator, AFailedSpeculationSurfacesOnlyInTheAdvanceItGuessed) {
+  const auto model = std::make_shared<const FailsAboveTwo>();
+  const auto v = [](double x) { return Eigen::VectorXd::Constant(1, x); };
+  PlantSimulator failing(model, tight());
+  failing.advance(0.1, v(1.0), v(0.1));
+  ASSERT_TRUE(failing.speculate(0.2, v(1.5)));  // fails inside, quietly
+  EXPECT_THROW(failing.advance(0.2, v(1.0), v(1.5)), Error);
+
+  PlantSimulator plain(model, tight()), guessing(model, tight());
+  plain.advance(0.1, v(1.0), v(0.1));
+  guessing.advance(0.1, v(1.0), v(0.1));
+  ASSERT_TRUE(guessing.speculate(0.2, v(1.5)));
+  plain.advance(0.2, v(0.2), v(1.5));
+  guessing.advance(0.2, v(0.2), v(1.5));  // wrong guess: integrates the actual interval
+  EXPECT_TRUE(same_bits(guessing.state(), plain.state()));
+  EXPECT_EQ(guessing.time(), 0.2);
 }
 
 TEST(NoiseSource, NoneIsZero) {
