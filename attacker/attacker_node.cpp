@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <fstream>
+#include <iterator>
 #include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
 
@@ -37,7 +38,8 @@ class AttackerNode final : public LockstepNode {
   explicit AttackerNode(const NodeContext& context)
       : LockstepNode(context, Role::kAttacker, 0),
         pipeline_(context.scenario),
-        agents_(context.scenario.agent_count()) {
+        agents_(context.scenario.agent_count()),
+        plant_batch_(plant_runs_ahead(context.scenario, context.realtime.enabled()) ? kPlantBatch : 1) {
     for (const LinkId& link : scenario_.links()) {
       counters_[link];
       if (link.kind == LinkKind::kActuation) pacing_agents_.push_back(link.from);
@@ -82,11 +84,15 @@ class AttackerNode final : public LockstepNode {
     if (sender != node_id::kPlant && !known_agent(sender))
       throw RunError("attacker: step " + std::to_string(k) + ": a frame from " + node_name_of_id(sender) +
                      ", which is not in the scenario");
-    const bool fresh = sender == node_id::kPlant
-                           ? k >= measured_ && plant_frames_.emplace(k, frame).second
-                           : k >= decided_[sender] && agent_frames_[sender].emplace(k, frame).second;
-    if (!fresh)
-      throw RunError("attacker: step " + std::to_string(k) + ": a second frame from " + node_name_of_id(sender));
+    if (sender == node_id::kPlant) {
+      file_plant_frame(frame);
+    } else {
+      if (frame.steps != 1)
+        throw RunError("attacker: step " + std::to_string(k) + ": a frame from " + node_name_of_id(sender) +
+                       " that covers " + std::to_string(frame.steps) + " steps (an agent's covers one)");
+      if (k < decided_[sender] || !agent_frames_[sender].emplace(k, frame).second)
+        throw RunError("attacker: step " + std::to_string(k) + ": a second frame from " + node_name_of_id(sender));
+    }
     // Every sample is decided as soon as its frame is here (each sender's
     // frames in step order); a receiver's frame goes out as soon as every
     // sample it can contain is decided. Decisions do not depend on the order
@@ -215,22 +221,58 @@ class AttackerNode final : public LockstepNode {
   }
 
   /// Writes the delivered frame of `delivery_step` to `receiver` (empty if
-  /// nothing was delivered to it: the frame is still its input set).
-  void send_frame(uint32_t delivery_step, int32_t receiver) {
+  /// nothing was delivered to it: the frame is still its input set), or of
+  /// `steps` delivery steps from it in one frame.
+  void send_frame(uint32_t delivery_step, int32_t receiver, uint32_t steps = 1) {
     StepFrame frame;
-    if (auto step_it = outbox_.find(delivery_step); step_it != outbox_.end()) {
+    for (uint32_t d = delivery_step; d < delivery_step + steps; ++d) {
+      auto step_it = outbox_.find(d);
+      if (step_it == outbox_.end()) continue;
       if (auto it = step_it->second.find(receiver); it != step_it->second.end()) {
-        frame = std::move(it->second);
+        if (steps == 1) {
+          frame = std::move(it->second);
+        } else {
+          auto append = [](auto& to, auto& from) { std::move(from.begin(), from.end(), std::back_inserter(to)); };
+          append(frame.measurements, it->second.measurements);
+          append(frame.messages, it->second.messages);
+          append(frame.actuations, it->second.actuations);
+        }
         step_it->second.erase(it);
       }
       if (step_it->second.empty()) outbox_.erase(step_it);
     }
     frame.header = header(delivery_step);
     frame.receiver = receiver;
+    frame.steps = steps;
     transport_.write(TopicKey(Topic::kFrameDelivered, receiver), frame);
   }
 
   bool known_agent(int32_t id) const { return id >= 1 && id <= agents_; }
+
+  /// Files the plant's frame as one frame per step it covers (a plant that
+  /// runs ahead sends several steps in one), each with its measurements.
+  void file_plant_frame(StepFrame frame) {
+    const uint32_t first = frame.header.step;
+    const uint64_t end = uint64_t{first} + frame.steps;
+    auto fail = [&](uint32_t k, const std::string& what) {
+      throw RunError("attacker: step " + std::to_string(k) + ": " + what);
+    };
+    if (frame.steps == 0) fail(first, "a frame from the plant that covers no step");
+    if (end > uint64_t{steps_}) fail(first, "a frame from the plant beyond the last step");
+    for (uint64_t k = first; k < end; ++k)
+      if (k < measured_ || plant_frames_.contains(static_cast<uint32_t>(k)))
+        fail(static_cast<uint32_t>(k), "a second frame from the plant");
+    if (frame.steps == 1) {
+      plant_frames_.emplace(first, std::move(frame));
+      return;
+    }
+    for (const Measurement& m : frame.measurements)
+      if (m.header.step < first || m.header.step >= end)
+        fail(first, "a measurement of step " + std::to_string(m.header.step) + " in the plant's frame of steps " +
+                        std::to_string(first) + ".." + std::to_string(end - 1));
+    for (uint64_t k = first; k < end; ++k) plant_frames_[static_cast<uint32_t>(k)].header.step = static_cast<uint32_t>(k);
+    for (Measurement& m : frame.measurements) plant_frames_[m.header.step].measurements.push_back(std::move(m));
+  }
 
   /// Phase (a) of step measured_: the plant's measurements sampled then.
   void decide_plant_frame() {
@@ -320,8 +362,15 @@ class AttackerNode final : public LockstepNode {
     send_ready_plant_frames();
   }
 
+  /// One frame per delivery step, or, to a plant that runs ahead, one per
+  /// kPlantBatch of them (the last may cover fewer), once all are ready.
   void send_ready_plant_frames() {
-    while (plant_frame_ready(plant_sent_)) send_frame(plant_sent_++, node_id::kPlant);
+    for (;;) {
+      const uint32_t last = std::min(steps_, plant_sent_ + plant_batch_ - 1);
+      if (plant_sent_ > last || !plant_frame_ready(last)) return;
+      send_frame(plant_sent_, node_id::kPlant, last - plant_sent_ + 1);
+      plant_sent_ = last + 1;
+    }
   }
 
   /// Writes the rows of every step whose samples are all decided and whose
@@ -392,6 +441,9 @@ class AttackerNode final : public LockstepNode {
 
   AttackPipeline pipeline_;
   int agents_;
+  /// Delivery steps per frame to the plant: kPlantBatch for a plant that
+  /// runs ahead (plant_runs_ahead()), else 1.
+  uint32_t plant_batch_;
   /// Agent j -> the agents whose frames can hold samples for j: those with
   /// an estimate link to j, and those j has one to (their acks).
   std::map<int32_t, std::vector<int32_t>> senders_to_;

@@ -54,6 +54,7 @@ class PlantNode final : public LockstepNode {
         collector_(node_id::kPlant),
         realtime_(context.realtime) {
     if (realtime_.enabled()) schedule_.emplace(context.scenario.step, realtime_.factor);
+    runs_ahead_ = plant_runs_ahead(context.scenario, realtime_.enabled());
     int offset = 0;
     for (int size : context.scenario.plant.descriptor.input_channel_sizes) {
       input_offsets_.push_back(offset);
@@ -79,20 +80,22 @@ class PlantNode final : public LockstepNode {
       collector_.accept(received);
     }
     while (started_ && completed_ < steps_ && inputs_ready(completed_)) step(completed_);
+    // It cannot take its next step now: what it measured goes out.
+    send_batch();
     if (started_ && completed_ < steps_ && !inputs_ready(completed_)) speculate(completed_);
   }
 
   /// Step k > 0 needs the actuation the middlebox delivered for it. A plant
-  /// without input channels needs nothing of the agents, so it runs up to
-  /// kLookahead steps ahead of the frames it is delivered (every frame is
-  /// still consumed, and must be empty): its numbers cannot depend on them,
-  /// and the lockstep's critical path loses the plant's two hops.
+  /// that runs ahead (no inputs, not paced: plant_runs_ahead()) needs
+  /// nothing of the agents, so it runs up to kPlantLookahead steps ahead of
+  /// the frames it is delivered (every frame is still consumed, and must be
+  /// empty): its numbers cannot depend on them, and the lockstep's critical
+  /// path loses the plant's two hops.
   bool inputs_ready(uint32_t k) const {
     if (k == 0) return true;
-    if (!input_sizes_.empty() || schedule_) return collector_.complete(k);  // paced: no lookahead
-    return k <= kLookahead || collector_.complete(k - kLookahead);
+    if (!runs_ahead_) return collector_.complete(k);
+    return k <= kPlantLookahead || collector_.complete(k - kPlantLookahead);
   }
-  static constexpr uint32_t kLookahead = 4;
 
   uint32_t completed() const override { return completed_; }
   uint32_t deadline_misses() const override { return static_cast<uint32_t>(deadlines_.misses()); }
@@ -100,7 +103,7 @@ class PlantNode final : public LockstepNode {
   std::string waiting_for() const override {
     if (!started_) return "the coordinator's start";
     if (completed_ >= steps_) return "the stop command";
-    const uint32_t needed = input_sizes_.empty() && !schedule_ ? completed_ - kLookahead : completed_;
+    const uint32_t needed = runs_ahead_ ? completed_ - kPlantLookahead : completed_;
     return "the attacker's actuation frame of step " + std::to_string(needed);
   }
 
@@ -155,23 +158,27 @@ class PlantNode final : public LockstepNode {
     const double t_k = k * scenario_.step;
     if (schedule_) pace(k);
     if (k > 0) {
-      if (!input_sizes_.empty() || schedule_) {
+      if (!runs_ahead_) {
         const Eigen::VectorXd last_u = u_;
         apply_actuation(collector_.take(k));
         input_held_ = u_ == last_u;
-      } else if (k > kLookahead) {
-        apply_actuation(collector_.take(k - kLookahead));  // throws for any actuation: there are no channels
+      } else if (k > kPlantLookahead) {
+        apply_actuation(collector_.take(k - kPlantLookahead));  // throws for any actuation: there are no channels
       }
       simulator_.advance(t_k, u_, w_);
     }
     const bool record = k % scenario_.recording.every == 0 || k + 1 == steps_;
     if (record) trace_->stage(k, t_k, simulator_.state());  // written once the frame is out
-    StepFrame frame;
-    frame.header = header(k);
-    frame.receiver = node_id::kAttacker;
+    if (batch_open_) {
+      ++batch_.steps;
+    } else {
+      batch_.header = header(k);
+      batch_.steps = 1;
+      batch_open_ = true;
+    }
     for (const auto& [sensor, channels] : channels_) {
       for (int channel = 0; channel < channels; ++channel) {
-        Measurement& m = frame.measurements.emplace_back();
+        Measurement& m = batch_.measurements.emplace_back();
         m.header = header(k);
         m.sensor = sensor;
         m.channel = channel;
@@ -179,10 +186,21 @@ class PlantNode final : public LockstepNode {
         m.values.assign(y.data(), y.data() + y.size());
       }
     }
-    transport_.write(Topic::kFrameSent, frame);
-    if (record) trace_->flush();
+    // One frame per step, but for a plant that runs ahead: up to
+    // kPlantBatch steps, and whatever it has when it must wait (on_receive).
+    if (!runs_ahead_ || batch_.steps == kPlantBatch || k + 1 == steps_) send_batch();
     w_ = noise_.draw();
     completed_ = k + 1;
+  }
+
+  /// Writes the measurements of the steps since the last frame, then their rows.
+  void send_batch() {
+    if (!batch_open_) return;
+    batch_.receiver = node_id::kAttacker;
+    transport_.write(Topic::kFrameSent, batch_);
+    trace_->flush();
+    batch_ = StepFrame{};
+    batch_open_ = false;
   }
 
   Header header(uint32_t k) const { return make_header(k, scenario_.step, node_id::kPlant, k); }
@@ -210,6 +228,9 @@ class PlantNode final : public LockstepNode {
   std::vector<std::pair<int, int>> channels_;  ///< (sensor, channel count), in sensor order
   std::unique_ptr<CsvTrace> trace_;
   bool started_ = false;
+  bool runs_ahead_ = false;  ///< plant_runs_ahead(): lookahead, and frames of several steps
+  StepFrame batch_;          ///< the frame being filled: steps measured, not yet sent
+  bool batch_open_ = false;  ///< batch_ holds at least one step
   bool input_held_ = false;  ///< the last actuation left u as it was (speculate() guesses it again)
   uint32_t completed_ = 0;
   RealtimeOptions realtime_;

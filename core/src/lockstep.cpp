@@ -155,13 +155,43 @@ void finish_join(Transport& transport, const Endpoints& endpoints, Role role, in
 
 // ---------------------------------------------------------------- collector
 
+bool plant_runs_ahead(const Scenario& scenario, bool paced_in_real_time) {
+  return scenario.plant.descriptor.input_channel_sizes.empty() && !paced_in_real_time;
+}
+
 bool DeliveryCollector::accept(const Received& received) {
   if (received.topic != Topic::kFrameDelivered) return false;
   const auto& frame = std::get<StepFrame>(received.message);
   if (frame.receiver != receiver_) return false;
-  if (!frames_.emplace(frame.header.step, frame).second)
-    throw RunError(node_name_of_id(receiver_) + ": step " + std::to_string(frame.header.step) +
-                   ": a second delivered frame arrived for the same step");
+  const uint32_t first = frame.header.step;
+  const auto fail = [&](uint32_t step, const std::string& what) {
+    throw RunError(node_name_of_id(receiver_) + ": step " + std::to_string(step) + ": " + what);
+  };
+  if (frame.steps == 0) fail(first, "a delivered frame that covers no step");
+  const uint64_t end = uint64_t{first} + frame.steps;
+  for (uint64_t s = first; s < end; ++s)
+    if (frames_.contains(static_cast<uint32_t>(s)))
+      fail(static_cast<uint32_t>(s), "a second delivered frame arrived for the same step");
+  if (frame.steps == 1) {
+    frames_.emplace(first, frame);
+    return true;
+  }
+  const auto check = [&](const auto& samples) {
+    for (const auto& sample : samples)
+      if (const uint32_t d = sample.header.delivery_step; d < first || d >= end)
+        fail(first, "a sample for delivery step " + std::to_string(d) + " in a frame that covers steps " +
+                        std::to_string(first) + ".." + std::to_string(end - 1));
+  };
+  check(frame.measurements);
+  check(frame.messages);
+  check(frame.actuations);
+  for (uint64_t s = first; s < end; ++s) frames_[static_cast<uint32_t>(s)].header.step = static_cast<uint32_t>(s);
+  const auto file = [&](const auto& samples, auto member) {
+    for (const auto& sample : samples) (frames_[sample.header.delivery_step].*member).push_back(sample);
+  };
+  file(frame.measurements, &StepFrame::measurements);
+  file(frame.messages, &StepFrame::messages);
+  file(frame.actuations, &StepFrame::actuations);
   return true;
 }
 

@@ -38,7 +38,9 @@ int node_main(int argc, char** argv, Role role, const NodeFactory& factory) {
   app.add_option("--interface", network.interface, "network interface (name or IPv4 address; default lo)");
   app.add_option("--peer", network.peers, "unicast discovery peer address (repeatable)");
   app.add_option("--multicast", multicast, "auto | on | off")->check(CLI::IsMember({"auto", "on", "off"}));
-  if (role == Role::kPlant) {
+  // The plant paces itself; the middlebox must know that it does (a paced
+  // plant does not run ahead: lockstep.hpp plant_runs_ahead).
+  if (role == Role::kPlant || role == Role::kAttacker) {
     app.add_option("--realtime", realtime.factor, "pace the run at FACTOR x real time (docs/hosts.md)")
         ->check(CLI::PositiveNumber);
     app.add_option("--overrun", overrun, "continue | fail | fail:N (real-time deadline misses)");

@@ -120,6 +120,39 @@ TEST(DeliveryCollector, ASecondFrameForTheSameStepIsAProtocolError) {
   EXPECT_THROW(c.accept(frame(1, 3, {}, {})), RunError);
 }
 
+Received covering(Received received, uint32_t steps) {
+  std::get<StepFrame>(received.message).steps = steps;
+  return received;
+}
+
+// A frame of several delivery steps (the middlebox's to a plant that runs
+// ahead) completes each of them, with each sample under its delivery step.
+TEST(DeliveryCollector, AFrameOfSeveralStepsCompletesEachWithItsOwnSamples) {
+  DeliveryCollector c(2);
+  EXPECT_TRUE(c.accept(covering(frame(2, 4, {measurement(2, 0, 6), measurement(2, 0, 4)}, {estimate(1, 2, 4)}), 3)));
+  for (uint32_t s : {4u, 5u, 6u}) EXPECT_TRUE(c.complete(s)) << s;
+  EXPECT_FALSE(c.complete(3));
+  EXPECT_FALSE(c.complete(7));
+  const auto four = c.take(4), five = c.take(5), six = c.take(6);
+  ASSERT_EQ(four.measurements.size(), 1u);
+  EXPECT_EQ(four.measurements[0].header.step, 4u);
+  EXPECT_TRUE(four.messages.empty());
+  ASSERT_EQ(five.messages.size(), 1u);  // sent in 4, delivered in 5
+  EXPECT_TRUE(five.measurements.empty());
+  ASSERT_EQ(six.measurements.size(), 1u);
+  EXPECT_EQ(six.measurements[0].header.step, 6u);
+}
+
+TEST(DeliveryCollector, AFrameOfSeveralStepsThatOverlapsOrHoldsAStraySampleIsAProtocolError) {
+  DeliveryCollector c(1);
+  c.accept(frame(1, 5, {}, {}));
+  EXPECT_THROW(c.accept(covering(frame(1, 3, {}, {}), 3)), RunError);  // 3..5 overlaps 5
+  EXPECT_FALSE(c.complete(3));                                          // and nothing of it was filed
+  EXPECT_THROW(c.accept(covering(frame(1, 6, {measurement(1, 0, 9)}, {}), 2)), RunError);  // 9 is not in 6..7
+  EXPECT_FALSE(c.complete(6));
+  EXPECT_THROW(c.accept(covering(frame(1, 8, {}, {}), 0)), RunError);  // covers no step
+}
+
 // --- Coordinator: off the critical path, but it names a silent process.
 
 Received progress_of(int32_t sender, uint32_t completed, const std::string& waiting, uint32_t deadline_misses = 0) {

@@ -29,7 +29,16 @@ class MiddleboxScheduling : public ::testing::Test {
     for (int32_t id : {node_id::kPlant, 1, 2, 3, 4}) delivered.emplace_back(Topic::kFrameDelivered, id);
     middlebox_transport_.open(delivered, {});
     probe_.open({}, delivered);
-    node_ = make_attacker_node(NodeContext{scenario_, middlebox_transport_, RunPaths{out_.string()}});
+    start(/*plant_paced=*/true);
+  }
+  /// A middlebox told that the plant is paced in real time sends it a frame
+  /// per step; otherwise the flagship's plant (no inputs) runs ahead and
+  /// gets one frame per kPlantBatch steps (lockstep.hpp plant_runs_ahead).
+  void start(bool plant_paced) {
+    node_.reset();
+    RealtimeOptions realtime;
+    if (plant_paced) realtime.factor = 1.0;
+    node_ = make_attacker_node(NodeContext{scenario_, middlebox_transport_, RunPaths{out_.string()}, realtime});
     node_->begin();
   }
   void TearDown() override {
@@ -37,16 +46,20 @@ class MiddleboxScheduling : public ::testing::Test {
     fs::remove_all(out_);
   }
 
-  void plant_frame(uint32_t k) {
+  /// The plant's frame of step k, or of `steps` steps from k in one.
+  void plant_frame(uint32_t k, uint32_t steps = 1) {
     StepFrame frame;
     frame.header = make_header(k, scenario_.step, node_id::kPlant, k);
     frame.receiver = node_id::kAttacker;
-    for (int sensor = 1; sensor <= 4; ++sensor) {
-      Measurement& m = frame.measurements.emplace_back();
-      m.header = frame.header;
-      m.sensor = sensor;
-      m.channel = 0;
-      m.values = {1.0 * sensor, 2.0};
+    frame.steps = steps;
+    for (uint32_t s = k; s < k + steps; ++s) {
+      for (int sensor = 1; sensor <= 4; ++sensor) {
+        Measurement& m = frame.measurements.emplace_back();
+        m.header = make_header(s, scenario_.step, node_id::kPlant, s);
+        m.sensor = sensor;
+        m.channel = 0;
+        m.values = {1.0 * sensor, 2.0 + s};
+      }
     }
     node_->on_receive(Received{Topic::kFrameSent, frame});
   }
@@ -66,15 +79,20 @@ class MiddleboxScheduling : public ::testing::Test {
     node_->on_receive(Received{Topic::kFrameSent, frame});
   }
 
-  /// (receiver, delivery step) of every frame sent since the last call.
-  std::set<std::pair<int32_t, uint32_t>> sent() {
-    std::set<std::pair<int32_t, uint32_t>> frames;
+  /// Every frame sent since the last call.
+  std::vector<StepFrame> sent_frames() {
+    std::vector<StepFrame> frames;
     while (probe_.inbox().size() > 0) {
       const auto received = probe_.inbox().pop_until(std::chrono::steady_clock::now());
       if (!received) break;
-      const auto& frame = std::get<StepFrame>(received->message);
-      frames.emplace(frame.receiver, frame.header.step);
+      frames.push_back(std::get<StepFrame>(received->message));
     }
+    return frames;
+  }
+  /// (receiver, delivery step) of every frame sent since the last call.
+  std::set<std::pair<int32_t, uint32_t>> sent() {
+    std::set<std::pair<int32_t, uint32_t>> frames;
+    for (const StepFrame& frame : sent_frames()) frames.emplace(frame.receiver, frame.header.step);
     return frames;
   }
 
@@ -108,8 +126,8 @@ TEST_F(MiddleboxScheduling, AFrameGoesOutOnceTheSamplesItCanHoldAreDecided) {
   EXPECT_TRUE(sent().empty());  // 2 and 4 also wait for 3
   EXPECT_EQ(node_->completed(), 0u);
   agent_frame(3, 0);
-  // Step 0 is complete: the frames of 2 and 4, and the plant's (a plant
-  // without inputs is paced by every agent's frame).
+  // Step 0 is complete: the frames of 2 and 4, and the plant's (a paced
+  // plant without inputs is paced by every agent's frame).
   EXPECT_EQ(sent(), (std::set<std::pair<int32_t, uint32_t>>{{2, 1}, {4, 1}, {node_id::kPlant, 1}}));
   EXPECT_EQ(node_->completed(), 1u);
   // The rows of step 0 in canonical order (sender, then receiver), not in the order the frames came.
@@ -141,6 +159,56 @@ TEST_F(MiddleboxScheduling, ASecondFrameOfAStepIsAnError) {
   agent_frame(2, 0);
   EXPECT_THROW(agent_frame(2, 0), RunError);
   EXPECT_THROW(plant_frame(0), RunError);
+}
+
+// A plant that runs ahead sends several steps in one frame: the middlebox
+// decides each step's measurements as its own and sends the agents their
+// frames step by step; the plant gets one frame per kPlantBatch delivery
+// steps, once all of them are ready, and the last one covers what is left.
+TEST_F(MiddleboxScheduling, APlantThatRunsAheadGetsOneFramePerBatchOfSteps) {
+  start(/*plant_paced=*/false);
+  static_assert(kPlantBatch == 4, "the expectations below are written for batches of four");
+  ASSERT_EQ(scenario_.steps(), 5u);
+  plant_frame(0, 4);  // steps 0..3
+  EXPECT_EQ(sent(), (std::set<std::pair<int32_t, uint32_t>>{{1, 0}, {2, 0}, {3, 0}, {4, 0}}));
+  for (uint32_t k = 0; k < 3; ++k) {
+    for (int32_t i = 1; i <= 4; ++i) agent_frame(i, k);
+    for (const StepFrame& frame : sent_frames()) {
+      EXPECT_NE(frame.receiver, node_id::kPlant) << "step " << k << ": before its batch is ready";
+      EXPECT_EQ(frame.header.step, k + 1);
+      ASSERT_EQ(frame.measurements.size(), 1u);
+      EXPECT_EQ(frame.measurements[0].values[1], 2.0 + (k + 1));  // the measurement of its own step
+    }
+    EXPECT_EQ(node_->completed(), 0u) << "rows wait for the plant's frame";
+  }
+  for (int32_t i = 1; i <= 4; ++i) agent_frame(i, 3);
+  std::vector<StepFrame> frames = sent_frames();
+  ASSERT_EQ(frames.size(), 1u);  // the agents' frames of step 4 wait for its measurements
+  EXPECT_EQ(frames[0].receiver, node_id::kPlant);
+  EXPECT_EQ(frames[0].header.step, 1u);
+  EXPECT_EQ(frames[0].steps, 4u);  // delivery steps 1..4
+  EXPECT_EQ(node_->completed(), 4u);  // steps 0..3: decided, frames out, rows written
+  plant_frame(4);
+  EXPECT_EQ(sent().size(), 4u);
+  for (int32_t i = 1; i <= 4; ++i) agent_frame(i, 4);
+  frames = sent_frames();
+  ASSERT_EQ(frames.size(), 1u);
+  EXPECT_EQ(frames[0].header.step, 5u);
+  EXPECT_EQ(frames[0].steps, 1u);  // the last: only delivery step 5 is left
+  EXPECT_EQ(node_->completed(), 5u);
+}
+
+TEST_F(MiddleboxScheduling, APlantFrameOfSeveralStepsWithAStrayOrRepeatedStepIsAnError) {
+  start(/*plant_paced=*/false);
+  plant_frame(0, 2);
+  EXPECT_THROW(plant_frame(1, 2), RunError);  // step 1 again
+  StepFrame stray;
+  stray.header = make_header(2, scenario_.step, node_id::kPlant, 2);
+  stray.steps = 2;
+  Measurement& m = stray.measurements.emplace_back();
+  m.header = make_header(5, scenario_.step, node_id::kPlant, 5);
+  m.sensor = 1;
+  EXPECT_THROW(node_->on_receive(Received{Topic::kFrameSent, stray}), RunError);  // step 5 is not in 2..3
 }
 
 }  // namespace

@@ -195,9 +195,12 @@ std::variant<RunOptions, int> with_designed_gains(const RunOptions& options) {
   return designed;
 }
 
-/// The plant alone is paced (realtime_pacing.hpp); the rest follows the lockstep.
-RealtimeOptions plant_realtime(const Member& member, const RealtimeOptions& realtime) {
-  return member.role == Role::kPlant ? realtime : RealtimeOptions{};
+/// The plant alone is paced (realtime_pacing.hpp); the rest follows the
+/// lockstep. The middlebox is told too: a paced plant does not run ahead,
+/// so the middlebox sends it a frame per step (lockstep.hpp plant_runs_ahead).
+bool told_about_realtime(Role role) { return role == Role::kPlant || role == Role::kAttacker; }
+RealtimeOptions node_realtime(const Member& member, const RealtimeOptions& realtime) {
+  return told_about_realtime(member.role) ? realtime : RealtimeOptions{};
 }
 
 std::vector<std::string> realtime_arguments(const RealtimeOptions& realtime) {
@@ -300,7 +303,7 @@ int run_one(const RunOptions& requested, SignalWatcher& watcher) {
       inproc_transports.push_back(make_transport("inproc", {domain, name, {}}, &bus));
       try {
         inproc_nodes.push_back(make_node(member, NodeContext{scenario, *inproc_transports.back(), RunPaths{out_dir},
-                                                                plant_realtime(member, options.realtime)}));
+                                                                node_realtime(member, options.realtime)}));
       } catch (const std::exception& e) {
         failure.set(name + " failed: " + e.what());
         break;
@@ -334,7 +337,7 @@ int run_one(const RunOptions& requested, SignalWatcher& watcher) {
           spec.args.push_back("--id");
           spec.args.push_back(std::to_string(member.agent_id));
         }
-        if (member.role == Role::kPlant && options.realtime.enabled())
+        if (told_about_realtime(member.role) && options.realtime.enabled())
           for (std::string& arg : realtime_arguments(options.realtime)) spec.args.push_back(std::move(arg));
         if (!deployment.is_default())
           for (std::string& arg : network_arguments(deployment.network_of(name))) spec.args.push_back(std::move(arg));

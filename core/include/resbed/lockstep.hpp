@@ -9,7 +9,7 @@
 ///  1. the plant consumes its delivered frame of step k (the actuation the
 ///     agents computed in step k-1; nothing for k = 0), integrates
 ///     [t_{k-1}, t_k), and writes one frame with every measurement sampled at
-///     t_k;
+///     t_k (a plant that runs ahead: one frame for several steps, below);
 ///  2. the middlebox decides on every measurement of that frame and writes
 ///     each agent i its delivered frame of step k: the measurements and the
 ///     agent messages delivered to i for step k;
@@ -77,6 +77,27 @@ void join_run(Transport& transport, Role role, int agent_id, int agent_count,
 void finish_join(Transport& transport, const Endpoints& endpoints, Role role, int agent_id,
                  std::chrono::milliseconds timeout);
 
+/// A plant without input channels that is not paced in real time needs
+/// nothing of the agents, so it runs ahead (docs/lockstep.md, "A plant
+/// without inputs"):
+///  - its step k waits only for its delivered frame of step k -
+///    kPlantLookahead (every frame is still consumed, and must be empty);
+///  - it sends the measurements of up to kPlantBatch steps in one frame: a
+///    frame is full, or it goes out as soon as the plant cannot take its
+///    next step;
+///  - the middlebox sends it one delivered frame per kPlantBatch delivery
+///    steps (the last one may cover fewer), once all of them are ready.
+/// kPlantLookahead >= kPlantBatch is what keeps this free of deadlock: a
+/// plant stopped at its lookahead has sent the measurements of
+/// kPlantLookahead steps beyond its last frame, enough for the agents to
+/// complete the kPlantBatch steps its next frame waits for. Both the plant
+/// and the middlebox decide it with plant_runs_ahead(), so both must be
+/// told about --realtime (the launcher gives it to both).
+inline constexpr uint32_t kPlantLookahead = 8;
+inline constexpr uint32_t kPlantBatch = 4;
+static_assert(kPlantLookahead >= kPlantBatch, "a plant that runs ahead must cover a whole frame of the middlebox's");
+bool plant_runs_ahead(const Scenario& scenario, bool paced_in_real_time);
+
 /// Thrown inside a node loop when the run is stopped (stop command or
 /// closed inbox); the node then flushes its traces and exits cleanly.
 struct StopRequested {};
@@ -88,7 +109,10 @@ class DeliveryCollector {
   explicit DeliveryCollector(int32_t receiver) : receiver_(receiver) {}
 
   /// Files a received sample if it is a delivered frame addressed to this
-  /// receiver; returns true if it was. A second frame for the same step is a
+  /// receiver; returns true if it was. A frame that covers several steps
+  /// (StepFrame::steps) is filed as one frame per step, each sample under
+  /// its delivery step. A second frame for the same step, a frame that
+  /// covers no step, or a sample outside the steps of its frame is a
   /// protocol error (RunError).
   bool accept(const Received& received);
 

@@ -92,12 +92,20 @@ struct Progress {
 ///    d is exactly its one frame of d: the frame is its own count.
 /// The per-link accounting stays per sample (the middlebox decides on every
 /// sample of a frame on its own link).
+///
+/// A frame may cover several consecutive steps, header.step to
+/// header.step + steps - 1: a plant without inputs that runs ahead sends
+/// the measurements of several steps in one frame, and the middlebox its
+/// (empty) delivered frames of several delivery steps in one
+/// (docs/lockstep.md, "A plant without inputs"). Each sample keeps its own
+/// step and delivery step; a receiver files it under its delivery step.
 struct StepFrame {
   Header header;
   int32_t receiver = 0;  ///< node id of the receiver (node_id::kAttacker for sent frames)
   std::vector<Measurement> measurements;
   std::vector<AgentMessage> messages;
   std::vector<Actuation> actuations;
+  uint32_t steps = 1;    ///< consecutive steps covered, from header.step (>= 1)
 };
 
 /// Discovery barrier: written (TRANSIENT_LOCAL) once all of a process'

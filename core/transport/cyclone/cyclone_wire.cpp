@@ -145,6 +145,7 @@ struct Outgoing {
   void convert(const StepFrame& in) {
     to_wire(in.header, sample.header);
     sample.receiver = in.receiver;
+    sample.steps = in.steps;
     fill(sample.measurements, measurements, in.measurements);
     fill(sample.messages, messages, in.messages);
     fill(sample.actuations, actuations, in.actuations);
@@ -181,6 +182,7 @@ StepFrame from_wire(const resbed_wire_StepFrame& in) {
   StepFrame out;
   out.header = from_wire(in.header);
   out.receiver = in.receiver;
+  out.steps = in.steps;
   out.measurements = sequence_from_wire<Measurement>(in.measurements);
   out.messages = sequence_from_wire<AgentMessage>(in.messages);
   out.actuations = sequence_from_wire<Actuation>(in.actuations);

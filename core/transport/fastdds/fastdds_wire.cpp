@@ -138,6 +138,7 @@ resbed_wire::StepFrame to_wire(const StepFrame& m) {
   resbed_wire::StepFrame w;
   w.header(to_wire(m.header));
   w.receiver(m.receiver);
+  w.steps(m.steps);
   w.measurements(sequence_to_wire<resbed_wire::Measurement>(m.measurements));
   w.messages(sequence_to_wire<resbed_wire::AgentMessage>(m.messages));
   w.actuations(sequence_to_wire<resbed_wire::Actuation>(m.actuations));
@@ -148,6 +149,7 @@ StepFrame from_wire(const resbed_wire::StepFrame& w) {
   StepFrame m;
   m.header = from_wire(w.header());
   m.receiver = w.receiver();
+  m.steps = w.steps();
   m.measurements = sequence_from_wire<Measurement>(w.measurements());
   m.messages = sequence_from_wire<AgentMessage>(w.messages());
   m.actuations = sequence_from_wire<Actuation>(w.actuations());
