@@ -379,15 +379,14 @@ class AttackerNode final : public LockstepNode {
   /// receiver, kind, acked step; then actuation by channel and sender), as
   /// if all of them had been decided at once. One write per file and call.
   void flush_completed_steps() {
-    std::vector<std::string> cells;
     while (completed_ < steps_ && step_decided(completed_) && plant_sent_ > completed_ + 1) {
       auto node = step_rows_.extract(completed_);
       if (!node.empty()) {
         StepRows& rows = node.mapped();
-        write_rows(rows.measurements, cells);
+        write_rows(rows.measurements);
         std::sort(rows.agents.begin(), rows.agents.end(),
                   [](const KeyedRows& a, const KeyedRows& b) { return a.key < b.key; });
-        for (const KeyedRows& keyed : rows.agents) write_rows(keyed.rows, cells);
+        for (const KeyedRows& keyed : rows.agents) write_rows(keyed.rows);
       }
       ++completed_;
     }
@@ -395,13 +394,19 @@ class AttackerNode final : public LockstepNode {
     transmissions_->flush();
   }
 
-  void write_rows(const DecisionRows& rows, std::vector<std::string>& cells) {
+  void write_rows(const DecisionRows& rows) {
     for (const std::vector<std::string>& row : rows.attack_log) attack_log_->stage(row);
-    for (const TransmissionRow& r : rows.transmissions) {
-      cells = {std::to_string(r.step), format_double(r.time), kind_name(r.kind), node_name_of_id(r.from),
-               node_name_of_id(r.to), std::to_string(r.channel), r.is_ack ? "ack" : "data", r.outcome};
-      transmissions_->stage(cells);
-    }
+    for (const TransmissionRow& r : rows.transmissions)
+      transmissions_->stage_cells({CellText::integer(r.step).view(), CellText::real(r.time).view(), kind_name(r.kind),
+                                   name_of(r.from), name_of(r.to), CellText::integer(r.channel).view(),
+                                   r.is_ack ? "ack" : "data", r.outcome});
+  }
+
+  /// node_name_of_id(), kept for the ids of the run (rows name them often).
+  std::string_view name_of(int32_t id) {
+    auto it = names_.find(id);
+    if (it == names_.end()) it = names_.emplace(id, node_name_of_id(id)).first;
+    return it->second;
   }
 
   void write_stats() const {
@@ -467,6 +472,7 @@ class AttackerNode final : public LockstepNode {
   std::unique_ptr<CsvTrace> attack_log_;
   std::unique_ptr<CsvTrace> transmissions_;
   std::map<uint32_t, StepRows> step_rows_;  ///< step -> rows not yet written
+  std::map<int32_t, std::string> names_;    ///< name_of()
 };
 
 }  // namespace

@@ -28,6 +28,20 @@ void append_double(std::string& out, double value) {
   out.append(buffer, r.ptr);
 }
 
+CellText CellText::integer(int64_t value) {
+  CellText text;
+  text.size_ = static_cast<std::size_t>(std::to_chars(text.buffer_, text.buffer_ + sizeof text.buffer_, value).ptr - text.buffer_);
+  return text;
+}
+
+CellText CellText::real(double value) {
+  CellText text;
+  const std::to_chars_result r =
+      std::to_chars(text.buffer_, text.buffer_ + sizeof text.buffer_, value, std::chars_format::general, 17);
+  text.size_ = static_cast<std::size_t>(r.ptr - text.buffer_);
+  return text;
+}
+
 void make_directories(const std::string& path) {
   std::error_code ec;
   std::filesystem::create_directories(path, ec);
@@ -76,6 +90,16 @@ void CsvTrace::stage(const std::vector<std::string>& cells) {
   for (std::size_t i = 0; i < cells.size(); ++i) {
     if (i) staged_ += ',';
     staged_ += cells[i];
+  }
+  staged_ += '\n';
+}
+
+void CsvTrace::stage_cells(std::initializer_list<std::string_view> cells) {
+  bool first = true;
+  for (std::string_view cell : cells) {
+    if (!first) staged_ += ',';
+    staged_ += cell;
+    first = false;
   }
   staged_ += '\n';
 }

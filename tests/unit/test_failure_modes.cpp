@@ -3,6 +3,8 @@
 // cut back to whole completed steps, signal names, and discovery that ends
 // at once when the node's inbox is closed.
 #include <gtest/gtest.h>
+
+#include <limits>
 #include <stdlib.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -96,6 +98,30 @@ TEST(CheckedOutput, StagedRowsReachTheFileOnlyAtFlushInOrder) {
     trace.stage(9, 0.009, x);
   }
   EXPECT_EQ(read(path), "step,t,x\n7,0.0070000000000000001,0.5\n8,a b,c\n");
+  fs::remove_all(dir);
+}
+
+// Cells formatted without strings of their own are the cells the string
+// path gives: CellText::integer is std::to_string, CellText::real is
+// format_double (%.17g), whatever the value.
+TEST(CheckedOutput, StagedCellsAreFormattedAsTheStringCells) {
+  const std::string dir = temp_folder();
+  const std::string a = dir + "/a.csv", b = dir + "/b.csv";
+  {
+    CsvTrace strings(a, {"step", "t", "who", "channel"}), cells(b, {"step", "t", "who", "channel"});
+    const std::vector<double> times{0.0, 0.001, 1e-300, -2.5e17, 1.0 / 3.0, std::numeric_limits<double>::max()};
+    const std::vector<int64_t> steps{0, 7, -1, 4294967295LL, -9223372036854775807LL};
+    for (double t : times) {
+      for (int64_t k : steps) {
+        strings.stage({std::to_string(k), format_double(t), "agent-3", std::to_string(-k)});
+        cells.stage_cells({CellText::integer(k).view(), CellText::real(t).view(), "agent-3", CellText::integer(-k).view()});
+      }
+    }
+    strings.flush();
+    cells.flush();
+  }
+  EXPECT_EQ(read(a), read(b));
+  EXPECT_NE(read(a).find("\n7,0.001,agent-3,-7\n"), std::string::npos);
   fs::remove_all(dir);
 }
 

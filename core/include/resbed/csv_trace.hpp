@@ -9,7 +9,9 @@
 
 #include <cstdint>
 #include <cstdio>
+#include <initializer_list>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <Eigen/Dense>
@@ -33,6 +35,10 @@ class CsvTrace {
   /// staged and never flushed (a step that did not complete) are dropped.
   void stage(uint32_t step, double time, const Eigen::VectorXd& values);
   void stage(const std::vector<std::string>& cells);
+  /// The same for cells that need no strings of their own (CellText,
+  /// literals, names kept elsewhere): one row per call, nothing allocated
+  /// but the staging buffer's growth.
+  void stage_cells(std::initializer_list<std::string_view> cells);
   /// Writes every staged row in one checked write (nothing if none).
   /// Throws OutputError if the write fails.
   void flush();
@@ -60,6 +66,20 @@ void cut_trace_to_steps(const std::string& path, uint32_t steps);
 std::string format_double(double value);
 /// format_double(value) appended to `out`, without a temporary string.
 void append_double(std::string& out, double value);
+
+/// A number formatted as a CSV cell into a buffer of its own (integers in
+/// decimal, doubles as format_double()), for CsvTrace::stage_cells().
+class CellText {
+ public:
+  static CellText integer(int64_t value);
+  static CellText real(double value);
+  std::string_view view() const { return {buffer_, size_}; }
+
+ private:
+  CellText() = default;
+  char buffer_[32];
+  std::size_t size_ = 0;
+};
 
 /// Creates a directory and its parents; throws OutputError on failure.
 void make_directories(const std::string& path);
