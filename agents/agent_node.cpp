@@ -180,7 +180,7 @@ class AgentNode final : public LockstepNode {
       a.values.assign(out.value.data(), out.value.data() + out.value.size());
       frame.actuations.push_back(std::move(a));
     }
-    transport_.write(Topic::kFrameSent, frame);
+    transport_.write(Topic::kFrameSent, AnyMessage(std::move(frame)));  // moved: no copy of the frame
     // The trace rows of step k leave the critical path: the middlebox and
     // the other agents wait for the frame, nobody waits for the rows. They
     // are written before the step counts as completed.

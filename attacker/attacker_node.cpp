@@ -244,7 +244,7 @@ class AttackerNode final : public LockstepNode {
     frame.header = header(delivery_step);
     frame.receiver = receiver;
     frame.steps = steps;
-    transport_.write(TopicKey(Topic::kFrameDelivered, receiver), frame);
+    transport_.write(TopicKey(Topic::kFrameDelivered, receiver), AnyMessage(std::move(frame)));  // moved: no copy
   }
 
   bool known_agent(int32_t id) const { return id >= 1 && id <= agents_; }

@@ -197,7 +197,7 @@ class PlantNode final : public LockstepNode {
   void send_batch() {
     if (!batch_open_) return;
     batch_.receiver = node_id::kAttacker;
-    transport_.write(Topic::kFrameSent, batch_);
+    transport_.write(Topic::kFrameSent, AnyMessage(std::move(batch_)));  // moved: no copy of the frame
     trace_->flush();
     batch_ = StepFrame{};
     batch_open_ = false;
