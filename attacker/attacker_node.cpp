@@ -257,7 +257,9 @@ class AttackerNode final : public LockstepNode {
     auto fail = [&](uint32_t k, const std::string& what) {
       throw RunError("attacker: step " + std::to_string(k) + ": " + what);
     };
-    if (frame.steps == 0) fail(first, "a frame from the plant that covers no step");
+    if (frame.steps == 0 || frame.steps > kPlantBatch)
+      fail(first, "a frame from the plant that covers " + std::to_string(frame.steps) + " steps (1 to " +
+                      std::to_string(kPlantBatch) + ")");
     if (end > uint64_t{steps_}) fail(first, "a frame from the plant beyond the last step");
     for (uint64_t k = first; k < end; ++k)
       if (k < measured_ || plant_frames_.contains(static_cast<uint32_t>(k)))

@@ -168,6 +168,9 @@ bool DeliveryCollector::accept(const Received& received) {
     throw RunError(node_name_of_id(receiver_) + ": step " + std::to_string(step) + ": " + what);
   };
   if (frame.steps == 0) fail(first, "a delivered frame that covers no step");
+  if (frame.steps > kPlantBatch)
+    fail(first, "a delivered frame that covers " + std::to_string(frame.steps) + " steps (at most " +
+                    std::to_string(kPlantBatch) + ")");
   const uint64_t end = uint64_t{first} + frame.steps;
   for (uint64_t s = first; s < end; ++s)
     if (frames_.contains(static_cast<uint32_t>(s)))

@@ -151,6 +151,8 @@ TEST(DeliveryCollector, AFrameOfSeveralStepsThatOverlapsOrHoldsAStraySampleIsAPr
   EXPECT_THROW(c.accept(covering(frame(1, 6, {measurement(1, 0, 9)}, {}), 2)), RunError);  // 9 is not in 6..7
   EXPECT_FALSE(c.complete(6));
   EXPECT_THROW(c.accept(covering(frame(1, 8, {}, {}), 0)), RunError);  // covers no step
+  EXPECT_THROW(c.accept(covering(frame(1, 8, {}, {}), kPlantBatch + 1)), RunError);  // more than a batch
+  EXPECT_FALSE(c.complete(8));
 }
 
 // --- Coordinator: off the critical path, but it names a silent process.

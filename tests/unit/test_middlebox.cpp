@@ -209,6 +209,9 @@ TEST_F(MiddleboxScheduling, APlantFrameOfSeveralStepsWithAStrayOrRepeatedStepIsA
   m.header = make_header(5, scenario_.step, node_id::kPlant, 5);
   m.sensor = 1;
   EXPECT_THROW(node_->on_receive(Received{Topic::kFrameSent, stray}), RunError);  // step 5 is not in 2..3
+  stray.measurements.clear();
+  stray.steps = 0;
+  EXPECT_THROW(node_->on_receive(Received{Topic::kFrameSent, stray}), RunError);  // covers no step
 }
 
 }  // namespace

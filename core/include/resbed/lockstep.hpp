@@ -112,8 +112,8 @@ class DeliveryCollector {
   /// receiver; returns true if it was. A frame that covers several steps
   /// (StepFrame::steps) is filed as one frame per step, each sample under
   /// its delivery step. A second frame for the same step, a frame that
-  /// covers no step, or a sample outside the steps of its frame is a
-  /// protocol error (RunError).
+  /// covers no step or more than kPlantBatch, or a sample outside the steps
+  /// of its frame is a protocol error (RunError).
   bool accept(const Received& received);
 
   bool complete(uint32_t step) const { return frames_.contains(step); }
