@@ -80,7 +80,7 @@ void PlantSimulator::advance(double t_next, const Eigen::VectorXd& u, const Eige
   if (speculation_) {
     Speculation guess = std::move(*speculation_);
     speculation_.reset();
-    if (t_next == guess.t_next && bitwise_equal(u, guess.u) && bitwise_equal(w, guess.w)) {
+    if (t_next == guess.t_next && bitwise_equal(u, u_) && bitwise_equal(w, guess.w)) {
       if (guess.failure) {
         fresh_ = true;  // after a failure CVODE restarts at (t_, x_)
         integrator_.reset(t_, x_);
@@ -93,7 +93,6 @@ void PlantSimulator::advance(double t_next, const Eigen::VectorXd& u, const Eige
     // Wrong guess. The guessed interval restarted CVODE; the actual one must
     // restart too (u_, w_ are the last interval's again) or it would have
     // continued a history the speculation overwrote.
-    u_ = std::move(guess.u);
     w_ = std::move(guess.last_w);
     if (t_next == t_ || (u == u_ && w == w_))
       throw Error("PlantSimulator::advance: the interval after t = " + std::to_string(t_) +
@@ -115,9 +114,10 @@ bool PlantSimulator::speculate(double t_next, const Eigen::VectorXd& w) {
                 std::to_string(t_));
   if (speculation_) throw Error("PlantSimulator::speculate: an interval is already speculated");
   if (fresh_ || !(w != w_)) return false;  // nothing to guess from, or no restart to rely on
-  Speculation guess{t_next, u_, w, Eigen::VectorXd(), w_, nullptr};
+  Speculation guess{t_next, w, Eigen::VectorXd(), w_, nullptr};
   try {
-    integrate(t_next, guess.u, w, guess.x_next);
+    const Eigen::VectorXd held = u_;  // integrate() assigns u_ from its argument
+    integrate(t_next, held, w, guess.x_next);
   } catch (...) {
     guess.failure = std::current_exception();
   }

@@ -79,10 +79,11 @@ class PlantSimulator {
   Eigen::VectorXd x_;
   bool fresh_ = true;        ///< no interval integrated since the last (re)start
   Eigen::VectorXd u_, w_;    ///< inputs of the last interval
-  /// A speculated interval (u = u_ held): CVODE has integrated it.
+  /// A speculated interval: u_ held (speculation leaves it as it was), this
+  /// w; CVODE has integrated it.
   struct Speculation {
     double t_next;
-    Eigen::VectorXd u, w, x_next;  ///< the guessed inputs and the result
+    Eigen::VectorXd w, x_next;     ///< the guessed noise and the result
     Eigen::VectorXd last_w;        ///< w of the interval before it
     std::exception_ptr failure;    ///< set when the speculative integration failed
   };

@@ -22,11 +22,7 @@ std::string format_double(double value) {
   return out;
 }
 
-void append_double(std::string& out, double value) {
-  char buffer[32];
-  const std::to_chars_result r = std::to_chars(buffer, buffer + sizeof buffer, value, std::chars_format::general, 17);
-  out.append(buffer, r.ptr);
-}
+void append_double(std::string& out, double value) { out += CellText::real(value).view(); }
 
 CellText CellText::integer(int64_t value) {
   CellText text;
