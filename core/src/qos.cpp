@@ -20,9 +20,29 @@ namespace resbed {
 //    writer has unacknowledged data. Fast DDS 1 ms: its writers heartbeat
 //    every period in lockstep and each heartbeat is answered, so 0.5 ms made
 //    a loss-free flagship step ~20% slower (two more datagrams per writer and
-//    period); Cyclone 0.5 ms: it acknowledges through piggybacked
-//    heartbeats, so 0.5 ms cost nothing loss-free and cut a step under 5%
-//    loss by ~20% against 1 ms (docs/performance.md).
+//    period).
+//    Cyclone 0.6 ms with a 256 kB writer-history watermark: a Cyclone writer
+//    piggybacks a heartbeat on every data packet and asks for an
+//    acknowledgement only when a write comes 0.8 period or more after its
+//    previous one, when nothing was written for a whole period (the periodic
+//    heartbeat, which also finds a lost packet), or when half the watermark
+//    is unacknowledged. A lockstep writer writes once per step, so loss-free
+//    a step shorter than 0.8 period is never acknowledged by time; a step
+//    near it (chapter 4 at 0.5 ms: 14.3 datagrams per step for 10 frames,
+//    and a timed-event wake-up per writer and period) is acknowledged every
+//    few steps. 0.6 ms moves that edge above chapter 4's step (its datagrams
+//    per step 16.0 -> 10.5, futex calls 20 -> 6.5) and costs the flagship
+//    under 5% loss 2.1x its loss-free step (0.7 ms: 2.2x, 0.75 ms: 2.3x,
+//    1 ms: 3.3x; 3 alternating runs each, docs/performance.md). The watermark
+//    is what acknowledges a writer that time never does: KEEP_ALL keeps every
+//    unacknowledged sample, and with Cyclone's 8 MB the history of every
+//    writer grew with the run (a flagship at 1 ms: 17% slower from the page
+//    faults and allocations). 256 kB fixed: an acknowledgement after 128 kB,
+//    and dds_write blocks only beyond 256 kB, that is when hundreds of frames
+//    in a row stayed unacknowledged. Not adaptive: Cyclone's adaptive
+//    watermark blocked a write (dds_write Timeout) within 200 steps at 5%
+//    loss. A write that blocks on the listener thread waits for
+//    acknowledgements only that thread can process.
 //    RELIABLE/KEEP_ALL are untouched: this changes how fast repair happens,
 //    never whether it does. Cyclone configures heartbeats per domain, so its
 //    backend takes the shortest period and the shortest delays of this table.
@@ -33,7 +53,8 @@ TopicQos topic_qos(Topic topic) {
   qos.keep_all = true;
   qos.max_samples = 100000;
   qos.heartbeat = std::chrono::microseconds(1000);
-  qos.cyclone_heartbeat = std::chrono::microseconds(500);
+  qos.cyclone_heartbeat = std::chrono::microseconds(600);
+  qos.cyclone_whc_high_bytes = 256 * 1024;
   qos.nack_response_delay = std::chrono::microseconds(0);
   qos.heartbeat_response_delay = std::chrono::microseconds(0);
   qos.data_sharing = false;

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <chrono>
+#include <cstddef>
 
 #include "resbed/transport.hpp"
 
@@ -26,9 +27,15 @@ struct TopicQos {
   /// sample is unacknowledged, and every reader answers each one, so in
   /// lockstep (every writer writes every step) the period costs two
   /// datagrams per writer and period even without loss; Cyclone piggybacks
-  /// heartbeats on data, so its writers are acknowledged without periodic
-  /// heartbeats and a shorter period costs nothing until a packet is lost.
-  std::chrono::microseconds cyclone_heartbeat{500};
+  /// a heartbeat on every data packet and asks for an acknowledgement only
+  /// when a write follows the writer's previous one by 0.8 period or more,
+  /// when nothing was written for a period, or when the unacknowledged data
+  /// pass half of cyclone_whc_high (qos.cpp).
+  std::chrono::microseconds cyclone_heartbeat{600};
+  /// Cyclone's writer-history high watermark (per domain: the smallest of
+  /// the table). A writer asks its readers for an acknowledgement once half
+  /// of it is unacknowledged, and dds_write blocks beyond it.
+  std::size_t cyclone_whc_high_bytes = 256 * 1024;
   std::chrono::microseconds nack_response_delay{0};   ///< writer: NACK -> retransmission
   std::chrono::microseconds heartbeat_response_delay{0};  ///< reader: HEARTBEAT -> ACKNACK/NACK
   bool data_sharing = false;                 ///< Fast DDS data sharing (always off)

@@ -25,6 +25,7 @@
 #include <array>
 #include <chrono>
 #include <condition_variable>
+#include <cstddef>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -113,22 +114,28 @@ QosPtr make_qos(const std::string& what) {
 // ---------------------------------------------------------------------------
 // Domain configuration
 
-/// The repair timing of the domain: Cyclone configures heartbeats and
-/// response delays per domain (Internal/...), not per writer, so this is the
-/// shortest of each over all topics of topic_qos().
+/// The repair timing of the domain: Cyclone configures heartbeats, response
+/// delays and writer-history watermarks per domain (Internal/...), not per
+/// writer, so this is the shortest (smallest) of each over all topics of
+/// topic_qos().
 struct DomainRepair {
   std::chrono::microseconds heartbeat, nack_response_delay, heartbeat_response_delay;
+  std::size_t whc_high_bytes;
 };
 DomainRepair domain_repair() {
-  DomainRepair r{topic_qos(static_cast<Topic>(0)).cyclone_heartbeat, topic_qos(static_cast<Topic>(0)).nack_response_delay,
-                 topic_qos(static_cast<Topic>(0)).heartbeat_response_delay};
+  const TopicQos first = topic_qos(static_cast<Topic>(0));
+  DomainRepair r{first.cyclone_heartbeat, first.nack_response_delay, first.heartbeat_response_delay,
+                 first.cyclone_whc_high_bytes};
   for (int t = 1; t < kTopicCount; ++t) {
     const TopicQos q = topic_qos(static_cast<Topic>(t));
     r.heartbeat = std::min(r.heartbeat, q.cyclone_heartbeat);
     r.nack_response_delay = std::min(r.nack_response_delay, q.nack_response_delay);
     r.heartbeat_response_delay = std::min(r.heartbeat_response_delay, q.heartbeat_response_delay);
+    r.whc_high_bytes = std::min(r.whc_high_bytes, q.cyclone_whc_high_bytes);
   }
   r.heartbeat = std::max(r.heartbeat, std::chrono::microseconds(100));
+  // Cyclone's default low watermark is 1 kB; the high one must lie above it.
+  r.whc_high_bytes = std::max<std::size_t>(r.whc_high_bytes, 16 * 1024);
   return r;
 }
 
@@ -161,13 +168,17 @@ DomainRepair domain_repair() {
 ///    AutoReschedNackDelay (a reader re-NACKs a missing sample the writer did
 ///    not resend) = the heartbeat period too, so repair keeps going under
 ///    heavy loss instead of waiting Cyclone's 10 ms / 3 s defaults.
-///    Watermarks: a writer throttles (dds_write blocks) only beyond 8 MB of
-///    unacknowledged data, not at the adaptive 30..500 kB. Nodes write from
-///    the listener thread (direct delivery), and a write blocked on acks that
-///    only that same thread can process would wait for its full
-///    max_blocking_time; in lockstep a writer has a few frames unacknowledged.
+///    Watermarks, fixed (not adaptive): WhcHigh = the table's watermark
+///    (256 kB). A writer asks for an acknowledgement once half of it is
+///    unacknowledged, so a writer that time never gets acknowledged (a
+///    lockstep step well below 0.8 heartbeat period) keeps a small history
+///    instead of one that grows with the run; it throttles (dds_write blocks)
+///    only beyond it. Nodes write from the listener thread (direct delivery),
+///    and a write blocked on acks that only that same thread can process
+///    would wait for its full max_blocking_time: Cyclone's adaptive
+///    watermark did that at 5% loss (qos.cpp).
 ///
-/// The resulting XML (heartbeat 0.5 ms, zero delays, plain host loopback):
+/// The resulting XML (heartbeat 0.6 ms, zero delays, plain host loopback):
 ///   <CycloneDDS><Domain Id="any">
 ///     <General>
 ///       <Interfaces><NetworkInterface name="lo" multicast="false" presence_required="true"/></Interfaces>
@@ -180,10 +191,10 @@ DomainRepair domain_repair() {
 ///       <Peers><Peer address="127.0.0.1"/></Peers>
 ///     </Discovery>
 ///     <Internal>
-///       <HeartbeatInterval min="500 us" minsched="500 us" max="8 s">500 us</HeartbeatInterval>
-///       <NackDelay>0 us</NackDelay><AckDelay>500 us</AckDelay>
-///       <AutoReschedNackDelay>500 us</AutoReschedNackDelay>
-///       <Watermarks><WhcAdaptive>false</WhcAdaptive><WhcHigh>8 MB</WhcHigh><WhcHighInit>8 MB</WhcHighInit></Watermarks>
+///       <HeartbeatInterval min="600 us" minsched="600 us" max="8 s">600 us</HeartbeatInterval>
+///       <NackDelay>0 us</NackDelay><AckDelay>600 us</AckDelay>
+///       <AutoReschedNackDelay>600 us</AutoReschedNackDelay>
+///       <Watermarks><WhcAdaptive>false</WhcAdaptive><WhcHigh>262144 B</WhcHigh><WhcHighInit>262144 B</WhcHighInit></Watermarks>
 ///     </Internal>
 ///   </Domain></CycloneDDS>
 /// <Peer address="..."/> for every peer of the network (its own address first).
@@ -216,7 +227,8 @@ std::string default_config_xml(const ResolvedNetwork& network) {
       << "<NackDelay>" << repair.heartbeat_response_delay.count() << " us</NackDelay>"
       << "<AckDelay>" << hb << " us</AckDelay>"
       << "<AutoReschedNackDelay>" << hb << " us</AutoReschedNackDelay>"
-      << "<Watermarks><WhcAdaptive>false</WhcAdaptive><WhcHigh>8 MB</WhcHigh><WhcHighInit>8 MB</WhcHighInit></Watermarks>"
+      << "<Watermarks><WhcAdaptive>false</WhcAdaptive><WhcHigh>" << repair.whc_high_bytes << " B</WhcHigh><WhcHighInit>"
+      << repair.whc_high_bytes << " B</WhcHighInit></Watermarks>"
       << "</Internal>"
       << "</Domain></CycloneDDS>";
   return xml.str();
