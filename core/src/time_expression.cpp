@@ -3,6 +3,8 @@
 
 #include <muParser.h>
 
+#include <cstring>
+
 #include "resbed/errors.hpp"
 
 namespace resbed {
@@ -24,8 +26,13 @@ TimeExpression::TimeExpression(TimeExpression&&) noexcept = default;
 TimeExpression& TimeExpression::operator=(TimeExpression&&) noexcept = default;
 
 double TimeExpression::operator()(double t) const {
+  // Compared bit for bit (so -0.0 and +0.0, and NaN, are evaluated anew).
+  if (has_last_ && std::memcmp(&t, &last_t_, sizeof t) == 0) return last_value_;
   *t_ = t;
-  return parser_->Eval();
+  last_value_ = parser_->Eval();
+  last_t_ = t;
+  has_last_ = true;
+  return last_value_;
 }
 
 }  // namespace resbed

@@ -5,7 +5,9 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <numbers>
+#include <utility>
 
 #include "attacker/attack.hpp"
 #include "resbed/errors.hpp"
@@ -185,6 +187,30 @@ TEST(TimeExpression, RejectsBadSyntaxAndUnknownNames) {
   EXPECT_THROW(TimeExpression("2 + sin(pi*t"), Error);
   EXPECT_THROW(TimeExpression("2 * x"), Error);
   EXPECT_DOUBLE_EQ(TimeExpression("t^2")(3.0), 9.0);
+}
+
+// The kept (t, f(t)) must never answer for another t: not for a neighbour,
+// not for -0.0 after +0.0 (1/t tells them apart), and a moved expression
+// still evaluates its own text.
+TEST(TimeExpression, KeptValueAnswersOnlyForTheSameBits) {
+  TimeExpression f("2 + sin(pi*t + 0.2)");
+  const double t1 = 20.0015, t2 = std::nextafter(t1, 30.0);
+  const double f1 = TimeExpression("2 + sin(pi*t + 0.2)")(t1);  // fresh: nothing kept yet
+  const double f2 = TimeExpression("2 + sin(pi*t + 0.2)")(t2);
+  ASSERT_NE(f1, f2);
+  EXPECT_EQ(f(t1), f1);
+  EXPECT_EQ(f(t1), f1);
+  EXPECT_EQ(f(t2), f2);
+  EXPECT_EQ(f(t1), f1);
+
+  TimeExpression inverse("1/t");
+  EXPECT_EQ(inverse(0.0), std::numeric_limits<double>::infinity());
+  EXPECT_EQ(inverse(-0.0), -std::numeric_limits<double>::infinity());
+  EXPECT_EQ(inverse(4.0), 0.25);
+
+  TimeExpression moved(std::move(f));
+  EXPECT_EQ(moved(t2), f2);
+  EXPECT_EQ(moved(t1), f1);
 }
 
 TEST(FdiAttack, ScaleAndReplace) {

@@ -20,6 +20,10 @@ class TimeExpression {
   ~TimeExpression();
   TimeExpression(TimeExpression&&) noexcept;
   TimeExpression& operator=(TimeExpression&&) noexcept;
+  /// f(t). The last (t, f(t)) is kept: an integrator asks for the same t
+  /// many times in a row (its Newton iterations and difference-quotient
+  /// Jacobian), and the expression is a pure function of t, so the answer
+  /// is the same bits either way. Not thread-safe (neither is the parser).
   double operator()(double t) const;
   const std::string& text() const { return text_; }
 
@@ -27,6 +31,9 @@ class TimeExpression {
   std::string text_;
   std::unique_ptr<double> t_;  // muparser binds the variable by address
   std::unique_ptr<mu::Parser> parser_;
+  mutable bool has_last_ = false;
+  mutable double last_t_ = 0.0;
+  mutable double last_value_ = 0.0;
 };
 
 }  // namespace resbed
