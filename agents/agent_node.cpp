@@ -95,7 +95,15 @@ class AgentNode final : public LockstepNode {
     return "the attacker's frame of step " + std::to_string(completed_);
   }
 
-  void end() override { write_stats(); }
+  void write_completed_rows() override {
+    for (CsvTrace* trace : {estimate_trace_.get(), internals_trace_.get(), measurement_trace_.get()})
+      if (trace) trace->write_committed();
+  }
+
+  void end() override {
+    write_completed_rows();
+    write_stats();
+  }
 
  private:
 
@@ -183,11 +191,11 @@ class AgentNode final : public LockstepNode {
     transport_.write(Topic::kFrameSent, AnyMessage(std::move(frame)));  // moved: no copy of the frame
     // The trace rows of step k leave the critical path: the middlebox and
     // the other agents wait for the frame, nobody waits for the rows. They
-    // are written before the step counts as completed.
+    // are committed before the step counts as completed.
     if (record) {
-      estimate_trace_->flush();
-      if (internals_trace_) internals_trace_->flush();
-      if (measurement_trace_) measurement_trace_->flush();
+      estimate_trace_->commit();
+      if (internals_trace_) internals_trace_->commit();
+      if (measurement_trace_) measurement_trace_->commit();
     }
   }
 

@@ -119,7 +119,15 @@ class AttackerNode final : public LockstepNode {
     return "the frames of step " + std::to_string(completed_) + " from " + names;
   }
 
-  void end() override { write_stats(); }
+  void write_completed_rows() override {
+    for (CsvTrace* trace : {attack_log_.get(), transmissions_.get()})
+      if (trace) trace->write_committed();
+  }
+
+  void end() override {
+    write_completed_rows();
+    write_stats();
+  }
 
  private:
   /// One row of transmissions.csv: a link sample that is not a measurement,
@@ -392,8 +400,8 @@ class AttackerNode final : public LockstepNode {
       }
       ++completed_;
     }
-    attack_log_->flush();
-    transmissions_->flush();
+    attack_log_->commit();
+    transmissions_->commit();
   }
 
   void write_rows(const DecisionRows& rows) {

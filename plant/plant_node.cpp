@@ -107,7 +107,12 @@ class PlantNode final : public LockstepNode {
     return "the attacker's actuation frame of step " + std::to_string(needed);
   }
 
+  void write_completed_rows() override {
+    if (trace_) trace_->write_committed();
+  }
+
   void end() override {
+    write_completed_rows();
     make_directories(paths_.stats());
     nlohmann::json stats{{"steps_completed", completed_}, {"sim_time_s", simulator_.time()}};
     if (schedule_) {
@@ -198,7 +203,7 @@ class PlantNode final : public LockstepNode {
     if (!batch_open_) return;
     batch_.receiver = node_id::kAttacker;
     transport_.write(Topic::kFrameSent, AnyMessage(std::move(batch_)));  // moved: no copy of the frame
-    trace_->flush();
+    trace_->commit();
     batch_ = StepFrame{};
     batch_open_ = false;
   }

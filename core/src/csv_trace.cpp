@@ -56,17 +56,29 @@ CsvTrace::CsvTrace(const std::string& path, const std::vector<std::string>& colu
 }
 
 CsvTrace::~CsvTrace() {
-  if (fd_ >= 0) ::close(fd_);
+  if (fd_ < 0) return;
+  // Committed rows are rows of completed steps: they go out (a destructor
+  // cannot report a failure; end() writes them first, checked). Staged
+  // rows of a step that did not complete are dropped.
+  if (!failed_ && !committed_.empty()) {
+    try {
+      write_committed();
+    } catch (const OutputError&) {
+    }
+  }
+  ::close(fd_);
 }
 
 void CsvTrace::row(uint32_t step, double time, const Eigen::VectorXd& values) {
   stage(step, time, values);
-  flush();
+  commit();
+  write_committed();
 }
 
 void CsvTrace::row(const std::vector<std::string>& cells) {
   stage(cells);
-  flush();
+  commit();
+  write_committed();
 }
 
 void CsvTrace::stage(uint32_t step, double time, const Eigen::VectorXd& values) {
@@ -100,17 +112,28 @@ void CsvTrace::stage_cells(std::initializer_list<std::string_view> cells) {
   staged_ += '\n';
 }
 
-void CsvTrace::flush() {
+void CsvTrace::commit() {
   if (staged_.empty()) return;
-  write(staged_);
-  staged_.clear();
+  if (committed_.empty()) {
+    committed_.swap(staged_);  // staged_ keeps the old buffer's capacity
+  } else {
+    committed_ += staged_;
+    staged_.clear();
+  }
+  if (committed_.size() >= kWriteBatchBytes) write_committed();
+}
+
+void CsvTrace::write_committed() {
+  if (committed_.empty()) return;
+  write(committed_);
+  committed_.clear();
 }
 
 void CsvTrace::write(const std::string& line) {
-  // One write per row, straight to the kernel (no stdio buffer that could
-  // flush a piece of a row later). Once a write has failed the file is left
-  // as it is: the run fails, and the launcher cuts every trace back to its
-  // last whole completed step.
+  // Whole rows, straight to the kernel (no stdio buffer that could flush a
+  // piece of a row later). Once a write has failed the file is left as it
+  // is: the run fails, and the launcher cuts every trace back to its last
+  // whole completed step.
   if (failed_) throw OutputError(output_failure(path_, "write", failed_));
   std::size_t done = 0;
   while (done < line.size()) {

@@ -40,6 +40,7 @@ void LockstepNode::run() {
 }
 
 void LockstepNode::report_progress() {
+  write_completed_rows();  // first: what the report counts is in the traces
   Progress progress;
   progress.header = make_header(completed(), scenario_.step, node_id_of(role_, agent_id_), completed());
   if (!finished()) progress.waiting = waiting_for();

@@ -78,11 +78,13 @@ TEST(CheckedOutput, TraceRowsAreWrittenWholeAndAtOnce) {
   fs::remove_all(dir);
 }
 
-// A process stages its rows before it changes the values and writes them
-// after its frame is out: nothing reaches the file before flush(), the rows
-// come out in staging order and formatted as row() formats them, and rows
-// never flushed (a step that did not complete) are dropped.
-TEST(CheckedOutput, StagedRowsReachTheFileOnlyAtFlushInOrder) {
+// A process stages its rows before it changes the values and commits them
+// after its frame is out: nothing reaches the file before the committed rows
+// are written (write_committed(), before a Progress report), the rows come
+// out in staging order and formatted as row() formats them, rows never
+// committed (a step that did not complete) are dropped, and committed rows
+// still in memory go out when the trace is closed.
+TEST(CheckedOutput, StagedRowsReachTheFileOnlyOnceCommittedAndWrittenInOrder) {
   const std::string dir = temp_folder();
   const std::string path = dir + "/t.csv";
   {
@@ -91,13 +93,42 @@ TEST(CheckedOutput, StagedRowsReachTheFileOnlyAtFlushInOrder) {
     trace.stage(7, 0.007, x);
     x[0] = -1e-300;  // the row holds the staged value, not the vector
     trace.stage({"8", "a b", "c"});
+    trace.write_committed();  // nothing committed yet: nothing written
     EXPECT_EQ(read(path), "step,t,x\n");
-    trace.flush();
-    EXPECT_EQ(read(path), "step,t,x\n7,0.0070000000000000001,0.5\n8,a b,c\n");
-    trace.flush();  // nothing staged: nothing written
+    trace.commit();
+    EXPECT_EQ(read(path), "step,t,x\n");  // committed, kept in memory
     trace.stage(9, 0.009, x);
+    trace.commit();
+    trace.write_committed();
+    EXPECT_EQ(read(path), "step,t,x\n7,0.0070000000000000001,0.5\n8,a b,c\n9,0.0089999999999999993,-1e-300\n");
+    trace.commit();  // nothing staged: nothing written
+    trace.write_committed();
+    trace.stage(10, 0.01, x);
+    trace.commit();
+    trace.stage(11, 0.011, x);  // never committed: dropped
   }
-  EXPECT_EQ(read(path), "step,t,x\n7,0.0070000000000000001,0.5\n8,a b,c\n");
+  EXPECT_EQ(read(path),
+            "step,t,x\n7,0.0070000000000000001,0.5\n8,a b,c\n9,0.0089999999999999993,-1e-300\n10,0.01,-1e-300\n");
+  fs::remove_all(dir);
+}
+
+// Committed rows do not pile up: once kWriteBatchBytes are committed they
+// are written at once, whole rows only, in order.
+TEST(CheckedOutput, CommittedRowsAreWrittenOnceABatchIsFull) {
+  const std::string dir = temp_folder();
+  const std::string path = dir + "/t.csv";
+  CsvTrace trace(path, {"step", "t", "x"});
+  const std::string header = "step,t,x\n";
+  std::string expected = header;
+  uint32_t k = 0;
+  while (expected.size() - header.size() < CsvTrace::kWriteBatchBytes) {
+    EXPECT_EQ(read(path), header) << "written before a batch was full, at step " << k;
+    trace.stage(k, 0.25, Eigen::VectorXd::Constant(3, 1.0 / 3.0));
+    expected += std::to_string(k) + ",0.25,0.33333333333333331,0.33333333333333331,0.33333333333333331\n";
+    trace.commit();
+    ++k;
+  }
+  EXPECT_EQ(read(path), expected);
   fs::remove_all(dir);
 }
 
@@ -117,8 +148,8 @@ TEST(CheckedOutput, StagedCellsAreFormattedAsTheStringCells) {
         cells.stage_cells({CellText::integer(k).view(), CellText::real(t).view(), "agent-3", CellText::integer(-k).view()});
       }
     }
-    strings.flush();
-    cells.flush();
+    strings.commit();
+    cells.commit();
   }
   EXPECT_EQ(read(a), read(b));
   EXPECT_NE(read(a).find("\n7,0.001,agent-3,-7\n"), std::string::npos);

@@ -130,7 +130,11 @@ TEST_F(MiddleboxScheduling, AFrameGoesOutOnceTheSamplesItCanHoldAreDecided) {
   // plant without inputs is paced by every agent's frame).
   EXPECT_EQ(sent(), (std::set<std::pair<int32_t, uint32_t>>{{2, 1}, {4, 1}, {node_id::kPlant, 1}}));
   EXPECT_EQ(node_->completed(), 1u);
-  // The rows of step 0 in canonical order (sender, then receiver), not in the order the frames came.
+  // The rows of step 0 in canonical order (sender, then receiver), not in
+  // the order the frames came; committed with the step, written before the
+  // next Progress report.
+  EXPECT_EQ(transmissions(), "step,time,kind,from,to,channel,message,outcome\n");
+  node_->write_completed_rows();
   EXPECT_EQ(transmissions(),
             "step,time,kind,from,to,channel,message,outcome\n"
             "0,0,estimate,agent-1,agent-2,-1,data,delivered\n"

@@ -1,12 +1,17 @@
 /// @file csv_trace.hpp
 /// A CSV trace file with a header row. Doubles are written with %.17g, so a
 /// trace round-trips exactly and two runs can be compared byte for byte.
-/// Every row is flushed to the kernel as it is written: a run that is
-/// stopped keeps every row up to its last completed step. Every write is
-/// checked: a failure (a full disk, EIO, EFBIG) throws OutputError naming
-/// the file and the OS error, never passes silently.
+/// A lockstep node stages the rows of a step, commits them once the step
+/// is done, and writes what it has committed before every Progress report
+/// and at its end (LockstepNode::write_completed_rows()): every step a
+/// report or the stats count as completed is in the file, and a step costs
+/// no write of its own (a committed 64 KiB goes out at once). row() writes
+/// at once. Every write is checked: a failure (a full disk, EIO, EFBIG)
+/// throws OutputError naming the file and the OS error, never passes
+/// silently.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <cstdio>
 #include <initializer_list>
@@ -29,19 +34,26 @@ class CsvTrace {
   void row(uint32_t step, double time, const Eigen::VectorXd& values);
   /// A row of already formatted cells. Throws OutputError if the write fails.
   void row(const std::vector<std::string>& cells);
-  /// Formats a row now and keeps it for flush(), so that a process can take
-  /// its values before it changes them and write them after it has sent
-  /// its frame (the write then leaves the step's critical path). Rows
-  /// staged and never flushed (a step that did not complete) are dropped.
+  /// Formats a row now and keeps it for commit(), so that a process can take
+  /// its values before it changes them and commit them after it has sent
+  /// its frame (the row then leaves the step's critical path). Rows staged
+  /// and never committed (a step that did not complete) are dropped.
   void stage(uint32_t step, double time, const Eigen::VectorXd& values);
   void stage(const std::vector<std::string>& cells);
   /// The same for cells that need no strings of their own (CellText,
   /// literals, names kept elsewhere): one row per call, nothing allocated
   /// but the staging buffer's growth.
   void stage_cells(std::initializer_list<std::string_view> cells);
-  /// Writes every staged row in one checked write (nothing if none).
-  /// Throws OutputError if the write fails.
-  void flush();
+  /// The staged rows belong to a completed step: they are kept for
+  /// write_committed(), and written at once when kWriteBatchBytes are
+  /// committed. Throws OutputError if that write fails.
+  void commit();
+  /// Writes every committed row in one checked write (nothing if none).
+  /// Throws OutputError if the write fails. The destructor writes them too
+  /// (unchecked: call this first where a failure must be reported).
+  void write_committed();
+  /// Committed rows beyond this size are written without waiting.
+  static constexpr std::size_t kWriteBatchBytes = 64 * 1024;
 
   const std::string& path() const { return path_; }
 
@@ -49,7 +61,8 @@ class CsvTrace {
   void write(const std::string& line);
 
   std::string path_;
-  std::string staged_;  ///< rows formatted by stage(), not yet written
+  std::string staged_;     ///< rows formatted by stage(), not yet committed
+  std::string committed_;  ///< rows of completed steps, not yet written
   int fd_ = -1;
   int failed_ = 0;  ///< errno of the first failed write
 };

@@ -50,14 +50,24 @@ class LockstepNode : public Node {
   virtual uint32_t completed() const = 0;
   /// What the node waits for now ("the attacker's frame of step 12").
   virtual std::string waiting_for() const = 0;
-  /// Writes the node's stats; called once at the end.
+  /// Writes the trace rows of every completed step that are still in memory
+  /// (CsvTrace::commit() keeps them) to the kernel. Called before every
+  /// Progress report, and first by end(): every step that a report or the
+  /// stats count as completed is in the traces, also after a crash.
+  /// Throws OutputError if a write fails.
+  virtual void write_completed_rows() = 0;
+  /// Writes the remaining trace rows (write_completed_rows()), then the
+  /// node's stats; called once at the end. If the rows cannot be written
+  /// it throws before the stats, so the stats never count a step the
+  /// traces lack.
   virtual void end() = 0;
   /// Steps this node finished after their real-time deadline (only a paced
   /// node has deadlines; the others report 0). Goes out with every Progress.
   virtual uint32_t deadline_misses() const { return 0; }
 
   bool finished() const { return completed() >= steps_; }
-  /// Writes a Progress sample now.
+  /// Writes the completed rows (write_completed_rows()), then a Progress
+  /// sample.
   void report_progress();
 
  protected:

@@ -33,14 +33,15 @@ std::size_t InprocScheduler::deliver_all(const Coordinator::ProgressFn& progress
       const uint32_t before = node->completed();
       try {
         node->on_receive(*received);
+        // The coordinator hears of every 64th step the moment it is done (no
+        // wall clock needed here); the report writes the node's rows first.
+        if (node->completed() != before && (node->finished() || node->completed() % 64 == 0)) node->report_progress();
       } catch (const StopRequested&) {
         throw;
       } catch (const std::exception& e) {
         throw RunError(node->name() + " failed: " + e.what());
       }
       ++delivered;
-      // The coordinator hears of every step the moment it is done (no wall clock needed here).
-      if (node->completed() != before && (node->finished() || node->completed() % 64 == 0)) node->report_progress();
     }
   }
   return delivered;
