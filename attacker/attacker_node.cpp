@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cstring>
 #include <fstream>
 #include <iterator>
 #include <nlohmann/json.hpp>
@@ -84,7 +85,9 @@ class AttackerNode final : public LockstepNode {
     if (sender != node_id::kPlant && !known_agent(sender))
       throw RunError("attacker: step " + std::to_string(k) + ": a frame from " + node_name_of_id(sender) +
                      ", which is not in the scenario");
-    if (sender == node_id::kPlant) {
+    if (sender == node_id::kPlant && !frame.actuations.empty()) {
+      file_early_plant_frame(frame);
+    } else if (sender == node_id::kPlant) {
       file_plant_frame(frame);
     } else {
       if (frame.steps != 1)
@@ -104,7 +107,10 @@ class AttackerNode final : public LockstepNode {
       auto& frames = agent_frames_[sender];
       while (frames.contains(decided_[sender])) decide_agent_frame(sender);
     }
-    send_ready_frames();
+    // Sending the plant its actuation can settle an early frame of the
+    // plant, whose measurements then make more frames ready.
+    while (send_ready_frames())
+      while (plant_frames_.contains(measured_)) decide_plant_frame();
     flush_completed_steps();
   }
 
@@ -270,7 +276,7 @@ class AttackerNode final : public LockstepNode {
                       std::to_string(kPlantBatch) + ")");
     if (end > uint64_t{steps_}) fail(first, "a frame from the plant beyond the last step");
     for (uint64_t k = first; k < end; ++k)
-      if (k < measured_ || plant_frames_.contains(static_cast<uint32_t>(k)))
+      if (k < measured_ || plant_frames_.contains(static_cast<uint32_t>(k)) || early_frames_.contains(static_cast<uint32_t>(k)))
         fail(static_cast<uint32_t>(k), "a second frame from the plant");
     if (frame.steps == 1) {
       plant_frames_.emplace(first, std::move(frame));
@@ -284,9 +290,52 @@ class AttackerNode final : public LockstepNode {
     for (Measurement& m : frame.measurements) plant_frames_[m.header.step].measurements.push_back(std::move(m));
   }
 
+  /// An early frame of the plant (PlantNode::send_early_frame()): the
+  /// measurements of one step from its speculated interval, and as its
+  /// actuations the inputs they assume. It waits until the actuation the
+  /// plant gets for that step is decided (settle_early_frame()).
+  void file_early_plant_frame(const StepFrame& frame) {
+    const uint32_t k = frame.header.step;
+    auto fail = [&](const std::string& what) { throw RunError("attacker: step " + std::to_string(k) + ": " + what); };
+    if (frame.steps != 1) fail("an early frame from the plant that covers " + std::to_string(frame.steps) + " steps");
+    if (plant_batch_ != 1 || k == 0 || k >= steps_) fail("an early frame from a plant that has no actuation for it");
+    if (k < measured_ || plant_frames_.contains(k) || early_frames_.contains(k)) fail("a second frame from the plant");
+    for (const Measurement& m : frame.measurements)
+      if (m.header.step != k) fail("a measurement of step " + std::to_string(m.header.step) + " in the plant's early frame");
+    early_frames_.emplace(k, frame);
+    settle_early_frame(k);
+  }
+
+  /// Once the plant's actuation of step k is decided and its early frame of
+  /// k is here: the frame is the plant's frame of step k if every delivered
+  /// actuation carries, bit for bit, the value of its channel that the frame
+  /// assumed (the plant applies the same rule: PlantNode::delivery_keeps_inputs()),
+  /// and is dropped otherwise (the plant then sends its frame of k). Returns
+  /// whether it was taken.
+  bool settle_early_frame(uint32_t k) {
+    auto early = early_frames_.find(k);
+    auto delivered = delivered_to_plant_.find(k);
+    if (early == early_frames_.end() || delivered == delivered_to_plant_.end()) return false;
+    const std::vector<Actuation>& assumed = early->second.actuations;
+    const bool kept = std::all_of(delivered->second.begin(), delivered->second.end(), [&](const Actuation& a) {
+      return std::any_of(assumed.begin(), assumed.end(), [&](const Actuation& guess) {
+        return guess.channel == a.channel && guess.values.size() == a.values.size() &&
+               (a.values.empty() || std::memcmp(guess.values.data(), a.values.data(), sizeof(double) * a.values.size()) == 0);
+      });
+    });
+    StepFrame frame = std::move(early->second);
+    early_frames_.erase(early);
+    delivered_to_plant_.erase(delivered);
+    if (!kept) return false;
+    frame.actuations.clear();
+    plant_frames_.emplace(k, std::move(frame));
+    return true;
+  }
+
   /// Phase (a) of step measured_: the plant's measurements sampled then.
   void decide_plant_frame() {
     const uint32_t k = measured_;
+    delivered_to_plant_.erase(delivered_to_plant_.begin(), delivered_to_plant_.upper_bound(k));
     auto node = plant_frames_.extract(k);
     std::vector<Measurement>& measurements = node.mapped().measurements;
     std::sort(measurements.begin(), measurements.end(), [](const Measurement& a, const Measurement& b) {
@@ -364,22 +413,34 @@ class AttackerNode final : public LockstepNode {
   /// Sends every frame that is complete. A plant that waits for its frame
   /// (it has not sent the measurements of that step) gets it first; a plant
   /// that runs ahead waits for nothing, so the agents' frames go first.
-  void send_ready_frames() {
+  /// Returns whether an early frame of the plant was taken (its
+  /// measurements are then to be decided).
+  bool send_ready_frames() {
     const bool plant_waits = measured_ <= plant_sent_ && plant_frames_.empty();
-    if (plant_waits) send_ready_plant_frames();
+    bool taken = plant_waits && send_ready_plant_frames();
     for (int j = 1; j <= agents_; ++j)
       while (agent_frame_ready(j, sent_[j])) send_frame(sent_[j]++, j);
-    send_ready_plant_frames();
+    taken = send_ready_plant_frames() || taken;
+    return taken;
   }
 
   /// One frame per delivery step, or, to a plant that runs ahead, one per
   /// kPlantBatch of them (the last may cover fewer), once all are ready.
-  void send_ready_plant_frames() {
+  /// A frame of one step settles the plant's early frame of that step;
+  /// returns whether one was taken.
+  bool send_ready_plant_frames() {
+    bool taken = false;
     for (;;) {
       const uint32_t last = std::min(steps_, plant_sent_ + plant_batch_ - 1);
-      if (plant_sent_ > last || !plant_frame_ready(last)) return;
+      if (plant_sent_ > last || !plant_frame_ready(last)) return taken;
+      if (plant_batch_ == 1 && plant_sent_ < steps_) {
+        std::vector<Actuation>& delivered = delivered_to_plant_[plant_sent_];
+        if (auto step = outbox_.find(plant_sent_); step != outbox_.end())
+          if (auto it = step->second.find(node_id::kPlant); it != step->second.end()) delivered = it->second.actuations;
+      }
       send_frame(plant_sent_, node_id::kPlant, last - plant_sent_ + 1);
       plant_sent_ = last + 1;
+      if (plant_batch_ == 1) taken = settle_early_frame(last) || taken;
     }
   }
 
@@ -472,6 +533,8 @@ class AttackerNode final : public LockstepNode {
   std::map<int32_t, uint32_t> sent_;     ///< agent -> next delivery step of its frame
   uint32_t plant_sent_ = 1;               ///< next delivery step of the plant's frame
   std::map<uint32_t, StepFrame> plant_frames_;                     // step written -> plant frame, not yet decided
+  std::map<uint32_t, StepFrame> early_frames_;                     // step -> early plant frame, not yet settled
+  std::map<uint32_t, std::vector<Actuation>> delivered_to_plant_;  // delivery step -> actuations sent to the plant
   std::map<int32_t, std::map<uint32_t, StepFrame>> agent_frames_;  // agent -> step written -> frame, not yet decided
   std::map<uint32_t, std::map<int32_t, StepFrame>> outbox_;        // delivery step -> receiver -> frame
   std::map<LinkId, LinkCounters> counters_;

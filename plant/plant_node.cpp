@@ -1,6 +1,7 @@
 #include "plant/plant_node.hpp"
 
 #include <chrono>
+#include <cstring>
 #include <fstream>
 #include <optional>
 #include <thread>
@@ -114,7 +115,9 @@ class PlantNode final : public LockstepNode {
   void end() override {
     write_completed_rows();
     make_directories(paths_.stats());
-    nlohmann::json stats{{"steps_completed", completed_}, {"sim_time_s", simulator_.time()}};
+    nlohmann::json stats{{"steps_completed", completed_},
+                         {"sim_time_s", simulator_.time()},
+                         {"early_frames", {{"sent", early_frames_sent_}, {"taken", early_frames_taken_}}}};
     if (schedule_) {
       const LatenessSummary late = deadlines_.summary();
       stats["realtime"] = {{"factor", realtime_.factor},
@@ -156,44 +159,103 @@ class PlantNode final : public LockstepNode {
   /// (PlantSimulator::speculate): the numbers are those of a run without it.
   void speculate(uint32_t k) {
     if (input_sizes_.empty() || !input_held_ || simulator_.speculating()) return;
-    simulator_.speculate(k * scenario_.step, w_);
+    if (simulator_.speculate(k * scenario_.step, w_) && simulator_.speculation_ready() && !schedule_)
+      send_early_frame(k);
+  }
+
+  /// The measurements of step k from the speculated interval, sent before
+  /// the actuation of step k is here, with the inputs they assume (u, one
+  /// Actuation per input channel). The middlebox takes them as the plant's
+  /// frame of step k if every actuation it delivers for step k carries
+  /// exactly those values (then u is unchanged and the speculation is the
+  /// interval, bit for bit), and the plant then sends no other frame for k;
+  /// otherwise both drop it and the plant sends its frame of step k as
+  /// usual. The step's pace loses the middlebox -> plant -> middlebox hops.
+  /// Not in real time: a paced plant's measurements wait for their release.
+  void send_early_frame(uint32_t k) {
+    StepFrame frame;
+    frame.header = header(k);
+    frame.receiver = node_id::kAttacker;
+    frame.steps = 1;
+    append_measurements(frame, k, [&](int sensor, int channel) { return simulator_.measure_speculated(sensor, channel); });
+    for (std::size_t c = 0; c < input_sizes_.size(); ++c) {
+      Actuation& a = frame.actuations.emplace_back();
+      a.header = header(k);
+      a.channel = static_cast<int32_t>(c);
+      a.values.assign(u_.data() + input_offsets_[c], u_.data() + input_offsets_[c] + input_sizes_[c]);
+    }
+    transport_.write(Topic::kFrameSent, AnyMessage(std::move(frame)));  // moved: no copy of the frame
+    early_step_ = k;
+    ++early_frames_sent_;
+  }
+
+  /// The rule both the plant and the middlebox apply to an early frame: every
+  /// actuation delivered for its step carries, bit for bit, the value of its
+  /// channel that the frame assumed (u as held; a channel with no delivery
+  /// keeps it anyway).
+  bool delivery_keeps_inputs(const DeliveryCollector::StepSet& set) const {
+    for (const Actuation& a : set.actuations) {
+      if (a.channel < 0 || a.channel >= static_cast<int>(input_sizes_.size())) return false;
+      const auto c = static_cast<std::size_t>(a.channel);
+      if (static_cast<int>(a.values.size()) != input_sizes_[c]) return false;
+      if (!a.values.empty() &&
+          std::memcmp(a.values.data(), u_.data() + input_offsets_[c], sizeof(double) * a.values.size()) != 0)
+        return false;
+    }
+    return true;
+  }
+
+  /// Appends the measurements of step k, every sensor and channel in order,
+  /// as `measure(sensor, channel)` gives them.
+  template <typename Measure>
+  void append_measurements(StepFrame& frame, uint32_t k, Measure measure) const {
+    for (const auto& [sensor, channels] : channels_) {
+      for (int channel = 0; channel < channels; ++channel) {
+        Measurement& m = frame.measurements.emplace_back();
+        m.header = header(k);
+        m.sensor = sensor;
+        m.channel = channel;
+        const Eigen::VectorXd y = measure(sensor, channel);
+        m.values.assign(y.data(), y.data() + y.size());
+      }
+    }
   }
 
   void step(uint32_t k) {
     const double t_k = k * scenario_.step;
     if (schedule_) pace(k);
+    bool early_taken = false;  // the middlebox has this step's measurements (send_early_frame())
     if (k > 0) {
       if (!runs_ahead_) {
+        const DeliveryCollector::StepSet set = collector_.take(k);
+        early_taken = early_step_ == k && delivery_keeps_inputs(set);
         const Eigen::VectorXd last_u = u_;
-        apply_actuation(collector_.take(k));
+        apply_actuation(set);
         input_held_ = u_ == last_u;
       } else if (k > kPlantLookahead) {
         apply_actuation(collector_.take(k - kPlantLookahead));  // throws for any actuation: there are no channels
       }
+      early_step_.reset();
       simulator_.advance(t_k, u_, w_);
     }
     const bool record = k % scenario_.recording.every == 0 || k + 1 == steps_;
     if (record) trace_->stage(k, t_k, simulator_.state());  // written once the frame is out
-    if (batch_open_) {
-      ++batch_.steps;
+    if (early_taken) {
+      ++early_frames_taken_;
+      trace_->commit();  // its frame went out early
     } else {
-      batch_.header = header(k);
-      batch_.steps = 1;
-      batch_open_ = true;
-    }
-    for (const auto& [sensor, channels] : channels_) {
-      for (int channel = 0; channel < channels; ++channel) {
-        Measurement& m = batch_.measurements.emplace_back();
-        m.header = header(k);
-        m.sensor = sensor;
-        m.channel = channel;
-        const Eigen::VectorXd y = simulator_.measure(sensor, channel);
-        m.values.assign(y.data(), y.data() + y.size());
+      if (batch_open_) {
+        ++batch_.steps;
+      } else {
+        batch_.header = header(k);
+        batch_.steps = 1;
+        batch_open_ = true;
       }
+      append_measurements(batch_, k, [&](int sensor, int channel) { return simulator_.measure(sensor, channel); });
+      // One frame per step, but for a plant that runs ahead: up to
+      // kPlantBatch steps, and whatever it has when it must wait (on_receive).
+      if (!runs_ahead_ || batch_.steps == kPlantBatch || k + 1 == steps_) send_batch();
     }
-    // One frame per step, but for a plant that runs ahead: up to
-    // kPlantBatch steps, and whatever it has when it must wait (on_receive).
-    if (!runs_ahead_ || batch_.steps == kPlantBatch || k + 1 == steps_) send_batch();
     w_ = noise_.draw();
     completed_ = k + 1;
   }
@@ -237,6 +299,8 @@ class PlantNode final : public LockstepNode {
   StepFrame batch_;          ///< the frame being filled: steps measured, not yet sent
   bool batch_open_ = false;  ///< batch_ holds at least one step
   bool input_held_ = false;  ///< the last actuation left u as it was (speculate() guesses it again)
+  std::optional<uint32_t> early_step_;  ///< the step whose early frame is out (send_early_frame())
+  uint64_t early_frames_sent_ = 0, early_frames_taken_ = 0;
   uint32_t completed_ = 0;
   RealtimeOptions realtime_;
   std::optional<RealtimeSchedule> schedule_;  ///< set in real-time mode

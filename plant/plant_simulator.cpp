@@ -129,4 +129,9 @@ Eigen::VectorXd PlantSimulator::measure(int sensor, int channel) const {
   return model_->measure(t_, x_, sensor, channel);
 }
 
+Eigen::VectorXd PlantSimulator::measure_speculated(int sensor, int channel) const {
+  if (!speculation_ready()) throw Error("PlantSimulator::measure_speculated: no speculated interval to measure");
+  return model_->measure(speculation_->t_next, speculation_->x_next, sensor, channel);
+}
+
 }  // namespace resbed

@@ -64,6 +64,12 @@ class PlantSimulator {
   bool speculate(double t_next, const Eigen::VectorXd& w);
   /// Whether a speculated interval waits for its advance().
   bool speculating() const { return speculation_.has_value(); }
+  /// Whether a speculated interval waits and its integration succeeded.
+  bool speculation_ready() const { return speculation_ && !speculation_->failure; }
+  /// y_{sensor,channel} at the end of the speculated interval: exactly what
+  /// measure() gives after the advance() that takes the speculation.
+  /// @pre speculation_ready() (throws resbed::Error).
+  Eigen::VectorXd measure_speculated(int sensor, int channel) const;
 
   const Eigen::VectorXd& state() const { return x_; }
   double time() const { return t_; }

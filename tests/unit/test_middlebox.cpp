@@ -7,6 +7,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <set>
 #include <sstream>
 
@@ -216,6 +217,118 @@ TEST_F(MiddleboxScheduling, APlantFrameOfSeveralStepsWithAStrayOrRepeatedStepIsA
   stray.measurements.clear();
   stray.steps = 0;
   EXPECT_THROW(node_->on_receive(Received{Topic::kFrameSent, stray}), RunError);  // covers no step
+}
+
+// Chapter 4's plant has an input (agent 1's actuation channel 0, nominal
+// 0), so it cannot run ahead; while u does not change it sends an early
+// frame of step k (PlantNode::send_early_frame) before its actuation of k is
+// here, with the value of u it assumed. The middlebox takes it as the
+// plant's frame of step k when every actuation it delivers for k carries
+// exactly that value, bit for bit, and drops it otherwise.
+class MiddleboxEarlyFrames : public MiddleboxScheduling {
+ protected:
+  void SetUp() override {
+    scenario_ = load_scenario(std::string(RESBED_SOURCE_DIR) + "/scenarios/ch4_power_grid.yaml", {"duration=0.005"});
+    MiddleboxScheduling::SetUp();
+    start(/*plant_paced=*/false);
+  }
+
+  /// The plant's early frame of step k: measurements `base + sensor`, and
+  /// the input value it assumed for channel 0.
+  void early_plant_frame(uint32_t k, double assumed_u, double base = 100.0) {
+    StepFrame frame;
+    frame.header = make_header(k, scenario_.step, node_id::kPlant, k);
+    frame.receiver = node_id::kAttacker;
+    for (int sensor = 1; sensor <= 4; ++sensor) {
+      Measurement& m = frame.measurements.emplace_back();
+      m.header = frame.header;
+      m.sensor = sensor;
+      m.channel = 0;
+      m.values = {base + sensor, base};
+    }
+    Actuation& a = frame.actuations.emplace_back();
+    a.header = frame.header;
+    a.channel = 0;
+    a.values = {assumed_u};
+    node_->on_receive(Received{Topic::kFrameSent, frame});
+  }
+
+  /// Agent frames of step k from every agent; agent 1 also actuates `u`.
+  void agent_frames(uint32_t k, double u) {
+    for (int32_t i = 2; i <= 4; ++i) agent_frame(i, k);
+    StepFrame frame;
+    frame.header = make_header(k, scenario_.step, 1, k + 1);
+    frame.receiver = node_id::kAttacker;
+    Actuation& a = frame.actuations.emplace_back();
+    a.header = frame.header;
+    a.channel = 0;
+    a.values = {u};
+    node_->on_receive(Received{Topic::kFrameSent, frame});
+  }
+
+  /// The measurement values the frames sent since the last call delivered
+  /// to agents, by agent.
+  std::map<int32_t, std::vector<double>> delivered_measurements() {
+    std::map<int32_t, std::vector<double>> values;
+    for (const StepFrame& frame : sent_frames())
+      if (frame.receiver != node_id::kPlant && !frame.measurements.empty())
+        values[frame.receiver] = frame.measurements.at(0).values;
+    return values;
+  }
+};
+
+TEST_F(MiddleboxEarlyFrames, AnEarlyFrameWhoseInputIsDeliveredIsThePlantsFrame) {
+  plant_frame(0);
+  (void)sent();
+  agent_frames(0, 0.0);
+  EXPECT_EQ(sent(), (std::set<std::pair<int32_t, uint32_t>>{{node_id::kPlant, 1}}));
+  early_plant_frame(1, 0.0);  // after its actuation went out
+  EXPECT_EQ(delivered_measurements(),
+            (std::map<int32_t, std::vector<double>>{{1, {101, 100}}, {2, {102, 100}}, {3, {103, 100}}, {4, {104, 100}}}));
+  EXPECT_THROW(plant_frame(1), RunError);  // taken: the plant sends no other frame of step 1
+}
+
+TEST_F(MiddleboxEarlyFrames, AnEarlyFrameBeforeItsActuationIsTakenWhenTheActuationGoesOut) {
+  plant_frame(0);
+  (void)sent();
+  early_plant_frame(1, 0.0);
+  EXPECT_TRUE(sent().empty());  // the actuation of step 1 is not decided yet
+  for (int32_t i = 2; i <= 4; ++i) agent_frame(i, 0);
+  EXPECT_TRUE(sent().empty());
+  StepFrame frame;
+  frame.header = make_header(0, scenario_.step, 1, 1);
+  frame.receiver = node_id::kAttacker;
+  Actuation& a = frame.actuations.emplace_back();
+  a.header = frame.header;
+  a.channel = 0;
+  a.values = {0.0};
+  node_->on_receive(Received{Topic::kFrameSent, frame});
+  // One arrival: the plant's actuation, then the agents' frames with the early measurements.
+  EXPECT_EQ(sent(), (std::set<std::pair<int32_t, uint32_t>>{{node_id::kPlant, 1}, {1, 1}, {2, 1}, {3, 1}, {4, 1}}));
+}
+
+// -0.0 == 0.0, but not bit for bit: the plant would integrate with -0.0, and
+// the early frame assumed +0.0, so it is dropped and the plant's own frame
+// of step 1 is the one delivered.
+TEST_F(MiddleboxEarlyFrames, AnEarlyFrameWhoseInputChangedIsDropped) {
+  plant_frame(0);
+  (void)sent();
+  agent_frames(0, -0.0);
+  EXPECT_EQ(sent(), (std::set<std::pair<int32_t, uint32_t>>{{node_id::kPlant, 1}}));
+  early_plant_frame(1, 0.0);
+  EXPECT_TRUE(sent().empty());
+  EXPECT_EQ(node_->waiting_for(), "the plant's frame of step 1");
+  plant_frame(1);
+  EXPECT_EQ(delivered_measurements(),
+            (std::map<int32_t, std::vector<double>>{{1, {1, 3}}, {2, {2, 3}}, {3, {3, 3}}, {4, {4, 3}}}));
+}
+
+TEST_F(MiddleboxEarlyFrames, AnEarlyFrameThatCannotBeIsAnError) {
+  EXPECT_THROW(early_plant_frame(0, 0.0), RunError);  // step 0 has no actuation
+  plant_frame(0);
+  early_plant_frame(1, 0.0);
+  EXPECT_THROW(early_plant_frame(1, 0.0), RunError);  // a second one
+  EXPECT_THROW(plant_frame(1), RunError);             // the plant's frame while its early one waits
 }
 
 }  // namespace

@@ -270,6 +270,40 @@ TEST(PlantSimulator, AFailedSpeculationSurfacesOnlyInTheAdvanceItGuessed) {
   EXPECT_EQ(guessing.time(), 0.2);
 }
 
+// The measurements of a speculated interval (what the plant sends in an
+// early frame) are those of the advance() that takes it, bit for bit; none
+// without a speculation, or after one that failed.
+TEST(PlantSimulator, ASpeculatedIntervalIsMeasuredAsItsAdvanceWillBe) {
+  const auto model = std::make_shared<const LinearExosystemModel>(small_spec());
+  PlantSimulator sim(model, tight());
+  EXPECT_THROW(sim.measure_speculated(1, 0), Error);
+  Rng rng(5);
+  int compared = 0;
+  for (int k = 0; k < 60; ++k) {
+    Eigen::VectorXd w(2);
+    w << rng.uniform(-0.3, 0.3), rng.uniform(-0.3, 0.3);
+    std::vector<Eigen::VectorXd> early;
+    if (k > 0 && sim.speculate((k + 1) * 0.01, w) && sim.speculation_ready())
+      for (int channel : {0, 1}) early.push_back(sim.measure_speculated(1, channel));
+    const bool guessed_right = k > 0 && same_bits(input_of(k), input_of(k - 1));
+    sim.advance((k + 1) * 0.01, input_of(k), w);
+    if (!guessed_right || early.empty()) continue;
+    for (int channel : {0, 1}) ASSERT_TRUE(same_bits(early[static_cast<size_t>(channel)], sim.measure(1, channel)));
+    ++compared;
+  }
+  EXPECT_EQ(compared, 39);  // the held stretch k = 1..39; from 40 on u = sin(0.3 k) changes every step
+  EXPECT_FALSE(sim.speculation_ready());
+  EXPECT_THROW(sim.measure_speculated(1, 0), Error);
+
+  const auto failing_model = std::make_shared<const FailsAboveTwo>();
+  PlantSimulator failing(failing_model, tight());
+  failing.advance(0.1, Eigen::VectorXd::Ones(1), Eigen::VectorXd::Constant(1, 0.1));
+  ASSERT_TRUE(failing.speculate(0.2, Eigen::VectorXd::Constant(1, 1.5)));
+  EXPECT_TRUE(failing.speculating());
+  EXPECT_FALSE(failing.speculation_ready());
+  EXPECT_THROW(failing.measure_speculated(1, 0), Error);
+}
+
 TEST(NoiseSource, NoneIsZero) {
   NoiseSource src(NoiseSpec{"none", 1.0}, 3, 1);
   for (int i = 0; i < 10; ++i) EXPECT_EQ(src.draw(), Eigen::VectorXd::Zero(3));

@@ -99,6 +99,12 @@ struct Progress {
 /// (empty) delivered frames of several delivery steps in one
 /// (docs/lockstep.md, "A plant without inputs"). Each sample keeps its own
 /// step and delivery step; a receiver files it under its delivery step.
+///
+/// A plant frame with actuations is an early frame (docs/lockstep.md, "It
+/// sends the speculated measurements early"): the measurements of one step
+/// from a speculated interval, and, as actuations, the value of every input
+/// channel they assume. The middlebox takes it as the plant's frame of that
+/// step only if the actuation it delivers for the step keeps those values.
 struct StepFrame {
   Header header;
   int32_t receiver = 0;  ///< node id of the receiver (node_id::kAttacker for sent frames)
