@@ -12,7 +12,8 @@ Measures, on this machine and in one go (so the ratios compare like with like):
   3. the same with random loss of every UDP packet (--loss 5,20: nftables in
      the run's own network namespace, see loss_namespace_command()), and the
      ratio to the loss-free run of the same binaries;
-  4. optionally (--ch4 SECONDS) ch4_power_grid on Cyclone, old against new.
+  4. optionally (--ch4 SECONDS) ch4_power_grid on Cyclone, old against new,
+     --ch4-repeat alternating runs of each (median; default 1).
 Every run gets a fresh private network namespace whose only interface is
 lo (unshare --net, root), so DDS traffic and the loss rule stay inside it.
 Prints Markdown tables for docs/performance.md; every row names its trace
@@ -20,7 +21,7 @@ digest, and a digest that differs between old and new is flagged.
 
 usage: /usr/bin/python3 tools/bench_step_cost.py --new build/bin --old /path/to/7311179/build/bin
          [--seconds 5] [--repeat 3] [--transports inproc,cyclone,fastdds,mixed]
-         [--loss 5,20] [--old-loss-seconds 0.5] [--ch4 30] [--pinned]
+         [--loss 5,20] [--old-loss-seconds 0.5] [--ch4 30] [--ch4-repeat 3] [--pinned]
 """
 import argparse
 import json
@@ -101,6 +102,8 @@ def main():
     parser.add_argument("--old-loss-seconds", default="0.5",
                         help="simulated seconds of the baseline's lossy runs (it is ~40x slower under loss)")
     parser.add_argument("--ch4", help="also run ch4_power_grid for this many simulated seconds on Cyclone")
+    parser.add_argument("--ch4-repeat", type=int, default=1,
+                        help="alternating old/new ch4_power_grid runs (the table gives the medians)")
     parser.add_argument("--pinned", action="store_true", help="also run the new code pinned to one core (taskset -c 0)")
     args = parser.parse_args()
     if os.geteuid() != 0:
@@ -130,8 +133,9 @@ def main():
                 if args.old:
                     once("old", args.old, transport, loss, args.old_loss_seconds)
         if args.ch4:
-            for side, bin_dir in sides:
-                once(side, bin_dir, "cyclone", 0, args.ch4, scenario=CH4)
+            for _ in range(args.ch4_repeat):
+                for side, bin_dir in sides:
+                    once(side, bin_dir, "cyclone", 0, args.ch4, scenario=CH4)
 
     def cell(side, transport, loss=0, pinned=False, scenario=FLAGSHIP, key="per_step"):
         return median_of(table.get((side, transport, loss, pinned, scenario), []), key)
@@ -178,7 +182,7 @@ def main():
                       f"{' ERRORS ' + str(errs) if errs else ''} |")
 
     if args.ch4:
-        print(f"\nch4_power_grid on Cyclone, {args.ch4} s simulated:\n")
+        print(f"\nch4_power_grid on Cyclone, {args.ch4} s simulated, median of {args.ch4_repeat} alternating runs:\n")
         print("| | old wall | new wall | speed-up | old step | new step | digest |")
         print("|---|---|---|---|---|---|---|")
         ow, nw = cell("old", "cyclone", scenario=CH4, key="wall"), cell("new", "cyclone", scenario=CH4, key="wall")
