@@ -28,10 +28,10 @@ namespace resbed {
 //    heartbeat, which also finds a lost packet), or when half the watermark
 //    is unacknowledged. A lockstep writer writes once per step, so loss-free
 //    a step shorter than 0.8 period is never acknowledged by time; a step
-//    near it (chapter 4 at 0.5 ms: 14.3 datagrams per step for 10 frames,
-//    and a timed-event wake-up per writer and period) is acknowledged every
-//    few steps. 0.6 ms moves that edge above chapter 4's step (its datagrams
-//    per step 16.0 -> 10.5, futex calls 20 -> 6.5) and costs the flagship
+//    near it (chapter 4 at 0.5 ms: 12.5-16 datagrams per step for 10
+//    frames, and timed-event wake-ups) is acknowledged every few steps.
+//    0.6 ms moves that edge above chapter 4's step (10.5 datagrams per
+//    step; futex calls 11-20 -> 6.5) and costs the flagship
 //    under 5% loss 2.1x its loss-free step (0.7 ms: 2.2x, 0.75 ms: 2.3x,
 //    1 ms: 3.3x; 3 alternating runs each, docs/performance.md). The watermark
 //    is what acknowledges a writer that time never does: KEEP_ALL keeps every
