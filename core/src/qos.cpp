@@ -21,7 +21,7 @@ namespace resbed {
 //    every period in lockstep and each heartbeat is answered, so 0.5 ms made
 //    a loss-free flagship step ~20% slower (two more datagrams per writer and
 //    period).
-//    Cyclone 0.6 ms with a 256 kB writer-history watermark: a Cyclone writer
+//    Cyclone 0.6 ms with a 256 KiB writer-history watermark: a Cyclone writer
 //    piggybacks a heartbeat on every data packet and asks for an
 //    acknowledgement only when a write comes 0.8 period or more after its
 //    previous one, when nothing was written for a whole period (the periodic
@@ -37,8 +37,8 @@ namespace resbed {
 //    is what acknowledges a writer that time never does: KEEP_ALL keeps every
 //    unacknowledged sample, and with Cyclone's 8 MB the history of every
 //    writer grew with the run (a flagship at 1 ms: 17% slower from the page
-//    faults and allocations). 256 kB fixed: an acknowledgement after 128 kB,
-//    and dds_write blocks only beyond 256 kB, that is when hundreds of frames
+//    faults and allocations). 256 KiB fixed: an acknowledgement after 128 KiB,
+//    and dds_write blocks only beyond 256 KiB, that is when hundreds of frames
 //    in a row stayed unacknowledged. Not adaptive: Cyclone's adaptive
 //    watermark blocked a write (dds_write Timeout) within 200 steps at 5%
 //    loss. A write that blocks on the listener thread waits for

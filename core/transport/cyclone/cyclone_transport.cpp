@@ -169,7 +169,7 @@ DomainRepair domain_repair() {
 ///    not resend) = the heartbeat period too, so repair keeps going under
 ///    heavy loss instead of waiting Cyclone's 10 ms / 3 s defaults.
 ///    Watermarks, fixed (not adaptive): WhcHigh = the table's watermark
-///    (256 kB). A writer asks for an acknowledgement once half of it is
+///    (256 KiB). A writer asks for an acknowledgement once half of it is
 ///    unacknowledged, so a writer that time never gets acknowledged (a
 ///    lockstep step well below 0.8 heartbeat period) keeps a small history
 ///    instead of one that grows with the run; it throttles (dds_write blocks)
