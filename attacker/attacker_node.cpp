@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <array>
-#include <cstring>
 #include <fstream>
 #include <iterator>
 #include <nlohmann/json.hpp>
@@ -309,20 +308,14 @@ class AttackerNode final : public LockstepNode {
   /// Once the plant's actuation of step k is decided and its early frame of
   /// k is here: the frame is the plant's frame of step k if every delivered
   /// actuation carries, bit for bit, the value of its channel that the frame
-  /// assumed (the plant applies the same rule: PlantNode::delivery_keeps_inputs()),
-  /// and is dropped otherwise (the plant then sends its frame of k). Returns
+  /// assumed (delivery_keeps_inputs(), the plant's rule too), and is dropped
+  /// otherwise (the plant then sends its frame of k). Returns
   /// whether it was taken.
   bool settle_early_frame(uint32_t k) {
     auto early = early_frames_.find(k);
     auto delivered = delivered_to_plant_.find(k);
     if (early == early_frames_.end() || delivered == delivered_to_plant_.end()) return false;
-    const std::vector<Actuation>& assumed = early->second.actuations;
-    const bool kept = std::all_of(delivered->second.begin(), delivered->second.end(), [&](const Actuation& a) {
-      return std::any_of(assumed.begin(), assumed.end(), [&](const Actuation& guess) {
-        return guess.channel == a.channel && guess.values.size() == a.values.size() &&
-               (a.values.empty() || std::memcmp(guess.values.data(), a.values.data(), sizeof(double) * a.values.size()) == 0);
-      });
-    });
+    const bool kept = delivery_keeps_inputs(delivered->second, early->second.actuations);
     StepFrame frame = std::move(early->second);
     early_frames_.erase(early);
     delivered_to_plant_.erase(delivered);

@@ -1,7 +1,6 @@
 #include "plant/plant_node.hpp"
 
 #include <chrono>
-#include <cstring>
 #include <fstream>
 #include <optional>
 #include <thread>
@@ -184,25 +183,10 @@ class PlantNode final : public LockstepNode {
       a.channel = static_cast<int32_t>(c);
       a.values.assign(u_.data() + input_offsets_[c], u_.data() + input_offsets_[c] + input_sizes_[c]);
     }
+    early_assumed_ = frame.actuations;  // for delivery_keeps_inputs() when its actuation is here
     transport_.write(Topic::kFrameSent, AnyMessage(std::move(frame)));  // moved: no copy of the frame
     early_step_ = k;
     ++early_frames_sent_;
-  }
-
-  /// The rule both the plant and the middlebox apply to an early frame: every
-  /// actuation delivered for its step carries, bit for bit, the value of its
-  /// channel that the frame assumed (u as held; a channel with no delivery
-  /// keeps it anyway).
-  bool delivery_keeps_inputs(const DeliveryCollector::StepSet& set) const {
-    for (const Actuation& a : set.actuations) {
-      if (a.channel < 0 || a.channel >= static_cast<int>(input_sizes_.size())) return false;
-      const auto c = static_cast<std::size_t>(a.channel);
-      if (static_cast<int>(a.values.size()) != input_sizes_[c]) return false;
-      if (!a.values.empty() &&
-          std::memcmp(a.values.data(), u_.data() + input_offsets_[c], sizeof(double) * a.values.size()) != 0)
-        return false;
-    }
-    return true;
   }
 
   /// Appends the measurements of step k, every sensor and channel in order,
@@ -228,7 +212,7 @@ class PlantNode final : public LockstepNode {
     if (k > 0) {
       if (!runs_ahead_) {
         const DeliveryCollector::StepSet set = collector_.take(k);
-        early_taken = early_step_ == k && delivery_keeps_inputs(set);
+        early_taken = early_step_ == k && delivery_keeps_inputs(set.actuations, early_assumed_);
         const Eigen::VectorXd last_u = u_;
         apply_actuation(set);
         input_held_ = u_ == last_u;
@@ -300,6 +284,7 @@ class PlantNode final : public LockstepNode {
   bool batch_open_ = false;  ///< batch_ holds at least one step
   bool input_held_ = false;  ///< the last actuation left u as it was (speculate() guesses it again)
   std::optional<uint32_t> early_step_;  ///< the step whose early frame is out (send_early_frame())
+  std::vector<Actuation> early_assumed_;  ///< the inputs that early frame assumed
   uint64_t early_frames_sent_ = 0, early_frames_taken_ = 0;
   uint32_t completed_ = 0;
   RealtimeOptions realtime_;

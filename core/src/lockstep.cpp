@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstring>
 #include <set>
 #include <sstream>
 #include <tuple>
@@ -157,6 +158,16 @@ void finish_join(Transport& transport, const Endpoints& endpoints, Role role, in
 
 bool plant_runs_ahead(const Scenario& scenario, bool paced_in_real_time) {
   return scenario.plant.descriptor.input_channel_sizes.empty() && !paced_in_real_time;
+}
+
+bool delivery_keeps_inputs(const std::vector<Actuation>& delivered, const std::vector<Actuation>& assumed) {
+  return std::all_of(delivered.begin(), delivered.end(), [&](const Actuation& a) {
+    return std::any_of(assumed.begin(), assumed.end(), [&](const Actuation& guess) {
+      return guess.channel == a.channel && guess.values.size() == a.values.size() &&
+             (a.values.empty() ||
+              std::memcmp(guess.values.data(), a.values.data(), sizeof(double) * a.values.size()) == 0);
+    });
+  });
 }
 
 bool DeliveryCollector::accept(const Received& received) {

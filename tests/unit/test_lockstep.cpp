@@ -5,6 +5,8 @@
 #include <atomic>
 
 #include <thread>
+#include <utility>
+#include <vector>
 
 #include "inproc/inproc_transport.hpp"
 #include "resbed/errors.hpp"
@@ -81,6 +83,26 @@ Received frame(int receiver, uint32_t step, std::vector<Measurement> measurement
   f.measurements = std::move(measurements);
   f.messages = std::move(messages);
   return {Topic::kFrameDelivered, f};
+}
+
+// The early-frame rule of the plant and the middlebox: bit for bit, per
+// delivered actuation; a channel with no delivery keeps its value.
+TEST(DeliveryKeepsInputs, EveryDeliveredActuationMustCarryItsAssumedValueBitForBit) {
+  auto actuation = [](int32_t channel, std::vector<double> values) {
+    Actuation a;
+    a.channel = channel;
+    a.values = std::move(values);
+    return a;
+  };
+  const std::vector<Actuation> assumed{actuation(0, {0.0}), actuation(1, {1.5, -2.0})};
+  EXPECT_TRUE(delivery_keeps_inputs({}, assumed));  // nothing delivered: u held
+  EXPECT_TRUE(delivery_keeps_inputs({actuation(1, {1.5, -2.0})}, assumed));
+  EXPECT_TRUE(delivery_keeps_inputs({actuation(1, {1.5, -2.0}), actuation(0, {0.0})}, assumed));
+  EXPECT_FALSE(delivery_keeps_inputs({actuation(0, {-0.0})}, assumed));          // equal, not the same bits
+  EXPECT_FALSE(delivery_keeps_inputs({actuation(1, {1.5, -2.0000000000000004})}, assumed));
+  EXPECT_FALSE(delivery_keeps_inputs({actuation(1, {1.5})}, assumed));           // another size
+  EXPECT_FALSE(delivery_keeps_inputs({actuation(2, {0.0})}, assumed));           // a channel it did not assume
+  EXPECT_FALSE(delivery_keeps_inputs({actuation(0, {0.0}), actuation(0, {1.0})}, assumed));  // one of two differs
 }
 
 TEST(DeliveryCollector, CompleteWhenItsFrameArrivedAndTakenInCanonicalOrder) {

@@ -98,6 +98,14 @@ inline constexpr uint32_t kPlantBatch = 4;
 static_assert(kPlantLookahead >= kPlantBatch, "a plant that runs ahead must cover a whole frame of the middlebox's");
 bool plant_runs_ahead(const Scenario& scenario, bool paced_in_real_time);
 
+/// The rule that settles a plant's early frame (docs/lockstep.md, "It sends
+/// the speculated measurements early"): every actuation `delivered` to the
+/// plant for the frame's step carries, bit for bit, the value its channel
+/// has in `assumed` (the early frame's actuations). The plant and the
+/// middlebox both decide with this one function, so they cannot disagree on
+/// whether the early frame was taken.
+bool delivery_keeps_inputs(const std::vector<Actuation>& delivered, const std::vector<Actuation>& assumed);
+
 /// Thrown inside a node loop when the run is stopped (stop command or
 /// closed inbox); the node then flushes its traces and exits cleanly.
 struct StopRequested {};
