@@ -16,9 +16,10 @@ packages=(
   libyaml-cpp-dev libcli11-dev libspdlog-dev nlohmann-json3-dev libmuparser-dev
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
-  # plots, the LMI cross-check, network namespaces for multi-process tests,
-  # packet loss inside them (nftables: mp_loss, tools/bench_step_cost.py)
-  python3-matplotlib python3-numpy python3-cvxopt iproute2 util-linux nftables
+  # plots, run directories' YAML (tools/runreader), the LMI cross-check, network
+  # namespaces for multi-process tests, packet loss inside them (nftables: mp_loss,
+  # tools/bench_step_cost.py)
+  python3-matplotlib python3-numpy python3-yaml python3-cvxopt iproute2 util-linux nftables
   # GNU parallel: runs the command lines of `resbed sweep --dry-run` (its test; docs/sweeps.md)
   parallel
 )

@@ -14,30 +14,11 @@ Fault instants (actuator_fault attacks) are the red dashed lines of
 report.shade_attacks. Returns [] for runs of other chapters.
 """
 
-import json
-import os
-import stat
-
 
 def _ch6(run):
-    """summary.json's ch6 section, read here: report.py's checked summary keeps
-    only the generic fields."""
-    if not hasattr(run, "_ch6_section"):
-        run._ch6_section = None
-        try:
-            path = os.path.join(run.path, "summary.json")
-            st = os.stat(path)
-            # Only a regular file of sane size: a FIFO would block the report
-            # (tests/fixtures of tools/test_report.py have one), a device never ends.
-            if not stat.S_ISREG(st.st_mode) or st.st_size > (16 << 20):
-                return None
-            with open(path) as f:
-                sec = json.load(f).get("ch6")
-            if isinstance(sec, dict) and sec.get("followers"):
-                run._ch6_section = sec
-        except (OSError, ValueError, AttributeError):
-            pass
-    return run._ch6_section
+    """summary.json's ch6 section (kept as is by the report's checked summary)."""
+    sec = (run.summary or {}).get("ch6")
+    return sec if isinstance(sec, dict) and isinstance(sec.get("followers"), list) and sec["followers"] else None
 
 
 def _is_ch6(run):
@@ -46,9 +27,7 @@ def _is_ch6(run):
 
 def _truth(run, report):
     """(times, {follower: (y1, y2)}) from traces/true_state.csv columns f<i>.y1, f<i>.y2."""
-    np = report.np
-    path = os.path.join(run.path, "traces", "true_state.csv")
-    t = run.truth if run.truth is not None else report.read_csv(path, "traces/true_state.csv")
+    t = run.truth
     header, data = t.header, t.data
     out = {}
     for i in _ch6(run)["followers"]:
@@ -189,7 +168,7 @@ def _events(run, out_dir, args, report):
 
 
 def figures(run, report):
-    if not _is_ch6(run):
+    if not _is_ch6(run) or run.truth is None:
         return []
     return [
         ("ch6_plane", lambda r, o, a: _plane(r, o, a, report)),
