@@ -3,12 +3,20 @@
 prints their digests as JSON, to check that a change keeps every run
 bit-identical.
 
+  tools/scenario_digests.py --compare                      # against the committed digests
   tools/scenario_digests.py --transport inproc --out /tmp/before.json
   tools/scenario_digests.py --transport cyclone --compare /tmp/before.json
+  tools/scenario_digests.py scenarios/ch6_*.yaml --record  # a change that means to change them
 
-Run DDS transports inside a private network namespace (tools/netns-run.sh).
-Exit codes: 0 all runs done (and, with --compare, every digest equal), 1 a
-run failed or a digest differs, 2 bad arguments.
+The committed digests are each chapter's chapters/<ch>/tests/digests.json and,
+for the scenarios of no chapter, tests/integration/digests.json
+(tools/runreader/chapters.py); the multi-process tests check full-length runs
+against them. --record writes the digests of the runs into the file that
+holds each scenario (a new scenario chN_* goes to chapter chN's file); a
+failed run is not recorded. Run DDS transports inside a private network
+namespace (tools/netns-run.sh). Exit codes: 0 all runs done (and, with
+--compare, every digest equal), 1 a run failed or a digest differs, 2 bad
+arguments.
 """
 import argparse
 import glob
@@ -18,6 +26,9 @@ import shutil
 import subprocess
 import sys
 import tempfile
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from runreader.chapters import committed_digests, digests_file_for  # noqa: E402
 
 DIGESTS = ("trace_digest", "true_state_digest", "attack_log_digest")
 
@@ -31,7 +42,10 @@ def main():
     parser.add_argument("--transport", default="inproc")
     parser.add_argument("--set", action="append", default=[], help="override passed to every run")
     parser.add_argument("--out", help="write the digests here (JSON)")
-    parser.add_argument("--compare", help="digests JSON to compare against")
+    parser.add_argument("--compare", nargs="?", const="committed", metavar="FILE",
+                        help="digests JSON to compare against (without FILE: the committed digests)")
+    parser.add_argument("--record", action="store_true",
+                        help="write the digests into the committed digests files (the change means to change them)")
     args = parser.parse_args()
     scenarios = args.scenarios or sorted(glob.glob(os.path.join(root, "scenarios", "*.yaml")))
     work = tempfile.mkdtemp(prefix="resbed-digests-")
@@ -61,9 +75,23 @@ def main():
             f.write("\n")
     else:
         print(json.dumps(results, indent=2, sort_keys=True))
+    if args.record:
+        for name, digests in results.items():
+            if "error" in digests:
+                continue
+            path = digests_file_for(name)
+            doc = json.load(open(path)) if os.path.exists(path) else {}
+            doc[name] = digests
+            with open(path, "w") as f:
+                json.dump(doc, f, indent=2, sort_keys=True)
+                f.write("\n")
+            print(f"{name}: recorded in {os.path.relpath(path, root)}", file=sys.stderr)
     if args.compare:
-        with open(args.compare) as f:
-            before = json.load(f)
+        if args.compare == "committed":
+            before = committed_digests()
+        else:
+            with open(args.compare) as f:
+                before = json.load(f)
         for name, digests in results.items():
             if name not in before:
                 print(f"{name}: not in {args.compare}", file=sys.stderr)

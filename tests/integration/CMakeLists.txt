@@ -1,30 +1,36 @@
 # Multi-process tests: each runs tests/integration/multiprocess.py CASE
-# inside its own network namespace (tools/netns-run.sh).
+# inside its own network namespace (tools/netns-run.sh). The cases are the
+# @case functions of tests/integration/cases_*.py and of every chapter's
+# chapters/<ch>/tests/multiprocess_cases.py; `multiprocess.py --list` names
+# them with their timeout and labels, so a new case or chapter edits no list
+# here (the glob and the configure dependency re-run this when they change).
 set(RESBED_PY /usr/bin/python3)
 set(RESBED_MP ${CMAKE_CURRENT_SOURCE_DIR}/multiprocess.py)
-# The fault tests (docs/failure-modes.md): kill_plant kill_attacker kill_agent
-# stop_agent interrupt full_disk concurrent_runs startup_failure; loss (issue 11).
-foreach(case flagship_transports repeat_identical by_hand kill_agent kill_plant kill_attacker stop_agent interrupt
-             full_disk concurrent_runs startup_failure bad_scenario attack_gallery
-             ch4_transports ch4_set design_on_the_fly ch3_transports ch3_set sweep full_length_dds loss
-             ch5_transports ch5_harness ch5_results ch6_transports ch6_failure)
+file(GLOB resbed_mp_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cases_*.py
+     ${CMAKE_SOURCE_DIR}/chapters/*/tests/multiprocess_cases.py)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
+             ${resbed_mp_sources} ${RESBED_MP} ${CMAKE_CURRENT_SOURCE_DIR}/mp_support.py)
+execute_process(COMMAND ${RESBED_PY} ${RESBED_MP} --list
+                OUTPUT_VARIABLE resbed_mp_cases ERROR_VARIABLE resbed_mp_error RESULT_VARIABLE resbed_mp_result)
+if(NOT resbed_mp_result EQUAL 0)
+  message(FATAL_ERROR "multiprocess.py --list failed (${resbed_mp_result}): ${resbed_mp_error}")
+endif()
+string(REPLACE "\n" ";" resbed_mp_cases "${resbed_mp_cases}")
+foreach(line IN LISTS resbed_mp_cases)
+  if(line STREQUAL "")
+    continue()
+  endif()
+  string(REPLACE " " ";" fields "${line}")
+  list(GET fields 0 case)
+  list(GET fields 1 timeout)
+  list(GET fields 2 labels)
+  string(REPLACE "," ";" labels "${labels}")
   add_test(NAME mp_${case}
            COMMAND ${CMAKE_SOURCE_DIR}/tools/netns-run.sh ${RESBED_PY} ${RESBED_MP} ${case}
            WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
-  set_tests_properties(mp_${case} PROPERTIES LABELS multiprocess TIMEOUT 600
+  set_tests_properties(mp_${case} PROPERTIES LABELS "${labels}" TIMEOUT ${timeout}
                        ENVIRONMENT "RESBED_BIN=${CMAKE_BINARY_DIR}/bin;RESBED_TMP=${CMAKE_BINARY_DIR}/test-runs")
 endforeach()
-# The short multi-process run of the sanitizer subset (test preset asan).
-add_test(NAME mp_asan_smoke
-         COMMAND ${CMAKE_SOURCE_DIR}/tools/netns-run.sh ${RESBED_PY} ${RESBED_MP} asan_smoke
-         WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
-set_tests_properties(mp_asan_smoke PROPERTIES LABELS "multiprocess;sanitizer" TIMEOUT 600
-                     ENVIRONMENT "RESBED_BIN=${CMAKE_BINARY_DIR}/bin;RESBED_TMP=${CMAKE_BINARY_DIR}/test-runs")
-# The full flagship on four transports takes several minutes on 2 cores.
-set_tests_properties(mp_flagship_transports PROPERTIES TIMEOUT 1500)
-set_tests_properties(mp_ch4_set PROPERTIES TIMEOUT 1500)
-set_tests_properties(mp_ch3_set PROPERTIES TIMEOUT 1500)
-set_tests_properties(mp_sweep mp_full_length_dds PROPERTIES TIMEOUT 1500)
 # Issue 14: a run split across three network namespaces joined by a bridge
 # (tests/integration/three_hosts.py makes its own namespaces), with multicast
 # discovery and with unicast peers only; the real-time mode's pacing.

@@ -1,0 +1,155 @@
+"""`resbed sweep` over a full-length chapter-3 scenario on Cyclone DDS: tables,
+statistics, the report, resuming, GNU parallel, a failed run."""
+import math
+import os
+import signal
+import subprocess
+import time
+
+from mp_support import BIN, case, check_committed, fail, out_dir, resbed, summary
+
+CH3 = ["scenarios/ch3_fdi.yaml", "scenarios/ch3_hinf_baseline.yaml"]
+
+
+def read_runs_csv(path):
+    import csv
+    with open(os.path.join(path, "runs.csv"), newline="") as f:
+        return list(csv.DictReader(f))
+
+
+def timing_free(rows):
+    """runs.csv rows without the columns that measure wall time (everything else is deterministic)."""
+    return [{k: v for k, v in r.items() if "wall" not in k and k != "real_time_factor"} for r in rows]
+
+
+@case(timeout=1500)
+def sweep():
+    """resbed sweep: a 4-run sweep of the full-length chapter-3 method on cyclone with --jobs 2,
+    each run in its own domain and network namespace; the thesis seed gives the committed (inproc)
+    digests; runs.csv/aggregate.csv agree with the runs' summaries; a second call skips every run;
+    the --dry-run command lines run by GNU parallel give the same tables as --jobs 2; a failed run
+    is a row; an interrupted sweep resumes."""
+    import csv
+    # 1. Full length on a DDS transport, two at a time.
+    path = out_dir("sweep-ch3")
+    args = ["sweep", CH3[0], "--seeds", "36,1-3", "--transport", "cyclone", "--jobs", "2", "--out", path]
+    proc, wall = resbed(*args, timeout=900)
+    if proc.returncode != 0:
+        fail(f"sweep exited {proc.returncode}: {proc.stderr}")
+    print(f"4-run full-length ch3 sweep on cyclone, --jobs 2: {wall:.1f} s")
+    if "4/4 runs" not in proc.stderr or "ETA" not in proc.stderr:
+        fail(f"no progress with runs done and ETA: {proc.stderr}")
+    rows = read_runs_csv(path)
+    if [r["seed"] for r in rows] != ["36", "1", "2", "3"] or any(r["status"] != "ok" for r in rows):
+        fail(f"runs.csv: {[(r['seed'], r['status'], r['failure']) for r in rows]}")
+    domains = [int(r["domain"]) for r in rows]
+    if len(set(domains)) != 4:
+        fail(f"runs shared DDS domains: {domains}")
+    summaries = [summary(os.path.join(path, r["dir"])) for r in rows]
+    for r, s in zip(rows, summaries):
+        if s["domain_id"] != int(r["domain"]) or s["transport"] != "cyclone" or s["seed"] != int(r["seed"]):
+            fail(f"{r['run']}: summary says domain {s['domain_id']}, transport {s['transport']}, seed {s['seed']}")
+        if r["trace_digest"] != s["trace_digest"] or float(r["metrics.mse_tail"]) != s["metrics"]["mse_tail"]:
+            fail(f"{r['run']}: runs.csv does not hold the run's summary")
+    check_committed("ch3_fdi", summaries[0])  # full length, cyclone == the committed inproc digests
+    if len({s["true_state_digest"] for s in summaries}) != 4:
+        fail("different seeds gave the same plant noise")
+    with open(os.path.join(path, "aggregate.csv"), newline="") as f:
+        agg = {r["metric"]: r for r in csv.DictReader(f)}
+    tails = [s["metrics"]["mse_tail"] for s in summaries]
+    mean = sum(tails) / 4
+    std = math.sqrt(sum((t - mean) ** 2 for t in tails) / 3)
+    half = 3.182446305284263 * std / 2  # t_{0.975,3} * std / sqrt(4)
+    a = agg["metrics.mse_tail"]
+    for key, want in [("n", 4), ("mean", mean), ("std", std), ("min", min(tails)), ("max", max(tails)),
+                      ("median", sorted(tails)[1] / 2 + sorted(tails)[2] / 2), ("ci95_low", mean - half),
+                      ("ci95_high", mean + half)]:
+        if abs(float(a[key]) - want) > 1e-9 * (1 + abs(want)):
+            fail(f"aggregate.csv mse_tail {key} = {a[key]}, computed from the summaries {want}")
+    if float(agg["success"]["mean"]) != 1.0:
+        fail(f"success rate {agg['success']['mean']}")
+    # resbed report SWEEP_DIR: the distributions per cell, the aggregate table, the median run's report.
+    proc, _ = resbed("report", path)
+    rep = os.path.join(path, "report")
+    figures = ["dist_metrics.mse_tail.png", "dist_metrics.mse_windows.pre_attack.png", "dist_sweep_wall_s.png"]
+    if proc.returncode != 0 or not all(os.path.getsize(os.path.join(rep, f)) > 1000 for f in figures):
+        fail(f"resbed report of the sweep: {proc.returncode} {proc.stderr}; {os.listdir(rep) if os.path.isdir(rep) else None}")
+    with open(os.path.join(rep, "report.md")) as f:
+        text = f.read()
+    median_seed = sorted(zip(tails, [r["seed"] for r in rows]))[1][1]  # the lower middle of 4
+    if "| ch3_fdi | metrics.mse_tail | 4 |" not in text:
+        fail("report.md lacks the aggregate row of mse_tail")
+    if f"ch3_fdi: seed {median_seed}" not in text or not os.path.exists(os.path.join(rep, "runs", "report.md")):
+        fail(f"report.md does not give the median run (seed {median_seed}): {text[-400:]}")
+    # 2. A second call skips every completed run.
+    stamps = [os.path.getmtime(os.path.join(path, r["dir"], "summary.json")) for r in rows]
+    proc, _ = resbed(*args, timeout=120)
+    if proc.returncode != 0 or "4 ok (4 complete before this call)" not in proc.stderr:
+        fail(f"second call did not skip the completed runs: {proc.returncode} {proc.stderr}")
+    if stamps != [os.path.getmtime(os.path.join(path, r["dir"], "summary.json")) for r in rows]:
+        fail("the second call ran a completed run again")
+
+    # 3. --dry-run through GNU parallel == --jobs 2 (a shortened sweep).
+    short = ["--set", "duration=30", "--set", "attacks[0].from=22", "--set", "attacks[1].from=26"]
+    grid = ["sweep", CH3[0], CH3[1], "--seeds", "4-5", "--transport", "cyclone", *short]
+    by_jobs, by_parallel = out_dir("sweep-jobs"), out_dir("sweep-parallel")
+    proc, _ = resbed(*grid, "--jobs", "2", "--out", by_jobs)
+    if proc.returncode != 0:
+        fail(f"--jobs 2 sweep exited {proc.returncode}: {proc.stderr}")
+    proc, _ = resbed(*grid, "--out", by_parallel, "--dry-run")
+    commands = proc.stdout.splitlines()
+    if proc.returncode != 0 or len(commands) != 4 or not all("--domain" in c and " run " in c for c in commands):
+        fail(f"--dry-run printed {commands}: {proc.stderr}")
+    par = subprocess.run(["parallel", "--will-cite", "-j", "2"], input=proc.stdout, capture_output=True, text=True,
+                         timeout=600)
+    if par.returncode != 0:
+        fail(f"GNU parallel exited {par.returncode}: {par.stderr}")
+    proc, _ = resbed(*grid, "--out", by_parallel, "--collect")
+    if proc.returncode != 0 or "4 ok (4 complete before this call)" not in proc.stderr:
+        fail(f"--collect after GNU parallel: {proc.returncode} {proc.stderr}")
+    if timing_free(read_runs_csv(by_jobs)) != timing_free(read_runs_csv(by_parallel)):
+        fail("the runs of GNU parallel differ from those of --jobs 2")
+    with open(os.path.join(by_jobs, "aggregate.csv")) as f1, open(os.path.join(by_parallel, "aggregate.csv")) as f2:
+        strip = lambda rows: [r for r in rows if "wall" not in r and "real_time_factor" not in r]
+        if strip(f1.read().splitlines()) != strip(f2.read().splitlines()):
+            fail("aggregate.csv of GNU parallel differs from --jobs 2")
+    print("GNU parallel ran the 4 printed command lines; runs.csv and aggregate.csv equal those of --jobs 2")
+
+    # 4. A failed run is a row with its failure; the others still run.
+    work = out_dir("sweep-failure")
+    os.makedirs(work)
+    nogains = os.path.join(work, "ch3_nogains.yaml")
+    with open(CH3[0]) as f:
+        text = f.read()
+    with open(nogains, "w") as f:
+        f.write("\n".join(l for l in text.splitlines() if not l.startswith("gains_file:"))
+                .replace("name: ch3_fdi", "name: ch3_nogains"))
+    proc, _ = resbed("sweep", CH3[0], nogains, "--seeds", "1", "--transport", "inproc", "--set", "duration=2",
+                     "--out", os.path.join(work, "sweep"), "--jobs", "2")
+    rows = {r["scenario"]: r for r in read_runs_csv(os.path.join(work, "sweep"))}
+    if proc.returncode != 1 or rows["ch3_fdi"]["status"] != "ok" or rows["ch3_nogains"]["status"] != "failed" or \
+            "no designed gains" not in rows["ch3_nogains"]["failure"]:
+        fail(f"failed run: exit {proc.returncode}, rows {rows}")
+    print("failed run row:", rows["ch3_nogains"]["failure"])
+
+    # 5. Interrupted, then resumed.
+    inter = out_dir("sweep-interrupt")
+    cmd = [os.path.join(BIN, "resbed"), "sweep", CH3[0], "--seeds", "1-4", "--transport", "inproc",
+           "--set", "duration=20", "--jobs", "1", "--out", inter]
+    p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    deadline = time.monotonic() + 120
+    while time.monotonic() < deadline and not os.path.exists(os.path.join(inter, "runs/ch3_fdi/seed-2/launcher.log")):
+        time.sleep(0.1)
+    p.send_signal(signal.SIGINT)
+    try:
+        _, err = p.communicate(timeout=60)
+    except subprocess.TimeoutExpired:
+        p.kill()
+        fail("the interrupted sweep did not end")
+    states = [r["status"] for r in read_runs_csv(inter)]
+    if p.returncode != 1 or states[0] != "ok" or "not run" not in states or "ok" in states[2:]:
+        fail(f"interrupted sweep: exit {p.returncode}, states {states}: {err}")
+    proc, _ = resbed(*cmd[1:])
+    if proc.returncode != 0 or "1 already complete, 3 to run" not in proc.stderr:
+        fail(f"resumed sweep: {proc.returncode} {proc.stderr}")
+    print("interrupted after the first run:", states, "; resumed: 3 runs to go, all ok")
