@@ -59,10 +59,12 @@ add_subdirectory(tools)
 if(RESBED_BUILD_TESTS)
   add_subdirectory(tests)
   # What CI builds under the sanitizers (build preset asan): the processes,
-  # the launcher, the unit tests of RESBED_SANITIZER_UNIT_TESTS
-  # (cmake/ResbedProcess.cmake) and the canary of mp_asan_smoke; a misspelt
-  # name fails at generate time.
+  # the launcher, the unit tests of the global property
+  # RESBED_SANITIZER_UNIT_TESTS (cmake/ResbedProcess.cmake and the chapters'
+  # tests/tests.cmake) and the canary of mp_asan_smoke; a misspelt name fails
+  # at generate time.
+  get_property(sanitizer_unit_tests GLOBAL PROPERTY RESBED_SANITIZER_UNIT_TESTS)
   add_custom_target(sanitizer_subset)
   add_dependencies(sanitizer_subset resbed resbed-plant resbed-agent resbed-attacker sanitizer_canary
-                   ${RESBED_SANITIZER_UNIT_TESTS})
+                   ${sanitizer_unit_tests})
 endif()

@@ -26,12 +26,13 @@ foreach(dir ${chapter_dirs})
     target_link_libraries(${tool_name} PRIVATE resbed_chapters CLI11::CLI11)
   endforeach()
   if(RESBED_BUILD_TESTS)
-    file(GLOB tests CONFIGURE_DEPENDS ${dir}/tests/test_*.cpp)
-    resbed_unit_tests(${tests})
-    # Further tests of the chapter (CVXOPT cross-checks, results scripts).
+    # Further tests of the chapter (CVXOPT cross-checks, results scripts) and
+    # its resbed_sanitizer_unit_tests(), before the unit tests are labelled.
     if(EXISTS ${dir}/tests/tests.cmake)
       include(${dir}/tests/tests.cmake)
     endif()
+    file(GLOB tests CONFIGURE_DEPENDS ${dir}/tests/test_*.cpp)
+    resbed_unit_tests(${tests})
   endif()
 endforeach()
 

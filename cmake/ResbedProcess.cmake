@@ -22,20 +22,25 @@ endfunction()
 # under the sanitizers does not fit CI's time; these are the tests of the
 # parts that own C handles, parse input, move bytes or run the protocol
 # (transports, lockstep, scenario loader, CVODE and CSDP adapters, recording,
-# attacks, the shells through the toy chapter) and one agent algorithm per
+# attacks, the shells through the toy chapter), and one agent algorithm per
 # chapter (not the chapters' closed loops: minutes at -O0 under the
-# sanitizers). Their GoogleTest cases carry the label unit-sanitizer (one label:
-# gtest_discover_tests cannot pass a list), which the label filters "unit"
-# and "sanitizer" both match.
-set(RESBED_SANITIZER_UNIT_TESTS
+# sanitizers), which each chapter names in its tests/tests.cmake with
+# resbed_sanitizer_unit_tests(). Their GoogleTest cases carry the label
+# unit-sanitizer (one label: gtest_discover_tests cannot pass a list), which
+# the label filters "unit" and "sanitizer" both match. The list is the global
+# property RESBED_SANITIZER_UNIT_TESTS.
+function(resbed_sanitizer_unit_tests)
+  set_property(GLOBAL APPEND PROPERTY RESBED_SANITIZER_UNIT_TESTS ${ARGN})
+endfunction()
+resbed_sanitizer_unit_tests(
     test_transport_contract test_cyclone_process test_lockstep test_scenario test_failure_modes
     test_cvode test_lmi test_run_summary test_attacks test_dos test_network_options test_registry
-    test_plant test_composite_plant test_toy_chapter test_sweep test_middlebox
-    test_ch3_estimators test_event_resilient test_ch5_secure_arm_agent test_ch6_law)
+    test_plant test_composite_plant test_toy_chapter test_sweep test_middlebox)
 
 # The label of a unit-test executable's GoogleTest cases.
 function(resbed_unit_test_label test_name out_var)
-  if(test_name IN_LIST RESBED_SANITIZER_UNIT_TESTS)
+  get_property(sanitizer_tests GLOBAL PROPERTY RESBED_SANITIZER_UNIT_TESTS)
+  if(test_name IN_LIST sanitizer_tests)
     set(${out_var} unit-sanitizer PARENT_SCOPE)
   else()
     set(${out_var} unit PARENT_SCOPE)

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The README's second command (and .ci/run): install, build, run every test,
 # then the sanitizer subset: the four programs and the unit tests of
-# RESBED_SANITIZER_UNIT_TESTS (cmake/ResbedProcess.cmake) built under
+# RESBED_SANITIZER_UNIT_TESTS (cmake/ResbedProcess.cmake and each chapter's
+# tests/tests.cmake: resbed_sanitizer_unit_tests) built under
 # AddressSanitizer and UndefinedBehaviorSanitizer into build-asan/ (presets
 # asan), and their tests, the fuzz corpus and mp_asan_smoke run there
 # (docs/failure-modes.md). RESBED_SANITIZERS=0 skips the sanitizer pass.

@@ -1,4 +1,6 @@
 # Chapter 5 tests beyond the GoogleTest executables (included by chapters/CMakeLists.txt).
+# The chapter's agent algorithm in CI's sanitizer pass (cmake/ResbedProcess.cmake).
+resbed_sanitizer_unit_tests(test_ch5_secure_arm_agent)
 # The report figure plugin on two short inproc runs (no network: inproc transport).
 add_test(NAME ch5_report_figures
          COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/chapters/ch5/tests/check_report_figures.py

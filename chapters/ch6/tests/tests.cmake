@@ -1,4 +1,6 @@
 # Chapter 6 tests beyond the GoogleTest executables (included by chapters/CMakeLists.txt).
+# The chapter's agent algorithm in CI's sanitizer pass (cmake/ResbedProcess.cmake).
+resbed_sanitizer_unit_tests(test_ch6_law)
 # The shells (resbed run --transport inproc) against the in-process harness.
 add_executable(ch6_shells_vs_harness ${CMAKE_CURRENT_LIST_DIR}/shells_vs_harness.cpp)
 target_link_libraries(ch6_shells_vs_harness PRIVATE resbed_launcher resbed_test_main GTest::gtest)
