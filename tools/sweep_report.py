@@ -17,17 +17,15 @@ SWEEP_DIR/report/):
   interval of the mean) and the figures.
 
 Metrics drawn: metrics.mse_tail, every metrics.mse_windows.*, and
-sweep_wall_s, or those of --metrics. numpy and matplotlib (Agg).
+sweep_wall_s, or those of --metrics. The sweep directory is read by
+tools/runreader (sweep.py). numpy, matplotlib (Agg) and python3-yaml.
 """
-import csv
 import math
 import os
 import sys
 
-
-def read_csv(path):
-    with open(path, newline="") as f:
-        return list(csv.DictReader(f))
+from runreader.run import RunError
+from runreader.sweep import Sweep
 
 
 def number(text):
@@ -85,10 +83,11 @@ def fmt(v):
 
 def report_sweep(sweep_dir, out_dir=None, title=None, metrics=None, single_run_report=None):
     """Returns the exit code (0 written, 2 bad input, 3 numpy/matplotlib missing)."""
-    runs_csv, agg_csv = os.path.join(sweep_dir, "runs.csv"), os.path.join(sweep_dir, "aggregate.csv")
-    if not os.path.isfile(runs_csv) or not os.path.isfile(agg_csv):
-        sys.stderr.write(f"report.py: {sweep_dir}: a sweep directory without runs.csv/aggregate.csv "
-                         "(run `resbed sweep ... --collect` to write them)\n")
+    try:
+        sweep = Sweep(sweep_dir)
+        rows, aggregate = sweep.table("runs.csv"), sweep.table("aggregate.csv")
+    except RunError as exc:
+        sys.stderr.write(f"report.py: {sweep_dir}: a sweep directory without its tables: {exc}\n")
         return 2
     try:
         import matplotlib
@@ -97,7 +96,6 @@ def report_sweep(sweep_dir, out_dir=None, title=None, metrics=None, single_run_r
     except ImportError as exc:
         sys.stderr.write(f"report.py: {exc.name} is missing (apt-get install python3-matplotlib)\n")
         return 3
-    rows, aggregate = read_csv(runs_csv), read_csv(agg_csv)
     columns = list(rows[0].keys()) if rows else []
     metrics = metrics or default_metrics(columns)
     out_dir = out_dir or os.path.join(sweep_dir, "report")

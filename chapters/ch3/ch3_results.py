@@ -2,7 +2,8 @@
 """Chapter 3 results: acceptance checks and the thesis-claims table.
 
     ch3_results.py SET_DIR [--markdown FILE] [--check]
-    ch3_results.py --sweep SWEEP_DIR [--markdown FILE] [--check]
+    ch3_results.py --sweep SWEEP_DIR [--seeds 1-20] [--compact] [--markdown FILE] [--check]
+    ch3_results.py SET_DIR --sweep SWEEP_DIR --write-results [FILE]
 
 SET_DIR holds the runs of
 `resbed run scenarios/ch3_fdi.yaml scenarios/ch3_hinf_baseline.yaml scenarios/ch3_variant_alarm_hold.yaml --out SET_DIR`
@@ -26,16 +27,28 @@ the baseline, ch3_variant_alarm_hold or ch3_sweep_variant_alarm_hold the
 variant) and the tool tables, per cell and check, in how many seeds it holds
 and the median and range of its metric.
 
+--write-results regenerates the tables of chapters/ch3/RESULTS.md (its
+blocks `claims` and `set` from SET_DIR, `sweep` from SWEEP_DIR; a block
+whose input is not given is kept; the prose around them is never touched).
+
 With --check it exits 1 when any acceptance check fails (single set), or
-when any check fails in any seed (--sweep). Standard library only.
+when any check fails in any seed (--sweep); 2 is bad input. Reads the runs
+through tools/runreader (numpy, python3-yaml).
 """
 import argparse
-import csv
-import json
 import math
 import os
-import statistics
+import re
 import sys
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "tools"))
+from runreader.results import (Check, add_output_arguments, claims_block, failed, finish, main_guard,  # noqa: E402
+                               md_table, seed_table, sweep_sets, write_results)
+from runreader.run import RunDir, RunError, find_runs, parse_seed_range  # noqa: E402
+from runreader.sweep import Sweep  # noqa: E402
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+RESULTS_FILE = os.path.join(HERE, "RESULTS.md")
 
 ROLES = {"ch3_fdi": "method", "ch3_hinf_baseline": "baseline", "ch3_variant_alarm_hold": "variant",
          "ch3_sweep_fdi": "method", "ch3_sweep_hinf_baseline": "baseline",
@@ -61,29 +74,22 @@ DETECTION_WINDOW = 2.0    # s: an attacked agent must be in alarm within this ti
 TRACKING_TOLERANCE = 0.10  # relative: D2 f_hat within 10% of the injected bias
 
 
-class InputError(Exception):
-    pass
+InputError = RunError  # bad input: exit 2
 
 
-def read_csv(path):
-    with open(path) as f:
-        return list(csv.DictReader(f))
-
-
-def load(path):
-    with open(os.path.join(path, "summary.json")) as f:
-        s = json.load(f)
-    if not s.get("success"):
-        raise InputError(f"{path}: the run failed: {s.get('failure')}")
-    truth = read_csv(os.path.join(path, "traces", "true_state.csv"))
+def load(run_dir):
+    """A set member: its summary, traces (as rows of floats) and the verified attack phases."""
+    run_dir = run_dir if isinstance(run_dir, RunDir) else RunDir(run_dir)
+    run_dir.require_success()
+    s = run_dir.summary
     est, internals = {}, {}
     for a in s["agents"]:
         i = a["id"]
-        est[i] = read_csv(os.path.join(path, "traces", f"estimate_agent_{i}.csv"))
-        p = os.path.join(path, "traces", f"internals_agent_{i}.csv")
-        if os.path.exists(p):
-            internals[i] = read_csv(p)
-    run = {"path": path, "summary": s, "truth": truth, "est": est, "internals": internals}
+        est[i] = run_dir.trace(f"estimate_agent_{i}.csv").records()
+        if run_dir.has_trace(f"internals_agent_{i}.csv"):
+            internals[i] = run_dir.trace(f"internals_agent_{i}.csv").records()
+    run = {"path": run_dir.path, "dir": run_dir, "summary": s, "truth": run_dir.trace("true_state.csv").records(),
+           "est": est, "internals": internals}
     run["phases"] = verified_phases(run)
     return run
 
@@ -98,7 +104,7 @@ def verified_phases(run):
         phases[a["id"]] = [tuple(p) for p in a["bias_phases"]]
     log_path = os.path.join(run["path"], "traces", "attack_log.csv")
     seen = {i: [False] * len(p) for i, p in phases.items()}
-    for r in read_csv(log_path):
+    for r in run["dir"].records("attack_log.csv"):
         if r["link"] != "measurement" or r["from"] != "plant" or r["action"] != "altered":
             continue
         i, t = int(r["to"].split("-")[1]), float(r["time"])
@@ -192,7 +198,7 @@ def alarm_during(run, i, a, b):
 
 def check(name, ok, value, metric, unit=""):
     """An acceptance check: its name, whether it holds, the measured text, and its metric (a number)."""
-    return {"name": name, "ok": bool(ok), "value": value, "metric": metric, "unit": unit}
+    return Check(name, bool(ok), value, metric, unit)
 
 
 def analyse_method(run, label):
@@ -272,15 +278,22 @@ def all_checks(m, v, b):
     return m["checks"] + b["checks"] + (v["checks"] if v else [])
 
 
-def single_set_report(set_dir):
+def load_set(set_dir):
     runs = {}
-    for name, role in ROLES.items():
-        if os.path.isdir(os.path.join(set_dir, name)) and role not in runs:
-            runs[role] = load(os.path.join(set_dir, name))
+    for name, run in find_runs(set_dir, list(ROLES)).items():
+        runs.setdefault(ROLES[name], load(run))
+    return runs
+
+
+def set_tables(runs):
+    """(Markdown, the acceptance checks) of one set (role -> loaded run)."""
     m, v, b = analyse_set(runs)
     tn = oracle_tn(runs["method"])
     fmt = lambda x: "—" if x is None else (f"{x:.4g}" if isinstance(x, float) else str(x))
-    L = ["| quantity | method as written (`ch3_fdi`) | variant `alarm_hold` | baseline (`ch3_hinf_baseline`) |",
+    s = runs["method"]["summary"]
+    L = [f"Runs: `ch3_fdi`, `ch3_hinf_baseline`{', `ch3_variant_alarm_hold`' if v else ''} (transport "
+         f"{s.get('transport')}, seed {s.get('seed')}, {s.get('steps_completed')} steps of {s.get('step_s')} s).", "",
+         "| quantity | method as written (`ch3_fdi`) | variant `alarm_hold` | baseline (`ch3_hinf_baseline`) |",
          "|---|---|---|---|",
          f"| RMS error, pre-attack [{m['t1'] - 5:g}, {m['t1']:g}) s | {m['pre']:.4g} | {fmt(v['pre'] if v else None)} | {b['pre']:.4g} |"]
     for k, (wlabel, _, _, e) in enumerate(m["after"]):
@@ -297,29 +310,96 @@ def single_set_report(set_dir):
     for (i, t, got, want), vt in zip(m["track"], v["track"] if v else [None] * len(m["track"])):
         L.append(f"| agent {i}: D2 f_hat at {t:g} s (injected {want:g}, from the attack log) | {got:.4g} | "
                  f"{fmt(vt[2] if vt else None)} | — |")
-    L += ["", "| acceptance check | result | value |", "|---|---|---|"]
-    failed = []
-    for c in all_checks(m, v, b):
-        L.append(f"| {c['name']} | {'PASS' if c['ok'] else 'FAIL'} | {c['value']} |")
-        if not c["ok"]:
-            failed.append(c["name"])
-    return "\n".join(L), failed
+    checks = all_checks(m, v, b)
+    L += [""] + md_table(["acceptance check", "result", "value"],
+                         [[c.name, "PASS" if c.ok else "FAIL", c.value] for c in checks])
+    return "\n".join(L) + "\n", checks, (m, v, b)
 
 
-def fmt_metric(x):
-    if x is None or (isinstance(x, float) and math.isnan(x)):
-        return "-"
-    if isinstance(x, float) and math.isinf(x):
-        return "never"
-    return f"{x:.3g}"
+# Thesis values of section 3.6 that the runs are set against (docs/thesis-notes.md rows 22-38).
+THESIS_EPSILON = 0.5681
+THESIS_BETA = 0.748
+THESIS_TN = 18.0
 
 
-def parse_seed_range(text):
-    """'1-20' or '3' -> the set of seeds (None: all)."""
-    if not text:
-        return None
-    a, _, b = text.partition('-')
-    return set(range(int(a), int(b or a) + 1))
+GAINS_FILE = os.path.join(HERE, "..", "..", "scenarios", "gains", "ch3_fdi.yaml")
+
+
+def design_claims(path=GAINS_FILE):
+    """The feasibility of Omega (3.14) and Omega_2 (3.31) at the thesis' gamma,
+    from the report `resbed design` wrote at the head of the committed gains
+    file (CTest mp_ch3_set checks that the design reproduces the file)."""
+    out = []
+    try:
+        with open(path) as f:
+            head = [l for l in f if l.startswith("#")]
+    except OSError as exc:
+        return [Check("Theorem 3.3.1: Ω (3.14) feasible at the thesis' γ", None, "no design report: %s" % exc,
+                      unit="not decided")]
+    section, found = None, {}
+    for line in head:
+        m = re.match(r"#\s+(Omega(?:_2)? \(3\.\d+\)), Theorem (3\.\d\.\d)", line)
+        if m:
+            section = m.groups()
+        m = re.match(r"#\s+gamma ([\d.]+):\s+(INFEASIBLE|feasible)(?:; designed at gamma = ([\d.e+-]+))?", line)
+        if m and section:
+            found[section] = m.groups()
+    for (omega, theorem), (gamma, verdict, designed) in found.items():
+        ok = verdict == "feasible"
+        out.append(Check("Theorem %s: %s feasible at γ = %s" % (theorem, omega.replace("Omega", "Ω"), gamma), ok,
+                         "resbed design: %s%s (`scenarios/gains/ch3_fdi.yaml`; the labelled nominal formulation, "
+                         "docs/lmi.md)" % (verdict.lower(), "; designed at γ = %.4g" % float(designed) if designed else ""),
+                         unit="holds" if ok else "does not hold"))
+    return out
+
+
+def claims(runs, per_seed=None):
+    """The claims of section 3.6 as Checks (name = the claim), from one set;
+    per_seed ({category: (held, n)}) adds the multi-seed count."""
+    m, v, b = analyse_set(runs)
+    sm = runs["method"]["summary"]["metrics"]
+
+    def seeds(*cats):
+        if not per_seed:
+            return ""
+        got = [per_seed[c] for c in cats if c in per_seed]
+        if not got:
+            return ""
+        return "; over %d seeds: holds in %d" % (got[0][1], min(h for h, _ in got))
+
+    out = design_claims()
+    eps, beta = sm.get("epsilon"), sm.get("beta")
+    out.append(Check("Ω₁ infimum ε = %g (Theorem 3.4.1)" % THESIS_EPSILON, False,
+                     "ε = %s (M₂ is not given; ε > max‖D1_i‖² = 0.106 is forced)" % ("%.4g" % eps if eps else "—"),
+                     unit="differs"))
+    out.append(Check("threshold β = %g (3.23)" % THESIS_BETA, False,
+                     "β = %s: the thesis pair (ε, β) is impossible under (3.23)" % ("%.4g" % beta if beta else "—"),
+                     unit="differs"))
+    sw = m["switch"] or []
+    out.append(Check("stage switch at t_n = %g s (‖ē‖ ≤ ε)" % THESIS_TN, False,
+                     "switch at %s s on the agent's own residue; ‖ē‖ ≤ 0.05 never happens (true state)"
+                     % ("%.4g-%.4g" % (min(sw), max(sw)) if sw else "—"), unit="differs"))
+    ratio = b["pre"] / m["pre"]
+    out.append(Check("Fig. 3.3 vs 3.2: the anti-disturbance estimator rejects the disturbances, the H∞ filter does not",
+                     ratio > 1, "pre-attack RMS error %.3g (method) vs %.3g (baseline), %.2g×" % (m["pre"], b["pre"], ratio)))
+    cs = [c for c in m["checks"] if "alarm" in c.name]
+    ok = all(c.ok for c in cs)
+    first = min([t for a in m["agents"].values() for t in a.get("detection_times_s", [])] or [math.inf])
+    out.append(Check("Fig. 3.4: the attacks take δ_i above β and start the attack estimation; no false alarm", ok,
+                     "first alarm %.4g s (first attack %.4g s), %d false alarms" % (
+                         first, m["t1"], sum(a.get("false_alarms") or 0 for a in m["agents"].values()))
+                     + seeds("detection, every attacked agent", "no false alarm, every agent")))
+    cs = [c for c in m["checks"] if "pre-attack" in c.name or "D2 f_hat" in c.name]
+    worst = max((c.metric for c in cs if "pre-attack" in c.name), default=math.nan)
+    out.append(Check("Fig. 3.6: the attack-resilient estimator recovers and tracks the attack", all(c.ok for c in cs),
+                     "error after the attacks at most %.3g× pre-attack; f̂ within %d%% of the bias on every attacked agent"
+                     % (worst, round(100 * TRACKING_TOLERANCE)) + seeds("recovery, every window", "tracking, every attacked agent")))
+    out.append(Check("Fig. 3.5: the H∞ filter is biased by the attacks", all(c.ok for c in b["checks"]),
+                     "baseline error after the attacks %s× the method's pre-attack level"
+                     % " / ".join("%.3g" % c.metric for c in b["checks"]) + seeds("stays biased, every window")))
+    out.append(Check("Fig. 3.7: comparison with Reference [1]", None, "the method of [1] is not implemented",
+                     unit="not reproduced"))
+    return out
 
 
 CATEGORIES = [("no alarm before the first attack", "no early alarm"),
@@ -337,110 +417,115 @@ def category(name):
     return name
 
 
-def sweep_report(sweep_dir, seeds=None, compact=False):
-    """Per grid cell: each check's count of seeds in which it holds, its metric's median and range."""
-    with open(os.path.join(sweep_dir, "runs.json")) as f:
-        rows = [r for r in json.load(f) if seeds is None or r["seed"] in seeds]
-    groups = {}  # (cell, seed) -> role -> row
-    for r in rows:
-        role = ROLES.get(r["scenario"])
-        if role:
-            groups.setdefault((r.get("cell", ""), r["seed"]), {})[role] = r
-    cells = {}
-    for (cell, seed), members in sorted(groups.items(), key=lambda kv: (kv[0][0], kv[0][1])):
-        cells.setdefault(cell, []).append((seed, members))
-    L, failed, compact_cols = [], [], []
-    for cell, sets in cells.items():
-        seeds = [seed for seed, _ in sets]
-        results = {}   # check name -> [(seed, ok, metric)]
-        unusable = []
-        for seed, members in sets:
-            try:
-                runs = {}
-                for role, r in members.items():
-                    if r["status"] != "ok":
-                        raise InputError(f"{r['run']}: {r['status']}: {r.get('failure')}")
-                    runs[role] = load(os.path.join(sweep_dir, r["dir"]))
-                checks = all_checks(*analyse_set(runs))
-            except (InputError, OSError, KeyError) as e:
-                unusable.append((seed, str(e)))
+def sweep_results(sweep_dir, seeds=None):
+    """{cell: (seeds, {check name: [(seed, Check)]}, unusable [(seed, why)])}."""
+    out = {}
+    for cell, sets in sweep_sets(Sweep(sweep_dir), ROLES.get, seeds).items():
+        results, unusable, used = {}, [], []
+        for seed, members, why in sets:
+            used.append(seed)
+            if why is None:
+                try:
+                    checks = all_checks(*analyse_set({role: load(r) for role, r in members.items()}))
+                except (RunError, KeyError) as e:
+                    why = str(e)
+            if why is not None:
+                unusable.append((seed, why))
                 continue
             for c in checks:
-                results.setdefault(c["name"], []).append((seed, c["ok"], c["metric"], c["unit"]))
+                results.setdefault(c.name, []).append((seed, c))
+        out[cell] = (used, results, unusable)
+    return out
+
+
+def per_category(results):
+    """{(role, category): {seed: all its checks hold}}."""
+    per_seed = {}
+    for name, res in results.items():
+        role = name.split(":")[0] if ":" in name else ""
+        for seed, c in res:
+            key = (role, category(name))
+            per_seed.setdefault(key, {}).setdefault(seed, True)
+            per_seed[key][seed] = per_seed[key][seed] and c.ok
+    return per_seed
+
+
+def sweep_report(sweep_dir, seeds=None, compact=False):
+    """Per grid cell: each check's count of seeds in which it holds, its metric's median and range."""
+    L, failures, compact_cols = [], [], []
+    for cell, (used, results, unusable) in sweep_results(sweep_dir, seeds).items():
+        where = cell or "committed"
+        for seed, why in unusable:
+            failures.append(f"{where}: seed {seed} not evaluated ({why})")
         if compact:
-            # One row per cell: per check category, the seeds in which every check of the category holds.
-            per_seed = {}
-            for name, res in results.items():
-                role = name.split(":")[0] if ":" in name else ""
-                key = (role, category(name))
-                for seed, ok, _, _ in res:
-                    per_seed.setdefault(key, {}).setdefault(seed, True)
-                    per_seed[key][seed] = per_seed[key][seed] and ok
+            per_seed = per_category(results)
             if not L:
-                cols = list(dict.fromkeys(k for k in per_seed))
-                L.append("| cell | seeds | " + " | ".join(f"{r}: {c}" for r, c in cols) + " |")
-                L.append("|---|---|" + "---|" * len(cols))
-                compact_cols = cols
-            row = [f"`{cell}`" if cell else "as committed", str(len(seeds))]
-            for key in compact_cols:
-                got = per_seed.get(key)
-                row.append(f"{sum(got.values())}/{len(seeds)}" if got else "-")
+                compact_cols = list(per_seed)
+                L += md_table(["cell", "seeds"] + [f"{r}: {c}" for r, c in compact_cols], [])
+            row = [f"`{cell}`" if cell else "as committed", str(len(used))]
+            row += [f"{sum(per_seed[k].values())}/{len(used)}" if k in per_seed else "-" for k in compact_cols]
             L.append("| " + " | ".join(row) + " |")
-            for seed, why in unusable:
-                failed.append(f"{cell or 'committed'}: seed {seed} not evaluated ({why})")
-            for name, res in results.items():
-                if any(not ok for _, ok, _, _ in res):
-                    failed.append(f"{cell or 'committed'}: {name}: fails in seeds {[sd for sd, ok, _, _ in res if not ok]}")
+            failures += [f"{where}: {name}: fails in seeds {[sd for sd, c in res if not c.ok]}"
+                         for name, res in results.items() if any(not c.ok for _, c in res)]
             continue
         title = f"cell `{cell}`" if cell else "the scenarios as committed"
-        L.append(f"Chapter 3 over {len(seeds)} seeds ({title}; seeds {min(seeds)}-{max(seeds)}):\n")
-        L.append("| acceptance check | holds in | metric | median | range |")
-        L.append("|---|---|---|---|---|")
-        for name, res in results.items():
-            held = sum(1 for _, ok, _, _ in res if ok)
-            metrics = [m for _, _, m, _ in res if m is not None and not math.isnan(m)]
-            finite = [m for m in metrics if not math.isinf(m)]
-            med = statistics.median(metrics) if metrics else None
-            lo = min(metrics) if metrics else None
-            hi = max(metrics) if metrics else None
-            L.append(f"| {name} | {held}/{len(seeds)} | {res[0][3]} | {fmt_metric(med)} | "
-                     f"[{fmt_metric(lo)}, {fmt_metric(hi)}] |")
-            if held < len(seeds):
-                bad = [seed for seed, ok, _, _ in res if not ok]
-                failed.append(f"{cell or 'committed'}: {name}: fails in seeds {bad}")
-            del finite
+        L.append(f"Chapter 3 over {len(used)} seeds ({title}; seeds {min(used)}-{max(used)}):\n")
+        lines, failing = seed_table(results)
+        L += lines
+        failures += [f"{where}: {name}: fails in seeds {bad}" for name, bad in failing]
         for seed, why in unusable:
             L.append(f"\nseed {seed}: not evaluated ({why})")
-            failed.append(f"{cell or 'committed'}: seed {seed} not evaluated")
         L.append("")
-    return "\n".join(L), failed
+    return "\n".join(L) + "\n", failures
+
+
+def seed_counts(sweep_dir, seeds=None):
+    """{category: (seeds in which all its checks hold, seeds)} of the method
+    and the baseline over the committed cell, for the claims."""
+    out = {}
+    for cell, (used, results, _) in sweep_results(sweep_dir, seeds).items():
+        if cell:
+            continue
+        for (role, cat), by_seed in per_category(results).items():
+            if role in (LABELS["method"], "baseline"):
+                held, n = out.get(cat, (0, 0))
+                out[cat] = (held + sum(by_seed.values()), n + len(by_seed))
+    return {c: (h, n) for c, (h, n) in out.items()}
+
+
+def run(o):
+    if not (o.set_dir or o.sweep):
+        raise RunError("give SET_DIR, --sweep SWEEP_DIR, or both (with --write-results)")
+    if o.set_dir and o.sweep and not o.write_results:
+        raise RunError("give SET_DIR or --sweep SWEEP_DIR (both only with --write-results)")
+    blocks, text, failures = {}, "", []
+    runs = load_set(o.set_dir) if o.set_dir else None
+    if o.sweep:
+        sweep_text, sweep_failures = sweep_report(o.sweep, parse_seed_range(o.seeds), o.compact)
+        text, failures = sweep_text, sweep_failures
+        blocks["sweep"] = sweep_text
+    if runs is not None:
+        set_text, checks, _ = set_tables(runs)
+        text, failures = set_text, [c.name for c in failed(checks)]
+        blocks["set"] = set_text
+        per_seed = seed_counts(o.sweep) if o.sweep else None
+        blocks["claims"] = claims_block(claims(runs, per_seed))
+    if o.write_results:
+        write_results(o.write_results, blocks, "chapters/ch3/ch3_results.py --write-results")
+        text = "\n".join(blocks[k] for k in ("claims", "set", "sweep") if k in blocks)
+    return finish("ch3_results", text, failures, o)
 
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("set_dir", nargs="?")
     ap.add_argument("--sweep", help="a `resbed sweep` directory: the multi-seed table")
-    ap.add_argument("--markdown", help="also write the Markdown to this file")
     ap.add_argument("--seeds", help="--sweep only: the seeds to table, e.g. 1-20 (default: all)")
     ap.add_argument("--compact", action="store_true",
                     help="--sweep only: one row per grid cell, per check category the seeds in which all its checks hold")
-    ap.add_argument("--check", action="store_true", help="exit 1 if an acceptance check fails")
+    add_output_arguments(ap, RESULTS_FILE)
     o = ap.parse_args()
-    if bool(o.set_dir) == bool(o.sweep):
-        ap.error("give SET_DIR or --sweep SWEEP_DIR")
-    try:
-        text, failed = sweep_report(o.sweep, parse_seed_range(o.seeds), o.compact) if o.sweep else single_set_report(o.set_dir)
-    except (InputError, OSError) as e:
-        print(f"ch3_results: {e}", file=sys.stderr)
-        return 2
-    print(text)
-    if o.markdown:
-        with open(o.markdown, "w") as f:
-            f.write(text + "\n")
-    if o.check and failed:
-        print("failed: " + "; ".join(failed), file=sys.stderr)
-        return 1
-    return 0
+    return main_guard("ch3_results", lambda: run(o))
 
 
 if __name__ == "__main__":

@@ -2,7 +2,8 @@
 """Chapter 4 results: acceptance checks and the thesis-claims table.
 
     ch4_results.py SET_DIR [--markdown FILE] [--check]
-    ch4_results.py --sweep SWEEP_DIR [--markdown FILE] [--check]
+    ch4_results.py --sweep SWEEP_DIR [--seeds 1-20] [--markdown FILE] [--check]
+    ch4_results.py SET_DIR --sweep SWEEP_DIR --write-results [FILE]
 
 SET_DIR holds the runs of `resbed run scenarios/ch4_*.yaml --out SET_DIR`
 (one sub-directory per scenario name). The tool reads each run's
@@ -19,17 +20,26 @@ random-DoS scenarios (scenarios/ch4_random_dos_*.yaml, or the thesis ones):
 the runs of one grid cell and seed form a set, and the tool tables per
 family and check in how many seeds it holds and the median and range of
 its metric. With --check it exits 1 when a check of CHECKED_FAMILY fails in
-any seed. Standard library and python3-yaml.
+any seed.
+
+--write-results regenerates the tables of chapters/ch4/RESULTS.md: its
+blocks `claims` and `set` from SET_DIR (with the seed counts of SWEEP_DIR in
+the claims when it is given), `sweep` from SWEEP_DIR; a block whose input is
+not given is kept, and the prose around them is never touched. Exit 2 on bad
+input. Reads the runs through tools/runreader (numpy, python3-yaml).
 """
 import argparse
-import csv
-import json
 import math
 import os
-import statistics
 import sys
 
-import yaml  # python3-yaml
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "tools"))
+from runreader.results import (Check, add_output_arguments, claims_block, finish, main_guard, seed_table,  # noqa: E402
+                               sweep_sets, write_results)
+from runreader.run import RunDir, RunError, find_runs, parse_seed_range  # noqa: E402
+from runreader.sweep import Sweep  # noqa: E402
+
+RESULTS_FILE = os.path.join(os.path.dirname(os.path.abspath(__file__)), "RESULTS.md")
 
 LITERAL = "ch4_power_grid"
 NO_COMP = "ch4_no_attack_compensation"
@@ -61,49 +71,42 @@ LABELS = {
 }
 
 
-def load_run(path):
-    with open(os.path.join(path, "summary.json")) as f:
-        s = json.load(f)
-    if not s.get("success"):
-        raise InputError(f"{path}: the run failed: {s.get('failure')}")
-    with open(os.path.join(path, "scenario.yaml")) as f:
-        resolved = yaml.safe_load(f)
+def load_run(run_dir):
+    run_dir = run_dir if isinstance(run_dir, RunDir) else RunDir(run_dir)
+    run_dir.require_success()
+    s = run_dir.summary
+    resolved = run_dir.scenario
     agents_spec = {a["id"]: a.get("event_resilient", {}) for a in resolved["agents"]}
     B = resolved["plant"]["B"]
     internals, s_rate = {}, {}
     for a in s["agents"]:
-        p = os.path.join(path, "traces", f"internals_agent_{a['id']}.csv")
-        if os.path.exists(p):
-            with open(p) as f:
-                rows = list(csv.DictReader(f))
-            internals[a["id"]] = [(float(r["time"]), float(r["eps_hat"]), float(r["mu_sq"]), float(r["varpi"]))
-                                  for r in rows]
-        s_rate[a["id"]] = max_signal_rate(os.path.join(path, "traces", f"estimate_agent_{a['id']}.csv"), B)
-    return {"summary": s, "internals": internals, "agents_spec": agents_spec, "s_rate": s_rate, "path": path}
+        name = f"internals_agent_{a['id']}.csv"
+        if run_dir.has_trace(name):
+            internals[a["id"]] = [(r["time"], r["eps_hat"], r["mu_sq"], r["varpi"]) for r in run_dir.trace(name).records()]
+        s_rate[a["id"]] = max_signal_rate(run_dir.trace(f"estimate_agent_{a['id']}.csv"), B)
+    return {"summary": s, "internals": internals, "agents_spec": agents_spec, "s_rate": s_rate, "path": run_dir.path}
 
 
-class InputError(Exception):
-    pass
+InputError = RunError  # bad input: exit 2
 
 
-def max_signal_rate(path, B):
+def max_signal_rate(trace, B):
     """max ||s(t_{k+1}) - s(t_k)|| / (t_{k+1} - t_k) over the recorded rows of the
     estimate trace [xhat; dhat], s = xhat + B dhat (4.4). An estimate of
     sup ||s'|| from the traces (at the recording interval: a lower estimate
     of the true supremum)."""
     n = len(B)
     best, prev = 0.0, None
-    with open(path) as f:
-        for r in csv.DictReader(f):
-            z = [float(r[f"z{k + 1}"]) for k in range(n + len(B[0]))]
-            sig = [z[i] + sum(B[i][j] * z[n + j] for j in range(len(B[0]))) for i in range(n)]
-            t = float(r["time"])
-            if prev is not None and t > prev[0]:
-                rate = math.sqrt(sum((a - b) ** 2 for a, b in zip(sig, prev[1]))) / (t - prev[0])
-                if not math.isfinite(rate):
-                    return math.inf
-                best = max(best, rate)
-            prev = (t, sig)
+    for r in trace.records():
+        z = [r[f"z{k + 1}"] for k in range(n + len(B[0]))]
+        sig = [z[i] + sum(B[i][j] * z[n + j] for j in range(len(B[0]))) for i in range(n)]
+        t = r["time"]
+        if prev is not None and t > prev[0]:
+            rate = math.sqrt(sum((a - b) ** 2 for a, b in zip(sig, prev[1]))) / (t - prev[0])
+            if not math.isfinite(rate):
+                return math.inf
+            best = max(best, rate)
+        prev = (t, sig)
     return best
 
 
@@ -178,7 +181,7 @@ def zeno_bound(run):
 
 
 def check(what, measured, ok, metric, unit):
-    return {"name": what, "value": measured, "ok": bool(ok), "metric": metric, "unit": unit}
+    return Check(what, bool(ok), measured, metric, unit)
 
 
 def acceptance(method, no_dr, periodic):
@@ -237,8 +240,8 @@ def claims(family_runs, no_comp, checks):
         check("Fig. 4.5: without attack compensation the estimates are worse after 20 s",
               f"post_attack {fmt(post['no_comp'])} vs {fmt(post['method'])}", post["no_comp"] > post["method"],
               post["no_comp"] / post["method"], "factor"),
-        check("Fig. 4.6: epsilon-hat_i bounded", checks[-1]["value"], checks[-1]["ok"], checks[-1]["metric"],
-              checks[-1]["unit"]),
+        check("Fig. 4.6: epsilon-hat_i bounded", checks[-1].value, checks[-1].ok, checks[-1].metric,
+              checks[-1].unit),
         check("Fig. 4.7: the method has the lowest MSE after the deception attack starts",
               f"lowest post_attack MSE: {names[lowest]}", lowest == "method", post["method"] / other,
               "method / best ablation"),
@@ -258,12 +261,12 @@ def family_tables(runs):
     return out
 
 
-def single_set(set_dir, check_mode):
-    runs = {}
-    for name in LABELS:
-        path = os.path.join(set_dir, name)
-        if os.path.exists(os.path.join(path, "summary.json")):
-            runs[name] = load_run(path)
+def load_set(set_dir):
+    return {name: load_run(r) for name, r in find_runs(set_dir, list(LABELS)).items()}
+
+
+def single_set(set_dir, check_mode, runs=None):
+    runs = runs if runs is not None else load_set(set_dir)
     required = [LITERAL, NO_COMP] + list(FAMILIES[CHECKED_FAMILY].values()) if check_mode else [LITERAL, NO_COMP]
     missing = [n for n in required if n not in runs]
     if missing:
@@ -299,15 +302,15 @@ def single_set(set_dir, check_mode):
         out.append("| acceptance check | measured | holds |")
         out.append("|---|---|---|")
         for c in checks:
-            out.append(f"| {c['name']} | {c['value']} | {'yes' if c['ok'] else '**no**'} |")
-            if enforced and not c["ok"]:
-                failed.append(f"{family}: {c['name']}")
+            out.append(f"| {c.name} | {c.value} | {c.verdict} |")
+            if enforced and not c.ok:
+                failed.append(f"{family}: {c.name}")
         out.append("")
         out.append(f"Claims of section 4.6, {family} (reported, never enforced):\n")
         out.append("| claim | resbed measures | holds |")
         out.append("|---|---|---|")
         for c in cl:
-            out.append(f"| {c['name']} | {c['value']} | {'yes' if c['ok'] else '**no**'} |")
+            out.append(f"| {c.name} | {c.value} | {c.verdict} |")
         out.append("")
     if ORACLE in runs:
         o = runs[ORACLE]
@@ -326,50 +329,32 @@ def thesis_name(scenario):
     return name if name in LABELS else None
 
 
-def fmt_metric(x):
-    if x is None or (isinstance(x, float) and math.isnan(x)):
-        return "-"
-    if isinstance(x, float) and math.isinf(x):
-        return "inf"
-    return f"{x:.3g}"
-
-
-def parse_seed_range(text):
-    """'1-20' or '3' -> the set of seeds (None: all)."""
-    if not text:
-        return None
-    a, _, b = text.partition('-')
-    return set(range(int(a), int(b or a) + 1))
-
-
-def sweep_tables(sweep_dir, seeds=None):
-    with open(os.path.join(sweep_dir, "runs.json")) as f:
-        rows = [r for r in json.load(f) if seeds is None or r["seed"] in seeds]
-    groups = {}
-    for r in rows:
-        name = thesis_name(r["scenario"])
-        if name:
-            groups.setdefault(r.get("cell", ""), {}).setdefault(r["seed"], {})[name] = r
-    out, failed = [], []
-    for cell, by_seed in groups.items():
-        seeds = sorted(by_seed)
-        results = {}  # (family, kind, name) -> [(seed, ok, metric, unit)]
-        unusable = []
-        for seed in seeds:
-            try:
-                runs = {}
-                for name, r in by_seed[seed].items():
-                    if r["status"] != "ok":
-                        raise InputError(f"{r['run']}: {r['status']}: {r.get('failure')}")
-                    runs[name] = load_run(os.path.join(sweep_dir, r["dir"]))
-                tables = family_tables(runs)
-            except (InputError, OSError, KeyError) as e:
-                unusable.append((seed, str(e)))
+def sweep_results(sweep_dir, seeds=None):
+    """{cell: (seeds, {(family, kind, name): [(seed, Check)]}, unusable [(seed, why)])}."""
+    out = {}
+    for cell, sets in sweep_sets(Sweep(sweep_dir), thesis_name, seeds).items():
+        results, unusable, used = {}, [], []
+        for seed, members, why in sets:
+            used.append(seed)
+            if why is None:
+                try:
+                    tables = family_tables({name: load_run(r) for name, r in members.items()})
+                except (RunError, KeyError) as e:
+                    why = str(e)
+            if why is not None:
+                unusable.append((seed, why))
                 continue
             for family, _, checks, cl in tables:
                 for kind, items in (("check", checks), ("claim", cl)):
                     for c in items:
-                        results.setdefault((family, kind, c["name"]), []).append((seed, c["ok"], c["metric"], c["unit"]))
+                        results.setdefault((family, kind, c.name), []).append((seed, c))
+        out[cell] = (used, results, unusable)
+    return out
+
+
+def sweep_tables(sweep_dir, seeds=None, results=None):
+    out, failures = [], []
+    for cell, (seeds, results, unusable) in (results or sweep_results(sweep_dir, seeds)).items():
         where = f"cell `{cell}`, " if cell else ""
         for family in FAMILIES:
             for kind in ("check", "claim"):
@@ -380,48 +365,77 @@ def sweep_tables(sweep_dir, seeds=None):
                 head = "Acceptance checks" if kind == "check" else "Claims of section 4.6"
                 out.append(f"{head}, {family}, over {len(seeds)} seeds ({where}seeds {seeds[0]}-{seeds[-1]}; "
                            f"{'enforced' if enforced else 'reported, not enforced'}):\n")
-                out.append(f"| {'acceptance check' if kind == 'check' else 'claim'} | holds in | metric | median | range |")
-                out.append("|---|---|---|---|---|")
-                for key in keys:
-                    res = results[key]
-                    held = sum(1 for _, ok, _, _ in res if ok)
-                    metrics = [m for _, _, m, _ in res if m is not None and not math.isnan(m)]
-                    med = statistics.median(metrics) if metrics else None
-                    out.append(f"| {key[2]} | {held}/{len(seeds)} | {res[0][3]} | {fmt_metric(med)} | "
-                               f"[{fmt_metric(min(metrics) if metrics else None)}, "
-                               f"{fmt_metric(max(metrics) if metrics else None)}] |")
-                    if enforced and held < len(seeds):
-                        failed.append(f"{family}: {key[2]}: fails in seeds {[sd for sd, ok, _, _ in res if not ok]}")
+                lines, failing = seed_table({k[2]: results[k] for k in keys},
+                                            "acceptance check" if kind == "check" else "claim")
+                out += lines
+                if enforced:
+                    failures += [f"{family}: {name}: fails in seeds {bad}" for name, bad in failing]
                 out.append("")
         for seed, why in unusable:
-            out.append(f"seed {seed}: not evaluated ({why})\n")
-            failed.append(f"seed {seed} not evaluated")
-    return "\n".join(out), failed
+            out.append(f"seed {seed} not evaluated ({why})\n")
+            failures.append(f"seed {seed} not evaluated")
+    return "\n".join(out) + "\n", failures
+
+
+def claims_index(runs, sweep=None):
+    """One claim Check per figure claim of section 4.6: its verdict for each
+    family on the thesis' DoS pattern, and over the random DoS patterns of a
+    sweep when given."""
+    by_family = {family: cl for family, _, _, cl in family_tables(runs)}
+    counts = {}
+    for cell, (_, results, _) in (sweep or {}).items():
+        for (family, kind, name), res in results.items():
+            if kind == "claim" and not cell:
+                counts[(family, name)] = (sum(1 for _, c in res if c.ok), len(res))
+    out = []
+    first = next(iter(by_family.values()), [])
+    for k, c0 in enumerate(first):
+        parts, verdicts = [], []
+        for family, cl in by_family.items():
+            c = cl[k]
+            held = counts.get((family, c.name))
+            parts.append("%s: %s (%s%s)" % (family, "yes" if c.ok else "no", c.value,
+                                            "; %d/%d random DoS seeds" % held if held else ""))
+            verdicts.append(c.ok)
+        if verdicts and all(verdicts):
+            verdict = "holds"
+        elif verdicts[0] is False and any(verdicts[1:]):
+            verdict = "holds only with a VARIANT"
+        else:
+            verdict = "does not hold"
+        out.append(Check(c0.name, all(verdicts), "; ".join(parts), unit=verdict))
+    return out
+
+
+def run(args):
+    if not (args.set_dir or args.sweep):
+        raise RunError("give SET_DIR, --sweep SWEEP_DIR, or both (with --write-results)")
+    if args.set_dir and args.sweep and not args.write_results:
+        raise RunError("give SET_DIR or --sweep SWEEP_DIR (both only with --write-results)")
+    blocks, text, failures, sweep = {}, "", [], None
+    if args.sweep:
+        sweep = sweep_results(args.sweep, parse_seed_range(args.seeds))
+        text, failures = sweep_tables(args.sweep, results=sweep)
+        blocks["sweep"] = text
+    if args.set_dir:
+        runs = load_set(args.set_dir)
+        text, failures = single_set(args.set_dir, args.check or bool(args.write_results), runs)
+        blocks["set"] = text
+        blocks["claims"] = claims_block(claims_index(runs, sweep))
+    if args.write_results:
+        write_results(args.write_results, blocks, "chapters/ch4/ch4_results.py --write-results")
+        text = "\n".join(blocks[k] for k in ("claims", "set", "sweep") if k in blocks)
+    return finish("ch4_results", text, failures, args)
 
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("set_dir", nargs="?")
     ap.add_argument("--sweep", help="a `resbed sweep` directory: the multi-seed tables")
-    ap.add_argument("--markdown", help="also write the Markdown to this file")
     ap.add_argument("--seeds", help="--sweep only: the seeds to table, e.g. 1-20 (default: all)")
-    ap.add_argument("--check", action="store_true", help=f"exit 1 if an acceptance check of {CHECKED_FAMILY} fails")
+    add_output_arguments(ap, RESULTS_FILE)
     args = ap.parse_args()
-    if bool(args.set_dir) == bool(args.sweep):
-        ap.error("give SET_DIR or --sweep SWEEP_DIR")
-    try:
-        text, failed = sweep_tables(args.sweep, parse_seed_range(args.seeds)) if args.sweep else single_set(args.set_dir, args.check)
-    except (InputError, OSError) as e:
-        print(f"ch4_results: {e}", file=sys.stderr)
-        return 2
-    print(text)
-    if args.markdown:
-        with open(args.markdown, "w") as f:
-            f.write(text + "\n")
-    if args.check and failed:
-        print(f"ch4_results: acceptance checks of '{CHECKED_FAMILY}' failed: " + "; ".join(failed), file=sys.stderr)
-        return 1
-    return 0
+    return main_guard("ch4_results", lambda: run(args))
 
 
 if __name__ == "__main__":

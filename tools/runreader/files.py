@@ -111,6 +111,10 @@ class Trace:
     def times(self):
         return self.data[:, 1]
 
+    def records(self):
+        """The rows as dicts {column: float}, for code that reads row by row."""
+        return [dict(zip(self.header, row)) for row in self.data.tolist()]
+
 
 def read_trace(path, rel):
     """A Trace, or None if the file does not exist. Raises Unreadable when

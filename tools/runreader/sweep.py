@@ -36,7 +36,8 @@ class SweepRun:
         sets = overrides_of(self.plan)
         self.overrides = sets
         self.scenario = self.row.get("scenario") or (self.plan.get("id") or "").split("/")[0]
-        self.cell = self.row.get("cell", "")
+        plan_id = self.plan.get("id") or ""
+        self.cell = self.row.get("cell", "/".join(plan_id.split("/")[1:-1]))
         seed = self.row.get("seed", sets.get("seed"))
         self.seed = int(seed) if isinstance(seed, str) and seed.isdigit() else seed
         self.status = self.row.get("status") or ("ok" if self.exists else "not run")
