@@ -6,3 +6,6 @@ add_test(NAME ch5_report_figures
          COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/chapters/ch5/tests/check_report_figures.py
                  --resbed $<TARGET_FILE:resbed>)
 set_tests_properties(ch5_report_figures PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 LABELS unit)
+# The results script's acceptance checks and claims on synthetic summaries: each must fail on its own mutation.
+add_test(NAME ch5_results_selftest COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/chapters/ch5/ch5_results.py --self-test)
+set_tests_properties(ch5_results_selftest PROPERTIES LABELS unit TIMEOUT 60)
