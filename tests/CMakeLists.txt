@@ -30,6 +30,13 @@ add_test(NAME report_py
          COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tools/test_report.py --resbed $<TARGET_FILE:resbed>)
 set_tests_properties(report_py PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 LABELS unit)
 
+# docs/results.md's index is what the chapters' RESULTS.md claims tables say
+# (tools/results_index.py); tools/runreader on its own (tools/test_runreader.py).
+add_test(NAME results_index COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tools/results_index.py --check)
+set_tests_properties(results_index PROPERTIES LABELS unit TIMEOUT 60)
+add_test(NAME runreader_py COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tools/test_runreader.py)
+set_tests_properties(runreader_py PROPERTIES LABELS unit TIMEOUT 60)
+
 # Deliberate defects for the sanitizer pass (tests/sanitizer_canary.cpp, mp_asan_smoke).
 add_executable(sanitizer_canary ${CMAKE_CURRENT_SOURCE_DIR}/sanitizer_canary.cpp)
 

@@ -56,7 +56,7 @@ ROLES = {"ch3_fdi": "method", "ch3_hinf_baseline": "baseline", "ch3_variant_alar
 LABELS = {"method": "as written", "variant": "variant alarm_hold"}
 
 # Margins of the recovery and baseline checks, derived from the multi-seed
-# spread (docs/results.md, "Chapter 3 over 40 seeds"). Over seeds 1-20 of the
+# spread (chapters/ch3/RESULTS.md, "Over 40 seeds"). Over seeds 1-20 of the
 # committed scenarios (resbed sweep ... --seeds 1-20), the method's RMS error
 # in a window after an attack was at most RECOVERY_WORST times its own
 # pre-attack RMS error, and the baseline's at least BASELINE_LEAST times the
@@ -450,10 +450,11 @@ def per_category(results):
     return per_seed
 
 
-def sweep_report(sweep_dir, seeds=None, compact=False):
-    """Per grid cell: each check's count of seeds in which it holds, its metric's median and range."""
+def sweep_report(sweep_dir, seeds=None, compact=False, evaluated=None):
+    """Per grid cell: each check's count of seeds in which it holds, its metric's median and range
+    (evaluated: sweep_results of the sweep, when already computed)."""
     L, failures, compact_cols = [], [], []
-    for cell, (used, results, unusable) in sweep_results(sweep_dir, seeds).items():
+    for cell, (used, results, unusable) in (evaluated or sweep_results(sweep_dir, seeds)).items():
         where = cell or "committed"
         for seed, why in unusable:
             failures.append(f"{where}: seed {seed} not evaluated ({why})")
@@ -476,14 +477,14 @@ def sweep_report(sweep_dir, seeds=None, compact=False):
         for seed, why in unusable:
             L.append(f"\nseed {seed}: not evaluated ({why})")
         L.append("")
-    return "\n".join(L) + "\n", failures
+    return "\n".join(L).rstrip("\n") + "\n", failures
 
 
-def seed_counts(sweep_dir, seeds=None):
+def seed_counts(evaluated):
     """{category: (seeds in which all its checks hold, seeds)} of the method
-    and the baseline over the committed cell, for the claims."""
+    and the baseline over the committed cell (of sweep_results), for the claims."""
     out = {}
-    for cell, (used, results, _) in sweep_results(sweep_dir, seeds).items():
+    for cell, (used, results, _) in evaluated.items():
         if cell:
             continue
         for (role, cat), by_seed in per_category(results).items():
@@ -500,15 +501,16 @@ def run(o):
         raise RunError("give SET_DIR or --sweep SWEEP_DIR (both only with --write-results)")
     blocks, text, failures = {}, "", []
     runs = load_set(o.set_dir) if o.set_dir else None
+    evaluated = sweep_results(o.sweep, parse_seed_range(o.seeds)) if o.sweep else None
     if o.sweep:
-        sweep_text, sweep_failures = sweep_report(o.sweep, parse_seed_range(o.seeds), o.compact)
+        sweep_text, sweep_failures = sweep_report(o.sweep, compact=o.compact, evaluated=evaluated)
         text, failures = sweep_text, sweep_failures
         blocks["sweep"] = sweep_text
     if runs is not None:
         set_text, checks, _ = set_tables(runs)
         text, failures = set_text, [c.name for c in failed(checks)]
         blocks["set"] = set_text
-        per_seed = seed_counts(o.sweep) if o.sweep else None
+        per_seed = seed_counts(evaluated) if evaluated else None
         blocks["claims"] = claims_block(claims(runs, per_seed))
     if o.write_results:
         write_results(o.write_results, blocks, "chapters/ch3/ch3_results.py --write-results")

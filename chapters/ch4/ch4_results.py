@@ -9,7 +9,7 @@ SET_DIR holds the runs of `resbed run scenarios/ch4_*.yaml --out SET_DIR`
 (one sub-directory per scenario name). The tool reads each run's
 summary.json and traces, computes the acceptance checks of the chapter-4
 issue and the comparisons behind the claims of thesis section 4.6, and
-prints them as Markdown (docs/results.md's chapter-4 tables are this
+prints them as Markdown (chapters/ch4/RESULTS.md's tables are this
 output). Every family (the method as printed, VARIANT sign, VARIANT tuned,
 each with its ablations) gets the same checks; with --check it exits 1 when
 a check of the family CHECKED_FAMILY fails (the others, and the thesis
@@ -54,7 +54,7 @@ FAMILIES = {
                       "periodic": "ch4_variant_tuned_periodic"},
 }
 # --check requires the acceptance checks of this family (the thesis as printed
-# is reported, not enforced: docs/results.md says where and why it fails).
+# is reported, not enforced: chapters/ch4/RESULTS.md says where and why it fails).
 CHECKED_FAMILY = "VARIANT tuned"
 LABELS = {
     LITERAL: "proposed method, as printed",
@@ -374,7 +374,7 @@ def sweep_tables(sweep_dir, seeds=None, results=None):
         for seed, why in unusable:
             out.append(f"seed {seed} not evaluated ({why})\n")
             failures.append(f"seed {seed} not evaluated")
-    return "\n".join(out) + "\n", failures
+    return "\n".join(out).rstrip("\n") + "\n", failures
 
 
 def claims_index(runs, sweep=None):

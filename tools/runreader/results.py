@@ -154,7 +154,8 @@ def write_results(path, blocks, generator):
     with open(path, "w") as f:
         f.write(new)
     kept = [k for k in block_keys(text) if k not in blocks]
-    sys.stderr.write("%s: wrote %s%s\n" % (os.path.relpath(path), ", ".join(blocks) or "no block",
+    shown = os.path.relpath(path)
+    sys.stderr.write("%s: wrote %s%s\n" % (path if shown.startswith("..") else shown, ", ".join(blocks) or "no block",
                                            "; kept (no input given): " + ", ".join(kept) if kept else ""))
 
 
