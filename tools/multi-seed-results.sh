@@ -1,5 +1,5 @@
 #!/bin/sh
-# The multi-seed tables of docs/results.md (docs/sweeps.md):
+# The runs behind the multi-seed tables of chapters/chN/RESULTS.md (docs/sweeps.md):
 #   tools/multi-seed-results.sh [OUT]          (default runs/sweeps; resumable: rerun to finish or extend)
 # 1. chapter 3 as committed (method, baseline, variant), seeds 1-40 (1-20 set the margins, 21-40 hold out);
 # 2. chapter 4 with a random DoS pattern per seed (the eleven ch4_random_dos_*), seeds 1-20;

@@ -1,5 +1,5 @@
 #!/bin/sh
-# Reproduce thesis section 4.6 with every comparison (docs/results.md):
+# Reproduce thesis section 4.6 with every comparison (chapters/ch4/RESULTS.md):
 #   chapters/ch4/reproduce-ch4.sh [TRANSPORT] [OUT]     (default: cyclone, runs/ch4)
 # Runs the eleven scenarios/ch4_*.yaml in one `resbed run`, draws the figures
 # with `resbed report`, and writes the acceptance checks and the claims table

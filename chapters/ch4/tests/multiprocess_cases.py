@@ -9,7 +9,7 @@ from mp_support import (case, check_committed, edit_summary, expect_check_fails,
 CH4 = "scenarios/ch4_power_grid.yaml"
 
 
-# Section 4.6 and every comparison (docs/results.md): the thesis as printed,
+# Section 4.6 and every comparison (chapters/ch4/RESULTS.md): the thesis as printed,
 # its ablations, the labelled variants with theirs, and the oracle diagnostic.
 CH4_SET = ["scenarios/" + name + ".yaml" for name in [
     "ch4_power_grid", "ch4_no_disturbance_rejection", "ch4_no_attack_compensation", "ch4_periodic",

@@ -9,7 +9,7 @@ from mp_support import BIN, case, fail, out_dir, resbed, summary
 
 # Chapter 5 (chapters/ch5): shortened runs. 0.5 s covers the first switching
 # (0.29-0.30 s); 2.5 s covers the identification of encoders 2 and 4 (1.39 s
-# open loop, 1.47 s closed loop, docs/results.md).
+# open loop, 1.47 s closed loop, chapters/ch5/RESULTS.md).
 CH5_SIM = "scenarios/ch5_simulation.yaml"
 
 

@@ -7,7 +7,7 @@ from mp_support import case, fail, out_dir, resbed, summary
 
 # Chapter 6 (scenarios/ch6_containment.yaml): 1.5 s contains the reversal
 # delta_{1,1} = -1 at 1 s and 0.5 s of the loop after it; the run as printed
-# fails at 2.938 s with a SolverError of agent 1 (docs/results.md, chapter 6).
+# fails at 2.938 s with a SolverError of agent 1 (chapters/ch6/RESULTS.md).
 CH6 = "scenarios/ch6_containment.yaml"
 
 
