@@ -76,7 +76,7 @@ import tempfile
 HERE = os.path.dirname(os.path.abspath(__file__))
 REPO = os.path.dirname(HERE)
 sys.path.insert(0, os.path.join(REPO, "tools"))
-from fuzz_scenario import FINE, PROGRESS_RE, classify, first_line, run_limited  # noqa: E402
+from limited_run import FINE, PROGRESS_RE, classify, first_line, run_limited  # noqa: E402
 
 KNOWN_KEYS = {"issue", "description", "command", "scenario", "set", "files", "special", "seconds", "memory_mib",
               "expect", "found"}

@@ -8,7 +8,7 @@ import subprocess
 import tempfile
 import time
 
-from fuzz_scenario import FINE, SANITIZER_RE, classify, is_sanitized, run_limited
+from limited_run import FINE, SANITIZER_RE, classify, is_sanitized, run_limited
 from mp_support import BIN, FLAGSHIP, SHORT, case, check_committed, fail, out_dir, resbed, run_ok, summary
 
 
