@@ -28,8 +28,9 @@ variant) and the tool tables, per cell and check, in how many seeds it holds
 and the median and range of its metric.
 
 --write-results regenerates the tables of chapters/ch3/RESULTS.md (its
-blocks `claims` and `set` from SET_DIR, `sweep` from SWEEP_DIR; a block
-whose input is not given is kept; the prose around them is never touched).
+block `set` from SET_DIR, `sweep` from SWEEP_DIR, `claims` from both; a
+block whose input is not given is kept; the prose around them is never
+touched).
 
 With --check it exits 1 when any acceptance check fails (single set), or
 when any check fails in any seed (--sweep); 2 is bad input. Reads the runs
@@ -510,8 +511,8 @@ def run(o):
         set_text, checks, _ = set_tables(runs)
         text, failures = set_text, [c.name for c in failed(checks)]
         blocks["set"] = set_text
-        per_seed = seed_counts(evaluated) if evaluated else None
-        blocks["claims"] = claims_block(claims(runs, per_seed))
+        if evaluated or not o.write_results:  # the claims block states the seed counts too: it needs both
+            blocks["claims"] = claims_block(claims(runs, seed_counts(evaluated) if evaluated else None))
     if o.write_results:
         write_results(o.write_results, blocks, "chapters/ch3/ch3_results.py --write-results")
         text = "\n".join(blocks[k] for k in ("claims", "set", "sweep") if k in blocks)

@@ -23,9 +23,9 @@ its metric. With --check it exits 1 when a check of CHECKED_FAMILY fails in
 any seed.
 
 --write-results regenerates the tables of chapters/ch4/RESULTS.md: its
-blocks `claims` and `set` from SET_DIR (with the seed counts of SWEEP_DIR in
-the claims when it is given), `sweep` from SWEEP_DIR; a block whose input is
-not given is kept, and the prose around them is never touched. Exit 2 on bad
+block `set` from SET_DIR, `sweep` from SWEEP_DIR, `claims` (the verdicts
+with the random-DoS seed counts) from both; a block whose input is not given
+is kept, and the prose around them is never touched. Exit 2 on bad
 input. Reads the runs through tools/runreader (numpy, python3-yaml).
 """
 import argparse
@@ -421,7 +421,8 @@ def run(args):
         runs = load_set(args.set_dir)
         text, failures = single_set(args.set_dir, args.check or bool(args.write_results), runs)
         blocks["set"] = text
-        blocks["claims"] = claims_block(claims_index(runs, sweep))
+        if sweep or not args.write_results:  # the claims block states the seed counts too: it needs both
+            blocks["claims"] = claims_block(claims_index(runs, sweep))
     if args.write_results:
         write_results(args.write_results, blocks, "chapters/ch4/ch4_results.py --write-results")
         text = "\n".join(blocks[k] for k in ("claims", "set", "sweep") if k in blocks)

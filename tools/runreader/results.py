@@ -47,8 +47,8 @@ def failed(checks):
 
 
 def cell(text):
-    """A Markdown table cell: | escaped, no line breaks."""
-    return str(text).replace("|", "\\|").replace("\n", " ")
+    """A Markdown table cell: | escaped (an escaped one kept), no line breaks."""
+    return re.sub(r"(?<!\\)\|", r"\\|", str(text)).replace("\n", " ")
 
 
 def md_table(header, rows):
