@@ -1,8 +1,12 @@
 """Chapter 6's multi-process cases (tests/integration/multiprocess.py runs them;
 CTest mp_ch6_transports, mp_ch6_failure)."""
 import os
+import sys
 
-from mp_support import case, fail, out_dir, resbed, summary
+from mp_support import ROOT, case, fail, out_dir, resbed, summary
+
+sys.path.insert(0, os.path.join(ROOT, "chapters", "ch6"))
+from ch6_claims import outcome  # noqa: E402
 
 
 # Chapter 6 (scenarios/ch6_containment.yaml): 1.5 s contains the reversal
@@ -68,6 +72,11 @@ def ch6_failure():
         if s["success"]:
             fail(f"{transport}: summary does not record the failure")
         text = proc.stderr + s.get("failure", "")
+        # The results script calls it what it is on either transport: a named
+        # numeric failure of agent 1, not a crash (chapters/ch6/ch6_claims.py).
+        o = outcome(s)
+        if (o.kind, o.agent) != ("numeric", 1):
+            fail(f"{transport}: ch6_claims.outcome() reads the failure as {o.kind} of agent {o.agent}: {s.get('failure')}")
         if transport != "inproc":  # a DDS run names the process; its log has the agent's error
             if "agent-1" not in text:
                 fail(f"{transport}: the failure does not name agent-1: {text[-2000:]}")
