@@ -105,7 +105,9 @@ def make_run(root, name, nx, nd, agents, internals, summary_extra=None, attacks_
         summary = {"scenario": name, "transport": "inproc", "success": True, "steps_planned": 1001,
                    "steps_completed": 1001, "step_s": 0.001, "sim_time_s": 1.0,
                    "trace_digest": "00000000deadbeef", "true_state_digest": "0123456789abcdef",
-                   "attack_log_digest": "cbf29ce484222325", "metrics": metrics}
+                   "attack_log_digest": "cbf29ce484222325", "metrics": metrics,
+                   # a uint64 seed (>= 2^63): a key the checker keeps as is, never a problem of the run
+                   "derived_seeds": {"plant.noise": 18446744073709551557}}
         summary["metrics"].update(summary_extra.pop("metrics_extra", {}))
         summary.update(summary_extra)
         with open(os.path.join(d, "summary.json"), "w") as f:

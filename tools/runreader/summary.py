@@ -126,9 +126,9 @@ class SummaryChecker:
             out["agents"] = self.agents(doc["agents"])
         if "attacks" in doc:
             out["attacks"] = self.attacks(doc["attacks"])
-        for key, v in doc.items():  # the rest (a chapter's section, mode, ...): shown as is
-            if key not in out and key not in CHECKED_KEYS:
-                out[key] = self.plain(v, key)
+        for key, v in doc.items():  # the rest (a chapter's section, mode, derived seeds, ...): kept as is,
+            if key not in out and key not in CHECKED_KEYS:  # unchecked; whoever reads one checks its types
+                out[key] = v
         return out
 
     def metrics(self, m):
