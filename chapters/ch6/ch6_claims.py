@@ -88,9 +88,10 @@ CRASH_RE = re.compile(r"was killed by|killed by signal|no acknowledgement from|t
                       r"did not answer|lost contact|interrupted by", re.I)
 AGENT_RE = re.compile(r"agent (\d+) \([a-z_]+\)")
 TIME_RE = re.compile(r"at t(?:_k)? = ([-+0-9.eE]+) s")
-QUANTITY_RES = [re.compile(r"(?:trial state|state) ([A-Za-z_][\w.]*) is (?:not finite|[-+]?(?:inf|nan))"),
+# The quantity a failure names: `<what> <name> is inf|nan|not finite` (a state, a CVODE
+# trial state, d/dt of one), beta over beta_limit, or CVODE's failure with the largest state.
+QUANTITY_RES = [re.compile(r"\b([A-Za-z_][\w.]*) is (?:not finite|[-+]?(?:inf|nan)\b)"),
                 re.compile(r"\b(beta\d+) = [^ ]+ exceeds beta_limit"),
-                re.compile(r"\b([A-Za-z_][\w.]*) is not finite"),
                 re.compile(r"CVODE: CVode returned -?\d+ \((CV_[A-Z_]+)\).*largest state ([A-Za-z_][\w.]*) = ")]
 U_RE = re.compile(r"\bu = \[([^\]]*)\]")
 

@@ -289,7 +289,7 @@ def run(a):
     if not blocks:
         raise RunError("give SET_DIR, --reference, --step-sweep, --grid-sweep or --self-test")
     if a.write_results:
-        del blocks["claims-table"]  # the claims block is the same table, in the index's columns
+        blocks.pop("claims-table", None)  # the claims block is the same table, in the index's columns
         if not (a.set_dir or a.reference or a.step_sweep):
             blocks.pop("claims", None)
         write_results(a.write_results, blocks, "chapters/ch6/ch6_results.py --write-results")

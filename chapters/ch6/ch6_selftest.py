@@ -30,6 +30,10 @@ CVODE_FAILURE = ("agent-2 failed: agent 2 (containment_nussbaum) while integrati
                  "returned -4 (CV_CONV_FAILURE): CVODE::CVode: At t = 0.263 and h = 4.30406e-76, the corrector "
                  "convergence test failed repeatedly or with |h| = hmin. [agent 2 (containment_nussbaum) at t_k = "
                  "0.263 s: beta = [0, 0], u = [5.17117e+151, 8.81336e+130], largest state Omega_hat2_5 = -6.86196e+92]")
+DERIVATIVE = ("agent-1 failed: agent 1 (containment_nussbaum) while integrating [4.99, 4.991] s: agent 1 "
+              "(containment_nussbaum) at t = 4.99 s: d/dt theta_hat1_1 is -nan (numeric blow-up; the Nussbaum gains "
+              "grow like e^{beta^2}) [agent 1 (containment_nussbaum) at t_k = 4.99 s: beta = [-0.77995, -0.37435], "
+              "u = [3.24527e+31, 3.44052e+30], largest state Omega_hat2_5 = 1.29192e+19]")
 CRASHES = ["agent-1 (pid 4242) was killed by SIGSEGV",
            "agent-1 (pid 4242) exited with code 1",
            "no acknowledgement from agent-3 within 10 s",
@@ -165,7 +169,8 @@ def classification_misses():
     misses = []
     for text, want in [(NUMERIC_INPROC, ("numeric", 1, "eta1_1")), (NUMERIC_DDS, ("numeric", 1, "eta1_1")),
                        (BETA_LIMIT, ("numeric", 2, "beta1")),
-                       (CVODE_FAILURE, ("numeric", 2, "Omega_hat2_5 CV_CONV_FAILURE"))] + [(c, ("crash", None, None)) for c in CRASHES]:
+                       (CVODE_FAILURE, ("numeric", 2, "Omega_hat2_5 CV_CONV_FAILURE")),
+                       (DERIVATIVE, ("numeric", 1, "theta_hat1_1"))] + [(c, ("crash", None, None)) for c in CRASHES]:
         o = outcome({"success": False, "steps_completed": 10, "steps_planned": 20, "step_s": 0.001, "failure": text})
         if (o.kind, o.agent, o.quantity) != want:
             misses.append("outcome of %r: %s" % (text[:60], (o.kind, o.agent, o.quantity)))
