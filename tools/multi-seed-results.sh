@@ -34,4 +34,4 @@ $resbed sweep scenarios/ch6_containment.yaml --set duration=10 \
 /usr/bin/python3 chapters/ch4/ch4_results.py --sweep "$out"/ch4-random-dos --markdown "$out"/ch4-random-dos.md > /dev/null || true
 /usr/bin/python3 chapters/ch5/ch5_results.py --sweep "$out"/ch5 --markdown "$out"/ch5-seeds.md > /dev/null || true
 /usr/bin/python3 chapters/ch6/ch6_results.py --grid-sweep "$out"/ch6-grid --markdown "$out"/ch6-grid.md > /dev/null || true
-echo "tables in $out/*.md"
+echo "tables in $out/*.md; the chapters' RESULTS.md are written from these runs by chapters/chN/chN_results.py ... --write-results (the commands are at the top of each page)"
