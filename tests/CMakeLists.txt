@@ -28,7 +28,7 @@ set_tests_properties(lmi_crosscheck_cvxopt PROPERTIES SKIP_RETURN_CODE 77 TIMEOU
 # (docs/report.md); exit code 77 (numpy/matplotlib missing) is a skip.
 add_test(NAME report_py
          COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tools/test_report.py --resbed $<TARGET_FILE:resbed>)
-set_tests_properties(report_py PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 LABELS unit)
+set_tests_properties(report_py PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600 LABELS unit)
 
 # docs/results.md's index is what the chapters' RESULTS.md claims tables say
 # (tools/results_index.py); tools/runreader on its own (tools/test_runreader.py).

@@ -36,6 +36,7 @@ import sys
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "tools"))
 from runreader.results import (Check, add_output_arguments, claims_block, finish, main_guard, seed_table,  # noqa: E402
                                sweep_sets, write_results)
+from runreader.results import cell as md_cell  # noqa: E402
 from runreader.run import RunDir, RunError, find_runs, parse_seed_range  # noqa: E402
 from runreader.sweep import Sweep  # noqa: E402
 
@@ -302,7 +303,7 @@ def single_set(set_dir, check_mode, runs=None):
         out.append("| acceptance check | measured | holds |")
         out.append("|---|---|---|")
         for c in checks:
-            out.append(f"| {c.name} | {c.value} | {c.verdict} |")
+            out.append(f"| {md_cell(c.name)} | {md_cell(c.value)} | {c.verdict} |")
             if enforced and not c.ok:
                 failed.append(f"{family}: {c.name}")
         out.append("")
@@ -310,7 +311,7 @@ def single_set(set_dir, check_mode, runs=None):
         out.append("| claim | resbed measures | holds |")
         out.append("|---|---|---|")
         for c in cl:
-            out.append(f"| {c.name} | {c.value} | {c.verdict} |")
+            out.append(f"| {md_cell(c.name)} | {md_cell(c.value)} | {c.verdict} |")
         out.append("")
     if ORACLE in runs:
         o = runs[ORACLE]
