@@ -365,6 +365,8 @@ def claims(runs, references=None, steps=None):
         verdict = "holds"
     elif ref_rev and len(ref_ok) == len(ref_rev):
         verdict = "holds in continuous time, not in the sampled implementation"
+    elif not ref_rev:
+        verdict = "does not hold in the sampled implementation (no reference run)"
     else:
         verdict = "does not hold"
     out.append(Check("All signals bounded under unknown-direction faults (Fig. 6.4)", ok, ev, cid="C3", unit=verdict))
