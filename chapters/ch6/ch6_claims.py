@@ -45,6 +45,14 @@ RESIDUAL = 0.5        # rad: half the leaders' unit amplitude
 IN_HULL = 0.8         # fraction of the tail
 BETA_TOL = 1e-3       # R1: beta_{i,1} at the end within this of -pi (the invariant (6.28) for delta = -1)
 R1_FOLLOWERS = (1, 3)  # the followers whose first actuator is reversed in section 6.5
+# An integration of the continuous closed loop of ch6_containment written outside this
+# repository (the same equations term by term, Radau IIA): the peak of |z_{i,1,1}| of the
+# reversed followers and the tail containment errors of followers 1-3. A reference run of
+# ch6_containment must agree within these tolerances, fixed before any run of ours.
+INDEPENDENT_PEAK_Z1 = 117.44      # rad, followers 1 and 3 (where H_1 = 0 at beta = -2.9843)
+INDEPENDENT_PEAK_TOL = 0.01       # relative
+INDEPENDENT_TAIL = (0.336, 0.347, 0.249)  # rad, followers 1, 2, 3
+INDEPENDENT_TAIL_TOL = 0.10       # relative
 
 
 # --------------------------------------------------------------------------- one run
@@ -147,13 +155,23 @@ def max_u(s):
 
 
 def zeno_ok(a, h):
-    """min inter-event >= the estimated Lemma 6.3.1 bound and > one step (event rule only)."""
+    """min inter-event >= the estimated Lemma 6.3.1 bound and > h (event rule
+    only). h is the step of a sampled run (an event can only fall on a sample
+    instant: two in consecutive steps is accumulation at that resolution);
+    None for a reference run, whose events are located in continuous time:
+    there the bound alone decides, and a zero interval fails."""
     if a.get("communication") != "event":
         return True
     m, b = a.get("min_inter_event_s"), a.get("inter_event_bound_estimated_s")
     if m is None:  # fewer than two events: nothing to accumulate
         return True
-    return m > h * 1.5 and (b is None or m >= b)
+    floor = h * 1.5 if h is not None else 0.0
+    return m > floor and (b is None or m >= b)
+
+
+def event_resolution(s):
+    """The h zeno_ok judges a run's events at (None: a reference run)."""
+    return None if mode(s) == "reference" else s.get("step_s", 1e-3)
 
 
 def per(agents, key, digits=3):
@@ -186,7 +204,8 @@ def acceptance(runs, references=None, steps=None):
     out = []
     s = runs.get(LITERAL)
     if s is None:
-        out.append(Check("run present", False, "no run", run=LITERAL))
+        if runs:  # a set of sampled runs was given: it must hold the printed one
+            out.append(Check("run present", False, "no run", run=LITERAL))
     elif not completed(s):
         o = outcome(s)
         out.append(Check("ends in a named numeric failure of an agent (agent, t, quantity), not a crash",
@@ -194,7 +213,6 @@ def acceptance(runs, references=None, steps=None):
     for name, s in runs.items():
         if not completed(s):
             continue
-        h = s.get("step_s", 1e-3)
         fs = followers(s)
         umax = max((a.get("max_abs_u") if a.get("max_abs_u") is not None else math.inf) for a in fs) if fs else math.inf
         out.append(Check("signals bounded: max |u| < %g" % U_MAX, umax < U_MAX, "max |u| = %s" % fmt(umax), run=name))
@@ -202,13 +220,14 @@ def acceptance(runs, references=None, steps=None):
             fr = fraction(s, "followers")
             out.append(Check("follower transmissions < %g of continuous" % EVENT_FRACTION,
                              fr is not None and fr < EVENT_FRACTION, "fraction = %s" % fmt(fr), run=name))
-        bad = [a["id"] for a in s.get("agents", []) if not zeno_ok(a, h)]
+        bad = [a["id"] for a in s.get("agents", []) if not zeno_ok(a, event_resolution(s))]
         out.append(Check("no Zeno: min inter-event >= estimated bound and > h", not bad,
                          "violated by %s" % bad if bad else "every agent", run=name))
     for name in CHECKED:
         s = runs.get(name)
         if s is None:
-            out.append(Check("run present", False, "no run", run=name))
+            if runs:
+                out.append(Check("run present", False, "no run", run=name))
             continue
         out.append(Check("completes", completed(s), outcome(s).describe(), run=name))
         errs = [a.get("containment_error_tail") for a in followers(s)]
@@ -227,11 +246,39 @@ def acceptance(runs, references=None, steps=None):
         ok = o.kind == "completed" and bool(z) and all(v is not None and math.isfinite(v) for v in z)
         out.append(Check("reference: completes with finite max |z_i,1|", ok,
                          "%s; max |z_i,1| %s" % (o.describe(), per(followers(s), "max_abs_z1")), run=name + " (reference)"))
+        if o.kind == "completed":
+            bad = [a["id"] for a in s.get("agents", []) if not zeno_ok(a, None)]
+            out.append(Check("reference: no Zeno: min inter-event > 0 and >= estimated bound", not bad,
+                             "violated by %s" % bad if bad else "every agent", run=name + " (reference)"))
+        if name == LITERAL:
+            out.append(independent_agreement(s))
     if steps:
         crashed = ["h = %g: %s" % (h, outcome(s).describe()) for h, s in steps if outcome(s).kind == "crash"]
         out.append(Check("step sweep: every run completes or ends in a named numeric failure, never a crash",
                          not crashed, "; ".join(crashed) or "%d runs" % len(steps), run=LITERAL + " over h"))
     return out
+
+
+def independent_agreement(s):
+    """The reference run of ch6_containment against the independent integration:
+    the reversed followers' peak |z_{i,1,1}| within INDEPENDENT_PEAK_TOL of
+    INDEPENDENT_PEAK_Z1, every follower's tail containment error within
+    INDEPENDENT_TAIL_TOL of INDEPENDENT_TAIL."""
+    parts, ok = [], completed(s)
+    for i in R1_FOLLOWERS:
+        z = (follower(s, i).get("max_abs_z1") or [None])[0]
+        good = z is not None and math.isfinite(z) and abs(z - INDEPENDENT_PEAK_Z1) <= INDEPENDENT_PEAK_TOL * INDEPENDENT_PEAK_Z1
+        ok = ok and good
+        parts.append("F%d peak %s (%s)" % (i, fmt(z, 6), "ok" if good else "off"))
+    for i, want in enumerate(INDEPENDENT_TAIL, start=1):
+        e = follower(s, i).get("containment_error_tail")
+        good = e is not None and abs(e - want) <= INDEPENDENT_TAIL_TOL * want
+        ok = ok and good
+        parts.append("F%d tail %s vs %g (%s)" % (i, fmt(e, 4), want, "ok" if good else "off"))
+    return Check("reference: agrees with the independent integration (peak |z_i,1,1| within %g%% of %g rad, "
+                 "tail errors within %g%% of %s rad)" % (100 * INDEPENDENT_PEAK_TOL, INDEPENDENT_PEAK_Z1,
+                                                         100 * INDEPENDENT_TAIL_TOL, " / ".join(map(str, INDEPENDENT_TAIL))),
+                 bool(ok), "; ".join(parts), run=LITERAL + " (reference)")
 
 
 # --------------------------------------------------------------------------- claims
@@ -255,7 +302,7 @@ def r1(references):
         good = beta is not None and abs(beta + math.pi) <= BETA_TOL and z is not None and math.isfinite(z)
         ok = ok and good
         parts.append("follower %d: beta_%d,1 = %s (−π %s %g), max |z_%d,1,1| = %s rad, max |u| = %s" % (
-            i, i, "%.7g" % beta if beta is not None else "—", "within" if good else "NOT within", BETA_TOL, i,
+            i, i, "%.7f" % beta if beta is not None else "—", "within" if good else "NOT within", BETA_TOL, i,
             fmt(z, 5), fmt(a.get("max_abs_u"))))
     tails = per(followers(s), "containment_error_tail")
     parts.append("tail containment errors %s rad" % tails)
@@ -362,7 +409,7 @@ def claims(runs, references=None, steps=None):
         verdict = "not decided (no run with a reversal)"
         ok = None
     elif ok:
-        verdict = "holds"
+        verdict = "holds" if sampled_rev else "holds in continuous time (no sampled run with a reversal given)"
     elif ref_rev and len(ref_ok) == len(ref_rev):
         verdict = "holds in continuous time, not in the sampled implementation"
     elif not ref_rev:
@@ -371,8 +418,9 @@ def claims(runs, references=None, steps=None):
         verdict = "does not hold"
     out.append(Check("All signals bounded under unknown-direction faults (Fig. 6.4)", ok, ev, cid="C3", unit=verdict))
 
-    event_runs = [(n, s) for n, s in runs.items() if completed(s) and followers(s)
-                  and all(a.get("communication") == "event" for a in followers(s))]
+    # Events and Zeno: every completed run under the event rule, sampled and reference.
+    event_runs = [(n, s) for n, s in list(runs.items()) + [(n + " (reference)", s) for n, s in refs.items()]
+                  if completed(s) and followers(s) and all(a.get("communication") == "event" for a in followers(s))]
     ev = "; ".join("%s: followers %s, leaders %s of continuous" % (n, fmt(fraction(s, "followers")),
                                                                    fmt(fraction(s, "leaders"))) for n, s in event_runs)
     ok = all(fraction(s, w) is not None and fraction(s, w) < EVENT_FRACTION for _, s in event_runs
@@ -381,14 +429,15 @@ def claims(runs, references=None, steps=None):
                      ev or "no completed run under the event rule", cid="C4",
                      unit="not decided" if ok is None else ("holds" if ok else "does not hold")))
 
-    z = [(n, s) for n, s in event_runs]
     ev = "; ".join("%s: min inter-event %s vs bound %s s" % (n, per(s.get("agents", []), "min_inter_event_s"),
                                                               per(s.get("agents", []), "inter_event_bound_estimated_s"))
-                   for n, s in z)
-    bad = ["%s agent %s" % (n, a["id"]) for n, s in z for a in s.get("agents", []) if not zeno_ok(a, s.get("step_s", 1e-3))]
-    ok = (not bad) if z else None
-    out.append(Check("No Zeno behaviour (Lemma 6.3.1; bound estimated from the sample instants)", ok,
-                     (ev + ("; violated by " + ", ".join(bad) if bad else "")) if z else "no completed run under the event rule",
+                   for n, s in event_runs)
+    bad = ["%s agent %s" % (n, a["id"]) for n, s in event_runs for a in s.get("agents", [])
+           if not zeno_ok(a, event_resolution(s))]
+    ok = (not bad) if event_runs else None
+    out.append(Check("No Zeno behaviour (Lemma 6.3.1; the bound λ²/(σ² ι̂) estimated from each run)", ok,
+                     (ev + ("; violated by " + ", ".join(bad) if bad else "")) if event_runs
+                     else "no completed run under the event rule",
                      cid="C5", unit="not decided" if ok is None else ("holds" if ok else "does not hold")))
 
     fp, fm = runs.get("ch6_fixed_sign"), runs.get("ch6_fixed_minus_no_faults")

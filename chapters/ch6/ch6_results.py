@@ -34,7 +34,14 @@ completed sampled run has max |u| < 1e3, follower transmissions < 0.1 of
 continuous and no Zeno; the no-fault runs (sigma = 1 and 5) and the
 loss-of-effectiveness run complete with tail containment error < 0.5 rad;
 the sigma = 5 variant is in the hull >= 0.8 of the tail; a reference run
-completes with finite signals; no run of the step sweep crashes.
+completes with finite signals and no Zeno behaviour (its events located in
+continuous time: the estimated bound alone decides), and the reference run of
+ch6_containment agrees with an independent integration of the same closed
+loop (peak |z_{i,1,1}| of followers 1 and 3 within 1 % of 117.44 rad, tail
+containment errors within 10 % of 0.336 / 0.347 / 0.249 rad); no run of the
+step sweep crashes. The checks of the sampled set apply when a sampled set is
+given: a reference run alone is judged by its own checks, and each claim by
+whichever runs it has (one without its runs is "not decided").
 
 --write-results regenerates the tables of chapters/ch6/RESULTS.md (blocks
 `claims`, `runs`, `reference`, `steps`, `grid`; a block whose input is not
@@ -63,9 +70,10 @@ RESULTS_FILE = os.path.join(HERE, "RESULTS.md")
 # --------------------------------------------------------------------------- reading
 
 
-def load(set_dir, reference_dirs=()):
+def load(set_dir, reference_dirs=(), reference_runs=None):
     """(sampled {name: summary}, reference {name: summary}) of the run
-    directories below set_dir and of the given reference run directories."""
+    directories below set_dir and of the given reference run directories;
+    reference_runs, if given, gets {name: RunDir} of the reference runs."""
     sampled, reference = {}, {}
     dirs = []
     if set_dir:
@@ -81,7 +89,33 @@ def load(set_dir, reference_dirs=()):
         if path in reference_dirs and run.mode != "reference":
             raise RunError("%s: --reference names a run whose summary says \"mode\": %r" % (path, run.mode))
         target.setdefault(run.name, run.summary)
+        if reference_runs is not None and run.mode == "reference":
+            reference_runs.setdefault(run.name, run)
     return sampled, reference
+
+
+# A follower's record (traces/estimate_agent_<i>.csv, containment_agents.hpp): step, time,
+# eta_i,1 (q), z_i,1 (q), u_bar_i (q), beta_i (q), psi_i (q), event; q = 2 (report_figures.py
+# reads the same columns for Fig. 6.4).
+INPUT_COLUMNS = slice(6, 8)
+
+
+def tail_inputs(run, s):
+    """{follower: [(max, median) of |u_bar_i,j| over the sample instants of the
+    tail (t >= ch6.tail_start_s), per channel j]} from the run's traces; a
+    follower without a trace is left out."""
+    import numpy as np
+    start = (s.get("ch6") or {}).get("tail_start_s")
+    out = {}
+    for a in followers(s):
+        name = "estimate_agent_%d.csv" % a["id"]
+        if start is None or not run.has_trace(name):
+            continue
+        d = run.trace(name).data
+        u = np.abs(d[d[:, 1] >= start, INPUT_COLUMNS])
+        if u.size:
+            out[a["id"]] = [(float(c.max()), float(np.median(c))) for c in u.T]
+    return out
 
 
 def load_steps(sweep_dir):
@@ -132,19 +166,48 @@ def run_table(runs, references):
     return lines
 
 
-def reference_table(references):
-    """Per reference run and follower: max |z_{i,1,j}|, beta_{i,j} at the end, max |u|, tail containment error."""
+def integrator_line(s):
+    """How a reference run was integrated (its summary's "reference" section) and what it cost."""
+    ref = s.get("reference") or {}
+    it, st = ref.get("integrator") or {}, ref.get("statistics") or {}
+    parts = [it.get("method", "integrator not stated")]
+    for key, label in (("rtol", "rtol"), ("atol", "atol")):
+        if it.get(key) is not None:
+            parts.append("%s %g" % (label, it[key]))
+    if it.get("jacobian"):
+        parts.append("Jacobian " + it["jacobian"])
+    for key, label in (("steps", "internal steps"), ("rhs_evaluations", "right-hand-side evaluations"),
+                       ("roots_located", "events located"), ("recoverable_rhs_failures", "recoverable RHS failures")):
+        if st.get(key) is not None:
+            parts.append("%d %s" % (st[key], label))
+    if s.get("wall_time_s") is not None:
+        parts.append("wall time %.0f s (%s)" % (s["wall_time_s"], s.get("transport", "reference")))
+    return ", ".join(parts)
+
+
+def reference_table(references, tails=None):
+    """Per reference run: how it was integrated; per follower: max |z_{i,1,j}|,
+    beta_{i,j} at the end, max |u| (every internal step), max and median
+    |u_bar| over the tail's sample instants (tails: {name: tail_inputs}),
+    tail containment error."""
+    tails = tails or {}
     lines = ["| reference run | follower | outcome | max \\|z_i,1,j\\| [rad] | beta_i,j at the end | max \\|u\\| | "
-             "tail containment error [rad] |", "|---|---|---|---|---|---|---|"]
+             "tail \\|u_i,j\\| max / median (sample instants) | tail containment error [rad] |",
+             "|---|---|---|---|---|---|---|---|"]
+    notes = ["", "How each reference run was integrated:", ""]
+    for name in order(references):
+        notes.append("* %s: %s" % (name, integrator_line(references[name])))
     for name in order(references):
         s = references[name]
         o = outcome(s)
         for a in followers(s):
-            lines.append("| %s | %s | %s | %s | %s | %s | %s |" % (
+            tail = tails.get(name, {}).get(a.get("id"))
+            lines.append("| %s | %s | %s | %s | %s | %s | %s | %s |" % (
                 name, a.get("id"), cell(o.describe()), fmt(a.get("max_abs_z1"), 5),
-                "[" + ", ".join("%.7g" % b for b in a.get("beta_final_j") or []) + "]" if a.get("beta_final_j") else "—",
-                fmt(a.get("max_abs_u")), fmt(a.get("containment_error_tail"))))
-    return lines
+                "[" + ", ".join("%.7f" % b for b in a.get("beta_final_j") or []) + "]" if a.get("beta_final_j") else "—",
+                fmt(a.get("max_abs_u")), ", ".join("%s / %s" % (fmt(m), fmt(md)) for m, md in tail) if tail else "—",
+                fmt(a.get("containment_error_tail"))))
+    return lines + notes
 
 
 def step_table(steps):
@@ -172,8 +235,8 @@ def acceptance_table(checks):
     return lines
 
 
-def report(runs, references, steps):
-    """(blocks {key: Markdown}, checks)."""
+def report(runs, references, steps, tails=None):
+    """(blocks {key: Markdown}, checks); tails: {reference name: tail_inputs}."""
     checks = acceptance(runs, references, steps)
     cl = claims(runs, references, steps)
     blocks = {"claims-table": "\n".join(claims_table(cl)) + "\n", "claims": claims_block(cl)}
@@ -181,7 +244,7 @@ def report(runs, references, steps):
         blocks["runs"] = "\n".join(run_table(runs, references) + ["", "Acceptance checks:", ""] +
                                    acceptance_table(checks)) + "\n"
     if references:
-        blocks["reference"] = "\n".join(reference_table(references)) + "\n"
+        blocks["reference"] = "\n".join(reference_table(references, tails)) + "\n"
     if steps:
         blocks["steps"] = "\n".join(step_table(steps)) + "\n"
     return blocks, checks
@@ -274,11 +337,13 @@ def run(a):
         if not ok:
             failures.append("grid: G6 or G6-named")
     if a.set_dir or a.reference or a.step_sweep:
-        runs, references = load(a.set_dir, a.reference or [])
+        reference_runs = {}
+        runs, references = load(a.set_dir, a.reference or [], reference_runs)
         steps = load_steps(a.step_sweep) if a.step_sweep else None
         if not (runs or references or steps):
             raise RunError("no chapter-6 runs in %s" % (a.set_dir or a.reference))
-        more, checks = report(runs, references, steps)
+        tails = {n: tail_inputs(r, references[n]) for n, r in reference_runs.items()}
+        more, checks = report(runs, references, steps, tails)
         blocks.update(more)
         failures += ["%s: %s" % (c.run, c.name) for c in checks if not c.ok]
         text = "\n".join(["### Claims of section 6.5", "", blocks["claims-table"]] +

@@ -8,6 +8,10 @@ requires that
 * the unmutated set passes every acceptance check, and each acceptance
   check fails on its own mutation;
 * each claim's verdict (R1, R2, C1-C6) flips on its own mutation;
+* a reference run given alone passes its own checks (no sampled run is
+  required of it) and decides the claims it is evidence for;
+* a reference run directory inside the set is kept apart from the sampled
+  run of the same scenario, and the tail inputs come from its traces;
 * the grid checks pass on a synthetic sweep directory and fail on each mutation.
 """
 import copy
@@ -78,9 +82,10 @@ def synthetic():
     runs[LITERAL] = run(False, 2938, NUMERIC_INPROC, REVERSALS)
     runs["ch6_fixed_sign"] = run(False, 263, BETA_LIMIT.replace("10.528", "0.263"), REVERSALS)
     ref = run(faults=REVERSALS, mode="reference")
-    for a in ref["agents"][:3]:
-        a.update({"max_abs_z1": [117.44, 3.1], "beta_final_j": [-math.pi + 2e-4, -0.2], "max_abs_u": 4.6e13,
-                  "containment_error_tail": 0.34})
+    for a, tail in zip(ref["agents"][:3], (0.3354, 0.3359, 0.2509)):
+        a.update({"max_abs_z1": [117.4446, 3.1], "beta_final_j": [-math.pi + 2e-4, -0.2], "max_abs_u": 4.6e13,
+                  "containment_error_tail": tail})
+    ref["agents"][4].update(min_inter_event_s=5e-4, inter_event_bound_estimated_s=1e-4)  # finer than a step: fine here
     steps = [(1e-3, run(False, 2938, NUMERIC_INPROC, REVERSALS)),
              (1e-4, run(False, 29380, NUMERIC_INPROC, REVERSALS, step=1e-4)),
              (1e-5, run(True, 60001, None, REVERSALS, step=1e-5))]
@@ -123,6 +128,14 @@ def reference_fails(r, ref, st): ref[LITERAL].update(success=False, steps_comple
 def reference_inf(r, ref, st): ref[LITERAL]["agents"][0]["max_abs_z1"] = [float("inf"), 3.1]
 @edit
 def step_crash(r, ref, st): st[1][1]["failure"] = CRASHES[2]
+@edit
+def reference_zeno(r, ref, st): ref[LITERAL]["agents"][4]["min_inter_event_s"] = 0.0
+@edit
+def reference_below_bound(r, ref, st): ref[LITERAL]["agents"][1]["min_inter_event_s"] = 0.04
+@edit
+def reference_peak_off(r, ref, st): ref[LITERAL]["agents"][2]["max_abs_z1"] = [119.0, 3.1]
+@edit
+def reference_tail_off(r, ref, st): ref[LITERAL]["agents"][1]["containment_error_tail"] = 0.30
 
 
 CHECK_MUTATIONS = [
@@ -140,6 +153,10 @@ CHECK_MUTATIONS = [
     (LITERAL + " (reference)", "reference: completes", reference_fails),
     (LITERAL + " (reference)", "reference: completes", reference_inf),
     (LITERAL + " over h", "step sweep", step_crash),
+    (LITERAL + " (reference)", "reference: no Zeno", reference_zeno),
+    (LITERAL + " (reference)", "reference: no Zeno", reference_below_bound),
+    (LITERAL + " (reference)", "reference: agrees with the independent", reference_peak_off),
+    (LITERAL + " (reference)", "reference: agrees with the independent", reference_tail_off),
 ]
 
 
@@ -161,7 +178,7 @@ def fixed_sign_crash(r, ref, st): r["ch6_fixed_sign"]["failure"] = CRASHES[1]
 
 
 CLAIM_MUTATIONS = [("R1", beta_off), ("R1", reference_fails), ("R2", all_steps_survive), ("C1", reference_in_hull),
-                   ("C2", reference_residual), ("C3", sampled_survives), ("C4", leaders_tx), ("C5", zeno_step),
+                   ("C2", reference_residual), ("C3", sampled_survives), ("C4", leaders_tx), ("C5", zeno_step), ("C5", reference_zeno),
                    ("C6", fixed_sign_crash)]
 
 
@@ -177,6 +194,37 @@ def classification_misses():
     o = outcome({"success": False, "steps_completed": 2938, "steps_planned": 60001, "step_s": 0.001, "failure": NUMERIC_INPROC})
     if o.t != 2.93801 or o.u_at_failure != 1.8e18:
         misses.append("numeric failure: t %s, u %s" % (o.t, o.u_at_failure))
+    return misses
+
+
+def tail_input_misses():
+    """tail_inputs reads u_bar_i,j from a follower's record over the tail only,
+    and a reference directory among the sampled runs is found and kept apart."""
+    misses = []
+    with tempfile.TemporaryDirectory() as d:
+        ref = run(faults=REVERSALS, mode="reference")
+        ref["scenario"] = LITERAL
+        ref["ch6"]["tail_start_s"] = 1.0
+        sampled = run(False, 2938, NUMERIC_INPROC, REVERSALS)
+        sampled["scenario"] = LITERAL
+        for sub, summary in (("ch6_containment-reference", ref), ("ch6_containment", sampled)):
+            os.makedirs(os.path.join(d, sub, "traces"))
+            with open(os.path.join(d, sub, "summary.json"), "w") as f:
+                json.dump(summary, f)
+        rows = [(0.0, 100.0, 7.0), (1.0, -5.0, 0.5), (2.0, 3.0, -0.25), (3.0, 4.0, 1.0)]
+        with open(os.path.join(d, "ch6_containment-reference", "traces", "estimate_agent_1.csv"), "w") as f:
+            f.write("step,time," + ",".join("z%d" % k for k in range(1, 12)) + "\n")
+            for k, (t, u1, u2) in enumerate(rows):
+                f.write("%d,%g,0,0,0,0,%g,%g,0,0,0,0,0\n" % (k, t, u1, u2))
+        found = {}
+        runs, refs = ch6_results.load(d, (), found)
+        if sorted(runs) != [LITERAL] or sorted(refs) != [LITERAL] or refs[LITERAL].get("mode") != "reference":
+            misses.append("load: sampled %s, reference %s" % (sorted(runs), sorted(refs)))
+        tails = ch6_results.tail_inputs(found[LITERAL], refs[LITERAL]) if LITERAL in found else {}
+        want = {1: [(5.0, 4.0), (1.0, 0.5)]}
+        if tails != want:
+            misses.append("tail_inputs: %s, want %s" % (tails, want))
+    print("self-test: reference directory and tail inputs: %s" % ("ok" if not misses else "MISSED"))
     return misses
 
 
@@ -245,6 +293,14 @@ def self_test():
     none = claims({}, {}, None)
     if any(c.ok is not None for c in none if c.cid in ("R1", "R2", "C4", "C5", "C6")):
         misses.append("a claim without its runs must be undecided, not a verdict")
+    _, refs, _ = synthetic()
+    alone = [c for c in acceptance({}, refs, None) if not c.ok]
+    if alone:
+        misses.append("a reference run alone should pass its own checks: %s" % alone)
+    decided = {c.cid: c.ok for c in claims({}, refs, None)}
+    if decided["R1"] is not True or decided["C2"] is not True or decided["C4"] is not True or decided["C5"] is not True:
+        misses.append("a reference run alone decides R1, C2, C4 and C5: %s" % decided)
+    misses += tail_input_misses()
     misses += grid_misses()
     print("self-test: %s" % ("every check and verdict flips on its mutation" if not misses else "MISSED: " + "; ".join(misses)))
     return 1 if misses else 0
