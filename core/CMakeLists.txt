@@ -1,5 +1,5 @@
 # resbed_core: the generic parts only (transport interface and backends,
-# lockstep, CVODE wrapper, LMI problem layer and CSDP backend, scenario loader
+# lockstep, CVODE and ARKODE wrappers, LMI problem layer and CSDP backend, scenario loader
 # framework and kind registry, recording, run summary). Sources are found
 # recursively, so a new file in any folder below src/ builds without a CMake
 # edit; core names no chapter.
@@ -18,5 +18,5 @@ target_link_libraries(resbed_core
   PUBLIC Eigen3::Eigen Threads::Threads spdlog::spdlog nlohmann_json::nlohmann_json CLI11::CLI11
   PRIVATE resbed_transport_fastdds resbed_transport_cyclone
           yaml-cpp muparser::muparser
-          SUNDIALS::cvode SUNDIALS::nvecserial SUNDIALS::sunmatrixdense SUNDIALS::sunlinsoldense
+          SUNDIALS::cvode SUNDIALS::arkode SUNDIALS::nvecserial SUNDIALS::sunmatrixdense SUNDIALS::sunlinsoldense
           sdp lapack blas m)

@@ -57,6 +57,18 @@ class SolverError : public Error {
   using Error::Error;
 };
 
+/// A value that must be finite is not: a right-hand side evaluated at an
+/// integrator's trial point overflowed (e^{β²} of a Nussbaum gain, say), or
+/// the trial point itself is not finite. The integrator adapters treat it as
+/// a recoverable failure of that one evaluation: the integrator shrinks its
+/// step and tries again (CVODE and ARKODE do this for a positive return of
+/// the right-hand side), and only when it cannot get on does the run fail,
+/// with this message.
+class NonFiniteError : public SolverError {
+ public:
+  using SolverError::SolverError;
+};
+
 /// A transport backend failed (entity creation, write, discovery timeout).
 class TransportError : public Error {
  public:

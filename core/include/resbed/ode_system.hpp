@@ -1,6 +1,9 @@
 /// @file ode_system.hpp
 /// The right-hand side of an explicit first-order ODE  x'(t) = f(t, x),
-/// as consumed by CvodeIntegrator. Pure interface: no state, no I/O.
+/// as consumed by CvodeIntegrator and ArkodeIntegrator, with two optional
+/// parts the implicit integrators use: the exact Jacobian ∂f/∂x and root
+/// functions g(t, x) whose zero crossings are events to be located.
+/// Pure interface: no state, no I/O.
 #pragma once
 
 #include <Eigen/Dense>
@@ -23,8 +26,33 @@ class OdeSystem {
   /// @param t     time [s]
   /// @param x     state, size() entries
   /// @param xdot  output, already sized size(); must be fully overwritten
-  /// May throw; the integrator propagates the exception to its caller.
+  /// May throw. resbed::NonFiniteError means "f cannot be evaluated at this
+  /// trial point" (an overflow): the integrators treat it as recoverable and
+  /// retry with a smaller step. Anything else ends the integration and is
+  /// rethrown to the integrator's caller.
   virtual void rhs(double t, const Eigen::VectorXd& x, Eigen::VectorXd& xdot) const = 0;
+
+  /// Whether jacobian() is implemented (otherwise the integrators use
+  /// difference quotients of rhs()).
+  virtual bool has_jacobian() const { return false; }
+  /// The exact Jacobian J = ∂f/∂x at (t, x), with xdot = f(t, x) already
+  /// evaluated there. @pre has_jacobian(); J is sized n x n and must be
+  /// fully overwritten. May throw as rhs() does.
+  virtual void jacobian(double t, const Eigen::VectorXd& x, const Eigen::VectorXd& xdot, Eigen::MatrixXd& J) const {
+    (void)t;
+    (void)x;
+    (void)xdot;
+    (void)J;
+  }
+
+  /// Number of root functions (0: none). Only ArkodeIntegrator::step() locates roots.
+  virtual int root_count() const { return 0; }
+  /// g(t, x), root_count() entries; a sign change of g_i is an event.
+  virtual void roots(double t, const Eigen::VectorXd& x, Eigen::Ref<Eigen::VectorXd> g) const {
+    (void)t;
+    (void)x;
+    (void)g;
+  }
 };
 
 }  // namespace resbed
