@@ -62,6 +62,40 @@ void CompositePlantModel::derivatives(double t, const Eigen::VectorXd& x, const 
   }
 }
 
+bool CompositePlantModel::has_jacobian() const {
+  for (const Body& b : bodies_)
+    if (!b.model->has_jacobian()) return false;
+  return true;
+}
+
+void CompositePlantModel::jacobian(double t, const Eigen::VectorXd& x, const Eigen::VectorXd& u,
+                                   const Eigen::VectorXd& w, Eigen::MatrixXd& fx, Eigen::MatrixXd& fu) const {
+  if (x.size() != state_size() || u.size() != input_size() || w.size() != noise_size())
+    throw Error("CompositePlantModel::jacobian: wrong sizes");
+  fx = Eigen::MatrixXd::Zero(state_size(), state_size());
+  fu = Eigen::MatrixXd::Zero(state_size(), input_size());
+  Eigen::MatrixXd bx, bu;
+  for (int b = 0; b < body_count(); ++b) {
+    const PlantModel& m = *bodies_[static_cast<size_t>(b)].model;
+    m.jacobian(t, x.segment(state_offset(b), m.state_size()), u.segment(input_offset(b), m.input_size()),
+               w.segment(noise_offset(b), m.noise_size()), bx, bu);
+    fx.block(state_offset(b), state_offset(b), m.state_size(), m.state_size()) = bx;
+    fu.block(state_offset(b), input_offset(b), m.state_size(), m.input_size()) = bu;
+  }
+}
+
+Eigen::MatrixXd CompositePlantModel::measurement_jacobian(double t, const Eigen::VectorXd& x, int sensor,
+                                                          int channel) const {
+  if (x.size() != state_size()) throw Error("CompositePlantModel::measurement_jacobian: x has the wrong size");
+  const Route& r = route(sensor);
+  const PlantModel& m = *bodies_[static_cast<size_t>(r.body)].model;
+  const Eigen::MatrixXd part =
+      m.measurement_jacobian(t, x.segment(state_offset(r.body), m.state_size()), r.body_sensor, channel);
+  Eigen::MatrixXd out = Eigen::MatrixXd::Zero(part.rows(), state_size());
+  out.middleCols(state_offset(r.body), m.state_size()) = part;
+  return out;
+}
+
 std::vector<int> CompositePlantModel::sensor_ids() const {
   std::vector<int> ids;
   for (const auto& [agent, r] : routes_) ids.push_back(agent);  // std::map: ascending

@@ -51,6 +51,11 @@ class CompositePlantModel final : public PlantModel {
   std::vector<int> sensor_ids() const override;
   std::vector<int> channel_sizes(int sensor) const override;
   Eigen::VectorXd measure(double t, const Eigen::VectorXd& x, int sensor, int channel) const override;
+  /// Block diagonal: every body's own Jacobians (true when every body has them).
+  bool has_jacobian() const override;
+  void jacobian(double t, const Eigen::VectorXd& x, const Eigen::VectorXd& u, const Eigen::VectorXd& w,
+                Eigen::MatrixXd& fx, Eigen::MatrixXd& fu) const override;
+  Eigen::MatrixXd measurement_jacobian(double t, const Eigen::VectorXd& x, int sensor, int channel) const override;
 
   int body_count() const { return static_cast<int>(bodies_.size()); }
   const Body& body(int b) const { return bodies_.at(static_cast<size_t>(b)); }

@@ -42,6 +42,22 @@ class PlantModel {
   /// y_{sensor,channel} = h(t, x).
   /// @pre sensor in sensor_ids(), 0 <= channel < channel_sizes(sensor).size().
   virtual Eigen::VectorXd measure(double t, const Eigen::VectorXd& x, int sensor, int channel) const = 0;
+
+  /// Whether the exact Jacobians below are implemented (the sample-free
+  /// reference, reference_loop.hpp, integrates the closed loop with them;
+  /// without them it uses difference quotients).
+  virtual bool has_jacobian() const { return false; }
+  /// ∂f/∂x (n_x x n_x) and ∂f/∂u (n_x x n_u) at (t, x, u, w), fully overwritten.
+  /// @pre has_jacobian().
+  virtual void jacobian(double t, const Eigen::VectorXd& x, const Eigen::VectorXd& u, const Eigen::VectorXd& w,
+                        Eigen::MatrixXd& fx, Eigen::MatrixXd& fu) const {
+    (void)t, (void)x, (void)u, (void)w, (void)fx, (void)fu;
+  }
+  /// ∂h_{sensor,channel}/∂x (rows of the channel x n_x). @pre has_jacobian().
+  virtual Eigen::MatrixXd measurement_jacobian(double t, const Eigen::VectorXd& x, int sensor, int channel) const {
+    (void)t, (void)sensor, (void)channel;
+    return Eigen::MatrixXd::Zero(0, x.size());
+  }
 };
 
 }  // namespace resbed

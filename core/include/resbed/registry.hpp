@@ -20,6 +20,7 @@
 
 #include "resbed/agent_algorithm.hpp"
 #include "resbed/agent_setup.hpp"
+#include "resbed/continuous_law.hpp"
 #include "resbed/design_outcome.hpp"
 #include "resbed/plant_descriptor.hpp"
 #include "resbed/plant_model.hpp"
@@ -100,6 +101,10 @@ struct AgentKind {
   std::function<void(spec::Writer&, const Spec&)> write;  ///< the keys, inside the section map
   std::function<int(const Spec&, const AgentParseContext&)> record_size;
   std::function<std::unique_ptr<AgentAlgorithm>(const Spec&, const AgentSetup&)> make;
+  /// Its continuous-time law for `resbed reference` (continuous_law.hpp);
+  /// empty: the kind has none, and a reference of a scenario that uses it is
+  /// refused naming the kind.
+  std::function<std::unique_ptr<ContinuousLaw>(const Spec&, const AgentSetup&)> continuous;
 };
 
 // ----------------------------------------------------------------- designs
@@ -152,6 +157,7 @@ struct AgentKindEntry {
   std::function<void(spec::Writer&, const AnySpec&)> write;
   std::function<int(const AnySpec&, const AgentParseContext&)> record_size;
   std::function<std::unique_ptr<AgentAlgorithm>(const AnySpec&, const AgentSetup&)> make;
+  std::function<std::unique_ptr<ContinuousLaw>(const AnySpec&, const AgentSetup&)> continuous;  ///< empty: none
 };
 
 struct DesignKindEntry {
@@ -176,11 +182,13 @@ class Registry {
   template <class Spec>
   void add_agent(AgentKind<Spec> k) {
     AgentKindEntry e{k.name, k.summary, k.keys, k.gain_keys, k.needs_sensor, k.section_required,
-                     k.estimates_plant_state, k.is_default, {}, {}, {}, {}};
+                     k.estimates_plant_state, k.is_default, {}, {}, {}, {}, {}};
     e.parse = [f = k.parse](const spec::MapReader& r, const AgentParseContext& c) { return AnySpec(f(r, c)); };
     e.write = [f = k.write](spec::Writer& w, const AnySpec& s) { f(w, s.as<Spec>()); };
     e.record_size = [f = k.record_size](const AnySpec& s, const AgentParseContext& c) { return f(s.as<Spec>(), c); };
     e.make = [f = k.make](const AnySpec& s, const AgentSetup& a) { return f(s.as<Spec>(), a); };
+    if (k.continuous)
+      e.continuous = [f = k.continuous](const AnySpec& s, const AgentSetup& a) { return f(s.as<Spec>(), a); };
     insert(agents_, std::move(e), "agent kind");
   }
   template <class Spec>

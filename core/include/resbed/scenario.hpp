@@ -23,6 +23,7 @@
 #include "resbed/link.hpp"
 #include "resbed/plant_descriptor.hpp"
 #include "resbed/spec/any_spec.hpp"
+#include "resbed/spec/node.hpp"
 
 namespace resbed {
 
@@ -151,6 +152,12 @@ Scenario load_scenario_for_design(const std::string& path, const std::vector<std
 /// expanded) preceded by a comment naming the source and the overrides.
 /// Loading it again gives the same Scenario.
 std::string resolved_scenario_yaml(const std::string& path, const std::vector<std::string>& overrides = {});
+
+/// The scenario's YAML tree as load_scenario() validates it (`extends:`
+/// resolved, the overrides applied), every node with its file and line: for
+/// a command that refuses a valid scenario for its own reasons (`resbed
+/// reference` and a kind without a continuous-time law) and must name where.
+spec::Node scenario_tree(const std::string& path, const std::vector<std::string>& overrides = {});
 
 /// Canonical YAML of a validated scenario (see resolved_scenario_yaml).
 /// Doubles are written in shortest round-trip form, so reloading is exact.

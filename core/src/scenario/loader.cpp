@@ -314,6 +314,10 @@ Scenario load_scenario_for_design(const std::string& path, const std::vector<std
   return build(root, path, /*gains_optional=*/true);
 }
 
+spec::Node scenario_tree(const std::string& path, const std::vector<std::string>& overrides) {
+  return loader::merged_tree(path, overrides);
+}
+
 std::string resolved_scenario_yaml(const std::string& path, const std::vector<std::string>& overrides) {
   const Scenario sc = load_scenario(path, overrides);
   std::string out = "# resolved scenario (canonical form, every default explicit)\n# source: " + path + "\n";
