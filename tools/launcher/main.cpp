@@ -14,6 +14,7 @@
 #include "resbed/spec/node.hpp"
 #include "design_command.hpp"
 #include "kinds_command.hpp"
+#include "reference_command.hpp"
 #include "report_command.hpp"
 #include "run_command.hpp"
 #include "sweep_command.hpp"
@@ -118,6 +119,25 @@ int launcher_main(int argc, char** argv, resbed::SignalWatcher& signals) {
   sweep_cmd->add_flag("--collect", sweep.collect_only, "run nothing: tabulate the runs that exist");
   sweep_cmd->add_flag("--quiet", sweep_quiet, "no progress display");
 
+  resbed::ReferenceOptions reference;
+  reference.signals = &signals;
+  bool reference_quiet = false;
+  CLI::App* reference_cmd = app.add_subcommand(
+      "reference",
+      "the sample-free reference of a scenario: plant, continuous-time laws and attacks as one ODE, no network, no hold "
+      "(ARKODE, L-stable implicit Runge-Kutta, exact Jacobian, events located); writes a run directory like `run`");
+  reference_cmd->add_option("scenario", reference.scenario_path, "scenario YAML")->required();
+  reference_cmd->add_option("--out", reference.out_dir, "output directory (default runs/<name>-reference-<time>)");
+  reference_cmd->add_option("--set", reference.overrides, "override a scenario key (repeatable)");
+  reference_cmd->add_option("--method", reference.integrator.method,
+                            "CVODE_BDF_<q> (BDF capped at order q: 1, 2 A-stable) or an L-stable ARKODE DIRK table "
+                            "(default " + reference.integrator.method + ")");
+  reference_cmd->add_option("--rtol", reference.integrator.rtol, "relative tolerance")->check(CLI::PositiveNumber);
+  reference_cmd->add_option("--atol", reference.integrator.atol, "absolute tolerance")->check(CLI::PositiveNumber);
+  reference_cmd->add_option("--max-step", reference.integrator.max_internal_step, "largest internal step [s] (0: none)")
+      ->check(CLI::NonNegativeNumber);
+  reference_cmd->add_flag("--quiet", reference_quiet, "no progress display");
+
   resbed::DesignOptions design;
   CLI::App* design_cmd = app.add_subcommand("design", "design the estimator gains the scenario's design: section asks for (LMIs, CSDP)");
   design_cmd->add_option("scenario", design.scenario_path, "scenario YAML")->required();
@@ -145,6 +165,10 @@ int launcher_main(int argc, char** argv, resbed::SignalWatcher& signals) {
   if (kinds_cmd->parsed()) return resbed::print_kinds();
   if (report_cmd->parsed()) return resbed::report_runs({report_cmd->remaining(), own_directory()});
   if (design_cmd->parsed()) return resbed::design_scenario(design);
+  if (reference_cmd->parsed()) {
+    reference.progress = !reference_quiet;
+    return resbed::reference_scenario(reference);
+  }
   if (sweep_cmd->parsed()) {
     sweep.progress = !sweep_quiet;
     return resbed::sweep_scenarios(sweep);

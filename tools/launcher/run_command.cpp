@@ -438,6 +438,7 @@ int run_one(const RunOptions& requested, SignalWatcher& watcher) {
   facts.success = facts.failure.empty() && facts.steps_completed == scenario.steps();
   if (!facts.success && facts.failure.empty()) facts.failure = "run ended early";
   nlohmann::json summary = build_summary(scenario, out_dir, facts);
+  summary["mode"] = "sampled";  // the lockstep run of the sampled-data scheme (`resbed reference`: "reference")
   summary["domain_id"] = domain;
   // build_summary() copies the plant's lateness record; a paced run whose
   // plant wrote none (it died) still says what was asked.
@@ -488,6 +489,8 @@ int run_one(const RunOptions& requested, SignalWatcher& watcher) {
 }
 
 }  // namespace
+
+void prepare_run_directory(const std::string& out_dir) { prepare_out_dir(out_dir); }
 
 int run_scenario(const RunOptions& options) {
   try {

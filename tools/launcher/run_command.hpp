@@ -31,6 +31,11 @@ struct RunOptions {
   SignalWatcher* signals = nullptr;
 };
 
+/// Empties (or creates) a run directory's traces/, stats/, logs/ and
+/// summary.json, as every command that writes a run directory does.
+/// Throws OutputError.
+void prepare_run_directory(const std::string& out_dir);
+
 /// Exit codes: 0 success, 1 run failure (or interrupted, or an output that
 /// could not be written), 2 bad input (nothing started). Never throws.
 int run_scenario(const RunOptions& options);
