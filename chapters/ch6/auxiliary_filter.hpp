@@ -14,6 +14,9 @@
 #pragma once
 
 #include <Eigen/Dense>
+#include <type_traits>
+
+#include "resbed/errors.hpp"
 
 namespace resbed::ch6 {
 
@@ -30,14 +33,52 @@ class AuxiliaryFilter {
   double binomial(int k) const;
 
   /// ψ_i(η).
-  Eigen::VectorXd psi(const Eigen::VectorXd& eta) const;
+  Eigen::VectorXd psi(const Eigen::VectorXd& eta) const { return psi_of(eta); }
   /// v̄_i (6.15).
-  Eigen::VectorXd input(const Eigen::VectorXd& eta, double degree, const Eigen::VectorXd& weighted) const;
+  Eigen::VectorXd input(const Eigen::VectorXd& eta, double degree, const Eigen::VectorXd& weighted) const {
+    return input_of(eta, degree, weighted);
+  }
   /// ψ̇_i = −σ (degree ψ_i − weighted).
-  Eigen::VectorXd psi_rate(const Eigen::VectorXd& eta, double degree, const Eigen::VectorXd& weighted) const;
+  Eigen::VectorXd psi_rate(const Eigen::VectorXd& eta, double degree, const Eigen::VectorXd& weighted) const {
+    return psi_rate_of(eta, degree, weighted);
+  }
   /// η̇ of (6.11) with (6.15); eta_dot resized to state_size().
   void derivatives(const Eigen::VectorXd& eta, double degree, const Eigen::VectorXd& weighted,
-                   Eigen::VectorXd& eta_dot) const;
+                   Eigen::VectorXd& eta_dot) const {
+    derivatives_of(eta, degree, weighted, eta_dot);
+  }
+
+  /// The same for any scalar type S (double or an AutoDiff scalar: the
+  /// reference's exact Jacobian differentiates through them).
+  template <typename S>
+  Eigen::Matrix<S, Eigen::Dynamic, 1> psi_of(const Eigen::Matrix<S, Eigen::Dynamic, 1>& eta) const {
+    if (eta.size() != state_size()) throw Error("AuxiliaryFilter::psi: eta has the wrong size");
+    Eigen::Matrix<S, Eigen::Dynamic, 1> p = eta.head(q_) * 0.0;
+    if constexpr (std::is_same_v<S, double>) p.setZero();
+    for (int k = 0; k < rho_; ++k) p += binomial(k) * eta.segment(k * q_, q_);
+    return p;
+  }
+  template <typename S>
+  Eigen::Matrix<S, Eigen::Dynamic, 1> psi_rate_of(const Eigen::Matrix<S, Eigen::Dynamic, 1>& eta, double degree,
+                                                 const Eigen::Matrix<S, Eigen::Dynamic, 1>& weighted) const {
+    if (weighted.size() != q_) throw Error("AuxiliaryFilter: weighted has the wrong size");
+    return -sigma_ * (degree * psi_of(eta) - weighted);
+  }
+  template <typename S>
+  Eigen::Matrix<S, Eigen::Dynamic, 1> input_of(const Eigen::Matrix<S, Eigen::Dynamic, 1>& eta, double degree,
+                                              const Eigen::Matrix<S, Eigen::Dynamic, 1>& weighted) const {
+    Eigen::Matrix<S, Eigen::Dynamic, 1> v = psi_rate_of(eta, degree, weighted);
+    for (int k = 0; k <= rho_ - 2; ++k) v -= binomial(k) * eta.segment((k + 1) * q_, q_);
+    return v;
+  }
+  template <typename S>
+  void derivatives_of(const Eigen::Matrix<S, Eigen::Dynamic, 1>& eta, double degree,
+                      const Eigen::Matrix<S, Eigen::Dynamic, 1>& weighted,
+                      Eigen::Matrix<S, Eigen::Dynamic, 1>& eta_dot) const {
+    eta_dot.resize(state_size());
+    for (int k = 0; k + 1 < rho_; ++k) eta_dot.segment(k * q_, q_) = eta.segment((k + 1) * q_, q_);
+    eta_dot.segment((rho_ - 1) * q_, q_) = input_of(eta, degree, weighted);
+  }
 
  private:
   int q_, rho_;

@@ -15,6 +15,7 @@
 
 #include "chapters/ch6/ch6_specs.hpp"
 #include "chapters/ch6/containment_agents.hpp"
+#include "chapters/ch6/containment_continuous_laws.hpp"
 #include "chapters/ch6/kinds.hpp"
 #include "resbed/registry.hpp"
 
@@ -159,6 +160,9 @@ void register_containment_agents(Registry& registry) {
   follower.make = [](const ContainmentFollowerSpec& s, const AgentSetup& setup) -> std::unique_ptr<AgentAlgorithm> {
     return std::make_unique<ContainmentFollowerAgent>(s, setup);
   };
+  follower.continuous = [](const ContainmentFollowerSpec& s, const AgentSetup& setup) -> std::unique_ptr<ContinuousLaw> {
+    return std::make_unique<ContainmentFollowerLaw>(s, setup);
+  };
   registry.add_agent(std::move(follower));
 
   AgentKind<ContainmentLeaderSpec> leader;
@@ -174,6 +178,9 @@ void register_containment_agents(Registry& registry) {
   };
   leader.make = [](const ContainmentLeaderSpec& s, const AgentSetup& setup) -> std::unique_ptr<AgentAlgorithm> {
     return std::make_unique<ContainmentLeaderAgent>(s, setup);
+  };
+  leader.continuous = [](const ContainmentLeaderSpec& s, const AgentSetup& setup) -> std::unique_ptr<ContinuousLaw> {
+    return std::make_unique<ContainmentLeaderLaw>(s, setup);
   };
   registry.add_agent(std::move(leader));
 }

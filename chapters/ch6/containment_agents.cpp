@@ -44,6 +44,8 @@ ContainmentFollowerAgent::ContainmentFollowerAgent(const ContainmentFollowerSpec
   internals_ = Eigen::VectorXd::Zero(6);
   beta_min_ = Eigen::VectorXd::Constant(2, std::numeric_limits<double>::infinity());
   beta_max_ = -beta_min_;
+  beta_final_ = Eigen::VectorXd::Zero(2);
+  max_abs_z1_ = Eigen::VectorXd::Zero(2);
 }
 
 void ContainmentFollowerAgent::on_sample(uint32_t, double t) {
@@ -60,6 +62,8 @@ void ContainmentFollowerAgent::on_sample(uint32_t, double t) {
   phi_hat_max_ = std::max(phi_hat_max_, d.phi_hat);
   beta_min_ = beta_min_.cwiseMin(d.beta);
   beta_max_ = beta_max_.cwiseMax(d.beta);
+  beta_final_ = d.beta;
+  max_abs_z1_ = max_abs_z1_.cwiseMax(d.z1.cwiseAbs());
 }
 
 std::vector<ActuationOutput> ContainmentFollowerAgent::driven_actuation() const {
@@ -87,6 +91,8 @@ nlohmann::json ContainmentFollowerAgent::final_stats() const {
   j["beta_max"] = std::max(beta_max_.cwiseAbs().maxCoeff(), beta_min_.cwiseAbs().maxCoeff());
   j["beta_min_j"] = to_list(beta_min_);
   j["beta_max_j"] = to_list(beta_max_);
+  j["beta_final_j"] = to_list(beta_final_);  // at the last sample instant
+  j["max_abs_z1"] = to_list(max_abs_z1_);     // over the sample instants (the reference: over its internal steps)
   j["max_abs_gain"] = max_abs_gain_;
   j["phi_hat_max"] = phi_hat_max_;
   return j;

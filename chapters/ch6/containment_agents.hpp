@@ -25,7 +25,8 @@
 /// inter_event_bound_estimated_s = λ²/(σ² ι̂) (Lemma 6.3.1, estimated from the
 /// sample instants, thesis-notes row 217; null with continuous communication);
 /// followers also max_abs_u, beta_max, beta_min_j/beta_max_j per element,
-/// max_abs_gain, phi_hat_max.
+/// beta_final_j (at the last sample), max_abs_z1 (|z_{i,1,j}| over the sample
+/// instants, per element), max_abs_gain, phi_hat_max.
 /// A numeric blow-up throws resbed::SolverError naming the agent, t and the
 /// quantity (the agent shell then fails the run).
 #pragma once
@@ -68,7 +69,7 @@ class ContainmentFollowerAgent final : public SampledAgent {
   int channel_ = -1;
   Eigen::VectorXd internals_;
   double max_abs_u_ = 0.0, max_abs_gain_ = 0.0, phi_hat_max_ = 0.0;
-  Eigen::VectorXd beta_min_, beta_max_;
+  Eigen::VectorXd beta_min_, beta_max_, beta_final_, max_abs_z1_;
 };
 
 class ContainmentLeaderAgent final : public SampledAgent {

@@ -45,6 +45,21 @@ LeaderReference thesis_leader_reference(int leader) {
   }
 }
 
+Eigen::VectorXd leader_initial_state(const LeaderReference& reference, LeaderStart start) {
+  const int q = reference.q();
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(2 * q);
+  if (start == LeaderStart::kSteadyState) {
+    for (int c = 0; c < q; ++c) {
+      const double w = reference.frequency[static_cast<size_t>(c)];
+      const double gain = 1.0 / (1.0 + w * w), shift = -2.0 * std::atan(w);
+      const double angle = reference.phase[static_cast<size_t>(c)] + shift;
+      x[c] = reference.amplitude[static_cast<size_t>(c)] * gain * std::sin(angle);
+      x[q + c] = reference.amplitude[static_cast<size_t>(c)] * gain * w * std::cos(angle);
+    }
+  }
+  return x;
+}
+
 ContainmentLeader::ContainmentLeader(int agent, LeaderReference reference, double lambda, double sigma,
                                      EventTrigger::Mode mode, LeaderStart start, const IntegratorSpec& integrator)
     : agent_(agent),
@@ -54,16 +69,7 @@ ContainmentLeader::ContainmentLeader(int agent, LeaderReference reference, doubl
   const size_t q = reference_.amplitude.size();
   if (q < 1 || reference_.frequency.size() != q || reference_.phase.size() != q)
     throw Error("ContainmentLeader " + std::to_string(agent) + ": reference needs q >= 1 equal-size lists");
-  x_ = Eigen::VectorXd::Zero(2 * static_cast<int>(q));
-  if (start == LeaderStart::kSteadyState) {
-    for (int c = 0; c < static_cast<int>(q); ++c) {
-      const double w = reference_.frequency[static_cast<size_t>(c)];
-      const double gain = 1.0 / (1.0 + w * w), shift = -2.0 * std::atan(w);
-      const double angle = reference_.phase[static_cast<size_t>(c)] + shift;
-      x_[c] = reference_.amplitude[static_cast<size_t>(c)] * gain * std::sin(angle);
-      x_[static_cast<int>(q) + c] = reference_.amplitude[static_cast<size_t>(c)] * gain * w * std::cos(angle);
-    }
-  }
+  x_ = leader_initial_state(reference_, start);
   integrator_.reset(0.0, x_);
 }
 

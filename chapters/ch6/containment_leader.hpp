@@ -40,6 +40,9 @@ LeaderReference thesis_leader_reference(int leader);
 
 enum class LeaderStart { kZero, kSteadyState };
 
+/// [y_j(0); ẏ_j(0)] for the start mode (zero, or the periodic steady state).
+Eigen::VectorXd leader_initial_state(const LeaderReference& reference, LeaderStart start);
+
 class ContainmentLeader {
  public:
   /// @pre reference sizes equal (q >= 1), lambda, sigma > 0 (throws resbed::Error).

@@ -52,6 +52,7 @@
 #include <string>
 #include <vector>
 
+#include "chapters/ch6/autodiff.hpp"
 #include "chapters/ch6/auxiliary_filter.hpp"
 #include "chapters/ch6/event_trigger.hpp"
 #include "chapters/ch6/k_filters.hpp"
@@ -155,14 +156,34 @@ class ContainmentNussbaumLaw {
   /// ξ̇, on which α_{i,1} does not depend). Throws SolverError if not finite.
   ControlEvaluation control(double t, const Eigen::VectorXd& s, const FollowerHeldInputs& held) const;
 
+  /// The continuous-time closed loop (the sample-free reference): at (y, s)
+  /// with the neighbour sums held, ū = α_{i,2} (6.58), (6.65) on y itself and
+  /// ṡ with ξ̇ driven by that ū (6.31); the same equations as control() and
+  /// derivatives(), without the hold. Throws NonFiniteError if a value is
+  /// not finite (recoverable for the integrator).
+  struct ClosedLoopRates {
+    Eigen::VectorXd u, state_rate;
+  };
+  void closed_loop(double t, const Eigen::VectorXd& y, const Eigen::VectorXd& s, double degree,
+                   const Eigen::VectorXd& weighted, ClosedLoopRates& out) const;
+  /// Its exact Jacobian: d_state_rate = ∂ṡ/∂(y, s, weighted) (n x (q + n + q)) and
+  /// d_u = ∂ū/∂(y, s, weighted) (q x (q + n + q)), by forward AutoDiff over
+  /// the q + n + q inputs, nested over the AutoDiff of α_{i,1} that the law
+  /// itself needs (JacScalar, NestedScalar of autodiff.hpp).
+  void closed_loop_jacobian(double t, const Eigen::VectorXd& y, const Eigen::VectorXd& s, double degree,
+                            const Eigen::VectorXd& weighted, Eigen::MatrixXd& d_state_rate, Eigen::MatrixXd& d_u) const;
+  /// Whether closed_loop_jacobian() is available: its q + n + q inputs fit
+  /// the stack-allocated AutoDiff scalar (kMaxJacobianDirections; 52 for the
+  /// pendulum). Otherwise the reference uses difference quotients.
+  bool has_closed_loop_jacobian() const { return 2 * layout_.q + layout_.size <= kMaxJacobianDirections; }
+
+  const OutputRegressors& regressors() const { return *regressors_; }
+  const std::vector<std::string>& state_names() const { return names_; }
+
   /// "agent <i> (containment_nussbaum)".
   std::string who() const;
 
  private:
-  template <typename S>
-  void alpha1_terms(const Eigen::Matrix<S, Eigen::Dynamic, 1>& y, const Eigen::Matrix<S, Eigen::Dynamic, 1>& s,
-                    Eigen::Matrix<S, Eigen::Dynamic, 1>& alpha, Eigen::Matrix<S, Eigen::Dynamic, 1>& alpha_bar,
-                    Eigen::Matrix<S, Eigen::Dynamic, 1>& mu1, Eigen::Matrix<S, Eigen::Dynamic, 1>& gain) const;
   void check_finite(double t, const Eigen::VectorXd& v, const char* what, const std::vector<std::string>* names) const;
 
   int agent_;

@@ -35,6 +35,31 @@ void DoublePendulumModel::derivatives(double /*t*/, const Eigen::VectorXd& x, co
   xdot[3] = params_.m1 * std::sin(x[1]) - params_.m2 * u[1] + params_.m3 * coupling[1];
 }
 
+void DoublePendulumModel::jacobian(double /*t*/, const Eigen::VectorXd& x, const Eigen::VectorXd& u,
+                                   const Eigen::VectorXd& w, Eigen::MatrixXd& fx, Eigen::MatrixXd& fu) const {
+  if (x.size() != 4 || u.size() != 2 || w.size() != 0)
+    throw Error("DoublePendulumModel::jacobian: expected x(4), u(2), w(0)");
+  // ρ̃_1 = sin y_2 cos y_2 − sin y_1 cos y_1 = (sin 2y_2 − sin 2y_1)/2, ρ̃_2 = −ρ̃_1.
+  const double d1 = -std::cos(2.0 * x[0]), d2 = std::cos(2.0 * x[1]);  // ∂ρ̃_1/∂y_1, ∂ρ̃_1/∂y_2
+  fx = Eigen::MatrixXd::Zero(4, 4);
+  fx(0, 2) = fx(1, 3) = 1.0;
+  fx(2, 0) = params_.m1 * std::cos(x[0]) + params_.m3 * d1;
+  fx(2, 1) = params_.m3 * d2;
+  fx(3, 0) = -params_.m3 * d1;
+  fx(3, 1) = params_.m1 * std::cos(x[1]) - params_.m3 * d2;
+  fu = Eigen::MatrixXd::Zero(4, 2);
+  fu(2, 0) = fu(3, 1) = -params_.m2;
+}
+
+Eigen::MatrixXd DoublePendulumModel::measurement_jacobian(double /*t*/, const Eigen::VectorXd& x, int sensor,
+                                                          int channel) const {
+  if (sensor != params_.sensor || channel != 0 || x.size() != 4)
+    throw Error("DoublePendulumModel: no channel " + std::to_string(channel) + " of sensor " + std::to_string(sensor));
+  Eigen::MatrixXd h = Eigen::MatrixXd::Zero(2, 4);
+  h(0, 0) = h(1, 1) = 1.0;
+  return h;
+}
+
 std::vector<int> DoublePendulumModel::channel_sizes(int sensor) const {
   if (sensor != params_.sensor) throw Error("DoublePendulumModel: no sensor " + std::to_string(sensor));
   return {2};

@@ -66,6 +66,11 @@ class DoublePendulumModel final : public PlantModel {
   std::vector<int> sensor_ids() const override { return {params_.sensor}; }
   std::vector<int> channel_sizes(int sensor) const override;
   Eigen::VectorXd measure(double t, const Eigen::VectorXd& x, int sensor, int channel) const override;
+  /// ∂f/∂x = [[0, I], [M̃_1 diag(cos y) + M̃_3 ∂ρ̃/∂y, 0]], ∂f/∂u = [0; −M̃_2 I], ∂h/∂x = [I, 0].
+  bool has_jacobian() const override { return true; }
+  void jacobian(double t, const Eigen::VectorXd& x, const Eigen::VectorXd& u, const Eigen::VectorXd& w,
+                Eigen::MatrixXd& fx, Eigen::MatrixXd& fu) const override;
+  Eigen::MatrixXd measurement_jacobian(double t, const Eigen::VectorXd& x, int sensor, int channel) const override;
 
   const DoublePendulumParams& params() const { return params_; }
 

@@ -27,35 +27,6 @@ Eigen::MatrixXd KFilters::kc() const {
   return k;
 }
 
-Eigen::VectorXd KFilters::apply_ac(const Eigen::VectorXd& v) const {
-  const int qn = q_ * n();
-  if (v.size() != qn) throw Error("KFilters::apply_ac: wrong size");
-  Eigen::VectorXd out(qn);
-  for (int k = 0; k < n(); ++k) {
-    out.segment(k * q_, q_) = -kbar_[k] * v.head(q_);
-    if (k + 1 < n()) out.segment(k * q_, q_) += v.segment((k + 1) * q_, q_);
-  }
-  return out;
-}
-
-void KFilters::derivatives(const Eigen::VectorXd& w, const Eigen::VectorXd& y, const std::vector<Eigen::VectorXd>& f,
-                           const Eigen::VectorXd& ubar, Eigen::VectorXd& w_dot) const {
-  const int qn = q_ * n();
-  if (w.size() != state_size() || y.size() != q_ || ubar.size() != q_ || static_cast<int>(f.size()) != nu_)
-    throw Error("KFilters::derivatives: wrong sizes");
-  w_dot.resize(state_size());
-  Eigen::VectorXd block = apply_ac(w.head(qn));
-  for (int b = 0; b < n(); ++b) block.segment(b * q_, q_) += kbar_[b] * y;
-  w_dot.head(qn) = block;
-  for (int p = 1; p <= nu_; ++p) {
-    if (f[static_cast<size_t>(p - 1)].size() != qn) throw Error("KFilters::derivatives: f_p has the wrong size");
-    w_dot.segment(p * qn, qn) = apply_ac(w.segment(p * qn, qn)) + f[static_cast<size_t>(p - 1)];
-  }
-  const int xi = (nu_ + 1) * qn;
-  w_dot.segment(xi, qn) = apply_ac(w.segment(xi, qn));
-  w_dot.segment(xi + (n() - 1) * q_, q_) += ubar;
-}
-
 Eigen::VectorXd KFilters::state_estimate(const Eigen::VectorXd& w, const std::vector<Eigen::MatrixXd>& a_p,
                                          const std::vector<Eigen::MatrixXd>& b_delta) const {
   const int qn = q_ * n();

@@ -18,6 +18,9 @@
 #include <Eigen/Dense>
 #include <vector>
 
+#include "resbed/errors.hpp"
+#include <vector>
+
 namespace resbed::ch6 {
 
 class KFilters {
@@ -35,11 +38,45 @@ class KFilters {
   Eigen::MatrixXd ac() const;  ///< A_c (q n × q n)
   Eigen::MatrixXd kc() const;  ///< K_c (q n × q)
   /// A_c v without forming A_c: (A_c v)_k = v_{k+1} − k̄_k v_1, (A_c v)_n = −k̄_n v_1.
-  Eigen::VectorXd apply_ac(const Eigen::VectorXd& v) const;
+  Eigen::VectorXd apply_ac(const Eigen::VectorXd& v) const { return apply_ac_of(v); }
 
   /// ẇ; f holds f_p(y), p = 1..ν (q n entries each); ubar q entries.
   void derivatives(const Eigen::VectorXd& w, const Eigen::VectorXd& y, const std::vector<Eigen::VectorXd>& f,
-                   const Eigen::VectorXd& ubar, Eigen::VectorXd& w_dot) const;
+                   const Eigen::VectorXd& ubar, Eigen::VectorXd& w_dot) const {
+    derivatives_of(w, y, f, ubar, w_dot);
+  }
+
+  /// The same for any scalar type S (double or an AutoDiff scalar).
+  template <typename S>
+  Eigen::Matrix<S, Eigen::Dynamic, 1> apply_ac_of(const Eigen::Matrix<S, Eigen::Dynamic, 1>& v) const {
+    const int qn = q_ * n();
+    if (v.size() != qn) throw Error("KFilters::apply_ac: wrong size");
+    Eigen::Matrix<S, Eigen::Dynamic, 1> out(qn);
+    for (int k = 0; k < n(); ++k) {
+      out.segment(k * q_, q_) = -kbar_[k] * v.head(q_);
+      if (k + 1 < n()) out.segment(k * q_, q_) += v.segment((k + 1) * q_, q_);
+    }
+    return out;
+  }
+  template <typename S>
+  void derivatives_of(const Eigen::Matrix<S, Eigen::Dynamic, 1>& w, const Eigen::Matrix<S, Eigen::Dynamic, 1>& y,
+                      const std::vector<Eigen::Matrix<S, Eigen::Dynamic, 1>>& f,
+                      const Eigen::Matrix<S, Eigen::Dynamic, 1>& ubar, Eigen::Matrix<S, Eigen::Dynamic, 1>& w_dot) const {
+    const int qn = q_ * n();
+    if (w.size() != state_size() || y.size() != q_ || ubar.size() != q_ || static_cast<int>(f.size()) != nu_)
+      throw Error("KFilters::derivatives: wrong sizes");
+    w_dot.resize(state_size());
+    Eigen::Matrix<S, Eigen::Dynamic, 1> block = apply_ac_of<S>(w.head(qn));
+    for (int b = 0; b < n(); ++b) block.segment(b * q_, q_) += kbar_[b] * y;
+    w_dot.head(qn) = block;
+    for (int p = 1; p <= nu_; ++p) {
+      if (f[static_cast<size_t>(p - 1)].size() != qn) throw Error("KFilters::derivatives: f_p has the wrong size");
+      w_dot.segment(p * qn, qn) = apply_ac_of<S>(w.segment(p * qn, qn)) + f[static_cast<size_t>(p - 1)];
+    }
+    const int xi = (nu_ + 1) * qn;
+    w_dot.segment(xi, qn) = apply_ac_of<S>(w.segment(xi, qn));
+    w_dot.segment(xi + (n() - 1) * q_, q_) += ubar;
+  }
 
   /// x̂ of (6.33): a_p = A_p (q × q, p = 1..ν), b_delta[j] = B_j δ (q × q, j = 0..m).
   Eigen::VectorXd state_estimate(const Eigen::VectorXd& w, const std::vector<Eigen::MatrixXd>& a_p,

@@ -21,12 +21,16 @@ class OutputRegressors {
   virtual int q() const = 0;       ///< output dimension
   virtual int order() const = 0;   ///< n_i (blocks per f_{i,p})
   virtual int count() const = 0;   ///< ν_i
-  /// f_{i,p}(y), p = 1..count() (index p−1), each q·n_i entries.
+  /// f_{i,p}(y), p = 1..count() (index p−1), each q·n_i entries, in double
+  /// and (for the reference's exact Jacobian) in JacScalar.
   virtual void values(const Eigen::VectorXd& y, std::vector<Eigen::VectorXd>& f) const = 0;
-  /// f_{i,p,1}(y) (the first q entries of f_{i,p}) in AutoDiff scalars.
-  virtual void first_blocks(const AdVector& y, std::vector<AdVector>& f1) const = 0;
-  /// The same in double.
+  virtual void values(const JacVector& y, std::vector<JacVector>& f) const = 0;
+  /// f_{i,p,1}(y) (the first q entries of f_{i,p}) in double and in the
+  /// AutoDiff scalars that differentiate α_{i,1} in y.
   virtual void first_blocks(const Eigen::VectorXd& y, std::vector<Eigen::VectorXd>& f1) const = 0;
+  virtual void first_blocks(const AdVector& y, std::vector<AdVector>& f1) const = 0;
+  virtual void first_blocks(const JacVector& y, std::vector<JacVector>& f1) const = 0;
+  virtual void first_blocks(const NestedVector& y, std::vector<NestedVector>& f1) const = 0;
 };
 
 /// The double pendulum's regressors (6.77) (q = 2, n_i = 2, ν_i = 2):
@@ -37,9 +41,19 @@ class DoublePendulumRegressors final : public OutputRegressors {
   int q() const override { return 2; }
   int order() const override { return 2; }
   int count() const override { return 2; }
-  void values(const Eigen::VectorXd& y, std::vector<Eigen::VectorXd>& f) const override;
-  void first_blocks(const AdVector& y, std::vector<AdVector>& f1) const override;
-  void first_blocks(const Eigen::VectorXd& y, std::vector<Eigen::VectorXd>& f1) const override;
+  void values(const Eigen::VectorXd& y, std::vector<Eigen::VectorXd>& f) const override { values_of(y, f); }
+  void values(const JacVector& y, std::vector<JacVector>& f) const override { values_of(y, f); }
+  void first_blocks(const Eigen::VectorXd& y, std::vector<Eigen::VectorXd>& f1) const override { zeros(y, f1); }
+  void first_blocks(const AdVector& y, std::vector<AdVector>& f1) const override { zeros(y, f1); }
+  void first_blocks(const JacVector& y, std::vector<JacVector>& f1) const override { zeros(y, f1); }
+  void first_blocks(const NestedVector& y, std::vector<NestedVector>& f1) const override { zeros(y, f1); }
+
+ private:
+  template <typename S>
+  static void values_of(const Eigen::Matrix<S, Eigen::Dynamic, 1>& y, std::vector<Eigen::Matrix<S, Eigen::Dynamic, 1>>& f);
+  /// f_{p,1} = 0, as constants of y's scalar type (derivatives sized like y's).
+  template <typename S>
+  static void zeros(const Eigen::Matrix<S, Eigen::Dynamic, 1>& y, std::vector<Eigen::Matrix<S, Eigen::Dynamic, 1>>& f1);
 };
 
 }  // namespace resbed::ch6

@@ -1,15 +1,18 @@
 // The graph and r of (6.10), the hull Z(t) of (6.7), the event rule
-// (6.13)-(6.14) with Lemma 6.3.1's bound, and the fault model (6.3).
+// (6.13)-(6.14) with Lemma 6.3.1's bound, and the fault model (6.3) as the
+// scenario's attacks apply it (samples and continuous form).
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <limits>
 
-#include "chapters/ch6/actuator_fault_schedule.hpp"
+#include "attacker/attack.hpp"
+#include "attacker/continuous_attacks.hpp"
 #include "chapters/ch6/containment_graph.hpp"
 #include "chapters/ch6/containment_metrics.hpp"
 #include "chapters/ch6/event_trigger.hpp"
 #include "resbed/errors.hpp"
+#include "resbed/scenario.hpp"
 
 namespace resbed::ch6 {
 namespace {
@@ -137,26 +140,55 @@ TEST(EventTrigger, LemmaBound) {
   EXPECT_THROW(EventTrigger(0.0, 1.0, EventTrigger::Mode::kEvent), Error);
 }
 
-TEST(ActuatorFaults, ThesisScheduleElementwise) {
-  const ActuatorFaultSchedule f = ActuatorFaultSchedule::thesis_section_6_5();
-  const Eigen::Vector2d u(2.0, -3.0);
-  EXPECT_EQ(f.apply(1, 0.999, u), u);
-  EXPECT_EQ(f.apply(1, 1.0, u), Eigen::Vector2d(-2.0, -3.0));
-  EXPECT_TRUE(f.apply(1, 5.0, u).isApprox(Eigen::Vector2d(-2.0, -2.1), 1e-15));
-  EXPECT_EQ(f.apply(2, 9.99, u), u);
-  EXPECT_TRUE(f.apply(2, 10.0, u).isApprox(Eigen::Vector2d(0.6, -3.0), 1e-15));  // actuator 2 of follower 2 never faults
-  EXPECT_EQ(f.apply(3, 2.0, u), Eigen::Vector2d(-2.0, -3.0));
-  EXPECT_EQ(f.apply(3, 20.0, u), Eigen::Vector2d(-2.0, -1.5));
-  // k h rounding: 1000 * 1e-3 decided as 1 s
-  EXPECT_EQ(f.effectiveness(1, 2, 1000 * 1e-3)[0], -1.0);
-  EXPECT_EQ(f.effectiveness(1, 2, 999 * 1e-3)[0], 1.0);
+/// u as the actuator of follower i applies it at t: the scenario's own
+/// actuator_fault attacks, as the middlebox (samples) and the reference
+/// (continuous form) apply them.
+struct Applied {
+  Eigen::VectorXd sampled, continuous;
+};
+Applied applied(const Scenario& sc, int follower, double t, const Eigen::Vector2d& u) {
+  const AttackContext ctx{sc.step, sc.duration, sc.seed};
+  AttackPipeline pipeline(sc);
+  LinkSample sample;
+  sample.link = LinkId{LinkKind::kActuation, follower, 0, follower - 1};
+  sample.channel = follower - 1;
+  sample.step = static_cast<uint32_t>(std::lround(t / sc.step));
+  sample.time = t;
+  sample.values = {u[0], u[1]};
+  pipeline.process(sample);
+  Applied out;
+  out.sampled = Eigen::Map<const Eigen::VectorXd>(sample.values.data(), 2);
+  out.continuous = u;
+  Eigen::VectorXd scale;
+  for (const AttackSpec& spec : sc.attacks) {
+    const auto form = make_continuous_attack(spec, ctx);
+    if (form->targets(sample.link, -1) && form->active_at(t)) form->apply_to_signal(t, out.continuous, scale);
+  }
+  return out;
 }
 
-TEST(ActuatorFaults, RejectsInvalidSchedules) {
-  EXPECT_THROW(ActuatorFaultSchedule({{1, 1, 1.0, 0.0}}), Error);
-  EXPECT_THROW(ActuatorFaultSchedule({{1, 1, 1.0, -1.0}, {1, 1, 2.0, 0.5}}), Error);
-  EXPECT_THROW(ActuatorFaultSchedule({{0, 1, 1.0, -1.0}}), Error);
-  EXPECT_THROW(ActuatorFaultSchedule({{1, 3, 1.0, -1.0}}).effectiveness(1, 2, 5.0), Error);
+TEST(ActuatorFaults, TheScenarioAppliesSection65ElementwiseInBothForms) {
+  const Scenario sc = load_scenario(std::string(RESBED_SOURCE_DIR) + "/scenarios/ch6_containment.yaml");
+  const Eigen::Vector2d u(2.0, -3.0);
+  struct Case {
+    int follower;
+    double t;
+    Eigen::Vector2d expected;
+  };
+  const std::vector<Case> cases{{1, 0.999, u},
+                                {1, 1.0, Eigen::Vector2d(-2.0, -3.0)},                 // δ̄_{1,1} = −1 from T_{1,1} = 1 s
+                                {1, 5.0, Eigen::Vector2d(-2.0, -3.0 * 0.7)},           // δ̄_{1,2} = 0.7 from 5 s
+                                {2, 9.999, u},
+                                {2, 10.0, Eigen::Vector2d(2.0 * 0.3, -3.0)},           // actuator 2 of follower 2 never faults
+                                {3, 2.0, Eigen::Vector2d(-2.0, -3.0)},
+                                {3, 20.0, Eigen::Vector2d(-2.0, -3.0 * 0.5)}};
+  for (const Case& c : cases) {
+    const Applied a = applied(sc, c.follower, c.t, u);
+    EXPECT_TRUE(a.sampled.isApprox(c.expected, 1e-15)) << "follower " << c.follower << " t " << c.t << ": " << a.sampled.transpose();
+    EXPECT_TRUE(a.continuous.isApprox(c.expected, 1e-15)) << "follower " << c.follower << " t " << c.t;
+  }
+  // k h rounding: step 1000 of h = 1e-3 is the fault instant 1 s.
+  EXPECT_EQ(applied(sc, 1, 1000 * 1e-3, u).sampled[0], -2.0);
 }
 
 }  // namespace

@@ -1,9 +1,10 @@
 # Chapter 6 tests beyond the GoogleTest executables (included by chapters/CMakeLists.txt).
-# The shells (resbed run --transport inproc) against the in-process harness.
-add_executable(ch6_shells_vs_harness ${CMAKE_CURRENT_LIST_DIR}/shells_vs_harness.cpp)
-target_link_libraries(ch6_shells_vs_harness PRIVATE resbed_launcher resbed_test_main GTest::gtest)
-target_compile_definitions(ch6_shells_vs_harness PRIVATE RESBED_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-gtest_discover_tests(ch6_shells_vs_harness DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+# The shells (resbed run --transport inproc) and the sample-free reference
+# (resbed reference) on shortened runs of scenarios/ch6_*.yaml.
+add_executable(ch6_runs ${CMAKE_CURRENT_LIST_DIR}/shell_and_reference_runs.cpp)
+target_link_libraries(ch6_runs PRIVATE resbed_launcher resbed_test_main GTest::gtest)
+target_compile_definitions(ch6_runs PRIVATE RESBED_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+gtest_discover_tests(ch6_runs DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit TIMEOUT 900)
 # The results script's acceptance checks on synthetic summaries (they must be able to fail).
 add_test(NAME ch6_results_selftest COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/chapters/ch6/ch6_results.py --self-test)
 set_tests_properties(ch6_results_selftest PROPERTIES LABELS unit TIMEOUT 60)
