@@ -8,6 +8,7 @@
 #include "chapters/ch5/ch5_specs.hpp"
 #include "chapters/ch5/kinds.hpp"
 #include "chapters/ch5/secure_kfilter_agent.hpp"
+#include "chapters/ch5/secure_kfilter_law.hpp"
 #include "resbed/registry.hpp"
 
 namespace resbed::ch5 {
@@ -266,6 +267,9 @@ void register_secure_kfilter(Registry& registry) {
   kind.record_size = [](const SecureKFilterSpec&, const AgentParseContext&) { return 5; };
   kind.make = [](const SecureKFilterSpec& spec, const AgentSetup& setup) -> std::unique_ptr<AgentAlgorithm> {
     return std::make_unique<SecureKFilterAgent>(setup.plant<RobotArmSpec>(), spec, setup);
+  };
+  kind.continuous = [](const SecureKFilterSpec& spec, const AgentSetup& setup) -> std::unique_ptr<ContinuousLaw> {
+    return std::make_unique<SecureKFilterLaw>(setup.plant<RobotArmSpec>(), spec, setup);
   };
   registry.add_agent(std::move(kind));
 }

@@ -88,9 +88,13 @@ class SecureEstimator {
   /// (5.24) for config.beta.
   bool mu_condition_holds() const { return design_.satisfies_mu_condition(config_.beta); }
 
- private:
+  /// The monitored residual for y_η and x̂: y_η − x̂1, or x1 − x̂1 with the
+  /// diagnostic monitoring (true_x1 required there).
   double residual_for(double y_eta, const Eigen::VectorXd& xhat, std::optional<double> true_x1) const;
+  /// max pairwise |y_i − y_j| over the encoders mode η keeps.
   double spread_of(const Eigen::VectorXd& y, int eta) const;
+
+ private:
 
   SecureEstimatorConfig config_;
   KFilterDesign design_;

@@ -7,7 +7,7 @@ set(RESBED_MP ${CMAKE_CURRENT_SOURCE_DIR}/multiprocess.py)
 foreach(case flagship_transports repeat_identical by_hand kill_agent kill_plant kill_attacker stop_agent interrupt
              full_disk concurrent_runs startup_failure bad_scenario attack_gallery
              ch4_transports ch4_set design_on_the_fly ch3_transports ch3_set sweep full_length_dds loss
-             ch5_transports ch5_harness ch5_results ch6_transports ch6_failure)
+             ch5_transports ch5_results ch6_transports ch6_failure)
   add_test(NAME mp_${case}
            COMMAND ${CMAKE_SOURCE_DIR}/tools/netns-run.sh ${RESBED_PY} ${RESBED_MP} ${case}
            WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})

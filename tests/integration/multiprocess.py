@@ -1265,36 +1265,6 @@ def case_ch5_transports():
                 fail(f"{tag} {transport} differs from inproc: {got} vs {ref}")
 
 
-def case_ch5_harness():
-    """The real shells (inproc transport) and the in-process harness of
-    chapters/ch5 (ch5_inprocess) give the same samples: x, x-hat, u, y_eta."""
-    import csv
-    for scenario, case in [(CH5_SIM, "sim"), (CH5_EXP2A, "exp2")]:
-        path, s, _ = ch5_run(scenario, "inproc", "ch5-harness-" + case,
-                             ["--set", "duration=0.4", "--set", "recording.every=1"])
-        trace = os.path.join(path, "harness.csv")
-        proc = subprocess.run([os.path.join(BIN, "ch5_inprocess"), "--case", case, "--seeds", "1", "--seed",
-                               str(s.get("seed", 5)), "--duration", "0.4", "--trace", case, "--trace-file", trace],
-                              capture_output=True, text=True, timeout=300)
-        if proc.returncode != 0:
-            fail(f"ch5_inprocess {case}: {proc.stderr}")
-        with open(trace) as f:
-            harness = list(csv.DictReader(f))
-        with open(os.path.join(path, "traces", "true_state.csv")) as f:
-            truth = list(csv.DictReader(f))
-        with open(os.path.join(path, "traces", "estimate_agent_1.csv")) as f:
-            est = list(csv.reader(f))[1:]
-        if not (len(harness) == len(truth) == len(est) == 4001):
-            fail(f"{case}: {len(harness)} harness rows, {len(truth)} true-state rows, {len(est)} estimate rows")
-        for k, (h, t, e) in enumerate(zip(harness, truth, est)):
-            want = [float(h[c]) for c in ("x1", "x2", "xhat1", "xhat2", "u", "y_eta", "x1d")]
-            got = [float(t["x1"]), float(t["x2"])] + [float(v) for v in e[2:7]]
-            if want != got:
-                fail(f"{case}: step {k} differs: harness {want}, shells {got}")
-        print(f"{case}: 4001 steps identical in the shells and the harness; "
-              f"switch times {s['metrics']['switch_times_s']}")
-
-
 def case_ch5_results():
     """Shortened simulation study (2.5 s) and attacked Experiment 2 (6 s: the
     tracking recovers within about 1.5 s of the identification at 1.47 s) on

@@ -2,9 +2,7 @@
 /// Chapter 5's kinds: the robot_arm plant and secure_kfilter agent sections
 /// load and round-trip through the canonical YAML; every bad fixture
 /// (chapters/ch5/tests/fixtures/bad) is rejected with its `file:line: key:
-/// reason`; the registered agent, driven through the AgentAlgorithm interface
-/// as the agent shell drives it, reproduces the in-process harness sample for
-/// sample; the summary section computes its metrics from hand-made traces;
+/// reason`; the summary section computes its metrics from hand-made traces;
 /// the design kind checks (5.24).
 #include <gtest/gtest.h>
 
@@ -14,10 +12,6 @@
 
 #include "chapters/ch5/ch5_specs.hpp"
 #include "chapters/ch5/ch5_summary.hpp"
-#include "chapters/ch5/closed_loop_harness.hpp"
-#include "chapters/ch5/study_cases.hpp"
-#include "plant/noise_source.hpp"
-#include "plant/plant_simulator.hpp"
 #include "resbed/registry.hpp"
 #include "resbed/rng.hpp"
 #include "resbed/scenario.hpp"
@@ -106,66 +100,6 @@ TEST(Ch5Scenario, PrintedConstantsAndSetOverrides) {
   const Scenario mu5 = load_scenario(sim, {"agents[0].secure_kfilter.mu=5", "agents[0].secure_kfilter.switching=false"});
   EXPECT_EQ(mu5.agents[0].as<SecureKFilterSpec>().config.estimator.mu, 5.0);
   EXPECT_FALSE(mu5.agents[0].as<SecureKFilterSpec>().config.estimator.switching_enabled);
-}
-
-/// Drives the registered agent kind the way agents/agent_node.cpp does, with
-/// the plant node's simulator and noise and the sparse injection of the
-/// scenario's attack (5 rad on channels 1 and 3), for `duration` seconds.
-std::vector<Eigen::VectorXd> drive_registered_agent(const Scenario& sc, double duration) {
-  const RobotArmSpec& plant = sc.plant.as<RobotArmSpec>();
-  auto agent = registry().agent("secure_kfilter")->make(sc.agents[0].spec, AgentSetup::of(sc, 1));
-  PlantSimulator sim(std::make_shared<RobotArmModel>(plant.arm), sc.plant.integrator, 0.0);
-  NoiseSource noise({"uniform_ball", 0.01}, 1, derive_seed(sc.seed, "plant.noise"));
-  Eigen::VectorXd u = Eigen::VectorXd::Zero(1), w = Eigen::VectorXd::Zero(1);
-  std::vector<Eigen::VectorXd> records;
-  const auto steps = static_cast<uint32_t>(std::llround(duration / sc.step)) + 1;
-  for (uint32_t k = 0; k < steps; ++k) {
-    const double t = k * sc.step;
-    if (k > 0) sim.advance(t, u, w);
-    StepInputs in;
-    in.k = k;
-    in.t = t;
-    for (int c = 0; c < 4; ++c) {
-      Eigen::VectorXd y = sim.measure(1, c);
-      if (c == 1 || c == 3) y(0) = y(0) + 5.0;
-      in.measure(c, y);
-    }
-    agent->update(in);
-    records.push_back(agent->record());
-    const auto act = agent->actuation();
-    EXPECT_EQ(act.size(), 1u);
-    u = act.at(0).value;
-    w = noise.draw();
-    agent->advance(k);
-    EXPECT_FALSE(agent->transmission(k).has_value());
-  }
-  return records;
-}
-
-TEST(Ch5Scenario, RegisteredAgentReproducesTheInProcessHarness) {
-  for (const auto& [file, case_name] : {std::pair<std::string, std::string>{"ch5_simulation.yaml", "sim"},
-                                        {"ch5_experiment2_attacked.yaml", "exp2"}}) {
-    SCOPED_TRACE(file);
-    const Scenario sc = load_scenario(kSource + "/scenarios/" + file);
-    const double duration = 0.4;  // spans the first switching of both (0.30 s, 0.29 s)
-    const std::vector<Eigen::VectorXd> records = drive_registered_agent(sc, duration);
-    ClosedLoopCase c = study_case(case_name);
-    c.duration = duration;
-    c.seed = sc.seed;
-    c.keep_trace = true;
-    const ClosedLoopResult r = run_closed_loop(c);
-    ASSERT_EQ(r.trace.size(), records.size());
-    for (std::size_t k = 0; k < records.size(); ++k) {
-      const TraceRow& row = r.trace[k];
-      const Eigen::VectorXd& rec = records[k];
-      ASSERT_EQ(rec(0), row.xhat1) << "step " << k;
-      ASSERT_EQ(rec(1), row.xhat2) << "step " << k;
-      ASSERT_EQ(rec(2), row.u) << "step " << k;
-      ASSERT_EQ(rec(3), row.y_eta) << "step " << k;
-      ASSERT_EQ(rec(4), row.x1d) << "step " << k;
-    }
-    EXPECT_GE(r.switch_count, 1);  // the compared window contains a switching
-  }
 }
 
 TEST(Ch5Summary, MetricsFromHandMadeTraces) {

@@ -4,3 +4,9 @@ add_test(NAME ch5_report_figures
          COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/chapters/ch5/tests/check_report_figures.py
                  --resbed $<TARGET_FILE:resbed>)
 set_tests_properties(ch5_report_figures PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 LABELS unit)
+# The shells (resbed run --transport inproc) and the sample-free reference
+# (resbed reference) on shortened runs of scenarios/ch5_*.yaml over several seeds.
+add_executable(ch5_runs ${CMAKE_CURRENT_LIST_DIR}/shell_and_reference_runs.cpp)
+target_link_libraries(ch5_runs PRIVATE resbed_launcher resbed_test_main GTest::gtest)
+target_compile_definitions(ch5_runs PRIVATE RESBED_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+gtest_discover_tests(ch5_runs DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit TIMEOUT 900)
