@@ -152,8 +152,9 @@ void ContainmentNussbaumFollower::advance(double t_next) {
   if (!(t_next > t_)) throw Error(law_.who() + ": advance must move forward in time");
   const FollowerOde ode(law_, held_);
   try {
-    integrator_.reset(t_, s_);
-    integrator_.advance_to(ode, t_next, s_);
+    Eigen::VectorXd next;
+    integrator_.advance(ode, t_, s_, t_next, next);
+    s_ = std::move(next);
   } catch (const SolverError& e) {
     fail(law_.who() + " while integrating [" + number(t_) + ", " + number(t_next) + "] s: " + e.what());
   }

@@ -11,7 +11,9 @@
 ///       out-neighbours (delivered one step later in lockstep);
 ///   advance(t_{k+1}) integrates the controller state from t_k to t_{k+1}
 ///       with y_i(t_k), ū_i(t_k) and the neighbours' last ψ_j held
-///       (CVODE BDF, restarted at every t_k because the held inputs jump);
+///       (IntervalIntegrator: an explicit Runge-Kutta method, one or two steps
+///       per interval, and CVODE's BDF at orders 1-2 for an interval that is
+///       stiff; restarted at every t_k because the held inputs jump);
 ///   record(), diagnostics()  what to trace at t_k.
 ///
 /// The agent sees only its own output, its own command and what its
@@ -33,7 +35,7 @@
 
 #include "chapters/ch6/containment_nussbaum_law.hpp"
 #include "chapters/ch6/event_trigger.hpp"
-#include "resbed/cvode_integrator.hpp"
+#include "resbed/interval_integrator.hpp"
 
 namespace resbed::ch6 {
 
@@ -97,7 +99,7 @@ class ContainmentNussbaumFollower {
   std::map<int, double> weights_;
   std::map<int, Eigen::VectorXd> latest_;  ///< ψ_j(t_{j,p}) per in-neighbour heard from
   EventTrigger trigger_;
-  CvodeIntegrator integrator_;
+  IntervalIntegrator integrator_;
   double t_ = 0.0;
   bool sampled_ = false;
   Eigen::VectorXd s_, u_;
