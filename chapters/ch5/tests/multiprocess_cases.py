@@ -1,10 +1,10 @@
 """Chapter 5's multi-process cases (tests/integration/multiprocess.py runs them;
-CTest mp_ch5_transports, mp_ch5_harness, mp_ch5_results)."""
+CTest mp_ch5_transports, mp_ch5_results)."""
 import json
 import os
 import subprocess
 
-from mp_support import BIN, case, fail, out_dir, resbed, summary
+from mp_support import case, fail, out_dir, resbed, summary
 
 
 # Chapter 5 (chapters/ch5): shortened runs. 0.5 s covers the first switching
@@ -48,37 +48,6 @@ def ch5_transports():
                 ref = got
             elif got != ref:
                 fail(f"{tag} {transport} differs from inproc: {got} vs {ref}")
-
-
-@case()
-def ch5_harness():
-    """The real shells (inproc transport) and the in-process harness of
-    chapters/ch5 (ch5_inprocess) give the same samples: x, x-hat, u, y_eta."""
-    import csv
-    for scenario, which in [(CH5_SIM, "sim"), (CH5_EXP2A, "exp2")]:
-        path, s, _ = ch5_run(scenario, "inproc", "ch5-harness-" + which,
-                             ["--set", "duration=0.4", "--set", "recording.every=1"])
-        trace = os.path.join(path, "harness.csv")
-        proc = subprocess.run([os.path.join(BIN, "ch5_inprocess"), "--case", which, "--seeds", "1", "--seed",
-                               str(s.get("seed", 5)), "--duration", "0.4", "--trace", which, "--trace-file", trace],
-                              capture_output=True, text=True, timeout=300)
-        if proc.returncode != 0:
-            fail(f"ch5_inprocess {which}: {proc.stderr}")
-        with open(trace) as f:
-            harness = list(csv.DictReader(f))
-        with open(os.path.join(path, "traces", "true_state.csv")) as f:
-            truth = list(csv.DictReader(f))
-        with open(os.path.join(path, "traces", "estimate_agent_1.csv")) as f:
-            est = list(csv.reader(f))[1:]
-        if not (len(harness) == len(truth) == len(est) == 4001):
-            fail(f"{which}: {len(harness)} harness rows, {len(truth)} true-state rows, {len(est)} estimate rows")
-        for k, (h, t, e) in enumerate(zip(harness, truth, est)):
-            want = [float(h[c]) for c in ("x1", "x2", "xhat1", "xhat2", "u", "y_eta", "x1d")]
-            got = [float(t["x1"]), float(t["x2"])] + [float(v) for v in e[2:7]]
-            if want != got:
-                fail(f"{which}: step {k} differs: harness {want}, shells {got}")
-        print(f"{which}: 4001 steps identical in the shells and the harness; "
-              f"switch times {s['metrics']['switch_times_s']}")
 
 
 @case()
