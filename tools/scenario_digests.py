@@ -92,15 +92,23 @@ def main():
         else:
             with open(args.compare) as f:
                 before = json.load(f)
+        compared, differs = 0, []
         for name, digests in results.items():
+            if "error" in digests:
+                continue
             if name not in before:
                 print(f"{name}: not in {args.compare}", file=sys.stderr)
                 continue
+            compared += 1
             if digests != before[name]:
                 print(f"DIFFERS {name}: {before[name]} -> {digests}", file=sys.stderr)
-                failed = True
-        if not failed:
-            print(f"all {len(results)} digests equal to {args.compare}", file=sys.stderr)
+                differs.append(name)
+        errors = sorted(n for n, d in results.items() if "error" in d)
+        print(f"{compared - len(differs)} of {compared} digests equal to {args.compare}"
+              + (f"; differ: {', '.join(differs)}" if differs else "")
+              + (f"; {len(errors)} runs exited non-zero (no digests): {', '.join(errors)}" if errors else ""),
+              file=sys.stderr)
+        failed = failed or bool(differs)
     return 1 if failed else 0
 
 

@@ -54,7 +54,9 @@ def ch6_transports():
 def ch6_failure():
     """Section 6.5 as printed over Cyclone DDS: the eight processes run until
     follower 1's controller fails after the reversal delta_{1,1} = -1 at 1 s;
-    the launcher exits 1 naming agent 1 and the quantity, over the same
+    the launcher exits 1 naming agent 1, beta and the quantity (a state that
+    is not finite, or the integrator's failure with its largest state; the
+    agent's log over DDS says the same), over the same
     integration interval as the in-process run, and summary.json records the
     failure. The traces end at the last step every process completed (each
     process writes its count on its way out, the failing agent too), which
@@ -82,7 +84,7 @@ def ch6_failure():
                 fail(f"{transport}: the failure does not name agent-1: {text[-2000:]}")
             with open(os.path.join(path, "logs", "agent-1.log")) as f:
                 text = f.read()
-        for word in ["agent 1", "beta", "numeric blow-up"]:
+        for word in ["agent 1", "beta", o.quantity.split()[0]]:  # the quantity: a state, or the integrator's largest
             if word not in text:
                 fail(f"{transport}: the failure does not name '{word}': {text[-2000:]}")
         m = re.search(r"while integrating \[([0-9.e+-]+), ([0-9.e+-]+)\] s", text)
