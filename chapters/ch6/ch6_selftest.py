@@ -42,6 +42,12 @@ TOO_MUCH_WORK = ("agent-1 failed: agent 1 (containment_nussbaum) while integrati
                  "returned -1 (CV_TOO_MUCH_WORK): CVODE::CVode: At t = 2.938, mxstep steps taken before reaching tout. "
                  "[agent 1 (containment_nussbaum) at t_k = 2.938 s: beta = [-0.92888, -0.199249], u = [1.67967e+18, "
                  "9.37962e+15], largest state Omega_hat1_5 = 2.23112e+10]")
+REPEATED_RHS = ("agent-1 failed: agent 1 (containment_nussbaum) while integrating [4.992, 4.993] s: CVODE: CVode returned "
+                "-10 (CV_REPTD_RHSFUNC_ERR): CVODE::CVode: At t = 4.992 repeated recoverable right-hand side function "
+                "errors.; last recoverable right-hand-side failure: agent 1 (containment_nussbaum) at t = 4.992 s: d/dt "
+                "Omega_hat1_1 is -inf (numeric blow-up; the Nussbaum gains grow like e^{beta^2}) [agent 1 "
+                "(containment_nussbaum) at t_k = 4.992 s: beta = [-0.783861, -0.366056], u = [-1.21772e+24, -1.225e+23], "
+                "largest state Omega_hat2_5 = 1.45071e+14]")
 CRASHES = ["agent-1 (pid 4242) was killed by SIGSEGV",
            "agent-1 (pid 4242) exited with code 1",
            "no acknowledgement from agent-3 within 10 s",
@@ -192,7 +198,8 @@ def classification_misses():
                        (BETA_LIMIT, ("numeric", 2, "beta1")),
                        (CVODE_FAILURE, ("numeric", 2, "Omega_hat2_5 CV_CONV_FAILURE")),
                        (DERIVATIVE, ("numeric", 1, "theta_hat1_1")),
-                       (TOO_MUCH_WORK, ("numeric", 1, "Omega_hat1_5 CV_TOO_MUCH_WORK"))] + [(c, ("crash", None, None)) for c in CRASHES]:
+                       (TOO_MUCH_WORK, ("numeric", 1, "Omega_hat1_5 CV_TOO_MUCH_WORK")),
+                       (REPEATED_RHS, ("numeric", 1, "Omega_hat1_1"))] + [(c, ("crash", None, None)) for c in CRASHES]:
         o = outcome({"success": False, "steps_completed": 10, "steps_planned": 20, "step_s": 0.001, "failure": text})
         if (o.kind, o.agent, o.quantity) != want:
             misses.append("outcome of %r: %s" % (text[:60], (o.kind, o.agent, o.quantity)))
