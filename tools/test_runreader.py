@@ -84,6 +84,17 @@ def test_run_dirs(root):
     check(raises(lambda: RunDir(os.path.join(root, "set", "c")), "not valid JSON"), "a summary that is not JSON")
     check(raises(lambda: RunDir(os.path.join(root, "nowhere")), "no such directory"), "a missing directory")
     check(raises(lambda: find_runs(os.path.join(root, "set")), "not valid JSON"), "find_runs stops at a bad run")
+    both = os.path.join(root, "both")
+    for sub, mode in (("a-reference", "reference"), ("b", None), ("a", "sampled")):
+        doc = {"scenario": sub[0], "success": True, "steps_planned": 1, "steps_completed": 1}
+        if mode:
+            doc["mode"] = mode
+        write(os.path.join(both, sub, "summary.json"), json.dumps(doc))
+    sampled, reference, either = find_runs(both), find_runs(both, mode="reference"), find_runs(both, mode=None)
+    check({n: os.path.basename(r.path) for n, r in sampled.items()} == {"a": "a", "b": "b"}
+          and list(reference) == ["a"] and reference["a"].mode == "reference"
+          and sorted(either) == ["a", "b"],
+          "find_runs keeps a reference run apart from the sampled run of its scenario (no mode: sampled)")
 
 
 def test_sweep(root):

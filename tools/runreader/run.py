@@ -230,10 +230,13 @@ class RunDir:
         return rows
 
 
-def find_runs(set_dir, names=None):
+def find_runs(set_dir, names=None, mode="sampled"):
     """{scenario name: RunDir} of the run directories directly below set_dir
     (the --out of `resbed run A.yaml B.yaml ...`, one per scenario), in the
-    order of `names` when given (absent names are left out), else sorted."""
+    order of `names` when given (absent names are left out), else sorted.
+    Only runs of `mode` ("sampled": `resbed run`; "reference": `resbed
+    reference`; None: either), so that a reference run kept beside the set
+    never stands in for the sampled run of its scenario."""
     if not os.path.isdir(set_dir):
         raise RunError("%s: no such directory" % set_dir)
     runs = {}
@@ -241,7 +244,8 @@ def find_runs(set_dir, names=None):
         path = os.path.join(set_dir, entry)
         if os.path.isfile(os.path.join(path, "summary.json")):
             run = RunDir(path)
-            runs.setdefault(run.name, run)
+            if mode is None or run.mode == mode:
+                runs.setdefault(run.name, run)
     if names is None:
         return runs
     return {n: runs[n] for n in names if n in runs}
