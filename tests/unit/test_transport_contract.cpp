@@ -86,6 +86,7 @@ StepFrame full_frame(uint32_t step, int32_t sender, int32_t receiver) {
   f.messages = {AgentMessage{header(11, 4), 5, AgentMessageKind::kEstimate, 0, {0.1, 0.2}},
                 AgentMessage{header(12, 5), 4, AgentMessageKind::kAck, 11, {}}};
   f.actuations = {Actuation{header(13, 1), 2, {-0.5}}, Actuation{header(14, 1), 0, std::vector<double>(300, 3.25)}};
+  f.steps = 4;
   return f;
 }
 

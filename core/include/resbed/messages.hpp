@@ -3,6 +3,9 @@
 /// only types the code above the transport sees; the IDL-generated types of
 /// each DDS vendor stay inside that vendor's backend, which converts to and
 /// from these structs field by field (see idl/resbed.idl, same field order).
+/// Each struct lists its fields once, in serialize() (message_fields.hpp):
+/// both backends' converters and the tests' comparisons walk that list, so a
+/// new field is a member, a line in serialize() and a member in the IDL.
 ///
 /// Every sample carries the lockstep step number, the sim time of that step
 /// and the id of the process that wrote it.
@@ -11,6 +14,8 @@
 #include <cstdint>
 #include <string>
 #include <vector>
+
+#include "resbed/message_fields.hpp"
 
 namespace resbed {
 
@@ -31,6 +36,14 @@ struct Header {
   /// the protocol's default (measurements: step; messages and actuation:
   /// step + 1); the attacker middlebox may change it (delay attacks).
   uint32_t delivery_step = 0;
+
+  template <class Archive>
+  void serialize(Archive& a) {
+    a.visit(RESBED_MESSAGE_FIELD(step));
+    a.visit(RESBED_MESSAGE_FIELD(sim_time));
+    a.visit(RESBED_MESSAGE_FIELD(sender));
+    a.visit(RESBED_MESSAGE_FIELD(delivery_step));
+  }
 };
 
 /// Plant -> agent measurement of one sensor channel, sampled at t_k.
@@ -39,6 +52,14 @@ struct Measurement {
   int32_t sensor = 0;    ///< agent id the sensor belongs to (1..N)
   int32_t channel = 0;   ///< channel index within that sensor (0-based)
   std::vector<double> values;
+
+  template <class Archive>
+  void serialize(Archive& a) {
+    a.visit(RESBED_MESSAGE_FIELD(header));
+    a.visit(RESBED_MESSAGE_FIELD(sensor));
+    a.visit(RESBED_MESSAGE_FIELD(channel));
+    a.visit(RESBED_MESSAGE_FIELD(values));
+  }
 };
 
 /// Kind of an agent-to-agent message.
@@ -54,6 +75,15 @@ struct AgentMessage {
   AgentMessageKind kind = AgentMessageKind::kEstimate;
   uint32_t acked_step = 0;  ///< for kAck: step of the acknowledged estimate
   std::vector<double> values;
+
+  template <class Archive>
+  void serialize(Archive& a) {
+    a.visit(RESBED_MESSAGE_FIELD(header));
+    a.visit(RESBED_MESSAGE_FIELD(receiver));
+    a.visit(RESBED_MESSAGE_FIELD(kind));
+    a.visit(RESBED_MESSAGE_FIELD(acked_step));
+    a.visit(RESBED_MESSAGE_FIELD(values));
+  }
 };
 
 /// Agent -> plant actuation of one input channel computed in step k and
@@ -62,6 +92,13 @@ struct Actuation {
   Header header;
   int32_t channel = 0;  ///< plant input channel (0-based)
   std::vector<double> values;
+
+  template <class Archive>
+  void serialize(Archive& a) {
+    a.visit(RESBED_MESSAGE_FIELD(header));
+    a.visit(RESBED_MESSAGE_FIELD(channel));
+    a.visit(RESBED_MESSAGE_FIELD(values));
+  }
 };
 
 /// Lockstep control: the coordinator starts the run (step 0) once every
@@ -70,6 +107,12 @@ struct Actuation {
 struct StepCommand {
   Header header;       ///< sender = coordinator; header.step: 0 (start) or the steps completed (stop)
   bool stop = false;   ///< true: the run is over (or aborted); exit cleanly
+
+  template <class Archive>
+  void serialize(Archive& a) {
+    a.visit(RESBED_MESSAGE_FIELD(header));
+    a.visit(RESBED_MESSAGE_FIELD(stop));
+  }
 };
 
 /// Progress report of a process to the coordinator, off the critical path:
@@ -80,6 +123,13 @@ struct Progress {
   Header header;          ///< sender = the reporting process; header.step = steps completed
   std::string waiting;    ///< what it waits for now ("" once done), for failure messages
   uint32_t deadline_misses = 0;  ///< steps it finished after their real-time deadline (0 unless paced)
+
+  template <class Archive>
+  void serialize(Archive& a) {
+    a.visit(RESBED_MESSAGE_FIELD(header));
+    a.visit(RESBED_MESSAGE_FIELD(waiting));
+    a.visit(RESBED_MESSAGE_FIELD(deadline_misses));
+  }
 };
 
 /// One DDS sample per sender, receiver and phase: every link sample of one
@@ -112,6 +162,16 @@ struct StepFrame {
   std::vector<AgentMessage> messages;
   std::vector<Actuation> actuations;
   uint32_t steps = 1;    ///< consecutive steps covered, from header.step (>= 1)
+
+  template <class Archive>
+  void serialize(Archive& a) {
+    a.visit(RESBED_MESSAGE_FIELD(header));
+    a.visit(RESBED_MESSAGE_FIELD(receiver));
+    a.visit(RESBED_MESSAGE_FIELD(measurements));
+    a.visit(RESBED_MESSAGE_FIELD(messages));
+    a.visit(RESBED_MESSAGE_FIELD(actuations));
+    a.visit(RESBED_MESSAGE_FIELD(steps));
+  }
 };
 
 /// Discovery barrier: written (TRANSIENT_LOCAL) once all of a process'
@@ -119,6 +179,12 @@ struct StepFrame {
 struct Ready {
   Header header;
   std::string role;  ///< "plant", "agent", "attacker", "coordinator"
+
+  template <class Archive>
+  void serialize(Archive& a) {
+    a.visit(RESBED_MESSAGE_FIELD(header));
+    a.visit(RESBED_MESSAGE_FIELD(role));
+  }
 };
 
 }  // namespace resbed

@@ -1,6 +1,6 @@
 /// @file cyclone_wire.hpp
 /// Conversion between the plain resbed:: messages (messages.hpp) and the C
-/// types idlc generates from idl/resbed.idl, field by field in IDL order.
+/// types idlc generates from idl/resbed.idl, along the messages' field lists.
 /// The generated types (resbed_wire_*) never leave the Cyclone backend: this
 /// interface speaks only of AnyMessage, variant alternatives and opaque
 /// samples.

@@ -1,12 +1,19 @@
 /// @file fastdds_wire.cpp
-/// Field-by-field conversion between resbed:: messages and the fastddsgen types.
+/// Conversion between resbed:: messages and the fastddsgen types along the
+/// field list of each message (messages.hpp, message_to_wire()): every plain
+/// field is copied to or from the accessor of the same name. Here are only
+/// Fast DDS' rules for strings and sequences and the generated type of each
+/// message type.
 #include "fastdds_wire.hpp"
 
+#include <optional>
 #include <string>
-#include <vector>
+#include <utility>
+#include <variant>
 
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 
+#include "resbed/message_fields.hpp"
 #include "resbed/errors.hpp"
 #include "resbedPubSubTypes.h"
 
@@ -16,167 +23,61 @@ namespace {
 namespace dds = eprosima::fastdds::dds;
 using eprosima::fastrtps::types::ReturnCode_t;
 
-resbed_wire::Header to_wire(const Header& h) {
-  resbed_wire::Header w;
-  w.step(h.step);
-  w.sim_time(h.sim_time);
-  w.sender(h.sender);
-  w.delivery_step(h.delivery_step);
-  return w;
-}
+/// The generated class and type support of each AnyMessage alternative M:
+/// resbed_wire::M and resbed_wire::MPubSubType (module resbed_wire of the
+/// IDL). Their parts, Header, Measurement, ..., follow from the fields.
+template <class Message>
+struct Generated;
+#define RESBED_FASTDDS_GENERATED(M)                \
+  template <>                                      \
+  struct Generated<M> {                            \
+    using Type = resbed_wire::M;                   \
+    using PubSubType = resbed_wire::M##PubSubType; \
+  };
+RESBED_FASTDDS_GENERATED(StepCommand)
+RESBED_FASTDDS_GENERATED(Progress)
+RESBED_FASTDDS_GENERATED(Ready)
+RESBED_FASTDDS_GENERATED(StepFrame)
+#undef RESBED_FASTDDS_GENERATED
 
-Header from_wire(const resbed_wire::Header& w) {
-  Header h;
-  h.step = w.step();
-  h.sim_time = w.sim_time();
-  h.sender = w.sender();
-  h.delivery_step = w.delivery_step();
-  return h;
-}
+/// Fast DDS' rules for the fields message_to_wire() leaves to the vendor:
+/// fastddsgen generates strings and sequences of doubles as std::string and
+/// std::vector<double>, copied as they are, and a sequence of structs as a
+/// std::vector of the generated struct, converted element by element.
+struct FastDdsFields {
+  template <class T, class Wire, class Element>
+  void to_wire(const T& value, Wire& wire, Element&& element) {
+    if constexpr (VectorOfMessages<T>) {
+      wire.resize(value.size());
+      for (std::size_t i = 0; i < value.size(); ++i) element(value[i], wire[i]);
+    } else {
+      wire = value;
+    }
+  }
+  template <class Wire, class T, class Element>
+  void from_wire(const Wire& wire, T& value, Element&& element) {
+    if constexpr (VectorOfMessages<T>) {
+      value.resize(wire.size());
+      for (std::size_t i = 0; i < wire.size(); ++i) element(wire[i], value[i]);
+    } else {
+      value = wire;
+    }
+  }
+};
 
-resbed_wire::Measurement to_wire(const Measurement& m) {
-  resbed_wire::Measurement w;
-  w.header(to_wire(m.header));
-  w.sensor(m.sensor);
-  w.channel(m.channel);
-  w.values(m.values);
-  return w;
-}
-
-Measurement from_wire(const resbed_wire::Measurement& w) {
-  Measurement m;
-  m.header = from_wire(w.header());
-  m.sensor = w.sensor();
-  m.channel = w.channel();
-  m.values = w.values();
-  return m;
-}
-
-resbed_wire::AgentMessage to_wire(const AgentMessage& m) {
-  resbed_wire::AgentMessage w;
-  w.header(to_wire(m.header));
-  w.receiver(m.receiver);
-  w.kind(static_cast<int32_t>(m.kind));
-  w.acked_step(m.acked_step);
-  w.values(m.values);
-  return w;
-}
-
-AgentMessage from_wire(const resbed_wire::AgentMessage& w) {
-  AgentMessage m;
-  m.header = from_wire(w.header());
-  m.receiver = w.receiver();
-  m.kind = static_cast<AgentMessageKind>(w.kind());
-  m.acked_step = w.acked_step();
-  m.values = w.values();
-  return m;
-}
-
-resbed_wire::Actuation to_wire(const Actuation& m) {
-  resbed_wire::Actuation w;
-  w.header(to_wire(m.header));
-  w.channel(m.channel);
-  w.values(m.values);
-  return w;
-}
-
-Actuation from_wire(const resbed_wire::Actuation& w) {
-  Actuation m;
-  m.header = from_wire(w.header());
-  m.channel = w.channel();
-  m.values = w.values();
-  return m;
-}
-
-resbed_wire::StepCommand to_wire(const StepCommand& m) {
-  resbed_wire::StepCommand w;
-  w.header(to_wire(m.header));
-  w.stop(m.stop);
-  return w;
-}
-
-StepCommand from_wire(const resbed_wire::StepCommand& w) {
-  StepCommand m;
-  m.header = from_wire(w.header());
-  m.stop = w.stop();
-  return m;
-}
-
-resbed_wire::Progress to_wire(const Progress& m) {
-  resbed_wire::Progress w;
-  w.header(to_wire(m.header));
-  w.waiting(m.waiting);
-  w.deadline_misses(m.deadline_misses);
-  return w;
-}
-
-Progress from_wire(const resbed_wire::Progress& w) {
-  Progress m;
-  m.header = from_wire(w.header());
-  m.waiting = w.waiting();
-  m.deadline_misses = w.deadline_misses();
-  return m;
-}
-
-template <class W, class P>
-std::vector<W> sequence_to_wire(const std::vector<P>& in) {
-  std::vector<W> out;
-  out.reserve(in.size());
-  for (const P& p : in) out.push_back(to_wire(p));
-  return out;
-}
-
-template <class P, class W>
-std::vector<P> sequence_from_wire(const std::vector<W>& in) {
-  std::vector<P> out;
-  out.reserve(in.size());
-  for (const W& w : in) out.push_back(from_wire(w));
-  return out;
-}
-
-resbed_wire::StepFrame to_wire(const StepFrame& m) {
-  resbed_wire::StepFrame w;
-  w.header(to_wire(m.header));
-  w.receiver(m.receiver);
-  w.steps(m.steps);
-  w.measurements(sequence_to_wire<resbed_wire::Measurement>(m.measurements));
-  w.messages(sequence_to_wire<resbed_wire::AgentMessage>(m.messages));
-  w.actuations(sequence_to_wire<resbed_wire::Actuation>(m.actuations));
-  return w;
-}
-
-StepFrame from_wire(const resbed_wire::StepFrame& w) {
-  StepFrame m;
-  m.header = from_wire(w.header());
-  m.receiver = w.receiver();
-  m.steps = w.steps();
-  m.measurements = sequence_from_wire<Measurement>(w.measurements());
-  m.messages = sequence_from_wire<AgentMessage>(w.messages());
-  m.actuations = sequence_from_wire<Actuation>(w.actuations());
-  return m;
-}
-
-resbed_wire::Ready to_wire(const Ready& m) {
-  resbed_wire::Ready w;
-  w.header(to_wire(m.header));
-  w.role(m.role);
-  return w;
-}
-
-Ready from_wire(const resbed_wire::Ready& w) {
-  Ready m;
-  m.header = from_wire(w.header());
-  m.role = w.role();
-  return m;
-}
-
-template <typename Plain, typename Wire, typename PubSubType>
+template <class Message>
 class CodecOf final : public Codec {
+  using Wire = typename Generated<Message>::Type;
+
  public:
-  dds::TypeSupport make_type_support() const override { return dds::TypeSupport(new PubSubType()); }
+  dds::TypeSupport make_type_support() const override {
+    return dds::TypeSupport(new typename Generated<Message>::PubSubType());
+  }
 
   ReturnCode_t write(dds::DataWriter& writer, const AnyMessage& message) const override {
-    Wire sample = to_wire(std::get<Plain>(message));
+    Wire sample;
+    FastDdsFields fields;
+    message_to_wire(std::get<Message>(message), sample, fields);
     return writer.write(&sample, dds::HANDLE_NIL);
   }
 
@@ -185,24 +86,31 @@ class CodecOf final : public Codec {
     dds::SampleInfo info;
     ReturnCode_t rc = reader.take_next_sample(&sample, &info);
     out.reset();
-    if (rc == ReturnCode_t::RETCODE_OK && info.valid_data) out.emplace(from_wire(sample));
+    if (rc == ReturnCode_t::RETCODE_OK && info.valid_data) {
+      Message message;
+      FastDdsFields fields;
+      message_from_wire(sample, message, fields);
+      out.emplace(std::move(message));
+    }
     return rc;
   }
 };
 
+template <class Message>
+const Codec& codec() {
+  static const CodecOf<Message> codec;
+  return codec;
+}
+
 }  // namespace
 
 const Codec& codec_for(Topic topic) {
-  static const CodecOf<StepCommand, resbed_wire::StepCommand, resbed_wire::StepCommandPubSubType> step_command;
-  static const CodecOf<Progress, resbed_wire::Progress, resbed_wire::ProgressPubSubType> progress;
-  static const CodecOf<Ready, resbed_wire::Ready, resbed_wire::ReadyPubSubType> ready;
-  static const CodecOf<StepFrame, resbed_wire::StepFrame, resbed_wire::StepFramePubSubType> step_frame;
   switch (topic) {
-    case Topic::kControl: return step_command;
-    case Topic::kProgress: return progress;
-    case Topic::kReady: return ready;
+    case Topic::kControl: return codec<StepCommand>();
+    case Topic::kProgress: return codec<Progress>();
+    case Topic::kReady: return codec<Ready>();
     case Topic::kFrameSent:
-    case Topic::kFrameDelivered: return step_frame;
+    case Topic::kFrameDelivered: return codec<StepFrame>();
   }
   throw TransportError("fastdds: unknown topic id " + std::to_string(static_cast<int>(topic)));
 }

@@ -1,8 +1,8 @@
 /// @file fastdds_wire.hpp
 /// Conversion between the plain resbed:: messages (messages.hpp) and the
-/// C++ types fastddsgen generates from idl/resbed.idl, field by field in IDL
-/// order, behind a type-erased Codec per topic. The generated types (module
-/// resbed_wire) never leave the Fast DDS backend.
+/// C++ types fastddsgen generates from idl/resbed.idl, along the messages'
+/// field lists, behind a type-erased Codec per message type. The generated
+/// types (module resbed_wire) never leave the Fast DDS backend.
 #pragma once
 
 #include <optional>
