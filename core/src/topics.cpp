@@ -1,37 +1,37 @@
-#include <variant>
+#include "resbed/topic_table.hpp"
 
-#include "resbed/transport.hpp"
+#include <string>
+
+#include "resbed/errors.hpp"
 
 namespace resbed {
 
-namespace {
-const char* base_name(Topic topic) {
-  switch (topic) {
-    case Topic::kControl: return "resbed_control";
-    case Topic::kProgress: return "resbed_progress";
-    case Topic::kReady: return "resbed_ready";
-    case Topic::kFrameSent: return "resbed_frame_sent";
-    case Topic::kFrameDelivered: return "resbed_frame_delivered";
-  }
-  return "resbed_unknown";
+const std::array<TopicSpec, kTopicCount>& topic_table() {
+  static const std::array<TopicSpec, kTopicCount> table{{
+      {Topic::kControl, "resbed_control", message_index<StepCommand>(), topic_qos(Topic::kControl)},
+      {Topic::kProgress, "resbed_progress", message_index<Progress>(), topic_qos(Topic::kProgress)},
+      {Topic::kReady, "resbed_ready", message_index<Ready>(), topic_qos(Topic::kReady)},
+      {Topic::kFrameSent, "resbed_frame_sent", message_index<StepFrame>(), topic_qos(Topic::kFrameSent)},
+      {Topic::kFrameDelivered, "resbed_frame_delivered", message_index<StepFrame>(),
+       topic_qos(Topic::kFrameDelivered)},
+  }};
+  return table;
 }
-}  // namespace
+
+const TopicSpec& topic_spec(Topic topic) {
+  const int index = static_cast<int>(topic);
+  if (index < 0 || index >= kTopicCount) throw TransportError("unknown topic id " + std::to_string(index));
+  return topic_table()[static_cast<std::size_t>(index)];  // row i is Topic i (test_messages)
+}
 
 std::string topic_name(const TopicKey& key) {
-  std::string name = base_name(key.topic);
+  std::string name = topic_spec(key.topic).base_name;
   if (key.receiver == TopicKey::kShared) return name;
   return name + "_to_" + (key.receiver == node_id::kPlant ? std::string("plant") : std::to_string(key.receiver));
 }
 
 bool message_matches_topic(Topic topic, const AnyMessage& message) {
-  switch (topic) {
-    case Topic::kControl: return std::holds_alternative<StepCommand>(message);
-    case Topic::kProgress: return std::holds_alternative<Progress>(message);
-    case Topic::kReady: return std::holds_alternative<Ready>(message);
-    case Topic::kFrameSent:
-    case Topic::kFrameDelivered: return std::holds_alternative<StepFrame>(message);
-  }
-  return false;
+  return message.index() == topic_spec(topic).message_index;
 }
 
 }  // namespace resbed

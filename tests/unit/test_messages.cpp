@@ -3,8 +3,9 @@
 /// list (messages.hpp) names every member of its struct once, with the names
 /// and in the order of idl/resbed.idl, so the backends' converters, which
 /// walk these lists, miss no field; the pair walk reaches data members and
-/// fastddsgen-style accessors alike; and the tests' message comparison
-/// names the field that differs.
+/// fastddsgen-style accessors alike; the tests' message comparison names the
+/// field that differs; and the topic table has one row per topic with the
+/// QoS of topic_qos().
 #include <gtest/gtest-spi.h>
 #include <gtest/gtest.h>
 
@@ -18,8 +19,11 @@
 #include <utility>
 #include <vector>
 
+#include "resbed/errors.hpp"
 #include "resbed/message_fields.hpp"
 #include "resbed/messages.hpp"
+#include "resbed/qos.hpp"
+#include "resbed/topic_table.hpp"
 #include "tests/support/message_equality.hpp"
 
 namespace resbed {
@@ -231,6 +235,37 @@ TEST(MessageEquality, NamesTheFieldThatDiffers) {
   Progress q = p;
   q.header.sim_time = 0.002;
   EXPECT_NONFATAL_FAILURE(test_support::expect_messages_equal(p, q), "header.sim_time");
+}
+
+// ---------------------------------------------------------------------------
+// The topic table.
+
+TEST(TopicTable, OneRowPerTopicInEnumOrderWithTheQosOfQosCpp) {
+  std::set<std::string> names;
+  for (int t = 0; t < kTopicCount; ++t) {
+    const Topic topic = static_cast<Topic>(t);
+    const TopicSpec& row = topic_table()[static_cast<std::size_t>(t)];
+    SCOPED_TRACE(row.base_name);
+    EXPECT_EQ(row.topic, topic);
+    EXPECT_EQ(&topic_spec(topic), &row);
+    EXPECT_TRUE(names.insert(row.base_name).second) << "two topics of one name";
+    EXPECT_EQ(topic_name(topic), row.base_name);
+    EXPECT_TRUE(row.qos == topic_qos(topic));
+    // The row's message type is the one alternative a write may carry.
+    for (std::size_t i = 0; i < std::variant_size_v<AnyMessage>; ++i) {
+      const AnyMessage probe = [&]<std::size_t... I>(std::index_sequence<I...>) {
+        AnyMessage m;
+        ((i == I ? (m.emplace<I>(), 0) : 0), ...);
+        return m;
+      }(std::make_index_sequence<std::variant_size_v<AnyMessage>>{});
+      EXPECT_EQ(message_matches_topic(topic, probe), i == row.message_index) << "alternative " << i;
+    }
+  }
+  EXPECT_EQ(topic_spec(Topic::kControl).message_index, message_index<StepCommand>());
+  EXPECT_EQ(topic_spec(Topic::kFrameDelivered).message_index, message_index<StepFrame>());
+  EXPECT_EQ(topic_spec(Topic::kReady).qos.durability, Durability::kTransientLocal);
+  EXPECT_EQ(topic_name(TopicKey(Topic::kFrameDelivered, 3)), "resbed_frame_delivered_to_3");
+  EXPECT_THROW(topic_spec(static_cast<Topic>(kTopicCount)), TransportError);
 }
 
 }  // namespace

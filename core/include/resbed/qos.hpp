@@ -39,6 +39,8 @@ struct TopicQos {
   std::chrono::microseconds nack_response_delay{0};   ///< writer: NACK -> retransmission
   std::chrono::microseconds heartbeat_response_delay{0};  ///< reader: HEARTBEAT -> ACKNACK/NACK
   bool data_sharing = false;                 ///< Fast DDS data sharing (always off)
+
+  bool operator==(const TopicQos&) const = default;
 };
 
 /// The QoS profile of a topic (identical for writers and readers).

@@ -7,9 +7,9 @@
 /// listener/waitset thread; the node code blocks on the inbox's condition
 /// variable, never on a timer.
 ///
-/// QoS: every topic has exactly one profile, defined in qos.hpp
-/// (`topic_qos()`), and every backend maps that profile onto its vendor's
-/// QoS. Nothing else in the code base sets QoS.
+/// Topics and QoS: one table (topic_table.hpp) gives every topic its DDS name,
+/// message type and one QoS profile (`topic_qos()`, qos.cpp); every backend maps
+/// that profile onto its vendor's QoS. Nothing else in the code base sets QoS.
 #pragma once
 
 #include <chrono>

@@ -12,9 +12,10 @@
 ///   127.0.0.1) on the standard RTPS port mapping (see cyclone_config_xml()
 ///   and docs/hosts.md).
 /// - One participant per transport, named options.participant.
-/// - One topic, writer and/or reader per resbed::Topic; QoS only from
-///   resbed::topic_qos(). Received samples are taken in the reader's
-///   on_data_available listener and pushed into the inbox.
+/// - One topic, writer and/or reader per resbed::Topic, with the name, type
+///   and QoS of the topic table (topic_table.hpp; QoS from topic_qos()).
+///   Received samples are taken in the reader's on_data_available listener
+///   and pushed into the inbox.
 /// - The IDL-generated C types (resbed_wire_*) stay in cyclone_wire.cpp.
 #include <dds/dds.h>
 #include <net/if.h>
@@ -42,6 +43,7 @@
 #include "cyclone_wire.hpp"
 #include "resbed/errors.hpp"
 #include "resbed/qos.hpp"
+#include "resbed/topic_table.hpp"
 #include "resbed/transport.hpp"
 #include "resbed/transport_factory.hpp"
 
@@ -117,17 +119,17 @@ QosPtr make_qos(const std::string& what) {
 /// The repair timing of the domain: Cyclone configures heartbeats, response
 /// delays and writer-history watermarks per domain (Internal/...), not per
 /// writer, so this is the shortest (smallest) of each over all topics of
-/// topic_qos().
+/// the topic table.
 struct DomainRepair {
   std::chrono::microseconds heartbeat, nack_response_delay, heartbeat_response_delay;
   std::size_t whc_high_bytes;
 };
 DomainRepair domain_repair() {
-  const TopicQos first = topic_qos(static_cast<Topic>(0));
+  const TopicQos& first = topic_table().front().qos;
   DomainRepair r{first.cyclone_heartbeat, first.nack_response_delay, first.heartbeat_response_delay,
                  first.cyclone_whc_high_bytes};
-  for (int t = 1; t < kTopicCount; ++t) {
-    const TopicQos q = topic_qos(static_cast<Topic>(t));
+  for (const TopicSpec& topic : topic_table()) {
+    const TopicQos& q = topic.qos;
     r.heartbeat = std::min(r.heartbeat, q.cyclone_heartbeat);
     r.nack_response_delay = std::min(r.nack_response_delay, q.nack_response_delay);
     r.heartbeat_response_delay = std::min(r.heartbeat_response_delay, q.heartbeat_response_delay);
@@ -293,10 +295,10 @@ class DomainOwner {
 };
 
 // ---------------------------------------------------------------------------
-// QoS mapping (the only input is topic_qos())
+// QoS mapping (the only input is the topic table's QoS, topic_qos())
 
 QosPtr make_endpoint_qos(Topic topic) {
-  const TopicQos q = topic_qos(topic);
+  const TopicQos& q = topic_spec(topic).qos;
   const std::string what = std::string("QoS of topic ") + topic_name(topic);
   if (!q.keep_all && (q.depth < 1 || q.depth > q.max_samples))
     throw TransportError("cyclone: " + what + ": KEEP_LAST depth " + std::to_string(q.depth) +
@@ -523,7 +525,7 @@ class CycloneTransport final : public Transport {
       auto endpoint = std::make_unique<Endpoint>();
       endpoint->owner = this;
       endpoint->topic_id = topic;
-      endpoint->alternative = cyclone_wire::alternative_for(topic.topic);
+      endpoint->alternative = topic_spec(topic.topic).message_index;
       QosPtr qos = make_endpoint_qos(topic.topic);
       endpoint->topic = EntityHandle(check(
           dds_create_topic(participant_.get(), cyclone_wire::descriptor_for(endpoint->alternative), topic_name(topic).c_str(), qos.get(), nullptr),

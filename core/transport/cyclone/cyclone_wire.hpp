@@ -14,11 +14,8 @@
 
 namespace resbed::cyclone_wire {
 
-/// Index of the AnyMessage alternative that belongs on `topic` (derived
-/// from message_matches_topic(), so the topic/type table exists once).
-std::size_t alternative_for(Topic topic);
-
-/// Topic descriptor of the wire type of alternative `index`.
+/// Topic descriptor of the wire type of AnyMessage alternative `index` (the
+/// topic table's TopicSpec::message_index).
 const dds_topic_descriptor_t* descriptor_for(std::size_t index);
 
 /// Converts `message` to its wire type and writes it with dds_write (the

@@ -8,7 +8,8 @@
 ///   kMaxParticipantsPerHost participant ids (discovery works when `lo` has
 ///   no MULTICAST flag) plus the standard SPDP multicast group, sent and
 ///   received on loopback only (works inside a namespace with multicast on).
-/// - Topic QoS only from resbed::topic_qos(), mapped onto writer and reader.
+/// - Topic names, types and QoS only from the topic table (topic_table.hpp;
+///   QoS from resbed::topic_qos()), QoS mapped onto writer and reader.
 /// - Readers push every sample, converted to the plain resbed:: structs, into
 ///   the Inbox from the Fast DDS listener thread.
 /// - Match counts are tracked from the matched listeners; wait_matched blocks
@@ -54,6 +55,7 @@
 
 #include "resbed/errors.hpp"
 #include "resbed/qos.hpp"
+#include "resbed/topic_table.hpp"
 #include "resbed/transport.hpp"
 #include "resbed/transport_factory.hpp"
 #include "fastdds_wire.hpp"
@@ -207,7 +209,7 @@ eprosima::fastrtps::Duration_t duration_of(std::chrono::microseconds us) {
 // from the actual samples (dynamic reusable payloads), not from the type's
 // maximum size.
 dds::DataWriterQos writer_qos(Topic topic) {
-  const resbed::TopicQos profile = topic_qos(topic);
+  const resbed::TopicQos& profile = topic_spec(topic).qos;
   dds::DataWriterQos qos;
   apply_topic_qos(qos, profile);
   eprosima::fastrtps::Duration_t period = duration_of(profile.heartbeat);
@@ -220,7 +222,7 @@ dds::DataWriterQos writer_qos(Topic topic) {
 }
 
 dds::DataReaderQos reader_qos(Topic topic) {
-  const resbed::TopicQos profile = topic_qos(topic);
+  const resbed::TopicQos& profile = topic_spec(topic).qos;
   dds::DataReaderQos qos;
   apply_topic_qos(qos, profile);
   qos.reliable_reader_qos().times.heartbeatResponseDelay = duration_of(profile.heartbeat_response_delay);

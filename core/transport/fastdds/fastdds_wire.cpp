@@ -3,18 +3,20 @@
 /// field list of each message (messages.hpp, message_to_wire()): every plain
 /// field is copied to or from the accessor of the same name. Here are only
 /// Fast DDS' rules for strings and sequences and the generated type of each
-/// message type.
+/// message type; which type a topic carries is the topic table's
+/// (topic_table.hpp).
 #include "fastdds_wire.hpp"
 
+#include <array>
 #include <optional>
-#include <string>
+#include <tuple>
 #include <utility>
 #include <variant>
 
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 
 #include "resbed/message_fields.hpp"
-#include "resbed/errors.hpp"
+#include "resbed/topic_table.hpp"
 #include "resbedPubSubTypes.h"
 
 namespace resbed::fastdds_wire {
@@ -96,23 +98,18 @@ class CodecOf final : public Codec {
   }
 };
 
-template <class Message>
-const Codec& codec() {
-  static const CodecOf<Message> codec;
-  return codec;
+/// The codec of every AnyMessage alternative, by index.
+template <std::size_t... I>
+std::array<const Codec*, sizeof...(I)> codecs(std::index_sequence<I...>) {
+  static const std::tuple<CodecOf<std::variant_alternative_t<I, AnyMessage>>...> all;
+  return {&std::get<I>(all)...};
 }
 
 }  // namespace
 
 const Codec& codec_for(Topic topic) {
-  switch (topic) {
-    case Topic::kControl: return codec<StepCommand>();
-    case Topic::kProgress: return codec<Progress>();
-    case Topic::kReady: return codec<Ready>();
-    case Topic::kFrameSent:
-    case Topic::kFrameDelivered: return codec<StepFrame>();
-  }
-  throw TransportError("fastdds: unknown topic id " + std::to_string(static_cast<int>(topic)));
+  static const auto by_message = codecs(std::make_index_sequence<std::variant_size_v<AnyMessage>>{});
+  return *by_message[topic_spec(topic).message_index];
 }
 
 }  // namespace resbed::fastdds_wire

@@ -29,7 +29,8 @@ class Codec {
                                                        std::optional<AnyMessage>& out) const = 0;
 };
 
-/// The codec of a topic's message type. Throws TransportError for an unknown topic.
+/// The codec of the message type the topic table gives `topic`. Throws
+/// TransportError for an unknown topic.
 const Codec& codec_for(Topic topic);
 
 }  // namespace resbed::fastdds_wire

@@ -3,7 +3,7 @@
 #include <string>
 
 #include "resbed/errors.hpp"
-#include "resbed/qos.hpp"
+#include "resbed/topic_table.hpp"
 
 namespace resbed {
 
@@ -36,7 +36,7 @@ void InprocBus::publish(InprocTransport* writer, const TopicKey& topic, const An
   // Delivery happens under the bus lock so that samples of one writer reach
   // every reader in write order, as with a reliable DDS writer.
   std::lock_guard lock(mutex_);
-  if (topic_qos(topic.topic).durability == Durability::kTransientLocal) durable_[topic][writer] = message;
+  if (topic_spec(topic.topic).qos.durability == Durability::kTransientLocal) durable_[topic][writer] = message;
   for (InprocTransport* reader : readers_[topic]) reader->inbox().push(Received{topic.topic, message});
 }
 
