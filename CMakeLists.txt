@@ -56,6 +56,13 @@ add_subdirectory(agents)
 add_subdirectory(attacker)
 add_subdirectory(chapters)
 add_subdirectory(tools)
+
+# What a run needs (tools/run-flagship.sh builds only this): the launcher and
+# the three process programs with the libraries they link; no test, tool or
+# benchmark. The test command (tools/run-tests.sh) builds everything.
+add_custom_target(programs)
+add_dependencies(programs resbed resbed-plant resbed-agent resbed-attacker)
+
 if(RESBED_BUILD_TESTS)
   add_subdirectory(tests)
   # What CI builds under the sanitizers (build preset asan): the processes,
@@ -63,6 +70,5 @@ if(RESBED_BUILD_TESTS)
   # (cmake/ResbedProcess.cmake) and the canary of mp_asan_smoke; a misspelt
   # name fails at generate time.
   add_custom_target(sanitizer_subset)
-  add_dependencies(sanitizer_subset resbed resbed-plant resbed-agent resbed-attacker sanitizer_canary
-                   ${RESBED_SANITIZER_UNIT_TESTS})
+  add_dependencies(sanitizer_subset programs sanitizer_canary ${RESBED_SANITIZER_UNIT_TESTS})
 endif()

@@ -1,7 +1,26 @@
 #!/usr/bin/env bash
-# The README's first command: install, build, run the flagship scenario end
-# to end over Cyclone DDS (pass another --transport to change it).
+# The README's first command: install, build the four programs (not the
+# tests: tools/run-tests.sh builds those), run the flagship scenario end to
+# end over Cyclone DDS (arguments go to `resbed run`: another --transport,
+# --out DIR, ...), then say where the outputs are and how to draw the report.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-tools/build.sh
-exec build/bin/resbed run scenarios/grid_luenberger.yaml --out runs/grid_luenberger "$@"
+tools/build.sh programs
+out=""
+for ((i = 1; i <= $#; ++i)); do
+  case "${!i}" in
+    --out) next=$((i + 1)); out="${!next:-}" ;;
+    --out=*) out="${!i#--out=}" ;;
+  esac
+done
+args=("$@")
+if [[ -z "$out" ]]; then
+  out=runs/grid_luenberger
+  args+=(--out "$out")
+fi
+status=0
+build/bin/resbed run scenarios/grid_luenberger.yaml "${args[@]}" || status=$?
+echo
+echo "Outputs: $out/ (summary.json, traces/, logs/)"
+echo "Report:  build/bin/resbed report $out"
+exit "$status"
