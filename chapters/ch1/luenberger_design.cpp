@@ -1,11 +1,11 @@
 // LMI design of the distributed Luenberger estimator gains. See luenberger_design.hpp.
-#include <Eigen/Eigenvalues>
 
 #include <algorithm>
 #include <cmath>
 #include <sstream>
 
 #include "resbed/errors.hpp"
+#include "resbed/dense_solvers.hpp"
 #include "resbed/lmi/csdp_solver.hpp"
 #include "chapters/ch1/luenberger_design.hpp"
 #include "resbed/lmi/block_matrix.hpp"
@@ -142,7 +142,7 @@ LuenbergerDesign design_luenberger(const NetworkEstimatorModel& m, const Luenber
     d.agents.push_back(std::move(g));
   }
   d.closed_loop = closed_loop_matrix(m, Ks, Ls);
-  d.max_real_eigenvalue = d.closed_loop.eigenvalues().real().maxCoeff();
+  d.max_real_eigenvalue = dense::eigenvalues(d.closed_loop).real().maxCoeff();
   d.closed_loop_ok =
       d.closed_loop.allFinite() && d.max_real_eigenvalue < 0.0 && d.max_real_eigenvalue <= -params.decay + 1e-9;
   return d;

@@ -1,10 +1,10 @@
 // LMI designs of thesis chapter 3. See chapters/ch3/ch3_design.hpp.
-#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <sstream>
 
 #include "resbed/errors.hpp"
+#include "resbed/dense_solvers.hpp"
 #include "resbed/lmi/block_matrix.hpp"
 #include "chapters/ch3/ch3_design.hpp"
 #include "resbed/lmi/csdp_solver.hpp"
@@ -289,11 +289,11 @@ Ch3HinfDesign design_ch3_hinf(const Ch3NetworkModel& model, Ch3Stage stage, cons
     d.agents.push_back(std::move(g));
   }
   d.closed_loop = ch3_error_matrix(model, stage, d.agents);
-  d.max_real_eigenvalue = d.closed_loop.eigenvalues().real().maxCoeff();
+  d.max_real_eigenvalue = dense::eigenvalues(d.closed_loop).real().maxCoeff();
   if (params.uncertainty == "polytopic")
     for (double a : {-1.0, 1.0})
       d.max_real_eigenvalue =
-          std::max(d.max_real_eigenvalue, ch3_error_matrix(model, stage, d.agents, a).eigenvalues().real().maxCoeff());
+          std::max(d.max_real_eigenvalue, dense::eigenvalues(ch3_error_matrix(model, stage, d.agents, a)).real().maxCoeff());
   d.closed_loop_ok = d.closed_loop.allFinite() && d.max_real_eigenvalue < 0.0 && d.max_real_eigenvalue <= -params.decay + 1e-9;
   return d;
 }
@@ -345,7 +345,7 @@ Ch3DetectorDesign design_ch3_detector(const Ch3NetworkModel& md, const Ch3Detect
   if (!usable(d.solution)) return d;
   d.epsilon = pb.value(eps, d.solution.y)(0, 0);
   const MatrixXd Pv = pb.value(P, d.solution.y);
-  d.lambda_max_P = Eigen::SelfAdjointEigenSolver<MatrixXd>(Pv).eigenvalues().maxCoeff();
+  d.lambda_max_P = dense::self_adjoint_eigenvalues(Pv, Eigen::ComputeEigenvectors).maxCoeff();
   d.beta = ch3_threshold(d.lambda_max_P, std::max(0.0, d.epsilon), prm.varepsilon, prm.beta2);
   return d;
 }

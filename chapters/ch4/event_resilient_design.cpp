@@ -1,12 +1,13 @@
 // LMI design of Theorem 4.5.1 (chapter-4 event-triggered resilient estimator).
 // See chapters/ch4/event_resilient_design.hpp.
-#include <Eigen/Eigenvalues>
+#include <Eigen/SVD>
 
 #include <algorithm>
 #include <cmath>
 #include <sstream>
 
 #include "resbed/errors.hpp"
+#include "resbed/dense_solvers.hpp"
 #include "resbed/lmi/csdp_solver.hpp"
 #include "chapters/ch4/event_resilient_design.hpp"
 #include "resbed/lmi/block_matrix.hpp"
@@ -255,10 +256,10 @@ EventResilientDesign design_event_resilient(const EventResilientModel& m, const 
                              params.theta2 * st.Ltil.transpose() * st.Ltil + d.theta3 * PI * PI.transpose();
   Theorem451Bounds& b = d.bounds;
   b.lap_norm = std::sqrt(lap2);
-  const Eigen::VectorXd ev = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(0.5 * (Pv + Pv.transpose())).eigenvalues();
+  const Eigen::VectorXd ev = dense::self_adjoint_eigenvalues(0.5 * (Pv + Pv.transpose()), Eigen::ComputeEigenvectors);
   b.lambda_min_P = ev.minCoeff();
   b.lambda_max_P = ev.maxCoeff();
-  b.lambda_max_H1 = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(0.5 * (H1 + H1.transpose())).eigenvalues().maxCoeff();
+  b.lambda_max_H1 = dense::self_adjoint_eigenvalues(0.5 * (H1 + H1.transpose()), Eigen::ComputeEigenvectors).maxCoeff();
   const double nB = spectral_norm(m.B);
   b.Lambda = std::max(4.0 / b.lambda_min_P, 4.0 * nB * nB / b.lambda_min_P);
   double sum = 0.0;
@@ -269,7 +270,7 @@ EventResilientDesign design_event_resilient(const EventResilientModel& m, const 
   b.ell_max = (b.varrho1 - b.varrho0) / ((b.varrho1 + b.varrho2) * params.sigma);
 
   d.closed_loop = event_resilient_closed_loop(m, d.agents);
-  d.max_real_eigenvalue = d.closed_loop.eigenvalues().real().maxCoeff();
+  d.max_real_eigenvalue = dense::eigenvalues(d.closed_loop).real().maxCoeff();
   d.closed_loop_ok = d.closed_loop.allFinite() && d.max_real_eigenvalue < 0.0;
   return d;
 }

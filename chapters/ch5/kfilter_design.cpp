@@ -6,16 +6,16 @@
 #include <limits>
 #include <string>
 #include <unsupported/Eigen/KroneckerProduct>
-#include <unsupported/Eigen/MatrixFunctions>
 
 #include "resbed/errors.hpp"
+#include "resbed/dense_solvers.hpp"
 
 namespace resbed::ch5 {
 
 namespace {
 
 double spectral_abscissa(const Eigen::MatrixXd& M) {
-  const Eigen::VectorXcd ev = M.eigenvalues();
+  const Eigen::VectorXcd ev = dense::eigenvalues(M);
   double a = -std::numeric_limits<double>::infinity();
   for (Eigen::Index i = 0; i < ev.size(); ++i) a = std::max(a, ev(i).real());
   return a;
@@ -43,7 +43,7 @@ double impulse_response_l1(const Eigen::MatrixXd& M, const Eigen::VectorXd& c, c
   constexpr int kSteps = 400000;
   const double horizon = 60.0 / -a;
   const double dt = horizon / kSteps;
-  const Eigen::MatrixXd step = (M * dt).exp();
+  const Eigen::MatrixXd step = dense::exponential(M * dt);
   Eigen::VectorXd z = v;
   double g_prev = c.dot(z), sum = 0.0;
   for (int k = 0; k < kSteps; ++k) {
@@ -82,9 +82,9 @@ KFilterDesign::KFilterDesign(const ChainFormSystem& system, const Eigen::VectorX
   }
   Amu_ = A_ - Kmu_ * E_.transpose();
   P0_ = solve_lyapunov(A0_, 2.0 * Eigen::MatrixXd::Identity(n_, n_));
-  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(P0_);
-  lmin_ = eig.eigenvalues().minCoeff();
-  lmax_ = eig.eigenvalues().maxCoeff();
+  const Eigen::VectorXd eigenvalues_P0 = dense::self_adjoint_eigenvalues(P0_, Eigen::ComputeEigenvectors);
+  lmin_ = eigenvalues_P0.minCoeff();
+  lmax_ = eigenvalues_P0.maxCoeff();
   if (!(lmin_ > 0.0)) throw SolverError("KFilterDesign: P0 is not positive definite");
   P0_norm_ = lmax_;
   f_ = P0_norm_ * P0_norm_ * bbar_ * bbar_ * dbar_ * dbar_;

@@ -1,5 +1,4 @@
 // LMI modelling layer: expressions, variables, equality elimination, verification.
-#include <Eigen/Eigenvalues>
 #include <Eigen/SVD>
 #include <algorithm>
 #include <limits>
@@ -7,6 +6,7 @@
 #include <sstream>
 
 #include "resbed/errors.hpp"
+#include "resbed/dense_solvers.hpp"
 #include "resbed/lmi/problem.hpp"
 
 namespace resbed::lmi {
@@ -466,9 +466,9 @@ Verification Problem::verify(const Eigen::VectorXd& y, double tol_rel) const {
     } else {
       Eigen::MatrixXd G = (c.sense == Sense::kNegative ? -1.0 : 1.0) * F;
       G = 0.5 * (G + G.transpose()).eval();
-      Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(G, Eigen::EigenvaluesOnly);
-      ch.slack = es.eigenvalues()(0) - c.margin;
-      const double norm = es.eigenvalues().cwiseAbs().maxCoeff();
+      const Eigen::VectorXd eigenvalues_G = dense::self_adjoint_eigenvalues(G, Eigen::EigenvaluesOnly);
+      ch.slack = eigenvalues_G(0) - c.margin;
+      const double norm = eigenvalues_G.cwiseAbs().maxCoeff();
       ch.required = c.margin > 0 ? -0.5 * c.margin : -tol_rel * (1.0 + norm);
     }
     ch.passed = ch.slack >= ch.required;

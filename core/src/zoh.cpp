@@ -3,9 +3,9 @@
 
 #include <cmath>
 #include <string>
-#include <unsupported/Eigen/MatrixFunctions>
 
 #include "resbed/errors.hpp"
+#include "resbed/dense_solvers.hpp"
 
 namespace resbed {
 
@@ -24,7 +24,7 @@ ZohDiscretisation zoh_discretise(const Eigen::MatrixXd& M, const Eigen::MatrixXd
   Eigen::MatrixXd block = Eigen::MatrixXd::Zero(n + m, n + m);
   block.topLeftCorner(n, n) = M * h;
   if (m > 0) block.topRightCorner(n, m) = N * h;
-  const Eigen::MatrixXd E = block.exp();
+  const Eigen::MatrixXd E = dense::exponential(block);
   if (!E.allFinite()) throw SolverError("zoh_discretise: matrix exponential is not finite");
 
   ZohDiscretisation out;
