@@ -20,7 +20,10 @@ if [[ -z "$out" ]]; then
 fi
 status=0
 build/bin/resbed run scenarios/grid_luenberger.yaml "${args[@]}" || status=$?
-echo
-echo "Outputs: $out/ (summary.json, traces/, logs/)"
-echo "Report:  build/bin/resbed report $out"
+# Exit code 2: rejected before anything started, so there is nothing to show.
+if ((status != 2)); then
+  echo
+  echo "Outputs: $out/ (summary.json, traces/, logs/)"
+  echo "Report:  build/bin/resbed report $out"
+fi
 exit "$status"
