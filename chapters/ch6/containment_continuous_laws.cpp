@@ -131,15 +131,24 @@ bool ContainmentFollowerLaw::on_event(const LawInputs& in, Eigen::VectorXd& s, c
   return true;
 }
 
-void ContainmentFollowerLaw::note_extremes(const Eigen::VectorXd& y, const Eigen::VectorXd& s,
+void ContainmentFollowerLaw::note_extremes(double t, const Eigen::VectorXd& y, const Eigen::VectorXd& s,
                                            const Eigen::VectorXd& u) {
   const FollowerStateLayout& L = law_.layout();
   const int q = L.q;
-  max_abs_z1_ = max_abs_z1_.cwiseMax((y - s.segment(L.eta, q)).cwiseAbs());
+  const Eigen::VectorXd z1 = (y - s.segment(L.eta, q)).cwiseAbs();
+  if (z1.maxCoeff() > max_abs_z1_.maxCoeff()) t_max_abs_z1_ = t;
+  max_abs_z1_ = max_abs_z1_.cwiseMax(z1);
+  const double u_norm = u.cwiseAbs().maxCoeff();
+  if (u_norm > max_abs_u_) t_max_abs_u_ = t;
+  const double thresholds[3] = {1e3, 1e6, 1e9};
+  if (t > t_observed_)
+    for (int k = 0; k < 3; ++k)
+      if (u_norm > thresholds[k]) u_above_s_[static_cast<std::size_t>(k)] += t - t_observed_;
+  t_observed_ = std::max(t_observed_, t);
   const Eigen::VectorXd beta = s.segment(L.beta, q);
   beta_min_ = beta_min_.cwiseMin(beta);
   beta_max_ = beta_max_.cwiseMax(beta);
-  max_abs_u_ = std::max(max_abs_u_, u.cwiseAbs().maxCoeff());
+  max_abs_u_ = std::max(max_abs_u_, u_norm);
   for (int j = 1; j <= q; ++j) {
     const double gain = law_.params().gain_mode == GainMode::kNussbaum ? nussbaum_gain(q, j, beta[j - 1])
                                                                        : law_.params().fixed_sign[j - 1];
@@ -151,7 +160,7 @@ void ContainmentFollowerLaw::note_extremes(const Eigen::VectorXd& y, const Eigen
 void ContainmentFollowerLaw::observe(const LawInputs& in, const Eigen::VectorXd& s) {
   LawRates r;
   evaluate(in, s, r);
-  note_extremes(measurement(in), s, r.actuation.front().value);
+  note_extremes(in.t, measurement(in), s, r.actuation.front().value);
 }
 
 void ContainmentFollowerLaw::sample(const LawInputs& in, const Eigen::VectorXd& s, const SampleContext& context) {
@@ -167,7 +176,7 @@ void ContainmentFollowerLaw::sample(const LawInputs& in, const Eigen::VectorXd& 
   const Eigen::VectorXd eta = s.segment(L.eta, aux.state_size());
   const Eigen::VectorXd psi = aux.psi(eta);
   trigger_.on_sample(psi, aux.psi_rate(eta, degree, weighted));
-  note_extremes(y, s, r.u);
+  note_extremes(in.t, y, s, r.u);
   const Eigen::VectorXd beta = s.segment(L.beta, q);
   beta_final_ = beta;
   const bool event = context.transmissions_since_last > 0;
@@ -191,7 +200,10 @@ std::vector<InternalColumn> ContainmentFollowerLaw::internal_columns() const {
 nlohmann::json ContainmentFollowerLaw::final_stats() const {
   nlohmann::json j = trigger_.stats_json();
   j["max_abs_u"] = max_abs_u_;
+  j["t_max_abs_u_s"] = t_max_abs_u_;
+  j["u_above_s"] = {{"1e3", u_above_s_[0]}, {"1e6", u_above_s_[1]}, {"1e9", u_above_s_[2]}};
   j["max_abs_z1"] = to_list(max_abs_z1_);
+  j["t_max_abs_z1_s"] = t_max_abs_z1_;
   j["beta_final_j"] = to_list(beta_final_);
   j["beta_max"] = std::max(beta_max_.cwiseAbs().maxCoeff(), beta_min_.cwiseAbs().maxCoeff());
   j["beta_min_j"] = to_list(beta_min_);

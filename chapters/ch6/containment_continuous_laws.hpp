@@ -21,6 +21,8 @@
 /// sample.
 #pragma once
 
+#include <array>
+
 #include <memory>
 
 #include "chapters/ch6/ch6_specs.hpp"
@@ -63,7 +65,7 @@ class ContainmentFollowerLaw final : public ContinuousLaw {
   void sums(const LawInputs& in, double& degree, Eigen::VectorXd& weighted) const;
   const Eigen::VectorXd& measurement(const LawInputs& in) const;
   /// Extremes at (t, s) with ū.
-  void note_extremes(const Eigen::VectorXd& y, const Eigen::VectorXd& s, const Eigen::VectorXd& u);
+  void note_extremes(double t, const Eigen::VectorXd& y, const Eigen::VectorXd& s, const Eigen::VectorXd& u);
 
   ContainmentNussbaumLaw law_;
   std::map<int, double> weights_;
@@ -72,6 +74,9 @@ class ContainmentFollowerLaw final : public ContinuousLaw {
   Eigen::VectorXd record_, internals_;
   Eigen::VectorXd max_abs_z1_, beta_min_, beta_max_, beta_final_;
   double max_abs_u_ = 0.0, max_abs_gain_ = 0.0, phi_hat_max_ = 0.0;
+  double t_max_abs_u_ = 0.0, t_max_abs_z1_ = 0.0, t_observed_ = 0.0;
+  /// Time with ||ū||_∞ above 1e3, 1e6, 1e9 (between observed instants: the actuation bandwidth the loop asks for).
+  std::array<double, 3> u_above_s_{0.0, 0.0, 0.0};
 };
 
 class ContainmentLeaderLaw final : public ContinuousLaw {

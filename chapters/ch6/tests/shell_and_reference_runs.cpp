@@ -125,14 +125,14 @@ TEST(Ch6Runs, TheReferenceAgreesWithTheSampledRunWhereBothAreSmooth) {
   // the 1 ms hold and the one-step delivery delay, i.e. by O(h).
   ASSERT_EQ(reference("ch6_no_faults.yaml", {"duration=4"}, "ch6_ref_no_faults_4"), 0);
   const std::string rdir = ::testing::TempDir() + "/ch6_ref_no_faults_4";
-  if (!std::ifstream(::testing::TempDir() + "/ch6_no_faults_4/summary.json"))
-    ASSERT_EQ(sampled("ch6_no_faults.yaml", {"duration=4"}, "ch6_no_faults_4"), 0);
-  const nlohmann::json r = summary_of(rdir), p = summary_of(::testing::TempDir() + "/ch6_no_faults_4");
+  ASSERT_EQ(sampled("ch6_no_faults.yaml", {"duration=4"}, "ch6_no_faults_4_against_reference"), 0);
+  const std::string pdir = ::testing::TempDir() + "/ch6_no_faults_4_against_reference";
+  const nlohmann::json r = summary_of(rdir), p = summary_of(pdir);
   EXPECT_EQ(r["mode"], "reference");
   EXPECT_EQ(p["mode"], "sampled");
   EXPECT_EQ(r["steps_completed"], p["steps_completed"]);
   const auto truth_r = read_csv(rdir + "/traces/true_state.csv");
-  const auto truth_p = read_csv(::testing::TempDir() + "/ch6_no_faults_4/traces/true_state.csv");
+  const auto truth_p = read_csv(pdir + "/traces/true_state.csv");
   ASSERT_EQ(truth_r.size(), truth_p.size());
   double worst = 0.0;
   for (std::size_t k = 0; k < truth_r.size(); ++k)
@@ -145,6 +145,47 @@ TEST(Ch6Runs, TheReferenceAgreesWithTheSampledRunWhereBothAreSmooth) {
     const double gap = r["agents"][i]["min_inter_event_s"];
     EXPECT_GT(gap, 0.01) << i + 1;  // exact event times, not multiples of h
   }
+}
+
+/// The one check of Theorem 6.4.1 through the reversal: the invariant (6.28)
+/// for δ = −1, γ̄ = M̃₂ = 1 puts the end of β_{1,1} at −π and the peak of
+/// |z_{1,1,1}| at 117.44 rad (where H_1 = 0 at β = −2.9843).
+struct ReversalVerdict {
+  bool completed = false;
+  double peak = 0.0, beta_end = 0.0;
+  bool survived() const {
+    return completed && std::abs(peak / 117.44 - 1.0) < 0.01 && std::abs(beta_end + std::acos(-1.0)) < 1e-3;
+  }
+};
+
+ReversalVerdict reversal_verdict(const nlohmann::json& summary) {
+  ReversalVerdict v;
+  v.completed = summary["success"].get<bool>();
+  for (const auto& a : summary["agents"])
+    if (a["id"] == 1 && a.contains("max_abs_z1") && a.contains("beta_final_j")) {
+      v.peak = a["max_abs_z1"][0];
+      v.beta_end = a["beta_final_j"][0];
+    }
+  return v;
+}
+
+TEST(Ch6Runs, InContinuousTimeTheReversalIsSurvivedAndSampledItIsNot) {
+  // δ̄_{1,1} = −1 at 1 s alone, 3.2 s: past the transient at 2.94 s.
+  const std::vector<std::string> one_fault = {
+      "duration=3.2",
+      "attacks=[{name: reversal, kind: actuator_fault, links: [\"actuation:1->plant#0\"], elements: [0], from: 1, "
+      "delta: -1}]"};
+  ASSERT_EQ(reference("ch6_containment.yaml", one_fault, "ch6_ref_reversal"), 0);
+  const nlohmann::json r = summary_of(::testing::TempDir() + "/ch6_ref_reversal");
+  const ReversalVerdict continuous = reversal_verdict(r);
+  EXPECT_TRUE(continuous.survived()) << "peak " << continuous.peak << ", beta " << continuous.beta_end;
+  EXPECT_GT(r["agents"][0]["max_abs_u"].get<double>(), 1e12);  // the transient is real, not smoothed away
+  // The same check on the sampled run (h = 1 ms) fails: a named numeric failure of agent 1 in the transient.
+  EXPECT_EQ(sampled("ch6_containment.yaml", one_fault, "ch6_sampled_reversal"), 1);
+  const nlohmann::json p = summary_of(::testing::TempDir() + "/ch6_sampled_reversal");
+  EXPECT_FALSE(reversal_verdict(p).survived());
+  const std::string failure = p["failure"];
+  EXPECT_NE(failure.find("agent 1 (containment_nussbaum) while integrating [2.938"), std::string::npos) << failure;
 }
 
 TEST(Ch6Runs, TheReferenceRefusesAKindWithoutAContinuousLawAndAReplayAttack) {
