@@ -398,18 +398,6 @@ std::pair<double, double> interval(const Node& n, const std::string& path) {
   return {a, b};
 }
 
-void parse_integrator(const Node& n, const std::string& path, IntegratorSpec& I) {
-  MapReader ir(n, path, {"rtol", "atol", "max_internal_step", "max_num_steps"});
-  if (const Node* v = ir.opt("rtol")) I.rtol = positive(*v, ir.path("rtol"));
-  if (const Node* v = ir.opt("atol")) I.atol = positive(*v, ir.path("atol"));
-  if (const Node* v = ir.opt("max_internal_step")) I.max_internal_step = non_negative(*v, ir.path("max_internal_step"));
-  if (const Node* v = ir.opt("max_num_steps")) {
-    const long long k = integer(*v, ir.path("max_num_steps"));
-    if (k < 1 || k > std::numeric_limits<int>::max()) fail(*v, ir.path("max_num_steps"), "must be a positive int, got " + std::to_string(k));
-    I.max_num_steps = static_cast<int>(k);
-  }
-}
-
 /// Checks that a muparser expression of t parses and evaluates.
 void check_expression(const Node& n, const std::string& path, const std::string& expr) {
   try {

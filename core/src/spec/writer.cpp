@@ -56,16 +56,6 @@ void Writer::interval(double start, double end) {
   impl_->e << YAML::Flow << YAML::BeginSeq << fmt(start) << fmt(end) << YAML::EndSeq;
 }
 
-void Writer::integrator(const std::string& k, const IntegratorSpec& spec) {
-  key(k);
-  begin_map();
-  number("rtol", spec.rtol);
-  number("atol", spec.atol);
-  number("max_internal_step", spec.max_internal_step);
-  integer("max_num_steps", spec.max_num_steps);
-  end_map();
-}
-
 void Writer::comment(const std::string& text) { impl_->e << YAML::Comment(text); }
 
 std::string Writer::str() const {
