@@ -22,8 +22,8 @@ namespace {
 
 std::unique_ptr<AgentAlgorithm> make_algorithm(const Scenario& scenario, int id) {
   const AgentSpec& spec = scenario.agent(id);
-  const AgentKindEntry* kind = registry().agent(spec.estimator);
-  if (kind == nullptr) throw Error("agent " + std::to_string(id) + ": agent kind '" + spec.estimator + "' is not registered");
+  const AgentKindEntry* kind = registry().agent(spec.algorithm);
+  if (kind == nullptr) throw Error("agent " + std::to_string(id) + ": agent kind '" + spec.algorithm + "' is not registered");
   return kind->make(spec.spec, AgentSetup::of(scenario, id));
 }
 
@@ -209,7 +209,7 @@ class AgentNode final : public LockstepNode {
 
   void write_stats() const {
     nlohmann::json stats{{"id", id_},
-                         {"estimator", spec_.estimator},
+                         {"algorithm", spec_.algorithm},
                          {"transmissions", transmissions_},
                          {"blocked", blocked_},
                          {"messages_per_transmission", out_neighbours_.size()},

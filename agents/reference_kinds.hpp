@@ -7,7 +7,7 @@ namespace resbed {
 class Registry;
 
 /// Agent kind `luenberger` (agents/luenberger/luenberger_estimator.hpp), the
-/// default kind of an agent without `estimator:`.
+/// default kind of an agent without `algorithm:`.
 void register_luenberger(Registry& registry);
 
 }  // namespace resbed

@@ -9,21 +9,17 @@ namespace resbed {
 
 NoiseSource::NoiseSource(const NoiseSpec& spec, int n, uint64_t seed) : n_(n), rng_(seed) {
   if (n < 0) throw Error("NoiseSource: size must be >= 0");
-  if (spec.kind == "none") {
-    kind_ = Kind::kNone;
-  } else if (spec.kind == "uniform_ball") {
-    kind_ = Kind::kUniformBall;
+  kind_ = spec.kind;
+  if (kind_ == NoiseSpec::Kind::kUniformBall) {
     if (!(spec.bound_sq >= 0.0) || !std::isfinite(spec.bound_sq))
       throw Error("NoiseSource: bound_sq must be finite and >= 0");
     radius_ = std::sqrt(spec.bound_sq);
-  } else {
-    throw Error("NoiseSource: unknown noise kind '" + spec.kind + "'");
   }
 }
 
 Eigen::VectorXd NoiseSource::draw() {
   Eigen::VectorXd w = Eigen::VectorXd::Zero(n_);
-  if (kind_ == Kind::kNone || n_ == 0) return w;
+  if (kind_ == NoiseSpec::Kind::kNone || n_ == 0) return w;
   double norm = 0.0;
   do {
     for (int i = 0; i < n_; ++i) w[i] = rng_.normal();

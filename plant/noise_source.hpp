@@ -13,16 +13,16 @@
 namespace resbed {
 
 /// Draws w in R^n according to a NoiseSpec:
-///  - "none":          w = 0 (the Rng is not advanced);
-///  - "uniform_ball":  w uniform in the closed ball ||w||^2 <= bound_sq:
-///                     direction v = g / ||g|| with g ~ N(0, I_n) (n normals),
-///                     radius r = R u^(1/n), R = sqrt(bound_sq), u = uniform01().
-///                     Each draw consumes exactly 2n + 1 Rng outputs
-///                     (g = 0, probability ~0, is redrawn).
+///  - kNone:        w = 0 (the Rng is not advanced);
+///  - kUniformBall: w uniform in the closed ball ||w||^2 <= bound_sq:
+///                  direction v = g / ||g|| with g ~ N(0, I_n) (n normals),
+///                  radius r = R u^(1/n), R = sqrt(bound_sq), u = uniform01().
+///                  Each draw consumes exactly 2n + 1 Rng outputs
+///                  (g = 0, probability ~0, is redrawn).
 /// Deterministic: the sequence depends only on (spec, n, seed).
 class NoiseSource {
  public:
-  /// @pre n >= 0; kind in {"none", "uniform_ball"}; bound_sq >= 0 finite.
+  /// @pre n >= 0; bound_sq >= 0 finite.
   ///      Violations throw resbed::Error.
   NoiseSource(const NoiseSpec& spec, int n, uint64_t seed);
 
@@ -32,8 +32,7 @@ class NoiseSource {
   int size() const { return n_; }
 
  private:
-  enum class Kind { kNone, kUniformBall };
-  Kind kind_ = Kind::kNone;
+  NoiseSpec::Kind kind_ = NoiseSpec::Kind::kNone;
   int n_ = 0;
   double radius_ = 0.0;
   Rng rng_;

@@ -50,19 +50,17 @@ bool LuenbergerDesign::ok() const {
 
 std::string LuenbergerDesign::describe() const {
   std::ostringstream os;
-  os << (params.kind == "luenberger_hinf" ? "LMI [[He{P A_cl} + 2 alpha P + I, P G_w], [G_w^T P, -gamma^2 I]] < -delta I"
+  os << (params.objective == LuenbergerObjective::kHinf ? "LMI [[He{P A_cl} + 2 alpha P + I, P G_w], [G_w^T P, -gamma^2 I]] < -delta I"
                                           : "LMI He{P A_cl} + 2 alpha P < -delta I")
-     << " with I <= P_i <= mu I (kind " << params.kind << ", alpha = " << params.decay << ", delta = " << params.margin
+     << " with I <= P_i <= mu I (kind " << kLuenbergerObjectives.name(params.objective) << ", alpha = " << params.decay << ", delta = " << params.margin
      << ", mu = " << params.bound << ", L " << (params.design_L ? "designed" : "fixed") << ")";
   return os.str();
 }
 
 LuenbergerDesign design_luenberger(const NetworkEstimatorModel& m, const LuenbergerDesignParams& params) {
-  if (params.kind != "luenberger_decay" && params.kind != "luenberger_hinf")
-    throw Error("design: unknown kind '" + params.kind + "' (luenberger_decay, luenberger_hinf)");
   if (!(params.decay >= 0) || !(params.margin > 0) || !(params.bound > 1))
     throw Error("design: need decay >= 0, margin > 0, bound > 1");
-  const bool hinf = params.kind == "luenberger_hinf";
+  const bool hinf = params.objective == LuenbergerObjective::kHinf;
   if (hinf && m.noise_input.cols() == 0)
     throw Error("design: luenberger_hinf needs the augmented model (the noise enters the exosystem)");
   const int N = static_cast<int>(m.ids.size()), n = static_cast<int>(m.A.rows());

@@ -35,6 +35,7 @@
 #include <vector>
 
 #include "resbed/lmi/problem.hpp"
+#include "resbed/spec/choices.hpp"
 
 namespace resbed::lmi {
 
@@ -48,8 +49,16 @@ struct NetworkEstimatorModel {
   Eigen::MatrixXd noise_input;               ///< n x n_w per agent (may have 0 columns)
 };
 
+/// What the LMI bounds; the names are the design kinds.
+enum class LuenbergerObjective {
+  kDecay,  ///< the decay rate alpha (luenberger_decay)
+  kHinf,   ///< the H-infinity gain from the exosystem noise (luenberger_hinf)
+};
+inline const spec::Choices<LuenbergerObjective> kLuenbergerObjectives{
+    "design kind", {{"luenberger_decay", LuenbergerObjective::kDecay}, {"luenberger_hinf", LuenbergerObjective::kHinf}}};
+
 struct LuenbergerDesignParams {
-  std::string kind = "luenberger_decay";  ///< or "luenberger_hinf"
+  LuenbergerObjective objective = LuenbergerObjective::kDecay;
   double decay = 0.5;                     ///< alpha >= 0 [1/s]
   double margin = 1e-3;                   ///< delta > 0
   double bound = 100.0;                   ///< mu > 1

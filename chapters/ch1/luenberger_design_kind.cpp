@@ -1,7 +1,7 @@
 /// @file luenberger_design_kind.cpp
 /// Design kinds `luenberger_decay` and `luenberger_hinf` (luenberger_design.hpp
-/// states the LMIs): their `design:` keys, parse, canonical YAML, and the run
-/// that `resbed design` prints and writes as a gains file (section luenberger).
+/// states the LMIs): the field list of `design:`, and the run that `resbed
+/// design` prints and writes as a gains file (section luenberger).
 #include <cmath>
 #include <sstream>
 
@@ -17,37 +17,30 @@ namespace resbed::ch1 {
 
 namespace {
 
-using namespace spec;
+using spec::Archive;
+using spec::field;
 
-lmi::LuenbergerDesignParams parse(const MapReader& dr, const DesignParseContext& ctx) {
+void fields(Archive& a, lmi::LuenbergerDesignParams& d, const DesignParseContext&) {
+  a.visit("decay", d.decay, field("alpha: the required decay rate [1/s]").non_negative());
+  a.visit("margin", d.margin, field("delta: the strictness margin").positive());
+  a.visit("bound", d.bound, field("mu: I <= P_i <= mu I").greater_than(1.0).why("(I <= P_i <= bound I)"));
+  a.visit("design_L", d.design_L, field("design L_i too (else the scenario's L_ij)"));
+}
+
+/// The agents the design is for, and the objective its kind names.
+void validate(lmi::LuenbergerDesignParams& d, const DesignParseContext& ctx, const spec::FieldOrigins&) {
   const Scenario& sc = ctx.scenario;
-  lmi::LuenbergerDesignParams d;
-  d.kind = ctx.kind;
-  d.decay = dr.non_negative_or("decay", d.decay);
-  d.margin = dr.positive_or("margin", d.margin);
-  if (const Node* v = dr.opt("bound")) {
-    d.bound = number(*v, dr.path("bound"));
-    if (!(d.bound > 1.0)) fail(*v, dr.path("bound"), "must be > 1 (I <= P_i <= bound I), got " + fmt(d.bound));
-  }
-  d.design_L = dr.boolean_or("design_L", d.design_L);
+  d.objective = lmi::kLuenbergerObjectives.value(ctx.kind);
   for (const auto& a : sc.agents)
-    if (a.estimator != "luenberger")
-      ctx.fail("a luenberger design needs luenberger agents; agent " + std::to_string(a.id) + " runs '" + a.estimator + "'");
+    if (a.algorithm != "luenberger")
+      ctx.fail("a luenberger design needs luenberger agents; agent " + std::to_string(a.id) + " runs '" + a.algorithm + "'");
   const bool aug = !sc.agents.empty() && sc.agents.front().as<LuenbergerSpec>().augmented;
-  if (d.kind == "luenberger_hinf" &&
+  if (d.objective == lmi::LuenbergerObjective::kHinf &&
       (!aug || sc.plant.model != "linear_exosystem" || sc.plant.as<LinearExosystemSpec>().disturbance_size() == 0))
     ctx.fail("luenberger_hinf needs augmented estimators and an exosystem (n_d > 0)");
   for (const auto& a : sc.agents)
     if (a.as<LuenbergerSpec>().augmented != aug)
       ctx.fail("a luenberger design needs all agents to agree on luenberger.augmented");
-  return d;
-}
-
-void write(Writer& w, const lmi::LuenbergerDesignParams& d) {
-  w.number("decay", d.decay);
-  w.number("margin", d.margin);
-  w.number("bound", d.bound);
-  w.boolean("design_L", d.design_L);
 }
 
 /// The SDP in CSDP's dual form plus what is needed to rebuild the closed loop
@@ -100,7 +93,7 @@ DesignOutcome run(const Scenario& sc, const lmi::LuenbergerDesignParams& p) {
   const lmi::LuenbergerDesign d = lmi::design_luenberger(model, p);
   const int N = static_cast<int>(model.ids.size()), n = static_cast<int>(model.A.rows());
   std::ostringstream os;
-  os << "design " << sc.name << ": " << p.kind << " (alpha " << p.decay << ", delta " << p.margin << ", mu " << p.bound
+  os << "design " << sc.name << ": " << lmi::kLuenbergerObjectives.name(p.objective) << " (alpha " << p.decay << ", delta " << p.margin << ", mu " << p.bound
      << ", L " << (p.design_L ? "designed" : "fixed from the scenario") << ")\n"
      << "  problem:      " << N << " agents, n = " << n << ", " << d.unknowns << " unknowns (" << d.reduced
      << " after equalities), " << d.lmis << " LMIs, largest block " << d.largest_block << "\n"
@@ -122,7 +115,7 @@ DesignOutcome run(const Scenario& sc, const lmi::LuenbergerDesignParams& p) {
   out.title = "gains of the distributed Luenberger estimator (1.3)";
   out.comments = {d.describe()};
   out.section = "luenberger";
-  out.facts["design"] = {{"kind", p.kind}, {"decay", p.decay}, {"margin", p.margin}, {"bound", p.bound},
+  out.facts["design"] = {{"kind", lmi::kLuenbergerObjectives.name(p.objective)}, {"decay", p.decay}, {"margin", p.margin}, {"bound", p.bound},
                          {"design_L", p.design_L}};
   out.facts["solver"] = lmi::solver_facts(d.solution);
   out.facts["objective"] = {{"name", d.objective_name}, {"value", d.solution.objective}};
@@ -139,7 +132,13 @@ DesignOutcome run(const Scenario& sc, const lmi::LuenbergerDesignParams& p) {
 }
 
 DesignKind<lmi::LuenbergerDesignParams> kind(const std::string& name, const std::string& summary) {
-  return {name, summary, {"decay", "margin", "bound", "design_L"}, parse, write, run};
+  DesignKind<lmi::LuenbergerDesignParams> k;
+  k.name = name;
+  k.summary = summary;
+  k.fields = fields;
+  k.validate = validate;
+  k.run = run;
+  return k;
 }
 
 }  // namespace

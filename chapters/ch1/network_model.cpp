@@ -11,9 +11,9 @@ NetworkEstimatorModel network_model(const Scenario& sc) {
   if (sc.plant.model != "linear_exosystem") throw Error("design: the plant model must be linear_exosystem");
   if (sc.agents.empty()) throw Error("design: the scenario has no agents");
   const LinearExosystemSpec& pl = sc.plant.as<LinearExosystemSpec>();
-  const bool aug = sc.agents.front().estimator == "luenberger" && sc.agents.front().as<LuenbergerSpec>().augmented;
+  const bool aug = sc.agents.front().algorithm == "luenberger" && sc.agents.front().as<LuenbergerSpec>().augmented;
   for (const auto& a : sc.agents) {
-    if (a.estimator != "luenberger") throw Error("design: agent " + std::to_string(a.id) + " is not a luenberger agent");
+    if (a.algorithm != "luenberger") throw Error("design: agent " + std::to_string(a.id) + " is not a luenberger agent");
     if (a.as<LuenbergerSpec>().augmented != aug) throw Error("design: agents disagree on luenberger.augmented");
   }
   const int nx = pl.state_size(), nd = pl.disturbance_size();

@@ -160,7 +160,7 @@ Built build_hinf(const Layout& L, const MatrixXd& Mref, const Ch3HinfParams& prm
   pb.add_norm_bound("||R_i|| <= mu", b.R, prm.bound);
   const Expr Phi2 = P * L.B - Q * L.D;
   const Eigen::Index r = Mref.rows();
-  if (prm.uncertainty == "lipschitz") {
+  if (prm.uncertainty == Ch3Uncertainty::kLipschitz) {
     const Var t1 = pb.scalar("tau1"), t2 = pb.scalar("tau2");
     const Eigen::Index ng = L.Gt.cols(), nh = L.Hbar.cols(), nu1 = L.U1b.rows(), nu2 = L.U2b.rows();
     const Expr Phi1 = sym(P * L.Abar - Q * L.Cbar + cons) + 2.0 * prm.decay * P;
@@ -182,17 +182,15 @@ Built build_hinf(const Layout& L, const MatrixXd& Mref, const Ch3HinfParams& prm
     pb.add_lmi("tau2 > 0", pb.x(t2), Sense::kPositive, prm.margin);
     pb.add_lmi("tau1 <= mu", Expr(MatrixXd::Constant(1, 1, prm.bound)) - pb.x(t1), Sense::kPositive, 0.0);
     pb.add_lmi("tau2 <= mu", Expr(MatrixXd::Constant(1, 1, prm.bound)) - pb.x(t2), Sense::kPositive, 0.0);
-  } else if (prm.uncertainty == "polytopic" || prm.uncertainty == "nominal") {
+  } else {  // kPolytopic, kNominal
     if (L.Gx.size() == 0) throw Error("ch3 design: polytopic needs G n x n and h of size n");
-    const std::vector<double> vertices = prm.uncertainty == "nominal" ? std::vector<double>{0.0} : std::vector<double>{-1.0, 1.0};
+    const std::vector<double> vertices = prm.uncertainty == Ch3Uncertainty::kNominal ? std::vector<double>{0.0} : std::vector<double>{-1.0, 1.0};
     for (double a : vertices) {
       const Expr Phi1 = sym(P * MatrixXd(L.Abar + a * L.Gx) - Q * MatrixXd(L.Cbar + a * L.Hx) + cons) +
                         2.0 * prm.decay * P + Expr(MatrixXd(Mref.transpose() * Mref));
       pb.add_lmi("bounded real lemma at a = " + std::to_string(a), blocks({{Phi1, Phi2}, {std::nullopt, -gI}}),
                  Sense::kNegative, prm.margin);
     }
-  } else {
-    throw Error("ch3 design: unknown uncertainty '" + prm.uncertainty + "' (lipschitz, polytopic, nominal)");
   }
   return b;
 }
@@ -214,7 +212,7 @@ bool Ch3HinfDesign::ok() const { return usable(solution) && verification.passed 
 
 std::string Ch3HinfDesign::describe() const {
   std::ostringstream os;
-  os << lmi_name << " (stage " << to_string(stage) << ", uncertainty " << params.uncertainty << ", decay " << params.decay << ", gamma requested "
+  os << lmi_name << " (stage " << to_string(stage) << ", uncertainty " << kCh3Uncertainties.name(params.uncertainty) << ", decay " << params.decay << ", gamma requested "
      << params.gamma << ", margin " << params.margin << ", p_min " << params.p_min << ", mu " << params.bound << ")";
   return os.str();
 }
@@ -290,7 +288,7 @@ Ch3HinfDesign design_ch3_hinf(const Ch3NetworkModel& model, Ch3Stage stage, cons
   }
   d.closed_loop = ch3_error_matrix(model, stage, d.agents);
   d.max_real_eigenvalue = d.closed_loop.eigenvalues().real().maxCoeff();
-  if (params.uncertainty == "polytopic")
+  if (params.uncertainty == Ch3Uncertainty::kPolytopic)
     for (double a : {-1.0, 1.0})
       d.max_real_eigenvalue =
           std::max(d.max_real_eigenvalue, ch3_error_matrix(model, stage, d.agents, a).eigenvalues().real().maxCoeff());

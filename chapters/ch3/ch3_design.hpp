@@ -69,6 +69,7 @@
 #include <vector>
 
 #include "resbed/lmi/problem.hpp"
+#include "resbed/spec/choices.hpp"
 
 namespace resbed::lmi {
 
@@ -99,13 +100,23 @@ enum class Ch3Stage {
 };
 const char* to_string(Ch3Stage s);
 
+/// How the H-infinity LMI bounds the nonlinearities g and h.
+enum class Ch3Uncertainty {
+  kLipschitz,  ///< the S-procedure of (3.14)-(3.17), as written
+  kPolytopic,  ///< g, h on the vertices a = -1, 1 (variant)
+  kNominal,    ///< g = h = 0 (variant)
+};
+inline const spec::Choices<Ch3Uncertainty> kCh3Uncertainties{
+    "uncertainty",
+    {{"lipschitz", Ch3Uncertainty::kLipschitz}, {"polytopic", Ch3Uncertainty::kPolytopic}, {"nominal", Ch3Uncertainty::kNominal}}};
+
 struct Ch3HinfParams {
   double gamma = 0.3;           ///< requested attenuation level
   double gamma_factor = 1.1;    ///< if gamma is infeasible: design at gamma_factor * gamma_min
   double margin = 1e-3;         ///< strictness margin of the main LMI
   double p_min = 1e-2;          ///< P blocks >= p_min I
   double bound = 100.0;         ///< P blocks <= mu I, gain-variable norms <= mu
-  std::string uncertainty = "lipschitz";  ///< "lipschitz" (thesis), "polytopic" or "nominal" (variants)
+  Ch3Uncertainty uncertainty = Ch3Uncertainty::kLipschitz;
   double decay = 0.0;           ///< alpha >= 0: + 2 alpha P in the (1,1) block (variant; thesis: 0)
   Eigen::MatrixXd M_x;          ///< reference output on e_xi (r x n), thesis M_inf
   Eigen::MatrixXd M_p;          ///< reference output on e_pi (r_p x p_i); empty: none

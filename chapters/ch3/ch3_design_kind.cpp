@@ -1,7 +1,7 @@
 /// @file ch3_design_kind.cpp
 /// Design kinds `ch3_three_stage` (Theorems 3.3.1, 3.4.1, 3.5.1) and
-/// `ch3_hinf_baseline` (ch3_design.hpp states the LMIs): their `design:`
-/// keys, parse, canonical YAML, the model of a scenario, and the run that
+/// `ch3_hinf_baseline` (ch3_design.hpp states the LMIs): the field list of
+/// `design:`, the model of a scenario, and the run that
 /// `resbed design` prints and writes as a gains file.
 #include <cmath>
 #include <sstream>
@@ -47,61 +47,38 @@ namespace ch3 {
 
 namespace {
 
-using namespace spec;
+using spec::Archive;
+using spec::field;
+using spec::fmt;
 
-Ch3DesignSpec parse(const MapReader& dr, const DesignParseContext& ctx) {
-  const Scenario& sc = ctx.scenario;
-  Ch3DesignSpec c;
-  if (sc.plant.model != "ch3_multi_disturbance") ctx.fail("a " + ctx.kind + " design needs plant.model ch3_multi_disturbance");
-  const std::string want = ctx.kind == "ch3_three_stage" ? "three_stage" : "hinf_baseline";
-  for (const auto& a : sc.agents)
-    if (a.estimator != want)
-      ctx.fail("a " + ctx.kind + " design needs " + want + " agents; agent " + std::to_string(a.id) + " runs '" +
-               a.estimator + "'");
-  c.gamma = dr.positive_or("gamma", c.gamma);
-  c.gamma_n = dr.positive_or("gamma_n", c.gamma_n);
-  if (const Node* v = dr.opt("gamma_factor")) {
-    c.gamma_factor = number(*v, dr.path("gamma_factor"));
-    if (!(c.gamma_factor >= 1.0)) fail(*v, dr.path("gamma_factor"), "must be >= 1, got " + fmt(c.gamma_factor));
-  }
-  if (const Node* v = dr.opt("uncertainty")) {
-    c.uncertainty = nonempty_text(*v, dr.path("uncertainty"));
-    if (c.uncertainty != "lipschitz" && c.uncertainty != "polytopic" && c.uncertainty != "nominal")
-      fail(*v, dr.path("uncertainty"), "unknown uncertainty '" + c.uncertainty + "' (lipschitz, polytopic, nominal)");
-  }
-  c.decay = dr.non_negative_or("decay", c.decay);
-  const Eigen::Index nx = sc.plant.as<Ch3PlantSpec>().A.rows();
-  c.M_inf = dr.matrix_or("M_inf", -1, nx, "r x n_x", Eigen::MatrixXd::Ones(1, nx));
-  c.margin = dr.positive_or("margin", c.margin);
-  c.p_min = dr.positive_or("p_min", c.p_min);
-  if (const Node* v = dr.opt("bound")) {
-    c.bound = number(*v, dr.path("bound"));
-    if (!(c.bound > c.p_min)) fail(*v, dr.path("bound"), "must be > p_min " + fmt(c.p_min) + ", got " + fmt(c.bound));
-  }
-  c.varepsilon = dr.positive_or("varepsilon", c.varepsilon);
-  c.detector_bound = c.bound;
-  if (const Node* v = dr.opt("detector_bound")) {
-    c.detector_bound = number(*v, dr.path("detector_bound"));
-    if (!(c.detector_bound > c.p_min))
-      fail(*v, dr.path("detector_bound"), "must be > p_min " + fmt(c.p_min) + ", got " + fmt(c.detector_bound));
-  }
-  c.M2 = dr.positive_or("M2", c.M2);
-  return c;
+void fields(Archive& a, Ch3DesignSpec& c, const DesignParseContext& ctx) {
+  const Eigen::Index nx = ctx.plant<Ch3PlantSpec>("ch3_multi_disturbance").A.rows();
+  a.visit("gamma", c.gamma, field("gamma of Omega (3.14)").positive());
+  a.visit("gamma_n", c.gamma_n, field("gamma_n of Omega_2 (3.31) (thesis: not given)").positive());
+  a.visit("gamma_factor", c.gamma_factor, field("an infeasible gamma: design at gamma_factor x gamma_min").at_least(1.0));
+  a.visit("uncertainty", c.uncertainty, lmi::kCh3Uncertainties, field("how the LMIs bound g and h: as written, or a variant"));
+  a.visit("decay", c.decay, field("alpha: + 2 alpha P (variant; thesis: 0)").non_negative());
+  if (a.reading()) c.M_inf = Eigen::MatrixXd::Ones(1, nx);
+  a.visit("M_inf", c.M_inf, field("the reference output M_inf (default [1 ... 1])").shape(-1, nx, "r x n_x"));
+  a.visit("margin", c.margin, field("strictness margin of the main LMIs").positive());
+  a.visit("p_min", c.p_min, field("P blocks >= p_min I").positive());
+  a.visit("bound", c.bound, field("mu: P blocks <= mu I, gain-variable norms <= mu (> p_min)"));
+  a.check(!a.present("bound") || c.bound > c.p_min, "bound", "must be > p_min " + spec::fmt(c.p_min) + ", got " + spec::fmt(c.bound));
+  a.visit("varepsilon", c.varepsilon, field("varepsilon of (3.23)").positive());
+  if (a.reading()) c.detector_bound = c.bound;
+  a.visit("detector_bound", c.detector_bound, field("P_i <= this in Omega_1 (default: bound)"));
+  a.check(!a.present("detector_bound") || c.detector_bound > c.p_min, "detector_bound",
+          "must be > p_min " + spec::fmt(c.p_min) + ", got " + spec::fmt(c.detector_bound));
+  a.visit("M2", c.M2, field("M_2 = M2 I of the detector").positive());
 }
 
-void write(Writer& w, const Ch3DesignSpec& c) {
-  w.number("gamma", c.gamma);
-  w.number("gamma_n", c.gamma_n);
-  w.number("gamma_factor", c.gamma_factor);
-  w.text("uncertainty", c.uncertainty);
-  w.number("decay", c.decay);
-  w.matrix("M_inf", c.M_inf);
-  w.number("margin", c.margin);
-  w.number("bound", c.bound);
-  w.number("p_min", c.p_min);
-  w.number("varepsilon", c.varepsilon);
-  w.number("detector_bound", c.detector_bound);
-  w.number("M2", c.M2);
+/// Every agent runs the estimator the design is for.
+void validate(Ch3DesignSpec&, const DesignParseContext& ctx, const spec::FieldOrigins&) {
+  const std::string want = ctx.kind == "ch3_three_stage" ? "three_stage" : "hinf_baseline";
+  for (const auto& a : ctx.scenario.agents)
+    if (a.algorithm != want)
+      ctx.fail("a " + ctx.kind + " design needs " + want + " agents; agent " + std::to_string(a.id) + " runs '" +
+               a.algorithm + "'");
 }
 
 std::string num(double v) {
@@ -110,7 +87,7 @@ std::string num(double v) {
 }
 
 void print_hinf(std::ostream& os, const lmi::Ch3HinfDesign& d) {
-  os << "  " << d.lmi_name << ", uncertainty " << d.params.uncertainty << ", decay " << d.params.decay << ":\n"
+  os << "  " << d.lmi_name << ", uncertainty " << lmi::kCh3Uncertainties.name(d.params.uncertainty) << ", decay " << d.params.decay << ":\n"
      << "    size:          " << d.unknowns << " unknowns, " << d.lmis << " LMIs, largest block " << d.largest_block << "\n"
      << "    gamma_min:     " << (d.gamma_min_found ? num(d.gamma_min) : std::string("none")) << " (CSDP "
      << lmi::to_string(d.min_solution.status) << ", code " << d.min_solution.solver_code << ", "
@@ -128,7 +105,7 @@ void print_hinf(std::ostream& os, const lmi::Ch3HinfDesign& d) {
 
 nlohmann::ordered_json hinf_facts(const lmi::Ch3HinfDesign& d) {
   return {{"lmi", d.lmi_name},
-          {"uncertainty", d.params.uncertainty},
+          {"uncertainty", lmi::kCh3Uncertainties.name(d.params.uncertainty)},
           {"decay", d.params.decay},
           {"gamma_requested", d.params.gamma},
           {"gamma_min", d.gamma_min},
@@ -245,19 +222,23 @@ DesignOutcome run(const Scenario& sc, const Ch3DesignSpec& c, bool three) {
   return out;
 }
 
-const std::vector<std::string> kKeys{"gamma", "gamma_n", "gamma_factor", "uncertainty", "decay", "M_inf", "margin",
-                                     "bound", "p_min", "varepsilon", "detector_bound", "M2"};
-
 }  // namespace
 
 void register_designs(Registry& registry) {
-  registry.add_design(DesignKind<Ch3DesignSpec>{
+  auto kind = [](std::string name, std::string summary, bool three) {
+    DesignKind<Ch3DesignSpec> k;
+    k.name = std::move(name);
+    k.summary = std::move(summary);
+    k.fields = fields;
+    k.validate = validate;
+    k.run = [three](const Scenario& sc, const Ch3DesignSpec& c) { return run(sc, c, three); };
+    return k;
+  };
+  registry.add_design(kind(
       "ch3_three_stage",
-      "Theorems 3.3.1 (Omega), 3.4.1 (Omega_1, beta of (3.23)) and 3.5.1 (Omega_2) for the three-stage estimator",
-      kKeys, parse, write, [](const Scenario& sc, const Ch3DesignSpec& c) { return run(sc, c, true); }});
-  registry.add_design(DesignKind<Ch3DesignSpec>{
-      "ch3_hinf_baseline", "the H-infinity LMI of the generic distributed baseline estimator (chapter 3)", kKeys, parse,
-      write, [](const Scenario& sc, const Ch3DesignSpec& c) { return run(sc, c, false); }});
+      "Theorems 3.3.1 (Omega), 3.4.1 (Omega_1, beta of (3.23)) and 3.5.1 (Omega_2) for the three-stage estimator", true));
+  registry.add_design(
+      kind("ch3_hinf_baseline", "the H-infinity LMI of the generic distributed baseline estimator (chapter 3)", false));
 }
 
 }  // namespace ch3

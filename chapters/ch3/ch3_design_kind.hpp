@@ -17,7 +17,7 @@ struct Ch3DesignSpec {
   double gamma = 0.3;            ///< gamma of Omega (3.14)
   double gamma_n = 0.3;          ///< gamma_n of Omega_2 (3.31) (thesis: not given)
   double gamma_factor = 1.1;     ///< infeasible gamma: design at factor * gamma_min
-  std::string uncertainty = "lipschitz";  ///< lipschitz (as written) | polytopic | nominal (variants)
+  lmi::Ch3Uncertainty uncertainty = lmi::Ch3Uncertainty::kLipschitz;
   double decay = 0.0;            ///< alpha: + 2 alpha P (variant; thesis: 0)
   Eigen::MatrixXd M_inf;         ///< 1 x n_x, thesis M_inf = [1 1]
   double margin = 1e-3;          ///< strictness margin of the main LMIs

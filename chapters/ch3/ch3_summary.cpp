@@ -99,7 +99,7 @@ void add_ch3_summary(const Scenario& sc, nlohmann::json& summary) {
       if (id >= 1 && id <= sc.agent_count()) agent["bias_phases"] = ch3_bias_phases(sc, id, t_end);
     }
   }
-  if (std::none_of(sc.agents.begin(), sc.agents.end(), [](const AgentSpec& a) { return a.estimator == "three_stage"; }))
+  if (std::none_of(sc.agents.begin(), sc.agents.end(), [](const AgentSpec& a) { return a.algorithm == "three_stage"; }))
     return;
   const double t_end = summary.value("sim_time_s", sc.duration);
   nlohmann::json& metrics = summary["metrics"];
@@ -108,7 +108,7 @@ void add_ch3_summary(const Scenario& sc, nlohmann::json& summary) {
   bool all_switched = true;
   for (auto& agent : summary["agents"]) {
     const int id = agent.value("id", 0);
-    if (id < 1 || id > sc.agent_count() || sc.agents[static_cast<size_t>(id - 1)].estimator != "three_stage") continue;
+    if (id < 1 || id > sc.agent_count() || sc.agents[static_cast<size_t>(id - 1)].algorithm != "three_stage") continue;
     const ThreeStageSpec& spec = sc.agents[static_cast<size_t>(id - 1)].as<ThreeStageSpec>();
     if (id == 1) {
       metrics["epsilon"] = spec.epsilon;

@@ -1,7 +1,6 @@
 /// @file event_resilient_design_kind.cpp
 /// Design kind `event_resilient` (Theorem 4.5.1; event_resilient_design.hpp
-/// states the LMI): its `design:` keys, parse, canonical YAML, the model of a
-/// scenario, and the run that `resbed design` prints and writes as a gains
+/// states the LMI): the field list of `design:`, the model of a scenario, and the run that `resbed design` prints and writes as a gains
 /// file (section event_resilient).
 #include <algorithm>
 #include <cmath>
@@ -58,7 +57,7 @@ EventResilientModel event_resilient_model(const Scenario& sc) {
     if (!design_W) {
       if (spec.W.size() != static_cast<size_t>(N))
         throw Error("design: kind event_resilient needs design.W (one row W_i per agent) or design_W: true");
-      m.W.push_back(spec.W[static_cast<size_t>(a.id - 1)]);
+      m.W.push_back(spec.W[static_cast<size_t>(a.id - 1)].transpose());
     }
   }
   return m;
@@ -70,90 +69,59 @@ namespace ch4 {
 
 namespace {
 
-using namespace spec;
+using spec::Archive;
+using spec::field;
 
-EventResilientDesignSpec parse(const MapReader& dr, const DesignParseContext& ctx) {
-  const Scenario& sc = ctx.scenario;
-  EventResilientDesignSpec spec;
+void fields(Archive& a, EventResilientDesignSpec& spec, const DesignParseContext& ctx) {
   lmi::EventResilientDesignParams& d = spec.params;
-  d.margin = dr.positive_or("margin", d.margin);
-  if (sc.plant.model != "linear_exosystem") ctx.fail("kind event_resilient needs plant.model linear_exosystem");
-  const LinearExosystemSpec& pl = sc.plant.as<LinearExosystemSpec>();
-  if (pl.F.cols() != 1)
-    ctx.fail("kind event_resilient needs plant.F of shape n_x x 1 (the deception input matrix of (4.1)), got " +
-             shape(pl.F.rows(), pl.F.cols()));
-  if (pl.disturbance_size() == 0) ctx.fail("kind event_resilient needs an exosystem (n_d > 0)");
-  double rho = d.rho.front(), q = d.q.front();
-  const std::pair<const char*, double*> positives[] = {
-      {"Theta", &d.Theta}, {"theta1_max", &d.theta1_max}, {"theta3_min", &d.theta3_min}, {"theta2", &d.theta2},
-      {"p_min", &d.p_min}, {"rho", &rho},                 {"sigma", &d.sigma},           {"a1", &d.a1}};
-  for (const auto& [key, dst] : positives) *dst = dr.positive_or(key, *dst);
-  q = dr.non_negative_or("q", q);
-  d.rho = {rho};
-  d.q = {q};
-  if (const Node* v = dr.opt("varrho0_ratio")) {
-    d.varrho0_ratio = number(*v, dr.path("varrho0_ratio"));
-    if (!(d.varrho0_ratio > 0.0 && d.varrho0_ratio < 1.0))
-      fail(*v, dr.path("varrho0_ratio"), "must be in (0, 1) (0 < varrho_0 < varrho_1), got " + fmt(d.varrho0_ratio));
-  }
-  if (const Node* v = dr.opt("bound")) {
-    d.bound = number(*v, dr.path("bound"));
-    if (!(d.bound > d.p_min))
-      fail(*v, dr.path("bound"), "must be > p_min " + fmt(d.p_min) + " (p_min I <= P_i <= bound I), got " + fmt(d.bound));
-  } else if (d.bound = 10.0; !(d.bound > d.p_min)) {  // this kind's default bound
-    fail(dr.req("p_min"), dr.path("p_min"), "must be < bound " + fmt(d.bound) + " (p_min I <= P_i <= bound I)");
-  }
-  d.design_W = dr.boolean_or("design_W", d.design_W);
-  const Node* wn = dr.opt("W");
-  if (wn != nullptr && wn->is_null()) wn = nullptr;  // `W: null` (e.g. --set design.W=null) reads as absent
-  if (d.design_W && wn != nullptr)
-    fail(*wn, dr.path("W"), "must be absent with design_W: true (the W_i are then unknowns of the LMI)");
-  const bool agents_have_W = std::all_of(sc.agents.begin(), sc.agents.end(),
-                                         [](const AgentSpec& a) { return a.estimator == "event_resilient"; });
-  if (!d.design_W && wn == nullptr && agents_have_W) {
-    for (const AgentSpec& a : sc.agents) spec.W.push_back(a.as<EventResilientSpec>().W);  // the agents' own W_i
-  } else if (!d.design_W) {
-    if (wn == nullptr)
-      fail(dr.node(), dr.path("W"),
-           "missing required key 'W' (one row W_i, 1 x m_i, per agent; or design_W: true; event_resilient agents "
-           "give their own W)");
-    const Node& ws = seq(*wn, dr.path("W"));
-    const int N = sc.agent_count();
-    if (static_cast<int>(ws.items.size()) != N)
-      fail(ws, dr.path("W"), "expected one row W_i per agent (N = " + std::to_string(N) + "), got " +
-                                 std::to_string(ws.items.size()));
-    for (int i = 0; i < N; ++i) {
-      const SensorDescriptor* s = sc.plant.descriptor.sensor_of(i + 1);
-      const int mi = s ? s->output_size() : 0;
-      const Eigen::VectorXd w = vector(ws.items[static_cast<size_t>(i)], index(dr.path("W"), static_cast<size_t>(i)), mi,
-                                       "m_i = " + std::to_string(mi) + " sensor rows of agent " + std::to_string(i + 1));
-      spec.W.push_back(w.transpose());
-    }
-  }
-  return spec;
+  a.visit("margin", d.margin, field("strictness margin of the main LMI").positive());
+  a.visit("bound", d.bound, field("P_i <= bound I (> p_min)"));
+  a.visit("Theta", d.Theta, field("Theta of (4.23) [1/s]").positive());
+  a.visit("theta1_max", d.theta1_max, field("upper bound on the unknown theta1").positive());
+  a.visit("theta3_min", d.theta3_min, field("lower bound on theta3 = 1/tau3").positive());
+  a.visit("theta2", d.theta2, field("theta2 of (4.27)").positive());
+  a.visit("p_min", d.p_min, field("P_i >= p_min I").positive());
+  a.visit("design_W", d.design_W, field("the W_i are unknowns of the LMI too"));
+  a.visit_as<double>("rho", [&] { return d.rho.front(); }, [&](double v) { d.rho = {v}; },
+                     field("rho_i of (4.25), every agent").positive());
+  a.visit_as<double>("q", [&] { return d.q.front(); }, [&](double v) { d.q = {v}; },
+                     field("q_i of (4.25), every agent").non_negative());
+  a.visit("sigma", d.sigma, field("sigma of (4.26) [s]").positive());
+  a.visit("a1", d.a1, field("abar_1 of (4.22) [1/s]").positive());
+  a.visit("varrho0_ratio", d.varrho0_ratio,
+          field("varrho_0 = ratio varrho_1").greater_than(0.0).less_than(1.0).why("(0 < varrho_0 < varrho_1)"));
+  a.check(!(d.design_W && a.present("W")), "W", "must be absent with design_W: true (the W_i are then unknowns of the LMI)");
+  const Scenario& sc = ctx.scenario;
+  const int N = sc.agent_count();
+  a.visit_list("W", spec.W, [&](Archive& a, Eigen::VectorXd& w, std::size_t i) {
+    const SensorDescriptor* s = sc.plant.descriptor.sensor_of(static_cast<int>(i) + 1);
+    const int mi = s ? s->output_size() : 0;
+    a.visit("", w, field("W_i").entries(mi, "m_i = " + std::to_string(mi) + " sensor rows of agent " + std::to_string(i + 1)));
+  }, field("one row W_i (1 x m_i) per agent, by id; absent: the event_resilient agents' own W_i")
+         .entries(N, "", "expected one row W_i per agent (N = " + std::to_string(N) + ")")
+         .null_reads_absent()
+         .omit_if(d.design_W));
 }
 
-void write(Writer& w, const EventResilientDesignSpec& spec) {
+/// The plant the LMI needs, the bound above p_min, and W from the agents when not given.
+void validate(EventResilientDesignSpec& spec, const DesignParseContext& ctx, const spec::FieldOrigins& at) {
   const lmi::EventResilientDesignParams& d = spec.params;
-  w.number("margin", d.margin);
-  w.number("bound", d.bound);
-  w.number("Theta", d.Theta);
-  w.number("theta1_max", d.theta1_max);
-  w.number("theta3_min", d.theta3_min);
-  w.number("theta2", d.theta2);
-  w.number("p_min", d.p_min);
-  w.boolean("design_W", d.design_W);
-  w.number("rho", d.rho.front());
-  w.number("q", d.q.front());
-  w.number("sigma", d.sigma);
-  w.number("a1", d.a1);
-  w.number("varrho0_ratio", d.varrho0_ratio);
-  if (!d.design_W) {
-    w.key("W");
-    w.begin_seq();
-    for (const auto& row : spec.W) w.vector(Eigen::VectorXd(row.transpose()));
-    w.end_seq();
+  const LinearExosystemSpec& pl = ctx.plant<LinearExosystemSpec>("linear_exosystem");
+  if (pl.F.cols() != 1)
+    ctx.fail("kind event_resilient needs plant.F of shape n_x x 1 (the deception input matrix of (4.1)), got " +
+             spec::shape(pl.F.rows(), pl.F.cols()));
+  if (pl.disturbance_size() == 0) ctx.fail("kind event_resilient needs an exosystem (n_d > 0)");
+  if (!(d.bound > d.p_min)) {
+    if (at.has("bound"))
+      at.fail("bound", "must be > p_min " + spec::fmt(d.p_min) + " (p_min I <= P_i <= bound I), got " + spec::fmt(d.bound));
+    at.fail("p_min", "must be < bound " + spec::fmt(d.bound) + " (p_min I <= P_i <= bound I)");
   }
+  if (d.design_W || at.has("W")) return;
+  const std::vector<AgentSpec>& agents = ctx.scenario.agents;
+  if (!std::all_of(agents.begin(), agents.end(), [](const AgentSpec& a) { return a.algorithm == "event_resilient"; }))
+    at.fail("W", "missing required key 'W' (one row W_i, 1 x m_i, per agent; or design_W: true; event_resilient agents "
+                 "give their own W)");
+  for (const AgentSpec& a : agents) spec.W.push_back(a.as<EventResilientSpec>().W.row(0).transpose());  // their own W_i
 }
 
 /// Theorem 4.5.1's SDP plus y = y0 + N z (the equality (4.24) is eliminated),
@@ -274,15 +242,13 @@ DesignOutcome run(const Scenario& sc, const EventResilientDesignSpec& spec) {
 }  // namespace
 
 void register_event_resilient_design(Registry& registry) {
-  registry.add_design(DesignKind<EventResilientDesignSpec>{
-      "event_resilient",
-      "Theorem 4.5.1: K_i, G_i, M_i, J_i (and W_i) of the event-triggered resilient estimator (chapter 4)",
-      {"margin", "bound", "Theta", "theta1_max", "theta3_min", "theta2", "p_min", "design_W", "rho", "q", "sigma",
-       "a1", "varrho0_ratio", "W"},
-      parse,
-      write,
-      run,
-  });
+  DesignKind<EventResilientDesignSpec> kind;
+  kind.name = "event_resilient";
+  kind.summary = "Theorem 4.5.1: K_i, G_i, M_i, J_i (and W_i) of the event-triggered resilient estimator (chapter 4)";
+  kind.fields = fields;
+  kind.validate = validate;
+  kind.run = run;
+  registry.add_design(std::move(kind));
 }
 
 }  // namespace ch4

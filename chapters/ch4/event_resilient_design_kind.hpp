@@ -12,10 +12,10 @@
 namespace resbed {
 
 /// `design:` of kind event_resilient: the LMI parameters and the W_i
-/// (one row 1 x m_i per agent by id; empty with design_W).
+/// (the m_i entries of row W_i per agent by id; empty with design_W).
 struct EventResilientDesignSpec {
   lmi::EventResilientDesignParams params;
-  std::vector<Eigen::MatrixXd> W;
+  std::vector<Eigen::VectorXd> W;
 };
 
 namespace lmi {

@@ -45,8 +45,8 @@ EventResilientEstimator::EventResilientEstimator(const LinearExosystemSpec& plan
   require(spec.W.rows() == 1 && spec.W.cols() == m_, "W must be 1 x m_i");
   require(spec.x0.size() == nx_ && spec.d0.size() == nd_, "x0/d0 sizes");
   require(D_.rows() == m_ && D_.cols() == nd_, "D must be m_i x n_d");
-  if (spec.compensation == "oracle") oracle_.emplace(spec.oracle_signal);
-  adaptive_ = spec.compensation == "adaptive";
+  if (spec.compensation == Compensation::kOracle) oracle_.emplace(spec.oracle_signal);
+  adaptive_ = spec.compensation == Compensation::kAdaptive;
   use_cvode(nx_ + nd_ + 2, spec.integrator);
   w_ = Eigen::VectorXd::Zero(nx_ + nd_ + 2);
   w_.head(nx_) = spec.x0;
@@ -72,8 +72,8 @@ Eigen::VectorXd EventResilientEstimator::xi_star() const {
 }
 
 double EventResilientEstimator::v_of(double t, double wd, double eps_hat) const {
-  if (spec_.compensation == "none") return 0.0;
-  if (spec_.compensation == "oracle") return t >= spec_.oracle_from - 1e-9 * h() ? (*oracle_)(t) : 0.0;
+  if (spec_.compensation == Compensation::kNone) return 0.0;
+  if (spec_.compensation == Compensation::kOracle) return t >= spec_.oracle_from - 1e-9 * h() ? (*oracle_)(t) : 0.0;
   const double p = phi(t);
   const double num = eps_hat * eps_hat * p * p;
   return spec_.compensation_sign * num / std::sqrt(wd * wd * num + spec_.epsilon) * wd;
@@ -143,7 +143,7 @@ void EventResilientEstimator::advance(uint32_t k) {
 std::optional<Eigen::VectorXd> EventResilientEstimator::transmission(uint32_t k) {
   const int64_t index = static_cast<int64_t>(k) + 1;  // the instant t_{k+1}
   bool fire = false;
-  if (last_event_index_ < 0 || spec_.trigger == "periodic") {
+  if (last_event_index_ < 0 || spec_.trigger == Trigger::kPeriodic) {
     fire = true;
   } else if (dos_mode_) {
     fire = index - last_event_index_ >= sigma_steps_;

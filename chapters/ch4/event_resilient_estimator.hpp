@@ -128,7 +128,7 @@ class EventResilientEstimator final : public SampledAgent {
   std::map<uint32_t, Eigen::VectorXd> outstanding_;  ///< sent step -> value, outcome unknown
   Eigen::VectorXd s_star_own_;                     ///< (4.13), own entry
   bool dos_mode_ = false;
-  bool adaptive_ = false;  ///< spec_.compensation == "adaptive", decided once
+  bool adaptive_ = false;  ///< spec_.compensation == kAdaptive, decided once
   int64_t last_event_index_ = -1;  ///< step index of the instant of the last event
   int64_t sigma_steps_ = 1;
   // Statistics.

@@ -10,16 +10,6 @@
 
 namespace resbed::ch5 {
 
-const char* to_string(ModeOrder order) {
-  switch (order) {
-    case ModeOrder::kLexicographic:
-      return "lexicographic";
-    case ModeOrder::kColexicographic:
-      return "colexicographic";
-  }
-  return "?";
-}
-
 long long binomial(int l, int s) {
   if (s < 0 || s > l) return 0;
   long long c = 1;

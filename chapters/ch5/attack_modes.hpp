@@ -25,10 +25,13 @@
 #include <string>
 #include <vector>
 
+#include "resbed/spec/choices.hpp"
+
 namespace resbed::ch5 {
 
 enum class ModeOrder { kLexicographic, kColexicographic };
-const char* to_string(ModeOrder order);
+inline const spec::Choices<ModeOrder> kModeOrders{
+    "mode order", {{"lexicographic", ModeOrder::kLexicographic}, {"colexicographic", ModeOrder::kColexicographic}}};
 
 class AttackModes {
  public:

@@ -5,16 +5,6 @@
 
 namespace resbed::ch5 {
 
-const char* to_string(Z1Source s) {
-  return s == Z1Source::kSwitchedMeasurement ? "switched_measurement" : "estimate";
-}
-
-Z1Source z1_source_from_string(const std::string& name) {
-  if (name == "switched_measurement") return Z1Source::kSwitchedMeasurement;
-  if (name == "estimate") return Z1Source::kEstimate;
-  throw Error("z1 source must be switched_measurement or estimate, got '" + name + "'");
-}
-
 BacksteppingController::BacksteppingController(const ChainFormSystem& system, const KFilterDesign& design,
                                                const BacksteppingGains& gains, const Sinusoid& desired)
     : system_(system), gains_(gains), desired_(desired) {

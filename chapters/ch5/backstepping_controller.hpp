@@ -28,13 +28,13 @@
 #include "chapters/ch5/chain_form_system.hpp"
 #include "chapters/ch5/kfilter_design.hpp"
 #include "chapters/ch5/sinusoid.hpp"
+#include "resbed/spec/choices.hpp"
 
 namespace resbed::ch5 {
 
 enum class Z1Source { kSwitchedMeasurement, kEstimate };
-const char* to_string(Z1Source s);
-/// "switched_measurement" or "estimate".
-Z1Source z1_source_from_string(const std::string& name);
+inline const spec::Choices<Z1Source> kZ1Sources{
+    "z1 source", {{"switched_measurement", Z1Source::kSwitchedMeasurement}, {"estimate", Z1Source::kEstimate}}};
 
 struct BacksteppingGains {
   double c1 = 2.0;  ///< > 0 (Experiment 2: 2)

@@ -1,7 +1,7 @@
 /// @file ch5_kinds.cpp
 /// Chapter 5's kinds: plant `robot_arm`, agent `secure_kfilter`, design
-/// `kfilter_constants` (ch5_specs.hpp): section keys, parse with
-/// `file:line: key: reason` errors, canonical YAML, descriptor and factories.
+/// `kfilter_constants` (ch5_specs.hpp): their field lists, descriptor and
+/// factories.
 #include <cmath>
 #include <sstream>
 
@@ -14,39 +14,26 @@ namespace resbed::ch5 {
 
 namespace {
 
-using namespace spec;
+using spec::Archive;
+using spec::field;
+using spec::fmt;
 
 // ------------------------------------------------------------------ plant
 
-RobotArmSpec parse_plant(const MapReader& r, const PlantParseContext& ctx) {
-  RobotArmSpec s;
-  RobotArmParameters& a = s.arm;
-  a.J = r.positive_or("J", a.J);
-  a.m = r.positive_or("m", a.m);
-  a.phi = r.non_negative_or("phi", a.phi);
-  a.g = r.non_negative_or("g", a.g);
-  a.disturbance_scale = disturbance_scale_from_string(
-      r.choice_or("disturbance_scale", {"per_unit_inertia", "torque"}, "per_unit_inertia", "disturbance scale"));
-  a.disturbance_bound = r.non_negative_or("disturbance_bound", a.disturbance_bound);
-  if (r.has("x0")) a.x0 = vector(r.req("x0"), r.path("x0"), 2, "[x1(0) rad, x2(0) rad/s]");
-  a.encoder_count = static_cast<int>(r.integer_in("encoders", 1, 16, a.encoder_count));
-  a.sensor_agent = static_cast<int>(r.integer_in("sensor_agent", 1, std::max(ctx.agent_count, 1), 1));
-  a.true_angle_channel = r.boolean_or("true_angle_channel", false);
-  return s;
-}
-
-void write_plant(Writer& w, const RobotArmSpec& s) {
-  const RobotArmParameters& a = s.arm;
-  w.number("J", a.J);
-  w.number("m", a.m);
-  w.number("phi", a.phi);
-  w.number("g", a.g);
-  w.text("disturbance_scale", to_string(a.disturbance_scale));
-  w.number("disturbance_bound", a.disturbance_bound);
-  w.vector("x0", a.x0);
-  w.integer("encoders", a.encoder_count);
-  w.integer("sensor_agent", a.sensor_agent);
-  w.boolean("true_angle_channel", a.true_angle_channel);
+void plant_fields(Archive& a, RobotArmSpec& s, const PlantParseContext& ctx) {
+  RobotArmParameters& p = s.arm;
+  a.visit("J", p.J, field("rotational inertia [kg m^2]").positive());
+  a.visit("m", p.m, field("link mass [kg]").positive());
+  a.visit("phi", p.phi, field("joint axis to centre of mass [m]").non_negative());
+  a.visit("g", p.g, field("gravitational acceleration [m/s^2]").non_negative());
+  a.visit("disturbance_scale", p.disturbance_scale, kDisturbanceScales,
+          field("what disturbance_bound bounds: gamma / J (per_unit_inertia) or gamma (torque)"));
+  a.visit("disturbance_bound", p.disturbance_bound, field("|w| <= this, in the unit of the scale").non_negative());
+  a.visit("x0", p.x0, field("[x1(0) rad, x2(0) rad/s]").entries(2, "[x1(0) rad, x2(0) rad/s]"));
+  a.visit("encoders", p.encoder_count, field("l of (5.2): the encoders, one channel each").in_range(1, 16));
+  a.visit("sensor_agent", p.sensor_agent, field("the agent owning the encoders").in_range(1, std::max(ctx.agent_count, 1)));
+  a.visit("true_angle_channel", p.true_angle_channel,
+          field("diagnostic only: one more channel with the true x1 (monitoring: true_state_diagnostic)"));
 }
 
 PlantDescriptor describe_plant(const RobotArmSpec& s) {
@@ -58,146 +45,86 @@ PlantDescriptor describe_plant(const RobotArmSpec& s) {
   d.sensors.push_back({s.arm.sensor_agent, model.channel_sizes(s.arm.sensor_agent)});
   // gamma of (5.4): w uniform on [-bound, bound] (the ball of radius bound in R^1),
   // one draw per step from derive_seed(root, "plant.noise"), held on [t_k, t_{k+1}).
-  if (s.arm.disturbance_bound > 0.0) d.noise = {"uniform_ball", s.arm.disturbance_bound * s.arm.disturbance_bound};
+  if (s.arm.disturbance_bound > 0.0)
+    d.noise = {NoiseSpec::Kind::kUniformBall, s.arm.disturbance_bound * s.arm.disturbance_bound};
   return d;
 }
 
 // ------------------------------------------------------------------ agent
 
-Sinusoid parse_sinusoid(const MapReader& parent, const std::string& key, Sinusoid s) {
-  const Node* n = parent.opt(key);
-  if (!n) return s;
-  const MapReader r(*n, parent.path(key), {"offset", "amplitude", "omega", "phase"});
-  s.offset = r.number_or("offset", s.offset);
-  s.amplitude = r.number_or("amplitude", s.amplitude);
-  s.angular_frequency = r.number_or("omega", s.angular_frequency);
-  s.phase = r.number_or("phase", s.phase);
-  return s;
+void sinusoid_fields(Archive& a, Sinusoid& s) {
+  a.visit("offset", s.offset);
+  a.visit("amplitude", s.amplitude);
+  a.visit("omega", s.angular_frequency, field("[rad/s]"));
+  a.visit("phase", s.phase, field("[rad]"));
 }
 
-void write_sinusoid(Writer& w, const std::string& key, const Sinusoid& s) {
-  w.key(key);
-  w.begin_map(true);
-  w.number("offset", s.offset);
-  w.number("amplitude", s.amplitude);
-  w.number("omega", s.angular_frequency);
-  w.number("phase", s.phase);
-  w.end_map();
-}
-
-SecureKFilterSpec parse_agent(const MapReader& r, const AgentParseContext& ctx) {
+void agent_fields(Archive& a, SecureKFilterSpec& spec, const AgentParseContext& ctx) {
   const RobotArmSpec& plant = ctx.plant<RobotArmSpec>("robot_arm");
   const int l = plant.arm.encoder_count;
-  SecureKFilterSpec spec;
   SecureArmAgentConfig& c = spec.config;
   SecureEstimatorConfig& e = c.estimator;
-  e.sensors = l;
-  e.attacked = static_cast<int>(r.integer_in("attacked", 0, l - 1, std::min(2, l - 1)));
-  e.order = r.choice_or("order", {"lexicographic", "colexicographic"}, "lexicographic", "mode order") == "lexicographic"
-                ? ModeOrder::kLexicographic
-                : ModeOrder::kColexicographic;
-  if (const Node* n = r.opt("explicit_order")) {
-    const std::string path = r.path("explicit_order");
-    const Node& modes = seq(*n, path);
-    for (std::size_t q = 0; q < modes.items.size(); ++q) {
-      const std::string mp = index(path, q);
-      const Node& set = seq(modes.items[q], mp, true);
-      if (static_cast<int>(set.items.size()) != e.attacked)
-        fail(modes.items[q], mp, "a mode excludes s = " + std::to_string(e.attacked) + " sensors, got " +
-                                     std::to_string(set.items.size()));
-      std::vector<int> ids;
-      for (std::size_t j = 0; j < set.items.size(); ++j) {
-        const long long id = integer(set.items[j], index(mp, j));
-        if (id < 1 || id > l) fail(set.items[j], index(mp, j), "not an encoder id (1.." + std::to_string(l) + ")");
-        ids.push_back(static_cast<int>(id));
-      }
-      e.explicit_order.push_back(ids);
-    }
+  if (a.reading()) e.attacked = std::min(2, l - 1);
+  a.visit("attacked", e.attacked, field("s: the sensors a mode excludes (default min(2, l - 1))").in_range(0, l - 1));
+  a.visit("order", e.order, kModeOrders, field("the order of the C(l, s) modes"));
+  const std::string s = std::to_string(e.attacked);
+  a.visit_list("explicit_order", e.explicit_order, [&](Archive& a, std::vector<int>& mode, std::size_t) {
+    a.visit("", mode, field("the encoders a mode excludes")
+                          .entries(e.attacked, "", "a mode excludes s = " + s + " sensors")
+                          .in_range(1, l)
+                          .why("(an encoder id)"));
+  }, field("the modes in this order instead of `order` (lists of excluded encoders)").omit_if(e.explicit_order.empty()));
+  if (a.reading() && a.present("explicit_order")) {
     try {
-      AttackModes check(l, e.attacked, e.explicit_order);
+      const AttackModes check(l, e.attacked, e.explicit_order);
       (void)check;
     } catch (const Error& err) {
-      fail(*n, path, err.what());
+      a.check(false, "explicit_order", err.what());
     }
   }
-  e.mu = r.positive_or("mu", e.mu);
-  if (r.has("k")) {
-    e.K0 = vector(r.req("k"), r.path("k"), 2, "[k1, k2]");
-    if (!(e.K0(0) > 0 && e.K0(1) > 0)) r.fail_at("k", "k1, k2 must be > 0 (A0 Hurwitz)");
-  }
-  e.beta = r.positive_or("beta", e.beta);
-  e.switching_enabled = r.boolean_or("switching", true);
+  a.visit("mu", e.mu, field("the high gain mu of the K-filters").positive());
+  a.visit("k", e.K0, field("[k1, k2] of A0 (both > 0)").entries(2, "[k1, k2]"));
+  a.check(e.K0.size() == 2 && e.K0(0) > 0 && e.K0(1) > 0, "k", "k1, k2 must be > 0 (A0 Hurwitz)");
+  a.visit("beta", e.beta, field("beta of Assumption 5.3.1 [rad], for the (5.24) check only").positive());
+  a.visit("switching", e.switching_enabled, field("false: eta stays 1 (ablation)"));
   MonitoringParameters& m = e.monitoring;
-  m.quantity = monitoring_quantity_from_string(
-      r.choice_or("monitoring", {"model_residual", "output_residual_printed_floor", "true_state_diagnostic"},
-                  "model_residual", "monitoring quantity"));
-  m.alpha_offset = r.positive_or("alpha_offset", m.alpha_offset);
-  m.alpha_slope = r.non_negative_or("alpha_slope", m.alpha_slope);
-  m.velocity_bound = r.non_negative_or("velocity_bound", m.velocity_bound);
-  m.kept_set_consistency = r.boolean_or("kept_set_consistency", m.kept_set_consistency);
-  m.encoder_noise_bound = r.non_negative_or("encoder_noise_bound", m.encoder_noise_bound);
-  m.step = ctx.scenario.step;
-  const bool diagnostic = m.quantity == MonitoringQuantity::kTrueStateDiagnostic;
-  if (diagnostic && !plant.arm.true_angle_channel)
-    fail(r.req("monitoring"), r.path("monitoring"),
-         "true_state_diagnostic reads the true angle: it needs plant.true_angle_channel: true");
-  if (!diagnostic && plant.arm.true_angle_channel)
+  a.visit("monitoring", m.quantity, kMonitoringQuantities, field("the monitored quantity of (5.21)-(5.22)"));
+  a.check(m.quantity != MonitoringQuantity::kTrueStateDiagnostic || plant.arm.true_angle_channel, "monitoring",
+          "true_state_diagnostic reads the true angle: it needs plant.true_angle_channel: true");
+  a.visit("alpha_offset", m.alpha_offset, field("alpha(j) = alpha_offset + alpha_slope j").positive());
+  a.visit("alpha_slope", m.alpha_slope, field("alpha(j) = alpha_offset + alpha_slope j").non_negative());
+  a.visit("velocity_bound", m.velocity_bound, field("xbar2 of Assumption 5.3.2 [rad/s]").non_negative());
+  a.visit("kept_set_consistency", m.kept_set_consistency, field("also monitor the disagreement of the kept encoders"));
+  a.visit("encoder_noise_bound", m.encoder_noise_bound, field("nu: |encoder noise| <= nu [rad]").non_negative());
+  a.visit("control", c.law, kControlLaws, field("the agent's input"));
+  a.visit_map("input", c.open_loop_input, sinusoid_fields, field("control open_loop: u = offset + amplitude sin(omega t + phase) [N m]"));
+  a.visit_map("desired", c.desired, sinusoid_fields, field("the desired angle x1d(t) [rad]"));
+  a.visit("c1", c.gains.c1, field("c1 of (5.32)-(5.36)").positive());
+  a.visit("c2", c.gains.c2, field("c2 of (5.32)-(5.36)").positive());
+  a.visit("z1_source", c.gains.z1_source, kZ1Sources, field("z1 = (switched measurement or estimate) - x1d"));
+}
+
+/// The members the scenario implies (l, h), and the agent's remaining preconditions.
+void validate_agent(SecureKFilterSpec& spec, const AgentParseContext& ctx, const spec::FieldOrigins&) {
+  const RobotArmSpec& plant = ctx.plant<RobotArmSpec>("robot_arm");
+  SecureEstimatorConfig& e = spec.config.estimator;
+  e.sensors = plant.arm.encoder_count;
+  e.monitoring.step = ctx.scenario.step;
+  if (e.monitoring.quantity != MonitoringQuantity::kTrueStateDiagnostic && plant.arm.true_angle_channel)
     ctx.fail("plant.true_angle_channel is only for monitoring: true_state_diagnostic (no agent may read the true angle)");
-  c.law = control_law_from_string(
-      r.choice_or("control", {"open_loop", "feedforward", "backstepping"}, "open_loop", "control law"));
-  c.open_loop_input = parse_sinusoid(r, "input", c.open_loop_input);
-  c.desired = parse_sinusoid(r, "desired", c.desired);
-  c.gains.c1 = r.positive_or("c1", c.gains.c1);
-  c.gains.c2 = r.positive_or("c2", c.gains.c2);
-  c.gains.z1_source = z1_source_from_string(
-      r.choice_or("z1_source", {"switched_measurement", "estimate"}, "switched_measurement", "z1 source"));
   try {
-    const SecureArmAgent check(plant.arm, c);  // the remaining preconditions (K0, s < l, ...)
+    const SecureArmAgent check(plant.arm, spec.config);  // K0, s < l, ...
     (void)check;
   } catch (const Error& err) {
     ctx.fail(err.what());
   }
-  return spec;
-}
-
-void write_agent(Writer& w, const SecureKFilterSpec& s) {
-  const SecureArmAgentConfig& c = s.config;
-  const SecureEstimatorConfig& e = c.estimator;
-  w.integer("attacked", e.attacked);
-  w.text("order", to_string(e.order));
-  if (!e.explicit_order.empty()) {
-    w.key("explicit_order");
-    w.begin_seq(true);
-    for (const auto& set : e.explicit_order) {
-      w.begin_seq(true);
-      for (int id : set) w.integer(id);
-      w.end_seq();
-    }
-    w.end_seq();
-  }
-  w.number("mu", e.mu);
-  w.vector("k", e.K0);
-  w.number("beta", e.beta);
-  w.boolean("switching", e.switching_enabled);
-  w.text("monitoring", to_string(e.monitoring.quantity));
-  w.number("alpha_offset", e.monitoring.alpha_offset);
-  w.number("alpha_slope", e.monitoring.alpha_slope);
-  w.number("velocity_bound", e.monitoring.velocity_bound);
-  w.boolean("kept_set_consistency", e.monitoring.kept_set_consistency);
-  w.number("encoder_noise_bound", e.monitoring.encoder_noise_bound);
-  w.text("control", to_string(c.law));
-  write_sinusoid(w, "input", c.open_loop_input);
-  write_sinusoid(w, "desired", c.desired);
-  w.number("c1", c.gains.c1);
-  w.number("c2", c.gains.c2);
-  w.text("z1_source", to_string(c.gains.z1_source));
 }
 
 // ----------------------------------------------------------------- design
 
 const SecureKFilterSpec* first_secure_kfilter(const Scenario& sc) {
   for (const AgentSpec& a : sc.agents)
-    if (a.estimator == "secure_kfilter") return &a.spec.as<SecureKFilterSpec>();
+    if (a.algorithm == "secure_kfilter") return &a.spec.as<SecureKFilterSpec>();
   return nullptr;
 }
 
@@ -242,13 +169,13 @@ DesignOutcome run_design(const Scenario& sc, const KFilterConstantsSpec& d) {
 }  // namespace
 
 void register_robot_arm(Registry& registry) {
-  registry.add_plant(PlantKind<RobotArmSpec>{
-      "robot_arm",
-      "single-link arm J x1'' + m g phi sin x1 + gamma = u (5.4), four encoders y_i = x1 (5.2) (chapter 5)",
-      {"J", "m", "phi", "g", "disturbance_scale", "disturbance_bound", "x0", "encoders", "sensor_agent",
-       "true_angle_channel"},
-      parse_plant, write_plant, describe_plant,
-      [](const RobotArmSpec& s, const PlantSetup&) { return std::make_shared<RobotArmModel>(s.arm); }});
+  PlantKind<RobotArmSpec> kind;
+  kind.name = "robot_arm";
+  kind.summary = "single-link arm J x1'' + m g phi sin x1 + gamma = u (5.4), four encoders y_i = x1 (5.2) (chapter 5)";
+  kind.fields = plant_fields;
+  kind.describe = describe_plant;
+  kind.make_model = [](const RobotArmSpec& s, const PlantSetup&) { return std::make_shared<RobotArmModel>(s.arm); };
+  registry.add_plant(std::move(kind));
 }
 
 void register_secure_kfilter(Registry& registry) {
@@ -257,12 +184,9 @@ void register_secure_kfilter(Registry& registry) {
   kind.summary =
       "secure estimator: high-gain K-filters (5.7)-(5.10), modes (5.5), monitoring (5.21)-(5.22), switching (5.23); "
       "input open loop, feedforward or backstepping (5.32)-(5.36) (chapter 5)";
-  kind.keys = {"attacked", "order", "explicit_order", "mu", "k", "beta", "switching", "monitoring", "alpha_offset",
-               "alpha_slope", "velocity_bound", "kept_set_consistency", "encoder_noise_bound", "control", "input",
-               "desired", "c1", "c2", "z1_source"};
+  kind.fields = agent_fields;
+  kind.validate = validate_agent;
   kind.section_required = false;
-  kind.parse = parse_agent;
-  kind.write = write_agent;
   kind.record_size = [](const SecureKFilterSpec&, const AgentParseContext&) { return 5; };
   kind.make = [](const SecureKFilterSpec& spec, const AgentSetup& setup) -> std::unique_ptr<AgentAlgorithm> {
     return std::make_unique<SecureKFilterAgent>(setup.plant<RobotArmSpec>(), spec, setup);
@@ -271,11 +195,14 @@ void register_secure_kfilter(Registry& registry) {
 }
 
 void register_kfilter_constants(Registry& registry) {
-  registry.add_design(DesignKind<KFilterConstantsSpec>{
-      "kfilter_constants", "K-filter constants P0, f (5.14), the mu condition (5.24) and the bound (5.25) (chapter 5)",
-      {"beta"},
-      [](const MapReader& r, const DesignParseContext&) { return KFilterConstantsSpec{r.positive_or("beta", 0.1)}; },
-      [](Writer& w, const KFilterConstantsSpec& s) { w.number("beta", s.beta); }, run_design});
+  DesignKind<KFilterConstantsSpec> kind;
+  kind.name = "kfilter_constants";
+  kind.summary = "K-filter constants P0, f (5.14), the mu condition (5.24) and the bound (5.25) (chapter 5)";
+  kind.fields = [](Archive& a, KFilterConstantsSpec& s, const DesignParseContext&) {
+    a.visit("beta", s.beta, field("beta of Assumption 5.3.1 [rad]").positive());
+  };
+  kind.run = run_design;
+  registry.add_design(std::move(kind));
 }
 
 }  // namespace resbed::ch5

@@ -54,7 +54,7 @@ std::vector<int> attacked_encoders(const Scenario& sc, int id, int encoders) {
 void add_ch5_summary(const Scenario& sc, const std::string& out_dir, nlohmann::json& summary) {
   int id = 0;
   for (const AgentSpec& a : sc.agents)
-    if (a.estimator == "secure_kfilter") {
+    if (a.algorithm == "secure_kfilter") {
       id = a.id;
       break;
     }

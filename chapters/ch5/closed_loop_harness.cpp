@@ -25,7 +25,7 @@ ClosedLoopResult run_closed_loop(const ClosedLoopCase& c) {
   // the descriptor and PlantSimulator, so that this loop and a DDS run agree
   // sample for sample (tests/test_ch5_scenario.cpp compares them).
   NoiseSpec noise_spec;
-  if (c.arm.disturbance_bound > 0.0) noise_spec = {"uniform_ball", c.arm.disturbance_bound * c.arm.disturbance_bound};
+  if (c.arm.disturbance_bound > 0.0) noise_spec = {NoiseSpec::Kind::kUniformBall, c.arm.disturbance_bound * c.arm.disturbance_bound};
   NoiseSource noise(noise_spec, 1, derive_seed(c.seed, "plant.noise"));
   PlantSimulator plant(std::make_shared<RobotArmModel>(c.arm), c.integrator, 0.0);
   const int sensor = c.arm.sensor_agent;

@@ -8,26 +8,6 @@
 
 namespace resbed::ch5 {
 
-const char* to_string(MonitoringQuantity q) {
-  switch (q) {
-    case MonitoringQuantity::kModelResidual:
-      return "model_residual";
-    case MonitoringQuantity::kOutputResidualPrintedFloor:
-      return "output_residual_printed_floor";
-    case MonitoringQuantity::kTrueStateDiagnostic:
-      return "true_state_diagnostic";
-  }
-  return "?";
-}
-
-MonitoringQuantity monitoring_quantity_from_string(const std::string& name) {
-  if (name == "model_residual") return MonitoringQuantity::kModelResidual;
-  if (name == "output_residual_printed_floor") return MonitoringQuantity::kOutputResidualPrintedFloor;
-  if (name == "true_state_diagnostic") return MonitoringQuantity::kTrueStateDiagnostic;
-  throw Error("monitoring quantity must be model_residual, output_residual_printed_floor or "
-              "true_state_diagnostic, got '" + name + "'");
-}
-
 void MonitoringParameters::validate() const {
   if (!(alpha_offset > 0.0) || !(alpha_slope > 0.0) || !std::isfinite(alpha_offset) || !std::isfinite(alpha_slope))
     throw Error("MonitoringParameters: alpha(j) = offset + slope j needs offset > 0 and slope > 0");

@@ -81,6 +81,7 @@
 
 #include "chapters/ch5/chain_form_system.hpp"
 #include "chapters/ch5/kfilter_design.hpp"
+#include "resbed/spec/choices.hpp"
 
 namespace resbed::ch5 {
 
@@ -89,9 +90,11 @@ enum class MonitoringQuantity {
   kOutputResidualPrintedFloor,   ///< ablation: y_eta - xhat1 against (5.21) as printed
   kTrueStateDiagnostic,          ///< diagnostic only: x1 - xhat1 (true x1) against (5.21) as printed
 };
-const char* to_string(MonitoringQuantity q);
-/// "model_residual", "output_residual_printed_floor", "true_state_diagnostic".
-MonitoringQuantity monitoring_quantity_from_string(const std::string& name);
+inline const spec::Choices<MonitoringQuantity> kMonitoringQuantities{
+    "monitoring quantity",
+    {{"model_residual", MonitoringQuantity::kModelResidual},
+     {"output_residual_printed_floor", MonitoringQuantity::kOutputResidualPrintedFloor},
+     {"true_state_diagnostic", MonitoringQuantity::kTrueStateDiagnostic}}};
 
 struct MonitoringParameters {
   MonitoringQuantity quantity = MonitoringQuantity::kModelResidual;

@@ -8,22 +8,6 @@
 
 namespace resbed::ch5 {
 
-const char* to_string(DisturbanceScale scale) {
-  switch (scale) {
-    case DisturbanceScale::kTorque:
-      return "torque";
-    case DisturbanceScale::kPerUnitInertia:
-      return "per_unit_inertia";
-  }
-  return "?";
-}
-
-DisturbanceScale disturbance_scale_from_string(const std::string& name) {
-  if (name == "torque") return DisturbanceScale::kTorque;
-  if (name == "per_unit_inertia") return DisturbanceScale::kPerUnitInertia;
-  throw Error("disturbance scale must be torque or per_unit_inertia, got '" + name + "'");
-}
-
 double RobotArmParameters::disturbance_acceleration_bound() const {
   return disturbance_scale == DisturbanceScale::kTorque ? disturbance_bound / J : disturbance_bound;
 }

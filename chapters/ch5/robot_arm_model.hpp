@@ -25,6 +25,7 @@
 #include <vector>
 
 #include "resbed/plant_model.hpp"
+#include "resbed/spec/choices.hpp"
 
 namespace resbed::ch5 {
 
@@ -33,9 +34,9 @@ enum class DisturbanceScale {
   kTorque,          ///< gamma itself is bounded: |gamma| <= 0.1 N m (gamma/J up to 1176 rad/s^2)
   kPerUnitInertia,  ///< gamma / J is bounded: |gamma / J| <= 0.1 rad/s^2
 };
-const char* to_string(DisturbanceScale scale);
-/// "torque" or "per_unit_inertia"; anything else throws resbed::Error.
-DisturbanceScale disturbance_scale_from_string(const std::string& name);
+inline const spec::Choices<DisturbanceScale> kDisturbanceScales{
+    "disturbance scale",
+    {{"per_unit_inertia", DisturbanceScale::kPerUnitInertia}, {"torque", DisturbanceScale::kTorque}}};
 
 /// Physical constants and set-up of the arm (section 5.5 defaults).
 struct RobotArmParameters {

@@ -7,21 +7,6 @@
 
 namespace resbed::ch5 {
 
-const char* to_string(ControlLaw law) {
-  switch (law) {
-    case ControlLaw::kOpenLoop: return "open_loop";
-    case ControlLaw::kBackstepping: return "backstepping";
-    case ControlLaw::kFeedforward: return "feedforward";
-  }
-  return "?";
-}
-
-ControlLaw control_law_from_string(const std::string& name) {
-  for (ControlLaw law : {ControlLaw::kOpenLoop, ControlLaw::kBackstepping, ControlLaw::kFeedforward})
-    if (name == to_string(law)) return law;
-  throw Error("unknown control law '" + name + "' (supported: open_loop, backstepping, feedforward)");
-}
-
 SecureArmAgent::SecureArmAgent(const RobotArmParameters& arm, const SecureArmAgentConfig& config)
     : config_(config), system_(robot_arm_chain_form(arm)), estimator_(system_, config.estimator) {
   if (config.estimator.sensors != arm.encoder_count)

@@ -33,9 +33,9 @@ namespace resbed::ch5 {
 ///   which keeps the disturbance-free arm on x1d exactly when x(0) = [x1d(0), x1d'(0)].
 /// kBackstepping: (5.32)-(5.36) on the estimate (Experiment 2).
 enum class ControlLaw { kOpenLoop, kBackstepping, kFeedforward };
-const char* to_string(ControlLaw law);
-/// "open_loop", "backstepping", "feedforward"; anything else throws resbed::Error.
-ControlLaw control_law_from_string(const std::string& name);
+inline const spec::Choices<ControlLaw> kControlLaws{
+    "control law",
+    {{"open_loop", ControlLaw::kOpenLoop}, {"feedforward", ControlLaw::kFeedforward}, {"backstepping", ControlLaw::kBackstepping}}};
 
 struct SecureArmAgentConfig {
   SecureEstimatorConfig estimator;

@@ -63,10 +63,10 @@ nlohmann::json SecureKFilterAgent::final_stats() const {
   s["final_mode"] = e.mode();
   s["final_excluded_sensors"] = e.excluded_sensors();
   s["mode_count"] = e.modes().count();
-  s["monitoring"] = to_string(c.monitoring.quantity);
+  s["monitoring"] = kMonitoringQuantities.name(c.monitoring.quantity);
   s["monitoring_reads_true_state"] = diagnostic_;
   s["switching_enabled"] = c.switching_enabled;
-  s["control_law"] = to_string(agent_.config().law);
+  s["control_law"] = kControlLaws.name(agent_.config().law);
   s["lambda_min_P0"] = d.lambda_min();
   s["lambda_max_P0"] = d.lambda_max();
   s["f"] = d.f();

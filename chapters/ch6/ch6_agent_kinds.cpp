@@ -1,15 +1,12 @@
 /// @file ch6_agent_kinds.cpp
-/// Agent kinds of chapter 6 (containment_agents.hpp):
+/// Agent kinds of chapter 6 (containment_agents.hpp), their field lists
+/// (`resbed kinds` prints them), record sizes and factories:
 ///
-///   containment_nussbaum (followers): keys sigma, lambda, kbar, c1, c2,
-///     gamma1, gamma2, gamma_bar, g, Gamma1, Xi, Lambda, gain (nussbaum |
-///     fixed), fixed_sign, communication (event | continuous), beta_limit,
-///     integrator; defaults: §6.5 (ContainmentNussbaumParams::thesis_section_6_5).
-///     Needs plant.model double_pendulum_group (the regressors f_{i,p} of
-///     (6.77) are the follower's model knowledge) and one actuation channel.
-///   containment_leader (leaders, no sensor): keys amplitude, frequency,
-///     phase_pi (r̃_{j,c} = A_c sin(ω_c t + π φ_c), required), lambda, sigma,
-///     communication, start (zero | steady_state), integrator.
+///   containment_nussbaum (followers): defaults of §6.5
+///     (ContainmentNussbaumParams::thesis_section_6_5). Needs plant.model
+///     double_pendulum_group (the regressors f_{i,p} of (6.77) are the
+///     follower's model knowledge) and one actuation channel.
+///   containment_leader (leaders, no sensor): r̃_{j,c} = A_c sin(ω_c t + π φ_c).
 #include <cmath>
 #include <numbers>
 
@@ -22,123 +19,79 @@ namespace resbed::ch6 {
 
 namespace {
 
-using namespace spec;
+using spec::Archive;
+using spec::field;
+using spec::fmt;
 
-EventTrigger::Mode communication(const MapReader& r) {
-  return r.choice_or("communication", {"event", "continuous"}, "event", "communication") == "event"
-             ? EventTrigger::Mode::kEvent
-             : EventTrigger::Mode::kContinuous;
+constexpr int kOutputs = 2;  ///< q of §6.5's followers (a body's [y_1, y_2])
+
+bool symmetric_positive_definite(const Eigen::MatrixXd& M) {
+  return M.isApprox(M.transpose(), 0.0) && Eigen::LLT<Eigen::MatrixXd>(M).info() == Eigen::Success;
 }
 
-const char* communication_name(EventTrigger::Mode m) { return m == EventTrigger::Mode::kEvent ? "event" : "continuous"; }
+/// Ξ_{i,j} or Λ_{i,j}: one q̄ x q̄ matrix for every j = 1..q.
+void per_output_matrix(Archive& a, const std::string& key, std::vector<Eigen::MatrixXd>& out, const std::string& doc) {
+  constexpr int qbar = 6;
+  Eigen::MatrixXd M = out.front();
+  a.visit(key, M, field(doc + " (one q̄ x q̄ matrix for every output)").shape(qbar, qbar, "q̄ x q̄, q̄ = q (ν_i + 1) = 6"));
+  a.check(symmetric_positive_definite(M), key, "must be symmetric positive definite");
+  if (a.reading()) out.assign(kOutputs, M);
+}
 
-ContainmentFollowerSpec parse_follower(const MapReader& r, const AgentParseContext& ctx) {
+void follower_fields(Archive& a, ContainmentFollowerSpec& s, const AgentParseContext& ctx) {
   ctx.plant<PendulumGroupSpec>("double_pendulum_group");
+  ContainmentNussbaumParams& p = s.params;
+  a.visit("sigma", p.sigma, field("σ of the event rule (6.13) [1/s]").positive());
+  a.visit("lambda", p.lambda, field("λ_i of the own event rule (6.13)").positive());
+  a.visit("kbar", p.kbar, field("k̄_{i,1..n_i} of the K-filters").entries(2, "k̄_{i,1..n_i}, n_i = 2"));
+  a.check(p.kbar.size() == 2 && p.kbar[0] > 0.0 && p.kbar[1] > 0.0, "kbar",
+          "needs k̄_1 > 0 and k̄_2 > 0 (A_c of (6.30) Hurwitz), got [" + (p.kbar.size() == 2 ? fmt(p.kbar[0]) + ", " + fmt(p.kbar[1]) : "") + "]");
+  a.visit("c1", p.c1, field("c_{i,1}").positive());
+  a.visit("c2", p.c2, field("c_{i,2}").positive());
+  a.visit("gamma1", p.gamma1, field("γ_{i,1}").positive());
+  a.visit("gamma2", p.gamma2, field("γ_{i,2}").positive());
+  a.visit("gamma_bar", p.gamma_bar, field("γ̄_{i,1..q}").entries(kOutputs, "γ̄_{i,1..q}, q = 2"));
+  a.check(p.gamma_bar.size() > 0 && p.gamma_bar.minCoeff() > 0.0, "gamma_bar", "every γ̄_{i,j} must be > 0");
+  a.visit("g", p.g, field("g_i").positive());
+  a.visit_as<double>("Gamma1", [&] { return p.Gamma.front()(0, 0); },
+                     [&](double v) { p.Gamma = {Eigen::MatrixXd::Constant(1, 1, v)}; }, field("Γ_{i,1}").positive());
+  per_output_matrix(a, "Xi", p.Xi, "Ξ_{i,j}");
+  per_output_matrix(a, "Lambda", p.Lambda, "Λ_{i,j}");
+  a.visit("gain", p.gain_mode, kGainModes, field("the control direction: Nussbaum gains, or a known fixed sign (ablation)"));
+  const bool fixed = p.gain_mode == GainMode::kFixedSign;
+  a.check(!a.present("fixed_sign") || fixed, "fixed_sign", "is only used with gain: fixed");
+  a.visit("fixed_sign", p.fixed_sign, field("gain fixed: s_j = +1 or -1 per output").entries(kOutputs, "one sign per output, q = 2").omit_if(!fixed));
+  for (Eigen::Index j = 0; j < p.fixed_sign.size(); ++j)
+    a.check(p.fixed_sign[j] == 1.0 || p.fixed_sign[j] == -1.0, "fixed_sign", "entries must be +1 or -1, got " + fmt(p.fixed_sign[j]));
+  a.visit("communication", p.communication, kCommunications, field("event-triggered (6.13)-(6.14) or continuous"));
+  a.visit("beta_limit", p.beta_limit, field("|β_{i,j}| above this ends the run with a SolverError").positive());
+  a.visit("integrator", p.integrator, field("CVODE for the controller state between samples"));
+}
+
+void validate_follower(ContainmentFollowerSpec&, const AgentParseContext& ctx, const spec::FieldOrigins&) {
   if (ctx.measurement_size() != 2)
     ctx.fail("containment_nussbaum needs a sensor of q = 2 outputs (a body of the double pendulum group), got m_i = " +
              std::to_string(ctx.measurement_size()));
-  ContainmentFollowerSpec s;
-  ContainmentNussbaumParams& p = s.params;
-  constexpr int q = 2, qbar = 6;
-  p.sigma = r.positive_or("sigma", p.sigma);
-  p.lambda = r.positive_or("lambda", p.lambda);
-  if (r.has("kbar")) {
-    p.kbar = vector(r.req("kbar"), r.path("kbar"), 2, "k̄_{i,1..n_i}, n_i = 2");
-    // A_c = [[-k̄_1, 1], [-k̄_2, 0]] must be Hurwitz (6.30): k̄_1, k̄_2 > 0.
-    if (!(p.kbar[0] > 0.0 && p.kbar[1] > 0.0))
-      r.fail_at("kbar", "needs k̄_1 > 0 and k̄_2 > 0 (A_c of (6.30) Hurwitz), got [" + fmt(p.kbar[0]) + ", " +
-                            fmt(p.kbar[1]) + "]");
-  }
-  p.c1 = r.positive_or("c1", p.c1);
-  p.c2 = r.positive_or("c2", p.c2);
-  p.gamma1 = r.positive_or("gamma1", p.gamma1);
-  p.gamma2 = r.positive_or("gamma2", p.gamma2);
-  if (r.has("gamma_bar")) {
-    p.gamma_bar = vector(r.req("gamma_bar"), r.path("gamma_bar"), q, "γ̄_{i,1..q}, q = 2");
-    if (!(p.gamma_bar.minCoeff() > 0.0)) r.fail_at("gamma_bar", "every γ̄_{i,j} must be > 0");
-  }
-  p.g = r.positive_or("g", p.g);
-  p.Gamma = {Eigen::MatrixXd::Constant(1, 1, r.positive_or("Gamma1", p.Gamma.front()(0, 0)))};
-  auto spd = [&](const char* key, std::vector<Eigen::MatrixXd>& out) {
-    if (!r.has(key)) return;
-    const Eigen::MatrixXd M = matrix(r.req(key), r.path(key), qbar, qbar, "q̄ x q̄, q̄ = q (ν_i + 1) = 6");
-    if (!M.isApprox(M.transpose(), 0.0) || Eigen::LLT<Eigen::MatrixXd>(M).info() != Eigen::Success)
-      r.fail_at(key, "must be symmetric positive definite");
-    out.assign(q, M);
-  };
-  spd("Xi", p.Xi);
-  spd("Lambda", p.Lambda);
-  p.gain_mode = r.choice_or("gain", {"nussbaum", "fixed"}, "nussbaum", "gain") == "nussbaum" ? GainMode::kNussbaum
-                                                                                           : GainMode::kFixedSign;
-  if (r.has("fixed_sign")) {
-    if (p.gain_mode != GainMode::kFixedSign) r.fail_at("fixed_sign", "is only used with gain: fixed");
-    p.fixed_sign = vector(r.req("fixed_sign"), r.path("fixed_sign"), q, "one sign per output, q = 2");
-    for (int j = 0; j < q; ++j)
-      if (p.fixed_sign[j] != 1.0 && p.fixed_sign[j] != -1.0)
-        r.fail_at("fixed_sign", "entries must be +1 or -1, got " + fmt(p.fixed_sign[j]));
-  }
-  p.communication = communication(r);
-  p.beta_limit = r.positive_or("beta_limit", p.beta_limit);
-  if (const Node* v = r.opt("integrator")) parse_integrator(*v, r.path("integrator"), p.integrator);
-  return s;
 }
 
-void write_follower(Writer& w, const ContainmentFollowerSpec& s) {
-  const ContainmentNussbaumParams& p = s.params;
-  w.number("sigma", p.sigma);
-  w.number("lambda", p.lambda);
-  w.vector("kbar", p.kbar);
-  w.number("c1", p.c1);
-  w.number("c2", p.c2);
-  w.number("gamma1", p.gamma1);
-  w.number("gamma2", p.gamma2);
-  w.vector("gamma_bar", p.gamma_bar);
-  w.number("g", p.g);
-  w.number("Gamma1", p.Gamma.front()(0, 0));
-  w.matrix("Xi", p.Xi.front());
-  w.matrix("Lambda", p.Lambda.front());
-  w.text("gain", p.gain_mode == GainMode::kNussbaum ? "nussbaum" : "fixed");
-  if (p.gain_mode == GainMode::kFixedSign) w.vector("fixed_sign", p.fixed_sign);
-  w.text("communication", communication_name(p.communication));
-  w.number("beta_limit", p.beta_limit);
-  w.integrator("integrator", p.integrator);
+void leader_fields(Archive& a, ContainmentLeaderSpec& s, const AgentParseContext&) {
+  LeaderReference& r = s.reference;
+  a.visit("amplitude", r.amplitude, field("A_{j,c}, one per output: r~_{j,c} = A_{j,c} sin(ω_{j,c} t + π φ_{j,c})").required().entries(-1, "A_{j,c}, one per output"));
+  a.check(!r.amplitude.empty(), "amplitude", "needs at least one output");
+  const long long q = static_cast<long long>(r.amplitude.size());
+  a.visit("frequency", r.frequency, field("ω_{j,c} [rad/s], one per amplitude").required().entries(q, "ω_{j,c} [rad/s], one per amplitude"));
+  a.visit("phase_pi", s.phase_pi, field("φ_{j,c} [π rad], one per amplitude").required().entries(q, "φ_{j,c} [π rad], one per amplitude"));
+  a.visit("lambda", s.lambda, field("λ_j of the event rule").positive());
+  a.visit("sigma", s.sigma, field("σ of the event rule [1/s]").positive());
+  a.visit("communication", s.communication, kCommunications, field("event-triggered or continuous"));
+  a.visit("start", s.start, kLeaderStarts, field("y(0): zero, or the steady state of the filter"));
+  a.visit("integrator", s.integrator, field("CVODE settings of the leader's filter"));
 }
 
-ContainmentLeaderSpec parse_leader(const MapReader& r, const AgentParseContext&) {
-  ContainmentLeaderSpec s;
-  const Eigen::VectorXd a = vector(r.req("amplitude"), r.path("amplitude"), -1, "A_{j,c}, one per output");
-  const Eigen::Index q = a.size();
-  if (q < 1) r.fail_at("amplitude", "needs at least one output");
-  const Eigen::VectorXd w = vector(r.req("frequency"), r.path("frequency"), q, "ω_{j,c} [rad/s], one per amplitude");
-  const Eigen::VectorXd phi = vector(r.req("phase_pi"), r.path("phase_pi"), q, "φ_{j,c} [π rad], one per amplitude");
-  for (Eigen::Index c = 0; c < q; ++c) {
-    s.reference.amplitude.push_back(a[c]);
-    s.reference.frequency.push_back(w[c]);
-    s.phase_pi.push_back(phi[c]);
-    s.reference.phase.push_back(phi[c] * std::numbers::pi);
-  }
-  s.lambda = r.positive_or("lambda", s.lambda);
-  s.sigma = r.positive_or("sigma", s.sigma);
-  s.communication = communication(r);
-  s.start = r.choice_or("start", {"zero", "steady_state"}, "zero", "start") == "zero" ? LeaderStart::kZero
-                                                                                      : LeaderStart::kSteadyState;
-  if (const Node* v = r.opt("integrator")) parse_integrator(*v, r.path("integrator"), s.integrator);
-  return s;
-}
-
-Eigen::VectorXd to_vector(const std::vector<double>& v) {
-  return Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size()));
-}
-
-void write_leader(Writer& w, const ContainmentLeaderSpec& s) {
-  w.vector("amplitude", to_vector(s.reference.amplitude));
-  w.vector("frequency", to_vector(s.reference.frequency));
-  w.vector("phase_pi", to_vector(s.phase_pi));
-  w.number("lambda", s.lambda);
-  w.number("sigma", s.sigma);
-  w.text("communication", communication_name(s.communication));
-  w.text("start", s.start == LeaderStart::kZero ? "zero" : "steady_state");
-  w.integrator("integrator", s.integrator);
+/// phase = π phase_pi (kept as written, so that it is written back without dividing by π).
+void validate_leader(ContainmentLeaderSpec& s, const AgentParseContext&, const spec::FieldOrigins&) {
+  s.reference.phase.clear();
+  for (double phi : s.phase_pi) s.reference.phase.push_back(phi * std::numbers::pi);
 }
 
 }  // namespace
@@ -149,12 +102,10 @@ void register_containment_agents(Registry& registry) {
   follower.summary =
       "event-triggered containment follower: auxiliary filter (6.11)-(6.16), K-filters (6.29)-(6.33), Nussbaum "
       "backstepping (6.36)-(6.65) (chapter 6)";
-  follower.keys = {"sigma",  "lambda", "kbar", "c1", "c2",     "gamma1", "gamma2",     "gamma_bar", "g",
-                   "Gamma1", "Xi",     "Lambda", "gain", "fixed_sign", "communication", "beta_limit", "integrator"};
+  follower.fields = follower_fields;
+  follower.validate = validate_follower;
   follower.section_required = false;
   follower.estimates_plant_state = false;
-  follower.parse = parse_follower;
-  follower.write = write_follower;
   follower.record_size = [](const ContainmentFollowerSpec&, const AgentParseContext&) { return 5 * 2 + 1; };
   follower.make = [](const ContainmentFollowerSpec& s, const AgentSetup& setup) -> std::unique_ptr<AgentAlgorithm> {
     return std::make_unique<ContainmentFollowerAgent>(s, setup);
@@ -164,11 +115,10 @@ void register_containment_agents(Registry& registry) {
   AgentKind<ContainmentLeaderSpec> leader;
   leader.name = "containment_leader";
   leader.summary = "containment leader: y'' + 2y' + y = r~(t), transmits psi = y + y' under (6.13) (chapter 6, no sensor)";
-  leader.keys = {"amplitude", "frequency", "phase_pi", "lambda", "sigma", "communication", "start", "integrator"};
+  leader.fields = leader_fields;
+  leader.validate = validate_leader;
   leader.needs_sensor = false;
   leader.estimates_plant_state = false;
-  leader.parse = parse_leader;
-  leader.write = write_leader;
   leader.record_size = [](const ContainmentLeaderSpec& s, const AgentParseContext&) {
     return 3 * s.reference.q() + 1;
   };

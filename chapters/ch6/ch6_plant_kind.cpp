@@ -22,44 +22,22 @@ namespace resbed::ch6 {
 
 namespace {
 
-using namespace spec;
+using spec::Archive;
+using spec::field;
 
-PendulumGroupSpec parse(const MapReader& r, const PlantParseContext& ctx) {
-  PendulumGroupSpec s;
-  const Node& list = seq(r.req("bodies"), r.path("bodies"));
-  if (list.items.empty()) r.fail_at("bodies", "needs at least one body");
+void fields(Archive& a, PendulumGroupSpec& s, const PlantParseContext& ctx) {
+  const int N = ctx.agent_count > 0 ? ctx.agent_count : 1000000;
   std::set<int> agents;
-  for (std::size_t b = 0; b < list.items.size(); ++b) {
-    const std::string path = index(r.path("bodies"), b);
-    const MapReader body(list.items[b], path, {"agent", "M1", "M2", "M3", "x0"});
-    DoublePendulumParams p;
-    body.req("agent");
-    p.sensor = static_cast<int>(body.integer_in("agent", 1, ctx.agent_count > 0 ? ctx.agent_count : 1000000, 0));
-    if (!agents.insert(p.sensor).second)
-      body.fail_at("agent", "agent " + std::to_string(p.sensor) + " already has a body");
-    p.m1 = body.number_or("M1", 1.0);
-    p.m2 = body.number_or("M2", 1.0);
-    if (p.m2 == 0.0) body.fail_at("M2", "must be nonzero (the input gain of (6.77))");
-    p.m3 = body.number_or("M3", 0.25);
-    p.x0 = body.vector_or_zero("x0", 4, "4 entries [y1, y2, y1dot, y2dot]");
-    s.bodies.push_back(p);
-  }
-  return s;
-}
-
-void write(Writer& w, const PendulumGroupSpec& s) {
-  w.key("bodies");
-  w.begin_seq();
-  for (const DoublePendulumParams& p : s.bodies) {
-    w.begin_map(true);
-    w.integer("agent", p.sensor);
-    w.number("M1", p.m1);
-    w.number("M2", p.m2);
-    w.number("M3", p.m3);
-    w.vector("x0", p.x0);
-    w.end_map();
-  }
-  w.end_seq();
+  a.visit_list("bodies", s.bodies, [&](Archive& a, DoublePendulumParams& p, std::size_t) {
+    a.visit("agent", p.sensor, field("the follower that measures and drives this body").required().in_range(1, N));
+    a.check(agents.insert(p.sensor).second, "agent", "agent " + std::to_string(p.sensor) + " already has a body");
+    a.visit("M1", p.m1, field("M~_1 of (6.77) [1/s^2]"));
+    a.visit("M2", p.m2, field("M~_2 of (6.77), the input gain (nonzero)"));
+    a.check(p.m2 != 0.0, "M2", "must be nonzero (the input gain of (6.77))");
+    a.visit("M3", p.m3, field("M~_3 of (6.77) [1/s^2]"));
+    a.visit("x0", p.x0, field("x(0) = [y1, y2, y1dot, y2dot]").entries(4, "4 entries [y1, y2, y1dot, y2dot]"));
+  }, field("one body per follower; body b drives input channel b").required());
+  a.check(!s.bodies.empty(), "bodies", "needs at least one body");
 }
 
 std::shared_ptr<const CompositePlantModel> make_group(const PendulumGroupSpec& s) {
@@ -82,14 +60,15 @@ PlantDescriptor describe(const PendulumGroupSpec& s) {
 }  // namespace
 
 void register_double_pendulum_group(Registry& registry) {
-  registry.add_plant(PlantKind<PendulumGroupSpec>{
-      "double_pendulum_group",
-      "coupled inverted double pendulums (6.77), one body per follower, input channel b = body b's two torques",
-      {"bodies"},
-      parse,
-      write,
-      describe,
-      [](const PendulumGroupSpec& s, const PlantSetup&) -> std::shared_ptr<const PlantModel> { return make_group(s); }});
+  PlantKind<PendulumGroupSpec> kind;
+  kind.name = "double_pendulum_group";
+  kind.summary = "coupled inverted double pendulums (6.77), one body per follower, input channel b = body b's two torques";
+  kind.fields = fields;
+  kind.describe = describe;
+  kind.make_model = [](const PendulumGroupSpec& s, const PlantSetup&) -> std::shared_ptr<const PlantModel> {
+    return make_group(s);
+  };
+  registry.add_plant(std::move(kind));
 }
 
 }  // namespace resbed::ch6

@@ -1,5 +1,5 @@
 /// @file ch6_specs.hpp
-/// The scenario sections of chapter 6's kinds (parse/write in
+/// The scenario sections of chapter 6's kinds (their field lists in
 /// ch6_plant_kind.cpp and ch6_agent_kinds.cpp; docs: chapters/ch6/README.md):
 ///
 ///   plant `double_pendulum_group`: the followers' (6.77) as one composite
@@ -16,8 +16,16 @@
 #include "chapters/ch6/containment_leader.hpp"
 #include "chapters/ch6/containment_nussbaum_law.hpp"
 #include "chapters/ch6/double_pendulum_model.hpp"
+#include "resbed/spec/choices.hpp"
 
 namespace resbed::ch6 {
+
+/// The scenario names of the modes of chapter 6's kinds.
+inline const spec::Choices<GainMode> kGainModes{"gain", {{"nussbaum", GainMode::kNussbaum}, {"fixed", GainMode::kFixedSign}}};
+inline const spec::Choices<EventTrigger::Mode> kCommunications{
+    "communication", {{"event", EventTrigger::Mode::kEvent}, {"continuous", EventTrigger::Mode::kContinuous}}};
+inline const spec::Choices<LeaderStart> kLeaderStarts{
+    "start", {{"zero", LeaderStart::kZero}, {"steady_state", LeaderStart::kSteadyState}}};
 
 struct PendulumGroupSpec {
   /// One body per follower; body b drives input channel b. The sensor id of

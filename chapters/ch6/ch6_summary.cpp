@@ -89,8 +89,8 @@ void add(const Scenario& sc, const std::string& out_dir, nlohmann::json& summary
   if (sc.plant.model != "double_pendulum_group") return;
   std::vector<int> followers, leaders;
   for (const AgentSpec& a : sc.agents) {
-    if (a.estimator == "containment_nussbaum") followers.push_back(a.id);
-    if (a.estimator == "containment_leader") leaders.push_back(a.id);
+    if (a.algorithm == "containment_nussbaum") followers.push_back(a.id);
+    if (a.algorithm == "containment_leader") leaders.push_back(a.id);
   }
   if (followers.empty() || leaders.empty()) return;
   nlohmann::json& ch6 = summary["ch6"];

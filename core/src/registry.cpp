@@ -19,6 +19,36 @@ const AgentKindEntry* Registry::default_agent() const {
   return found;
 }
 
+namespace {
+const spec::Node& no_node() {
+  static const spec::Node node;
+  return node;
+}
+const Scenario& no_scenario() {
+  static const Scenario scenario;
+  return scenario;
+}
+}  // namespace
+
+PlantParseContext plant_context(const Scenario& sc) {
+  return {static_cast<int>(sc.topology.adjacency.rows()), sc.step};
+}
+
+AgentParseContext agent_context(const Scenario& sc, const AgentSpec& agent) {
+  return {sc, agent.id, sc.plant.descriptor.sensor_of(agent.id), false, agent.algorithm, no_node(), "agents"};
+}
+
+DesignParseContext design_context(const Scenario& sc) {
+  if (!sc.design) throw Error("design_context: the scenario has no design");
+  return {sc, sc.design->kind, no_node()};
+}
+
+AgentParseContext agent_listing_context(const std::string& kind) {
+  return {no_scenario(), 0, nullptr, false, kind, no_node(), "", true};
+}
+
+DesignParseContext design_listing_context(const std::string& kind) { return {no_scenario(), kind, no_node(), true}; }
+
 Registry& registry() {
   static Registry instance;
   return instance;

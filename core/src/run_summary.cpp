@@ -143,7 +143,7 @@ nlohmann::json build_summary(const Scenario& scenario, const std::string& out_di
   const CsvTable truth = read_numeric_csv(traces + "/true_state.csv");
   std::vector<CsvTable> estimates;
   for (const AgentSpec& a : scenario.agents) {
-    const AgentKindEntry* kind = registry().agent(a.estimator);
+    const AgentKindEntry* kind = registry().agent(a.algorithm);
     if (kind && kind->estimates_plant_state && n_x > 0)
       estimates.push_back(read_numeric_csv(traces + "/estimate_agent_" + std::to_string(a.id) + ".csv"));
   }

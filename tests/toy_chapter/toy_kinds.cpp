@@ -44,27 +44,21 @@ std::vector<ActuationOutput> Tracker::driven_actuation() const {
 
 namespace {
 
-using namespace spec;
+using spec::Archive;
+using spec::field;
 
-IntegratorsSpec parse_plant(const MapReader& r, const PlantParseContext& ctx) {
-  IntegratorsSpec s;
-  s.x0 = vector(r.req("x0"), r.path("x0"), -1, "one entry per body");
-  const Node& sb = seq(r.req("sensed_by"), r.path("sensed_by"));
-  if (sb.items.size() != static_cast<size_t>(s.x0.size())) r.fail_at("sensed_by", "expected one agent id per body");
-  for (size_t b = 0; b < sb.items.size(); ++b) {
-    const long long id = integer(sb.items[b], index(r.path("sensed_by"), b));
-    if (id < 0 || id > ctx.agent_count) fail(sb.items[b], index(r.path("sensed_by"), b), "not an agent id (or 0)");
-    s.sensed_by.push_back(static_cast<int>(id));
-  }
-  return s;
-}
-
-void write_plant(Writer& w, const IntegratorsSpec& s) {
-  w.vector("x0", s.x0);
-  w.key("sensed_by");
-  w.begin_seq(true);
-  for (int id : s.sensed_by) w.integer(id);
-  w.end_seq();
+// A kind's one field list: every key of its section, in order, with its
+// options. Reading, writing, comparing and `resbed kinds` all run it
+// (core/include/resbed/spec/archive.hpp). Options may use the fields read
+// before (x0's size) and the context (the agent count).
+void plant_fields(Archive& a, IntegratorsSpec& s, const PlantParseContext& ctx) {
+  a.visit("x0", s.x0, field("x(0), one entry per body").required());
+  a.visit("sensed_by", s.sensed_by,
+          field("the agent measuring each body (0: nobody)")
+              .required()
+              .entries(s.x0.size(), "", "expected one agent id per body")
+              .in_range(0, ctx.agent_count)
+              .why("(an agent id, or 0)"));
 }
 
 PlantDescriptor describe(const IntegratorsSpec& s) {
@@ -78,22 +72,27 @@ PlantDescriptor describe(const IntegratorsSpec& s) {
 }  // namespace
 
 void register_kinds(Registry& registry) {
-  registry.add_plant(PlantKind<IntegratorsSpec>{
-      "toy_integrators", "x_b' = u_b, y = x_b", {"x0", "sensed_by"}, parse_plant, write_plant, describe,
-      [](const IntegratorsSpec& s, const PlantSetup&) { return std::make_shared<IntegratorsModel>(s); }});
+  PlantKind<IntegratorsSpec> integrators;
+  integrators.name = "toy_integrators";
+  integrators.summary = "x_b' = u_b, y = x_b";
+  integrators.fields = plant_fields;
+  integrators.describe = describe;
+  integrators.make_model = [](const IntegratorsSpec& s, const PlantSetup&) { return std::make_shared<IntegratorsModel>(s); };
+  registry.add_plant(std::move(integrators));
 
   AgentKind<TrackerSpec> tracker;
   tracker.name = "toy_tracker";
   tracker.summary = "u = gain (r - y)";
-  tracker.keys = {"gain", "reference_from"};
+  tracker.fields = [](Archive& a, TrackerSpec& s, const AgentParseContext& ctx) {
+    a.visit("gain", s.gain, field("proportional gain"));
+    a.visit("reference_from", s.reference_from,
+            field("the in-neighbour whose value is r (0: r = 0)").in_range(0, ctx.agent_count()));
+  };
+  // Optional: what needs more than one field (or the context), after reading; `at` reports at a key.
+  tracker.validate = [](TrackerSpec& s, const AgentParseContext& ctx, const spec::FieldOrigins& at) {
+    if (s.reference_from == ctx.id) at.fail("reference_from", "an agent cannot track itself");
+  };
   tracker.estimates_plant_state = false;
-  tracker.parse = [](const MapReader& r, const AgentParseContext&) {
-    return TrackerSpec{r.number_or("gain", 1.0), static_cast<int>(r.integer_in("reference_from", 0, 1000, 0))};
-  };
-  tracker.write = [](Writer& w, const TrackerSpec& s) {
-    w.number("gain", s.gain);
-    w.integer("reference_from", s.reference_from);
-  };
   tracker.record_size = [](const TrackerSpec&, const AgentParseContext&) { return 2; };
   tracker.make = [](const TrackerSpec& s, const AgentSetup& setup) -> std::unique_ptr<AgentAlgorithm> {
     return std::make_unique<Tracker>(s, setup);
@@ -103,17 +102,13 @@ void register_kinds(Registry& registry) {
   AgentKind<ReferenceSpec> reference;
   reference.name = "toy_reference";
   reference.summary = "r(t) = value + slope t, transmitted every step";
-  reference.keys = {"value", "slope"};
+  reference.fields = [](Archive& a, ReferenceSpec& s, const AgentParseContext&) {
+    a.visit("value", s.value, field("r(0)"));
+    a.visit("slope", s.slope, field("dr/dt [1/s]"));
+  };
   reference.needs_sensor = false;
   reference.section_required = false;
   reference.estimates_plant_state = false;
-  reference.parse = [](const MapReader& r, const AgentParseContext&) {
-    return ReferenceSpec{r.number_or("value", 0.0), r.number_or("slope", 0.0)};
-  };
-  reference.write = [](Writer& w, const ReferenceSpec& s) {
-    w.number("value", s.value);
-    w.number("slope", s.slope);
-  };
   reference.record_size = [](const ReferenceSpec&, const AgentParseContext&) { return 1; };
   reference.make = [](const ReferenceSpec& s, const AgentSetup& setup) -> std::unique_ptr<AgentAlgorithm> {
     return std::make_unique<Reference>(s, setup);

@@ -305,12 +305,12 @@ TEST(PlantSimulator, ASpeculatedIntervalIsMeasuredAsItsAdvanceWillBe) {
 }
 
 TEST(NoiseSource, NoneIsZero) {
-  NoiseSource src(NoiseSpec{"none", 1.0}, 3, 1);
+  NoiseSource src(NoiseSpec{NoiseSpec::Kind::kNone, 1.0}, 3, 1);
   for (int i = 0; i < 10; ++i) EXPECT_EQ(src.draw(), Eigen::VectorXd::Zero(3));
 }
 
 TEST(NoiseSource, UniformBallRespectsBoundAndFillsTheBall) {
-  const NoiseSpec spec{"uniform_ball", 0.1};  // gamma_m of section 4.6
+  const NoiseSpec spec{NoiseSpec::Kind::kUniformBall, 0.1};  // gamma_m of section 4.6
   const int n = 4, draws = 10000;
   NoiseSource src(spec, n, derive_seed(1, "plant.noise"));
   Eigen::VectorXd mean = Eigen::VectorXd::Zero(n);
@@ -332,7 +332,7 @@ TEST(NoiseSource, UniformBallRespectsBoundAndFillsTheBall) {
 }
 
 TEST(NoiseSource, ReproducibleFromSeed) {
-  const NoiseSpec spec{"uniform_ball", 0.1};
+  const NoiseSpec spec{NoiseSpec::Kind::kUniformBall, 0.1};
   NoiseSource a(spec, 4, 77), b(spec, 4, 77), c(spec, 4, 78);
   bool differs = false;
   for (int i = 0; i < 100; ++i) {
@@ -343,9 +343,8 @@ TEST(NoiseSource, ReproducibleFromSeed) {
   EXPECT_TRUE(differs);
 }
 
-TEST(NoiseSource, RejectsUnknownKind) {
-  EXPECT_THROW(NoiseSource(NoiseSpec{"gaussian", 1.0}, 2, 0), Error);
-  EXPECT_THROW(NoiseSource(NoiseSpec{"uniform_ball", -1.0}, 2, 0), Error);
+TEST(NoiseSource, RejectsANegativeBound) {
+  EXPECT_THROW(NoiseSource(NoiseSpec{NoiseSpec::Kind::kUniformBall, -1.0}, 2, 0), Error);
 }
 
 }  // namespace

@@ -1,13 +1,15 @@
 /// @file test_registry.cpp
-/// The kind registry: every registered kind parses and writes its own spec
-/// so that parse -> write -> parse is the identity on every good fixture and
-/// committed scenario; every registered kind is exercised by at least one of
-/// them; kind lists in messages and gains-file whitelists come from it.
+/// The kind registry: every registered kind's field list reads and writes its
+/// spec so that load -> write -> load keeps every field (compared field by
+/// field) of every good fixture and committed scenario; every registered kind
+/// is exercised by at least one of them; kind lists in messages, key lists
+/// and gains-file whitelists come from it.
 #include <gtest/gtest.h>
 
 #include <filesystem>
 #include <set>
 
+#include "chapters/ch5/ch5_specs.hpp"
 #include "plant/linear_exosystem/linear_exosystem_spec.hpp"
 #include "resbed/registry.hpp"
 #include "resbed/scenario.hpp"
@@ -35,27 +37,30 @@ std::vector<std::pair<std::string, std::vector<std::string>>> good_files() {
   return out;
 }
 
-TEST(Registry, ParseWriteParseIsTheIdentityForEveryKind) {
+/// A good file as a process would see it: loaded (for its design, when its
+/// gains file is designed on the fly).
+Scenario load_good(const std::string& path, const std::vector<std::string>& sets) {
+  try {
+    return load_scenario(path, sets);
+  } catch (const ScenarioError&) {
+    if (!missing_gains_file(path, sets)) throw;
+    return load_scenario_for_design(path, sets);
+  }
+}
+
+TEST(Registry, LoadWriteLoadKeepsEveryFieldOfEveryKind) {
   std::set<std::string> plants, agents, designs;
   for (const auto& [path, sets] : good_files()) {
     SCOPED_TRACE(path);
-    Scenario a;
-    try {
-      a = load_scenario(path, sets);
-    } catch (const ScenarioError& e) {
-      // A scenario whose gains file is designed on the fly: load it as for the design.
-      if (!missing_gains_file(path, sets)) throw;
-      a = load_scenario_for_design(path, sets);
-    }
+    const Scenario a = load_good(path, sets);
     const std::string first = scenario_to_yaml(a);
     const Scenario b = load_scenario(test_support::write_temp("registry_roundtrip.yaml", first));
+    // Field by field, from each kind's field list and the generic parts: a
+    // field the written form loses or changes is named here.
+    EXPECT_EQ(scenario_differences(a, b), std::vector<std::string>{});
     EXPECT_EQ(scenario_to_yaml(b), first);
-    EXPECT_EQ(a.plant.descriptor.state_names, b.plant.descriptor.state_names);
     EXPECT_EQ(a.links(), b.links());
-    for (const AgentSpec& ag : a.agents) {
-      EXPECT_EQ(ag.record_size, b.agent(ag.id).record_size);
-      agents.insert(ag.estimator);
-    }
+    for (const AgentSpec& ag : a.agents) agents.insert(ag.algorithm);
     plants.insert(a.plant.model);
     if (a.design) designs.insert(a.design->kind);
   }
@@ -66,6 +71,37 @@ TEST(Registry, ParseWriteParseIsTheIdentityForEveryKind) {
   for (const std::string& k : reg.design_kinds()) EXPECT_TRUE(designs.count(k)) << "design kind " << k << " has no good fixture";
 }
 
+TEST(Registry, ScenarioDifferencesNameTheField) {
+  const Scenario a = load_scenario(std::string(RESBED_SOURCE_DIR) + "/scenarios/ch5_simulation_mu5.yaml");
+  EXPECT_EQ(scenario_differences(a, a), std::vector<std::string>{});
+  // The field of issue 26: a written scenario without mu runs with the default 50.
+  Scenario b = a;
+  b.agents[0].spec.as_mut<ch5::SecureKFilterSpec>().config.estimator.mu = 50.0;
+  EXPECT_EQ(scenario_differences(a, b), std::vector<std::string>{"agents[0].secure_kfilter.mu: 5 != 50"});
+  // A generic part, an enum and a nested field.
+  Scenario c = a;
+  c.lockstep.step_timeout_s = 7.0;
+  c.plant.spec.as_mut<ch5::RobotArmSpec>().arm.disturbance_scale = ch5::DisturbanceScale::kTorque;
+  c.agents[0].spec.as_mut<ch5::SecureKFilterSpec>().config.desired.amplitude = 0.25;
+  EXPECT_EQ(scenario_differences(a, c),
+            (std::vector<std::string>{"plant.disturbance_scale: per_unit_inertia != torque",
+                                      "agents[0].secure_kfilter.desired.amplitude: 0.5 != 0.25",
+                                      "lockstep.step_timeout: 10 != 7"}));
+}
+
+TEST(Registry, EveryKindListsItsFieldsWithoutAScenario) {
+  const Registry& reg = registry();
+  for (const std::string& k : reg.plant_kinds()) EXPECT_FALSE(reg.plant(k)->fields.keys.empty()) << k;
+  for (const std::string& k : reg.design_kinds()) EXPECT_FALSE(reg.design(k)->fields.keys.empty()) << k;
+  const AgentKindEntry& luenberger = *reg.agent("luenberger");
+  EXPECT_EQ(luenberger.fields.keys, (std::vector<std::string>{"augmented", "K", "L", "L_per_neighbour", "z0"}));
+  EXPECT_EQ(luenberger.gain_keys, (std::vector<std::string>{"K", "L"}));
+  const std::string skf = spec::describe_fields(reg.agent("secure_kfilter")->fields.schema);
+  EXPECT_NE(skf.find("mu: number > 0, default 50: the high gain mu of the K-filters\n"), std::string::npos) << skf;
+  EXPECT_NE(skf.find("order: one of lexicographic | colexicographic, default lexicographic"), std::string::npos) << skf;
+  EXPECT_NE(skf.find("desired: map: the desired angle x1d(t) [rad]\n  offset: number, default 0"), std::string::npos) << skf;
+}
+
 TEST(Registry, KindListsInMessagesComeFromTheRegistry) {
   const std::string base = std::string(RESBED_SOURCE_DIR) + "/tests/fixtures/good/grid_minimal.yaml";
   auto reason = [&](const std::string& set) {
@@ -73,15 +109,15 @@ TEST(Registry, KindListsInMessagesComeFromTheRegistry) {
   };
   const Registry& reg = registry();
   EXPECT_NE(reason("plant.model=nope").find("(supported: " + spec::join(reg.plant_kinds()) + ")"), std::string::npos);
-  EXPECT_NE(reason("agents[0].estimator=nope").find("(supported: " + spec::join(reg.agent_kinds()) + ")"),
+  EXPECT_NE(reason("agents[0].algorithm=nope").find("(supported: " + spec::join(reg.agent_kinds()) + ")"),
             std::string::npos);
   EXPECT_NE(reason("design={kind: nope}").find("(supported: " + spec::join(reg.design_kinds()) + ")"), std::string::npos);
   // A misspelt kind gets a suggestion.
-  EXPECT_NE(reason("agents[0].estimator=luenburger").find("did you mean 'luenberger'?"), std::string::npos);
+  EXPECT_NE(reason("agents[0].algorithm=luenburger").find("did you mean 'luenberger'?"), std::string::npos);
   // Every agent kind's section is an allowed key of an agent, and only its own section is accepted.
   for (const std::string& k : reg.agent_kinds()) {
     if (k == "luenberger") continue;
-    EXPECT_NE(reason("agents[0]." + k + "={}").find("does not belong to estimator 'luenberger'"), std::string::npos) << k;
+    EXPECT_NE(reason("agents[0]." + k + "={}").find("does not belong to algorithm 'luenberger'"), std::string::npos) << k;
   }
 }
 
@@ -104,18 +140,35 @@ TEST(Registry, GainsFilesMaySetOnlyTheKindsGains) {
   EXPECT_NE(s.reason().find(spec::join(registry().agent_kinds())), std::string::npos) << s.what();
 }
 
-TEST(Registry, RejectsDuplicateKindsAndTwoDefaults) {
+TEST(Registry, RejectsDuplicateKindsTwoDefaultsAndKindsWithoutFields) {
   Registry r;
-  PlantKind<LinearExosystemSpec> p{"x", "", {}, {}, {}, {}, {}};
+  auto no_fields = [](spec::Archive&, LinearExosystemSpec&, const PlantParseContext&) {};
+  PlantKind<LinearExosystemSpec> p;
+  p.name = "x";
+  p.fields = no_fields;
   r.add_plant(p);
   EXPECT_THROW(r.add_plant(p), Error);
-  AgentKind<int> a;
+  AgentKind<double> a;
+  a.fields = [](spec::Archive& ar, double& v, const AgentParseContext&) { ar.visit("v", v); };
   a.name = "a";
   a.is_default = true;
   r.add_agent(a);
   a.name = "b";
   r.add_agent(a);
   EXPECT_THROW(r.default_agent(), Error);
+  a.name = "c";
+  a.fields = nullptr;
+  EXPECT_THROW(r.add_agent(a), Error);
+  // A field list that lists a key twice is rejected at registration, naming the kind.
+  a.name = "d";
+  a.fields = [](spec::Archive& ar, double& v, const AgentParseContext&) { ar.visit("v", v), ar.visit("v", v); };
+  try {
+    r.add_agent(a);
+    ADD_FAILURE() << "registered";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("kind 'd'"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("'v' is listed twice"), std::string::npos) << e.what();
+  }
 }
 
 TEST(AnySpec, TypedAccessIsChecked) {

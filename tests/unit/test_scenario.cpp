@@ -10,11 +10,13 @@
 #include <fstream>
 #include <map>
 #include <set>
+#include <sstream>
 
 #include "agents/luenberger/luenberger_spec.hpp"
 #include "plant/linear_exosystem/linear_exosystem_spec.hpp"
 #include "resbed/errors.hpp"
 #include "resbed/scenario.hpp"
+#include "resbed/warning_log.hpp"
 #include "tests/support/scenario_test_support.hpp"
 
 namespace fs = std::filesystem;
@@ -22,6 +24,7 @@ using resbed::LinearExosystemSpec;
 using resbed::LinkId;
 using resbed::LinkKind;
 using resbed::LuenbergerSpec;
+using resbed::NoiseSpec;
 using resbed::ScenarioError;
 using resbed::test_support::expect_error;
 using resbed::test_support::write_temp;
@@ -55,7 +58,7 @@ TEST(Scenario, GoodFixtureLoads) {
   EXPECT_EQ(lin.x0, Eigen::Vector2d(1, 2));
   EXPECT_EQ(lin.d0.size(), 1);
   EXPECT_DOUBLE_EQ(lin.d0(0), 0.5);  // scalar shorthand
-  EXPECT_EQ(lin.noise.kind, "none");
+  EXPECT_EQ(lin.noise.kind, NoiseSpec::Kind::kNone);
   EXPECT_DOUBLE_EQ(sc.plant.integrator.rtol, 1e-8);  // default
 
   ASSERT_EQ(lin.sensors.size(), 3u);
@@ -145,6 +148,29 @@ attacks:
   EXPECT_EQ(sc.links().size(), 4u + 8u);
   EXPECT_EQ(sc.attacks[0].links.size(), 12u);  // deduplicated, every link
   EXPECT_EQ(sc.attacks[0].links, sc.links());
+}
+
+TEST(Scenario, DeprecatedEstimatorKeyIsReadWithAWarningPrintedOncePerFileLine) {
+  const std::string path = std::string(RESBED_FIXTURE_DIR) + "/good/deprecated_estimator_key.yaml";
+  const auto sc = resbed::load_scenario(path);
+  ASSERT_EQ(sc.warnings.size(), 3u);  // every agent merges the line of agent_defaults
+  for (const resbed::ScenarioWarning& w : sc.warnings) {
+    EXPECT_EQ(w.file, path);
+    EXPECT_EQ(w.line, 6);
+    EXPECT_EQ(w.reason, "'estimator' is the deprecated spelling of 'algorithm'; write algorithm: luenberger");
+  }
+  EXPECT_EQ(sc.warnings[0].key, "agents[0].estimator");
+  // The same scenario as with `algorithm:` (here: the default kind of grid_minimal).
+  const auto plain = resbed::load_scenario(std::string(RESBED_FIXTURE_DIR) + "/good/grid_minimal.yaml");
+  EXPECT_TRUE(plain.warnings.empty());
+  EXPECT_EQ(resbed::scenario_differences(sc, plain), std::vector<std::string>{});
+  // The launcher's log prints a file:line once, however often it is loaded.
+  resbed::WarningLog log;
+  std::ostringstream out;
+  EXPECT_EQ(log.print(sc.warnings, out), 1);
+  EXPECT_EQ(log.print(resbed::load_scenario(path).warnings, out), 0);
+  EXPECT_EQ(out.str(), "resbed: warning: " + path + ":6: agents[0].estimator: 'estimator' is the deprecated spelling of "
+                       "'algorithm'; write algorithm: luenberger\n");
 }
 
 TEST(Scenario, LaplacianIsConvertedToAdjacency) {
@@ -237,6 +263,8 @@ const std::map<std::string, resbed::test_support::ExpectedError> kBadCases = {
     {"actuation_without_inputs.yaml", {22, "agents[1].actuations[0].channel", "the plant has no inputs"}},
     {"D_wrong_shape.yaml",
      {13, "plant.sensors[0].D", "expected 1x1 (m x n_d with m = 1 (rows of C), n_d = 1), got 1x2"}},
+    {"algorithm_and_estimator.yaml",
+     {4, "agents[0].estimator", "give either algorithm (line 5) or its deprecated spelling estimator, not both"}},
     {"unknown_plant_model.yaml", {6, "plant.model", "unknown plant model 'nonlinear' (supported: linear_exosystem, ch3_multi_disturbance"}},
     {"negative_seed.yaml", {4, "seed", "expected a non-negative integer"}},
     {"unknown_noise_kind.yaml", {12, "plant.noise.kind", "unknown noise kind 'gaussian'"}},
@@ -433,7 +461,7 @@ TEST(ScenarioOverrides, ValidOverridesChangeValues) {
   EXPECT_DOUBLE_EQ(sc.duration, 600.0);
   EXPECT_EQ(sc.steps(), 6001u);
   EXPECT_EQ(sc.seed, 7u);
-  EXPECT_EQ(sc.plant.as<LinearExosystemSpec>().noise.kind, "uniform_ball");
+  EXPECT_EQ(sc.plant.as<LinearExosystemSpec>().noise.kind, NoiseSpec::Kind::kUniformBall);
   EXPECT_DOUBLE_EQ(sc.plant.as<LinearExosystemSpec>().noise.bound_sq, 0.25);
   // agents[k] is the k-th list entry (the file lists ids 3, 1, 2), not agent id k.
   EXPECT_EQ(sc.agents[0].as<LuenbergerSpec>().z0, Eigen::Vector2d(0.5, 0.5));
@@ -611,7 +639,7 @@ TEST(Scenario, FlagshipGridLoads) {
   EXPECT_DOUBLE_EQ(lin.S(3, 2), 1.5);
   EXPECT_EQ(lin.x0, Eigen::Vector4d::Constant(5));
   EXPECT_EQ(lin.d0, Eigen::Vector4d::Constant(0.3));
-  EXPECT_EQ(lin.noise.kind, "uniform_ball");
+  EXPECT_EQ(lin.noise.kind, NoiseSpec::Kind::kUniformBall);
   EXPECT_DOUBLE_EQ(lin.noise.bound_sq, 0.1);
   Eigen::MatrixXd C4(2, 4), Dt(2, 4);
   C4 << 0, 0, 0, 1, 1, 0, 0, 0;

@@ -9,6 +9,7 @@
 #include "resbed/registry.hpp"
 #include "resbed/scenario.hpp"
 #include "resbed/spec/node.hpp"
+#include "resbed/warning_log.hpp"
 
 namespace resbed {
 
@@ -16,6 +17,7 @@ int design_scenario(const DesignOptions& o) {
   Scenario sc;
   try {
     sc = load_scenario_for_design(o.scenario_path, o.overrides);
+    warning_log().print(sc.warnings, std::cerr, "resbed design: ");
   } catch (const ScenarioError& e) {
     std::cerr << "resbed design: " << e.what() << "\n";
     return 2;

@@ -9,23 +9,24 @@ namespace resbed {
 
 int print_kinds() {
   const Registry& reg = registry();
-  std::cout << "plant kinds (plant.model):\n";
+  std::cout << "plant kinds (plant.model; every plant also takes integrator):\n";
   for (const std::string& name : reg.plant_kinds()) {
     const PlantKindEntry& k = *reg.plant(name);
-    std::cout << "  " << k.name << ": " << k.summary << "\n    keys: model, " << spec::join(k.keys) << ", integrator\n";
+    std::cout << "  " << k.name << ": " << k.summary << "\n" << spec::describe_fields(k.fields.schema, "    ");
   }
-  std::cout << "agent kinds (agents[k].estimator; the section agents[k].<kind>):\n";
+  std::cout << "agent kinds (agents[k].algorithm; the section agents[k].<kind>):\n";
   for (const std::string& name : reg.agent_kinds()) {
     const AgentKindEntry& k = *reg.agent(name);
-    std::cout << "  " << k.name << (k.is_default ? " (default)" : "") << ": " << k.summary << "\n    keys: "
-              << spec::join(k.keys) << "\n    gains file keys: " << (k.gain_keys.empty() ? "none" : spec::join(k.gain_keys))
-              << "\n    " << (k.needs_sensor ? "needs a sensor" : "takes no measurements")
-              << (k.estimates_plant_state ? ", estimates the plant state" : "") << "\n";
+    std::cout << "  " << k.name << (k.is_default ? " (default)" : "") << ": " << k.summary << "\n    "
+              << (k.needs_sensor ? "needs a sensor" : "takes no measurements")
+              << (k.estimates_plant_state ? ", estimates the plant state" : "") << "; gains file keys: "
+              << (k.gain_keys.empty() ? "none" : spec::join(k.gain_keys)) << "\n"
+              << spec::describe_fields(k.fields.schema, "    ");
   }
   std::cout << "design kinds (design.kind):\n";
   for (const std::string& name : reg.design_kinds()) {
     const DesignKindEntry& k = *reg.design(name);
-    std::cout << "  " << k.name << ": " << k.summary << "\n    keys: kind, " << spec::join(k.keys) << "\n";
+    std::cout << "  " << k.name << ": " << k.summary << "\n" << spec::describe_fields(k.fields.schema, "    ");
   }
   std::cout << "summary sections:";
   for (const SummarySection& s : reg.summary_sections()) std::cout << " " << s.name;

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <ctime>
 #include <filesystem>
+#include <iostream>
 #include <limits>
 #include <mutex>
 #include <thread>
@@ -32,6 +33,7 @@
 #include "resbed/signals.hpp"
 #include "resbed/spec/node.hpp"
 #include "resbed/transport_factory.hpp"
+#include "resbed/warning_log.hpp"
 
 namespace resbed {
 namespace {
@@ -165,6 +167,7 @@ std::variant<RunOptions, int> with_designed_gains(const RunOptions& options) {
     missing = missing_gains_file(options.scenario_path, options.overrides);
     if (!missing) return options;
     for_design = load_scenario_for_design(options.scenario_path, options.overrides);
+    warning_log().print(for_design.warnings, std::cerr);
   } catch (const ScenarioError& e) {
     std::fprintf(stderr, "resbed: %s\n", e.what());
     return 2;
@@ -216,6 +219,7 @@ int run_one(const RunOptions& requested, SignalWatcher& watcher) {
   std::string resolved;
   try {
     scenario = load_scenario(options.scenario_path, options.overrides);
+    warning_log().print(scenario.warnings, std::cerr);
     resolved = resolved_scenario_yaml(options.scenario_path, options.overrides);
   } catch (const ScenarioError& e) {
     std::fprintf(stderr, "resbed: %s\n", e.what());
@@ -516,7 +520,9 @@ int run_scenarios(const std::vector<std::string>& scenario_paths, const RunOptio
   std::vector<std::string> names;
   for (const std::string& path : scenario_paths) {
     try {
-      names.push_back(load_scenario(path, options.overrides).name);
+      const Scenario sc = load_scenario(path, options.overrides);
+      warning_log().print(sc.warnings, std::cerr);
+      names.push_back(sc.name);
     } catch (const ScenarioError& e) {
       std::fprintf(stderr, "resbed: %s\n", e.what());
       return 2;

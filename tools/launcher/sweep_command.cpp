@@ -15,6 +15,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <map>
 #include <mutex>
 #include <optional>
@@ -29,6 +30,7 @@
 #include "resbed/output_file.hpp"
 #include "resbed/scenario.hpp"
 #include "resbed/signals.hpp"
+#include "resbed/warning_log.hpp"
 #include "sweep_plan.hpp"
 #include "sweep_table.hpp"
 
@@ -156,7 +158,9 @@ int sweep_scenarios(const SweepOptions& options) {
     spec.resbed_path = fs::absolute(fs::path(options.bin_dir) / "resbed").lexically_normal().string();
     for (const std::string& path : options.scenario_paths) {
       spec.scenario_paths.push_back(fs::absolute(path).lexically_normal().string());
-      spec.scenario_names.push_back(load_scenario(spec.scenario_paths.back(), options.overrides).name);
+      const Scenario sc = load_scenario(spec.scenario_paths.back(), options.overrides);
+      warning_log().print(sc.warnings, std::cerr);
+      spec.scenario_names.push_back(sc.name);
     }
     if (options.isolation != "auto" && options.isolation != "netns" && options.isolation != "none")
       throw Error("--isolation " + options.isolation + ": expected auto, netns or none");
@@ -180,7 +184,7 @@ int sweep_scenarios(const SweepOptions& options) {
         overrides.insert(overrides.end(), options.overrides.begin(), options.overrides.end());
         for (const auto& [key, value] : cell.assignments) overrides.push_back(key + "=" + value);
         try {
-          load_scenario(spec.scenario_paths[s], overrides);
+          warning_log().print(load_scenario(spec.scenario_paths[s], overrides).warnings, std::cerr);
         } catch (const ScenarioError& e) {
           throw Error(std::string(e.what()) + (cell.label.empty() ? "" : " (grid cell " + cell.label + ")"));
         }

@@ -111,7 +111,7 @@ TEST(LmiDesign, DesignedConsensusGainIsPerAgent) {
 TEST(LmiDesign, HinfDesignBoundsTheNoiseToErrorGain) {
   const NetworkEstimatorModel m = network_model(flagship());
   LuenbergerDesignParams p;
-  p.kind = "luenberger_hinf";
+  p.objective = LuenbergerObjective::kHinf;
   p.decay = 0.0;
   const LuenbergerDesign d = design_luenberger(m, p);
   ASSERT_TRUE(d.ok()) << d.solution.solver_message << "\n" << d.verification.summary();

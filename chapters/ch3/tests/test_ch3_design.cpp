@@ -51,7 +51,7 @@ Ch3NetworkModel section_3_6() {
   return m;
 }
 
-Ch3HinfParams params(const std::string& uncertainty, Ch3Stage stage) {
+Ch3HinfParams params(Ch3Uncertainty uncertainty, Ch3Stage stage) {
   Ch3HinfParams p;
   p.gamma = 0.3;
   p.uncertainty = uncertainty;
@@ -106,11 +106,11 @@ TEST(Ch3Design, OmegaAsWrittenIsInfeasibleOnSection36ForEveryGamma) {
   // docs/thesis-notes.md row 30: the Lipschitz S-procedure (and its polytopic
   // sharpening) admits A + Delta, ||Delta|| <= 1, and A + I is unstable.
   const Ch3NetworkModel m = section_3_6();
-  for (const char* u : {"lipschitz", "polytopic"})
+  for (Ch3Uncertainty u : {Ch3Uncertainty::kLipschitz, Ch3Uncertainty::kPolytopic})
     for (Ch3Stage s : {Ch3Stage::kAntiDisturbance, Ch3Stage::kAttackResilient}) {
       const Ch3HinfDesign d = design_ch3_hinf(m, s, params(u, s));
       report(d);
-      EXPECT_FALSE(d.gamma_min_found) << u << " " << to_string(s);
+      EXPECT_FALSE(d.gamma_min_found) << kCh3Uncertainties.name(u) << " " << to_string(s);
       EXPECT_EQ(d.min_solution.status, SolveStatus::kInfeasible);
       EXPECT_FALSE(d.ok());
     }
@@ -121,7 +121,7 @@ TEST(Ch3Design, OmegaAsWrittenIsInfeasibleOnSection36ForEveryGamma) {
 TEST(Ch3Design, NominalVariantDesignsVerifyAndTheGainsGiveTheGuaranteedDecay) {
   const Ch3NetworkModel m = section_3_6();
   for (Ch3Stage s : {Ch3Stage::kAntiDisturbance, Ch3Stage::kAttackResilient, Ch3Stage::kBaseline}) {
-    Ch3HinfParams p = params("nominal", s);
+    Ch3HinfParams p = params(Ch3Uncertainty::kNominal, s);
     p.decay = 0.2;
     const Ch3HinfDesign d = design_ch3_hinf(m, s, p);
     report(d);

@@ -116,9 +116,9 @@ TEST(Ch3Scenario, LoadsTheSection36ParametersAndRoundTrips) {
   const Ch3PlantSpec& ps = sc.plant.as<Ch3PlantSpec>();
   EXPECT_EQ(ps.disturbance_size(), 8);
   EXPECT_EQ(ps.sensor(3).D1(0, 0), 0.10);
-  EXPECT_EQ(sc.plant.descriptor.noise.kind, "uniform_ball");
+  EXPECT_EQ(sc.plant.descriptor.noise.kind, NoiseSpec::Kind::kUniformBall);
   EXPECT_EQ(sc.plant.descriptor.derived_seeds, std::vector<std::string>{"plant.measurement_noise"});
-  EXPECT_EQ(sc.agents[0].estimator, "three_stage");
+  EXPECT_EQ(sc.agents[0].algorithm, "three_stage");
   EXPECT_EQ(sc.record_size(1), 2 + 2 + 1);
   EXPECT_EQ(sc.topology.adjacency(2, 0), 1.0);  // L_31 = -1
   EXPECT_EQ(sc.topology.adjacency(0, 2), 0.0);  // L_13 = 0

@@ -25,7 +25,7 @@ const std::map<std::string, test_support::ExpectedError> kBadCases = {
     {"er_varpi0_too_small.yaml", {25, "agents[0].event_resilient.varpi0", "(4.8) needs varpi0 > varsigma / rho"}},
     {"er_unknown_trigger.yaml", {30, "agents[1].event_resilient.trigger", "unknown trigger 'sometimes'"}},
     {"er_oracle_without_signal.yaml", {30, "agents[1].event_resilient.compensation", "needs oracle_signal"}},
-    {"er_foreign_section.yaml", {30, "agents[1].luenberger", "does not belong to estimator 'event_resilient'"}},
+    {"er_foreign_section.yaml", {30, "agents[1].luenberger", "does not belong to algorithm 'event_resilient'"}},
     {"er_bad_sign.yaml", {25, "agents[0].event_resilient.compensation_sign", "must be -1 (as printed in (4.21)) or 1"}},
     {"er_bad_phi.yaml", {25, "agents[0].event_resilient.phi", "does not parse"}},
     {"design_er_F_not_column.yaml",
@@ -72,15 +72,15 @@ TEST(Scenario, EventResilientAgentsLoadWithDefaults) {
   const auto sc = load_scenario(kFixtures + "/good/ch4_minimal.yaml");
   ASSERT_EQ(sc.agents.size(), 2u);
   const auto& e1 = sc.agents[0].as<EventResilientSpec>();
-  EXPECT_EQ(sc.agents[0].estimator, "event_resilient");
-  EXPECT_EQ(e1.trigger, "event");
-  EXPECT_EQ(e1.compensation, "adaptive");
+  EXPECT_EQ(sc.agents[0].algorithm, "event_resilient");
+  EXPECT_EQ(e1.trigger, Trigger::kEvent);
+  EXPECT_EQ(e1.compensation, Compensation::kAdaptive);
   EXPECT_EQ(e1.compensation_sign, -1.0);
   EXPECT_EQ(e1.rho, 1.1);
   EXPECT_EQ(e1.sigma, 0.05);
   EXPECT_EQ(e1.x0, Eigen::VectorXd::Zero(2));
-  EXPECT_EQ(sc.agents[1].as<EventResilientSpec>().trigger, "periodic");
-  EXPECT_EQ(sc.agents[1].as<EventResilientSpec>().compensation, "none");
+  EXPECT_EQ(sc.agents[1].as<EventResilientSpec>().trigger, Trigger::kPeriodic);
+  EXPECT_EQ(sc.agents[1].as<EventResilientSpec>().compensation, Compensation::kNone);
   EXPECT_EQ(sc.record_size(1), 3);  // [xhat; dhat]
   // The canonical form reloads to the same scenario.
   const std::string yaml = scenario_to_yaml(sc);
@@ -98,7 +98,7 @@ TEST(Scenario, ExtendsMergesMapsOverTheBase) {
     EXPECT_EQ(child.agents[i].as<EventResilientSpec>().compensation_sign, 1.0);
     EXPECT_EQ(child.agents[i].as<EventResilientSpec>().K, base.agents[i].as<EventResilientSpec>().K);
   }
-  EXPECT_EQ(child.agents[1].as<EventResilientSpec>().trigger, "periodic");  // inherited agent key
+  EXPECT_EQ(child.agents[1].as<EventResilientSpec>().trigger, Trigger::kPeriodic);  // inherited agent key
   EXPECT_EQ(child.plant.as<LinearExosystemSpec>().F, base.plant.as<LinearExosystemSpec>().F);
   EXPECT_EQ(child.seed, base.seed);
 }

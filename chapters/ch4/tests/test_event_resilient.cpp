@@ -100,8 +100,8 @@ TEST(EventResilientEstimator, AdvanceMatchesAnalyticSolution) {
   // No measurement, no neighbours, no compensation: xhat' = -xhat + dhat,
   // dhat' = 0  =>  xhat(t) = dhat0 + (x0 - dhat0) e^-t;  varpi' = -rho varpi - q mu^2 + varsigma.
   EventResilientSpec spec = scalar_spec();
-  spec.compensation = "none";
-  spec.trigger = "periodic";  // sbar follows s in every step: mu(t_k) = 0 at every sample
+  spec.compensation = Compensation::kNone;
+  spec.trigger = Trigger::kPeriodic;  // sbar follows s in every step: mu(t_k) = 0 at every sample
   spec.integrator.rtol = 1e-11;  // 100 restarts of CVODE: the global error is ~100 local ones
   spec.integrator.atol = 1e-13;
   EventResilientEstimator est(scalar_plant(), spec, test_support::agent_setup(scalar_plant(), 1, {}, kH));
@@ -118,7 +118,7 @@ TEST(EventResilientEstimator, EventTriggerFiresWhenMuReachesThreshold) {
   // A measurement far from the estimate makes s move quickly: the first
   // transmission is unconditional (t_i,0), later ones need ||mu||^2 >= varpi.
   EventResilientSpec spec = scalar_spec();
-  spec.compensation = "none";
+  spec.compensation = Compensation::kNone;
   EventResilientEstimator est(scalar_plant(), spec, test_support::agent_setup(scalar_plant(), 1, {}, kH));
   est.update(StepInputs{}.measure(0, vec1(1.25)));  // delta = 0: s moves only through -xhat + dhat
   est.advance(0);
@@ -142,7 +142,7 @@ TEST(EventResilientEstimator, EventTriggerFiresWhenMuReachesThreshold) {
 
 TEST(EventResilientEstimator, UnacknowledgedTransmissionSwitchesToFixedInterval) {
   EventResilientSpec spec = scalar_spec();
-  spec.compensation = "none";
+  spec.compensation = Compensation::kNone;
   spec.varpi0 = 1e3;    // the event condition alone would not fire for a long time
   spec.varsigma = 1e3;  // (keeps varpi large)
   EventResilientEstimator est(scalar_plant(), spec, test_support::agent_setup(scalar_plant(), 1, {{2, 1.0}}, kH));
@@ -188,7 +188,7 @@ TEST(EventResilientEstimator, AblationsAndOracle) {
   EXPECT_EQ(no_dob.estimate()(1), 0.0);
 
   spec = scalar_spec();
-  spec.compensation = "oracle";
+  spec.compensation = Compensation::kOracle;
   spec.oracle_signal = "2 + sin(pi*t + 0.2)";
   spec.oracle_from = 0.5;
   EventResilientEstimator oracle(scalar_plant(), spec, test_support::agent_setup(scalar_plant(), 1, {}, kH));

@@ -140,8 +140,8 @@ TEST(Backstepping, Preconditions) {
   BacksteppingGains g;
   g.c1 = 0.0;
   EXPECT_THROW(BacksteppingController(s.sys, s.design, g, s.x1d), Error);
-  EXPECT_EQ(z1_source_from_string("estimate"), Z1Source::kEstimate);
-  EXPECT_THROW(z1_source_from_string("x1"), Error);
+  EXPECT_EQ(kZ1Sources.value("estimate"), Z1Source::kEstimate);
+  EXPECT_THROW(kZ1Sources.value("x1"), Error);
 }
 
 }  // namespace

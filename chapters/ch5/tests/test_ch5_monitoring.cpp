@@ -91,11 +91,11 @@ TEST(Monitoring, SwitchingSequenceOnARestingArm) {
     SecureEstimator e(s.sys, c);
     run_resting(e, 6.0, 1e-4);
     // Lexicographic modes: {1,2}, {1,3}, {1,4}, {2,3} are wrong, {2,4} is eta = 5.
-    EXPECT_EQ(e.switch_count(), 4) << to_string(q);
-    EXPECT_EQ(e.mode(), 5) << to_string(q);
-    EXPECT_EQ(e.excluded_sensors(), (std::vector<int>{2, 4})) << to_string(q);
+    EXPECT_EQ(e.switch_count(), 4) << kMonitoringQuantities.name(q);
+    EXPECT_EQ(e.mode(), 5) << kMonitoringQuantities.name(q);
+    EXPECT_EQ(e.excluded_sensors(), (std::vector<int>{2, 4})) << kMonitoringQuantities.name(q);
     ASSERT_EQ(e.switch_times().size(), 4u);
-    EXPECT_LT(e.switch_times().back(), 4.0) << to_string(q);
+    EXPECT_LT(e.switch_times().back(), 4.0) << kMonitoringQuantities.name(q);
     EXPECT_NEAR(e.estimate()(0), 0.0, 1e-6);
     EXPECT_NEAR(e.y_eta(), 0.0, 0.0);
   }
@@ -113,8 +113,8 @@ TEST(Monitoring, SwitchingDisabledAndDiagnosticNeedsTruth) {
   d.monitoring.quantity = MonitoringQuantity::kTrueStateDiagnostic;
   SecureEstimator diag(s.sys, d);
   EXPECT_THROW(diag.update(0.0, Eigen::Vector4d(0, 5, 0, 5)), Error);
-  EXPECT_EQ(monitoring_quantity_from_string("model_residual"), MonitoringQuantity::kModelResidual);
-  EXPECT_THROW(monitoring_quantity_from_string("varpi"), Error);
+  EXPECT_EQ(kMonitoringQuantities.value("model_residual"), MonitoringQuantity::kModelResidual);
+  EXPECT_THROW(kMonitoringQuantities.value("varpi"), Error);
 }
 
 }  // namespace

@@ -85,8 +85,8 @@ TEST(RobotArmModel, Preconditions) {
   u.setZero();
   w.setZero();
   EXPECT_THROW(model.derivatives(0.0, x, u, w, xdot), Error);
-  EXPECT_EQ(disturbance_scale_from_string("torque"), DisturbanceScale::kTorque);
-  EXPECT_THROW(disturbance_scale_from_string("Nm"), Error);
+  EXPECT_EQ(kDisturbanceScales.value("torque"), DisturbanceScale::kTorque);
+  EXPECT_THROW(kDisturbanceScales.value("Nm"), Error);
 }
 
 }  // namespace

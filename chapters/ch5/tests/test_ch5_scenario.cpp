@@ -44,7 +44,7 @@ const std::map<std::string, test_support::ExpectedError> kBadCases = {
      {14, "agents[0].estimator", "plant.true_angle_channel is only for monitoring: true_state_diagnostic"}},
     {"skf_explicit_order_size.yaml",
      {14, "agents[0].secure_kfilter.explicit_order[1]", "a mode excludes s = 2 sensors, got 1"}},
-    {"skf_explicit_order_id.yaml", {14, "agents[0].secure_kfilter.explicit_order[0][1]", "not an encoder id (1..4)"}},
+    {"skf_explicit_order_id.yaml", {14, "agents[0].secure_kfilter.explicit_order[0][1]", "must be in 1..4 (an encoder id), got 5"}},
     {"skf_explicit_order_incomplete.yaml", {14, "agents[0].secure_kfilter.explicit_order", "AttackModes"}},
     {"skf_bad_k.yaml", {14, "agents[0].secure_kfilter.k", "k1, k2 must be > 0"}},
     {"skf_unknown_control.yaml", {14, "agents[0].secure_kfilter.control", "pid"}},
@@ -115,7 +115,7 @@ std::vector<Eigen::VectorXd> drive_registered_agent(const Scenario& sc, double d
   const RobotArmSpec& plant = sc.plant.as<RobotArmSpec>();
   auto agent = registry().agent("secure_kfilter")->make(sc.agents[0].spec, AgentSetup::of(sc, 1));
   PlantSimulator sim(std::make_shared<RobotArmModel>(plant.arm), sc.plant.integrator, 0.0);
-  NoiseSource noise({"uniform_ball", 0.01}, 1, derive_seed(sc.seed, "plant.noise"));
+  NoiseSource noise({NoiseSpec::Kind::kUniformBall, 0.01}, 1, derive_seed(sc.seed, "plant.noise"));
   Eigen::VectorXd u = Eigen::VectorXd::Zero(1), w = Eigen::VectorXd::Zero(1);
   std::vector<Eigen::VectorXd> records;
   const auto steps = static_cast<uint32_t>(std::llround(duration / sc.step)) + 1;

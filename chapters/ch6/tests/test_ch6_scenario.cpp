@@ -31,7 +31,7 @@ const std::map<std::string, test_support::ExpectedError> kBadCases = {
     {"ch6_leader_missing_amplitude.yaml", {41, "agents[5].containment_leader.amplitude", "missing required key 'amplitude'"}},
     {"ch6_leader_phase_size.yaml", {38, "agents[4].containment_leader.phase_pi", "expected 2 entries"}},
     {"ch6_leader_unknown_start.yaml", {35, "agents[3].containment_leader.start", "unknown start 'rest' (supported: zero, steady_state)"}},
-    {"ch6_leader_with_sensor_kind.yaml", {35, "agents[3].containment_leader", "does not belong to estimator 'containment_nussbaum'"}},
+    {"ch6_leader_with_sensor_kind.yaml", {35, "agents[3].containment_leader", "does not belong to algorithm 'containment_nussbaum'"}},
     {"ch6_negative_sigma.yaml", {31, "agents[2].containment_nussbaum.sigma", "must be > 0, got -1"}},
     {"ch6_unknown_gain.yaml", {31, "agents[2].containment_nussbaum.gain", "unknown gain 'adaptive' (supported: nussbaum, fixed)"}},
     {"ch6_zero_M2.yaml", {14, "plant.bodies[1].M2", "must be nonzero (the input gain of (6.77))"}},

@@ -9,16 +9,24 @@
 #include <string>
 #include <vector>
 
+#include "resbed/spec/choices.hpp"
+
 namespace resbed {
 
 /// Process noise the plant node draws once per sample interval and holds on
-/// [t_k, t_{k+1}) (plant/noise_source.hpp):
-///  - "none":         w = 0;
-///  - "uniform_ball": w uniform in the ball ||w||^2 <= bound_sq.
+/// [t_k, t_{k+1}) (plant/noise_source.hpp).
 struct NoiseSpec {
-  std::string kind = "none";
+  enum class Kind {
+    kNone,         ///< "none": w = 0
+    kUniformBall,  ///< "uniform_ball": w uniform in the ball ||w||^2 <= bound_sq
+  };
+  Kind kind = Kind::kNone;
   double bound_sq = 0.0;
 };
+
+/// The scenario names of the noise kinds.
+inline const spec::Choices<NoiseSpec::Kind> kNoiseKinds{
+    "noise kind", {{"none", NoiseSpec::Kind::kNone}, {"uniform_ball", NoiseSpec::Kind::kUniformBall}}};
 
 /// The sensor of one agent: one or more measurement channels, each a vector.
 struct SensorDescriptor {

@@ -1,7 +1,8 @@
 /// @file registry.hpp
 /// The kind registry: every plant kind, agent kind, design kind and summary
-/// section is registered once, with its name, its allowed keys, its parse and
-/// write functions and its factory. The scenario loader, the process shells,
+/// section is registered once, with its name, its one field list
+/// (spec/archive.hpp: its keys, reading, writing and comparison all come
+/// from it) and its factory. The scenario loader, the process shells,
 /// `resbed design` and the run summary dispatch through it; every
 /// "supported: ..." message, kind list and gains-file whitelist comes from
 /// it. Registration is typed (a template over the kind's spec type), so a
@@ -24,15 +25,27 @@
 #include "resbed/plant_descriptor.hpp"
 #include "resbed/plant_model.hpp"
 #include "resbed/scenario.hpp"
+#include "resbed/spec/archives.hpp"
 #include "resbed/spec/reader.hpp"
 #include "resbed/spec/writer.hpp"
 
 namespace resbed {
 
+namespace detail {
+/// The plant spec of `scenario` for a kind that needs plant kind
+/// `plant_kind`: a default T while listing, nullptr for another plant kind.
+template <class T>
+const T* plant_spec(const Scenario& scenario, bool listing, const std::string& plant_kind) {
+  static const T none{};
+  if (listing) return &none;
+  return scenario.plant.model == plant_kind ? &scenario.plant.as<T>() : nullptr;
+}
+}  // namespace detail
+
 // ------------------------------------------------------------------ plants
 
-/// What a plant kind's parse may know: the agent count N from the topology
-/// and the sample period.
+/// What a plant kind's field list may know: the agent count N from the
+/// topology and the sample period (both 0 while the registry lists it).
 struct PlantParseContext {
   int agent_count = 0;
   double step = 0.0;
@@ -48,19 +61,25 @@ struct PlantSetup {
 template <class Spec>
 struct PlantKind {
   std::string name;
-  std::string summary;            ///< one line: what it models (equations)
-  std::vector<std::string> keys;  ///< keys of `plant:` besides `model` and `integrator`
-  std::function<Spec(const spec::MapReader&, const PlantParseContext&)> parse;
-  std::function<void(spec::Writer&, const Spec&)> write;  ///< the keys, inside the plant map
+  std::string summary;  ///< one line: what it models (equations)
+  /// The one field list of `plant:` (besides `model` and `integrator`): its
+  /// keys, reading, canonical YAML, comparison and `resbed kinds` all come
+  /// from it (spec/archive.hpp).
+  std::function<void(spec::Archive&, Spec&, const PlantParseContext&)> fields;
+  /// Optional: after reading, the checks across fields (errors at their keys
+  /// through `at`) and the members the fields imply.
+  std::function<void(Spec&, const PlantParseContext&, const spec::FieldOrigins& at)> validate;
   std::function<PlantDescriptor(const Spec&)> describe;
   std::function<std::shared_ptr<const PlantModel>(const Spec&, const PlantSetup&)> make_model;
 };
 
 // ------------------------------------------------------------------ agents
 
-/// What an agent kind's parse may know: the scenario as parsed so far
+/// What an agent kind's field list may know: the scenario as parsed so far
 /// (timing, topology, the plant with its descriptor, the agents before this
-/// one), the agent's id and sensor.
+/// one), the agent's id and sensor. While the registry lists the field list
+/// (`listing`) there is no scenario: plant<T>() is a default T and the agent
+/// has no sensor.
 struct AgentParseContext {
   const Scenario& scenario;
   int id = 0;
@@ -68,19 +87,21 @@ struct AgentParseContext {
   /// Loading for a design (load_scenario_for_design): designed gains may be absent.
   bool gains_optional = false;
   std::string kind;                 ///< the agent's kind name
-  const spec::Node& kind_node;      ///< the `estimator:` entry (or the agent map), for errors about the kind
+  const spec::Node& kind_node;      ///< the `algorithm:` entry (or the agent map), for errors about the kind
   std::string kind_path;            ///< its key path
+  bool listing = false;
 
   /// m_i: the agent's stacked measurement size (0 without a sensor).
   int measurement_size() const { return sensor ? sensor->output_size() : 0; }
+  /// N, from the topology (the agents after this one are not parsed yet).
+  int agent_count() const { return static_cast<int>(scenario.topology.adjacency.rows()); }
   /// The plant spec, if the plant is of kind `plant_kind`; else a
-  /// ScenarioError at the `estimator:` entry:
-  /// "estimator '<kind>' needs plant.model <plant_kind>, got '<model>'".
+  /// ScenarioError at the `algorithm:` entry:
+  /// "algorithm '<kind>' needs plant.model <plant_kind>, got '<model>'".
   template <class T>
   const T& plant(const std::string& plant_kind) const {
-    if (scenario.plant.model != plant_kind)
-      fail("estimator '" + kind + "' needs plant.model " + plant_kind + ", got '" + scenario.plant.model + "'");
-    return scenario.plant.as<T>();
+    if (const T* p = detail::plant_spec<T>(scenario, listing, plant_kind)) return *p;
+    fail("algorithm '" + kind + "' needs plant.model " + plant_kind + ", got '" + scenario.plant.model + "'");
   }
   [[noreturn]] void fail(const std::string& reason) const { spec::fail(kind_node, kind_path, reason); }
 };
@@ -88,36 +109,51 @@ struct AgentParseContext {
 template <class Spec>
 struct AgentKind {
   std::string name;
-  std::string summary;                 ///< one line: what it runs (equations)
-  std::vector<std::string> keys;       ///< keys of its section `agents[k].<name>`
-  std::vector<std::string> gain_keys;  ///< keys a gains file (`section: <name>`) may set
+  std::string summary;  ///< one line: what it runs (equations)
+  /// The one field list of its section `agents[k].<name>`: keys, reading,
+  /// canonical YAML, comparison, `resbed kinds` and the keys a gains file
+  /// (`section: <name>`) may set all come from it (spec/archive.hpp).
+  std::function<void(spec::Archive&, Spec&, const AgentParseContext&)> fields;
+  /// Optional: after reading, the checks across fields (errors at their keys
+  /// through `at`, or at the kind with ctx.fail) and the members the fields imply.
+  std::function<void(Spec&, const AgentParseContext&, const spec::FieldOrigins& at)> validate;
   bool needs_sensor = true;            ///< false: no sensor, no measurement link
   bool section_required = true;        ///< false: the section may be left out (all defaults)
   /// record()'s first n_x entries estimate the plant's compared state (mse metrics).
   bool estimates_plant_state = true;
-  bool is_default = false;             ///< the kind of an agent without `estimator:`
-  std::function<Spec(const spec::MapReader&, const AgentParseContext&)> parse;
-  std::function<void(spec::Writer&, const Spec&)> write;  ///< the keys, inside the section map
+  bool is_default = false;             ///< the kind of an agent without `algorithm:`
   std::function<int(const Spec&, const AgentParseContext&)> record_size;
   std::function<std::unique_ptr<AgentAlgorithm>(const Spec&, const AgentSetup&)> make;
 };
 
 // ----------------------------------------------------------------- designs
 
+/// What a design kind's field list may know: the scenario loaded for the
+/// design (agents and plant parsed). While listing there is no scenario.
 struct DesignParseContext {
   const Scenario& scenario;    ///< loaded for the design (agents and plant parsed)
   std::string kind;
   const spec::Node& kind_node; ///< `design.kind`
+  bool listing = false;
+
+  /// The plant spec, if the plant is of kind `plant_kind`; else a
+  /// ScenarioError at design.kind: "design kind '<kind>' needs plant.model <plant_kind>, got '<model>'".
+  template <class T>
+  const T& plant(const std::string& plant_kind) const {
+    if (const T* p = detail::plant_spec<T>(scenario, listing, plant_kind)) return *p;
+    fail("design kind '" + kind + "' needs plant.model " + plant_kind + ", got '" + scenario.plant.model + "'");
+  }
   [[noreturn]] void fail(const std::string& reason) const { spec::fail(kind_node, "design.kind", reason); }
 };
 
 template <class Spec>
 struct DesignKind {
   std::string name;
-  std::string summary;            ///< one line: which theorem's LMIs
-  std::vector<std::string> keys;  ///< keys of `design:` besides `kind`
-  std::function<Spec(const spec::MapReader&, const DesignParseContext&)> parse;
-  std::function<void(spec::Writer&, const Spec&)> write;  ///< the keys, inside the design map
+  std::string summary;  ///< one line: which theorem's LMIs
+  /// The one field list of `design:` (besides `kind`) (spec/archive.hpp).
+  std::function<void(spec::Archive&, Spec&, const DesignParseContext&)> fields;
+  /// Optional: after reading, the checks across fields and the members the fields imply.
+  std::function<void(Spec&, const DesignParseContext&, const spec::FieldOrigins& at)> validate;
   /// Solves and verifies the design; never throws for an infeasible problem.
   std::function<DesignOutcome(const Scenario&, const Spec&)> run;
 };
@@ -135,59 +171,84 @@ struct SummarySection {
 
 // ---------------------------------------------------------- erased entries
 
+/// A kind's field list on its erased spec: reading a section (`extra_keys`:
+/// keys of the section its caller reads, such as plant.model), and running
+/// it on a copy of a spec (writing, comparing).
+template <class Ctx>
+struct KindFields {
+  spec::FieldInfo schema;         ///< listed once, at registration
+  std::vector<std::string> keys;  ///< the schema's keys
+  std::function<AnySpec(const spec::Node& section, const std::string& path, const Ctx&,
+                        const std::vector<std::string>& extra_keys)>
+      read;
+  std::function<void(spec::Archive&, const AnySpec&, const Ctx&)> visit;
+};
+
 struct PlantKindEntry {
   std::string name, summary;
-  std::vector<std::string> keys;
-  std::function<AnySpec(const spec::MapReader&, const PlantParseContext&)> parse;
-  std::function<void(spec::Writer&, const AnySpec&)> write;
+  KindFields<PlantParseContext> fields;
   std::function<PlantDescriptor(const AnySpec&)> describe;
   std::function<std::shared_ptr<const PlantModel>(const AnySpec&, const PlantSetup&)> make_model;
 };
 
 struct AgentKindEntry {
   std::string name, summary;
-  std::vector<std::string> keys, gain_keys;
+  KindFields<AgentParseContext> fields;
+  std::vector<std::string> gain_keys;  ///< the fields a gains file may set
   bool needs_sensor = true, section_required = true, estimates_plant_state = true, is_default = false;
-  std::function<AnySpec(const spec::MapReader&, const AgentParseContext&)> parse;
-  std::function<void(spec::Writer&, const AnySpec&)> write;
   std::function<int(const AnySpec&, const AgentParseContext&)> record_size;
   std::function<std::unique_ptr<AgentAlgorithm>(const AnySpec&, const AgentSetup&)> make;
 };
 
 struct DesignKindEntry {
   std::string name, summary;
-  std::vector<std::string> keys;
-  std::function<AnySpec(const spec::MapReader&, const DesignParseContext&)> parse;
-  std::function<void(spec::Writer&, const AnySpec&)> write;
+  KindFields<DesignParseContext> fields;
   std::function<DesignOutcome(const Scenario&, const AnySpec&)> run;
 };
+
+/// The contexts of a loaded scenario's kinds, for writing and comparing.
+PlantParseContext plant_context(const Scenario& sc);
+AgentParseContext agent_context(const Scenario& sc, const AgentSpec& agent);
+DesignParseContext design_context(const Scenario& sc);
+/// The contexts a field list is listed with (no scenario).
+AgentParseContext agent_listing_context(const std::string& kind);
+DesignParseContext design_listing_context(const std::string& kind);
 
 class Registry {
  public:
   template <class Spec>
   void add_plant(PlantKind<Spec> k) {
-    PlantKindEntry e{k.name, k.summary, k.keys, {}, {}, {}, {}};
-    e.parse = [f = k.parse](const spec::MapReader& r, const PlantParseContext& c) { return AnySpec(f(r, c)); };
-    e.write = [f = k.write](spec::Writer& w, const AnySpec& s) { f(w, s.as<Spec>()); };
+    PlantKindEntry e;
+    e.name = k.name;
+    e.summary = k.summary;
+    e.fields = erase<Spec>(k.name, k.fields, k.validate, PlantParseContext{}, [](const PlantParseContext&) { return false; });
     e.describe = [f = k.describe](const AnySpec& s) { return f(s.as<Spec>()); };
     e.make_model = [f = k.make_model](const AnySpec& s, const PlantSetup& p) { return f(s.as<Spec>(), p); };
     insert(plants_, std::move(e), "plant kind");
   }
   template <class Spec>
   void add_agent(AgentKind<Spec> k) {
-    AgentKindEntry e{k.name, k.summary, k.keys, k.gain_keys, k.needs_sensor, k.section_required,
-                     k.estimates_plant_state, k.is_default, {}, {}, {}, {}};
-    e.parse = [f = k.parse](const spec::MapReader& r, const AgentParseContext& c) { return AnySpec(f(r, c)); };
-    e.write = [f = k.write](spec::Writer& w, const AnySpec& s) { f(w, s.as<Spec>()); };
+    AgentKindEntry e;
+    e.name = k.name;
+    e.summary = k.summary;
+    e.fields = erase<Spec>(k.name, k.fields, k.validate, agent_listing_context(k.name),
+                           [](const AgentParseContext& c) { return c.gains_optional; });
+    e.gain_keys = e.fields.schema.gain_keys();
+    e.needs_sensor = k.needs_sensor;
+    e.section_required = k.section_required;
+    e.estimates_plant_state = k.estimates_plant_state;
+    e.is_default = k.is_default;
     e.record_size = [f = k.record_size](const AnySpec& s, const AgentParseContext& c) { return f(s.as<Spec>(), c); };
     e.make = [f = k.make](const AnySpec& s, const AgentSetup& a) { return f(s.as<Spec>(), a); };
     insert(agents_, std::move(e), "agent kind");
   }
   template <class Spec>
   void add_design(DesignKind<Spec> k) {
-    DesignKindEntry e{k.name, k.summary, k.keys, {}, {}, {}};
-    e.parse = [f = k.parse](const spec::MapReader& r, const DesignParseContext& c) { return AnySpec(f(r, c)); };
-    e.write = [f = k.write](spec::Writer& w, const AnySpec& s) { f(w, s.as<Spec>()); };
+    DesignKindEntry e;
+    e.name = k.name;
+    e.summary = k.summary;
+    e.fields = erase<Spec>(k.name, k.fields, k.validate, design_listing_context(k.name),
+                           [](const DesignParseContext&) { return false; });
     e.run = [f = k.run](const Scenario& sc, const AnySpec& s) { return f(sc, s.as<Spec>()); };
     insert(designs_, std::move(e), "design kind");
   }
@@ -197,7 +258,7 @@ class Registry {
   const PlantKindEntry* plant(const std::string& name) const { return find(plants_, name); }
   const AgentKindEntry* agent(const std::string& name) const { return find(agents_, name); }
   const DesignKindEntry* design(const std::string& name) const { return find(designs_, name); }
-  /// The kind of an agent without `estimator:` (nullptr: none registered).
+  /// The kind of an agent without `algorithm:` (nullptr: none registered).
   const AgentKindEntry* default_agent() const;
 
   /// Names in registration order.
@@ -207,6 +268,35 @@ class Registry {
   const std::vector<SummarySection>& summary_sections() const { return sections_; }
 
  private:
+  /// A kind's field list, listed now (without a scenario) and erased.
+  template <class Spec, class Ctx, class Fields, class Validate, class Designing>
+  static KindFields<Ctx> erase(const std::string& name, Fields fields, Validate validate, const Ctx& listing,
+                               Designing designing) {
+    if (!fields) throw Error("registry: kind '" + name + "' has no field list");
+    KindFields<Ctx> out;
+    try {
+      spec::SchemaArchive a;
+      Spec probe{};
+      fields(a, probe, listing);
+      out.schema = a.schema();
+    } catch (const std::exception& e) {
+      throw Error("registry: kind '" + name + "': listing its fields failed: " + e.what());
+    }
+    out.keys = out.schema.keys();
+    out.read = [fields, validate, designing, schema = out.schema](const spec::Node& n, const std::string& path,
+                                                                   const Ctx& c, const std::vector<std::string>& extra) {
+      spec::ReadArchive a(n, path, schema, designing(c), extra);
+      Spec s{};
+      fields(a, s, c);
+      if (validate) validate(s, c, a.origins());
+      return AnySpec(std::move(s));
+    };
+    out.visit = [fields](spec::Archive& a, const AnySpec& s, const Ctx& c) {
+      Spec copy = s.as<Spec>();
+      fields(a, copy, c);
+    };
+    return out;
+  }
   template <class Entry>
   static const Entry* find(const std::vector<Entry>& v, const std::string& name) {
     for (const Entry& e : v)

@@ -57,7 +57,7 @@ struct ActuationSpec {
 
 struct AgentSpec {
   int id = 0;             ///< 1..N
-  std::string estimator;  ///< the agent's algorithm kind (scenario key `estimator`)
+  std::string algorithm;  ///< the agent's kind: an estimator, a controller or a leader (scenario key `algorithm`)
   AnySpec spec;           ///< the kind's own spec (section `agents[k].<kind>`)
   std::vector<ActuationSpec> actuations;  ///< ascending by channel
   int record_size = 0;    ///< entries of the recorded vector, declared by the kind
@@ -99,6 +99,16 @@ struct DesignSpec {
   }
 };
 
+/// A problem of a scenario that does not stop it (a deprecated spelling), at its origin.
+struct ScenarioWarning {
+  std::string file;
+  int line = 0;
+  std::string key;
+  std::string reason;
+  /// "file:line: key: reason", as errors read.
+  std::string text() const { return file + ":" + std::to_string(line) + ": " + key + ": " + reason; }
+};
+
 struct Scenario {
   std::string name;
   std::string description;  ///< free text (optional)
@@ -115,6 +125,9 @@ struct Scenario {
   std::vector<MetricWindow> metric_windows;
   std::optional<DesignSpec> design;  ///< `design:` (optional)
   DeploymentSpec deployment;         ///< `network:` and `hosts:` (optional; default loopback, one host)
+  /// What the loader noticed but accepted (deprecated spellings), in file order.
+  /// Not part of the scenario: neither written nor compared.
+  std::vector<ScenarioWarning> warnings;
 
   int agent_count() const { return static_cast<int>(agents.size()); }
   /// Number of lockstep steps: round(duration / step) + 1 samples t_0..t_K.
@@ -155,5 +168,14 @@ std::string resolved_scenario_yaml(const std::string& path, const std::vector<st
 /// Canonical YAML of a validated scenario (see resolved_scenario_yaml).
 /// Doubles are written in shortest round-trip form, so reloading is exact.
 std::string scenario_to_yaml(const Scenario& scenario);
+
+/// The fields in which two loaded scenarios differ, one line each
+/// ("agents[0].secure_kfilter.mu: 5 != 50"): every field a process reads,
+/// the generic parts and each kind's spec (through its field list), the
+/// plant descriptor and the record sizes; not where the scenario was read
+/// from (source_file, design file and line) nor its warnings. Empty: the
+/// same scenario. The round-trip test compares a scenario with its written
+/// and reloaded form this way.
+std::vector<std::string> scenario_differences(const Scenario& a, const Scenario& b);
 
 }  // namespace resbed

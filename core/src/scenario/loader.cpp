@@ -37,18 +37,15 @@ void parse_plant(const Node& n, const PlantParseContext& ctx, PlantSpec& plant) 
     fail(*mn, "plant.model",
          "unknown plant model '" + printable(plant.model) + "'" + suggestion(plant.model, reg.plant_kinds()) +
              " (supported: " + join(reg.plant_kinds()) + ")");
-  std::vector<std::string> allowed{"model"};
-  allowed.insert(allowed.end(), kind->keys.begin(), kind->keys.end());
-  allowed.push_back("integrator");
-  MapReader p(n, "plant", allowed);
-  if (const Node* in = p.opt("integrator")) parse_integrator(*in, p.path("integrator"), plant.integrator);
-  plant.spec = kind->parse(p, ctx);
+  plant.spec = kind->fields.read(n, "plant", ctx, {"model", "integrator"});
+  if (const Node* in = n.find("integrator")) parse_integrator(*in, "plant.integrator", plant.integrator);
   plant.descriptor = kind->describe(plant.spec);
 }
 
-/// The agent map's keys: id, estimator, every agent kind's section, actuations.
+/// The agent map's keys: id, algorithm (and its deprecated spelling
+/// estimator), every agent kind's section, actuations.
 std::vector<std::string> agent_keys() {
-  std::vector<std::string> keys{"id", "estimator"};
+  std::vector<std::string> keys{"id", "algorithm", "estimator"};
   for (const std::string& k : registry().agent_kinds()) keys.push_back(k);
   keys.push_back("actuations");
   return keys;
@@ -125,49 +122,61 @@ void parse_agents(const Node* defaults, const Node& list, bool gains_optional, S
     seen[static_cast<int>(id)] = k;
     agent.id = static_cast<int>(id);
 
-    // The kind, and no section of another kind.
-    const Node* en = ar.opt("estimator");
+    // The kind, and no section of another kind. `estimator:` is the
+    // deprecated spelling of `algorithm:` (controllers and leaders are no estimators).
+    const Node* en = ar.opt("algorithm");
+    std::string kind_key = "algorithm";
+    if (const Node* old = ar.opt("estimator")) {
+      if (en != nullptr)
+        fail(*old, ar.path("estimator"),
+             "give either algorithm (line " + std::to_string(en->line) + ") or its deprecated spelling estimator, not both");
+      sc.warnings.push_back({old->file, old->line, ar.path("estimator"),
+                             "'estimator' is the deprecated spelling of 'algorithm'; write algorithm: " +
+                                 printable(old->scalar)});
+      en = old;
+      kind_key = "estimator";
+    }
+    const std::string kind_path = ar.path(kind_key);
     const AgentKindEntry* kind = en ? nullptr : reg.default_agent();
     if (en != nullptr) {
-      agent.estimator = nonempty_text(*en, ar.path("estimator"));
-      kind = reg.agent(agent.estimator);
+      agent.algorithm = nonempty_text(*en, kind_path);
+      kind = reg.agent(agent.algorithm);
       if (kind == nullptr)
-        fail(*en, ar.path("estimator"),
-             "unknown estimator '" + printable(agent.estimator) + "'" + suggestion(agent.estimator, reg.agent_kinds()) +
+        fail(*en, kind_path,
+             "unknown algorithm '" + printable(agent.algorithm) + "'" + suggestion(agent.algorithm, reg.agent_kinds()) +
                  " (supported: " + join(reg.agent_kinds()) + ")");
     } else if (kind == nullptr) {
-      fail(merged, ar.path("estimator"), "missing required key 'estimator'");
+      fail(merged, kind_path, "missing required key 'algorithm'");
     } else {
-      agent.estimator = kind->name;
+      agent.algorithm = kind->name;
     }
     for (const std::string& other : reg.agent_kinds())
-      if (other != agent.estimator)
+      if (other != agent.algorithm)
         if (const Node* o = ar.opt(other))
-          fail(*o, ar.path(other), "section '" + other + "' does not belong to estimator '" + agent.estimator + "'");
+          fail(*o, ar.path(other), "section '" + other + "' does not belong to algorithm '" + agent.algorithm + "'");
 
     // Its sensor.
     const SensorDescriptor* sensor = sc.plant.descriptor.sensor_of(agent.id);
     const Node& kind_node = en ? *en : merged;
-    const std::string kind_path = ar.path("estimator");
     if (kind->needs_sensor && sensor == nullptr)
       fail(kind_node, kind_path,
-           "estimator '" + agent.estimator + "' needs a sensor, but plant model '" + sc.plant.model +
+           "algorithm '" + agent.algorithm + "' needs a sensor, but plant model '" + sc.plant.model +
                "' has none for agent " + std::to_string(agent.id));
     if (!kind->needs_sensor && sensor != nullptr)
       fail(kind_node, kind_path,
-           "estimator '" + agent.estimator + "' takes no measurements, but plant model '" + sc.plant.model +
+           "algorithm '" + agent.algorithm + "' takes no measurements, but plant model '" + sc.plant.model +
                "' has a sensor for agent " + std::to_string(agent.id));
 
-    // Its section.
-    const Node* sec = ar.opt(agent.estimator);
-    if (sec == nullptr && kind->section_required) ar.req(agent.estimator);
-    const Node empty;
-    const Node& section = sec ? *sec : empty;
-    MapReader kr(section, ar.path(agent.estimator), kind->keys);
+    // Its section, read by the kind's field list.
+    const Node* sec = ar.opt(agent.algorithm);
+    if (sec == nullptr && kind->section_required) ar.req(agent.algorithm);
     if (sec != nullptr && sec->is_null() && kind->section_required)
-      fail(*sec, ar.path(agent.estimator), "expected a map, got nothing (null)");
-    const AgentParseContext ctx{sc, agent.id, sensor, gains_optional, agent.estimator, kind_node, kind_path};
-    agent.spec = kind->parse(kr, ctx);
+      fail(*sec, ar.path(agent.algorithm), "expected a map, got nothing (null)");
+    Node absent;  // an absent optional section: all defaults, errors at the agent
+    absent.file = merged.file;
+    absent.line = merged.line;
+    const AgentParseContext ctx{sc, agent.id, sensor, gains_optional, agent.algorithm, kind_node, kind_path};
+    agent.spec = kind->fields.read(sec ? *sec : absent, ar.path(agent.algorithm), ctx, {});
     agent.record_size = kind->record_size(agent.spec, ctx);
 
     parse_actuations(ar, sc.plant.descriptor, channel_owner, agent);
@@ -209,10 +218,10 @@ void parse_design(const Node* n, Scenario& sc) {
          "unknown design kind '" + printable(d.kind) + "'" + suggestion(d.kind, reg.design_kinds()) + " (supported: " +
              join(reg.design_kinds()) + ")");
   std::vector<std::string> allowed{"kind"};
-  allowed.insert(allowed.end(), kind->keys.begin(), kind->keys.end());
-  MapReader dr(*n, "design", allowed);
+  allowed.insert(allowed.end(), kind->fields.keys.begin(), kind->fields.keys.end());
+  const MapReader unknown_keys_first(*n, "design", allowed);  // a misspelt key is reported as such
   check_design_magnitudes(*n, "design");
-  d.spec = kind->parse(dr, DesignParseContext{sc, d.kind, *kn});
+  d.spec = kind->fields.read(*n, "design", DesignParseContext{sc, d.kind, *kn}, {"kind"});
   d.file = n->file;
   d.line = n->line;
   sc.design = std::move(d);

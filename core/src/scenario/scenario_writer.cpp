@@ -2,7 +2,7 @@
 /// Canonical YAML of a validated Scenario: every default explicit,
 /// agent_defaults merged in, topology as adjacency, attack selectors
 /// expanded to explicit links; the plant, each agent's section and the
-/// design written by their kinds. Doubles are written in shortest
+/// design written by their kinds' field lists. Doubles are written in shortest
 /// round-trip form, so loading the output again reproduces the Scenario bit
 /// for bit.
 #include "loader_parts.hpp"
@@ -19,14 +19,15 @@ const Entry& kind_or_throw(const Entry* e, const std::string& what, const std::s
   return *e;
 }
 
-void write_agent(spec::Writer& w, const AgentSpec& a) {
-  const AgentKindEntry& kind = kind_or_throw(registry().agent(a.estimator), "agent kind", a.estimator);
+void write_agent(spec::Writer& w, const Scenario& sc, const AgentSpec& a) {
+  const AgentKindEntry& kind = kind_or_throw(registry().agent(a.algorithm), "agent kind", a.algorithm);
   w.begin_map();
   w.integer("id", a.id);
-  w.text("estimator", a.estimator);
-  w.key(a.estimator);
+  w.text("algorithm", a.algorithm);
+  w.key(a.algorithm);
   w.begin_map();
-  kind.write(w, a.spec);
+  spec::WriteArchive fields(w);
+  kind.fields.visit(fields, a.spec, agent_context(sc, a));
   w.end_map();
   w.key("actuations");
   w.begin_seq(a.actuations.empty());
@@ -55,7 +56,10 @@ std::string scenario_to_yaml(const Scenario& sc) {
   w.key("plant");
   w.begin_map();
   w.text("model", sc.plant.model);
-  plant.write(w, sc.plant.spec);
+  {
+    spec::WriteArchive fields(w);
+    plant.fields.visit(fields, sc.plant.spec, plant_context(sc));
+  }
   w.integrator("integrator", sc.plant.integrator);
   w.end_map();
 
@@ -66,7 +70,7 @@ std::string scenario_to_yaml(const Scenario& sc) {
 
   w.key("agents");
   w.begin_seq();
-  for (const auto& a : sc.agents) write_agent(w, a);
+  for (const auto& a : sc.agents) write_agent(w, sc, a);
   w.end_seq();
 
   loader::write_attacks(w, sc.attacks);
@@ -96,7 +100,8 @@ std::string scenario_to_yaml(const Scenario& sc) {
     w.key("design");
     w.begin_map();
     w.text("kind", sc.design->kind);
-    design.write(w, sc.design->spec);
+    spec::WriteArchive fields(w);
+    design.fields.visit(fields, sc.design->spec, design_context(sc));
     w.end_map();
   }
   w.end_map();

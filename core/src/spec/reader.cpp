@@ -92,26 +92,6 @@ void MapReader::fail_at(const std::string& key, const std::string& reason) const
   fail(node_, path(key), reason);
 }
 
-double MapReader::number_or(const std::string& key, double fallback) const {
-  const Node* v = opt(key);
-  return v ? number(*v, path(key)) : fallback;
-}
-double MapReader::positive_or(const std::string& key, double fallback) const {
-  const Node* v = opt(key);
-  return v ? positive(*v, path(key)) : fallback;
-}
-double MapReader::non_negative_or(const std::string& key, double fallback) const {
-  const Node* v = opt(key);
-  return v ? non_negative(*v, path(key)) : fallback;
-}
-bool MapReader::boolean_or(const std::string& key, bool fallback) const {
-  const Node* v = opt(key);
-  return v ? boolean(*v, path(key)) : fallback;
-}
-std::string MapReader::text_or(const std::string& key, const std::string& fallback) const {
-  const Node* v = opt(key);
-  return v ? text(*v, path(key)) : fallback;
-}
 long long MapReader::integer_in(const std::string& key, long long lo, long long hi, long long fallback) const {
   const Node* v = opt(key);
   if (v == nullptr) return fallback;
@@ -129,27 +109,10 @@ std::string MapReader::choice_or(const std::string& key, const std::vector<std::
     fail(*v, path(key), "unknown " + what + " '" + printable(s) + "' (supported: " + join(choices) + ")");
   return s;
 }
-Eigen::MatrixXd MapReader::matrix(const std::string& key, Eigen::Index rows, Eigen::Index cols,
-                                  const std::string& what) const {
-  return spec::matrix(req(key), path(key), rows, cols, what);
-}
-Eigen::MatrixXd MapReader::matrix_or(const std::string& key, Eigen::Index rows, Eigen::Index cols,
-                                     const std::string& what, const Eigen::MatrixXd& fallback) const {
-  const Node* v = opt(key);
-  return v ? spec::matrix(*v, path(key), rows, cols, what) : fallback;
-}
 Eigen::VectorXd MapReader::vector_or_zero(const std::string& key, Eigen::Index size, const std::string& what) const {
   const Node* v = opt(key);
   return v ? spec::vector(*v, path(key), size, what) : Eigen::VectorXd(Eigen::VectorXd::Zero(size));
 }
-std::string MapReader::expression_or(const std::string& key, const std::string& fallback) const {
-  const Node* v = opt(key);
-  if (v == nullptr) return fallback;
-  const std::string e = nonempty_text(*v, path(key));
-  check_expression(*v, path(key), e);
-  return e;
-}
-
 // ------------------------------------------------------------------ values
 
 namespace {

@@ -1,9 +1,11 @@
 /// @file reader.hpp
 /// The loader framework's readers: typed access to a scenario tree (node.hpp)
 /// that turns every problem into ScenarioError(file, line, key.path, reason)
-/// naming the offending node. Plant, agent and design kinds parse their own
-/// sections with these (registry.hpp), so every kind reports errors the same
-/// way. The format is documented in docs/scenarios.md.
+/// naming the offending node. The generic parts of the loader read with
+/// these; plant, agent and design kinds read their sections with their field
+/// lists (spec/archive.hpp), whose ReadArchive uses the same functions, so
+/// every part reports errors the same way. The format is documented in
+/// docs/scenarios.md.
 #pragma once
 
 #include <Eigen/Dense>
@@ -46,28 +48,15 @@ class MapReader {
   /// Throws ScenarioError at `key` if present, else at this map.
   [[noreturn]] void fail_at(const std::string& key, const std::string& reason) const;
 
-  // Optional scalars: the value of `key` if present, else `fallback`.
-  double number_or(const std::string& key, double fallback) const;
-  double positive_or(const std::string& key, double fallback) const;      ///< > 0
-  double non_negative_or(const std::string& key, double fallback) const;  ///< >= 0
-  bool boolean_or(const std::string& key, bool fallback) const;
-  std::string text_or(const std::string& key, const std::string& fallback) const;
+  // Optional values of the generic parts (kinds read theirs with a field
+  // list, spec/archive.hpp): the value of `key` if present, else `fallback`.
   /// An integer in [lo, hi].
   long long integer_in(const std::string& key, long long lo, long long hi, long long fallback) const;
   /// One of `choices` (a non-empty string); the message lists them.
   std::string choice_or(const std::string& key, const std::vector<std::string>& choices,
                         const std::string& fallback, const std::string& what) const;
-
-  /// A required matrix of shape rows x cols (< 0: free), `what` naming it
-  /// symbolically (e.g. "n_x x m_i").
-  Eigen::MatrixXd matrix(const std::string& key, Eigen::Index rows, Eigen::Index cols, const std::string& what) const;
-  /// As matrix(); absent: `fallback`.
-  Eigen::MatrixXd matrix_or(const std::string& key, Eigen::Index rows, Eigen::Index cols, const std::string& what,
-                            const Eigen::MatrixXd& fallback) const;
   /// A vector of `size` entries (one number: all equal); absent: zeros.
   Eigen::VectorXd vector_or_zero(const std::string& key, Eigen::Index size, const std::string& what) const;
-  /// A muparser expression of t (checked to parse and evaluate); absent: `fallback`.
-  std::string expression_or(const std::string& key, const std::string& fallback) const;
 
  private:
   const Node& node_;
