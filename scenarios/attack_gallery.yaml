@@ -60,7 +60,7 @@ topology:
 
 # Merged into every agent (agent keys win).
 agent_defaults:
-  estimator: luenberger
+  algorithm: luenberger
   luenberger:
     augmented: true           # n = n_x + n_d = 8
     L: {eye: 8, scale: -6}    # L_ij = -6 I_8 (consensus gain; sign as in (1.3))

@@ -33,7 +33,7 @@ plant:
     - {agent: 3, C: [[0.74, 0.75]], H: [[1, 1]], Dv: [[0.16]], D1: [[0.10, 0.10]], D2: [[0.10]], S: [[0, -1], [1, 0]], d0: [4, 4]}
     - {agent: 4, C: [[0.75, 0.65]], H: [[1, 1]], Dv: [[0.14]], D1: [[0.16, 0.16]], D2: [[0.10]], S: [[0, -0.1], [0.1, 0]], d0: [4, 4]}
 agent_defaults:
-  estimator: three_stage
+  algorithm: three_stage
   three_stage:
     M2: 1.0                  # M_2 = I (not given)
     switch_window: 10.0      # observable switch: RMS of delta_i over the last 10 s ...

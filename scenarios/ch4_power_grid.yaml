@@ -63,7 +63,7 @@ gains_file: gains/ch4_power_grid.yaml   # K, G, M, J per agent (resbed design, T
 
 # Merged into every agent (agent keys win).
 agent_defaults:
-  estimator: event_resilient
+  algorithm: event_resilient
   event_resilient:
     x0: 0                     # estimates start at zero (plant x(0) = 5)
     d0: 0

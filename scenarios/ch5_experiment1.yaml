@@ -14,7 +14,7 @@ plant:
   x0: [0.2, 0]
 agents:
   - id: 1
-    estimator: secure_kfilter
+    algorithm: secure_kfilter
     secure_kfilter:
       control: feedforward
       desired: {offset: 0, amplitude: 0.2, omega: 1, phase: 1.5707963267948966}

@@ -5,7 +5,7 @@ description: >-
   Ablation: Experiment 2 under the attack with mu = 5, violating (5.24).
 agents:
   - id: 1
-    estimator: secure_kfilter
+    algorithm: secure_kfilter
     secure_kfilter:
       control: backstepping
       desired: {offset: 0, amplitude: 0.5, omega: 1, phase: 0}

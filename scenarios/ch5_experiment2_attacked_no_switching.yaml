@@ -5,7 +5,7 @@ description: >-
   Ablation: Experiment 2 under the attack without switching, all four encoders averaged (reading 117).
 agents:
   - id: 1
-    estimator: secure_kfilter
+    algorithm: secure_kfilter
     secure_kfilter:
       control: backstepping
       desired: {offset: 0, amplitude: 0.5, omega: 1, phase: 0}

@@ -5,7 +5,7 @@ description: >-
   Ablation, the issue's reference finding: the simple observable choice (y_eta - xhat1 against (5.21) as printed) never switches in closed loop (reading 107).
 agents:
   - id: 1
-    estimator: secure_kfilter
+    algorithm: secure_kfilter
     secure_kfilter:
       control: backstepping
       desired: {offset: 0, amplitude: 0.5, omega: 1, phase: 0}

@@ -28,7 +28,7 @@ topology:
   adjacency: [[0]]
 agents:
   - id: 1
-    estimator: secure_kfilter
+    algorithm: secure_kfilter
     secure_kfilter:
       attacked: 2
       order: lexicographic

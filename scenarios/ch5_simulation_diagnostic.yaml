@@ -7,7 +7,7 @@ plant:
   true_angle_channel: true
 agents:
   - id: 1
-    estimator: secure_kfilter
+    algorithm: secure_kfilter
     secure_kfilter:
       control: open_loop
       input: {offset: 0, amplitude: 0.004, omega: 1, phase: 0}

@@ -5,7 +5,7 @@ description: >-
   Ablation (issue 16): without switching, all four encoders averaged (s = 0, one mode; reading 117).
 agents:
   - id: 1
-    estimator: secure_kfilter
+    algorithm: secure_kfilter
     secure_kfilter:
       control: open_loop
       input: {offset: 0, amplitude: 0.004, omega: 1, phase: 0}

@@ -5,7 +5,7 @@ description: >-
   Ablation, the simple observable choice: varpi from y_eta - xhat1 against psi (5.21) as printed (reading 107).
 agents:
   - id: 1
-    estimator: secure_kfilter
+    algorithm: secure_kfilter
     secure_kfilter:
       control: open_loop
       input: {offset: 0, amplitude: 0.004, omega: 1, phase: 0}

@@ -5,7 +5,7 @@ description: >-
   Beyond the thesis: the estimator assumes s = 3 of l = 4 against the two-encoder attack (reading 118).
 agents:
   - id: 1
-    estimator: secure_kfilter
+    algorithm: secure_kfilter
     secure_kfilter:
       control: open_loop
       input: {offset: 0, amplitude: 0.004, omega: 1, phase: 0}

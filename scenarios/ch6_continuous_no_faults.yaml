@@ -6,17 +6,17 @@ description: >-
 agents:
   # Followers: every key defaults to §6.5 (rho = 2, sigma = 1, lambda = 0.05,
   # kbar = (2, 1), c = 5, gamma = gamma_bar = 1, g = 5, Gamma1 = 2, Xi = Lambda = I6).
-  - {id: 1, estimator: containment_nussbaum, containment_nussbaum: {sigma: 1, lambda: 0.05, communication: continuous}, actuations: [{channel: 0}]}
-  - {id: 2, estimator: containment_nussbaum, containment_nussbaum: {sigma: 1, lambda: 0.05, communication: continuous}, actuations: [{channel: 1}]}
-  - {id: 3, estimator: containment_nussbaum, containment_nussbaum: {sigma: 1, lambda: 0.05, communication: continuous}, actuations: [{channel: 2}]}
+  - {id: 1, algorithm: containment_nussbaum, containment_nussbaum: {sigma: 1, lambda: 0.05, communication: continuous}, actuations: [{channel: 0}]}
+  - {id: 2, algorithm: containment_nussbaum, containment_nussbaum: {sigma: 1, lambda: 0.05, communication: continuous}, actuations: [{channel: 1}]}
+  - {id: 3, algorithm: containment_nussbaum, containment_nussbaum: {sigma: 1, lambda: 0.05, communication: continuous}, actuations: [{channel: 2}]}
   # Leaders: y'' + 2y' + y = r~_j, r~_{j,c} = A_c sin(w_c t + pi phase_pi_c) (cos x = sin(x + pi/2)).
   - id: 4
-    estimator: containment_leader
+    algorithm: containment_leader
     containment_leader: {amplitude: [1, 1], frequency: [0.3, 0.3], phase_pi: [0, 0.5], sigma: 1, lambda: 0.05, communication: continuous}
   - id: 5
-    estimator: containment_leader
+    algorithm: containment_leader
     containment_leader: {amplitude: [1.4, 1], frequency: [0.3, 0.3], phase_pi: [0.15, 0.65], sigma: 1, lambda: 0.05, communication: continuous}
   - id: 6
-    estimator: containment_leader
+    algorithm: containment_leader
     containment_leader: {amplitude: [1.6, 1.6], frequency: [0.3, 0.3], phase_pi: [0, 0.5], sigma: 1, lambda: 0.05, communication: continuous}
 attacks: []

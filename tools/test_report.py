@@ -96,7 +96,7 @@ def mean_over(times, mse, a, b):
 
 
 def scenario_yaml(name, agents, attacks_yaml="attacks: []\n"):
-    agents_yaml = "agents:\n" + "".join("  - id: %d\n    estimator: luenberger\n    luenberger:\n"
+    agents_yaml = "agents:\n" + "".join("  - id: %d\n    algorithm: luenberger\n    luenberger:\n"
                                         "      augmented: true\n" % i for i in agents)
     return ("name: %s\ndescription: \"synthetic\"\nduration: %s\nstep: 0.001\nseed: 1\n"
             "plant:\n  model: linear_exosystem\n  A:\n    - [-1, 0]\n    - [0, -1]\n"

@@ -13,11 +13,11 @@ topology:
   adjacency: [[0, 1], [0, 0]]      # agent 1 receives from agent 2
 agents:
   - id: 1
-    estimator: toy_tracker
+    algorithm: toy_tracker
     toy_tracker: {gain: 4, reference_from: 2}
     actuations: [{channel: 0}]
   - id: 2
-    estimator: toy_reference
+    algorithm: toy_reference
     toy_reference: {value: 1, slope: 2}
 attacks:
   - {name: jam_reference, kind: dos, links: ["estimate:2->1"], intervals: [[0.045, 0.075]]}

@@ -41,7 +41,7 @@ const std::map<std::string, test_support::ExpectedError> kBadCases = {
     {"skf_diagnostic_without_channel.yaml",
      {14, "agents[0].secure_kfilter.monitoring", "needs plant.true_angle_channel: true"}},
     {"skf_true_channel_without_diagnostic.yaml",
-     {14, "agents[0].estimator", "plant.true_angle_channel is only for monitoring: true_state_diagnostic"}},
+     {14, "agents[0].algorithm", "plant.true_angle_channel is only for monitoring: true_state_diagnostic"}},
     {"skf_explicit_order_size.yaml",
      {14, "agents[0].secure_kfilter.explicit_order[1]", "a mode excludes s = 2 sensors, got 1"}},
     {"skf_explicit_order_id.yaml", {14, "agents[0].secure_kfilter.explicit_order[0][1]", "must be in 1..4 (an encoder id), got 5"}},
