@@ -31,7 +31,7 @@ void plant_fields(Archive& a, RobotArmSpec& s, const PlantParseContext& ctx) {
   a.visit("disturbance_bound", p.disturbance_bound, field("|w| <= this, in the unit of the scale").non_negative());
   a.visit("x0", p.x0, field("[x1(0) rad, x2(0) rad/s]").entries(2, "[x1(0) rad, x2(0) rad/s]"));
   a.visit("encoders", p.encoder_count, field("l of (5.2): the encoders, one channel each").in_range(1, 16));
-  a.visit("sensor_agent", p.sensor_agent, field("the agent owning the encoders").in_range(1, std::max(ctx.agent_count, 1)));
+  a.visit("sensor_agent", p.sensor_agent, field("the agent owning the encoders").in_range(1, std::max(ctx.agent_count, 1), "1..N"));
   a.visit("true_angle_channel", p.true_angle_channel,
           field("diagnostic only: one more channel with the true x1 (monitoring: true_state_diagnostic)"));
 }
@@ -65,13 +65,13 @@ void agent_fields(Archive& a, SecureKFilterSpec& spec, const AgentParseContext& 
   SecureArmAgentConfig& c = spec.config;
   SecureEstimatorConfig& e = c.estimator;
   if (a.reading()) e.attacked = std::min(2, l - 1);
-  a.visit("attacked", e.attacked, field("s: the sensors a mode excludes (default min(2, l - 1))").in_range(0, l - 1));
+  a.visit("attacked", e.attacked, field("s: the sensors a mode excludes (default min(2, l - 1))").in_range(0, l - 1, "0..l-1"));
   a.visit("order", e.order, kModeOrders, field("the order of the C(l, s) modes"));
   const std::string s = std::to_string(e.attacked);
   a.visit_list("explicit_order", e.explicit_order, [&](Archive& a, std::vector<int>& mode, std::size_t) {
     a.visit("", mode, field("the encoders a mode excludes")
                           .entries(e.attacked, "", "a mode excludes s = " + s + " sensors")
-                          .in_range(1, l)
+                          .in_range(1, l, "1..l")
                           .why("(an encoder id)"));
   }, field("the modes in this order instead of `order` (lists of excluded encoders)").omit_if(e.explicit_order.empty()));
   if (a.reading() && a.present("explicit_order")) {

@@ -29,7 +29,7 @@ void fields(Archive& a, PendulumGroupSpec& s, const PlantParseContext& ctx) {
   const int N = ctx.agent_count > 0 ? ctx.agent_count : 1000000;
   std::set<int> agents;
   a.visit_list("bodies", s.bodies, [&](Archive& a, DoublePendulumParams& p, std::size_t) {
-    a.visit("agent", p.sensor, field("the follower that measures and drives this body").required().in_range(1, N));
+    a.visit("agent", p.sensor, field("the follower that measures and drives this body").required().in_range(1, N, "1..N"));
     a.check(agents.insert(p.sensor).second, "agent", "agent " + std::to_string(p.sensor) + " already has a body");
     a.visit("M1", p.m1, field("M~_1 of (6.77) [1/s^2]"));
     a.visit("M2", p.m2, field("M~_2 of (6.77), the input gain (nonzero)"));

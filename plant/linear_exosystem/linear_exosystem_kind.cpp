@@ -22,7 +22,9 @@ void channel_fields(Archive& a, ChannelSpec& c, Eigen::Index nx, Eigen::Index nd
     return compact ? field("compact form of one channel (instead of channels): " + doc).alternative_spelling()
                    : field(doc);
   };
-  a.visit("C", c.C, form("C_i of y_i = C_i x + D_i d").shape(-1, nx, "m x n_x" + nxs).required());
+  spec::FieldOptions c_options = form("C_i of y_i = C_i x + D_i d").shape(-1, nx, "m x n_x" + nxs);
+  if (!compact) c_options.required();  // the compact form is read when C is written
+  a.visit("C", c.C, c_options);
   a.check(!used || c.C.rows() > 0, "C", "a channel needs at least one row");
   const Eigen::Index m = c.C.rows();
   if (a.reading()) c.D = Eigen::MatrixXd::Zero(m, nd);

@@ -57,7 +57,7 @@ void plant_fields(Archive& a, IntegratorsSpec& s, const PlantParseContext& ctx) 
           field("the agent measuring each body (0: nobody)")
               .required()
               .entries(s.x0.size(), "", "expected one agent id per body")
-              .in_range(0, ctx.agent_count)
+              .in_range(0, ctx.agent_count, "0..N")
               .why("(an agent id, or 0)"));
 }
 
@@ -86,7 +86,7 @@ void register_kinds(Registry& registry) {
   tracker.fields = [](Archive& a, TrackerSpec& s, const AgentParseContext& ctx) {
     a.visit("gain", s.gain, field("proportional gain"));
     a.visit("reference_from", s.reference_from,
-            field("the in-neighbour whose value is r (0: r = 0)").in_range(0, ctx.agent_count()));
+            field("the in-neighbour whose value is r (0: r = 0)").in_range(0, ctx.agent_count(), "0..N"));
   };
   // Optional: what needs more than one field (or the context), after reading; `at` reports at a key.
   tracker.validate = [](TrackerSpec& s, const AgentParseContext& ctx, const spec::FieldOrigins& at) {

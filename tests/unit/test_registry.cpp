@@ -100,6 +100,10 @@ TEST(Registry, EveryKindListsItsFieldsWithoutAScenario) {
   EXPECT_NE(skf.find("mu: number > 0, default 50: the high gain mu of the K-filters\n"), std::string::npos) << skf;
   EXPECT_NE(skf.find("order: one of lexicographic | colexicographic, default lexicographic"), std::string::npos) << skf;
   EXPECT_NE(skf.find("desired: map: the desired angle x1d(t) [rad]\n  offset: number, default 0"), std::string::npos) << skf;
+  // A range that depends on the scenario is listed by its name, not by the listing context's numbers.
+  EXPECT_NE(skf.find("attacked: integer in 0..l-1, default 2"), std::string::npos) << skf;
+  const std::string arm = spec::describe_fields(reg.plant("robot_arm")->fields.schema);
+  EXPECT_NE(arm.find("sensor_agent: integer in 1..N, default 1: the agent owning the encoders\n"), std::string::npos) << arm;
 }
 
 TEST(Registry, KindListsInMessagesComeFromTheRegistry) {

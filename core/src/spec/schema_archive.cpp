@@ -44,8 +44,8 @@ void SchemaArchive::number(const std::string& k, double& v, const FieldOptions& 
 }
 void SchemaArchive::integer(const std::string& k, long long& v, const FieldOptions& o) {
   const bool ranged = o.min > std::numeric_limits<int>::min() || o.max < std::numeric_limits<int>::max();
-  FieldInfo& f = add(k, FieldInfo::Kind::kValue,
-                     ranged ? "integer in " + std::to_string(o.min) + ".." + std::to_string(o.max) : "integer", o);
+  const std::string range = !o.range.empty() ? o.range : std::to_string(o.min) + ".." + std::to_string(o.max);
+  FieldInfo& f = add(k, FieldInfo::Kind::kValue, ranged ? "integer in " + range : "integer", o);
   if (optional(o)) f.default_text = std::to_string(v);
 }
 void SchemaArchive::boolean(const std::string& k, bool& v, const FieldOptions& o) {
@@ -63,14 +63,16 @@ void SchemaArchive::choice(const std::string& k, std::string& name, const std::v
 }
 void SchemaArchive::matrix(const std::string& k, Eigen::MatrixXd& v, const FieldOptions& o) {
   FieldInfo& f = add(k, FieldInfo::Kind::kValue, "matrix", o);
-  if (optional(o) && v.size() > 0) f.default_text = value_text(v);
+  if (optional(o) && v.size() > 0) f.default_text = v.size() <= 4 ? value_text(v) : "a " + shape(v.rows(), v.cols()) + " matrix";
 }
 void SchemaArchive::vector(const std::string& k, Eigen::VectorXd& v, const FieldOptions& o) {
   FieldInfo& f = add(k, FieldInfo::Kind::kValue, "vector", o);
   if (optional(o) && v.size() > 0) f.default_text = value_text(v);
 }
 void SchemaArchive::integers(const std::string& k, std::vector<int>&, const FieldOptions& o) {
-  add(k, FieldInfo::Kind::kValue, "list of integers", o);
+  const bool ranged = o.min > std::numeric_limits<int>::min() || o.max < std::numeric_limits<int>::max();
+  const std::string range = !o.range.empty() ? o.range : std::to_string(o.min) + ".." + std::to_string(o.max);
+  add(k, FieldInfo::Kind::kValue, ranged ? "list of integers in " + range : "list of integers", o);
 }
 
 bool SchemaArchive::begin_map(const std::string& k, const FieldOptions& o) {

@@ -1,9 +1,9 @@
 /// @file any_spec.hpp
 /// A type-erased, copyable holder of one kind's spec (a plant model's, an
 /// agent algorithm's, a design's): the sum type of the scenario model. The
-/// registry (registry.hpp) creates holders from typed parse functions and
-/// hands typed specs back to typed write and factory functions, so chapter
-/// code never casts; readers outside the kind ask for the type they expect
+/// registry (registry.hpp) creates holders from what a kind's typed field
+/// list read and hands typed specs back to its field list and factories, so
+/// chapter code never casts; readers outside the kind ask for the type they expect
 /// and get a resbed::Error naming both types when it is another one.
 #pragma once
 

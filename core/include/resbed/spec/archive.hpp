@@ -66,8 +66,10 @@ struct FieldOptions {
   bool has_lower = false, lower_strict = false, has_upper = false, upper_strict = false;
   double lower = 0.0, upper = 0.0;
   std::string because;
-  // Integers (and the entries of an integer list): [min, max].
+  // Integers (and the entries of an integer list): [min, max]; `range` names
+  // a range that depends on the scenario ("1..N") for the schema.
   long long min = std::numeric_limits<long long>::min(), max = std::numeric_limits<long long>::max();
+  std::string range;
   // Matrices rows x cols, vectors and lists `size` entries (< 0: free); `what` names the shape.
   long long rows = -1, cols = -1, size = -1;
   std::string what;
@@ -91,6 +93,9 @@ struct FieldOptions {
   FieldOptions& non_negative() { return at_least(0.0); }
   FieldOptions& why(std::string text) { return because = std::move(text), *this; }
   FieldOptions& in_range(long long lo, long long hi) { return min = lo, max = hi, *this; }
+  FieldOptions& in_range(long long lo, long long hi, std::string symbolic) {
+    return min = lo, max = hi, range = std::move(symbolic), *this;
+  }
   FieldOptions& shape(long long r, long long c, std::string w) { return rows = r, cols = c, what = std::move(w), *this; }
   FieldOptions& entries(long long n, std::string w) { return size = n, what = std::move(w), *this; }
   FieldOptions& entries(long long n, std::string w, std::string reason) {
