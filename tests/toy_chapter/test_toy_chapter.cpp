@@ -7,7 +7,8 @@
 /// [t_k, t_{k+1}); a message written in step k is used in step k + 1; a DoS
 /// window drops what is written in it, the receiver keeps its last value, and
 /// a transmission whose message or acknowledgement was dropped counts as
-/// blocked. An agent without a sensor gets no measurement link.
+/// blocked. An agent without a sensor gets no measurement link. And the toy
+/// kinds' field lists keep every field through load -> write -> load.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -16,6 +17,7 @@
 #include <sstream>
 
 #include "resbed/registry.hpp"
+#include "resbed/scenario.hpp"
 #include "run_command.hpp"
 #include "tests/toy_chapter/toy_kinds.hpp"
 
@@ -38,11 +40,18 @@ std::vector<std::vector<double>> read_csv(const std::string& path) {
 
 bool in_window(double t, double start, double end) { return t >= start && t < end; }
 
+void register_toy_chapter() {
+  static const bool registered = (toy::register_kinds(registry()), true);  // the one registration line
+  (void)registered;
+}
+
+const std::string kToyScenario = std::string(RESBED_SOURCE_DIR) + "/tests/toy_chapter/toy.yaml";
+
 TEST(ToyChapter, RegisteredWithOneLineAndRunThroughTheShells) {
-  toy::register_kinds(registry());  // the one registration line
+  register_toy_chapter();
 
   RunOptions options;
-  options.scenario_path = std::string(RESBED_SOURCE_DIR) + "/tests/toy_chapter/toy.yaml";
+  options.scenario_path = kToyScenario;
   options.transport = "inproc";
   options.out_dir = ::testing::TempDir() + "/resbed_toy_run";
   options.progress = false;
@@ -104,6 +113,20 @@ TEST(ToyChapter, RegisteredWithOneLineAndRunThroughTheShells) {
   EXPECT_EQ(summary["agents"][1]["transmissions"], K + 1);
   EXPECT_EQ(summary["agents"][0]["transmissions"], 0);
   EXPECT_TRUE(summary["metrics"]["mse_tail"].is_null());  // nobody estimates the plant state
+}
+
+TEST(ToyChapter, TheWrittenScenarioKeepsEveryFieldOfTheToyKinds) {
+  register_toy_chapter();
+  const Scenario a = load_scenario(kToyScenario);
+  const std::string written = ::testing::TempDir() + "/resbed_toy_written.yaml";
+  std::ofstream(written) << scenario_to_yaml(a);
+  EXPECT_EQ(scenario_differences(a, load_scenario(written)), std::vector<std::string>{});
+  // The comparison reaches the toy kinds' fields through their field lists.
+  Scenario b = a;
+  b.agents[0].spec.as_mut<toy::TrackerSpec>().reference_from = 0;
+  b.plant.spec.as_mut<toy::IntegratorsSpec>().x0(0) = 0.25;
+  EXPECT_EQ(scenario_differences(a, b), (std::vector<std::string>{"plant.x0: [0.5] != [0.25]",
+                                                                  "agents[0].toy_tracker.reference_from: 2 != 0"}));
 }
 
 }  // namespace
