@@ -21,6 +21,7 @@
 
 #include "resbed/agent_algorithm.hpp"
 #include "resbed/agent_setup.hpp"
+#include "resbed/continuous_law.hpp"
 #include "resbed/design_outcome.hpp"
 #include "resbed/plant_descriptor.hpp"
 #include "resbed/plant_model.hpp"
@@ -124,6 +125,10 @@ struct AgentKind {
   bool is_default = false;             ///< the kind of an agent without `algorithm:`
   std::function<int(const Spec&, const AgentParseContext&)> record_size;
   std::function<std::unique_ptr<AgentAlgorithm>(const Spec&, const AgentSetup&)> make;
+  /// Its continuous-time law for `resbed reference` (continuous_law.hpp);
+  /// empty: the kind has none, and a reference of a scenario that uses it is
+  /// refused naming the kind.
+  std::function<std::unique_ptr<ContinuousLaw>(const Spec&, const AgentSetup&)> continuous;
 };
 
 // ----------------------------------------------------------------- designs
@@ -198,6 +203,7 @@ struct AgentKindEntry {
   bool needs_sensor = true, section_required = true, estimates_plant_state = true, is_default = false;
   std::function<int(const AnySpec&, const AgentParseContext&)> record_size;
   std::function<std::unique_ptr<AgentAlgorithm>(const AnySpec&, const AgentSetup&)> make;
+  std::function<std::unique_ptr<ContinuousLaw>(const AnySpec&, const AgentSetup&)> continuous;  ///< empty: none
 };
 
 struct DesignKindEntry {
@@ -240,6 +246,8 @@ class Registry {
     e.is_default = k.is_default;
     e.record_size = [f = k.record_size](const AnySpec& s, const AgentParseContext& c) { return f(s.as<Spec>(), c); };
     e.make = [f = k.make](const AnySpec& s, const AgentSetup& a) { return f(s.as<Spec>(), a); };
+    if (k.continuous)
+      e.continuous = [f = k.continuous](const AnySpec& s, const AgentSetup& a) { return f(s.as<Spec>(), a); };
     insert(agents_, std::move(e), "agent kind");
   }
   template <class Spec>
