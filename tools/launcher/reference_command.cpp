@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cstdio>
 #include <ctime>
+#include <iostream>
 #include <map>
 #include <memory>
 
@@ -20,6 +21,7 @@
 #include "resbed/output_file.hpp"
 #include "resbed/reference_loop.hpp"
 #include "resbed/stepping_integrator.hpp"
+#include "resbed/warning_log.hpp"
 #include "resbed/registry.hpp"
 #include "resbed/rng.hpp"
 #include "resbed/run_summary.hpp"
@@ -271,7 +273,7 @@ Prepared prepare(const Scenario& scenario, const ReferenceOptions& options) {
   Prepared p;
   for (std::size_t k = 0; k < scenario.agents.size(); ++k) {
     const AgentSpec& spec = scenario.agents[k];
-    const AgentKindEntry* kind = registry().agent(spec.estimator);
+    const AgentKindEntry* kind = registry().agent(spec.algorithm);
     std::string path;
     const spec::Node& node = kind_node(root, k, path);
     if (kind == nullptr || !kind->continuous) {
@@ -281,7 +283,7 @@ Prepared prepare(const Scenario& scenario, const ReferenceOptions& options) {
         if (e && e->continuous) with += (with.empty() ? "" : ", ") + name;
       }
       spec::fail(node, path,
-                 "agent kind '" + spec.estimator +
+                 "agent kind '" + spec.algorithm +
                      "' has no continuous-time law, so `resbed reference` cannot integrate it (kinds with one: " + with +
                      ")");
     }
@@ -338,6 +340,7 @@ int reference_one(const ReferenceOptions& options, SignalWatcher& watcher) {
   Prepared prepared;
   try {
     scenario = load_scenario(options.scenario_path, options.overrides);
+    warning_log().print(scenario.warnings, std::cerr);
     resolved = resolved_scenario_yaml(options.scenario_path, options.overrides);
     prepared = prepare(scenario, options);
     make_stepping_integrator(1, options.integrator);  // a bad --method or tolerance fails here, before anything is written
@@ -414,7 +417,7 @@ int reference_one(const ReferenceOptions& options, SignalWatcher& watcher) {
     make_directories(out_dir + "/stats");
     for (const ReferenceAgent& agent : setup.agents) {
       nlohmann::json stats{{"id", agent.id},
-                           {"estimator", scenario.agent(agent.id).estimator},
+                           {"algorithm", scenario.agent(agent.id).algorithm},
                            {"messages_per_transmission", agent.out_neighbours.size()},
                            {"blocked", 0},
                            {"steps_completed", samples}};
