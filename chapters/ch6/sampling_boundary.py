@@ -14,10 +14,11 @@ realisation or the sample-free reference, the sample period h, the outcome
                  (the outcome gives the failing sample's, from its message);
   max |z_{i,1}|  the largest |z_{i,1,j}| (same instants);
   beta end       β_{i,1} at the end (for a failure: at the failing sample);
-  |u| > 1e6      for the reference: how long ||ū_i||_∞ stays above 1e6 (the
-                 actuation bandwidth the continuous loop asks for); a
-                 sampled run holds ū for h, so it cannot follow a transient
-                 shorter than a few h.
+  |u| > 1e6, 1e9 for the reference: how long ||ū_i||_∞ stays above 1e6 and
+                 above 1e9 in all, and when |ū| peaks (the actuation
+                 bandwidth the continuous loop asks for); a sampled run
+                 holds ū for h, so it cannot follow a transient shorter
+                 than a few h.
 
 Reads only summary.json and traces/estimate_agent_<i>.csv (the follower's
 record [η_{i,1}, z_{i,1}, ū_i, β_i, ψ_i, event], chapters/ch6/
@@ -103,9 +104,10 @@ def row_of(run, name, follower):
         failure = named_failure(s.get("failure", ""))
         if failure and failure[0] == follower:
             beta = failure[2][0]
-    above = agent.get("u_above_s", {}).get("1e6") if mode == "reference" else None
+    above = agent.get("u_above_s", {}) if mode == "reference" else {}
     return {"run": name, "mode": mode, "h": h, "outcome": outcome, "max_u": max_u, "max_z": max_z,
-            "beta": beta, "above": above}
+            "beta": beta, "above6": above.get("1e6"), "above9": above.get("1e9"), "t_peak": agent.get("t_max_abs_u_s")
+            if mode == "reference" else None}
 
 
 def fmt(v, spec="{:.3g}"):
@@ -114,12 +116,13 @@ def fmt(v, spec="{:.3g}"):
 
 def table(rows, follower):
     head = (f"| run | mode | h [s] | outcome | max \\|u_{follower}\\| (recorded) | max \\|z_{follower},1\\| [rad] | "
-            f"beta_{follower},1 at the end | time with \\|u_{follower}\\| > 1e6 [s] |")
-    lines = [head, "|---|---|---|---|---|---|---|---|"]
+            f"beta_{follower},1 at the end | time with \\|u_{follower}\\| > 1e6 / > 1e9 [s] | max \\|u_{follower}\\| at t [s] |")
+    lines = [head, "|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         h = f"no hold (recorded every {r['h']:g})" if r["mode"] == "reference" else fmt(r["h"], "{:g}")
         lines.append(f"| {r['run']} | {r['mode']} | {h} | {r['outcome']} | {fmt(r['max_u'])} | "
-                     f"{fmt(r['max_z'], '{:.5g}')} | {fmt(r['beta'], '{:.7g}')} | {fmt(r['above'])} |")
+                     f"{fmt(r['max_z'], '{:.5g}')} | {fmt(r['beta'], '{:.7g}')} | "
+                     f"{fmt(r['above6'])} / {fmt(r['above9'])} | {fmt(r['t_peak'], '{:.5f}')} |")
     return "\n".join(lines)
 
 
