@@ -9,30 +9,37 @@ An entry is a descriptor NAME.json in the corpus directory (every other file
 there is data that descriptors name):
 
     {
-      "issue": "15.2",                          the item of issue 15 it reproduces
+      "issue": "15.2",                          the item of the issue it reproduces (15.N, 24.N)
       "description": "...",                     what it is, and what the baseline did
-      "command": "run",                         run (default) or design
+      "command": "run",                         run (default), design or sweep
       "scenario": "self_alias.yaml",            relative to the corpus directory, or a macro path
       "set": ["description=&s [1, *s]"],        --set overrides
-      "files": {"x.yaml": "text"},              written to {{tmp}} first
+      "args": ["--realtime=0x10"],              further arguments, after the others
+      "out": "{{tmp}}/out",                     the --out of run and sweep (default {{tmp}}/out)
+      "env": {"HOME": "{{tmp}}/home"},          environment variables of the command
+      "files": {"x.yaml": "text"},              written to {{tmp}} first (folders in a name are made)
       "special": {"fifo": ["a"], "dir": ["b"]}, FIFOs and directories made in {{tmp}} first
       "seconds": 20, "memory_mib": 1024,        limits of this entry (default --seconds, --memory-mib)
       "expect": {"exit": 2,                     the target outcome: exit code (or a list of them),
                  "file": "self_alias\\.yaml",   a line FILE:LINE: KEY: reason on stderr whose FILE
                  "key": ".+",                   and KEY match these regular expressions,
                  "message": "regex",            optional: a regex stderr must contain,
-                 "not_message": "regex"}        optional: a regex stderr must not contain
+                 "not_message": "regex",        optional: a regex stderr must not contain,
+                 "present": ["{{tmp}}/x"],      optional: paths that must exist afterwards,
+                 "absent": ["{{tmp}}/y"]}       optional: paths that must not
     }
 
 Macros, expanded in "scenario", "set" and "files", and in a corpus scenario
 file that contains one (it is then run from an expanded copy in {{tmp}}):
 {{tmp}} (the entry's own temporary directory), {{corpus}}, {{fixtures}}
-(tests/fixtures), {{repo}} (the source tree), {{repeat:TEXT:N}} (TEXT N times).
+(tests/fixtures), {{repo}} (the source tree), {{repeat:TEXT:N}} (TEXT N times),
+{{range:A:B}} (A,A+1,...,B).
 
 An entry runs as
 
-    resbed run SCENARIO --transport inproc --out {{tmp}}/out [--set ...]
-    resbed design SCENARIO --out {{tmp}}/gains.yaml [--set ...]
+    resbed run SCENARIO --transport inproc --out OUT [--set ...] [ARGS]
+    resbed design SCENARIO --out {{tmp}}/gains.yaml [--set ...] [ARGS]
+    resbed sweep SCENARIO --transport inproc --out OUT [--set ...] [ARGS]
 
 from {{tmp}}, in its own process group, with RLIMIT_AS (memory_mib; for a
 resbed built with AddressSanitizer the sanitizer's hard_rss_limit_mb instead,
@@ -78,8 +85,8 @@ REPO = os.path.dirname(HERE)
 sys.path.insert(0, os.path.join(REPO, "tools"))
 from fuzz_scenario import FINE, PROGRESS_RE, classify, first_line, run_limited  # noqa: E402
 
-KNOWN_KEYS = {"issue", "description", "command", "scenario", "set", "files", "special", "seconds", "memory_mib",
-              "expect", "found"}
+KNOWN_KEYS = {"issue", "description", "command", "scenario", "set", "args", "out", "env", "files", "special", "seconds",
+              "memory_mib", "expect", "found"}
 
 
 class BadEntry(Exception):
@@ -88,6 +95,8 @@ class BadEntry(Exception):
 
 def expand(text, macros):
     text = re.sub(r"\{\{repeat:(.*?):(\d+)\}\}", lambda m: m.group(1) * int(m.group(2)), text, flags=re.S)
+    text = re.sub(r"\{\{range:(\d+):(\d+)\}\}",
+                  lambda m: ",".join(str(i) for i in range(int(m.group(1)), int(m.group(2)) + 1)), text)
     for k, v in macros.items():
         text = text.replace("{{%s}}" % k, v)
     return text
@@ -106,8 +115,11 @@ def load(path):
         raise BadEntry("%s: unknown keys %s" % (os.path.basename(path), ", ".join(sorted(unknown))))
     if not isinstance(d.get("scenario"), str) or not isinstance(d.get("expect"), dict):
         raise BadEntry("%s: needs \"scenario\" (a string) and \"expect\" (an object)" % os.path.basename(path))
-    if d.get("command", "run") not in ("run", "design"):
-        raise BadEntry("%s: command must be run or design" % os.path.basename(path))
+    if d.get("command", "run") not in ("run", "design", "sweep"):
+        raise BadEntry("%s: command must be run, design or sweep" % os.path.basename(path))
+    for key in ("set", "args"):
+        if not isinstance(d.get(key, []), list):
+            raise BadEntry("%s: %s must be a list" % (os.path.basename(path), key))
     exp = d["expect"]
     for key in ("file", "key", "message", "not_message"):
         if key in exp:
@@ -121,6 +133,7 @@ def load(path):
 def prepare(entry, corpus, tmp, macros):
     """Creates the entry's files in tmp; returns the argv."""
     for name, text in (entry.get("files") or {}).items():
+        os.makedirs(os.path.dirname(os.path.join(tmp, name)), exist_ok=True)
         with open(os.path.join(tmp, name), "wb") as f:
             f.write(expand(text, macros).encode("utf-8", "surrogateescape"))
     special = entry.get("special") or {}
@@ -146,19 +159,31 @@ def prepare(entry, corpus, tmp, macros):
                 with open(scenario, "wb") as f:
                     f.write(expand(data.decode("utf-8", "surrogateescape"), macros).encode("utf-8", "surrogateescape"))
     overrides = [expand(s, macros) for s in entry.get("set", [])]
-    if entry.get("command", "run") == "design":
+    out = expand(entry.get("out", "{{tmp}}/out"), macros)
+    command = entry.get("command", "run")
+    if command == "design":
         argv = ["design", scenario, "--out", os.path.join(tmp, "gains.yaml")]
     else:
-        argv = ["run", scenario, "--transport", "inproc", "--out", os.path.join(tmp, "out")]
+        argv = [command, scenario, "--transport", "inproc", "--out", out]
     for o in overrides:
         argv += ["--set", o]
+    argv += [expand(a, macros) for a in entry.get("args", [])]
     return argv
+
+
+def environment(entry, macros):
+    """The command's environment: ours with the entry's "env" (None: ours)."""
+    if not entry.get("env"):
+        return None
+    env = dict(os.environ)
+    env.update({k: expand(v, macros) for k, v in entry["env"].items()})
+    return env
 
 
 MESSAGE_LINE = r"(?m)^(?:resbed(?: design)?: )?(?:.*/)?(?:{file}):(\d+): (?:{key}): \S"
 
 
-def judge(entry, out, memory_mib, robustness_only):
+def judge(entry, out, memory_mib, robustness_only, macros):
     """(verdict, why)."""
     cls, detail = classify(out, memory_mib)
     if cls != FINE:
@@ -180,6 +205,12 @@ def judge(entry, out, memory_mib, robustness_only):
         return "MISMATCH", "stderr lacks /%s/" % exp["message"]
     if "not_message" in exp and re.search(exp["not_message"], err):
         return "MISMATCH", "stderr has /%s/" % exp["not_message"]
+    for path in exp.get("present", []):
+        if not os.path.lexists(expand(path, macros)):
+            return "MISMATCH", "%s does not exist" % expand(path, macros)
+    for path in exp.get("absent", []):
+        if os.path.lexists(expand(path, macros)):
+            return "MISMATCH", "%s exists" % expand(path, macros)
     return "ok", detail
 
 
@@ -238,8 +269,8 @@ def main(argv=None):
             except (BadEntry, OSError) as exc:
                 sys.stderr.write("fuzz_corpus.py: %s: %s\n" % (name, exc))
                 return 2
-            out = run_limited([resbed] + cmd, tmp, seconds, memory)
-        verdict, why = judge(e, out, memory, args.robustness_only)
+            out = run_limited([resbed] + cmd, tmp, seconds, memory, env=environment(e, macros))
+            verdict, why = judge(e, out, memory, args.robustness_only, macros)  # before tmp goes: present/absent
         if verdict != "ok":
             bad += 1
         msg = why if verdict != "ok" else first_line(out.stderr, 70)
