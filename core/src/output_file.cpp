@@ -78,4 +78,13 @@ void reserve_file(const std::string& path, std::size_t bytes) {
   ::close(fd);
 }
 
+FileReservation::FileReservation(std::string path, std::size_t bytes) : path_(std::move(path)) {
+  reserve_file(path_, bytes);
+}
+
+FileReservation::~FileReservation() {
+  // After write_file_atomically() the temporary file is renamed: nothing to remove.
+  (void)::unlink((path_ + ".tmp").c_str());
+}
+
 }  // namespace resbed

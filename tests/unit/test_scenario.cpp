@@ -168,6 +168,7 @@ const std::map<std::string, resbed::test_support::ExpectedError> kBadCases = {
     {"hosts_spawn_unknown_placeholder.yaml", {26, "hosts.A.spawn", "unknown placeholder {hots} in 'ssh {hots} {cmd}' (known: {cmd}, {host}, {address})"}},
     {"hosts_copy_without_out_dir.yaml", {27, "hosts.A.copy", "copy and out_dir go together"}},
     {"hosts_bin_dir_relative.yaml", {27, "hosts.A.bin_dir", "'opt/resbed/bin' is not an absolute path"}},
+    {"hosts_out_dir_root.yaml", {28, "hosts.A.out_dir", "'/tmp/..' is the root directory; give the host a directory of its own"}},
     {"hosts_address_not_ipv4.yaml", {25, "hosts.A.address", "'host-a.lab' is not an IPv4 address"}},
     {"hosts_address_twice.yaml", {29, "hosts.B.address", "address 10.77.0.1 is given to two hosts"}},
     {"unknown_top_key.yaml", {22, "recordng", "unknown key (did you mean 'recording'?)"}},

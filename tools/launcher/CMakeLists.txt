@@ -23,6 +23,10 @@ if(RESBED_BUILD_TESTS)
   target_link_libraries(test_sweep PRIVATE resbed_launcher resbed_test_main GTest::gtest)
   resbed_unit_test_label(test_sweep sweep_label)
   gtest_discover_tests(test_sweep DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${sweep_label})
+  # What resbed may write and empty, one writer at a time (run_directory.hpp).
+  add_executable(test_run_directory tests/test_run_directory.cpp)
+  target_link_libraries(test_run_directory PRIVATE resbed_launcher resbed_test_main GTest::gtest)
+  gtest_discover_tests(test_run_directory DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
   # Where a process placed on a host is started from (host_deployment.hpp).
   add_executable(test_host_deployment tests/test_host_deployment.cpp)
   target_link_libraries(test_host_deployment PRIVATE resbed_launcher resbed_test_main GTest::gtest)

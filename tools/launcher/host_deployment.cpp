@@ -7,6 +7,7 @@
 #include <cstring>
 
 #include "resbed/errors.hpp"
+#include "run_directory.hpp"
 
 namespace resbed {
 
@@ -72,19 +73,20 @@ ChildSpec remote_child(const HostSpec& host, const ChildSpec& local) {
 }
 
 void push_scenario(const HostSpec& host, const std::string& scenario_text) {
-  const std::string dir = shell_word(host.out_dir);
   auto values = host_values(host);
-  // Like the local run directory, the host's folders start empty: a trace
-  // or stats file of an earlier run must not be copied back as this one's.
-  const std::string folders = dir + "/logs " + dir + "/traces " + dir + "/stats";
-  values.emplace_back("cmd", "sh -c " + shell_word("rm -rf " + folders + " && mkdir -p " + folders + " && cat > " +
-                                                    dir + "/scenario.yaml"));
+  // Like the local run directory, the host's out_dir is checked and marked
+  // (run_directory.hpp), and its folders start empty: a trace or stats file
+  // of an earlier run must not be copied back as this one's.
+  values.emplace_back("cmd", "sh -c " + shell_word(remote_run_directory_script(host.out_dir, "cat > \"$d/scenario.yaml\"")));
   const std::string command = expand_template(host.spawn, values);
   std::FILE* pipe = ::popen(command.c_str(), "w");
   if (pipe == nullptr)
     throw RunError("host " + host.name + ": cannot start '" + command + "': " + std::strerror(errno));
   const size_t written = std::fwrite(scenario_text.data(), 1, scenario_text.size(), pipe);
   const int status = ::pclose(pipe);
+  if (status != -1 && WIFEXITED(status) && WEXITSTATUS(status) == kRemoteRefusedExit)
+    throw DirectoryRefused("hosts." + host.name + ".out_dir: host " + host.name + " refused '" + host.out_dir +
+                           "' as a run directory (the line above says why); nothing was started");
   if (written != scenario_text.size() || status != 0)
     throw RunError("host " + host.name + ": writing the scenario to " + host.out_dir + " failed: " +
                    describe_status(status) + " (" + command + ")");

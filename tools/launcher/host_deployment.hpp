@@ -44,11 +44,14 @@ std::string process_out_dir(const DeploymentSpec& deployment, const std::string&
 /// one.
 ChildSpec remote_child(const HostSpec& host, const ChildSpec& local);
 
-/// For a host with its own out_dir: creates out_dir (and logs/, traces/,
-/// stats/, emptied of an earlier run's files, as the local run directory
-/// is) there and writes the resolved scenario to out_dir/scenario.yaml,
-/// through the spawn template (the file goes on standard input of `cat`).
-/// Throws RunError naming the host and the command.
+/// For a host with its own out_dir: checks and marks out_dir as a run
+/// directory there (remote_run_directory_script(), run_directory.hpp),
+/// empties its logs/, traces/ and stats/ of an earlier run's files, as the
+/// local run directory is, and writes the resolved scenario to
+/// out_dir/scenario.yaml, through the spawn template (the file goes on
+/// standard input of `cat`). Throws DirectoryRefused when the host refuses
+/// out_dir (`/`, its home, a non-empty directory that is no run directory),
+/// RunError naming the host and the command on any other failure.
 void push_scenario(const HostSpec& host, const std::string& scenario_text);
 
 /// Runs the host's copy template ({remote} = out_dir, {local} = run_dir,

@@ -9,6 +9,7 @@
 #include <new>
 
 #include "chapters/all.hpp"
+#include "resbed/deployment_spec.hpp"
 #include "resbed/errors.hpp"
 #include "resbed/signals.hpp"
 #include "resbed/spec/node.hpp"
@@ -64,8 +65,11 @@ int launcher_main(int argc, char** argv, resbed::SignalWatcher& signals) {
   CLI::App app{"resbed: a deterministic multi-process DDS testbed for resilient estimation and control"};
   app.require_subcommand(1);
 
+  // The command line, for the holder of an output directory (run_directory.hpp).
+  const std::string command_line = resbed::shell_line(std::vector<std::string>(argv, argv + argc));
   resbed::RunOptions run;
   run.bin_dir = own_directory();
+  run.command_line = command_line;
   run.signals = &signals;
   bool quiet = false;
   CLI::App* run_cmd = app.add_subcommand("run", "validate a scenario, spawn its processes, collect the results");
@@ -95,6 +99,7 @@ int launcher_main(int argc, char** argv, resbed::SignalWatcher& signals) {
 
   resbed::SweepOptions sweep;
   sweep.bin_dir = run.bin_dir;
+  sweep.command_line = command_line;
   sweep.signals = &signals;
   bool sweep_quiet = false;
   CLI::App* sweep_cmd = app.add_subcommand(

@@ -24,6 +24,7 @@
 #include "plant/plant_node.hpp"
 #include "process_supervisor.hpp"
 #include "progress.hpp"
+#include "run_directory.hpp"
 #include "resbed/csv_trace.hpp"
 #include "resbed/errors.hpp"
 #include "resbed/lockstep.hpp"
@@ -154,11 +155,27 @@ class FailureLatch {
 }  // namespace
 
 namespace {
+/// Claims the run directory `out_dir` into `lock` (run_directory.hpp);
+/// returns 0, or the exit code after printing why not (2: refused or in
+/// use, nothing written; 1: it cannot be created).
+int claim_out_dir(const std::string& out_dir, const std::string& command_line, std::optional<RunDirectoryLock>& lock) {
+  try {
+    lock.emplace(claim_run_directory(out_dir, command_line));
+    return 0;
+  } catch (const DirectoryRefused& e) {
+    std::fprintf(stderr, "resbed: --out: %s\n", e.what());
+    return 2;
+  } catch (const OutputError& e) {
+    std::fprintf(stderr, "resbed: cannot prepare %s: %s\n", spec::printable(out_dir, 4096).c_str(), e.what());
+    return 1;
+  }
+}
+
 /// Designing on the fly: when the scenario names a gains file that does not
 /// exist and has a design: section, the design runs first (resbed design),
 /// its gains go to <out_dir>/gains.yaml, and the run uses them. Returns the
 /// options to run with, or an exit code (1 infeasible, 2 bad input).
-std::variant<RunOptions, int> with_designed_gains(const RunOptions& options) {
+std::variant<RunOptions, int> with_designed_gains(const RunOptions& options, std::optional<RunDirectoryLock>& lock) {
   std::optional<std::string> missing;
   Scenario for_design;
   try {
@@ -176,12 +193,8 @@ std::variant<RunOptions, int> with_designed_gains(const RunOptions& options) {
   }
   RunOptions designed = options;
   if (designed.out_dir.empty()) designed.out_dir = default_out_dir(for_design, options.transport);
-  try {
-    make_directories(designed.out_dir);
-  } catch (const OutputError& e) {
-    std::fprintf(stderr, "resbed: %s\n", e.what());
-    return 1;
-  }
+  // The gains go into the run directory: it is claimed first (run_directory.hpp).
+  if (const int code = claim_out_dir(designed.out_dir, options.command_line, lock); code != 0) return code;
   DesignOptions design;
   design.scenario_path = options.scenario_path;
   design.overrides = options.overrides;
@@ -208,7 +221,10 @@ std::vector<std::string> realtime_arguments(const RealtimeOptions& realtime) {
 }
 
 int run_one(const RunOptions& requested, SignalWatcher& watcher) {
-  const std::variant<RunOptions, int> prepared = with_designed_gains(requested);
+  // The one writer of the run directory, from before anything is written
+  // there to the end of the run (run_directory.hpp).
+  std::optional<RunDirectoryLock> directory_lock;
+  const std::variant<RunOptions, int> prepared = with_designed_gains(requested, directory_lock);
   if (const int* code = std::get_if<int>(&prepared)) return *code;
   const RunOptions& options = std::get<RunOptions>(prepared);
   // 1. Validate everything before anything starts.
@@ -253,10 +269,28 @@ int run_one(const RunOptions& requested, SignalWatcher& watcher) {
     }
   }
   const int domain = claim ? claim->id() : options.domain >= 0 ? options.domain : 100 + static_cast<int>(::getpid() % 100);
+  if (!directory_lock)
+    if (const int code = claim_out_dir(out_dir, options.command_line, directory_lock); code != 0) return code;
+  // A host with its own out_dir checks and marks it like the local one
+  // (run_directory.hpp): a refusal is bad input, before anything starts.
+  if (options.spawn && options.transport != "inproc") {
+    try {
+      for (const HostSpec& host : deployment.hosts)
+        if (!host.out_dir.empty()) push_scenario(host, resolved);
+    } catch (const DirectoryRefused& e) {
+      std::fprintf(stderr, "resbed: %s\n", e.what());
+      return 2;
+    } catch (const Error& e) {
+      std::fprintf(stderr, "resbed: %s\n", e.what());
+      return 1;
+    }
+  }
+  // Space for summary.json, kept until it is written (or given back).
+  std::optional<FileReservation> summary_space;
   try {
     prepare_out_dir(out_dir);
     write_file(out_dir + "/scenario.yaml", resolved);
-    reserve_file(out_dir + "/summary.json", summary_reservation(scenario));
+    summary_space.emplace(out_dir + "/summary.json", summary_reservation(scenario));
   } catch (const OutputError& e) {
     std::fprintf(stderr, "resbed: cannot prepare %s: %s\n", spec::printable(out_dir, 4096).c_str(), e.what());
     return 1;
@@ -319,9 +353,6 @@ int run_one(const RunOptions& requested, SignalWatcher& watcher) {
       coordinator_transport->inbox().close();
     });
     try {
-      if (options.spawn)
-        for (const HostSpec& host : deployment.hosts)
-          if (!host.out_dir.empty()) push_scenario(host, resolved);
       for (const Member& member : members) {
         const std::string name = node_name(member.role, member.agent_id);
         std::string executable = options.bin_dir + "/resbed-" +

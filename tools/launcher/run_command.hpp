@@ -22,6 +22,9 @@ struct RunOptions {
   /// with the command line the launcher prints), e.g. on other hosts.
   bool spawn = true;
   std::string bin_dir;                ///< where resbed-plant etc. live
+  /// The launcher's command line, recorded as the holder of the run
+  /// directory (run_directory.hpp) for a rival's message.
+  std::string command_line = "resbed run";
   /// --interface/--peer/--multicast over the scenario's `network:`.
   NetworkOverride network;
   /// --realtime[=FACTOR] and --overrun: pace the plant against the wall clock.

@@ -27,6 +27,7 @@ struct SweepOptions {
   bool collect_only = false;                ///< run nothing; tabulate what exists
   bool progress = true;
   std::string bin_dir;                      ///< where `resbed` lives
+  std::string command_line = "resbed sweep";  ///< recorded as the holder of the sweep directory
   /// The program's signal watcher (started first thing in main()); the
   /// sweep swaps in its own callback while it runs. nullptr: it starts one.
   SignalWatcher* signals = nullptr;

@@ -37,4 +37,18 @@ void write_file_atomically(const std::string& path, const std::string& text);
 /// fallocate the reservation is simply empty. Never throws.
 void reserve_file(const std::string& path, std::size_t bytes);
 
+/// reserve_file() for as long as the object lives: `path`.tmp is given back
+/// (removed) when it goes, unless write_file_atomically(path, ...) has used
+/// it by then, so that no exit path of a run leaves `path`.tmp behind.
+class FileReservation {
+ public:
+  FileReservation(std::string path, std::size_t bytes);
+  ~FileReservation();
+  FileReservation(const FileReservation&) = delete;
+  FileReservation& operator=(const FileReservation&) = delete;
+
+ private:
+  std::string path_;
+};
+
 }  // namespace resbed

@@ -3,6 +3,7 @@
 /// scenario (process names, addresses, templates); the interface itself is
 /// looked up on the machine that runs the process (resolve_network).
 #include <algorithm>
+#include <filesystem>
 #include <regex>
 #include <set>
 #include <stdexcept>
@@ -76,6 +77,11 @@ HostSpec parse_host(const std::string& name, const Node& n, const std::string& p
   if (const Node* o = r.opt("out_dir")) {
     host.out_dir = nonempty_text(*o, r.path("out_dir"));
     if (host.out_dir[0] != '/') fail(*o, r.path("out_dir"), "'" + host.out_dir + "' is not an absolute path");
+    // The host's out_dir becomes a run directory (resbed empties its logs/,
+    // traces/ and stats/): never the root (the host refuses its home, and
+    // any non-empty directory that is no run directory, when the run starts).
+    if (std::filesystem::path(host.out_dir).lexically_normal() == "/")
+      fail(*o, r.path("out_dir"), "'" + host.out_dir + "' is the root directory; give the host a directory of its own (e.g. /tmp/resbed-run)");
   }
   if (const Node* b = r.opt("bin_dir")) {
     host.bin_dir = nonempty_text(*b, r.path("bin_dir"));

@@ -10,6 +10,7 @@
 #include <unistd.h>
 
 #include "host_deployment.hpp"
+#include "run_directory.hpp"
 
 namespace resbed {
 namespace {
@@ -62,6 +63,7 @@ TEST(HostOutputs, TheScenarioGoesOutTheOutputsComeBackAndNothingStale) {
   const fs::path remote = root / "remote", local = root / "run";
   fs::create_directories(remote / "stats");
   fs::create_directories(local);
+  std::ofstream(remote / ".resbed-run") << "";  // the marker an earlier run left (run_directory.hpp)
   std::ofstream(remote / "stats" / "agent-9.json") << "{\"steps_completed\": 600001}";  // an earlier run's
   HostSpec host = host_b();
   host.spawn = "{cmd}";
@@ -77,6 +79,29 @@ TEST(HostOutputs, TheScenarioGoesOutTheOutputsComeBackAndNothingStale) {
   // A copy that fails is reported, naming the host.
   host.copy = "false {remote} {local}";
   EXPECT_NE(collect_outputs(host, local.string()).find("B"), std::string::npos);
+  fs::remove_all(root);
+}
+
+TEST(HostOutputs, AnOutDirThatIsNoRunDirectoryIsRefusedAndLeftAlone) {
+  namespace fs = std::filesystem;
+  const fs::path root = fs::temp_directory_path() / ("resbed-host-refusal-" + std::to_string(::getpid()));
+  fs::remove_all(root);
+  fs::create_directories(root / "data" / "stats");
+  std::ofstream(root / "data" / "stats" / "measured.json") << "{}";  // somebody's, not a run's
+  HostSpec host = host_b();
+  host.spawn = "{cmd}";
+  host.copy = "cp -r {remote}/. {local}";
+  host.out_dir = (root / "data").string();
+  try {
+    push_scenario(host, "name: pushed\n");
+    ADD_FAILURE() << "a directory that is no run directory was accepted";
+  } catch (const DirectoryRefused& e) {
+    EXPECT_NE(std::string(e.what()).find("hosts.B.out_dir: host B refused"), std::string::npos) << e.what();
+  }
+  EXPECT_TRUE(fs::exists(root / "data" / "stats" / "measured.json"));
+  EXPECT_FALSE(fs::exists(root / "data" / "scenario.yaml"));
+  host.out_dir = "/";
+  EXPECT_THROW(push_scenario(host, "name: pushed\n"), DirectoryRefused);
   fs::remove_all(root);
 }
 
