@@ -48,6 +48,11 @@ ProcessSupervisor::~ProcessSupervisor() {
     signal_all(SIGKILL);
     wait_all(std::chrono::seconds(5));
   }
+  {
+    std::lock_guard lock(mutex_);
+    closing_ = true;
+  }
+  changed_.notify_all();
   if (reaper_.joinable()) reaper_.join();
   if (pump_.joinable()) {
     const char byte = 0;
@@ -62,7 +67,7 @@ ProcessSupervisor::~ProcessSupervisor() {
   ::close(wake_[1]);
 }
 
-void ProcessSupervisor::spawn(const ChildSpec& spec) {
+pid_t ProcessSupervisor::spawn(const ChildSpec& spec) {
   std::vector<char*> argv;
   argv.push_back(const_cast<char*>(spec.executable.c_str()));
   for (const std::string& arg : spec.args) argv.push_back(const_cast<char*>(arg.c_str()));
@@ -76,9 +81,14 @@ void ProcessSupervisor::spawn(const ChildSpec& spec) {
     throw Error("pipe failed for " + spec.name + ": " + std::strerror(err));
   }
   const pid_t parent = ::getpid();
+  // Held from the fork to the registration: the reaper, which may already
+  // run (a sweep spawns as it goes), looks the pid up under this lock, so
+  // it cannot miss a child that exits at once.
+  std::unique_lock lock(mutex_);
   const pid_t pid = ::fork();
   if (pid < 0) {
     const int err = errno;
+    lock.unlock();
     ::close(log);
     ::close(out[0]);
     ::close(out[1]);
@@ -87,7 +97,7 @@ void ProcessSupervisor::spawn(const ChildSpec& spec) {
   if (pid == 0) {
     // Child: only async-signal-safe calls until exec.
     ::setpgid(0, 0);
-    ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+    ::prctl(PR_SET_PDEATHSIG, spec.death_signal);
     if (::getppid() != parent) ::_exit(127);  // the launcher died already
     sigset_t none;
     sigemptyset(&none);
@@ -103,18 +113,24 @@ void ProcessSupervisor::spawn(const ChildSpec& spec) {
   }
   ::setpgid(pid, pid);  // also from the parent, so signal_all never races the child
   ::close(out[1]);
-  std::lock_guard lock(mutex_);
   running_[pid] = spec.name;
   Output& o = outputs_[pid];
   o.name = spec.name;
   o.pipe = out[0];
   o.log = log;
   o.log_path = spec.log_path;
+  lock.unlock();
+  changed_.notify_all();  // the reaper has a child to wait for
+  const char byte = 0;
+  (void)!::write(wake_[1], &byte, 1);  // the pump has a pipe to read
+  return pid;
 }
 
 void ProcessSupervisor::take_line(Output& out, const std::string& line) {
   if (line.find_first_not_of(" \t\r") == std::string::npos) return;
   out.last_line = without_log_prefix(line);
+  out.tail.push_back(out.last_line);
+  if (out.tail.size() > ChildExit::kTailLines) out.tail.erase(out.tail.begin());
   if (line.find("] [error] ") != std::string::npos || line.find("] [critical] ") != std::string::npos)
     out.last_error = out.last_line;
 }
@@ -132,12 +148,17 @@ void ProcessSupervisor::pump() {
           owners.push_back(pid);
         }
     }
-    if (fds.size() == 1) return;  // every child's output is at its end
     if (::poll(fds.data(), fds.size(), -1) < 0) {
       if (errno == EINTR) continue;
       return;
     }
-    if (fds[0].revents != 0) return;
+    if (fds[0].revents != 0) {  // a new child, or the end
+      char bytes[64];
+      (void)!::read(wake_[0], bytes, sizeof bytes);
+      std::lock_guard lock(mutex_);
+      if (closing_) return;
+      continue;
+    }
     for (std::size_t i = 1; i < fds.size(); ++i) {
       if (fds[i].revents == 0) continue;
       const ssize_t n = ::read(fds[i].fd, buffer, sizeof buffer);
@@ -177,49 +198,55 @@ void ProcessSupervisor::pump() {
   }
 }
 
-std::string ProcessSupervisor::drained_message(pid_t pid) {
+void ProcessSupervisor::drain(pid_t pid, ChildExit& exit) {
   std::unique_lock lock(mutex_);
   auto it = outputs_.find(pid);
-  if (it == outputs_.end()) return "";
+  if (it == outputs_.end()) return;
   changed_.wait_for(lock, std::chrono::seconds(1), [&] { return it->second.pipe < 0; });
-  return it->second.last_error.empty() ? it->second.last_line : it->second.last_error;
+  exit.last_message = it->second.last_error.empty() ? it->second.last_line : it->second.last_error;
+  exit.tail = it->second.tail;
 }
 
 void ProcessSupervisor::start_reaping() {
   pump_ = std::thread([this] { pump(); });
-  reaper_ = std::thread([this] {
-    for (;;) {
-      {
-        std::lock_guard lock(mutex_);
-        if (running_.empty()) return;
-      }
-      int status = 0;
-      const pid_t pid = ::waitpid(-1, &status, 0);
-      if (pid < 0) {
-        if (errno == EINTR) continue;
-        return;  // ECHILD: nothing left
-      }
-      ChildExit exit;
-      exit.pid = pid;
-      if (WIFEXITED(status)) exit.exit_code = WEXITSTATUS(status);
-      if (WIFSIGNALED(status)) exit.signal = WTERMSIG(status);
-      {
-        std::lock_guard lock(mutex_);
-        auto it = running_.find(pid);
-        if (it == running_.end()) continue;
-        exit.name = it->second;
-      }
-      // Its last words first (the pipe reaches EOF with the process), then the report.
-      exit.last_message = drained_message(pid);
-      {
-        std::lock_guard lock(mutex_);
-        running_.erase(pid);
-        exits_.push_back(exit);
-      }
-      changed_.notify_all();
-      if (on_exit_) on_exit_(exit);
+  reaper_ = std::thread([this] { reap(); });
+}
+
+void ProcessSupervisor::reap() {
+  for (;;) {
+    {
+      // Blocks in waitpid() only while a child of ours runs (a popen() or
+      // system() of the launcher must keep its own child).
+      std::unique_lock lock(mutex_);
+      changed_.wait(lock, [&] { return closing_ || !running_.empty(); });
+      if (running_.empty()) return;  // closing, and nothing left to reap
     }
-  });
+    int status = 0;
+    const pid_t pid = ::waitpid(-1, &status, 0);
+    if (pid < 0) {
+      if (errno == EINTR) continue;
+      return;  // ECHILD: nothing left
+    }
+    ChildExit exit;
+    exit.pid = pid;
+    if (WIFEXITED(status)) exit.exit_code = WEXITSTATUS(status);
+    if (WIFSIGNALED(status)) exit.signal = WTERMSIG(status);
+    {
+      std::lock_guard lock(mutex_);
+      auto it = running_.find(pid);
+      if (it == running_.end()) continue;
+      exit.name = it->second;
+    }
+    // Its last words first (the pipe reaches EOF with the process), then the report.
+    drain(pid, exit);
+    {
+      std::lock_guard lock(mutex_);
+      running_.erase(pid);
+      exits_.push_back(exit);
+    }
+    changed_.notify_all();
+    if (on_exit_) on_exit_(exit);
+  }
 }
 
 bool ProcessSupervisor::wait_all(std::chrono::milliseconds timeout) {

@@ -1,9 +1,11 @@
 /// @file process_supervisor.hpp
-/// Spawns the child processes of a run and reaps them. Each child gets its
-/// own process group (so a terminal Ctrl-C reaches only the launcher, which
-/// then shuts the run down in order) and PR_SET_PDEATHSIG = SIGKILL (so no
-/// child outlives the launcher, even if the launcher is killed). A reaper
-/// thread blocks in waitpid(); every exit is reported through the callback.
+/// Spawns child processes (the processes of a run, the runs of a sweep) and
+/// reaps them. Each child gets its own process group (so a terminal Ctrl-C
+/// reaches only the launcher, which then shuts the run down in order) and a
+/// PR_SET_PDEATHSIG (SIGKILL by default: no child outlives the launcher,
+/// even if the launcher is killed). A reaper thread blocks in waitpid();
+/// every exit is reported through the callback. Children may be spawned
+/// before and after start_reaping().
 ///
 /// A child's stdout and stderr go into a pipe that a pump thread copies to
 /// the child's log file with checked writes. So the launcher knows the last
@@ -13,6 +15,8 @@
 #pragma once
 
 #include <sys/types.h>
+
+#include <csignal>
 
 #include <chrono>
 #include <condition_variable>
@@ -30,6 +34,9 @@ struct ChildSpec {
   std::string executable;         ///< absolute path
   std::vector<std::string> args;  ///< argv[1..]
   std::string log_path;           ///< stdout and stderr go here
+  /// Sent to the child when the launcher dies: SIGKILL, or SIGTERM for a
+  /// child that must stop its own children in order (a sweep's `resbed run`).
+  int death_signal = SIGKILL;
 };
 
 struct ChildExit {
@@ -40,6 +47,10 @@ struct ChildExit {
   /// The child's last error line (spdlog's "[error]"), else its last line,
   /// without spdlog's "[time] [name] [level] " prefix; "" if it wrote none.
   std::string last_message;
+  /// Its last lines (at most kTailLines, oldest first), without spdlog's
+  /// prefix: what it said even when its log could not be written.
+  std::vector<std::string> tail;
+  static constexpr std::size_t kTailLines = 16;
   /// "plant (pid 12) was killed by SIGKILL", "agent-1 (pid 13) exited with code 1".
   std::string describe() const;
 };
@@ -50,9 +61,11 @@ class ProcessSupervisor {
   explicit ProcessSupervisor(ExitFn on_exit);
   ~ProcessSupervisor();  ///< kills and reaps whatever is still running
 
-  /// Starts a child; throws resbed::Error if its log, pipe, fork or exec fails.
-  void spawn(const ChildSpec& spec);
-  /// Starts the reaper and pump threads once every child is spawned.
+  /// Starts a child and returns its pid; throws resbed::Error if its log,
+  /// pipe or fork fails.
+  pid_t spawn(const ChildSpec& spec);
+  /// Starts the reaper and pump threads (once; children spawned before are
+  /// reaped from then on, later ones at once).
   void start_reaping();
 
   /// Waits until every child has exited or `timeout` passed; true if all exited.
@@ -76,11 +89,14 @@ class ProcessSupervisor {
     std::string partial;       ///< the line being received
     std::string last_line;     ///< the last complete non-empty line
     std::string last_error;    ///< the last complete "[error]" line
+    std::vector<std::string> tail;  ///< the last complete lines (ChildExit::tail)
   };
   void pump();
+  void reap();
   void take_line(Output& out, const std::string& line);
-  /// Waits (bounded) until the output of `pid` reached EOF; its last message.
-  std::string drained_message(pid_t pid);
+  /// Waits (bounded) until the output of `pid` reached EOF; fills in its
+  /// last message and lines.
+  void drain(pid_t pid, ChildExit& exit);
 
   ExitFn on_exit_;
   mutable std::mutex mutex_;
@@ -89,7 +105,8 @@ class ProcessSupervisor {
   std::map<pid_t, Output> outputs_;
   std::vector<ChildExit> exits_;
   std::string log_failure_;
-  int wake_[2] = {-1, -1};  ///< self-pipe: ends the pump early
+  bool closing_ = false;    ///< the destructor runs: the threads end
+  int wake_[2] = {-1, -1};  ///< self-pipe: the pump looks at its children again (a new one, or closing_)
   std::thread reaper_;
   std::thread pump_;
 };

@@ -1,15 +1,13 @@
 // `resbed sweep`: see sweep_command.hpp and docs/sweeps.md.
 #include "sweep_command.hpp"
 
-#include <fcntl.h>
 #include <signal.h>
-#include <sys/prctl.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
+#include <condition_variable>
+#include <deque>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -22,13 +20,14 @@
 #include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
-#include <thread>
 
 #include "resbed/deployment_spec.hpp"
 #include "resbed/errors.hpp"
 #include "resbed/output_file.hpp"
 #include "resbed/scenario.hpp"
 #include "resbed/signals.hpp"
+#include "process_supervisor.hpp"
+#include "run_directory.hpp"
 #include "sweep_plan.hpp"
 #include "sweep_table.hpp"
 
@@ -89,44 +88,15 @@ struct Child {
   Clock::time_point started;
 };
 
-/// fork + exec with the child in its own process group, SIGTERM when the
-/// sweep dies, no blocked signals, stdin from /dev/null and stdout/stderr to
-/// `log_path`. Returns the pid, or -1 (errno set) when fork fails.
-pid_t spawn(const std::vector<std::string>& argv, const std::string& log_path) {
-  std::vector<char*> args;
-  std::vector<std::string> copy = argv;
-  for (std::string& a : copy) args.push_back(a.data());
-  args.push_back(nullptr);
-  const pid_t parent = ::getpid();
-  const pid_t pid = ::fork();
-  if (pid != 0) return pid;
-  // Child: async-signal-safe calls only.
-  ::setpgid(0, 0);
-  ::prctl(PR_SET_PDEATHSIG, SIGTERM);
-  if (::getppid() != parent) ::_exit(127);
-  sigset_t none;
-  sigemptyset(&none);
-  ::sigprocmask(SIG_SETMASK, &none, nullptr);
-  const int in = ::open("/dev/null", O_RDONLY);
-  const int out = ::open(log_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (in >= 0) ::dup2(in, STDIN_FILENO);
-  if (out >= 0) {
-    ::dup2(out, STDOUT_FILENO);
-    ::dup2(out, STDERR_FILENO);
-  }
-  ::execv(args[0], args.data());
-  static const char kMessage[] = "resbed sweep: cannot execute the run's command\n";
-  (void)!::write(STDERR_FILENO, kMessage, sizeof kMessage - 1);
-  ::_exit(127);
-}
-
-std::string last_line(const std::string& text) {
-  std::string line;
-  std::stringstream ss(text);
-  std::string l;
-  while (std::getline(ss, l))
-    if (!l.empty()) line = l;
-  return line;
+/// The reason a run gave for failing, from its last lines when it left no
+/// summary: its "run failed" line, else its last line but the "outputs in"
+/// pointer.
+std::string failure_line(const std::vector<std::string>& tail) {
+  for (const std::string& line : tail)
+    if (line.find("run failed") != std::string::npos) return line;
+  for (auto it = tail.rbegin(); it != tail.rend(); ++it)
+    if (it->rfind("resbed: outputs in ", 0) != 0) return *it;
+  return "(the run printed nothing)";
 }
 
 /// What became of a run of the plan.
@@ -190,16 +160,21 @@ int sweep_scenarios(const SweepOptions& options) {
     return 2;
   }
 
-  if (options.dry_run) {
-    for (const sweep::PlannedRun& run : runs) std::printf("%s\n", shell_line(run.argv).c_str());
-    std::fflush(stdout);
-    std::fprintf(stderr, "resbed sweep: %zu runs (%zu scenarios x %zu cells x %zu seeds)%s\n", runs.size(),
-                 spec.scenario_paths.size(), cells.size(), spec.seeds.size(),
-                 spec.wrapper.empty() ? "" : ", each in a private network namespace (tools/netns-run.sh)");
-    return 0;
+  // 2. The sweep directory: claimed (one sweep at a time writes it; a run
+  // or another sweep there is refused, run_directory.hpp), then the plan on
+  // disk, and what a previous call already completed. --dry-run writes the
+  // plan too, so that the runs it prints (e.g. by GNU parallel) land in a
+  // sweep directory that --collect then tabulates.
+  std::optional<RunDirectoryLock> directory_lock;
+  try {
+    directory_lock.emplace(claim_run_directory(spec.out_dir, options.command_line, DirectoryKind::kSweep));
+  } catch (const DirectoryRefused& e) {
+    std::fprintf(stderr, "resbed sweep: --out: %s\n", e.what());
+    return 2;
+  } catch (const OutputError& e) {
+    std::fprintf(stderr, "resbed sweep: cannot prepare %s: %s\n", spec.out_dir.c_str(), e.what());
+    return 1;
   }
-
-  // 2. The plan on disk, and what a previous call already completed.
   std::vector<std::string> expected(runs.size());
   std::vector<Outcome> outcomes(runs.size());
   try {
@@ -220,6 +195,15 @@ int sweep_scenarios(const SweepOptions& options) {
       plan["runs"].push_back({{"index", run.index}, {"id", run.id}, {"dir", "runs/" + run.id},
                               {"seed", run.seed}, {"overrides", run.overrides}, {"command", shell_line(run.argv)}});
     write_table(spec.out_dir + "/sweep.json", plan.dump(2) + "\n");
+    if (options.dry_run) {
+      for (const sweep::PlannedRun& run : runs) std::printf("%s\n", shell_line(run.argv).c_str());
+      std::fflush(stdout);
+      std::fprintf(stderr, "resbed sweep: %zu runs (%zu scenarios x %zu cells x %zu seeds)%s; the plan is in %s/sweep.json\n",
+                   runs.size(), spec.scenario_paths.size(), cells.size(), spec.seeds.size(),
+                   spec.wrapper.empty() ? "" : ", each in a private network namespace (tools/netns-run.sh)",
+                   spec.out_dir.c_str());
+      return 0;
+    }
     for (const sweep::PlannedRun& run : runs) {
       expected[run.index] = resolved_scenario_yaml(spec.scenario_paths[run.scenario], run.overrides);
       if (sweep::run_is_complete(run, expected[run.index], spec.transport)) {
@@ -228,6 +212,9 @@ int sweep_scenarios(const SweepOptions& options) {
         outcomes[run.index].wall_s = s.is_object() ? s.value("wall_time_s", 0.0) : 0.0;
       }
     }
+  } catch (const OutputError& e) {
+    std::fprintf(stderr, "resbed sweep: %s\n", e.what());
+    return 1;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "resbed sweep: %s\n", e.what());
     return 2;
@@ -235,15 +222,33 @@ int sweep_scenarios(const SweepOptions& options) {
   std::size_t skipped = 0;
   for (const Outcome& o : outcomes) skipped += o.state == Outcome::State::kSkipped;
 
-  // 3. Run what is pending, `jobs` at a time.
-  std::mutex mutex;
-  std::map<pid_t, Child> children;
-  std::atomic<bool> stop{false};
+  // 3. Run what is pending, `jobs` at a time: each run a child of the
+  // supervisor, whose output reaches the sweep through a pipe (so its last
+  // words are known even when its launcher.log cannot be written).
+  std::mutex mutex;  // guards `exited` and `stop` between the reaper, the signal watcher and this thread
+  std::condition_variable changed;
+  std::deque<ChildExit> exited;
+  bool stop = false;
+  ProcessSupervisor supervisor([&](const ChildExit& exit) {
+    {
+      std::lock_guard lock(mutex);
+      exited.push_back(exit);
+    }
+    changed.notify_all();
+  });
+  std::map<pid_t, Child> children;  // this thread's only
   auto on_signal = [&](int signo) {
-    stop.store(true);
-    std::lock_guard lock(mutex);
+    {
+      std::lock_guard lock(mutex);
+      stop = true;
+    }
     std::fprintf(stderr, "\nresbed sweep: %s: stopping the running runs\n", strsignal(signo));
-    for (const auto& [pid, child] : children) ::kill(-pid, SIGTERM);
+    supervisor.signal_all(SIGTERM);  // each run shuts down in order
+    changed.notify_all();
+  };
+  auto stopping = [&] {
+    std::lock_guard lock(mutex);
+    return stop;
   };
   // One sigwait thread per program: with the program's watcher (started in
   // main) a second one would take the signal only sometimes. Its callback
@@ -260,6 +265,7 @@ int sweep_scenarios(const SweepOptions& options) {
     restore.previous = options.signals->set_callback(on_signal);
   else
     own_watcher.emplace(on_signal);
+  supervisor.start_reaping();
   std::vector<std::size_t> pending;
   for (const sweep::PlannedRun& run : runs)
     if (outcomes[run.index].state == Outcome::State::kPending) pending.push_back(run.index);
@@ -288,30 +294,7 @@ int sweep_scenarios(const SweepOptions& options) {
     std::fprintf(stderr, "resbed sweep: %zu runs, %zu already complete, %zu to run, %d at a time%s\n", total, skipped,
                  pending.size(), options.jobs,
                  spec.wrapper.empty() ? "" : ", each in a private network namespace");
-  // A child ended: its outcome from its exit status and the files it left.
-  auto finish_child = [&](pid_t pid, int status, bool interrupted) {
-    const auto it = children.find(pid);
-    if (it == children.end()) return;
-    const Child child = it->second;
-    children.erase(it);
-    const sweep::PlannedRun& run = runs[child.run];
-    Outcome& o = outcomes[child.run];
-    o.wall_s = std::chrono::duration<double>(Clock::now() - child.started).count();
-    o.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    const nlohmann::json s = nlohmann::json::parse(read_text(run.out_dir + "/summary.json"), nullptr, false);
-    const bool ok = o.exit_code == 0 && sweep::run_is_complete(run, expected[child.run], spec.transport);
-    o.state = ok ? Outcome::State::kSucceeded : Outcome::State::kFailed;
-    if (!ok) {
-      if (s.is_object() && s.contains("failure") && s["failure"].is_string())
-        o.failure = s["failure"].get<std::string>();
-      else if (WIFSIGNALED(status))
-        o.failure = std::string("killed by ") + strsignal(WTERMSIG(status));
-      else
-        o.failure = "exit " + std::to_string(o.exit_code) + ": " + last_line(read_text(run.out_dir + "/launcher.log"));
-      if (interrupted) o.failure = "interrupted: " + o.failure;
-      ++failed;
-    }
-    ++finished;
+  auto report = [&](const sweep::PlannedRun& run, const Outcome& o, bool ok) {
     if (!ok || (!tty && options.progress)) {  // failures always; successes as progress lines
       if (tty) std::fprintf(stderr, "\r\033[K");
       std::fprintf(stderr, "resbed sweep: %s %s in %.1f s%s%s\n", run.id.c_str(), ok ? "ok" : "FAILED", o.wall_s,
@@ -319,60 +302,78 @@ int sweep_scenarios(const SweepOptions& options) {
     }
     if (!tty) draw(false);
   };
-  auto last_draw = Clock::now() - std::chrono::seconds(1);
-  while (!stop.load() && (next < pending.size() || !children.empty())) {
-    // Launch: the next pending run whose domain no running run uses.
-    while (children.size() < static_cast<std::size_t>(options.jobs) && next < pending.size()) {
-      std::lock_guard lock(mutex);
-      if (stop.load()) break;
+  // A child ended: its outcome from its exit status, the files it left
+  // and, without them, its own last words.
+  auto finish_child = [&](const ChildExit& exit, bool interrupted) {
+    const auto it = children.find(exit.pid);
+    if (it == children.end()) return;
+    const Child child = it->second;
+    children.erase(it);
+    const sweep::PlannedRun& run = runs[child.run];
+    Outcome& o = outcomes[child.run];
+    o.wall_s = std::chrono::duration<double>(Clock::now() - child.started).count();
+    o.exit_code = exit.exit_code;
+    const nlohmann::json s = nlohmann::json::parse(read_text(run.out_dir + "/summary.json"), nullptr, false);
+    const bool ok = o.exit_code == 0 && sweep::run_is_complete(run, expected[child.run], spec.transport);
+    o.state = ok ? Outcome::State::kSucceeded : Outcome::State::kFailed;
+    if (!ok) {
+      if (s.is_object() && s.contains("failure") && s["failure"].is_string())
+        o.failure = s["failure"].get<std::string>();
+      else if (exit.signal != 0)
+        o.failure = "killed by " + signal_name(exit.signal);
+      else
+        o.failure = "exit " + std::to_string(o.exit_code) + ": " + failure_line(exit.tail);
+      if (interrupted) o.failure = "interrupted: " + o.failure;
+      ++failed;
+    }
+    ++finished;
+    report(run, o, ok);
+  };
+  // Launches the next pending runs whose domain no running run uses.
+  auto launch = [&] {
+    while (children.size() < static_cast<std::size_t>(options.jobs) && next < pending.size() && !stopping()) {
       std::set<int> busy;
       for (const auto& [pid, child] : children) busy.insert(runs[child.run].domain);
       std::size_t pick = next;
       while (pick < pending.size() && busy.count(runs[pending[pick]].domain)) ++pick;
-      if (pick == pending.size()) break;
+      if (pick == pending.size()) return;
       std::swap(pending[next], pending[pick]);
       const sweep::PlannedRun& run = runs[pending[next]];
-      std::error_code ec;
-      fs::create_directories(run.out_dir, ec);
-      const pid_t pid = spawn(run.argv, run.out_dir + "/launcher.log");
-      if (pid < 0) {
-        outcomes[run.index] = {Outcome::State::kFailed, -1, 0.0, std::string("cannot fork: ") + std::strerror(errno)};
+      ++next;
+      try {
+        // The sweep writes launcher.log into the run's directory, so it
+        // makes and marks it first (the run then claims it).
+        prepare_run_directory(run.out_dir);
+        ChildSpec child{run.id, run.argv.front(), {run.argv.begin() + 1, run.argv.end()}, run.out_dir + "/launcher.log"};
+        child.death_signal = SIGTERM;  // a run stops its processes in order
+        children[supervisor.spawn(child)] = {run.index, Clock::now()};
+      } catch (const Error& e) {
+        Outcome& o = outcomes[run.index];
+        o = {Outcome::State::kFailed, -1, 0.0, std::string("not started: ") + e.what()};
         ++finished;
         ++failed;
-      } else {
-        children[pid] = {run.index, Clock::now()};
+        report(run, o, false);
       }
-      ++next;
     }
-    // Reap.
-    int status = 0;
-    const pid_t pid = ::waitpid(-1, &status, WNOHANG);
-    if (pid > 0) {
-      std::lock_guard lock(mutex);
-      finish_child(pid, status, false);
-      continue;
-    }
-    if (tty && Clock::now() - last_draw > std::chrono::milliseconds(500)) {
-      draw(false);
-      last_draw = Clock::now();
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
-  }
-  // Interrupted: the running children got SIGTERM; wait for them.
-  while (!children.empty()) {
-    int status = 0;
-    const pid_t pid = ::waitpid(-1, &status, 0);
-    std::lock_guard lock(mutex);
-    if (pid < 0) {
-      for (auto& [p, child] : children) {
-        outcomes[child.run].state = Outcome::State::kFailed;
-        outcomes[child.run].failure = "interrupted (lost track of the process)";
-        ++failed;
-      }
-      children.clear();
-      break;
-    }
-    finish_child(pid, status, true);
+  };
+  for (;;) {
+    launch();
+    std::unique_lock lock(mutex);
+    if (children.empty() && (stop || next >= pending.size())) break;
+    // Here a run is running (launch() started one, or the loop ended): wait
+    // until one ends (after a signal too: each got its SIGTERM); on a
+    // terminal, redraw the progress line twice a second meanwhile.
+    const auto ended_one = [&] { return !exited.empty(); };
+    if (tty && options.progress)
+      changed.wait_until(lock, Clock::now() + std::chrono::milliseconds(500), ended_one);
+    else
+      changed.wait(lock, ended_one);
+    std::deque<ChildExit> ended;
+    ended.swap(exited);
+    const bool interrupted = stop;
+    lock.unlock();
+    for (const ChildExit& exit : ended) finish_child(exit, interrupted);
+    if (tty && ended.empty()) draw(false);
   }
   for (std::size_t i = next; i < pending.size(); ++i) {
     outcomes[pending[i]].state = Outcome::State::kNotRun;
