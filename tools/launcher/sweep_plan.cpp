@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
@@ -51,28 +52,43 @@ std::string read_text(const std::string& path) {
 }  // namespace
 
 std::vector<uint64_t> parse_seeds(const std::string& text) {
-  std::vector<uint64_t> seeds;
-  std::set<uint64_t> seen;
-  auto add = [&](uint64_t s) {
-    if (!seen.insert(s).second) throw Error("--seeds " + text + ": seed " + std::to_string(s) + " is listed twice");
-    seeds.push_back(s);
-  };
+  // First the ranges and their sizes, so that the count is known (and
+  // bounded) before a single seed is expanded.
+  std::vector<std::pair<uint64_t, uint64_t>> ranges;
+  uint64_t count = 0;
   std::stringstream ss(text);
   std::string part;
   while (std::getline(ss, part, ',')) {
     part = trim(part);
     const auto dash = part.find('-');
+    uint64_t first = 0, last = 0;
     if (dash == std::string::npos) {
-      add(parse_unsigned(part, text));
-      continue;
+      first = last = parse_unsigned(part, text);
+    } else {
+      first = parse_unsigned(trim(part.substr(0, dash)), text);
+      last = parse_unsigned(trim(part.substr(dash + 1)), text);
+      if (last < first) throw Error("--seeds " + text + ": range " + part + " is empty (end before start)");
     }
-    const uint64_t first = parse_unsigned(trim(part.substr(0, dash)), text);
-    const uint64_t last = parse_unsigned(trim(part.substr(dash + 1)), text);
-    if (last < first) throw Error("--seeds " + text + ": range " + part + " is empty (end before start)");
-    if (last - first >= 1000000) throw Error("--seeds " + text + ": range " + part + " has more than a million seeds");
-    for (uint64_t s = first; s <= last; ++s) add(s);
+    // Seeds counted with saturation: a range 0-(2^64-1) has 2^64 of them.
+    const uint64_t size = last - first;
+    count = size >= std::numeric_limits<uint64_t>::max() - count ? std::numeric_limits<uint64_t>::max()
+                                                                 : count + size + 1;
+    ranges.emplace_back(first, last);
   }
-  if (seeds.empty()) throw Error("--seeds: no seed given");
+  if (count > kMaxRuns)
+    throw Error("--seeds " + text + ": " +
+                (count == std::numeric_limits<uint64_t>::max() ? std::string("about 2^64") : std::to_string(count)) +
+                " seeds, more than the limit of " + std::to_string(kMaxRuns) + " runs of a sweep");
+  if (ranges.empty()) throw Error("--seeds: no seed given");
+  std::vector<uint64_t> seeds;
+  std::set<uint64_t> seen;
+  seeds.reserve(count);
+  for (const auto& [first, last] : ranges)
+    for (uint64_t s = first;; ++s) {  // up to and including `last`, which may be 2^64 - 1
+      if (!seen.insert(s).second) throw Error("--seeds " + text + ": seed " + std::to_string(s) + " is listed twice");
+      seeds.push_back(s);
+      if (s == last) break;
+    }
   return seeds;
 }
 
@@ -118,7 +134,11 @@ GridAxis parse_grid_axis(const std::string& text) {
   GridAxis axis;
   axis.key = trim(text.substr(0, eq));
   if (axis.key.empty()) throw Error("--grid " + text + ": empty key");
-  axis.values = split_top_level(text.substr(eq + 1));
+  try {
+    axis.values = split_top_level(text.substr(eq + 1));
+  } catch (const Error& e) {
+    throw Error("--grid " + text + ": the values " + e.what());
+  }
   for (const std::string& v : axis.values)
     if (v.empty()) throw Error("--grid " + text + ": empty value");
   std::set<std::string> distinct(axis.values.begin(), axis.values.end());
@@ -167,10 +187,35 @@ std::vector<GridCell> expand_grid(const std::vector<GridAxis>& axes) {
   return cells;
 }
 
+std::size_t count_runs(const SweepSpec& spec) {
+  // Exact products, saturated at 2^64 - 1 (every factor is at least 1).
+  constexpr uint64_t kSaturated = std::numeric_limits<uint64_t>::max();
+  auto times = [](uint64_t a, uint64_t b) {
+    uint64_t product = 0;
+    return __builtin_mul_overflow(a, b, &product) ? kSaturated : product;
+  };
+  auto count = [](uint64_t n, const char* what) {
+    return (n == kSaturated ? std::string("more than 2^64") : std::to_string(n)) + " " + what + (n == 1 ? "" : "s");
+  };
+  uint64_t cells = 1;
+  std::string product;
+  for (const GridAxis& axis : spec.axes) {
+    cells = times(cells, axis.values.size());
+    product += (product.empty() ? "" : " x ") + std::to_string(axis.values.size());
+  }
+  const uint64_t runs = times(times(cells, spec.seeds.size()), spec.scenario_paths.size());
+  if (runs <= kMaxRuns) return static_cast<std::size_t>(runs);
+  const std::string grid = spec.axes.empty() ? "" : "--grid: " + product + " = " + count(cells, "cell") + "; x ";
+  throw Error(grid + count(spec.seeds.size(), "seed") + " x " + count(spec.scenario_paths.size(), "scenario") + " = " +
+              count(runs, "run") + ", more than the limit of " + std::to_string(kMaxRuns) +
+              " runs of a sweep (split the study into several sweeps)");
+}
+
 std::vector<PlannedRun> expand_sweep(const SweepSpec& spec, std::vector<GridCell>* cells_out) {
   if (spec.scenario_paths.empty()) throw Error("no scenario given");
   if (spec.scenario_names.size() != spec.scenario_paths.size()) throw Error("a scenario name per scenario is needed");
   if (spec.seeds.empty()) throw Error("--seeds: no seed given");
+  count_runs(spec);  // before anything is expanded
   if (spec.domain_first < 0 || spec.domain_last > 232 || spec.domain_last < spec.domain_first)
     throw Error("--domains " + std::to_string(spec.domain_first) + "-" + std::to_string(spec.domain_last) +
                 ": must be a non-empty range within 0-232");

@@ -27,8 +27,16 @@
 
 namespace resbed::sweep {
 
+/// The largest sweep: at most this many runs (scenarios x cells x seeds),
+/// counted before anything is expanded. A study beyond it is split into
+/// several sweeps (each its own --out).
+constexpr std::size_t kMaxRuns = 10000;
+
 /// "1-20", "3", "1,5,9-11" -> the seeds in the order written (duplicates are
-/// an error). Throws resbed::Error naming the bad token.
+/// an error). The count is checked against kMaxRuns before any range is
+/// expanded; a range may end at 2^64 - 1. Throws resbed::Error naming the
+/// bad token ("--seeds 1-20000: 20000 seeds, more than the limit of 10000
+/// runs of a sweep").
 std::vector<uint64_t> parse_seeds(const std::string& text);
 
 /// One --grid axis: a scenario key and its values.
@@ -41,7 +49,8 @@ struct GridAxis {
 /// outside brackets, braces and quotes, so YAML lists and maps are values:
 /// `attacks[0].links=["measurement:plant->1"],["measurement:plant->2","measurement:plant->3"]`
 /// has two values. Empty key, no `=`, an empty value, unbalanced brackets or
-/// a key given twice across axes (checked by expand) throw resbed::Error.
+/// quotes, or a key given twice across axes (checked by expand) throw
+/// resbed::Error, whose message begins with "--grid <the axis>: ".
 GridAxis parse_grid_axis(const std::string& text);
 
 /// Splits at top-level commas (see parse_grid_axis).
@@ -87,10 +96,17 @@ struct PlannedRun {
   std::vector<std::string> argv;       ///< the full command line, argv[0] the program
 };
 
+/// The number of runs, scenarios x cells x seeds, computed without
+/// expanding anything. Throws resbed::Error when it exceeds kMaxRuns:
+/// "--grid: 1000 x 1000 = 1000000 cells; x 1 seed x 1 scenario = 1000000
+/// runs, more than the limit of 10000 runs of a sweep".
+std::size_t count_runs(const SweepSpec& spec);
+
 /// Every run of the sweep, in plan order. Throws resbed::Error when two
 /// scenarios have the same name (their runs would share directories), a key
-/// is swept twice, there are no seeds, or the domain range is empty or
-/// outside 0..232.
+/// is swept twice, there are no seeds, the sweep is larger than kMaxRuns
+/// (count_runs(), checked first), or the domain range is empty or outside
+/// 0..232.
 std::vector<PlannedRun> expand_sweep(const SweepSpec& spec, std::vector<GridCell>* cells_out = nullptr);
 
 

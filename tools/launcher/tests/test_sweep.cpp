@@ -37,6 +37,26 @@ TEST(SweepSeeds, BadInputIsAnErrorNamingTheToken) {
   }
 }
 
+TEST(SweepSeeds, ARangeMayEndAtTheLargestSeed) {
+  const uint64_t max = std::numeric_limits<uint64_t>::max();
+  EXPECT_EQ(parse_seeds("18446744073709551615-18446744073709551615"), (std::vector<uint64_t>{max}));
+  EXPECT_EQ(parse_seeds("18446744073709551613-18446744073709551615"), (std::vector<uint64_t>{max - 2, max - 1, max}));
+  EXPECT_THROW(parse_seeds("18446744073709551616"), Error);
+}
+
+TEST(SweepSeeds, TheCountIsBoundedBeforeAnySeedIsExpanded) {
+  EXPECT_EQ(parse_seeds("1-10000").size(), kMaxRuns);
+  for (const char* big : {"1-10001", "0-18446744073709551615", "1-5000,10001-15001", "5-18446744073709551615"}) {
+    try {
+      parse_seeds(big);
+      ADD_FAILURE() << "accepted " << big;
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find("seeds, more than the limit of 10000 runs of a sweep"), std::string::npos)
+          << e.what();
+    }
+  }
+}
+
 TEST(SweepGrid, ValuesSplitOutsideBracketsBracesAndQuotes) {
   const GridAxis links =
       parse_grid_axis(R"(attacks[0].links=["measurement:plant->1"],["measurement:plant->2","measurement:plant->3"])");
@@ -49,9 +69,50 @@ TEST(SweepGrid, ValuesSplitOutsideBracketsBracesAndQuotes) {
   EXPECT_EQ(parse_grid_axis("attacks[0].bias = 2, 5 ,10").values, (std::vector<std::string>{"2", "5", "10"}));
 }
 
-TEST(SweepGrid, MalformedAxesAreErrors) {
-  for (const char* bad : {"x", "=1", "x=", "x=1,,2", "x=[1,2", "x=1]", "x={a: [1}", "x=\"a", "x=1,1"})
-    EXPECT_THROW(parse_grid_axis(bad), Error) << bad;
+TEST(SweepGrid, MalformedAxesAreErrorsNamingTheAxis) {
+  for (const std::string bad : {"x", "=1", "x=", "x=1,,2", "x=[1,2", "x=1]", "x={a: [1}", "x=\"a", "x='a,b", "x=1,1"}) {
+    try {
+      parse_grid_axis(bad);
+      ADD_FAILURE() << "accepted " << bad;
+    } catch (const Error& e) {
+      EXPECT_EQ(std::string(e.what()).rfind("--grid " + bad + ": ", 0), 0u) << e.what();
+    }
+  }
+}
+
+TEST(SweepPlan, TheSizeIsCheckedBeforeTheGridIsExpanded) {
+  SweepSpec spec;
+  spec.scenario_paths = {"/s/a.yaml"};
+  spec.scenario_names = {"a"};
+  spec.seeds = {1};
+  auto axis = [](const std::string& key, int n) {
+    GridAxis a{key, {}};
+    for (int i = 0; i < n; ++i) a.values.push_back(std::to_string(i));
+    return a;
+  };
+  spec.axes = {axis("x", 100), axis("y", 100)};
+  EXPECT_EQ(count_runs(spec), 10000u);
+  spec.axes = {axis("x", 1000), axis("y", 1000)};
+  try {
+    expand_sweep(spec);
+    ADD_FAILURE() << "expanded a million cells";
+  } catch (const Error& e) {
+    EXPECT_EQ(std::string(e.what()), "--grid: 1000 x 1000 = 1000000 cells; x 1 seed x 1 scenario = 1000000 runs, more "
+                                     "than the limit of 10000 runs of a sweep (split the study into several sweeps)");
+  }
+  // Products beyond 64 bits saturate instead of wrapping to a small count.
+  spec.axes.assign(7, axis("z", 1000));
+  for (std::size_t i = 0; i < spec.axes.size(); ++i) spec.axes[i].key = "k" + std::to_string(i);
+  try {
+    count_runs(spec);
+    ADD_FAILURE() << "1000^7 cells passed";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("= more than 2^64 cells"), std::string::npos) << e.what();
+  }
+  spec.axes.clear();
+  spec.seeds.assign(5000, 0);
+  spec.scenario_paths = {"/s/a.yaml", "/s/b.yaml", "/s/c.yaml"};
+  EXPECT_THROW(count_runs(spec), Error);
 }
 
 TEST(SweepGrid, CrossProductFirstAxisSlowestWithUniqueLabels) {
