@@ -3,7 +3,6 @@
 #include <chrono>
 #include <fstream>
 #include <optional>
-#include <thread>
 #include <nlohmann/json.hpp>
 
 #include "plant/noise_source.hpp"
@@ -79,7 +78,22 @@ class PlantNode final : public LockstepNode {
     } else {
       collector_.accept(received);
     }
-    while (started_ && completed_ < steps_ && inputs_ready(completed_)) step(completed_);
+    advance();
+  }
+
+  /// Real-time mode: the release of the step whose inputs are here.
+  std::optional<std::chrono::steady_clock::time_point> wakeup_at() const override { return due_; }
+  void on_wakeup() override { advance(); }
+
+  /// Every step whose inputs are here (in real-time mode: and whose release
+  /// has come, else due_ says when), then the frame of what it measured;
+  /// then, while the next inputs are on their way, a speculation.
+  void advance() {
+    due_.reset();
+    while (started_ && completed_ < steps_ && inputs_ready(completed_)) {
+      if (schedule_ && !released(completed_)) break;
+      step(completed_);
+    }
     // It cannot take its next step now: what it measured goes out.
     send_batch();
     if (started_ && completed_ < steps_ && !inputs_ready(completed_)) speculate(completed_);
@@ -132,21 +146,28 @@ class PlantNode final : public LockstepNode {
   }
 
  private:
-  /// Real-time mode: step k-1's work ended now (its actuation frame is
-  /// here); its lateness is now - d_{k-1}. Then wait for the release r_k
-  /// (an absolute deadline: no drift). Only when, never what: a paced run's
-  /// numbers are the unpaced ones.
-  void pace(uint32_t k) {
-    if (k > 0) {
-      const auto late = std::chrono::steady_clock::now() - (start_time_ + schedule_->deadline_offset(k - 1));
+  /// Real-time mode: the inputs of step k are here, so step k-1's work has
+  /// ended: its lateness is now - d_{k-1} (filed once). Then whether the
+  /// release r_k (an absolute deadline: no drift) has come; if not, due_ is
+  /// r_k and the driver wakes the node then (lockstep_node.hpp), in a wait
+  /// that a signal or the stop command ends. Only when, never what: a paced
+  /// run's numbers are the unpaced ones.
+  bool released(uint32_t k) {
+    const auto now = std::chrono::steady_clock::now();
+    if (k > 0 && timed_ < k) {
+      const auto late = now - (start_time_ + schedule_->deadline_offset(k - 1));
       deadlines_.record(k - 1, std::chrono::duration_cast<std::chrono::nanoseconds>(late));
+      timed_ = k;
       if (deadlines_.must_fail(realtime_))
         throw RunError("plant: real time at factor " + spec::fmt(realtime_.factor) + " not held: " +
                        std::to_string(deadlines_.misses()) + " deadline misses by step " + std::to_string(k - 1) +
                        " (t = " + spec::fmt((k - 1) * scenario_.step) + " s; --overrun " +
                        overrun_policy_text(realtime_) + ")");
     }
-    std::this_thread::sleep_until(start_time_ + schedule_->release_offset(k));
+    const auto release = start_time_ + schedule_->release_offset(k);
+    if (now >= release) return true;
+    due_ = release;
+    return false;
   }
 
   /// While the actuation of step k is on its way (the agents are at work on
@@ -207,7 +228,6 @@ class PlantNode final : public LockstepNode {
 
   void step(uint32_t k) {
     const double t_k = k * scenario_.step;
-    if (schedule_) pace(k);
     bool early_taken = false;  // the middlebox has this step's measurements (send_early_frame())
     if (k > 0) {
       if (!runs_ahead_) {
@@ -291,6 +311,8 @@ class PlantNode final : public LockstepNode {
   std::optional<RealtimeSchedule> schedule_;  ///< set in real-time mode
   DeadlineRecord deadlines_;
   std::chrono::steady_clock::time_point start_time_{};
+  uint32_t timed_ = 0;  ///< real time: the lateness of the steps before this one is filed
+  std::optional<std::chrono::steady_clock::time_point> due_;  ///< real time: the release it waits for
 };
 
 }  // namespace

@@ -74,6 +74,12 @@ int node_main(int argc, char** argv, Role role, const NodeFactory& factory) {
     if (role == Role::kAgent && (agent_id < 1 || agent_id > scenario->agent_count()))
       throw ScenarioError("--id", 1, "id", "agent " + std::to_string(agent_id) + " is not in the scenario (1.." +
                                                std::to_string(scenario->agent_count()) + ")");
+    // The launcher checks this too; a process started by hand checks it here.
+    if (realtime.enabled())
+      if (const std::string why = realtime_problem(realtime.factor, scenario->step, scenario->steps(),
+                                                   scenario->lockstep.step_timeout_s);
+          !why.empty())
+        throw ScenarioError("--realtime", 1, "realtime", why);
   } catch (const ScenarioError& e) {
     spdlog::error("{}", e.what());
     return 2;

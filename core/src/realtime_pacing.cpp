@@ -1,10 +1,42 @@
 #include "resbed/realtime_pacing.hpp"
 
 #include <algorithm>
+#include <charconv>
+#include <sstream>
 #include <cmath>
 #include <stdexcept>
 
 namespace resbed {
+
+double parse_realtime_factor(const std::string& text) {
+  double factor = 0.0;
+  const char* first = text.data();
+  const char* last = first + text.size();
+  // std::from_chars: decimal only, no locale, no "0x", no leading '+' or space.
+  const auto [end, error] = std::from_chars(first, last, factor, std::chars_format::general);
+  if (text.empty() || error != std::errc() || end != last || !(factor > 0.0) || !std::isfinite(factor))
+    throw std::invalid_argument("'" + text + "' is not a positive decimal number (e.g. 1, 2.5, 0.1)");
+  return factor;
+}
+
+std::string realtime_problem(double factor, double step_size, uint64_t steps, double step_timeout_s) {
+  auto text = [](double v) {
+    std::ostringstream os;
+    os << v;
+    return os.str();
+  };
+  const std::string flag = "--realtime=" + text(factor) + ": ";
+  if (!(factor > 0.0) || !std::isfinite(factor)) return flag + "FACTOR must be a positive number";
+  const double period = step_size / factor;
+  if (!(period < step_timeout_s))
+    return flag + "a paced step takes h / FACTOR = " + text(period) + " s, not shorter than lockstep.step_timeout = " +
+           text(step_timeout_s) + " s (the coordinator would take the wait for a stall); raise FACTOR or the step timeout";
+  const double run = static_cast<double>(steps > 0 ? steps - 1 : 0) * period;
+  if (!(run <= kMaxPacedRunSeconds))
+    return flag + "the paced run would take (steps - 1) h / FACTOR = " + text(run) + " s, more than the limit of " +
+           text(kMaxPacedRunSeconds) + " s";
+  return "";
+}
 
 void parse_overrun_policy(const std::string& text, RealtimeOptions& options) {
   if (text == "continue") {
@@ -45,7 +77,11 @@ RealtimeSchedule::RealtimeSchedule(double step_size, double factor) {
 }
 
 std::chrono::nanoseconds RealtimeSchedule::release_offset(uint64_t step) const {
-  return std::chrono::nanoseconds(std::llround(static_cast<double>(step) * period_ns_));
+  const double offset = std::round(static_cast<double>(step) * period_ns_);
+  // 2^63 as a double; llround() of anything at or beyond it is undefined.
+  constexpr double kLimit = 9223372036854775808.0;
+  if (!(offset < kLimit)) return std::chrono::nanoseconds::max();
+  return std::chrono::nanoseconds(static_cast<int64_t>(offset));
 }
 
 void DeadlineRecord::record(uint64_t /*step*/, std::chrono::nanoseconds lateness) {

@@ -36,6 +36,47 @@ TEST(RealtimeSchedule, RejectsNonPositiveStepOrFactor) {
   EXPECT_THROW(RealtimeSchedule(1e-3, -2.0), std::invalid_argument);
 }
 
+TEST(RealtimeSchedule, AnOffsetBeyondSixtyFourBitsStaysAtTheLargest) {
+  // 1e-300 x real time: a step of 1e297 s; the launcher refuses it
+  // (realtime_problem), the schedule itself never wraps to a negative time.
+  const RealtimeSchedule absurd(1e-3, 1e-300);
+  EXPECT_EQ(absurd.release_offset(1), nanoseconds::max());
+  EXPECT_EQ(absurd.release_offset(0), nanoseconds(0));
+  EXPECT_GT(absurd.deadline_offset(7), nanoseconds(0));
+}
+
+TEST(RealtimeFactor, DecimalPositiveFiniteOnly) {
+  EXPECT_EQ(parse_realtime_factor("1"), 1.0);
+  EXPECT_EQ(parse_realtime_factor("2.5"), 2.5);
+  EXPECT_EQ(parse_realtime_factor("1e-3"), 1e-3);
+  for (const char* bad : {"", "0", "-1", "0x10", "inf", "nan", "+2", " 2", "2 ", "2x", "1e400", "0x1p3", "1,5"}) {
+    try {
+      parse_realtime_factor(bad);
+      ADD_FAILURE() << "accepted '" << bad << "'";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("'" + std::string(bad) + "' is not a positive decimal number"),
+                std::string::npos)
+          << e.what();
+    }
+  }
+}
+
+TEST(RealtimeFactor, APacedStepMustBeShorterThanTheStepTimeoutAndTheRunBounded) {
+  EXPECT_EQ(realtime_problem(1.0, 1e-3, 30001, 10.0), "");
+  EXPECT_EQ(realtime_problem(1e-3, 1e-3, 30001, 10.0), "");  // 1 s per step
+  const std::string slow = realtime_problem(1e-9, 1e-3, 30001, 10.0);
+  EXPECT_NE(slow.find("--realtime=1e-09: a paced step takes h / FACTOR = 1e+06 s, not shorter than "
+                      "lockstep.step_timeout = 10 s"),
+            std::string::npos)
+      << slow;
+  EXPECT_NE(realtime_problem(1e-300, 1e-3, 2, 3600.0).find("not shorter than lockstep.step_timeout"), std::string::npos);
+  EXPECT_NE(realtime_problem(1e-4, 1e-3, 10, 10.0).find("not shorter"), std::string::npos);  // exactly 10 s
+  const std::string long_run = realtime_problem(2e-4, 1e-3, 30'000'001, 3600.0);
+  EXPECT_NE(long_run.find("the paced run would take (steps - 1) h / FACTOR = 1.5e+08 s, more than the limit of 1e+08 s"),
+            std::string::npos)
+      << long_run;
+}
+
 TEST(DeadlineRecord, CountsMissesAndTheLongestRunOfThem) {
   DeadlineRecord record;
   const long lateness_us[] = {-500, 200, 300, -100, 50, 60, 70, -10};

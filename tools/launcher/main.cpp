@@ -11,6 +11,7 @@
 #include "chapters/all.hpp"
 #include "resbed/deployment_spec.hpp"
 #include "resbed/errors.hpp"
+#include "resbed/realtime_pacing.hpp"
 #include "resbed/signals.hpp"
 #include "resbed/spec/node.hpp"
 #include "design_command.hpp"
@@ -86,7 +87,8 @@ int launcher_main(int argc, char** argv, resbed::SignalWatcher& signals) {
   std::string realtime;  // text: a flag's numeric value would be parsed as an integer (2.5 -> 2)
   run_cmd->add_flag("--realtime{1}", realtime,
                     "pace step k to start no earlier than k h / FACTOR after the start (--realtime=FACTOR, default 1)");
-  run_cmd->add_option("--overrun", overrun, "real-time deadline misses: continue (count them) | fail | fail:N");
+  CLI::Option* overrun_option =
+      run_cmd->add_option("--overrun", overrun, "real-time deadline misses: continue (count them) | fail | fail:N");
   std::vector<std::string> peers;
   run_cmd->add_option("--interface", interface,
                       "network interface of the DDS traffic, name or IPv4 address (default: the scenario's network:, else lo)");
@@ -159,12 +161,16 @@ int launcher_main(int argc, char** argv, resbed::SignalWatcher& signals) {
     run.spawn = !no_spawn;
     if (!interface.empty()) run.network.interface = interface;
     if (!realtime.empty()) {
-      char* end = nullptr;
-      run.realtime.factor = std::strtod(realtime.c_str(), &end);
-      if (end == realtime.c_str() || *end != '\0' || !(run.realtime.factor > 0.0) || !std::isfinite(run.realtime.factor)) {
-        std::fprintf(stderr, "resbed: --realtime: '%s' is not a positive number\n", realtime.c_str());
+      try {
+        run.realtime.factor = resbed::parse_realtime_factor(realtime);
+      } catch (const std::invalid_argument& e) {
+        std::fprintf(stderr, "resbed: --realtime: %s\n", resbed::spec::printable(e.what(), 300).c_str());
         return 2;
       }
+    } else if (overrun_option->count() > 0) {
+      std::fprintf(stderr, "resbed: --overrun %s: the policy of real-time deadline misses needs --realtime[=FACTOR]\n",
+                   resbed::spec::printable(overrun, 300).c_str());
+      return 2;
     }
     try {
       resbed::parse_overrun_policy(overrun, run.realtime);

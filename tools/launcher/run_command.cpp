@@ -248,6 +248,13 @@ int run_one(const RunOptions& requested, SignalWatcher& watcher) {
     std::fprintf(stderr, "resbed: %s: network: %s\n", spec::printable(options.scenario_path, 4096).c_str(), e.what());
     return 2;
   }
+  if (options.realtime.enabled())
+    if (const std::string why = realtime_problem(options.realtime.factor, scenario.step, scenario.steps(),
+                                                 scenario.lockstep.step_timeout_s);
+        !why.empty()) {
+      std::fprintf(stderr, "resbed: %s\n", why.c_str());
+      return 2;
+    }
   if (!deployment.hosts.empty() && options.transport == "inproc") {
     std::fprintf(stderr, "resbed: %s: hosts: a run split across hosts needs a DDS transport (cyclone, fastdds or mixed), not inproc\n",
                  spec::printable(options.scenario_path, 4096).c_str());

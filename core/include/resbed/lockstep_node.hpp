@@ -8,18 +8,25 @@
 ///    to a second thread) or, where the backend cannot, by pumping the inbox;
 ///    the main thread reports Progress to the coordinator now and then (off
 ///    the critical path) and fails the node when it has not advanced for
-///    twice the step timeout;
+///    twice the step timeout once the run has started (before the
+///    coordinator's start command the discovery barrier is the
+///    coordinator's to judge: the node waits up to the discovery timeout
+///    plus twice the step timeout for it);
 ///  - as a cooperative task of the inproc scheduler (inproc_scheduler.hpp),
 ///    which owns the only thread and hands every sample to on_receive()
 ///    without a thread hand-off or a wake-up.
 /// A derived node implements begin(), on_receive(), completed(),
-/// waiting_for() and end(); it never blocks.
+/// waiting_for() and end(); it never blocks. A node that must wait for the
+/// wall clock (the plant in real-time mode) says until when (wakeup_at());
+/// the driver does the waiting, in a wait that a signal or the stop command
+/// ends at once, and then calls on_wakeup().
 #pragma once
 
 #include <chrono>
 #include <condition_variable>
 #include <exception>
 #include <mutex>
+#include <optional>
 #include <string>
 
 #include "resbed/lockstep.hpp"
@@ -61,6 +68,13 @@ class LockstepNode : public Node {
   /// it throws before the stats, so the stats never count a step the
   /// traces lack.
   virtual void end() = 0;
+  /// The instant this node wants on_wakeup() called, if it waits for the
+  /// wall clock now (the release of its next step, realtime_pacing.hpp);
+  /// nullopt if it waits only for samples.
+  virtual std::optional<std::chrono::steady_clock::time_point> wakeup_at() const { return std::nullopt; }
+  /// Called once wakeup_at() has passed: does the steps now due (writing
+  /// this node's frames, like on_receive()).
+  virtual void on_wakeup() {}
   /// Steps this node finished after their real-time deadline (only a paced
   /// node has deadlines; the others report 0). Goes out with every Progress.
   virtual uint32_t deadline_misses() const { return 0; }
@@ -80,6 +94,14 @@ class LockstepNode : public Node {
   void pump();
   void watch_direct();
   void handle(const Received& received) noexcept;
+  /// on_receive(), noting the coordinator's start command first.
+  void receive(const Received& received);
+  /// The stall deadline from `now`: twice the step timeout once the run has
+  /// started, before it the discovery timeout on top (see above).
+  std::chrono::steady_clock::time_point stall_deadline(std::chrono::steady_clock::time_point now) const;
+  /// The RunError of a node that saw no progress until its stall deadline.
+  [[noreturn]] void fail_stalled() const;
+  bool run_started_ = false;  ///< the coordinator's start command has arrived
   Role role_;
   int agent_id_;
   std::string name_;
@@ -87,6 +109,7 @@ class LockstepNode : public Node {
   std::mutex mutex_;                 ///< guards the reactor state between the two threads
   std::condition_variable changed_;  ///< finished, stopped or failed
   bool stopped_ = false;
+  bool wakeup_changed_ = false;      ///< a sample made the node wait for the clock: the watcher recomputes its wait
   std::exception_ptr failure_;
 };
 

@@ -40,6 +40,25 @@ struct RealtimeOptions {
   bool enabled() const { return factor > 0.0; }
 };
 
+/// Parses the FACTOR of `--realtime=FACTOR`: a positive, finite decimal
+/// number ("1", "2.5", "1e-3"); hexadecimal ("0x10"), "inf", "nan", a sign
+/// other than none, and trailing text are rejected. Throws
+/// std::invalid_argument naming the text.
+double parse_realtime_factor(const std::string& text);
+
+/// The longest paced run resbed accepts: (steps - 1) h / FACTOR at most
+/// this many seconds (about 3 years), so every release instant is a
+/// nanosecond count far inside 64 bits.
+constexpr double kMaxPacedRunSeconds = 1e8;
+
+/// Why `factor` cannot pace a run of `steps` steps of `step_size` seconds
+/// whose lockstep.step_timeout is `step_timeout_s`, or "": the paced step
+/// h / FACTOR must be shorter than the step timeout (the coordinator would
+/// take the wait for a stall), and the paced run no longer than
+/// kMaxPacedRunSeconds. E.g. "--realtime=1e-09: a paced step takes h /
+/// FACTOR = 1e+06 s, not shorter than lockstep.step_timeout = 10 s".
+std::string realtime_problem(double factor, double step_size, uint64_t steps, double step_timeout_s);
+
 /// Parses the policy of `--overrun`: "continue" or "fail" or "fail:N"
 /// (N >= 1 misses). Throws std::invalid_argument naming the bad text.
 void parse_overrun_policy(const std::string& text, RealtimeOptions& options);
@@ -53,7 +72,9 @@ class RealtimeSchedule {
   /// Preconditions: step_size > 0 and factor > 0 (std::invalid_argument).
   RealtimeSchedule(double step_size, double factor);
 
-  /// r_k - t0 = k h / F, rounded to the nearest nanosecond.
+  /// r_k - t0 = k h / F, rounded to the nearest nanosecond; beyond the
+  /// range of 64-bit nanoseconds (far beyond what realtime_problem()
+  /// accepts) it stays at the largest count, never wraps.
   std::chrono::nanoseconds release_offset(uint64_t step) const;
   /// d_k - t0 = r_{k+1} - t0.
   std::chrono::nanoseconds deadline_offset(uint64_t step) const {

@@ -47,6 +47,33 @@ std::size_t InprocScheduler::deliver_all(const Coordinator::ProgressFn& progress
   return delivered;
 }
 
+bool InprocScheduler::wait_for_the_clock(const Coordinator::ProgressFn& progress) {
+  std::optional<std::chrono::steady_clock::time_point> earliest;
+  for (LockstepNode* node : nodes_)
+    if (const auto wake = node->wakeup_at(); wake && (!earliest || *wake < *earliest)) earliest = wake;
+  if (!earliest) return false;
+  // The coordinator's inbox is the one a signal closes: waiting on it ends
+  // the wait at once (nothing else can arrive there: every node runs here).
+  if (std::optional<Received> received = coordinator_transport_.inbox().pop_until(*earliest))
+    coordinator_.on_receive(*received, progress);
+  if (coordinator_transport_.inbox().closed()) throw StopRequested{};
+  const auto now = std::chrono::steady_clock::now();
+  for (LockstepNode* node : nodes_) {
+    const auto wake = node->wakeup_at();
+    if (!wake || *wake > now) continue;
+    const uint32_t before = node->completed();
+    try {
+      node->on_wakeup();
+      if (node->completed() != before && (node->finished() || node->completed() % 64 == 0)) node->report_progress();
+    } catch (const StopRequested&) {
+      throw;
+    } catch (const std::exception& e) {
+      throw RunError(node->name() + " failed: " + e.what());
+    }
+  }
+  return true;
+}
+
 void InprocScheduler::end_all() noexcept {
   for (std::size_t i = 0; i < nodes_.size(); ++i) {
     if (!begun_[i]) continue;
@@ -84,6 +111,7 @@ void InprocScheduler::run(int agent_count, const Coordinator::ProgressFn& progre
     coordinator_.start();
     while (!coordinator_.done()) {
       if (deliver_all(progress) > 0) continue;
+      if (wait_for_the_clock(progress)) continue;
       // Deadlock: let the coordinator hear where everyone stands, then name them.
       for (LockstepNode* node : nodes_) node->report_progress();
       while (std::optional<Received> received = try_pop(coordinator_transport_)) coordinator_.on_receive(*received, progress);

@@ -11,7 +11,8 @@
 ///
 /// A run in which no node can advance and no sample is queued is a protocol
 /// deadlock: it fails at once, naming what every unfinished node waits for.
-/// Closing the coordinator's inbox (Ctrl-C) stops the run between two samples.
+/// Closing the coordinator's inbox (Ctrl-C) stops the run between two
+/// samples, and ends a wait for the wall clock (real-time mode) at once.
 #pragma once
 
 #include <chrono>
@@ -39,6 +40,11 @@ class InprocScheduler {
  private:
   /// Delivers every queued sample once; returns how many it delivered.
   std::size_t deliver_all(const Coordinator::ProgressFn& progress);
+  /// With nothing to deliver: if a node waits for the wall clock (a paced
+  /// plant), waits until the earliest wakeup_at() on the coordinator's inbox
+  /// (which a signal closes: StopRequested at once), then wakes the nodes
+  /// that are due. False if no node waits for the clock.
+  bool wait_for_the_clock(const Coordinator::ProgressFn& progress);
   void end_all() noexcept;
 
   std::vector<LockstepNode*> nodes_;
