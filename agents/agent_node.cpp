@@ -13,6 +13,7 @@
 #include "resbed/agent_setup.hpp"
 #include "resbed/csv_trace.hpp"
 #include "resbed/errors.hpp"
+#include "resbed/finite_values.hpp"
 #include "resbed/held_channels.hpp"
 #include "resbed/output_file.hpp"
 #include "resbed/registry.hpp"
@@ -25,17 +26,6 @@ std::unique_ptr<AgentAlgorithm> make_algorithm(const Scenario& scenario, int id)
   const AgentKindEntry* kind = registry().agent(spec.estimator);
   if (kind == nullptr) throw Error("agent " + std::to_string(id) + ": agent kind '" + spec.estimator + "' is not registered");
   return kind->make(spec.spec, AgentSetup::of(scenario, id));
-}
-
-/// Throws RunError naming the agent and the quantity if `v` is not finite.
-void require_finite(const Eigen::VectorXd& v, const std::vector<std::string>& names, const std::string& what,
-                    const std::string& who, uint32_t k) {
-  for (Eigen::Index i = 0; i < v.size(); ++i)
-    if (!std::isfinite(v[i]))
-      throw RunError(who + ": step " + std::to_string(k) + ": " + what + " " +
-                     (static_cast<std::size_t>(i) < names.size() ? names[static_cast<std::size_t>(i)]
-                                                                 : "entry " + std::to_string(i + 1)) +
-                     " is not finite (" + format_double(v[i]) + ")");
 }
 
 class AgentNode final : public LockstepNode {
@@ -155,7 +145,11 @@ class AgentNode final : public LockstepNode {
       require_finite(algorithm_->record(), record_names_, "recorded entry", name_, k);
       // Staged now (the values of t_k), written once the frame is out.
       estimate_trace_->stage(k, t_k, algorithm_->record());
-      if (internals_trace_) internals_trace_->stage(k, t_k, algorithm_->internals());
+      if (internals_trace_) {
+        const Eigen::VectorXd internals = algorithm_->internals();
+        require_finite(internals, internal_names_, "internal", name_, k);
+        internals_trace_->stage(k, t_k, internals);
+      }
       if (measurement_trace_) {
         std::vector<std::string> cells{std::to_string(k), format_double(t_k)};
         for (int c = 0; c < held_.channel_count(); ++c) {

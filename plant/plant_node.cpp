@@ -9,6 +9,7 @@
 #include "plant/plant_simulator.hpp"
 #include "resbed/csv_trace.hpp"
 #include "resbed/errors.hpp"
+#include "resbed/finite_values.hpp"
 #include "resbed/output_file.hpp"
 #include "resbed/registry.hpp"
 #include "resbed/rng.hpp"
@@ -197,7 +198,13 @@ class PlantNode final : public LockstepNode {
     frame.header = header(k);
     frame.receiver = node_id::kAttacker;
     frame.steps = 1;
-    append_measurements(frame, k, [&](int sensor, int channel) { return simulator_.measure_speculated(sensor, channel); });
+    bool finite = true;
+    append_measurements(frame, k, [&](int sensor, int channel) {
+      Eigen::VectorXd y = simulator_.measure_speculated(sensor, channel);
+      finite = finite && y.allFinite();
+      return y;
+    });
+    if (!finite) return;  // the step itself, if it comes out so, fails naming the value
     for (std::size_t c = 0; c < input_sizes_.size(); ++c) {
       Actuation& a = frame.actuations.emplace_back();
       a.header = header(k);
@@ -242,6 +249,7 @@ class PlantNode final : public LockstepNode {
       early_step_.reset();
       simulator_.advance(t_k, u_, w_);
     }
+    require_finite(simulator_.state(), model_->state_names(), "state", "plant", k);
     const bool record = k % scenario_.recording.every == 0 || k + 1 == steps_;
     if (record) trace_->stage(k, t_k, simulator_.state());  // written once the frame is out
     if (early_taken) {
@@ -255,7 +263,12 @@ class PlantNode final : public LockstepNode {
         batch_.steps = 1;
         batch_open_ = true;
       }
-      append_measurements(batch_, k, [&](int sensor, int channel) { return simulator_.measure(sensor, channel); });
+      append_measurements(batch_, k, [&](int sensor, int channel) {
+        Eigen::VectorXd y = simulator_.measure(sensor, channel);
+        require_finite(y, {}, "measurement of sensor " + std::to_string(sensor) + " channel " + std::to_string(channel) + ",",
+                       "plant", k);
+        return y;
+      });
       // One frame per step, but for a plant that runs ahead: up to
       // kPlantBatch steps, and whatever it has when it must wait (on_receive).
       if (!runs_ahead_ || batch_.steps == kPlantBatch || k + 1 == steps_) send_batch();

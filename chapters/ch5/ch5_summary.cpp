@@ -49,6 +49,20 @@ std::vector<int> attacked_encoders(const Scenario& sc, int id, int encoders) {
   return {out.begin(), out.end()};
 }
 
+/// object[key] as a T, or `fallback` when it is missing, null (a failed
+/// run's non-finite value is written as null) or of another type.
+template <typename T>
+T read_or(const nlohmann::json& object, const char* key, T fallback) {
+  if (!object.is_object()) return fallback;
+  const auto it = object.find(key);
+  if (it == object.end() || it->is_null()) return fallback;
+  try {
+    return it->get<T>();
+  } catch (const nlohmann::json::exception&) {
+    return fallback;
+  }
+}
+
 }  // namespace
 
 void add_ch5_summary(const Scenario& sc, const std::string& out_dir, nlohmann::json& summary) {
@@ -63,26 +77,26 @@ void add_ch5_summary(const Scenario& sc, const std::string& out_dir, nlohmann::j
   const RobotArmSpec& plant = sc.plant.as<RobotArmSpec>();
   nlohmann::json stats = nlohmann::json::object();
   for (const auto& agent : summary.value("agents", nlohmann::json::array()))
-    if (agent.value("id", 0) == id) stats = agent;
+    if (read_or(agent, "id", 0) == id) stats = agent;
   nlohmann::json& m = summary["metrics"];
   m["ch5_agent"] = id;
   for (const char* key : {"switch_times_s", "switch_count", "final_mode", "final_excluded_sensors", "monitoring",
                           "monitoring_reads_true_state", "control_law", "control_rms", "max_abs_u", "mu_condition_524",
                           "mu_min_524", "residual_floor_rho", "lambda_min_P0", "lambda_max_P0", "f"})
-    m[key] = stats.value(key, nlohmann::json(nullptr));
-  const double bound = stats.value("error_bound_525", std::nan(""));
+    m[key] = stats.is_object() ? stats.value(key, nlohmann::json(nullptr)) : nlohmann::json(nullptr);
+  const double bound = read_or(stats, "error_bound_525", std::nan(""));
   m["error_bound"] = std::isfinite(bound) ? nlohmann::json(bound) : nlohmann::json(nullptr);
-  if (stats.value("monitoring_reads_true_state", false))
+  if (read_or(stats, "monitoring_reads_true_state", false))
     m["diagnostic"] = "monitoring true_state_diagnostic reads the true angle x1 (oracle): not an implementable agent";
 
   const std::vector<int> attacked = attacked_encoders(sc, id, plant.arm.encoder_count);
   m["attacked_sensors"] = attacked;
-  const std::vector<int> excluded = stats.value("final_excluded_sensors", std::vector<int>{});
+  const std::vector<int> excluded = read_or(stats, "final_excluded_sensors", std::vector<int>{});
   const bool drops = std::all_of(attacked.begin(), attacked.end(), [&](int i) {
     return std::find(excluded.begin(), excluded.end(), i) != excluded.end();
   });
   m["final_mode_drops_attacked"] = drops;
-  const std::vector<double> times = stats.value("switch_times_s", std::vector<double>{});
+  const std::vector<double> times = read_or(stats, "switch_times_s", std::vector<double>{});
   m["identified_at_s"] = drops && !attacked.empty() ? nlohmann::json(times.empty() ? 0.0 : times.back())
                                                     : nlohmann::json(nullptr);
 

@@ -6,6 +6,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "resbed/csv_trace.hpp"
 #include "resbed/errors.hpp"
 #include "resbed/registry.hpp"
 #include "resbed/rng.hpp"
@@ -183,8 +184,38 @@ nlohmann::json build_summary(const Scenario& scenario, const std::string& out_di
   nlohmann::json windows = nlohmann::json::object();
   for (const MetricWindow& w : scenario.metric_windows) windows[w.name] = mean_over(w.start, w.end);
   metrics["mse_windows"] = windows;
+  // A mean over recorded rows that is not finite is an estimation error
+  // beyond the range of a double: JSON would show it as null, like a metric
+  // that has no rows. It fails the run, named, instead.
+  auto fail_once = [&](const std::string& why) {
+    if (summary.value("success", false)) {
+      summary["success"] = false;
+      summary["failure"] = why;
+    }
+  };
+  auto check_finite = [&](nlohmann::json& value, const std::string& name) {
+    if (value.is_number() && !std::isfinite(value.get<double>())) {
+      fail_once("metrics." + name + " is not finite (" + format_double(value.get<double>()) +
+                "): the estimation error exceeds the range of a double");
+      value = nullptr;
+    }
+  };
+  for (const char* name : {"mse_tail", "mse_mean", "mse_final"}) check_finite(metrics[name], name);
+  nlohmann::json& window_means = metrics["mse_windows"];
+  for (auto it = window_means.begin(); it != window_means.end(); ++it) check_finite(it.value(), "mse_windows." + it.key());
   summary["metrics"] = metrics;
-  for (const SummarySection& section : registry().summary_sections()) section.add(scenario, out_dir, summary);
+  // A section (a chapter's summary.cpp) that throws must not turn the run's
+  // outcome into an exception: its error is recorded, and fails a run that
+  // had succeeded.
+  for (const SummarySection& section : registry().summary_sections()) {
+    try {
+      section.add(scenario, out_dir, summary);
+    } catch (const std::exception& e) {
+      const std::string why = "summary section " + section.name + ": " + e.what();
+      summary["summary_errors"].push_back(why);
+      fail_once(why);
+    }
+  }
   return summary;
 }
 

@@ -4,7 +4,9 @@
 #include <filesystem>
 #include <fstream>
 
+#include "resbed/csv_trace.hpp"
 #include "resbed/errors.hpp"
+#include "resbed/registry.hpp"
 #include "resbed/run_summary.hpp"
 #include "resbed/scenario.hpp"
 
@@ -59,6 +61,74 @@ TEST(BuildSummary, AMissingTraceFailsTheRun) {
   facts.failure = "agent-2 died";
   const nlohmann::json f = build_summary(scenario, dir.string(), facts);
   EXPECT_EQ(f["failure"], "agent-2 died");
+  std::filesystem::remove_all(dir);
+}
+
+/// A run directory of the flagship whose traces exist, each with one row at
+/// t = 30 s (in the tail window): the true state x1 = `truth`, every
+/// agent's estimate z1 = `estimate`.
+std::filesystem::path one_row_run(const std::string& name, const Scenario& scenario, double truth, double estimate) {
+  const auto dir = fresh_dir(name);
+  const auto row = [](double x1) { return "30000,30," + format_double(x1) + ",0,0,0,0,0,0,0\n"; };
+  std::ofstream(dir / "traces" / "true_state.csv") << "step,time,x1,x2,x3,x4,d1,d2,d3,d4\n" << row(truth);
+  for (int i = 1; i <= scenario.agent_count(); ++i)
+    std::ofstream(dir / "traces" / ("estimate_agent_" + std::to_string(i) + ".csv"))
+        << "step,time,z1,z2,z3,z4,z5,z6,z7,z8\n" << row(estimate);
+  std::ofstream(dir / "traces" / "attack_log.csv") << "step\n";
+  return dir;
+}
+
+TEST(BuildSummary, AMetricBeyondTheRangeOfADoubleFailsTheRunNamed) {
+  const Scenario scenario = load_scenario(std::string(RESBED_SOURCE_DIR) + "/scenarios/grid_luenberger.yaml");
+  RunFacts facts;
+  facts.transport = "inproc";
+  facts.steps_completed = scenario.steps();
+  facts.success = true;
+  const auto fine = one_row_run("resbed-test-summary-finite", scenario, 1.0, 0.5);
+  const nlohmann::json ok = build_summary(scenario, fine.string(), facts);
+  EXPECT_TRUE(ok["success"].get<bool>()) << ok.dump();
+  EXPECT_DOUBLE_EQ(ok["metrics"]["mse_tail"].get<double>(), 0.25);
+  // (1e200 - (-1e200))^2 is inf: finite traces, an error no double holds.
+  const auto huge = one_row_run("resbed-test-summary-overflow", scenario, 1e200, -1e200);
+  const nlohmann::json s = build_summary(scenario, huge.string(), facts);
+  EXPECT_FALSE(s["success"].get<bool>());
+  EXPECT_TRUE(s["metrics"]["mse_tail"].is_null());
+  EXPECT_EQ(s["failure"], "metrics.mse_tail is not finite (inf): the estimation error exceeds the range of a double");
+  std::filesystem::remove_all(fine);
+  std::filesystem::remove_all(huge);
+}
+
+// A summary section that throws (a chapter's section meeting a failed run's
+// nulls, say) is recorded; it never becomes the run's exception.
+bool section_throws = false;
+
+TEST(BuildSummary, ASectionThatThrowsIsRecordedAndFailsOnlyASuccessfulRun) {
+  static const bool registered = [] {
+    registry().add_summary_section({"test_throwing", [](const Scenario&, const std::string&, nlohmann::json&) {
+                                      if (section_throws) throw std::runtime_error("[json.exception.type_error.302] boom");
+                                    }});
+    return true;
+  }();
+  (void)registered;
+  const Scenario scenario = load_scenario(std::string(RESBED_SOURCE_DIR) + "/scenarios/grid_luenberger.yaml");
+  const auto dir = one_row_run("resbed-test-summary-section", scenario, 1.0, 0.5);
+  RunFacts facts;
+  facts.transport = "inproc";
+  facts.steps_completed = scenario.steps();
+  facts.success = true;
+  section_throws = true;
+  nlohmann::json s;
+  ASSERT_NO_THROW(s = build_summary(scenario, dir.string(), facts));
+  EXPECT_FALSE(s["success"].get<bool>());
+  EXPECT_NE(s["failure"].get<std::string>().find("summary section test_throwing: [json.exception.type_error.302] boom"),
+            std::string::npos)
+      << s["failure"];
+  EXPECT_EQ(s["summary_errors"].size(), 1u);
+  facts.success = false;
+  facts.failure = "plant (pid 7) exited with code 1: CVODE failed";
+  ASSERT_NO_THROW(s = build_summary(scenario, dir.string(), facts));
+  EXPECT_EQ(s["failure"], "plant (pid 7) exited with code 1: CVODE failed");  // the run's own failure stays
+  section_throws = false;
   std::filesystem::remove_all(dir);
 }
 

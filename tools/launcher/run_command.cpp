@@ -135,6 +135,18 @@ std::size_t summary_reservation(const Scenario& scenario) {
          512 * scenario.attacks.size();
 }
 
+/// The summary of a run whose summary could not be built: how it ended.
+nlohmann::json failed_summary(const Scenario& scenario, const RunFacts& facts, const std::string& why) {
+  return {{"scenario", scenario.name},
+          {"transport", facts.transport},
+          {"success", false},
+          {"failure", facts.failure.empty() ? why : facts.failure},
+          {"summary_error", why},
+          {"steps_planned", scenario.steps()},
+          {"steps_completed", facts.steps_completed},
+          {"wall_time_s", facts.wall_time_s}};
+}
+
 /// First failure wins; later ones are consequences.
 class FailureLatch {
  public:
@@ -475,7 +487,13 @@ int run_one(const RunOptions& requested, SignalWatcher& watcher) {
   facts.failure = failure.get();
   facts.success = facts.failure.empty() && facts.steps_completed == scenario.steps();
   if (!facts.success && facts.failure.empty()) facts.failure = "run ended early";
-  nlohmann::json summary = build_summary(scenario, out_dir, facts);
+  nlohmann::json summary;
+  try {
+    summary = build_summary(scenario, out_dir, facts);
+  } catch (const std::exception& e) {
+    // A bug of the summary must not hide how the run ended.
+    summary = failed_summary(scenario, facts, std::string("the summary could not be built: ") + e.what());
+  }
   summary["domain_id"] = domain;
   // build_summary() copies the plant's lateness record; a paced run whose
   // plant wrote none (it died) still says what was asked.
@@ -498,8 +516,12 @@ int run_one(const RunOptions& requested, SignalWatcher& watcher) {
   }
   const std::string shown_out = spec::printable(out_dir, 4096);
   if (!facts.success || !summary.value("success", false)) {  // the summary fails a run whose traces are missing
+    const auto failure = summary.find("failure");
     std::fprintf(stderr, "resbed: run failed after %u of %u steps: %s\n", facts.steps_completed, scenario.steps(),
-                 spec::printable(summary.value("failure", facts.failure), 4000).c_str());
+                 spec::printable(failure != summary.end() && failure->is_string() ? failure->get<std::string>()
+                                                                                  : facts.failure,
+                                 4000)
+                     .c_str());
     if (!summary_error.empty()) std::fprintf(stderr, "resbed: %s; there is no summary.json\n", summary_error.c_str());
     std::fprintf(stderr, "resbed: outputs in %s\n", shown_out.c_str());
     return 1;
