@@ -9,6 +9,8 @@
 
 #include <cerrno>
 #include <cstring>
+#include <fstream>
+#include <iterator>
 
 #include "resbed/errors.hpp"
 #include "resbed/output_file.hpp"
@@ -263,6 +265,20 @@ std::vector<std::string> ProcessSupervisor::running() const {
   std::lock_guard lock(mutex_);
   std::vector<std::string> names;
   for (const auto& [pid, name] : running_) names.push_back(name);
+  return names;
+}
+
+std::vector<std::string> ProcessSupervisor::stopped() const {
+  std::lock_guard lock(mutex_);
+  std::vector<std::string> names;
+  for (const auto& [pid, name] : running_) {
+    // /proc/PID/stat: "PID (comm) S ...": the state follows the last ')'.
+    std::ifstream stat("/proc/" + std::to_string(pid) + "/stat");
+    std::string text((std::istreambuf_iterator<char>(stat)), std::istreambuf_iterator<char>());
+    const auto close = text.rfind(')');
+    if (close != std::string::npos && close + 2 < text.size() && (text[close + 2] == 'T' || text[close + 2] == 't'))
+      names.push_back(name + " (pid " + std::to_string(pid) + ")");
+  }
   return names;
 }
 

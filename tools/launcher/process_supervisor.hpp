@@ -74,6 +74,10 @@ class ProcessSupervisor {
   void signal_all(int signo);
   /// Running children's names.
   std::vector<std::string> running() const;
+  /// The running children that are stopped now (SIGSTOP, SIGTSTP, a
+  /// debugger: state T or t in /proc/PID/stat), as "plant (pid 123)": a
+  /// stopped process is the cause of a stall, never its effect.
+  std::vector<std::string> stopped() const;
   std::vector<ChildExit> exits() const;
   /// The first failed write of a log file ("DIR/logs/plant.log: write failed:
   /// No space left on device"), or "".

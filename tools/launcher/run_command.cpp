@@ -158,6 +158,11 @@ class FailureLatch {
     std::lock_guard lock(mutex_);
     return message_;
   }
+  /// Names the cause in front of the failure already set: "<cause>: <failure>".
+  void blame(const std::string& cause) {
+    std::lock_guard lock(mutex_);
+    message_ = cause + ": " + message_;
+  }
 
  private:
   mutable std::mutex mutex_;
@@ -442,6 +447,15 @@ int run_one(const RunOptions& requested, SignalWatcher& watcher) {
   }
   run_over.store(true);
   progress.finish(coordinator.completed_steps(), coordinator.deadline_misses());
+  // A stopped process (SIGSTOP, a debugger) is the cause of whatever timed
+  // out while it could not take part: it is named first (the signals below
+  // end its stop).
+  if (supervisor && !failure.get().empty() && !watcher.received())
+    if (const std::vector<std::string> stopped = supervisor->stopped(); !stopped.empty()) {
+      std::string names;
+      for (const std::string& name : stopped) names += (names.empty() ? "" : ", ") + name;
+      failure.blame(names + (stopped.size() == 1 ? " was" : " were") + " stopped (SIGSTOP or a debugger)");
+    }
 
   // 5. Shut down in order: stop command, grace period, SIGTERM, SIGKILL.
   try {
