@@ -6,6 +6,8 @@
 #include <sstream>
 
 #include "chapters/ch5/ch5_specs.hpp"
+#include "chapters/ch5/high_gain_kfilters.hpp"
+#include "chapters/ch5/kfilter_design.hpp"
 #include "chapters/ch5/kinds.hpp"
 #include "chapters/ch5/secure_kfilter_agent.hpp"
 #include "resbed/registry.hpp"
@@ -120,10 +122,22 @@ SecureKFilterSpec parse_agent(const MapReader& r, const AgentParseContext& ctx) 
       fail(*n, path, err.what());
     }
   }
-  e.mu = r.positive_or("mu", e.mu);
+  e.mu = r.number_or("mu", e.mu);
+  if (!(e.mu >= 1.0)) r.fail_at("mu", "must be >= 1 (the high-gain K-filters of section 5.3 need mu >= 1), got " + fmt(e.mu));
   if (r.has("k")) {
     e.K0 = vector(r.req("k"), r.path("k"), 2, "[k1, k2]");
     if (!(e.K0(0) > 0 && e.K0(1) > 0)) r.fail_at("k", "k1, k2 must be > 0 (A0 Hurwitz)");
+  }
+  // What the design needs of mu beyond mu >= 1: K-filters whose sampled
+  // form at the lockstep step is finite (mu = 1e30 overflows it), at the key.
+  try {
+    const ChainFormSystem system = robot_arm_chain_form(plant.arm);
+    const HighGainKFilters filters(system, KFilterDesign(system, e.K0, e.mu), ctx.scenario.step);
+    (void)filters;
+  } catch (const Error& err) {
+    r.fail_at(r.has("mu") || !r.has("k") ? "mu" : "k",
+              "the K-filters cannot be built for mu = " + fmt(e.mu) + " at step " + fmt(ctx.scenario.step) + ": " +
+                  err.what());
   }
   e.beta = r.positive_or("beta", e.beta);
   e.switching_enabled = r.boolean_or("switching", true);
