@@ -77,7 +77,7 @@ std::string names_of(const std::vector<InterfaceFacts>& interfaces) {
 }  // namespace
 
 ResolvedNetwork resolve_network(const NetworkOptions& options) {
-  if (options.interface.empty()) throw NetworkConfigError("interface: empty name");
+  if (options.interface.empty()) throw NetworkConfigError("interface: empty name", NetworkConfigError::Option::kInterface);
   for (const auto& peer : options.peers)
     if (!is_ipv4_address(peer))
       throw NetworkConfigError("peer '" + peer + "' is not an IPv4 address");
@@ -90,15 +90,17 @@ ResolvedNetwork resolve_network(const NetworkOptions& options) {
   if (it == interfaces.end())
     throw NetworkConfigError(std::string(by_address ? "no interface has the address '"
                                                     : "no such interface '") +
-                             options.interface + "' (have: " + names_of(interfaces) + ")");
+                             options.interface + "' (have: " + names_of(interfaces) + ")",
+                             NetworkConfigError::Option::kInterface);
   if (it->address.empty())
-    throw NetworkConfigError("interface '" + it->name + "' has no IPv4 address");
+    throw NetworkConfigError("interface '" + it->name + "' has no IPv4 address", NetworkConfigError::Option::kInterface);
   if ((it->flags & IFF_UP) == 0)
-    throw NetworkConfigError("interface '" + it->name + "' is down");
+    throw NetworkConfigError("interface '" + it->name + "' is down", NetworkConfigError::Option::kInterface);
   const bool capable = (it->flags & IFF_MULTICAST) != 0;
   if (options.multicast == MulticastMode::kOn && !capable)
     throw NetworkConfigError("multicast on, but interface '" + it->name +
-                             "' has no MULTICAST flag (ip link set " + it->name + " multicast on)");
+                             "' has no MULTICAST flag (ip link set " + it->name + " multicast on)",
+                             NetworkConfigError::Option::kMulticast);
 
   ResolvedNetwork resolved;
   resolved.interface_name = it->name;

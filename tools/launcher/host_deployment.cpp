@@ -19,8 +19,19 @@ DeploymentSpec effective_deployment(const Scenario& scenario, const NetworkOverr
     if (!is_ipv4_address(peer)) throw NetworkConfigError("--peer '" + peer + "' is not an IPv4 address");
   if (!override_flags.peers.empty()) network.peers = override_flags.peers;
   if (override_flags.multicast) network.multicast = parse_multicast_mode(*override_flags.multicast);
-  // The launcher's own participant (the coordinator) runs here: check it now.
-  resolve_network(deployment.network_of("coordinator"));
+  // The launcher's own participant (the coordinator) runs here: check it
+  // now, and report a value the scenario gave at its key.
+  try {
+    resolve_network(deployment.network_of("coordinator"));
+  } catch (const NetworkConfigError& e) {
+    using Option = NetworkConfigError::Option;
+    const bool interface = e.option() == Option::kInterface && !override_flags.interface;
+    const bool multicast = e.option() == Option::kMulticast && !override_flags.multicast;
+    const DeploymentSpec::Origin& origin = interface ? deployment.interface_origin : deployment.multicast_origin;
+    if ((interface || multicast) && origin.line > 0)
+      throw ScenarioError(origin.file, origin.line, interface ? "network.interface" : "network.multicast", e.what());
+    throw;
+  }
   return deployment;
 }
 

@@ -25,7 +25,10 @@ struct NetworkOverride {
 
 /// The scenario's deployment with the command line's flags applied, and the
 /// launcher's own network resolved on this machine. Throws
-/// NetworkConfigError naming the bad value (bad input: exit 2).
+/// NetworkConfigError naming the bad value (bad input: exit 2), or
+/// ScenarioError at network.interface / network.multicast when the value
+/// that this machine cannot use came from the scenario ("s.yaml:24:
+/// network.interface: no such interface 'eth7' (have: lo)").
 DeploymentSpec effective_deployment(const Scenario& scenario, const NetworkOverride& override_flags);
 
 /// "--interface X --multicast M --peer A --peer B" for a process.

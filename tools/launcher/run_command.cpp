@@ -261,6 +261,9 @@ int run_one(const RunOptions& requested, SignalWatcher& watcher) {
   DeploymentSpec deployment;
   try {
     deployment = effective_deployment(scenario, options.network);
+  } catch (const ScenarioError& e) {
+    std::fprintf(stderr, "resbed: %s\n", e.what());
+    return 2;
   } catch (const NetworkConfigError& e) {
     std::fprintf(stderr, "resbed: %s: network: %s\n", spec::printable(options.scenario_path, 4096).c_str(), e.what());
     return 2;

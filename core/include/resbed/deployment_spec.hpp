@@ -43,6 +43,15 @@ struct DeploymentSpec {
   /// process not placed on a host; peers and multicast apply to all.
   NetworkOptions network;
   std::vector<HostSpec> hosts;
+  /// Where the scenario wrote `network.interface` and `network.multicast`
+  /// (file and line; line 0: not written, the default), so that a value this
+  /// machine cannot use is reported at its key (they are resolved only when
+  /// the run starts, on the machine that runs the process).
+  struct Origin {
+    std::string file;
+    int line = 0;
+  };
+  Origin interface_origin, multicast_origin;
 
   bool is_default() const { return network.is_default() && hosts.empty(); }
   /// The host a process ("plant", "attacker", "agent-3") is placed on, or

@@ -38,7 +38,15 @@ struct NetworkOptions {
 /// A bad interface, peer or mode: bad input (exit 2), message names the value.
 class NetworkConfigError : public std::invalid_argument {
  public:
-  using std::invalid_argument::invalid_argument;
+  /// The option the error is about, so that the launcher can report it at
+  /// the scenario key it came from (network.interface, network.multicast).
+  enum class Option { kOther, kInterface, kMulticast };
+  explicit NetworkConfigError(const std::string& message, Option option = Option::kOther)
+      : std::invalid_argument(message), option_(option) {}
+  Option option() const { return option_; }
+
+ private:
+  Option option_;
 };
 
 /// The options checked against this machine's interfaces.

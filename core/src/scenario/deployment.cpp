@@ -17,9 +17,12 @@ using namespace spec;
 
 namespace {
 
-void parse_network(const Node& n, NetworkOptions& network) {
+void parse_network(const Node& n, DeploymentSpec& deployment) {
+  NetworkOptions& network = deployment.network;
   MapReader r(n, "network", {"interface", "peers", "multicast"});
+  if (const Node* m = r.opt("multicast")) deployment.multicast_origin = {m->file, m->line};
   if (const Node* i = r.opt("interface")) {
+    deployment.interface_origin = {i->file, i->line};
     network.interface = nonempty_text(*i, "network.interface");
     if (network.interface.size() > 64)
       fail(*i, "network.interface", "longer than 64 characters");
@@ -110,7 +113,7 @@ HostSpec parse_host(const std::string& name, const Node& n, const std::string& p
 
 void parse_deployment(const Node* network, const Node* hosts, Scenario& sc) {
   DeploymentSpec& deployment = sc.deployment;
-  if (network != nullptr) parse_network(*network, deployment.network);
+  if (network != nullptr) parse_network(*network, deployment);
   if (hosts == nullptr || hosts->is_null()) return;
   if (!hosts->is_map()) fail(*hosts, "hosts", "expected a map {host name: {address, spawn, processes}}, got " + hosts->describe());
   static const std::regex name_re(R"(^[A-Za-z0-9_][A-Za-z0-9_.-]{0,62}$)");

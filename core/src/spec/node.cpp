@@ -11,6 +11,8 @@
 /// copy, and an alias to an anchor still being built is an error.
 #include "resbed/spec/node.hpp"
 
+#include <algorithm>
+
 #include <fcntl.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -441,6 +443,17 @@ Node parse_yaml(const std::string& text, const std::string& file, int line_offse
   if (text.size() > limits::kFileBytes)
     throw ScenarioError(file, 0, "file", "has " + std::to_string(text.size()) + " bytes, more than the limit of " +
                                              std::to_string(limits::kFileBytes));
+  // YAML text cannot hold a raw NUL byte (yaml-cpp would read it as
+  // something else and report a garbled value); "\0" in a double-quoted
+  // string is the way to write one.
+  if (const auto nul = text.find('\0'); nul != std::string::npos) {
+    const auto line = static_cast<int>(std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(nul), '\n'));
+    const auto line_start = text.rfind('\n', nul == 0 ? 0 : nul - 1);
+    const std::size_t column = nul - (line_start == std::string::npos || nul == 0 ? 0 : line_start + 1) + 1;
+    throw ScenarioError(file, line + 1 + line_offset, "yaml",
+                        "a NUL byte at column " + std::to_string(column) +
+                            ": YAML text cannot hold one (write \\0 inside a double-quoted string)");
+  }
   std::istringstream in(text);
   TreeBuilder builder(file, line_offset);
   try {
