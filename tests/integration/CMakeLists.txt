@@ -3,11 +3,13 @@
 set(RESBED_PY /usr/bin/python3)
 set(RESBED_MP ${CMAKE_CURRENT_SOURCE_DIR}/multiprocess.py)
 # The fault tests (docs/failure-modes.md): kill_plant kill_attacker kill_agent
-# stop_agent interrupt full_disk concurrent_runs startup_failure; loss (issue 11).
+# stop_agent interrupt full_disk concurrent_runs startup_failure; loss (issue 11);
+# issue 24: concurrent_outputs interrupt_realtime stop_plant full_disk_sweep output_directories.
 foreach(case flagship_transports repeat_identical by_hand kill_agent kill_plant kill_attacker stop_agent interrupt
              full_disk concurrent_runs startup_failure bad_scenario attack_gallery
              ch4_transports ch4_set design_on_the_fly ch3_transports ch3_set sweep full_length_dds loss
-             ch5_transports ch5_harness ch5_results ch6_transports ch6_failure)
+             ch5_transports ch5_harness ch5_results ch6_transports ch6_failure
+             concurrent_outputs interrupt_realtime stop_plant full_disk_sweep output_directories)
   add_test(NAME mp_${case}
            COMMAND ${CMAKE_SOURCE_DIR}/tools/netns-run.sh ${RESBED_PY} ${RESBED_MP} ${case}
            WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
