@@ -45,18 +45,55 @@ void LockstepNode::receive(const Received& received) {
   on_receive(received);
 }
 
-std::chrono::steady_clock::time_point LockstepNode::stall_deadline(std::chrono::steady_clock::time_point now) const {
-  const auto deadline = now + 2 * step_timeout(scenario_.lockstep);
-  return run_started_ ? deadline : deadline + discovery_timeout(scenario_.lockstep);
+namespace {
+/// The stall deadline from `now`: twice the step timeout once the run has
+/// started, before it the discovery timeout on top.
+std::chrono::steady_clock::time_point stall_deadline(const LockstepSpec& lockstep, bool started,
+                                                     std::chrono::steady_clock::time_point now) {
+  const auto deadline = now + 2 * step_timeout(lockstep);
+  return started ? deadline : deadline + discovery_timeout(lockstep);
+}
+}  // namespace
+
+LockstepNode::Watch LockstepNode::start_watch() {
+  report_progress();
+  Watch watch;
+  watch.last_report = std::chrono::steady_clock::now();
+  watch.started = run_started_;
+  watch.last_completed = completed();
+  watch.stall_deadline = stall_deadline(scenario_.lockstep, run_started_, watch.last_report);
+  return watch;
 }
 
-void LockstepNode::fail_stalled() const {
-  if (!run_started_) {
-    const auto waited = 2 * step_timeout(scenario_.lockstep) + discovery_timeout(scenario_.lockstep);
-    throw RunError(name_ + ": the run did not start: no start command from the coordinator within " +
-                   format_double(static_cast<double>(waited.count()) / 1000.0) + " s");
+std::chrono::steady_clock::time_point LockstepNode::wait_end(const Watch& watch) const {
+  auto until = std::min(watch.stall_deadline, watch.last_report + progress_interval(step_timeout(scenario_.lockstep)));
+  if (const auto wake = wakeup_at(); wake && *wake < until) until = *wake;
+  return until;
+}
+
+void LockstepNode::after_wait(Watch& watch) {
+  auto now = std::chrono::steady_clock::now();
+  if (const auto wake = wakeup_at(); wake && *wake <= now) {
+    on_wakeup();
+    now = std::chrono::steady_clock::now();
   }
-  throw RunError(name_ + ": step " + std::to_string(completed()) + ": timed out waiting for " + waiting_for());
+  if (completed() != watch.last_completed || run_started_ != watch.started) {
+    watch.last_completed = completed();
+    watch.started = run_started_;
+    watch.stall_deadline = stall_deadline(scenario_.lockstep, run_started_, now);
+  } else if (now >= watch.stall_deadline) {
+    if (!run_started_) {
+      const auto waited = 2 * step_timeout(scenario_.lockstep) + discovery_timeout(scenario_.lockstep);
+      throw RunError(name_ + ": the run did not start: no start command from the coordinator within " +
+                     format_double(static_cast<double>(waited.count()) / 1000.0) + " s");
+    }
+    throw RunError(name_ + ": step " + std::to_string(completed()) + ": timed out waiting for " + waiting_for());
+  }
+  if ((finished() && !watch.final_reported) || now >= watch.last_report + progress_interval(step_timeout(scenario_.lockstep))) {
+    report_progress();
+    watch.last_report = now;
+    watch.final_reported = finished();
+  }
 }
 
 void LockstepNode::report_progress() {
@@ -76,43 +113,15 @@ void LockstepNode::report_progress() {
 // the node waits longer than the coordinator's discovery barrier, which
 // names the processes that never became ready.
 void LockstepNode::pump() {
-  using clock = std::chrono::steady_clock;
-  const auto interval = progress_interval(step_timeout(scenario_.lockstep));
-  auto now = clock::now();
-  auto last_report = now;
-  auto step_deadline = stall_deadline(now);
-  uint32_t last_completed = completed();
-  bool started = run_started_;
-  report_progress();
-  bool final_reported = false;
+  Watch watch = start_watch();
   for (;;) {
     // A paced node's next release ends the wait too (the inbox's wait, so a
     // signal, which closes it, ends it at once).
-    auto until = std::min(step_deadline, last_report + interval);
-    if (const auto wake = wakeup_at(); wake && *wake < until) until = *wake;
-    std::optional<Received> received = transport_.inbox().pop_until(until);
-    now = clock::now();
-    if (received) {
+    if (std::optional<Received> received = transport_.inbox().pop_until(wait_end(watch)))
       receive(*received);
-    } else if (transport_.inbox().closed()) {
+    else if (transport_.inbox().closed())
       throw StopRequested{};
-    }
-    if (const auto wake = wakeup_at(); wake && *wake <= now) {
-      on_wakeup();
-      now = clock::now();
-    }
-    if (completed() != last_completed || run_started_ != started) {
-      last_completed = completed();
-      started = run_started_;
-      step_deadline = stall_deadline(now);
-    } else if (now >= step_deadline) {
-      fail_stalled();
-    }
-    if ((finished() && !final_reported) || now >= last_report + interval) {
-      report_progress();
-      last_report = now;
-      final_reported = finished();
-    }
+    after_wait(watch);
   }
 }
 
@@ -146,11 +155,8 @@ void LockstepNode::handle(const Received& received) noexcept {
 // clock), reports progress, does the steps a paced node has due, and fails
 // the node when it has not advanced for twice the step timeout.
 void LockstepNode::watch_direct() {
-  using clock = std::chrono::steady_clock;
-  const auto interval = progress_interval(step_timeout(scenario_.lockstep));
   std::unique_lock lock(mutex_);
-  report_progress();
-  auto last_report = clock::now();
+  Watch watch = start_watch();
   lock.unlock();
   transport_.set_handler([this](const Received& received) { handle(received); });
   // On every way out: no listener may call into this node any more (the
@@ -164,39 +170,17 @@ void LockstepNode::watch_direct() {
     }
   } detach{transport_, lock};
   lock.lock();
-  uint32_t last_completed = completed();
-  bool started = run_started_;
-  auto step_deadline = stall_deadline(clock::now());
-  bool final_reported = false;
   for (;;) {
-    auto until = last_report + interval;
-    if (const auto wake = wakeup_at(); wake && *wake < until) until = *wake;
-    changed_.wait_until(lock, until, [&] {
-      return stopped_ || failure_ || (finished() && !final_reported) || wakeup_changed_;
+    changed_.wait_until(lock, wait_end(watch), [&] {
+      return stopped_ || failure_ || (finished() && !watch.final_reported) || wakeup_changed_;
     });
     wakeup_changed_ = false;
     if (failure_) std::rethrow_exception(failure_);
     if (stopped_) throw StopRequested{};
-    auto now = clock::now();
     if (transport_.inbox().closed()) throw StopRequested{};  // a signal
-    // The steps a paced node has due now, on this thread (the listener
+    // The steps a paced node has due now run on this thread (the listener
     // threads stay free for the stop command).
-    if (const auto wake = wakeup_at(); wake && *wake <= now) {
-      on_wakeup();
-      now = clock::now();
-    }
-    if (completed() != last_completed || run_started_ != started) {
-      last_completed = completed();
-      started = run_started_;
-      step_deadline = stall_deadline(now);
-    } else if (now >= step_deadline) {
-      fail_stalled();
-    }
-    if ((finished() && !final_reported) || now >= last_report + interval) {
-      report_progress();
-      last_report = now;
-      final_reported = finished();
-    }
+    after_wait(watch);
   }
 }
 

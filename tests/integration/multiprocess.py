@@ -326,21 +326,28 @@ def case_stop_agent():
         fail(f"the failure does not name the silent agent: {s['failure']}")
 
 
+def tmpfs_in_own_mount_namespace(case, name, size):
+    """Runs `case` again in a private mount namespace (inside the test's
+    network namespace), where a tmpfs of `size` is mounted on out_dir(name);
+    returns its path there. The caller unmounts it."""
+    if os.environ.get("RESBED_IN_MOUNT_NS") != "1":
+        env = dict(os.environ, RESBED_IN_MOUNT_NS="1")
+        sys.exit(subprocess.call(["unshare", "--mount", "--propagation", "private", sys.executable,
+                                  os.path.abspath(__file__), case], env=env))
+    mount = out_dir(name)
+    os.makedirs(mount)
+    subprocess.check_call(["mount", "-t", "tmpfs", "-o", "size=" + size, "tmpfs", mount])
+    return mount
+
+
 def case_full_disk():
     """A run whose output folder fills up (an 8 MiB tmpfs mounted in this
     test's own mount namespace, inside its network namespace)."""
-    if os.environ.get("RESBED_IN_MOUNT_NS") != "1":
-        env = dict(os.environ, RESBED_IN_MOUNT_NS="1")
-        code = subprocess.call(["unshare", "--mount", "--propagation", "private", sys.executable,
-                                os.path.abspath(__file__), "full_disk"], env=env)
-        sys.exit(code)
-    mount = out_dir("full-disk")
-    os.makedirs(mount)
     # 8 MiB: the run fills it in about a second, several progress intervals
     # (100 ms), so the coordinator has heard completed steps from every
     # process before the disk is full (1 MiB filled in 0.16 s on a fast
     # machine, before the first report: steps_completed 0).
-    subprocess.check_call(["mount", "-t", "tmpfs", "-o", "size=8m", "tmpfs", mount])
+    mount = tmpfs_in_own_mount_namespace("full_disk", "full-disk", "8m")
     try:
         path = os.path.join(mount, "run")
         started = time.monotonic()
@@ -1559,14 +1566,7 @@ def case_full_disk_sweep():
     12 KiB tmpfs (three pages) holds the sweep's marker and plan and a run's
     marker; the run then cannot write its scenario.yaml, and its message
     cannot go into its launcher.log: it reaches the sweep through the pipe."""
-    if os.environ.get("RESBED_IN_MOUNT_NS") != "1":
-        env = dict(os.environ, RESBED_IN_MOUNT_NS="1")
-        code = subprocess.call(["unshare", "--mount", "--propagation", "private", sys.executable,
-                                os.path.abspath(__file__), "full_disk_sweep"], env=env)
-        sys.exit(code)
-    mount = out_dir("full-disk-sweep")
-    os.makedirs(mount)
-    subprocess.check_call(["mount", "-t", "tmpfs", "-o", "size=12k", "tmpfs", mount])
+    mount = tmpfs_in_own_mount_namespace("full_disk_sweep", "full-disk-sweep", "12k")
     try:
         sweep_dir = os.path.join(mount, "sweep")
         proc, _ = resbed("sweep", FLAGSHIP, "--seeds", "1-2", "--transport", "inproc", "--out", sweep_dir, "--quiet",

@@ -96,11 +96,23 @@ class LockstepNode : public Node {
   void handle(const Received& received) noexcept;
   /// on_receive(), noting the coordinator's start command first.
   void receive(const Received& received);
-  /// The stall deadline from `now`: twice the step timeout once the run has
-  /// started, before it the discovery timeout on top (see above).
-  std::chrono::steady_clock::time_point stall_deadline(std::chrono::steady_clock::time_point now) const;
-  /// The RunError of a node that saw no progress until its stall deadline.
-  [[noreturn]] void fail_stalled() const;
+  /// What both drivers (pump(), watch_direct()) keep between their waits.
+  struct Watch {
+    std::chrono::steady_clock::time_point last_report, stall_deadline;
+    uint32_t last_completed = 0;
+    bool started = false;         ///< run_started_ as last seen
+    bool final_reported = false;  ///< the Progress of the last step went out
+  };
+  /// Reports progress (the first report) and starts the watch.
+  Watch start_watch();
+  /// When the next wait ends at the latest: the next report, the stall
+  /// deadline, or the wall-clock instant a paced node waits for.
+  std::chrono::steady_clock::time_point wait_end(const Watch& watch) const;
+  /// After every wait: the steps a paced node has due, then the stall
+  /// deadline (moved on by a step or the start command, else a RunError
+  /// past it: twice the step timeout once the run has started, the discovery
+  /// timeout on top before it), then Progress when it is due.
+  void after_wait(Watch& watch);
   bool run_started_ = false;  ///< the coordinator's start command has arrived
   Role role_;
   int agent_id_;
