@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -45,6 +46,7 @@ TEST(ToyChapter, RegisteredWithOneLineAndRunThroughTheShells) {
   options.scenario_path = std::string(RESBED_SOURCE_DIR) + "/tests/toy_chapter/toy.yaml";
   options.transport = "inproc";
   options.out_dir = ::testing::TempDir() + "/resbed_toy_run";
+  std::filesystem::remove_all(options.out_dir);  // a fresh run directory: resbed refuses a foreign one
   options.progress = false;
   ASSERT_EQ(run_scenario(options), 0);
 

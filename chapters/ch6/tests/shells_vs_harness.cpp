@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -41,6 +42,7 @@ TEST(Ch6Shells, InprocShellsEqualTheHarness) {
   options.overrides = {"duration=" + std::to_string(duration), "attacks[0].from=" + std::to_string(fault_at)};
   options.transport = "inproc";
   options.out_dir = ::testing::TempDir() + "/resbed_ch6_shells";
+  std::filesystem::remove_all(options.out_dir);  // a fresh run directory: resbed refuses a foreign one
   options.progress = false;
   ASSERT_EQ(run_scenario(options), 0);
 
