@@ -23,6 +23,10 @@ if(RESBED_BUILD_TESTS)
   target_link_libraries(test_sweep PRIVATE resbed_launcher resbed_test_main GTest::gtest)
   resbed_unit_test_label(test_sweep sweep_label)
   gtest_discover_tests(test_sweep DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${sweep_label})
+  # Children before and after reaping starts, their last words, the stopped ones (process_supervisor.hpp).
+  add_executable(test_process_supervisor tests/test_process_supervisor.cpp)
+  target_link_libraries(test_process_supervisor PRIVATE resbed_launcher resbed_test_main GTest::gtest)
+  gtest_discover_tests(test_process_supervisor DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
   # What resbed may write and empty, one writer at a time (run_directory.hpp).
   add_executable(test_run_directory tests/test_run_directory.cpp)
   target_link_libraries(test_run_directory PRIVATE resbed_launcher resbed_test_main GTest::gtest)
