@@ -30,7 +30,7 @@ endfunction()
 set(RESBED_SANITIZER_UNIT_TESTS
     test_transport_contract test_cyclone_process test_lockstep test_scenario test_failure_modes
     test_cvode test_lmi test_run_summary test_attacks test_dos test_network_options test_registry
-    test_plant test_composite_plant test_toy_chapter test_sweep test_middlebox
+    test_plant test_composite_plant test_toy_chapter test_sweep test_process_supervisor test_run_directory test_middlebox
     test_ch3_estimators test_event_resilient test_ch5_secure_arm_agent test_ch6_law)
 
 # The label of a unit-test executable's GoogleTest cases.

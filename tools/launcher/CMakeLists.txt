@@ -26,11 +26,13 @@ if(RESBED_BUILD_TESTS)
   # Children before and after reaping starts, their last words, the stopped ones (process_supervisor.hpp).
   add_executable(test_process_supervisor tests/test_process_supervisor.cpp)
   target_link_libraries(test_process_supervisor PRIVATE resbed_launcher resbed_test_main GTest::gtest)
-  gtest_discover_tests(test_process_supervisor DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+  resbed_unit_test_label(test_process_supervisor supervisor_label)
+  gtest_discover_tests(test_process_supervisor DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${supervisor_label})
   # What resbed may write and empty, one writer at a time (run_directory.hpp).
   add_executable(test_run_directory tests/test_run_directory.cpp)
   target_link_libraries(test_run_directory PRIVATE resbed_launcher resbed_test_main GTest::gtest)
-  gtest_discover_tests(test_run_directory DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+  resbed_unit_test_label(test_run_directory run_directory_label)
+  gtest_discover_tests(test_run_directory DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${run_directory_label})
   # Where a process placed on a host is started from (host_deployment.hpp).
   add_executable(test_host_deployment tests/test_host_deployment.cpp)
   target_link_libraries(test_host_deployment PRIVATE resbed_launcher resbed_test_main GTest::gtest)
