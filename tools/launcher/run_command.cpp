@@ -76,22 +76,6 @@ std::string default_out_dir(const Scenario& scenario, const std::string& transpo
   return "runs/" + scenario.name + "-" + transport + "-" + stamp;
 }
 
-/// Empties (or creates) the run's output folders; throws OutputError.
-void prepare_out_dir(const std::string& out_dir) {
-  std::error_code ec;
-  for (const char* sub : {"traces", "stats", "logs"}) {
-    std::filesystem::remove_all(out_dir + "/" + sub, ec);
-    if (ec) throw OutputError(out_dir + "/" + sub + ": cannot remove the previous run's files: " + ec.message());
-  }
-  for (const char* file : {"summary.json", "summary.json.tmp"}) {
-    std::filesystem::remove(out_dir + "/" + file, ec);
-    if (ec) throw OutputError(out_dir + "/" + file + ": cannot remove the previous run's file: " + ec.message());
-  }
-  make_directories(out_dir + "/traces");
-  make_directories(out_dir + "/stats");
-  make_directories(out_dir + "/logs");
-}
-
 /// Cuts every trace back to whole rows of the completed steps (no row of
 /// the step a failure or Ctrl-C interrupted, no row cut short); returns the
 /// first error, or "".
@@ -315,7 +299,7 @@ int run_one(const RunOptions& requested, SignalWatcher& watcher) {
   // Space for summary.json, kept until it is written (or given back).
   std::optional<FileReservation> summary_space;
   try {
-    prepare_out_dir(out_dir);
+    directory_lock->empty_previous_run();
     write_file(out_dir + "/scenario.yaml", resolved);
     summary_space.emplace(out_dir + "/summary.json", summary_reservation(scenario));
   } catch (const OutputError& e) {
@@ -565,6 +549,12 @@ int run_one(const RunOptions& requested, SignalWatcher& watcher) {
 }
 
 }  // namespace
+
+RunDirectoryLock prepare_run_directory(const std::string& out_dir, const std::string& command_line) {
+  RunDirectoryLock lock = claim_run_directory(out_dir, command_line);
+  lock.empty_previous_run();
+  return lock;
+}
 
 int run_scenario(const RunOptions& options) {
   try {

@@ -4,6 +4,7 @@
 
 #include "host_deployment.hpp"
 #include "resbed/realtime_pacing.hpp"
+#include "run_directory.hpp"
 #include <string>
 #include <vector>
 
@@ -33,6 +34,15 @@ struct RunOptions {
   /// swaps in its own callback while it runs. nullptr: the run starts one.
   SignalWatcher* signals = nullptr;
 };
+
+/// What every command that writes a run directory (`resbed run`, `resbed
+/// reference`) does before it writes anything there: claims `out_dir` as a
+/// run directory (claim_run_directory: refused, or held by another resbed,
+/// with DirectoryRefused / DirectoryInUse naming the holder: exit 2, nothing
+/// written; OutputError when it cannot be made: exit 1) with `command_line`
+/// as the holder's, then empties what an earlier run left there
+/// (RunDirectoryLock::empty_previous_run). Keep the lock to the last write.
+RunDirectoryLock prepare_run_directory(const std::string& out_dir, const std::string& command_line);
 
 /// Exit codes: 0 success, 1 run failure (or interrupted, or an output that
 /// could not be written), 2 bad input (nothing started). Never throws.

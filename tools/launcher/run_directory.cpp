@@ -14,6 +14,7 @@
 #include <filesystem>
 #include <set>
 #include <sstream>
+#include <stdexcept>
 
 #include "resbed/csv_trace.hpp"
 #include "resbed/deployment_spec.hpp"
@@ -120,7 +121,7 @@ std::string directory_refusal(const std::string& path, DirectoryKind kind) {
          "touch " + spec::printable(path, 1024) + "/" + marker_name(kind) + ")";
 }
 
-void prepare_run_directory(const std::string& path, DirectoryKind kind) {
+void mark_run_directory(const std::string& path, DirectoryKind kind) {
   if (const std::string why = directory_refusal(path, kind); !why.empty()) throw DirectoryRefused(why);
   make_directories(path);
   const std::string marker = marker_path(path, kind);
@@ -136,7 +137,8 @@ void prepare_run_directory(const std::string& path, DirectoryKind kind) {
   ::close(fd);
 }
 
-RunDirectoryLock::RunDirectoryLock(RunDirectoryLock&& other) noexcept : fd_(other.fd_), path_(std::move(other.path_)) {
+RunDirectoryLock::RunDirectoryLock(RunDirectoryLock&& other) noexcept
+    : fd_(other.fd_), path_(std::move(other.path_)), kind_(other.kind_) {
   other.fd_ = -1;
 }
 
@@ -144,8 +146,23 @@ RunDirectoryLock::~RunDirectoryLock() {
   if (fd_ >= 0) ::close(fd_);  // releases the flock
 }
 
+void RunDirectoryLock::empty_previous_run() const {
+  if (kind_ != DirectoryKind::kRun || fd_ < 0)
+    throw std::logic_error("empty_previous_run: not the held lock of a run directory");
+  std::error_code ec;
+  for (const char* sub : {"traces", "stats", "logs"}) {
+    fs::remove_all(path_ + "/" + sub, ec);
+    if (ec) throw OutputError(path_ + "/" + sub + ": cannot remove the previous run's files: " + ec.message());
+  }
+  for (const char* file : {"summary.json", "summary.json.tmp"}) {
+    fs::remove(path_ + "/" + file, ec);
+    if (ec) throw OutputError(path_ + "/" + file + ": cannot remove the previous run's file: " + ec.message());
+  }
+  for (const char* sub : {"traces", "stats", "logs"}) make_directories(path_ + "/" + sub);
+}
+
 RunDirectoryLock claim_run_directory(const std::string& path, const std::string& command_line, DirectoryKind kind) {
-  prepare_run_directory(path, kind);
+  mark_run_directory(path, kind);
   const std::string marker = marker_path(path, kind);
   const int fd = ::open(marker.c_str(), O_RDWR | O_NOFOLLOW | O_CLOEXEC);
   if (fd < 0) throw OutputError(marker + ": cannot open: " + std::strerror(errno));
@@ -162,7 +179,7 @@ RunDirectoryLock claim_run_directory(const std::string& path, const std::string&
   const std::string text = marker_header(kind) + "pid: " + std::to_string(::getpid()) + "\nstarted: " + now_text() +
                            "\ncommand: " + command_line + "\n";
   if (::ftruncate(fd, 0) == 0) (void)!::pwrite(fd, text.data(), text.size(), 0);
-  return RunDirectoryLock(fd, path);
+  return RunDirectoryLock(fd, path, kind);
 }
 
 std::string remote_run_directory_script(const std::string& dir, const std::string& then) {

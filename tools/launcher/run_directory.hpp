@@ -57,7 +57,7 @@ std::string directory_refusal(const std::string& path, DirectoryKind kind);
 /// directories a sweep makes for its runs, which then claim them. Throws
 /// DirectoryRefused, or OutputError when a directory or the marker cannot
 /// be created.
-void prepare_run_directory(const std::string& path, DirectoryKind kind = DirectoryKind::kRun);
+void mark_run_directory(const std::string& path, DirectoryKind kind = DirectoryKind::kRun);
 
 /// Held for as long as it lives: the directory's one writer.
 class RunDirectoryLock {
@@ -69,14 +69,23 @@ class RunDirectoryLock {
 
   const std::string& path() const { return path_; }
 
+  /// Removes what an earlier run left in the run directory it holds:
+  /// traces/, stats/, logs/, summary.json and summary.json.tmp (nothing
+  /// else: scenario.yaml is rewritten, gains.yaml may be this run's), and
+  /// makes traces/, stats/ and logs/ again. The only place resbed deletes
+  /// a run's files. Throws OutputError; std::logic_error for a sweep
+  /// directory's lock.
+  void empty_previous_run() const;
+
  private:
   friend RunDirectoryLock claim_run_directory(const std::string&, const std::string&, DirectoryKind);
-  RunDirectoryLock(int fd, std::string path) : fd_(fd), path_(std::move(path)) {}
+  RunDirectoryLock(int fd, std::string path, DirectoryKind kind) : fd_(fd), path_(std::move(path)), kind_(kind) {}
   int fd_;
   std::string path_;
+  DirectoryKind kind_;
 };
 
-/// prepare_run_directory(path, kind), then the exclusive lock on the
+/// mark_run_directory(path, kind), then the exclusive lock on the
 /// marker, then this process' pid, `command_line` and the start time
 /// written into it for a rival's message. Call it before writing anything
 /// into `path`. Throws DirectoryInUse naming the holder, DirectoryRefused
@@ -84,8 +93,8 @@ class RunDirectoryLock {
 RunDirectoryLock claim_run_directory(const std::string& path, const std::string& command_line,
                                      DirectoryKind kind = DirectoryKind::kRun);
 
-/// The shell script that does on another host what prepare_run_directory()
-/// does here, for `hosts.<H>.out_dir` (docs/hosts.md): refuses `/`, the
+/// The shell script that does on another host what claim_run_directory()
+/// and empty_previous_run() do here (without the lock), for `hosts.<H>.out_dir` (docs/hosts.md): refuses `/`, the
 /// home directory, a non-directory and a non-empty directory without
 /// `.resbed-run` with an exit code of its own (kRemoteRefusedExit, a line
 /// on stderr), else marks the directory, empties its logs/, traces/ and

@@ -343,7 +343,7 @@ int sweep_scenarios(const SweepOptions& options) {
       try {
         // The sweep writes launcher.log into the run's directory, so it
         // makes and marks it first (the run then claims it).
-        prepare_run_directory(run.out_dir);
+        mark_run_directory(run.out_dir);
         ChildSpec child{run.id, run.argv.front(), {run.argv.begin() + 1, run.argv.end()}, run.out_dir + "/launcher.log"};
         child.death_signal = SIGTERM;  // a run stops its processes in order
         children[supervisor.spawn(child)] = {run.index, Clock::now()};

@@ -6,11 +6,13 @@
 #include <filesystem>
 #include <fstream>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include "resbed/deployment_spec.hpp"
+#include "run_command.hpp"
 #include "run_directory.hpp"
 
 namespace resbed {
@@ -93,7 +95,7 @@ TEST_F(RunDirectoryTest, ANonEmptyUnmarkedDirectoryIsRefusedAndLeftAlone) {
   }
   EXPECT_FALSE(fs::exists(path("mine/.resbed-run")));
   EXPECT_TRUE(fs::exists(path("mine/traces/measured.csv")));
-  EXPECT_THROW(prepare_run_directory(path("mine")), DirectoryRefused);
+  EXPECT_THROW(mark_run_directory(path("mine")), DirectoryRefused);
 }
 
 TEST_F(RunDirectoryTest, RootHomeFilesAndTheOtherKindAreRefused) {
@@ -117,6 +119,37 @@ TEST_F(RunDirectoryTest, RootHomeFilesAndTheOtherKindAreRefused) {
   EXPECT_NE(directory_refusal(path("run"), DirectoryKind::kSweep).find("is a run directory, not a sweep directory"),
             std::string::npos);
   EXPECT_FALSE(directory_refusal("", DirectoryKind::kRun).empty());
+}
+
+TEST_F(RunDirectoryTest, APreparedRunDirectoryIsHeldAndKeepsNothingOfTheEarlierRunButItsInputs) {
+  {
+    const RunDirectoryLock earlier = claim_run_directory(path("run"), "resbed run a.yaml");
+    for (const char* file : {"traces/true_state.csv", "stats/plant.json", "logs/plant.log", "summary.json",
+                             "summary.json.tmp", "gains.yaml", "scenario.yaml"})
+      write(path("run/") + file, "earlier\n");
+  }
+  const RunDirectoryLock held = prepare_run_directory(path("run"), "resbed reference b.yaml --out run");
+  for (const char* sub : {"traces", "stats", "logs"}) {
+    EXPECT_TRUE(fs::is_directory(path("run/") + sub)) << sub;
+    EXPECT_TRUE(fs::is_empty(path("run/") + sub)) << sub;
+  }
+  EXPECT_FALSE(fs::exists(path("run/summary.json")));
+  EXPECT_FALSE(fs::exists(path("run/summary.json.tmp")));
+  EXPECT_TRUE(fs::exists(path("run/gains.yaml")));  // a design on the fly writes it before the run empties
+  EXPECT_TRUE(fs::is_regular_file(path("run/.resbed-run")));
+  try {
+    prepare_run_directory(path("run"), "resbed run c.yaml");
+    FAIL() << "a second writer was let in";
+  } catch (const DirectoryInUse& e) {
+    EXPECT_NE(std::string(e.what()).find(": resbed reference b.yaml --out run)"), std::string::npos) << e.what();
+  }
+  EXPECT_TRUE(fs::is_directory(path("run/traces")));  // the rival emptied nothing
+  write(path("mine/traces/measured.csv"), "1,2\n");
+  EXPECT_THROW(prepare_run_directory(path("mine"), "resbed reference"), DirectoryRefused);
+  EXPECT_TRUE(fs::exists(path("mine/traces/measured.csv")));
+  // Only a run directory's lock empties anything.
+  const RunDirectoryLock sweep = claim_run_directory(path("sweep"), "resbed sweep", DirectoryKind::kSweep);
+  EXPECT_THROW(sweep.empty_previous_run(), std::logic_error);
 }
 
 TEST_F(RunDirectoryTest, TheRemoteScriptRefusesAndMarksLikeTheLocalCheck) {
