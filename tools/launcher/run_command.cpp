@@ -495,6 +495,7 @@ int run_one(const RunOptions& requested, SignalWatcher& watcher) {
     // A bug of the summary must not hide how the run ended.
     summary = failed_summary(scenario, facts, std::string("the summary could not be built: ") + e.what());
   }
+  summary["mode"] = "sampled";  // the lockstep run of the sampled-data scheme (`resbed reference`: "reference")
   summary["domain_id"] = domain;
   // build_summary() copies the plant's lateness record; a paced run whose
   // plant wrote none (it died) still says what was asked.
