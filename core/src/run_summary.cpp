@@ -72,7 +72,9 @@ std::string digest_files(const std::vector<std::string>& paths) {
   return hex;
 }
 
-nlohmann::json build_summary(const Scenario& scenario, const std::string& out_dir, const RunFacts& facts) {
+namespace {
+
+nlohmann::json summary_of_outputs(const Scenario& scenario, const std::string& out_dir, const RunFacts& facts) {
   const std::string traces = out_dir + "/traces";
   const std::string stats = out_dir + "/stats";
   const int n_agents = scenario.agent_count();
@@ -217,6 +219,26 @@ nlohmann::json build_summary(const Scenario& scenario, const std::string& out_di
     }
   }
   return summary;
+}
+
+}  // namespace
+
+nlohmann::json build_summary(const Scenario& scenario, const std::string& out_dir, const RunFacts& facts) {
+  try {
+    return summary_of_outputs(scenario, out_dir, facts);
+  } catch (const std::exception& e) {
+    // A bug of the summary (or an output it cannot read) must not hide how
+    // the run ended: how it ended, and why there is no more.
+    const std::string why = std::string("the summary could not be built: ") + e.what();
+    return {{"scenario", scenario.name},
+            {"transport", facts.transport},
+            {"success", false},
+            {"failure", facts.failure.empty() ? why : facts.failure},
+            {"summary_error", why},
+            {"steps_planned", scenario.steps()},
+            {"steps_completed", facts.steps_completed},
+            {"wall_time_s", facts.wall_time_s}};
+  }
 }
 
 }  // namespace resbed

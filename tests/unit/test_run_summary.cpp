@@ -132,5 +132,28 @@ TEST(BuildSummary, ASectionThatThrowsIsRecordedAndFailsOnlyASuccessfulRun) {
   std::filesystem::remove_all(dir);
 }
 
+TEST(BuildSummary, ASummaryThatCannotBeBuiltSaysHowTheRunEnded) {
+  const Scenario scenario = load_scenario(std::string(RESBED_SOURCE_DIR) + "/scenarios/grid_luenberger.yaml");
+  const auto dir = one_row_run("resbed-test-summary-unbuildable", scenario, 1.0, 0.5);
+  std::filesystem::create_directories(dir / "stats");
+  std::ofstream(dir / "stats" / "agent-1.json") << "[1, 2]\n";  // JSON, but no object: agent["..."] throws
+  RunFacts facts;
+  facts.transport = "inproc";
+  facts.steps_completed = scenario.steps();
+  facts.success = true;
+  nlohmann::json s;
+  ASSERT_NO_THROW(s = build_summary(scenario, dir.string(), facts));
+  EXPECT_FALSE(s["success"].get<bool>());
+  EXPECT_NE(s["summary_error"].get<std::string>().find("the summary could not be built: "), std::string::npos)
+      << s["summary_error"];
+  EXPECT_EQ(s["failure"], s["summary_error"]);
+  EXPECT_EQ(s["steps_completed"], scenario.steps());
+  facts.success = false;
+  facts.failure = "agent-1: step 3: internal psi is not finite (inf)";
+  ASSERT_NO_THROW(s = build_summary(scenario, dir.string(), facts));
+  EXPECT_EQ(s["failure"], "agent-1: step 3: internal psi is not finite (inf)");  // the run's own failure stays
+  std::filesystem::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace resbed

@@ -119,18 +119,6 @@ std::size_t summary_reservation(const Scenario& scenario) {
          512 * scenario.attacks.size();
 }
 
-/// The summary of a run whose summary could not be built: how it ended.
-nlohmann::json failed_summary(const Scenario& scenario, const RunFacts& facts, const std::string& why) {
-  return {{"scenario", scenario.name},
-          {"transport", facts.transport},
-          {"success", false},
-          {"failure", facts.failure.empty() ? why : facts.failure},
-          {"summary_error", why},
-          {"steps_planned", scenario.steps()},
-          {"steps_completed", facts.steps_completed},
-          {"wall_time_s", facts.wall_time_s}};
-}
-
 /// First failure wins; later ones are consequences.
 class FailureLatch {
  public:
@@ -488,13 +476,7 @@ int run_one(const RunOptions& requested, SignalWatcher& watcher) {
   facts.failure = failure.get();
   facts.success = facts.failure.empty() && facts.steps_completed == scenario.steps();
   if (!facts.success && facts.failure.empty()) facts.failure = "run ended early";
-  nlohmann::json summary;
-  try {
-    summary = build_summary(scenario, out_dir, facts);
-  } catch (const std::exception& e) {
-    // A bug of the summary must not hide how the run ended.
-    summary = failed_summary(scenario, facts, std::string("the summary could not be built: ") + e.what());
-  }
+  nlohmann::json summary = build_summary(scenario, out_dir, facts);  // a failure stays one
   summary["mode"] = "sampled";  // the lockstep run of the sampled-data scheme (`resbed reference`: "reference")
   summary["domain_id"] = domain;
   // build_summary() copies the plant's lateness record; a paced run whose

@@ -36,6 +36,12 @@ std::string digest_files(const std::vector<std::string>& paths);
 /// is missing or not valid JSON (a process that was killed wrote none).
 nlohmann::json read_json(const std::string& path);
 
+/// The summary of a run (`resbed run`, `resbed reference`). Throws nothing
+/// but std::bad_alloc, and never turns a failure into a success: a summary
+/// section (a chapter's) that throws is recorded in `summary_errors` and
+/// fails a run that had succeeded; a metric that is not finite fails it
+/// too; if the summary cannot be built at all, a minimal one says how the
+/// run ended (`failure`) and why there is no more (`summary_error`).
 nlohmann::json build_summary(const Scenario& scenario, const std::string& out_dir, const RunFacts& facts);
 
 }  // namespace resbed
