@@ -18,6 +18,10 @@ class HeldInputOde final : public OdeSystem {
   HeldInputOde(const PlantModel& m, const Eigen::VectorXd& u, const Eigen::VectorXd& w)
       : m_(m), u_(u), w_(w) {}
   int size() const override { return m_.state_size(); }
+  std::string entry_name(int i) const override {
+    const std::vector<std::string> names = m_.state_names();
+    return i >= 0 && i < static_cast<int>(names.size()) ? names[static_cast<std::size_t>(i)] : OdeSystem::entry_name(i);
+  }
   void rhs(double t, const Eigen::VectorXd& x, Eigen::VectorXd& xdot) const override {
     m_.derivatives(t, x, u_, w_, xdot);
   }

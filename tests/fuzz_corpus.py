@@ -11,7 +11,7 @@ there is data that descriptors name):
     {
       "issue": "15.2",                          the item of the issue it reproduces (15.N, 24.N)
       "description": "...",                     what it is, and what the baseline did
-      "command": "run",                         run (default), design or sweep
+      "command": "run",                         run (default), design, sweep or reference
       "scenario": "self_alias.yaml",            relative to the corpus directory, or a macro path
       "set": ["description=&s [1, *s]"],        --set overrides
       "args": ["--realtime=0x10"],              further arguments, after the others
@@ -40,6 +40,7 @@ An entry runs as
     resbed run SCENARIO --transport inproc --out OUT [--set ...] [ARGS]
     resbed design SCENARIO --out {{tmp}}/gains.yaml [--set ...] [ARGS]
     resbed sweep SCENARIO --transport inproc --out OUT [--set ...] [ARGS]
+    resbed reference SCENARIO --out OUT --quiet [--set ...] [ARGS]
 
 from {{tmp}}, in its own process group, with RLIMIT_AS (memory_mib; for a
 resbed built with AddressSanitizer the sanitizer's hard_rss_limit_mb instead,
@@ -115,8 +116,8 @@ def load(path):
         raise BadEntry("%s: unknown keys %s" % (os.path.basename(path), ", ".join(sorted(unknown))))
     if not isinstance(d.get("scenario"), str) or not isinstance(d.get("expect"), dict):
         raise BadEntry("%s: needs \"scenario\" (a string) and \"expect\" (an object)" % os.path.basename(path))
-    if d.get("command", "run") not in ("run", "design", "sweep"):
-        raise BadEntry("%s: command must be run, design or sweep" % os.path.basename(path))
+    if d.get("command", "run") not in ("run", "design", "sweep", "reference"):
+        raise BadEntry("%s: command must be run, design, sweep or reference" % os.path.basename(path))
     for key in ("set", "args"):
         if not isinstance(d.get(key, []), list):
             raise BadEntry("%s: %s must be a list" % (os.path.basename(path), key))
@@ -163,6 +164,8 @@ def prepare(entry, corpus, tmp, macros):
     command = entry.get("command", "run")
     if command == "design":
         argv = ["design", scenario, "--out", os.path.join(tmp, "gains.yaml")]
+    elif command == "reference":  # one process, no transport
+        argv = ["reference", scenario, "--out", out, "--quiet"]
     else:
         argv = [command, scenario, "--transport", "inproc", "--out", out]
     for o in overrides:
@@ -256,7 +259,7 @@ def main(argv=None):
     bad = 0
     print("fuzz corpus %s: %d entries against %s" % (corpus, len(names), resbed))
     header = ("entry", "issue", "cmd", "observed", "s", "MiB", "verdict", "why / first line of stderr")
-    fmt = "%-28s %-5s %-6s %-22s %5s %5s %-9s %s"
+    fmt = "%-28s %-5s %-9s %-22s %5s %5s %-9s %s"
     print(fmt % header)
     for name in names:
         e = entries[name]

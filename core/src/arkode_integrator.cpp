@@ -101,7 +101,8 @@ struct ArkodeIntegrator::Impl {
       self->load(y);
       if (!self->x_scratch.allFinite()) {
         ++self->recoverable;
-        self->last_recoverable = "non-finite trial state at t = " + std::to_string(t);
+        self->last_recoverable =
+            "non-finite trial state at t = " + std::to_string(t) + " (" + first_non_finite(*self->sys, self->x_scratch) + ")";
         return 1;
       }
       self->xdot_scratch.setZero();
@@ -111,7 +112,8 @@ struct ArkodeIntegrator::Impl {
                           ", expected " + std::to_string(self->n));
       if (!self->xdot_scratch.allFinite()) {
         ++self->recoverable;
-        self->last_recoverable = "non-finite right-hand side at t = " + std::to_string(t);
+        self->last_recoverable = "non-finite right-hand side at t = " + std::to_string(t) + " (" +
+                                 first_non_finite(*self->sys, self->xdot_scratch, true) + ")";
         return 1;
       }
       sunrealtype* yp = N_VGetArrayPointer(ydot);

@@ -87,7 +87,8 @@ struct CvodeIntegrator::Impl {
       for (int i = 0; i < self->n; ++i) self->x_scratch[i] = yd[i];
       if (!self->x_scratch.allFinite()) {
         ++self->recoverable;
-        self->last_recoverable = "non-finite trial state at t = " + std::to_string(t);
+        self->last_recoverable =
+            "non-finite trial state at t = " + std::to_string(t) + " (" + first_non_finite(*self->sys, self->x_scratch) + ")";
         return 1;  // recoverable: CVODE cuts the step and retries
       }
       self->xdot_scratch.setZero();
@@ -98,7 +99,8 @@ struct CvodeIntegrator::Impl {
                           std::to_string(self->n));
       if (!self->xdot_scratch.allFinite()) {
         ++self->recoverable;
-        self->last_recoverable = "non-finite right-hand side at t = " + std::to_string(t);
+        self->last_recoverable = "non-finite right-hand side at t = " + std::to_string(t) + " (" +
+                                 first_non_finite(*self->sys, self->xdot_scratch, true) + ")";
         return 1;
       }
       sunrealtype* yp = N_VGetArrayPointer(ydot);

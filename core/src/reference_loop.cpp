@@ -53,6 +53,20 @@ struct Evaluation {
   Eigen::VectorXd u, u_scale;
 };
 
+/// The name of entry i of z = [x; s_1; ...; s_N]: the plant's state name or "agent-<id>.<name>".
+std::string component_name(const ReferenceSetup& setup, Eigen::Index i) {
+  const std::vector<std::string> plant = setup.plant->state_names();
+  if (i < static_cast<Eigen::Index>(plant.size())) return plant[static_cast<std::size_t>(i)];
+  Eigen::Index offset = static_cast<Eigen::Index>(plant.size());
+  for (const ReferenceAgent& agent : setup.agents) {
+    const std::vector<std::string> names = agent.law->state_names();
+    const Eigen::Index n = static_cast<Eigen::Index>(names.size());
+    if (i < offset + n) return "agent-" + std::to_string(agent.id) + "." + names[static_cast<std::size_t>(i - offset)];
+    offset += n;
+  }
+  return "z_" + std::to_string(i);
+}
+
 class ClosedLoop final : public OdeSystem {
  public:
   explicit ClosedLoop(ReferenceSetup& setup) : setup_(setup), plant_(*setup.plant) {
@@ -129,6 +143,7 @@ class ClosedLoop final : public OdeSystem {
   }
 
   int size() const override { return n_; }
+  std::string entry_name(int i) const override { return component_name(setup_, i); }
   int nx() const { return nx_; }
   const AgentSlot& slot(std::size_t a) const { return slots_[a]; }
   std::size_t agents() const { return slots_.size(); }
@@ -406,20 +421,6 @@ std::vector<double> switch_instants(const ReferenceSetup& setup, double end) {
 }
 
 }  // namespace
-
-/// The name of entry i of z = [x; s_1; ...; s_N]: the plant's state name or "agent-<id>.<name>".
-static std::string component_name(const ReferenceSetup& setup, Eigen::Index i) {
-  const std::vector<std::string> plant = setup.plant->state_names();
-  if (i < static_cast<Eigen::Index>(plant.size())) return plant[static_cast<std::size_t>(i)];
-  Eigen::Index offset = static_cast<Eigen::Index>(plant.size());
-  for (const ReferenceAgent& agent : setup.agents) {
-    const std::vector<std::string> names = agent.law->state_names();
-    const Eigen::Index n = static_cast<Eigen::Index>(names.size());
-    if (i < offset + n) return "agent-" + std::to_string(agent.id) + "." + names[static_cast<std::size_t>(i - offset)];
-    offset += n;
-  }
-  return "z_" + std::to_string(i);
-}
 
 ReferenceOutcome run_reference(ReferenceSetup& setup, ReferenceObserver& observer) {
   if (!setup.plant) throw Error("reference: no plant");

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <unsupported/Eigen/MatrixFunctions>
 
 #include "resbed/arkode_integrator.hpp"
@@ -196,6 +197,33 @@ TEST(Arkode, AFailureThatPersistsEndsWithTheLastRecoverableMessage) {
   integ.reset(0.0, Eigen::VectorXd::Zero(1));
   integ.advance_to(sys, 0.4, x);
   EXPECT_NEAR(x[0], 0.4, 1e-9);
+}
+
+// position' = 1, speed' = 1, whose speed' becomes inf beyond t = 0.5: the
+// failure names the entry (OdeSystem::entry_name), not only the time.
+class SpeedOverflows final : public OdeSystem {
+ public:
+  int size() const override { return 2; }
+  std::string entry_name(int i) const override { return i == 0 ? "position" : "speed"; }
+  void rhs(double t, const Eigen::VectorXd&, Eigen::VectorXd& xdot) const override {
+    xdot << 1.0, t > 0.5 ? std::numeric_limits<double>::infinity() : 1.0;
+  }
+};
+
+TEST(Arkode, ANonFiniteRightHandSideIsNamedByItsEntry) {
+  SpeedOverflows sys;
+  ArkodeSpec s = tight();
+  s.max_num_steps = 2000;
+  ArkodeIntegrator integ(2, s);
+  integ.reset(0.0, Eigen::VectorXd::Zero(2));
+  Eigen::VectorXd x;
+  try {
+    integ.advance_to(sys, 1.0, x);
+    FAIL() << "expected a SolverError";
+  } catch (const SolverError& e) {
+    EXPECT_NE(std::string(e.what()).find("non-finite right-hand side at t = 0.5"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("(dspeed/dt = inf)"), std::string::npos) << e.what();
+  }
 }
 
 class Throws final : public OdeSystem {

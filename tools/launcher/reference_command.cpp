@@ -18,6 +18,7 @@
 #include "resbed/agent_setup.hpp"
 #include "resbed/csv_trace.hpp"
 #include "resbed/errors.hpp"
+#include "resbed/finite_values.hpp"
 #include "resbed/output_file.hpp"
 #include "resbed/reference_loop.hpp"
 #include "resbed/stepping_integrator.hpp"
@@ -70,19 +71,22 @@ class TraceWriter final : public ReferenceObserver {
       : scenario_(scenario), progress_(progress), interrupt_(interrupt) {
     const std::string traces = out_dir + "/traces";
     std::vector<std::string> columns{"step", "time"};
-    for (const std::string& name : plant.state_names()) columns.push_back(name);
+    state_names_ = plant.state_names();
+    for (const std::string& name : state_names_) columns.push_back(name);
     truth_ = std::make_unique<CsvTrace>(traces + "/true_state.csv", columns);
     for (const ReferenceAgent& a : agents) {
       const std::string suffix = "_agent_" + std::to_string(a.id) + ".csv";
       Files f;
       columns = {"step", "time"};
       const int record = scenario.record_size(a.id);
-      for (int i = 0; i < record; ++i) columns.push_back("z" + std::to_string(i + 1));
+      for (int i = 0; i < record; ++i) f.record_names.push_back("z" + std::to_string(i + 1));
+      columns.insert(columns.end(), f.record_names.begin(), f.record_names.end());
       f.estimate = std::make_unique<CsvTrace>(traces + "/estimate" + suffix, columns);
       const std::vector<InternalColumn> internal = a.law->internal_columns();
       if (!internal.empty()) {
         columns = {"step", "time"};
-        for (const InternalColumn& c : internal) columns.push_back(c.name);
+        for (const InternalColumn& c : internal) f.internal_names.push_back(c.name);
+        columns.insert(columns.end(), f.internal_names.begin(), f.internal_names.end());
         f.internals = std::make_unique<CsvTrace>(traces + "/internals" + suffix, columns);
       }
       const std::vector<int> sensors = plant.sensor_ids();
@@ -111,7 +115,9 @@ class TraceWriter final : public ReferenceObserver {
   void on_sample(long k, double t, const Eigen::VectorXd& x, const std::vector<ReferenceAgentSample>& agents) override {
     if (const int signo = interrupt_.load()) throw RunError("interrupted by " + signal_name(signo));
     const uint32_t step = static_cast<uint32_t>(k);
-    require_finite(x, "plant state", "plant", step);
+    // The contract of `resbed run` (finite_values.hpp): a quantity that is
+    // not finite ends the reference, named; run_reference() adds the time.
+    require_finite(x, state_names_, "state", "plant", step);
     truth_->row(step, t, x);
     for (const ReferenceAgentSample& a : agents) {
       Files& f = files_.at(a.id);
@@ -119,11 +125,11 @@ class TraceWriter final : public ReferenceObserver {
       if (record.size() != f.record_size)
         throw RunError("agent-" + std::to_string(a.id) + ": its continuous law records " +
                        std::to_string(record.size()) + " entries, the kind declares " + std::to_string(f.record_size));
-      require_finite(record, "recorded entry", "agent-" + std::to_string(a.id), step);
+      require_finite(record, f.record_names, "recorded entry", "agent-" + std::to_string(a.id), step);
       f.estimate->row(step, t, record);
       if (f.internals) {
         const Eigen::VectorXd internals = a.law->internals();
-        require_finite(internals, "internal", "agent-" + std::to_string(a.id), step);
+        require_finite(internals, f.internal_names, "internal", "agent-" + std::to_string(a.id), step);
         f.internals->row(step, t, internals);
       }
       if (f.measurements) {
@@ -223,6 +229,7 @@ class TraceWriter final : public ReferenceObserver {
  private:
   struct Files {
     std::unique_ptr<CsvTrace> estimate, internals, measurements;
+    std::vector<std::string> record_names, internal_names;
     std::vector<int> channel_sizes;
     int record_size = 0;
   };
@@ -241,16 +248,11 @@ class TraceWriter final : public ReferenceObserver {
     for (Eigen::Index i = 0; i < v.size(); ++i) out += (i ? " " : "") + format_double(v[i]);
     return out;
   }
-  static void require_finite(const Eigen::VectorXd& v, const std::string& what, const std::string& who, uint32_t k) {
-    for (Eigen::Index i = 0; i < v.size(); ++i)
-      if (!std::isfinite(v[i]))
-        throw RunError(who + ": step " + std::to_string(k) + ": " + what + " " + std::to_string(i + 1) +
-                       " is not finite (" + format_double(v[i]) + ")");
-  }
 
   const Scenario& scenario_;
   ProgressDisplay& progress_;
   const std::atomic<int>& interrupt_;
+  std::vector<std::string> state_names_;
   std::unique_ptr<CsvTrace> truth_, transmissions_, attack_log_;
   std::map<int, Files> files_;
   std::map<LinkId, Link> links_;

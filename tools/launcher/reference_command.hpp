@@ -23,9 +23,10 @@
 /// Refused with exit 2 before anything is written, naming the file, line and
 /// key: an agent whose kind has no continuous-time law, an attack whose kind
 /// has no continuous-time form (replay, delay, a DoS on a measurement or
-/// actuation link). Exit 1: the integration failed (the message names the
-/// agent, t and the quantity where the law says; traces up to the last
-/// sample reached are kept).
+/// actuation link). Exit 1: the integration failed, or a state, record or
+/// internal became non-finite (the message names the process, the
+/// quantity, the sample and t, as `resbed run`'s does: finite_values.hpp;
+/// traces up to the last sample reached are kept).
 #pragma once
 
 #include <string>

@@ -7,6 +7,8 @@
 #pragma once
 
 #include <Eigen/Dense>
+#include <cmath>
+#include <string>
 
 namespace resbed {
 
@@ -45,6 +47,10 @@ class OdeSystem {
     (void)J;
   }
 
+  /// The name of state entry i (0-based) in a failure's message: a plant's
+  /// state name, "agent-2.psi". Default "entry <i+1>".
+  virtual std::string entry_name(int i) const { return "entry " + std::to_string(i + 1); }
+
   /// Number of root functions (0: none). Only ArkodeIntegrator::step() locates roots.
   virtual int root_count() const { return 0; }
   /// g(t, x), root_count() entries; a sign change of g_i is an event.
@@ -54,5 +60,17 @@ class OdeSystem {
     (void)g;
   }
 };
+
+/// "<name> = <value>" of the first entry of v that is not finite, named by
+/// sys.entry_name() (prefix: e.g. "d" for a derivative, "d<name>/dt"); ""
+/// if every entry is finite. For the integrators' failure messages.
+inline std::string first_non_finite(const OdeSystem& sys, const Eigen::VectorXd& v, bool derivative = false) {
+  for (Eigen::Index i = 0; i < v.size(); ++i)
+    if (!std::isfinite(v[i])) {
+      const std::string name = sys.entry_name(static_cast<int>(i));
+      return (derivative ? "d" + name + "/dt" : name) + " = " + (std::isnan(v[i]) ? "nan" : v[i] > 0 ? "inf" : "-inf");
+    }
+  return "";
+}
 
 }  // namespace resbed
