@@ -1416,7 +1416,7 @@ def wait_for(predicate, what, seconds=60):
 
 def case_concurrent_outputs():
     """An output directory has one writer at a time (issue 24.1, 24.2): a second
-    run or sweep into the --out of a running one exits 2 naming the holder
+    run, reference or sweep into the --out of a running one exits 2 naming the holder
     (pid, command line, start time) and writes nothing; the first one is
     undisturbed; once it has ended, the directory is reused."""
     # Two runs, inproc (no DDS domain to keep them apart).
@@ -1427,6 +1427,11 @@ def case_concurrent_outputs():
     holder = f"is being written by another resbed (pid {first.pid}, started "
     if proc.returncode != 2 or holder not in proc.stderr or "--set duration=600" not in proc.stderr:
         fail(f"a second run into a running run's --out: exit {proc.returncode}: {proc.stderr}")
+    # resbed reference takes the same claim (prepare_run_directory, run_command.hpp).
+    proc, _ = resbed("reference", "scenarios/ch5_simulation.yaml", "--out", path, "--quiet", "--set", "duration=0.01",
+                     timeout=60)
+    if proc.returncode != 2 or holder not in proc.stderr:
+        fail(f"a reference into a running run's --out: exit {proc.returncode}: {proc.stderr}")
     after = trace_steps(path)
     if any(after[name][0] < before[name][0] for name in before):
         fail(f"the second run touched the first one's traces: {before} -> {after}")
@@ -1438,7 +1443,7 @@ def case_concurrent_outputs():
                      "--set", "duration=1", timeout=120)
     if proc.returncode != 0 or summary(path)["seed"] != 2 or summary(path)["steps_planned"] != 1001:
         fail(f"the run directory was not reused once its writer ended: {proc.returncode} {proc.stderr}")
-    print(f"second run refused naming pid {first.pid}; the directory reused afterwards")
+    print(f"second run and a reference refused naming pid {first.pid}; the directory reused afterwards")
 
     # Two sweeps: the second is refused; a run into the running sweep's run directory too.
     sweep_dir = out_dir("same-sweep")
