@@ -6,6 +6,8 @@
 #include <sstream>
 
 #include "chapters/ch5/ch5_specs.hpp"
+#include "chapters/ch5/high_gain_kfilters.hpp"
+#include "chapters/ch5/kfilter_design.hpp"
 #include "chapters/ch5/kinds.hpp"
 #include "chapters/ch5/secure_kfilter_agent.hpp"
 #include "chapters/ch5/secure_kfilter_law.hpp"
@@ -83,9 +85,24 @@ void agent_fields(Archive& a, SecureKFilterSpec& spec, const AgentParseContext& 
       a.check(false, "explicit_order", err.what());
     }
   }
-  a.visit("mu", e.mu, field("the high gain mu of the K-filters").positive());
+  a.visit("mu", e.mu, field("the high gain mu of the K-filters (>= 1)"));
+  a.check(e.mu >= 1.0, "mu", "must be >= 1 (the high-gain K-filters of section 5.3 need mu >= 1), got " + fmt(e.mu));
   a.visit("k", e.K0, field("[k1, k2] of A0 (both > 0)").entries(2, "[k1, k2]"));
   a.check(e.K0.size() == 2 && e.K0(0) > 0 && e.K0(1) > 0, "k", "k1, k2 must be > 0 (A0 Hurwitz)");
+  if (a.reading() && e.mu >= 1.0 && e.K0.size() == 2 && e.K0(0) > 0 && e.K0(1) > 0) {
+    // What the design needs of mu beyond mu >= 1: K-filters whose sampled
+    // form at the lockstep step is finite (mu = 1e30 overflows it), at the key.
+    std::string why;
+    try {
+      const ChainFormSystem system = robot_arm_chain_form(plant.arm);
+      const HighGainKFilters filters(system, KFilterDesign(system, e.K0, e.mu), ctx.scenario.step);
+      (void)filters;
+    } catch (const Error& err) {
+      why = "the K-filters cannot be built for mu = " + fmt(e.mu) + " at step " + fmt(ctx.scenario.step) + ": " +
+            err.what();
+    }
+    a.check(why.empty(), a.present("mu") || !a.present("k") ? "mu" : "k", why);
+  }
   a.visit("beta", e.beta, field("beta of Assumption 5.3.1 [rad], for the (5.24) check only").positive());
   a.visit("switching", e.switching_enabled, field("false: eta stays 1 (ablation)"));
   MonitoringParameters& m = e.monitoring;

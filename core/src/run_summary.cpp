@@ -6,6 +6,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "resbed/csv_trace.hpp"
 #include "resbed/errors.hpp"
 #include "resbed/registry.hpp"
 #include "resbed/rng.hpp"
@@ -71,7 +72,9 @@ std::string digest_files(const std::vector<std::string>& paths) {
   return hex;
 }
 
-nlohmann::json build_summary(const Scenario& scenario, const std::string& out_dir, const RunFacts& facts) {
+namespace {
+
+nlohmann::json summary_of_outputs(const Scenario& scenario, const std::string& out_dir, const RunFacts& facts) {
   const std::string traces = out_dir + "/traces";
   const std::string stats = out_dir + "/stats";
   const int n_agents = scenario.agent_count();
@@ -183,9 +186,59 @@ nlohmann::json build_summary(const Scenario& scenario, const std::string& out_di
   nlohmann::json windows = nlohmann::json::object();
   for (const MetricWindow& w : scenario.metric_windows) windows[w.name] = mean_over(w.start, w.end);
   metrics["mse_windows"] = windows;
+  // A mean over recorded rows that is not finite is an estimation error
+  // beyond the range of a double: JSON would show it as null, like a metric
+  // that has no rows. It fails the run, named, instead.
+  auto fail_once = [&](const std::string& why) {
+    if (summary.value("success", false)) {
+      summary["success"] = false;
+      summary["failure"] = why;
+    }
+  };
+  auto check_finite = [&](nlohmann::json& value, const std::string& name) {
+    if (value.is_number() && !std::isfinite(value.get<double>())) {
+      fail_once("metrics." + name + " is not finite (" + format_double(value.get<double>()) +
+                "): the estimation error exceeds the range of a double");
+      value = nullptr;
+    }
+  };
+  for (const char* name : {"mse_tail", "mse_mean", "mse_final"}) check_finite(metrics[name], name);
+  nlohmann::json& window_means = metrics["mse_windows"];
+  for (auto it = window_means.begin(); it != window_means.end(); ++it) check_finite(it.value(), "mse_windows." + it.key());
   summary["metrics"] = metrics;
-  for (const SummarySection& section : registry().summary_sections()) section.add(scenario, out_dir, summary);
+  // A section (a chapter's summary.cpp) that throws must not turn the run's
+  // outcome into an exception: its error is recorded, and fails a run that
+  // had succeeded.
+  for (const SummarySection& section : registry().summary_sections()) {
+    try {
+      section.add(scenario, out_dir, summary);
+    } catch (const std::exception& e) {
+      const std::string why = "summary section " + section.name + ": " + e.what();
+      summary["summary_errors"].push_back(why);
+      fail_once(why);
+    }
+  }
   return summary;
+}
+
+}  // namespace
+
+nlohmann::json build_summary(const Scenario& scenario, const std::string& out_dir, const RunFacts& facts) {
+  try {
+    return summary_of_outputs(scenario, out_dir, facts);
+  } catch (const std::exception& e) {
+    // A bug of the summary (or an output it cannot read) must not hide how
+    // the run ended: how it ended, and why there is no more.
+    const std::string why = std::string("the summary could not be built: ") + e.what();
+    return {{"scenario", scenario.name},
+            {"transport", facts.transport},
+            {"success", false},
+            {"failure", facts.failure.empty() ? why : facts.failure},
+            {"summary_error", why},
+            {"steps_planned", scenario.steps()},
+            {"steps_completed", facts.steps_completed},
+            {"wall_time_s", facts.wall_time_s}};
+  }
 }
 
 }  // namespace resbed

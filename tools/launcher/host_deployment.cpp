@@ -7,6 +7,7 @@
 #include <cstring>
 
 #include "resbed/errors.hpp"
+#include "run_directory.hpp"
 
 namespace resbed {
 
@@ -18,8 +19,19 @@ DeploymentSpec effective_deployment(const Scenario& scenario, const NetworkOverr
     if (!is_ipv4_address(peer)) throw NetworkConfigError("--peer '" + peer + "' is not an IPv4 address");
   if (!override_flags.peers.empty()) network.peers = override_flags.peers;
   if (override_flags.multicast) network.multicast = parse_multicast_mode(*override_flags.multicast);
-  // The launcher's own participant (the coordinator) runs here: check it now.
-  resolve_network(deployment.network_of("coordinator"));
+  // The launcher's own participant (the coordinator) runs here: check it
+  // now, and report a value the scenario gave at its key.
+  try {
+    resolve_network(deployment.network_of("coordinator"));
+  } catch (const NetworkConfigError& e) {
+    using Option = NetworkConfigError::Option;
+    const bool interface = e.option() == Option::kInterface && !override_flags.interface;
+    const bool multicast = e.option() == Option::kMulticast && !override_flags.multicast;
+    const DeploymentSpec::Origin& origin = interface ? deployment.interface_origin : deployment.multicast_origin;
+    if ((interface || multicast) && origin.line > 0)
+      throw ScenarioError(origin.file, origin.line, interface ? "network.interface" : "network.multicast", e.what());
+    throw;
+  }
   return deployment;
 }
 
@@ -72,19 +84,20 @@ ChildSpec remote_child(const HostSpec& host, const ChildSpec& local) {
 }
 
 void push_scenario(const HostSpec& host, const std::string& scenario_text) {
-  const std::string dir = shell_word(host.out_dir);
   auto values = host_values(host);
-  // Like the local run directory, the host's folders start empty: a trace
-  // or stats file of an earlier run must not be copied back as this one's.
-  const std::string folders = dir + "/logs " + dir + "/traces " + dir + "/stats";
-  values.emplace_back("cmd", "sh -c " + shell_word("rm -rf " + folders + " && mkdir -p " + folders + " && cat > " +
-                                                    dir + "/scenario.yaml"));
+  // Like the local run directory, the host's out_dir is checked and marked
+  // (run_directory.hpp), and its folders start empty: a trace or stats file
+  // of an earlier run must not be copied back as this one's.
+  values.emplace_back("cmd", "sh -c " + shell_word(remote_run_directory_script(host.out_dir, "cat > \"$d/scenario.yaml\"")));
   const std::string command = expand_template(host.spawn, values);
   std::FILE* pipe = ::popen(command.c_str(), "w");
   if (pipe == nullptr)
     throw RunError("host " + host.name + ": cannot start '" + command + "': " + std::strerror(errno));
   const size_t written = std::fwrite(scenario_text.data(), 1, scenario_text.size(), pipe);
   const int status = ::pclose(pipe);
+  if (status != -1 && WIFEXITED(status) && WEXITSTATUS(status) == kRemoteRefusedExit)
+    throw DirectoryRefused("hosts." + host.name + ".out_dir: host " + host.name + " refused '" + host.out_dir +
+                           "' as a run directory (the line above says why); nothing was started");
   if (written != scenario_text.size() || status != 0)
     throw RunError("host " + host.name + ": writing the scenario to " + host.out_dir + " failed: " +
                    describe_status(status) + " (" + command + ")");

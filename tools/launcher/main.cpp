@@ -9,7 +9,9 @@
 #include <new>
 
 #include "chapters/all.hpp"
+#include "resbed/deployment_spec.hpp"
 #include "resbed/errors.hpp"
+#include "resbed/realtime_pacing.hpp"
 #include "resbed/signals.hpp"
 #include "resbed/spec/node.hpp"
 #include "design_command.hpp"
@@ -65,8 +67,11 @@ int launcher_main(int argc, char** argv, resbed::SignalWatcher& signals) {
   CLI::App app{"resbed: a deterministic multi-process DDS testbed for resilient estimation and control"};
   app.require_subcommand(1);
 
+  // The command line, for the holder of an output directory (run_directory.hpp).
+  const std::string command_line = resbed::shell_line(std::vector<std::string>(argv, argv + argc));
   resbed::RunOptions run;
   run.bin_dir = own_directory();
+  run.command_line = command_line;
   run.signals = &signals;
   bool quiet = false;
   CLI::App* run_cmd = app.add_subcommand("run", "validate a scenario, spawn its processes, collect the results");
@@ -83,7 +88,8 @@ int launcher_main(int argc, char** argv, resbed::SignalWatcher& signals) {
   std::string realtime;  // text: a flag's numeric value would be parsed as an integer (2.5 -> 2)
   run_cmd->add_flag("--realtime{1}", realtime,
                     "pace step k to start no earlier than k h / FACTOR after the start (--realtime=FACTOR, default 1)");
-  run_cmd->add_option("--overrun", overrun, "real-time deadline misses: continue (count them) | fail | fail:N");
+  CLI::Option* overrun_option =
+      run_cmd->add_option("--overrun", overrun, "real-time deadline misses: continue (count them) | fail | fail:N");
   std::vector<std::string> peers;
   run_cmd->add_option("--interface", interface,
                       "network interface of the DDS traffic, name or IPv4 address (default: the scenario's network:, else lo)");
@@ -96,6 +102,7 @@ int launcher_main(int argc, char** argv, resbed::SignalWatcher& signals) {
 
   resbed::SweepOptions sweep;
   sweep.bin_dir = run.bin_dir;
+  sweep.command_line = command_line;
   sweep.signals = &signals;
   bool sweep_quiet = false;
   CLI::App* sweep_cmd = app.add_subcommand(
@@ -121,6 +128,7 @@ int launcher_main(int argc, char** argv, resbed::SignalWatcher& signals) {
 
   resbed::ReferenceOptions reference;
   reference.signals = &signals;
+  reference.command_line = command_line;
   bool reference_quiet = false;
   CLI::App* reference_cmd = app.add_subcommand(
       "reference",
@@ -178,12 +186,16 @@ int launcher_main(int argc, char** argv, resbed::SignalWatcher& signals) {
     run.spawn = !no_spawn;
     if (!interface.empty()) run.network.interface = interface;
     if (!realtime.empty()) {
-      char* end = nullptr;
-      run.realtime.factor = std::strtod(realtime.c_str(), &end);
-      if (end == realtime.c_str() || *end != '\0' || !(run.realtime.factor > 0.0) || !std::isfinite(run.realtime.factor)) {
-        std::fprintf(stderr, "resbed: --realtime: '%s' is not a positive number\n", realtime.c_str());
+      try {
+        run.realtime.factor = resbed::parse_realtime_factor(realtime);
+      } catch (const std::invalid_argument& e) {
+        std::fprintf(stderr, "resbed: --realtime: %s\n", resbed::spec::printable(e.what(), 300).c_str());
         return 2;
       }
+    } else if (overrun_option->count() > 0) {
+      std::fprintf(stderr, "resbed: --overrun %s: the policy of real-time deadline misses needs --realtime[=FACTOR]\n",
+                   resbed::spec::printable(overrun, 300).c_str());
+      return 2;
     }
     try {
       resbed::parse_overrun_policy(overrun, run.realtime);

@@ -4,6 +4,7 @@
 
 #include "host_deployment.hpp"
 #include "resbed/realtime_pacing.hpp"
+#include "run_directory.hpp"
 #include <string>
 #include <vector>
 
@@ -22,6 +23,9 @@ struct RunOptions {
   /// with the command line the launcher prints), e.g. on other hosts.
   bool spawn = true;
   std::string bin_dir;                ///< where resbed-plant etc. live
+  /// The launcher's command line, recorded as the holder of the run
+  /// directory (run_directory.hpp) for a rival's message.
+  std::string command_line = "resbed run";
   /// --interface/--peer/--multicast over the scenario's `network:`.
   NetworkOverride network;
   /// --realtime[=FACTOR] and --overrun: pace the plant against the wall clock.
@@ -31,10 +35,14 @@ struct RunOptions {
   SignalWatcher* signals = nullptr;
 };
 
-/// Empties (or creates) a run directory's traces/, stats/, logs/ and
-/// summary.json, as every command that writes a run directory does.
-/// Throws OutputError.
-void prepare_run_directory(const std::string& out_dir);
+/// What every command that writes a run directory (`resbed run`, `resbed
+/// reference`) does before it writes anything there: claims `out_dir` as a
+/// run directory (claim_run_directory: refused, or held by another resbed,
+/// with DirectoryRefused / DirectoryInUse naming the holder: exit 2, nothing
+/// written; OutputError when it cannot be made: exit 1) with `command_line`
+/// as the holder's, then empties what an earlier run left there
+/// (RunDirectoryLock::empty_previous_run). Keep the lock to the last write.
+RunDirectoryLock prepare_run_directory(const std::string& out_dir, const std::string& command_line);
 
 /// Exit codes: 0 success, 1 run failure (or interrupted, or an output that
 /// could not be written), 2 bad input (nothing started). Never throws.

@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -33,6 +34,7 @@ int sampled(const std::string& scenario, const std::vector<std::string>& overrid
   o.overrides = overrides;
   o.transport = "inproc";
   o.out_dir = ::testing::TempDir() + "/" + out;
+  std::filesystem::remove_all(o.out_dir);  // a fresh run directory: resbed refuses a foreign one
   o.progress = false;
   return run_scenario(o);
 }
@@ -42,6 +44,7 @@ int reference(const std::string& scenario, const std::vector<std::string>& overr
   o.scenario_path = kScenarios + scenario;
   o.overrides = overrides;
   o.out_dir = ::testing::TempDir() + "/" + out;
+  std::filesystem::remove_all(o.out_dir);  // a fresh run directory: resbed refuses a foreign one
   o.progress = false;
   return reference_scenario(o);
 }
@@ -193,6 +196,7 @@ TEST(Ch6Runs, TheReferenceRefusesAKindWithoutAContinuousLawAndAReplayAttack) {
   ReferenceOptions o;
   o.scenario_path = kScenarios + "grid_luenberger.yaml";
   o.out_dir = ::testing::TempDir() + "/ref_refused";
+  std::filesystem::remove_all(o.out_dir);  // a fresh run directory: resbed refuses a foreign one
   o.progress = false;
   testing::internal::CaptureStderr();
   EXPECT_EQ(reference_scenario(o), 2);

@@ -3,6 +3,7 @@
 /// scenario (process names, addresses, templates); the interface itself is
 /// looked up on the machine that runs the process (resolve_network).
 #include <algorithm>
+#include <filesystem>
 #include <regex>
 #include <set>
 #include <stdexcept>
@@ -16,9 +17,12 @@ using namespace spec;
 
 namespace {
 
-void parse_network(const Node& n, NetworkOptions& network) {
+void parse_network(const Node& n, DeploymentSpec& deployment) {
+  NetworkOptions& network = deployment.network;
   MapReader r(n, "network", {"interface", "peers", "multicast"});
+  if (const Node* m = r.opt("multicast")) deployment.multicast_origin = {m->file, m->line};
   if (const Node* i = r.opt("interface")) {
+    deployment.interface_origin = {i->file, i->line};
     network.interface = nonempty_text(*i, "network.interface");
     if (network.interface.size() > 64)
       fail(*i, "network.interface", "longer than 64 characters");
@@ -76,6 +80,11 @@ HostSpec parse_host(const std::string& name, const Node& n, const std::string& p
   if (const Node* o = r.opt("out_dir")) {
     host.out_dir = nonempty_text(*o, r.path("out_dir"));
     if (host.out_dir[0] != '/') fail(*o, r.path("out_dir"), "'" + host.out_dir + "' is not an absolute path");
+    // The host's out_dir becomes a run directory (resbed empties its logs/,
+    // traces/ and stats/): never the root (the host refuses its home, and
+    // any non-empty directory that is no run directory, when the run starts).
+    if (std::filesystem::path(host.out_dir).lexically_normal() == "/")
+      fail(*o, r.path("out_dir"), "'" + host.out_dir + "' is the root directory; give the host a directory of its own (e.g. /tmp/resbed-run)");
   }
   if (const Node* b = r.opt("bin_dir")) {
     host.bin_dir = nonempty_text(*b, r.path("bin_dir"));
@@ -104,7 +113,7 @@ HostSpec parse_host(const std::string& name, const Node& n, const std::string& p
 
 void parse_deployment(const Node* network, const Node* hosts, Scenario& sc) {
   DeploymentSpec& deployment = sc.deployment;
-  if (network != nullptr) parse_network(*network, deployment.network);
+  if (network != nullptr) parse_network(*network, deployment);
   if (hosts == nullptr || hosts->is_null()) return;
   if (!hosts->is_map()) fail(*hosts, "hosts", "expected a map {host name: {address, spawn, processes}}, got " + hosts->describe());
   static const std::regex name_re(R"(^[A-Za-z0-9_][A-Za-z0-9_.-]{0,62}$)");
