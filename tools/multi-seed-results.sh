@@ -1,5 +1,5 @@
 #!/bin/sh
-# The multi-seed tables of docs/results.md (docs/sweeps.md):
+# The runs behind the multi-seed tables of chapters/chN/RESULTS.md (docs/sweeps.md):
 #   tools/multi-seed-results.sh [OUT]          (default runs/sweeps; resumable: rerun to finish or extend)
 # 1. chapter 3 as committed (method, baseline, variant), seeds 1-40 (1-20 set the margins, 21-40 hold out);
 # 2. chapter 4 with a random DoS pattern per seed (the eleven ch4_random_dos_*), seeds 1-20;
@@ -34,4 +34,4 @@ $resbed sweep scenarios/ch6_containment.yaml --set duration=10 \
 /usr/bin/python3 chapters/ch4/ch4_results.py --sweep "$out"/ch4-random-dos --markdown "$out"/ch4-random-dos.md > /dev/null || true
 /usr/bin/python3 chapters/ch5/ch5_results.py --sweep "$out"/ch5 --markdown "$out"/ch5-seeds.md > /dev/null || true
 /usr/bin/python3 chapters/ch6/ch6_results.py --grid-sweep "$out"/ch6-grid --markdown "$out"/ch6-grid.md > /dev/null || true
-echo "tables in $out/*.md"
+echo "tables in $out/*.md; the chapters' RESULTS.md are written from these runs by chapters/chN/chN_results.py ... --write-results (the commands are at the top of each page)"

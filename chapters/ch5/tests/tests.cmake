@@ -1,9 +1,14 @@
 # Chapter 5 tests beyond the GoogleTest executables (included by chapters/CMakeLists.txt).
+# The chapter's agent algorithm in CI's sanitizer pass (cmake/ResbedProcess.cmake).
+resbed_sanitizer_unit_tests(test_ch5_secure_arm_agent)
 # The report figure plugin on two short inproc runs (no network: inproc transport).
 add_test(NAME ch5_report_figures
          COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/chapters/ch5/tests/check_report_figures.py
                  --resbed $<TARGET_FILE:resbed>)
 set_tests_properties(ch5_report_figures PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 LABELS unit)
+# The results script's acceptance checks and claims on synthetic summaries: each must fail on its own mutation.
+add_test(NAME ch5_results_selftest COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/chapters/ch5/ch5_results.py --self-test)
+set_tests_properties(ch5_results_selftest PROPERTIES LABELS unit TIMEOUT 60)
 # The shells (resbed run --transport inproc) and the sample-free reference
 # (resbed reference) on shortened runs of scenarios/ch5_*.yaml over several seeds.
 add_executable(ch5_runs ${CMAKE_CURRENT_LIST_DIR}/shell_and_reference_runs.cpp)

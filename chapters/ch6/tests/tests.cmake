@@ -1,4 +1,6 @@
 # Chapter 6 tests beyond the GoogleTest executables (included by chapters/CMakeLists.txt).
+# The chapter's agent algorithm in CI's sanitizer pass (cmake/ResbedProcess.cmake).
+resbed_sanitizer_unit_tests(test_ch6_law)
 # The shells (resbed run --transport inproc) and the sample-free reference
 # (resbed reference) on shortened runs of scenarios/ch6_*.yaml.
 add_executable(ch6_runs ${CMAKE_CURRENT_LIST_DIR}/shell_and_reference_runs.cpp)
