@@ -129,10 +129,10 @@ nlohmann::json SecureKFilterLaw::final_stats() const {
   s["final_mode"] = eta_;
   s["final_excluded_sensors"] = estimator_.modes().excluded(eta_);
   s["mode_count"] = estimator_.modes().count();
-  s["monitoring"] = to_string(c.monitoring.quantity);
+  s["monitoring"] = kMonitoringQuantities.name(c.monitoring.quantity);
   s["monitoring_reads_true_state"] = diagnostic_;
   s["switching_enabled"] = c.switching_enabled;
-  s["control_law"] = to_string(config_.law);
+  s["control_law"] = kControlLaws.name(config_.law);
   s["lambda_min_P0"] = d.lambda_min();
   s["lambda_max_P0"] = d.lambda_max();
   s["f"] = d.f();

@@ -6,15 +6,9 @@ import signal
 import subprocess
 import time
 
-from mp_support import BIN, case, check_committed, fail, out_dir, resbed, summary
+from mp_support import BIN, case, check_committed, fail, out_dir, read_runs_csv, resbed, summary
 
 CH3 = ["scenarios/ch3_fdi.yaml", "scenarios/ch3_hinf_baseline.yaml"]
-
-
-def read_runs_csv(path):
-    import csv
-    with open(os.path.join(path, "runs.csv"), newline="") as f:
-        return list(csv.DictReader(f))
 
 
 def timing_free(rows):

@@ -94,6 +94,13 @@ def summary(path):
         return json.load(f)
 
 
+def read_runs_csv(path):
+    """The rows of a sweep directory's runs.csv, as dicts."""
+    import csv
+    with open(os.path.join(path, "runs.csv"), newline="") as f:
+        return list(csv.DictReader(f))
+
+
 def read_csv(path):
     import csv
     with open(path) as f:

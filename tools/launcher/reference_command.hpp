@@ -14,14 +14,19 @@
 /// transmissions.csv with the exact event times; attack_log.csv with the
 /// attack windows as they switch), stats/ and summary.json, whose "mode" is
 /// "reference" and whose "reference" section gives the integrator's settings
-/// and counts; the chapters' summary sections run on it unchanged.
+/// and counts; the chapters' summary sections run on it unchanged. The
+/// directory is claimed like `resbed run`'s (prepare_run_directory(),
+/// run_command.hpp): `--out` of `/`, a home directory or a foreign non-empty
+/// directory, or one another resbed writes now, is exit 2 naming why (the
+/// holder: pid, command line, start time), with nothing written or deleted.
 ///
 /// Refused with exit 2 before anything is written, naming the file, line and
 /// key: an agent whose kind has no continuous-time law, an attack whose kind
 /// has no continuous-time form (replay, delay, a DoS on a measurement or
-/// actuation link). Exit 1: the integration failed (the message names the
-/// agent, t and the quantity where the law says; traces up to the last
-/// sample reached are kept).
+/// actuation link). Exit 1: the integration failed, or a state, record or
+/// internal became non-finite (the message names the process, the
+/// quantity, the sample and t, as `resbed run`'s does: finite_values.hpp;
+/// traces up to the last sample reached are kept).
 #pragma once
 
 #include <string>
@@ -40,6 +45,9 @@ struct ReferenceOptions {
   bool progress = true;
   SteppingIntegratorSpec integrator;  ///< --method, --rtol, --atol, --max-step
   SignalWatcher* signals = nullptr;
+  /// The launcher's command line, recorded as the holder of the run
+  /// directory (run_directory.hpp) for a rival's message.
+  std::string command_line = "resbed reference";
 };
 
 /// Exit codes: 0 completed, 1 the integration failed or an output could not

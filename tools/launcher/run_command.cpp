@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <ctime>
 #include <filesystem>
+#include <iostream>
 #include <limits>
 #include <mutex>
 #include <thread>
@@ -24,6 +25,7 @@
 #include "plant/plant_node.hpp"
 #include "process_supervisor.hpp"
 #include "progress.hpp"
+#include "run_directory.hpp"
 #include "resbed/csv_trace.hpp"
 #include "resbed/errors.hpp"
 #include "resbed/lockstep.hpp"
@@ -32,6 +34,7 @@
 #include "resbed/signals.hpp"
 #include "resbed/spec/node.hpp"
 #include "resbed/transport_factory.hpp"
+#include "resbed/warning_log.hpp"
 
 namespace resbed {
 namespace {
@@ -73,22 +76,6 @@ std::string default_out_dir(const Scenario& scenario, const std::string& transpo
   char stamp[32];
   std::strftime(stamp, sizeof stamp, "%Y%m%d-%H%M%S", std::localtime(&now));
   return "runs/" + scenario.name + "-" + transport + "-" + stamp;
-}
-
-/// Empties (or creates) the run's output folders; throws OutputError.
-void prepare_out_dir(const std::string& out_dir) {
-  std::error_code ec;
-  for (const char* sub : {"traces", "stats", "logs"}) {
-    std::filesystem::remove_all(out_dir + "/" + sub, ec);
-    if (ec) throw OutputError(out_dir + "/" + sub + ": cannot remove the previous run's files: " + ec.message());
-  }
-  for (const char* file : {"summary.json", "summary.json.tmp"}) {
-    std::filesystem::remove(out_dir + "/" + file, ec);
-    if (ec) throw OutputError(out_dir + "/" + file + ": cannot remove the previous run's file: " + ec.message());
-  }
-  make_directories(out_dir + "/traces");
-  make_directories(out_dir + "/stats");
-  make_directories(out_dir + "/logs");
 }
 
 /// Cuts every trace back to whole rows of the completed steps (no row of
@@ -145,6 +132,11 @@ class FailureLatch {
     std::lock_guard lock(mutex_);
     return message_;
   }
+  /// Names the cause in front of the failure already set: "<cause>: <failure>".
+  void blame(const std::string& cause) {
+    std::lock_guard lock(mutex_);
+    message_ = cause + ": " + message_;
+  }
 
  private:
   mutable std::mutex mutex_;
@@ -154,17 +146,34 @@ class FailureLatch {
 }  // namespace
 
 namespace {
+/// Claims the run directory `out_dir` into `lock` (run_directory.hpp);
+/// returns 0, or the exit code after printing why not (2: refused or in
+/// use, nothing written; 1: it cannot be created).
+int claim_out_dir(const std::string& out_dir, const std::string& command_line, std::optional<RunDirectoryLock>& lock) {
+  try {
+    lock.emplace(claim_run_directory(out_dir, command_line));
+    return 0;
+  } catch (const DirectoryRefused& e) {
+    std::fprintf(stderr, "resbed: --out: %s\n", e.what());
+    return 2;
+  } catch (const OutputError& e) {
+    std::fprintf(stderr, "resbed: cannot prepare %s: %s\n", spec::printable(out_dir, 4096).c_str(), e.what());
+    return 1;
+  }
+}
+
 /// Designing on the fly: when the scenario names a gains file that does not
 /// exist and has a design: section, the design runs first (resbed design),
 /// its gains go to <out_dir>/gains.yaml, and the run uses them. Returns the
 /// options to run with, or an exit code (1 infeasible, 2 bad input).
-std::variant<RunOptions, int> with_designed_gains(const RunOptions& options) {
+std::variant<RunOptions, int> with_designed_gains(const RunOptions& options, std::optional<RunDirectoryLock>& lock) {
   std::optional<std::string> missing;
   Scenario for_design;
   try {
     missing = missing_gains_file(options.scenario_path, options.overrides);
     if (!missing) return options;
     for_design = load_scenario_for_design(options.scenario_path, options.overrides);
+    warning_log().print(for_design.warnings, std::cerr);
   } catch (const ScenarioError& e) {
     std::fprintf(stderr, "resbed: %s\n", e.what());
     return 2;
@@ -176,12 +185,8 @@ std::variant<RunOptions, int> with_designed_gains(const RunOptions& options) {
   }
   RunOptions designed = options;
   if (designed.out_dir.empty()) designed.out_dir = default_out_dir(for_design, options.transport);
-  try {
-    make_directories(designed.out_dir);
-  } catch (const OutputError& e) {
-    std::fprintf(stderr, "resbed: %s\n", e.what());
-    return 1;
-  }
+  // The gains go into the run directory: it is claimed first (run_directory.hpp).
+  if (const int code = claim_out_dir(designed.out_dir, options.command_line, lock); code != 0) return code;
   DesignOptions design;
   design.scenario_path = options.scenario_path;
   design.overrides = options.overrides;
@@ -208,7 +213,10 @@ std::vector<std::string> realtime_arguments(const RealtimeOptions& realtime) {
 }
 
 int run_one(const RunOptions& requested, SignalWatcher& watcher) {
-  const std::variant<RunOptions, int> prepared = with_designed_gains(requested);
+  // The one writer of the run directory, from before anything is written
+  // there to the end of the run (run_directory.hpp).
+  std::optional<RunDirectoryLock> directory_lock;
+  const std::variant<RunOptions, int> prepared = with_designed_gains(requested, directory_lock);
   if (const int* code = std::get_if<int>(&prepared)) return *code;
   const RunOptions& options = std::get<RunOptions>(prepared);
   // 1. Validate everything before anything starts.
@@ -216,6 +224,7 @@ int run_one(const RunOptions& requested, SignalWatcher& watcher) {
   std::string resolved;
   try {
     scenario = load_scenario(options.scenario_path, options.overrides);
+    warning_log().print(scenario.warnings, std::cerr);
     resolved = resolved_scenario_yaml(options.scenario_path, options.overrides);
   } catch (const ScenarioError& e) {
     std::fprintf(stderr, "resbed: %s\n", e.what());
@@ -228,10 +237,20 @@ int run_one(const RunOptions& requested, SignalWatcher& watcher) {
   DeploymentSpec deployment;
   try {
     deployment = effective_deployment(scenario, options.network);
+  } catch (const ScenarioError& e) {
+    std::fprintf(stderr, "resbed: %s\n", e.what());
+    return 2;
   } catch (const NetworkConfigError& e) {
     std::fprintf(stderr, "resbed: %s: network: %s\n", spec::printable(options.scenario_path, 4096).c_str(), e.what());
     return 2;
   }
+  if (options.realtime.enabled())
+    if (const std::string why = realtime_problem(options.realtime.factor, scenario.step, scenario.steps(),
+                                                 scenario.lockstep.step_timeout_s);
+        !why.empty()) {
+      std::fprintf(stderr, "resbed: %s\n", why.c_str());
+      return 2;
+    }
   if (!deployment.hosts.empty() && options.transport == "inproc") {
     std::fprintf(stderr, "resbed: %s: hosts: a run split across hosts needs a DDS transport (cyclone, fastdds or mixed), not inproc\n",
                  spec::printable(options.scenario_path, 4096).c_str());
@@ -253,10 +272,28 @@ int run_one(const RunOptions& requested, SignalWatcher& watcher) {
     }
   }
   const int domain = claim ? claim->id() : options.domain >= 0 ? options.domain : 100 + static_cast<int>(::getpid() % 100);
+  if (!directory_lock)
+    if (const int code = claim_out_dir(out_dir, options.command_line, directory_lock); code != 0) return code;
+  // A host with its own out_dir checks and marks it like the local one
+  // (run_directory.hpp): a refusal is bad input, before anything starts.
+  if (options.spawn && options.transport != "inproc") {
+    try {
+      for (const HostSpec& host : deployment.hosts)
+        if (!host.out_dir.empty()) push_scenario(host, resolved);
+    } catch (const DirectoryRefused& e) {
+      std::fprintf(stderr, "resbed: %s\n", e.what());
+      return 2;
+    } catch (const Error& e) {
+      std::fprintf(stderr, "resbed: %s\n", e.what());
+      return 1;
+    }
+  }
+  // Space for summary.json, kept until it is written (or given back).
+  std::optional<FileReservation> summary_space;
   try {
-    prepare_out_dir(out_dir);
+    directory_lock->empty_previous_run();
     write_file(out_dir + "/scenario.yaml", resolved);
-    reserve_file(out_dir + "/summary.json", summary_reservation(scenario));
+    summary_space.emplace(out_dir + "/summary.json", summary_reservation(scenario));
   } catch (const OutputError& e) {
     std::fprintf(stderr, "resbed: cannot prepare %s: %s\n", spec::printable(out_dir, 4096).c_str(), e.what());
     return 1;
@@ -319,9 +356,6 @@ int run_one(const RunOptions& requested, SignalWatcher& watcher) {
       coordinator_transport->inbox().close();
     });
     try {
-      if (options.spawn)
-        for (const HostSpec& host : deployment.hosts)
-          if (!host.out_dir.empty()) push_scenario(host, resolved);
       for (const Member& member : members) {
         const std::string name = node_name(member.role, member.agent_id);
         std::string executable = options.bin_dir + "/resbed-" +
@@ -392,6 +426,15 @@ int run_one(const RunOptions& requested, SignalWatcher& watcher) {
   }
   run_over.store(true);
   progress.finish(coordinator.completed_steps(), coordinator.deadline_misses());
+  // A stopped process (SIGSTOP, a debugger) is the cause of whatever timed
+  // out while it could not take part: it is named first (the signals below
+  // end its stop).
+  if (supervisor && !failure.get().empty() && !watcher.received())
+    if (const std::vector<std::string> stopped = supervisor->stopped(); !stopped.empty()) {
+      std::string names;
+      for (const std::string& name : stopped) names += (names.empty() ? "" : ", ") + name;
+      failure.blame(names + (stopped.size() == 1 ? " was" : " were") + " stopped (SIGSTOP or a debugger)");
+    }
 
   // 5. Shut down in order: stop command, grace period, SIGTERM, SIGKILL.
   try {
@@ -437,7 +480,7 @@ int run_one(const RunOptions& requested, SignalWatcher& watcher) {
   facts.failure = failure.get();
   facts.success = facts.failure.empty() && facts.steps_completed == scenario.steps();
   if (!facts.success && facts.failure.empty()) facts.failure = "run ended early";
-  nlohmann::json summary = build_summary(scenario, out_dir, facts);
+  nlohmann::json summary = build_summary(scenario, out_dir, facts);  // a failure stays one
   summary["mode"] = "sampled";  // the lockstep run of the sampled-data scheme (`resbed reference`: "reference")
   summary["domain_id"] = domain;
   // build_summary() copies the plant's lateness record; a paced run whose
@@ -461,8 +504,12 @@ int run_one(const RunOptions& requested, SignalWatcher& watcher) {
   }
   const std::string shown_out = spec::printable(out_dir, 4096);
   if (!facts.success || !summary.value("success", false)) {  // the summary fails a run whose traces are missing
+    const auto failure = summary.find("failure");
     std::fprintf(stderr, "resbed: run failed after %u of %u steps: %s\n", facts.steps_completed, scenario.steps(),
-                 spec::printable(summary.value("failure", facts.failure), 4000).c_str());
+                 spec::printable(failure != summary.end() && failure->is_string() ? failure->get<std::string>()
+                                                                                  : facts.failure,
+                                 4000)
+                     .c_str());
     if (!summary_error.empty()) std::fprintf(stderr, "resbed: %s; there is no summary.json\n", summary_error.c_str());
     std::fprintf(stderr, "resbed: outputs in %s\n", shown_out.c_str());
     return 1;
@@ -490,7 +537,11 @@ int run_one(const RunOptions& requested, SignalWatcher& watcher) {
 
 }  // namespace
 
-void prepare_run_directory(const std::string& out_dir) { prepare_out_dir(out_dir); }
+RunDirectoryLock prepare_run_directory(const std::string& out_dir, const std::string& command_line) {
+  RunDirectoryLock lock = claim_run_directory(out_dir, command_line);
+  lock.empty_previous_run();
+  return lock;
+}
 
 int run_scenario(const RunOptions& options) {
   try {
@@ -519,7 +570,9 @@ int run_scenarios(const std::vector<std::string>& scenario_paths, const RunOptio
   std::vector<std::string> names;
   for (const std::string& path : scenario_paths) {
     try {
-      names.push_back(load_scenario(path, options.overrides).name);
+      const Scenario sc = load_scenario(path, options.overrides);
+      warning_log().print(sc.warnings, std::cerr);
+      names.push_back(sc.name);
     } catch (const ScenarioError& e) {
       std::fprintf(stderr, "resbed: %s\n", e.what());
       return 2;

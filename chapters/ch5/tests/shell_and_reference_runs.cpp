@@ -10,6 +10,7 @@
 // disturbance; and the reference identifies the attacked encoders as well.
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -54,6 +55,7 @@ TEST(Ch5Scenario, TheShellsDriveTheRegisteredAgentWithTheDeliveredSamples) {
     o.overrides = {"duration=0.4", "recording.every=1"};  // every step's row
     o.transport = "inproc";
     o.out_dir = out;
+    std::filesystem::remove_all(o.out_dir);  // a fresh run directory: resbed refuses a foreign one
     o.progress = false;
     ASSERT_EQ(run_scenario(o), 0);
     const Scenario sc = load_scenario(o.scenario_path, o.overrides);
@@ -98,6 +100,7 @@ nlohmann::json sampled(const std::string& file, int i, std::vector<std::string> 
   o.overrides.push_back("seed=" + std::to_string(seed(i)));
   o.transport = "inproc";
   o.out_dir = ::testing::TempDir() + "/ch5_" + file + "_" + std::to_string(i) + "_" + std::to_string(duration) + tag;
+  std::filesystem::remove_all(o.out_dir);  // a fresh run directory: resbed refuses a foreign one
   o.progress = false;
   EXPECT_EQ(run_scenario(o), 0);
   return summary_of(o.out_dir);
@@ -159,6 +162,7 @@ TEST(Ch5Runs, TheReferenceIdentifiesTheAttackedEncodersToo) {
     o.scenario_path = kSource + "/scenarios/" + file;
     o.overrides = {"duration=5", "seed=" + std::to_string(seed(1))};
     o.out_dir = ::testing::TempDir() + "/ch5_reference_" + file;
+    std::filesystem::remove_all(o.out_dir);  // a fresh run directory: resbed refuses a foreign one
     o.progress = false;
     ASSERT_EQ(reference_scenario(o), 0);
     const nlohmann::json s = summary_of(o.out_dir);
