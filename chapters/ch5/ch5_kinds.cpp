@@ -85,8 +85,7 @@ void agent_fields(Archive& a, SecureKFilterSpec& spec, const AgentParseContext& 
       a.check(false, "explicit_order", err.what());
     }
   }
-  a.visit("mu", e.mu, field("the high gain mu of the K-filters (>= 1)"));
-  a.check(e.mu >= 1.0, "mu", "must be >= 1 (the high-gain K-filters of section 5.3 need mu >= 1), got " + fmt(e.mu));
+  a.visit("mu", e.mu, field("the high gain mu of the K-filters").at_least(1.0).why("(the high-gain K-filters of section 5.3 need mu >= 1)"));
   a.visit("k", e.K0, field("[k1, k2] of A0 (both > 0)").entries(2, "[k1, k2]"));
   a.check(e.K0.size() == 2 && e.K0(0) > 0 && e.K0(1) > 0, "k", "k1, k2 must be > 0 (A0 Hurwitz)");
   if (a.reading() && e.mu >= 1.0 && e.K0.size() == 2 && e.K0(0) > 0 && e.K0(1) > 0) {

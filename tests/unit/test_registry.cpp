@@ -97,7 +97,7 @@ TEST(Registry, EveryKindListsItsFieldsWithoutAScenario) {
   EXPECT_EQ(luenberger.fields.keys, (std::vector<std::string>{"augmented", "K", "L", "L_per_neighbour", "z0"}));
   EXPECT_EQ(luenberger.gain_keys, (std::vector<std::string>{"K", "L"}));
   const std::string skf = spec::describe_fields(reg.agent("secure_kfilter")->fields.schema);
-  EXPECT_NE(skf.find("mu: number > 0, default 50: the high gain mu of the K-filters\n"), std::string::npos) << skf;
+  EXPECT_NE(skf.find("mu: number >= 1, default 50: the high gain mu of the K-filters\n"), std::string::npos) << skf;
   EXPECT_NE(skf.find("order: one of lexicographic | colexicographic, default lexicographic"), std::string::npos) << skf;
   EXPECT_NE(skf.find("desired: map: the desired angle x1d(t) [rad]\n  offset: number, default 0"), std::string::npos) << skf;
   // A range that depends on the scenario is listed by its name, not by the listing context's numbers.
