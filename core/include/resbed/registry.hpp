@@ -39,7 +39,10 @@ template <class T>
 const T* plant_spec(const Scenario& scenario, bool listing, const std::string& plant_kind) {
   static const T none{};
   if (listing) return &none;
-  return scenario.plant.model == plant_kind ? &scenario.plant.as<T>() : nullptr;
+  if (scenario.plant.model == plant_kind) return &scenario.plant.as<T>();
+  // A plant the agents do not know (an FMU) with the model they are designed with (plant.agents_model).
+  if (scenario.plant.agents_model == plant_kind) return &scenario.plant.agents_model_spec.as<T>();
+  return nullptr;
 }
 }  // namespace detail
 
@@ -57,6 +60,7 @@ struct PlantSetup {
   double step = 0.0;       ///< h [s]
   double duration = 0.0;   ///< [s]
   uint64_t root_seed = 0;  ///< derive every seed from it (derive_seed), and list the names in the descriptor
+  std::string work_directory;  ///< the run directory, where a kind may unpack files ("": none, pick a temporary one)
 };
 
 template <class Spec>

@@ -33,6 +33,11 @@ struct PlantSpec {
   IntegratorSpec integrator;  ///< CVODE settings of the plant (`plant.integrator`)
   AnySpec spec;               ///< the kind's own spec
   PlantDescriptor descriptor; ///< computed by the kind from `spec`
+  /// `plant.agents_model`: the plant kind (and its spec) the agents are
+  /// designed with, when the plant is one they cannot read (an FMU); its
+  /// inputs and sensors match `descriptor`. "" and empty: none.
+  std::string agents_model;
+  AnySpec agents_model_spec;
 
   template <class T>
   const T& as() const {

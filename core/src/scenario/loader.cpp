@@ -25,6 +25,49 @@ namespace {
 
 constexpr double kDesignMagnitude = 1e100;
 
+/// "[2, 1]" of channel sizes.
+std::string sizes_text(const std::vector<int>& sizes) {
+  std::string t = "[";
+  for (std::size_t i = 0; i < sizes.size(); ++i) t += (i ? ", " : "") + std::to_string(sizes[i]);
+  return t + "]";
+}
+
+/// `plant.agents_model: {model: <kind>, ...}`: the model the agents are
+/// designed with, read by its kind's field list; its inputs and sensors must
+/// be the plant's (what the agents expect is what the plant delivers).
+void parse_agents_model(const Node& n, const Node& plant_node, const PlantParseContext& ctx, PlantSpec& plant) {
+  if (!n.is_map()) fail(n, "plant.agents_model", "expected a map {model: <plant kind>, ...}, got " + n.describe());
+  const Node* mn = n.find("model");
+  if (mn == nullptr) fail(n, "plant.agents_model.model", "missing required key 'model'");
+  plant.agents_model = nonempty_text(*mn, "plant.agents_model.model");
+  const Registry& reg = registry();
+  const PlantKindEntry* kind = reg.plant(plant.agents_model);
+  if (kind == nullptr || plant.agents_model == plant.model)
+    fail(*mn, "plant.agents_model.model",
+         "expected a plant kind other than the plant's own, got '" + printable(plant.agents_model) + "'" +
+             suggestion(plant.agents_model, reg.plant_kinds()) + " (supported: " + join(reg.plant_kinds()) + ")");
+  plant.agents_model_spec = kind->fields.read(n, "plant.agents_model", ctx, {"model"});
+  const PlantDescriptor d = kind->describe(plant.agents_model_spec);
+  // Reported at the plant's own sensors/inputs, where the scenario says what the plant delivers.
+  const Node* sensors = plant_node.find("sensors");
+  const Node* inputs = plant_node.find("inputs");
+  if (d.input_channel_sizes != plant.descriptor.input_channel_sizes)
+    fail(inputs ? *inputs : n, inputs ? "plant.inputs" : "plant.agents_model", "plant.agents_model's input channels have sizes " + sizes_text(d.input_channel_sizes) +
+                                      ", the plant's " + sizes_text(plant.descriptor.input_channel_sizes));
+  for (const SensorDescriptor& s : plant.descriptor.sensors) {
+    const SensorDescriptor* expected = d.sensor_of(s.agent);
+    if (expected == nullptr || expected->channel_sizes != s.channel_sizes)
+      fail(sensors ? *sensors : n, sensors ? "plant.sensors" : "plant.agents_model",
+           "agent " + std::to_string(s.agent) + " expects channels of sizes " +
+               (expected ? sizes_text(expected->channel_sizes) : std::string("[] (no sensor)")) +
+               " (its sensor in plant.agents_model), the plant's sensors give it " + sizes_text(s.channel_sizes));
+  }
+  for (const SensorDescriptor& s : d.sensors)
+    if (plant.descriptor.sensor_of(s.agent) == nullptr)
+      fail(sensors ? *sensors : n, sensors ? "plant.sensors" : "plant.agents_model", "agent " + std::to_string(s.agent) + " expects a sensor of sizes " +
+                                        sizes_text(s.channel_sizes) + ", the plant has none for it");
+}
+
 void parse_plant(const Node& n, const PlantParseContext& ctx, PlantSpec& plant) {
   if (n.is_null()) fail(n, "plant", "expected a map, got nothing (null)");
   if (!n.is_map()) fail(n, "plant", "expected a map, got " + n.describe());
@@ -37,9 +80,10 @@ void parse_plant(const Node& n, const PlantParseContext& ctx, PlantSpec& plant) 
     fail(*mn, "plant.model",
          "unknown plant model '" + printable(plant.model) + "'" + suggestion(plant.model, reg.plant_kinds()) +
              " (supported: " + join(reg.plant_kinds()) + ")");
-  plant.spec = kind->fields.read(n, "plant", ctx, {"model", "integrator"});
+  plant.spec = kind->fields.read(n, "plant", ctx, {"model", "integrator", "agents_model"});
   if (const Node* in = n.find("integrator")) parse_integrator(*in, "plant.integrator", plant.integrator);
   plant.descriptor = kind->describe(plant.spec);
+  if (const Node* am = n.find("agents_model")) parse_agents_model(*am, n, ctx, plant);
 }
 
 /// The agent map's keys: id, algorithm (and its deprecated spelling

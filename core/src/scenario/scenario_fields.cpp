@@ -114,6 +114,15 @@ std::vector<spec::FieldValue> flatten(Scenario sc) {
   spec::FieldListArchive plant("plant");
   kind_or_throw(reg.plant(sc.plant.model), sc.plant.model).fields.visit(plant, sc.plant.spec, plant_context(sc));
   append(plant);
+  spec::FieldListArchive agents_model_kind;
+  agents_model_kind.visit("plant.agents_model.model", sc.plant.agents_model);
+  append(agents_model_kind);
+  if (!sc.plant.agents_model.empty()) {
+    spec::FieldListArchive agents_model("plant.agents_model");
+    kind_or_throw(reg.plant(sc.plant.agents_model), sc.plant.agents_model)
+        .fields.visit(agents_model, sc.plant.agents_model_spec, plant_context(sc));
+    append(agents_model);
+  }
 
   for (std::size_t i = 0; i < sc.agents.size(); ++i) {
     AgentSpec& agent = sc.agents[i];

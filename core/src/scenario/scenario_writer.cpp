@@ -61,6 +61,15 @@ std::string scenario_to_yaml(const Scenario& sc) {
     plant.fields.visit(fields, sc.plant.spec, plant_context(sc));
   }
   w.integrator("integrator", sc.plant.integrator);
+  if (!sc.plant.agents_model.empty()) {
+    const PlantKindEntry& am = kind_or_throw(registry().plant(sc.plant.agents_model), "plant kind", sc.plant.agents_model);
+    w.key("agents_model");
+    w.begin_map();
+    w.text("model", sc.plant.agents_model);
+    spec::WriteArchive fields(w);
+    am.fields.visit(fields, sc.plant.agents_model_spec, plant_context(sc));
+    w.end_map();
+  }
   w.end_map();
 
   w.key("topology");

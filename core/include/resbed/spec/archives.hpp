@@ -27,6 +27,11 @@ class FieldOrigins {
   /// The full key path of `key` ("agents[0].event_resilient.varpi0").
   std::string path(const std::string& key) const;
   void add(const std::string& key, const Node& node) { nodes_[key] = &node; }
+  /// The node written at `key`, or nullptr (its `file` resolves paths written relative to it).
+  const Node* node(const std::string& key) const {
+    auto it = nodes_.find(key);
+    return it == nodes_.end() ? nullptr : it->second;
+  }
 
  private:
   const Node* section_;
