@@ -17,12 +17,12 @@
 
 namespace resbed {
 
-std::shared_ptr<const PlantModel> make_plant_model(const Scenario& scenario) {
+std::shared_ptr<const PlantModel> make_plant_model(const Scenario& scenario, const std::string& work_directory) {
   const PlantSpec& spec = scenario.plant;
   const PlantKindEntry* kind = registry().plant(spec.model);
   if (kind == nullptr) throw Error("plant: plant kind '" + spec.model + "' is not registered");
   std::shared_ptr<const PlantModel> model =
-      kind->make_model(spec.spec, PlantSetup{scenario.step, scenario.duration, scenario.seed});
+      kind->make_model(spec.spec, PlantSetup{scenario.step, scenario.duration, scenario.seed, work_directory});
   // The descriptor is what the rest of the run was told: the model must match it.
   const PlantDescriptor& d = spec.descriptor;
   auto mismatch = [&](const std::string& what) {
@@ -45,8 +45,8 @@ class PlantNode final : public LockstepNode {
  public:
   explicit PlantNode(const NodeContext& context)
       : LockstepNode(context, Role::kPlant, 0),
-        model_(make_plant_model(context.scenario)),
-        simulator_(model_, context.scenario.plant.integrator, 0.0),
+        model_(make_plant_model(context.scenario, context.paths.out_dir)),
+        simulator_(make_plant_stepper(model_, context.scenario.plant.integrator)),
         noise_(context.scenario.plant.descriptor.noise, model_->noise_size(),
                derive_seed(context.scenario.seed, "plant.noise")),
         u_(Eigen::VectorXd::Zero(model_->input_size())),
@@ -130,7 +130,7 @@ class PlantNode final : public LockstepNode {
     write_completed_rows();
     make_directories(paths_.stats());
     nlohmann::json stats{{"steps_completed", completed_},
-                         {"sim_time_s", simulator_.time()},
+                         {"sim_time_s", simulator_->time()},
                          {"early_frames", {{"sent", early_frames_sent_}, {"taken", early_frames_taken_}}}};
     if (schedule_) {
       const LatenessSummary late = deadlines_.summary();
@@ -179,8 +179,8 @@ class PlantNode final : public LockstepNode {
   /// middlebox -> agent); a wrong one costs the work and nothing else
   /// (PlantSimulator::speculate): the numbers are those of a run without it.
   void speculate(uint32_t k) {
-    if (input_sizes_.empty() || !input_held_ || simulator_.speculating()) return;
-    if (simulator_.speculate(k * scenario_.step, w_) && simulator_.speculation_ready() && !schedule_)
+    if (input_sizes_.empty() || !input_held_ || simulator_->speculating()) return;
+    if (simulator_->speculate(k * scenario_.step, w_) && simulator_->speculation_ready() && !schedule_)
       send_early_frame(k);
   }
 
@@ -200,7 +200,7 @@ class PlantNode final : public LockstepNode {
     frame.steps = 1;
     bool finite = true;
     append_measurements(frame, k, [&](int sensor, int channel) {
-      Eigen::VectorXd y = simulator_.measure_speculated(sensor, channel);
+      Eigen::VectorXd y = simulator_->measure_speculated(sensor, channel);
       finite = finite && y.allFinite();
       return y;
     });
@@ -247,11 +247,11 @@ class PlantNode final : public LockstepNode {
         apply_actuation(collector_.take(k - kPlantLookahead));  // throws for any actuation: there are no channels
       }
       early_step_.reset();
-      simulator_.advance(t_k, u_, w_);
+      simulator_->advance(t_k, u_, w_);
     }
-    require_finite(simulator_.state(), model_->state_names(), "state", "plant", k);
+    require_finite(simulator_->state(), model_->state_names(), "state", "plant", k);
     const bool record = k % scenario_.recording.every == 0 || k + 1 == steps_;
-    if (record) trace_->stage(k, t_k, simulator_.state());  // written once the frame is out
+    if (record) trace_->stage(k, t_k, simulator_->state());  // written once the frame is out
     if (early_taken) {
       ++early_frames_taken_;
       trace_->commit();  // its frame went out early
@@ -264,7 +264,7 @@ class PlantNode final : public LockstepNode {
         batch_open_ = true;
       }
       append_measurements(batch_, k, [&](int sensor, int channel) {
-        Eigen::VectorXd y = simulator_.measure(sensor, channel);
+        Eigen::VectorXd y = simulator_->measure(sensor, channel);
         require_finite(y, {}, "measurement of sensor " + std::to_string(sensor) + " channel " + std::to_string(channel) + ",",
                        "plant", k);
         return y;
@@ -304,7 +304,7 @@ class PlantNode final : public LockstepNode {
   }
 
   std::shared_ptr<const PlantModel> model_;
-  PlantSimulator simulator_;
+  std::unique_ptr<PlantStepper> simulator_;  ///< PlantSimulator, or the model's own (an FMU)
   NoiseSource noise_;
   Eigen::VectorXd u_, w_;
   DeliveryCollector collector_;

@@ -18,9 +18,11 @@ namespace resbed {
 
 /// The model a scenario's plant section describes (its kind's factory),
 /// checked against the plant descriptor the rest of the run was told.
+/// `work_directory`: where the kind may unpack files (PlantSetup; the plant
+/// node passes its run directory; "" lets the kind pick a temporary one).
 /// @throws resbed::Error if the kind is not registered or the model does not
 ///         match the descriptor.
-std::shared_ptr<const PlantModel> make_plant_model(const Scenario& scenario);
+std::shared_ptr<const PlantModel> make_plant_model(const Scenario& scenario, const std::string& work_directory = "");
 
 std::unique_ptr<LockstepNode> make_plant_node(const NodeContext& context);
 

@@ -138,4 +138,10 @@ Eigen::VectorXd PlantSimulator::measure_speculated(int sensor, int channel) cons
   return model_->measure(speculation_->t_next, speculation_->x_next, sensor, channel);
 }
 
+std::unique_ptr<PlantStepper> make_plant_stepper(const std::shared_ptr<const PlantModel>& model,
+                                                 const IntegratorSpec& integrator) {
+  if (const auto* self = dynamic_cast<const SelfSteppingPlantModel*>(model.get())) return self->make_stepper(integrator);
+  return std::make_unique<PlantSimulator>(model, integrator, 0.0);
+}
+
 }  // namespace resbed

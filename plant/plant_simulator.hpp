@@ -12,11 +12,12 @@
 #include "resbed/plant_model.hpp"
 #include "resbed/cvode_integrator.hpp"
 #include "resbed/integrator_spec.hpp"
+#include "plant/plant_stepper.hpp"
 
 namespace resbed {
 
 /// Owns the plant state (t, x); the model is shared and const.
-class PlantSimulator {
+class PlantSimulator final : public PlantStepper {
  public:
   /// Starts at (t0, model->initial_state()).
   /// @pre model != nullptr (throws resbed::Error).
@@ -41,7 +42,7 @@ class PlantSimulator {
   /// restarted at (time(), state()), which is what the interval would have
   /// done anyway (see speculate()), and integrates as above. Either way the
   /// result is the one advance() without speculate() gives, bit for bit.
-  void advance(double t_next, const Eigen::VectorXd& u, const Eigen::VectorXd& w);
+  void advance(double t_next, const Eigen::VectorXd& u, const Eigen::VectorXd& w) override;
 
   /// Integrates the next interval [time(), t_next] ahead of its input, on
   /// the guess that u stays what it was over the last interval, with w the
@@ -61,20 +62,20 @@ class PlantSimulator {
   ///      already (throws resbed::Error); the advance() that follows must
   ///      have this w (else it throws resbed::Error where the interval
   ///      cannot be reproduced).
-  bool speculate(double t_next, const Eigen::VectorXd& w);
+  bool speculate(double t_next, const Eigen::VectorXd& w) override;
   /// Whether a speculated interval waits for its advance().
-  bool speculating() const { return speculation_.has_value(); }
+  bool speculating() const override { return speculation_.has_value(); }
   /// Whether a speculated interval waits and its integration succeeded.
-  bool speculation_ready() const { return speculation_ && !speculation_->failure; }
+  bool speculation_ready() const override { return speculation_ && !speculation_->failure; }
   /// y_{sensor,channel} at the end of the speculated interval: exactly what
   /// measure() gives after the advance() that takes the speculation.
   /// @pre speculation_ready() (throws resbed::Error).
-  Eigen::VectorXd measure_speculated(int sensor, int channel) const;
+  Eigen::VectorXd measure_speculated(int sensor, int channel) const override;
 
-  const Eigen::VectorXd& state() const { return x_; }
-  double time() const { return t_; }
+  const Eigen::VectorXd& state() const override { return x_; }
+  double time() const override { return t_; }
   /// y_{sensor,channel} at (time(), state()).
-  Eigen::VectorXd measure(int sensor, int channel) const;
+  Eigen::VectorXd measure(int sensor, int channel) const override;
 
   const PlantModel& model() const { return *model_; }
 
