@@ -20,6 +20,7 @@ void register_all(Registry& registry) {
   std::lock_guard lock(mutex);
   if (!done.insert(&registry).second) return;
   register_linear_exosystem(registry);
+  register_fmu(registry);
   register_luenberger(registry);
   ch1::register_kinds(registry);
   ch3::register_kinds(registry);
