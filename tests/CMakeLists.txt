@@ -4,6 +4,8 @@
 file(GLOB RESBED_UNIT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/test_*.cpp)
 resbed_unit_tests(${RESBED_UNIT_TESTS})
 
+add_subdirectory(fmu)
+
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/integration/CMakeLists.txt)
   add_subdirectory(integration)
 endif()
@@ -50,3 +52,9 @@ target_link_libraries(test_toy_chapter PRIVATE resbed_toy_chapter resbed_launche
 target_compile_definitions(test_toy_chapter PRIVATE RESBED_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 resbed_unit_test_label(test_toy_chapter toy_label)
 gtest_discover_tests(test_toy_chapter DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${toy_label})
+
+# Plant kind fmu (plant/fmu/): its tests are part of test_plant and use the
+# test FMUs of tests/fmu/.
+target_sources(test_plant PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/unit/fmu/test_fmu_plant.cpp)
+target_compile_definitions(test_plant PRIVATE RESBED_FMU_DIR="${CMAKE_BINARY_DIR}/fmu")
+add_dependencies(test_plant test_fmus)
