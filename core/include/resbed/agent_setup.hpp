@@ -32,6 +32,8 @@ struct AgentSetup {
   template <class T>
   const T& plant() const {
     if (plant_spec == nullptr) throw Error(name() + ": no plant model given");
+    // A plant the agents cannot read (an FMU) with the model they are designed with (plant.agents_model).
+    if (!plant_spec->spec.holds<T>() && plant_spec->agents_model_spec.holds<T>()) return plant_spec->agents_model_spec.as<T>();
     return plant_spec->as<T>();
   }
   /// "agent-<id>".
