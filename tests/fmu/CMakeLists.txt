@@ -31,7 +31,7 @@ function(resbed_test_fmu name model interfaces)
   set(RESBED_TEST_FMUS ${RESBED_TEST_FMUS} ${RESBED_FMU_DIR}/${name}.fmu PARENT_SCOPE)
 endfunction()
 
-foreach(model linear_exosystem double_pendulum)
+foreach(model linear_exosystem double_pendulum bouncing_ball)
   add_library(resbed_fmu_${model} MODULE ${model}.c)
   set_target_properties(resbed_fmu_${model} PROPERTIES PREFIX "" OUTPUT_NAME ${model} C_VISIBILITY_PRESET hidden
                         LIBRARY_OUTPUT_DIRECTORY ${RESBED_FMU_DIR}/lib)
@@ -41,6 +41,8 @@ endforeach()
 
 resbed_test_fmu(linear_exosystem linear_exosystem me,cs)
 resbed_test_fmu(double_pendulum double_pendulum me,cs)
+# the Model Exchange event handling: a state event (event indicator) and a time event
+resbed_test_fmu(bouncing_ball bouncing_ball me)
 # the bad ones of plant/fmu's validation (tests/unit/fmu/, fixtures in tests/fixtures/fmu/)
 resbed_test_fmu(linear_exosystem_cs_only linear_exosystem cs)
 resbed_test_fmu(linear_exosystem_fmi3 linear_exosystem me,cs FMI_VERSION 3.0)

@@ -26,12 +26,21 @@ PENDULUM = dict(
     outputs=[f"y{b}_{j}" for b in (1, 2, 3) for j in (1, 2)],
     parameters=[(f"M{p}_{b}", v) for b, m3 in ((1, 0.25), (2, 0.5), (3, 0.3)) for p, v in ((1, 1), (2, 1), (3, m3))],
 )
+BALL = dict(
+    guid="{3e9a71c2-resbed-bouncing-ball-1}",
+    states=["h", "v"],
+    start=[1, 0],
+    inputs=[],
+    outputs=["height", "bounces", "marks", "mark_time"],
+    parameters=[("e", 0.8), ("g", 9.81), ("t_mark", 0.3005)],
+    indicators=1,
+)
 
 
 def main():
     model, interfaces, out = sys.argv[1], sys.argv[2].split(","), sys.argv[3]
     version = sys.argv[5] if len(sys.argv) > 5 and sys.argv[4] == "--fmi-version" else "2.0"
-    m = {"linear_exosystem": LINEAR, "double_pendulum": PENDULUM}[model]
+    m = {"linear_exosystem": LINEAR, "double_pendulum": PENDULUM, "bouncing_ball": BALL}[model]
     n = len(m["states"])
     rows, vr = [], 0
 
@@ -55,7 +64,7 @@ def main():
     ident = model
     parts = [f'<?xml version="1.0" encoding="UTF-8"?>',
              f'<fmiModelDescription fmiVersion="{version}" modelName="{model}" guid="{m["guid"]}" '
-             f'generationTool="resbed tests/fmu" numberOfEventIndicators="0">']
+             f'generationTool="resbed tests/fmu" numberOfEventIndicators="{m.get("indicators", 0)}">']
     if "me" in interfaces:
         parts.append(f'  <ModelExchange modelIdentifier="{ident}"/>')
     if "cs" in interfaces:

@@ -8,6 +8,11 @@
  *   FAIL_VR               a parameter: at t >= its value (when >= 0) the FMU
  *                         logs and returns fmi2Error (tests of run-time failures)
  *   void compute(double* v)   the derivatives and outputs from states, inputs, parameters
+ *   optionally NZ (event indicators, default 0) with
+ *   void indicators(const double* v, double* z)   the event indicators
+ *   int on_event(double* v, double time, double* next_time)   the event
+ *                         iteration's update at `time` (1: the states changed),
+ *                         and the next time event (< 0: none)
  *
  * Model Exchange: the derivatives at the time and states set. Co-Simulation:
  * fmi2DoStep integrates with the classical fourth-order Runge-Kutta method
@@ -22,6 +27,16 @@
 #include "plant/fmu/fmi2_functions.h"
 
 #define EXPORT __attribute__((visibility("default")))
+
+#ifndef NZ
+#define NZ 0
+static void indicators(const double* v, double* z) { (void)v, (void)z; }
+static int on_event(double* v, double time, double* next_time) {
+  (void)v, (void)time;
+  *next_time = -1.0;
+  return 0;
+}
+#endif
 
 typedef struct {
   double v[NVARS];
@@ -112,13 +127,17 @@ EXPORT fmi2Status fmi2SetReal(fmi2Component c, const fmi2ValueReference vr[], si
 /* ---- Model Exchange */
 EXPORT fmi2Status fmi2EnterEventMode(fmi2Component c) { (void)c; return fmi2OK; }
 EXPORT fmi2Status fmi2NewDiscreteStates(fmi2Component c, fmi2EventInfo* e) {
-  (void)c;
+  Instance* m = (Instance*)c;
+  double next = -1.0;
+  compute(m->v);
+  const int changed = on_event(m->v, m->time, &next);
+  compute(m->v);
   e->newDiscreteStatesNeeded = fmi2False;
   e->terminateSimulation = fmi2False;
   e->nominalsOfContinuousStatesChanged = fmi2False;
-  e->valuesOfContinuousStatesChanged = fmi2False;
-  e->nextEventTimeDefined = fmi2False;
-  e->nextEventTime = 0.0;
+  e->valuesOfContinuousStatesChanged = changed ? fmi2True : fmi2False;
+  e->nextEventTimeDefined = next >= 0.0 ? fmi2True : fmi2False;
+  e->nextEventTime = next >= 0.0 ? next : 0.0;
   return fmi2OK;
 }
 EXPORT fmi2Status fmi2EnterContinuousTimeMode(fmi2Component c) { (void)c; return fmi2OK; }
@@ -154,8 +173,11 @@ EXPORT fmi2Status fmi2GetDerivatives(fmi2Component c, fmi2Real derivatives[], si
   return fmi2OK;
 }
 EXPORT fmi2Status fmi2GetEventIndicators(fmi2Component c, fmi2Real eventIndicators[], size_t ni) {
-  (void)c, (void)eventIndicators;
-  return ni == 0 ? fmi2OK : fmi2Error;
+  Instance* m = (Instance*)c;
+  if (ni != NZ) return fmi2Error;
+  compute(m->v);
+  indicators(m->v, eventIndicators);
+  return fmi2OK;
 }
 
 /* ---- Co-Simulation: RK4 over CS_SUBSTEPS substeps */

@@ -18,6 +18,8 @@
 #include "plant/plant_node.hpp"
 #include "plant/plant_stepper.hpp"
 #include "resbed/errors.hpp"
+#include "resbed/registry.hpp"
+#include "resbed/spec/node.hpp"
 #include "resbed/rng.hpp"
 #include "resbed/scenario.hpp"
 #include "../../support/scenario_test_support.hpp"
@@ -200,6 +202,53 @@ TEST(FmuPlant, AnFmuErrorNamesTheFunctionAndTheFmusMessage) {
       EXPECT_EQ(k, interface == "co_simulation" ? 12 : 11) << what;  // the step that crosses t = 0.0105
     }
   }
+}
+
+/// A ball dropped from h = 1 (tests/fmu/bouncing_ball.c), bouncing with
+/// e = 0.8: its height and speed between the bounces, in closed form.
+Eigen::Vector2d ball(double t) {
+  const double g = 9.81, e = 0.8;
+  double t0 = 0.0, h0 = 1.0, v0 = 0.0;
+  for (;;) {
+    // next impact from (t0, h0, v0): h0 + v0 s - g s^2 / 2 = 0
+    const double s = (v0 + std::sqrt(v0 * v0 + 2.0 * g * h0)) / g;
+    if (t < t0 + s) break;
+    v0 = e * g * s - e * v0;  // -e times the impact speed v0 - g s
+    t0 += s;
+    h0 = 0.0;
+  }
+  const double s = t - t0;
+  return Eigen::Vector2d(h0 + v0 * s - 0.5 * g * s * s, v0 - g * s);
+}
+
+TEST(FmuPlant, ModelExchangeLocatesStateEventsAndTakesTimeEvents) {
+  const spec::Node n = spec::parse_yaml("model: fmu\npath: " + kFmus + "/bouncing_ball.fmu\n"
+                                        "sensors:\n  - {agent: 1, channels: [[height]]}\n"
+                                        "state_names: [h, v, bounces, marks, mark_time]\n", "ball.yaml");
+  const PlantKindEntry* kind = registry().plant("fmu");
+  ASSERT_NE(kind, nullptr);
+  const AnySpec spec = kind->fields.read(n, "plant", PlantParseContext{1, 0.001}, {"model"});
+  const auto model = kind->make_model(spec, PlantSetup{0.001, 1.5, 1, work_folder("ball")});
+  IntegratorSpec tight;
+  tight.rtol = 1e-10;
+  tight.atol = 1e-12;
+  auto stepper = make_plant_stepper(model, tight);
+  double worst = 0.0;
+  for (int k = 1; k <= 1500; ++k) {
+    stepper->advance(k * 0.001, Eigen::VectorXd(0), Eigen::VectorXd(0));
+    const Eigen::VectorXd& x = stepper->state();
+    worst = std::max(worst, (x.head(2) - ball(k * 0.001)).cwiseAbs().maxCoeff());
+    EXPECT_DOUBLE_EQ(stepper->measure(1, 0)[0], x[0]);
+    if (k == 300) {
+      EXPECT_EQ(x[3], 0.0) << "the time event at 0.3005 s before its step";
+    }
+    if (k == 301) {
+      EXPECT_EQ(x[4], 0.3005) << "the time event taken at its time, inside the step";
+    }
+  }
+  EXPECT_LT(worst, 1e-6);  // the bounces at 0.4515 s and 1.174 s located by CVODE's root finding
+  EXPECT_EQ(stepper->state()[2], 2.0);
+  EXPECT_EQ(stepper->state()[3], 1.0);
 }
 
 TEST(FmuPlant, ModelDescriptionParts) {
