@@ -20,13 +20,13 @@ void register_all(Registry& registry) {
   std::lock_guard lock(mutex);
   if (!done.insert(&registry).second) return;
   register_linear_exosystem(registry);
-  register_fmu(registry);
   register_luenberger(registry);
   ch1::register_kinds(registry);
   ch3::register_kinds(registry);
   ch4::register_kinds(registry);
   ch5::register_kinds(registry);
   ch6::register_kinds(registry);
+  register_fmu(registry);  // last: the kinds' listings keep their order
 }
 
 void register_all() { register_all(resbed::registry()); }

@@ -213,6 +213,9 @@ class FmuModelExchangeStepper final : public PlantStepper {
     FmuInstance& f = m_.instance();
     f.check(f.api().EnterEventMode(f.component()), "fmi2EnterEventMode", t_);
     next_event_ = m_.discrete_states(t_);
+    if (next_event_ <= t_)
+      throw RunError("plant: FMU '" + m_.spec().description.model_name + "': its next time event (t = " +
+                     spec::fmt(next_event_) + " s) is not after the event it just handled at t = " + spec::fmt(t_) + " s");
     f.check(f.api().GetContinuousStates(f.component(), x_.data(), static_cast<std::size_t>(x_.size())),
             "fmi2GetContinuousStates", t_);
     cvode_.reset(t_, x_);

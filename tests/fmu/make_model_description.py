@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Writes the modelDescription.xml of the test FMUs (tests/fmu/*.c): the
 variable tables below follow the value references of the C sources.
-Usage: make_model_description.py MODEL INTERFACES OUT.xml [--fmi-version V]
+Usage: make_model_description.py MODEL INTERFACES OUT.xml [--fmi-version V] [--needs-tool]
 INTERFACES: me, cs or me,cs."""
 import sys
 
@@ -40,6 +40,7 @@ BALL = dict(
 def main():
     model, interfaces, out = sys.argv[1], sys.argv[2].split(","), sys.argv[3]
     version = sys.argv[5] if len(sys.argv) > 5 and sys.argv[4] == "--fmi-version" else "2.0"
+    needs_tool = ' needsExecutionTool="true"' if "--needs-tool" in sys.argv else ""
     m = {"linear_exosystem": LINEAR, "double_pendulum": PENDULUM, "bouncing_ball": BALL}[model]
     n = len(m["states"])
     rows, vr = [], 0
@@ -66,7 +67,7 @@ def main():
              f'<fmiModelDescription fmiVersion="{version}" modelName="{model}" guid="{m["guid"]}" '
              f'generationTool="resbed tests/fmu" numberOfEventIndicators="{m.get("indicators", 0)}">']
     if "me" in interfaces:
-        parts.append(f'  <ModelExchange modelIdentifier="{ident}"/>')
+        parts.append(f'  <ModelExchange modelIdentifier="{ident}"{needs_tool}/>')
     if "cs" in interfaces:
         parts.append(f'  <CoSimulation modelIdentifier="{ident}" canHandleVariableCommunicationStepSize="true"/>')
     parts.append("  <ModelVariables>")

@@ -274,6 +274,15 @@ struct Prepared {
 Prepared prepare(const Scenario& scenario, const ReferenceOptions& options) {
   const spec::Node root = scenario_tree(options.scenario_path, options.overrides);
   Prepared p;
+  if (scenario.plant.model == "fmu") {
+    // The closed loop is one ODE of the plant's f(t, x, u, w); an FMU plant
+    // steps itself (plant/plant_stepper.hpp) and holds its own state.
+    const spec::Node* plant = root.find("plant");
+    const spec::Node* model = plant != nullptr && plant->is_map() ? plant->find("model") : nullptr;
+    spec::fail(model != nullptr ? *model : root, "plant.model",
+               "plant kind 'fmu' steps the FMU itself (its state is the FMU's), so `resbed reference` cannot "
+               "integrate it in the closed loop's one ODE");
+  }
   for (std::size_t k = 0; k < scenario.agents.size(); ++k) {
     const AgentSpec& spec = scenario.agents[k];
     const AgentKindEntry* kind = registry().agent(spec.algorithm);

@@ -274,6 +274,7 @@ TEST(FmuPlant, EveryBadFixtureHasItsOwnError) {
       {"fmu_not_a_zip.yaml", {3, "plant.path", "not a zip archive"}},
       {"fmu_no_model_description.yaml", {3, "plant.path", "has no modelDescription.xml"}},
       {"fmu_fmi3.yaml", {3, "plant.path", "FMI version '3.0' is not supported"}},
+      {"fmu_needs_execution_tool.yaml", {3, "plant.path", "needs its modelling tool to run (needsExecutionTool)"}},
       {"fmu_no_linux64_binary.yaml", {3, "plant.path", "has no binaries/linux64/linear_exosystem.so"}},
       {"fmu_interface_not_offered.yaml", {4, "plant.interface", "does not offer model_exchange (it offers co_simulation)"}},
       {"fmu_variable_misspelt.yaml", {5, "plant.parameters[0].name", "has no variable 'fail_at_tim' (did you mean 'fail_at_time'?)"}},
