@@ -38,6 +38,12 @@ if(RESBED_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
   include(GoogleTest)
+  # Every test executable runs, and is listed by gtest_discover_tests, inside
+  # a private network namespace (tools/netns-run.sh; plain loopback where
+  # namespaces are not available): the DDS tests of the parallel suite
+  # (tools/run-tests.sh runs ctest -j) never meet each other's participants,
+  # and no test traffic leaves the namespace.
+  set(CMAKE_CROSSCOMPILING_EMULATOR ${CMAKE_SOURCE_DIR}/tools/netns-run.sh)
 endif()
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_SOURCE_DIR}/cmake)

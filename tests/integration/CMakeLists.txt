@@ -24,12 +24,17 @@ foreach(line IN LISTS resbed_mp_cases)
   list(GET fields 0 case)
   list(GET fields 1 timeout)
   list(GET fields 2 labels)
+  list(GET fields 3 serial)
   string(REPLACE "," ";" labels "${labels}")
   add_test(NAME mp_${case}
            COMMAND ${CMAKE_SOURCE_DIR}/tools/netns-run.sh ${RESBED_PY} ${RESBED_MP} ${case}
            WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+  # Each case its own scratch directory: the suite runs in parallel (ctest -j).
   set_tests_properties(mp_${case} PROPERTIES LABELS "${labels}" TIMEOUT ${timeout}
-                       ENVIRONMENT "RESBED_BIN=${CMAKE_BINARY_DIR}/bin;RESBED_TMP=${CMAKE_BINARY_DIR}/test-runs")
+                       ENVIRONMENT "RESBED_BIN=${CMAKE_BINARY_DIR}/bin;RESBED_TMP=${CMAKE_BINARY_DIR}/test-runs/${case}")
+  if(serial STREQUAL "serial")
+    set_tests_properties(mp_${case} PROPERTIES RUN_SERIAL TRUE)
+  endif()
 endforeach()
 # Issue 14: a run split across three network namespaces joined by a bridge
 # (tests/integration/three_hosts.py makes its own namespaces), with multicast
@@ -39,10 +44,11 @@ foreach(mode on off)
            COMMAND ${RESBED_PY} ${CMAKE_CURRENT_SOURCE_DIR}/three_hosts.py --multicast ${mode}
            WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
   set_tests_properties(mp_three_hosts_multicast_${mode} PROPERTIES LABELS multiprocess TIMEOUT 600 SKIP_RETURN_CODE 77
-                       ENVIRONMENT "RESBED_BIN=${CMAKE_BINARY_DIR}/bin;RESBED_TMP=${CMAKE_BINARY_DIR}/test-runs")
+                       ENVIRONMENT "RESBED_BIN=${CMAKE_BINARY_DIR}/bin;RESBED_TMP=${CMAKE_BINARY_DIR}/test-runs/three_hosts_${mode}")
 endforeach()
 add_test(NAME mp_realtime
          COMMAND ${CMAKE_SOURCE_DIR}/tools/netns-run.sh ${RESBED_PY} ${CMAKE_CURRENT_SOURCE_DIR}/realtime.py
          WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
-set_tests_properties(mp_realtime PROPERTIES LABELS multiprocess TIMEOUT 600
-                     ENVIRONMENT "RESBED_BIN=${CMAKE_BINARY_DIR}/bin;RESBED_TMP=${CMAKE_BINARY_DIR}/test-runs")
+# RUN_SERIAL: it checks the pacing's deadlines against the wall clock.
+set_tests_properties(mp_realtime PROPERTIES LABELS multiprocess TIMEOUT 600 RUN_SERIAL TRUE
+                     ENVIRONMENT "RESBED_BIN=${CMAKE_BINARY_DIR}/bin;RESBED_TMP=${CMAKE_BINARY_DIR}/test-runs/realtime")

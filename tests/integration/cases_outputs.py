@@ -96,7 +96,7 @@ def concurrent_outputs():
     print("second sweep and a run into a running sweep refused, naming the holder; the sweep's rows are its own")
 
 
-@case()
+@case(serial=True)
 def interrupt_realtime():
     """SIGTERM and SIGINT end a paced run within seconds while the plant waits
     for the release of its next step (issue 24.7): here a paced step takes

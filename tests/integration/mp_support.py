@@ -30,14 +30,17 @@ EVERY_STEP = ["--set", "recording.every=1"]
 CASES = {}  # name -> (function, timeout [s], labels)
 
 
-def case(timeout=600, labels=("multiprocess",)):
+def case(timeout=600, labels=("multiprocess",), serial=False):
     """Registers a multi-process case: CTest test mp_<function name> with this
-    timeout and these labels (multiprocess.py --list)."""
+    timeout and these labels (multiprocess.py --list). `serial`: the case
+    measures wall-clock behaviour (pacing, deadlines) and gets CTest's
+    RUN_SERIAL, so the parallel suite (tools/run-tests.sh runs ctest -j) never
+    shares the cores with it."""
     def register(fn):
         if fn.__name__ in CASES:
             raise ValueError("two multi-process cases named %s (%s, %s)" % (
                 fn.__name__, CASES[fn.__name__][0].__module__, fn.__module__))
-        CASES[fn.__name__] = (fn, timeout, tuple(labels))
+        CASES[fn.__name__] = (fn, timeout, tuple(labels), serial)
         return fn
     return register
 
