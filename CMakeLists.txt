@@ -18,6 +18,16 @@ set(CMAKE_BUILD_RPATH ${CMAKE_BINARY_DIR}/lib)
 
 option(RESBED_BUILD_TESTS "Build the test suite" ON)
 
+# Link with lld where it is installed (Debian's lld, tools/install-deps.sh):
+# each test executable links every chapter statically, and relinking all of
+# them took 80 s of CPU with the default linker against 39 s with lld
+# (docs/performance.md, "Build time"). The linker does not change the code.
+include(CheckLinkerFlag)
+check_linker_flag(CXX "-fuse-ld=lld" RESBED_HAVE_LLD)
+if(RESBED_HAVE_LLD)
+  add_link_options(-fuse-ld=lld)
+endif()
+
 # Bit-identical results need the same floating point code path everywhere:
 # no fast-math, no FMA contraction differences between translation units.
 add_compile_options(-Wall -Wextra -ffp-contract=off)

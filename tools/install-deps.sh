@@ -4,8 +4,8 @@
 set -euo pipefail
 
 packages=(
-  # toolchain
-  g++ cmake make pkg-config
+  # toolchain (lld: the linker, where installed; CMakeLists.txt)
+  g++ cmake make pkg-config lld
   # middleware and code generators
   libfastrtps-dev fastddsgen fastdds-tools cyclonedds-dev cyclonedds-tools
   # numerics
