@@ -33,6 +33,7 @@ find_package(fastcdr REQUIRED)
 find_package(fastrtps 2.9 REQUIRED)
 find_package(CycloneDDS 0.10 REQUIRED)
 find_package(Threads REQUIRED)
+find_package(OpenSSL 3 REQUIRED)  # DDS Security material (core/src/security_material.cpp)
 
 if(RESBED_BUILD_TESTS)
   enable_testing()

@@ -19,4 +19,4 @@ target_link_libraries(resbed_core
   PRIVATE resbed_transport_fastdds resbed_transport_cyclone
           yaml-cpp muparser::muparser
           SUNDIALS::cvode SUNDIALS::arkode SUNDIALS::nvecserial SUNDIALS::sunmatrixdense SUNDIALS::sunlinsoldense
-          sdp lapack blas m)
+          sdp lapack blas m OpenSSL::Crypto)

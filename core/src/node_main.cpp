@@ -99,6 +99,10 @@ int node_main(int argc, char** argv, Role role, const NodeFactory& factory) {
     options.domain_id = domain;
     options.participant = name;
     options.network = network;
+    // A secured run: the launcher wrote this participant's identity and
+    // permissions into the run directory (security.hpp).
+    if (scenario->security.mode != SecurityMode::kNone)
+      options.security = security_files(security_dir(out_dir), name, scenario->security.mode);
     transport = make_transport(backend, options);
     // From here a signal stops the node in order: its inbox closes, the wait
     // in progress (discovery included) returns, traces and stats are kept.

@@ -1,9 +1,17 @@
 // Network options: parsing, peers, and resolution against this machine's
 // interfaces (loopback always exists, and no interface is named
-// "resbed-none0").
+// "resbed-none0"); and the DDS Security material (at the end).
 #include <gtest/gtest.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <iterator>
 
 #include "resbed/network_options.hpp"
+#include "resbed/run_permissions.hpp"
+#include "resbed/security_material.hpp"
 
 namespace resbed {
 namespace {
@@ -67,3 +75,107 @@ TEST(NetworkOptions, MulticastModes) {
 
 }  // namespace
 }  // namespace resbed
+
+// ------------------------------------------------------ DDS Security material
+// (security_material.hpp): what a secured run's processes configure their
+// plugins from. Beside the network options: both are how a process's DDS
+// traffic is set up, and neither needs DDS to be checked.
+
+namespace {
+
+std::string read_text(const std::string& path) {
+  std::ifstream in(path);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+/// The text between `<tag>` and `</tag>` of the first such element after `from`.
+std::string element(const std::string& xml, const std::string& tag, const std::string& from = "") {
+  const std::size_t start = xml.find(from);
+  const std::size_t open = xml.find("<" + tag + ">", start == std::string::npos ? 0 : start);
+  if (open == std::string::npos) return "";
+  const std::size_t begin = open + tag.size() + 2;
+  return xml.substr(begin, xml.find("</" + tag + ">", begin) - begin);
+}
+
+std::string fresh_dir(const std::string& name) {
+  const std::string dir = (std::filesystem::temp_directory_path() / ("resbed-security-" + name + "-" +
+                                                                    std::to_string(::getpid()))).string();
+  std::filesystem::remove_all(dir);
+  return dir;
+}
+
+mode_t mode_of(const std::string& path) {
+  struct stat st {};
+  EXPECT_EQ(::stat(path.c_str(), &st), 0) << path;
+  return st.st_mode & 0777;
+}
+
+}  // namespace
+
+TEST(SecurityMaterial, EveryRoleIsGrantedExactlyTheTopicsItOpens) {
+  const std::vector<resbed::ParticipantGrant> grants = resbed::run_grants(2);
+  ASSERT_EQ(grants.size(), 5u);
+  auto grant = [&](const std::string& name) {
+    for (const auto& g : grants)
+      if (g.name == name) return g;
+    ADD_FAILURE() << "no grant for " << name;
+    return resbed::ParticipantGrant{};
+  };
+  using Topics = std::vector<std::string>;
+  EXPECT_EQ(grant("plant").publish, (Topics{"resbed_frame_sent", "resbed_progress", "resbed_ready"}));
+  EXPECT_EQ(grant("plant").subscribe, (Topics{"resbed_control", "resbed_frame_delivered_to_plant"}));
+  EXPECT_EQ(grant("agent-2").subscribe, (Topics{"resbed_control", "resbed_frame_delivered_to_2"}));
+  EXPECT_EQ(grant("attacker").publish, (Topics{"resbed_frame_delivered_to_plant", "resbed_progress", "resbed_ready",
+                                               "resbed_frame_delivered_to_1", "resbed_frame_delivered_to_2"}));
+  EXPECT_EQ(grant("attacker").subscribe, (Topics{"resbed_control", "resbed_frame_sent"}));
+  EXPECT_EQ(grant("coordinator").publish, (Topics{"resbed_control"}));
+}
+
+TEST(SecurityMaterial, DocumentsFollowTheModeAndTheGrant) {
+  const std::string sign = resbed::governance_xml(7, resbed::SecurityMode::kSign);
+  EXPECT_EQ(element(sign, "id"), "7");
+  EXPECT_EQ(element(sign, "allow_unauthenticated_participants"), "false");
+  EXPECT_EQ(element(sign, "enable_join_access_control"), "true");
+  EXPECT_EQ(element(sign, "rtps_protection_kind"), "SIGN");
+  EXPECT_EQ(element(sign, "metadata_protection_kind"), "SIGN");
+  EXPECT_EQ(element(sign, "data_protection_kind"), "NONE");  // the submessage MAC covers the payload
+  const std::string encrypt = resbed::governance_xml(7, resbed::SecurityMode::kEncrypt);
+  EXPECT_EQ(element(encrypt, "rtps_protection_kind"), "ENCRYPT");
+  EXPECT_EQ(element(encrypt, "data_protection_kind"), "ENCRYPT");
+  EXPECT_THROW(resbed::governance_xml(7, resbed::SecurityMode::kNone), resbed::SecurityError);
+
+  const resbed::ParticipantGrant grant{"agent-1", {"resbed_frame_sent"}, {"resbed_frame_delivered_to_1"}};
+  const auto validity = resbed::Validity::from_now(30);
+  const std::string permissions = resbed::permissions_xml(grant, "CN=agent-1", 9, validity);
+  EXPECT_EQ(element(permissions, "subject_name"), "CN=agent-1");
+  EXPECT_EQ(element(permissions, "topics", "<publish>"), "<topic>resbed_frame_sent</topic>");
+  EXPECT_EQ(element(permissions, "topics", "<subscribe>"), "<topic>resbed_frame_delivered_to_1</topic>");
+  EXPECT_EQ(element(permissions, "default"), "DENY");
+  EXPECT_EQ(element(permissions, "id"), "9");
+}
+
+TEST(SecurityMaterial, WritesSignedDocumentsAndPrivateKeys) {
+  const std::string dir = fresh_dir("write");
+  resbed::write_security_material(dir, 5, resbed::SecurityMode::kEncrypt, resbed::run_grants(1),
+                                  resbed::Validity::from_now(1));
+  EXPECT_EQ(mode_of(dir), 0700u);
+  EXPECT_EQ(mode_of(dir + "/identity_ca_key.pem"), 0600u);
+  for (const std::string name : {"coordinator", "plant", "attacker", "agent-1"}) {
+    const resbed::SecurityFiles files = resbed::security_files(dir, name, resbed::SecurityMode::kEncrypt);
+    EXPECT_EQ(mode_of(files.private_key), 0600u) << name;
+    EXPECT_EQ(mode_of(dir + "/" + name), 0700u) << name;
+    EXPECT_NE(read_text(files.identity_certificate).find("BEGIN CERTIFICATE"), std::string::npos) << name;
+    const std::string permissions = read_text(files.permissions);
+    // S/MIME clear-signed: the document itself, then the CA's signature.
+    EXPECT_NE(permissions.find("Content-Type: multipart/signed"), std::string::npos) << name;
+    EXPECT_NE(permissions.find("<subject_name>CN=" + name + "</subject_name>"), std::string::npos) << name;
+    EXPECT_NE(permissions.find("application/x-pkcs7-signature"), std::string::npos) << name;
+  }
+  EXPECT_NE(read_text(dir + "/governance.p7s").find("<rtps_protection_kind>ENCRYPT</rtps_protection_kind>"),
+            std::string::npos);
+  // Never over an earlier run's material.
+  EXPECT_THROW(resbed::write_security_material(dir, 5, resbed::SecurityMode::kSign, resbed::run_grants(1),
+                                               resbed::Validity::from_now(1)),
+               resbed::SecurityError);
+  std::filesystem::remove_all(dir);
+}

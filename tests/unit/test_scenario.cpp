@@ -188,6 +188,9 @@ namespace {
 const std::map<std::string, resbed::test_support::ExpectedError> kBadCases = {
     {"network_peer_not_address.yaml", {25, "network.peers[1]", "'host-b' is not an IPv4 address"}},
     {"network_multicast_unknown.yaml", {24, "network.multicast", "unknown multicast mode 'sometimes' (supported: auto, on, off)"}},
+    {"security_mode_unknown.yaml", {24, "security.mode", "unknown security mode 'encrypted' (supported: none, sign, encrypt)"}},
+    {"security_mixed_vendors_unknown.yaml", {25, "security.mixed_vendors", "unknown mixed_vendors policy 'yes' (supported: refuse, attempt)"}},
+    {"security_unknown_key.yaml", {25, "security.level", "unknown key; allowed here: mode, mixed_vendors"}},
     {"hosts_unknown_process.yaml", {27, "hosts.A.processes[1]", "unknown process 'agent-3' (processes are plant, attacker, agent-1..agent-2)"}},
     {"hosts_process_placed_twice.yaml", {31, "hosts.B.processes[1]", "process 'plant' is already placed on host A"}},
     {"hosts_spawn_without_cmd.yaml", {26, "hosts.A.spawn", "'ssh {host}' has no {cmd}"}},
@@ -560,6 +563,26 @@ TEST(ScenarioResolved, RoundTripIsExact) {
     EXPECT_EQ(resbed::scenario_to_yaml(resbed::load_scenario(write_temp("resolved2.yaml", resbed::scenario_to_yaml(b)))),
               resbed::scenario_to_yaml(b));
   }
+}
+
+// ------------------------------------------------------ security
+
+TEST(ScenarioSecurity, DefaultIsNoneAndIsNotWritten) {
+  const auto sc = resbed::load_scenario(kGood);
+  EXPECT_EQ(sc.security.mode, resbed::SecurityMode::kNone);
+  EXPECT_EQ(resbed::scenario_to_yaml(sc).find("security:"), std::string::npos);
+}
+
+TEST(ScenarioSecurity, ModeAndMixedPolicyRoundTrip) {
+  const auto sc = resbed::load_scenario(kGood, {"security.mode=encrypt", "security.mixed_vendors=attempt"});
+  EXPECT_EQ(sc.security.mode, resbed::SecurityMode::kEncrypt);
+  EXPECT_TRUE(sc.security.attempt_mixed_vendors);
+  const auto again = resbed::load_scenario(write_temp("security_resolved.yaml", resbed::scenario_to_yaml(sc)));
+  EXPECT_EQ(again.security.mode, resbed::SecurityMode::kEncrypt);
+  EXPECT_TRUE(again.security.attempt_mixed_vendors);
+  EXPECT_TRUE(resbed::scenario_differences(sc, again).empty());
+  const auto plain = resbed::load_scenario(kGood, {"security.mode=sign"});
+  EXPECT_FALSE(resbed::scenario_differences(sc, plain).empty());
 }
 
 // ------------------------------------------------------ network and hosts

@@ -96,6 +96,9 @@ int launcher_main(int argc, char** argv, resbed::SignalWatcher& signals) {
   run_cmd->add_option("--peer", peers, "unicast discovery peer address (repeatable; replaces the scenario's peers)");
   run_cmd->add_option("--multicast", multicast, "auto | on | off")->check(CLI::IsMember({"auto", "on", "off"}));
   run_cmd->add_flag("--quiet", quiet, "no progress display");
+  std::string security;
+  run_cmd->add_option("--security", security, "DDS Security: none | sign | encrypt (over the scenario's security.mode)")
+      ->check(CLI::IsMember({"none", "sign", "encrypt"}));
   bool no_spawn = false;
   run_cmd->add_flag("--no-spawn", no_spawn,
                     "start no process: print each process' command line and coordinate the processes started by hand");
@@ -184,6 +187,9 @@ int launcher_main(int argc, char** argv, resbed::SignalWatcher& signals) {
   if (run_cmd->parsed()) {
     run.progress = !quiet;
     run.spawn = !no_spawn;
+    // The scenario's own key, so it goes through the same validation and
+    // into the resolved scenario every process reads.
+    if (!security.empty()) run.overrides.push_back("security.mode=" + security);
     if (!interface.empty()) run.network.interface = interface;
     if (!realtime.empty()) {
       try {

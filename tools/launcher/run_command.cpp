@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <iostream>
 #include <limits>
+#include <map>
 #include <mutex>
 #include <thread>
 #include <variant>
@@ -30,7 +31,9 @@
 #include "resbed/errors.hpp"
 #include "resbed/lockstep.hpp"
 #include "resbed/output_file.hpp"
+#include "resbed/run_permissions.hpp"
 #include "resbed/run_summary.hpp"
+#include "resbed/security_material.hpp"
 #include "resbed/signals.hpp"
 #include "resbed/spec/node.hpp"
 #include "resbed/transport_factory.hpp"
@@ -200,6 +203,40 @@ std::variant<RunOptions, int> with_designed_gains(const RunOptions& options, std
   return designed;
 }
 
+/// How long a run's certificates and permissions are valid.
+constexpr int kSecurityValidityDays = 30;
+
+/// Why a secured run cannot be made as asked, or "" (docs/security.md):
+/// inproc has no DDS to secure; processes on other hosts would need the
+/// material copied there, which resbed does not do yet.
+std::string security_refusal(const Scenario& scenario, const std::string& transport, const DeploymentSpec& deployment) {
+  if (scenario.security.mode == SecurityMode::kNone) return "";
+  const std::string mode = security_mode_name(scenario.security.mode);
+  if (transport == "inproc") return mode + " needs a DDS transport (cyclone, fastdds or mixed); inproc has no DDS to secure";
+  if (!deployment.hosts.empty())
+    return mode + " with hosts: is not supported (the run's keys are made in the local run directory only)";
+  if (transport == "mixed" && !scenario.security.attempt_mixed_vendors)
+    return mode + " with --transport mixed is refused: Fast DDS 2.9.1 begins a handshake with DH+MODP, whose key "
+                  "Cyclone 0.10 cannot parse, and offers no property to choose ECDH; with every cross-vendor "
+                  "handshake left to Cyclone (ECDH) Cyclone 0.10 still rejects a peer in about half of the runs "
+                  "(docs/security.md). Use cyclone or fastdds, or security.mixed_vendors: attempt to try";
+  return "";
+}
+
+/// The run's grants; in a mixed run every Cyclone participant's GUID lies
+/// below every Fast DDS participant's, so Cyclone begins each cross-vendor
+/// handshake, with ECDH (security_material.hpp KeyHalf).
+std::vector<ParticipantGrant> secured_grants(const Scenario& scenario, const std::string& transport) {
+  std::vector<ParticipantGrant> grants = run_grants(scenario.agent_count());
+  if (transport != "mixed") return grants;
+  std::map<std::string, std::string> backend_of{{"coordinator", "cyclone"}};
+  for (const Member& member : members_of(scenario, transport))
+    backend_of[node_name(member.role, member.agent_id)] = member.backend;
+  for (ParticipantGrant& grant : grants)
+    grant.key_half = backend_of.at(grant.name) == "cyclone" ? KeyHalf::kLow : KeyHalf::kHigh;
+  return grants;
+}
+
 /// The plant alone is paced (realtime_pacing.hpp); the rest follows the
 /// lockstep. The middlebox is told too: a paced plant does not run ahead,
 /// so the middlebox sends it a frame per step (lockstep.hpp plant_runs_ahead).
@@ -256,6 +293,11 @@ int run_one(const RunOptions& requested, SignalWatcher& watcher) {
                  spec::printable(options.scenario_path, 4096).c_str());
     return 2;
   }
+  if (const std::string why = security_refusal(scenario, options.transport, deployment); !why.empty()) {
+    std::fprintf(stderr, "resbed: %s:0: security.mode: %s\n", spec::printable(options.scenario_path, 4096).c_str(),
+                 why.c_str());
+    return 2;
+  }
   const std::string out_dir = options.out_dir.empty() ? default_out_dir(scenario, options.transport) : options.out_dir;
   // A run on DDS claims its domain for as long as it runs, so no concurrent
   // run can share it (domain_claim.hpp); inproc uses none.
@@ -294,7 +336,14 @@ int run_one(const RunOptions& requested, SignalWatcher& watcher) {
     directory_lock->empty_previous_run();
     write_file(out_dir + "/scenario.yaml", resolved);
     summary_space.emplace(out_dir + "/summary.json", summary_reservation(scenario));
+    // A secured run's CA, identities and signed documents (security_material.hpp).
+    if (scenario.security.mode != SecurityMode::kNone)
+      write_security_material(security_dir(out_dir), domain, scenario.security.mode,
+                              secured_grants(scenario, options.transport), Validity::from_now(kSecurityValidityDays));
   } catch (const OutputError& e) {
+    std::fprintf(stderr, "resbed: cannot prepare %s: %s\n", spec::printable(out_dir, 4096).c_str(), e.what());
+    return 1;
+  } catch (const SecurityError& e) {
     std::fprintf(stderr, "resbed: cannot prepare %s: %s\n", spec::printable(out_dir, 4096).c_str(), e.what());
     return 1;
   }
@@ -308,8 +357,10 @@ int run_one(const RunOptions& requested, SignalWatcher& watcher) {
 
   // 2. The coordinator's transport (inproc: the shared bus).
   InprocBus bus;
-  TransportOptions coordinator_options{domain, "coordinator", {}};
+  TransportOptions coordinator_options{domain, "coordinator", {}, {}};
   coordinator_options.network = deployment.network_of("coordinator");
+  if (scenario.security.mode != SecurityMode::kNone)
+    coordinator_options.security = security_files(security_dir(out_dir), "coordinator", scenario.security.mode);
   const std::string coordinator_backend =
       options.transport == "mixed" ? "cyclone" : options.transport;
   std::unique_ptr<Transport> coordinator_transport;
@@ -337,7 +388,7 @@ int run_one(const RunOptions& requested, SignalWatcher& watcher) {
   if (options.transport == "inproc") {
     for (const Member& member : members) {
       const std::string name = node_name(member.role, member.agent_id);
-      inproc_transports.push_back(make_transport("inproc", {domain, name, {}}, &bus));
+      inproc_transports.push_back(make_transport("inproc", {domain, name, {}, {}}, &bus));
       try {
         inproc_nodes.push_back(make_node(member, NodeContext{scenario, *inproc_transports.back(), RunPaths{out_dir},
                                                                 node_realtime(member, options.realtime)}));

@@ -150,7 +150,8 @@ void RunDirectoryLock::empty_previous_run() const {
   if (kind_ != DirectoryKind::kRun || fd_ < 0)
     throw std::logic_error("empty_previous_run: not the held lock of a run directory");
   std::error_code ec;
-  for (const char* sub : {"traces", "stats", "logs"}) {
+  // security/: the previous run's keys and documents (a secured run makes new ones).
+  for (const char* sub : {"traces", "stats", "logs", "security"}) {
     fs::remove_all(path_ + "/" + sub, ec);
     if (ec) throw OutputError(path_ + "/" + sub + ": cannot remove the previous run's files: " + ec.message());
   }

@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "resbed/security.hpp"
 #include "resbed/attack_spec.hpp"
 #include "resbed/deployment_spec.hpp"
 #include "resbed/integrator_spec.hpp"
@@ -126,6 +127,7 @@ struct Scenario {
   std::vector<MetricWindow> metric_windows;
   std::optional<DesignSpec> design;  ///< `design:` (optional)
   DeploymentSpec deployment;         ///< `network:` and `hosts:` (optional; default loopback, one host)
+  SecuritySpec security;             ///< `security:` (optional; default none, docs/security.md)
   /// What the loader noticed but accepted (deprecated spellings), in file order.
   /// Not part of the scenario: neither written nor compared.
   std::vector<ScenarioWarning> warnings;

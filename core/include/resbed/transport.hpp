@@ -26,6 +26,7 @@
 
 #include "resbed/messages.hpp"
 #include "resbed/network_options.hpp"
+#include "resbed/security.hpp"
 
 namespace resbed {
 
@@ -177,6 +178,10 @@ struct TransportOptions {
   /// the default is loopback only. A backend resolves it (resolve_network)
   /// and throws NetworkConfigError for a bad one.
   NetworkOptions network;
+  /// DDS Security: the files the vendor's built-in plugins (authentication
+  /// PKI-DH, access control Permissions, crypto AES-GCM-GMAC) are configured
+  /// from (security.hpp). nullopt: plain DDS. Ignored by inproc.
+  std::optional<SecurityFiles> security;
 };
 
 }  // namespace resbed

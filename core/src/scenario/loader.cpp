@@ -262,6 +262,15 @@ void parse_run_settings(const MapReader& top, Scenario& sc) {
     sc.lockstep.discovery_timeout_s =
         timeout("discovery_timeout", sc.lockstep.discovery_timeout_s, limits::kDiscoveryTimeoutSeconds);
   }
+  if (const Node* s = top.opt("security")) {
+    // DDS Security of the run (docs/security.md): the launcher makes the
+    // material, every process configures its vendor's plugins from it.
+    MapReader sr(*s, "security", {"mode", "mixed_vendors"});
+    const std::string mode = sr.choice_or("mode", {"none", "sign", "encrypt"}, "none", "security mode");
+    sc.security.mode = *parse_security_mode(mode);
+    sc.security.attempt_mixed_vendors =
+        sr.choice_or("mixed_vendors", {"refuse", "attempt"}, "refuse", "mixed_vendors policy") == "attempt";
+  }
   if (const Node* m = top.opt("metrics")) {
     MapReader mr(*m, "metrics", {"windows"});
     if (const Node* w = mr.opt("windows")) {
@@ -279,7 +288,8 @@ void parse_run_settings(const MapReader& top, Scenario& sc) {
 Scenario build(const Node& root, const std::string& source, bool gains_optional = false) {
   if (!root.is_map()) fail(root, "", "a scenario must be a YAML map of top-level keys, got " + root.describe());
   MapReader top(root, "", {"name", "description", "duration", "step", "seed", "plant", "topology", "agent_defaults",
-                           "agents", "attacks", "recording", "lockstep", "metrics", "design", "network", "hosts"});
+                           "agents", "attacks", "recording", "lockstep", "metrics", "design", "network", "hosts",
+                           "security"});
   Scenario sc;
   sc.source_file = source;
   sc.name = identifier(top.req("name"), "name");

@@ -95,6 +95,13 @@ std::string scenario_to_yaml(const Scenario& sc) {
   w.end_map();
   w.end_map();
   loader::write_deployment(w, sc.deployment);
+  if (sc.security.mode != SecurityMode::kNone) {  // an unsecured scenario is written as before
+    w.key("security");
+    w.begin_map();
+    w.text("mode", security_mode_name(sc.security.mode));
+    w.text("mixed_vendors", sc.security.attempt_mixed_vendors ? "attempt" : "refuse");
+    w.end_map();
+  }
   if (sc.design) {
     const DesignKindEntry& design = kind_or_throw(registry().design(sc.design->kind), "design kind", sc.design->kind);
     w.key("design");

@@ -35,3 +35,11 @@ target_include_directories(resbed_transport_cyclone PRIVATE
   ${CMAKE_SOURCE_DIR}/core/include
   ${RESBED_CYCLONE_GENERATED_DIR})
 target_link_libraries(resbed_transport_cyclone PRIVATE CycloneDDS::ddsc Eigen3::Eigen)
+
+# DDS Security: Debian installs Cyclone's built-in plugins in a private
+# directory beside libddsc (libddsc0debian/); the backend loads them by full path.
+find_path(RESBED_CYCLONE_SECURITY_PLUGIN_DIR libdds_security_auth.so
+  PATHS /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/libddsc0debian /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE} /usr/lib
+  NO_DEFAULT_PATH REQUIRED)
+target_compile_definitions(resbed_transport_cyclone PRIVATE
+  RESBED_CYCLONE_SECURITY_PLUGIN_DIR="${RESBED_CYCLONE_SECURITY_PLUGIN_DIR}")

@@ -30,6 +30,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -327,6 +328,40 @@ QosPtr make_endpoint_qos(Topic topic) {
 }
 
 // ---------------------------------------------------------------------------
+// DDS Security (security.hpp): Cyclone's built-in plugins, loaded by full
+// path from Debian's private plugin directory, configured by participant
+// QoS properties (dds.sec.*, Cyclone's names for the DDS Security 1.1
+// properties). The same files as the Fast DDS backend's.
+
+std::string file_uri(const std::string& path) {
+  std::error_code ec;
+  const std::filesystem::path absolute = std::filesystem::absolute(path, ec);
+  return "file:" + (ec ? path : absolute.string());
+}
+
+void set_security_properties(dds_qos_t* qos, const SecurityFiles& files) {
+  const std::string dir = RESBED_CYCLONE_SECURITY_PLUGIN_DIR;
+  const std::pair<const char*, std::string> properties[] = {
+      {"dds.sec.auth.library.path", dir + "/libdds_security_auth.so"},
+      {"dds.sec.auth.library.init", "init_authentication"},
+      {"dds.sec.auth.library.finalize", "finalize_authentication"},
+      {"dds.sec.crypto.library.path", dir + "/libdds_security_crypto.so"},
+      {"dds.sec.crypto.library.init", "init_crypto"},
+      {"dds.sec.crypto.library.finalize", "finalize_crypto"},
+      {"dds.sec.access.library.path", dir + "/libdds_security_ac.so"},
+      {"dds.sec.access.library.init", "init_access_control"},
+      {"dds.sec.access.library.finalize", "finalize_access_control"},
+      {"dds.sec.auth.identity_ca", file_uri(files.identity_ca)},
+      {"dds.sec.auth.identity_certificate", file_uri(files.identity_certificate)},
+      {"dds.sec.auth.private_key", file_uri(files.private_key)},
+      {"dds.sec.access.permissions_ca", file_uri(files.permissions_ca)},
+      {"dds.sec.access.governance", file_uri(files.governance)},
+      {"dds.sec.access.permissions", file_uri(files.permissions)},
+  };
+  for (const auto& [name, value] : properties) dds_qset_prop(qos, name, value.c_str());
+}
+
+// ---------------------------------------------------------------------------
 // The transport
 
 class CycloneTransport final : public Transport {
@@ -335,6 +370,8 @@ class CycloneTransport final : public Transport {
       : options_(options), domain_(DomainOwner::acquire(options.domain_id, options.network)) {
     QosPtr qos = make_qos("participant " + options.participant);
     dds_qset_entity_name(qos.get(), options.participant.c_str());
+    if (options.security && options.security->mode != SecurityMode::kNone)
+      set_security_properties(qos.get(), *options.security);
     participant_ = EntityHandle(check(
         dds_create_participant(static_cast<dds_domainid_t>(options.domain_id), qos.get(), nullptr),
         "dds_create_participant(" + options.participant + ", domain " + std::to_string(options.domain_id) + ")"));

@@ -20,6 +20,7 @@
 #include <algorithm>
 #include <chrono>
 #include <condition_variable>
+#include <filesystem>
 #include <iostream>
 #include <map>
 #include <memory>
@@ -118,6 +119,28 @@ std::string describe(const TopicKey& topic) {
 // ---------------------------------------------------------------------------
 // QoS
 
+/// DDS Security (security.hpp): Fast DDS' built-in plugins (compiled into
+/// Debian's libfastrtps), configured by participant properties from the
+/// same files as the Cyclone backend's.
+std::string file_uri(const std::string& path) {
+  std::error_code ec;
+  const std::filesystem::path absolute = std::filesystem::absolute(path, ec);
+  return "file://" + (ec ? path : absolute.string());
+}
+
+void set_security_properties(dds::DomainParticipantQos& qos, const SecurityFiles& files) {
+  auto& properties = qos.properties().properties();
+  properties.emplace_back("dds.sec.auth.plugin", "builtin.PKI-DH");
+  properties.emplace_back("dds.sec.auth.builtin.PKI-DH.identity_ca", file_uri(files.identity_ca));
+  properties.emplace_back("dds.sec.auth.builtin.PKI-DH.identity_certificate", file_uri(files.identity_certificate));
+  properties.emplace_back("dds.sec.auth.builtin.PKI-DH.private_key", file_uri(files.private_key));
+  properties.emplace_back("dds.sec.access.plugin", "builtin.Access-Permissions");
+  properties.emplace_back("dds.sec.access.builtin.Access-Permissions.permissions_ca", file_uri(files.permissions_ca));
+  properties.emplace_back("dds.sec.access.builtin.Access-Permissions.governance", file_uri(files.governance));
+  properties.emplace_back("dds.sec.access.builtin.Access-Permissions.permissions", file_uri(files.permissions));
+  properties.emplace_back("dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");
+}
+
 dds::DomainParticipantQos participant_qos(const TransportOptions& options) {
   // Built from scratch, not from the factory default, so that no XML
   // profile (FASTRTPS_DEFAULT_PROFILES_FILE, ./DEFAULT_FASTRTPS_PROFILES.xml)
@@ -167,6 +190,8 @@ dds::DomainParticipantQos participant_qos(const TransportOptions& options) {
         qos.wire_protocol().port.getMulticastPort(static_cast<uint32_t>(options.domain_id));
     builtin.initialPeersList.push_back(multicast_peer);
   }
+  if (options.security && options.security->mode != SecurityMode::kNone)
+    set_security_properties(qos, *options.security);
   return qos;
 }
 
