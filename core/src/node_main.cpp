@@ -8,6 +8,7 @@
 
 #include "resbed/errors.hpp"
 #include "resbed/node.hpp"
+#include "resbed/security_material.hpp"
 #include "resbed/signals.hpp"
 #include "resbed/transport_factory.hpp"
 
@@ -101,8 +102,17 @@ int node_main(int argc, char** argv, Role role, const NodeFactory& factory) {
     options.network = network;
     // A secured run: the launcher wrote this participant's identity and
     // permissions into the run directory (security.hpp).
-    if (scenario->security.mode != SecurityMode::kNone)
+    if (scenario->security.mode != SecurityMode::kNone) {
       options.security = security_files(security_dir(out_dir), name, scenario->security.mode);
+      // A bad file (changed after signing, expired) is refused here by name
+      // (exit 2), before the vendor's plugins would fail on it.
+      try {
+        verify_security_files(*options.security, std::chrono::system_clock::now());
+      } catch (const SecurityError& e) {
+        spdlog::error("{}", e.what());
+        return 2;
+      }
+    }
     transport = make_transport(backend, options);
     // From here a signal stops the node in order: its inbox closes, the wait
     // in progress (discovery included) returns, traces and stats are kept.

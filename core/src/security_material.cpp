@@ -22,6 +22,7 @@
 #include <ctime>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <sstream>
 
 namespace resbed {
@@ -277,7 +278,108 @@ void prepare_dir(const std::string& dir) {
   make_private_dir(dir);
 }
 
+// ---------------------------------------------------------------- verification
+
+std::string read_file_text(const std::string& path) {
+  Bio bio(BIO_new_file(path.c_str(), "r"));
+  if (!bio) throw SecurityError("security: cannot read " + path + ": " + openssl_errors());
+  std::string text;
+  char buffer[4096];
+  int n = 0;
+  while ((n = BIO_read(bio.get(), buffer, sizeof buffer)) > 0) text.append(buffer, static_cast<std::size_t>(n));
+  return text;
+}
+
+Certificate read_certificate(const std::string& path) {
+  const std::string pem = read_file_text(path);
+  Bio bio(check(BIO_new_mem_buf(pem.data(), static_cast<int>(pem.size())), "BIO_new_mem_buf"));
+  X509* certificate = PEM_read_bio_X509(bio.get(), nullptr, nullptr, nullptr);
+  if (certificate == nullptr) throw SecurityError("security: " + path + ": not a PEM certificate: " + openssl_errors());
+  return Certificate(certificate);
+}
+
+struct StoreFree {
+  void operator()(X509_STORE* p) const { X509_STORE_free(p); }
+  void operator()(X509_STORE_CTX* p) const { X509_STORE_CTX_free(p); }
+};
+
+/// A store trusting `ca`; certificates checked at `now`, or without any
+/// time check for nullopt.
+std::unique_ptr<X509_STORE, StoreFree> store_of(X509* ca, std::optional<std::chrono::system_clock::time_point> now) {
+  std::unique_ptr<X509_STORE, StoreFree> store(check(X509_STORE_new(), "X509_STORE_new"));
+  check(X509_STORE_add_cert(store.get(), ca), "X509_STORE_add_cert");
+  X509_VERIFY_PARAM* param = X509_STORE_get0_param(store.get());
+  if (now)
+    X509_VERIFY_PARAM_set_time(param, std::chrono::system_clock::to_time_t(*now));
+  else
+    X509_VERIFY_PARAM_set_flags(param, X509_V_FLAG_NO_CHECK_TIME);
+  return store;
+}
+
+/// The signed text of an S/MIME document whose signature verifies against `ca`.
+std::string verified_document(const std::string& path, X509* ca, const std::string& ca_path) {
+  const std::string smime = read_file_text(path);
+  Bio in(check(BIO_new_mem_buf(smime.data(), static_cast<int>(smime.size())), "BIO_new_mem_buf"));
+  BIO* content = nullptr;
+  std::unique_ptr<PKCS7, Free> signature(SMIME_read_PKCS7(in.get(), &content));
+  Bio content_owner(content);
+  if (!signature) throw SecurityError("security: " + path + ": not an S/MIME signed document: " + openssl_errors());
+  // The signature only: a document's own validity is its grant's
+  // not_before/not_after (named there), the CA's is checked with the identity.
+  auto store = store_of(ca, std::nullopt);
+  Bio out(check(BIO_new(BIO_s_mem()), "BIO_new"));
+  if (PKCS7_verify(signature.get(), nullptr, store.get(), content, out.get(), PKCS7_TEXT) != 1)
+    throw SecurityError("security: " + path + ": its signature does not verify against " + ca_path +
+                        " (changed after signing, or signed by another CA): " + openssl_errors());
+  return bio_text(out.get());
+}
+
+std::string between(const std::string& text, const std::string& open, const std::string& close, std::size_t from = 0) {
+  const std::size_t a = text.find(open, from);
+  if (a == std::string::npos) return "";
+  const std::size_t b = text.find(close, a + open.size());
+  return b == std::string::npos ? "" : text.substr(a + open.size(), b - a - open.size());
+}
+
+/// xs:dateTime without a zone (as permissions_xml writes it) as UTC.
+std::optional<std::chrono::system_clock::time_point> parse_xml_time(const std::string& text) {
+  std::tm utc{};
+  const char* end = strptime(text.c_str(), "%Y-%m-%dT%H:%M:%S", &utc);
+  if (end == nullptr) return std::nullopt;
+  return std::chrono::system_clock::from_time_t(timegm(&utc));
+}
+
 }  // namespace
+
+void verify_security_files(const SecurityFiles& files, std::chrono::system_clock::time_point now) {
+  const Certificate identity_ca = read_certificate(files.identity_ca);
+  const Certificate certificate = read_certificate(files.identity_certificate);
+  // The documents first: an expired run names its permissions' not_after.
+  const Certificate permissions_ca = read_certificate(files.permissions_ca);
+  (void)verified_document(files.governance, permissions_ca.get(), files.permissions_ca);
+  const std::string permissions = verified_document(files.permissions, permissions_ca.get(), files.permissions_ca);
+  const std::string subject = rfc2253(X509_get_subject_name(certificate.get()));
+  const std::size_t grant = permissions.find("<subject_name>" + xml_escape(subject) + "</subject_name>");
+  if (grant == std::string::npos)
+    throw SecurityError("security: " + files.permissions + ": no grant for " + subject);
+  const std::string not_before = between(permissions, "<not_before>", "</not_before>", grant);
+  const std::string not_after = between(permissions, "<not_after>", "</not_after>", grant);
+  const auto from = parse_xml_time(not_before), until = parse_xml_time(not_after);
+  if (!from || !until)
+    throw SecurityError("security: " + files.permissions + ": the grant for " + subject + " has no readable validity");
+  if (now < *from)
+    throw SecurityError("security: " + files.permissions + ": the grant for " + subject + " is not valid before " +
+                        not_before);
+  if (now > *until)
+    throw SecurityError("security: " + files.permissions + ": the grant for " + subject + " expired at " + not_after +
+                        " (not_after)");
+  auto store = store_of(identity_ca.get(), now);
+  std::unique_ptr<X509_STORE_CTX, StoreFree> context(check(X509_STORE_CTX_new(), "X509_STORE_CTX_new"));
+  check(X509_STORE_CTX_init(context.get(), store.get(), certificate.get(), nullptr), "X509_STORE_CTX_init");
+  if (X509_verify_cert(context.get()) != 1)
+    throw SecurityError("security: " + files.identity_certificate + ": does not verify against " + files.identity_ca +
+                        ": " + X509_verify_cert_error_string(X509_STORE_CTX_get_error(context.get())));
+}
 
 Validity Validity::from_now(int days) {
   const auto now = std::chrono::system_clock::now();

@@ -179,3 +179,45 @@ TEST(SecurityMaterial, WritesSignedDocumentsAndPrivateKeys) {
                resbed::SecurityError);
   std::filesystem::remove_all(dir);
 }
+
+TEST(SecurityMaterial, AChangedOrExpiredDocumentIsRefusedByName) {
+  const std::string dir = fresh_dir("verify");
+  resbed::write_security_material(dir, 5, resbed::SecurityMode::kSign, resbed::run_grants(1),
+                                  resbed::Validity::from_now(1));
+  const auto now = std::chrono::system_clock::now();
+  const resbed::SecurityFiles plant = resbed::security_files(dir, "plant", resbed::SecurityMode::kSign);
+  EXPECT_NO_THROW(resbed::verify_security_files(plant, now));
+  // Two days later: past the grant's not_after (and the certificate's); the grant is named.
+  try {
+    resbed::verify_security_files(plant, now + std::chrono::hours(48));
+    ADD_FAILURE() << "accepted two days after not_after";
+  } catch (const resbed::SecurityError& e) {
+    EXPECT_NE(std::string(e.what()).find("plant/permissions.p7s: the grant for CN=plant expired at"), std::string::npos)
+        << e.what();
+  }
+  // Another participant's certificate in place of the plant's: no grant for it.
+  resbed::SecurityFiles swapped = plant;
+  swapped.identity_certificate = dir + "/agent-1/cert.pem";
+  try {
+    resbed::verify_security_files(swapped, now);
+    ADD_FAILURE() << "accepted a certificate the permissions do not name";
+  } catch (const resbed::SecurityError& e) {
+    EXPECT_NE(std::string(e.what()).find("no grant for CN=agent-1"), std::string::npos) << e.what();
+  }
+  // The governance changed after signing: named, with the CA it does not verify against.
+  {
+    std::string text = read_text(dir + "/governance.p7s");
+    const std::size_t at = text.find("<rtps_protection_kind>SIGN");
+    ASSERT_NE(at, std::string::npos);
+    text.replace(at, std::string("<rtps_protection_kind>SIGN").size(), "<rtps_protection_kind>NONE");
+    std::ofstream(dir + "/governance.p7s", std::ios::trunc) << text;
+  }
+  try {
+    resbed::verify_security_files(plant, now);
+    ADD_FAILURE() << "accepted a changed governance document";
+  } catch (const resbed::SecurityError& e) {
+    EXPECT_NE(std::string(e.what()).find("governance.p7s: its signature does not verify against"), std::string::npos)
+        << e.what();
+  }
+  std::filesystem::remove_all(dir);
+}

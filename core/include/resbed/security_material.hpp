@@ -64,6 +64,16 @@ std::string permissions_xml(const ParticipantGrant& grant, const std::string& su
 void write_security_material(const std::string& dir, int domain_id, SecurityMode mode,
                              const std::vector<ParticipantGrant>& grants, const Validity& validity);
 
+/// Checks one participant's files before its plugins load them, so that a
+/// bad file is refused with a named error instead of a vendor's handshake
+/// failure: the identity certificate verifies against the identity CA and
+/// is valid at `now`; the governance and the permissions documents'
+/// S/MIME signatures verify against the permissions CA (a document changed
+/// after signing, or signed by another CA, fails); the permissions' grant
+/// for the certificate's subject is valid at `now` (not_before, not_after).
+/// Throws SecurityError naming the file and the reason.
+void verify_security_files(const SecurityFiles& files, std::chrono::system_clock::time_point now);
+
 /// A self-signed CA of its own (CN=<ca_name>) in `dir` and one identity of
 /// `participant` it signed (the files of security_files(dir, participant)),
 /// for an outsider whose identity no run trusts; its governance and
