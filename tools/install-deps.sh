@@ -16,6 +16,8 @@ packages=(
   libyaml-cpp-dev libcli11-dev libspdlog-dev nlohmann-json3-dev libmuparser-dev
   # plant kind fmu: FMUs are zip archives (libzip) with a modelDescription.xml (pugixml)
   libzip-dev libpugixml-dev
+  # DDS Security material of secured runs (CA, identities, signed documents: docs/security.md)
+  libssl-dev
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
   # plots, run directories' YAML (tools/runreader), the LMI cross-check, network
