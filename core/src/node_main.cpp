@@ -87,6 +87,12 @@ int node_main(int argc, char** argv, Role role, const NodeFactory& factory) {
     spdlog::error("cannot load {}: {}", scenario_path, e.what());
     return 1;
   }
+  // The launcher checks this too; a process started by hand checks it here.
+  const int participants = dds_participant_count(*scenario);
+  if (const std::string why = participant_port_problem(domain, participants); !why.empty()) {
+    spdlog::error("--domain: {}", why);
+    return 2;
+  }
 
   std::unique_ptr<Transport> transport;
   // Resets the watcher's callback before `transport` goes (declared after it).
@@ -99,6 +105,7 @@ int node_main(int argc, char** argv, Role role, const NodeFactory& factory) {
     options.domain_id = domain;
     options.participant = name;
     options.network = network;
+    options.participant_index_limit = participant_index_limit(participants);
     transport = make_transport(backend, options);
     // From here a signal stops the node in order: its inbox closes, the wait
     // in progress (discovery included) returns, traces and stats are kept.

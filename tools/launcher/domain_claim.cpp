@@ -5,6 +5,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdlib>
 #include <cstring>
@@ -50,7 +51,8 @@ long holder_of(int fd) {
 
 }  // namespace
 
-DomainClaim DomainClaim::claim(int requested) {
+DomainClaim DomainClaim::claim(int requested, int highest) {
+  highest = std::clamp(highest, 1, kMaxDomain);
   const std::string dir = lock_folder();
   const std::string netns = network_namespace();
   auto try_claim = [&](int id, long& holder) -> int {
@@ -78,13 +80,13 @@ DomainClaim DomainClaim::claim(int requested) {
                         "; choose another --domain, or leave it out to take a free one");
     return DomainClaim(requested, fd, path_of(requested));
   }
-  const int first = 100 + static_cast<int>(::getpid() % 100);
-  for (int i = 0; i < kMaxDomain; ++i) {
-    const int id = (first - 1 + i) % kMaxDomain + 1;  // 1..232, starting at `first`
+  const int first = std::min(highest, 100 + static_cast<int>(::getpid() % 100));
+  for (int i = 0; i < highest; ++i) {
+    const int id = (first - 1 + i) % highest + 1;  // 1..highest, starting at `first`
     long holder = 0;
     if (const int fd = try_claim(id, holder); fd >= 0) return DomainClaim(id, fd, path_of(id));
   }
-  throw Error("no free DDS domain: every id 1.." + std::to_string(kMaxDomain) + " is held by another resbed run (" +
+  throw Error("no free DDS domain: every id 1.." + std::to_string(highest) + " is held by another resbed run (" +
               dir + ")");
 }
 

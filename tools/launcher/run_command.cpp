@@ -260,9 +260,19 @@ int run_one(const RunOptions& requested, SignalWatcher& watcher) {
   // A run on DDS claims its domain for as long as it runs, so no concurrent
   // run can share it (domain_claim.hpp); inproc uses none.
   std::optional<DomainClaim> claim;
+  // Every participant of the run must have its ports below 65536
+  // (participant_budget.hpp): a requested domain is checked, a claimed one
+  // is chosen among those that fit.
+  const int participants = dds_participant_count(scenario);
   if (options.transport != "inproc") {
+    const std::string why = options.domain >= 0 ? participant_port_problem(options.domain, participants)
+                                                : participant_port_problem(1, participants);
+    if (!why.empty()) {
+      std::fprintf(stderr, "resbed: --domain: %s\n", why.c_str());
+      return 2;
+    }
     try {
-      claim.emplace(DomainClaim::claim(options.domain));
+      claim.emplace(DomainClaim::claim(options.domain, highest_domain_for(participants)));
     } catch (const DomainInUse& e) {
       std::fprintf(stderr, "resbed: %s\n", e.what());
       return 2;
@@ -310,6 +320,7 @@ int run_one(const RunOptions& requested, SignalWatcher& watcher) {
   InprocBus bus;
   TransportOptions coordinator_options{domain, "coordinator", {}};
   coordinator_options.network = deployment.network_of("coordinator");
+  coordinator_options.participant_index_limit = participant_index_limit(participants);
   const std::string coordinator_backend =
       options.transport == "mixed" ? "cyclone" : options.transport;
   std::unique_ptr<Transport> coordinator_transport;

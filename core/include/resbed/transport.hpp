@@ -26,6 +26,7 @@
 
 #include "resbed/messages.hpp"
 #include "resbed/network_options.hpp"
+#include "resbed/participant_budget.hpp"
 
 namespace resbed {
 
@@ -177,6 +178,11 @@ struct TransportOptions {
   /// the default is loopback only. A backend resolves it (resolve_network)
   /// and throws NetworkConfigError for a bad one.
   NetworkOptions network;
+  /// Participant indices 0..limit-1 of the domain on one host, sized from the
+  /// run's participant count (participant_budget.hpp): Cyclone's
+  /// MaxAutoParticipantIndex, Fast DDS's unicast discovery peer range and
+  /// port mutation tries (ignored by inproc).
+  int participant_index_limit = kDefaultParticipantIndexLimit;
 };
 
 }  // namespace resbed

@@ -158,9 +158,11 @@ DomainRepair domain_repair() {
 ///    interface (hosts may be behind a router).
 ///  - Discovery/ParticipantIndex auto + Peers (default 127.0.0.1, no port): unicast
 ///    SPDP to the standard RTPS ports 7400 + 250*domain + 10 + 2*index for
-///    index 0..MaxAutoParticipantIndex. 31 leaves room for the ~12 processes
-///    of a run plus Fast DDS participants sharing the same port space (Fast
-///    DDS participant ids use the same mapping).
+///    index 0..MaxAutoParticipantIndex, which is the run's participant
+///    index limit - 1 (TransportOptions::participant_index_limit: the run's
+///    participants plus headroom, participant_budget.hpp; Fast DDS
+///    participants share the same port space and mapping). The example
+///    below has the default limit 32.
 ///  - Internal: the repair timing of topic_qos() (domain_repair()):
 ///    HeartbeatInterval = the heartbeat period, also its minimum for
 ///    periodic (minsched) and asynchronous (min) heartbeats, so a writer with
@@ -206,7 +208,7 @@ std::string peers_xml(const ResolvedNetwork& network) {
   return xml;
 }
 
-std::string default_config_xml(const ResolvedNetwork& network) {
+std::string default_config_xml(const ResolvedNetwork& network, int max_participant_index) {
   const DomainRepair repair = domain_repair();
   const long hb = static_cast<long>(repair.heartbeat.count());
   const char* multicast = network.multicast ? "true" : "false";
@@ -220,7 +222,7 @@ std::string default_config_xml(const ResolvedNetwork& network) {
       << "</General>"
       << "<Discovery>"
       << "<ParticipantIndex>auto</ParticipantIndex>"
-      << "<MaxAutoParticipantIndex>31</MaxAutoParticipantIndex>"
+      << "<MaxAutoParticipantIndex>" << max_participant_index << "</MaxAutoParticipantIndex>"
       << "<Peers>" << peers_xml(network) << "</Peers>"
       << "</Discovery>"
       << "<Internal>"
@@ -241,25 +243,29 @@ std::string default_config_xml(const ResolvedNetwork& network) {
 /// string or a "file://..." URI, anything dds_create_domain accepts). The
 /// replacement is taken as is: it is then the expert's responsibility to keep
 /// all traffic on loopback. CYCLONEDDS_URI is ignored by this backend.
-std::string cyclone_config_xml(const ResolvedNetwork& network) {
+std::string cyclone_config_xml(const ResolvedNetwork& network, int participant_index_limit) {
   if (const char* env = std::getenv("RESBED_CYCLONE_CONFIG"); env != nullptr && *env != '\0') return env;
-  return default_config_xml(network);
+  return default_config_xml(network, std::max(participant_index_limit, 1) - 1);
 }
 
 /// One Cyclone domain instance of this process, shared by all transports
 /// with the same domain id; deleted with the last one.
 class DomainOwner {
  public:
-  DomainOwner(int domain_id, const ResolvedNetwork& network) {
-    const std::string config = cyclone_config_xml(network);
+  DomainOwner(int domain_id, const ResolvedNetwork& network, int participant_index_limit) {
+    const std::string config = cyclone_config_xml(network, participant_index_limit);
     const dds_entity_t domain = dds_create_domain(static_cast<dds_domainid_t>(domain_id), config.c_str());
-    if (domain < 0) fail("dds_create_domain(" + std::to_string(domain_id) + ")", domain);
+    if (domain < 0)
+      fail("dds_create_domain(" + std::to_string(domain_id) + ") with participant indices 0.." +
+               std::to_string(participant_index_limit - 1) + " (when every index is taken, the run has more DDS "
+               "participants on this host than it was sized for; see the process log)",
+           domain);
     handle_ = EntityHandle(domain);
   }
 
-  /// The network of the first transport of a domain configures it (a
-  /// process has one network).
-  static std::shared_ptr<DomainOwner> acquire(int domain_id, const NetworkOptions& options) {
+  /// The network and index limit of the first transport of a domain
+  /// configure it (a process has one network and one run).
+  static std::shared_ptr<DomainOwner> acquire(int domain_id, const NetworkOptions& options, int participant_index_limit) {
     Registry& registry = Registry::instance();
     std::unique_lock lock(registry.mutex);
     for (;;) {
@@ -270,7 +276,7 @@ class DomainOwner {
       // the same id can only be created once that is finished.
       registry.erased.wait(lock);
     }
-    std::shared_ptr<DomainOwner> created(new DomainOwner(domain_id, resolve_network(options)), [domain_id](DomainOwner* owner) {
+    std::shared_ptr<DomainOwner> created(new DomainOwner(domain_id, resolve_network(options), participant_index_limit), [domain_id](DomainOwner* owner) {
       Registry& reg = Registry::instance();
       delete owner;  // dds_delete(domain) outside the lock
       std::lock_guard guard(reg.mutex);
@@ -332,7 +338,7 @@ QosPtr make_endpoint_qos(Topic topic) {
 class CycloneTransport final : public Transport {
  public:
   explicit CycloneTransport(const TransportOptions& options)
-      : options_(options), domain_(DomainOwner::acquire(options.domain_id, options.network)) {
+      : options_(options), domain_(DomainOwner::acquire(options.domain_id, options.network, options.participant_index_limit)) {
     QosPtr qos = make_qos("participant " + options.participant);
     dds_qset_entity_name(qos.get(), options.participant.c_str());
     participant_ = EntityHandle(check(

@@ -69,10 +69,6 @@ namespace dds = eprosima::fastdds::dds;
 namespace rtps = eprosima::fastrtps::rtps;
 using eprosima::fastrtps::types::ReturnCode_t;
 
-/// Participant ids (ports) probed by unicast discovery on 127.0.0.1. A
-/// resbed run has ~12 processes per domain; leave headroom for Fast DDS
-/// moving a participant to the next port pair when one is taken.
-constexpr uint32_t kMaxParticipantsPerHost = 32;
 constexpr const char* kSpdpMulticastGroup = "239.255.0.1";
 
 // ---------------------------------------------------------------------------
@@ -131,7 +127,11 @@ dds::DomainParticipantQos participant_qos(const TransportOptions& options) {
   const ResolvedNetwork network = resolve_network(options.network);
   auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
   udp->interfaceWhiteList = {network.interface_address};
-  udp->maxInitialPeersRange = kMaxParticipantsPerHost;
+  // Participant ids (ports) probed by unicast discovery on every peer: the
+  // run's participant index limit (its participants plus headroom,
+  // participant_budget.hpp), the same as Cyclone's MaxAutoParticipantIndex + 1.
+  const auto index_limit = static_cast<uint32_t>(std::max(options.participant_index_limit, 1));
+  udp->maxInitialPeersRange = index_limit;
   qos.transport().use_builtin_transports = false;
   qos.transport().user_transports.clear();
   qos.transport().user_transports.push_back(udp);
@@ -140,6 +140,10 @@ dds::DomainParticipantQos participant_qos(const TransportOptions& options) {
   builtin.discovery_config.discoveryProtocol = rtps::DiscoveryProtocol_t::SIMPLE;
   builtin.discovery_config.use_SIMPLE_EndpointDiscoveryProtocol = true;
   builtin.use_WriterLivelinessProtocol = true;
+  // A participant whose port pair is taken moves to the next one: as many
+  // times as there are indices (Fast DDS's default of 100 would stop a run
+  // of more than 100 participants on one host).
+  builtin.mutation_tries = index_limit;
 
   // Unicast initial peers: 127.0.0.1 with port 0, which the UDP transport
   // expands to the SPDP unicast ports of participant ids

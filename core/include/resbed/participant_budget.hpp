@@ -1,0 +1,65 @@
+/// @file participant_budget.hpp
+/// How many DDS participants a run needs, and whether their ports fit.
+///
+/// Both vendors use the standard RTPS port mapping (docs/hosts.md): for domain
+/// d and participant index p, discovery goes to 7400 + 250 d (multicast) and
+/// 7410 + 250 d + 2 p (unicast), data to 7401 + 250 d and 7411 + 250 d + 2 p.
+/// A participant takes the first free index on its host (Cyclone's automatic
+/// ParticipantIndex, Fast DDS's port mutation), and unicast discovery probes
+/// the ports of every index up to the limit. So a run's transports are sized
+/// from the run's own participant count (participant_index_limit()), and the
+/// highest unicast port of that many indices must stay a UDP port (< 65536):
+/// the one remaining limit, checked before anything starts
+/// (participant_port_problem()).
+#pragma once
+
+#include <string>
+
+namespace resbed {
+
+struct Scenario;
+
+/// The RTPS port mapping both backends use (PB, DG, PG, d1, d3).
+struct RtpsPortMapping {
+  static constexpr int kPortBase = 7400;
+  static constexpr int kDomainGain = 250;
+  static constexpr int kParticipantGain = 2;
+  static constexpr int kUnicastDiscoveryOffset = 10;
+  static constexpr int kUnicastDataOffset = 11;
+  static constexpr int kHighestUdpPort = 65535;
+  /// The unicast data port of participant index `index` in `domain`: the
+  /// highest port that index uses.
+  static constexpr long long unicast_data_port(int domain, int index) {
+    return kPortBase + static_cast<long long>(kDomainGain) * domain + kUnicastDataOffset +
+           static_cast<long long>(kParticipantGain) * index;
+  }
+};
+
+/// Indices beyond the run's own participants, for a participant that lost a
+/// race for an index (both vendors then take the next one) and for tools
+/// such as ddsperf in the same domain.
+inline constexpr int kParticipantIndexHeadroom = 8;
+/// The index limit of a transport that is not told the run's size (a test,
+/// a process of an older launcher): the former fixed 32.
+inline constexpr int kDefaultParticipantIndexLimit = 32;
+
+/// The DDS participants of a run, over all hosts: one per process (plant,
+/// middlebox, every agent) and the launcher's coordinator.
+int dds_participant_count(const Scenario& scenario);
+
+/// Participant indices 0..limit-1 a run of `participants` participants
+/// allows per host: participants + kParticipantIndexHeadroom.
+int participant_index_limit(int participants);
+
+/// The largest domain id at which `participants` participants keep every
+/// port below 65536 (-1 if none does).
+int highest_domain_for(int participants);
+
+/// Empty when `participants` participants fit the port range of `domain`;
+/// otherwise why not, with the limit and how to raise it, e.g. "140 DDS
+/// participants (indices 0..147) need UDP ports up to 65705 in domain 232,
+/// above 65535: use --domain 231 or lower (at most 62 participants fit
+/// domain 232)".
+std::string participant_port_problem(int domain, int participants);
+
+}  // namespace resbed

@@ -1,0 +1,51 @@
+#include "resbed/participant_budget.hpp"
+
+#include <algorithm>
+
+#include "resbed/scenario.hpp"
+
+namespace resbed {
+
+int dds_participant_count(const Scenario& scenario) {
+  constexpr int kPlant = 1, kMiddlebox = 1, kCoordinator = 1;
+  return scenario.agent_count() + kPlant + kMiddlebox + kCoordinator;
+}
+
+int participant_index_limit(int participants) { return std::max(participants, 1) + kParticipantIndexHeadroom; }
+
+namespace {
+bool fits(int domain, int participants) {
+  return RtpsPortMapping::unicast_data_port(domain, participant_index_limit(participants) - 1) <=
+         RtpsPortMapping::kHighestUdpPort;
+}
+/// The most participants whose indices fit `domain` (0 if none).
+int most_participants_in(int domain) {
+  const long long spare = RtpsPortMapping::kHighestUdpPort - RtpsPortMapping::unicast_data_port(domain, 0);
+  if (spare < 0) return 0;
+  const long long indices = spare / RtpsPortMapping::kParticipantGain + 1;
+  return static_cast<int>(std::max<long long>(0, indices - kParticipantIndexHeadroom));
+}
+}  // namespace
+
+int highest_domain_for(int participants) {
+  for (int domain = 232; domain >= 0; --domain)
+    if (fits(domain, participants)) return domain;
+  return -1;
+}
+
+std::string participant_port_problem(int domain, int participants) {
+  if (fits(domain, participants)) return "";
+  const int limit = participant_index_limit(participants);
+  const long long highest = RtpsPortMapping::unicast_data_port(domain, limit - 1);
+  std::string why = std::to_string(participants) + " DDS participants (indices 0.." + std::to_string(limit - 1) +
+                    " with headroom) need UDP ports up to " + std::to_string(highest) + " in domain " +
+                    std::to_string(domain) + ", above 65535 (RTPS port 7411 + 250 domain + 2 index); at most " +
+                    std::to_string(most_participants_in(domain)) + " participants fit domain " +
+                    std::to_string(domain);
+  const int highest_domain = highest_domain_for(participants);
+  if (highest_domain >= 0)
+    why += ": use --domain " + std::to_string(highest_domain) + " or lower";
+  return why;
+}
+
+}  // namespace resbed
