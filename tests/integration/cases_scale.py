@@ -1,0 +1,65 @@
+"""Runs that grow (issue 29): a generated grid of more agents than the former
+fixed limit of 32 DDS participants starts and gives the inproc digests, and
+a run whose ports would leave the UDP range at its domain is refused before
+anything starts."""
+import os
+import subprocess
+import sys
+
+from mp_support import BIN, ROOT, case, fail, out_dir, resbed, summary
+
+GENERATOR = os.path.join(ROOT, "tools", "generate_scenario.py")
+
+
+def generated(shape, agents, *options):
+    """The scenario tools/generate_scenario.py writes, as a file of the case's scratch directory."""
+    folder = out_dir(f"scale-{shape}{agents}-scenario")
+    os.makedirs(folder)
+    path = os.path.join(folder, f"{shape}{agents}.yaml")
+    subprocess.run([sys.executable, GENERATOR, shape, "--agents", str(agents), "--out", path, *options], check=True)
+    return path
+
+
+@case(timeout=400)
+def scale_forty_agents():
+    """40 agents (43 DDS participants, more than the former fixed 32) start over Cyclone; a
+    generated ring with DoS and FDI gives the same digests as inproc."""
+    scenario = generated("ring", 40, "--duration", "0.05", "--dos-fraction", "0.05", "--fdi-fraction", "0.05")
+    digests = {}
+    for transport in ("inproc", "cyclone"):
+        path = out_dir(f"scale-ring40-{transport}")
+        proc, wall = resbed("run", scenario, "--transport", transport, "--out", path, "--quiet", timeout=300)
+        if proc.returncode != 0:
+            fail(f"ring of 40 on {transport}: exit {proc.returncode}: {proc.stderr}")
+        s = summary(path)
+        if s["steps_completed"] != s["steps_planned"] or len(s["agents"]) != 40:
+            fail(f"ring of 40 on {transport} incomplete: {s['steps_completed']} of {s['steps_planned']} steps")
+        dropped = sum(a["dropped"] for a in s["attacks"] if a["kind"] == "dos")
+        altered = sum(a["altered"] for a in s["attacks"] if a["kind"] == "fdi")
+        if dropped == 0 or altered == 0:
+            fail(f"the generated ring's DoS dropped {dropped} and its FDI altered {altered} transmissions")
+        digests[transport] = {k: s[k] for k in ("trace_digest", "true_state_digest", "attack_log_digest")}
+        print(f"ring of 40 on {transport}: {wall:.1f} s wall (discovery included), digest {s['trace_digest']}")
+    if digests["cyclone"] != digests["inproc"]:
+        fail(f"cyclone and inproc differ: {digests}")
+
+
+@case(timeout=120)
+def scale_port_limit():
+    """A run whose participants' RTPS ports would pass 65535 at its domain is refused (exit 2,
+    nothing started) naming the limit and the highest domain that fits; so is a process started
+    by hand with that domain."""
+    scenario = generated("ring", 64)
+    path = out_dir("scale-port-limit")
+    proc, _ = resbed("run", scenario, "--transport", "cyclone", "--domain", "232", "--out", path, "--quiet",
+                     timeout=60)
+    want = "67 DDS participants (indices 0..74 with headroom) need UDP ports up to 65559 in domain 232, above 65535"
+    if proc.returncode != 2 or want not in proc.stderr or "use --domain 231 or lower" not in proc.stderr:
+        fail(f"--domain 232 with 64 agents: exit {proc.returncode}: {proc.stderr}")
+    if os.path.exists(os.path.join(path, "logs")):
+        fail("a refused run started processes (it has logs/)")
+    agent = subprocess.run([os.path.join(BIN, "resbed-agent"), "--scenario", scenario, "--out", path, "--transport",
+                            "cyclone", "--domain", "232", "--id", "1"], capture_output=True, text=True, timeout=60)
+    output = agent.stdout + agent.stderr
+    if agent.returncode != 2 or want not in output:
+        fail(f"resbed-agent --domain 232 by hand: exit {agent.returncode}: {output}")
