@@ -164,7 +164,8 @@ DomainRepair domain_repair() {
 ///    participants share the same port space and mapping). The example
 ///    below has the default limit 32.
 ///  - Internal: the repair timing of topic_qos() (domain_repair()):
-///    HeartbeatInterval = the heartbeat period, also its minimum for
+///    HeartbeatInterval = the heartbeat period (longer in a run of more
+///    than 12 participants, scaled_heartbeat()), also its minimum for
 ///    periodic (minsched) and asynchronous (min) heartbeats, so a writer with
 ///    unacknowledged data heartbeats every period; NackDelay = the reader's
 ///    heartbeat response delay (Cyclone answers a heartbeat that requires an
@@ -208,9 +209,26 @@ std::string peers_xml(const ResolvedNetwork& network) {
   return xml;
 }
 
-std::string default_config_xml(const ResolvedNetwork& network, int max_participant_index) {
+/// The heartbeat period of a domain of `participant_index_limit` indices:
+/// the table's period up to 12 participants (every committed scenario), and
+/// beyond that longer in proportion to the participants, so the heartbeats
+/// a writer sends its matched readers per second stay those of a
+/// 12-participant run. At 600 us, a 40-agent run (43 participants) never
+/// finished discovery within 90 s on 2 cores: every reliable writer with
+/// unacknowledged data (the discovery writers too) heartbeats every period
+/// to every reader, which starves the processes that should acknowledge
+/// (2 ms and 5 ms finished, docs/performance.md "Scale").
+std::chrono::microseconds scaled_heartbeat(std::chrono::microseconds heartbeat, int participant_index_limit) {
+  constexpr int kParticipantsAtTablePeriod = 12;
+  const int participants = participant_index_limit - kParticipantIndexHeadroom;
+  if (participants <= kParticipantsAtTablePeriod) return heartbeat;
+  return std::chrono::microseconds(heartbeat.count() * participants / kParticipantsAtTablePeriod);
+}
+
+std::string default_config_xml(const ResolvedNetwork& network, int participant_index_limit) {
+  const int max_participant_index = std::max(participant_index_limit, 1) - 1;
   const DomainRepair repair = domain_repair();
-  const long hb = static_cast<long>(repair.heartbeat.count());
+  const long hb = static_cast<long>(scaled_heartbeat(repair.heartbeat, participant_index_limit).count());
   const char* multicast = network.multicast ? "true" : "false";
   std::ostringstream xml;
   xml << "<CycloneDDS><Domain Id=\"any\">"
@@ -245,7 +263,7 @@ std::string default_config_xml(const ResolvedNetwork& network, int max_participa
 /// all traffic on loopback. CYCLONEDDS_URI is ignored by this backend.
 std::string cyclone_config_xml(const ResolvedNetwork& network, int participant_index_limit) {
   if (const char* env = std::getenv("RESBED_CYCLONE_CONFIG"); env != nullptr && *env != '\0') return env;
-  return default_config_xml(network, std::max(participant_index_limit, 1) - 1);
+  return default_config_xml(network, participant_index_limit);
 }
 
 /// One Cyclone domain instance of this process, shared by all transports
