@@ -500,6 +500,10 @@ int run_one(const RunOptions& requested, SignalWatcher& watcher) {
     summary["realtime"] = {{"factor", options.realtime.factor},
                            {"overrun", overrun_policy_text(options.realtime)},
                            {"recorded", false}};
+  if (stepping_start > wall_start)
+    // Wall time from the launcher's start to step 0: spawning the processes
+    // and the discovery barrier (inproc: building the nodes).
+    summary["wall_startup_s"] = std::chrono::duration<double>(stepping_start - wall_start).count();
   if (stepping_end > stepping_start && facts.steps_completed > 0) {
     // Wall time of the lockstep itself (barrier and shutdown excluded), per step.
     summary["wall_per_step_s"] =
