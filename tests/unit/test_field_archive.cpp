@@ -7,6 +7,9 @@
 
 #include "resbed/errors.hpp"
 #include "resbed/spec/archives.hpp"
+#include "resbed/spec/node.hpp"
+#include "resbed/spec/reader.hpp"
+#include "resbed/spec/writer.hpp"
 #include "resbed/spec/per_agent_list.hpp"
 #include "tests/support/scenario_test_support.hpp"
 
@@ -181,6 +184,45 @@ TEST(FieldArchive, OriginsReportAtTheNearestWrittenKey) {
   const ScenarioError absent = test_support::expect_error([&] { at.fail("integrator.rtol", "bad"); });
   EXPECT_EQ(absent.key(), "section.integrator.rtol");
   EXPECT_EQ(absent.line(), 1);  // the section itself
+}
+
+// A large structured matrix is written in the shorthand (so the resolved
+// scenario of 128 agents, each with a 128 x 128 consensus gain, stays within
+// the loader's node limit) and reads back to the same bits; a small or a
+// dense one stays a list of rows.
+TEST(MatrixWriter, LargeStructuredMatricesInShorthandThatReadsBackBitForBit) {
+  auto written = [](const Eigen::MatrixXd& M) {
+    Writer w;
+    w.begin_map();
+    w.key("M");
+    w.matrix(M);
+    w.end_map();
+    return w.str();
+  };
+  auto read_back = [](const std::string& text) { return matrix(*parse_yaml(text, "t.yaml").find("M"), "M"); };
+  Eigen::MatrixXd eye = Eigen::MatrixXd::Zero(128, 128);
+  eye.diagonal().setConstant(-2.0);
+  Eigen::MatrixXd diag = Eigen::MatrixXd::Zero(11, 11);
+  for (int i = 0; i < 11; ++i) diag(i, i) = 0.1 * i;
+  const Eigen::MatrixXd zeros = Eigen::MatrixXd::Zero(20, 7);
+  Eigen::MatrixXd dense = eye;
+  dense(0, 1) = 1.0;
+  Eigen::MatrixXd small = Eigen::MatrixXd::Zero(8, 8);  // the flagship's L: stays rows
+  small.diagonal().setConstant(-6.0);
+  EXPECT_EQ(written(eye), "M: {eye: 128, scale: -2}");
+  EXPECT_EQ(written(zeros), "M: {zeros: [20, 7]}");
+  EXPECT_NE(written(diag).find("M: {diag: [0, 0.1"), std::string::npos) << written(diag);
+  EXPECT_EQ(written(dense).find("eye"), std::string::npos);
+  EXPECT_EQ(written(small).find("eye"), std::string::npos);
+  for (const Eigen::MatrixXd& M : {eye, diag, zeros, dense, small}) {
+    const Eigen::MatrixXd back = read_back(written(M));
+    ASSERT_EQ(back.rows(), M.rows());
+    ASSERT_EQ(back.cols(), M.cols());
+    for (Eigen::Index i = 0; i < M.size(); ++i) {
+      EXPECT_EQ(back.data()[i], M.data()[i]);
+      EXPECT_EQ(std::signbit(back.data()[i]), std::signbit(M.data()[i]));
+    }
+  }
 }
 
 }  // namespace

@@ -1,6 +1,7 @@
 /// @file writer.cpp
 #include "resbed/spec/writer.hpp"
 
+#include <cmath>
 #include <yaml-cpp/yaml.h>
 
 #include "resbed/errors.hpp"
@@ -45,6 +46,42 @@ void Writer::matrix(const Eigen::MatrixXd& M) {
     e << YAML::Flow << YAML::BeginMap << YAML::Key << "zeros" << YAML::Value << YAML::Flow << YAML::BeginSeq
       << M.rows() << M.cols() << YAML::EndSeq << YAML::EndMap;
     return;
+  }
+  // A large matrix with structure is written in the shorthand that reads
+  // back to the same bits (reader.cpp matrix(): off the diagonal +0), so a
+  // resolved scenario of many agents (an n x n consensus gain per agent)
+  // stays within the loader's node limit; small ones stay rows.
+  constexpr Eigen::Index kShorthandAbove = 100;
+  if (M.size() > kShorthandAbove) {
+    auto plus_zero = [](double v) { return v == 0.0 && !std::signbit(v); };
+    bool off_diagonal_zero = true, all_zero = true;
+    for (Eigen::Index i = 0; i < M.rows(); ++i)
+      for (Eigen::Index j = 0; j < M.cols(); ++j) {
+        if (!plus_zero(M(i, j))) {
+          all_zero = false;
+          if (i != j) off_diagonal_zero = false;
+        }
+      }
+    if (all_zero) {
+      e << YAML::Flow << YAML::BeginMap << YAML::Key << "zeros" << YAML::Value << YAML::Flow << YAML::BeginSeq
+        << M.rows() << M.cols() << YAML::EndSeq << YAML::EndMap;
+      return;
+    }
+    if (M.rows() == M.cols() && off_diagonal_zero) {
+      const Eigen::VectorXd d = M.diagonal();
+      bool constant = true;
+      for (Eigen::Index i = 1; i < d.size(); ++i)
+        constant = constant && d(i) == d(0) && std::signbit(d(i)) == std::signbit(d(0));
+      if (constant) {
+        e << YAML::Flow << YAML::BeginMap << YAML::Key << "eye" << YAML::Value << M.rows() << YAML::Key << "scale"
+          << YAML::Value << fmt(d(0)) << YAML::EndMap;
+      } else {
+        e << YAML::Flow << YAML::BeginMap << YAML::Key << "diag" << YAML::Value;
+        vector(d);
+        e << YAML::EndMap;
+      }
+      return;
+    }
   }
   if (M.rows() == 1) e << YAML::Flow;
   e << YAML::BeginSeq;
