@@ -101,6 +101,42 @@ std::string failure_line(const std::vector<std::string>& tail) {
   return "(the run printed nothing)";
 }
 
+/// The marker a --dry-run line appends to its run's launcher.log when the
+/// run fails: "resbed sweep: exit 2".
+constexpr const char* kExitMarker = "resbed sweep: exit ";
+
+/// A --dry-run line: the run, its output into its launcher.log and, when it
+/// fails, the exit code after it (the line then fails with that code too).
+std::string dry_run_line(const sweep::PlannedRun& run) {
+  const std::string log = shell_word(run.out_dir + "/launcher.log");
+  return shell_line(run.argv) + " > " + log + " 2>&1 || { c=$?; echo \"" + kExitMarker + "$c\" >> " + log +
+         "; exit $c; }";
+}
+
+/// What a run's launcher.log says of a run that a --dry-run line ran
+/// without completing it: its exit code and failure, as the sweep's own
+/// jobs record them; nullopt when it has no launcher.log (never started).
+struct LoggedEnd {
+  int exit_code = -1;
+  std::string failure;
+};
+std::optional<LoggedEnd> logged_end(const std::string& log_path) {
+  std::ifstream in(log_path);
+  if (!in) return std::nullopt;
+  std::vector<std::string> tail;
+  std::optional<int> exit_code;
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind(kExitMarker, 0) == 0) {
+      exit_code = std::atoi(line.c_str() + std::strlen(kExitMarker));
+      continue;
+    }
+    tail.push_back(line);
+    if (tail.size() > ChildExit::kTailLines) tail.erase(tail.begin());
+  }
+  if (exit_code) return LoggedEnd{*exit_code, "exit " + std::to_string(*exit_code) + ": " + failure_line(tail)};
+  return LoggedEnd{-1, "no end recorded (the run was killed, or is still running): " + failure_line(tail)};
+}
+
 /// What became of a run of the plan.
 struct Outcome {
   enum class State { kPending, kSkipped, kSucceeded, kFailed, kNotRun } state = State::kPending;
@@ -200,7 +236,14 @@ int sweep_scenarios(const SweepOptions& options) {
                               {"seed", run.seed}, {"overrides", run.overrides}, {"command", shell_line(run.argv)}});
     write_table(spec.out_dir + "/sweep.json", plan.dump(2) + "\n");
     if (options.dry_run) {
-      for (const sweep::PlannedRun& run : runs) std::printf("%s\n", shell_line(run.argv).c_str());
+      // Each line writes its run's launcher.log, and on failure its exit
+      // code there, so --collect reports a failed line (a failed array task)
+      // as a failed run with its reason, as --jobs does. The run directories
+      // are made and marked here for that log (the run then claims them).
+      for (const sweep::PlannedRun& run : runs) {
+        mark_run_directory(run.out_dir);
+        std::printf("%s\n", dry_run_line(run).c_str());
+      }
       std::fflush(stdout);
       std::fprintf(stderr, "resbed sweep: %zu runs (%zu scenarios x %zu cells x %zu seeds)%s; the plan is in %s/sweep.json\n",
                    runs.size(), spec.scenario_paths.size(), cells.size(), spec.seeds.size(),
@@ -275,8 +318,20 @@ int sweep_scenarios(const SweepOptions& options) {
     if (outcomes[run.index].state == Outcome::State::kPending) pending.push_back(run.index);
   if (options.collect_only) {
     for (const std::size_t r : pending) {
-      outcomes[r].state = Outcome::State::kNotRun;
-      outcomes[r].failure = "not run";
+      const std::optional<LoggedEnd> end = logged_end(runs[r].out_dir + "/launcher.log");
+      if (!end) {
+        outcomes[r].state = Outcome::State::kNotRun;
+        outcomes[r].failure = "not run";
+        continue;
+      }
+      // A --dry-run line ran it and it did not complete: failed, with the
+      // failure its summary names, else its exit code and last words.
+      outcomes[r].state = Outcome::State::kFailed;
+      outcomes[r].exit_code = end->exit_code;
+      const nlohmann::json s = nlohmann::json::parse(read_text(runs[r].out_dir + "/summary.json"), nullptr, false);
+      outcomes[r].failure = s.is_object() && s.contains("failure") && s["failure"].is_string()
+                                ? s["failure"].get<std::string>()
+                                : end->failure;
     }
     pending.clear();
   }
