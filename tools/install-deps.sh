@@ -22,6 +22,8 @@ packages=(
   python3-matplotlib python3-numpy python3-yaml python3-cvxopt iproute2 util-linux nftables
   # GNU parallel: runs the command lines of `resbed sweep --dry-run` (its test; docs/sweeps.md)
   parallel
+  # a one-node Slurm cluster for the test of the sweep's job-array route (mp_sweep_slurm; docs/sweeps.md)
+  slurmctld slurmd slurm-client munge
 )
 
 missing=()

@@ -28,7 +28,7 @@ foreach(line IN LISTS resbed_mp_cases)
   add_test(NAME mp_${case}
            COMMAND ${CMAKE_SOURCE_DIR}/tools/netns-run.sh ${RESBED_PY} ${RESBED_MP} ${case}
            WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
-  set_tests_properties(mp_${case} PROPERTIES LABELS "${labels}" TIMEOUT ${timeout}
+  set_tests_properties(mp_${case} PROPERTIES LABELS "${labels}" TIMEOUT ${timeout} SKIP_RETURN_CODE 77
                        ENVIRONMENT "RESBED_BIN=${CMAKE_BINARY_DIR}/bin;RESBED_TMP=${CMAKE_BINARY_DIR}/test-runs")
 endforeach()
 # Issue 14: a run split across three network namespaces joined by a bridge

@@ -3,6 +3,7 @@ statistics, the report, resuming, GNU parallel, a failed run."""
 import math
 import os
 import signal
+import sys
 import subprocess
 import time
 
@@ -147,3 +148,160 @@ def sweep():
     if proc.returncode != 0 or "1 already complete, 3 to run" not in proc.stderr:
         fail(f"resumed sweep: {proc.returncode} {proc.stderr}")
     print("interrupted after the first run:", states, "; resumed: 3 runs to go, all ok")
+
+
+class SlurmCluster:
+    """A one-node Slurm cluster of Debian's slurm-wlm on this machine, everything in `folder`:
+    a munge key and munged on its own socket, a generated slurm.conf, slurmctld and slurmd
+    (root, inside the test's network namespace, so their ports meet nothing else). stop()
+    ends the three daemons by their pids; nothing outside `folder` is written."""
+    PROGRAMS = ("mungekey", "munged", "slurmctld", "slurmd", "sbatch", "sinfo")
+
+    def __init__(self, folder):
+        import shutil
+        import socket
+        missing = [p for p in self.PROGRAMS if shutil.which(p) is None and not os.path.exists("/usr/sbin/" + p)]
+        if missing:
+            print(f"SKIP: Slurm is not installed ({', '.join(missing)} missing; tools/install-deps.sh installs it)")
+            sys.exit(77)
+        if os.getuid() != 0:
+            print("SKIP: a one-node Slurm cluster needs root (slurmd starts the jobs as their users)")
+            sys.exit(77)
+        self.folder = folder
+        self.pids = []
+        # Slurm binds its ports through getaddrinfo(AI_ADDRCONFIG), which finds nothing in a
+        # namespace whose only address is 127.0.0.1: give this private namespace's lo a second
+        # address (never outside a private namespace: there the host's addresses serve).
+        if os.readlink("/proc/self/ns/net") != os.readlink(f"/proc/{os.getppid()}/ns/net"):
+            subprocess.run(["ip", "addr", "add", "10.254.0.1/32", "dev", "lo"], check=True)
+        for sub in ("munge", "state", "spool", "log"):
+            os.makedirs(os.path.join(folder, sub), mode=0o700)
+        munge = os.path.join(folder, "munge")
+        self.socket = os.path.join(munge, "munge.socket")
+        subprocess.run(["mungekey", "-c", "-k", os.path.join(munge, "munge.key")], check=True)
+        subprocess.run(["munged", "-f", "--key-file", os.path.join(munge, "munge.key"), "--socket", self.socket,
+                        "--pid-file", os.path.join(munge, "munged.pid"), "--log-file", os.path.join(munge, "munged.log"),
+                        "--seed-file", os.path.join(munge, "munged.seed")], check=True)
+        self.pids.append(self._pid(os.path.join(munge, "munged.pid")))
+        host = socket.gethostname().split(".")[0]
+        self.conf = os.path.join(folder, "slurm.conf")
+        with open(self.conf, "w") as f:
+            f.write(f"""ClusterName=resbedtest
+SlurmctldHost={host}(127.0.0.1)
+SlurmctldPort=26817
+SlurmdPort=26818
+AuthType=auth/munge
+AuthInfo=socket={self.socket}
+CredType=cred/munge
+SlurmUser=root
+SlurmdUser=root
+StateSaveLocation={folder}/state
+SlurmdSpoolDir={folder}/spool
+SlurmctldPidFile={folder}/slurmctld.pid
+SlurmdPidFile={folder}/slurmd.pid
+SlurmctldLogFile={folder}/log/slurmctld.log
+SlurmdLogFile={folder}/log/slurmd.log
+ProctrackType=proctrack/linuxproc
+TaskPlugin=task/none
+SelectType=select/cons_tres
+SelectTypeParameters=CR_Core
+JobAcctGatherType=jobacct_gather/none
+AccountingStorageType=accounting_storage/none
+MpiDefault=none
+MailProg=/bin/true
+SwitchType=switch/none
+ReturnToService=2
+NodeName={host} NodeAddr=127.0.0.1 CPUs={os.cpu_count()} State=UNKNOWN
+PartitionName=test Nodes=ALL Default=YES MaxTime=INFINITE State=UP
+""")
+        self.env = dict(os.environ, SLURM_CONF=self.conf)
+        try:
+            for daemon, pid_file in (("slurmctld", "slurmctld.pid"), ("slurmd", "slurmd.pid")):
+                args = [daemon, "-f", self.conf] + (["-i"] if daemon == "slurmctld" else [])
+                subprocess.run(args, check=True, env=self.env)
+                self.pids.append(self._pid(os.path.join(folder, pid_file)))
+        except (OSError, subprocess.CalledProcessError) as e:
+            self.stop()
+            fail(f"the one-node Slurm cluster did not start ({e}); see {folder}/log")
+        deadline = time.monotonic() + 60
+        while time.monotonic() < deadline:  # polling: the node registers with the controller on its own
+            proc = subprocess.run(["sinfo", "-h", "-o", "%T"], capture_output=True, text=True, env=self.env)
+            if proc.stdout.strip() == "idle":
+                return
+            time.sleep(0.5)
+        self.stop()
+        fail(f"the one-node Slurm cluster did not come up: sinfo says {proc.stdout!r} {proc.stderr!r}")
+
+    @staticmethod
+    def _pid(path):
+        deadline = time.monotonic() + 30
+        while not os.path.exists(path) and time.monotonic() < deadline:  # the daemon writes it once it forked
+            time.sleep(0.05)
+        if not os.path.exists(path):
+            raise OSError(f"no {path} after 30 s")
+        with open(path) as f:
+            return int(f.read().strip())
+
+    def stop(self):
+        for pid in reversed(self.pids):
+            try:
+                os.kill(pid, signal.SIGTERM)
+            except ProcessLookupError:
+                pass
+        for pid in reversed(self.pids):
+            deadline = time.monotonic() + 30
+            while os.path.exists(f"/proc/{pid}") and time.monotonic() < deadline:
+                time.sleep(0.05)
+
+
+@case(timeout=600)
+def sweep_slurm():
+    """The Slurm route of docs/sweeps.md, for real: a one-node Slurm cluster runs the --dry-run
+    lines of a shortened sweep as a job array (sbatch --array --wait); --collect then gives the
+    same runs.csv and aggregate.csv as --jobs 2, and the failed array tasks are failed runs with
+    their reason."""
+    work = out_dir("sweep-slurm")
+    os.makedirs(work)
+    nogains = os.path.join(work, "ch3_nogains.yaml")
+    with open(CH3[0]) as f:
+        text = f.read()
+    with open(nogains, "w") as f:
+        f.write("\n".join(l for l in text.splitlines() if not l.startswith("gains_file:"))
+                .replace("name: ch3_fdi", "name: ch3_nogains"))
+    grid = ["sweep", CH3[0], nogains, "--seeds", "1-2", "--transport", "inproc", "--set", "duration=2"]
+    by_jobs, by_slurm = os.path.join(work, "jobs"), os.path.join(work, "slurm")
+    proc, _ = resbed(*grid, "--jobs", "2", "--out", by_jobs)
+    if proc.returncode != 1:
+        fail(f"--jobs 2 sweep with a failing scenario exited {proc.returncode}: {proc.stderr}")
+    proc, _ = resbed(*grid, "--out", by_slurm, "--dry-run")
+    commands = os.path.join(work, "commands.txt")
+    with open(commands, "w") as f:
+        f.write(proc.stdout)
+    if proc.returncode != 0 or len(proc.stdout.splitlines()) != 4:
+        fail(f"--dry-run: {proc.returncode} {proc.stdout} {proc.stderr}")
+    script = os.path.join(work, "run-one.sh")
+    with open(script, "w") as f:  # the recipe of docs/sweeps.md
+        f.write(f"#!/bin/sh\neval \"$(sed -n \"${{SLURM_ARRAY_TASK_ID}}p\" {commands})\"\n")
+    cluster = SlurmCluster(os.path.join(work, "cluster"))
+    try:
+        array = subprocess.run(["sbatch", "--wait", "--array=1-4", "-D", work, "-o", os.path.join(work, "task-%a.out"),
+                                script], capture_output=True, text=True, env=cluster.env, timeout=400)
+    finally:
+        cluster.stop()
+    if array.returncode == 0 or "Submitted batch job" not in array.stdout:
+        fail(f"sbatch --wait of an array with failing tasks exited {array.returncode}: {array.stdout} {array.stderr}")
+    proc, _ = resbed(*grid, "--out", by_slurm, "--collect")
+    if proc.returncode != 1 or "2 ok (2 complete before this call), 2 failed, 0 not run" not in proc.stderr:
+        fail(f"--collect after the Slurm array: {proc.returncode} {proc.stderr}")
+    jobs, slurm = timing_free(read_runs_csv(by_jobs)), timing_free(read_runs_csv(by_slurm))
+    if jobs != slurm:
+        fail(f"the runs of the Slurm array differ from those of --jobs 2:\n{jobs}\n{slurm}")
+    failed = [r for r in slurm if r["status"] == "failed"]
+    if len(failed) != 2 or not all("no designed gains" in r["failure"] and r["exit_code"] == "1" for r in failed):
+        fail(f"the failed array tasks: {failed}")
+    with open(os.path.join(by_jobs, "aggregate.csv")) as f1, open(os.path.join(by_slurm, "aggregate.csv")) as f2:
+        strip = lambda rows: [r for r in rows if "wall" not in r and "real_time_factor" not in r]
+        if strip(f1.read().splitlines()) != strip(f2.read().splitlines()):
+            fail("aggregate.csv of the Slurm array differs from --jobs 2")
+    print("a one-node Slurm cluster ran the 4 printed lines as a job array; runs.csv and aggregate.csv equal those "
+          "of --jobs 2; failed task:", failed[0]["failure"])
