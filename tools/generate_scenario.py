@@ -115,7 +115,7 @@ def generate(shape, n, coupling, gain, consensus, duration, step, seed, dos_frac
         "topology": {"laplacian": laplacian},
         "agent_defaults": {
             "algorithm": "luenberger",
-            "luenberger": {"augmented": False, "L": {"eye": n, "scale": number(-consensus)}, "z0": 0},
+            "luenberger": {"augmented": False, "L": {"eye": n, "scale": number(-consensus)}},
         },
         "agents": [{"id": i, "luenberger": {"K": [[number(gain) if k == i else 0] for k in range(1, n + 1)]}}
                    for i in range(1, n + 1)],

@@ -230,6 +230,16 @@ int run_one(const RunOptions& requested, SignalWatcher& watcher) {
     std::fprintf(stderr, "resbed: %s\n", e.what());
     return 2;
   }
+  // Every process loads the resolved scenario, every default written out:
+  // it must stay within the loader's limits too (spec/limits.hpp), or no
+  // process could start.
+  try {
+    spec::parse_yaml(resolved, "scenario.yaml (resolved from " + options.scenario_path + ")");
+  } catch (const ScenarioError& e) {
+    std::fprintf(stderr, "resbed: %s: the resolved scenario that every process loads is too large: %s\n",
+                 spec::printable(options.scenario_path, 4096).c_str(), e.what());
+    return 2;
+  }
   if (!options.spawn && options.transport == "inproc") {
     std::fprintf(stderr, "resbed: --no-spawn needs a DDS transport (cyclone, fastdds or mixed), not inproc\n");
     return 2;

@@ -2,6 +2,8 @@
 /// WriteArchive (archives.hpp): a field list writes its canonical YAML.
 #include "resbed/spec/archives.hpp"
 
+#include <cmath>
+
 namespace resbed::spec {
 
 bool WriteArchive::key(const std::string& k, const FieldOptions& o) {
@@ -36,7 +38,19 @@ void WriteArchive::matrix(const std::string& k, Eigen::MatrixXd& v, const FieldO
   if (key(k, o)) w_.matrix(v);
 }
 void WriteArchive::vector(const std::string& k, Eigen::VectorXd& v, const FieldOptions& o) {
-  if (key(k, o)) w_.vector(v);
+  if (!key(k, o)) return;
+  // A long constant vector of a known size as its one number ("all entries
+  // equal", reader.cpp vector()), as Writer::matrix() writes large
+  // structured matrices: the resolved scenario of many agents stays within
+  // the loader's node limit.
+  constexpr Eigen::Index kShorthandAbove = 100;
+  bool constant = o.size >= 0 && v.size() == o.size && v.size() > kShorthandAbove;
+  for (Eigen::Index i = 1; constant && i < v.size(); ++i)
+    constant = v(i) == v(0) && std::signbit(v(i)) == std::signbit(v(0));
+  if (constant)
+    w_.number(v(0));
+  else
+    w_.vector(v);
 }
 void WriteArchive::integers(const std::string& k, std::vector<int>& v, const FieldOptions& o) {
   if (!key(k, o)) return;
