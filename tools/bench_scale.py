@@ -1,0 +1,102 @@
+#!/usr/bin/python3
+"""Step cost and start-up time against the number of agents, side by side in
+one run (issue 29, docs/performance.md "Scale").
+
+For every N of --agents, tools/generate_scenario.py writes a ring of N
+agents (N generators, one Luenberger estimator each, its DoS and FDI set);
+each is run on every transport of --transports, round after round
+(--repeat), interleaved (N = 4 inproc, N = 4 cyclone, N = 16 inproc, ...),
+so a noisy shared machine affects all cells alike. Every DDS run gets a
+fresh private network namespace whose only interface is lo (unshare --net,
+root). Reported per cell, medians over the rounds:
+  step     summary.json wall_per_step_s (the lockstep alone)
+  startup  summary.json wall_startup_s (spawn + discovery barrier)
+  ratio    the cell's step over the inproc step of the same N
+and the digest, which must be the same on every transport of an N (a
+differing one is flagged). A run that fails is a row with its reason.
+
+usage: /usr/bin/python3 tools/bench_scale.py [--agents 4,16,64,128] [--transports inproc,cyclone]
+         [--seconds 1] [--repeat 1] [--bin build/bin] [--out /tmp/resbed-bench-scale]
+"""
+import argparse
+import json
+import os
+import shlex
+import statistics
+import subprocess
+import sys
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+
+
+def namespace_command(argv):
+    script = "ip link set lo up && ip link set lo multicast on && exec " + " ".join(shlex.quote(a) for a in argv)
+    return ["unshare", "--net", "sh", "-c", script]
+
+
+def run(bin_dir, scenario, transport, out, timeout):
+    argv = [os.path.join(bin_dir, "resbed"), "run", scenario, "--transport", transport, "--out", out, "--quiet"]
+    command = argv if transport == "inproc" else namespace_command(argv)
+    try:
+        proc = subprocess.run(command, capture_output=True, text=True, timeout=timeout)
+    except subprocess.TimeoutExpired:
+        return {"error": f"no end within {timeout} s"}
+    if proc.returncode != 0:
+        return {"error": (proc.stderr.strip().splitlines() or [f"exit {proc.returncode}"])[0][:160]}
+    with open(os.path.join(out, "summary.json")) as f:
+        s = json.load(f)
+    return {"step": s["wall_per_step_s"], "startup": s.get("wall_startup_s"), "digest": s["trace_digest"]}
+
+
+def us(seconds):
+    return f"{seconds * 1e6:.0f} us"
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--agents", default="4,16,64,128")
+    parser.add_argument("--transports", default="inproc,cyclone")
+    parser.add_argument("--seconds", type=float, default=1.0, help="simulated time per run [s] (h = 1 ms)")
+    parser.add_argument("--repeat", type=int, default=1)
+    parser.add_argument("--bin", default="build/bin")
+    parser.add_argument("--out", default="/tmp/resbed-bench-scale")
+    parser.add_argument("--timeout", type=float, default=1800, help="per run [s]")
+    a = parser.parse_args()
+    sizes = [int(n) for n in a.agents.split(",")]
+    transports = a.transports.split(",")
+    os.makedirs(a.out, exist_ok=True)
+    scenarios = {}
+    for n in sizes:
+        path = os.path.join(a.out, f"ring{n}.yaml")
+        subprocess.run([sys.executable, os.path.join(HERE, "generate_scenario.py"), "ring", "--agents", str(n),
+                        "--duration", str(a.seconds), "--out", path], check=True)
+        scenarios[n] = path
+    results = {}
+    for round_ in range(a.repeat):
+        for n in sizes:
+            for t in transports:
+                r = run(a.bin, scenarios[n], t, os.path.join(a.out, f"ring{n}-{t}"), a.timeout)
+                results.setdefault((n, t), []).append(r)
+                print(f"round {round_ + 1}: N = {n} {t}: {r}", file=sys.stderr, flush=True)
+
+    print("| N | transport | step | startup | step / inproc step | digest |")
+    print("|---|---|---|---|---|---|")
+    for n in sizes:
+        ok = {t: [r for r in results[(n, t)] if "error" not in r] for t in transports}
+        inproc = statistics.median(r["step"] for r in ok["inproc"]) if ok.get("inproc") else None
+        digests = {r["digest"] for t in transports for r in ok[t]}
+        for t in transports:
+            if not ok[t]:
+                print(f"| {n} | {t} | failed: {results[(n, t)][0]['error']} | | | |")
+                continue
+            step = statistics.median(r["step"] for r in ok[t])
+            startups = [r["startup"] for r in ok[t] if r["startup"] is not None]
+            startup = f"{statistics.median(startups):.2f} s" if startups else "-"
+            ratio = f"{step / inproc:.1f}x" if inproc else "-"
+            digest = ok[t][0]["digest"] + ("" if len(digests) == 1 else " **differs**")
+            print(f"| {n} | {t} | {us(step)} | {startup} | {ratio} | {digest} |")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
