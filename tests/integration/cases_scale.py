@@ -28,7 +28,9 @@ def scale_forty_agents():
     digests = {}
     for transport in ("inproc", "cyclone"):
         path = out_dir(f"scale-ring40-{transport}")
-        proc, wall = resbed("run", scenario, "--transport", transport, "--out", path, "--quiet", timeout=300)
+        # A generous discovery timeout: 43 processes on 2 shared cores (docs/performance.md "Scale").
+        proc, wall = resbed("run", scenario, "--transport", transport, "--out", path, "--quiet",
+                            "--set", "lockstep.discovery_timeout=150", timeout=300)
         if proc.returncode != 0:
             fail(f"ring of 40 on {transport}: exit {proc.returncode}: {proc.stderr}")
         s = summary(path)
