@@ -20,7 +20,7 @@ def generated(shape, agents, *options):
     return path
 
 
-@case(timeout=400)
+@case(timeout=400, serial=True)  # 43 processes: alone, so the parallel suite does not stall its steps
 def scale_forty_agents():
     """40 agents (43 DDS participants, more than the former fixed 32) start over Cyclone; a
     generated ring with DoS and FDI gives the same digests as inproc."""
