@@ -144,14 +144,6 @@ dds::DomainParticipantQos participant_qos(const TransportOptions& options) {
   // times as there are indices (Fast DDS's default of 100 would stop a run
   // of more than 100 participants on one host).
   builtin.mutation_tries = index_limit;
-  // A remote participant's lease: 300 s instead of 20 s. resbed detects a
-  // dead or silent process itself (the supervisor, the step timeout). Both
-  // Fast DDS 2.9 failures seen with 43 participants on 2 loaded cores lie in
-  // the lease check and removal of a remote participant (an assertion in
-  // PDP::check_remote_participant_liveliness; PDP::remove_remote_participant
-  // deadlocked against the timer thread); a long lease keeps a starved
-  // participant from expiring (docs/performance.md "Scale").
-  builtin.discovery_config.leaseDuration = eprosima::fastrtps::Duration_t(300, 0);
 
   // Unicast initial peers: 127.0.0.1 with port 0, which the UDP transport
   // expands to the SPDP unicast ports of participant ids
