@@ -26,6 +26,7 @@ void register_all(Registry& registry) {
   ch4::register_kinds(registry);
   ch5::register_kinds(registry);
   ch6::register_kinds(registry);
+  register_fmu(registry);  // last: the kinds' listings keep their order
 }
 
 void register_all() { register_all(resbed::registry()); }
