@@ -30,7 +30,8 @@ foreach(line IN LISTS resbed_mp_cases)
            COMMAND ${CMAKE_SOURCE_DIR}/tools/netns-run.sh ${RESBED_PY} ${RESBED_MP} ${case}
            WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
   # Each case its own scratch directory: the suite runs in parallel (ctest -j).
-  set_tests_properties(mp_${case} PROPERTIES LABELS "${labels}" TIMEOUT ${timeout}
+  # A case that cannot run here (e.g. no Slurm installed) exits 77: skipped.
+  set_tests_properties(mp_${case} PROPERTIES LABELS "${labels}" TIMEOUT ${timeout} SKIP_RETURN_CODE 77
                        ENVIRONMENT "RESBED_BIN=${CMAKE_BINARY_DIR}/bin;RESBED_TMP=${CMAKE_BINARY_DIR}/test-runs/${case}")
   if(serial STREQUAL "serial")
     set_tests_properties(mp_${case} PROPERTIES RUN_SERIAL TRUE)
