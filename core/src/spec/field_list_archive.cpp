@@ -24,6 +24,25 @@ std::string value_text(const Eigen::MatrixXd& M) {
   return out + "]";
 }
 
+std::string value_text(const Node& n) {
+  switch (n.kind) {
+    case Node::Kind::kNull: return "null";
+    case Node::Kind::kScalar: return n.is_plain_scalar() ? printable(n.scalar) : "\"" + printable(n.scalar) + "\"";
+    case Node::Kind::kSeq: {
+      std::string out = "[";
+      for (std::size_t i = 0; i < n.items.size(); ++i) out += (i ? ", " : "") + value_text(n.items[i]);
+      return out + "]";
+    }
+    case Node::Kind::kMap: {
+      std::string out = "{";
+      for (std::size_t i = 0; i < n.keys.size(); ++i)
+        out += (i ? ", " : "") + printable(n.keys[i]) + ": " + value_text(n.values[i]);
+      return out + "}";
+    }
+  }
+  return "?";
+}
+
 std::string FieldListArchive::at(const std::string& key) const {
   return key.empty() ? paths_.back() : child(paths_.back(), key);
 }
@@ -49,6 +68,8 @@ void FieldListArchive::integers(const std::string& k, std::vector<int>& v, const
   for (std::size_t i = 0; i < v.size(); ++i) out += (i ? ", " : "") + std::to_string(v[i]);
   add(k, o, out + "]");
 }
+
+void FieldListArchive::tree(const std::string& k, Node& v, const FieldOptions& o) { add(k, o, value_text(v)); }
 
 bool FieldListArchive::begin_map(const std::string& k, const FieldOptions& o) {
   if (o.read_only) return false;

@@ -124,6 +124,15 @@ void ReadArchive::text(const std::string& key, std::string& v, const FieldOption
   v = std::move(s);
 }
 
+void ReadArchive::tree(const std::string& key, Node& v, const FieldOptions& o) {
+  if (const Node* n = take(key, o)) v = *n;
+}
+
+std::string ReadArchive::origin_file(const std::string& key) const {
+  const Node* n = find(key, FieldOptions{});
+  return n != nullptr ? n->file : frames_.back().node->file;
+}
+
 void ReadArchive::choice(const std::string& key, std::string& name, const std::vector<std::string>& names,
                          const std::string& what, const FieldOptions& o) {
   const Node* n = take(key, o);

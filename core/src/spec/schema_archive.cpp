@@ -75,6 +75,10 @@ void SchemaArchive::integers(const std::string& k, std::vector<int>&, const Fiel
   add(k, FieldInfo::Kind::kValue, ranged ? "list of integers in " + range : "list of integers", o);
 }
 
+void SchemaArchive::tree(const std::string& k, Node&, const FieldOptions& o) {
+  add(k, FieldInfo::Kind::kValue, "any YAML value", o);
+}
+
 bool SchemaArchive::begin_map(const std::string& k, const FieldOptions& o) {
   stack_.push_back(&add(k, FieldInfo::Kind::kMap, "map", o));
   return true;

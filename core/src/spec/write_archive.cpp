@@ -1,6 +1,9 @@
 /// @file write_archive.cpp
 /// WriteArchive (archives.hpp): a field list writes its canonical YAML.
+#include <algorithm>
+
 #include "resbed/spec/archives.hpp"
+#include "resbed/spec/node.hpp"
 
 namespace resbed::spec {
 
@@ -43,6 +46,34 @@ void WriteArchive::integers(const std::string& k, std::vector<int>& v, const Fie
   w_.begin_seq(true);
   for (int i : v) w_.integer(i);
   w_.end_seq();
+}
+
+namespace {
+void write_tree(Writer& w, const Node& n) {
+  switch (n.kind) {
+    case Node::Kind::kNull: w.text("null"); return;
+    case Node::Kind::kScalar: n.is_plain_scalar() ? w.text(n.scalar) : w.quoted(n.scalar); return;
+    case Node::Kind::kSeq: {
+      const bool flat = std::all_of(n.items.begin(), n.items.end(), [](const Node& i) { return i.is_scalar(); });
+      w.begin_seq(flat);
+      for (const Node& item : n.items) write_tree(w, item);
+      w.end_seq();
+      return;
+    }
+    case Node::Kind::kMap:
+      w.begin_map(n.keys.empty());
+      for (std::size_t i = 0; i < n.keys.size(); ++i) {
+        w.key(n.keys[i]);
+        write_tree(w, n.values[i]);
+      }
+      w.end_map();
+      return;
+  }
+}
+}  // namespace
+
+void WriteArchive::tree(const std::string& k, Node& v, const FieldOptions& o) {
+  if (key(k, o)) write_tree(w_, v);
 }
 
 bool WriteArchive::begin_map(const std::string& k, const FieldOptions& o) {

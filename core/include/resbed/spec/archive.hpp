@@ -45,6 +45,8 @@
 
 namespace resbed::spec {
 
+struct Node;
+
 /// How the absence of a field reads.
 enum class Presence {
   kOptional,  ///< absent: the member keeps its value (the default)
@@ -195,6 +197,11 @@ class Archive {
   void visit(const std::string& key, std::vector<int>& v, const FieldOptions& o = {}) { integers(key, v, o); }
   /// `integrator: {rtol, atol, max_internal_step, max_num_steps}` (CVODE settings).
   void visit(const std::string& key, IntegratorSpec& v, const FieldOptions& o = {});
+  /// A free-form YAML value kept as its tree (the `params:` a user's Python
+  /// class receives): read as written (file and line kept), written back
+  /// as it was, compared as its canonical text. Its contents are the
+  /// consumer's to check.
+  void visit(const std::string& key, Node& v, const FieldOptions& o = {}) { tree(key, v, o); }
   /// An enum, written as its name in `choices`.
   template <class E>
   void visit(const std::string& key, E& value, const Choices<E>& choices, const FieldOptions& o = {}) {
@@ -275,6 +282,12 @@ class Archive {
   virtual bool present(const std::string& key) const = 0;
   /// Reading: the key path of `key` in the current map ("plant.sensors"). Other modes: `key`.
   virtual std::string path(const std::string& key) const = 0;
+  /// Reading: the file in which `key` of the current map is written (the
+  /// map's own file if absent), to resolve a path it names against. Other modes: "".
+  virtual std::string origin_file(const std::string& key) const {
+    (void)key;
+    return "";
+  }
 
  protected:
   virtual void number(const std::string& key, double& v, const FieldOptions& o) = 0;
@@ -287,6 +300,7 @@ class Archive {
   virtual void matrix(const std::string& key, Eigen::MatrixXd& v, const FieldOptions& o) = 0;
   virtual void vector(const std::string& key, Eigen::VectorXd& v, const FieldOptions& o) = 0;
   virtual void integers(const std::string& key, std::vector<int>& v, const FieldOptions& o) = 0;
+  virtual void tree(const std::string& key, Node& v, const FieldOptions& o) = 0;
   /// false: skip the map (absent and optional, or omitted).
   virtual bool begin_map(const std::string& key, const FieldOptions& o) = 0;
   virtual void end_map() = 0;

@@ -51,6 +51,7 @@ class ReadArchive final : public Archive {
   void check(bool ok, const std::string& key, const std::string& reason) override;
   bool present(const std::string& key) const override;
   std::string path(const std::string& key) const override;
+  std::string origin_file(const std::string& key) const override;
 
  protected:
   void number(const std::string& key, double& v, const FieldOptions& o) override;
@@ -62,6 +63,7 @@ class ReadArchive final : public Archive {
   void matrix(const std::string& key, Eigen::MatrixXd& v, const FieldOptions& o) override;
   void vector(const std::string& key, Eigen::VectorXd& v, const FieldOptions& o) override;
   void integers(const std::string& key, std::vector<int>& v, const FieldOptions& o) override;
+  void tree(const std::string& key, Node& v, const FieldOptions& o) override;
   bool begin_map(const std::string& key, const FieldOptions& o) override;
   void end_map() override;
   bool begin_list(const std::string& key, std::size_t& count, const FieldOptions& o) override;
@@ -117,6 +119,7 @@ class WriteArchive final : public Archive {
   void matrix(const std::string& key, Eigen::MatrixXd& v, const FieldOptions& o) override;
   void vector(const std::string& key, Eigen::VectorXd& v, const FieldOptions& o) override;
   void integers(const std::string& key, std::vector<int>& v, const FieldOptions& o) override;
+  void tree(const std::string& key, Node& v, const FieldOptions& o) override;
   bool begin_map(const std::string& key, const FieldOptions& o) override;
   void end_map() override;
   bool begin_list(const std::string& key, std::size_t& count, const FieldOptions& o) override;
@@ -167,6 +170,7 @@ class FieldListArchive final : public Archive {
   void matrix(const std::string& key, Eigen::MatrixXd& v, const FieldOptions& o) override;
   void vector(const std::string& key, Eigen::VectorXd& v, const FieldOptions& o) override;
   void integers(const std::string& key, std::vector<int>& v, const FieldOptions& o) override;
+  void tree(const std::string& key, Node& v, const FieldOptions& o) override;
   bool begin_map(const std::string& key, const FieldOptions& o) override;
   void end_map() override;
   bool begin_list(const std::string& key, std::size_t& count, const FieldOptions& o) override;
@@ -194,6 +198,8 @@ std::vector<std::string> differences(const std::vector<FieldValue>& a, const std
 std::string value_text(double v);
 std::string value_text(const Eigen::MatrixXd& M);
 std::string value_text(const Eigen::VectorXd& v);
+/// A free-form tree in one line: `{gain: 2, names: ["a", b]}` (quoted scalars quoted).
+std::string value_text(const Node& tree);
 /// "> 0", ">= 1", "in (0, 1]": a number's bounds as options give them ("" without any).
 std::string bounds_text(const FieldOptions& o);
 
@@ -219,6 +225,7 @@ class SchemaArchive final : public Archive {
   void matrix(const std::string& key, Eigen::MatrixXd& v, const FieldOptions& o) override;
   void vector(const std::string& key, Eigen::VectorXd& v, const FieldOptions& o) override;
   void integers(const std::string& key, std::vector<int>& v, const FieldOptions& o) override;
+  void tree(const std::string& key, Node& v, const FieldOptions& o) override;
   bool begin_map(const std::string& key, const FieldOptions& o) override;
   void end_map() override;
   bool begin_list(const std::string& key, std::size_t& count, const FieldOptions& o) override;
