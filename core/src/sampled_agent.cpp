@@ -54,6 +54,7 @@ void SampledAgent::require(bool ok, const std::string& what) const {
 
 void SampledAgent::update(const StepInputs& inputs) {
   channels_.file(inputs.measurements, who_);
+  for (auto& [j, nb] : neighbours_) nb.delivered_now = false;
   for (const NeighbourSample& m : inputs.messages) {
     auto it = neighbours_.find(m.from);
     require(it != neighbours_.end(), "value from agent " + std::to_string(m.from) + ", which is not an in-neighbour");
@@ -61,6 +62,7 @@ void SampledAgent::update(const StepInputs& inputs) {
             "neighbour value has " + std::to_string(m.values.size()) + " entries, expected " +
                 std::to_string(message_size_));
     it->second.value = m.values;
+    it->second.delivered_now = true;
   }
   for (const TransmissionOutcome& outcome : inputs.outcomes) on_outcome(outcome);
   on_sample(inputs.k, inputs.t);

@@ -59,6 +59,7 @@ class SampledAgent : public AgentAlgorithm {
   struct Neighbour {
     double a = 0.0;                       ///< a_ij > 0
     std::optional<Eigen::VectorXd> value; ///< last value delivered, if any
+    bool delivered_now = false;           ///< `value` was delivered in the current step
   };
   /// In-neighbours by ascending id.
   const std::map<int, Neighbour>& neighbours() const { return neighbours_; }
