@@ -205,7 +205,9 @@ void check_design_magnitudes(const Node& n, const std::string& path) {
 }
 
 void parse_design(const Node* n, Scenario& sc) {
-  if (n == nullptr) return;
+  // `design: ~` is no design: a scenario that extends a base drops the base's
+  // (e.g. for agents of another kind than the design's).
+  if (n == nullptr || n->is_null()) return;
   if (!n->is_map()) fail(*n, "design", "expected a map, got " + n->describe());
   const Node* kn = n->find("kind");
   if (kn == nullptr) fail(*n, "design.kind", "missing required key 'kind'");
