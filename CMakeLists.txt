@@ -54,6 +54,7 @@ add_subdirectory(core)
 add_subdirectory(plant)
 add_subdirectory(agents)
 add_subdirectory(attacker)
+add_subdirectory(python)
 add_subdirectory(chapters)
 add_subdirectory(tools)
 

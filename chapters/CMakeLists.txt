@@ -38,4 +38,4 @@ endforeach()
 
 add_library(resbed_chapters STATIC all.cpp)
 target_include_directories(resbed_chapters PUBLIC ${CMAKE_SOURCE_DIR})
-target_link_libraries(resbed_chapters PUBLIC ${chapter_libs} resbed_plant_lib resbed_agents_lib resbed_core)
+target_link_libraries(resbed_chapters PUBLIC ${chapter_libs} resbed_python resbed_plant_lib resbed_agents_lib resbed_core)

@@ -10,6 +10,7 @@
 #include "chapters/ch5/register.hpp"
 #include "chapters/ch6/register.hpp"
 #include "plant/reference_kinds.hpp"
+#include "python/register.hpp"
 #include "resbed/registry.hpp"
 
 namespace resbed::chapters {
@@ -21,6 +22,7 @@ void register_all(Registry& registry) {
   if (!done.insert(&registry).second) return;
   register_linear_exosystem(registry);
   register_luenberger(registry);
+  register_python_kinds(registry);
   ch1::register_kinds(registry);
   ch3::register_kinds(registry);
   ch4::register_kinds(registry);

@@ -1,0 +1,144 @@
+/// @file python_agent.cpp
+#include "python/python_agent.hpp"
+
+#include <pybind11/numpy.h>
+
+#include <cstring>
+
+#include "python/python_objects.hpp"
+
+namespace resbed {
+
+namespace py = python::py;
+
+namespace {
+
+/// Attribute and key names, made once (a lookup by a cached str skips building one per step).
+struct Names {
+  py::str k{"k"}, t{"t"}, measurement{"measurement"}, measured{"measured"}, neighbours{"neighbours"},
+      fresh{"fresh"}, acknowledged{"acknowledged"}, record{"record"}, message{"message"}, actuation{"actuation"};
+};
+const Names& names() {
+  static const Names* n = new Names();  // never destroyed: the interpreter is never finalised
+  return *n;
+}
+
+py::array_t<double> array_of(const Eigen::VectorXd& v) {
+  return py::array_t<double>(static_cast<py::ssize_t>(v.size()), v.data());
+}
+
+void set(py::handle object, const py::str& name, py::handle value) {
+  if (PyObject_SetAttr(object.ptr(), name.ptr(), value.ptr()) != 0) throw py::error_already_set();
+}
+
+}  // namespace
+
+PythonAgent::PythonAgent(const PythonAgentSpec& spec, const AgentSetup& setup)
+    : SampledAgent(setup, -1, "agent " + std::to_string(setup.id) + " (python " + spec.module + "." + spec.class_name + ")"),
+      class_name_(spec.module + "." + spec.class_name),
+      recorded_(spec.recorded),
+      declared_(setup.actuations),
+      record_(Eigen::VectorXd::Zero(static_cast<Eigen::Index>(spec.recorded.size()))) {
+  try {
+    const py::module_ module = python::import_module(spec.module, spec.python_path);
+    const py::object cls = module.attr(spec.class_name.c_str());
+    py::object plant = py::none();
+    if (setup.plant_spec) plant = python::plant_object(*setup.plant_spec, setup.step);
+    instance_ = cls(python::setup_object(setup, plant), python::to_python(spec.params));
+    step_ = instance_.attr("step");
+    inputs_ = python::namespace_object(py::dict());
+    const Names& n = names();
+    set(inputs_, n.neighbours, neighbours_);
+    set(inputs_, n.fresh, fresh_);
+    set(inputs_, n.measured, measured_);
+    for (int c = 0; c < channels().channel_count(); ++c) measured_.append(py::bool_(false));
+  } catch (py::error_already_set& e) {
+    fail("constructing " + class_name_ + " failed: " + python::describe(e));
+  } catch (const python::PythonProblem& e) {
+    fail(e.what());
+  }
+}
+
+void PythonAgent::fail(const std::string& what) const { throw Error(who() + ": " + what); }
+
+void PythonAgent::on_sample(uint32_t k, double t) {
+  const Names& n = names();
+  try {
+    set(inputs_, n.k, py::int_(k));
+    set(inputs_, n.t, py::float_(t));
+    if (has_measurement())
+      set(inputs_, n.measurement, array_of(measurement()));
+    else
+      set(inputs_, n.measurement, py::none());
+    for (int c = 0; c < channels().channel_count(); ++c)
+      measured_[static_cast<std::size_t>(c)] = py::bool_(channels().delivered_now(c));
+    for (const auto& [j, nb] : neighbours())
+      if (nb.value) {
+        const py::int_ id(j);
+        neighbours_[id] = array_of(*nb.value);
+        fresh_[id] = py::bool_(nb.delivered_now);
+      }
+    py::list acknowledged;
+    for (const TransmissionOutcome& o : outcomes_) acknowledged.append(py::make_tuple(o.sent_step, o.acknowledged));
+    outcomes_.clear();
+    set(inputs_, n.acknowledged, acknowledged);
+    const py::object result = step_(inputs_);
+    take_result(result);
+  } catch (py::error_already_set& e) {
+    fail(python::describe(e));
+  }
+}
+
+void PythonAgent::take_result(const py::handle result) {
+  const Names& n = names();
+  if (!PyDict_Check(result.ptr()))
+    fail(class_name_ + ".step() must return a dict {'record': ..., 'message': ..., 'actuation': ...}, got " +
+         py::str(py::type::handle_of(result).attr("__name__")).cast<std::string>());
+  // Borrowed references; the dict keeps them alive.
+  auto entry = [&](const py::str& key) -> py::handle { return PyDict_GetItemWithError(result.ptr(), key.ptr()); };
+  auto vector = [&](py::handle value, const std::string& what, Eigen::Index expected, Eigen::VectorXd& out) {
+    auto a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(value);
+    if (!a) {
+      PyErr_Clear();
+      fail(what + " must be numbers (a numpy array or a list), got " +
+           py::str(py::type::handle_of(value).attr("__name__")).cast<std::string>());
+    }
+    if (a.ndim() > 1 || (expected >= 0 && a.size() != expected))
+      fail(what + " has " + (a.ndim() > 1 ? std::to_string(a.ndim()) + " dimensions" : std::to_string(a.size()) + " entries") +
+           ", expected " + std::to_string(expected) + " entries");
+    if (out.size() != a.size()) out.resize(a.size());
+    if (a.size() > 0) std::memcpy(out.data(), a.data(), static_cast<std::size_t>(a.size()) * sizeof(double));
+  };
+  const py::handle record = entry(n.record);
+  if (!record) fail(class_name_ + ".step() returned no 'record' (" + std::to_string(recorded_.size()) + " values)");
+  vector(record, "'record'", static_cast<Eigen::Index>(recorded_.size()), record_);
+
+  const py::handle message = entry(n.message);
+  if (message && !message.is_none()) {
+    if (!message_) message_.emplace();
+    vector(message, "'message'", -1, *message_);
+  } else {
+    message_.reset();
+  }
+
+  actuation_.clear();
+  const py::handle actuation = entry(n.actuation);
+  if (actuation && !actuation.is_none()) {
+    if (!PyDict_Check(actuation.ptr())) fail("'actuation' must be a dict {input channel: u}");
+    for (const auto& [key, value] : py::reinterpret_borrow<py::dict>(actuation)) {
+      if (!PyLong_Check(key.ptr())) fail("'actuation' keys must be input channels (int)");
+      const int channel = key.cast<int>();
+      const ActuationSpec* declared = nullptr;
+      for (const ActuationSpec& s : declared_)
+        if (s.channel == channel) declared = &s;
+      if (declared == nullptr) fail("'actuation' drives input channel " + std::to_string(channel) + ", which the agent does not declare in actuations");
+      ActuationOutput out{channel, {}};
+      vector(value, "'actuation' of channel " + std::to_string(channel), declared->nominal.size(), out.value);
+      actuation_.push_back(std::move(out));
+    }
+  }
+}
+
+std::optional<Eigen::VectorXd> PythonAgent::transmission(uint32_t) { return message_; }
+
+}  // namespace resbed
