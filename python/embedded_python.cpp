@@ -58,6 +58,17 @@ void ensure_interpreter() {
   if (PyStatus_Exception(status))
     throw PythonProblem(std::string("cannot start the Python interpreter ") + RESBED_PYTHON_EXECUTABLE + ": " +
                         (status.err_msg ? status.err_msg : "unknown error"));
+  PyEval_SaveThread();  // from now on, whoever calls Python holds a GilHold
+}
+
+GilHold::GilHold() {
+  // Keep this thread's thread state for the life of the process (a step
+  // would otherwise create and destroy one).
+  thread_local bool kept = false;
+  if (!kept) {
+    acquire_.inc_ref();
+    kept = true;
+  }
 }
 
 std::string describe(const py::error_already_set& e) {
@@ -67,16 +78,24 @@ std::string describe(const py::error_already_set& e) {
     const std::string value = py::str(e.value()).cast<std::string>();
     if (!value.empty()) text += ": " + value;
   }
-  py::object tb = e.trace();
-  if (!tb || tb.is_none()) return text;
-  while (!tb.attr("tb_next").is_none()) tb = tb.attr("tb_next");
-  const py::object code = tb.attr("tb_frame").attr("f_code");
-  return text + " at " + py::str(code.attr("co_filename")).cast<std::string>() + ":" +
-         std::to_string(tb.attr("tb_lineno").cast<int>()) + " in " + py::str(code.attr("co_name")).cast<std::string>();
+  // A SyntaxError is located in the file it could not compile.
+  if (e.matches(PyExc_SyntaxError) && py::hasattr(e.value(), "filename") && !e.value().attr("filename").is_none())
+    return text + " at " + py::str(e.value().attr("filename")).cast<std::string>() + ":" +
+           py::str(e.value().attr("lineno")).cast<std::string>();
+  // Otherwise the last frame of the traceback that is not the import machinery's.
+  std::string location;
+  for (py::object tb = e.trace(); tb && !tb.is_none(); tb = tb.attr("tb_next")) {
+    const py::object code = tb.attr("tb_frame").attr("f_code");
+    const std::string file = py::str(code.attr("co_filename")).cast<std::string>();
+    if (file.rfind("<frozen ", 0) == 0) continue;
+    location = " at " + file + ":" + std::to_string(tb.attr("tb_lineno").cast<int>()) + " in " +
+               py::str(code.attr("co_name")).cast<std::string>();
+  }
+  return text + location;
 }
 
 py::module_ import_module(const std::string& module, const std::vector<std::string>& search_path) {
-  ensure_interpreter();
+  GilHold gil;
   try {
     py::list path = py::module_::import("sys").attr("path");
     // Front of sys.path, in the given order, each once.

@@ -13,9 +13,11 @@
 /// sets in the same order in every process and every repetition. The
 /// system's dist-packages (numpy) are on the path. No signal handlers are
 /// installed (the processes own SIGINT/SIGTERM), and the interpreter is never
-/// finalised. Every call happens on the thread that started it, which holds
-/// the GIL throughout (the processes are single-threaded where they run user
-/// code; inproc runs every node on the launcher's thread).
+/// finalised. Python runs on whichever thread delivers a step (the DDS
+/// transports call the node from their listener threads, inproc from the
+/// launcher's), one at a time, each call inside a GilHold; a thread's Python
+/// thread state is made once and kept, so a step pays only the GIL's
+/// acquire and release.
 ///
 /// Python code can `import resbed` (a module built into the process):
 ///   resbed.zoh(M, N, h) -> (Phi, Gamma)   the exact zero-order-hold
@@ -38,8 +40,24 @@ namespace resbed::python {
 
 namespace py = pybind11;
 
-/// Starts the interpreter if it is not running yet.
+/// Starts the interpreter if it is not running yet (and releases the GIL).
 void ensure_interpreter();
+
+/// Holds the GIL for its scope, on any thread, starting the interpreter
+/// first if needed. Nests. Every use of a Python object (destruction
+/// included) happens inside one.
+class GilHold {
+ public:
+  GilHold();
+  GilHold(const GilHold&) = delete;
+  GilHold& operator=(const GilHold&) = delete;
+
+ private:
+  struct Started {
+    Started() { ensure_interpreter(); }
+  } started_;
+  py::gil_scoped_acquire acquire_;
+};
 
 /// Why a module could not be imported, or an object not used as declared.
 class PythonProblem : public Error {

@@ -39,6 +39,7 @@ PythonAgent::PythonAgent(const PythonAgentSpec& spec, const AgentSetup& setup)
       recorded_(spec.recorded),
       declared_(setup.actuations),
       record_(Eigen::VectorXd::Zero(static_cast<Eigen::Index>(spec.recorded.size()))) {
+  python::GilHold gil;
   try {
     const py::module_ module = python::import_module(spec.module, spec.python_path);
     const py::object cls = module.attr(spec.class_name.c_str());
@@ -47,21 +48,37 @@ PythonAgent::PythonAgent(const PythonAgentSpec& spec, const AgentSetup& setup)
     instance_ = cls(python::setup_object(setup, plant), python::to_python(spec.params));
     step_ = instance_.attr("step");
     inputs_ = python::namespace_object(py::dict());
+    neighbours_ = py::dict();
+    fresh_ = py::dict();
+    measured_ = py::list();
     const Names& n = names();
     set(inputs_, n.neighbours, neighbours_);
     set(inputs_, n.fresh, fresh_);
     set(inputs_, n.measured, measured_);
-    for (int c = 0; c < channels().channel_count(); ++c) measured_.append(py::bool_(false));
+    for (int c = 0; c < channels().channel_count(); ++c) py::reinterpret_borrow<py::list>(measured_).append(py::bool_(false));
   } catch (py::error_already_set& e) {
-    fail("constructing " + class_name_ + " failed: " + python::describe(e));
+    const std::string why = python::describe(e);
+    release_python();  // the members would otherwise go after the GIL
+    fail("constructing " + class_name_ + " failed: " + why);
   } catch (const python::PythonProblem& e) {
+    release_python();
     fail(e.what());
   }
+}
+
+PythonAgent::~PythonAgent() {
+  python::GilHold gil;  // the Python objects go while it is held
+  release_python();
+}
+
+void PythonAgent::release_python() {
+  instance_ = step_ = inputs_ = neighbours_ = fresh_ = measured_ = py::object();
 }
 
 void PythonAgent::fail(const std::string& what) const { throw Error(who() + ": " + what); }
 
 void PythonAgent::on_sample(uint32_t k, double t) {
+  python::GilHold gil;
   const Names& n = names();
   try {
     set(inputs_, n.k, py::int_(k));
@@ -70,13 +87,14 @@ void PythonAgent::on_sample(uint32_t k, double t) {
       set(inputs_, n.measurement, array_of(measurement()));
     else
       set(inputs_, n.measurement, py::none());
-    for (int c = 0; c < channels().channel_count(); ++c)
-      measured_[static_cast<std::size_t>(c)] = py::bool_(channels().delivered_now(c));
+    for (int c = 0; c < channels().channel_count(); ++c)  // PyList_SetItem steals the reference
+      PyList_SetItem(measured_.ptr(), c, py::bool_(channels().delivered_now(c)).release().ptr());
     for (const auto& [j, nb] : neighbours())
       if (nb.value) {
         const py::int_ id(j);
-        neighbours_[id] = array_of(*nb.value);
-        fresh_[id] = py::bool_(nb.delivered_now);
+        if (PyDict_SetItem(neighbours_.ptr(), id.ptr(), array_of(*nb.value).ptr()) != 0 ||
+            PyDict_SetItem(fresh_.ptr(), id.ptr(), nb.delivered_now ? Py_True : Py_False) != 0)
+          throw py::error_already_set();
       }
     py::list acknowledged;
     for (const TransmissionOutcome& o : outcomes_) acknowledged.append(py::make_tuple(o.sent_step, o.acknowledged));

@@ -47,6 +47,7 @@ namespace resbed {
 class PythonAgent final : public SampledAgent {
  public:
   PythonAgent(const PythonAgentSpec& spec, const AgentSetup& setup);
+  ~PythonAgent() override;
 
   const Eigen::VectorXd& record() const override { return record_; }
   void advance(uint32_t) override {}
@@ -60,13 +61,14 @@ class PythonAgent final : public SampledAgent {
   /// Stores step()'s result; resbed::Error naming the agent if it is malformed.
   void take_result(const python::py::handle result);
   [[noreturn]] void fail(const std::string& what) const;
+  /// Drops every Python object it holds (under the GIL).
+  void release_python();
 
   std::string class_name_;  ///< "module.Class"
   std::vector<std::string> recorded_;
   std::vector<ActuationSpec> declared_;
-  python::py::object instance_, step_, inputs_;
-  python::py::dict neighbours_, fresh_;
-  python::py::list measured_;
+  /// Made in the constructor, under the GIL (a py::dict member would make its dict before).
+  python::py::object instance_, step_, inputs_, neighbours_, fresh_, measured_;
 
   Eigen::VectorXd record_;
   std::optional<Eigen::VectorXd> message_;

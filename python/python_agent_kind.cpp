@@ -64,6 +64,7 @@ std::string binding_problem(py::handle callable, int args) {
 /// it: a class, __init__(setup, params) and step(inputs) that bind, and its
 /// recorded names (a list, or recorded(plant, params), the one call made).
 void validate(PythonAgentSpec& s, const AgentParseContext& ctx, const spec::FieldOrigins& at) {
+  python::GilHold gil;
   py::module_ module;
   try {
     module = python::import_module(s.module, s.python_path);

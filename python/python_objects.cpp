@@ -11,8 +11,10 @@
 namespace resbed::python {
 
 py::object namespace_object(const py::dict& attributes) {
-  static py::object simple_namespace = py::module_::import("types").attr("SimpleNamespace");
-  return simple_namespace(**attributes);
+  // Never destroyed: the interpreter is never finalised, and a static's
+  // destructor would run without the GIL.
+  static const py::object* simple_namespace = new py::object(py::module_::import("types").attr("SimpleNamespace"));
+  return (*simple_namespace)(**attributes);
 }
 
 py::object plant_object(const PlantSpec& plant, double step) {
