@@ -51,7 +51,7 @@ void WriteArchive::integers(const std::string& k, std::vector<int>& v, const Fie
 namespace {
 void write_tree(Writer& w, const Node& n) {
   switch (n.kind) {
-    case Node::Kind::kNull: w.text("null"); return;
+    case Node::Kind::kNull: w.null(); return;
     case Node::Kind::kScalar: n.is_plain_scalar() ? w.text(n.scalar) : w.quoted(n.scalar); return;
     case Node::Kind::kSeq: {
       const bool flat = std::all_of(n.items.begin(), n.items.end(), [](const Node& i) { return i.is_scalar(); });

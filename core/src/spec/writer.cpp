@@ -32,6 +32,7 @@ void Writer::integer(long long v) { impl_->e << v; }
 void Writer::text(const std::string& s) { impl_->e << s; }
 void Writer::quoted(const std::string& s) { impl_->e << YAML::DoubleQuoted << s; }
 void Writer::boolean(bool b) { impl_->e << b; }
+void Writer::null() { impl_->e << YAML::Null; }
 
 void Writer::vector(const Eigen::VectorXd& v) {
   impl_->e << YAML::Flow << YAML::BeginSeq;

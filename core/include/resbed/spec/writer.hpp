@@ -40,6 +40,8 @@ class Writer {
   /// A string in double quotes (link selectors, expressions).
   void quoted(const std::string& s);
   void boolean(bool b);
+  /// A null value (`~`).
+  void null();
   void matrix(const Eigen::MatrixXd& M);
   void vector(const Eigen::VectorXd& v);
   void interval(double start, double end);
