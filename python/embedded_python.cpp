@@ -114,6 +114,20 @@ py::module_ import_module(const std::string& module, const std::vector<std::stri
   }
 }
 
+std::string binding_problem(py::handle callable, int args) {
+  try {
+    const py::object signature = py::module_::import("inspect").attr("signature")(callable);
+    py::tuple probe(args);
+    for (int i = 0; i < args; ++i) probe[i] = py::none();
+    signature.attr("bind")(*probe);
+    return "";
+  } catch (py::error_already_set& e) {
+    if (e.matches(PyExc_TypeError)) return py::str(e.value()).cast<std::string>();
+    if (e.matches(PyExc_ValueError)) return "";  // no signature (a builtin): cannot tell
+    throw;
+  }
+}
+
 py::object to_python(const spec::Node& n) {
   switch (n.kind) {
     case spec::Node::Kind::kNull: return py::none();

@@ -76,6 +76,11 @@ py::module_ import_module(const std::string& module, const std::vector<std::stri
 /// raised), or without a location if it has no traceback.
 std::string describe(const py::error_already_set& e);
 
+/// Why `callable(None, ...)` with `args` arguments would not bind
+/// (inspect.signature().bind, nothing is called), or "" (also when Python
+/// cannot tell, for a builtin).
+std::string binding_problem(py::handle callable, int args);
+
 /// A free-form scenario value as Python: a map is a dict, a list a list, a
 /// plain scalar an int, float, bool or None when it reads as one, any other
 /// scalar (and every quoted one) a str.

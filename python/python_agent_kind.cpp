@@ -45,20 +45,6 @@ std::string where(py::handle object) {
   }
 }
 
-/// Whether `callable(*args)` would bind (inspect.signature().bind), without calling it.
-std::string binding_problem(py::handle callable, int args) {
-  try {
-    const py::object signature = py::module_::import("inspect").attr("signature")(callable);
-    py::tuple probe(args);
-    for (int i = 0; i < args; ++i) probe[i] = py::none();
-    signature.attr("bind")(*probe);
-    return "";
-  } catch (py::error_already_set& e) {
-    if (e.matches(PyExc_TypeError)) return py::str(e.value()).cast<std::string>();
-    if (e.matches(PyExc_ValueError)) return "";  // no signature (a builtin): cannot tell
-    throw;
-  }
-}
 
 /// Imports the module and checks the class against the API without running
 /// it: a class, __init__(setup, params) and step(inputs) that bind, and its
@@ -80,11 +66,11 @@ void validate(PythonAgentSpec& s, const AgentParseContext& ctx, const spec::Fiel
     const std::string at_line = where(cls);
     const std::string described = name + (at_line.empty() ? "" : " (" + at_line + ")");
     if (!PyType_Check(cls.ptr())) at.fail("class", "'" + name + "' is not a class");
-    if (const std::string why = binding_problem(cls, 2); !why.empty())
+    if (const std::string why = python::binding_problem(cls, 2); !why.empty())
       at.fail("class", described + " cannot be constructed as " + s.class_name + "(setup, params): " + why);
     if (!py::hasattr(cls, "step") || !PyCallable_Check(cls.attr("step").ptr()))
       at.fail("class", described + " has no method step(self, inputs)");
-    if (const std::string why = binding_problem(cls.attr("step"), 2); !why.empty())
+    if (const std::string why = python::binding_problem(cls.attr("step"), 2); !why.empty())
       at.fail("class", described + ": step cannot be called as step(self, inputs): " + why);
     if (!py::hasattr(cls, "recorded"))
       at.fail("class", described + " declares no 'recorded' (the names of the values step() returns in 'record', "
