@@ -9,76 +9,6 @@
 
 namespace resbed {
 
-const char* action_name(Action action) {
-  switch (action) {
-    case Action::kNone: return "";
-    case Action::kDrop: return "dropped";
-    case Action::kAlter: return "altered";
-    case Action::kReplay: return "replayed";
-    case Action::kDelay: return "delayed";
-  }
-  return "?";
-}
-
-bool AttackTarget::matches(const LinkSample& s) const {
-  if (!links.contains(s.link)) return false;
-  if (s.link.kind == LinkKind::kMeasurement && !channels.empty()) return channels.contains(s.channel);
-  return true;
-}
-
-// ------------------------------------------------------------------ windows
-
-std::vector<std::pair<double, double>> random_windows(const ActivationSpec& a, double horizon, uint64_t seed) {
-  const double end = a.end > 0.0 ? a.end : horizon;
-  if (!(a.min_gap > 0.0) || !(a.min_duration > 0.0) || a.max_gap < a.min_gap || a.max_duration < a.min_duration)
-    throw Error("random_windows: need 0 < min_gap <= max_gap and 0 < min_duration <= max_duration");
-  Rng rng(seed);
-  std::vector<std::pair<double, double>> out;
-  double t = a.start + rng.uniform(a.min_gap, a.max_gap);
-  while (t < end) {
-    const double d = rng.uniform(a.min_duration, a.max_duration);
-    out.emplace_back(t, std::min(t + d, end));
-    t += d + rng.uniform(a.min_gap, a.max_gap);
-  }
-  return out;
-}
-
-std::vector<std::pair<double, double>> periodic_windows(const ActivationSpec& a, double horizon) {
-  const double end = a.end > 0.0 ? a.end : horizon;
-  if (!(a.period > 0.0) || !(a.on > 0.0) || !(a.on < a.period))
-    throw Error("periodic_windows: need 0 < on < period");
-  std::vector<std::pair<double, double>> out;
-  for (uint64_t j = 0;; ++j) {
-    const double s = a.start + a.phase + static_cast<double>(j) * a.period;
-    if (!(s < end)) break;
-    out.emplace_back(s, std::min(s + a.on, end));
-  }
-  return out;
-}
-
-std::vector<std::pair<double, double>> activation_windows(const AttackSpec& spec, const AttackContext& ctx) {
-  const double past_end = ctx.duration + ctx.step;  // covers the last sample t_K = duration
-  const ActivationSpec& a = spec.activation;
-  switch (a.mode) {
-    case ActivationSpec::Mode::kAlways: return {{0.0, past_end}};
-    case ActivationSpec::Mode::kIntervals: return spec.dos.intervals;
-    case ActivationSpec::Mode::kFrom:
-      if (a.from < past_end) return {{a.from, past_end}};
-      return {};
-    case ActivationSpec::Mode::kRandom:
-      return random_windows(a, past_end, derive_seed(ctx.seed, "attack." + spec.name));
-    case ActivationSpec::Mode::kPeriodic: return periodic_windows(a, past_end);
-  }
-  return {};
-}
-
-std::vector<std::pair<double, double>> clip_windows(const std::vector<std::pair<double, double>>& w, double duration) {
-  std::vector<std::pair<double, double>> out;
-  for (const auto& [s, e] : w)
-    if (s <= duration) out.emplace_back(s, std::min(e, duration));
-  return out;
-}
-
 namespace {
 
 /// First step k with k h >= t (up to DosSchedule's tolerance).
@@ -229,32 +159,6 @@ std::vector<std::pair<double, double>> DelayAttack::active_windows() const {
 }
 
 // ----------------------------------------------------------------- pipeline
-
-std::unique_ptr<Attack> make_attack(const AttackSpec& spec, const AttackContext& ctx) {
-  AttackTarget target{{spec.links.begin(), spec.links.end()}, {spec.channels.begin(), spec.channels.end()}};
-  const double h = ctx.step, T = ctx.duration;
-  if (spec.kind == "dos")
-    return std::make_unique<DosAttack>(spec.name, target, DosSchedule(activation_windows(spec, ctx)), h, T,
-                                       spec.drop_probability, derive_seed(ctx.seed, "attack." + spec.name));
-  if (spec.kind == "fdi" || spec.kind == "sparse") {
-    FdiAttack::Mode mode = spec.fdi_mode == "bias"    ? FdiAttack::Mode::kBias
-                           : spec.fdi_mode == "scale" ? FdiAttack::Mode::kScale
-                           : spec.fdi_mode == "value" ? FdiAttack::Mode::kValue
-                                                      : FdiAttack::Mode::kSignal;
-    std::optional<TimeExpression> signal;
-    if (mode == FdiAttack::Mode::kSignal) signal.emplace(spec.signal);
-    return std::make_unique<FdiAttack>(spec.name, spec.kind, target, DosSchedule(activation_windows(spec, ctx)), h, T,
-                                       mode, spec.fdi_value, std::move(signal));
-  }
-  if (spec.kind == "replay") return std::make_unique<ReplayAttack>(spec.name, target, spec.record, spec.play_at, h, T);
-  if (spec.kind == "actuator_fault")
-    return std::make_unique<ActuatorFaultAttack>(spec.name, target, spec.activation.from, spec.delta, h, T,
-                                                 spec.elements);
-  if (spec.kind == "delay")
-    return std::make_unique<DelayAttack>(spec.name, target, DosSchedule(activation_windows(spec, ctx)),
-                                         static_cast<uint32_t>(spec.delay_steps), h, T);
-  throw Error("attack '" + spec.name + "': kind '" + spec.kind + "' is not implemented by the middlebox");
-}
 
 AttackPipeline::AttackPipeline(const Scenario& scenario) {
   const AttackContext ctx{scenario.step, scenario.duration, scenario.seed};

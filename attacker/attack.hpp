@@ -1,10 +1,8 @@
 /// @file attack.hpp
-/// Pure attack transforms of the middlebox: no DDS, no clock, no I/O. A
-/// transform sees one link sample at a time (its link, channel, lockstep
-/// step and sim time, delivery step and values) and drops it, alters its
-/// values, replaces them by recorded ones, delays it, or leaves it alone.
-/// The pipeline applies the attacks in declaration order (docs/attacks.md);
-/// the middlebox shell logs every action.
+/// The transforms of the built-in attack kinds (their specs and field lists:
+/// attack_kinds.hpp) and the pipeline that applies a scenario's attacks in
+/// declaration order (docs/attacks.md). Pure: no DDS, no clock, no I/O; the
+/// interface they implement is resbed/attack.hpp.
 #pragma once
 
 #include <cstdint>
@@ -16,80 +14,11 @@
 #include <tuple>
 #include <vector>
 
-#include "attacker/dos_schedule.hpp"
+#include "resbed/attack.hpp"
 #include "resbed/time_expression.hpp"
 #include "resbed/scenario.hpp"
 
 namespace resbed {
-
-/// One sample crossing a link, as an attack sees it.
-struct LinkSample {
-  LinkId link;               ///< the link (acks travel on their estimate link, reversed)
-  int channel = -1;          ///< sensor or input channel; -1 for agent messages
-  bool is_ack = false;       ///< an acknowledgement travelling back on `link`
-  uint32_t step = 0;         ///< step in which it was written
-  double time = 0.0;         ///< sim time of that step [s]
-  std::vector<double> values;
-  uint32_t delivery_step = 0;  ///< step in which the receiver consumes it (a delay moves it)
-};
-
-/// What one attack did to one sample.
-enum class Action { kNone, kDrop, kAlter, kReplay, kDelay };
-/// "dropped", "altered", "replayed", "delayed" ("" for kNone).
-const char* action_name(Action action);
-
-/// Which samples an attack may touch: its links and, on measurement links,
-/// its sensor channels (empty: all).
-struct AttackTarget {
-  std::set<LinkId> links;
-  std::set<int> channels;
-  bool matches(const LinkSample& s) const;
-};
-
-class Attack {
- public:
-  Attack(std::string name, AttackTarget target) : name_(std::move(name)), target_(std::move(target)) {}
-  virtual ~Attack() = default;
-  const std::string& name() const { return name_; }
-  virtual std::string kind() const = 0;
-  /// Applies the attack to `sample` (may change its values or delivery
-  /// step). Stateful only for replay (its recording).
-  virtual Action apply(LinkSample& sample) = 0;
-  /// [start, end] windows in which the attack acts [s], clipped to the run.
-  virtual std::vector<std::pair<double, double>> active_windows() const = 0;
-  const AttackTarget& target() const { return target_; }
-
- protected:
-  std::string name_;
-  AttackTarget target_;
-};
-
-/// Run context every attack needs: step size, run length, root seed.
-struct AttackContext {
-  double step = 1e-3;
-  double duration = 1.0;
-  uint64_t seed = 0;
-};
-
-/// Windows of an activation spec, as half-open [start, end) intervals:
-/// always -> [0, duration + step), from T -> [T, duration + step),
-/// intervals as given, random / periodic generated (see below).
-std::vector<std::pair<double, double>> activation_windows(const AttackSpec& spec, const AttackContext& ctx);
-
-/// Aperiodic random windows: from `start`, alternately a gap uniform in
-/// [min_gap, max_gap] and a window uniform in [min_duration, max_duration],
-/// until `end` (0: ctx duration); the last window is cut at `end`. Draws from
-/// Rng(seed) only, so the same seed gives the same windows. Bounds: at most
-/// one window start per min_gap + min_duration seconds, each window at most
-/// max_duration long.
-std::vector<std::pair<double, double>> random_windows(const ActivationSpec& a, double horizon, uint64_t seed);
-
-/// Periodic jamming: [start + phase + j period, ... + on) for j = 0, 1, ...
-/// while the start is before `end` (0: horizon); the last window is cut at `end`.
-std::vector<std::pair<double, double>> periodic_windows(const ActivationSpec& a, double horizon);
-
-/// Windows clipped to [0, duration] for reporting.
-std::vector<std::pair<double, double>> clip_windows(const std::vector<std::pair<double, double>>& w, double duration);
 
 /// DoS: in its windows no sample of its links crosses, in either direction
 /// (acknowledgements included). With probability p < 1 each sample in a
@@ -187,9 +116,6 @@ class DelayAttack final : public Attack {
   uint32_t steps_;
   double step_, duration_;
 };
-
-/// Builds one attack from its validated spec.
-std::unique_ptr<Attack> make_attack(const AttackSpec& spec, const AttackContext& ctx);
 
 /// The result of running every attack on one sample.
 struct PipelineOutcome {

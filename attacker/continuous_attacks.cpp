@@ -15,33 +15,24 @@ namespace {
 
 class ContinuousAttackBase : public ContinuousAttack {
  public:
-  ContinuousAttackBase(const AttackSpec& spec, const AttackContext& ctx)
-      : name_(spec.name),
-        kind_(spec.kind),
-        links_(spec.links.begin(), spec.links.end()),
-        channels_(spec.channels.begin(), spec.channels.end()),
-        windows_(activation_windows(spec, ctx)) {}
+  explicit ContinuousAttackBase(const AttackSetup& setup)
+      : name_(setup.name), kind_(setup.kind), target_(setup.target), windows_(setup.windows.windows()) {}
   const std::string& name() const override { return name_; }
   std::string kind() const override { return kind_; }
-  bool targets(const LinkId& link, int channel) const override {
-    if (!links_.contains(link)) return false;
-    if (link.kind == LinkKind::kMeasurement && !channels_.empty()) return channels_.contains(channel);
-    return true;
-  }
+  bool targets(const LinkId& link, int channel) const override { return target_.matches(link, channel); }
   const std::vector<std::pair<double, double>>& windows() const override { return windows_; }
 
  protected:
   std::string name_, kind_;
-  std::set<LinkId> links_;
-  std::set<int> channels_;
+  AttackTarget target_;
   std::vector<std::pair<double, double>> windows_;
 };
 
 /// u_e -> δ u_e on the listed elements (all if none).
 class ContinuousActuatorFault final : public ContinuousAttackBase {
  public:
-  ContinuousActuatorFault(const AttackSpec& spec, const AttackContext& ctx)
-      : ContinuousAttackBase(spec, ctx), delta_(spec.delta), elements_(spec.elements) {
+  ContinuousActuatorFault(const ActuatorFaultAttackSpec& spec, const AttackSetup& setup)
+      : ContinuousAttackBase(setup), delta_(spec.delta), elements_(spec.elements) {
     if (delta_ == 0.0) throw Error("attack '" + name_ + "': delta must be non-zero");
   }
   bool acts_on_signals() const override { return true; }
@@ -69,14 +60,10 @@ class ContinuousActuatorFault final : public ContinuousAttackBase {
 /// y + b, y + f(t), s y or v, elementwise.
 class ContinuousInjection final : public ContinuousAttackBase {
  public:
-  enum class Mode { kBias, kSignal, kScale, kValue };
-  ContinuousInjection(const AttackSpec& spec, const AttackContext& ctx)
-      : ContinuousAttackBase(spec, ctx), value_(spec.fdi_value) {
-    mode_ = spec.fdi_mode == "bias"    ? Mode::kBias
-            : spec.fdi_mode == "scale" ? Mode::kScale
-            : spec.fdi_mode == "value" ? Mode::kValue
-                                       : Mode::kSignal;
-    if (mode_ == Mode::kSignal) signal_.emplace(spec.signal);
+  using Mode = FdiMode;
+  ContinuousInjection(FdiMode mode, double value, const std::string& signal, const AttackSetup& setup)
+      : ContinuousAttackBase(setup), mode_(mode), value_(value) {
+    if (mode_ == Mode::kSignal) signal_.emplace(signal);
   }
   bool acts_on_signals() const override { return true; }
   void apply_to_signal(double t, Eigen::VectorXd& values, Eigen::VectorXd& scale) const override {
@@ -110,10 +97,8 @@ class ContinuousInjection final : public ContinuousAttackBase {
 /// Drops transmissions inside its windows.
 class ContinuousDenial final : public ContinuousAttackBase {
  public:
-  ContinuousDenial(const AttackSpec& spec, const AttackContext& ctx)
-      : ContinuousAttackBase(spec, ctx),
-        probability_(spec.drop_probability),
-        seed_(derive_seed(ctx.seed, "attack." + spec.name)) {}
+  ContinuousDenial(const DosAttackSpec& spec, const AttackSetup& setup)
+      : ContinuousAttackBase(setup), probability_(spec.probability), seed_(setup.seed) {}
   bool acts_on_signals() const override { return false; }
   void apply_to_signal(double, Eigen::VectorXd&, Eigen::VectorXd& scale) const override { scale.resize(0); }
   bool acts_on_transmissions() const override { return true; }
@@ -131,11 +116,17 @@ class ContinuousDenial final : public ContinuousAttackBase {
 
 }  // namespace
 
-std::unique_ptr<ContinuousAttack> make_continuous_attack(const AttackSpec& spec, const AttackContext& ctx) {
-  if (spec.kind == "actuator_fault") return std::make_unique<ContinuousActuatorFault>(spec, ctx);
-  if (spec.kind == "fdi" || spec.kind == "sparse") return std::make_unique<ContinuousInjection>(spec, ctx);
-  if (spec.kind == "dos") return std::make_unique<ContinuousDenial>(spec, ctx);
-  return nullptr;  // replay, delay: no continuous-time form
+std::unique_ptr<ContinuousAttack> continuous_actuator_fault(const ActuatorFaultAttackSpec& spec, const AttackSetup& setup) {
+  return std::make_unique<ContinuousActuatorFault>(spec, setup);
+}
+
+std::unique_ptr<ContinuousAttack> continuous_injection(FdiMode mode, double value, const std::string& signal,
+                                                       const AttackSetup& setup) {
+  return std::make_unique<ContinuousInjection>(mode, value, signal, setup);
+}
+
+std::unique_ptr<ContinuousAttack> continuous_denial(const DosAttackSpec& spec, const AttackSetup& setup) {
+  return std::make_unique<ContinuousDenial>(spec, setup);
 }
 
 }  // namespace resbed

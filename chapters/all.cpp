@@ -4,6 +4,7 @@
 #include <set>
 
 #include "agents/reference_kinds.hpp"
+#include "attacker/attack_kinds.hpp"
 #include "chapters/ch1/register.hpp"
 #include "chapters/ch3/register.hpp"
 #include "chapters/ch4/register.hpp"
@@ -21,6 +22,7 @@ void register_all(Registry& registry) {
   if (!done.insert(&registry).second) return;
   register_linear_exosystem(registry);
   register_luenberger(registry);
+  register_attack_kinds(registry);
   ch1::register_kinds(registry);
   ch3::register_kinds(registry);
   ch4::register_kinds(registry);

@@ -1,6 +1,8 @@
 // Chapter-3 fields of summary.json. See ch3_summary.hpp.
 #include "chapters/ch3/ch3_summary.hpp"
 
+#include "attacker/attack_kinds.hpp"
+
 #include "chapters/ch3/ch3_agent_specs.hpp"
 #include "chapters/ch3/ch3_plant_spec.hpp"
 #include "chapters/ch3/kinds.hpp"
@@ -13,13 +15,16 @@ namespace resbed {
 
 namespace {
 
+/// An fdi attack in bias mode (y + b): the attacks chapter 3's detector is designed against.
+bool is_bias(const AttackSpec& a) { return a.kind == "fdi" && a.as<FdiAttackSpec>().mode == FdiMode::kBias; }
+
 bool active(const Scenario& sc, const AttackSpec& a, double t) {
   const double tol = 1e-9 * sc.step;
   switch (a.activation.mode) {
     case ActivationSpec::Mode::kAlways: return true;
     case ActivationSpec::Mode::kFrom: return t >= a.activation.from - tol;
     case ActivationSpec::Mode::kIntervals:
-      for (const auto& [s, e] : a.dos.intervals)
+      for (const auto& [s, e] : a.activation.intervals)
         if (t >= s - tol && t < e - tol) return true;
       return false;
     default: return false;  // random / periodic windows are not used by chapter 3
@@ -29,13 +34,13 @@ bool active(const Scenario& sc, const AttackSpec& a, double t) {
 std::vector<double> onsets(const Scenario& sc, int agent) {
   std::vector<double> out;
   for (const AttackSpec& a : sc.attacks) {
-    if (a.kind != "fdi" || a.fdi_mode != "bias") continue;
+    if (!is_bias(a)) continue;
     for (const LinkId& l : a.links) {
       if (l.kind != LinkKind::kMeasurement || l.to != agent) continue;
       if (a.activation.mode == ActivationSpec::Mode::kFrom) out.push_back(a.activation.from);
       if (a.activation.mode == ActivationSpec::Mode::kAlways) out.push_back(0.0);
       if (a.activation.mode == ActivationSpec::Mode::kIntervals)
-        for (const auto& iv : a.dos.intervals) out.push_back(iv.first);
+        for (const auto& iv : a.activation.intervals) out.push_back(iv.first);
     }
   }
   std::sort(out.begin(), out.end());
@@ -46,12 +51,12 @@ std::vector<double> onsets(const Scenario& sc, int agent) {
 std::vector<double> bias_breakpoints(const Scenario& sc, int agent) {
   std::vector<double> out = {0.0};
   for (const AttackSpec& a : sc.attacks) {
-    if (a.kind != "fdi" || a.fdi_mode != "bias") continue;
+    if (!is_bias(a)) continue;
     for (const LinkId& l : a.links) {
       if (l.kind != LinkKind::kMeasurement || l.to != agent) continue;
       if (a.activation.mode == ActivationSpec::Mode::kFrom) out.push_back(a.activation.from);
       if (a.activation.mode == ActivationSpec::Mode::kIntervals)
-        for (const auto& [s, e] : a.dos.intervals) {
+        for (const auto& [s, e] : a.activation.intervals) {
           out.push_back(s);
           out.push_back(e);
         }
@@ -83,9 +88,9 @@ nlohmann::json ch3_bias_phases(const Scenario& sc, int agent, double t_end) {
 double ch3_injected_bias(const Scenario& sc, int agent, double t) {
   double b = 0.0;
   for (const AttackSpec& a : sc.attacks) {
-    if (a.kind != "fdi" || a.fdi_mode != "bias" || !active(sc, a, t)) continue;
+    if (!is_bias(a) || !active(sc, a, t)) continue;
     for (const LinkId& l : a.links)
-      if (l.kind == LinkKind::kMeasurement && l.to == agent) b += a.fdi_value;
+      if (l.kind == LinkKind::kMeasurement && l.to == agent) b += a.as<FdiAttackSpec>().value;
   }
   return b;
 }

@@ -20,6 +20,7 @@
 /// The agents' own statistics (transmissions, continuous_equivalent,
 /// min_inter_event_s, inter_event_bound_estimated_s, max_abs_u, beta_*) come
 /// from their final_stats (containment_agents.hpp).
+#include "attacker/attack_kinds.hpp"
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -105,7 +106,7 @@ void add(const Scenario& sc, const std::string& out_dir, nlohmann::json& summary
     if (a.kind != "actuator_fault") continue;
     for (const LinkId& l : a.links)
       faults.push_back({{"attack", a.name}, {"agent", l.from}, {"channel", l.channel}, {"from_s", a.activation.from},
-                        {"delta", a.delta}, {"elements", a.elements}});
+                        {"delta", a.as<ActuatorFaultAttackSpec>().delta}, {"elements", a.as<ActuatorFaultAttackSpec>().elements}});
   }
   ch6["faults"] = faults;
 

@@ -49,6 +49,13 @@ AgentParseContext agent_listing_context(const std::string& kind) {
 
 DesignParseContext design_listing_context(const std::string& kind) { return {no_scenario(), kind, no_node(), true}; }
 
+AttackParseContext attack_context(const Scenario& sc, const AttackSpec& attack) { return {sc, attack, false}; }
+
+AttackParseContext attack_listing_context() {
+  static const AttackSpec none;
+  return {no_scenario(), none, true};
+}
+
 Registry& registry() {
   static Registry instance;
   return instance;

@@ -10,6 +10,8 @@
 #include <utility>
 
 #include "attacker/attack.hpp"
+#include "attacker/attack_kinds.hpp"
+#include "resbed/registry.hpp"
 #include "resbed/errors.hpp"
 #include "resbed/rng.hpp"
 
@@ -97,6 +99,7 @@ TEST(RandomWindows, ReproducibleFromSeedAndWithinBounds) {
 
 TEST(RandomWindows, DosDrawsFromItsOwnNamedStream) {
   AttackSpec s = spec("rnd", "dos", {kEst12});
+  s.spec = AnySpec(DosAttackSpec{});
   s.activation.mode = ActivationSpec::Mode::kRandom;
   s.activation.min_duration = 0.05, s.activation.max_duration = 0.1;
   s.activation.min_gap = 0.2, s.activation.max_gap = 0.4;
@@ -228,8 +231,7 @@ TEST(FdiAttack, ScaleAndReplace) {
 TEST(SparseAttack, UnboundedRampOnFixedChannels) {
   AttackSpec s = spec("ramp", "sparse", {kMeas1});
   s.channels = {1};
-  s.fdi_mode = "signal";
-  s.signal = "10*t";
+  s.spec = AnySpec(SparseAttackSpec{"10*t"});
   s.activation.mode = ActivationSpec::Mode::kFrom;
   s.activation.from = 1.0;
   auto a = make_attack(s, kCtx);
@@ -407,15 +409,16 @@ TEST(AttackGallery, LoadsEveryKindAndRoundTrips) {
     throw Error("no attack " + n);
   };
   EXPECT_EQ(by_name(a, "dos_random").activation.mode, ActivationSpec::Mode::kRandom);
-  EXPECT_EQ(by_name(a, "dos_bernoulli").drop_probability, 0.3);
+  EXPECT_EQ(by_name(a, "dos_bernoulli").as<DosAttackSpec>().probability, 0.3);
   EXPECT_EQ(by_name(a, "dos_jamming").activation.period, 0.5);
   EXPECT_EQ(by_name(a, "fdi_bias").channels, std::vector<int>{0});
-  EXPECT_EQ(by_name(a, "fdi_signal").signal, "2 + sin(pi*t + 0.2)");
+  EXPECT_EQ(by_name(a, "fdi_signal").as<FdiAttackSpec>().mode, FdiMode::kSignal);
+  EXPECT_EQ(by_name(a, "fdi_signal").as<FdiAttackSpec>().signal, "2 + sin(pi*t + 0.2)");
   EXPECT_EQ(by_name(a, "sparse_ramp").channels, std::vector<int>{1});
-  EXPECT_EQ(by_name(a, "replay_sensor_4").record, std::make_pair(0.2, 0.7));
-  EXPECT_EQ(by_name(a, "actuator_reversal").delta, -1.0);
+  EXPECT_EQ(by_name(a, "replay_sensor_4").as<ReplayAttackSpec>().record, std::make_pair(0.2, 0.7));
+  EXPECT_EQ(by_name(a, "actuator_reversal").as<ActuatorFaultAttackSpec>().delta, -1.0);
   EXPECT_EQ(by_name(a, "actuator_reversal").links, (std::vector<LinkId>{{LinkKind::kActuation, 1, 0, 0}}));
-  EXPECT_EQ(by_name(a, "delay_50").delay_steps, 50);
+  EXPECT_EQ(by_name(a, "delay_50").as<DelayAttackSpec>().steps, 50);
 
   const std::string tmp = (std::filesystem::temp_directory_path() / "resbed_gallery_resolved.yaml").string();
   std::ofstream(tmp) << scenario_to_yaml(a);
@@ -430,16 +433,10 @@ TEST(AttackGallery, LoadsEveryKindAndRoundTrips) {
     EXPECT_EQ(x.links, y.links);
     EXPECT_EQ(x.channels, y.channels);
     EXPECT_EQ(x.activation.mode, y.activation.mode);
-    EXPECT_EQ(x.dos.intervals, y.dos.intervals);
+    EXPECT_EQ(x.activation.intervals, y.activation.intervals);
     EXPECT_EQ(x.activation.from, y.activation.from);
-    EXPECT_EQ(x.drop_probability, y.drop_probability);
-    EXPECT_EQ(x.fdi_mode, y.fdi_mode);
-    EXPECT_EQ(x.fdi_value, y.fdi_value);
-    EXPECT_EQ(x.signal, y.signal);
-    EXPECT_EQ(x.record, y.record);
-    EXPECT_EQ(x.play_at, y.play_at);
-    EXPECT_EQ(x.delta, y.delta);
-    EXPECT_EQ(x.delay_steps, y.delay_steps);
+    // Every field of the kind's own spec, through its field list.
+    EXPECT_EQ(scenario_differences(a, b), std::vector<std::string>{});
     // The same windows, hence the same random draws, after the round trip.
     const AttackContext ctx{a.step, a.duration, a.seed};
     EXPECT_EQ(activation_windows(x, ctx), activation_windows(y, ctx));

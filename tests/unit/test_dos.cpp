@@ -3,18 +3,18 @@
 
 #include <cmath>
 
-#include "attacker/dos_schedule.hpp"
+#include "resbed/dos_schedule.hpp"
 #include "resbed/errors.hpp"
 
 namespace resbed {
 namespace {
 
 // The DoS intervals H_j of section 4.6.
-DosAttackSpec thesis_dos() {
-  return DosAttackSpec{{{1.54, 2.49}, {4.97, 5.88}, {6.69, 7.98}, {8.05, 8.25}, {8.58, 9.09},
+std::vector<std::pair<double, double>> thesis_dos() {
+  return {{1.54, 2.49}, {4.97, 5.88}, {6.69, 7.98}, {8.05, 8.25}, {8.58, 9.09},
                         {10.48, 10.86}, {11.16, 12.97}, {14.51, 15.24}, {15.38, 15.60},
                         {17.20, 17.74}, {19.16, 22.38}, {23.69, 23.73}, {24.59, 25.47},
-                        {25.59, 26.22}, {26.65, 29.27}}};
+                        {25.59, 26.22}, {26.65, 29.27}};
 }
 
 TEST(DosSchedule, HalfOpenInTime) {

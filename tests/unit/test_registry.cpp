@@ -49,7 +49,7 @@ Scenario load_good(const std::string& path, const std::vector<std::string>& sets
 }
 
 TEST(Registry, LoadWriteLoadKeepsEveryFieldOfEveryKind) {
-  std::set<std::string> plants, agents, designs;
+  std::set<std::string> plants, agents, designs, attacks;
   for (const auto& [path, sets] : good_files()) {
     SCOPED_TRACE(path);
     const Scenario a = load_good(path, sets);
@@ -61,6 +61,7 @@ TEST(Registry, LoadWriteLoadKeepsEveryFieldOfEveryKind) {
     EXPECT_EQ(scenario_to_yaml(b), first);
     EXPECT_EQ(a.links(), b.links());
     for (const AgentSpec& ag : a.agents) agents.insert(ag.algorithm);
+    for (const AttackSpec& at : a.attacks) attacks.insert(at.kind);
     plants.insert(a.plant.model);
     if (a.design) designs.insert(a.design->kind);
   }
@@ -69,6 +70,7 @@ TEST(Registry, LoadWriteLoadKeepsEveryFieldOfEveryKind) {
   for (const std::string& k : reg.plant_kinds()) EXPECT_TRUE(plants.count(k)) << "plant kind " << k << " has no good fixture";
   for (const std::string& k : reg.agent_kinds()) EXPECT_TRUE(agents.count(k)) << "agent kind " << k << " has no good fixture";
   for (const std::string& k : reg.design_kinds()) EXPECT_TRUE(designs.count(k)) << "design kind " << k << " has no good fixture";
+  for (const std::string& k : reg.attack_kinds()) EXPECT_TRUE(attacks.count(k)) << "attack kind " << k << " has no good fixture";
 }
 
 TEST(Registry, ScenarioDifferencesNameTheField) {
@@ -93,6 +95,8 @@ TEST(Registry, EveryKindListsItsFieldsWithoutAScenario) {
   const Registry& reg = registry();
   for (const std::string& k : reg.plant_kinds()) EXPECT_FALSE(reg.plant(k)->fields.keys.empty()) << k;
   for (const std::string& k : reg.design_kinds()) EXPECT_FALSE(reg.design(k)->fields.keys.empty()) << k;
+  for (const std::string& k : reg.attack_kinds()) EXPECT_FALSE(reg.attack(k)->fields.keys.empty()) << k;
+  EXPECT_EQ(reg.attack("fdi")->fields.keys, (std::vector<std::string>{"bias", "scale", "value", "signal"}));
   const AgentKindEntry& luenberger = *reg.agent("luenberger");
   EXPECT_EQ(luenberger.fields.keys, (std::vector<std::string>{"augmented", "K", "L", "L_per_neighbour", "z0"}));
   EXPECT_EQ(luenberger.gain_keys, (std::vector<std::string>{"K", "L"}));
@@ -116,6 +120,9 @@ TEST(Registry, KindListsInMessagesComeFromTheRegistry) {
   EXPECT_NE(reason("agents[0].algorithm=nope").find("(supported: " + spec::join(reg.agent_kinds()) + ")"),
             std::string::npos);
   EXPECT_NE(reason("design={kind: nope}").find("(supported: " + spec::join(reg.design_kinds()) + ")"), std::string::npos);
+  EXPECT_NE(reason("attacks=[{name: a, kind: nope, links: ['estimate:*']}]")
+                .find("(supported: " + spec::join(reg.attack_kinds()) + ")"),
+            std::string::npos);
   // A misspelt kind gets a suggestion.
   EXPECT_NE(reason("agents[0].algorithm=luenburger").find("did you mean 'luenberger'?"), std::string::npos);
   // Every agent kind's section is an allowed key of an agent, and only its own section is accepted.
@@ -163,6 +170,16 @@ TEST(Registry, RejectsDuplicateKindsTwoDefaultsAndKindsWithoutFields) {
   a.name = "c";
   a.fields = nullptr;
   EXPECT_THROW(r.add_agent(a), Error);
+  AttackKind<double> at;
+  at.name = "jam";
+  at.fields = [](spec::Archive& ar, double& v, const AttackParseContext&) { ar.visit("v", v); };
+  at.make = [](const double&, const AttackSetup&) -> std::unique_ptr<Attack> { return nullptr; };
+  r.add_attack(at);
+  EXPECT_THROW(r.add_attack(at), Error);
+  at.name = "no_factory";
+  at.make = nullptr;
+  EXPECT_THROW(r.add_attack(at), Error);
+  EXPECT_EQ(r.attack_kinds(), std::vector<std::string>{"jam"});
   // A field list that lists a key twice is rejected at registration, naming the kind.
   a.name = "d";
   a.fields = [](spec::Archive& ar, double& v, const AgentParseContext&) { ar.visit("v", v), ar.visit("v", v); };

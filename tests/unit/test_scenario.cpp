@@ -109,8 +109,8 @@ TEST(Scenario, GoodFixtureLoads) {
   const std::vector<LinkId> attacked = {
       {LinkKind::kMeasurement, 0, 3, -1}, {LinkKind::kEstimate, 1, 2, -1}, {LinkKind::kActuation, 3, 0, 0}};
   EXPECT_EQ(at.links, attacked);
-  ASSERT_EQ(at.dos.intervals.size(), 2u);
-  EXPECT_EQ(at.dos.intervals[1], std::make_pair(0.5, 2.0));  // end beyond duration is accepted
+  ASSERT_EQ(at.activation.intervals.size(), 2u);
+  EXPECT_EQ(at.activation.intervals[1], std::make_pair(0.5, 2.0));  // end beyond duration is accepted
   EXPECT_EQ(sc.recording.every, 2);
   EXPECT_DOUBLE_EQ(sc.lockstep.step_timeout_s, 10.0);
   ASSERT_EQ(sc.metric_windows.size(), 2u);
@@ -470,8 +470,8 @@ TEST(ScenarioOverrides, ValidOverridesChangeValues) {
   EXPECT_EQ(sc.agents[0].as<LuenbergerSpec>().L, -3 * Eigen::MatrixXd::Identity(2, 2));  // defaults override
   EXPECT_EQ(sc.agents[1].as<LuenbergerSpec>().z0, Eigen::Vector3d(1, 2, 3));
   EXPECT_EQ(sc.agents[2].as<LuenbergerSpec>().K, Eigen::Vector2d(2, 3));                 // list entry 0 is id 3
-  ASSERT_EQ(sc.attacks[0].dos.intervals.size(), 1u);
-  EXPECT_EQ(sc.attacks[0].dos.intervals[0], std::make_pair(1.0, 2.0));
+  ASSERT_EQ(sc.attacks[0].activation.intervals.size(), 1u);
+  EXPECT_EQ(sc.attacks[0].activation.intervals[0], std::make_pair(1.0, 2.0));
   EXPECT_EQ(sc.recording.every, 5);
   EXPECT_DOUBLE_EQ(sc.lockstep.step_timeout_s, 2.5);
   ASSERT_EQ(sc.metric_windows.size(), 3u);
@@ -548,7 +548,7 @@ TEST(ScenarioResolved, RoundTripIsExact) {
     ASSERT_EQ(a.attacks.size(), b.attacks.size());
     for (size_t i = 0; i < a.attacks.size(); ++i) {
       EXPECT_EQ(a.attacks[i].links, b.attacks[i].links);
-      EXPECT_EQ(a.attacks[i].dos.intervals, b.attacks[i].dos.intervals);
+      EXPECT_EQ(a.attacks[i].activation.intervals, b.attacks[i].activation.intervals);
     }
     for (size_t i = 0; i < a.agents.size(); ++i) {
       EXPECT_EQ(a.agents[i].as<LuenbergerSpec>().K, b.agents[i].as<LuenbergerSpec>().K);
@@ -667,7 +667,7 @@ TEST(Scenario, FlagshipGridLoads) {
   EXPECT_EQ(sc.links().size(), 4u + 8u);
   ASSERT_EQ(sc.attacks.size(), 1u);
   EXPECT_EQ(sc.attacks[0].links, (std::vector<LinkId>{{LinkKind::kEstimate, 1, 2, -1}}));
-  EXPECT_EQ(sc.attacks[0].dos.intervals, (std::vector<std::pair<double, double>>{{10.0, 15.0}}));
+  EXPECT_EQ(sc.attacks[0].activation.intervals, (std::vector<std::pair<double, double>>{{10.0, 15.0}}));
   EXPECT_EQ(sc.recording.every, 10);
   EXPECT_TRUE(sc.metric_windows.empty());
 }

@@ -9,6 +9,7 @@ namespace resbed {
 
 int print_kinds() {
   const Registry& reg = registry();
+
   std::cout << "plant kinds (plant.model; every plant also takes integrator):\n";
   for (const std::string& name : reg.plant_kinds()) {
     const PlantKindEntry& k = *reg.plant(name);
@@ -27,6 +28,16 @@ int print_kinds() {
   for (const std::string& name : reg.design_kinds()) {
     const DesignKindEntry& k = *reg.design(name);
     std::cout << "  " << k.name << ": " << k.summary << "\n" << spec::describe_fields(k.fields.schema, "    ");
+  }
+  std::cout << "attack kinds (attacks[k].kind; every attack also takes name, links, channels):\n";
+  for (const std::string& name : reg.attack_kinds()) {
+    const AttackKindEntry& k = *reg.attack(name);
+    std::vector<std::string> activation;
+    for (ActivationSpec::Mode m : k.activations) activation.push_back(activation_key(m));
+    std::cout << "  " << k.name << ": " << k.summary << "\n    activation: "
+              << (activation.empty() ? "none (its own keys say when)" : "one of " + spec::join(activation))
+              << (k.continuous ? "; has a continuous form (resbed reference)" : "; no continuous form") << "\n"
+              << spec::describe_fields(k.fields.schema, "    ");
   }
   std::cout << "summary sections:";
   for (const SummarySection& s : reg.summary_sections()) std::cout << " " << s.name;

@@ -154,7 +154,7 @@ int launcher_main(int argc, char** argv, resbed::SignalWatcher& signals) {
   design_cmd->add_option("--export-sdp", design.export_sdp, "also write the solved SDP as JSON (tools/lmi_crosscheck.py)");
 
   CLI::App* kinds_cmd =
-      app.add_subcommand("kinds", "list the registered plant, agent and design kinds and summary sections, with their keys");
+      app.add_subcommand("kinds", "list the registered plant, agent, design and attack kinds and summary sections, with their keys");
 
   // Everything after `report` goes to tools/report.py unchanged (its own
   // argparse handles the options and --help).

@@ -12,7 +12,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "attacker/continuous_attacks.hpp"
+#include "resbed/attack.hpp"
 #include "plant/noise_source.hpp"
 #include "plant/plant_node.hpp"
 #include "progress.hpp"

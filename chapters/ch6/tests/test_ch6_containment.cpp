@@ -7,7 +7,7 @@
 #include <limits>
 
 #include "attacker/attack.hpp"
-#include "attacker/continuous_attacks.hpp"
+#include "resbed/attack.hpp"
 #include "chapters/ch6/containment_graph.hpp"
 #include "chapters/ch6/containment_metrics.hpp"
 #include "chapters/ch6/event_trigger.hpp"

@@ -1,6 +1,6 @@
 /// @file registry.hpp
-/// The kind registry: every plant kind, agent kind, design kind and summary
-/// section is registered once, with its name, its one field list
+/// The kind registry: every plant kind, agent kind, design kind, attack kind
+/// and summary section is registered once, with its name, its one field list
 /// (spec/archive.hpp: its keys, reading, writing and comparison all come
 /// from it) and its factory. The scenario loader, the process shells,
 /// `resbed design` and the run summary dispatch through it; every
@@ -21,6 +21,7 @@
 
 #include "resbed/agent_algorithm.hpp"
 #include "resbed/agent_setup.hpp"
+#include "resbed/attack.hpp"
 #include "resbed/continuous_law.hpp"
 #include "resbed/design_outcome.hpp"
 #include "resbed/plant_descriptor.hpp"
@@ -163,6 +164,44 @@ struct DesignKind {
   std::function<DesignOutcome(const Scenario&, const Spec&)> run;
 };
 
+// ----------------------------------------------------------------- attacks
+
+/// What an attack kind's field list may know: the scenario as parsed so far
+/// (timing, topology, the plant with its descriptor, the agents) and the
+/// attack's shared keys (name, links, channels, activation), read before the
+/// kind's own. While listing there is no scenario and the shared keys are empty.
+struct AttackParseContext {
+  const Scenario& scenario;
+  const AttackSpec& attack;
+  bool listing = false;
+};
+
+/// An attack kind: besides the shared keys (name, kind, links, channels and
+/// the activation keys it takes), its own field list; its factory builds the
+/// pure transform (attack.hpp), its optional continuous form acts in
+/// `resbed reference` (continuous_attack.hpp).
+template <class Spec>
+struct AttackKind {
+  std::string name;
+  std::string summary;  ///< one line: what it does to a sample
+  /// The one field list of its own keys in `attacks[k]` (spec/archive.hpp).
+  std::function<void(spec::Archive&, Spec&, const AttackParseContext&)> fields;
+  /// Optional: after reading, the checks across fields and the members the fields imply.
+  std::function<void(Spec&, const AttackParseContext&, const spec::FieldOrigins& at)> validate;
+  /// The activation keys it takes (at most one of them in a scenario; none: always active).
+  std::vector<ActivationSpec::Mode> activations{ActivationSpec::Mode::kIntervals, ActivationSpec::Mode::kFrom};
+  /// The kinds of link it may target (empty: any), and the sentence that says
+  /// so when a selector picks another ("an actuator fault targets actuation links only").
+  std::vector<LinkKind> link_kinds;
+  std::string link_kinds_reason;
+  /// Non-empty: `channels` is required, for this reason ("a sparse attack acts on a fixed subset of channels").
+  std::string channels_required;
+  std::function<std::unique_ptr<Attack>(const Spec&, const AttackSetup&)> make;
+  /// Its continuous-time form for `resbed reference`; empty: none, and a
+  /// reference of a scenario that uses it is refused naming the attack.
+  std::function<std::unique_ptr<ContinuousAttack>(const Spec&, const AttackSetup&)> continuous;
+};
+
 // ---------------------------------------------------------------- summaries
 
 /// Adds a section's fields to summary.json (after the generic fields:
@@ -212,13 +251,25 @@ struct DesignKindEntry {
   std::function<DesignOutcome(const Scenario&, const AnySpec&)> run;
 };
 
+struct AttackKindEntry {
+  std::string name, summary;
+  KindFields<AttackParseContext> fields;
+  std::vector<ActivationSpec::Mode> activations;
+  std::vector<LinkKind> link_kinds;
+  std::string link_kinds_reason, channels_required;
+  std::function<std::unique_ptr<Attack>(const AnySpec&, const AttackSetup&)> make;
+  std::function<std::unique_ptr<ContinuousAttack>(const AnySpec&, const AttackSetup&)> continuous;  ///< empty: none
+};
+
 /// The contexts of a loaded scenario's kinds, for writing and comparing.
 PlantParseContext plant_context(const Scenario& sc);
 AgentParseContext agent_context(const Scenario& sc, const AgentSpec& agent);
 DesignParseContext design_context(const Scenario& sc);
+AttackParseContext attack_context(const Scenario& sc, const AttackSpec& attack);
 /// The contexts a field list is listed with (no scenario).
 AgentParseContext agent_listing_context(const std::string& kind);
 DesignParseContext design_listing_context(const std::string& kind);
+AttackParseContext attack_listing_context();
 
 class Registry {
  public:
@@ -260,12 +311,30 @@ class Registry {
     e.run = [f = k.run](const Scenario& sc, const AnySpec& s) { return f(sc, s.as<Spec>()); };
     insert(designs_, std::move(e), "design kind");
   }
+  template <class Spec>
+  void add_attack(AttackKind<Spec> k) {
+    AttackKindEntry e;
+    e.name = k.name;
+    e.summary = k.summary;
+    if (!k.make) throw Error("registry: attack kind '" + k.name + "' has no factory");
+    e.fields = erase<Spec>(k.name, k.fields, k.validate, attack_listing_context(),
+                           [](const AttackParseContext&) { return false; });
+    e.activations = k.activations;
+    e.link_kinds = k.link_kinds;
+    e.link_kinds_reason = k.link_kinds_reason;
+    e.channels_required = k.channels_required;
+    e.make = [f = k.make](const AnySpec& s, const AttackSetup& a) { return f(s.as<Spec>(), a); };
+    if (k.continuous)
+      e.continuous = [f = k.continuous](const AnySpec& s, const AttackSetup& a) { return f(s.as<Spec>(), a); };
+    insert(attacks_, std::move(e), "attack kind");
+  }
   void add_summary_section(SummarySection section);
 
   /// nullptr if not registered.
   const PlantKindEntry* plant(const std::string& name) const { return find(plants_, name); }
   const AgentKindEntry* agent(const std::string& name) const { return find(agents_, name); }
   const DesignKindEntry* design(const std::string& name) const { return find(designs_, name); }
+  const AttackKindEntry* attack(const std::string& name) const { return find(attacks_, name); }
   /// The kind of an agent without `algorithm:` (nullptr: none registered).
   const AgentKindEntry* default_agent() const;
 
@@ -273,6 +342,7 @@ class Registry {
   std::vector<std::string> plant_kinds() const { return names(plants_); }
   std::vector<std::string> agent_kinds() const { return names(agents_); }
   std::vector<std::string> design_kinds() const { return names(designs_); }
+  std::vector<std::string> attack_kinds() const { return names(attacks_); }
   const std::vector<SummarySection>& summary_sections() const { return sections_; }
 
  private:
@@ -327,6 +397,7 @@ class Registry {
   std::vector<PlantKindEntry> plants_;
   std::vector<AgentKindEntry> agents_;
   std::vector<DesignKindEntry> designs_;
+  std::vector<AttackKindEntry> attacks_;
   std::vector<SummarySection> sections_;
 };
 

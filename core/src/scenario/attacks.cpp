@@ -9,6 +9,7 @@
 
 #include "loader_parts.hpp"
 #include "resbed/messages.hpp"
+#include "resbed/registry.hpp"
 #include "resbed/spec/limits.hpp"
 #include "resbed/spec/reader.hpp"
 
@@ -136,20 +137,6 @@ std::vector<LinkId> resolve_selector(const Node& n, const std::string& path, con
   return {link};
 }
 
-/// The per-kind keys of an attack (besides name, kind, links, channels).
-const std::map<std::string, std::vector<std::string>>& attack_keys() {
-  static const std::map<std::string, std::vector<std::string>> keys{
-      {"dos", {"intervals", "from", "random", "periodic", "probability"}},
-      {"fdi", {"intervals", "from", "bias", "signal", "scale", "value"}},
-      {"sparse", {"intervals", "from", "signal"}},
-      {"replay", {"record", "play_at"}},
-      {"actuator_fault", {"from", "delta", "elements"}},
-      {"delay", {"intervals", "from", "steps"}},
-  };
-  return keys;
-}
-
-
 }  // namespace
 
 void parse_attacks(const Node* n, Scenario& sc) {
@@ -160,8 +147,8 @@ void parse_attacks(const Node* n, Scenario& sc) {
                               std::to_string(limits::kAttacks));
   const std::vector<LinkId> all = sc.links();
   std::map<std::string, size_t> names;
-  std::string kinds_text;
-  for (const auto& k : attack_kinds()) kinds_text += (kinds_text.empty() ? "" : ", ") + k;
+  const Registry& reg = registry();
+  const std::vector<std::string> kind_names = reg.attack_kinds();
   for (size_t k = 0; k < list.items.size(); ++k) {
     const std::string ap = index("attacks", k);
     const Node& item = list.items[k];
@@ -170,11 +157,15 @@ void parse_attacks(const Node* n, Scenario& sc) {
     const Node* kind_node = item.find("kind");
     if (kind_node == nullptr) fail(item, child(ap, "kind"), "missing required key 'kind'");
     const std::string kind = nonempty_text(*kind_node, child(ap, "kind"));
-    const auto kind_keys = attack_keys().find(kind);
-    if (kind_keys == attack_keys().end())
-      fail(*kind_node, child(ap, "kind"), "unknown attack kind '" + printable(kind) + "' (supported: " + kinds_text + ")");
-    std::vector<std::string> allowed{"name", "kind", "links", "channels"};
-    allowed.insert(allowed.end(), kind_keys->second.begin(), kind_keys->second.end());
+    const AttackKindEntry* entry = reg.attack(kind);
+    if (entry == nullptr)
+      fail(*kind_node, child(ap, "kind"),
+           "unknown attack kind '" + printable(kind) + "' (supported: " + join(kind_names) + ")" + suggestion(kind, kind_names));
+    // The shared keys, the activation keys the kind takes, then its own.
+    std::vector<std::string> shared{"name", "kind", "links", "channels"};
+    for (ActivationSpec::Mode m : entry->activations) shared.push_back(activation_key(m));
+    std::vector<std::string> allowed = shared;
+    allowed.insert(allowed.end(), entry->fields.keys.begin(), entry->fields.keys.end());
     MapReader ar(item, ap, allowed);
     AttackSpec at;
     at.kind = kind;
@@ -191,10 +182,9 @@ void parse_attacks(const Node* n, Scenario& sc) {
     for (size_t i = 0; i < ln.items.size(); ++i) {
       const std::string lp = index(ar.path("links"), i);
       for (const auto& l : resolve_selector(ln.items[i], lp, sc, all)) {
-        if ((kind == "sparse") && l.kind != LinkKind::kMeasurement)
-          fail(ln.items[i], lp, "a sparse sensor attack targets measurement links only, got '" + to_string(l) + "'");
-        if (kind == "actuator_fault" && l.kind != LinkKind::kActuation)
-          fail(ln.items[i], lp, "an actuator fault targets actuation links only, got '" + to_string(l) + "'");
+        if (!entry->link_kinds.empty() &&
+            std::find(entry->link_kinds.begin(), entry->link_kinds.end(), l.kind) == entry->link_kinds.end())
+          fail(ln.items[i], lp, entry->link_kinds_reason + ", got '" + to_string(l) + "'");
         links.insert(l);
       }
     }
@@ -223,18 +213,19 @@ void parse_attacks(const Node* n, Scenario& sc) {
         if (!chans.insert(static_cast<int>(c)).second) fail(cl.items[i], cp, "duplicate channel " + std::to_string(c));
       }
       at.channels.assign(chans.begin(), chans.end());
-    } else if (kind == "sparse") {
-      fail(item, ar.path("channels"), "missing required key 'channels' (a sparse attack acts on a fixed subset of channels)");
+    } else if (!entry->channels_required.empty()) {
+      fail(item, ar.path("channels"), "missing required key 'channels' (" + entry->channels_required + ")");
     }
 
     // Activation.
-    const char* modes[] = {"intervals", "from", "random", "periodic"};
+    std::vector<std::string> modes;
+    for (ActivationSpec::Mode m : entry->activations) modes.push_back(activation_key(m));
     int given = 0;
-    for (const char* m : modes) given += ar.has(m) ? 1 : 0;
-    if (given > 1) fail(item, ap, "give at most one of intervals, from, random, periodic (got " + std::to_string(given) + ")");
+    for (const std::string& m : modes) given += ar.has(m) ? 1 : 0;
+    if (given > 1) fail(item, ap, "give at most one of " + join(modes) + " (got " + std::to_string(given) + ")");
     if (const Node* v = ar.opt("intervals")) {
       at.activation.mode = ActivationSpec::Mode::kIntervals;
-      at.dos.intervals = interval_list(*v, ar.path("intervals"));
+      at.activation.intervals = interval_list(*v, ar.path("intervals"));
     } else if (const Node* v = ar.opt("from")) {
       at.activation.mode = ActivationSpec::Mode::kFrom;
       at.activation.from = non_negative(*v, ar.path("from"));
@@ -275,80 +266,16 @@ void parse_attacks(const Node* n, Scenario& sc) {
         a.end = positive(*e, pr.path("end"));
         if (!(a.end > a.start)) fail(*e, pr.path("end"), "must be > start " + fmt(a.start));
       }
-    } else if (kind == "dos" && !ar.has("probability")) {
-      fail(item, ap, "a dos attack needs one of intervals, from, random, periodic (or probability for the whole run)");
-    } else if (kind == "actuator_fault") {
-      fail(item, ar.path("from"), "missing required key 'from' (the fault time T)");
     }
 
-    // Per-kind parameters.
-    if (kind == "dos") {
-      if (const Node* v = ar.opt("probability")) {
-        at.drop_probability = number(*v, ar.path("probability"));
-        if (!(at.drop_probability > 0.0 && at.drop_probability <= 1.0))
-          fail(*v, ar.path("probability"), "must be in (0, 1], got " + fmt(at.drop_probability));
-      }
-    } else if (kind == "fdi") {
-      int count = 0;
-      for (const char* m : {"bias", "signal", "scale", "value"}) count += ar.has(m) ? 1 : 0;
-      if (count != 1)
-        fail(item, ap, "an fdi attack needs exactly one of bias, signal, scale, value (got " + std::to_string(count) + ")");
-      for (const char* m : {"bias", "scale", "value"}) {
-        if (const Node* v = ar.opt(m)) {
-          at.fdi_mode = m;
-          at.fdi_value = number(*v, ar.path(m));
-        }
-      }
-      if (const Node* v = ar.opt("signal")) {
-        at.fdi_mode = "signal";
-        at.signal = nonempty_text(*v, ar.path("signal"));
-        check_expression(*v, ar.path("signal"), at.signal);
-      }
-    } else if (kind == "sparse") {
-      const Node& v = ar.req("signal");
-      at.fdi_mode = "signal";
-      at.signal = nonempty_text(v, ar.path("signal"));
-      check_expression(v, ar.path("signal"), at.signal);
-    } else if (kind == "replay") {
-      at.record = interval(ar.req("record"), ar.path("record"));
-      const Node& pn = ar.req("play_at");
-      at.play_at = non_negative(pn, ar.path("play_at"));
-      if (at.play_at < at.record.second)
-        fail(pn, ar.path("play_at"), "playback [" + fmt(at.play_at) + ", " + fmt(at.play_at + at.record.second - at.record.first) +
-                                         ") overlaps the recording window [" + fmt(at.record.first) + ", " +
-                                         fmt(at.record.second) + "); play_at must be >= " + fmt(at.record.second));
-    } else if (kind == "actuator_fault") {
-      const Node& dn = ar.req("delta");
-      at.delta = number(dn, ar.path("delta"));
-      if (at.delta == 0.0) fail(dn, ar.path("delta"), "must be non-zero (u -> delta * u; a lost actuator is a dos)");
-      if (const Node* en = ar.opt("elements")) {
-        const Node& el = seq(*en, ar.path("elements"));
-        if (el.items.empty()) fail(el, ar.path("elements"), "give at least one element, or leave 'elements' out for all");
-        std::set<int> chosen;
-        for (size_t i = 0; i < el.items.size(); ++i) {
-          const std::string ep = index(ar.path("elements"), i);
-          const long long e = integer(el.items[i], ep);
-          for (const LinkId& l : at.links) {
-            const int size = sc.plant.descriptor.input_channel_sizes.at(static_cast<size_t>(l.channel));
-            if (e < 0 || e >= size)
-              fail(el.items[i], ep, "element " + std::to_string(e) + " out of range: input channel " +
-                                        std::to_string(l.channel) + " has entries 0.." + std::to_string(size - 1));
-          }
-          if (!chosen.insert(static_cast<int>(e)).second) fail(el.items[i], ep, "duplicate element " + std::to_string(e));
-        }
-        at.elements.assign(chosen.begin(), chosen.end());
-      }
-    } else if (kind == "delay") {
-      const Node& dn = ar.req("steps");
-      const long long d = integer(dn, ar.path("steps"));
-      if (d < 1 || d > 1000000) fail(dn, ar.path("steps"), "must be in 1..1000000, got " + std::to_string(d));
-      at.delay_steps = static_cast<int>(d);
-    }
+    // The kind's own keys, through its field list.
+    at.spec = entry->fields.read(item, ap, attack_context(sc, at), shared);
     sc.attacks.push_back(std::move(at));
   }
 }
 
-void write_attacks(Writer& w, const std::vector<AttackSpec>& attacks) {
+void write_attacks(Writer& w, const Scenario& sc) {
+  const std::vector<AttackSpec>& attacks = sc.attacks;
   w.key("attacks");
   w.begin_seq(attacks.empty());
   for (const auto& at : attacks) {
@@ -371,7 +298,7 @@ void write_attacks(Writer& w, const std::vector<AttackSpec>& attacks) {
       case ActivationSpec::Mode::kIntervals:
         w.key("intervals");
         w.begin_seq(true);
-        for (const auto& [a, b] : at.dos.intervals) w.interval(a, b);
+        for (const auto& [a, b] : act.intervals) w.interval(a, b);
         w.end_seq();
         break;
       case ActivationSpec::Mode::kFrom: w.number("from", act.from); break;
@@ -397,22 +324,10 @@ void write_attacks(Writer& w, const std::vector<AttackSpec>& attacks) {
         w.end_map();
         break;
     }
-    if (at.kind == "dos" && at.drop_probability != 1.0) w.number("probability", at.drop_probability);
-    if (at.kind == "fdi" && at.fdi_mode != "signal") w.number(at.fdi_mode, at.fdi_value);
-    if ((at.kind == "fdi" || at.kind == "sparse") && at.fdi_mode == "signal") w.quoted("signal", at.signal);
-    if (at.kind == "replay") {
-      w.key("record");
-      w.interval(at.record.first, at.record.second);
-      w.number("play_at", at.play_at);
-    }
-    if (at.kind == "actuator_fault") w.number("delta", at.delta);
-    if (at.kind == "actuator_fault" && !at.elements.empty()) {
-      w.key("elements");
-      w.begin_seq(true);
-      for (int e : at.elements) w.integer(e);
-      w.end_seq();
-    }
-    if (at.kind == "delay") w.integer("steps", at.delay_steps);
+    const AttackKindEntry* entry = registry().attack(at.kind);
+    if (entry == nullptr) throw Error("scenario_to_yaml: attack kind '" + at.kind + "' is not registered");
+    spec::WriteArchive fields(w);
+    entry->fields.visit(fields, at.spec, attack_context(sc, at));
     w.end_map();
   }
   w.end_seq();

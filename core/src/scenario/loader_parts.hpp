@@ -18,7 +18,7 @@ Eigen::MatrixXd parse_topology(const spec::Node& n);
 
 /// `attacks:` against the scenario's links (sc.links() must be final).
 void parse_attacks(const spec::Node* n, Scenario& sc);
-void write_attacks(spec::Writer& w, const std::vector<AttackSpec>& attacks);
+void write_attacks(spec::Writer& w, const Scenario& sc);
 
 /// `network:` and `hosts:` (deployment.cpp; sc.agents must be final).
 void parse_deployment(const spec::Node* network, const spec::Node* hosts, Scenario& sc);

@@ -59,17 +59,7 @@ void attack_fields(Archive& a, AttackSpec& s, std::size_t) {
                             {"period", &act.period}, {"on", &act.on}, {"phase", &act.phase}, {"start", &act.start},
                             {"end", &act.end}})
     a.visit(std::string("activation.") + key, *value);
-  a.visit_list("intervals", s.dos.intervals, interval_fields);
-  a.visit("drop_probability", s.drop_probability);
-  a.visit("fdi_mode", s.fdi_mode);
-  a.visit("fdi_value", s.fdi_value);
-  a.visit("signal", s.signal);
-  a.visit("record.start", s.record.first);
-  a.visit("record.end", s.record.second);
-  a.visit("play_at", s.play_at);
-  a.visit("delta", s.delta);
-  a.visit("elements", s.elements);
-  a.visit("delay_steps", s.delay_steps);
+  a.visit_list("intervals", act.intervals, interval_fields);
 }
 
 void network_fields(Archive& a, NetworkOptions& n) {
@@ -147,6 +137,12 @@ std::vector<spec::FieldValue> flatten(Scenario sc) {
   std::string design_kind = sc.design ? sc.design->kind : "";
   rest.visit("design.kind", design_kind);
   append(rest);
+  for (std::size_t i = 0; i < sc.attacks.size(); ++i) {
+    const AttackSpec& attack = sc.attacks[i];
+    spec::FieldListArchive section("attacks[" + std::to_string(i) + "]." + attack.kind);
+    kind_or_throw(reg.attack(attack.kind), attack.kind).fields.visit(section, attack.spec, attack_context(sc, attack));
+    append(section);
+  }
   if (sc.design) {
     spec::FieldListArchive design("design");
     kind_or_throw(reg.design(sc.design->kind), sc.design->kind).fields.visit(design, sc.design->spec, design_context(sc));

@@ -73,7 +73,7 @@ std::string scenario_to_yaml(const Scenario& sc) {
   for (const auto& a : sc.agents) write_agent(w, sc, a);
   w.end_seq();
 
-  loader::write_attacks(w, sc.attacks);
+  loader::write_attacks(w, sc);
 
   w.key("recording");
   w.begin_map();

@@ -1,13 +1,12 @@
 /// @file dos_schedule.hpp
-/// When a denial-of-service attack blocks its links: a union of half-open
-/// time intervals [start, end). Pure.
+/// When an attack is active (a DoS blocks its links, an injection alters
+/// them): a union of half-open time intervals [start, end). Pure.
 #pragma once
 
 #include <cstdint>
 #include <utility>
 #include <vector>
 
-#include "resbed/scenario.hpp"
 
 namespace resbed {
 
@@ -21,7 +20,6 @@ class DosSchedule {
   /// @pre every interval finite with start < end (throws resbed::Error).
   ///      Intervals may overlap or touch; they are kept sorted by start.
   explicit DosSchedule(std::vector<std::pair<double, double>> intervals);
-  explicit DosSchedule(const DosAttackSpec& spec) : DosSchedule(spec.intervals) {}
 
   /// True iff start <= t < end for some interval (exact comparison).
   bool active(double t) const;

@@ -1,5 +1,5 @@
 /// @file dos_schedule.cpp
-#include "attacker/dos_schedule.hpp"
+#include "resbed/dos_schedule.hpp"
 
 #include <algorithm>
 #include <cmath>
