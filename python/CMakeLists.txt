@@ -12,7 +12,7 @@ file(GLOB_RECURSE sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 list(FILTER sources EXCLUDE REGEX "/tests/")
 add_library(resbed_python STATIC ${sources})
 target_include_directories(resbed_python PUBLIC ${CMAKE_SOURCE_DIR})
-target_link_libraries(resbed_python PUBLIC resbed_attacker_lib resbed_agents_lib resbed_core PRIVATE pybind11::embed)
+target_link_libraries(resbed_python PUBLIC resbed_core PRIVATE pybind11::embed)
 target_compile_definitions(resbed_python PRIVATE RESBED_PYTHON_EXECUTABLE="${Python_EXECUTABLE}")
 # pybind11 hides its symbols; the library is static and linked into executables.
 set_target_properties(resbed_python PROPERTIES CXX_VISIBILITY_PRESET hidden)

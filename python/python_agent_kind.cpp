@@ -6,6 +6,7 @@
 #include <set>
 
 #include "python/python_agent.hpp"
+#include "python/python_fields.hpp"
 #include "python/python_objects.hpp"
 #include "python/register.hpp"
 #include "resbed/registry.hpp"
@@ -19,17 +20,10 @@ using spec::Archive;
 using spec::field;
 
 void fields(Archive& a, PythonAgentSpec& s, const AgentParseContext&) {
-  a.visit("module", s.module, field("the Python module, found on python_path (\"my_estimator\", \"pkg.module\")").required().not_empty());
+  python::visit_module(a, s.module, s.python_path);
   a.visit("class", s.class_name,
           field("its class: __init__(self, setup, params), step(self, inputs) -> dict, recorded").required().not_empty());
-  a.visit_list("python_path", s.python_path, [](Archive& a, std::string& dir, std::size_t) {
-    a.visit("", dir, field("a directory").not_empty());
-  }, field("directories searched first for the module, relative to the scenario file that names them (default: its directory)"));
-  if (a.reading()) {
-    if (!a.present("python_path")) s.python_path = {python::directory_of(a.origin_file("module"))};
-    for (std::string& dir : s.python_path) dir = python::resolve_against(dir, a.origin_file("python_path"));
-  }
-  a.visit("params", s.params, field("given to the class as Python values (dict, list, int, float, bool, str)").omit_if(s.params.is_null()));
+  python::visit_params(a, s.params, "given to the class as Python values (dict, list, int, float, bool, str)");
 }
 
 /// "file.py:12", or "" when Python cannot tell.

@@ -3,6 +3,9 @@
 
 namespace resbed {
 
-void register_python_kinds(Registry& registry) { register_python_agent(registry); }
+void register_python_kinds(Registry& registry) {
+  register_python_agent(registry);
+  register_python_attack(registry);
+}
 
 }  // namespace resbed

@@ -1,15 +1,21 @@
 """Multi-process cases of the Python kinds (python/, docs/extending.md): the
-numpy Luenberger estimator of examples/python equals the C++ kind to 1e-12,
+numpy Luenberger estimator of examples/python equals the C++ kind to 1e-12
+and its stealthy ramp attack equals the built-in fdi with the same signal,
 inproc and over Cyclone DDS, with bit-identical traces across the two; a
 Python module that cannot be imported or a class that lacks the API is
 rejected with exit 2 at its key before anything starts; a Python exception
-fails the run with exit 1 naming the agent and the file:line."""
+fails the run with exit 1 naming the agent or attack and the file:line."""
 import os
 import tempfile
 
 from mp_support import FLAGSHIP, ROOT, SHORT, case, fail, out_dir, read_csv, resbed, summary
 
 PYTHON_FLAGSHIP = "examples/python/grid_luenberger_python.yaml"
+RAMP = "examples/python/grid_stealthy_ramp.yaml"
+# The ramp of 3 s runs: from 1 s, saturated at 2 s.
+RAMP_SHORT = ["--set", "attacks[1].from=1", "--set", "attacks[1].params.rate=0.5"]
+FDI_RAMP = ["--set", 'attacks[1]={name: stealthy_ramp_1, kind: fdi, links: ["measurement:plant->1"], from: 1, '
+            'signal: "min(0.5*(t-1), 0.5)"}']
 
 
 def run(scenario, transport, name, extra=()):
@@ -65,6 +71,37 @@ def python_luenberger_matches_cpp():
         fail(f"summary agents' algorithms: {agents}")
 
 
+def attack_log(path):
+    """The attack log's rows without the kind column (python against fdi)."""
+    return [{k: v for k, v in row.items() if k != "kind"} for row in read_csv(os.path.join(path, "traces", "attack_log.csv"))]
+
+
+@case(timeout=300)
+def python_attack_matches_fdi():
+    """The stealthy ramp of examples/python (attack kind python) against the
+    built-in fdi with the same signal: the same traces and the same attack
+    log (its actions logged as ground truth like a built-in kind's), inproc
+    and over Cyclone, the Python run bit-identical across the two."""
+    fdi, s_fdi = run(RAMP, "inproc", "py-ramp-fdi", RAMP_SHORT + FDI_RAMP)
+    py_inproc, s_inproc = run(RAMP, "inproc", "py-ramp-python-inproc", RAMP_SHORT)
+    py_cyclone, s_cyclone = run(RAMP, "cyclone", "py-ramp-python-cyclone", RAMP_SHORT)
+    log = attack_log(fdi)
+    altered = [r for r in log if r["attack"] == "stealthy_ramp_1"]
+    if len(altered) != 2001 or any(r["action"] != "altered" for r in altered):
+        fail(f"the fdi ramp should alter the 2001 samples of steps 1000..3000: {len(altered)} rows, {altered[:2]}")
+    for name, path, s in (("inproc", py_inproc, s_inproc), ("cyclone", py_cyclone, s_cyclone)):
+        if (s["trace_digest"], s["true_state_digest"]) != (s_fdi["trace_digest"], s_fdi["true_state_digest"]):
+            fail(f"{name}: the Python ramp's run differs from the fdi ramp's: {s['trace_digest']} vs {s_fdi['trace_digest']}")
+        if attack_log(path) != log:
+            fail(f"{name}: the attack log differs from the fdi ramp's")
+        links = {(l["from"], l["to"], l["kind"]): l["altered"] for l in s["links"]}
+        if links != {(l["from"], l["to"], l["kind"]): l["altered"] for l in s_fdi["links"]}:
+            fail(f"{name}: per-link altered counts differ: {links}")
+    if s_inproc["attack_log_digest"] != s_cyclone["attack_log_digest"]:
+        fail("the Python ramp's attack log differs between inproc and cyclone")
+    print(f"python ramp = fdi ramp: {len(altered)} samples altered, digest {s_fdi['trace_digest']}")
+
+
 def scenario_with(directory, module_text, class_name="Agent", extra=""):
     """A copy of the Python flagship whose agents run `class_name` of a module
     written into `directory` (found there: the default python_path)."""
@@ -95,10 +132,10 @@ class Agent:
 
 
 @case(timeout=120)
-def python_agent_errors():
+def python_errors():
     """Bad Python is named before anything starts (exit 2, file:line: key:
     reason); a Python exception during the run ends it with exit 1 naming
-    the agent, the exception and the file:line that raised it."""
+    the agent or attack, the exception and the file:line that raised it."""
     with tempfile.TemporaryDirectory() as tmp:
         def expect(code, module_text, must, class_name="Agent"):
             d = tempfile.mkdtemp(dir=tmp)
@@ -126,3 +163,27 @@ def python_agent_errors():
                ["agent 1 (python user_agent.Agent)", "ZeroDivisionError: at step seven", "user_agent.py:10 in step"])
         expect(1, GOOD.replace('return {"record": np.zeros(4)}', 'return {"record": np.zeros(3)}'),
                ["agent 1 (python user_agent.Agent)", "'record' has 3 entries, expected 4"])
+
+        def expect_attack(code, module_text, keys, must):
+            d = tempfile.mkdtemp(dir=tmp)
+            with open(os.path.join(d, "user_attack.py"), "w") as f:
+                f.write(module_text)
+            path = os.path.join(d, "scenario.yaml")
+            with open(path, "w") as f:
+                f.write(f"extends: {os.path.join(ROOT, FLAGSHIP)}\nattacks:\n"
+                        f"  - {{name: mine, kind: python, links: [\"measurement:plant->1\"], from: 0.5, module: user_attack, {keys}}}\n")
+            proc, _ = resbed("run", path, "--transport", "inproc", "--out", os.path.join(d, "run"), "--quiet",
+                             "--set", "duration=1")
+            for text in must:
+                if text not in proc.stderr:
+                    fail(f"attack: exit {proc.returncode}, expected {code} with {text!r} in: {proc.stderr}")
+            if proc.returncode != code:
+                fail(f"attack: exit {proc.returncode}, expected {code}: {proc.stderr}")
+            print(f"attack, exit {code}: {proc.stderr.strip().splitlines()[0][:200]}")
+        ATTACK = "def ramp(sample):\n    if sample.step == 600:\n        raise KeyError('boom')\n    return sample.values + 1\n"
+        expect_attack(2, ATTACK, "function: missing", [scen, "attacks[0].function", "has no function 'missing'"])
+        expect_attack(2, ATTACK, "function: ramp, class: Ramp", [scen, "attacks[0].class", "either function or class"])
+        expect_attack(2, "class Ramp:\n    def apply(self):\n        pass\n", "class: Ramp",
+                      [scen, "attacks[0].class", "cannot be constructed as Ramp(setup, params)"])
+        expect_attack(1, ATTACK, "function: ramp",
+                      ["attack 'mine' (python user_attack.ramp)", "KeyError: 'boom'", "user_attack.py:3 in ramp"])
