@@ -127,6 +127,7 @@ PythonAttack::PythonAttack(const PythonAttackSpec& spec, const AttackSetup& setu
 PythonAttack::~PythonAttack() {
   python::GilHold gil;
   apply_ = sample_ = py::object();
+  link_attributes_.clear();
 }
 
 void PythonAttack::fail(const std::string& what) const {
@@ -140,10 +141,15 @@ Action PythonAttack::apply(LinkSample& sample) {
   try {
     set(sample_, n.step, py::int_(sample.step));
     set(sample_, n.t, py::float_(sample.time));
-    set(sample_, n.link, py::str(to_string(sample.link)));
-    set(sample_, n.kind, py::str(link_kind(sample.link.kind)));
-    set(sample_, n.sender, py::int_(sample.is_ack ? sample.link.to : sample.link.from));
-    set(sample_, n.receiver, py::int_(sample.is_ack ? sample.link.from : sample.link.to));
+    auto [it, fresh] = link_attributes_.try_emplace({sample.link, sample.is_ack});
+    if (fresh)
+      it->second = {py::str(to_string(sample.link)), py::str(link_kind(sample.link.kind)),
+                    py::int_(sample.is_ack ? sample.link.to : sample.link.from),
+                    py::int_(sample.is_ack ? sample.link.from : sample.link.to)};
+    set(sample_, n.link, it->second[0]);
+    set(sample_, n.kind, it->second[1]);
+    set(sample_, n.sender, it->second[2]);
+    set(sample_, n.receiver, it->second[3]);
     set(sample_, n.channel, py::int_(sample.channel));
     set(sample_, n.is_ack, py::bool_(sample.is_ack));
     set(sample_, n.values, py::array_t<double>(static_cast<py::ssize_t>(sample.values.size()), sample.values.data()));

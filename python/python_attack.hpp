@@ -23,6 +23,8 @@
 /// and the file:line where it was raised.
 #pragma once
 
+#include <array>
+#include <map>
 #include <string>
 #include <utility>
 #include <vector>
@@ -51,6 +53,8 @@ class PythonAttack final : public Attack {
   std::string callable_name_;  ///< "module.function" or "module.Class.apply"
   python::py::object apply_;   ///< the function, or the instance's bound apply
   python::py::object sample_;  ///< the one sample object, its attributes replaced per call
+  /// Per (link, is_ack): its link, kind, sender and receiver attributes, made once.
+  std::map<std::pair<LinkId, bool>, std::array<python::py::object, 4>> link_attributes_;
 };
 
 /// The checks of a validated scenario's Python attack, by importing its

@@ -6,6 +6,10 @@
 //     examples/python/grid_luenberger_python.yaml
 //   * kind python running a class whose step() only returns its estimate
 //     (written to a temporary directory): the binding's share, no numpy work
+// and one attacked sample (a 2-entry measurement of agent 1 while the attack
+// is active) of examples/python/grid_stealthy_ramp.yaml:
+//   * the built-in fdi with signal min(0.05*(t-12), 0.5)
+//   * attack kind python running examples/python/stealthy_ramp.py (the same bias)
 // The difference is what the Python route costs per agent step (the
 // interpreter, the binding and numpy's per-call overhead); the shell, the
 // transport and the traces are the same for both and not measured here.
@@ -16,9 +20,11 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <vector>
 
 #include "chapters/all.hpp"
 #include "resbed/agent_setup.hpp"
+#include "resbed/attack.hpp"
 #include "resbed/registry.hpp"
 #include "resbed/scenario.hpp"
 
@@ -76,9 +82,38 @@ void python_luenberger(benchmark::State& state) {
 }
 void python_binding_only(benchmark::State& state) { agent_step(state, null_agent_scenario()); }
 
+void attack_sample(benchmark::State& state, const std::vector<std::string>& overrides) {
+  resbed::chapters::register_all();
+  const resbed::Scenario sc = resbed::load_scenario(kSource + "/examples/python/grid_stealthy_ramp.yaml", overrides);
+  const resbed::AttackSpec& spec = sc.attacks.at(1);
+  std::unique_ptr<resbed::Attack> attack = resbed::make_attack(spec, resbed::AttackContext{sc.step, sc.duration, sc.seed});
+  resbed::LinkSample sample;
+  sample.link = spec.links.at(0);
+  sample.channel = 0;
+  uint32_t k = 12000;  // active from t = 12 s
+  int altered = 0;
+  for (auto _ : state) {
+    sample.step = sample.delivery_step = k;
+    sample.time = k * sc.step;
+    sample.values = {0.5, 0.25};
+    altered += attack->apply(sample) == resbed::Action::kAlter;
+    if (++k == 30000) k = 12000;
+  }
+  benchmark::DoNotOptimize(altered);
+  state.SetLabel(spec.kind);
+}
+
+void cpp_fdi_ramp(benchmark::State& state) {
+  attack_sample(state, {"attacks[1]={name: ramp, kind: fdi, links: [\"measurement:plant->1\"], from: 12, "
+                        "signal: \"min(0.05*(t-12), 0.5)\"}"});
+}
+void python_ramp(benchmark::State& state) { attack_sample(state, {}); }
+
 BENCHMARK(cpp_luenberger)->Unit(benchmark::kMicrosecond);
 BENCHMARK(python_luenberger)->Unit(benchmark::kMicrosecond);
 BENCHMARK(python_binding_only)->Unit(benchmark::kMicrosecond);
+BENCHMARK(cpp_fdi_ramp)->Unit(benchmark::kMicrosecond);
+BENCHMARK(python_ramp)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 
