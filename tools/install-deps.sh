@@ -20,7 +20,7 @@ packages=(
   # namespaces for multi-process tests, packet loss inside them (nftables: mp_loss,
   # tools/bench_step_cost.py)
   python3-matplotlib python3-numpy python3-yaml python3-cvxopt iproute2 util-linux nftables
-  # Python agent and attack kinds (agents/python): the embedded interpreter, its binding and numpy
+  # Python agent and attack kinds (python/): the embedded interpreter, its binding and numpy
   pybind11-dev python3-pybind11 python3-dev
   # GNU parallel: runs the command lines of `resbed sweep --dry-run` (its test; docs/sweeps.md)
   parallel
