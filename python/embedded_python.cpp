@@ -43,6 +43,20 @@ namespace resbed::python {
 
 void ensure_interpreter() {
   if (Py_IsInitialized()) return;
+#if defined(__SANITIZE_ADDRESS__)
+  // Under AddressSanitizer (CI's sanitizer pass) Python allocates with malloc,
+  // what PYTHONMALLOC=malloc does and the isolated configuration ignores:
+  // pymalloc's arenas are mmap'ed, invisible to LeakSanitizer, which would
+  // report everything reachable only through them (megabytes, numpy's and
+  // OpenSSL's module state included) as leaked. What remains of the never
+  // finalized interpreter's own is tools/lsan-suppressions.txt's.
+  PyPreConfig preconfig;
+  PyPreConfig_InitIsolatedConfig(&preconfig);
+  preconfig.allocator = PYMEM_ALLOCATOR_MALLOC;
+  if (PyStatus pre = Py_PreInitialize(&preconfig); PyStatus_Exception(pre))
+    throw PythonProblem(std::string("cannot pre-initialise the Python interpreter: ") +
+                        (pre.err_msg ? pre.err_msg : "unknown error"));
+#endif
   PyConfig config;
   PyConfig_InitIsolatedConfig(&config);
   config.use_hash_seed = 1;
