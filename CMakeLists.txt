@@ -15,6 +15,8 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 set(CMAKE_BUILD_RPATH ${CMAKE_BINARY_DIR}/lib)
+# Installed programs find libresbed_core.so beside them (cmake --install).
+set(CMAKE_INSTALL_RPATH "$ORIGIN/../lib")
 
 option(RESBED_BUILD_TESTS "Build the test suite" ON)
 
@@ -33,6 +35,7 @@ find_package(fastcdr REQUIRED)
 find_package(fastrtps 2.9 REQUIRED)
 find_package(CycloneDDS 0.10 REQUIRED)
 find_package(Threads REQUIRED)
+find_package(OpenSSL REQUIRED COMPONENTS Crypto)  # SHA-256 of plugins (summary.json)
 
 if(RESBED_BUILD_TESTS)
   enable_testing()
@@ -42,6 +45,8 @@ endif()
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_SOURCE_DIR}/cmake)
 include(ResbedProcess)
+include(ResbedPlugin)
+include(GNUInstallDirs)
 
 if(RESBED_BUILD_TESTS)
   # main() of every unit test: registers the kinds, then runs GoogleTest.
@@ -62,6 +67,9 @@ add_subdirectory(tools)
 # benchmark. The test command (tools/run-tests.sh) builds everything.
 add_custom_target(programs)
 add_dependencies(programs resbed resbed-plant resbed-agent resbed-attacker)
+# The package (cmake --install build --prefix P): these four programs, and
+# from core/ the library, headers and CMake package of plugins.
+install(TARGETS resbed resbed-plant resbed-agent resbed-attacker RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 if(RESBED_BUILD_TESTS)
   add_subdirectory(tests)

@@ -14,6 +14,8 @@ packages=(
   libboost-dev
   # configuration, CLI, logging, serialization, expressions
   libyaml-cpp-dev libcli11-dev libspdlog-dev nlohmann-json3-dev libmuparser-dev
+  # SHA-256 of plugins in summary.json (libcrypto; Fast DDS links it already)
+  libssl-dev
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
   # plots, run directories' YAML (tools/runreader), the LMI cross-check, network

@@ -8,6 +8,7 @@
 
 #include "resbed/errors.hpp"
 #include "resbed/node.hpp"
+#include "resbed/registry.hpp"
 #include "resbed/signals.hpp"
 #include "resbed/transport_factory.hpp"
 
@@ -46,6 +47,8 @@ int node_main(int argc, char** argv, Role role, const NodeFactory& factory) {
     app.add_option("--overrun", overrun, "continue | fail | fail:N (real-time deadline misses)");
   }
   if (role == Role::kAgent) app.add_option("--id", agent_id, "agent id (1..N)")->required();
+  std::vector<std::string> plugin_paths;
+  app.add_option("--plugin", plugin_paths, "load a plugin before the scenario (repeatable; also RESBED_PLUGIN_PATH)");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -70,6 +73,15 @@ int node_main(int argc, char** argv, Role role, const NodeFactory& factory) {
 
   std::unique_ptr<Scenario> scenario;
   try {
+    // Plugins before the scenario: its kinds may come from them (plugin.hpp).
+    for (const std::string& p : plugin_paths) {
+      try {
+        load_plugin(registry(), p);
+      } catch (const PluginError& e) {
+        throw PluginError(std::string("--plugin: ") + e.what());
+      }
+    }
+    load_plugins_from_environment(registry());
     scenario = std::make_unique<Scenario>(load_scenario(scenario_path, overrides));
     if (role == Role::kAgent && (agent_id < 1 || agent_id > scenario->agent_count()))
       throw ScenarioError("--id", 1, "id", "agent " + std::to_string(agent_id) + " is not in the scenario (1.." +
@@ -81,6 +93,9 @@ int node_main(int argc, char** argv, Role role, const NodeFactory& factory) {
           !why.empty())
         throw ScenarioError("--realtime", 1, "realtime", why);
   } catch (const ScenarioError& e) {
+    spdlog::error("{}", e.what());
+    return 2;
+  } catch (const PluginError& e) {
     spdlog::error("{}", e.what());
     return 2;
   } catch (const std::exception& e) {

@@ -9,6 +9,13 @@ void Registry::add_summary_section(SummarySection section) {
   sections_.push_back(std::move(section));
 }
 
+void Registry::keep(std::shared_ptr<PluginLibrary> library, LoadedPlugin loaded) {
+  libraries_.push_back(std::move(library));
+  loaded_.push_back(std::move(loaded));
+}
+
+const std::vector<LoadedPlugin>& Registry::plugins() const { return loaded_; }
+
 const AgentKindEntry* Registry::default_agent() const {
   const AgentKindEntry* found = nullptr;
   for (const AgentKindEntry& e : agents_)

@@ -1,5 +1,7 @@
 #include "resbed/run_summary.hpp"
 
+#include "resbed/provenance.hpp"
+
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -84,6 +86,11 @@ nlohmann::json summary_of_outputs(const Scenario& scenario, const std::string& o
   nlohmann::json summary;
   summary["scenario"] = scenario.name;
   summary["transport"] = facts.transport;
+  summary["provenance"] = provenance_json();
+  nlohmann::json plugins = nlohmann::json::array();
+  for (const LoadedPlugin& p : registry().plugins())
+    plugins.push_back({{"name", p.name}, {"path", p.path}, {"sha256", p.sha256}});
+  summary["plugins"] = plugins;
   summary["success"] = facts.success;
   if (!facts.success) summary["failure"] = facts.failure;
   summary["steps_planned"] = scenario.steps();

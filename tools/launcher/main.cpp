@@ -18,6 +18,9 @@
 #include "kinds_command.hpp"
 #include "reference_command.hpp"
 #include "report_command.hpp"
+#include "resbed/plugin.hpp"
+#include "resbed/provenance.hpp"
+#include "resbed/registry.hpp"
 #include "run_command.hpp"
 #include "sweep_command.hpp"
 
@@ -49,6 +52,9 @@ int main(int argc, char** argv) {
   } catch (const resbed::ScenarioError& e) {
     std::fprintf(stderr, "resbed: %s\n", e.what());
     return 2;
+  } catch (const resbed::PluginError& e) {
+    std::fprintf(stderr, "resbed: %s\n", e.what());
+    return 2;
   } catch (const std::bad_alloc&) {
     std::fputs("resbed: out of memory\n", stderr);
     return 1;
@@ -65,6 +71,7 @@ namespace {
 int launcher_main(int argc, char** argv, resbed::SignalWatcher& signals) {
   resbed::chapters::register_all();
   CLI::App app{"resbed: a deterministic multi-process DDS testbed for resilient estimation and control"};
+  app.set_version_flag("--version", resbed::provenance_text(), "print the release, git commit (dirty flag), build type and library versions");
   app.require_subcommand(1);
 
   // The command line, for the holder of an output directory (run_directory.hpp).
@@ -164,11 +171,30 @@ int launcher_main(int argc, char** argv, resbed::SignalWatcher& signals) {
   report_cmd->prefix_command();
   report_cmd->set_help_flag();
 
+  // --plugin PATH on every command that reads scenarios: added to
+  // RESBED_PLUGIN_PATH (absolute), so the processes, sweep runs and
+  // references this command starts load the same plugins.
+  std::vector<std::string> plugin_paths;
+  for (CLI::App* cmd : {run_cmd, sweep_cmd, reference_cmd, design_cmd, kinds_cmd})
+    cmd->add_option("--plugin", plugin_paths, "load a plugin (a shared library of kinds, docs/extending.md; repeatable)");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     const int code = app.exit(e);
     return code == 0 ? 0 : 2;
+  }
+  if (!report_cmd->parsed()) {
+    std::string joined;
+    for (const std::string& p : plugin_paths) {
+      if (!std::filesystem::is_regular_file(p))
+        throw resbed::PluginError("--plugin: plugin '" + p + "': no such file");
+      joined += (joined.empty() ? "" : ":") + std::filesystem::absolute(p).string();
+    }
+    if (const char* env = std::getenv("RESBED_PLUGIN_PATH"); env != nullptr && *env != '\0')
+      joined += (joined.empty() ? "" : ":") + std::string(env);
+    if (!joined.empty()) ::setenv("RESBED_PLUGIN_PATH", joined.c_str(), 1);
+    resbed::load_plugins_from_environment(resbed::registry());
   }
   if (kinds_cmd->parsed()) return resbed::print_kinds();
   if (report_cmd->parsed()) return resbed::report_runs({report_cmd->remaining(), own_directory()});

@@ -44,6 +44,14 @@ Row flatten_summary(const nlohmann::json& summary) {
     if (is_scalar(value) && !kWrittenBySweep.count(key)) row.emplace_back(key, value);
   if (const auto m = summary.find("metrics"); m != summary.end() && m->is_object())
     for (const auto& [key, value] : m->items()) flatten_into(row, "metrics." + key, value, true);
+  // What code produced the run (resbed/provenance.hpp) and the plugins it loaded.
+  if (const auto p = summary.find("provenance"); p != summary.end() && p->is_object())
+    for (const auto& [key, value] : p->items()) flatten_into(row, "provenance." + key, value, false);
+  if (const auto p = summary.find("plugins"); p != summary.end() && p->is_array())
+    for (std::size_t i = 0; i < p->size(); ++i)
+      for (const char* key : {"path", "sha256"})
+        if ((*p)[i].is_object() && (*p)[i].contains(key))
+          row.emplace_back("plugin[" + std::to_string(i) + "]." + key, (*p)[i][key]);
   if (const auto a = summary.find("agents"); a != summary.end() && a->is_array())
     for (const auto& agent : *a) {
       if (!agent.is_object() || !agent.contains("id") || !agent["id"].is_number_integer()) continue;
@@ -127,7 +135,8 @@ std::vector<std::string> metric_columns(const std::vector<Row>& rows, const std:
   std::set<std::string> numeric_columns;
   for (const Row& row : rows)
     for (const auto& [key, value] : row)
-      if ((value.is_number() || value.is_boolean()) && !skip.count(key)) numeric_columns.insert(key);
+      if ((value.is_number() || value.is_boolean()) && !skip.count(key) && key.rfind("provenance.", 0) != 0)
+        numeric_columns.insert(key);
   for (const std::string& c : columns_of(rows, {}))
     if (numeric_columns.count(c)) out.push_back(c);
   return out;

@@ -34,6 +34,8 @@ using Row = std::vector<std::pair<std::string, nlohmann::json>>;
 ///    real_time_factor, the digests, ...), except `scenario`, `seed` and
 ///    `transport`, which the sweep writes itself;
 ///  * `metrics.*`, nested maps dotted (`metrics.mse_windows.pre_attack`);
+///  * `provenance.<key>` (release, commit, dirty, build_type and the library
+///    versions; never a metric) and `plugin[i].path` / `plugin[i].sha256`;
 ///  * per agent `agent<id>.<key>`;
 ///  * per attack `attack.<name>.<key>` for its scalar counters, plus
 ///    `attack.<name>.windows` (number of active windows) and

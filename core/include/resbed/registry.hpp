@@ -26,6 +26,7 @@
 #include "resbed/design_outcome.hpp"
 #include "resbed/plant_descriptor.hpp"
 #include "resbed/plant_model.hpp"
+#include "resbed/plugin.hpp"
 #include "resbed/scenario.hpp"
 #include "resbed/spec/archives.hpp"
 #include "resbed/spec/reader.hpp"
@@ -230,6 +231,7 @@ struct KindFields {
 
 struct PlantKindEntry {
   std::string name, summary;
+  std::string origin;  ///< "built-in", or the path of the plugin that registered it
   KindFields<PlantParseContext> fields;
   std::function<PlantDescriptor(const AnySpec&)> describe;
   std::function<std::shared_ptr<const PlantModel>(const AnySpec&, const PlantSetup&)> make_model;
@@ -237,6 +239,7 @@ struct PlantKindEntry {
 
 struct AgentKindEntry {
   std::string name, summary;
+  std::string origin;  ///< "built-in", or the path of the plugin that registered it
   KindFields<AgentParseContext> fields;
   std::vector<std::string> gain_keys;  ///< the fields a gains file may set
   bool needs_sensor = true, section_required = true, estimates_plant_state = true, is_default = false;
@@ -247,12 +250,14 @@ struct AgentKindEntry {
 
 struct DesignKindEntry {
   std::string name, summary;
+  std::string origin;  ///< "built-in", or the path of the plugin that registered it
   KindFields<DesignParseContext> fields;
   std::function<DesignOutcome(const Scenario&, const AnySpec&)> run;
 };
 
 struct AttackKindEntry {
   std::string name, summary;
+  std::string origin;  ///< "built-in", or the path of the plugin that registered it
   KindFields<AttackParseContext> fields;
   std::vector<ActivationSpec::Mode> activations;
   std::vector<LinkKind> link_kinds;
@@ -330,6 +335,14 @@ class Registry {
   }
   void add_summary_section(SummarySection section);
 
+  /// The origin the kinds registered from now on get ("built-in" until a
+  /// plugin loader sets a plugin's path, plugin.hpp).
+  void set_origin(std::string origin) { origin_ = std::move(origin); }
+  /// Keeps a plugin's library loaded as long as the registry (its kinds' code).
+  void keep(std::shared_ptr<PluginLibrary> library, LoadedPlugin loaded);
+  /// The plugins loaded into this registry, in loading order.
+  const std::vector<LoadedPlugin>& plugins() const;
+
   /// nullptr if not registered.
   const PlantKindEntry* plant(const std::string& name) const { return find(plants_, name); }
   const AgentKindEntry* agent(const std::string& name) const { return find(agents_, name); }
@@ -390,10 +403,16 @@ class Registry {
   template <class Entry>
   void insert(std::vector<Entry>& v, Entry e, const char* what) {
     if (e.name.empty()) throw Error(std::string("registry: a ") + what + " needs a name");
-    if (find(v, e.name)) throw Error(std::string("registry: ") + what + " '" + e.name + "' registered twice");
+    if (const Entry* taken = find(v, e.name))
+      throw Error(std::string("registry: ") + what + " '" + e.name + "' registered twice (first by " + taken->origin + ")");
+    e.origin = origin_;
     v.push_back(std::move(e));
   }
 
+  // Declared first, destroyed last: the entries below hold the plugins' code.
+  std::vector<std::shared_ptr<PluginLibrary>> libraries_;
+  std::vector<LoadedPlugin> loaded_;
+  std::string origin_ = "built-in";
   std::vector<PlantKindEntry> plants_;
   std::vector<AgentKindEntry> agents_;
   std::vector<DesignKindEntry> designs_;

@@ -114,6 +114,10 @@ struct Scenario {
   std::string name;
   std::string description;  ///< free text (optional)
   std::string source_file;  ///< path it was loaded from
+  /// The plugins loaded when it was (plugin.hpp): those of its `plugins:`
+  /// and any loaded before (--plugin, RESBED_PLUGIN_PATH), canonical paths;
+  /// the resolved scenario lists them all, so every process loads the same.
+  std::vector<std::string> plugins;
   double duration = 0.0;    ///< [s]
   double step = 0.0;        ///< [s]
   uint64_t seed = 0;        ///< root seed

@@ -276,12 +276,33 @@ void parse_run_settings(const MapReader& top, Scenario& sc) {
   }
 }
 
+/// `plugins:`: loaded before anything else is parsed, each relative to the
+/// file that names it; a plugin that cannot be used fails at its entry.
+void load_plugins(const Node* n, const std::string& source, Scenario& sc) {
+  if (n != nullptr) {
+    const Node& list = seq(*n, "plugins", true);
+    for (size_t i = 0; i < list.items.size(); ++i) {
+      const std::string pp = index("plugins", i);
+      const Node& item = list.items[i];
+      const std::string path = loader::referenced_path(item, pp, item.file.empty() ? source : item.file);
+      try {
+        load_plugin(registry(), path);
+      } catch (const PluginError& e) {
+        fail(item, pp, e.what());
+      }
+    }
+  }
+  for (const LoadedPlugin& p : registry().plugins()) sc.plugins.push_back(p.path);
+}
+
 Scenario build(const Node& root, const std::string& source, bool gains_optional = false) {
   if (!root.is_map()) fail(root, "", "a scenario must be a YAML map of top-level keys, got " + root.describe());
   MapReader top(root, "", {"name", "description", "duration", "step", "seed", "plant", "topology", "agent_defaults",
-                           "agents", "attacks", "recording", "lockstep", "metrics", "design", "network", "hosts"});
+                           "agents", "attacks", "recording", "lockstep", "metrics", "design", "network", "hosts",
+                           "plugins"});
   Scenario sc;
   sc.source_file = source;
+  load_plugins(top.opt("plugins"), source, sc);
   sc.name = identifier(top.req("name"), "name");
   if (const Node* d = top.opt("description")) sc.description = text(*d, "description");
   parse_timing(top, sc);

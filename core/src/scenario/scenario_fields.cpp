@@ -95,6 +95,7 @@ std::vector<spec::FieldValue> flatten(Scenario sc) {
   top.visit("duration", sc.duration);
   top.visit("step", sc.step);
   top.visit_as<std::string>("seed", [&] { return std::to_string(sc.seed); }, [](const std::string&) {});
+  top.visit_list("plugins", sc.plugins, [](Archive& a, std::string& p, std::size_t) { a.visit("", p); });
   top.visit("plant.model", sc.plant.model);
   top.visit("plant.integrator", sc.plant.integrator);
   top.visit_map("plant.descriptor", sc.plant.descriptor, descriptor_fields);

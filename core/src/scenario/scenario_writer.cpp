@@ -51,6 +51,12 @@ std::string scenario_to_yaml(const Scenario& sc) {
   w.number("duration", sc.duration);
   w.number("step", sc.step);
   w.text("seed", std::to_string(sc.seed));
+  if (!sc.plugins.empty()) {
+    w.key("plugins");
+    w.begin_seq();
+    for (const std::string& p : sc.plugins) w.quoted(p);
+    w.end_seq();
+  }
 
   const PlantKindEntry& plant = kind_or_throw(registry().plant(sc.plant.model), "plant kind", sc.plant.model);
   w.key("plant");
