@@ -4,8 +4,8 @@
 set -euo pipefail
 
 packages=(
-  # toolchain
-  g++ cmake make pkg-config
+  # toolchain (lld: the linker, where installed; CMakeLists.txt)
+  g++ cmake make pkg-config lld
   # middleware and code generators
   libfastrtps-dev fastddsgen fastdds-tools cyclonedds-dev cyclonedds-tools
   # numerics
@@ -16,6 +16,8 @@ packages=(
   libyaml-cpp-dev libcli11-dev libspdlog-dev nlohmann-json3-dev libmuparser-dev
   # SHA-256 of plugins in summary.json (libcrypto; Fast DDS links it already)
   libssl-dev
+  # plant kind fmu: FMUs are zip archives (libzip) with a modelDescription.xml (pugixml)
+  libzip-dev libpugixml-dev
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
   # plots, run directories' YAML (tools/runreader), the LMI cross-check, network
