@@ -14,6 +14,8 @@ packages=(
   libboost-dev
   # configuration, CLI, logging, serialization, expressions
   libyaml-cpp-dev libcli11-dev libspdlog-dev nlohmann-json3-dev libmuparser-dev
+  # SHA-256 of plugins in summary.json (libcrypto; Fast DDS links it already)
+  libssl-dev
   # plant kind fmu: FMUs are zip archives (libzip) with a modelDescription.xml (pugixml)
   libzip-dev libpugixml-dev
   # DDS Security material of secured runs (CA, identities, signed documents: docs/security.md)
