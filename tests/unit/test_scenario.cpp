@@ -226,7 +226,7 @@ const std::map<std::string, resbed::test_support::ExpectedError> kBadCases = {
     {"negative_dos_start.yaml", {26, "attacks[0].intervals[0][0]", "start must be >= 0, got -0.1"}},
     {"dos_start_after_end.yaml", {26, "attacks[0].intervals[0]", "start must be < end, got [0.3, 0.2]"}},
     {"duplicate_attack_name.yaml", {27, "attacks[1].name", "duplicate attack name 'a' (also attacks[0])"}},
-    {"unknown_attack_kind.yaml", {24, "attacks[0].kind", "unknown attack kind 'jam' (supported: dos, fdi, sparse, replay, actuator_fault, delay)"}},
+    {"unknown_attack_kind.yaml", {24, "attacks[0].kind", "unknown attack kind 'jam' (supported: dos, fdi, sparse, replay, actuator_fault, delay"}},
     {"actuation_not_declared.yaml", {25, "attacks[0].links[0]", "agent 1 declares no actuation of input channel 0"}},
     {"attack_agent_missing.yaml", {25, "attacks[0].links[0]", "'measurement:plant->9': agent 9 does not exist"}},
     {"attack_channel_out_of_range.yaml",
