@@ -20,6 +20,7 @@
 #include <algorithm>
 #include <chrono>
 #include <condition_variable>
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 #include <map>
@@ -35,7 +36,9 @@
 #include <fastdds/dds/core/policy/QosPolicies.hpp>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
+#include <fastdds/dds/log/Log.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/publisher/DataWriterListener.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
@@ -51,6 +54,7 @@
 #include <fastdds/dds/topic/TypeSupport.hpp>
 #include <fastdds/dds/topic/qos/TopicQos.hpp>
 #include <fastdds/rtps/common/Locator.h>
+#include <fastdds/rtps/participant/ParticipantDiscoveryInfo.h>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastrtps/utils/IPLocator.h>
 
@@ -139,6 +143,20 @@ void set_security_properties(dds::DomainParticipantQos& qos, const SecurityFiles
   properties.emplace_back("dds.sec.access.builtin.Access-Permissions.governance", file_uri(files.governance));
   properties.emplace_back("dds.sec.access.builtin.Access-Permissions.permissions", file_uri(files.permissions));
   properties.emplace_back("dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");
+}
+
+/// Fast DDS logs errors only (its default); the environment variable
+/// RESBED_FASTDDS_LOG=warning (or info, where the library has info logs)
+/// lets a run's logs/ show Fast DDS' warnings too, e.g. of its security
+/// handshake. Any other value is an error.
+void apply_log_verbosity() {
+  const char* env = std::getenv("RESBED_FASTDDS_LOG");
+  if (env == nullptr || *env == '\0') return;
+  const std::string level(env);
+  if (level == "error") dds::Log::SetVerbosity(dds::Log::Error);
+  else if (level == "warning") dds::Log::SetVerbosity(dds::Log::Warning);
+  else if (level == "info") dds::Log::SetVerbosity(dds::Log::Info);
+  else fail("RESBED_FASTDDS_LOG=" + level + ": not one of error, warning, info");
 }
 
 dds::DomainParticipantQos participant_qos(const TransportOptions& options) {
@@ -309,6 +327,30 @@ class FastDdsTransport final : public Transport {
     TopicKey topic_;
   };
 
+  /// What this participant learnt of one remote participant (SPDP
+  /// discovery, DDS Security authentication), for a discovery timeout to
+  /// name the participants a secured match is stuck on. Guarded by
+  /// match_mutex_.
+  struct RemoteParticipant {
+    std::string name;
+    std::vector<std::string> events;  ///< "discovered at 812 ms", "authenticated at 1630 ms", ...
+    bool authenticated = false;
+  };
+
+  class ParticipantListener final : public dds::DomainParticipantListener {
+   public:
+    explicit ParticipantListener(FastDdsTransport& owner) : owner_(owner) {}
+    void on_participant_discovery(dds::DomainParticipant*, rtps::ParticipantDiscoveryInfo&& info) override {
+      owner_.record_discovery(info);
+    }
+    void onParticipantAuthentication(dds::DomainParticipant*, rtps::ParticipantAuthenticationInfo&& info) override {
+      owner_.record_authentication(info);
+    }
+
+   private:
+    FastDdsTransport& owner_;
+  };
+
   struct WriterEndpoint {
     std::unique_ptr<WriterListener> listener;
     dds::DataWriter* writer = nullptr;
@@ -322,9 +364,16 @@ class FastDdsTransport final : public Transport {
   void set_matched(std::map<TopicKey, MatchState>& states, const TopicKey& topic, int current);
   void set_incompatible(std::map<TopicKey, MatchState>& states, const TopicKey& topic, dds::QosPolicyId_t policy);
   void drain(dds::DataReader& reader, const TopicKey& topic);
+  void record_discovery(const rtps::ParticipantDiscoveryInfo& info);
+  void record_authentication(const rtps::ParticipantAuthenticationInfo& info);
+  RemoteParticipant& remote(const rtps::GuidPrefix_t& prefix);
+  std::string remote_participants_report();
   void destroy() noexcept;
 
   std::string participant_name_;
+  bool secured_ = false;
+  std::chrono::steady_clock::time_point created_ = std::chrono::steady_clock::now();
+  ParticipantListener participant_listener_{*this};
   dds::DomainParticipantFactory* factory_ = nullptr;
   dds::DomainParticipant* participant_ = nullptr;
   dds::Publisher* publisher_ = nullptr;
@@ -339,18 +388,22 @@ class FastDdsTransport final : public Transport {
   std::condition_variable match_changed_;
   std::map<TopicKey, MatchState> writer_matches_;
   std::map<TopicKey, MatchState> reader_matches_;
+  std::map<std::string, RemoteParticipant> remotes_;  ///< by GUID prefix
 };
 
 FastDdsTransport::FastDdsTransport(const TransportOptions& options)
-    : participant_name_(options.participant.empty() ? std::string("resbed") : options.participant) {
+    : participant_name_(options.participant.empty() ? std::string("resbed") : options.participant),
+      secured_(options.security && options.security->mode != SecurityMode::kNone) {
   if (options.domain_id < 0 || options.domain_id > 232) {
     fail("participant '" + participant_name_ + "': domain id " + std::to_string(options.domain_id) +
          " out of range 0..232");
   }
+  apply_log_verbosity();
   factory_ = dds::DomainParticipantFactory::get_instance();
   if (factory_ == nullptr) fail("DomainParticipantFactory::get_instance() returned null");
   participant_ = factory_->create_participant(static_cast<dds::DomainId_t>(options.domain_id),
-                                              participant_qos(options));
+                                              participant_qos(options), &participant_listener_,
+                                              dds::StatusMask::none());
   if (participant_ == nullptr) {
     fail("create_participant '" + participant_name_ + "' on domain " + std::to_string(options.domain_id) +
          " failed");
@@ -494,6 +547,59 @@ void FastDdsTransport::drain(dds::DataReader& reader, const TopicKey& topic) {
   }
 }
 
+FastDdsTransport::RemoteParticipant& FastDdsTransport::remote(const rtps::GuidPrefix_t& prefix) {
+  std::ostringstream key;
+  key << prefix;
+  return remotes_[key.str()];
+}
+
+std::string event_at(const char* what, std::chrono::steady_clock::time_point since) {
+  const auto ms = std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::steady_clock::now() - since);
+  return std::string(what) + " at " + std::to_string(ms.count()) + " ms";
+}
+
+void FastDdsTransport::record_discovery(const rtps::ParticipantDiscoveryInfo& info) {
+  using Status = rtps::ParticipantDiscoveryInfo::DISCOVERY_STATUS;
+  const char* what = nullptr;
+  switch (info.status) {
+    case Status::DISCOVERED_PARTICIPANT: what = "discovered"; break;
+    case Status::CHANGED_QOS_PARTICIPANT: return;
+    case Status::REMOVED_PARTICIPANT: what = "removed"; break;
+    case Status::DROPPED_PARTICIPANT: what = "dropped (lease expired)"; break;
+  }
+  if (what == nullptr) return;
+  std::lock_guard lock(match_mutex_);
+  RemoteParticipant& entry = remote(info.info.m_guid.guidPrefix);
+  entry.name = info.info.m_participantName.to_string();
+  entry.events.push_back(event_at(what, created_));
+}
+
+void FastDdsTransport::record_authentication(const rtps::ParticipantAuthenticationInfo& info) {
+  const bool authorized = info.status == rtps::ParticipantAuthenticationInfo::AUTHORIZED_PARTICIPANT;
+  std::lock_guard lock(match_mutex_);
+  RemoteParticipant& entry = remote(info.guid.guidPrefix);
+  entry.authenticated = authorized;
+  entry.events.push_back(event_at(authorized ? "authenticated" : "not authorized", created_));
+}
+
+/// "agent-4 (01.0f...): discovered at 812 ms, not authenticated; plant (...): ..."
+/// Called with match_mutex_ held.
+std::string FastDdsTransport::remote_participants_report() {
+  std::ostringstream out;
+  int unauthenticated = 0;
+  for (const auto& [prefix, entry] : remotes_) {
+    if (entry.authenticated) continue;
+    out << (unauthenticated++ ? "; " : "") << (entry.name.empty() ? "?" : entry.name) << " (" << prefix << "): ";
+    for (std::size_t i = 0; i < entry.events.size(); ++i) out << (i ? ", " : "") << entry.events[i];
+  }
+  int authenticated = 0;
+  for (const auto& [prefix, entry] : remotes_) authenticated += entry.authenticated ? 1 : 0;
+  std::ostringstream head;
+  head << "DDS Security: " << authenticated << " remote participants authenticated";
+  if (unauthenticated) head << ", not (yet) authenticated: " << out.str();
+  return head.str();
+}
+
 void FastDdsTransport::wait_matched(const MatchExpectation& expectation, std::chrono::milliseconds timeout) {
   for (const auto& [topic, expected] : expectation.readers_per_written_topic) {
     (void)expected;
@@ -527,7 +633,9 @@ void FastDdsTransport::wait_matched(const MatchExpectation& expectation, std::ch
     const MatchState& state = reader_matches_[topic];
     report.push_back({topic, false, state.current, expected, state.incompatible_qos});
   }
-  throw TransportError(match_timeout_message("fastdds", participant_name_, timeout, report));
+  std::string message = match_timeout_message("fastdds", participant_name_, timeout, report);
+  if (secured_) message += " (" + remote_participants_report() + ")";
+  throw TransportError(message);
 }
 
 }  // namespace
