@@ -13,11 +13,33 @@ SECURE_SHORT = ["--set", "duration=0.2", "--set", "lockstep.discovery_timeout=20
 DIGESTS = ("trace_digest", "true_state_digest", "attack_log_digest")
 
 
+# A secured Fast DDS 2.9.1 run sometimes has one participant pair whose
+# authentication handshake never completes (docs/security.md "Fast DDS: a
+# handshake that never completes"); the transport names it. Only that
+# failure, and at most this many times in a row, makes a Fast DDS row try
+# again; any other failure, a wrong digest or a stall in every attempt fails.
+FASTDDS_ATTEMPTS = 4
+HANDSHAKE_STALL = re.compile(r"\(DDS Security: \d+ remote participants authenticated, not \(yet\) authenticated: "
+                             r"([a-z0-9-]+) \(")
+
+
 def run(transport, security, name):
     path = out_dir("security-" + name)
     proc, wall = resbed("run", FLAGSHIP, "--transport", transport, "--security", security, "--out", path, "--quiet",
                         *SECURE_SHORT, timeout=300)
     return proc, path, wall
+
+
+def run_secured(transport, security, name):
+    attempts = FASTDDS_ATTEMPTS if transport == "fastdds" else 1
+    for attempt in range(1, attempts + 1):
+        proc, path, wall = run(transport, security, name)
+        stall = HANDSHAKE_STALL.search(proc.stderr) if proc.returncode != 0 else None
+        if stall is None or attempt == attempts:
+            return proc, path, wall
+        line = next(l for l in proc.stderr.splitlines() if HANDSHAKE_STALL.search(l))
+        print(f"{transport} {security}: attempt {attempt}: the Fast DDS 2.9.1 handshake stall with "
+              f"{stall.group(1)}, tried again: {line[:400]}")
 
 
 @case(timeout=600)
@@ -31,7 +53,7 @@ def security_combinations():
     rows.append(("cyclone", "none", "runs, the reference digests"))
     for transport in ("cyclone", "fastdds"):
         for security in ("sign", "encrypt"):
-            proc, path, wall = run(transport, security, f"{transport}-{security}")
+            proc, path, wall = run_secured(transport, security, f"{transport}-{security}")
             if proc.returncode != 0:
                 fail(f"{transport} {security}: exit {proc.returncode}: {proc.stderr[-2000:]}")
             got = {k: summary(path)[k] for k in DIGESTS}
