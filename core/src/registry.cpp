@@ -9,6 +9,13 @@ void Registry::add_summary_section(SummarySection section) {
   sections_.push_back(std::move(section));
 }
 
+void Registry::keep(std::shared_ptr<PluginLibrary> library, LoadedPlugin loaded) {
+  libraries_.push_back(std::move(library));
+  loaded_.push_back(std::move(loaded));
+}
+
+const std::vector<LoadedPlugin>& Registry::plugins() const { return loaded_; }
+
 const AgentKindEntry* Registry::default_agent() const {
   const AgentKindEntry* found = nullptr;
   for (const AgentKindEntry& e : agents_)
@@ -48,6 +55,13 @@ AgentParseContext agent_listing_context(const std::string& kind) {
 }
 
 DesignParseContext design_listing_context(const std::string& kind) { return {no_scenario(), kind, no_node(), true}; }
+
+AttackParseContext attack_context(const Scenario& sc, const AttackSpec& attack) { return {sc, attack, false}; }
+
+AttackParseContext attack_listing_context() {
+  static const AttackSpec none;
+  return {no_scenario(), none, true};
+}
 
 Registry& registry() {
   static Registry instance;

@@ -267,6 +267,16 @@ int run_one(const RunOptions& requested, SignalWatcher& watcher) {
     std::fprintf(stderr, "resbed: %s\n", e.what());
     return 2;
   }
+  // Every process loads the resolved scenario, every default written out:
+  // it must stay within the loader's limits too (spec/limits.hpp), or no
+  // process could start.
+  try {
+    spec::parse_yaml(resolved, "scenario.yaml (resolved from " + options.scenario_path + ")");
+  } catch (const ScenarioError& e) {
+    std::fprintf(stderr, "resbed: %s: the resolved scenario that every process loads is too large: %s\n",
+                 spec::printable(options.scenario_path, 4096).c_str(), e.what());
+    return 2;
+  }
   if (!options.spawn && options.transport == "inproc") {
     std::fprintf(stderr, "resbed: --no-spawn needs a DDS transport (cyclone, fastdds or mixed), not inproc\n");
     return 2;
@@ -302,9 +312,19 @@ int run_one(const RunOptions& requested, SignalWatcher& watcher) {
   // A run on DDS claims its domain for as long as it runs, so no concurrent
   // run can share it (domain_claim.hpp); inproc uses none.
   std::optional<DomainClaim> claim;
+  // Every participant of the run must have its ports below 65536
+  // (participant_budget.hpp): a requested domain is checked, a claimed one
+  // is chosen among those that fit.
+  const int participants = dds_participant_count(scenario);
   if (options.transport != "inproc") {
+    const std::string why = options.domain >= 0 ? participant_port_problem(options.domain, participants)
+                                                : participant_port_problem(1, participants);
+    if (!why.empty()) {
+      std::fprintf(stderr, "resbed: --domain: %s\n", why.c_str());
+      return 2;
+    }
     try {
-      claim.emplace(DomainClaim::claim(options.domain));
+      claim.emplace(DomainClaim::claim(options.domain, highest_domain_for(participants)));
     } catch (const DomainInUse& e) {
       std::fprintf(stderr, "resbed: %s\n", e.what());
       return 2;
@@ -361,6 +381,7 @@ int run_one(const RunOptions& requested, SignalWatcher& watcher) {
   coordinator_options.network = deployment.network_of("coordinator");
   if (scenario.security.mode != SecurityMode::kNone)
     coordinator_options.security = security_files(security_dir(out_dir), "coordinator", scenario.security.mode);
+  coordinator_options.participant_index_limit = participant_index_limit(participants);
   const std::string coordinator_backend =
       options.transport == "mixed" ? "cyclone" : options.transport;
   std::unique_ptr<Transport> coordinator_transport;
@@ -540,6 +561,10 @@ int run_one(const RunOptions& requested, SignalWatcher& watcher) {
     summary["realtime"] = {{"factor", options.realtime.factor},
                            {"overrun", overrun_policy_text(options.realtime)},
                            {"recorded", false}};
+  if (stepping_start > wall_start)
+    // Wall time from the launcher's start to step 0: spawning the processes
+    // and the discovery barrier (inproc: building the nodes).
+    summary["wall_startup_s"] = std::chrono::duration<double>(stepping_start - wall_start).count();
   if (stepping_end > stepping_start && facts.steps_completed > 0) {
     // Wall time of the lockstep itself (barrier and shutdown excluded), per step.
     summary["wall_per_step_s"] =

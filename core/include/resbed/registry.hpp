@@ -1,6 +1,6 @@
 /// @file registry.hpp
-/// The kind registry: every plant kind, agent kind, design kind and summary
-/// section is registered once, with its name, its one field list
+/// The kind registry: every plant kind, agent kind, design kind, attack kind
+/// and summary section is registered once, with its name, its one field list
 /// (spec/archive.hpp: its keys, reading, writing and comparison all come
 /// from it) and its factory. The scenario loader, the process shells,
 /// `resbed design` and the run summary dispatch through it; every
@@ -21,10 +21,12 @@
 
 #include "resbed/agent_algorithm.hpp"
 #include "resbed/agent_setup.hpp"
+#include "resbed/attack.hpp"
 #include "resbed/continuous_law.hpp"
 #include "resbed/design_outcome.hpp"
 #include "resbed/plant_descriptor.hpp"
 #include "resbed/plant_model.hpp"
+#include "resbed/plugin.hpp"
 #include "resbed/scenario.hpp"
 #include "resbed/spec/archives.hpp"
 #include "resbed/spec/reader.hpp"
@@ -167,6 +169,44 @@ struct DesignKind {
   std::function<DesignOutcome(const Scenario&, const Spec&)> run;
 };
 
+// ----------------------------------------------------------------- attacks
+
+/// What an attack kind's field list may know: the scenario as parsed so far
+/// (timing, topology, the plant with its descriptor, the agents) and the
+/// attack's shared keys (name, links, channels, activation), read before the
+/// kind's own. While listing there is no scenario and the shared keys are empty.
+struct AttackParseContext {
+  const Scenario& scenario;
+  const AttackSpec& attack;
+  bool listing = false;
+};
+
+/// An attack kind: besides the shared keys (name, kind, links, channels and
+/// the activation keys it takes), its own field list; its factory builds the
+/// pure transform (attack.hpp), its optional continuous form acts in
+/// `resbed reference` (continuous_attack.hpp).
+template <class Spec>
+struct AttackKind {
+  std::string name;
+  std::string summary;  ///< one line: what it does to a sample
+  /// The one field list of its own keys in `attacks[k]` (spec/archive.hpp).
+  std::function<void(spec::Archive&, Spec&, const AttackParseContext&)> fields;
+  /// Optional: after reading, the checks across fields and the members the fields imply.
+  std::function<void(Spec&, const AttackParseContext&, const spec::FieldOrigins& at)> validate;
+  /// The activation keys it takes (at most one of them in a scenario; none: always active).
+  std::vector<ActivationSpec::Mode> activations{ActivationSpec::Mode::kIntervals, ActivationSpec::Mode::kFrom};
+  /// The kinds of link it may target (empty: any), and the sentence that says
+  /// so when a selector picks another ("an actuator fault targets actuation links only").
+  std::vector<LinkKind> link_kinds;
+  std::string link_kinds_reason;
+  /// Non-empty: `channels` is required, for this reason ("a sparse attack acts on a fixed subset of channels").
+  std::string channels_required;
+  std::function<std::unique_ptr<Attack>(const Spec&, const AttackSetup&)> make;
+  /// Its continuous-time form for `resbed reference`; empty: none, and a
+  /// reference of a scenario that uses it is refused naming the attack.
+  std::function<std::unique_ptr<ContinuousAttack>(const Spec&, const AttackSetup&)> continuous;
+};
+
 // ---------------------------------------------------------------- summaries
 
 /// Adds a section's fields to summary.json (after the generic fields:
@@ -195,6 +235,7 @@ struct KindFields {
 
 struct PlantKindEntry {
   std::string name, summary;
+  std::string origin;  ///< "built-in", or the path of the plugin that registered it
   KindFields<PlantParseContext> fields;
   std::function<PlantDescriptor(const AnySpec&)> describe;
   std::function<std::shared_ptr<const PlantModel>(const AnySpec&, const PlantSetup&)> make_model;
@@ -202,6 +243,7 @@ struct PlantKindEntry {
 
 struct AgentKindEntry {
   std::string name, summary;
+  std::string origin;  ///< "built-in", or the path of the plugin that registered it
   KindFields<AgentParseContext> fields;
   std::vector<std::string> gain_keys;  ///< the fields a gains file may set
   bool needs_sensor = true, section_required = true, estimates_plant_state = true, is_default = false;
@@ -212,17 +254,31 @@ struct AgentKindEntry {
 
 struct DesignKindEntry {
   std::string name, summary;
+  std::string origin;  ///< "built-in", or the path of the plugin that registered it
   KindFields<DesignParseContext> fields;
   std::function<DesignOutcome(const Scenario&, const AnySpec&)> run;
+};
+
+struct AttackKindEntry {
+  std::string name, summary;
+  std::string origin;  ///< "built-in", or the path of the plugin that registered it
+  KindFields<AttackParseContext> fields;
+  std::vector<ActivationSpec::Mode> activations;
+  std::vector<LinkKind> link_kinds;
+  std::string link_kinds_reason, channels_required;
+  std::function<std::unique_ptr<Attack>(const AnySpec&, const AttackSetup&)> make;
+  std::function<std::unique_ptr<ContinuousAttack>(const AnySpec&, const AttackSetup&)> continuous;  ///< empty: none
 };
 
 /// The contexts of a loaded scenario's kinds, for writing and comparing.
 PlantParseContext plant_context(const Scenario& sc);
 AgentParseContext agent_context(const Scenario& sc, const AgentSpec& agent);
 DesignParseContext design_context(const Scenario& sc);
+AttackParseContext attack_context(const Scenario& sc, const AttackSpec& attack);
 /// The contexts a field list is listed with (no scenario).
 AgentParseContext agent_listing_context(const std::string& kind);
 DesignParseContext design_listing_context(const std::string& kind);
+AttackParseContext attack_listing_context();
 
 class Registry {
  public:
@@ -264,12 +320,38 @@ class Registry {
     e.run = [f = k.run](const Scenario& sc, const AnySpec& s) { return f(sc, s.as<Spec>()); };
     insert(designs_, std::move(e), "design kind");
   }
+  template <class Spec>
+  void add_attack(AttackKind<Spec> k) {
+    AttackKindEntry e;
+    e.name = k.name;
+    e.summary = k.summary;
+    if (!k.make) throw Error("registry: attack kind '" + k.name + "' has no factory");
+    e.fields = erase<Spec>(k.name, k.fields, k.validate, attack_listing_context(),
+                           [](const AttackParseContext&) { return false; });
+    e.activations = k.activations;
+    e.link_kinds = k.link_kinds;
+    e.link_kinds_reason = k.link_kinds_reason;
+    e.channels_required = k.channels_required;
+    e.make = [f = k.make](const AnySpec& s, const AttackSetup& a) { return f(s.as<Spec>(), a); };
+    if (k.continuous)
+      e.continuous = [f = k.continuous](const AnySpec& s, const AttackSetup& a) { return f(s.as<Spec>(), a); };
+    insert(attacks_, std::move(e), "attack kind");
+  }
   void add_summary_section(SummarySection section);
+
+  /// The origin the kinds registered from now on get ("built-in" until a
+  /// plugin loader sets a plugin's path, plugin.hpp).
+  void set_origin(std::string origin) { origin_ = std::move(origin); }
+  /// Keeps a plugin's library loaded as long as the registry (its kinds' code).
+  void keep(std::shared_ptr<PluginLibrary> library, LoadedPlugin loaded);
+  /// The plugins loaded into this registry, in loading order.
+  const std::vector<LoadedPlugin>& plugins() const;
 
   /// nullptr if not registered.
   const PlantKindEntry* plant(const std::string& name) const { return find(plants_, name); }
   const AgentKindEntry* agent(const std::string& name) const { return find(agents_, name); }
   const DesignKindEntry* design(const std::string& name) const { return find(designs_, name); }
+  const AttackKindEntry* attack(const std::string& name) const { return find(attacks_, name); }
   /// The kind of an agent without `algorithm:` (nullptr: none registered).
   const AgentKindEntry* default_agent() const;
 
@@ -277,6 +359,7 @@ class Registry {
   std::vector<std::string> plant_kinds() const { return names(plants_); }
   std::vector<std::string> agent_kinds() const { return names(agents_); }
   std::vector<std::string> design_kinds() const { return names(designs_); }
+  std::vector<std::string> attack_kinds() const { return names(attacks_); }
   const std::vector<SummarySection>& summary_sections() const { return sections_; }
 
  private:
@@ -324,13 +407,20 @@ class Registry {
   template <class Entry>
   void insert(std::vector<Entry>& v, Entry e, const char* what) {
     if (e.name.empty()) throw Error(std::string("registry: a ") + what + " needs a name");
-    if (find(v, e.name)) throw Error(std::string("registry: ") + what + " '" + e.name + "' registered twice");
+    if (const Entry* taken = find(v, e.name))
+      throw Error(std::string("registry: ") + what + " '" + e.name + "' registered twice (first by " + taken->origin + ")");
+    e.origin = origin_;
     v.push_back(std::move(e));
   }
 
+  // Declared first, destroyed last: the entries below hold the plugins' code.
+  std::vector<std::shared_ptr<PluginLibrary>> libraries_;
+  std::vector<LoadedPlugin> loaded_;
+  std::string origin_ = "built-in";
   std::vector<PlantKindEntry> plants_;
   std::vector<AgentKindEntry> agents_;
   std::vector<DesignKindEntry> designs_;
+  std::vector<AttackKindEntry> attacks_;
   std::vector<SummarySection> sections_;
 };
 

@@ -1,6 +1,11 @@
 /// @file write_archive.cpp
 /// WriteArchive (archives.hpp): a field list writes its canonical YAML.
+#include <algorithm>
+
 #include "resbed/spec/archives.hpp"
+#include "resbed/spec/node.hpp"
+
+#include <cmath>
 
 namespace resbed::spec {
 
@@ -36,13 +41,53 @@ void WriteArchive::matrix(const std::string& k, Eigen::MatrixXd& v, const FieldO
   if (key(k, o)) w_.matrix(v);
 }
 void WriteArchive::vector(const std::string& k, Eigen::VectorXd& v, const FieldOptions& o) {
-  if (key(k, o)) w_.vector(v);
+  if (!key(k, o)) return;
+  // A long constant vector of a known size as its one number ("all entries
+  // equal", reader.cpp vector()), as Writer::matrix() writes large
+  // structured matrices: the resolved scenario of many agents stays within
+  // the loader's node limit.
+  constexpr Eigen::Index kShorthandAbove = 100;
+  bool constant = o.size >= 0 && v.size() == o.size && v.size() > kShorthandAbove;
+  for (Eigen::Index i = 1; constant && i < v.size(); ++i)
+    constant = v(i) == v(0) && std::signbit(v(i)) == std::signbit(v(0));
+  if (constant)
+    w_.number(v(0));
+  else
+    w_.vector(v);
 }
 void WriteArchive::integers(const std::string& k, std::vector<int>& v, const FieldOptions& o) {
   if (!key(k, o)) return;
   w_.begin_seq(true);
   for (int i : v) w_.integer(i);
   w_.end_seq();
+}
+
+namespace {
+void write_tree(Writer& w, const Node& n) {
+  switch (n.kind) {
+    case Node::Kind::kNull: w.null(); return;
+    case Node::Kind::kScalar: n.is_plain_scalar() ? w.text(n.scalar) : w.quoted(n.scalar); return;
+    case Node::Kind::kSeq: {
+      const bool flat = std::all_of(n.items.begin(), n.items.end(), [](const Node& i) { return i.is_scalar(); });
+      w.begin_seq(flat);
+      for (const Node& item : n.items) write_tree(w, item);
+      w.end_seq();
+      return;
+    }
+    case Node::Kind::kMap:
+      w.begin_map(n.keys.empty());
+      for (std::size_t i = 0; i < n.keys.size(); ++i) {
+        w.key(n.keys[i]);
+        write_tree(w, n.values[i]);
+      }
+      w.end_map();
+      return;
+  }
+}
+}  // namespace
+
+void WriteArchive::tree(const std::string& k, Node& v, const FieldOptions& o) {
+  if (key(k, o)) write_tree(w_, v);
 }
 
 bool WriteArchive::begin_map(const std::string& k, const FieldOptions& o) {
