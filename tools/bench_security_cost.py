@@ -34,7 +34,10 @@ def run(bin_dir, transport, mode, seconds, out):
             "--out", out, "--quiet", "--set", f"duration={seconds}"]
     proc = subprocess.run(namespace_command(argv), capture_output=True, text=True, timeout=3600)
     if proc.returncode != 0:
-        return {"error": (proc.stderr.strip().splitlines() or ["exit %d" % proc.returncode])[-1]}
+        lines = proc.stderr.strip().splitlines()
+        # The launcher's "run failed ..." line, not its closing "outputs in ...".
+        failed = [line for line in lines if "run failed" in line]
+        return {"error": (failed or lines or ["exit %d" % proc.returncode])[-1]}
     with open(os.path.join(out, "summary.json")) as f:
         s = json.load(f)
     return {"per_step": s["wall_per_step_s"], "wall": s["wall_time_s"], "digest": s["trace_digest"]}
