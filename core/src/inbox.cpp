@@ -1,5 +1,7 @@
 #include "resbed/transport.hpp"
 
+#include "resbed/errors.hpp"
+
 namespace resbed {
 
 void Inbox::push(Received received) {
@@ -12,11 +14,20 @@ void Inbox::push(Received received) {
 
 std::optional<Received> Inbox::pop_until(std::chrono::steady_clock::time_point deadline) {
   std::unique_lock lock(mutex_);
-  ready_.wait_until(lock, deadline, [&] { return !queue_.empty() || closed_; });
+  ready_.wait_until(lock, deadline, [&] { return !queue_.empty() || closed_ || failure_; });
+  if (failure_) std::rethrow_exception(failure_);
   if (queue_.empty()) return std::nullopt;
   Received front = std::move(queue_.front());
   queue_.pop_front();
   return front;
+}
+
+void Inbox::fail(std::exception_ptr failure) {
+  {
+    std::lock_guard lock(mutex_);
+    if (!failure_) failure_ = std::move(failure);
+  }
+  ready_.notify_all();
 }
 
 void Inbox::close() {
@@ -35,8 +46,10 @@ std::size_t Inbox::size() const {
 }  // namespace resbed
 
 namespace resbed {
-void Transport::set_handler(Handler handler) {
+void Transport::set_handler(Handler handler, FailureHandler on_failure) {
   std::lock_guard lock(handler_mutex_);
+  failure_handler_ = std::move(on_failure);
+  if (handler && failure_handler_ && refusal_) failure_handler_(refusal_);
   if (handler)
     while (std::optional<Received> queued = inbox_.pop_until(std::chrono::steady_clock::time_point::min())) handler(*queued);
   handler_ = std::move(handler);
@@ -51,6 +64,44 @@ void Transport::deliver(Received received) {
     }
   }
   inbox_.push(std::move(received));
+}
+
+void Transport::refuse(std::exception_ptr failure) {
+  std::lock_guard lock(handler_mutex_);
+  if (refusal_) return;  // the first refusal is the one to report
+  refusal_ = failure;
+  if (handler_ && failure_handler_)
+    failure_handler_(failure);
+  else
+    inbox_.fail(failure);
+}
+
+void Transport::deliver_from(const TopicKey& topic, Received received, const WriterIdentity& writer) {
+  if (!writer_rule_) {
+    deliver(std::move(received));
+    return;
+  }
+  const std::string expected = writer_rule_(topic, received.message);
+  const uint32_t step = std::visit([](const auto& m) { return m.header.step; }, received.message);
+  const auto refusal = [&](const std::string& why) {
+    return std::make_exception_ptr(TransportError(backend_name() + ": topic '" + topic_name(topic) + "': step " + std::to_string(step) +
+                                                  ": a sample from foreign writer " + writer.guid + " (" + why +
+                                                  "): refused, the run is not trusted any more"));
+  };
+  if (writer.participant != expected) {
+    refuse(refusal(writer.participant.empty() ? "a participant that announced no name, not '" + expected + "'"
+                                              : "participant '" + writer.participant + "', not '" + expected + "'"));
+    return;
+  }
+  {
+    std::lock_guard lock(writers_mutex_);
+    const auto [it, inserted] = writers_.try_emplace({topic, expected}, writer.guid);
+    if (!inserted && it->second != writer.guid) {
+      refuse(refusal("a second writer that calls itself '" + expected + "'; its first writer is " + it->second));
+      return;
+    }
+  }
+  deliver(std::move(received));
 }
 
 bool Inbox::closed() const {

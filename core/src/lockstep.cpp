@@ -55,6 +55,17 @@ std::string node_name_of_id(int32_t id) {
   return "agent-" + std::to_string(id);
 }
 
+std::string legitimate_writer(const TopicKey& topic, const AnyMessage& message) {
+  switch (topic.topic) {
+    case Topic::kControl: return node_name(Role::kCoordinator);
+    case Topic::kFrameDelivered: return node_name(Role::kAttacker);
+    case Topic::kFrameSent:
+    case Topic::kProgress:
+    case Topic::kReady: break;
+  }
+  return node_name_of_id(std::visit([](const auto& m) { return m.header.sender; }, message));
+}
+
 std::vector<int32_t> process_ids(int agent_count) {
   std::vector<int32_t> ids{node_id::kPlant, node_id::kAttacker};
   for (int i = 1; i <= agent_count; ++i) ids.push_back(i);

@@ -158,7 +158,14 @@ void LockstepNode::watch_direct() {
   std::unique_lock lock(mutex_);
   Watch watch = start_watch();
   lock.unlock();
-  transport_.set_handler([this](const Received& received) { handle(received); });
+  transport_.set_handler([this](const Received& received) { handle(received); },
+                         [this](std::exception_ptr failure) {
+                           {
+                             std::lock_guard failed(mutex_);
+                             if (!failure_) failure_ = std::move(failure);
+                           }
+                           changed_.notify_one();
+                         });
   // On every way out: no listener may call into this node any more (the
   // reset waits for a running handler; the node lock must not be held then).
   struct Detach {

@@ -7,6 +7,7 @@
 #include <spdlog/spdlog.h>
 
 #include "resbed/errors.hpp"
+#include "resbed/lockstep.hpp"
 #include "resbed/node.hpp"
 #include "resbed/security_material.hpp"
 #include "resbed/signals.hpp"
@@ -100,6 +101,9 @@ int node_main(int argc, char** argv, Role role, const NodeFactory& factory) {
     options.domain_id = domain;
     options.participant = name;
     options.network = network;
+    // With security off a forged sample must be visible: every sample is
+    // checked against the role that writes its topic.
+    options.legitimate_writer = legitimate_writer;
     // A secured run: the launcher wrote this participant's identity and
     // permissions into the run directory (security.hpp).
     if (scenario->security.mode != SecurityMode::kNone) {

@@ -250,6 +250,65 @@ TEST_P(TransportContract, WritesAreChecked) {
   EXPECT_THROW(t->wait_matched(unknown, 10ms), TransportError);
 }
 
+/// With a writer rule (TransportOptions::legitimate_writer, as every node of
+/// a run has) a sample from a writer that is not the rule's participant, or
+/// from a second writer of that name, fails the reader's inbox naming the
+/// topic, the step and the foreign writer's GUID; the legitimate writer's
+/// samples arrive. The names come from discovery, across vendors too.
+std::string refusal_after_forgery(Transport& legitimate, Transport& forger, Transport& r, const TopicKey& topic) {
+  legitimate.open({topic}, {});
+  forger.open({topic}, {});
+  r.open({}, {topic});
+  legitimate.wait_matched(readers_of({topic}, 1), 10s);
+  forger.wait_matched(readers_of({topic}, 1), 10s);
+  r.wait_matched(writers_of({topic}, 2), 10s);
+  const AnyMessage delivered = StepFrame{header(16, node_id::kAttacker), 1, {}, {}, {}};
+  bring_in_step(legitimate, r, {{topic, delivered}});
+  const auto deadline = std::chrono::steady_clock::now() + 10s;
+  // Repeated: a Cyclone reader may skip a Fast DDS writer's first samples
+  // (bring_in_step); the first one that arrives must fail the inbox.
+  while (std::chrono::steady_clock::now() < deadline) {
+    forger.write(topic, probe(delivered, 5));
+    try {
+      if (auto got = r.inbox().pop_until(std::chrono::steady_clock::now() + 20ms))
+        ADD_FAILURE() << "the forged sample of step " << step_of(got->message) << " was delivered";
+    } catch (const TransportError& e) {
+      EXPECT_THROW(r.inbox().pop_until(std::chrono::steady_clock::now()), TransportError) << "the failure stays";
+      return e.what();
+    }
+  }
+  ADD_FAILURE() << "no refusal within 10 s";
+  return "";
+}
+
+TEST_P(TransportContract, AFrameFromAForeignWriterFailsTheReader) {
+  if (GetParam().writer == "inproc") GTEST_SKIP() << "inproc: no network, nobody to forge";
+  const TopicKey to1(Topic::kFrameDelivered, 1);
+  TransportOptions options{domain_, "agent-1", {}};
+  options.legitimate_writer = [](const TopicKey&, const AnyMessage&) { return std::string("attacker"); };
+  auto r = make_transport(GetParam().reader, options);
+  auto legitimate = writer("attacker");
+  auto forger = writer("rogue");
+  const std::string what = refusal_after_forgery(*legitimate, *forger, *r, to1);
+  EXPECT_NE(what.find("topic 'resbed_frame_delivered_to_1': step 5: a sample from foreign writer "), std::string::npos)
+      << what;
+  EXPECT_NE(what.find("(participant 'rogue', not 'attacker')"), std::string::npos) << what;
+}
+
+TEST_P(TransportContract, ASecondWriterOfTheSameNameFailsTheReader) {
+  if (GetParam().writer == "inproc") GTEST_SKIP() << "inproc: no network, nobody to forge";
+  const TopicKey to1(Topic::kFrameDelivered, 1);
+  TransportOptions options{domain_, "agent-1", {}};
+  options.legitimate_writer = [](const TopicKey&, const AnyMessage&) { return std::string("attacker"); };
+  auto r = make_transport(GetParam().reader, options);
+  auto legitimate = writer("attacker");
+  auto impostor = writer("attacker");
+  const std::string what = refusal_after_forgery(*legitimate, *impostor, *r, to1);
+  EXPECT_NE(what.find("topic 'resbed_frame_delivered_to_1': step 5: a sample from foreign writer "), std::string::npos)
+      << what;
+  EXPECT_NE(what.find("(a second writer that calls itself 'attacker'; its first writer is "), std::string::npos) << what;
+}
+
 TEST_P(TransportContract, WaitMatchedWithoutPeerTimesOutNamingTopicsAndCounts) {
   auto t = writer("lonely");
   t->open({Topic::kControl}, {Topic::kProgress});

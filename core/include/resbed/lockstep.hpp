@@ -55,6 +55,13 @@ int32_t node_id_of(Role role, int agent_id = 0);
 /// Human name of a node id ("agent-3", "plant", ...).
 std::string node_name_of_id(int32_t id);
 
+/// The participant (node_name) that alone writes `message` on `topic` in a
+/// run: the coordinator its commands, the middlebox ("attacker") every
+/// delivered frame, and the plant, an agent or any process its own sent
+/// frames, progress and Ready (the one of header.sender). The DDS backends
+/// refuse a sample from any other writer (TransportOptions::legitimate_writer).
+std::string legitimate_writer(const TopicKey& topic, const AnyMessage& message);
+
 /// Topics a role writes and reads, and the matches it must see before it
 /// declares itself ready. Counts are lower bounds on remote endpoints.
 struct Endpoints {

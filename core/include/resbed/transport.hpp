@@ -15,6 +15,7 @@
 #include <chrono>
 #include <condition_variable>
 #include <deque>
+#include <exception>
 #include <functional>
 #include <map>
 #include <memory>
@@ -77,11 +78,26 @@ struct Received {
   AnyMessage message;
 };
 
+/// Who wrote a received sample, as DDS discovery announced it: the writer's
+/// GUID and the name of the participant it belongs to (TransportOptions::
+/// participant of the process that wrote it; empty if none was announced).
+struct WriterIdentity {
+  std::string guid;         ///< e.g. "010f8a2b.4c3d0000.00000001|00000102"
+  std::string participant;  ///< e.g. "attacker"
+};
+
+/// The name of the only participant that may write `message` on `topic`
+/// (e.g. "attacker" for a delivered frame), from the run's structure.
+using WriterRule = std::function<std::string(const TopicKey& topic, const AnyMessage& message)>;
+
 /// Thread-safe queue of received samples. Backends push from their own
 /// threads; the node pops, blocking on a condition variable.
 class Inbox {
  public:
   void push(Received received);
+  /// Fails the receiving side: the next pop (and every later one) throws
+  /// `failure`. The first failure stays.
+  void fail(std::exception_ptr failure);
   /// Pops the oldest sample, waiting until `deadline` at most.
   /// Returns std::nullopt on timeout or after close().
   std::optional<Received> pop_until(std::chrono::steady_clock::time_point deadline);
@@ -95,6 +111,7 @@ class Inbox {
   std::condition_variable ready_;
   std::deque<Received> queue_;
   bool closed_ = false;
+  std::exception_ptr failure_;
 };
 
 /// How many remote endpoints each local endpoint must see before the
@@ -155,8 +172,13 @@ class Transport {
   /// needs no hand-off. set_handler(nullptr) returns to the inbox, after any
   /// running handler call has returned.
   using Handler = std::function<void(const Received&)>;
+  /// Under direct delivery, called (once, on the receiving thread) with the
+  /// TransportError of a refused sample (deliver_from), at once if one was
+  /// refused before. Must not block or throw. Without one, the failure goes
+  /// to the inbox (Inbox::fail).
+  using FailureHandler = std::function<void(std::exception_ptr)>;
   virtual bool supports_direct_delivery() const { return false; }
-  void set_handler(Handler handler);
+  void set_handler(Handler handler, FailureHandler on_failure = nullptr);
 
  protected:
   Transport() = default;
@@ -164,10 +186,27 @@ class Transport {
   /// set, else into the inbox.
   void deliver(Received received);
 
+  /// Writer check (TransportOptions::legitimate_writer): the DDS backends
+  /// call this instead of deliver() with the writer of every sample. A
+  /// sample from a writer whose participant is not the one the rule names,
+  /// or from a second writer of the same topic and participant, is not
+  /// delivered: the receiving side fails with a TransportError naming the
+  /// topic, the step and the foreign writer's GUID. Without a rule the
+  /// sample is delivered unchecked.
+  void deliver_from(const TopicKey& topic, Received received, const WriterIdentity& writer);
+  void set_writer_rule(WriterRule rule) { writer_rule_ = std::move(rule); }
+
  private:
+  void refuse(std::exception_ptr failure);
+
   Inbox inbox_;
   std::mutex handler_mutex_;  ///< serialises handler calls (several listener threads)
   Handler handler_;
+  FailureHandler failure_handler_;
+  std::exception_ptr refusal_;  ///< the first refused sample's failure (guarded by handler_mutex_)
+  WriterRule writer_rule_;
+  std::mutex writers_mutex_;
+  std::map<std::pair<TopicKey, std::string>, std::string> writers_;  ///< (topic, participant) -> its one writer GUID
 };
 
 /// Options shared by all backends.
@@ -182,6 +221,10 @@ struct TransportOptions {
   /// PKI-DH, access control Permissions, crypto AES-GCM-GMAC) are configured
   /// from (security.hpp). nullopt: plain DDS. Ignored by inproc.
   std::optional<SecurityFiles> security;
+  /// With security off, who may write what (Transport::deliver_from): the
+  /// nodes of a run set it from the roles (lockstep.hpp legitimate_writer);
+  /// empty: every sample is delivered unchecked. Ignored by inproc.
+  WriterRule legitimate_writer;
 };
 
 }  // namespace resbed

@@ -375,6 +375,12 @@ class CycloneTransport final : public Transport {
     participant_ = EntityHandle(check(
         dds_create_participant(static_cast<dds_domainid_t>(options.domain_id), qos.get(), nullptr),
         "dds_create_participant(" + options.participant + ", domain " + std::to_string(options.domain_id) + ")"));
+    set_writer_rule(options.legitimate_writer);
+    if (options.legitimate_writer) {
+      // The discovered participants (DCPSParticipant): who wrote a sample.
+      participants_ = EntityHandle(check(dds_create_reader(participant_.get(), DDS_BUILTIN_TOPIC_DCPSPARTICIPANT, nullptr, nullptr),
+                                         "dds_create_reader(DCPSParticipant)"));
+    }
   }
 
   ~CycloneTransport() override {
@@ -384,6 +390,7 @@ class CycloneTransport final : public Transport {
     for (auto& [topic, endpoint] : endpoints_) endpoint->reader.reset();
     for (auto& [topic, endpoint] : endpoints_) endpoint->writer.reset();
     for (auto& [topic, endpoint] : endpoints_) endpoint->topic.reset();
+    participants_.reset();
     participant_.reset();
   }
 
@@ -527,7 +534,8 @@ class CycloneTransport final : public Transport {
         try {
           for (dds_return_t i = 0; i < n; ++i) {
             if (!infos[i].valid_data) continue;  // dispose/unregister notification
-            owner->deliver(Received{topic_id.topic, cyclone_wire::from_sample(alternative, samples[i])});
+            owner->deliver_from(topic_id, Received{topic_id.topic, cyclone_wire::from_sample(alternative, samples[i])},
+                                owner->writer_of(reader, infos[i].publication_handle));
           }
         } catch (...) {
           (void)dds_return_loan(reader, samples.data(), n);
@@ -572,7 +580,51 @@ class CycloneTransport final : public Transport {
     return *found->second;
   }
 
+  /// The writer of a sample (its publication handle, `reader` matched):
+  /// its GUID from the matched publication data, the name of its
+  /// participant from that participant's DCPSParticipant sample (the entity
+  /// name a resbed process gives its participant; Fast DDS' participant name
+  /// arrives there too). Remembered per handle.
+  WriterIdentity writer_of(dds_entity_t reader, dds_instance_handle_t publication) {
+    std::lock_guard lock(writers_mutex_);
+    if (auto known = writers_.find(publication); known != writers_.end()) return known->second;
+    WriterIdentity writer{"unknown (publication handle " + std::to_string(publication) + ")", ""};
+    dds_builtintopic_endpoint_t* endpoint = dds_get_matched_publication_data(reader, publication);
+    if (endpoint == nullptr) return writer;  // not (or no longer) matched: unknown, not remembered
+    writer.guid = guid_text(endpoint->key);
+    void* samples[1] = {nullptr};
+    dds_sample_info_t info{};
+    if (dds_read_instance(participants_.get(), samples, &info, 1, 1, endpoint->participant_instance_handle) == 1) {
+      char* name = nullptr;
+      const auto* participant = static_cast<const dds_builtintopic_participant_t*>(samples[0]);
+      if (info.valid_data && participant->qos != nullptr && dds_qget_entity_name(participant->qos, &name) && name != nullptr) {
+        writer.participant = name;
+        dds_free(name);
+      }
+      (void)dds_return_loan(participants_.get(), samples, 1);
+    }
+    dds_builtintopic_free_endpoint(endpoint);
+    if (!writer.participant.empty()) writers_.emplace(publication, writer);
+    return writer;
+  }
+
+  /// "0103a1b2.c3d4e5f6.07080910|00000102": prefix and entity id, hex.
+  static std::string guid_text(const dds_guid_t& guid) {
+    std::string out;
+    char byte[3];
+    for (int i = 0; i < 16; ++i) {
+      std::snprintf(byte, sizeof byte, "%02x", guid.v[i]);
+      out += byte;
+      if (i == 3 || i == 7) out += '.';
+      if (i == 11) out += '|';
+    }
+    return out;
+  }
+
   TransportOptions options_;
+  std::mutex writers_mutex_;
+  std::map<dds_instance_handle_t, WriterIdentity> writers_;  ///< by publication handle (writer_of)
+  EntityHandle participants_;  ///< reader of DCPSParticipant (with a writer rule only)
   std::shared_ptr<DomainOwner> domain_;  // declared first: outlives the participant
   EntityHandle participant_;
   bool opened_ = false;

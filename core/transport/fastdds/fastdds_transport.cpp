@@ -35,6 +35,7 @@
 #include <fastdds/dds/core/policy/QosPolicies.hpp>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/publisher/DataWriterListener.hpp>
@@ -110,6 +111,15 @@ void report(const ReturnCode_t& rc, const std::string& what) noexcept {
   if (rc != ReturnCode_t::RETCODE_OK) {
     std::cerr << "resbed fastdds: " << what << " failed: " << retcode_name(rc) << std::endl;
   }
+}
+
+/// A GUID as Fast DDS prints it ("01.0f.../0.0.1.3"): the same text for
+/// the prefix a participant announced and the writer of a sample.
+template <class Printable>
+std::string to_text(const Printable& value) {
+  std::ostringstream out;
+  out << value;
+  return out.str();
 }
 
 std::string describe(const TopicKey& topic) {
@@ -309,6 +319,27 @@ class FastDdsTransport final : public Transport {
     TopicKey topic_;
   };
 
+  /// The names the run's participants announce in discovery (SPDP: the
+  /// participant name, TransportOptions::participant), by GUID prefix: who
+  /// wrote a sample (deliver_from). Discovery of a participant precedes
+  /// every sample of its writers.
+  class ParticipantListener final : public dds::DomainParticipantListener {
+   public:
+    explicit ParticipantListener(FastDdsTransport& owner) : owner_(owner) {}
+    void on_participant_discovery(dds::DomainParticipant*, rtps::ParticipantDiscoveryInfo&& info) override {
+      const std::string prefix = to_text(info.info.m_guid.guidPrefix);
+      std::lock_guard lock(owner_.names_mutex_);
+      if (info.status == rtps::ParticipantDiscoveryInfo::DISCOVERED_PARTICIPANT ||
+          info.status == rtps::ParticipantDiscoveryInfo::CHANGED_QOS_PARTICIPANT)
+        owner_.names_[prefix] = info.info.m_participantName.to_string();
+    }
+
+   private:
+    FastDdsTransport& owner_;
+  };
+
+  WriterIdentity writer_of(const dds::SampleInfo& info);
+
   struct WriterEndpoint {
     std::unique_ptr<WriterListener> listener;
     dds::DataWriter* writer = nullptr;
@@ -325,6 +356,9 @@ class FastDdsTransport final : public Transport {
   void destroy() noexcept;
 
   std::string participant_name_;
+  std::mutex names_mutex_;
+  std::map<std::string, std::string> names_;  ///< participant name by GUID prefix (ParticipantListener)
+  std::unique_ptr<ParticipantListener> participant_listener_;
   dds::DomainParticipantFactory* factory_ = nullptr;
   dds::DomainParticipant* participant_ = nullptr;
   dds::Publisher* publisher_ = nullptr;
@@ -349,11 +383,20 @@ FastDdsTransport::FastDdsTransport(const TransportOptions& options)
   }
   factory_ = dds::DomainParticipantFactory::get_instance();
   if (factory_ == nullptr) fail("DomainParticipantFactory::get_instance() returned null");
+  set_writer_rule(options.legitimate_writer);
+  participant_listener_ = std::make_unique<ParticipantListener>(*this);
+  // Discovery callbacks only: the endpoints' statuses go to their own listeners.
   participant_ = factory_->create_participant(static_cast<dds::DomainId_t>(options.domain_id),
-                                              participant_qos(options));
+                                              participant_qos(options), participant_listener_.get(),
+                                              dds::StatusMask::none());
   if (participant_ == nullptr) {
     fail("create_participant '" + participant_name_ + "' on domain " + std::to_string(options.domain_id) +
          " failed");
+  }
+  {
+    // This process' own writers, should it read a topic it writes.
+    std::lock_guard lock(names_mutex_);
+    names_[to_text(participant_->guid().guidPrefix)] = participant_name_;
   }
   try {
     publisher_ = participant_->create_publisher(dds::PublisherQos());
@@ -484,14 +527,23 @@ void FastDdsTransport::drain(dds::DataReader& reader, const TopicKey& topic) {
   // Errors cannot be thrown into Fast DDS' listener thread; a failing take
   // is reported and ends this round (the next on_data_available retries).
   for (;;) {
-    const ReturnCode_t rc = codec.take(reader, message);
+    dds::SampleInfo info;
+    const ReturnCode_t rc = codec.take(reader, message, info);
     if (rc == ReturnCode_t::RETCODE_NO_DATA) return;
     if (rc != ReturnCode_t::RETCODE_OK) {
       report(rc, "take_next_sample on " + describe(topic));
       return;
     }
-    if (message) deliver(Received{topic.topic, std::move(*message)});
+    if (message) deliver_from(topic, Received{topic.topic, std::move(*message)}, writer_of(info));
   }
+}
+
+WriterIdentity FastDdsTransport::writer_of(const dds::SampleInfo& info) {
+  const rtps::GUID_t& guid = info.sample_identity.writer_guid();
+  WriterIdentity writer{to_text(guid), ""};
+  std::lock_guard lock(names_mutex_);
+  if (auto found = names_.find(to_text(guid.guidPrefix)); found != names_.end()) writer.participant = found->second;
+  return writer;
 }
 
 void FastDdsTransport::wait_matched(const MatchExpectation& expectation, std::chrono::milliseconds timeout) {

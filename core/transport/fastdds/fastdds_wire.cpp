@@ -83,9 +83,8 @@ class CodecOf final : public Codec {
     return writer.write(&sample, dds::HANDLE_NIL);
   }
 
-  ReturnCode_t take(dds::DataReader& reader, std::optional<AnyMessage>& out) const override {
+  ReturnCode_t take(dds::DataReader& reader, std::optional<AnyMessage>& out, dds::SampleInfo& info) const override {
     Wire sample;
-    dds::SampleInfo info;
     ReturnCode_t rc = reader.take_next_sample(&sample, &info);
     out.reset();
     if (rc == ReturnCode_t::RETCODE_OK && info.valid_data) {

@@ -13,6 +13,8 @@
 
 #include "resbed/transport.hpp"
 
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+
 namespace resbed::fastdds_wire {
 
 /// Per message type: its TypeSupport, write and take.
@@ -25,8 +27,10 @@ class Codec {
                                                         const AnyMessage& message) const = 0;
   /// Takes one sample. RETCODE_OK with `out` set for valid data, RETCODE_OK
   /// with `out` empty for an info-only sample, RETCODE_NO_DATA when empty.
+  /// `info` is the sample's SampleInfo (its writer).
   virtual eprosima::fastrtps::types::ReturnCode_t take(eprosima::fastdds::dds::DataReader& reader,
-                                                       std::optional<AnyMessage>& out) const = 0;
+                                                       std::optional<AnyMessage>& out,
+                                                       eprosima::fastdds::dds::SampleInfo& info) const = 0;
 };
 
 /// The codec of the message type the topic table gives `topic`. Throws
