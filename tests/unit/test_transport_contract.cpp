@@ -13,6 +13,9 @@
 
 #include <atomic>
 #include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <optional>
 #include <map>
 #include <memory>
 #include <string>
@@ -329,6 +332,41 @@ TEST_P(TransportContract, WaitMatchedWithoutPeerTimesOutNamingTopicsAndCounts) {
   const auto elapsed = std::chrono::steady_clock::now() - start;
   EXPECT_GE(elapsed, 290ms);
   EXPECT_LT(elapsed, 3s);
+}
+
+/// The outsider of the mp case `forgery_is_visible` (tests/integration/
+/// cases_forgery.py), active only when that case runs this binary with
+/// RESBED_FORGER_DOMAIN set: a participant named RESBED_FORGER_NAME on the
+/// run's domain (backend RESBED_FORGER_BACKEND) that waits for agent 1's
+/// reader and the coordinator's start command, then writes one forged
+/// delivered frame (step 5) to agent 1, and stays until the stop command
+/// (or until the case ends it).
+TEST(Forger, WritesOneForgedFrameToAgent1) {
+  const char* domain = std::getenv("RESBED_FORGER_DOMAIN");
+  if (domain == nullptr) GTEST_SKIP() << "only run by the mp case forgery_is_visible";
+  const char* backend = std::getenv("RESBED_FORGER_BACKEND");
+  const char* name = std::getenv("RESBED_FORGER_NAME");
+  ASSERT_NE(backend, nullptr);
+  ASSERT_NE(name, nullptr);
+  auto forger = make_transport(backend, TransportOptions{std::atoi(domain), name, {}});
+  const TopicKey to1(Topic::kFrameDelivered, 1);
+  forger->open({to1}, {Topic::kControl});
+  forger->wait_matched(readers_of({to1}, 1), 60s);
+  forger->wait_matched(writers_of({Topic::kControl}, 1), 60s);
+  const auto deadline = std::chrono::steady_clock::now() + 60s;
+  auto command = [&] {
+    for (;;) {
+      auto got = forger->inbox().pop_until(deadline);
+      if (!got) return std::optional<StepCommand>();
+      if (got->topic == Topic::kControl) return std::optional(std::get<StepCommand>(got->message));
+    }
+  };
+  const auto start = command();
+  ASSERT_TRUE(start.has_value() && !start->stop) << "no start command";
+  forger->write(to1, StepFrame{header(5, node_id::kAttacker), 1, {}, {}, {}});
+  std::printf("forger: wrote a delivered frame of step 5 to agent 1\n");
+  std::fflush(stdout);
+  (void)command();  // the stop command (or the deadline)
 }
 
 INSTANTIATE_TEST_SUITE_P(Backends, TransportContract,
