@@ -10,6 +10,7 @@
 #include "resbed/lockstep.hpp"
 #include "resbed/node.hpp"
 #include "resbed/security_material.hpp"
+#include "resbed/registry.hpp"
 #include "resbed/signals.hpp"
 #include "resbed/transport_factory.hpp"
 
@@ -48,6 +49,8 @@ int node_main(int argc, char** argv, Role role, const NodeFactory& factory) {
     app.add_option("--overrun", overrun, "continue | fail | fail:N (real-time deadline misses)");
   }
   if (role == Role::kAgent) app.add_option("--id", agent_id, "agent id (1..N)")->required();
+  std::vector<std::string> plugin_paths;
+  app.add_option("--plugin", plugin_paths, "load a plugin before the scenario (repeatable; also RESBED_PLUGIN_PATH)");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -72,6 +75,15 @@ int node_main(int argc, char** argv, Role role, const NodeFactory& factory) {
 
   std::unique_ptr<Scenario> scenario;
   try {
+    // Plugins before the scenario: its kinds may come from them (plugin.hpp).
+    for (const std::string& p : plugin_paths) {
+      try {
+        load_plugin(registry(), p);
+      } catch (const PluginError& e) {
+        throw PluginError(std::string("--plugin: ") + e.what());
+      }
+    }
+    load_plugins_from_environment(registry());
     scenario = std::make_unique<Scenario>(load_scenario(scenario_path, overrides));
     if (role == Role::kAgent && (agent_id < 1 || agent_id > scenario->agent_count()))
       throw ScenarioError("--id", 1, "id", "agent " + std::to_string(agent_id) + " is not in the scenario (1.." +
@@ -85,9 +97,18 @@ int node_main(int argc, char** argv, Role role, const NodeFactory& factory) {
   } catch (const ScenarioError& e) {
     spdlog::error("{}", e.what());
     return 2;
+  } catch (const PluginError& e) {
+    spdlog::error("{}", e.what());
+    return 2;
   } catch (const std::exception& e) {
     spdlog::error("cannot load {}: {}", scenario_path, e.what());
     return 1;
+  }
+  // The launcher checks this too; a process started by hand checks it here.
+  const int participants = dds_participant_count(*scenario);
+  if (const std::string why = participant_port_problem(domain, participants); !why.empty()) {
+    spdlog::error("--domain: {}", why);
+    return 2;
   }
 
   std::unique_ptr<Transport> transport;
@@ -117,6 +138,7 @@ int node_main(int argc, char** argv, Role role, const NodeFactory& factory) {
         return 2;
       }
     }
+    options.participant_index_limit = participant_index_limit(participants);
     transport = make_transport(backend, options);
     // From here a signal stops the node in order: its inbox closes, the wait
     // in progress (discovery included) returns, traces and stats are kept.

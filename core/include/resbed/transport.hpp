@@ -28,6 +28,7 @@
 #include "resbed/messages.hpp"
 #include "resbed/network_options.hpp"
 #include "resbed/security.hpp"
+#include "resbed/participant_budget.hpp"
 
 namespace resbed {
 
@@ -221,6 +222,11 @@ struct TransportOptions {
   /// PKI-DH, access control Permissions, crypto AES-GCM-GMAC) are configured
   /// from (security.hpp). nullopt: plain DDS. Ignored by inproc.
   std::optional<SecurityFiles> security;
+  /// Participant indices 0..limit-1 of the domain on one host, sized from the
+  /// run's participant count (participant_budget.hpp): Cyclone's
+  /// MaxAutoParticipantIndex, Fast DDS's unicast discovery peer range and
+  /// port mutation tries (ignored by inproc).
+  int participant_index_limit = kDefaultParticipantIndexLimit;
   /// With security off, who may write what (Transport::deliver_from): the
   /// nodes of a run set it from the roles (lockstep.hpp legitimate_writer);
   /// empty: every sample is delivered unchecked. Ignored by inproc.
