@@ -122,8 +122,8 @@ int node_main(int argc, char** argv, Role role, const NodeFactory& factory) {
     options.domain_id = domain;
     options.participant = name;
     options.network = network;
-    // With security off a forged sample must be visible: every sample is
-    // checked against the role that writes its topic.
+    // A forged sample must be visible (with security off nothing else stops
+    // it): every sample is checked against the role that writes its topic.
     options.legitimate_writer = legitimate_writer;
     // A secured run: the launcher wrote this participant's identity and
     // permissions into the run directory (security.hpp).
