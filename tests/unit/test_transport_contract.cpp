@@ -13,6 +13,9 @@
 
 #include <atomic>
 #include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <optional>
 #include <map>
 #include <memory>
 #include <string>
@@ -250,6 +253,65 @@ TEST_P(TransportContract, WritesAreChecked) {
   EXPECT_THROW(t->wait_matched(unknown, 10ms), TransportError);
 }
 
+/// With a writer rule (TransportOptions::legitimate_writer, as every node of
+/// a run has) a sample from a writer that is not the rule's participant, or
+/// from a second writer of that name, fails the reader's inbox naming the
+/// topic, the step and the foreign writer's GUID; the legitimate writer's
+/// samples arrive. The names come from discovery, across vendors too.
+std::string refusal_after_forgery(Transport& legitimate, Transport& forger, Transport& r, const TopicKey& topic) {
+  legitimate.open({topic}, {});
+  forger.open({topic}, {});
+  r.open({}, {topic});
+  legitimate.wait_matched(readers_of({topic}, 1), 10s);
+  forger.wait_matched(readers_of({topic}, 1), 10s);
+  r.wait_matched(writers_of({topic}, 2), 10s);
+  const AnyMessage delivered = StepFrame{header(16, node_id::kAttacker), 1, {}, {}, {}};
+  bring_in_step(legitimate, r, {{topic, delivered}});
+  const auto deadline = std::chrono::steady_clock::now() + 10s;
+  // Repeated: a Cyclone reader may skip a Fast DDS writer's first samples
+  // (bring_in_step); the first one that arrives must fail the inbox.
+  while (std::chrono::steady_clock::now() < deadline) {
+    forger.write(topic, probe(delivered, 5));
+    try {
+      if (auto got = r.inbox().pop_until(std::chrono::steady_clock::now() + 20ms))
+        ADD_FAILURE() << "the forged sample of step " << step_of(got->message) << " was delivered";
+    } catch (const TransportError& e) {
+      EXPECT_THROW(r.inbox().pop_until(std::chrono::steady_clock::now()), TransportError) << "the failure stays";
+      return e.what();
+    }
+  }
+  ADD_FAILURE() << "no refusal within 10 s";
+  return "";
+}
+
+TEST_P(TransportContract, AFrameFromAForeignWriterFailsTheReader) {
+  if (GetParam().writer == "inproc") GTEST_SKIP() << "inproc: no network, nobody to forge";
+  const TopicKey to1(Topic::kFrameDelivered, 1);
+  TransportOptions options{domain_, "agent-1", {}};
+  options.legitimate_writer = [](const TopicKey&, const AnyMessage&) { return std::string("attacker"); };
+  auto r = make_transport(GetParam().reader, options);
+  auto legitimate = writer("attacker");
+  auto forger = writer("rogue");
+  const std::string what = refusal_after_forgery(*legitimate, *forger, *r, to1);
+  EXPECT_NE(what.find("topic 'resbed_frame_delivered_to_1': step 5: a sample from foreign writer "), std::string::npos)
+      << what;
+  EXPECT_NE(what.find("(participant 'rogue', not 'attacker')"), std::string::npos) << what;
+}
+
+TEST_P(TransportContract, ASecondWriterOfTheSameNameFailsTheReader) {
+  if (GetParam().writer == "inproc") GTEST_SKIP() << "inproc: no network, nobody to forge";
+  const TopicKey to1(Topic::kFrameDelivered, 1);
+  TransportOptions options{domain_, "agent-1", {}};
+  options.legitimate_writer = [](const TopicKey&, const AnyMessage&) { return std::string("attacker"); };
+  auto r = make_transport(GetParam().reader, options);
+  auto legitimate = writer("attacker");
+  auto impostor = writer("attacker");
+  const std::string what = refusal_after_forgery(*legitimate, *impostor, *r, to1);
+  EXPECT_NE(what.find("topic 'resbed_frame_delivered_to_1': step 5: a sample from foreign writer "), std::string::npos)
+      << what;
+  EXPECT_NE(what.find("(a second writer that calls itself 'attacker'; its first writer is "), std::string::npos) << what;
+}
+
 TEST_P(TransportContract, WaitMatchedWithoutPeerTimesOutNamingTopicsAndCounts) {
   auto t = writer("lonely");
   t->open({Topic::kControl}, {Topic::kProgress});
@@ -270,6 +332,41 @@ TEST_P(TransportContract, WaitMatchedWithoutPeerTimesOutNamingTopicsAndCounts) {
   const auto elapsed = std::chrono::steady_clock::now() - start;
   EXPECT_GE(elapsed, 290ms);
   EXPECT_LT(elapsed, 3s);
+}
+
+/// The outsider of the mp case `forgery_is_visible` (tests/integration/
+/// cases_forgery.py), active only when that case runs this binary with
+/// RESBED_FORGER_DOMAIN set: a participant named RESBED_FORGER_NAME on the
+/// run's domain (backend RESBED_FORGER_BACKEND) that waits for agent 1's
+/// reader and the coordinator's start command, then writes one forged
+/// delivered frame (step 5) to agent 1, and stays until the stop command
+/// (or until the case ends it).
+TEST(Forger, WritesOneForgedFrameToAgent1) {
+  const char* domain = std::getenv("RESBED_FORGER_DOMAIN");
+  if (domain == nullptr) GTEST_SKIP() << "only run by the mp case forgery_is_visible";
+  const char* backend = std::getenv("RESBED_FORGER_BACKEND");
+  const char* name = std::getenv("RESBED_FORGER_NAME");
+  ASSERT_NE(backend, nullptr);
+  ASSERT_NE(name, nullptr);
+  auto forger = make_transport(backend, TransportOptions{std::atoi(domain), name, {}});
+  const TopicKey to1(Topic::kFrameDelivered, 1);
+  forger->open({to1}, {Topic::kControl});
+  forger->wait_matched(readers_of({to1}, 1), 60s);
+  forger->wait_matched(writers_of({Topic::kControl}, 1), 60s);
+  const auto deadline = std::chrono::steady_clock::now() + 60s;
+  auto command = [&] {
+    for (;;) {
+      auto got = forger->inbox().pop_until(deadline);
+      if (!got) return std::optional<StepCommand>();
+      if (got->topic == Topic::kControl) return std::optional(std::get<StepCommand>(got->message));
+    }
+  };
+  const auto start = command();
+  ASSERT_TRUE(start.has_value() && !start->stop) << "no start command";
+  forger->write(to1, StepFrame{header(5, node_id::kAttacker), 1, {}, {}, {}});
+  std::printf("forger: wrote a delivered frame of step 5 to agent 1\n");
+  std::fflush(stdout);
+  (void)command();  // the stop command (or the deadline)
 }
 
 INSTANTIATE_TEST_SUITE_P(Backends, TransportContract,

@@ -112,6 +112,15 @@ void report(const ReturnCode_t& rc, const std::string& what) noexcept {
   }
 }
 
+/// A GUID as Fast DDS prints it ("01.0f.../0.0.1.3"): the same text for
+/// the prefix a participant announced and the writer of a sample.
+template <class Printable>
+std::string to_text(const Printable& value) {
+  std::ostringstream out;
+  out << value;
+  return out.str();
+}
+
 std::string describe(const TopicKey& topic) {
   return std::string("topic '") + topic_name(topic) + "'";
 }
@@ -341,11 +350,20 @@ class FastDdsTransport final : public Transport {
     bool authenticated = false;
   };
 
+  /// The names the run's participants announce in discovery (SPDP: the
+  /// participant name, TransportOptions::participant), by GUID prefix: who
+  /// wrote a sample (deliver_from). Discovery of a participant precedes
+  /// every sample of its writers.
   class ParticipantListener final : public dds::DomainParticipantListener {
    public:
     explicit ParticipantListener(FastDdsTransport& owner) : owner_(owner) {}
     void on_participant_discovery(dds::DomainParticipant*, rtps::ParticipantDiscoveryInfo&& info) override {
       owner_.record_discovery(info);
+      const std::string prefix = to_text(info.info.m_guid.guidPrefix);
+      std::lock_guard lock(owner_.names_mutex_);
+      if (info.status == rtps::ParticipantDiscoveryInfo::DISCOVERED_PARTICIPANT ||
+          info.status == rtps::ParticipantDiscoveryInfo::CHANGED_QOS_PARTICIPANT)
+        owner_.names_[prefix] = info.info.m_participantName.to_string();
     }
     void onParticipantAuthentication(dds::DomainParticipant*, rtps::ParticipantAuthenticationInfo&& info) override {
       owner_.record_authentication(info);
@@ -354,6 +372,8 @@ class FastDdsTransport final : public Transport {
    private:
     FastDdsTransport& owner_;
   };
+
+  WriterIdentity writer_of(const dds::SampleInfo& info);
 
   struct WriterEndpoint {
     std::unique_ptr<WriterListener> listener;
@@ -378,6 +398,8 @@ class FastDdsTransport final : public Transport {
   bool secured_ = false;
   std::chrono::steady_clock::time_point created_ = std::chrono::steady_clock::now();
   ParticipantListener participant_listener_{*this};
+  std::mutex names_mutex_;
+  std::map<std::string, std::string> names_;  ///< participant name by GUID prefix (ParticipantListener)
   dds::DomainParticipantFactory* factory_ = nullptr;
   dds::DomainParticipant* participant_ = nullptr;
   dds::Publisher* publisher_ = nullptr;
@@ -405,12 +427,19 @@ FastDdsTransport::FastDdsTransport(const TransportOptions& options)
   apply_log_verbosity();
   factory_ = dds::DomainParticipantFactory::get_instance();
   if (factory_ == nullptr) fail("DomainParticipantFactory::get_instance() returned null");
+  set_writer_rule(options.legitimate_writer);
+  // Discovery callbacks only: the endpoints' statuses go to their own listeners.
   participant_ = factory_->create_participant(static_cast<dds::DomainId_t>(options.domain_id),
                                               participant_qos(options), &participant_listener_,
                                               dds::StatusMask::none());
   if (participant_ == nullptr) {
     fail("create_participant '" + participant_name_ + "' on domain " + std::to_string(options.domain_id) +
          " failed");
+  }
+  {
+    // This process' own writers, should it read a topic it writes.
+    std::lock_guard lock(names_mutex_);
+    names_[to_text(participant_->guid().guidPrefix)] = participant_name_;
   }
   try {
     publisher_ = participant_->create_publisher(dds::PublisherQos());
@@ -541,13 +570,14 @@ void FastDdsTransport::drain(dds::DataReader& reader, const TopicKey& topic) {
   // Errors cannot be thrown into Fast DDS' listener thread; a failing take
   // is reported and ends this round (the next on_data_available retries).
   for (;;) {
-    const ReturnCode_t rc = codec.take(reader, message);
+    dds::SampleInfo info;
+    const ReturnCode_t rc = codec.take(reader, message, info);
     if (rc == ReturnCode_t::RETCODE_NO_DATA) return;
     if (rc != ReturnCode_t::RETCODE_OK) {
       report(rc, "take_next_sample on " + describe(topic));
       return;
     }
-    if (message) deliver(Received{topic.topic, std::move(*message)});
+    if (message) deliver_from(topic, Received{topic.topic, std::move(*message)}, writer_of(info));
   }
 }
 
@@ -602,6 +632,14 @@ std::string FastDdsTransport::remote_participants_report() {
   head << "DDS Security: " << authenticated << " remote participants authenticated";
   if (unauthenticated) head << ", not (yet) authenticated: " << out.str();
   return head.str();
+}
+
+WriterIdentity FastDdsTransport::writer_of(const dds::SampleInfo& info) {
+  const rtps::GUID_t& guid = info.sample_identity.writer_guid();
+  WriterIdentity writer{to_text(guid), ""};
+  std::lock_guard lock(names_mutex_);
+  if (auto found = names_.find(to_text(guid.guidPrefix)); found != names_.end()) writer.participant = found->second;
+  return writer;
 }
 
 void FastDdsTransport::wait_matched(const MatchExpectation& expectation, std::chrono::milliseconds timeout) {
