@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "resbed/errors.hpp"
+#include "resbed/registry.hpp"
 #include "resbed/rng.hpp"
 
 namespace resbed {
@@ -162,7 +163,9 @@ std::vector<std::pair<double, double>> DelayAttack::active_windows() const {
 
 AttackPipeline::AttackPipeline(const Scenario& scenario) {
   const AttackContext ctx{scenario.step, scenario.duration, scenario.seed};
-  for (const AttackSpec& spec : scenario.attacks) attacks_.push_back(make_attack(spec, ctx));
+  for (const AttackSpec& spec : scenario.attacks)
+    if (const AttackKindEntry* kind = registry().attack(spec.kind); kind == nullptr || !kind->outsider)
+      attacks_.push_back(make_attack(spec, ctx));  // an outsider is its own program (resbed-rogue), not a transform
 }
 
 PipelineOutcome AttackPipeline::process(LinkSample& sample) {

@@ -6,6 +6,7 @@
 
 #include "attacker/attack.hpp"
 #include "attacker/continuous_attacks.hpp"
+#include "attacker/rogue_participant.hpp"
 #include "resbed/registry.hpp"
 #include "resbed/spec/reader.hpp"
 
@@ -215,6 +216,8 @@ void register_attack_kinds(Registry& registry) {
     return std::make_unique<DelayAttack>(a.name, a.target, a.windows, static_cast<uint32_t>(s.steps), a.step, a.duration);
   };
   registry.add_attack(delay);
+
+  register_rogue_participant(registry);  // an outsider: its own program (rogue/), not a transform
 }
 
 }  // namespace resbed

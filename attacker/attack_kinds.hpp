@@ -11,6 +11,7 @@
 ///   replay          record [r0, r1), play back from play_at
 ///   actuator_fault  u -> delta u from `from` (6.3), optionally on some entries
 ///   delay           consume every sample `steps` steps later
+///   rogue_participant  an outsider on the domain (rogue_participant.hpp), not a transform
 #pragma once
 
 #include <string>
@@ -58,7 +59,7 @@ struct DelayAttackSpec {
   int steps = 1;  ///< delivery moves this many steps later
 };
 
-/// Registers dos, fdi, sparse, replay, actuator_fault and delay, in this order.
+/// Registers dos, fdi, sparse, replay, actuator_fault, delay and rogue_participant, in this order.
 void register_attack_kinds(Registry& registry);
 
 }  // namespace resbed

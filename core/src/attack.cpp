@@ -118,6 +118,8 @@ const AttackKindEntry& attack_kind(const AttackSpec& spec) {
 
 std::unique_ptr<Attack> make_attack(const AttackSpec& spec, const AttackContext& ctx) {
   const AttackKindEntry& kind = attack_kind(spec);
+  if (kind.outsider)
+    throw Error("attack '" + spec.name + "': kind '" + spec.kind + "' is an outsider (its own program), not a transform");
   std::unique_ptr<Attack> attack = kind.make(spec.spec, attack_setup(spec, ctx));
   if (!attack) throw Error("attack '" + spec.name + "': kind '" + spec.kind + "' made no attack");
   return attack;
@@ -125,7 +127,7 @@ std::unique_ptr<Attack> make_attack(const AttackSpec& spec, const AttackContext&
 
 std::unique_ptr<ContinuousAttack> make_continuous_attack(const AttackSpec& spec, const AttackContext& ctx) {
   const AttackKindEntry& kind = attack_kind(spec);
-  if (!kind.continuous) return nullptr;
+  if (!kind.continuous) return nullptr;  // an outsider has none either
   return kind.continuous(spec.spec, attack_setup(spec, ctx));
 }
 

@@ -129,6 +129,7 @@ int node_main(int argc, char** argv, Role role, const NodeFactory& factory) {
     // permissions into the run directory (security.hpp).
     if (scenario->security.mode != SecurityMode::kNone) {
       options.security = security_files(security_dir(out_dir), name, scenario->security.mode);
+      options.security->log_file = dds_security_log_path(out_dir, name);
       // A bad file (changed after signing, expired) is refused here by name
       // (exit 2), before the vendor's plugins would fail on it.
       try {

@@ -2,13 +2,17 @@
 
 #include <algorithm>
 
+#include "resbed/registry.hpp"
 #include "resbed/scenario.hpp"
 
 namespace resbed {
 
 int dds_participant_count(const Scenario& scenario) {
   constexpr int kPlant = 1, kMiddlebox = 1, kCoordinator = 1;
-  return scenario.agent_count() + kPlant + kMiddlebox + kCoordinator;
+  int outsiders = 0;  // rogue_participant attacks: a participant each, not in the lockstep
+  for (const AttackSpec& attack : scenario.attacks)
+    if (const AttackKindEntry* kind = registry().attack(attack.kind); kind != nullptr && kind->outsider) ++outsiders;
+  return scenario.agent_count() + kPlant + kMiddlebox + kCoordinator + outsiders;
 }
 
 int participant_index_limit(int participants) { return std::max(participants, 1) + kParticipantIndexHeadroom; }

@@ -463,6 +463,10 @@ void write_foreign_identity(const std::string& dir, const std::string& ca_name, 
 
 // ---------------------------------------------------------------- security.hpp
 
+std::string dds_security_log_path(const std::string& out_dir, const std::string& participant) {
+  return out_dir + "/logs/" + participant + ".dds-security.log";
+}
+
 const char* security_mode_name(SecurityMode mode) {
   switch (mode) {
     case SecurityMode::kNone: return "none";

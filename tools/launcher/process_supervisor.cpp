@@ -261,6 +261,12 @@ void ProcessSupervisor::signal_all(int signo) {
   for (const auto& [pid, name] : running_) ::kill(-pid, signo);
 }
 
+void ProcessSupervisor::signal(const std::string& name, int signo) {
+  std::lock_guard lock(mutex_);
+  for (const auto& [pid, running_name] : running_)
+    if (running_name == name) ::kill(-pid, signo);
+}
+
 std::vector<std::string> ProcessSupervisor::running() const {
   std::lock_guard lock(mutex_);
   std::vector<std::string> names;

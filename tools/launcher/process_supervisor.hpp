@@ -71,6 +71,8 @@ class ProcessSupervisor {
   /// Waits until every child has exited or `timeout` passed; true if all exited.
   bool wait_all(std::chrono::milliseconds timeout);
   /// Sends `signo` to every child still running (its whole process group).
+  /// Sends `signo` to the process group of the running child(ren) named `name`.
+  void signal(const std::string& name, int signo);
   void signal_all(int signo);
   /// Running children's names.
   std::vector<std::string> running() const;

@@ -19,6 +19,7 @@
 
 #include "agents/agent_node.hpp"
 #include "attacker/attacker_node.hpp"
+#include "attacker/rogue_participant.hpp"
 #include "design_command.hpp"
 #include "domain_claim.hpp"
 #include "inproc/inproc_scheduler.hpp"
@@ -26,6 +27,7 @@
 #include "plant/plant_node.hpp"
 #include "process_supervisor.hpp"
 #include "progress.hpp"
+#include "rogue_outcome.hpp"
 #include "run_directory.hpp"
 #include "resbed/csv_trace.hpp"
 #include "resbed/errors.hpp"
@@ -228,12 +230,14 @@ std::string security_refusal(const Scenario& scenario, const std::string& transp
 /// handshake, with ECDH (security_material.hpp KeyHalf).
 std::vector<ParticipantGrant> secured_grants(const Scenario& scenario, const std::string& transport) {
   std::vector<ParticipantGrant> grants = run_grants(scenario.agent_count());
+  for (ParticipantGrant& rogue : unpermitted_rogue_grants(scenario)) grants.push_back(std::move(rogue));
   if (transport != "mixed") return grants;
   std::map<std::string, std::string> backend_of{{"coordinator", "cyclone"}};
   for (const Member& member : members_of(scenario, transport))
     backend_of[node_name(member.role, member.agent_id)] = member.backend;
   for (ParticipantGrant& grant : grants)
-    grant.key_half = backend_of.at(grant.name) == "cyclone" ? KeyHalf::kLow : KeyHalf::kHigh;
+    if (const auto it = backend_of.find(grant.name); it != backend_of.end())  // a rogue: any half
+      grant.key_half = it->second == "cyclone" ? KeyHalf::kLow : KeyHalf::kHigh;
   return grants;
 }
 
@@ -308,6 +312,10 @@ int run_one(const RunOptions& requested, SignalWatcher& watcher) {
                  why.c_str());
     return 2;
   }
+  if (const std::string why = rogue_refusal(scenario, options.transport, deployment); !why.empty()) {
+    std::fprintf(stderr, "resbed: %s:0: attacks: %s\n", spec::printable(options.scenario_path, 4096).c_str(), why.c_str());
+    return 2;
+  }
   const std::string out_dir = options.out_dir.empty() ? default_out_dir(scenario, options.transport) : options.out_dir;
   // A run on DDS claims its domain for as long as it runs, so no concurrent
   // run can share it (domain_claim.hpp); inproc uses none.
@@ -379,8 +387,12 @@ int run_one(const RunOptions& requested, SignalWatcher& watcher) {
   InprocBus bus;
   TransportOptions coordinator_options{domain, "coordinator", {}, {}};
   coordinator_options.network = deployment.network_of("coordinator");
-  if (scenario.security.mode != SecurityMode::kNone)
+  if (scenario.security.mode != SecurityMode::kNone) {
     coordinator_options.security = security_files(security_dir(out_dir), "coordinator", scenario.security.mode);
+    std::error_code ec;  // the log's folder; the children's logs come later
+    std::filesystem::create_directories(out_dir + "/logs", ec);
+    coordinator_options.security->log_file = dds_security_log_path(out_dir, "coordinator");
+  }
   coordinator_options.participant_index_limit = participant_index_limit(participants);
   const std::string coordinator_backend =
       options.transport == "mixed" ? "cyclone" : options.transport;
@@ -456,6 +468,11 @@ int run_one(const RunOptions& requested, SignalWatcher& watcher) {
         for (const std::string& arg : spec.args) line += " " + arg;
         std::fprintf(stderr, "resbed: start %s: %s\n", name.c_str(), line.c_str());
       }
+      // The outsiders: on the run's domain, not in the lockstep (nobody waits for them).
+      if (options.spawn)
+        for (const AttackSpec* rogue : outsider_attacks(scenario.attacks))
+          supervisor->spawn(rogue_child(*rogue, options.bin_dir, scenario_file, out_dir,
+                                        options.transport == "mixed" ? "cyclone" : options.transport, domain));
     } catch (const Error& e) {
       failure.set(e.what());
     }
@@ -515,6 +532,10 @@ int run_one(const RunOptions& requested, SignalWatcher& watcher) {
     // The transport may be unusable after a failure; the signals below still work.
   }
   if (supervisor) {
+    // An outsider cannot read the stop command of a secured run: it is told
+    // by a signal, and writes its ground truth.
+    for (const AttackSpec* rogue : outsider_attacks(scenario.attacks))
+      supervisor->signal(rogue_participant_name(rogue->name), SIGTERM);
     // Past the barrier every child has the stop command and exits at once
     // (writing its stats); before it, a child may still be in discovery,
     // where only a signal reaches it (it then stops within 100 ms).
@@ -552,7 +573,41 @@ int run_one(const RunOptions& requested, SignalWatcher& watcher) {
   facts.failure = failure.get();
   facts.success = facts.failure.empty() && facts.steps_completed == scenario.steps();
   if (!facts.success && facts.failure.empty()) facts.failure = "run ended early";
+  // The outsiders' expectations: a detection the scenario expects is its pass.
+  std::vector<RogueVerdict> rogue_verdicts;
+  if (supervisor && options.spawn)
+    for (const AttackSpec* rogue : outsider_attacks(scenario.attacks))
+      rogue_verdicts.push_back(judge_rogue(*rogue, out_dir, facts.success ? std::string() : facts.failure));
   nlohmann::json summary = build_summary(scenario, out_dir, facts);  // a failure stays one
+  if (!rogue_verdicts.empty()) {
+    bool all_met = true, detected = false;
+    nlohmann::json list = nlohmann::json::array();
+    for (const RogueVerdict& v : rogue_verdicts) {
+      list.push_back(v.entry);
+      all_met = all_met && v.met;
+      detected = detected || (v.met && v.outcome == "detected");
+      std::fprintf(stderr, "resbed: rogue_participant '%s': %s: %s\n", v.entry.value("name", "").c_str(),
+                   v.outcome.c_str(), spec::printable(v.why, 2000).c_str());
+    }
+    summary["rogue_participants"] = list;
+    if (!all_met) {
+      std::string why;
+      for (const RogueVerdict& v : rogue_verdicts)
+        if (!v.met) why += (why.empty() ? "" : "; ") + ("rogue_participant '" + v.entry.value("name", "") + "' expected " +
+                                                        v.entry.value("expect", "") + ": " + v.why);
+      facts.success = false;
+      facts.failure = why;
+      summary["success"] = false;
+      summary["failure"] = why;
+    } else if (detected) {
+      // The run stopped because the forgery was visible, as expected: the
+      // scenario passes; what stopped the run stays in the summary.
+      facts.success = true;
+      summary["success"] = true;
+      summary["stopped_by_detection"] = summary.value("failure", facts.failure);
+      summary.erase("failure");
+    }
+  }
   summary["mode"] = "sampled";  // the lockstep run of the sampled-data scheme (`resbed reference`: "reference")
   summary["domain_id"] = domain;
   // build_summary() copies the plant's lateness record; a paced run whose
@@ -601,6 +656,11 @@ int run_one(const RunOptions& requested, SignalWatcher& watcher) {
                  rt.value("factor", 0.0), rt["deadline_misses"].dump().c_str(), rt["longest_miss_run"].dump().c_str(),
                  rt.value("lateness_p50_s", 0.0) * 1e6, rt.value("lateness_p99_s", 0.0) * 1e6,
                  rt.value("lateness_max_s", 0.0) * 1e6);
+  }
+  if (summary.contains("stopped_by_detection")) {
+    std::fprintf(stderr, "resbed: %s passed: the outsider was detected after %u of %u steps, as expected\nresbed: outputs in %s\n",
+                 scenario.name.c_str(), facts.steps_completed, scenario.steps(), shown_out.c_str());
+    return 0;
   }
   const auto& metrics = summary["metrics"];
   std::fprintf(stderr, "resbed: %s done: %u steps, %.3f s sim in %.2f s wall (RTF %.2fx); mse_tail = %s; digest %s\n"

@@ -202,6 +202,10 @@ struct AttackKind {
   /// Non-empty: `channels` is required, for this reason ("a sparse attack acts on a fixed subset of channels").
   std::string channels_required;
   std::function<std::unique_ptr<Attack>(const Spec&, const AttackSetup&)> make;
+  /// An outsider (rogue_participant): not a transform of the middlebox but
+  /// a separate program the launcher starts on the run's domain; it has no
+  /// factory (`make` stays empty) and the middlebox skips it.
+  bool outsider = false;
   /// Its continuous-time form for `resbed reference`; empty: none, and a
   /// reference of a scenario that uses it is refused naming the attack.
   std::function<std::unique_ptr<ContinuousAttack>(const Spec&, const AttackSetup&)> continuous;
@@ -266,6 +270,7 @@ struct AttackKindEntry {
   std::vector<ActivationSpec::Mode> activations;
   std::vector<LinkKind> link_kinds;
   std::string link_kinds_reason, channels_required;
+  bool outsider = false;  ///< AttackKind::outsider: no factory, the launcher starts it as its own program
   std::function<std::unique_ptr<Attack>(const AnySpec&, const AttackSetup&)> make;
   std::function<std::unique_ptr<ContinuousAttack>(const AnySpec&, const AttackSetup&)> continuous;  ///< empty: none
 };
@@ -325,14 +330,16 @@ class Registry {
     AttackKindEntry e;
     e.name = k.name;
     e.summary = k.summary;
-    if (!k.make) throw Error("registry: attack kind '" + k.name + "' has no factory");
+    if (!k.make && !k.outsider) throw Error("registry: attack kind '" + k.name + "' has no factory");
+    if (k.make && k.outsider) throw Error("registry: attack kind '" + k.name + "' is an outsider with a factory");
     e.fields = erase<Spec>(k.name, k.fields, k.validate, attack_listing_context(),
                            [](const AttackParseContext&) { return false; });
     e.activations = k.activations;
     e.link_kinds = k.link_kinds;
     e.link_kinds_reason = k.link_kinds_reason;
     e.channels_required = k.channels_required;
-    e.make = [f = k.make](const AnySpec& s, const AttackSetup& a) { return f(s.as<Spec>(), a); };
+    e.outsider = k.outsider;
+    if (k.make) e.make = [f = k.make](const AnySpec& s, const AttackSetup& a) { return f(s.as<Spec>(), a); };
     if (k.continuous)
       e.continuous = [f = k.continuous](const AnySpec& s, const AttackSetup& a) { return f(s.as<Spec>(), a); };
     insert(attacks_, std::move(e), "attack kind");

@@ -57,10 +57,18 @@ struct SecurityFiles {
   std::string permissions_ca;
   std::string governance;
   std::string permissions;
+  /// The participant's DDS security log (empty: none): Fast DDS' logging
+  /// plugin builtin.DDS_LogTopic writes it; Cyclone, which has no logging
+  /// plugin, its trace of discovery and security events (docs/security.md).
+  std::string log_file;
 };
 
 /// The run directory's security folder: <out_dir>/security.
 std::string security_dir(const std::string& out_dir);
+
+/// Where participant `participant` of the run in `out_dir` writes its DDS
+/// security log (SecurityFiles::log_file): <out_dir>/logs/<participant>.dds-security.log.
+std::string dds_security_log_path(const std::string& out_dir, const std::string& participant);
 
 /// The files of participant `participant` ("plant", "agent-3", ...) in
 /// `dir` (security_dir()), laid out as above.

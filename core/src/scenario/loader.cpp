@@ -288,6 +288,19 @@ void parse_timing(const MapReader& top, Scenario& sc) {
     fail(dn, "duration", "too many steps (" + fmt(k) + "); at most 2^32 - 2");
 }
 
+/// DDS Security of the run (docs/security.md): the launcher makes the
+/// material, every process configures its vendor's plugins from it. Read
+/// before the attacks: a rogue_participant's `expect` depends on it.
+void parse_security(const MapReader& top, Scenario& sc) {
+  if (const Node* s = top.opt("security")) {
+    MapReader sr(*s, "security", {"mode", "mixed_vendors"});
+    const std::string mode = sr.choice_or("mode", {"none", "sign", "encrypt"}, "none", "security mode");
+    sc.security.mode = *parse_security_mode(mode);
+    sc.security.attempt_mixed_vendors =
+        sr.choice_or("mixed_vendors", {"refuse", "attempt"}, "refuse", "mixed_vendors policy") == "attempt";
+  }
+}
+
 void parse_run_settings(const MapReader& top, Scenario& sc) {
   if (const Node* r = top.opt("recording")) {
     MapReader rr(*r, "recording", {"every"});
@@ -307,15 +320,6 @@ void parse_run_settings(const MapReader& top, Scenario& sc) {
     sc.lockstep.step_timeout_s = timeout("step_timeout", sc.lockstep.step_timeout_s, limits::kStepTimeoutSeconds);
     sc.lockstep.discovery_timeout_s =
         timeout("discovery_timeout", sc.lockstep.discovery_timeout_s, limits::kDiscoveryTimeoutSeconds);
-  }
-  if (const Node* s = top.opt("security")) {
-    // DDS Security of the run (docs/security.md): the launcher makes the
-    // material, every process configures its vendor's plugins from it.
-    MapReader sr(*s, "security", {"mode", "mixed_vendors"});
-    const std::string mode = sr.choice_or("mode", {"none", "sign", "encrypt"}, "none", "security mode");
-    sc.security.mode = *parse_security_mode(mode);
-    sc.security.attempt_mixed_vendors =
-        sr.choice_or("mixed_vendors", {"refuse", "attempt"}, "refuse", "mixed_vendors policy") == "attempt";
   }
   if (const Node* m = top.opt("metrics")) {
     MapReader mr(*m, "metrics", {"windows"});
@@ -366,6 +370,7 @@ Scenario build(const Node& root, const std::string& source, bool gains_optional 
   const int N = static_cast<int>(sc.topology.adjacency.rows());
   parse_plant(top.req("plant"), PlantParseContext{N, sc.step}, sc.plant);
   parse_agents(top.opt("agent_defaults"), top.req("agents"), gains_optional, sc);
+  parse_security(top, sc);
   loader::parse_attacks(top.opt("attacks"), sc);
   parse_run_settings(top, sc);
   parse_design(top.opt("design"), sc);

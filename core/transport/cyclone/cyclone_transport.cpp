@@ -226,7 +226,7 @@ std::chrono::microseconds scaled_heartbeat(std::chrono::microseconds heartbeat, 
   return std::chrono::microseconds(heartbeat.count() * participants / kParticipantsAtTablePeriod);
 }
 
-std::string default_config_xml(const ResolvedNetwork& network, int participant_index_limit) {
+std::string default_config_xml(const ResolvedNetwork& network, int participant_index_limit, const std::string& security_log) {
   const int max_participant_index = std::max(participant_index_limit, 1) - 1;
   const DomainRepair repair = domain_repair();
   const long hb = static_cast<long>(scaled_heartbeat(repair.heartbeat, participant_index_limit).count());
@@ -252,8 +252,13 @@ std::string default_config_xml(const ResolvedNetwork& network, int participant_i
       << "<AutoReschedNackDelay>" << hb << " us</AutoReschedNackDelay>"
       << "<Watermarks><WhcAdaptive>false</WhcAdaptive><WhcHigh>" << repair.whc_high_bytes << " B</WhcHigh><WhcHighInit>"
       << repair.whc_high_bytes << " B</WhcHighInit></Watermarks>"
-      << "</Internal>"
-      << "</Domain></CycloneDDS>";
+      << "</Internal>";
+  if (!security_log.empty())
+    // Cyclone 0.10 has no security logging plugin: its handshake and access
+    // control events are discovery-category traces and warnings.
+    xml << "<Tracing><Category>fatal,error,warning,info,discovery</Category><OutputFile>" << security_log
+        << "</OutputFile></Tracing>";
+  xml << "</Domain></CycloneDDS>";
   return xml.str();
 }
 
@@ -262,17 +267,17 @@ std::string default_config_xml(const ResolvedNetwork& network, int participant_i
 /// string or a "file://..." URI, anything dds_create_domain accepts). The
 /// replacement is taken as is: it is then the expert's responsibility to keep
 /// all traffic on loopback. CYCLONEDDS_URI is ignored by this backend.
-std::string cyclone_config_xml(const ResolvedNetwork& network, int participant_index_limit) {
+std::string cyclone_config_xml(const ResolvedNetwork& network, int participant_index_limit, const std::string& security_log) {
   if (const char* env = std::getenv("RESBED_CYCLONE_CONFIG"); env != nullptr && *env != '\0') return env;
-  return default_config_xml(network, participant_index_limit);
+  return default_config_xml(network, participant_index_limit, security_log);
 }
 
 /// One Cyclone domain instance of this process, shared by all transports
 /// with the same domain id; deleted with the last one.
 class DomainOwner {
  public:
-  DomainOwner(int domain_id, const ResolvedNetwork& network, int participant_index_limit) {
-    const std::string config = cyclone_config_xml(network, participant_index_limit);
+  DomainOwner(int domain_id, const ResolvedNetwork& network, int participant_index_limit, const std::string& security_log) {
+    const std::string config = cyclone_config_xml(network, participant_index_limit, security_log);
     const dds_entity_t domain = dds_create_domain(static_cast<dds_domainid_t>(domain_id), config.c_str());
     if (domain < 0)
       fail("dds_create_domain(" + std::to_string(domain_id) + ") with participant indices 0.." +
@@ -284,7 +289,8 @@ class DomainOwner {
 
   /// The network and index limit of the first transport of a domain
   /// configure it (a process has one network and one run).
-  static std::shared_ptr<DomainOwner> acquire(int domain_id, const NetworkOptions& options, int participant_index_limit) {
+  static std::shared_ptr<DomainOwner> acquire(int domain_id, const NetworkOptions& options, int participant_index_limit,
+                                              const std::string& security_log) {
     Registry& registry = Registry::instance();
     std::unique_lock lock(registry.mutex);
     for (;;) {
@@ -295,7 +301,7 @@ class DomainOwner {
       // the same id can only be created once that is finished.
       registry.erased.wait(lock);
     }
-    std::shared_ptr<DomainOwner> created(new DomainOwner(domain_id, resolve_network(options), participant_index_limit), [domain_id](DomainOwner* owner) {
+    std::shared_ptr<DomainOwner> created(new DomainOwner(domain_id, resolve_network(options), participant_index_limit, security_log), [domain_id](DomainOwner* owner) {
       Registry& reg = Registry::instance();
       delete owner;  // dds_delete(domain) outside the lock
       std::lock_guard guard(reg.mutex);
@@ -391,7 +397,8 @@ void set_security_properties(dds_qos_t* qos, const SecurityFiles& files) {
 class CycloneTransport final : public Transport {
  public:
   explicit CycloneTransport(const TransportOptions& options)
-      : options_(options), domain_(DomainOwner::acquire(options.domain_id, options.network, options.participant_index_limit)) {
+      : options_(options), domain_(DomainOwner::acquire(options.domain_id, options.network, options.participant_index_limit,
+                                   options.security ? options.security->log_file : std::string())) {
     QosPtr qos = make_qos("participant " + options.participant);
     dds_qset_entity_name(qos.get(), options.participant.c_str());
     if (options.security && options.security->mode != SecurityMode::kNone)

@@ -148,6 +148,12 @@ void set_security_properties(dds::DomainParticipantQos& qos, const SecurityFiles
   properties.emplace_back("dds.sec.access.builtin.Access-Permissions.governance", file_uri(files.governance));
   properties.emplace_back("dds.sec.access.builtin.Access-Permissions.permissions", file_uri(files.permissions));
   properties.emplace_back("dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");
+  if (!files.log_file.empty()) {
+    // The security events (authentication, access control) into the run's logs/.
+    properties.emplace_back("dds.sec.log.plugin", "builtin.DDS_LogTopic");
+    properties.emplace_back("dds.sec.log.builtin.DDS_LogTopic.logging_level", "DEBUG_LEVEL");
+    properties.emplace_back("dds.sec.log.builtin.DDS_LogTopic.log_file", files.log_file);
+  }
 }
 
 /// Fast DDS logs errors only (its default); the environment variable
