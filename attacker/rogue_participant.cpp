@@ -29,6 +29,11 @@ const spec::Choices<RogueExpectation>& rogue_expectations() {
   return c;
 }
 
+const spec::Choices<RogueJoin>& rogue_joins() {
+  static const spec::Choices<RogueJoin> c{"rogue join time", {{"discovery", RogueJoin::kDiscovery}, {"stepping", RogueJoin::kStepping}}};
+  return c;
+}
+
 bool RogueParticipantSpec::does(RogueAction a) const { return std::find(actions.begin(), actions.end(), a) != actions.end(); }
 
 std::string rogue_participant_name(const std::string& attack_name) { return "rogue-" + attack_name; }
@@ -97,6 +102,10 @@ void rogue_fields(spec::Archive& a, RogueParticipantSpec& s, const AttackParseCo
     }
   }
   a.visit("value", s.value, field("every entry of a forged measurement").omit_if(s.value == 1000.0));
+  a.visit("joins", s.joins, rogue_joins(),
+          field("when the launcher starts it: discovery (with the run's processes, the default) or stepping (once the "
+                "run passed its discovery barrier; its clock then starts with the run's steps)")
+              .omit_if(s.joins == RogueJoin::kDiscovery));
 }
 
 }  // namespace

@@ -32,10 +32,14 @@ enum class RogueIdentity {
 };
 enum class RogueAction { kForge, kEavesdrop };
 enum class RogueExpectation { kDetected, kRejected };
+/// When the launcher starts it: with the run's processes (it is there
+/// during discovery), or once the run passed its discovery barrier.
+enum class RogueJoin { kDiscovery, kStepping };
 
 const spec::Choices<RogueIdentity>& rogue_identities();
 const spec::Choices<RogueAction>& rogue_actions();
 const spec::Choices<RogueExpectation>& rogue_expectations();
+const spec::Choices<RogueJoin>& rogue_joins();
 
 struct RogueParticipantSpec {
   RogueIdentity identity = RogueIdentity::kForeignCa;
@@ -43,6 +47,7 @@ struct RogueParticipantSpec {
   std::vector<double> at;            ///< sim times [s] of its attempts, ascending
   RogueExpectation expect = RogueExpectation::kDetected;
   double value = 1000.0;             ///< every entry of a forged measurement
+  RogueJoin joins = RogueJoin::kDiscovery;
 
   bool does(RogueAction a) const;
 };

@@ -170,16 +170,20 @@ class RogueOutsider {
     options.security = security;
     if (options.security) options.security->log_file = dds_security_log_path(out_dir_, participant_);
     options.participant_index_limit = participant_index_limit(dds_participant_count(scenario_));
+    std::unique_ptr<Transport> t;
     try {
-      auto t = make_transport(backend_, options);
+      t = make_transport(backend_, options);
       t->open(writes, reads);
       record["opened"] = true;
       return t;
     } catch (const Error& e) {
-      // E.g. its own access control refusing a writer its grant does not allow.
+      // E.g. its own access control refusing a writer its grant does not
+      // allow. Its participant, if made, stays on the domain to the end (an
+      // outsider does not come and go).
       record["opened"] = false;
       record["open_refused"] = e.what();
       std::fprintf(stderr, "rogue: %s\n", e.what());
+      if (t) refused_.push_back(std::move(t));
       return nullptr;
     }
   }
@@ -291,6 +295,7 @@ class RogueOutsider {
   const Clock::time_point start_;
   std::vector<TopicKey> targets_;
   std::unique_ptr<Transport> forge_, eavesdrop_;
+  std::vector<std::unique_ptr<Transport>> refused_;  ///< participants whose endpoints its own plugins refused
   std::mutex mutex_;  ///< guards forge_ (its assignment), the counters, ended_by_, stopped_
   json record_;
   std::string ended_by_;

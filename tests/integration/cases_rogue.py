@@ -61,9 +61,13 @@ def detected_row(transport):
 def rejected_row(transport, identity, want):
     where = f"{transport}, encrypt, {identity}"
     attempts = FASTDDS_ATTEMPTS if transport == "fastdds" else 1
+    # Fast DDS: the rogue joins once the run steps. Present during discovery,
+    # an outsider that handshakes makes the Fast DDS 2.9.1 stall likely
+    # (docs/security.md "An outsider during discovery"): not what this row tests.
+    joins = ["--set", "attacks[1].joins=stepping"] if transport == "fastdds" else []
     for attempt in range(1, attempts + 1):
         proc, path = run(ROGUE, transport, f"{transport}-{identity}", "--security", "encrypt",
-                         "--set", f"attacks[1].identity={identity}", "--set", "attacks[1].expect=rejected")
+                         "--set", f"attacks[1].identity={identity}", "--set", "attacks[1].expect=rejected", *joins)
         if proc.returncode == 0 or not HANDSHAKE_STALL.search(proc.stderr) or attempt == attempts:
             break
         print(f"{where}: attempt {attempt}: the named Fast DDS handshake stall, tried again")
@@ -78,11 +82,12 @@ def rejected_row(transport, identity, want):
     if rogue["outcome"] != "rejected" or truth["forge"]["readers_matched"] or truth["eavesdrop"]["samples_read"] != 0 \
             or truth["eavesdrop"]["writers_matched"]:
         fail(f"{where}: not rejected: {json.dumps(rogue)}\nground truth: {json.dumps(truth)}")
-    own = "refused by its own access control" in rogue["evidence"]
     print(f"{where}: exit 0, digests equal, rejected: {rogue['evidence'][:300]}")
-    return (transport, "encrypt", identity,
-            "rejected: its own plugins refuse its endpoints (no match, nothing read)" if own else
-            "rejected: not authenticated (no match, nothing read; in the run's security log)")
+    # Which log line is the evidence may vary from run to run; whether there is one does not.
+    logged = rogue.get("logged", True)
+    return (transport, "encrypt", identity + (" (joins: stepping)" if joins else ""),
+            "rejected: digests of the clean run, no match, nothing read; " +
+            ("the rejection on record" if logged else "not logged (Fast DDS 2.9.1 logs nothing)"))
 
 
 @case(timeout=900)
@@ -101,7 +106,7 @@ def rogue_participant_matrix():
     proc, path = run(ROGUE, "mixed", "mixed-encrypt", "--security", "encrypt", "--set", "attacks[1].expect=rejected")
     if proc.returncode != 2 or "with --transport mixed is refused" not in proc.stderr:
         fail(f"mixed, encrypt: expected the refusal (exit 2), got {proc.returncode}: {proc.stderr[-2000:]}")
-    rows.append(("mixed", "encrypt", "any", "refused before start (exit 2): secured mixed runs are"))
+    rows.append(("mixed", "encrypt", "any", "refused before start (exit 2), as every secured mixed run"))
     proc, path = run(ROGUE, "inproc", "inproc")
     if proc.returncode != 2 or "inproc has no domain an outsider could join" not in proc.stderr:
         fail(f"inproc: expected exit 2, got {proc.returncode}: {proc.stderr[-2000:]}")

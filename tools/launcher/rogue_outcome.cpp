@@ -127,7 +127,12 @@ RogueVerdict judge_rogue(const AttackSpec& attack, const std::string& out_dir, c
     v.entry["evidence"] = v.why;
     return v;
   };
-  if (!truth) return done(false, "no ground truth", "the rogue wrote no " + truth_path + " (see logs/" + participant + ".log)");
+  if (spec.expect == RogueExpectation::kRejected && !run_failure.empty())
+    return done(false, "run failed", "a secured run with a rejected outsider must complete: " + run_failure);
+  if (!truth)
+    return done(false, "no ground truth",
+                "the rogue wrote no " + truth_path + " (see logs/" + participant + ".log)" +
+                    (run_failure.empty() ? "" : "; the run failed: " + run_failure));
   const json forge = truth->value("forge", json::object());
   const json eavesdrop = truth->value("eavesdrop", json::object());
   v.entry["frames_written"] = forge.value("frames_written", 0);
@@ -154,8 +159,7 @@ RogueVerdict judge_rogue(const AttackSpec& attack, const std::string& out_dir, c
                 "topic '" + m[1].str() + "': step " + m[2].str() + ": foreign writer " + m[3].str() + " of " + participant);
   }
 
-  // rejected
-  if (!run_failure.empty()) return done(false, "run failed", "a secured run with a rejected outsider must complete: " + run_failure);
+  // rejected (the run completed: checked above)
   std::string achieved;
   if (forge.value("readers_matched", false)) achieved += "a reader of the run matched its forged topics; ";
   if (eavesdrop.value("writers_matched", false)) achieved += "a writer of the run matched its reader; ";

@@ -414,10 +414,19 @@ int run_one(const RunOptions& requested, SignalWatcher& watcher) {
               coordinator_transport->inbox().close();
             })};
 
+  // The outsiders (rogue_participant): on the run's domain, not in the
+  // lockstep (nobody waits for them), started with the run's processes or
+  // once the run passed its barrier (RogueParticipantSpec::joins).
+  std::unique_ptr<ProcessSupervisor> supervisor;
+  auto spawn_rogues = [&](RogueJoin when) {
+    for (const AttackSpec* rogue : outsider_attacks(scenario.attacks))
+      if (rogue->as<RogueParticipantSpec>().joins == when)
+        supervisor->spawn(rogue_child(*rogue, options.bin_dir, scenario_file, out_dir,
+                                      options.transport == "mixed" ? "cyclone" : options.transport, domain));
+  };
   // 3. Start the nodes: cooperative tasks on the bus (inproc_scheduler.hpp), or child processes.
   std::vector<std::unique_ptr<Transport>> inproc_transports;
   std::vector<std::unique_ptr<LockstepNode>> inproc_nodes;
-  std::unique_ptr<ProcessSupervisor> supervisor;
   if (options.transport == "inproc") {
     for (const Member& member : members) {
       const std::string name = node_name(member.role, member.agent_id);
@@ -469,10 +478,7 @@ int run_one(const RunOptions& requested, SignalWatcher& watcher) {
         std::fprintf(stderr, "resbed: start %s: %s\n", name.c_str(), line.c_str());
       }
       // The outsiders: on the run's domain, not in the lockstep (nobody waits for them).
-      if (options.spawn)
-        for (const AttackSpec* rogue : outsider_attacks(scenario.attacks))
-          supervisor->spawn(rogue_child(*rogue, options.bin_dir, scenario_file, out_dir,
-                                        options.transport == "mixed" ? "cyclone" : options.transport, domain));
+      if (options.spawn) spawn_rogues(RogueJoin::kDiscovery);
     } catch (const Error& e) {
       failure.set(e.what());
     }
@@ -503,6 +509,7 @@ int run_one(const RunOptions& requested, SignalWatcher& watcher) {
         join_run(*coordinator_transport, Role::kCoordinator, 0, scenario.agent_count(), barrier_timeout);
         coordinator.wait_ready(barrier_timeout);
         barrier_passed = true;
+        if (options.spawn) spawn_rogues(RogueJoin::kStepping);
         stepping_start = std::chrono::steady_clock::now();
         coordinator.run(on_progress);
       }

@@ -151,7 +151,8 @@ void RunDirectoryLock::empty_previous_run() const {
     throw std::logic_error("empty_previous_run: not the held lock of a run directory");
   std::error_code ec;
   // security/: the previous run's keys and documents (a secured run makes new ones).
-  for (const char* sub : {"traces", "stats", "logs", "security"}) {
+  // rogue/: the previous run's outsiders' ground truth and foreign identities.
+  for (const char* sub : {"traces", "stats", "logs", "security", "rogue"}) {
     fs::remove_all(path_ + "/" + sub, ec);
     if (ec) throw OutputError(path_ + "/" + sub + ": cannot remove the previous run's files: " + ec.message());
   }
