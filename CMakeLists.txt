@@ -81,13 +81,14 @@ add_subdirectory(chapters)
 add_subdirectory(tools)
 
 # What a run needs (tools/run-flagship.sh builds only this): the launcher and
-# the three process programs with the libraries they link; no test, tool or
-# benchmark. The test command (tools/run-tests.sh) builds everything.
+# the three process programs and the outsider of rogue_participant attacks
+# (resbed-rogue) with the libraries they link; no test, tool or benchmark.
+# The test command (tools/run-tests.sh) builds everything.
 add_custom_target(programs)
-add_dependencies(programs resbed resbed-plant resbed-agent resbed-attacker)
-# The package (cmake --install build --prefix P): these four programs, and
+add_dependencies(programs resbed resbed-plant resbed-agent resbed-attacker resbed-rogue)
+# The package (cmake --install build --prefix P): these five programs, and
 # from core/ the library, headers and CMake package of plugins.
-install(TARGETS resbed resbed-plant resbed-agent resbed-attacker RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS resbed resbed-plant resbed-agent resbed-attacker resbed-rogue RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 if(RESBED_BUILD_TESTS)
   add_subdirectory(tests)
