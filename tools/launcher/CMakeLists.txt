@@ -28,9 +28,11 @@ if(RESBED_BUILD_TESTS)
   target_link_libraries(test_process_supervisor PRIVATE resbed_launcher resbed_test_main GTest::gtest)
   resbed_unit_test_label(test_process_supervisor supervisor_label)
   gtest_discover_tests(test_process_supervisor DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${supervisor_label})
-  # What resbed may write and empty, one writer at a time (run_directory.hpp).
-  add_executable(test_run_directory tests/test_run_directory.cpp)
+  # What resbed may write and empty, one writer at a time (run_directory.hpp); what
+  # it reads back of an outsider's run: its ground truth and the security logs (rogue_outcome.hpp).
+  add_executable(test_run_directory tests/test_run_directory.cpp tests/test_rogue_outcome.cpp)
   target_link_libraries(test_run_directory PRIVATE resbed_launcher resbed_test_main GTest::gtest)
+  target_compile_definitions(test_run_directory PRIVATE RESBED_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   resbed_unit_test_label(test_run_directory run_directory_label)
   gtest_discover_tests(test_run_directory DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${run_directory_label})
   # Where a process placed on a host is started from (host_deployment.hpp).
