@@ -318,6 +318,10 @@ Prepared prepare(const Scenario& scenario, const ReferenceOptions& options) {
   for (std::size_t k = 0; k < scenario.attacks.size(); ++k) {
     const AttackSpec& a = scenario.attacks[k];
     const std::string path = "attacks[" + std::to_string(k) + "].kind";
+    if (const AttackKindEntry* kind = registry().attack(a.kind); kind != nullptr && kind->outsider)
+      spec::fail(attack_node(root, k), path,
+                 "attack '" + a.name + "' of kind " + a.kind +
+                     " is an outsider on the run's DDS domain (its own program); `resbed reference` has no network");
     std::unique_ptr<ContinuousAttack> form = make_continuous_attack(a, ctx);
     if (!form)
       spec::fail(attack_node(root, k), path,
