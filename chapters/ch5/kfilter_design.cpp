@@ -44,10 +44,24 @@ double impulse_response_l1(const Eigen::MatrixXd& M, const Eigen::VectorXd& c, c
   const double horizon = 60.0 / -a;
   const double dt = horizon / kSteps;
   const Eigen::MatrixXd step = dense::exponential(M * dt);
-  Eigen::VectorXd z = v;
+  // z <- step z by a plain loop into a second buffer: no allocation per step
+  // (the loop ran 400 000 heap-allocating Eigen products per call, most of
+  // the time of loading a chapter 5 scenario), with the same sums in the
+  // same order as Eigen's column-major product for these sizes, so G is
+  // unchanged to the bit (the committed chapter 5 digests).
+  const Eigen::Index n = v.size();
+  const double* S = step.data();
+  Eigen::VectorXd z = v, next(n);
   double g_prev = c.dot(z), sum = 0.0;
   for (int k = 0; k < kSteps; ++k) {
-    z = step * z;
+    const double* zk = z.data();
+    double* out = next.data();
+    for (Eigen::Index i = 0; i < n; ++i) {
+      double s = 0.0;
+      for (Eigen::Index j = 0; j < n; ++j) s += S[i + j * n] * zk[j];
+      out[i] = s;
+    }
+    z.swap(next);
     const double g = c.dot(z);
     if ((g_prev > 0.0 && g < 0.0) || (g_prev < 0.0 && g > 0.0)) {
       // |.| of the linear interpolant across a sign change.
