@@ -16,21 +16,23 @@ endif()
 # exception, a hang or memory exhaustion. A fixed build takes a few seconds.
 add_test(NAME fuzz_corpus
          COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/fuzz_corpus.py --resbed $<TARGET_FILE:resbed>)
-set_tests_properties(fuzz_corpus PROPERTIES TIMEOUT 300 LABELS "unit;fuzz;sanitizer")
+set_tests_properties(fuzz_corpus PROPERTIES TIMEOUT 300 LABELS "unit;fuzz;sanitizer" COST 15)
 
 # CVXOPT cross-check of the LMI designs (tools/lmi_crosscheck.py, docs/lmi.md);
 # exit code 77 (CVXOPT not installed) is reported by CTest as skipped.
 add_test(NAME lmi_crosscheck_cvxopt
          COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tools/lmi_crosscheck.py --resbed $<TARGET_FILE:resbed>
                  --scenario ${CMAKE_SOURCE_DIR}/scenarios/grid_luenberger.yaml)
-set_tests_properties(lmi_crosscheck_cvxopt PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 LABELS "unit;lmi")
+# COST (here and below): about its seconds on the 2-core CI machine; CTest
+# starts the costliest tests first (tests/integration/mp_support.py, `cost`).
+set_tests_properties(lmi_crosscheck_cvxopt PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 LABELS "unit;lmi" COST 35)
 
 # tools/report.py on synthetic run directories (chapter 3 and 4 internals, a
 # partial and a broken run), directly and through `resbed report`
 # (docs/report.md); exit code 77 (numpy/matplotlib missing) is a skip.
 add_test(NAME report_py
          COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tools/test_report.py --resbed $<TARGET_FILE:resbed>)
-set_tests_properties(report_py PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600 LABELS unit)
+set_tests_properties(report_py PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600 LABELS unit COST 120)
 
 # docs/results.md's index is what the chapters' RESULTS.md claims tables say
 # (tools/results_index.py); tools/runreader on its own (tools/test_runreader.py).

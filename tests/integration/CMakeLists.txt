@@ -25,13 +25,14 @@ foreach(line IN LISTS resbed_mp_cases)
   list(GET fields 1 timeout)
   list(GET fields 2 labels)
   list(GET fields 3 serial)
+  list(GET fields 4 cost)
   string(REPLACE "," ";" labels "${labels}")
   add_test(NAME mp_${case}
            COMMAND ${CMAKE_SOURCE_DIR}/tools/netns-run.sh ${RESBED_PY} ${RESBED_MP} ${case}
            WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
   # Each case its own scratch directory: the suite runs in parallel (ctest -j).
   # A case that cannot run here (e.g. no Slurm installed) exits 77: skipped.
-  set_tests_properties(mp_${case} PROPERTIES LABELS "${labels}" TIMEOUT ${timeout} SKIP_RETURN_CODE 77
+  set_tests_properties(mp_${case} PROPERTIES LABELS "${labels}" TIMEOUT ${timeout} SKIP_RETURN_CODE 77 COST ${cost}
                        ENVIRONMENT "RESBED_BIN=${CMAKE_BINARY_DIR}/bin;RESBED_TMP=${CMAKE_BINARY_DIR}/test-runs/${case}")
   if(serial STREQUAL "serial")
     set_tests_properties(mp_${case} PROPERTIES RUN_SERIAL TRUE)

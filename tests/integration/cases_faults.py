@@ -253,7 +253,7 @@ def startup_failure():
     print(f"SIGINT while designing: exit 1 after {took:.2f} s; {stderr.strip()}")
 
 
-@case()
+@case(cost=20)
 def bad_scenario():
     fixtures = "tests/fixtures/bad"
     bad = sorted(os.listdir(fixtures))

@@ -27,7 +27,7 @@ def check_flagship(transport, s):
             fail(f"{transport}: periodic estimator (1.3) should send every step: {agent}")
 
 
-@case(timeout=1500)
+@case(timeout=1500, cost=80)
 def flagship_transports():
     """The flagship as shipped (30 s at 1 ms) on every transport: it converges
     despite the DoS, and all four give bit-identical traces."""
@@ -99,7 +99,7 @@ def lossy_command(argv, percent):
     return ["unshare", "--net", "sh", "-c", script]
 
 
-@case()
+@case(cost=21)
 def loss():
     """A short flagship with 5% of every UDP packet dropped, on Cyclone and on
     Fast DDS: reliable repair makes every run complete with the digests and the

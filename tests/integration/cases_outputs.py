@@ -134,7 +134,7 @@ def interrupt_realtime():
         print(f"{transport}: {name} during a 30 s pacing wait: exit 1 after {took:.1f} s")
 
 
-@case()
+@case(cost=45)
 def stop_plant():
     """A plant stopped (SIGSTOP) before step 0 is named, not an agent that
     waited for it (issue 24.10)."""

@@ -37,7 +37,7 @@ def expect_refused(cmd, needle, what):
         fail("%s: expected exit 2 with %r, got %d: %s" % (what, needle, proc.returncode, proc.stderr[-2000:]))
 
 
-@case(timeout=900)
+@case(timeout=900, cost=35)
 def cpp_plugin_example():
     work = os.path.join(TMP, "cpp_plugin_example")
     shutil.rmtree(work, ignore_errors=True)

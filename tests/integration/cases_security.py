@@ -42,7 +42,7 @@ def run_secured(transport, security, name):
               f"{stall.group(1)}, tried again: {line[:400]}")
 
 
-@case(timeout=600)
+@case(timeout=600, cost=70)
 def security_combinations():
     rows = []
     _, path, _ = run("cyclone", "none", "reference")

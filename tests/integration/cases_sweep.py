@@ -17,7 +17,7 @@ def timing_free(rows):
     return [{k: v for k, v in r.items() if "wall" not in k and k != "real_time_factor"} for r in rows]
 
 
-@case(timeout=1500)
+@case(timeout=1500, cost=35)
 def sweep():
     """resbed sweep: a 4-run sweep of the full-length chapter-3 method on cyclone with --jobs 2,
     each run in its own domain and network namespace; the thesis seed gives the committed (inproc)

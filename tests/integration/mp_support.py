@@ -30,17 +30,20 @@ EVERY_STEP = ["--set", "recording.every=1"]
 CASES = {}  # name -> (function, timeout [s], labels)
 
 
-def case(timeout=600, labels=("multiprocess",), serial=False):
+def case(timeout=600, labels=("multiprocess",), serial=False, cost=10):
     """Registers a multi-process case: CTest test mp_<function name> with this
     timeout and these labels (multiprocess.py --list). `serial`: the case
     measures wall-clock behaviour (pacing, deadlines) and gets CTest's
     RUN_SERIAL, so the parallel suite (tools/run-tests.sh runs ctest -j) never
-    shares the cores with it."""
+    shares the cores with it. `cost`: about the seconds the case takes on the
+    2-core CI machine, CTest's COST: a clean clone has no timings of earlier
+    runs, and CTest starts the costliest tests first, so the parallel suite
+    does not end with one long case on one core while the other idles."""
     def register(fn):
         if fn.__name__ in CASES:
             raise ValueError("two multi-process cases named %s (%s, %s)" % (
                 fn.__name__, CASES[fn.__name__][0].__module__, fn.__module__))
-        CASES[fn.__name__] = (fn, timeout, tuple(labels), serial)
+        CASES[fn.__name__] = (fn, timeout, tuple(labels), serial, cost)
         return fn
     return register
 

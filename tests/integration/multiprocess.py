@@ -4,7 +4,7 @@
     multiprocess.py CASE      run one case (ctest runs each inside its own
                               network namespace through tools/netns-run.sh)
     multiprocess.py --list    one line per case: name, timeout [s], labels,
-                              serial|parallel (tests/integration/CMakeLists.txt
+                              serial|parallel, cost [s] (tests/integration/CMakeLists.txt
                               makes the CTest tests mp_<name> from it)
 
 The cases are the @case functions (mp_support.py) of the generic modules
@@ -39,8 +39,8 @@ def load_cases():
 def main(argv):
     cases = load_cases()
     if argv == ["--list"]:
-        for name, (_, timeout, labels, serial) in sorted(cases.items()):
-            print("%s %d %s %s" % (name, timeout, ",".join(labels), "serial" if serial else "parallel"))
+        for name, (_, timeout, labels, serial, cost) in sorted(cases.items()):
+            print("%s %d %s %s %d" % (name, timeout, ",".join(labels), "serial" if serial else "parallel", cost))
         return 0
     if len(argv) != 1 or argv[0] not in cases:
         print("usage: multiprocess.py --list | " + "|".join(sorted(cases)))

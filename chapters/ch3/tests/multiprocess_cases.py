@@ -14,7 +14,7 @@ CH3 = ["scenarios/ch3_fdi.yaml", "scenarios/ch3_hinf_baseline.yaml", "scenarios/
 CH3_SHORT = ["--set", "duration=30", "--set", "attacks[0].from=22", "--set", "attacks[1].from=26"]
 
 
-@case()
+@case(cost=21)
 def ch3_transports():
     """Chapter 3 (CVODE plant with sin(10 pi t) terms, seeded measurement noise,
     FDI biases, stage switch and alarms in the agents) bit-identical on

@@ -49,7 +49,7 @@ def ch4_transports():
             fail(f"{transport} differs from inproc: {got} vs {ref}")
 
 
-@case(timeout=1500)
+@case(timeout=1500, cost=65)
 def ch4_set():
     """Section 4.6 and its comparisons, full length, in one command; then the
     acceptance checks of chapters/ch4/ch4_results.py."""
@@ -108,7 +108,7 @@ def design_on_the_fly():
     print("digest", runs["fly"]["trace_digest"])
 
 
-@case(timeout=1500)
+@case(timeout=1500, cost=25)
 def full_length_dds():
     """The full-length chapter-4 tuned variant (30 s, 30001 steps) on cyclone gives the committed
     digests, which full-length inproc runs produced (mp_ch4_set checks those): bit-identity across

@@ -50,7 +50,7 @@ def ch6_transports():
             fail(f"{transport} differs from inproc: {got} vs {ref}")
 
 
-@case()
+@case(cost=22)
 def ch6_failure():
     """Section 6.5 as printed over Cyclone DDS: the eight processes run until
     follower 1's controller fails after the reversal delta_{1,1} = -1 at 1 s;
