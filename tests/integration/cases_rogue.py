@@ -90,7 +90,7 @@ def rejected_row(transport, identity, want):
             ("the rejection on record" if logged else "not logged (Fast DDS 2.9.1 logs nothing)"))
 
 
-@case(timeout=900)
+@case(timeout=900, cost=80)
 def rogue_participant_matrix():
     rows = []
     for transport in ("cyclone", "fastdds", "mixed"):
