@@ -88,14 +88,14 @@ class RogueOutsider {
 
   /// Acts at its times, until the run's stop command, a signal, or the end of its time.
   void run() {
+    // A backstop only (the launcher ends it with SIGTERM, and with SIGKILL
+    // if the launcher dies): the longest the run itself may last.
     const auto deadline = start_ + discovery_timeout(scenario_.lockstep) + std::chrono::seconds(60) +
-                          std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(
-                              scenario_.duration * (1.0 + scenario_.lockstep.step_timeout_s)));
+                          seconds(static_cast<double>(scenario_.steps()) * scenario_.lockstep.step_timeout_s);
     if (wait_until(start_)) {
       // stopped while it opened
     } else if (forge_ && !secured_) {
-      // The run's readers are there once it runs; no reader: nothing will be forged.
-      note_matches();
+      note_matches();  // the run's readers of its topics, if discovery matched them already
       follow_run(deadline);
     } else if (forge_) {
       for (double at : spec_.at) {
