@@ -34,6 +34,9 @@ std::vector<std::pair<std::string, std::vector<std::string>>> good_files() {
   std::sort(out.begin(), out.end());
   // The flagship's design section as the other Luenberger kind.
   out.push_back({(root / "scenarios/grid_luenberger.yaml").string(), {"design.kind=luenberger_hinf", "design.design_L=true"}});
+  // A process layout (deployment:, process_layout.hpp) is kept by the written form too.
+  out.push_back({(root / "tests/fixtures/good/grid_minimal.yaml").string(),
+                 {"deployment.agents_per_process=2", "deployment.middleboxes=3"}});
   return out;
 }
 

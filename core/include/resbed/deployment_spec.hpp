@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "resbed/network_options.hpp"
+#include "resbed/process_layout.hpp"
 
 namespace resbed {
 
@@ -37,7 +38,7 @@ struct HostSpec {
   std::vector<std::string> processes;
 };
 
-/// `network:` and `hosts:` of a scenario.
+/// `network:`, `hosts:` and `deployment:` of a scenario.
 struct DeploymentSpec {
   /// The launcher's own interface (its coordinator) and that of every
   /// process not placed on a host; peers and multicast apply to all.
@@ -52,7 +53,10 @@ struct DeploymentSpec {
     int line = 0;
   };
   Origin interface_origin, multicast_origin;
+  /// `deployment:`: how many agents one process hosts (process_layout.hpp).
+  ProcessOptions processes;
 
+  /// No `network:` and no `hosts:` (`deployment:` aside: it places nothing on a host).
   bool is_default() const { return network.is_default() && hosts.empty(); }
   /// The host a process ("plant", "attacker", "agent-3") is placed on, or
   /// nullptr if it runs beside the launcher.

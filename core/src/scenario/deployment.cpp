@@ -1,7 +1,8 @@
 /// @file deployment.cpp
-/// `network:` and `hosts:` (docs/hosts.md): checked here against the
-/// scenario (process names, addresses, templates); the interface itself is
-/// looked up on the machine that runs the process (resolve_network).
+/// `network:`, `hosts:` and `deployment:` (docs/hosts.md): checked here
+/// against the scenario (process names, addresses, templates, groups); the
+/// interface itself is looked up on the machine that runs the process
+/// (resolve_network).
 #include <algorithm>
 #include <filesystem>
 #include <regex>
@@ -9,6 +10,7 @@
 #include <stdexcept>
 
 #include "loader_parts.hpp"
+#include "resbed/spec/archives.hpp"
 #include "resbed/spec/reader.hpp"
 
 namespace resbed::loader {
@@ -109,11 +111,51 @@ HostSpec parse_host(const std::string& name, const Node& n, const std::string& p
   return host;
 }
 
+const FieldInfo& process_options_schema() {
+  static const FieldInfo schema = [] {
+    SchemaArchive a;
+    ProcessOptions o;
+    process_option_fields(a, o);
+    return a.schema();
+  }();
+  return schema;
+}
+
+/// A group of agents is one process, so it runs on one host: its agents are
+/// all placed on the same host, or none of them is (docs/hosts.md).
+void check_groups_on_one_host(const Node& hosts, const Scenario& sc, const std::map<std::string, std::string>& placed) {
+  const ProcessLayout layout(sc.agent_count(), sc.deployment.processes);
+  if (layout.agents_per_process() == 1) return;
+  for (std::size_t h = 0; h < hosts.keys.size(); ++h) {
+    const Node& processes = *hosts.values[h].find("processes");
+    for (std::size_t k = 0; k < processes.items.size(); ++k) {
+      const std::string& process = sc.deployment.hosts[h].processes[k];
+      if (process.rfind("agent-", 0) != 0) continue;
+      const int id = std::stoi(process.substr(6));
+      const int group = layout.group_of(id);
+      for (int other : layout.agents_of(group)) {
+        const auto it = placed.find("agent-" + std::to_string(other));
+        const std::string there = it == placed.end() ? "" : it->second;
+        if (there == hosts.keys[h]) continue;
+        fail(processes.items[k], index(child(child("hosts", hosts.keys[h]), "processes"), k),
+             process + " is hosted by process " + layout.group_name(group) + " (deployment.agents_per_process: " +
+                 std::to_string(layout.agents_per_process()) + "), whose agent-" + std::to_string(other) + " is " +
+                 (there.empty() ? "not placed on a host" : "placed on host " + there) +
+                 ": a group's agents run on one host; place all of them there");
+      }
+    }
+  }
+}
+
 }  // namespace
 
-void parse_deployment(const Node* network, const Node* hosts, Scenario& sc) {
+void parse_deployment(const Node* network, const Node* hosts, const Node* processes, Scenario& sc) {
   DeploymentSpec& deployment = sc.deployment;
   if (network != nullptr) parse_network(*network, deployment);
+  if (processes != nullptr) {
+    ReadArchive a(*processes, "deployment", process_options_schema(), false);
+    process_option_fields(a, deployment.processes);
+  }
   if (hosts == nullptr || hosts->is_null()) return;
   if (!hosts->is_map()) fail(*hosts, "hosts", "expected a map {host name: {address, spawn, processes}}, got " + hosts->describe());
   static const std::regex name_re(R"(^[A-Za-z0-9_][A-Za-z0-9_.-]{0,62}$)");
@@ -137,9 +179,18 @@ void parse_deployment(const Node* network, const Node* hosts, Scenario& sc) {
     }
     deployment.hosts.push_back(std::move(host));
   }
+  check_groups_on_one_host(*hosts, sc, placed);
 }
 
 void write_deployment(Writer& w, const DeploymentSpec& deployment) {
+  if (!deployment.processes.is_default()) {  // a scenario without it is written as before
+    w.key("deployment");
+    w.begin_map();
+    WriteArchive a(w);
+    ProcessOptions copy = deployment.processes;
+    process_option_fields(a, copy);
+    w.end_map();
+  }
   if (deployment.is_default()) return;
   w.key("network");
   w.begin_map();

@@ -354,7 +354,7 @@ Scenario build(const Node& root, const std::string& source, bool gains_optional 
   if (!root.is_map()) fail(root, "", "a scenario must be a YAML map of top-level keys, got " + root.describe());
   MapReader top(root, "", {"name", "description", "duration", "step", "seed", "plant", "topology", "agent_defaults",
                            "agents", "attacks", "recording", "lockstep", "metrics", "design", "network", "hosts",
-                           "security", "plugins"});
+                           "deployment", "security", "plugins"});
   Scenario sc;
   sc.source_file = source;
   load_plugins(top.opt("plugins"), source, sc);
@@ -369,7 +369,7 @@ Scenario build(const Node& root, const std::string& source, bool gains_optional 
   loader::parse_attacks(top.opt("attacks"), sc);
   parse_run_settings(top, sc);
   parse_design(top.opt("design"), sc);
-  loader::parse_deployment(top.opt("network"), top.opt("hosts"), sc);
+  loader::parse_deployment(top.opt("network"), top.opt("hosts"), top.opt("deployment"), sc);
   return sc;
 }
 

@@ -21,7 +21,7 @@ void parse_attacks(const spec::Node* n, Scenario& sc);
 void write_attacks(spec::Writer& w, const Scenario& sc);
 
 /// `network:` and `hosts:` (deployment.cpp; sc.agents must be final).
-void parse_deployment(const spec::Node* network, const spec::Node* hosts, Scenario& sc);
+void parse_deployment(const spec::Node* network, const spec::Node* hosts, const spec::Node* processes, Scenario& sc);
 /// Written only when not the default (loopback, one host).
 void write_deployment(spec::Writer& w, const DeploymentSpec& deployment);
 

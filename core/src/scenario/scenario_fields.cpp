@@ -144,6 +144,7 @@ std::vector<spec::FieldValue> flatten(Scenario sc) {
   });
   rest.visit_map("network", sc.deployment.network, network_fields);
   rest.visit_list("hosts", sc.deployment.hosts, host_fields);
+  rest.visit_map("deployment", sc.deployment.processes, process_option_fields);
   std::string security_mode = security_mode_name(sc.security.mode);
   rest.visit("security.mode", security_mode);
   bool attempt_mixed_vendors = sc.security.attempt_mixed_vendors;
