@@ -35,8 +35,11 @@ std::string values_cell(const std::vector<double>& values) {
 
 class AttackerNode final : public LockstepNode {
  public:
-  explicit AttackerNode(const NodeContext& context)
-      : LockstepNode(context, Role::kAttacker, 0),
+  AttackerNode(const NodeContext& context, int middlebox)
+      : LockstepNode(context, Role::kAttacker, middlebox),
+        layout_(context.scenario.agent_count(), context.scenario.deployment.processes),
+        middlebox_(middlebox),
+        split_(layout_.middleboxes() > 1),
         pipeline_(context.scenario),
         agents_(context.scenario.agent_count()),
         plant_batch_(plant_runs_ahead(context.scenario, context.realtime.enabled()) ? kPlantBatch : 1) {
@@ -63,13 +66,14 @@ class AttackerNode final : public LockstepNode {
 
   void begin() override {
     make_directories(paths_.traces());
-    attack_log_ = std::make_unique<CsvTrace>(
-        paths_.traces() + "/attack_log.csv",
-        std::vector<std::string>{"step", "time", "attack", "kind", "link", "from", "to", "channel", "ack",
-                                 "action", "delivery_step", "original", "delivered"});
-    transmissions_ = std::make_unique<CsvTrace>(
-        paths_.traces() + "/transmissions.csv",
-        std::vector<std::string>{"step", "time", "kind", "from", "to", "channel", "message", "outcome"});
+    std::vector<std::string> log_columns{"step", "time", "attack", "kind", "link", "from", "to", "channel", "ack",
+                                         "action", "delivery_step", "original", "delivered"};
+    std::vector<std::string> transmission_columns{"step", "time", "kind", "from", "to", "channel", "message", "outcome"};
+    if (split_)
+      for (auto* columns : {&log_columns, &transmission_columns}) columns->push_back("order");
+    attack_log_ = std::make_unique<CsvTrace>(paths_.traces() + "/" + output_name("attack_log") + ".csv", log_columns);
+    transmissions_ =
+        std::make_unique<CsvTrace>(paths_.traces() + "/" + output_name("transmissions") + ".csv", transmission_columns);
   }
 
   void on_receive(const Received& received) override {
@@ -157,9 +161,16 @@ class AttackerNode final : public LockstepNode {
     DecisionRows rows;
   };
   struct StepRows {
-    DecisionRows measurements;    ///< phase (a), already in canonical order
-    std::vector<KeyedRows> agents;  ///< phase (b), sorted when written
+    std::vector<KeyedRows> measurements;  ///< phase (a), already in canonical order (sensor, channel)
+    std::vector<KeyedRows> agents;        ///< phase (b), sorted when written
   };
+
+  /// The file name of an output: "attack_log", or its part of a split middlebox.
+  std::string output_name(const std::string& base) const {
+    return split_ ? base + ".part-" + std::to_string(middlebox_) : base;
+  }
+  /// Does this middlebox decide the samples delivered to `receiver`?
+  bool owns(int32_t receiver) const { return !split_ || layout_.owns(middlebox_, receiver); }
 
   Header header(uint32_t k) const {
     Header h;
@@ -174,13 +185,16 @@ class AttackerNode final : public LockstepNode {
   /// One attack-log row per attack that acted: its own action, the values
   /// as sent and as finally delivered, and the final delivery step; they and
   /// the sample's transmissions row are added to `rows`.
-  bool decide(LinkSample& sample, DecisionRows& rows) {
+  /// `record` false: a sample another middlebox owns and logs (a split
+  /// middlebox follows the plant's actuations): decided, not counted or logged.
+  bool decide(LinkSample& sample, DecisionRows& rows, bool record = true) {
     auto counter = counters_.find(sample.link);
     if (counter == counters_.end())
       throw RunError("attacker: sample on a link that is not in the scenario: " + std::string(kind_name(sample.link.kind)) +
                      " " + node_name_of_id(sample.link.from) + "->" + node_name_of_id(sample.link.to));
     const std::vector<double> original = sample.values;
     const PipelineOutcome outcome = pipeline_.process(sample);
+    if (!record) return !outcome.dropped;
     LinkCounters& c = counter->second;
     (sample.is_ack ? c.acks_sent : c.sent)++;
     const char* outcome_text = "delivered";
@@ -257,6 +271,7 @@ class AttackerNode final : public LockstepNode {
     frame.header = header(delivery_step);
     frame.receiver = receiver;
     frame.steps = steps;
+    if (!owns(receiver)) return;  // the plant's frame, followed for its early frames: another middlebox sends it
     transport_.write(TopicKey(Topic::kFrameDelivered, receiver), AnyMessage(std::move(frame)));  // moved: no copy
   }
 
@@ -336,9 +351,12 @@ class AttackerNode final : public LockstepNode {
     });
     StepRows& rows = step_rows_[k];
     for (Measurement& m : measurements) {
+      if (!owns(m.sensor)) continue;
       LinkSample sample{LinkId{LinkKind::kMeasurement, node_id::kPlant, m.sensor}, m.channel, false, m.header.step,
                         m.header.sim_time, m.values, m.header.delivery_step};
-      if (!decide(sample, rows.measurements)) continue;
+      KeyedRows& keyed = rows.measurements.emplace_back();
+      keyed.key = {m.sensor, m.channel, 0, 0, 0};
+      if (!decide(sample, keyed.rows)) continue;
       m.values = sample.values;
       m.header.delivery_step = sample.delivery_step;
       outbox(m.header.delivery_step, m.sensor).measurements.push_back(std::move(m));
@@ -354,6 +372,7 @@ class AttackerNode final : public LockstepNode {
     StepFrame& frame = node.mapped();
     std::vector<KeyedRows>& rows = step_rows_[k].agents;
     for (AgentMessage& m : frame.messages) {
+      if (!owns(m.receiver)) continue;
       const bool is_ack = m.kind == AgentMessageKind::kAck;
       // An ack from j to i travels back on the estimate link i -> j.
       LinkId link = is_ack ? LinkId{LinkKind::kEstimate, m.receiver, m.header.sender}
@@ -366,12 +385,18 @@ class AttackerNode final : public LockstepNode {
       m.header.delivery_step = sample.delivery_step;
       outbox(m.header.delivery_step, m.receiver).messages.push_back(std::move(m));
     }
+    const bool plant_owned = owns(node_id::kPlant);
+    DecisionRows unlogged;
     for (Actuation& a : frame.actuations) {
       LinkSample sample{LinkId{LinkKind::kActuation, a.header.sender, node_id::kPlant, a.channel}, a.channel, false,
                         a.header.step, a.header.sim_time, a.values, a.header.delivery_step};
-      KeyedRows& keyed = rows.emplace_back();
-      keyed.key = {1, a.channel, a.header.sender, 0, 0};
-      if (!decide(sample, keyed.rows)) continue;
+      DecisionRows* logged = &unlogged;
+      if (plant_owned) {
+        KeyedRows& keyed = rows.emplace_back();
+        keyed.key = {1, a.channel, a.header.sender, 0, 0};
+        logged = &keyed.rows;
+      }
+      if (!decide(sample, *logged, plant_owned)) continue;
       a.values = sample.values;
       a.header.delivery_step = sample.delivery_step;
       outbox(a.header.delivery_step, node_id::kPlant).actuations.push_back(std::move(a));
@@ -412,7 +437,8 @@ class AttackerNode final : public LockstepNode {
     const bool plant_waits = measured_ <= plant_sent_ && plant_frames_.empty();
     bool taken = plant_waits && send_ready_plant_frames();
     for (int j = 1; j <= agents_; ++j)
-      while (agent_frame_ready(j, sent_[j])) send_frame(sent_[j]++, j);
+      if (owns(j))
+        while (agent_frame_ready(j, sent_[j])) send_frame(sent_[j]++, j);
     taken = send_ready_plant_frames() || taken;
     return taken;
   }
@@ -447,10 +473,10 @@ class AttackerNode final : public LockstepNode {
       auto node = step_rows_.extract(completed_);
       if (!node.empty()) {
         StepRows& rows = node.mapped();
-        write_rows(rows.measurements);
+        for (const KeyedRows& keyed : rows.measurements) write_rows(keyed, completed_, 0);
         std::sort(rows.agents.begin(), rows.agents.end(),
                   [](const KeyedRows& a, const KeyedRows& b) { return a.key < b.key; });
-        for (const KeyedRows& keyed : rows.agents) write_rows(keyed.rows);
+        for (const KeyedRows& keyed : rows.agents) write_rows(keyed, completed_, 1);
       }
       ++completed_;
     }
@@ -458,12 +484,37 @@ class AttackerNode final : public LockstepNode {
     transmissions_->commit();
   }
 
-  void write_rows(const DecisionRows& rows) {
-    for (const std::vector<std::string>& row : rows.attack_log) attack_log_->stage(row);
-    for (const TransmissionRow& r : rows.transmissions)
+  /// The rows of one sample. A split middlebox adds their place in the
+  /// canonical order of the step (`phase` 0: measurements, 1: agent
+  /// samples; then the sample's key) as a last cell, by which the launcher
+  /// merges the parts (middlebox_merge.hpp).
+  void write_rows(const KeyedRows& keyed, uint32_t step, int phase) {
+    const DecisionRows& rows = keyed.rows;
+    std::string order;
+    if (split_) {
+      order = std::to_string(step) + " " + std::to_string(phase);
+      for (int64_t part : keyed.key) order += " " + std::to_string(part);
+    }
+    for (const std::vector<std::string>& row : rows.attack_log) {
+      if (!split_) {
+        attack_log_->stage(row);
+        continue;
+      }
+      std::vector<std::string> cells = row;
+      cells.push_back(order);
+      attack_log_->stage(cells);
+    }
+    for (const TransmissionRow& r : rows.transmissions) {
+      if (!split_) {
+        transmissions_->stage_cells({CellText::integer(r.step).view(), CellText::real(r.time).view(), kind_name(r.kind),
+                                     name_of(r.from), name_of(r.to), CellText::integer(r.channel).view(),
+                                     r.is_ack ? "ack" : "data", r.outcome});
+        continue;
+      }
       transmissions_->stage_cells({CellText::integer(r.step).view(), CellText::real(r.time).view(), kind_name(r.kind),
                                    name_of(r.from), name_of(r.to), CellText::integer(r.channel).view(),
-                                   r.is_ack ? "ack" : "data", r.outcome});
+                                   r.is_ack ? "ack" : "data", r.outcome, order});
+    }
   }
 
   /// node_name_of_id(), kept for the ids of the run (rows name them often).
@@ -503,11 +554,14 @@ class AttackerNode final : public LockstepNode {
     }
     make_directories(paths_.stats());
     // Checked and atomic (output_file.hpp); invalid UTF-8 cannot abort the dump.
-    write_file_atomically(paths_.stats() + "/attacker.json",
+    write_file_atomically(paths_.stats() + "/" + output_name("attacker") + ".json",
                           nlohmann::json{{"steps_completed", completed_}, {"links", links}, {"attacks", attacks}}.dump(
                               2, ' ', false, nlohmann::json::error_handler_t::replace));
   }
 
+  ProcessLayout layout_;
+  int middlebox_;  ///< 1..M
+  bool split_;     ///< M > 1: decides only its receivers' samples, writes parts
   AttackPipeline pipeline_;
   int agents_;
   /// Delivery steps per frame to the plant: kPlantBatch for a plant that
@@ -543,8 +597,8 @@ class AttackerNode final : public LockstepNode {
 
 }  // namespace
 
-std::unique_ptr<LockstepNode> make_attacker_node(const NodeContext& context) {
-  return std::make_unique<AttackerNode>(context);
+std::unique_ptr<LockstepNode> make_attacker_node(const NodeContext& context, int middlebox) {
+  return std::make_unique<AttackerNode>(context, middlebox);
 }
 
 }  // namespace resbed

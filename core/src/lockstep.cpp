@@ -32,7 +32,7 @@ std::string node_name(Role role, int agent_id) {
   switch (role) {
     case Role::kCoordinator: return "coordinator";
     case Role::kPlant: return "plant";
-    case Role::kAttacker: return "attacker";
+    case Role::kAttacker: return ProcessLayout::middlebox_name(std::max(agent_id, 1));
     case Role::kAgent: return "agent-" + std::to_string(agent_id);
   }
   return "unknown";
@@ -42,7 +42,7 @@ int32_t node_id_of(Role role, int agent_id) {
   switch (role) {
     case Role::kCoordinator: return node_id::kCoordinator;
     case Role::kPlant: return node_id::kPlant;
-    case Role::kAttacker: return node_id::kAttacker;
+    case Role::kAttacker: return ProcessLayout::middlebox_id(std::max(agent_id, 1));
     case Role::kAgent: return agent_id;
   }
   return -2;
@@ -51,7 +51,8 @@ int32_t node_id_of(Role role, int agent_id) {
 std::string node_name_of_id(int32_t id) {
   if (id == node_id::kCoordinator) return "coordinator";
   if (id == node_id::kPlant) return "plant";
-  if (id == node_id::kAttacker) return "attacker";
+  if (id >= node_id::kAttacker && id < node_id::kAttacker + kMaxMiddleboxes)
+    return ProcessLayout::middlebox_name(id - node_id::kAttacker + 1);
   return "agent-" + std::to_string(id);
 }
 
@@ -66,6 +67,62 @@ std::string legitimate_writer(const TopicKey& topic, const AnyMessage& message) 
   return node_name_of_id(std::visit([](const auto& m) { return m.header.sender; }, message));
 }
 
+WriterRule legitimate_writer_of(const ProcessLayout& layout) {
+  if (layout.agents_per_process() == 1 && layout.middleboxes() == 1) return legitimate_writer;
+  return [layout](const TopicKey& topic, const AnyMessage& message) {
+    // A delivered frame: the middlebox that owns its receiver.
+    if (topic.topic == Topic::kFrameDelivered && topic.receiver != TopicKey::kShared &&
+        (topic.receiver == node_id::kPlant || (topic.receiver >= 1 && topic.receiver <= layout.agent_count())))
+      return ProcessLayout::middlebox_name(layout.middlebox_of(topic.receiver));
+    const std::string writer = legitimate_writer(topic, message);
+    const int32_t sender = std::visit([](const auto& m) { return m.header.sender; }, message);
+    if (topic.topic == Topic::kControl || topic.topic == Topic::kFrameDelivered || sender < 1 ||
+        sender > layout.agent_count())
+      return writer;
+    return layout.process_of_agent(sender);
+  };
+}
+
+Endpoints endpoints_in(const ProcessLayout& layout, Role role, int index) {
+  const int n = layout.agent_count(), p = layout.agent_processes(), m = layout.middleboxes();
+  Endpoints e;
+  switch (role) {
+    case Role::kCoordinator:
+      e = endpoints_for(Role::kCoordinator, n, p);
+      for (auto* counts : {&e.expect.readers_per_written_topic, &e.expect.writers_per_read_topic})
+        for (auto& [topic, count] : *counts) count += m - 1;
+      return e;
+    case Role::kPlant: e = endpoints_for(Role::kPlant, n, p); break;
+    case Role::kAgent: e = endpoints_for_agents(layout.agents_of(index), n); break;
+    case Role::kAttacker: {
+      e = endpoints_for(Role::kAttacker, n, p);
+      auto owned = [&](const TopicKey& t) {
+        return t.topic != Topic::kFrameDelivered || layout.owns(index, t.receiver);
+      };
+      std::vector<TopicKey> writes;
+      std::map<TopicKey, int> expected;
+      for (const TopicKey& t : e.writes)
+        if (owned(t)) {
+          writes.push_back(t);
+          expected[t] = e.expect.readers_per_written_topic.at(t);
+        }
+      e.writes = writes;
+      e.expect.readers_per_written_topic = expected;
+      return e;
+    }
+  }
+  // The plant and the agents: their sent frames reach every middlebox.
+  e.expect.readers_per_written_topic[Topic::kFrameSent] = m;
+  return e;
+}
+
+std::vector<int32_t> process_ids(const ProcessLayout& layout) {
+  std::vector<int32_t> ids = process_ids(layout.agent_count());
+  for (int m = 2; m <= layout.middleboxes(); ++m) ids.push_back(ProcessLayout::middlebox_id(m));
+  std::sort(ids.begin(), ids.end());
+  return ids;
+}
+
 std::vector<int32_t> process_ids(int agent_count) {
   std::vector<int32_t> ids{node_id::kPlant, node_id::kAttacker};
   for (int i = 1; i <= agent_count; ++i) ids.push_back(i);
@@ -77,8 +134,9 @@ std::chrono::milliseconds progress_interval(std::chrono::milliseconds step_timeo
   return std::clamp(step_timeout / 20, std::chrono::milliseconds(1), std::chrono::milliseconds(100));
 }
 
-Endpoints endpoints_for(Role role, int agent_count) {
+Endpoints endpoints_for(Role role, int agent_count, int agent_processes) {
   const int n = agent_count;
+  const int p = agent_processes > 0 ? agent_processes : agent_count;
   Endpoints e;
   auto& wr = e.expect.readers_per_written_topic;
   auto& rd = e.expect.writers_per_read_topic;
@@ -86,9 +144,9 @@ Endpoints endpoints_for(Role role, int agent_count) {
     case Role::kCoordinator:
       e.writes = {Topic::kControl};
       e.reads = {Topic::kProgress, Topic::kReady};
-      wr[Topic::kControl] = n + 2;
-      rd[Topic::kProgress] = n + 2;
-      rd[Topic::kReady] = n + 2;
+      wr[Topic::kControl] = p + 2;
+      rd[Topic::kProgress] = p + 2;
+      rd[Topic::kReady] = p + 2;
       break;
     case Role::kPlant:
     case Role::kAgent:
@@ -104,7 +162,7 @@ Endpoints endpoints_for(Role role, int agent_count) {
       e.reads = {Topic::kControl, Topic::kFrameSent};
       for (const TopicKey& t : e.writes) wr[t] = 1;
       rd[Topic::kControl] = 1;
-      rd[Topic::kFrameSent] = n + 1;
+      rd[Topic::kFrameSent] = p + 1;
       break;
   }
   return e;
@@ -123,18 +181,37 @@ Endpoints endpoints_for_agent(int agent_id, int agent_count) {
   return e;
 }
 
-Endpoints endpoints_of(Role role, int agent_id, int agent_count) {
-  return role == Role::kAgent ? endpoints_for_agent(agent_id, agent_count) : endpoints_for(role, agent_count);
+Endpoints endpoints_of(Role role, int agent_id, int agent_count, int agent_processes) {
+  return role == Role::kAgent ? endpoints_for_agent(agent_id, agent_count)
+                              : endpoints_for(role, agent_count, agent_processes);
+}
+
+Endpoints endpoints_for_agents(const std::vector<int>& agent_ids, int agent_count) {
+  if (agent_ids.empty()) throw Error("endpoints_for_agents: a process hosts at least one agent");
+  Endpoints e = endpoints_for_agent(agent_ids.front(), agent_count);
+  for (std::size_t i = 1; i < agent_ids.size(); ++i) {
+    const TopicKey delivered(Topic::kFrameDelivered, agent_ids[i]);
+    e.reads.push_back(delivered);
+    e.expect.writers_per_read_topic[delivered] = 1;
+  }
+  return e;
 }
 
 void join_run(Transport& transport, Role role, int agent_id, int agent_count,
-              std::chrono::milliseconds timeout) {
-  const Endpoints endpoints = endpoints_of(role, agent_id, agent_count);
+              std::chrono::milliseconds timeout, int agent_processes) {
+  const Endpoints endpoints = endpoints_of(role, agent_id, agent_count, agent_processes);
   transport.open(endpoints.writes, endpoints.reads);
   finish_join(transport, endpoints, role, agent_id, timeout);
 }
 
 void finish_join(Transport& transport, const Endpoints& endpoints, Role role, int agent_id,
+                 std::chrono::milliseconds timeout) {
+  std::vector<int32_t> ready_ids;
+  if (role != Role::kCoordinator) ready_ids.push_back(node_id_of(role, agent_id));
+  finish_join(transport, endpoints, ready_ids, timeout);
+}
+
+void finish_join(Transport& transport, const Endpoints& endpoints, const std::vector<int32_t>& ready_ids,
                  std::chrono::milliseconds timeout) {
   // Waits in slices of at most 100 ms, so that a closed inbox (a signal, or
   // the launcher seeing another process die) ends discovery at once instead
@@ -158,11 +235,12 @@ void finish_join(Transport& transport, const Endpoints& endpoints, Role role, in
       throw TransportError(text);
     }
   }
-  if (role == Role::kCoordinator) return;
-  Ready ready;
-  ready.header.sender = node_id_of(role, agent_id);
-  ready.role = node_name(role, agent_id);
-  transport.write(Topic::kReady, ready);
+  for (int32_t id : ready_ids) {
+    Ready ready;
+    ready.header.sender = id;
+    ready.role = node_name_of_id(id);
+    transport.write(Topic::kReady, ready);
+  }
 }
 
 // ---------------------------------------------------------------- collector
@@ -244,13 +322,13 @@ DeliveryCollector::StepSet DeliveryCollector::take(uint32_t step) {
 // -------------------------------------------------------------- coordinator
 
 Coordinator::Coordinator(Transport& transport, int agent_count, double step_size, uint32_t steps,
-                         std::chrono::milliseconds step_timeout)
+                         std::chrono::milliseconds step_timeout, int middleboxes)
     : transport_(transport),
       agent_count_(agent_count),
       step_size_(step_size),
       steps_(steps),
       step_timeout_(step_timeout) {
-  for (int32_t id : process_ids(agent_count_)) {
+  for (int32_t id : process_ids(ProcessLayout(agent_count_, ProcessOptions{1, middleboxes}))) {
     seen_[id] = Seen{};
     waiting_ready_[id] = true;
   }

@@ -1,5 +1,6 @@
 #include "resbed/lockstep_node.hpp"
 
+#include <algorithm>
 #include <cstdlib>
 #include <optional>
 
@@ -17,8 +18,24 @@ LockstepNode::LockstepNode(const NodeContext& context, Role role, int agent_id)
       agent_id_(agent_id),
       name_(node_name(role, agent_id)) {}
 
+LockstepNode::LockstepNode(const NodeContext& context, Role role, int agent_id, std::string name)
+    : LockstepNode(context, role, agent_id) {
+  name_ = std::move(name);
+}
+
+Endpoints LockstepNode::endpoints() const {
+  const ProcessLayout layout(scenario_.agent_count(), scenario_.deployment.processes);
+  // An agent node (K = 1) is its own group; a middlebox is given its number as agent_id.
+  const int index = role_ == Role::kAgent ? layout.group_of(agent_id_) : role_ == Role::kAttacker ? std::max(agent_id_, 1) : 0;
+  return endpoints_in(layout, role_, index);
+}
+
+std::vector<int32_t> LockstepNode::ready_ids() const { return {node_id_of(role_, agent_id_)}; }
+
 void LockstepNode::run() {
-  join_run(transport_, role_, agent_id_, scenario_.agent_count(), discovery_timeout(scenario_.lockstep));
+  const Endpoints own = endpoints();
+  transport_.open(own.writes, own.reads);
+  finish_join(transport_, own, ready_ids(), discovery_timeout(scenario_.lockstep));
   begin();
   try {
     // RESBED_DIRECT_DELIVERY=0 keeps the inbox hand-off (to measure the difference).

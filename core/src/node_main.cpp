@@ -48,7 +48,17 @@ int node_main(int argc, char** argv, Role role, const NodeFactory& factory) {
         ->check(CLI::PositiveNumber);
     app.add_option("--overrun", overrun, "continue | fail | fail:N (real-time deadline misses)");
   }
-  if (role == Role::kAgent) app.add_option("--id", agent_id, "agent id (1..N)")->required();
+  int group = 0, middlebox = 1;
+  if (role == Role::kAttacker)
+    app.add_option("--middlebox", middlebox, "which middlebox of deployment.middleboxes M this is (1..M; default 1)");
+  if (role == Role::kAgent) {
+    // One agent (--id), or a process hosting a group of them (--group, with
+    // deployment.agents_per_process; process_layout.hpp).
+    auto* id_option = app.add_option("--id", agent_id, "agent id (1..N)");
+    auto* group_option = app.add_option("--group", group, "agent process group (1..ceil(N/K)), for deployment.agents_per_process K");
+    id_option->excludes(group_option);
+    group_option->excludes(id_option);
+  }
   std::vector<std::string> plugin_paths;
   app.add_option("--plugin", plugin_paths, "load a plugin before the scenario (repeatable; also RESBED_PLUGIN_PATH)");
   try {
@@ -56,7 +66,11 @@ int node_main(int argc, char** argv, Role role, const NodeFactory& factory) {
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? 0 : 2;
   }
-  const std::string name = node_name(role, agent_id);
+  if (role == Role::kAgent && agent_id == 0 && group == 0) {
+    std::fprintf(stderr, "--id or --group is required\n");
+    return 2;
+  }
+  std::string name = group > 0 ? "agent group " + std::to_string(group) : node_name(role, agent_id);
   spdlog::set_pattern(std::string("[%H:%M:%S.%e] [") + name + "] [%l] %v");
   // A bad interface or peer is bad input: named, exit 2, before anything starts.
   try {
@@ -85,9 +99,34 @@ int node_main(int argc, char** argv, Role role, const NodeFactory& factory) {
     }
     load_plugins_from_environment(registry());
     scenario = std::make_unique<Scenario>(load_scenario(scenario_path, overrides));
-    if (role == Role::kAgent && (agent_id < 1 || agent_id > scenario->agent_count()))
+    if (role == Role::kAgent && group == 0 && (agent_id < 1 || agent_id > scenario->agent_count()))
       throw ScenarioError("--id", 1, "id", "agent " + std::to_string(agent_id) + " is not in the scenario (1.." +
                                                std::to_string(scenario->agent_count()) + ")");
+    if (role == Role::kAgent) {
+      const ProcessLayout layout(scenario->agent_count(), scenario->deployment.processes);
+      if (group == 0 && layout.agents_per_process() > 1)
+        throw ScenarioError("--id", 1, "id", "agent " + std::to_string(agent_id) + " is hosted by process " +
+                                                 layout.process_of_agent(agent_id) + " (deployment.agents_per_process: " +
+                                                 std::to_string(layout.agents_per_process()) + "): start it with --group " +
+                                                 std::to_string(layout.group_of(agent_id)));
+      if (group == 0) group = agent_id;  // a group of one
+      if (group < 1 || group > layout.agent_processes())
+        throw ScenarioError("--group", 1, "group", "agent process group " + std::to_string(group) +
+                                                       " is not in the scenario (1.." +
+                                                       std::to_string(layout.agent_processes()) + ")");
+      name = layout.group_name(group);
+      spdlog::set_pattern(std::string("[%H:%M:%S.%e] [") + name + "] [%l] %v");
+    }
+    if (role == Role::kAttacker) {
+      const ProcessLayout layout(scenario->agent_count(), scenario->deployment.processes);
+      if (middlebox < 1 || middlebox > layout.middleboxes())
+        throw ScenarioError("--middlebox", 1, "middlebox", "middlebox " + std::to_string(middlebox) +
+                                                               " is not in the scenario (1.." +
+                                                               std::to_string(layout.middleboxes()) +
+                                                               ", deployment.middleboxes)");
+      name = ProcessLayout::middlebox_name(middlebox);
+      spdlog::set_pattern(std::string("[%H:%M:%S.%e] [") + name + "] [%l] %v");
+    }
     // The launcher checks this too; a process started by hand checks it here.
     if (realtime.enabled())
       if (const std::string why = realtime_problem(realtime.factor, scenario->step, scenario->steps(),
@@ -124,7 +163,7 @@ int node_main(int argc, char** argv, Role role, const NodeFactory& factory) {
     options.network = network;
     // A forged sample must be visible (with security off nothing else stops
     // it): every sample is checked against the role that writes its topic.
-    options.legitimate_writer = legitimate_writer;
+    options.legitimate_writer = legitimate_writer_of(ProcessLayout(scenario->agent_count(), scenario->deployment.processes));
     // A secured run: the launcher wrote this participant's identity and
     // permissions into the run directory (security.hpp).
     if (scenario->security.mode != SecurityMode::kNone) {
@@ -145,7 +184,10 @@ int node_main(int argc, char** argv, Role role, const NodeFactory& factory) {
     watcher.set_callback([t = transport.get()](int) { t->inbox().close(); });
     RunPaths paths{out_dir};
     try {
-      std::unique_ptr<Node> node = factory(NodeContext{*scenario, *transport, paths, realtime}, agent_id);
+      // An agent process is given its group (for K = 1: the agent's id).
+      std::unique_ptr<Node> node =
+          factory(NodeContext{*scenario, *transport, paths, realtime},
+                  role == Role::kAgent ? group : role == Role::kAttacker ? middlebox : agent_id);
       node->run();
     } catch (const StopRequested&) {
       // Stopped before the node's own loop began (during discovery).

@@ -8,7 +8,9 @@ namespace resbed {
 
 int dds_participant_count(const Scenario& scenario) {
   constexpr int kPlant = 1, kMiddlebox = 1, kCoordinator = 1;
-  return scenario.agent_count() + kPlant + kMiddlebox + kCoordinator;
+  // A process hosting several agents has one participant (process_layout.hpp).
+  const ProcessLayout layout(scenario.agent_count(), scenario.deployment.processes);
+  return layout.agent_processes() + kPlant + kMiddlebox * layout.middleboxes() + kCoordinator;
 }
 
 int participant_index_limit(int participants) { return std::max(participants, 1) + kParticipantIndexHeadroom; }

@@ -106,6 +106,10 @@ int launcher_main(int argc, char** argv, resbed::SignalWatcher& signals) {
   std::string security;
   run_cmd->add_option("--security", security, "DDS Security: none | sign | encrypt (over the scenario's security.mode)")
       ->check(CLI::IsMember({"none", "sign", "encrypt"}));
+  std::string agents_per_process;  // text: the loader checks it like the scenario's key
+  run_cmd->add_option("--agents-per-process", agents_per_process,
+                      "agents hosted by one agent process, one DDS participant (over the scenario's "
+                      "deployment.agents_per_process; default 1)");
   bool no_spawn = false;
   run_cmd->add_flag("--no-spawn", no_spawn,
                     "start no process: print each process' command line and coordinate the processes started by hand");
@@ -216,6 +220,7 @@ int launcher_main(int argc, char** argv, resbed::SignalWatcher& signals) {
     // The scenario's own key, so it goes through the same validation and
     // into the resolved scenario every process reads.
     if (!security.empty()) run.overrides.push_back("security.mode=" + security);
+    if (!agents_per_process.empty()) run.overrides.push_back("deployment.agents_per_process=" + agents_per_process);
     if (!interface.empty()) run.network.interface = interface;
     if (!realtime.empty()) {
       try {

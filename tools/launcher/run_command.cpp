@@ -17,11 +17,12 @@
 
 #include <nlohmann/json.hpp>
 
-#include "agents/agent_node.hpp"
+#include "agents/agent_group_node.hpp"
 #include "attacker/attacker_node.hpp"
 #include "design_command.hpp"
 #include "domain_claim.hpp"
 #include "inproc/inproc_scheduler.hpp"
+#include "middlebox_merge.hpp"
 #include "inproc/inproc_transport.hpp"
 #include "plant/plant_node.hpp"
 #include "process_supervisor.hpp"
@@ -42,33 +43,42 @@
 namespace resbed {
 namespace {
 
-/// The node a process of the run plays, and its backend.
+/// The node a process of the run plays, and its backend. An agent process
+/// hosts a group of agents (process_layout.hpp; with K = 1 one agent).
 struct Member {
   Role role;
-  int agent_id;
+  int group;          ///< agent process group (1..), middlebox (1..), 0 for the plant
+  std::string name;   ///< process and participant name: "plant", "agent-3", "agents-1-8"
+  std::string placed_as;  ///< the name `hosts:` places it by: a group goes where its first agent is
   std::string backend;
 };
 
 std::vector<Member> members_of(const Scenario& scenario, const std::string& transport) {
+  const ProcessLayout layout(scenario.agent_count(), scenario.deployment.processes);
   std::vector<Member> members;
-  auto backend_for = [&](Role role, int agent_id) -> std::string {
+  auto backend_for = [&](Role role, int group) -> std::string {
     if (transport != "mixed") return transport;
-    // mixed: plant and attacker on Fast DDS, agents alternating (odd ids on
-    // Cyclone) so that agent links cross vendors too.
-    if (role == Role::kAgent) return agent_id % 2 == 1 ? "cyclone" : "fastdds";
+    // mixed: plant and attacker on Fast DDS, agent processes alternating (odd
+    // groups, i.e. odd ids with one agent per process, on Cyclone) so that
+    // agent links cross vendors too.
+    if (role == Role::kAgent) return group % 2 == 1 ? "cyclone" : "fastdds";
     return "fastdds";
   };
-  members.push_back({Role::kPlant, 0, backend_for(Role::kPlant, 0)});
-  members.push_back({Role::kAttacker, 0, backend_for(Role::kAttacker, 0)});
-  for (int i = 1; i <= scenario.agent_count(); ++i) members.push_back({Role::kAgent, i, backend_for(Role::kAgent, i)});
+  members.push_back({Role::kPlant, 0, "plant", "plant", backend_for(Role::kPlant, 0)});
+  // A split middlebox: every part runs where `hosts:` places "attacker".
+  for (int m = 1; m <= layout.middleboxes(); ++m)
+    members.push_back({Role::kAttacker, m, ProcessLayout::middlebox_name(m), "attacker", backend_for(Role::kAttacker, 0)});
+  for (int g = 1; g <= layout.agent_processes(); ++g)
+    members.push_back({Role::kAgent, g, layout.group_name(g), node_name(Role::kAgent, layout.agents_of(g).front()),
+                       backend_for(Role::kAgent, g)});
   return members;
 }
 
 std::unique_ptr<LockstepNode> make_node(const Member& member, const NodeContext& context) {
   switch (member.role) {
     case Role::kPlant: return make_plant_node(context);
-    case Role::kAttacker: return make_attacker_node(context);
-    case Role::kAgent: return make_agent_node(context, member.agent_id);
+    case Role::kAttacker: return make_attacker_node(context, member.group);
+    case Role::kAgent: return make_agent_group_node(context, member.group);
     case Role::kCoordinator: break;
   }
   throw Error("no node for the coordinator role");
@@ -105,11 +115,15 @@ std::string cut_traces(const std::string& out_dir, uint32_t steps_completed) {
 /// Every process writes a step's trace rows before it completes the step,
 /// so each trace holds whole rows up to this step (csv_trace.hpp). The
 /// coordinator's own count lags the processes by a progress interval.
-uint32_t steps_known_completed(const std::string& out_dir, const Coordinator& coordinator, int agent_count) {
+uint32_t steps_known_completed(const std::string& out_dir, const Coordinator& coordinator, const ProcessLayout& layout) {
   uint32_t least = std::numeric_limits<uint32_t>::max();
-  for (int32_t id : process_ids(agent_count)) {
+  for (int32_t id : process_ids(layout)) {
     uint32_t known = coordinator.completed_by(id);
-    const nlohmann::json stats = read_json(out_dir + "/stats/" + node_name_of_id(id) + ".json");
+    // A split middlebox writes its stats as a part (middlebox_merge.hpp).
+    const bool part = layout.middleboxes() > 1 && id >= node_id::kAttacker;
+    const std::string name =
+        part ? "attacker.part-" + std::to_string(id - node_id::kAttacker + 1) : node_name_of_id(id);
+    const nlohmann::json stats = read_json(out_dir + "/stats/" + name + ".json");
     if (stats.is_object() && stats.contains("steps_completed") && stats["steps_completed"].is_number_unsigned())
       known = std::max(known, stats["steps_completed"].get<uint32_t>());
     least = std::min(least, known);
@@ -227,11 +241,11 @@ std::string security_refusal(const Scenario& scenario, const std::string& transp
 /// below every Fast DDS participant's, so Cyclone begins each cross-vendor
 /// handshake, with ECDH (security_material.hpp KeyHalf).
 std::vector<ParticipantGrant> secured_grants(const Scenario& scenario, const std::string& transport) {
-  std::vector<ParticipantGrant> grants = run_grants(scenario.agent_count());
+  std::vector<ParticipantGrant> grants =
+      run_grants(ProcessLayout(scenario.agent_count(), scenario.deployment.processes));
   if (transport != "mixed") return grants;
   std::map<std::string, std::string> backend_of{{"coordinator", "cyclone"}};
-  for (const Member& member : members_of(scenario, transport))
-    backend_of[node_name(member.role, member.agent_id)] = member.backend;
+  for (const Member& member : members_of(scenario, transport)) backend_of[member.name] = member.backend;
   for (ParticipantGrant& grant : grants)
     grant.key_half = backend_of.at(grant.name) == "cyclone" ? KeyHalf::kLow : KeyHalf::kHigh;
   return grants;
@@ -369,6 +383,7 @@ int run_one(const RunOptions& requested, SignalWatcher& watcher) {
   }
   const std::string scenario_file = out_dir + "/scenario.yaml";
   const std::vector<Member> members = members_of(scenario, options.transport);
+  const ProcessLayout layout(scenario.agent_count(), scenario.deployment.processes);
   const auto barrier_timeout = discovery_timeout(scenario.lockstep);
 
   FailureLatch failure;
@@ -408,7 +423,7 @@ int run_one(const RunOptions& requested, SignalWatcher& watcher) {
   std::unique_ptr<ProcessSupervisor> supervisor;
   if (options.transport == "inproc") {
     for (const Member& member : members) {
-      const std::string name = node_name(member.role, member.agent_id);
+      const std::string& name = member.name;
       inproc_transports.push_back(make_transport("inproc", {domain, name, {}, {}}, &bus));
       try {
         inproc_nodes.push_back(make_node(member, NodeContext{scenario, *inproc_transports.back(), RunPaths{out_dir},
@@ -428,26 +443,34 @@ int run_one(const RunOptions& requested, SignalWatcher& watcher) {
       coordinator_transport->inbox().close();
     });
     try {
+      const bool grouped = scenario.deployment.processes.agents_per_process > 1;
       for (const Member& member : members) {
-        const std::string name = node_name(member.role, member.agent_id);
-        std::string executable = options.bin_dir + "/resbed-" +
-                                 (member.role == Role::kAgent ? std::string("agent") : name);
+        const std::string& name = member.name;
+        const std::string executable = options.bin_dir + "/resbed-" +
+                                       (member.role == Role::kAgent      ? std::string("agent")
+                                        : member.role == Role::kAttacker ? std::string("attacker")
+                                                                         : name);
         // A process on a host with its own out_dir reads its scenario there
         // and writes there; the launcher copies the outputs back at the end.
-        const std::string process_dir = process_out_dir(deployment, name, out_dir);
+        const std::string process_dir = process_out_dir(deployment, member.placed_as, out_dir);
         ChildSpec spec{name, executable,
                        {"--scenario", process_dir == out_dir ? scenario_file : process_dir + "/scenario.yaml", "--out",
                         process_dir, "--transport", member.backend, "--domain", std::to_string(domain)},
                        out_dir + "/logs/" + name + ".log"};
         if (member.role == Role::kAgent) {
-          spec.args.push_back("--id");
-          spec.args.push_back(std::to_string(member.agent_id));
+          // One agent per process keeps the command line it always had.
+          spec.args.push_back(grouped ? "--group" : "--id");
+          spec.args.push_back(std::to_string(member.group));
+        }
+        if (member.role == Role::kAttacker && layout.middleboxes() > 1) {
+          spec.args.push_back("--middlebox");
+          spec.args.push_back(std::to_string(member.group));
         }
         if (told_about_realtime(member.role) && options.realtime.enabled())
           for (std::string& arg : realtime_arguments(options.realtime)) spec.args.push_back(std::move(arg));
         if (!deployment.is_default())
-          for (std::string& arg : network_arguments(deployment.network_of(name))) spec.args.push_back(std::move(arg));
-        if (const HostSpec* host = deployment.host_of(name)) spec = remote_child(*host, spec);
+          for (std::string& arg : network_arguments(deployment.network_of(member.placed_as))) spec.args.push_back(std::move(arg));
+        if (const HostSpec* host = deployment.host_of(member.placed_as)) spec = remote_child(*host, spec);
         if (options.spawn) {
           supervisor->spawn(spec);
           continue;
@@ -463,7 +486,8 @@ int run_one(const RunOptions& requested, SignalWatcher& watcher) {
   }
 
   // 4. Coordinate.
-  Coordinator coordinator(*coordinator_transport, scenario.agent_count(), scenario.step, scenario.steps(), step_timeout(scenario.lockstep));
+  Coordinator coordinator(*coordinator_transport, scenario.agent_count(), scenario.step, scenario.steps(),
+                          step_timeout(scenario.lockstep), layout.middleboxes());
   ProgressDisplay progress(scenario.name + " [" + options.transport + "]", scenario.steps(), scenario.step,
                            options.progress, options.realtime.enabled());
   std::chrono::steady_clock::time_point stepping_start{}, stepping_end{};
@@ -476,14 +500,16 @@ int run_one(const RunOptions& requested, SignalWatcher& watcher) {
         for (const auto& node : inproc_nodes) nodes.push_back(node.get());
         InprocScheduler scheduler(nodes, *coordinator_transport, coordinator);
         try {
-          scheduler.run(scenario.agent_count(), on_progress);
+          scheduler.run(layout, on_progress);
         } catch (...) {
           stepping_start = scheduler.started_at();
           throw;
         }
         stepping_start = scheduler.started_at();
       } else {
-        join_run(*coordinator_transport, Role::kCoordinator, 0, scenario.agent_count(), barrier_timeout);
+        const Endpoints coordinator_endpoints = endpoints_in(layout, Role::kCoordinator, 0);
+        coordinator_transport->open(coordinator_endpoints.writes, coordinator_endpoints.reads);
+        finish_join(*coordinator_transport, coordinator_endpoints, std::vector<int32_t>{}, barrier_timeout);
         coordinator.wait_ready(barrier_timeout);
         barrier_passed = true;
         stepping_start = std::chrono::steady_clock::now();
@@ -541,10 +567,13 @@ int run_one(const RunOptions& requested, SignalWatcher& watcher) {
       if (const std::string error = collect_outputs(host, out_dir); !error.empty() && failure.get().empty())
         failure.set(error);
 
-  const uint32_t steps_completed = std::min(scenario.steps(), steps_known_completed(out_dir, coordinator, scenario.agent_count()));
+  const uint32_t steps_completed = std::min(scenario.steps(), steps_known_completed(out_dir, coordinator, layout));
   if (steps_completed < scenario.steps())
     if (const std::string error = cut_traces(out_dir, steps_completed); !error.empty() && failure.get().empty())
       failure.set(error);
+  // A split middlebox's parts become the ground truth of one (middlebox_merge.hpp).
+  if (const std::string error = merge_middlebox_outputs(out_dir, layout.middleboxes()); !error.empty() && failure.get().empty())
+    failure.set(error);
   RunFacts facts;
   facts.transport = options.transport;
   facts.steps_completed = steps_completed;

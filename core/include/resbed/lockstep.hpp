@@ -31,6 +31,7 @@
 #include <vector>
 
 #include "resbed/messages.hpp"
+#include "resbed/process_layout.hpp"
 #include "resbed/scenario.hpp"
 #include "resbed/transport.hpp"
 
@@ -48,9 +49,10 @@ std::chrono::milliseconds discovery_timeout(const LockstepSpec& spec);
 /// step_timeout / 20, between 1 ms and 100 ms.
 std::chrono::milliseconds progress_interval(std::chrono::milliseconds step_timeout);
 
-/// "plant", "agent-3", "attacker", "coordinator".
+/// "plant", "agent-3", "attacker", "coordinator" (a split middlebox m > 1,
+/// given as `agent_id`: "attacker-<m>", process_layout.hpp).
 std::string node_name(Role role, int agent_id = 0);
-/// Node id on the wire (messages.hpp node_id).
+/// Node id on the wire (messages.hpp node_id; middlebox m: kAttacker + m - 1).
 int32_t node_id_of(Role role, int agent_id = 0);
 /// Human name of a node id ("agent-3", "plant", ...).
 std::string node_name_of_id(int32_t id);
@@ -61,6 +63,10 @@ std::string node_name_of_id(int32_t id);
 /// frames, progress and Ready (the one of header.sender). The DDS backends
 /// refuse a sample from any other writer (TransportOptions::legitimate_writer).
 std::string legitimate_writer(const TopicKey& topic, const AnyMessage& message);
+/// legitimate_writer() of a run whose agents are grouped (process_layout.hpp):
+/// an agent's frames, progress and Ready come from the participant of the
+/// process hosting it ("agents-1-8"). Equals legitimate_writer() for K = 1.
+WriterRule legitimate_writer_of(const ProcessLayout& layout);
 
 /// Topics a role writes and reads, and the matches it must see before it
 /// declares itself ready. Counts are lower bounds on remote endpoints.
@@ -69,19 +75,37 @@ struct Endpoints {
   std::vector<TopicKey> reads;
   MatchExpectation expect;
 };
-Endpoints endpoints_for(Role role, int agent_count);
+/// `agent_processes`: the processes the agents run in (process_layout.hpp;
+/// 0: one per agent), which is how many participants write sent frames.
+Endpoints endpoints_for(Role role, int agent_count, int agent_processes = 0);
 /// The endpoints of agent `agent_id`: its delivered topic is its own.
 Endpoints endpoints_for_agent(int agent_id, int agent_count);
 /// endpoints_for_agent() for agents, endpoints_for() otherwise.
-Endpoints endpoints_of(Role role, int agent_id, int agent_count);
+Endpoints endpoints_of(Role role, int agent_id, int agent_count, int agent_processes = 0);
+/// The endpoints of any process of a grouped and split run: `role` with its
+/// `index` (an agent group 1.., a middlebox 1..; 0 for the plant and the
+/// coordinator). The plant and the agents write their sent frames to every
+/// middlebox; middlebox m writes the delivered topics of the receivers it
+/// owns. Equals endpoints_of() for K = 1 and M = 1.
+Endpoints endpoints_in(const ProcessLayout& layout, Role role, int index);
+/// Every process id of a layout except the coordinator, in canonical order
+/// (the plant, agents, middleboxes).
+std::vector<int32_t> process_ids(const ProcessLayout& layout);
+/// The endpoints of a process hosting the agents `agent_ids` on one
+/// participant: one writer per topic, every hosted agent's delivered topic.
+Endpoints endpoints_for_agents(const std::vector<int>& agent_ids, int agent_count);
 
 /// Opens the role's endpoints, waits until they are matched, then writes
 /// its Ready sample (the discovery barrier, see Coordinator::wait_ready).
 void join_run(Transport& transport, Role role, int agent_id, int agent_count,
-              std::chrono::milliseconds timeout);
+              std::chrono::milliseconds timeout, int agent_processes = 0);
 /// The second half of join_run (after Transport::open): wait for the
 /// matches, then write Ready. The inproc scheduler opens every node first.
 void finish_join(Transport& transport, const Endpoints& endpoints, Role role, int agent_id,
+                 std::chrono::milliseconds timeout);
+/// finish_join() writing one Ready per id of `ready_ids` (a process hosting
+/// several agents: each of them; the coordinator: none).
+void finish_join(Transport& transport, const Endpoints& endpoints, const std::vector<int32_t>& ready_ids,
                  std::chrono::milliseconds timeout);
 
 /// A plant without input channels that is not paced in real time needs
@@ -168,8 +192,9 @@ class Coordinator {
   };
   using ProgressFn = std::function<void(const Progress&)>;
 
+  /// `middleboxes`: the middlebox processes (process_layout.hpp), each its own Ready and Progress.
   Coordinator(Transport& transport, int agent_count, double step_size, uint32_t steps,
-              std::chrono::milliseconds step_timeout);
+              std::chrono::milliseconds step_timeout, int middleboxes = 1);
 
   /// Waits for the Ready sample of every process (plant, attacker, agents).
   /// Throws RunError naming the processes that never became ready.

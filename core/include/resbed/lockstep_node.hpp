@@ -37,6 +37,9 @@ namespace resbed {
 class LockstepNode : public Node {
  public:
   LockstepNode(const NodeContext& context, Role role, int agent_id);
+  /// A node with its own name: a process hosting several agents
+  /// ("agents-1-8", process_layout.hpp), whose agent_id() is its first.
+  LockstepNode(const NodeContext& context, Role role, int agent_id, std::string name);
 
   /// Process mode: join_run(), begin(), the pump, end() (on every exit path
   /// after the barrier).
@@ -46,6 +49,13 @@ class LockstepNode : public Node {
   int agent_id() const { return agent_id_; }
   const std::string& name() const { return name_; }
   Transport& transport() { return transport_; }
+
+  /// The endpoints this node's participant opens and the matches it waits
+  /// for (a process hosting several agents: all of theirs, one writer per topic).
+  virtual Endpoints endpoints() const;
+  /// The ids whose Ready this node writes once matched: its own (a process
+  /// hosting several agents: each of them, in order).
+  virtual std::vector<int32_t> ready_ids() const;
 
   // --- the reactor, called by run() or by the inproc scheduler
   /// After the barrier: open traces.
@@ -81,8 +91,8 @@ class LockstepNode : public Node {
 
   bool finished() const { return completed() >= steps_; }
   /// Writes the completed rows (write_completed_rows()), then a Progress
-  /// sample.
-  void report_progress();
+  /// sample (a process hosting several agents: one per agent).
+  virtual void report_progress();
 
  protected:
   const Scenario& scenario_;

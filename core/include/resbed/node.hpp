@@ -43,10 +43,13 @@ struct NodeContext {
   RealtimeOptions realtime{};
 };
 
+/// `agent_id`: for an agent process, its group (process_layout.hpp; with one
+/// agent per process the agent's id); for a middlebox its number 1..M; 0
+/// for the plant.
 using NodeFactory = std::function<std::unique_ptr<Node>(const NodeContext&, int agent_id)>;
 
 /// main() of a process binary: parses `--scenario FILE --out DIR
-/// --transport NAME [--domain N] [--id I]`, blocks signals, loads the
+/// --transport NAME [--domain N] [--id I | --group G] [--middlebox M]`, blocks signals, loads the
 /// scenario, opens the transport, runs the node. Exit codes: 0 done or
 /// stopped, 1 run failure, 2 bad input.
 int node_main(int argc, char** argv, Role role, const NodeFactory& factory);

@@ -44,7 +44,8 @@ inline constexpr int kParticipantIndexHeadroom = 8;
 inline constexpr int kDefaultParticipantIndexLimit = 32;
 
 /// The DDS participants of a run, over all hosts: one per process (plant,
-/// middlebox, every agent) and the launcher's coordinator.
+/// middlebox, every agent process: one per group of
+/// deployment.agents_per_process agents) and the launcher's coordinator.
 int dds_participant_count(const Scenario& scenario);
 
 /// Participant indices 0..limit-1 a run of `participants` participants

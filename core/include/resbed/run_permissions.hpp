@@ -9,6 +9,7 @@
 
 #include <vector>
 
+#include "resbed/process_layout.hpp"
 #include "resbed/security_material.hpp"
 
 namespace resbed {
@@ -16,5 +17,8 @@ namespace resbed {
 /// The grants of the coordinator, the plant, the middlebox and agents 1..N,
 /// in that order, each named by its participant name (node_name()).
 std::vector<ParticipantGrant> run_grants(int agent_count);
+/// The grants of a run whose agents are grouped (process_layout.hpp): one per
+/// agent process ("agents-1-8"), with every hosted agent's delivered topic.
+std::vector<ParticipantGrant> run_grants(const ProcessLayout& layout);
 
 }  // namespace resbed

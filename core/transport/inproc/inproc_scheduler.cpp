@@ -86,21 +86,21 @@ void InprocScheduler::end_all() noexcept {
   }
 }
 
-void InprocScheduler::run(int agent_count, const Coordinator::ProgressFn& progress) {
+void InprocScheduler::run(const ProcessLayout& layout, const Coordinator::ProgressFn& progress) {
   try {
     // Open every endpoint first: on one thread, matching can only complete
     // once every node is attached to the bus.
-    const Endpoints coordinator_endpoints = endpoints_of(Role::kCoordinator, 0, agent_count);
+    const Endpoints coordinator_endpoints = endpoints_in(layout, Role::kCoordinator, 0);
     coordinator_transport_.open(coordinator_endpoints.writes, coordinator_endpoints.reads);
     std::vector<Endpoints> endpoints;
     for (LockstepNode* node : nodes_) {
-      endpoints.push_back(endpoints_of(node->role(), node->agent_id(), agent_count));
+      endpoints.push_back(node->endpoints());
       node->transport().open(endpoints.back().writes, endpoints.back().reads);
     }
     const auto immediately = std::chrono::milliseconds(1000);
     finish_join(coordinator_transport_, coordinator_endpoints, Role::kCoordinator, 0, immediately);
     for (std::size_t i = 0; i < nodes_.size(); ++i) {
-      finish_join(nodes_[i]->transport(), endpoints[i], nodes_[i]->role(), nodes_[i]->agent_id(), immediately);
+      finish_join(nodes_[i]->transport(), endpoints[i], nodes_[i]->ready_ids(), immediately);
       nodes_[i]->begin();
       begun_[i] = true;
     }

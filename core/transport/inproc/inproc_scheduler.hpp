@@ -32,7 +32,9 @@ class InprocScheduler {
   /// every step, stops the nodes and calls their end(). Throws RunError
   /// ("<node> failed: ...", a deadlock) and StopRequested (inbox closed);
   /// end() is called for every node that began, on every exit path.
-  void run(int agent_count, const Coordinator::ProgressFn& progress);
+  /// `layout`: the run's processes (process_layout.hpp), which the
+  /// coordinator's matches count.
+  void run(const ProcessLayout& layout, const Coordinator::ProgressFn& progress);
 
   /// When the barrier was passed and step 0 started (the lockstep's own wall time starts here).
   std::chrono::steady_clock::time_point started_at() const { return started_at_; }
