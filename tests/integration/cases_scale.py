@@ -65,3 +65,72 @@ def scale_port_limit():
     output = agent.stdout + agent.stderr
     if agent.returncode != 2 or want not in output:
         fail(f"resbed-agent --domain 232 by hand: exit {agent.returncode}: {output}")
+
+
+def digests_of(s):
+    return {k: s[k] for k in ("trace_digest", "true_state_digest", "attack_log_digest")}
+
+
+def read_bytes(path):
+    with open(path, "rb") as f:
+        return f.read()
+
+
+@case(timeout=300)
+def grouped_agents():
+    """Agents hosted several to a process and a split middlebox (deployment.agents_per_process,
+    deployment.middleboxes; docs/hosts.md): six agents in processes of three with two
+    middleboxes over cyclone, fastdds and mixed, and in processes of four with three middleboxes
+    on inproc (uneven shares), give the digests and the ground truth (attack_log.csv and
+    transmissions.csv byte for byte) of one process per node; each hosted agent keeps its own
+    traces and stats, each process one log; a hosted agent that fails is named with its process."""
+    scenario = generated("ring", 6, "--duration", "0.05", "--dos-fraction", "0.2", "--fdi-fraction", "0.34")
+    runs = {}
+    for transport, k, m in (("inproc", 1, 1), ("inproc", 4, 3), ("cyclone", 3, 2), ("fastdds", 3, 2), ("mixed", 3, 2)):
+        path = out_dir(f"grouped-{transport}-k{k}-m{m}")
+        proc, wall = resbed("run", scenario, "--transport", transport, "--agents-per-process", str(k),
+                            "--set", f"deployment.middleboxes={m}", "--out", path, "--quiet", timeout=120)
+        if proc.returncode != 0:
+            fail(f"K = {k}, M = {m} on {transport}: exit {proc.returncode}: {proc.stderr}")
+        s = summary(path)
+        if s["steps_completed"] != s["steps_planned"] or len(s["agents"]) != 6:
+            fail(f"K = {k}, M = {m} on {transport} incomplete: {s['steps_completed']} of {s['steps_planned']} steps")
+        for i in range(1, 7):
+            for name in (f"traces/estimate_agent_{i}.csv", f"stats/agent-{i}.json"):
+                if not os.path.exists(os.path.join(path, name)):
+                    fail(f"K = {k}, M = {m} on {transport}: no {name}")
+        if transport != "inproc":
+            logs = sorted(os.listdir(os.path.join(path, "logs")))
+            want = ["agents-1-3.log", "agents-4-6.log", "attacker-2.log", "attacker.log", "plant.log"]
+            if logs != want:
+                fail(f"K = {k}, M = {m} on {transport}: logs {logs}, expected one per process {want}")
+        if any(name.startswith(("attack_log.part", "transmissions.part")) for name in os.listdir(os.path.join(path, "traces"))):
+            fail(f"K = {k}, M = {m} on {transport}: the middleboxes' parts were left in traces/")
+        runs[(transport, k, m)] = (path, digests_of(s), s["links"], s["attacks"])
+        print(f"K = {k}, M = {m} on {transport}: {wall:.1f} s wall, digest {s['trace_digest']}")
+    reference_path, reference, links, attacks = runs[("inproc", 1, 1)]
+    if reference["attack_log_digest"] is None or not any(a["dropped"] for a in attacks):
+        fail("the generated ring has no attack action to compare")
+    for (transport, k, m), (path, digests, run_links, run_attacks) in runs.items():
+        if digests != reference:
+            fail(f"K = {k}, M = {m} on {transport} differs from one process per node: {digests} vs {reference}")
+        if run_links != links or run_attacks != attacks:
+            fail(f"K = {k}, M = {m} on {transport}: the merged link and attack counts differ from one middlebox")
+        for name in ("attack_log.csv", "transmissions.csv"):
+            if read_bytes(os.path.join(path, "traces", name)) != read_bytes(os.path.join(reference_path, "traces", name)):
+                fail(f"K = {k}, M = {m} on {transport}: traces/{name} differs from one middlebox")
+
+    # Agent 2's sensor and the estimates sent to it scaled by 1e300: what it transmits overflows at step 2.
+    folder = os.path.dirname(scenario)
+    failing = os.path.join(folder, "ring6_overflow.yaml")
+    with open(failing, "w") as f:
+        f.write(f"extends: {os.path.basename(scenario)}\n"
+                "attacks:\n"
+                "  - {name: overflow, kind: fdi, links: ['measurement:plant->2', 'estimate:1->2', 'estimate:3->2'],"
+                " scale: 1.0e300}\n")
+    for transport in ("inproc", "cyclone"):
+        path = out_dir(f"grouped-overflow-{transport}")
+        proc, _ = resbed("run", failing, "--transport", transport, "--agents-per-process", "3", "--out", path,
+                         "--quiet", timeout=120)
+        if proc.returncode != 1 or "agent-2 (in process agents-1-3) failed" not in proc.stderr:
+            fail(f"a failing hosted agent on {transport}: exit {proc.returncode}: {proc.stderr}")

@@ -323,5 +323,131 @@ TEST(Lockstep, EndpointsOfEveryRoleMatchEachOther) {
   EXPECT_EQ(process_ids(n), (std::vector<int32_t>{0, 1, 2, 3, 4, 1000}));
 }
 
+
+TEST(ProcessLayout, GroupsAgentsInContiguousBlocksOfK) {
+  const ProcessLayout layout(10, ProcessOptions{4});
+  EXPECT_EQ(layout.agent_processes(), 3);  // ceil(10 / 4)
+  EXPECT_EQ(layout.agents_of(1), (std::vector<int>{1, 2, 3, 4}));
+  EXPECT_EQ(layout.agents_of(3), (std::vector<int>{9, 10}));  // the last group holds the rest
+  EXPECT_EQ(layout.group_of(4), 1);
+  EXPECT_EQ(layout.group_of(5), 2);
+  EXPECT_EQ(layout.group_of(10), 3);
+  EXPECT_EQ(layout.group_name(2), "agents-5-8");
+  EXPECT_EQ(layout.process_of_agent(9), "agents-9-10");
+  EXPECT_EQ(layout.process_names(), (std::vector<std::string>{"plant", "attacker", "agents-1-4", "agents-5-8", "agents-9-10"}));
+  EXPECT_THROW(layout.group_of(11), Error);
+  EXPECT_THROW(layout.agents_of(4), Error);
+  EXPECT_THROW(ProcessLayout(4, ProcessOptions{0}), Error);
+}
+
+TEST(ProcessLayout, OneAgentPerProcessKeepsTheNamesOfToday) {
+  const ProcessLayout one(3, ProcessOptions{});
+  EXPECT_EQ(one.agent_processes(), 3);
+  EXPECT_EQ(one.group_name(2), "agent-2");
+  EXPECT_EQ(one.agents_of(2), std::vector<int>{2});
+  // K >= N: one process for every agent; a group of one agent keeps its name only with K = 1.
+  const ProcessLayout all(3, ProcessOptions{8});
+  EXPECT_EQ(all.agent_processes(), 1);
+  EXPECT_EQ(all.group_name(1), "agents-1-3");
+  EXPECT_EQ(ProcessLayout(5, ProcessOptions{2}).group_name(3), "agents-5-5");
+}
+
+TEST(ProcessLayout, GroupedEndpointsMatchEachOtherAndCountProcesses) {
+  // Six agents in groups of four: two agent processes. Every read topic is
+  // written, and every expectation is met by the participants there are.
+  const int n = 6;
+  const ProcessLayout layout(n, ProcessOptions{4});
+  const int p = layout.agent_processes();
+  std::vector<Endpoints> all{endpoints_for(Role::kCoordinator, n, p), endpoints_for(Role::kPlant, n, p),
+                             endpoints_for(Role::kAttacker, n, p)};
+  for (int g = 1; g <= p; ++g) all.push_back(endpoints_for_agents(layout.agents_of(g), n));
+  std::map<TopicKey, int> writers, readers;
+  for (const Endpoints& e : all) {
+    for (const TopicKey& t : e.writes) writers[t]++;
+    for (const TopicKey& t : e.reads) readers[t]++;
+  }
+  for (const auto& [topic, count] : readers) EXPECT_GT(writers[topic], 0) << topic_name(topic);
+  for (const auto& [topic, count] : writers) EXPECT_GT(readers[topic], 0) << topic_name(topic);
+  for (const Endpoints& e : all) {
+    for (const auto& [topic, count] : e.expect.readers_per_written_topic) EXPECT_EQ(count, readers[topic]) << topic_name(topic);
+    for (const auto& [topic, count] : e.expect.writers_per_read_topic) EXPECT_EQ(count, writers[topic]) << topic_name(topic);
+  }
+  EXPECT_EQ(writers[Topic::kFrameSent], p + 1);  // one writer per process, not per agent
+  for (int i = 1; i <= n; ++i) EXPECT_EQ(readers[TopicKey(Topic::kFrameDelivered, i)], 1);
+}
+
+TEST(ProcessLayout, AHostedAgentsFramesComeFromItsProcessParticipant) {
+  const ProcessLayout layout(6, ProcessOptions{4});
+  const WriterRule rule = legitimate_writer_of(layout);
+  StepFrame frame;
+  frame.header.sender = 5;
+  EXPECT_EQ(rule(Topic::kFrameSent, frame), "agents-5-6");
+  Progress progress;
+  progress.header.sender = 2;
+  EXPECT_EQ(rule(Topic::kProgress, progress), "agents-1-4");
+  frame.header.sender = node_id::kPlant;
+  EXPECT_EQ(rule(Topic::kFrameSent, frame), "plant");
+  frame.receiver = 5;
+  frame.header.sender = node_id::kAttacker;
+  EXPECT_EQ(rule(TopicKey(Topic::kFrameDelivered, 5), frame), "attacker");
+  frame.header.sender = 5;  // a forged delivered frame is still the middlebox's to write
+  EXPECT_EQ(rule(TopicKey(Topic::kFrameDelivered, 5), frame), "attacker");
+  // One agent per process: the rule of today.
+  EXPECT_EQ(legitimate_writer_of(ProcessLayout(6, {}))(Topic::kFrameSent, frame), "agent-5");
+}
+
+
+TEST(ProcessLayout, MiddleboxMOwnsTheReceiversOfIndexMMinusOneModuloM) {
+  const ProcessLayout layout(6, ProcessOptions{1, 3});
+  EXPECT_EQ(layout.middlebox_of(node_id::kPlant), 1);  // the plant is receiver 0
+  EXPECT_EQ(layout.middlebox_of(1), 2);
+  EXPECT_EQ(layout.middlebox_of(3), 1);
+  EXPECT_EQ(layout.middlebox_of(5), 3);
+  EXPECT_TRUE(layout.owns(3, 2));
+  EXPECT_EQ(ProcessLayout::middlebox_name(1), "attacker");
+  EXPECT_EQ(ProcessLayout::middlebox_name(3), "attacker-3");
+  EXPECT_EQ(node_name_of_id(ProcessLayout::middlebox_id(2)), "attacker-2");
+  EXPECT_EQ(node_name(Role::kAttacker), "attacker");
+  EXPECT_EQ(layout.process_names(), (std::vector<std::string>{"plant", "attacker", "attacker-2", "attacker-3", "agent-1",
+                                                              "agent-2", "agent-3", "agent-4", "agent-5", "agent-6"}));
+  EXPECT_THROW(layout.middlebox_of(7), Error);
+  EXPECT_THROW(ProcessLayout(4, ProcessOptions{1, kMaxMiddleboxes + 1}), Error);
+  EXPECT_EQ(process_ids(layout), (std::vector<int32_t>{0, 1, 2, 3, 4, 5, 6, 1000, 1001, 1002}));
+}
+
+TEST(ProcessLayout, EveryEndpointOfAGroupedSplitRunIsMatchedExactly) {
+  // Six agents in processes of three, two middleboxes: every expectation is
+  // exactly the number of participants on the other side, each delivered
+  // topic has one writer (its receiver's middlebox) and one reader.
+  const ProcessLayout layout(6, ProcessOptions{3, 2});
+  std::vector<Endpoints> all{endpoints_in(layout, Role::kCoordinator, 0), endpoints_in(layout, Role::kPlant, 0)};
+  for (int m = 1; m <= 2; ++m) all.push_back(endpoints_in(layout, Role::kAttacker, m));
+  for (int g = 1; g <= 2; ++g) all.push_back(endpoints_in(layout, Role::kAgent, g));
+  std::map<TopicKey, int> writers, readers;
+  for (const Endpoints& e : all) {
+    for (const TopicKey& t : e.writes) writers[t]++;
+    for (const TopicKey& t : e.reads) readers[t]++;
+  }
+  for (const Endpoints& e : all) {
+    for (const auto& [topic, count] : e.expect.readers_per_written_topic) EXPECT_EQ(count, readers[topic]) << topic_name(topic);
+    for (const auto& [topic, count] : e.expect.writers_per_read_topic) EXPECT_EQ(count, writers[topic]) << topic_name(topic);
+  }
+  EXPECT_EQ(readers[Topic::kFrameSent], 2);
+  EXPECT_EQ(writers[Topic::kProgress], 5);  // plant, two middleboxes, two agent processes
+  EXPECT_EQ(writers[TopicKey(Topic::kFrameDelivered, node_id::kPlant)], 1);
+  const Endpoints second = endpoints_in(layout, Role::kAttacker, 2);
+  for (const TopicKey& t : second.writes)
+    if (t.topic == Topic::kFrameDelivered) EXPECT_TRUE(t.receiver == 1 || t.receiver == 3 || t.receiver == 5) << topic_name(t);
+  // Its delivered frames are the owning middlebox's to write.
+  StepFrame frame;
+  EXPECT_EQ(legitimate_writer_of(layout)(TopicKey(Topic::kFrameDelivered, 3), frame), "attacker-2");
+  EXPECT_EQ(legitimate_writer_of(layout)(TopicKey(Topic::kFrameDelivered, node_id::kPlant), frame), "attacker");
+  // One process per node: the endpoints of today.
+  const ProcessLayout plain(4, ProcessOptions{});
+  EXPECT_EQ(endpoints_in(plain, Role::kAttacker, 1).writes, endpoints_for(Role::kAttacker, 4).writes);
+  EXPECT_EQ(endpoints_in(plain, Role::kCoordinator, 0).expect.writers_per_read_topic,
+            endpoints_for(Role::kCoordinator, 4).expect.writers_per_read_topic);
+}
+
 }  // namespace
 }  // namespace resbed

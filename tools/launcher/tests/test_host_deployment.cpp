@@ -10,6 +10,7 @@
 #include <unistd.h>
 
 #include "host_deployment.hpp"
+#include "middlebox_merge.hpp"
 #include "run_directory.hpp"
 
 namespace resbed {
@@ -103,6 +104,51 @@ TEST(HostOutputs, AnOutDirThatIsNoRunDirectoryIsRefusedAndLeftAlone) {
   host.out_dir = "/";
   EXPECT_THROW(push_scenario(host, "name: pushed\n"), DirectoryRefused);
   fs::remove_all(root);
+}
+
+
+namespace {
+std::string read_text(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+void write_text(const std::filesystem::path& path, const std::string& text) { std::ofstream(path) << text; }
+}  // namespace
+
+TEST(MiddleboxMerge, InterleavesThePartsInCanonicalOrderAndSumsTheCounters) {
+  namespace fs = std::filesystem;
+  const fs::path root = fs::temp_directory_path() / ("resbed-middlebox-merge-" + std::to_string(::getpid()));
+  fs::remove_all(root);
+  fs::create_directories(root / "traces");
+  fs::create_directories(root / "stats");
+  // Step 0: middlebox 1 owns sensor 2 (two attacks acted: two rows of one
+  // sample), middlebox 2 sensor 1; step 1: agent samples of both.
+  write_text(root / "traces/attack_log.part-1.csv",
+             "step,action,order\n"
+             "0,drop,0 0 2 0 0 0 0\n0,alter,0 0 2 0 0 0 0\n0,m1-agent,0 1 0 1 2 0 0\n1,m1,1 1 0 3 2 0 0\n");
+  write_text(root / "traces/attack_log.part-2.csv",
+             "step,action,order\n0,sensor1,0 0 1 0 0 0 0\n0,m2-agent,0 1 0 2 1 0 0\n1,m2-act,1 1 1 0 1 0 0\n");
+  write_text(root / "traces/transmissions.part-1.csv", "step,outcome,order\n");
+  write_text(root / "stats/attacker.part-1.json",
+             R"({"steps_completed": 5, "links": [{"from": "plant", "to": "agent-1", "sent": 0, "dropped": 0}, {"from": "plant", "to": "agent-2", "sent": 5, "dropped": 1}], "attacks": [{"name": "a", "dropped": 1, "active_windows": [[0.0, 1.0]]}]})");
+  write_text(root / "stats/attacker.part-2.json",
+             R"({"steps_completed": 4, "links": [{"from": "plant", "to": "agent-1", "sent": 5, "dropped": 2}, {"from": "plant", "to": "agent-2", "sent": 0, "dropped": 0}], "attacks": [{"name": "a", "dropped": 2, "active_windows": [[0.0, 1.0]]}]})");
+  ASSERT_EQ(merge_middlebox_outputs(root.string(), 2), "");
+  EXPECT_EQ(read_text(root / "traces/attack_log.csv"),
+            "step,action\n0,sensor1\n0,drop\n0,alter\n0,m1-agent\n0,m2-agent\n1,m1\n1,m2-act\n");
+  EXPECT_EQ(read_text(root / "traces/transmissions.csv"), "step,outcome\n");
+  EXPECT_FALSE(fs::exists(root / "traces/attack_log.part-1.csv"));
+  const std::string stats = read_text(root / "stats/attacker.json");
+  for (const char* want : {"\"steps_completed\": 4", "\"sent\": 5", "\"dropped\": 3"})
+    EXPECT_NE(stats.find(want), std::string::npos) << want << " in " << stats;
+  EXPECT_EQ(stats.find("\"sent\": 10"), std::string::npos) << stats;  // per link, not over links
+  fs::remove_all(root);
+}
+
+TEST(MiddleboxMerge, OneMiddleboxHasNothingToMerge) {
+  EXPECT_EQ(merge_middlebox_outputs("/nonexistent-resbed-dir", 1), "");
 }
 
 }  // namespace
