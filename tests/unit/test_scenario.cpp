@@ -201,7 +201,7 @@ const std::map<std::string, resbed::test_support::ExpectedError> kBadCases = {
     {"hosts_address_not_ipv4.yaml", {25, "hosts.A.address", "'host-a.lab' is not an IPv4 address"}},
     {"hosts_address_twice.yaml", {29, "hosts.B.address", "address 10.77.0.1 is given to two hosts"}},
     {"deployment_agents_per_process_zero.yaml", {24, "deployment.agents_per_process", "must be in 1..4096, got 0"}},
-    {"deployment_agents_per_process_not_integer.yaml", {24, "deployment.agents_per_process", "expected an integer, got 1.5"}},
+    {"deployment_agents_per_process_not_integer.yaml", {24, "deployment.agents_per_process", "expected an integer, got '1.5'"}},
     {"deployment_unknown_key.yaml", {25, "deployment.middlebox", "unknown key (did you mean 'middleboxes'?)"}},
     {"deployment_middleboxes_too_many.yaml", {24, "deployment.middleboxes", "must be in 1..64, got 65"}},
     {"hosts_group_split.yaml", {29, "hosts.A.processes[2]", "agent-1 is hosted by process agents-1-2 (deployment.agents_per_process: 2), whose agent-2 is placed on host B: a group's agents run on one host"}},
