@@ -9,10 +9,13 @@ namespace resbed {
 
 int dds_participant_count(const Scenario& scenario) {
   constexpr int kPlant = 1, kMiddlebox = 1, kCoordinator = 1;
-  int outsiders = 0;  // rogue_participant attacks: a participant each, not in the lockstep
+  // A process hosting several agents has one participant (process_layout.hpp).
+  const ProcessLayout layout(scenario.agent_count(), scenario.deployment.processes);
+  // rogue_participant attacks: up to two participants each (one per action), not in the lockstep.
+  int outsiders = 0;
   for (const AttackSpec& attack : scenario.attacks)
-    if (const AttackKindEntry* kind = registry().attack(attack.kind); kind != nullptr && kind->outsider) ++outsiders;
-  return scenario.agent_count() + kPlant + kMiddlebox + kCoordinator + outsiders;
+    if (const AttackKindEntry* kind = registry().attack(attack.kind); kind != nullptr && kind->outsider) outsiders += 2;
+  return layout.agent_processes() + kPlant + kMiddlebox * layout.middleboxes() + kCoordinator + outsiders;
 }
 
 int participant_index_limit(int participants) { return std::max(participants, 1) + kParticipantIndexHeadroom; }
