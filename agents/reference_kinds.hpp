@@ -10,4 +10,8 @@ class Registry;
 /// default kind of an agent without `algorithm:`.
 void register_luenberger(Registry& registry);
 
+/// Agent kind `local_luenberger` (agents/local_luenberger/local_luenberger_estimator.hpp):
+/// each agent estimates its own block of the state from its neighbours' estimates.
+void register_local_luenberger(Registry& registry);
+
 }  // namespace resbed

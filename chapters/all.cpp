@@ -23,6 +23,7 @@ void register_all(Registry& registry) {
   if (!done.insert(&registry).second) return;
   register_linear_exosystem(registry);
   register_luenberger(registry);
+  register_local_luenberger(registry);
   register_attack_kinds(registry);
   register_python_kinds(registry);
   ch1::register_kinds(registry);
