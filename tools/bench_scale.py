@@ -8,16 +8,19 @@ each is run on every transport of --transports, round after round
 (--repeat), interleaved (N = 4 inproc, N = 4 cyclone, N = 16 inproc, ...),
 so a noisy shared machine affects all cells alike. A transport may carry a
 process layout (docs/hosts.md "Process groups"): `cyclone:k=16:m=2` runs
-Cyclone with deployment.agents_per_process 16 and deployment.middleboxes 2.
+Cyclone with deployment.agents_per_process 16 and deployment.middleboxes 2;
+and an estimator scheme of the generator (its --scheme): `inproc:s=local`
+runs the ring whose agents estimate their own state only (local_luenberger)
+instead of the whole state (s=whole, the default).
 Every DDS run gets a
 fresh private network namespace whose only interface is lo (unshare --net,
 root). Reported per cell, medians over the rounds:
   step     summary.json wall_per_step_s (the lockstep alone)
   startup  summary.json wall_startup_s (spawn + discovery barrier)
-  ratio    the cell's step over the inproc step of the same N
+  ratio    the cell's step over the inproc step of the same N and scheme
   load     the 1-minute load average when the cell's last run ended
-and the digest, which must be the same on every transport of an N (a
-differing one is flagged). A run that fails is a row with its reason.
+and the digest, which must be the same on every transport of an N and a
+scheme (a differing one is flagged). A run that fails is a row with its reason.
 
 usage: /usr/bin/python3 tools/bench_scale.py [--agents 4,16,64,128] [--transports inproc,cyclone,cyclone:k=16:m=2]
          [--seconds 1] [--repeat 1] [--bin build/bin] [--out /tmp/resbed-bench-scale]
@@ -48,9 +51,24 @@ def layout_of(cell):
             extra += ["--agents-per-process", value]
         elif key == "m":
             extra += ["--set", f"deployment.middleboxes={value}"]
-        else:
-            raise SystemExit(f"bench_scale.py: --transports: unknown layout option '{option}' in '{cell}' (k=K, m=M)")
+        elif key != "s":
+            raise SystemExit(f"bench_scale.py: --transports: unknown layout option '{option}' in '{cell}' (k=K, m=M, s=SCHEME)")
     return transport, extra
+
+
+def scheme_of(cell):
+    """'inproc:s=local' -> 'local'; no s= option: 'whole'."""
+    for option in cell.split(":")[1:]:
+        key, _, value = option.partition("=")
+        if key == "s":
+            if value not in ("whole", "local"):
+                raise SystemExit(f"bench_scale.py: --transports: scheme '{value}' in '{cell}' is not whole or local")
+            return value
+    return "whole"
+
+
+def inproc_cell(scheme):
+    return "inproc" if scheme == "whole" else f"inproc:s={scheme}"
 
 
 def run(bin_dir, scenario, cell, out, timeout):
@@ -95,10 +113,11 @@ def main():
     os.makedirs(a.out, exist_ok=True)
     scenarios = {}
     for n in sizes:
-        path = os.path.join(a.out, f"ring{n}.yaml")
-        subprocess.run([sys.executable, os.path.join(HERE, "generate_scenario.py"), "ring", "--agents", str(n),
-                        "--duration", str(a.seconds), "--out", path], check=True)
-        scenarios[n] = path
+        for scheme in sorted({scheme_of(t) for t in transports}):
+            path = os.path.join(a.out, f"ring{n}.yaml" if scheme == "whole" else f"ring{n}-{scheme}.yaml")
+            subprocess.run([sys.executable, os.path.join(HERE, "generate_scenario.py"), "ring", "--agents", str(n),
+                            "--duration", str(a.seconds), "--scheme", scheme, "--out", path], check=True)
+            scenarios[(n, scheme)] = path
     results = {}
     for round_ in range(a.repeat):
         for n in sizes:
@@ -107,7 +126,7 @@ def main():
                     results.setdefault((n, t), []).append({"error": f"not run (--limit {t}={limits[t]})",
                                                            "load": os.getloadavg()[0]})
                     continue
-                r = run(a.bin, scenarios[n], t, os.path.join(a.out, f"ring{n}-{t.replace(':', '-')}"), a.timeout)
+                r = run(a.bin, scenarios[(n, scheme_of(t))], t, os.path.join(a.out, f"ring{n}-{t.replace(':', '-')}"), a.timeout)
                 if "load" not in r:
                     r["load"] = os.getloadavg()[0]
                 results.setdefault((n, t), []).append(r)
@@ -117,9 +136,10 @@ def main():
     print("|---|---|---|---|---|---|---|")
     for n in sizes:
         ok = {t: [r for r in results[(n, t)] if "error" not in r] for t in transports}
-        inproc = statistics.median(r["step"] for r in ok["inproc"]) if ok.get("inproc") else None
-        digests = {r["digest"] for t in transports for r in ok[t]}
         for t in transports:
+            base = ok.get(inproc_cell(scheme_of(t)))
+            inproc = statistics.median(r["step"] for r in base) if base else None
+            digests = {r["digest"] for u in transports if scheme_of(u) == scheme_of(t) for r in ok[u]}
             if not ok[t]:
                 error = results[(n, t)][0]["error"]
                 shown = error if error.startswith("not run") else "failed: " + error
