@@ -6,7 +6,7 @@ import os
 import subprocess
 import sys
 
-from mp_support import BIN, ROOT, case, fail, out_dir, resbed, summary
+from mp_support import BIN, ROOT, case, fail, out_dir, read_csv, resbed, summary
 
 GENERATOR = os.path.join(ROOT, "tools", "generate_scenario.py")
 
@@ -134,3 +134,47 @@ def grouped_agents():
                          "--quiet", timeout=120)
         if proc.returncode != 1 or "agent-2 (in process agents-1-3) failed" not in proc.stderr:
             fail(f"a failing hosted agent on {transport}: exit {proc.returncode}: {proc.stderr}")
+
+
+def own_state_errors(path, agents):
+    """Per recorded row, the largest |xhat_i - x_i| over the agents of a local-scheme run
+    (agent i's trace is its own generator's estimate, true_state.csv's x_i the truth)."""
+    truth = read_csv(os.path.join(path, "traces", "true_state.csv"))
+    estimates = [read_csv(os.path.join(path, "traces", f"estimate_agent_{i}.csv")) for i in range(1, agents + 1)]
+    if any(len(e) != len(truth) for e in estimates):
+        fail(f"{path}: the agents' traces and true_state.csv have different row counts")
+    return [max(abs(float(estimates[i - 1][r]["z1"]) - float(truth[r][f"x{i}"])) for i in range(1, agents + 1))
+            for r in range(len(truth))]
+
+
+@case(timeout=120, cost=3)
+def scale_local_scheme():
+    """A generated ring of 12 whose agents estimate only their own generator's state
+    (--scheme local: agent kind local_luenberger, each agent's work set by its 2 neighbours)
+    validates, runs inproc to the end under DoS on 10% of its links, and every agent's
+    estimation error falls from 5 to below 0.01 in 1 s; with a destabilising gain the same
+    check reports the divergence (the bound is not met by any run)."""
+    bound = 1e-2
+    errors = {}
+    for gain in (20, -30):
+        folder = out_dir(f"scale-ring12-local-gain{gain}")
+        os.makedirs(folder)
+        scenario = os.path.join(folder, "ring12-local.yaml")
+        subprocess.run([sys.executable, GENERATOR, "ring", "--agents", "12", "--scheme", "local", "--gain", str(gain),
+                        "--dos-fraction", "0.1", "--fdi-fraction", "0", "--out", scenario], check=True)
+        path = os.path.join(folder, "run")
+        proc, _ = resbed("run", scenario, "--transport", "inproc", "--out", path, "--quiet", timeout=60)
+        if proc.returncode != 0:
+            fail(f"local ring of 12, gain {gain}: exit {proc.returncode}: {proc.stderr}")
+        s = summary(path)
+        if s["steps_completed"] != s["steps_planned"] or len(s["agents"]) != 12:
+            fail(f"local ring of 12 incomplete: {s['steps_completed']} of {s['steps_planned']} steps")
+        if sum(a["dropped"] for a in s["attacks"] if a["kind"] == "dos") == 0:
+            fail("the local ring's DoS dropped nothing")
+        errors[gain] = own_state_errors(path, 12)
+        print(f"gain {gain}: largest own-state error {errors[gain][0]:.3g} at t = 0, {errors[gain][-1]:.3g} at the end")
+    if not errors[20][0] > 1.0 or not errors[20][-1] < bound:
+        fail(f"the local scheme did not converge: error {errors[20][0]:.3g} at t = 0, {errors[20][-1]:.3g} at the end "
+             f"(bound {bound})")
+    if not errors[-30][-1] > 1.0:
+        fail(f"a destabilising gain gives {errors[-30][-1]:.3g} at the end: the check cannot tell divergence apart")
