@@ -27,10 +27,6 @@ py::array_t<double> array_of(const Eigen::VectorXd& v) {
   return py::array_t<double>(static_cast<py::ssize_t>(v.size()), v.data());
 }
 
-void set(py::handle object, const py::str& name, py::handle value) {
-  if (PyObject_SetAttr(object.ptr(), name.ptr(), value.ptr()) != 0) throw py::error_already_set();
-}
-
 }  // namespace
 
 PythonAgent::PythonAgent(const PythonAgentSpec& spec, const AgentSetup& setup)
@@ -52,9 +48,9 @@ PythonAgent::PythonAgent(const PythonAgentSpec& spec, const AgentSetup& setup)
     fresh_ = py::dict();
     measured_ = py::list();
     const Names& n = names();
-    set(inputs_, n.neighbours, neighbours_);
-    set(inputs_, n.fresh, fresh_);
-    set(inputs_, n.measured, measured_);
+    python::set_attribute(inputs_, n.neighbours, neighbours_);
+    python::set_attribute(inputs_, n.fresh, fresh_);
+    python::set_attribute(inputs_, n.measured, measured_);
     for (int c = 0; c < channels().channel_count(); ++c) py::reinterpret_borrow<py::list>(measured_).append(py::bool_(false));
   } catch (py::error_already_set& e) {
     const std::string why = python::describe(e);
@@ -81,12 +77,12 @@ void PythonAgent::on_sample(uint32_t k, double t) {
   python::GilHold gil;
   const Names& n = names();
   try {
-    set(inputs_, n.k, py::int_(k));
-    set(inputs_, n.t, py::float_(t));
+    python::set_attribute(inputs_, n.k, py::int_(k));
+    python::set_attribute(inputs_, n.t, py::float_(t));
     if (has_measurement())
-      set(inputs_, n.measurement, array_of(measurement()));
+      python::set_attribute(inputs_, n.measurement, array_of(measurement()));
     else
-      set(inputs_, n.measurement, py::none());
+      python::set_attribute(inputs_, n.measurement, py::none());
     for (int c = 0; c < channels().channel_count(); ++c)  // PyList_SetItem steals the reference
       PyList_SetItem(measured_.ptr(), c, py::bool_(channels().delivered_now(c)).release().ptr());
     for (const auto& [j, nb] : neighbours())
@@ -99,7 +95,7 @@ void PythonAgent::on_sample(uint32_t k, double t) {
     py::list acknowledged;
     for (const TransmissionOutcome& o : outcomes_) acknowledged.append(py::make_tuple(o.sent_step, o.acknowledged));
     outcomes_.clear();
-    set(inputs_, n.acknowledged, acknowledged);
+    python::set_attribute(inputs_, n.acknowledged, acknowledged);
     const py::object result = step_(inputs_);
     take_result(result);
   } catch (py::error_already_set& e) {

@@ -19,7 +19,7 @@ namespace py = python::py;
 using spec::Archive;
 using spec::field;
 
-void fields(Archive& a, PythonAgentSpec& s, const AgentParseContext&) {
+void python_agent_fields(Archive& a, PythonAgentSpec& s, const AgentParseContext&) {
   python::visit_module(a, s.module, s.python_path);
   a.visit("class", s.class_name,
           field("its class: __init__(self, setup, params), step(self, inputs) -> dict, recorded").required().not_empty());
@@ -43,7 +43,7 @@ std::string where(py::handle object) {
 /// Imports the module and checks the class against the API without running
 /// it: a class, __init__(setup, params) and step(inputs) that bind, and its
 /// recorded names (a list, or recorded(plant, params), the one call made).
-void validate(PythonAgentSpec& s, const AgentParseContext& ctx, const spec::FieldOrigins& at) {
+void python_agent_validate(PythonAgentSpec& s, const AgentParseContext& ctx, const spec::FieldOrigins& at) {
   python::GilHold gil;
   py::module_ module;
   try {
@@ -105,8 +105,8 @@ void register_python_agent(Registry& registry) {
   AgentKind<PythonAgentSpec> kind;
   kind.name = "python";
   kind.summary = "an agent algorithm written as a Python class (module, class, params), run by the embedded interpreter";
-  kind.fields = fields;
-  kind.validate = validate;
+  kind.fields = python_agent_fields;
+  kind.validate = python_agent_validate;
   kind.record_size = [](const PythonAgentSpec& s, const AgentParseContext&) { return static_cast<int>(s.recorded.size()); };
   kind.make = [](const PythonAgentSpec& spec, const AgentSetup& setup) -> std::unique_ptr<AgentAlgorithm> {
     return std::make_unique<PythonAgent>(spec, setup);

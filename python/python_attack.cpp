@@ -33,10 +33,6 @@ const SampleNames& sample_names() {
   return *n;
 }
 
-void set(py::handle object, const py::str& name, py::handle value) {
-  if (PyObject_SetAttr(object.ptr(), name.ptr(), value.ptr()) != 0) throw py::error_already_set();
-}
-
 /// The Python objects one attack spec names: its module and its function or class.
 struct Resolved {
   py::module_ module;
@@ -139,20 +135,20 @@ Action PythonAttack::apply(LinkSample& sample) {
   python::GilHold gil;
   const SampleNames& n = sample_names();
   try {
-    set(sample_, n.step, py::int_(sample.step));
-    set(sample_, n.t, py::float_(sample.time));
+    python::set_attribute(sample_, n.step, py::int_(sample.step));
+    python::set_attribute(sample_, n.t, py::float_(sample.time));
     auto [it, fresh] = link_attributes_.try_emplace({sample.link, sample.is_ack});
     if (fresh)
       it->second = {py::str(to_string(sample.link)), py::str(link_kind(sample.link.kind)),
                     py::int_(sample.is_ack ? sample.link.to : sample.link.from),
                     py::int_(sample.is_ack ? sample.link.from : sample.link.to)};
-    set(sample_, n.link, it->second[0]);
-    set(sample_, n.kind, it->second[1]);
-    set(sample_, n.sender, it->second[2]);
-    set(sample_, n.receiver, it->second[3]);
-    set(sample_, n.channel, py::int_(sample.channel));
-    set(sample_, n.is_ack, py::bool_(sample.is_ack));
-    set(sample_, n.values, py::array_t<double>(static_cast<py::ssize_t>(sample.values.size()), sample.values.data()));
+    python::set_attribute(sample_, n.link, it->second[0]);
+    python::set_attribute(sample_, n.kind, it->second[1]);
+    python::set_attribute(sample_, n.sender, it->second[2]);
+    python::set_attribute(sample_, n.receiver, it->second[3]);
+    python::set_attribute(sample_, n.channel, py::int_(sample.channel));
+    python::set_attribute(sample_, n.is_ack, py::bool_(sample.is_ack));
+    python::set_attribute(sample_, n.values, py::array_t<double>(static_cast<py::ssize_t>(sample.values.size()), sample.values.data()));
     const py::object result = apply_(sample_);
     if (result.is_none()) return Action::kNone;
     static const py::object* drop = new py::object(py::module_::import("resbed").attr("DROP"));

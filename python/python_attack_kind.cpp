@@ -13,7 +13,7 @@ namespace {
 using spec::Archive;
 using spec::field;
 
-void fields(Archive& a, PythonAttackSpec& s, const AttackParseContext&) {
+void python_attack_fields(Archive& a, PythonAttackSpec& s, const AttackParseContext&) {
   python::visit_module(a, s.module, s.python_path);
   a.visit("function", s.function, field("a function f(sample) called per sample (or class)").not_empty().omit_if(s.function.empty()));
   a.visit("class", s.class_name,
@@ -26,7 +26,7 @@ void fields(Archive& a, PythonAttackSpec& s, const AttackParseContext&) {
   a.check(!a.present("params") || !a.present("function"), "params", "params go to a class; a function takes none");
 }
 
-void validate(PythonAttackSpec& s, const AttackParseContext&, const spec::FieldOrigins& at) {
+void python_attack_validate(PythonAttackSpec& s, const AttackParseContext&, const spec::FieldOrigins& at) {
   std::string key;
   if (const std::string problem = python_attack_problem(s, key); !problem.empty()) at.fail(key, problem);
 }
@@ -37,8 +37,8 @@ void register_python_attack(Registry& registry) {
   AttackKind<PythonAttackSpec> kind;
   kind.name = "python";
   kind.summary = "an attack written in Python (module, function or class), called for every sample of its links while active";
-  kind.fields = fields;
-  kind.validate = validate;
+  kind.fields = python_attack_fields;
+  kind.validate = python_attack_validate;
   kind.activations = {ActivationSpec::Mode::kIntervals, ActivationSpec::Mode::kFrom, ActivationSpec::Mode::kRandom,
                       ActivationSpec::Mode::kPeriodic};
   kind.make = [](const PythonAttackSpec& spec, const AttackSetup& setup) -> std::unique_ptr<Attack> {

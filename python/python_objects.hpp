@@ -31,4 +31,10 @@ py::object setup_object(const AgentSetup& setup, py::object plant);
 /// types.SimpleNamespace(**kwargs).
 py::object namespace_object(const py::dict& attributes);
 
+/// object.name = value through the C API (an exception raised in Python
+/// becomes py::error_already_set): the agents' and attacks' per-step inputs.
+inline void set_attribute(py::handle object, const py::str& name, py::handle value) {
+  if (PyObject_SetAttr(object.ptr(), name.ptr(), value.ptr()) != 0) throw py::error_already_set();
+}
+
 }  // namespace resbed::python

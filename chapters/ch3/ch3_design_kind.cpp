@@ -51,7 +51,7 @@ using spec::Archive;
 using spec::field;
 using spec::fmt;
 
-void fields(Archive& a, Ch3DesignSpec& c, const DesignParseContext& ctx) {
+void ch3_design_fields(Archive& a, Ch3DesignSpec& c, const DesignParseContext& ctx) {
   const Eigen::Index nx = ctx.plant<Ch3PlantSpec>("ch3_multi_disturbance").A.rows();
   a.visit("gamma", c.gamma, field("gamma of Omega (3.14)").positive());
   a.visit("gamma_n", c.gamma_n, field("gamma_n of Omega_2 (3.31) (thesis: not given)").positive());
@@ -73,7 +73,7 @@ void fields(Archive& a, Ch3DesignSpec& c, const DesignParseContext& ctx) {
 }
 
 /// Every agent runs the estimator the design is for.
-void validate(Ch3DesignSpec&, const DesignParseContext& ctx, const spec::FieldOrigins&) {
+void ch3_design_validate(Ch3DesignSpec&, const DesignParseContext& ctx, const spec::FieldOrigins&) {
   const std::string want = ctx.kind == "ch3_three_stage" ? "three_stage" : "hinf_baseline";
   for (const auto& a : ctx.scenario.agents)
     if (a.algorithm != want)
@@ -229,8 +229,8 @@ void register_designs(Registry& registry) {
     DesignKind<Ch3DesignSpec> k;
     k.name = std::move(name);
     k.summary = std::move(summary);
-    k.fields = fields;
-    k.validate = validate;
+    k.fields = ch3_design_fields;
+    k.validate = ch3_design_validate;
     k.run = [three](const Scenario& sc, const Ch3DesignSpec& c) { return run(sc, c, three); };
     return k;
   };

@@ -49,7 +49,7 @@ void sensor_fields(Archive& a, Ch3SensorSpec& k, Eigen::Index nx, Eigen::Index& 
   a.visit("d0", k.d0, field("d_i(0)").required().entries(pi, "p_i = " + std::to_string(pi)));
 }
 
-void fields(Archive& a, Ch3PlantSpec& c, const PlantParseContext& ctx) {
+void ch3_plant_fields(Archive& a, Ch3PlantSpec& c, const PlantParseContext& ctx) {
   a.visit("A", c.A, field("A of (3.1)").required());
   a.check(c.A.rows() > 0 && c.A.rows() == c.A.cols(), "A",
           "expected a square n_x x n_x matrix with n_x >= 1, got " + spec::shape(c.A.rows(), c.A.cols()));
@@ -73,7 +73,7 @@ void fields(Archive& a, Ch3PlantSpec& c, const PlantParseContext& ctx) {
                         field("one sensor per agent"));
 }
 
-PlantDescriptor describe(const Ch3PlantSpec& c) {
+PlantDescriptor ch3_plant_describe(const Ch3PlantSpec& c) {
   PlantDescriptor d;
   for (int i = 1; i <= c.state_size(); ++i) d.state_names.push_back("x" + std::to_string(i));
   for (int i = 1; i <= c.disturbance_size(); ++i) d.state_names.push_back("d" + std::to_string(i));
@@ -91,8 +91,8 @@ void register_plant(Registry& registry) {
   PlantKind<Ch3PlantSpec> kind;
   kind.name = "ch3_multi_disturbance";
   kind.summary = "x' = A x + G g(x,t) + Bw w, y_i = C_i x + H_i h(x,t) + Dv_i v_i + D1_i d_i, d_i' = S_i d_i (chapter 3)";
-  kind.fields = fields;
-  kind.describe = describe;
+  kind.fields = ch3_plant_fields;
+  kind.describe = ch3_plant_describe;
   kind.make_model = [](const Ch3PlantSpec& spec, const PlantSetup& setup) {
     return std::make_shared<Ch3MultiDisturbanceModel>(spec, setup.step,
                                                       derive_seed(setup.root_seed, "plant.measurement_noise"));

@@ -72,7 +72,7 @@ namespace {
 using spec::Archive;
 using spec::field;
 
-void fields(Archive& a, EventResilientDesignSpec& spec, const DesignParseContext& ctx) {
+void event_resilient_design_fields(Archive& a, EventResilientDesignSpec& spec, const DesignParseContext& ctx) {
   lmi::EventResilientDesignParams& d = spec.params;
   a.visit("margin", d.margin, field("strictness margin of the main LMI").positive());
   a.visit("bound", d.bound, field("P_i <= bound I (> p_min)"));
@@ -104,7 +104,7 @@ void fields(Archive& a, EventResilientDesignSpec& spec, const DesignParseContext
 }
 
 /// The plant the LMI needs, the bound above p_min, and W from the agents when not given.
-void validate(EventResilientDesignSpec& spec, const DesignParseContext& ctx, const spec::FieldOrigins& at) {
+void event_resilient_design_validate(EventResilientDesignSpec& spec, const DesignParseContext& ctx, const spec::FieldOrigins& at) {
   const lmi::EventResilientDesignParams& d = spec.params;
   const LinearExosystemSpec& pl = ctx.plant<LinearExosystemSpec>("linear_exosystem");
   if (pl.F.cols() != 1)
@@ -245,8 +245,8 @@ void register_event_resilient_design(Registry& registry) {
   DesignKind<EventResilientDesignSpec> kind;
   kind.name = "event_resilient";
   kind.summary = "Theorem 4.5.1: K_i, G_i, M_i, J_i (and W_i) of the event-triggered resilient estimator (chapter 4)";
-  kind.fields = fields;
-  kind.validate = validate;
+  kind.fields = event_resilient_design_fields;
+  kind.validate = event_resilient_design_validate;
   kind.run = run;
   registry.add_design(std::move(kind));
 }

@@ -12,7 +12,7 @@ namespace {
 using spec::Archive;
 using spec::field;
 
-void fields(Archive& a, EventResilientSpec& s, const AgentParseContext& ctx) {
+void event_resilient_fields(Archive& a, EventResilientSpec& s, const AgentParseContext& ctx) {
   const LinearExosystemSpec& lin = ctx.plant<LinearExosystemSpec>("linear_exosystem");
   const int m = ctx.measurement_size(), nu = lin.input_size();
   const int nx = lin.state_size(), nd = lin.disturbance_size();
@@ -62,7 +62,7 @@ void register_event_resilient(Registry& registry) {
   AgentKind<EventResilientSpec> kind;
   kind.name = "event_resilient";
   kind.summary = "event-triggered resilient estimator (4.17)-(4.22) with (4.4)-(4.8), (4.13) (chapter 4)";
-  kind.fields = fields;
+  kind.fields = event_resilient_fields;
   kind.record_size = [](const EventResilientSpec&, const AgentParseContext& ctx) {
     const LinearExosystemSpec& lin = ctx.plant<LinearExosystemSpec>("linear_exosystem");
     return lin.state_size() + lin.disturbance_size();  // [xhat; dhat]

@@ -4,6 +4,7 @@
 #include <limits>
 
 #include "chapters/ch6/output_regressors.hpp"
+#include "chapters/ch6/vector_list.hpp"
 #include "resbed/errors.hpp"
 
 namespace resbed::ch6 {
@@ -11,8 +12,6 @@ namespace resbed::ch6 {
 namespace {
 
 nlohmann::json finite_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
-
-std::vector<double> to_list(const Eigen::VectorXd& v) { return std::vector<double>(v.data(), v.data() + v.size()); }
 
 }  // namespace
 

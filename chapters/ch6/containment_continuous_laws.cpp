@@ -5,13 +5,12 @@
 
 #include "chapters/ch6/nussbaum.hpp"
 #include "chapters/ch6/output_regressors.hpp"
+#include "chapters/ch6/vector_list.hpp"
 #include "resbed/errors.hpp"
 
 namespace resbed::ch6 {
 
 namespace {
-
-std::vector<double> to_list(const Eigen::VectorXd& v) { return std::vector<double>(v.data(), v.data() + v.size()); }
 
 /// ∂ψ/∂η of an auxiliary filter: ψ = Σ_k ϱ_k η_{k+1} (q x ρ q).
 Eigen::MatrixXd psi_jacobian(const AuxiliaryFilter& aux) {

@@ -36,7 +36,7 @@ const std::vector<std::string>& arkode_l_stable_methods() {
 
 namespace {
 
-std::string flag_name(int flag) {
+std::string arkode_flag_name(int flag) {
   char* name = ARKStepGetReturnFlagName(flag);  // malloc'd by ARKODE
   std::string out = name != nullptr ? name : "UNKNOWN";
   std::free(name);
@@ -81,7 +81,7 @@ struct ArkodeIntegrator::Impl {
 
   [[noreturn]] void fail(const std::string& function, int flag) {
     failed = true;
-    std::string what = "ARKODE: " + function + " returned " + std::to_string(flag) + " (" + flag_name(flag) + ")";
+    std::string what = "ARKODE: " + function + " returned " + std::to_string(flag) + " (" + arkode_flag_name(flag) + ")";
     if (!last_message.empty()) what += ": " + last_message;
     if (!last_recoverable.empty()) what += "; last recoverable right-hand-side failure: " + last_recoverable;
     throw SolverError(what);

@@ -20,7 +20,7 @@ namespace resbed {
 
 namespace {
 
-std::string flag_name(int flag) {
+std::string cvode_flag_name(int flag) {
   char* name = CVodeGetReturnFlagName(flag);  // malloc'd by CVODE
   std::string out = name != nullptr ? name : "UNKNOWN";
   std::free(name);
@@ -70,7 +70,7 @@ struct CvodeIntegrator::Impl {
   [[noreturn]] void fail(const std::string& function, int flag) {
     failed = true;
     std::string what = "CVODE: " + function + " returned " + std::to_string(flag) + " (" +
-                       flag_name(flag) + ")";
+                       cvode_flag_name(flag) + ")";
     if (!last_message.empty()) what += ": " + last_message;
     if (!last_recoverable.empty()) what += "; last recoverable right-hand-side failure: " + last_recoverable;
     throw SolverError(what);

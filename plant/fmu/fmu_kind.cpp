@@ -35,7 +35,7 @@ void channels_field(Archive& a, const std::string& key, std::vector<std::vector<
   }, o);
 }
 
-void fields(Archive& a, FmuSpec& s, const PlantParseContext& ctx) {
+void fmu_fields(Archive& a, FmuSpec& s, const PlantParseContext& ctx) {
   a.visit("path", s.path, field("the .fmu file (FMI 2.0), relative to the scenario file").required().not_empty());
   a.visit("interface", s.interface, kFmuInterfaces,
           field("model_exchange (resbed's CVODE) or co_simulation (fmi2DoStep per step); default: what the FMU "
@@ -96,7 +96,7 @@ void require_causality(const fmu::ScalarVariable& v, const std::string& causalit
     at.fail(key, "'" + v.name + "' is not an " + causality + " of the FMU (its causality is " + v.causality + ")");
 }
 
-void validate(FmuSpec& s, const PlantParseContext&, const spec::FieldOrigins& at) {
+void fmu_validate(FmuSpec& s, const PlantParseContext&, const spec::FieldOrigins& at) {
   namespace fs = std::filesystem;
   // path: relative to the file it is written in; absolute from here on (the
   // processes read the resolved scenario in the run directory).
@@ -168,7 +168,7 @@ void validate(FmuSpec& s, const PlantParseContext&, const spec::FieldOrigins& at
                                    std::to_string(s.state_names.size()) + " entries");
 }
 
-PlantDescriptor describe(const FmuSpec& s) {
+PlantDescriptor fmu_describe(const FmuSpec& s) {
   PlantDescriptor d;
   d.state_names = s.state_names;
   d.compared_state_size = s.compared_states;
@@ -189,9 +189,9 @@ void register_fmu(Registry& registry) {
   PlantKind<FmuSpec> kind;
   kind.name = "fmu";
   kind.summary = "an FMI 2.0 FMU (Model Exchange through CVODE, or Co-Simulation): inputs, outputs as sensors";
-  kind.fields = fields;
-  kind.validate = validate;
-  kind.describe = describe;
+  kind.fields = fmu_fields;
+  kind.validate = fmu_validate;
+  kind.describe = fmu_describe;
   kind.make_model = [](const FmuSpec& spec, const PlantSetup& setup) -> std::shared_ptr<const PlantModel> {
     namespace fs = std::filesystem;
     std::string folder;

@@ -48,7 +48,7 @@ void sensor_fields(Archive& a, SensorSpec& s, Eigen::Index nx, Eigen::Index nd) 
   if (a.reading()) s.channels = {one};
 }
 
-void fields(Archive& a, LinearExosystemSpec& L, const PlantParseContext& ctx) {
+void exosystem_fields(Archive& a, LinearExosystemSpec& L, const PlantParseContext& ctx) {
   a.visit("A", L.A, field("A: x' = A x + B d + F u").required());
   a.check(L.A.rows() > 0 && L.A.rows() == L.A.cols(), "A",
           "expected a square n_x x n_x matrix with n_x >= 1, got " + spec::shape(L.A.rows(), L.A.cols()));
@@ -75,7 +75,7 @@ void fields(Archive& a, LinearExosystemSpec& L, const PlantParseContext& ctx) {
                         field("one sensor per agent"));
 }
 
-PlantDescriptor describe(const LinearExosystemSpec& L) {
+PlantDescriptor exosystem_describe(const LinearExosystemSpec& L) {
   PlantDescriptor d;
   for (int i = 0; i < L.state_size(); ++i) d.state_names.push_back("x" + std::to_string(i + 1));
   for (int i = 0; i < L.disturbance_size(); ++i) d.state_names.push_back("d" + std::to_string(i + 1));
@@ -97,8 +97,8 @@ void register_linear_exosystem(Registry& registry) {
   PlantKind<LinearExosystemSpec> kind;
   kind.name = "linear_exosystem";
   kind.summary = "x' = A x + B d + F u, d' = S d + gamma, y_i = C_i x + D_i d (chapters 1, 4)";
-  kind.fields = fields;
-  kind.describe = describe;
+  kind.fields = exosystem_fields;
+  kind.describe = exosystem_describe;
   kind.make_model = [](const LinearExosystemSpec& spec, const PlantSetup&) {
     return std::make_shared<LinearExosystemModel>(spec);
   };
