@@ -5,14 +5,9 @@
 #include <string>
 
 #include "resbed/errors.hpp"
+#include "resbed/matrix_shape.hpp"
 
 namespace resbed {
-
-namespace {
-
-std::string dims(const Eigen::MatrixXd& m) { return std::to_string(m.rows()) + "x" + std::to_string(m.cols()); }
-
-}  // namespace
 
 int LocalLuenbergerEstimator::block_size(const LinearExosystemSpec& plant) {
   const int nx = plant.state_size(), n_agents = static_cast<int>(plant.sensors.size());

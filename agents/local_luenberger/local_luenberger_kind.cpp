@@ -12,7 +12,7 @@ namespace {
 using spec::Archive;
 using spec::field;
 
-void fields(Archive& a, LocalLuenbergerSpec& s, const AgentParseContext& ctx) {
+void local_luenberger_fields(Archive& a, LocalLuenbergerSpec& s, const AgentParseContext& ctx) {
   const LinearExosystemSpec& lin = ctx.plant<LinearExosystemSpec>("linear_exosystem");
   const int nx = lin.state_size(), N = ctx.agent_count(), id = ctx.id;
   const bool checking = a.reading() && !ctx.listing;
@@ -53,7 +53,7 @@ void fields(Archive& a, LocalLuenbergerSpec& s, const AgentParseContext& ctx) {
   a.visit("z0", s.z0, field("the initial estimate of the own block (default zero)").entries(nb, nwhat));
 }
 
-int record_size(const LocalLuenbergerSpec&, const AgentParseContext& ctx) {
+int local_luenberger_record_size(const LocalLuenbergerSpec&, const AgentParseContext& ctx) {
   return LocalLuenbergerEstimator::block_size(ctx.plant<LinearExosystemSpec>("linear_exosystem"));
 }
 
@@ -65,10 +65,10 @@ void register_local_luenberger(Registry& registry) {
   kind.summary =
       "partitioned Luenberger estimator of the own block: xhat_i' = A_ii xhat_i + sum_j A_ij xhat_j + "
       "L_i (y_i - C_i xhat_i), transmitting every step";
-  kind.fields = fields;
+  kind.fields = local_luenberger_fields;
   // record() is the own block x_i, not the first n_x entries of the plant state.
   kind.estimates_plant_state = false;
-  kind.record_size = record_size;
+  kind.record_size = local_luenberger_record_size;
   kind.make = [](const LocalLuenbergerSpec& spec, const AgentSetup& setup) -> std::unique_ptr<AgentAlgorithm> {
     return std::make_unique<LocalLuenbergerEstimator>(setup.plant<LinearExosystemSpec>(), spec, setup);
   };

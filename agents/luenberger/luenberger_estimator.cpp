@@ -6,16 +6,9 @@
 #include <string>
 
 #include "resbed/errors.hpp"
+#include "resbed/matrix_shape.hpp"
 
 namespace resbed {
-
-namespace {
-
-std::string dims(const Eigen::MatrixXd& m) {
-  return std::to_string(m.rows()) + "x" + std::to_string(m.cols());
-}
-
-}  // namespace
 
 int LuenbergerEstimator::model_size(const LinearExosystemSpec& plant, const LuenbergerSpec& spec) {
   return static_cast<int>(plant.A.rows() + (spec.augmented ? std::max(plant.S.rows(), plant.B.cols()) : 0));

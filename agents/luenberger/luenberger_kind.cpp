@@ -12,7 +12,7 @@ namespace {
 using spec::Archive;
 using spec::field;
 
-void fields(Archive& a, LuenbergerSpec& s, const AgentParseContext& ctx) {
+void luenberger_fields(Archive& a, LuenbergerSpec& s, const AgentParseContext& ctx) {
   const LinearExosystemSpec& lin = ctx.plant<LinearExosystemSpec>("linear_exosystem");
   const int nx = lin.state_size(), nd = lin.disturbance_size();
   a.visit("augmented", s.augmented, field("estimate z = [x; d] (true) or x alone"));
@@ -37,7 +37,7 @@ void fields(Archive& a, LuenbergerSpec& s, const AgentParseContext& ctx) {
   a.visit("z0", s.z0, field("the initial estimate (default zero)").entries(n, nwhat));
 }
 
-int record_size(const LuenbergerSpec& s, const AgentParseContext& ctx) {
+int luenberger_record_size(const LuenbergerSpec& s, const AgentParseContext& ctx) {
   return LuenbergerEstimator::model_size(ctx.plant<LinearExosystemSpec>("linear_exosystem"), s);
 }
 
@@ -47,9 +47,9 @@ void register_luenberger(Registry& registry) {
   AgentKind<LuenbergerSpec> kind;
   kind.name = "luenberger";
   kind.summary = "distributed Luenberger estimator (1.3) on [x; d] or x, transmitting every step";
-  kind.fields = fields;
+  kind.fields = luenberger_fields;
   kind.is_default = true;
-  kind.record_size = record_size;
+  kind.record_size = luenberger_record_size;
   kind.make = [](const LuenbergerSpec& spec, const AgentSetup& setup) -> std::unique_ptr<AgentAlgorithm> {
     return std::make_unique<LuenbergerEstimator>(setup.plant<LinearExosystemSpec>(), spec, setup);
   };

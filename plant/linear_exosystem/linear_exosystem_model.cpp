@@ -5,14 +5,11 @@
 #include <string>
 
 #include "resbed/errors.hpp"
+#include "resbed/matrix_shape.hpp"
 
 namespace resbed {
 
 namespace {
-
-std::string dims(const Eigen::MatrixXd& m) {
-  return std::to_string(m.rows()) + "x" + std::to_string(m.cols());
-}
 
 // An empty matrix stands for a part of size zero: give it its proper shape.
 Eigen::MatrixXd shaped(const Eigen::MatrixXd& m, Eigen::Index rows, Eigen::Index cols) {

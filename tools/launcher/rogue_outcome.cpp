@@ -9,6 +9,7 @@
 #include <set>
 
 #include "attacker/rogue_participant.hpp"
+#include "resbed/run_summary.hpp"
 #include "resbed/transport.hpp"
 
 namespace resbed {
@@ -45,16 +46,6 @@ ChildSpec rogue_child(const AttackSpec& attack, const std::string& bin_dir, cons
 }
 
 namespace {
-
-std::optional<json> read_json(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) return std::nullopt;
-  try {
-    return json::parse(in);
-  } catch (const json::exception&) {
-    return std::nullopt;
-  }
-}
 
 /// The DDS security logs of the run's own participants (not the rogue's).
 std::vector<std::filesystem::path> run_security_logs(const std::string& out_dir, const std::string& rogue) {
@@ -117,7 +108,7 @@ RogueVerdict judge_rogue(const AttackSpec& attack, const std::string& out_dir, c
              {"identity", rogue_identities().name(spec.identity)},
              {"expect", rogue_expectations().name(spec.expect)},
              {"ground_truth", "rogue/" + attack.name + ".json"}};
-  const std::optional<json> truth = read_json(truth_path);
+  const json truth = read_json(truth_path);  // null: missing or not JSON (run_summary.hpp)
   auto done = [&](bool met, std::string outcome, std::string why) {
     v.met = met;
     v.outcome = std::move(outcome);
@@ -129,12 +120,12 @@ RogueVerdict judge_rogue(const AttackSpec& attack, const std::string& out_dir, c
   };
   if (spec.expect == RogueExpectation::kRejected && !run_failure.empty())
     return done(false, "run failed", "a secured run with a rejected outsider must complete: " + run_failure);
-  if (!truth)
+  if (!truth.is_object())
     return done(false, "no ground truth",
                 "the rogue wrote no " + truth_path + " (see logs/" + participant + ".log)" +
                     (run_failure.empty() ? "" : "; the run failed: " + run_failure));
-  const json forge = truth->value("forge", json::object());
-  const json eavesdrop = truth->value("eavesdrop", json::object());
+  const json forge = truth.value("forge", json::object());
+  const json eavesdrop = truth.value("eavesdrop", json::object());
   v.entry["frames_written"] = forge.value("frames_written", 0);
   v.entry["readers_matched"] = forge.value("readers_matched", false);
   v.entry["samples_read"] = eavesdrop.value("samples_read", 0);
@@ -172,7 +163,7 @@ RogueVerdict judge_rogue(const AttackSpec& attack, const std::string& out_dir, c
     for (const json* part : {&forge, &eavesdrop})
       if (part->contains("open_refused")) evidence = "refused by its own access control: " + part->value("open_refused", "");
   }
-  if (evidence.empty() && truth->value("transport", "") == "fastdds" && spec.identity == RogueIdentity::kNone) {
+  if (evidence.empty() && truth.value("transport", "") == "fastdds" && spec.identity == RogueIdentity::kNone) {
     // Fast DDS 2.9.1 ignores a participant without DDS Security in a run
     // that allows no unauthenticated participants, and logs nothing about
     // it (neither its security log nor its warnings): the evidence is that
