@@ -35,6 +35,16 @@ def run(scenario, transport, name, *extra):
     return proc, path
 
 
+def run_retrying(where, attempts, stall, what, *args):
+    """run(*args), again (at most `attempts` runs in all) only while it fails
+    with the named `stall` in its stderr; each retry is printed."""
+    for attempt in range(1, attempts + 1):
+        proc, path = run(*args)
+        if proc.returncode == 0 or not stall.search(proc.stderr) or attempt == attempts:
+            return proc, path
+        print(f"{where}: attempt {attempt}: {what}, tried again")
+
+
 def ground_truth(path):
     with open(os.path.join(path, "rogue", "outsider.json")) as f:
         return json.load(f)
@@ -43,11 +53,8 @@ def ground_truth(path):
 def detected_row(transport):
     where = f"{transport}, security off"
     attempts = STEP0_ATTEMPTS if transport in ("fastdds", "mixed") else 1
-    for attempt in range(1, attempts + 1):
-        proc, path = run(ROGUE, transport, f"{transport}-off")
-        if proc.returncode == 0 or not STEP0_STALL.search(proc.stderr) or attempt == attempts:
-            break
-        print(f"{where}: attempt {attempt}: the named step-0 stall with a Fast DDS writer, tried again")
+    proc, path = run_retrying(where, attempts, STEP0_STALL, "the named step-0 stall with a Fast DDS writer",
+                              ROGUE, transport, f"{transport}-off")
     if proc.returncode != 0:
         fail(f"{where}: exit {proc.returncode}, not 0 (expect: detected): {proc.stderr[-2000:]}")
     s = summary(path)
@@ -76,12 +83,9 @@ def rejected_row(transport, identity, want):
     # an outsider that handshakes makes the Fast DDS 2.9.1 stall likely
     # (docs/security.md "An outsider during discovery"): not what this row tests.
     joins = ["--set", "attacks[1].joins=stepping"] if transport == "fastdds" else []
-    for attempt in range(1, attempts + 1):
-        proc, path = run(ROGUE, transport, f"{transport}-{identity}", "--security", "encrypt",
-                         "--set", f"attacks[1].identity={identity}", "--set", "attacks[1].expect=rejected", *joins)
-        if proc.returncode == 0 or not HANDSHAKE_STALL.search(proc.stderr) or attempt == attempts:
-            break
-        print(f"{where}: attempt {attempt}: the named Fast DDS handshake stall, tried again")
+    proc, path = run_retrying(where, attempts, HANDSHAKE_STALL, "the named Fast DDS handshake stall",
+                              ROGUE, transport, f"{transport}-{identity}", "--security", "encrypt",
+                              "--set", f"attacks[1].identity={identity}", "--set", "attacks[1].expect=rejected", *joins)
     if proc.returncode != 0:
         fail(f"{where}: exit {proc.returncode}, not 0 (expect: rejected): {proc.stderr[-2500:]}")
     s = summary(path)
