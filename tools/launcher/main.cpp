@@ -139,6 +139,23 @@ int launcher_main(int argc, char** argv, resbed::SignalWatcher& signals) {
   sweep_cmd->add_flag("--dry-run", sweep.dry_run, "print every run's command line (for GNU parallel, Slurm), run nothing");
   sweep_cmd->add_flag("--collect", sweep.collect_only, "run nothing: tabulate the runs that exist");
   sweep_cmd->add_flag("--quiet", sweep_quiet, "no progress display");
+  CLI::Option* slurm_flag = sweep_cmd->add_flag(
+      "--slurm", sweep.slurm,
+      "submit the runs not complete as one Slurm job array (sbatch, one task per run), print its job id and exit");
+  slurm_flag->excludes(sweep_cmd->get_option("--jobs"))
+      ->excludes(sweep_cmd->get_option("--dry-run"))
+      ->excludes(sweep_cmd->get_option("--collect"));
+  sweep_cmd->add_option("--slurm-max-running", sweep.slurm_options.max_running,
+                        "with --slurm: array tasks running at a time (sbatch --array=1-N%P)")
+      ->check(CLI::PositiveNumber)
+      ->needs(slurm_flag);
+  sweep_cmd->add_option("--sbatch-arg", sweep.slurm_options.sbatch_args,
+                        "with --slurm: one more sbatch argument, e.g. --sbatch-arg=--time=00:30:00 (repeatable)")
+      ->allow_extra_args(false)
+      ->needs(slurm_flag);
+  sweep_cmd->add_flag("--wait", sweep.slurm_options.wait,
+                      "with --slurm: wait until the array ended (sbatch --wait), then write the tables as --collect")
+      ->needs(slurm_flag);
 
   resbed::ReferenceOptions reference;
   reference.signals = &signals;

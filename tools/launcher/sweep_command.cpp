@@ -155,6 +155,14 @@ int sweep_scenarios(const SweepOptions& options) {
   try {
     if (options.out_dir.empty()) throw Error("--out DIR is required");
     if (options.jobs < 1) throw Error("--jobs must be at least 1");
+    if (options.slurm) {
+      // The runs are the array's tasks: nothing here runs them (--jobs), and
+      // the array is submitted, not printed (--dry-run) nor only read (--collect).
+      if (options.jobs != 1 || options.dry_run || options.collect_only)
+        throw Error("--slurm cannot be combined with --jobs, --dry-run or --collect");
+      if (options.slurm_options.max_running < 0) throw Error("--slurm-max-running must be at least 1");
+      (void)locate_sbatch();  // no sbatch: refused before anything is written
+    }
     spec.seeds = sweep::parse_seeds(options.seeds);
     for (const std::string& g : options.grid) spec.axes.push_back(sweep::parse_grid_axis(g));
     std::tie(spec.domain_first, spec.domain_last) = parse_domains(options.domains);
@@ -176,7 +184,9 @@ int sweep_scenarios(const SweepOptions& options) {
       const bool available = !wrapper.empty() && private_netns_available();
       if (options.isolation == "netns" && !available)
         throw Error("--isolation netns: no private network namespace here (needs root, unshare and tools/netns-run.sh)");
-      if (available || (options.isolation == "auto" && options.dry_run && !wrapper.empty()))
+      // Lines run elsewhere (--dry-run, --slurm) use the wrapper, which
+      // falls back to loopback where a node has no namespaces.
+      if (available || (options.isolation == "auto" && (options.dry_run || options.slurm) && !wrapper.empty()))
         spec.wrapper = {wrapper};
     }
     runs = sweep::expand_sweep(spec, &cells);
@@ -269,6 +279,56 @@ int sweep_scenarios(const SweepOptions& options) {
   std::size_t skipped = 0;
   for (const Outcome& o : outcomes) skipped += o.state == Outcome::State::kSkipped;
 
+  // --slurm: the runs not complete, one array task each, the --dry-run line
+  // of each; then exit, or (--wait) tabulate them once the array ended.
+  bool collect = options.collect_only;
+  if (options.slurm) {
+    std::vector<std::string> lines, ids;
+    try {
+      for (const sweep::PlannedRun& run : runs)
+        if (outcomes[run.index].state == Outcome::State::kPending) {
+          mark_run_directory(run.out_dir);  // for the line's launcher.log, as --dry-run
+          lines.push_back(dry_run_line(run));
+          ids.push_back(run.id);
+        }
+      if (lines.empty()) {
+        std::fprintf(stderr, "resbed sweep: all %zu runs are complete; nothing submitted\n", runs.size());
+      } else {
+        const SlurmSubmission submitted =
+            submit_slurm_array(spec.out_dir, lines, ids, options.slurm_options, options.signals);
+        std::printf("%s\n", submitted.job_id.c_str());
+        std::fflush(stdout);
+        std::fprintf(stderr,
+                     "resbed sweep: %zu of %zu runs submitted as Slurm job array %s (tasks 1-%zu: the lines of "
+                     "%s/slurm/commands-%d.txt; recorded in %s/slurm/submissions.json)\n",
+                     lines.size(), runs.size(), submitted.job_id.c_str(), lines.size(), spec.out_dir.c_str(),
+                     submitted.number, spec.out_dir.c_str());
+        if (submitted.interrupted) {
+          std::fprintf(stderr,
+                       "resbed sweep: interrupted while waiting; job array %s runs on (scancel %s stops it); "
+                       "the same sweep with --collect tabulates it once it ended\n",
+                       submitted.job_id.c_str(), submitted.job_id.c_str());
+          return 1;
+        }
+        if (!options.slurm_options.wait) {
+          std::fprintf(stderr, "resbed sweep: once it ended, the same sweep with --collect instead of --slurm "
+                               "writes the tables\n");
+          return 0;
+        }
+      }
+    } catch (const SlurmRefused& e) {
+      std::fprintf(stderr, "resbed sweep: %s\n", e.what());
+      return 2;
+    } catch (const DirectoryRefused& e) {
+      std::fprintf(stderr, "resbed sweep: %s\n", e.what());
+      return 2;
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "resbed sweep: --slurm: %s\n", e.what());
+      return 1;
+    }
+    collect = true;
+  }
+
   // 3. Run what is pending, `jobs` at a time: each run a child of the
   // supervisor, whose output reaches the sweep through a pipe (so its last
   // words are known even when its launcher.log cannot be written).
@@ -316,8 +376,15 @@ int sweep_scenarios(const SweepOptions& options) {
   std::vector<std::size_t> pending;
   for (const sweep::PlannedRun& run : runs)
     if (outcomes[run.index].state == Outcome::State::kPending) pending.push_back(run.index);
-  if (options.collect_only) {
+  if (collect) {
     for (const std::size_t r : pending) {
+      // The array of this call (--slurm --wait) completed it.
+      if (options.slurm && sweep::run_is_complete(runs[r], expected[r], spec.transport)) {
+        outcomes[r].state = Outcome::State::kSucceeded;
+        const nlohmann::json s = nlohmann::json::parse(read_text(runs[r].out_dir + "/summary.json"), nullptr, false);
+        outcomes[r].wall_s = s.is_object() ? s.value("wall_time_s", 0.0) : 0.0;
+        continue;
+      }
       const std::optional<LoggedEnd> end = logged_end(runs[r].out_dir + "/launcher.log");
       if (!end) {
         outcomes[r].state = Outcome::State::kNotRun;

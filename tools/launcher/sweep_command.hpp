@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "sweep_slurm.hpp"
+
 namespace resbed {
 
 class SignalWatcher;
@@ -25,6 +27,10 @@ struct SweepOptions {
   std::string isolation = "auto";           ///< auto | netns | none
   bool dry_run = false;                     ///< print every run's command line, run nothing
   bool collect_only = false;                ///< run nothing; tabulate what exists
+  /// --slurm: submit the runs not complete as one Slurm job array and exit
+  /// (sweep_slurm.hpp); with slurm_options.wait, then tabulate as --collect.
+  bool slurm = false;
+  SlurmOptions slurm_options;
   bool progress = true;
   std::string bin_dir;                      ///< where `resbed` lives
   std::string command_line = "resbed sweep";  ///< recorded as the holder of the sweep directory
@@ -33,9 +39,10 @@ struct SweepOptions {
   SignalWatcher* signals = nullptr;
 };
 
-/// Exit codes: 0 every run succeeded (or --dry-run); 1 some run failed, was
-/// not run (--collect) or the sweep was interrupted (the tables are written
-/// all the same); 2 bad input (nothing started).
+/// Exit codes: 0 every run succeeded (or --dry-run, or --slurm submitted the
+/// array); 1 some run failed, was not run (--collect, --slurm with --wait) or
+/// the sweep was interrupted (the tables are written all the same); 2 bad
+/// input (nothing started; with --slurm also: no sbatch, sbatch refused).
 int sweep_scenarios(const SweepOptions& options);
 
 }  // namespace resbed

@@ -1,9 +1,12 @@
 // `resbed sweep`'s pure parts: seeds and grid parsing, the expansion of the
-// plan, resumption, progress, and the statistics of aggregate.csv, against
-// hand-derived values.
+// plan, resumption, progress, the statistics of aggregate.csv, against
+// hand-derived values, and the Slurm array's script and sbatch command.
 #include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -12,6 +15,7 @@
 
 #include "resbed/errors.hpp"
 #include "sweep_plan.hpp"
+#include "sweep_slurm.hpp"
 #include "sweep_table.hpp"
 
 namespace resbed::sweep {
@@ -377,6 +381,59 @@ TEST(SweepTable, CsvQuotesAndLeavesUnknownsEmpty) {
   const std::vector<std::string> columns = columns_of(rows, {"b"});
   EXPECT_EQ(columns, (std::vector<std::string>{"b", "a", "c"}));
   EXPECT_EQ(to_csv(rows, columns), "b,a,c\n\"x,y\",1,\n,2,2.5\n");
+}
+
+
+// ---------------------------------------------------------------- --slurm
+
+TEST(SweepSlurm, ArrayArgumentsPutTheUsersSbatchArgumentsLastBeforeTheScript) {
+  SlurmOptions options;
+  options.max_running = 3;
+  options.sbatch_args = {"--time=00:30:00", "--partition=long"};
+  const std::vector<std::string> args = sbatch_arguments(12, options, "/shared/sweeps/ch4", 2, "/shared/sweeps/ch4/slurm/array-2.sh");
+  EXPECT_EQ(args, (std::vector<std::string>{"--array=1-12%3", "--job-name=resbed-sweep-ch4", "--chdir=/shared/sweeps/ch4",
+                                            "--output=/shared/sweeps/ch4/slurm/task-2-%a.out", "--time=00:30:00",
+                                            "--partition=long", "/shared/sweeps/ch4/slurm/array-2.sh"}));
+  options = {};
+  options.wait = true;
+  const std::vector<std::string> waiting = sbatch_arguments(1, options, "/s", 1, "/s/slurm/array-1.sh");
+  EXPECT_EQ(waiting.front(), "--array=1-1");  // no %P: Slurm's own limit
+  EXPECT_EQ(waiting[waiting.size() - 2], "--wait");
+}
+
+TEST(SweepSlurm, TheJobIdIsTheOneSbatchReports) {
+  EXPECT_EQ(submitted_job_id({"Submitted batch job 4242"}), "4242");
+  EXPECT_EQ(submitted_job_id({"sbatch: warning: x", "Submitted batch job 7 on cluster c"}), "7");
+  EXPECT_EQ(submitted_job_id({"sbatch: error: Batch job submission failed: Invalid partition name specified"}), "");
+  EXPECT_EQ(submitted_job_id({}), "");
+}
+
+/// Runs the array script as array task `task` would; its output and exit code.
+std::pair<std::string, int> run_slurm_task(const std::string& script, int task) {
+  const std::string command = "SLURM_ARRAY_TASK_ID=" + std::to_string(task) + " /bin/sh '" + script + "' 2>&1";
+  FILE* pipe = ::popen(command.c_str(), "r");
+  std::string out;
+  char buffer[256];
+  while (std::fgets(buffer, sizeof buffer, pipe) != nullptr) out += buffer;
+  const int status = ::pclose(pipe);
+  return {out, WIFEXITED(status) ? WEXITSTATUS(status) : -1};
+}
+
+TEST(SweepSlurm, ArrayTaskIRunsLineIAndATaskWithoutALineFails) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / ("resbed-slurm-script-" + std::to_string(::getpid()));
+  fs::create_directories(dir / "with space");
+  const std::string commands = (dir / "with space" / "commands-1.txt").string();
+  std::ofstream(commands) << "echo first 'a b'\n"
+                             "echo second; exit 3\n";
+  const std::string script = (dir / "array-1.sh").string();
+  std::ofstream(script) << slurm_array_script(commands);
+  EXPECT_EQ(run_slurm_task(script, 1), (std::pair<std::string, int>{"first a b\n", 0}));
+  EXPECT_EQ(run_slurm_task(script, 2), (std::pair<std::string, int>{"second\n", 3}));
+  const auto [out, code] = run_slurm_task(script, 3);
+  EXPECT_EQ(code, 2);
+  EXPECT_EQ(out, "resbed sweep: no line 3 in " + commands + "\n");
+  fs::remove_all(dir);
 }
 
 }  // namespace
