@@ -256,10 +256,13 @@ PartitionName=test Nodes=ALL Default=YES MaxTime=INFINITE State=UP
 
 @case(timeout=600)
 def sweep_slurm():
-    """The Slurm route of docs/sweeps.md, for real: a one-node Slurm cluster runs the --dry-run
-    lines of a shortened sweep as a job array (sbatch --array --wait); --collect then gives the
-    same runs.csv and aggregate.csv as --jobs 2, and the failed array tasks are failed runs with
-    their reason."""
+    """The Slurm routes of docs/sweeps.md, for real: a one-node Slurm cluster runs the --dry-run
+    lines of a shortened sweep as a job array (sbatch --array --wait), and `resbed sweep --slurm
+    --wait` submits the same sweep itself; --collect after the first and the tables of the second
+    are the runs.csv and aggregate.csv of --jobs 2, the failed array tasks failed runs with their
+    reason. A second --slurm submits only the runs not complete; sbatch refusing the array, no
+    sbatch on PATH and --slurm with --jobs are refused with exit 2."""
+    import json
     work = out_dir("sweep-slurm")
     os.makedirs(work)
     nogains = os.path.join(work, "ch3_nogains.yaml")
@@ -269,10 +272,17 @@ def sweep_slurm():
         f.write("\n".join(l for l in text.splitlines() if not l.startswith("gains_file:"))
                 .replace("name: ch3_fdi", "name: ch3_nogains"))
     grid = ["sweep", CH3[0], nogains, "--seeds", "1-2", "--transport", "inproc", "--set", "duration=2"]
-    by_jobs, by_slurm = os.path.join(work, "jobs"), os.path.join(work, "slurm")
+    by_jobs, by_slurm, by_submit = (os.path.join(work, d) for d in ("jobs", "slurm", "submit"))
     proc, _ = resbed(*grid, "--jobs", "2", "--out", by_jobs)
     if proc.returncode != 1:
         fail(f"--jobs 2 sweep with a failing scenario exited {proc.returncode}: {proc.stderr}")
+    # Refused before anything is written: no sbatch on PATH, --slurm with --jobs.
+    proc, _ = resbed(*grid, "--out", by_submit, "--slurm", env=dict(os.environ, PATH="/nonexistent"))
+    if proc.returncode != 2 or "--slurm: no sbatch on PATH" not in proc.stderr or os.path.exists(by_submit):
+        fail(f"--slurm without sbatch on PATH: exit {proc.returncode}: {proc.stderr}")
+    proc, _ = resbed(*grid, "--out", by_submit, "--slurm", "--jobs", "2")
+    if proc.returncode != 2 or "excludes" not in proc.stderr or os.path.exists(by_submit):
+        fail(f"--slurm with --jobs: exit {proc.returncode}: {proc.stderr}")
     proc, _ = resbed(*grid, "--out", by_slurm, "--dry-run")
     commands = os.path.join(work, "commands.txt")
     with open(commands, "w") as f:
@@ -286,6 +296,13 @@ def sweep_slurm():
     try:
         array = subprocess.run(["sbatch", "--wait", "--array=1-4", "-D", work, "-o", os.path.join(work, "task-%a.out"),
                                 script], capture_output=True, text=True, env=cluster.env, timeout=400)
+        # The submit mode: the same sweep, at most 2 tasks at a time, an sbatch option passed on.
+        submit, _ = resbed(*grid, "--out", by_submit, "--slurm", "--wait", "--slurm-max-running", "2",
+                           "--sbatch-arg=--time=00:10:00", env=cluster.env, timeout=400)
+        # Resumption: a second call submits the two runs that failed, and only them.
+        again, _ = resbed(*grid, "--out", by_submit, "--slurm", "--wait", env=cluster.env, timeout=400)
+        # sbatch refusing the array (an unknown partition): nothing submitted, its words in the message.
+        refused, _ = resbed(*grid, "--out", by_submit, "--slurm", "--sbatch-arg=--partition=nosuch", env=cluster.env)
     finally:
         cluster.stop()
     if array.returncode == 0 or "Submitted batch job" not in array.stdout:
@@ -293,15 +310,37 @@ def sweep_slurm():
     proc, _ = resbed(*grid, "--out", by_slurm, "--collect")
     if proc.returncode != 1 or "2 ok (2 complete before this call), 2 failed, 0 not run" not in proc.stderr:
         fail(f"--collect after the Slurm array: {proc.returncode} {proc.stderr}")
-    jobs, slurm = timing_free(read_runs_csv(by_jobs)), timing_free(read_runs_csv(by_slurm))
-    if jobs != slurm:
-        fail(f"the runs of the Slurm array differ from those of --jobs 2:\n{jobs}\n{slurm}")
-    failed = [r for r in slurm if r["status"] == "failed"]
-    if len(failed) != 2 or not all("no designed gains" in r["failure"] and r["exit_code"] == "1" for r in failed):
-        fail(f"the failed array tasks: {failed}")
-    with open(os.path.join(by_jobs, "aggregate.csv")) as f1, open(os.path.join(by_slurm, "aggregate.csv")) as f2:
-        strip = lambda rows: [r for r in rows if "wall" not in r and "real_time_factor" not in r]
-        if strip(f1.read().splitlines()) != strip(f2.read().splitlines()):
-            fail("aggregate.csv of the Slurm array differs from --jobs 2")
-    print("a one-node Slurm cluster ran the 4 printed lines as a job array; runs.csv and aggregate.csv equal those "
-          "of --jobs 2; failed task:", failed[0]["failure"])
+    if submit.returncode != 1 or not submit.stdout.strip().isdigit() or \
+            "4 runs: 2 ok (0 complete before this call), 2 failed, 0 not run" not in submit.stderr:
+        fail(f"--slurm --wait exited {submit.returncode}: {submit.stdout} {submit.stderr}")
+    jobs = timing_free(read_runs_csv(by_jobs))
+    with open(os.path.join(by_jobs, "aggregate.csv")) as f:
+        jobs_aggregate = [r for r in f.read().splitlines() if "wall" not in r and "real_time_factor" not in r]
+    for how, path in (("the Slurm array of the recipe", by_slurm), ("resbed sweep --slurm --wait", by_submit)):
+        rows = timing_free(read_runs_csv(path))
+        if rows != jobs:
+            fail(f"the runs of {how} differ from those of --jobs 2:\n{jobs}\n{rows}")
+        failed = [r for r in rows if r["status"] == "failed"]
+        if len(failed) != 2 or not all("no designed gains" in r["failure"] and r["exit_code"] == "1" for r in failed):
+            fail(f"the failed array tasks of {how}: {failed}")
+        with open(os.path.join(path, "aggregate.csv")) as f:
+            if [r for r in f.read().splitlines() if "wall" not in r and "real_time_factor" not in r] != jobs_aggregate:
+                fail(f"aggregate.csv of {how} differs from --jobs 2")
+    with open(os.path.join(by_submit, "slurm", "submissions.json")) as f:
+        submissions = json.load(f)
+    failed_ids = [r["run"] for r in read_runs_csv(by_submit) if r["status"] == "failed"]
+    if [s["runs"] for s in submissions] != [[r["run"] for r in jobs], failed_ids] or \
+            submissions[0]["job_id"] != submit.stdout.strip() or submissions[1]["job_id"] != again.stdout.strip():
+        fail(f"submissions.json after two --slurm calls: {submissions}; job ids printed: {submit.stdout} {again.stdout}")
+    with open(os.path.join(by_submit, "slurm", "commands-2.txt")) as f:
+        if len(f.read().splitlines()) != 2:
+            fail("the second --slurm did not submit exactly the 2 runs not complete")
+    if again.returncode != 1 or "4 runs: 2 ok (2 complete before this call), 2 failed, 0 not run" not in again.stderr:
+        fail(f"the second --slurm --wait exited {again.returncode}: {again.stderr}")
+    if refused.returncode != 2 or "sbatch refused the job array" not in refused.stderr or \
+            "invalid partition" not in refused.stderr.lower() or refused.stdout:
+        fail(f"--slurm with an unknown partition: exit {refused.returncode}: {refused.stdout} {refused.stderr}")
+    print("a one-node Slurm cluster ran the 4 printed lines as a job array, and resbed sweep --slurm --wait submitted "
+          "the same sweep (job", submissions[0]["job_id"], "then the 2 failed runs again as job",
+          submissions[1]["job_id"], "); runs.csv and aggregate.csv equal those of --jobs 2; failed task:",
+          failed[0]["failure"], "; sbatch refusing:", refused.stderr.strip().splitlines()[-1])

@@ -72,10 +72,10 @@ def out_dir(name):
     return path
 
 
-def resbed(*args, timeout=600):
+def resbed(*args, timeout=600, env=None):
     cmd = [os.path.join(BIN, "resbed"), *args]
     started = time.monotonic()
-    proc = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout)
+    proc = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout, env=env)
     return proc, time.monotonic() - started
 
 
