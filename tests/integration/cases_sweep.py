@@ -260,8 +260,9 @@ def sweep_slurm():
     lines of a shortened sweep as a job array (sbatch --array --wait), and `resbed sweep --slurm
     --wait` submits the same sweep itself; --collect after the first and the tables of the second
     are the runs.csv and aggregate.csv of --jobs 2, the failed array tasks failed runs with their
-    reason. A second --slurm submits only the runs not complete; sbatch refusing the array, no
-    sbatch on PATH and --slurm with --jobs are refused with exit 2."""
+    reason. A second --slurm submits only the runs not complete, and none while an array it
+    submitted is pending; sbatch refusing the array, no sbatch on PATH and --slurm with --jobs are
+    refused with exit 2."""
     import json
     work = out_dir("sweep-slurm")
     os.makedirs(work)
@@ -301,6 +302,11 @@ def sweep_slurm():
                            "--sbatch-arg=--time=00:10:00", env=cluster.env, timeout=400)
         # Resumption: a second call submits the two runs that failed, and only them.
         again, _ = resbed(*grid, "--out", by_submit, "--slurm", "--wait", env=cluster.env, timeout=400)
+        # While an array of this sweep directory is pending (held), --slurm refuses to submit its runs again.
+        held, _ = resbed(*grid, "--out", by_submit, "--slurm", "--sbatch-arg=--hold", env=cluster.env)
+        twice, _ = resbed(*grid, "--out", by_submit, "--slurm", env=cluster.env)
+        if held.stdout.strip().isdigit():
+            subprocess.run(["scancel", held.stdout.strip()], env=cluster.env, check=True)
         # sbatch refusing the array (an unknown partition): nothing submitted, its words in the message.
         refused, _ = resbed(*grid, "--out", by_submit, "--slurm", "--sbatch-arg=--partition=nosuch", env=cluster.env)
     finally:
@@ -329,14 +335,18 @@ def sweep_slurm():
     with open(os.path.join(by_submit, "slurm", "submissions.json")) as f:
         submissions = json.load(f)
     failed_ids = [r["run"] for r in read_runs_csv(by_submit) if r["status"] == "failed"]
-    if [s["runs"] for s in submissions] != [[r["run"] for r in jobs], failed_ids] or \
-            submissions[0]["job_id"] != submit.stdout.strip() or submissions[1]["job_id"] != again.stdout.strip():
-        fail(f"submissions.json after two --slurm calls: {submissions}; job ids printed: {submit.stdout} {again.stdout}")
+    if [s["runs"] for s in submissions] != [[r["run"] for r in jobs], failed_ids, failed_ids] or \
+            [s["job_id"] for s in submissions] != [p.stdout.strip() for p in (submit, again, held)]:
+        fail(f"submissions.json after the --slurm calls: {submissions}; job ids printed: {submit.stdout} {again.stdout}")
     with open(os.path.join(by_submit, "slurm", "commands-2.txt")) as f:
         if len(f.read().splitlines()) != 2:
             fail("the second --slurm did not submit exactly the 2 runs not complete")
     if again.returncode != 1 or "4 runs: 2 ok (2 complete before this call), 2 failed, 0 not run" not in again.stderr:
         fail(f"the second --slurm --wait exited {again.returncode}: {again.stderr}")
+    if held.returncode != 0 or twice.returncode != 2 or twice.stdout or \
+            f"job array {held.stdout.strip()}_[1-2], submitted before from this sweep directory, is still pending" \
+            not in twice.stderr:
+        fail(f"--slurm while the held array {held.stdout.strip()} was pending: exit {twice.returncode}: {twice.stderr}")
     if refused.returncode != 2 or "sbatch refused the job array" not in refused.stderr or \
             "invalid partition" not in refused.stderr.lower() or refused.stdout:
         fail(f"--slurm with an unknown partition: exit {refused.returncode}: {refused.stdout} {refused.stderr}")

@@ -3,6 +3,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <condition_variable>
 #include <csignal>
 #include <cstdlib>
@@ -84,6 +85,81 @@ nlohmann::json read_slurm_submissions(const std::string& path) {
   return j;
 }
 
+/// A Slurm command run to its end as a child of a ProcessSupervisor (its
+/// output into `log_path` and its last lines). With `signals`, a SIGINT or
+/// SIGTERM meanwhile sends it SIGTERM and sets *interrupted.
+ChildExit run_slurm_command(const std::string& executable, const std::vector<std::string>& args,
+                            const std::string& log_path, SignalWatcher* signals, bool* interrupted) {
+  std::mutex mutex;
+  std::condition_variable ended;
+  std::optional<ChildExit> end;
+  ProcessSupervisor supervisor([&](const ChildExit& e) {
+    {
+      std::lock_guard lock(mutex);
+      end = e;
+    }
+    ended.notify_all();
+  });
+  std::function<void(int)> previous;
+  if (signals != nullptr)
+    previous = signals->set_callback([&](int) {
+      {
+        std::lock_guard lock(mutex);
+        *interrupted = true;
+      }
+      supervisor.signal_all(SIGTERM);
+    });
+  struct RestoreSlurmCallback {
+    SignalWatcher* watcher;
+    std::function<void(int)>& previous;
+    ~RestoreSlurmCallback() {
+      if (watcher != nullptr) watcher->set_callback(std::move(previous));
+    }
+  } restore{signals, previous};
+  ChildSpec child{fs::path(executable).filename().string(), executable, args, log_path};
+  child.death_signal = SIGTERM;
+  supervisor.spawn(child);
+  supervisor.start_reaping();
+  std::unique_lock lock(mutex);
+  ended.wait(lock, [&] { return end.has_value(); });
+  return *end;
+}
+
+std::string slurm_said(const ChildExit& end) {
+  std::string said;
+  for (const std::string& line : end.tail) said += "\n  " + line;
+  return said.empty() ? std::string(" it printed nothing") : said;
+}
+
+/// Refuses a submission while an array submitted before from this sweep
+/// directory is still pending or running (its runs would run twice, into
+/// the same directories): asks squeue, which is beside sbatch.
+void refuse_while_slurm_array_active(const nlohmann::json& record, const std::string& sbatch,
+                                     const std::string& folder) {
+  std::string ids;
+  for (const nlohmann::json& entry : record)
+    if (entry.is_object() && entry.contains("job_id") && entry["job_id"].is_string())
+      ids += (ids.empty() ? "" : ",") + entry["job_id"].get<std::string>();
+  if (ids.empty()) return;
+  const std::string squeue = (fs::path(sbatch).parent_path() / "squeue").string();
+  if (::access(squeue.c_str(), X_OK) != 0)
+    throw SlurmRefused("--slurm: no squeue beside " + sbatch + " to tell whether job " + ids +
+                       " (submitted before from this sweep directory) still runs");
+  const ChildExit end = run_slurm_command(squeue, {"--noheader", "--states=PD,R,S,CG,CF", "--jobs=" + ids, "--format=%i"},
+                                          folder + "/squeue.log", nullptr, nullptr);
+  // An id that Slurm forgot (long ended) makes squeue fail this way.
+  const bool forgotten = end.exit_code != 0 && std::any_of(end.tail.begin(), end.tail.end(), [](const std::string& l) {
+                           return l.find("Invalid job id specified") != std::string::npos;
+                         });
+  if (end.exit_code != 0 && !forgotten)
+    throw SlurmRefused("--slurm: cannot tell whether job " + ids + " (submitted before from this sweep directory) still "
+                       "runs: squeue exit " + std::to_string(end.exit_code) + ":" + slurm_said(end));
+  if (end.exit_code == 0 && !end.tail.empty())
+    throw SlurmRefused("--slurm: job array " + end.tail.front() + ", submitted before from this sweep directory, is "
+                       "still pending or running (squeue); submitting its runs again would run them twice: wait until "
+                       "it ended (then --slurm submits what it did not complete) or scancel it");
+}
+
 }  // namespace
 
 SlurmSubmission submit_slurm_array(const std::string& sweep_dir, const std::vector<std::string>& task_lines,
@@ -96,6 +172,7 @@ SlurmSubmission submit_slurm_array(const std::string& sweep_dir, const std::vect
   fs::create_directories(folder, ec);
   if (ec) throw OutputError(folder + ": cannot create: " + ec.message());
   nlohmann::json record = read_slurm_submissions(record_path);
+  refuse_while_slurm_array_active(record, sbatch, folder);
   SlurmSubmission result;
   result.number = static_cast<int>(record.size()) + 1;
   const std::string k = std::to_string(result.number);
@@ -110,58 +187,16 @@ SlurmSubmission submit_slurm_array(const std::string& sweep_dir, const std::vect
   const std::vector<std::string> args = sbatch_arguments(task_lines.size(), options, sweep_dir, result.number, script_path);
   std::vector<std::string> argv = {sbatch};
   argv.insert(argv.end(), args.begin(), args.end());
-
-  // sbatch, a child of the supervisor: its output (the job id first) into
-  // sbatch-K.log and, through the pipe, into its last lines here.
-  std::mutex mutex;
-  std::condition_variable ended;
-  std::optional<ChildExit> sbatch_end;
-  bool interrupted = false;
-  ProcessSupervisor supervisor([&](const ChildExit& e) {
-    {
-      std::lock_guard lock(mutex);
-      sbatch_end = e;
-    }
-    ended.notify_all();
-  });
-  // A signal while sbatch waits stops the wait (sbatch --wait ends on
-  // SIGTERM), not the array: the sweep then says how to stop or collect it.
-  std::function<void(int)> previous;
-  if (signals != nullptr)
-    previous = signals->set_callback([&](int) {
-      {
-        std::lock_guard lock(mutex);
-        interrupted = true;
-      }
-      supervisor.signal_all(SIGTERM);
-    });
-  struct RestoreSlurmCallback {
-    SignalWatcher* watcher;
-    std::function<void(int)>& previous;
-    ~RestoreSlurmCallback() {
-      if (watcher != nullptr) watcher->set_callback(std::move(previous));
-    }
-  } restore{signals, previous};
-  ChildSpec child{"sbatch", sbatch, args, folder + "/sbatch-" + k + ".log"};
-  child.death_signal = SIGTERM;
-  supervisor.spawn(child);
-  supervisor.start_reaping();
-  {
-    std::unique_lock lock(mutex);
-    ended.wait(lock, [&] { return sbatch_end.has_value(); });
-    result.interrupted = interrupted;
-  }
-  result.job_id = submitted_job_id(sbatch_end->tail);
-  result.sbatch_exit = sbatch_end->exit_code;
-  if (result.job_id.empty()) {
-    std::string said;
-    for (const std::string& line : sbatch_end->tail) said += "\n  " + line;
+  // sbatch's output (the job id first) into sbatch-K.log and its last lines.
+  // A signal while it waits stops the wait (sbatch --wait ends on SIGTERM),
+  // not the array: the sweep then says how to stop or collect it.
+  const ChildExit end = run_slurm_command(sbatch, args, folder + "/sbatch-" + k + ".log", signals, &result.interrupted);
+  result.job_id = submitted_job_id(end.tail);
+  result.sbatch_exit = end.exit_code;
+  if (result.job_id.empty())
     throw SlurmRefused("--slurm: sbatch refused the job array (" +
-                       (sbatch_end->signal != 0 ? "killed by " + signal_name(sbatch_end->signal)
-                                          : "exit " + std::to_string(sbatch_end->exit_code)) +
-                       "; " + shell_line(argv) +
-                       "):" + (said.empty() ? std::string(" it printed nothing") : said));
-  }
+                       (end.signal != 0 ? "killed by " + signal_name(end.signal) : "exit " + std::to_string(end.exit_code)) +
+                       "; " + shell_line(argv) + "):" + slurm_said(end));
   record.push_back({{"submission", result.number},
                     {"job_id", result.job_id},
                     {"tasks", task_lines.size()},

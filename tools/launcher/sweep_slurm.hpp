@@ -10,9 +10,11 @@
 ///     DIR/slurm/task-K-<i>.out   what array task i printed beside its run's launcher.log
 ///
 /// and, once sbatch accepted the array, appends {submission, job_id, runs,
-/// sbatch command} to DIR/slurm/submissions.json. sbatch is started through
-/// the ProcessSupervisor with absolute paths only, so the job can start on
-/// any node that shares the file system. The pure parts (the script, the
+/// sbatch command} to DIR/slurm/submissions.json. A submission is refused
+/// while an array recorded there is still pending or running (squeue): its
+/// runs would run twice. sbatch and squeue are started through the
+/// ProcessSupervisor; the files use absolute paths only, so the job can
+/// start on any node that shares the file system. The pure parts (the script, the
 /// sbatch command line, the job id in sbatch's output) are separate for
 /// tests.
 #pragma once
@@ -69,8 +71,9 @@ struct SlurmSubmission {
 /// `task_lines` (one shell line per array task, `run_ids` in the same
 /// order), submits it with sbatch and, with options.wait, waits until the
 /// array ended; a SIGINT/SIGTERM meanwhile stops the wait, not the array.
-/// Throws SlurmRefused (nothing was submitted), OutputError (a file could
-/// not be written) or Error (sbatch could not be spawned).
+/// Throws SlurmRefused (nothing was submitted: sbatch refused, or an array
+/// submitted before is still active, or squeue cannot tell), OutputError (a
+/// file could not be written) or Error (sbatch could not be spawned).
 SlurmSubmission submit_slurm_array(const std::string& sweep_dir, const std::vector<std::string>& task_lines,
                                    const std::vector<std::string>& run_ids, const SlurmOptions& options,
                                    SignalWatcher* signals);
