@@ -137,6 +137,12 @@ std::optional<LoggedEnd> logged_end(const std::string& log_path) {
   return LoggedEnd{-1, "no end recorded (the run was killed, or is still running): " + failure_line(tail)};
 }
 
+/// The wall time a completed run's summary.json states (0 without one).
+double summary_wall_s(const sweep::PlannedRun& run) {
+  const nlohmann::json s = nlohmann::json::parse(read_text(run.out_dir + "/summary.json"), nullptr, false);
+  return s.is_object() ? s.value("wall_time_s", 0.0) : 0.0;
+}
+
 /// What became of a run of the plan.
 struct Outcome {
   enum class State { kPending, kSkipped, kSucceeded, kFailed, kNotRun } state = State::kPending;
@@ -148,6 +154,7 @@ struct Outcome {
 }  // namespace
 
 int sweep_scenarios(const SweepOptions& options) {
+  const auto call_started = Clock::now();  // the final line's time: --slurm --wait waits before the runs' clock starts
   // 1. The plan; every cell of every scenario is validated before anything starts.
   sweep::SweepSpec spec;
   std::vector<sweep::GridCell> cells;
@@ -265,8 +272,7 @@ int sweep_scenarios(const SweepOptions& options) {
       expected[run.index] = resolved_scenario_yaml(spec.scenario_paths[run.scenario], run.overrides);
       if (sweep::run_is_complete(run, expected[run.index], spec.transport)) {
         outcomes[run.index].state = Outcome::State::kSkipped;
-        const nlohmann::json s = nlohmann::json::parse(read_text(run.out_dir + "/summary.json"), nullptr, false);
-        outcomes[run.index].wall_s = s.is_object() ? s.value("wall_time_s", 0.0) : 0.0;
+        outcomes[run.index].wall_s = summary_wall_s(run);
       }
     }
   } catch (const OutputError& e) {
@@ -381,8 +387,7 @@ int sweep_scenarios(const SweepOptions& options) {
       // The array of this call (--slurm --wait) completed it.
       if (options.slurm && sweep::run_is_complete(runs[r], expected[r], spec.transport)) {
         outcomes[r].state = Outcome::State::kSucceeded;
-        const nlohmann::json s = nlohmann::json::parse(read_text(runs[r].out_dir + "/summary.json"), nullptr, false);
-        outcomes[r].wall_s = s.is_object() ? s.value("wall_time_s", 0.0) : 0.0;
+        outcomes[r].wall_s = summary_wall_s(runs[r]);
         continue;
       }
       const std::optional<LoggedEnd> end = logged_end(runs[r].out_dir + "/launcher.log");
@@ -571,7 +576,8 @@ int sweep_scenarios(const SweepOptions& options) {
   std::fprintf(stderr,
                "resbed sweep: %zu runs: %zu ok (%zu complete before this call), %zu failed, %zu not run; %.1f s\n"
                "resbed sweep: tables in %s/{runs.csv,runs.json,aggregate.csv}\n",
-               total, ok_count, skipped, failed_count, not_run, elapsed(), spec.out_dir.c_str());
+               total, ok_count, skipped, failed_count, not_run,
+               std::chrono::duration<double>(Clock::now() - call_started).count(), spec.out_dir.c_str());
   return ok_count == total ? 0 : 1;
 }
 
