@@ -2,11 +2,14 @@
 
 #include <algorithm>
 #include <array>
+#include <set>
+#include <utility>
 #include <fstream>
 #include <iterator>
 #include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
 
+#include "attacker/counter_floor.hpp"
 #include "resbed/errors.hpp"
 #include "resbed/output_file.hpp"
 
@@ -61,6 +64,14 @@ class AttackerNode final : public LockstepNode {
       sent_[i] = 0;
     }
     if (pacing_agents_.empty()) pacing_agents_ = all_agents_;  // a plant without inputs
+    all_decided_ = CounterFloor(all_agents_.size());
+    pacing_decided_ = CounterFloor(pacing_agents_.size());
+    for (int32_t i : pacing_agents_) paces_.insert(i);
+    for (int j = 1; j <= agents_; ++j) {
+      if (!owns(j)) continue;
+      for (int32_t i : senders_to_.at(j)) receivers_of_[i].push_back(j);
+      frame_candidates_.insert(j);
+    }
     for (const auto& attack : pipeline_.attacks()) attack_counts_[attack->name()];
   }
 
@@ -362,6 +373,8 @@ class AttackerNode final : public LockstepNode {
       outbox(m.header.delivery_step, m.sensor).measurements.push_back(std::move(m));
     }
     ++measured_;
+    for (int j = 1; j <= agents_; ++j)
+      if (owns(j)) frame_candidates_.insert(j);
   }
 
   /// Phase (b), for one agent: its messages and actuation of step
@@ -401,7 +414,11 @@ class AttackerNode final : public LockstepNode {
       a.header.delivery_step = sample.delivery_step;
       outbox(a.header.delivery_step, node_id::kPlant).actuations.push_back(std::move(a));
     }
+    all_decided_.step_up(k);
+    if (paces_.contains(sender)) pacing_decided_.step_up(k);
     ++decided_[sender];
+    if (auto it = receivers_of_.find(sender); it != receivers_of_.end())
+      frame_candidates_.insert(it->second.begin(), it->second.end());
   }
 
   /// Agent j's frame of delivery step s can hold the measurements of s and
@@ -418,10 +435,10 @@ class AttackerNode final : public LockstepNode {
   /// without inputs gets it once every agent's frame of s - 1 is decided:
   /// its frames are then only the pace that keeps it a few steps ahead.
   bool plant_frame_ready(uint32_t s) const {
-    return s <= steps_ && decided_through(pacing_agents_, s);
+    return s <= steps_ && pacing_decided_.floor() >= s;
   }
 
-  bool step_decided(uint32_t k) const { return measured_ > k && decided_through(all_agents_, k + 1); }
+  bool step_decided(uint32_t k) const { return measured_ > k && all_decided_.floor() >= k + 1; }
 
   /// Every one of `agents` has its frames of steps < `steps` decided.
   bool decided_through(const std::vector<int32_t>& agents, uint32_t steps) const {
@@ -436,9 +453,11 @@ class AttackerNode final : public LockstepNode {
   bool send_ready_frames() {
     const bool plant_waits = measured_ <= plant_sent_ && plant_frames_.empty();
     bool taken = plant_waits && send_ready_plant_frames();
-    for (int j = 1; j <= agents_; ++j)
-      if (owns(j))
-        while (agent_frame_ready(j, sent_[j])) send_frame(sent_[j]++, j);
+    // Only a receiver whose frame a decision since the last pass concerns
+    // can have one ready (frame_candidates_), in the order of all of them.
+    const std::set<int32_t> candidates = std::exchange(frame_candidates_, {});
+    for (int32_t j : candidates)
+      while (agent_frame_ready(j, sent_[j])) send_frame(sent_[j]++, j);
     taken = send_ready_plant_frames() || taken;
     return taken;
   }
@@ -574,6 +593,15 @@ class AttackerNode final : public LockstepNode {
   /// Whose frames of s - 1 the plant's frame of s waits for: the agents with
   /// an actuation link, or every agent for a plant without inputs.
   std::vector<int32_t> pacing_agents_;
+  std::set<int32_t> paces_;              ///< pacing_agents_, for lookup
+  CounterFloor all_decided_{0};          ///< floor of decided_ over all agents
+  CounterFloor pacing_decided_{0};       ///< floor of decided_ over pacing_agents_
+  /// Agent i -> the receivers (this middlebox's) whose frames i's can hold
+  /// samples for: the inverse of senders_to_.
+  std::map<int32_t, std::vector<int32_t>> receivers_of_;
+  /// The receivers that may have a frame ready: every one after the plant's
+  /// frame of a step is decided, the receivers of i after i's.
+  std::set<int32_t> frame_candidates_;
   uint32_t completed_ = 0;  ///< steps whose samples are decided, frames sent and rows written
   uint32_t measured_ = 0;   ///< steps whose plant frame is decided (phase a)
   std::map<int32_t, uint32_t> decided_;  ///< agent -> steps whose frame is decided (phase b)

@@ -5,6 +5,7 @@
 // with the flagship's ring of four agents (1-2, 2-3, 3-4, 4-1).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -12,6 +13,7 @@
 #include <sstream>
 
 #include "attacker/attacker_node.hpp"
+#include "attacker/counter_floor.hpp"
 #include "inproc/inproc_transport.hpp"
 #include "resbed/lockstep.hpp"
 #include "resbed/scenario.hpp"
@@ -330,6 +332,30 @@ TEST_F(MiddleboxEarlyFrames, AnEarlyFrameThatCannotBeIsAnError) {
   EXPECT_THROW(early_plant_frame(1, 0.0), RunError);  // a second one
   EXPECT_THROW(plant_frame(1), RunError);             // the plant's frame while its early one waits
 }
+
+// The middlebox's "all of these agents decided through step s" (counter_floor.hpp).
+TEST(CounterFloor, IsTheLeastCounterAsCountersStepUp) {
+  CounterFloor floor(3);
+  std::vector<uint32_t> counters(3, 0);
+  EXPECT_EQ(floor.floor(), 0u);
+  auto step = [&](int i) {
+    floor.step_up(counters[i]++);
+    EXPECT_EQ(floor.floor(), *std::min_element(counters.begin(), counters.end()));
+  };
+  step(0);  // 1 0 0
+  step(0);  // 2 0 0
+  step(2);  // 2 0 1
+  EXPECT_EQ(floor.floor(), 0u);
+  step(1);  // 2 1 1
+  EXPECT_EQ(floor.floor(), 1u);
+  step(1);
+  step(2);  // 2 2 2
+  EXPECT_EQ(floor.floor(), 2u);
+  for (int k = 0; k < 100; ++k) step(k % 3);
+  EXPECT_THROW(floor.step_up(0), std::logic_error);  // no counter is at 0 any more
+}
+
+TEST(CounterFloor, OfNoCountersBoundsNothing) { EXPECT_EQ(CounterFloor(0).floor(), UINT32_MAX); }
 
 }  // namespace
 }  // namespace resbed
