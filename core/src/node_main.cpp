@@ -179,6 +179,7 @@ int node_main(int argc, char** argv, Role role, const NodeFactory& factory) {
       }
     }
     options.participant_index_limit = participant_index_limit(participants);
+    options.run_nodes = lockstep_node_count(*scenario);
     transport = make_transport(backend, options);
     // From here a signal stops the node in order: its inbox closes, the wait
     // in progress (discovery included) returns, traces and stats are kept.

@@ -18,6 +18,12 @@ int dds_participant_count(const Scenario& scenario) {
   return layout.agent_processes() + kPlant + kMiddlebox * layout.middleboxes() + kCoordinator + outsiders;
 }
 
+int lockstep_node_count(const Scenario& scenario) {
+  constexpr int kPlant = 1, kCoordinator = 1;
+  const ProcessLayout layout(scenario.agent_count(), scenario.deployment.processes);
+  return kPlant + layout.middleboxes() + scenario.agent_count() + kCoordinator;
+}
+
 int participant_index_limit(int participants) { return std::max(participants, 1) + kParticipantIndexHeadroom; }
 
 namespace {

@@ -1,5 +1,7 @@
 #include "resbed/qos.hpp"
 
+#include <algorithm>
+
 namespace resbed {
 
 // The one QoS table of resbed (see docs/lockstep.md for why).
@@ -60,6 +62,15 @@ TopicQos topic_qos(Topic topic) {
   qos.data_sharing = false;
   if (topic == Topic::kReady) qos.durability = Durability::kTransientLocal;
   return qos;
+}
+
+std::chrono::microseconds run_heartbeat(std::chrono::microseconds table_period, int nodes) {
+  if (nodes <= kNodesAtTablePeriod) return table_period;
+  return std::chrono::microseconds(table_period.count() * nodes / kNodesAtTablePeriod);
+}
+
+int repair_run_size(const TransportOptions& options) {
+  return std::max(options.run_nodes, options.participant_index_limit - kParticipantIndexHeadroom);
 }
 
 }  // namespace resbed

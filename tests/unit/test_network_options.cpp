@@ -13,6 +13,8 @@
 #include "resbed/run_permissions.hpp"
 #include "resbed/security_material.hpp"
 #include "resbed/participant_budget.hpp"
+#include "resbed/qos.hpp"
+#include "resbed/scenario.hpp"
 
 namespace resbed {
 namespace {
@@ -103,6 +105,36 @@ TEST(ParticipantBudget, TooManyParticipantsForTheDomainNameTheLimitAndTheWayOut)
   EXPECT_NE(why.find("use --domain 231 or lower"), std::string::npos) << why;
   // The former fixed limit of 32 indices no longer applies: 40 agents fit domain 232's neighbour.
   EXPECT_EQ(participant_port_problem(231, 43), "");
+}
+
+TEST(ParticipantBudget, NodesCountEveryAgentWhereParticipantsCountProcesses) {
+  Scenario flagship = load_scenario(std::string(RESBED_SOURCE_DIR) + "/scenarios/grid_luenberger.yaml");
+  EXPECT_EQ(lockstep_node_count(flagship), 4 + 3);  // 4 agents, plant, middlebox, coordinator
+  EXPECT_EQ(dds_participant_count(flagship), 4 + 3);
+  flagship.deployment.processes = ProcessOptions{4, 2};  // one agent process, two middleboxes
+  EXPECT_EQ(lockstep_node_count(flagship), 4 + 4);
+  EXPECT_EQ(dds_participant_count(flagship), 1 + 4);
+}
+
+// Repair timing against the run's size (qos.hpp run_heartbeat).
+TEST(RepairTiming, TheTablesHeartbeatUpToTwelveNodesAndInProportionBeyond) {
+  const std::chrono::microseconds table{1000};
+  EXPECT_EQ(run_heartbeat(table, 1), table);
+  EXPECT_EQ(run_heartbeat(table, kNodesAtTablePeriod), table);
+  EXPECT_EQ(run_heartbeat(table, 24), 2 * table);
+  EXPECT_EQ(run_heartbeat(table, 132), 11 * table);  // 128 agents grouped: 11 ms
+  EXPECT_EQ(run_heartbeat(std::chrono::microseconds(600), 43), std::chrono::microseconds(2150));
+}
+
+TEST(RepairTiming, ARunSizesFromItsNodesOrElseFromItsParticipants) {
+  TransportOptions options;
+  options.participant_index_limit = participant_index_limit(12);  // 8 agent processes of 16 agents, 2 middleboxes, ...
+  options.run_nodes = 132;
+  EXPECT_EQ(repair_run_size(options), 132);
+  options.run_nodes = 0;  // not told (a test, a tool): the participants
+  EXPECT_EQ(repair_run_size(options), 12);
+  options.participant_index_limit = kDefaultParticipantIndexLimit;
+  EXPECT_EQ(repair_run_size(options), kDefaultParticipantIndexLimit - kParticipantIndexHeadroom);
 }
 
 }  // namespace

@@ -409,6 +409,7 @@ int run_one(const RunOptions& requested, SignalWatcher& watcher) {
     coordinator_options.security->log_file = dds_security_log_path(out_dir, "coordinator");
   }
   coordinator_options.participant_index_limit = participant_index_limit(participants);
+  coordinator_options.run_nodes = lockstep_node_count(scenario);
   const std::string coordinator_backend =
       options.transport == "mixed" ? "cyclone" : options.transport;
   std::unique_ptr<Transport> coordinator_transport;

@@ -48,6 +48,11 @@ inline constexpr int kDefaultParticipantIndexLimit = 32;
 /// deployment.agents_per_process agents) and the launcher's coordinator.
 int dds_participant_count(const Scenario& scenario);
 
+/// The lockstep nodes of a run: the plant, every middlebox, every agent
+/// (hosted or not) and the coordinator. What the run's traffic grows with
+/// (TransportOptions::run_nodes), where the participants count processes.
+int lockstep_node_count(const Scenario& scenario);
+
 /// Participant indices 0..limit-1 a run of `participants` participants
 /// allows per host: participants + kParticipantIndexHeadroom.
 int participant_index_limit(int participants);

@@ -46,4 +46,30 @@ struct TopicQos {
 /// The QoS profile of a topic (identical for writers and readers).
 TopicQos topic_qos(Topic topic);
 
+/// The socket send and receive buffers a DDS participant asks for (Fast DDS;
+/// Cyclone asks for 1 MiB of receive buffer by itself): a step's burst of
+/// frames to one middlebox of a large run must fit. The kernel grants at
+/// most net.core.rmem_max / wmem_max.
+inline constexpr std::size_t kSocketBufferBytes = std::size_t{4} << 20;
+
+/// The run size up to which the table's heartbeat periods hold: every
+/// committed scenario has fewer lockstep nodes (the flagship 7).
+inline constexpr int kNodesAtTablePeriod = 12;
+
+/// The heartbeat period (Fast DDS's per writer, Cyclone's per domain) in a
+/// run of `nodes` lockstep nodes (plant, middleboxes, agents, coordinator):
+///   period(nodes) = table_period                              nodes <= 12
+///                 = table_period * nodes / 12                 beyond,
+/// so the heartbeats the whole run sends per second grow with its size
+/// instead of with its square (every writer with unacknowledged data
+/// heartbeats every period to every matched reader; at the table's period
+/// a run of 128 agents spends most of its datagrams on heartbeats,
+/// docs/performance.md "Scale"). Loss repair gets slower by the same factor.
+std::chrono::microseconds run_heartbeat(std::chrono::microseconds table_period, int nodes);
+
+/// The run size a transport sizes its repair timing from: the run's lockstep
+/// nodes (TransportOptions::run_nodes), or for a transport not told them
+/// the participants its index limit was sized for, whichever is larger.
+int repair_run_size(const TransportOptions& options);
+
 }  // namespace resbed

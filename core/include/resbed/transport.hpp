@@ -227,6 +227,11 @@ struct TransportOptions {
   /// MaxAutoParticipantIndex, Fast DDS's unicast discovery peer range and
   /// port mutation tries (ignored by inproc).
   int participant_index_limit = kDefaultParticipantIndexLimit;
+  /// The run's lockstep nodes (plant, middleboxes, agents, coordinator;
+  /// lockstep_node_count()): the heartbeat periods grow with it beyond 12
+  /// (qos.hpp run_heartbeat). 0: not told; the participant count is taken.
+  /// Ignored by inproc.
+  int run_nodes = 0;
   /// With security off, who may write what (Transport::deliver_from): the
   /// nodes of a run set it from the roles (lockstep.hpp legitimate_writer);
   /// empty: every sample is delivered unchecked. Ignored by inproc.

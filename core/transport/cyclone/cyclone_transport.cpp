@@ -166,7 +166,10 @@ DomainRepair domain_repair() {
 ///    below has the default limit 32.
 ///  - Internal: the repair timing of topic_qos() (domain_repair()):
 ///    HeartbeatInterval = the heartbeat period (longer in a run of more
-///    than 12 participants, scaled_heartbeat()), also its minimum for
+///    than 12 nodes, qos.hpp run_heartbeat(): at 600 us, a 40-agent run of
+///    43 participants never finished discovery within 90 s on 2 cores, and
+///    128 agents grouped in 8 processes sent 1000 datagrams a step, 60%
+///    of them repair traffic; docs/performance.md "Scale"), also its minimum for
 ///    periodic (minsched) and asynchronous (min) heartbeats, so a writer with
 ///    unacknowledged data heartbeats every period; NackDelay = the reader's
 ///    heartbeat response delay (Cyclone answers a heartbeat that requires an
@@ -210,26 +213,11 @@ std::string peers_xml(const ResolvedNetwork& network) {
   return xml;
 }
 
-/// The heartbeat period of a domain of `participant_index_limit` indices:
-/// the table's period up to 12 participants (every committed scenario), and
-/// beyond that longer in proportion to the participants, so the heartbeats
-/// a writer sends its matched readers per second stay those of a
-/// 12-participant run. At 600 us, a 40-agent run (43 participants) never
-/// finished discovery within 90 s on 2 cores: every reliable writer with
-/// unacknowledged data (the discovery writers too) heartbeats every period
-/// to every reader, which starves the processes that should acknowledge
-/// (2 ms and 5 ms finished, docs/performance.md "Scale").
-std::chrono::microseconds scaled_heartbeat(std::chrono::microseconds heartbeat, int participant_index_limit) {
-  constexpr int kParticipantsAtTablePeriod = 12;
-  const int participants = participant_index_limit - kParticipantIndexHeadroom;
-  if (participants <= kParticipantsAtTablePeriod) return heartbeat;
-  return std::chrono::microseconds(heartbeat.count() * participants / kParticipantsAtTablePeriod);
-}
-
-std::string default_config_xml(const ResolvedNetwork& network, int participant_index_limit, const std::string& security_log) {
+std::string default_config_xml(const ResolvedNetwork& network, int participant_index_limit, int run_size,
+                               const std::string& security_log) {
   const int max_participant_index = std::max(participant_index_limit, 1) - 1;
   const DomainRepair repair = domain_repair();
-  const long hb = static_cast<long>(scaled_heartbeat(repair.heartbeat, participant_index_limit).count());
+  const long hb = static_cast<long>(run_heartbeat(repair.heartbeat, run_size).count());
   const char* multicast = network.multicast ? "true" : "false";
   std::ostringstream xml;
   xml << "<CycloneDDS><Domain Id=\"any\">"
@@ -267,17 +255,19 @@ std::string default_config_xml(const ResolvedNetwork& network, int participant_i
 /// string or a "file://..." URI, anything dds_create_domain accepts). The
 /// replacement is taken as is: it is then the expert's responsibility to keep
 /// all traffic on loopback. CYCLONEDDS_URI is ignored by this backend.
-std::string cyclone_config_xml(const ResolvedNetwork& network, int participant_index_limit, const std::string& security_log) {
+std::string cyclone_config_xml(const ResolvedNetwork& network, int participant_index_limit, int run_size,
+                               const std::string& security_log) {
   if (const char* env = std::getenv("RESBED_CYCLONE_CONFIG"); env != nullptr && *env != '\0') return env;
-  return default_config_xml(network, participant_index_limit, security_log);
+  return default_config_xml(network, participant_index_limit, run_size, security_log);
 }
 
 /// One Cyclone domain instance of this process, shared by all transports
 /// with the same domain id; deleted with the last one.
 class DomainOwner {
  public:
-  DomainOwner(int domain_id, const ResolvedNetwork& network, int participant_index_limit, const std::string& security_log) {
-    const std::string config = cyclone_config_xml(network, participant_index_limit, security_log);
+  DomainOwner(int domain_id, const ResolvedNetwork& network, int participant_index_limit, int run_size,
+              const std::string& security_log) {
+    const std::string config = cyclone_config_xml(network, participant_index_limit, run_size, security_log);
     const dds_entity_t domain = dds_create_domain(static_cast<dds_domainid_t>(domain_id), config.c_str());
     if (domain < 0)
       fail("dds_create_domain(" + std::to_string(domain_id) + ") with participant indices 0.." +
@@ -290,6 +280,7 @@ class DomainOwner {
   /// The network and index limit of the first transport of a domain
   /// configure it (a process has one network and one run).
   static std::shared_ptr<DomainOwner> acquire(int domain_id, const NetworkOptions& options, int participant_index_limit,
+                                              int run_size,
                                               const std::string& security_log) {
     Registry& registry = Registry::instance();
     std::unique_lock lock(registry.mutex);
@@ -301,7 +292,7 @@ class DomainOwner {
       // the same id can only be created once that is finished.
       registry.erased.wait(lock);
     }
-    std::shared_ptr<DomainOwner> created(new DomainOwner(domain_id, resolve_network(options), participant_index_limit, security_log), [domain_id](DomainOwner* owner) {
+    std::shared_ptr<DomainOwner> created(new DomainOwner(domain_id, resolve_network(options), participant_index_limit, run_size, security_log), [domain_id](DomainOwner* owner) {
       Registry& reg = Registry::instance();
       delete owner;  // dds_delete(domain) outside the lock
       std::lock_guard guard(reg.mutex);
@@ -398,6 +389,7 @@ class CycloneTransport final : public Transport {
  public:
   explicit CycloneTransport(const TransportOptions& options)
       : options_(options), domain_(DomainOwner::acquire(options.domain_id, options.network, options.participant_index_limit,
+                                   repair_run_size(options),
                                    options.security ? options.security->log_file : std::string())) {
     QosPtr qos = make_qos("participant " + options.participant);
     dds_qset_entity_name(qos.get(), options.participant.c_str());

@@ -188,6 +188,14 @@ dds::DomainParticipantQos participant_qos(const TransportOptions& options) {
   // participant_budget.hpp), the same as Cyclone's MaxAutoParticipantIndex + 1.
   const auto index_limit = static_cast<uint32_t>(std::max(options.participant_index_limit, 1));
   udp->maxInitialPeersRange = index_limit;
+  // Socket buffers of kSocketBufferBytes (qos.hpp), as Cyclone asks for
+  // (its default: 1 MiB and more): at the OS default (Debian: 208 KiB) a
+  // middlebox of 128 agents grouped 16 per process overflowed its receive
+  // buffer with every step's burst (UdpRcvbufErrors: 18% of the datagrams),
+  // and each lost frame waited for a heartbeat. The kernel caps the request
+  // at net.core.rmem_max / wmem_max (docs/hosts.md "Socket buffers").
+  udp->receiveBufferSize = static_cast<uint32_t>(kSocketBufferBytes);
+  udp->sendBufferSize = static_cast<uint32_t>(kSocketBufferBytes);
   qos.transport().use_builtin_transports = false;
   qos.transport().user_transports.clear();
   qos.transport().user_transports.push_back(udp);
@@ -270,11 +278,14 @@ eprosima::fastrtps::Duration_t duration_of(std::chrono::microseconds us) {
 // on, so RELIABLE keeps its meaning. The history of a frame topic is sized
 // from the actual samples (dynamic reusable payloads), not from the type's
 // maximum size.
-dds::DataWriterQos writer_qos(Topic topic) {
+// The heartbeat period grows with a run of more than 12 nodes
+// (run_heartbeat(), qos.hpp): 128 agents grouped in 8 processes at the
+// table's 1 ms spent 340 ms a step, most of it on heartbeats.
+dds::DataWriterQos writer_qos(Topic topic, int run_size) {
   const resbed::TopicQos& profile = topic_spec(topic).qos;
   dds::DataWriterQos qos;
   apply_topic_qos(qos, profile);
-  eprosima::fastrtps::Duration_t period = duration_of(profile.heartbeat);
+  eprosima::fastrtps::Duration_t period = duration_of(run_heartbeat(profile.heartbeat, run_size));
   if (period.seconds == 0 && period.nanosec == 0) period.nanosec = 1000000;  // never 0
   qos.reliable_writer_qos().times.heartbeatPeriod = period;
   qos.reliable_writer_qos().times.nackResponseDelay = duration_of(profile.nack_response_delay);
@@ -402,6 +413,7 @@ class FastDdsTransport final : public Transport {
 
   std::string participant_name_;
   bool secured_ = false;
+  int run_size_ = 0;  ///< repair_run_size(): sizes the writers' heartbeat period
   std::chrono::steady_clock::time_point created_ = std::chrono::steady_clock::now();
   ParticipantListener participant_listener_{*this};
   std::mutex names_mutex_;
@@ -425,7 +437,8 @@ class FastDdsTransport final : public Transport {
 
 FastDdsTransport::FastDdsTransport(const TransportOptions& options)
     : participant_name_(options.participant.empty() ? std::string("resbed") : options.participant),
-      secured_(options.security && options.security->mode != SecurityMode::kNone) {
+      secured_(options.security && options.security->mode != SecurityMode::kNone),
+      run_size_(repair_run_size(options)) {
   if (options.domain_id < 0 || options.domain_id > 232) {
     fail("participant '" + participant_name_ + "': domain id " + std::to_string(options.domain_id) +
          " out of range 0..232");
@@ -524,7 +537,7 @@ void FastDdsTransport::open(const std::vector<TopicKey>& writes, const std::vect
     }
     WriterEndpoint& endpoint = writers_[topic];
     endpoint.listener = std::make_unique<WriterListener>(*this, topic);
-    endpoint.writer = publisher_->create_datawriter(entity, writer_qos(topic.topic), endpoint.listener.get());
+    endpoint.writer = publisher_->create_datawriter(entity, writer_qos(topic.topic, run_size_), endpoint.listener.get());
     if (endpoint.writer == nullptr) fail("create_datawriter for " + describe(topic) + " failed");
   }
   for (const TopicKey& topic : reads) {
