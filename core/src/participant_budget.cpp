@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "resbed/qos.hpp"
 #include "resbed/registry.hpp"
 #include "resbed/scenario.hpp"
 
@@ -59,6 +60,16 @@ std::string participant_port_problem(int domain, int participants) {
   if (highest_domain >= 0)
     why += ": use --domain " + std::to_string(highest_domain) + " or lower";
   return why;
+}
+
+std::string socket_buffer_shortfall(int nodes, long long rmem_max) {
+  const auto wanted = static_cast<long long>(kSocketBufferBytes);
+  if (nodes <= kNodesAtTablePeriod || rmem_max >= wanted) return "";
+  return "net.core.rmem_max is " + std::to_string(rmem_max) + " bytes, below the " + std::to_string(wanted) +
+         " bytes of socket receive buffer resbed asks for: in a run of " + std::to_string(nodes) +
+         " nodes a middlebox's buffer can overflow with a step's frames (each lost frame is repaired after a "
+         "heartbeat, so the run is slower, not different); raise it with `sysctl -w net.core.rmem_max=" +
+         std::to_string(wanted) + "` (docs/hosts.md \"Socket buffers\")";
 }
 
 }  // namespace resbed

@@ -48,6 +48,8 @@ namespace resbed {
 //    RELIABLE/KEEP_ALL are untouched: this changes how fast repair happens,
 //    never whether it does. Cyclone configures heartbeats per domain, so its
 //    backend takes the shortest period and the shortest delays of this table.
+//    These are the periods of a run of up to 12 lockstep nodes; a larger run
+//    stretches both in proportion to its nodes (run_heartbeat() below).
 //  - Fast DDS data sharing off, so both vendors take the same network path.
 TopicQos topic_qos(Topic topic) {
   TopicQos qos;

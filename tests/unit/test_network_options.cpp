@@ -116,6 +116,16 @@ TEST(ParticipantBudget, NodesCountEveryAgentWhereParticipantsCountProcesses) {
   EXPECT_EQ(dds_participant_count(flagship), 1 + 4);
 }
 
+TEST(ParticipantBudget, ALargeRunOnSmallSocketBuffersIsWarnedWithTheWayOut) {
+  const long long debian_default = 212992;
+  EXPECT_EQ(socket_buffer_shortfall(7, debian_default), "");  // the flagship: never warned
+  EXPECT_EQ(socket_buffer_shortfall(132, static_cast<long long>(kSocketBufferBytes)), "");
+  const std::string why = socket_buffer_shortfall(132, debian_default);
+  EXPECT_NE(why.find("net.core.rmem_max is 212992 bytes"), std::string::npos) << why;
+  EXPECT_NE(why.find("132 nodes"), std::string::npos) << why;
+  EXPECT_NE(why.find("sysctl -w net.core.rmem_max=4194304"), std::string::npos) << why;
+}
+
 // Repair timing against the run's size (qos.hpp run_heartbeat).
 TEST(RepairTiming, TheTablesHeartbeatUpToTwelveNodesAndInProportionBeyond) {
   const std::chrono::microseconds table{1000};

@@ -9,6 +9,7 @@
 #include <ctime>
 #include <filesystem>
 #include <iostream>
+#include <fstream>
 #include <limits>
 #include <map>
 #include <mutex>
@@ -165,6 +166,15 @@ class FailureLatch {
 }  // namespace
 
 namespace {
+/// This kernel's net.core.rmem_max in bytes; unreadable: the largest value
+/// (no warning can be given then).
+long long kernel_rmem_max() {
+  std::ifstream in("/proc/sys/net/core/rmem_max");
+  long long bytes = 0;
+  if (!(in >> bytes)) return std::numeric_limits<long long>::max();
+  return bytes;
+}
+
 /// Claims the run directory `out_dir` into `lock` (run_directory.hpp);
 /// returns 0, or the exit code after printing why not (2: refused or in
 /// use, nothing written; 1: it cannot be created).
@@ -345,6 +355,8 @@ int run_one(const RunOptions& requested, SignalWatcher& watcher) {
       std::fprintf(stderr, "resbed: --domain: %s\n", why.c_str());
       return 2;
     }
+    if (const std::string why = socket_buffer_shortfall(lockstep_node_count(scenario), kernel_rmem_max()); !why.empty())
+      std::fprintf(stderr, "resbed: warning: %s\n", why.c_str());
     try {
       claim.emplace(DomainClaim::claim(options.domain, highest_domain_for(participants)));
     } catch (const DomainInUse& e) {

@@ -68,4 +68,13 @@ int highest_domain_for(int participants);
 /// domain 232)".
 std::string participant_port_problem(int domain, int participants);
 
+/// Empty when a run of `nodes` lockstep nodes gets the socket receive
+/// buffers resbed asks for (qos.hpp kSocketBufferBytes) from a kernel whose
+/// net.core.rmem_max is `rmem_max` bytes, or is small enough not to need
+/// them (at most kNodesAtTablePeriod nodes); otherwise a warning naming the
+/// limit and how to raise it. A burst of a step's frames to one middlebox
+/// then overflows its buffer: the run stays correct (RELIABLE repairs every
+/// loss) but slower, each lost frame waiting for a heartbeat.
+std::string socket_buffer_shortfall(int nodes, long long rmem_max);
+
 }  // namespace resbed
