@@ -83,6 +83,12 @@ WriterRule legitimate_writer_of(const ProcessLayout& layout) {
   };
 }
 
+std::set<std::string> run_participant_names(const ProcessLayout& layout) {
+  std::set<std::string> names{node_name(Role::kCoordinator)};
+  for (const std::string& name : layout.process_names()) names.insert(name);
+  return names;
+}
+
 Endpoints endpoints_in(const ProcessLayout& layout, Role role, int index) {
   const int n = layout.agent_count(), p = layout.agent_processes(), m = layout.middleboxes();
   Endpoints e;

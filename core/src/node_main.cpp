@@ -164,6 +164,10 @@ int node_main(int argc, char** argv, Role role, const NodeFactory& factory) {
     // A forged sample must be visible (with security off nothing else stops
     // it): every sample is checked against the role that writes its topic.
     options.legitimate_writer = legitimate_writer_of(ProcessLayout(scenario->agent_count(), scenario->deployment.processes));
+    // Only the run's own endpoints count as its matches: an outsider's reader
+    // or writer on a run topic must not let this process declare itself ready
+    // before its link's partner is matched (docs/security.md).
+    options.run_participants = run_participant_names(ProcessLayout(scenario->agent_count(), scenario->deployment.processes));
     // A secured run: the launcher wrote this participant's identity and
     // permissions into the run directory (security.hpp).
     if (scenario->security.mode != SecurityMode::kNone) {

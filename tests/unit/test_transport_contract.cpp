@@ -4,7 +4,8 @@
 /// message type round-trips with equal fields; KEEP_ALL/RELIABLE delivers a
 /// burst in order; Ready reaches a late joiner (TRANSIENT_LOCAL);
 /// receiver-qualified topics reach only their reader; writes are checked;
-/// wait_matched() times out naming the participant, the topics and the counts.
+/// wait_matched() times out naming the participant, the topics and the counts,
+/// and counts only the run's participants' endpoints when it knows them.
 ///
 /// Run it in a private network namespace (multicast on lo) and on the plain
 /// host loopback; ctest runs it as is.
@@ -310,6 +311,48 @@ TEST_P(TransportContract, ASecondWriterOfTheSameNameFailsTheReader) {
   EXPECT_NE(what.find("topic 'resbed_frame_delivered_to_1': step 5: a sample from foreign writer "), std::string::npos)
       << what;
   EXPECT_NE(what.find("(a second writer that calls itself 'attacker'; its first writer is "), std::string::npos) << what;
+}
+
+/// With the run's participants given (TransportOptions::run_participants, as
+/// every node of a run has) wait_matched() counts only their endpoints: an
+/// outsider's reader of a topic the node writes and its writer of a topic the
+/// node reads are matched, named in the timeout, and not counted; the run's
+/// own endpoints then complete the match. Across vendors too.
+TEST_P(TransportContract, AnOutsidersEndpointIsNoMatch) {
+  if (GetParam().writer == "inproc") GTEST_SKIP() << "inproc: no network, no outsider";
+  const TopicKey to1(Topic::kFrameDelivered, 1);
+  TransportOptions options{domain_, "agent-1", {}};
+  options.run_participants = {"agent-1", "attacker"};
+  auto node = make_transport(GetParam().reader, options);
+  node->open({Topic::kFrameSent}, {to1});
+  MatchExpectation expected;
+  expected.readers_per_written_topic[Topic::kFrameSent] = 1;
+  expected.writers_per_read_topic[to1] = 1;
+  auto outsider = writer("rogue");
+  outsider->open({to1}, {Topic::kFrameSent});
+  // Until the node has matched both endpoints of the outsider (each named once).
+  std::string what;
+  const auto deadline = std::chrono::steady_clock::now() + 10s;
+  auto named = [&] {
+    std::size_t count = 0;
+    for (auto at = what.find("rogue ("); at != std::string::npos; at = what.find("rogue (", at + 1)) ++count;
+    return count;
+  };
+  while (named() < 2 && std::chrono::steady_clock::now() < deadline) {
+    try {
+      node->wait_matched(expected, 100ms);
+      FAIL() << "the outsider's endpoints completed the match";
+    } catch (const TransportError& e) {
+      what = e.what();
+    }
+  }
+  EXPECT_NE(what.find("writer resbed_frame_sent: 0 of 1 matched readers (also matched, not counted: rogue ("),
+            std::string::npos) << what;
+  EXPECT_NE(what.find("reader resbed_frame_delivered_to_1: 0 of 1 matched writers (also matched, not counted: rogue ("),
+            std::string::npos) << what;
+  auto attacker = writer("attacker");
+  attacker->open({to1}, {Topic::kFrameSent});
+  EXPECT_NO_THROW(node->wait_matched(expected, 10s));
 }
 
 TEST_P(TransportContract, WaitMatchedWithoutPeerTimesOutNamingTopicsAndCounts) {

@@ -402,6 +402,7 @@ int run_one(const RunOptions& requested, SignalWatcher& watcher) {
   InprocBus bus;
   TransportOptions coordinator_options{domain, "coordinator", {}, {}};
   coordinator_options.network = deployment.network_of("coordinator");
+  coordinator_options.run_participants = run_participant_names(ProcessLayout(scenario.agent_count(), scenario.deployment.processes));
   if (scenario.security.mode != SecurityMode::kNone) {
     coordinator_options.security = security_files(security_dir(out_dir), "coordinator", scenario.security.mode);
     std::error_code ec;  // the log's folder; the children's logs come later

@@ -27,6 +27,7 @@
 #include <functional>
 #include <map>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -67,6 +68,10 @@ std::string legitimate_writer(const TopicKey& topic, const AnyMessage& message);
 /// an agent's frames, progress and Ready come from the participant of the
 /// process hosting it ("agents-1-8"). Equals legitimate_writer() for K = 1.
 WriterRule legitimate_writer_of(const ProcessLayout& layout);
+/// The participants of a run (the coordinator and layout.process_names()):
+/// the only ones whose endpoints count as a node's matches
+/// (TransportOptions::run_participants).
+std::set<std::string> run_participant_names(const ProcessLayout& layout);
 
 /// Topics a role writes and reads, and the matches it must see before it
 /// declares itself ready. Counts are lower bounds on remote endpoints.

@@ -21,6 +21,7 @@
 #include <memory>
 #include <mutex>
 #include <optional>
+#include <set>
 #include <string>
 #include <variant>
 #include <vector>
@@ -116,7 +117,8 @@ class Inbox {
 };
 
 /// How many remote endpoints each local endpoint must see before the
-/// process may declare itself ready.
+/// process may declare itself ready. With TransportOptions::run_participants
+/// only the endpoints of the run's own participants count.
 struct MatchExpectation {
   std::map<TopicKey, int> readers_per_written_topic;  ///< matched readers per local writer
   std::map<TopicKey, int> writers_per_read_topic;     ///< matched writers per local reader
@@ -156,8 +158,9 @@ class Transport {
   virtual void write(const TopicKey& topic, const AnyMessage& message) = 0;
 
   /// Blocks until every local endpoint has at least the expected number of
-  /// matched remote endpoints. Throws TransportError naming the topic and
-  /// the counts on timeout.
+  /// matched remote endpoints (of TransportOptions::run_participants, if
+  /// given: counts_toward_match()). Throws TransportError naming the topic
+  /// and the counts on timeout.
   virtual void wait_matched(const MatchExpectation& expectation, std::chrono::milliseconds timeout) = 0;
 
   /// Samples received on the topics opened for reading.
@@ -196,6 +199,15 @@ class Transport {
   /// sample is delivered unchecked.
   void deliver_from(const TopicKey& topic, Received received, const WriterIdentity& writer);
   void set_writer_rule(WriterRule rule) { writer_rule_ = std::move(rule); }
+  /// Match check (TransportOptions::run_participants): does a matched remote
+  /// endpoint of participant `participant` count in wait_matched()? Always
+  /// without a list; with one only if the name is on it (an outsider's, or a
+  /// not yet discovered participant's endpoint, does not).
+  bool counts_toward_match(const std::string& participant) const {
+    return run_participants_.empty() || run_participants_.count(participant) != 0;
+  }
+  bool match_check_on() const { return !run_participants_.empty(); }
+  void set_run_participants(std::set<std::string> names) { run_participants_ = std::move(names); }
 
  private:
   void refuse(std::exception_ptr failure);
@@ -206,6 +218,7 @@ class Transport {
   FailureHandler failure_handler_;
   std::exception_ptr refusal_;  ///< the first refused sample's failure (guarded by handler_mutex_)
   WriterRule writer_rule_;
+  std::set<std::string> run_participants_;
   std::mutex writers_mutex_;
   std::map<std::pair<TopicKey, std::string>, std::string> writers_;  ///< (topic, participant) -> its one writer GUID
 };
@@ -231,6 +244,13 @@ struct TransportOptions {
   /// nodes of a run set it from the roles (lockstep.hpp legitimate_writer);
   /// empty: every sample is delivered unchecked. Ignored by inproc.
   WriterRule legitimate_writer;
+  /// The names of the run's participants (the coordinator and
+  /// ProcessLayout::process_names()): wait_matched() counts a matched remote
+  /// endpoint only if its participant is one of them, so that an outsider's
+  /// reader or writer on a run topic never stands in for the run's endpoint
+  /// a node waits for (docs/security.md "An outsider's endpoint is no
+  /// match"). Empty: every matched endpoint counts. Ignored by inproc.
+  std::set<std::string> run_participants;
 };
 
 }  // namespace resbed

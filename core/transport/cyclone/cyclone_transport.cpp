@@ -407,8 +407,10 @@ class CycloneTransport final : public Transport {
         dds_create_participant(static_cast<dds_domainid_t>(options.domain_id), qos.get(), nullptr),
         "dds_create_participant(" + options.participant + ", domain " + std::to_string(options.domain_id) + ")"));
     set_writer_rule(options.legitimate_writer);
-    if (options.legitimate_writer) {
-      // The discovered participants (DCPSParticipant): who wrote a sample.
+    set_run_participants(options.run_participants);
+    if (options.legitimate_writer || !options.run_participants.empty()) {
+      // The discovered participants (DCPSParticipant): who wrote a sample,
+      // whose endpoint a match is.
       participants_ = EntityHandle(check(dds_create_reader(participant_.get(), DDS_BUILTIN_TOPIC_DCPSPARTICIPANT, nullptr, nullptr),
                                          "dds_create_reader(DCPSParticipant)"));
     }
@@ -479,6 +481,7 @@ class CycloneTransport final : public Transport {
       dds_entity_t entity;
       int expected;
       int current = 0;
+      std::string outsiders;  // matched endpoints that do not count (counted_matches)
     };
     std::vector<Wanted> wanted;
     for (const auto& [topic, count] : expectation.readers_per_written_topic) {
@@ -507,7 +510,17 @@ class CycloneTransport final : public Transport {
     auto satisfied = [&] {
       bool all = true;
       for (Wanted& w : wanted) {
-        if (w.writer) {
+        if (match_check_on()) {
+          // The statuses still reset the waitset's triggers.
+          if (w.writer) {
+            dds_publication_matched_status_t status;
+            check(dds_get_publication_matched_status(w.entity, &status), "dds_get_publication_matched_status");
+          } else {
+            dds_subscription_matched_status_t status;
+            check(dds_get_subscription_matched_status(w.entity, &status), "dds_get_subscription_matched_status");
+          }
+          w.current = counted_matches(w.entity, w.writer, w.topic, w.outsiders);
+        } else if (w.writer) {
           dds_publication_matched_status_t status;
           check(dds_get_publication_matched_status(w.entity, &status),
                 std::string("dds_get_publication_matched_status(") + topic_name(w.topic) + ")");
@@ -529,7 +542,7 @@ class CycloneTransport final : public Transport {
       const auto remaining = deadline - std::chrono::steady_clock::now();
       if (remaining <= std::chrono::steady_clock::duration::zero()) {
         std::vector<EndpointMatch> report;
-        for (const Wanted& w : wanted) report.push_back({w.topic, w.writer, w.current, w.expected, ""});
+        for (const Wanted& w : wanted) report.push_back({w.topic, w.writer, w.current, w.expected, w.outsiders});
         throw TransportError(match_timeout_message("cyclone", options_.participant + " (domain " +
                                                                   std::to_string(options_.domain_id) + ")",
                                                    timeout, report));
@@ -611,6 +624,64 @@ class CycloneTransport final : public Transport {
     return *found->second;
   }
 
+  /// The endpoints matched with `entity` (a writer: its readers; a reader:
+  /// its writers) that count toward a match (Transport::counts_toward_match:
+  /// those of the run's participants); the others go into `outsiders`
+  /// ("also matched, not counted: rogue-outsider (<guid>)").
+  int counted_matches(dds_entity_t entity, bool writer, const TopicKey& topic, std::string& outsiders) {
+    std::vector<dds_instance_handle_t> handles(8);
+    std::size_t matched = 0;
+    for (;;) {
+      const dds_return_t n = writer ? dds_get_matched_subscriptions(entity, handles.data(), handles.size())
+                                    : dds_get_matched_publications(entity, handles.data(), handles.size());
+      matched = static_cast<std::size_t>(check(n, std::string("dds_get_matched_endpoints(") + topic_name(topic) + ")"));
+      if (matched <= handles.size()) break;
+      handles.resize(matched);
+    }
+    int counted = 0;
+    outsiders.clear();
+    for (std::size_t i = 0; i < matched; ++i) {
+      auto known = matched_endpoints_.find(handles[i]);
+      if (known == matched_endpoints_.end()) {
+        dds_builtintopic_endpoint_t* endpoint = writer ? dds_get_matched_subscription_data(entity, handles[i])
+                                                       : dds_get_matched_publication_data(entity, handles[i]);
+        if (endpoint == nullptr) continue;  // no longer matched
+        const MatchedEndpoint found{guid_text(endpoint->key), participant_named(endpoint->participant_instance_handle)};
+        dds_builtintopic_free_endpoint(endpoint);
+        if (found.participant.empty()) {  // not remembered: its name may come yet
+          outsiders += std::string(outsiders.empty() ? "also matched, not counted: " : ", ") +
+                       "a participant that announced no name (" + found.guid + ")";
+          continue;
+        }
+        known = matched_endpoints_.emplace(handles[i], found).first;
+      }
+      if (counts_toward_match(known->second.participant)) {
+        ++counted;
+        continue;
+      }
+      outsiders += std::string(outsiders.empty() ? "also matched, not counted: " : ", ") + known->second.participant +
+                   " (" + known->second.guid + ")";
+    }
+    return counted;
+  }
+
+  /// The entity name a participant announced (its DCPSParticipant sample), "" if none.
+  std::string participant_named(dds_instance_handle_t participant) {
+    std::string out;
+    void* samples[1] = {nullptr};
+    dds_sample_info_t info{};
+    if (dds_read_instance(participants_.get(), samples, &info, 1, 1, participant) == 1) {
+      char* name = nullptr;
+      const auto* data = static_cast<const dds_builtintopic_participant_t*>(samples[0]);
+      if (info.valid_data && data->qos != nullptr && dds_qget_entity_name(data->qos, &name) && name != nullptr) {
+        out = name;
+        dds_free(name);
+      }
+      (void)dds_return_loan(participants_.get(), samples, 1);
+    }
+    return out;
+  }
+
   /// The writer of a sample (its publication handle, `reader` matched):
   /// its GUID from the matched publication data, the name of its
   /// participant from that participant's DCPSParticipant sample (the entity
@@ -623,17 +694,7 @@ class CycloneTransport final : public Transport {
     dds_builtintopic_endpoint_t* endpoint = dds_get_matched_publication_data(reader, publication);
     if (endpoint == nullptr) return writer;  // not (or no longer) matched: unknown, not remembered
     writer.guid = guid_text(endpoint->key);
-    void* samples[1] = {nullptr};
-    dds_sample_info_t info{};
-    if (dds_read_instance(participants_.get(), samples, &info, 1, 1, endpoint->participant_instance_handle) == 1) {
-      char* name = nullptr;
-      const auto* participant = static_cast<const dds_builtintopic_participant_t*>(samples[0]);
-      if (info.valid_data && participant->qos != nullptr && dds_qget_entity_name(participant->qos, &name) && name != nullptr) {
-        writer.participant = name;
-        dds_free(name);
-      }
-      (void)dds_return_loan(participants_.get(), samples, 1);
-    }
+    writer.participant = participant_named(endpoint->participant_instance_handle);
     dds_builtintopic_free_endpoint(endpoint);
     if (!writer.participant.empty()) writers_.emplace(publication, writer);
     return writer;
@@ -653,6 +714,13 @@ class CycloneTransport final : public Transport {
   }
 
   TransportOptions options_;
+  /// A matched remote endpoint's GUID and participant name, by its instance
+  /// handle (counted_matches; wait_matched() runs on one thread at a time).
+  struct MatchedEndpoint {
+    std::string guid;
+    std::string participant;
+  };
+  std::map<dds_instance_handle_t, MatchedEndpoint> matched_endpoints_;
   std::mutex writers_mutex_;
   std::map<dds_instance_handle_t, WriterIdentity> writers_;  ///< by publication handle (writer_of)
   EntityHandle participants_;  ///< reader of DCPSParticipant (with a writer rule only)

@@ -12,8 +12,10 @@
 ///   QoS from resbed::topic_qos()), QoS mapped onto writer and reader.
 /// - Readers push every sample, converted to the plain resbed:: structs, into
 ///   the Inbox from the Fast DDS listener thread.
-/// - Match counts are tracked from the matched listeners; wait_matched blocks
-///   on a condition variable fed by them.
+/// - Matches are tracked per remote endpoint from the matched listeners;
+///   wait_matched blocks on a condition variable fed by them and counts only
+///   the run's participants' endpoints when it knows them
+///   (TransportOptions::run_participants).
 ///
 /// The fastddsgen-generated types (module resbed_wire) stay in fastdds_wire.cpp.
 
@@ -310,15 +312,17 @@ class FastDdsTransport final : public Transport {
   /// Remote endpoints currently matched with one local endpoint, updated by
   /// its listener. Guarded by FastDdsTransport::match_mutex_.
   struct MatchState {
-    int current = 0;
-    std::string incompatible_qos;  ///< last incompatible policy reported, if any
+    int current = 0;                             ///< Fast DDS' current_count: every matched endpoint
+    std::map<std::string, std::string> remotes;  ///< matched remote endpoint GUID -> its participant's GUID prefix
+    std::string incompatible_qos;                ///< last incompatible policy reported, if any
   };
 
   class WriterListener final : public dds::DataWriterListener {
    public:
     WriterListener(FastDdsTransport& owner, const TopicKey& topic) : owner_(owner), topic_(topic) {}
     void on_publication_matched(dds::DataWriter*, const dds::PublicationMatchedStatus& status) override {
-      owner_.set_matched(owner_.writer_matches_, topic_, status.current_count);
+      owner_.set_matched(owner_.writer_matches_, topic_, status.current_count, status.current_count_change,
+                         status.last_subscription_handle);
     }
     void on_offered_incompatible_qos(dds::DataWriter*, const dds::OfferedIncompatibleQosStatus& status) override {
       owner_.set_incompatible(owner_.writer_matches_, topic_, status.last_policy_id);
@@ -333,7 +337,8 @@ class FastDdsTransport final : public Transport {
    public:
     ReaderListener(FastDdsTransport& owner, const TopicKey& topic) : owner_(owner), topic_(topic) {}
     void on_subscription_matched(dds::DataReader*, const dds::SubscriptionMatchedStatus& status) override {
-      owner_.set_matched(owner_.reader_matches_, topic_, status.current_count);
+      owner_.set_matched(owner_.reader_matches_, topic_, status.current_count, status.current_count_change,
+                         status.last_publication_handle);
     }
     void on_requested_incompatible_qos(dds::DataReader*,
                                        const dds::RequestedIncompatibleQosStatus& status) override {
@@ -366,10 +371,17 @@ class FastDdsTransport final : public Transport {
     void on_participant_discovery(dds::DomainParticipant*, rtps::ParticipantDiscoveryInfo&& info) override {
       owner_.record_discovery(info);
       const std::string prefix = to_text(info.info.m_guid.guidPrefix);
-      std::lock_guard lock(owner_.names_mutex_);
-      if (info.status == rtps::ParticipantDiscoveryInfo::DISCOVERED_PARTICIPANT ||
-          info.status == rtps::ParticipantDiscoveryInfo::CHANGED_QOS_PARTICIPANT)
-        owner_.names_[prefix] = info.info.m_participantName.to_string();
+      {
+        std::lock_guard lock(owner_.names_mutex_);
+        if (info.status == rtps::ParticipantDiscoveryInfo::DISCOVERED_PARTICIPANT ||
+            info.status == rtps::ParticipantDiscoveryInfo::CHANGED_QOS_PARTICIPANT)
+          owner_.names_[prefix] = info.info.m_participantName.to_string();
+      }
+      // An endpoint that matched before its participant was discovered
+      // counts now: wake wait_matched() (through match_mutex_, which its
+      // check holds, so that the wake-up cannot fall between check and wait).
+      { std::lock_guard lock(owner_.match_mutex_); }
+      owner_.match_changed_.notify_all();
     }
     void onParticipantAuthentication(dds::DomainParticipant*, rtps::ParticipantAuthenticationInfo&& info) override {
       owner_.record_authentication(info);
@@ -391,7 +403,11 @@ class FastDdsTransport final : public Transport {
   };
 
   dds::Topic* topic_entity(const TopicKey& topic);
-  void set_matched(std::map<TopicKey, MatchState>& states, const TopicKey& topic, int current);
+  void set_matched(std::map<TopicKey, MatchState>& states, const TopicKey& topic, int current, int change,
+                   const dds::InstanceHandle_t& remote);
+  std::string participant_named(const std::string& prefix);
+  int counted_matches(const MatchState& state);
+  std::string outsider_matches(const MatchState& state);
   void set_incompatible(std::map<TopicKey, MatchState>& states, const TopicKey& topic, dds::QosPolicyId_t policy);
   void drain(dds::DataReader& reader, const TopicKey& topic);
   void record_discovery(const rtps::ParticipantDiscoveryInfo& info);
@@ -434,6 +450,7 @@ FastDdsTransport::FastDdsTransport(const TransportOptions& options)
   factory_ = dds::DomainParticipantFactory::get_instance();
   if (factory_ == nullptr) fail("DomainParticipantFactory::get_instance() returned null");
   set_writer_rule(options.legitimate_writer);
+  set_run_participants(options.run_participants);
   // Discovery callbacks only: the endpoints' statuses go to their own listeners.
   participant_ = factory_->create_participant(static_cast<dds::DomainId_t>(options.domain_id),
                                               participant_qos(options), &participant_listener_,
@@ -553,12 +570,54 @@ void FastDdsTransport::write(const TopicKey& topic, const AnyMessage& message) {
   check(codec_for(topic.topic).write(*found->second.writer, message), "write on " + describe(topic));
 }
 
-void FastDdsTransport::set_matched(std::map<TopicKey, MatchState>& states, const TopicKey& topic, int current) {
+// Fast DDS calls a matched listener once per remote endpoint that matched
+// (change +1) or went (-1), naming it in the status' last handle.
+void FastDdsTransport::set_matched(std::map<TopicKey, MatchState>& states, const TopicKey& topic, int current,
+                                   int change, const dds::InstanceHandle_t& remote) {
   {
     std::lock_guard lock(match_mutex_);
-    states[topic].current = current;
+    MatchState& state = states[topic];
+    state.current = current;
+    const rtps::GUID_t guid = rtps::iHandle2GUID(remote);
+    if (change > 0)
+      state.remotes[to_text(guid)] = to_text(guid.guidPrefix);
+    else if (change < 0)
+      state.remotes.erase(to_text(guid));
   }
   match_changed_.notify_all();
+}
+
+/// The name a matched endpoint's participant announced (names_), "" if not (yet) discovered.
+std::string FastDdsTransport::participant_named(const std::string& prefix) {
+  std::lock_guard lock(names_mutex_);
+  const auto found = names_.find(prefix);
+  return found == names_.end() ? std::string() : found->second;
+}
+
+/// The matched remote endpoints that count (Transport::counts_toward_match):
+/// those of a discovered participant of the run. Called with match_mutex_ held.
+int FastDdsTransport::counted_matches(const MatchState& state) {
+  if (!match_check_on()) return state.current;
+  int counted = 0;
+  for (const auto& [endpoint, prefix] : state.remotes) {
+    const std::string name = participant_named(prefix);
+    if (!name.empty() && counts_toward_match(name)) ++counted;
+  }
+  return counted;
+}
+
+/// "also matched, not counted: rogue-outsider (01.0f...|0.0.2.4)", or "".
+/// Called with match_mutex_ held.
+std::string FastDdsTransport::outsider_matches(const MatchState& state) {
+  if (!match_check_on()) return "";
+  std::string out;
+  for (const auto& [endpoint, prefix] : state.remotes) {
+    const std::string name = participant_named(prefix);
+    if (!name.empty() && counts_toward_match(name)) continue;
+    out += std::string(out.empty() ? "also matched, not counted: " : ", ") +
+           (name.empty() ? "a participant not (yet) discovered" : name) + " (" + endpoint + ")";
+  }
+  return out;
 }
 
 void FastDdsTransport::set_incompatible(std::map<TopicKey, MatchState>& states, const TopicKey& topic,
@@ -660,10 +719,10 @@ void FastDdsTransport::wait_matched(const MatchExpectation& expectation, std::ch
 
   auto satisfied = [&] {
     for (const auto& [topic, expected] : expectation.readers_per_written_topic) {
-      if (writer_matches_[topic].current < expected) return false;
+      if (counted_matches(writer_matches_[topic]) < expected) return false;
     }
     for (const auto& [topic, expected] : expectation.writers_per_read_topic) {
-      if (reader_matches_[topic].current < expected) return false;
+      if (counted_matches(reader_matches_[topic]) < expected) return false;
     }
     return true;
   };
@@ -672,14 +731,19 @@ void FastDdsTransport::wait_matched(const MatchExpectation& expectation, std::ch
   std::unique_lock lock(match_mutex_);
   if (match_changed_.wait_until(lock, deadline, satisfied)) return;
 
+  const auto match_note = [this](const MatchState& state) {
+    const std::string outsiders = outsider_matches(state);
+    if (state.incompatible_qos.empty() || outsiders.empty()) return state.incompatible_qos + outsiders;
+    return state.incompatible_qos + "; " + outsiders;
+  };
   std::vector<EndpointMatch> report;
   for (const auto& [topic, expected] : expectation.readers_per_written_topic) {
     const MatchState& state = writer_matches_[topic];
-    report.push_back({topic, true, state.current, expected, state.incompatible_qos});
+    report.push_back({topic, true, counted_matches(state), expected, match_note(state)});
   }
   for (const auto& [topic, expected] : expectation.writers_per_read_topic) {
     const MatchState& state = reader_matches_[topic];
-    report.push_back({topic, false, state.current, expected, state.incompatible_qos});
+    report.push_back({topic, false, counted_matches(state), expected, match_note(state)});
   }
   std::string message = match_timeout_message("fastdds", participant_name_, timeout, report);
   if (secured_) message += " (" + remote_participants_report() + ")";
