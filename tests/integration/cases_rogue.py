@@ -21,12 +21,6 @@ GUID = r"[0-9a-f]{2}(\.[0-9a-f]{2}){11}\|[0-9a-f.]+|[0-9a-f]{8}\.[0-9a-f]{8}\.[0
 # a secured Fast DDS row try again, at most this many times.
 FASTDDS_ATTEMPTS = 3
 HANDSHAKE_STALL = re.compile(r"\(DDS Security: \d+ remote participants authenticated, not \(yet\) authenticated: ")
-# Not solved (docs/security.md "The outsider matrix"): with security off and a
-# Fast DDS writer, about 2 runs in 15 never complete step 0 (the middlebox
-# waits for a sent frame of step 0). Only that named stall makes a
-# security-off Fast DDS or mixed row try again, at most this many times.
-STEP0_ATTEMPTS = 3
-STEP0_STALL = re.compile(r"step 0: timed out waiting for")
 
 
 def run(scenario, transport, name, *extra):
@@ -52,9 +46,9 @@ def ground_truth(path):
 
 def detected_row(transport):
     where = f"{transport}, security off"
-    attempts = STEP0_ATTEMPTS if transport in ("fastdds", "mixed") else 1
-    proc, path = run_retrying(where, attempts, STEP0_STALL, "the named step-0 stall with a Fast DDS writer",
-                              ROGUE, transport, f"{transport}-off")
+    # Never tried again: the outsider's endpoints do not count as the run's
+    # matches (docs/security.md "An outsider's endpoint is no match").
+    proc, path = run(ROGUE, transport, f"{transport}-off")
     if proc.returncode != 0:
         fail(f"{where}: exit {proc.returncode}, not 0 (expect: detected): {proc.stderr[-2000:]}")
     s = summary(path)
