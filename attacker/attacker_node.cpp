@@ -2,10 +2,10 @@
 
 #include <algorithm>
 #include <array>
-#include <set>
-#include <utility>
 #include <fstream>
 #include <iterator>
+#include <set>
+#include <utility>
 #include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
 
