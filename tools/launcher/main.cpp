@@ -14,6 +14,7 @@
 #include "resbed/realtime_pacing.hpp"
 #include "resbed/signals.hpp"
 #include "resbed/spec/node.hpp"
+#include "bounded_teardown.hpp"
 #include "design_command.hpp"
 #include "kinds_command.hpp"
 #include "reference_command.hpp"
@@ -48,7 +49,14 @@ int main(int argc, char** argv) {
   });
   // Every exception becomes an exit code with a message, never an abort.
   try {
-    return launcher_main(argc, argv, signals);
+    const int code = launcher_main(argc, argv, signals);
+    if (resbed::abandoned_teardowns() > 0) {
+      // A DDS participant that never closed (bounded_teardown.hpp): the
+      // vendor's static destructors would wait for its locks.
+      std::fflush(nullptr);
+      std::_Exit(code);
+    }
+    return code;
   } catch (const resbed::ScenarioError& e) {
     std::fprintf(stderr, "resbed: %s\n", e.what());
     return 2;

@@ -27,6 +27,7 @@
 #include "middlebox_merge.hpp"
 #include "inproc/inproc_transport.hpp"
 #include "plant/plant_node.hpp"
+#include "bounded_teardown.hpp"
 #include "process_supervisor.hpp"
 #include "progress.hpp"
 #include "rogue_outcome.hpp"
@@ -277,7 +278,9 @@ std::vector<std::string> realtime_arguments(const RealtimeOptions& realtime) {
   return {"--realtime", format_double(realtime.factor), "--overrun", overrun_policy_text(realtime)};
 }
 
-int run_one(const RunOptions& requested, SignalWatcher& watcher) {
+/// `coordinator_transport` is the caller's (run_scenario()): it outlives
+/// every object of the run that uses it and is closed within a limit.
+int run_one(const RunOptions& requested, SignalWatcher& watcher, std::unique_ptr<Transport>& coordinator_transport) {
   // The one writer of the run directory, from before anything is written
   // there to the end of the run (run_directory.hpp).
   std::optional<RunDirectoryLock> directory_lock;
@@ -425,7 +428,6 @@ int run_one(const RunOptions& requested, SignalWatcher& watcher) {
   coordinator_options.run_nodes = lockstep_node_count(scenario);
   const std::string coordinator_backend =
       options.transport == "mixed" ? "cyclone" : options.transport;
-  std::unique_ptr<Transport> coordinator_transport;
   try {
     coordinator_transport = make_transport(coordinator_backend, coordinator_options, &bus);
   } catch (const Error& e) {
@@ -730,21 +732,35 @@ RunDirectoryLock prepare_run_directory(const std::string& out_dir, const std::st
 }
 
 int run_scenario(const RunOptions& options) {
+  std::unique_ptr<Transport> coordinator_transport;
+  int code = 1;
   try {
-    if (options.signals != nullptr) return run_one(options, *options.signals);
-    // Called without the program's watcher (tests): a watcher of its own.
-    SignalWatcher own([](int signo) {
-      std::fprintf(stderr, "resbed: interrupted by %s\n", signal_name(signo).c_str());
-      ::_exit(1);
-    });
-    return run_one(options, own);
+    if (options.signals != nullptr) {
+      code = run_one(options, *options.signals, coordinator_transport);
+    } else {
+      // Called without the program's watcher (tests): a watcher of its own.
+      SignalWatcher own([](int signo) {
+        std::fprintf(stderr, "resbed: interrupted by %s\n", signal_name(signo).c_str());
+        ::_exit(1);
+      });
+      code = run_one(options, own, coordinator_transport);
+    }
   } catch (const ScenarioError& e) {
     std::fprintf(stderr, "resbed: %s\n", e.what());
-    return 2;
+    code = 2;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "resbed: run failed: %s\n", spec::printable(e.what(), 4000).c_str());
-    return 1;
+    code = 1;
   }
+  // The launcher's last DDS act, after every output is written: bounded
+  // (bounded_teardown.hpp: a Fast DDS 2.9.1 deadlock).
+  if (!delete_within(std::move(coordinator_transport), kCoordinatorTeardownLimit))
+    std::fprintf(stderr,
+                 "resbed: the coordinator's DDS participant did not close within %lld s (Fast DDS 2.9.1 can deadlock "
+                 "removing the participants that just left; docs/failure-modes.md); every output is written, the "
+                 "launcher ends without it\n",
+                 static_cast<long long>(kCoordinatorTeardownLimit.count()));
+  return code;
 }
 
 int run_scenarios(const std::vector<std::string>& scenario_paths, const RunOptions& options) {

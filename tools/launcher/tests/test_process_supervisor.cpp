@@ -8,11 +8,13 @@
 
 #include <chrono>
 #include <condition_variable>
+#include <future>
 #include <filesystem>
 #include <mutex>
 #include <thread>
 #include <vector>
 
+#include "bounded_teardown.hpp"
 #include "process_supervisor.hpp"
 
 namespace resbed {
@@ -81,6 +83,37 @@ TEST(ProcessSupervisor, NamesTheStoppedChildren) {
   ASSERT_TRUE(exits.wait_for(2));
   std::filesystem::remove(log);
   std::filesystem::remove(log + ".2");
+}
+
+// The coordinator's participant is closed within a limit (bounded_teardown.hpp):
+// a transport whose deletion blocks, as Fast DDS 2.9.1's can, is left behind.
+class TransportClosingAfter final : public Transport {
+ public:
+  explicit TransportClosingAfter(std::shared_future<void> release) : release_(std::move(release)) {}
+  ~TransportClosingAfter() override { release_.wait(); }
+  std::string backend_name() const override { return "test"; }
+  void open(const std::vector<TopicKey>&, const std::vector<TopicKey>&) override {}
+  void write(const TopicKey&, const AnyMessage&) override {}
+  void wait_matched(const MatchExpectation&, std::chrono::milliseconds) override {}
+
+ private:
+  std::shared_future<void> release_;
+};
+
+TEST(BoundedTeardown, ATransportThatDoesNotCloseInTimeIsLeftBehindAndCounted) {
+  std::promise<void> release;
+  const std::shared_future<void> released = release.get_future().share();
+  const int before = abandoned_teardowns();
+  EXPECT_FALSE(delete_within(std::make_unique<TransportClosingAfter>(released), std::chrono::milliseconds(50)));
+  EXPECT_EQ(abandoned_teardowns(), before + 1);
+  release.set_value();  // the detached deletion ends now; nothing waits for it
+
+  std::promise<void> at_once;
+  at_once.set_value();
+  EXPECT_TRUE(delete_within(std::make_unique<TransportClosingAfter>(at_once.get_future().share()),
+                            std::chrono::seconds(10)));
+  EXPECT_TRUE(delete_within(nullptr, std::chrono::milliseconds(0)));
+  EXPECT_EQ(abandoned_teardowns(), before + 1);
 }
 
 }  // namespace
