@@ -19,15 +19,25 @@ root). Reported per cell, medians over the rounds:
   startup  summary.json wall_startup_s (spawn + discovery barrier)
   ratio    the cell's step over the inproc step of the same N and scheme
   load     the 1-minute load average when the cell's last run ended
+  cpu      user + system CPU of the whole run (every process), seconds
+  runs     runs that completed of those made (the medians are over those)
 and the digest, which must be the same on every transport of an N and a
 scheme (a differing one is flagged). A run that fails is a row with its reason.
+After the table, per cell: how step and startup grow from the smallest to
+the largest N that completed, as a factor and as the exponent p of N^p.
+
+--baseline-bin DIR runs every cell with a second build too (e.g. a worktree
+of the commit before a change), right before the same cell of --bin, and
+adds its step and the ratio of the two, so a speed-up is shown in one run.
 
 usage: /usr/bin/python3 tools/bench_scale.py [--agents 4,16,64,128] [--transports inproc,cyclone,cyclone:k=16:m=2]
-         [--seconds 1] [--repeat 1] [--bin build/bin] [--out /tmp/resbed-bench-scale]
+         [--seconds 1] [--repeat 1] [--bin build/bin] [--baseline-bin DIR] [--out /tmp/resbed-bench-scale]
 """
 import argparse
 import json
+import math
 import os
+import resource
 import shlex
 import statistics
 import subprocess
@@ -75,16 +85,19 @@ def run(bin_dir, scenario, cell, out, timeout):
     transport, extra = layout_of(cell)
     argv = [os.path.join(bin_dir, "resbed"), "run", scenario, "--transport", transport, "--out", out, "--quiet", *extra]
     command = argv if transport == "inproc" else namespace_command(argv)
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
     try:
         proc = subprocess.run(command, capture_output=True, text=True, timeout=timeout)
     except subprocess.TimeoutExpired:
         return {"error": f"no end within {timeout} s"}
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
     if proc.returncode != 0:
         return {"error": (proc.stderr.strip().splitlines() or [f"exit {proc.returncode}"])[0][:160]}
     with open(os.path.join(out, "summary.json")) as f:
         s = json.load(f)
     return {"step": s["wall_per_step_s"], "startup": s.get("wall_startup_s"), "digest": s["trace_digest"],
-            "load": os.getloadavg()[0]}
+            "load": os.getloadavg()[0], "cpu": cpu}
 
 
 def us(seconds):
@@ -101,6 +114,7 @@ def main():
     parser.add_argument("--limit", action="append", default=[], metavar="CELL=N",
                         help="run CELL only up to N agents (e.g. cyclone=16: one agent per process stalls beyond); repeatable")
     parser.add_argument("--bin", default="build/bin")
+    parser.add_argument("--baseline-bin", help="a second build's bin directory, run right before --bin in every cell")
     parser.add_argument("--out", default="/tmp/resbed-bench-scale")
     parser.add_argument("--timeout", type=float, default=1800, help="per run [s]")
     a = parser.parse_args()
@@ -118,39 +132,96 @@ def main():
             subprocess.run([sys.executable, os.path.join(HERE, "generate_scenario.py"), "ring", "--agents", str(n),
                             "--duration", str(a.seconds), "--scheme", scheme, "--out", path], check=True)
             scenarios[(n, scheme)] = path
-    results = {}
+    builds = [("baseline", a.baseline_bin)] if a.baseline_bin else []
+    builds.append(("current", a.bin))
+    results = {}  # (n, transport, build) -> runs
     for round_ in range(a.repeat):
         for n in sizes:
             for t in transports:
-                if n > limits.get(t, n):
-                    results.setdefault((n, t), []).append({"error": f"not run (--limit {t}={limits[t]})",
-                                                           "load": os.getloadavg()[0]})
-                    continue
-                r = run(a.bin, scenarios[(n, scheme_of(t))], t, os.path.join(a.out, f"ring{n}-{t.replace(':', '-')}"), a.timeout)
-                if "load" not in r:
-                    r["load"] = os.getloadavg()[0]
-                results.setdefault((n, t), []).append(r)
-                print(f"round {round_ + 1}: N = {n} {t}: {r}", file=sys.stderr, flush=True)
+                for build, bin_dir in builds:
+                    key = (n, t, build)
+                    if n > limits.get(t, n):
+                        results.setdefault(key, []).append({"error": f"not run (--limit {t}={limits[t]})",
+                                                            "load": os.getloadavg()[0]})
+                        continue
+                    out = os.path.join(a.out, f"ring{n}-{t.replace(':', '-')}-{build}")
+                    r = run(bin_dir, scenarios[(n, scheme_of(t))], t, out, a.timeout)
+                    if "load" not in r:
+                        r["load"] = os.getloadavg()[0]
+                    results.setdefault(key, []).append(r)
+                    print(f"round {round_ + 1}: N = {n} {t} ({build}): {r}", file=sys.stderr, flush=True)
 
-    print("| N | transport | step | startup | step / inproc step | load | digest |")
-    print("|---|---|---|---|---|---|---|")
+    def completed(n, t, build="current"):
+        return [r for r in results[(n, t, build)] if "error" not in r]
+
+    def median(runs, field):
+        values = [r[field] for r in runs if r.get(field) is not None]
+        return statistics.median(values) if values else None
+
+    baseline = bool(a.baseline_bin)
+    header = "| N | transport | runs | step | startup | cpu | step / inproc step | load | digest |"
+    if baseline:
+        header = ("| N | transport | runs | baseline runs | step | baseline step | step / baseline step | startup | "
+                  "baseline startup | cpu | baseline cpu | step / inproc step | load | digest |")
+    print(header)
+    print("|" + "---|" * (header.count("|") - 1))
     for n in sizes:
-        ok = {t: [r for r in results[(n, t)] if "error" not in r] for t in transports}
         for t in transports:
-            base = ok.get(inproc_cell(scheme_of(t)))
-            inproc = statistics.median(r["step"] for r in base) if base else None
-            digests = {r["digest"] for u in transports if scheme_of(u) == scheme_of(t) for r in ok[u]}
-            if not ok[t]:
-                error = results[(n, t)][0]["error"]
+            ok = completed(n, t)
+            base = completed(n, inproc_cell(scheme_of(t))) if inproc_cell(scheme_of(t)) in transports else []
+            inproc = median(base, "step")
+            digests = {r["digest"] for u in transports if scheme_of(u) == scheme_of(t)
+                       for build, _ in builds for r in completed(n, u, build)}
+            load = results[(n, t, "current")][-1]["load"]
+            runs = f"{len(ok)} of {len(results[(n, t, 'current')])}"
+            if baseline:
+                runs += f" | {len(completed(n, t, 'baseline'))} of {len(results[(n, t, 'baseline')])}"
+            before = completed(n, t, "baseline") if baseline else []
+            if baseline:
+                if before:
+                    b_step, b_startup, b_cpu = (median(before, f) for f in ("step", "startup", "cpu"))
+                    b_cells = [us(b_step), f"{b_startup:.2f} s" if b_startup is not None else "-", f"{b_cpu:.1f} s"]
+                else:
+                    error = results[(n, t, "baseline")][0]["error"]
+                    b_cells = [error if error.startswith("not run") else "failed: " + error, "", ""]
+            if not ok:
+                error = results[(n, t, "current")][0]["error"]
                 shown = error if error.startswith("not run") else "failed: " + error
-                print(f"| {n} | {t} | {shown} | | | {results[(n, t)][-1]['load']:.1f} | |")
+                if baseline:
+                    print(f"| {n} | {t} | {runs} | {shown} | {b_cells[0]} | | | {b_cells[1]} | | {b_cells[2]} | | {load:.1f} | |")
+                else:
+                    print(f"| {n} | {t} | {runs} | {shown} | | | | {load:.1f} | |")
                 continue
-            step = statistics.median(r["step"] for r in ok[t])
-            startups = [r["startup"] for r in ok[t] if r["startup"] is not None]
-            startup = f"{statistics.median(startups):.2f} s" if startups else "-"
+            step, startup, cpu = (median(ok, f) for f in ("step", "startup", "cpu"))
+            startup_cell = f"{startup:.2f} s" if startup is not None else "-"
             ratio = f"{step / inproc:.1f}x" if inproc else "-"
-            digest = ok[t][0]["digest"] + ("" if len(digests) == 1 else " **differs**")
-            print(f"| {n} | {t} | {us(step)} | {startup} | {ratio} | {ok[t][-1]['load']:.1f} | {digest} |")
+            digest = ok[0]["digest"] + ("" if len(digests) == 1 else " **differs**")
+            if baseline:
+                speedup = f"{step / median(before, 'step'):.2f}" if before else "-"
+                print(f"| {n} | {t} | {runs} | {us(step)} | {b_cells[0]} | {speedup} | {startup_cell} | {b_cells[1]} | "
+                      f"{cpu:.1f} s | {b_cells[2]} | {ratio} | {load:.1f} | {digest} |")
+            else:
+                print(f"| {n} | {t} | {runs} | {us(step)} | {startup_cell} | {cpu:.1f} s | {ratio} | {load:.1f} | {digest} |")
+
+    print()
+    print("Growth from the smallest to the largest N that completed (factor, and p of N^p):")
+    print()
+    print("| transport | build | N | step | startup |")
+    print("|---|---|---|---|---|")
+    for t in transports:
+        for build, _ in builds:
+            done = [n for n in sizes if completed(n, t, build)]
+            if len(done) < 2:
+                continue
+            lo, hi = done[0], done[-1]
+
+            def growth(field):
+                x, y = median(completed(lo, t, build), field), median(completed(hi, t, build), field)
+                if not x or not y:
+                    return "-"
+                return f"{y / x:.1f}x (p = {math.log(y / x) / math.log(hi / lo):.2f})"
+
+            print(f"| {t} | {build} | {lo} -> {hi} ({hi / lo:.0f}x) | {growth('step')} | {growth('startup')} |")
     return 0
 
 
