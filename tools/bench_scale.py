@@ -24,7 +24,8 @@ root). Reported per cell, medians over the rounds:
 and the digest, which must be the same on every transport of an N and a
 scheme (a differing one is flagged). A run that fails is a row with its reason.
 After the table, per cell: how step and startup grow from the smallest to
-the largest N that completed, as a factor and as the exponent p of N^p.
+the largest N whose every run completed, as a factor and as the exponent p
+of N^p.
 
 --baseline-bin DIR runs every cell with a second build too (e.g. a worktree
 of the commit before a change), right before the same cell of --bin, and
@@ -204,13 +205,16 @@ def main():
                 print(f"| {n} | {t} | {runs} | {us(step)} | {startup_cell} | {cpu:.1f} s | {ratio} | {load:.1f} | {digest} |")
 
     print()
-    print("Growth from the smallest to the largest N that completed (factor, and p of N^p):")
+    print("Growth from the smallest to the largest N whose every run completed (factor, and p of N^p):")
     print()
     print("| transport | build | N | step | startup |")
     print("|---|---|---|---|---|")
     for t in transports:
         for build, _ in builds:
-            done = [n for n in sizes if completed(n, t, build)]
+            # Only sizes where every run completed: a median of the survivors
+            # of a cell that failed sometimes would hide the failures.
+            done = [n for n in sizes if completed(n, t, build) and
+                    len(completed(n, t, build)) == len(results[(n, t, build)])]
             if len(done) < 2:
                 continue
             lo, hi = done[0], done[-1]

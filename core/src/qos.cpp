@@ -1,7 +1,5 @@
 #include "resbed/qos.hpp"
 
-#include <algorithm>
-
 namespace resbed {
 
 // The one QoS table of resbed (see docs/lockstep.md for why).
@@ -72,7 +70,8 @@ std::chrono::microseconds run_heartbeat(std::chrono::microseconds table_period, 
 }
 
 int repair_run_size(const TransportOptions& options) {
-  return std::max(options.run_nodes, options.participant_index_limit - kParticipantIndexHeadroom);
+  if (options.run_nodes > 0) return options.run_nodes;
+  return options.participant_index_limit - kParticipantIndexHeadroom;
 }
 
 }  // namespace resbed

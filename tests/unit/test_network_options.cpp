@@ -141,6 +141,10 @@ TEST(RepairTiming, ARunSizesFromItsNodesOrElseFromItsParticipants) {
   options.participant_index_limit = participant_index_limit(12);  // 8 agent processes of 16 agents, 2 middleboxes, ...
   options.run_nodes = 132;
   EXPECT_EQ(repair_run_size(options), 132);
+  options.participant_index_limit = participant_index_limit(7 + 6);  // the flagship and three rogue outsiders
+  options.run_nodes = 7;
+  EXPECT_EQ(repair_run_size(options), 7);  // the table's periods: outsiders are not the run
+  options.participant_index_limit = participant_index_limit(12);
   options.run_nodes = 0;  // not told (a test, a tool): the participants
   EXPECT_EQ(repair_run_size(options), 12);
   options.participant_index_limit = kDefaultParticipantIndexLimit;

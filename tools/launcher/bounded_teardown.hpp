@@ -27,6 +27,11 @@ inline constexpr std::chrono::seconds kCoordinatorTeardownLimit{30};
 /// it (detached, the transport leaked) and abandoned_teardowns() counts it.
 bool delete_within(std::unique_ptr<Transport> transport, std::chrono::milliseconds limit);
 
+/// delete_within(kCoordinatorTeardownLimit) of the launcher's coordinator
+/// transport; past the limit it says so on stderr (every output is written
+/// by then) and leaves it.
+void close_coordinator_transport(std::unique_ptr<Transport> transport);
+
 /// The deletions delete_within() gave up on in this process. The launcher
 /// then ends with std::_Exit (main.cpp): the vendor's static destructors
 /// could wait for the locks the abandoned thread holds.

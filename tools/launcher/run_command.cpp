@@ -278,9 +278,7 @@ std::vector<std::string> realtime_arguments(const RealtimeOptions& realtime) {
   return {"--realtime", format_double(realtime.factor), "--overrun", overrun_policy_text(realtime)};
 }
 
-/// `coordinator_transport` is the caller's (run_scenario()): it outlives
-/// every object of the run that uses it and is closed within a limit.
-int run_one(const RunOptions& requested, SignalWatcher& watcher, std::unique_ptr<Transport>& coordinator_transport) {
+int run_one(const RunOptions& requested, SignalWatcher& watcher) {
   // The one writer of the run directory, from before anything is written
   // there to the end of the run (run_directory.hpp).
   std::optional<RunDirectoryLock> directory_lock;
@@ -428,6 +426,14 @@ int run_one(const RunOptions& requested, SignalWatcher& watcher, std::unique_ptr
   coordinator_options.run_nodes = lockstep_node_count(scenario);
   const std::string coordinator_backend =
       options.transport == "mixed" ? "cyclone" : options.transport;
+  std::unique_ptr<Transport> coordinator_transport;
+  // The launcher's last DDS act: closed within a limit (bounded_teardown.hpp,
+  // a Fast DDS 2.9.1 deadlock), after every object declared below that uses
+  // it and before the bus it uses.
+  struct CloseWithinLimit {
+    std::unique_ptr<Transport>& transport;
+    ~CloseWithinLimit() { close_coordinator_transport(std::move(transport)); }
+  } close_within_limit{coordinator_transport};
   try {
     coordinator_transport = make_transport(coordinator_backend, coordinator_options, &bus);
   } catch (const Error& e) {
@@ -732,35 +738,21 @@ RunDirectoryLock prepare_run_directory(const std::string& out_dir, const std::st
 }
 
 int run_scenario(const RunOptions& options) {
-  std::unique_ptr<Transport> coordinator_transport;
-  int code = 1;
   try {
-    if (options.signals != nullptr) {
-      code = run_one(options, *options.signals, coordinator_transport);
-    } else {
-      // Called without the program's watcher (tests): a watcher of its own.
-      SignalWatcher own([](int signo) {
-        std::fprintf(stderr, "resbed: interrupted by %s\n", signal_name(signo).c_str());
-        ::_exit(1);
-      });
-      code = run_one(options, own, coordinator_transport);
-    }
+    if (options.signals != nullptr) return run_one(options, *options.signals);
+    // Called without the program's watcher (tests): a watcher of its own.
+    SignalWatcher own([](int signo) {
+      std::fprintf(stderr, "resbed: interrupted by %s\n", signal_name(signo).c_str());
+      ::_exit(1);
+    });
+    return run_one(options, own);
   } catch (const ScenarioError& e) {
     std::fprintf(stderr, "resbed: %s\n", e.what());
-    code = 2;
+    return 2;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "resbed: run failed: %s\n", spec::printable(e.what(), 4000).c_str());
-    code = 1;
+    return 1;
   }
-  // The launcher's last DDS act, after every output is written: bounded
-  // (bounded_teardown.hpp: a Fast DDS 2.9.1 deadlock).
-  if (!delete_within(std::move(coordinator_transport), kCoordinatorTeardownLimit))
-    std::fprintf(stderr,
-                 "resbed: the coordinator's DDS participant did not close within %lld s (Fast DDS 2.9.1 can deadlock "
-                 "removing the participants that just left; docs/failure-modes.md); every output is written, the "
-                 "launcher ends without it\n",
-                 static_cast<long long>(kCoordinatorTeardownLimit.count()));
-  return code;
 }
 
 int run_scenarios(const std::vector<std::string>& scenario_paths, const RunOptions& options) {
@@ -797,6 +789,13 @@ int run_scenarios(const std::vector<std::string>& scenario_paths, const RunOptio
     if (!options.out_dir.empty()) one.out_dir = options.out_dir + "/" + names[i];
     std::fprintf(stderr, "resbed: [%zu/%zu] %s\n", i + 1, scenario_paths.size(), scenario_paths[i].c_str());
     const int code = run_scenario(one);
+    if (abandoned_teardowns() > 0) {
+      // Its participant holds the vendor's locks: the next run could not
+      // create one (bounded_teardown.hpp).
+      std::fprintf(stderr, "resbed: stopping the set after %s: its DDS participant did not close\n",
+                   scenario_paths[i].c_str());
+      return code == 0 ? 1 : code;
+    }
     if (code == 0) continue;
     if (code != 1 || (options.signals != nullptr && options.signals->received())) {
       std::fprintf(stderr, "resbed: stopping the set after %s (exit %d)\n", scenario_paths[i].c_str(), code);

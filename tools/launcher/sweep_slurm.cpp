@@ -67,9 +67,10 @@ std::vector<std::string> sbatch_arguments(std::size_t tasks, const SlurmOptions&
 
 std::string submitted_job_id(const std::vector<std::string>& sbatch_lines) {
   static const std::regex submitted(R"(Submitted batch job ([0-9]+))");
+  static const std::regex parsable(R"(^([0-9]+)(;\S*)?\s*$)");  // sbatch --parsable: "123" or "123;cluster"
   for (const std::string& line : sbatch_lines) {
     std::smatch m;
-    if (std::regex_search(line, m, submitted)) return m[1].str();
+    if (std::regex_search(line, m, submitted) || std::regex_match(line, m, parsable)) return m[1].str();
   }
   return {};
 }

@@ -56,8 +56,9 @@ std::string slurm_array_script(const std::string& commands_path);
 std::vector<std::string> sbatch_arguments(std::size_t tasks, const SlurmOptions& options, const std::string& sweep_dir,
                                           int submission, const std::string& script_path);
 
-/// The job id of "Submitted batch job 123[ on cluster c]" among sbatch's
-/// lines, "" when no line says it.
+/// The job id of "Submitted batch job 123[ on cluster c]" (or, with
+/// --sbatch-arg=--parsable, "123[;cluster]") among sbatch's lines, "" when
+/// no line says it.
 std::string submitted_job_id(const std::vector<std::string>& sbatch_lines);
 
 struct SlurmSubmission {

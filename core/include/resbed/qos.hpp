@@ -68,8 +68,9 @@ inline constexpr int kNodesAtTablePeriod = 12;
 std::chrono::microseconds run_heartbeat(std::chrono::microseconds table_period, int nodes);
 
 /// The run size a transport sizes its repair timing from: the run's lockstep
-/// nodes (TransportOptions::run_nodes), or for a transport not told them
-/// the participants its index limit was sized for, whichever is larger.
+/// nodes (TransportOptions::run_nodes; outsiders, which the participant
+/// count includes, do not count), or for a transport not told them the
+/// participants its index limit was sized for.
 int repair_run_size(const TransportOptions& options);
 
 }  // namespace resbed

@@ -406,6 +406,10 @@ TEST(SweepSlurm, TheJobIdIsTheOneSbatchReports) {
   EXPECT_EQ(submitted_job_id({"sbatch: warning: x", "Submitted batch job 7 on cluster c"}), "7");
   EXPECT_EQ(submitted_job_id({"sbatch: error: Batch job submission failed: Invalid partition name specified"}), "");
   EXPECT_EQ(submitted_job_id({}), "");
+  // --sbatch-arg=--parsable: the id alone, or with its cluster.
+  EXPECT_EQ(submitted_job_id({"4243"}), "4243");
+  EXPECT_EQ(submitted_job_id({"sbatch: warning: x", "4244;cluster1"}), "4244");
+  EXPECT_EQ(submitted_job_id({"exit 4245 tasks"}), "");
 }
 
 /// Runs the array script as array task `task` would; its output and exit code.
