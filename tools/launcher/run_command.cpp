@@ -8,8 +8,8 @@
 #include <cstdio>
 #include <ctime>
 #include <filesystem>
-#include <iostream>
 #include <fstream>
+#include <iostream>
 #include <limits>
 #include <map>
 #include <mutex>
