@@ -11,7 +11,7 @@ import json
 import os
 import re
 
-from mp_support import FLAGSHIP, ROOT, case, fail, out_dir, resbed, summary
+from mp_support import FLAGSHIP, case, fail, out_dir, require_table_in_doc, resbed, summary
 
 ROGUE = "tests/fixtures/good/grid_rogue.yaml"
 SHORT = ["--set", "duration=0.2", "--set", "lockstep.discovery_timeout=20"]
@@ -121,11 +121,4 @@ def rogue_participant_matrix():
         fail(f"inproc: expected exit 2, got {proc.returncode}: {proc.stderr[-2000:]}")
     rows.append(("inproc", "none", "any", "refused before start (exit 2): no domain to join"))
 
-    table = ["| transport | security | rogue identity | result |", "|---|---|---|---|"]
-    table += [f"| {t} | {s} | {i} | {r} |" for t, s, i, r in rows]
-    print("\n".join(table))
-    with open(os.path.join(ROOT, "docs", "security.md")) as f:
-        doc = f.read()
-    missing = [line for line in table if line not in doc]
-    if missing:
-        fail("docs/security.md lacks these rows of the outsider table:\n" + "\n".join(missing))
+    require_table_in_doc(("transport", "security", "rogue identity", "result"), rows, "security.md", "outsider table")

@@ -6,7 +6,7 @@ import os
 import re
 import stat
 
-from mp_support import FLAGSHIP, ROOT, case, fail, out_dir, resbed, summary
+from mp_support import FLAGSHIP, case, fail, out_dir, require_table_in_doc, resbed, summary
 
 # 0.2 s of the flagship (201 steps): enough for every process to take part.
 SECURE_SHORT = ["--set", "duration=0.2", "--set", "lockstep.discovery_timeout=20"]
@@ -78,11 +78,4 @@ def security_combinations():
         fail(f"inproc sign: expected exit 2, got {proc.returncode}: {proc.stderr[-2000:]}")
     rows.append(("inproc", "sign, encrypt", "refused before start (exit 2): no DDS"))
 
-    table = ["| transport | security | result |", "|---|---|---|"]
-    table += [f"| {t} | {s} | {r} |" for t, s, r in rows]
-    print("\n".join(table))
-    with open(os.path.join(ROOT, "docs", "security.md")) as f:
-        doc = f.read()
-    missing = [line for line in table if line not in doc]
-    if missing:
-        fail("docs/security.md lacks these rows of the combinations table:\n" + "\n".join(missing))
+    require_table_in_doc(("transport", "security", "result"), rows, "security.md", "combinations table")

@@ -53,6 +53,19 @@ def fail(message):
     sys.exit(1)
 
 
+def require_table_in_doc(header, rows, doc_name, what):
+    """Prints the markdown table of `rows` (tuples, one cell each) under the column names `header` and fails
+    unless docs/`doc_name` holds every line of it (a table a test produces, which the docs must quote)."""
+    table = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
+    table += ["| " + " | ".join(row) + " |" for row in rows]
+    print("\n".join(table))
+    with open(os.path.join(ROOT, "docs", doc_name)) as f:
+        doc = f.read()
+    missing = [line for line in table if line not in doc]
+    if missing:
+        fail(f"docs/{doc_name} lacks these rows of the {what}:\n" + "\n".join(missing))
+
+
 def check_committed(name, s):
     """The full-length run of committed scenario `name` gives its committed
     digests (chapters/<ch>/tests/digests.json, tests/integration/digests.json:
