@@ -207,6 +207,11 @@ class Transport {
     return run_participants_.empty() || run_participants_.count(participant) != 0;
   }
   bool match_check_on() const { return !run_participants_.empty(); }
+  /// Appends a matched endpoint that did not count to the list a match
+  /// timeout names: "also matched, not counted: WHO (ENDPOINT), ...".
+  static void note_uncounted_match(std::string& list, const std::string& who, const std::string& endpoint) {
+    list += std::string(list.empty() ? "also matched, not counted: " : ", ") + who + " (" + endpoint + ")";
+  }
   void set_run_participants(std::set<std::string> names) { run_participants_ = std::move(names); }
 
  private:

@@ -641,8 +641,7 @@ class CycloneTransport final : public Transport {
         const MatchedEndpoint found{guid_text(endpoint->key), participant_named(endpoint->participant_instance_handle)};
         dds_builtintopic_free_endpoint(endpoint);
         if (found.participant.empty()) {  // not remembered: its name may come yet
-          outsiders += std::string(outsiders.empty() ? "also matched, not counted: " : ", ") +
-                       "a participant that announced no name (" + found.guid + ")";
+          note_uncounted_match(outsiders, "a participant that announced no name", found.guid);
           continue;
         }
         known = matched_endpoints_.emplace(handles[i], found).first;
@@ -651,8 +650,7 @@ class CycloneTransport final : public Transport {
         ++counted;
         continue;
       }
-      outsiders += std::string(outsiders.empty() ? "also matched, not counted: " : ", ") + known->second.participant +
-                   " (" + known->second.guid + ")";
+      note_uncounted_match(outsiders, known->second.participant, known->second.guid);
     }
     return counted;
   }

@@ -627,8 +627,7 @@ std::string FastDdsTransport::outsider_matches(const MatchState& state) {
   for (const auto& [endpoint, prefix] : state.remotes) {
     const std::string name = participant_named(prefix);
     if (!name.empty() && counts_toward_match(name)) continue;
-    out += std::string(out.empty() ? "also matched, not counted: " : ", ") +
-           (name.empty() ? "a participant not (yet) discovered" : name) + " (" + endpoint + ")";
+    note_uncounted_match(out, name.empty() ? "a participant not (yet) discovered" : name, endpoint);
   }
   return out;
 }
