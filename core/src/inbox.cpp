@@ -1,5 +1,7 @@
 #include "resbed/transport.hpp"
 
+#include <cctype>
+
 #include "resbed/errors.hpp"
 
 namespace resbed {
@@ -122,6 +124,26 @@ std::string match_timeout_message(const std::string& backend, const std::string&
     first = false;
   }
   return out;
+}
+
+std::vector<std::string> participants_never_authenticated(const std::string& text) {
+  std::vector<std::string> names;
+  const std::string marker = kAuthenticationNeverCompleted;
+  auto is_name_char = [](char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) != 0 || c == '-' || c == '.' || c == '_';
+  };
+  for (std::size_t at = text.find(marker); at != std::string::npos; at = text.find(marker, at)) {
+    at += marker.size();
+    for (;;) {
+      std::size_t end = at;
+      while (end < text.size() && is_name_char(text[end])) ++end;
+      if (end == at) break;
+      names.push_back(text.substr(at, end - at));
+      if (text.compare(end, 2, ", ") != 0) break;
+      at = end + 2;
+    }
+  }
+  return names;
 }
 
 }  // namespace resbed

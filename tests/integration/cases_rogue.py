@@ -11,32 +11,19 @@ import json
 import os
 import re
 
-from mp_support import FLAGSHIP, case, fail, out_dir, require_table_in_doc, resbed, summary
+from mp_support import (FLAGSHIP, case, check_authentication_restarts, fail, out_dir, require_table_in_doc, resbed,
+                        summary)
 
 ROGUE = "tests/fixtures/good/grid_rogue.yaml"
 SHORT = ["--set", "duration=0.2", "--set", "lockstep.discovery_timeout=20"]
 DIGESTS = ("trace_digest", "true_state_digest", "attack_log_digest")
 GUID = r"[0-9a-f]{2}(\.[0-9a-f]{2}){11}\|[0-9a-f.]+|[0-9a-f]{8}\.[0-9a-f]{8}\.[0-9a-f]{8}\|[0-9a-f]{8}"
-# The named Fast DDS 2.9.1 handshake stall (docs/security.md): only it makes
-# a secured Fast DDS row try again, at most this many times.
-FASTDDS_ATTEMPTS = 3
-HANDSHAKE_STALL = re.compile(r"\(DDS Security: \d+ remote participants authenticated, not \(yet\) authenticated: ")
 
 
 def run(scenario, transport, name, *extra):
     path = out_dir("rogue-" + name)
     proc, wall = resbed("run", scenario, "--transport", transport, "--out", path, "--quiet", *SHORT, *extra, timeout=240)
     return proc, path
-
-
-def run_retrying(where, attempts, stall, what, *args):
-    """run(*args), again (at most `attempts` runs in all) only while it fails
-    with the named `stall` in its stderr; each retry is printed."""
-    for attempt in range(1, attempts + 1):
-        proc, path = run(*args)
-        if proc.returncode == 0 or not stall.search(proc.stderr) or attempt == attempts:
-            return proc, path
-        print(f"{where}: attempt {attempt}: {what}, tried again")
 
 
 def ground_truth(path):
@@ -72,16 +59,16 @@ def detected_row(transport):
 
 def rejected_row(transport, identity, want):
     where = f"{transport}, encrypt, {identity}"
-    attempts = FASTDDS_ATTEMPTS if transport == "fastdds" else 1
     # Fast DDS: the rogue joins once the run steps. Present during discovery,
     # an outsider that handshakes makes the Fast DDS 2.9.1 stall likely
     # (docs/security.md "An outsider during discovery"): not what this row tests.
     joins = ["--set", "attacks[1].joins=stepping"] if transport == "fastdds" else []
-    proc, path = run_retrying(where, attempts, HANDSHAKE_STALL, "the named Fast DDS handshake stall",
-                              ROGUE, transport, f"{transport}-{identity}", "--security", "encrypt",
-                              "--set", f"attacks[1].identity={identity}", "--set", "attacks[1].expect=rejected", *joins)
+    # A Fast DDS attempt whose authentication never completed is started again by the launcher.
+    proc, path = run(ROGUE, transport, f"{transport}-{identity}", "--security", "encrypt",
+                     "--set", f"attacks[1].identity={identity}", "--set", "attacks[1].expect=rejected", *joins)
     if proc.returncode != 0:
         fail(f"{where}: exit {proc.returncode}, not 0 (expect: rejected): {proc.stderr[-2500:]}")
+    check_authentication_restarts(where, path)
     s = summary(path)
     got = {k: s[k] for k in DIGESTS}
     if got != want:

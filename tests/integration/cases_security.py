@@ -3,24 +3,14 @@ the unsecured run's digests, their keys are private, and the combinations
 that cannot work are refused with exit 2 before anything starts. The case
 prints the combinations table; docs/security.md must hold the same rows."""
 import os
-import re
 import stat
 
-from mp_support import FLAGSHIP, case, fail, out_dir, require_table_in_doc, resbed, summary
+from mp_support import (FLAGSHIP, case, check_authentication_restarts, fail, out_dir, require_table_in_doc, resbed,
+                        summary)
 
 # 0.2 s of the flagship (201 steps): enough for every process to take part.
 SECURE_SHORT = ["--set", "duration=0.2", "--set", "lockstep.discovery_timeout=20"]
 DIGESTS = ("trace_digest", "true_state_digest", "attack_log_digest")
-
-
-# A secured Fast DDS 2.9.1 run sometimes has one participant pair whose
-# authentication handshake never completes (docs/security.md "Fast DDS: a
-# handshake that never completes"); the transport names it. Only that
-# failure, and at most this many times in a row, makes a Fast DDS row try
-# again; any other failure, a wrong digest or a stall in every attempt fails.
-FASTDDS_ATTEMPTS = 4
-HANDSHAKE_STALL = re.compile(r"\(DDS Security: \d+ remote participants authenticated, not \(yet\) authenticated: "
-                             r"([a-z0-9-]+) \(")
 
 
 def run(transport, security, name):
@@ -28,18 +18,6 @@ def run(transport, security, name):
     proc, wall = resbed("run", FLAGSHIP, "--transport", transport, "--security", security, "--out", path, "--quiet",
                         *SECURE_SHORT, timeout=300)
     return proc, path, wall
-
-
-def run_secured(transport, security, name):
-    attempts = FASTDDS_ATTEMPTS if transport == "fastdds" else 1
-    for attempt in range(1, attempts + 1):
-        proc, path, wall = run(transport, security, name)
-        stall = HANDSHAKE_STALL.search(proc.stderr) if proc.returncode != 0 else None
-        if stall is None or attempt == attempts:
-            return proc, path, wall
-        line = next(l for l in proc.stderr.splitlines() if HANDSHAKE_STALL.search(l))
-        print(f"{transport} {security}: attempt {attempt}: the Fast DDS 2.9.1 handshake stall with "
-              f"{stall.group(1)}, tried again: {line[:400]}")
 
 
 @case(timeout=600, cost=70)
@@ -53,9 +31,12 @@ def security_combinations():
     rows.append(("cyclone", "none", "runs, the reference digests"))
     for transport in ("cyclone", "fastdds"):
         for security in ("sign", "encrypt"):
-            proc, path, wall = run_secured(transport, security, f"{transport}-{security}")
+            # A Fast DDS attempt whose authentication never completed is started again by the launcher
+            # (docs/security.md "Fast DDS: a handshake that never completes").
+            proc, path, wall = run(transport, security, f"{transport}-{security}")
             if proc.returncode != 0:
                 fail(f"{transport} {security}: exit {proc.returncode}: {proc.stderr[-2000:]}")
+            check_authentication_restarts(f"{transport} {security}", path)
             got = {k: summary(path)[k] for k in DIGESTS}
             if got != want:
                 fail(f"{transport} {security}: digests {got} differ from the unsecured run's {want}")

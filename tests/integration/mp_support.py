@@ -66,6 +66,29 @@ def require_table_in_doc(header, rows, doc_name, what):
         fail(f"docs/{doc_name} lacks these rows of the {what}:\n" + "\n".join(missing))
 
 
+# security.authentication_attempts unless a scenario says otherwise (core/include/resbed/security.hpp).
+AUTHENTICATION_ATTEMPTS = 4
+
+
+def check_authentication_restarts(where, path, attempts=AUTHENTICATION_ATTEMPTS):
+    """A secured run's summary lists the attempts the launcher started again because an authentication
+    never completed (docs/security.md "Fast DDS: a handshake that never completes"). Fails unless each
+    names the participants and kept its logs, and there were fewer than `attempts`; prints each; returns
+    how many there were."""
+    s = summary(path)
+    restarts = s.get("authentication_restarts", [])
+    if len(restarts) >= attempts:
+        fail(f"{where}: {len(restarts)} attempts started again, more than security.authentication_attempts allows")
+    for k, r in enumerate(restarts, start=1):
+        kept = os.path.join(path, r.get("outputs", ""))
+        if r.get("attempt") != k or not r.get("never_authenticated") or r.get("outputs") != f"attempts/{k}" \
+                or not os.path.isfile(os.path.join(kept, "logs", "plant.log")):
+            fail(f"{where}: attempt started again without its names or its logs: {json.dumps(r)}")
+        print(f"{where}: attempt {k} started again: authentication never completed with "
+              f"{', '.join(r['never_authenticated'])}")
+    return len(restarts)
+
+
 def check_committed(name, s):
     """The full-length run of committed scenario `name` gives its committed
     digests (chapters/<ch>/tests/digests.json, tests/integration/digests.json:

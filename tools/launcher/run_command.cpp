@@ -13,6 +13,8 @@
 #include <limits>
 #include <map>
 #include <mutex>
+#include <optional>
+#include <set>
 #include <thread>
 #include <variant>
 
@@ -27,6 +29,7 @@
 #include "middlebox_merge.hpp"
 #include "inproc/inproc_transport.hpp"
 #include "plant/plant_node.hpp"
+#include "authentication_restart.hpp"
 #include "bounded_teardown.hpp"
 #include "process_supervisor.hpp"
 #include "progress.hpp"
@@ -152,6 +155,11 @@ class FailureLatch {
   std::string get() const {
     std::lock_guard lock(mutex_);
     return message_;
+  }
+  /// Forgets the failure: the run starts again.
+  void clear() {
+    std::lock_guard lock(mutex_);
+    message_.clear();
   }
   /// Names the cause in front of the failure already set: "<cause>: <failure>".
   void blame(const std::string& cause) {
@@ -427,6 +435,13 @@ int run_one(const RunOptions& requested, SignalWatcher& watcher) {
   const std::string coordinator_backend =
       options.transport == "mixed" ? "cyclone" : options.transport;
   std::unique_ptr<Transport> coordinator_transport;
+  // An attempt that is started again replaces the transport while the
+  // signal callback may use it.
+  std::mutex coordinator_transport_mutex;
+  auto close_coordinator_inbox = [&] {
+    std::lock_guard lock(coordinator_transport_mutex);
+    if (coordinator_transport) coordinator_transport->inbox().close();
+  };
   // The launcher's last DDS act: closed within a limit (bounded_teardown.hpp,
   // a Fast DDS 2.9.1 deadlock), after every object declared below that uses
   // it and before the bus it uses.
@@ -434,12 +449,6 @@ int run_one(const RunOptions& requested, SignalWatcher& watcher) {
     std::unique_ptr<Transport>& transport;
     ~CloseWithinLimit() { close_coordinator_transport(std::move(transport)); }
   } close_within_limit{coordinator_transport};
-  try {
-    coordinator_transport = make_transport(coordinator_backend, coordinator_options, &bus);
-  } catch (const Error& e) {
-    std::fprintf(stderr, "resbed: %s\n", e.what());
-    return 1;
-  }
   // From here a signal stops the run in order (the previous callback, the
   // start-up one, comes back when this run is over).
   struct CallbackRestore {
@@ -448,7 +457,7 @@ int run_one(const RunOptions& requested, SignalWatcher& watcher) {
     ~CallbackRestore() { watcher.set_callback(std::move(previous)); }
   } restore{watcher, watcher.set_callback([&](int signo) {
               failure.set("interrupted by " + signal_name(signo));
-              coordinator_transport->inbox().close();
+              close_coordinator_inbox();
             })};
 
   // The outsiders (rogue_participant): on the run's domain, not in the
@@ -461,151 +470,242 @@ int run_one(const RunOptions& requested, SignalWatcher& watcher) {
         supervisor->spawn(rogue_child(*rogue, options.bin_dir, scenario_file, out_dir,
                                       options.transport == "mixed" ? "cyclone" : options.transport, domain));
   };
-  // 3. Start the nodes: cooperative tasks on the bus (inproc_scheduler.hpp), or child processes.
   std::vector<std::unique_ptr<Transport>> inproc_transports;
   std::vector<std::unique_ptr<LockstepNode>> inproc_nodes;
-  if (options.transport == "inproc") {
-    for (const Member& member : members) {
-      const std::string& name = member.name;
-      inproc_transports.push_back(make_transport("inproc", {domain, name, {}, {}}, &bus));
-      try {
-        inproc_nodes.push_back(make_node(member, NodeContext{scenario, *inproc_transports.back(), RunPaths{out_dir},
-                                                                node_realtime(member, options.realtime)}));
-      } catch (const std::exception& e) {
-        failure.set(name + " failed: " + e.what());
-        break;
-      }
-    }
-  } else {
-    supervisor = std::make_unique<ProcessSupervisor>([&](const ChildExit& exit) {
-      if (run_over.load() && exit.exit_code == 0) return;
-      // The child's own last error line (it reaches the launcher through a
-      // pipe, so even a full disk cannot swallow it).
-      failure.set(exit.describe() + (exit.last_message.empty() ? "" : ": " + exit.last_message) + " (see " + out_dir +
-                  "/logs/" + exit.name + ".log)");
-      coordinator_transport->inbox().close();
-    });
-    try {
-      const bool grouped = scenario.deployment.processes.agents_per_process > 1;
-      for (const Member& member : members) {
-        const std::string& name = member.name;
-        const std::string executable = options.bin_dir + "/resbed-" +
-                                       (member.role == Role::kAgent      ? std::string("agent")
-                                        : member.role == Role::kAttacker ? std::string("attacker")
-                                                                         : name);
-        // A process on a host with its own out_dir reads its scenario there
-        // and writes there; the launcher copies the outputs back at the end.
-        const std::string process_dir = process_out_dir(deployment, member.placed_as, out_dir);
-        ChildSpec spec{name, executable,
-                       {"--scenario", process_dir == out_dir ? scenario_file : process_dir + "/scenario.yaml", "--out",
-                        process_dir, "--transport", member.backend, "--domain", std::to_string(domain)},
-                       out_dir + "/logs/" + name + ".log"};
-        if (member.role == Role::kAgent) {
-          // One agent per process keeps the command line it always had.
-          spec.args.push_back(grouped ? "--group" : "--id");
-          spec.args.push_back(std::to_string(member.group));
-        }
-        if (member.role == Role::kAttacker && layout.middleboxes() > 1) {
-          spec.args.push_back("--middlebox");
-          spec.args.push_back(std::to_string(member.group));
-        }
-        if (told_about_realtime(member.role) && options.realtime.enabled())
-          for (std::string& arg : realtime_arguments(options.realtime)) spec.args.push_back(std::move(arg));
-        if (!deployment.is_default())
-          for (std::string& arg : network_arguments(deployment.network_of(member.placed_as))) spec.args.push_back(std::move(arg));
-        if (const HostSpec* host = deployment.host_of(member.placed_as)) spec = remote_child(*host, spec);
-        if (options.spawn) {
-          supervisor->spawn(spec);
-          continue;
-        }
-        std::string line = spec.executable;
-        for (const std::string& arg : spec.args) line += " " + arg;
-        std::fprintf(stderr, "resbed: start %s: %s\n", name.c_str(), line.c_str());
-      }
-      // The outsiders: on the run's domain, not in the lockstep (nobody waits for them).
-      if (options.spawn) spawn_rogues(RogueJoin::kDiscovery);
-    } catch (const Error& e) {
-      failure.set(e.what());
-    }
-    supervisor->start_reaping();
-  }
-
-  // 4. Coordinate.
-  Coordinator coordinator(*coordinator_transport, scenario.agent_count(), scenario.step, scenario.steps(),
-                          step_timeout(scenario.lockstep), layout.middleboxes());
-  ProgressDisplay progress(scenario.name + " [" + options.transport + "]", scenario.steps(), scenario.step,
-                           options.progress, options.realtime.enabled());
+  std::optional<Coordinator> coordinator;
+  std::optional<ProgressDisplay> progress;
   std::chrono::steady_clock::time_point stepping_start{}, stepping_end{};
   bool barrier_passed = false;
-  if (failure.get().empty()) {
+  // The attempts whose discovery ended in an authentication that never
+  // completed, each started again with new participants (summary.json).
+  nlohmann::json authentication_restarts = nlohmann::json::array();
+  for (int attempt = 1;; ++attempt) {
     try {
-      const Coordinator::ProgressFn on_progress = [&](const Coordinator::Progress& p) { progress.update(p.step, p.deadline_misses); };
-      if (options.transport == "inproc") {
-        std::vector<LockstepNode*> nodes;
-        for (const auto& node : inproc_nodes) nodes.push_back(node.get());
-        InprocScheduler scheduler(nodes, *coordinator_transport, coordinator);
-        try {
-          scheduler.run(layout, on_progress);
-        } catch (...) {
-          stepping_start = scheduler.started_at();
-          throw;
-        }
-        stepping_start = scheduler.started_at();
-      } else {
-        const Endpoints coordinator_endpoints = endpoints_in(layout, Role::kCoordinator, 0);
-        coordinator_transport->open(coordinator_endpoints.writes, coordinator_endpoints.reads);
-        finish_join(*coordinator_transport, coordinator_endpoints, std::vector<int32_t>{}, barrier_timeout);
-        coordinator.wait_ready(barrier_timeout);
-        barrier_passed = true;
-        if (options.spawn) spawn_rogues(RogueJoin::kStepping);
-        stepping_start = std::chrono::steady_clock::now();
-        coordinator.run(on_progress);
+      std::unique_ptr<Transport> made = make_transport(coordinator_backend, coordinator_options, &bus);
+      std::lock_guard lock(coordinator_transport_mutex);
+      coordinator_transport = std::move(made);
+    } catch (const Error& e) {
+      if (attempt == 1) {
+        std::fprintf(stderr, "resbed: %s\n", e.what());
+        return 1;
       }
-      stepping_end = std::chrono::steady_clock::now();
-    } catch (const StopRequested&) {
-      failure.set("stopped");
-    } catch (const std::exception& e) {
-      failure.set(e.what());
-    }
-  }
-  run_over.store(true);
-  progress.finish(coordinator.completed_steps(), coordinator.deadline_misses());
-  // A stopped process (SIGSTOP, a debugger) is the cause of whatever timed
-  // out while it could not take part: it is named first (the signals below
-  // end its stop).
-  if (supervisor && !failure.get().empty() && !watcher.received())
-    if (const std::vector<std::string> stopped = supervisor->stopped(); !stopped.empty()) {
-      std::string names;
-      for (const std::string& name : stopped) names += (names.empty() ? "" : ", ") + name;
-      failure.blame(names + (stopped.size() == 1 ? " was" : " were") + " stopped (SIGSTOP or a debugger)");
+      failure.set("attempt " + std::to_string(attempt) + " could not start: " + e.what());
+      break;  // no coordinator: nothing was stepped (summary.json says why)
     }
 
-  // 5. Shut down in order: stop command, grace period, SIGTERM, SIGKILL.
-  try {
-    coordinator.stop();  // a closed inbox does not stop the writer
-  } catch (const Error&) {
-    // The transport may be unusable after a failure; the signals below still work.
-  }
-  if (supervisor) {
-    // An outsider cannot read the stop command of a secured run: it is told
-    // by a signal, and writes its ground truth.
-    for (const AttackSpec* rogue : outsider_attacks(scenario.attacks))
-      supervisor->signal(rogue_participant_name(rogue->name), SIGTERM);
-    // Past the barrier every child has the stop command and exits at once
-    // (writing its stats); before it, a child may still be in discovery,
-    // where only a signal reaches it (it then stops within 100 ms).
-    if (!supervisor->wait_all(barrier_passed ? std::chrono::seconds(3) : std::chrono::seconds(0))) {
-      supervisor->signal_all(SIGTERM);
-      supervisor->signal_all(SIGCONT);  // a stopped child handles its SIGTERM too
-      if (!supervisor->wait_all(std::chrono::seconds(2))) {
-        supervisor->signal_all(SIGKILL);
-        supervisor->wait_all(std::chrono::seconds(3));
+    // 3. Start the nodes: cooperative tasks on the bus (inproc_scheduler.hpp), or child processes.
+    if (options.transport == "inproc") {
+      for (const Member& member : members) {
+        const std::string& name = member.name;
+        inproc_transports.push_back(make_transport("inproc", {domain, name, {}, {}}, &bus));
+        try {
+          inproc_nodes.push_back(make_node(member, NodeContext{scenario, *inproc_transports.back(), RunPaths{out_dir},
+                                                                  node_realtime(member, options.realtime)}));
+        } catch (const std::exception& e) {
+          failure.set(name + " failed: " + e.what());
+          break;
+        }
+      }
+    } else {
+      supervisor = std::make_unique<ProcessSupervisor>([&](const ChildExit& exit) {
+        if (run_over.load() && exit.exit_code == 0) return;
+        // The child's own last error line (it reaches the launcher through a
+        // pipe, so even a full disk cannot swallow it).
+        failure.set(exit.describe() + (exit.last_message.empty() ? "" : ": " + exit.last_message) + " (see " + out_dir +
+                    "/logs/" + exit.name + ".log)");
+        close_coordinator_inbox();
+      });
+      try {
+        const bool grouped = scenario.deployment.processes.agents_per_process > 1;
+        for (const Member& member : members) {
+          const std::string& name = member.name;
+          const std::string executable = options.bin_dir + "/resbed-" +
+                                         (member.role == Role::kAgent      ? std::string("agent")
+                                          : member.role == Role::kAttacker ? std::string("attacker")
+                                                                           : name);
+          // A process on a host with its own out_dir reads its scenario there
+          // and writes there; the launcher copies the outputs back at the end.
+          const std::string process_dir = process_out_dir(deployment, member.placed_as, out_dir);
+          ChildSpec spec{name, executable,
+                         {"--scenario", process_dir == out_dir ? scenario_file : process_dir + "/scenario.yaml", "--out",
+                          process_dir, "--transport", member.backend, "--domain", std::to_string(domain)},
+                         out_dir + "/logs/" + name + ".log"};
+          if (member.role == Role::kAgent) {
+            // One agent per process keeps the command line it always had.
+            spec.args.push_back(grouped ? "--group" : "--id");
+            spec.args.push_back(std::to_string(member.group));
+          }
+          if (member.role == Role::kAttacker && layout.middleboxes() > 1) {
+            spec.args.push_back("--middlebox");
+            spec.args.push_back(std::to_string(member.group));
+          }
+          if (told_about_realtime(member.role) && options.realtime.enabled())
+            for (std::string& arg : realtime_arguments(options.realtime)) spec.args.push_back(std::move(arg));
+          if (!deployment.is_default())
+            for (std::string& arg : network_arguments(deployment.network_of(member.placed_as))) spec.args.push_back(std::move(arg));
+          if (const HostSpec* host = deployment.host_of(member.placed_as)) spec = remote_child(*host, spec);
+          if (options.spawn) {
+            supervisor->spawn(spec);
+            continue;
+          }
+          std::string line = spec.executable;
+          for (const std::string& arg : spec.args) line += " " + arg;
+          std::fprintf(stderr, "resbed: start %s: %s\n", name.c_str(), line.c_str());
+        }
+        // The outsiders: on the run's domain, not in the lockstep (nobody waits for them).
+        if (options.spawn) spawn_rogues(RogueJoin::kDiscovery);
+      } catch (const Error& e) {
+        failure.set(e.what());
+      }
+      supervisor->start_reaping();
+    }
+
+    // 4. Coordinate.
+    coordinator.emplace(*coordinator_transport, scenario.agent_count(), scenario.step, scenario.steps(),
+                        step_timeout(scenario.lockstep), layout.middleboxes());
+    progress.emplace(scenario.name + " [" + options.transport + "]", scenario.steps(), scenario.step, options.progress,
+                     options.realtime.enabled());
+    if (failure.get().empty()) {
+      try {
+        const Coordinator::ProgressFn on_progress = [&](const Coordinator::Progress& p) {
+          progress->update(p.step, p.deadline_misses);
+        };
+        if (options.transport == "inproc") {
+          std::vector<LockstepNode*> nodes;
+          for (const auto& node : inproc_nodes) nodes.push_back(node.get());
+          InprocScheduler scheduler(nodes, *coordinator_transport, *coordinator);
+          try {
+            scheduler.run(layout, on_progress);
+          } catch (...) {
+            stepping_start = scheduler.started_at();
+            throw;
+          }
+          stepping_start = scheduler.started_at();
+        } else {
+          const Endpoints coordinator_endpoints = endpoints_in(layout, Role::kCoordinator, 0);
+          coordinator_transport->open(coordinator_endpoints.writes, coordinator_endpoints.reads);
+          finish_join(*coordinator_transport, coordinator_endpoints, std::vector<int32_t>{}, barrier_timeout);
+          coordinator->wait_ready(barrier_timeout);
+          barrier_passed = true;
+          if (options.spawn) spawn_rogues(RogueJoin::kStepping);
+          stepping_start = std::chrono::steady_clock::now();
+          coordinator->run(on_progress);
+        }
+        stepping_end = std::chrono::steady_clock::now();
+      } catch (const StopRequested&) {
+        failure.set("stopped");
+      } catch (const std::exception& e) {
+        failure.set(e.what());
       }
     }
-    for (const ChildExit& exit : supervisor->exits())
-      if (exit.exit_code != 0 && failure.get().empty())
-        failure.set(exit.describe() + (exit.last_message.empty() ? "" : ": " + exit.last_message));
-    if (const std::string log = supervisor->log_failure(); !log.empty() && failure.get().empty()) failure.set(log);
+    run_over.store(true);
+    // A stopped process (SIGSTOP, a debugger) is the cause of whatever timed
+    // out while it could not take part: it is named first (the signals below
+    // end its stop).
+    bool process_stopped = false;
+    if (supervisor && !failure.get().empty() && !watcher.received())
+      if (const std::vector<std::string> stopped = supervisor->stopped(); !stopped.empty()) {
+        process_stopped = true;
+        std::string names;
+        for (const std::string& name : stopped) names += (names.empty() ? "" : ", ") + name;
+        failure.blame(names + (stopped.size() == 1 ? " was" : " were") + " stopped (SIGSTOP or a debugger)");
+      }
+
+    // 5. Shut down in order: stop command, grace period, SIGTERM, SIGKILL.
+    try {
+      coordinator->stop();  // a closed inbox does not stop the writer
+    } catch (const Error&) {
+      // The transport may be unusable after a failure; the signals below still work.
+    }
+    if (supervisor) {
+      // An outsider cannot read the stop command of a secured run: it is told
+      // by a signal, and writes its ground truth.
+      for (const AttackSpec* rogue : outsider_attacks(scenario.attacks))
+        supervisor->signal(rogue_participant_name(rogue->name), SIGTERM);
+      // Past the barrier every child has the stop command and exits at once
+      // (writing its stats); before it, a child may still be in discovery,
+      // where only a signal reaches it (it then stops within 100 ms).
+      if (!supervisor->wait_all(barrier_passed ? std::chrono::seconds(3) : std::chrono::seconds(0))) {
+        supervisor->signal_all(SIGTERM);
+        supervisor->signal_all(SIGCONT);  // a stopped child handles its SIGTERM too
+        if (!supervisor->wait_all(std::chrono::seconds(2))) {
+          supervisor->signal_all(SIGKILL);
+          supervisor->wait_all(std::chrono::seconds(3));
+        }
+      }
+      for (const ChildExit& exit : supervisor->exits())
+        if (exit.exit_code != 0 && failure.get().empty())
+          failure.set(exit.describe() + (exit.last_message.empty() ? "" : ": " + exit.last_message));
+      if (const std::string log = supervisor->log_failure(); !log.empty() && failure.get().empty()) failure.set(log);
+    }
+
+    // A secured run whose discovery ended because an authentication never
+    // completed (Fast DDS 2.9.1, docs/security.md) starts again with new
+    // participants: no step was taken, so nothing of the run is lost, and
+    // the failed attempt's outputs are kept in attempts/<attempt>/.
+    AttemptEnd end;
+    end.attempt = attempt;
+    end.attempts_allowed = scenario.security.authentication_attempts;
+    end.secured = scenario.security.mode != SecurityMode::kNone;
+    end.spawned = options.spawn;
+    end.barrier_passed = barrier_passed;
+    end.interrupted = watcher.received();
+    end.process_stopped = process_stopped;
+    if (supervisor) {
+      std::vector<std::string> child_messages;
+      for (const ChildExit& exit : supervisor->exits()) child_messages.push_back(exit.last_message);
+      end.never_authenticated = never_authenticated_in(failure.get(), child_messages);
+    }
+    if (!start_again(end)) {
+      progress->finish(coordinator->completed_steps(), coordinator->deadline_misses());
+      break;
+    }
+    const std::set<std::string>& never_authenticated = end.never_authenticated;
+    std::string pair;
+    for (const std::string& name : never_authenticated) pair += (pair.empty() ? "" : ", ") + name;
+    const std::string kept = "attempts/" + std::to_string(attempt);
+    // The failure names the logs where they will be: attempts/<attempt>/logs/.
+    std::string failure_text = failure.get();
+    const std::string logs = out_dir + "/logs/", kept_logs = out_dir + "/" + kept + "/logs/";
+    for (std::size_t at = failure_text.find(logs); at != std::string::npos;
+         at = failure_text.find(logs, at + kept_logs.size()))
+      failure_text.replace(at, logs.size(), kept_logs);
+    authentication_restarts.push_back({{"attempt", attempt},
+                                       {"never_authenticated", never_authenticated},
+                                       {"failure", failure_text},
+                                       {"outputs", kept}});
+    std::fprintf(stderr,
+                 "resbed: attempt %d of %d: discovery ended: DDS Security authentication never completed with %s "
+                 "(docs/security.md \"Fast DDS: a handshake that never completes\"); starting the run's processes "
+                 "again, this attempt's logs in %s/%s\n",
+                 attempt, scenario.security.authentication_attempts, pair.c_str(), spec::printable(out_dir, 4096).c_str(),
+                 kept.c_str());
+    coordinator.reset();
+    supervisor.reset();  // every child has exited (SIGKILL above at the latest)
+    std::unique_ptr<Transport> closing;
+    {
+      std::lock_guard lock(coordinator_transport_mutex);
+      closing = std::move(coordinator_transport);
+    }
+    const int abandoned_before = abandoned_teardowns();
+    close_coordinator_transport(std::move(closing));
+    std::string not_again;
+    if (abandoned_teardowns() > abandoned_before) {
+      not_again = "the launcher's DDS participant did not close";
+    } else {
+      try {
+        directory_lock->set_aside_attempt(kept);
+      } catch (const OutputError& e) {
+        not_again = e.what();
+      }
+    }
+    if (!not_again.empty()) {
+      failure.blame("not started again (" + not_again + ")");
+      progress->finish(0, 0);
+      break;
+    }
+    failure.clear();
+    run_over.store(false);
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
 
@@ -617,7 +717,9 @@ int run_one(const RunOptions& requested, SignalWatcher& watcher) {
       if (const std::string error = collect_outputs(host, out_dir); !error.empty() && failure.get().empty())
         failure.set(error);
 
-  const uint32_t steps_completed = std::min(scenario.steps(), steps_known_completed(out_dir, coordinator, layout));
+  // No coordinator: an attempt that could not be started again (nothing was stepped).
+  const uint32_t steps_completed =
+      coordinator ? std::min(scenario.steps(), steps_known_completed(out_dir, *coordinator, layout)) : 0;
   if (steps_completed < scenario.steps())
     if (const std::string error = cut_traces(out_dir, steps_completed); !error.empty() && failure.get().empty())
       failure.set(error);
@@ -637,6 +739,7 @@ int run_one(const RunOptions& requested, SignalWatcher& watcher) {
     for (const AttackSpec* rogue : outsider_attacks(scenario.attacks))
       rogue_verdicts.push_back(judge_rogue(*rogue, out_dir, facts.success ? std::string() : facts.failure));
   nlohmann::json summary = build_summary(scenario, out_dir, facts);  // a failure stays one
+  if (!authentication_restarts.empty()) summary["authentication_restarts"] = authentication_restarts;
   if (!rogue_verdicts.empty()) {
     bool all_met = true, detected = false;
     nlohmann::json list = nlohmann::json::array();

@@ -152,13 +152,30 @@ void RunDirectoryLock::empty_previous_run() const {
   std::error_code ec;
   // security/: the previous run's keys and documents (a secured run makes new ones).
   // rogue/: the previous run's outsiders' ground truth and foreign identities.
-  for (const char* sub : {"traces", "stats", "logs", "security", "rogue"}) {
+  // attempts/: the outputs of the previous run's attempts that were started again.
+  for (const char* sub : {"traces", "stats", "logs", "security", "rogue", "attempts"}) {
     fs::remove_all(path_ + "/" + sub, ec);
     if (ec) throw OutputError(path_ + "/" + sub + ": cannot remove the previous run's files: " + ec.message());
   }
   for (const char* file : {"summary.json", "summary.json.tmp"}) {
     fs::remove(path_ + "/" + file, ec);
     if (ec) throw OutputError(path_ + "/" + file + ": cannot remove the previous run's file: " + ec.message());
+  }
+  for (const char* sub : {"traces", "stats", "logs"}) make_directories(path_ + "/" + sub);
+}
+
+void RunDirectoryLock::set_aside_attempt(const std::string& attempt_dir) const {
+  if (kind_ != DirectoryKind::kRun || fd_ < 0)
+    throw std::logic_error("set_aside_attempt: not the held lock of a run directory");
+  const std::string kept = path_ + "/" + attempt_dir;
+  std::error_code ec;
+  if (fs::exists(kept, ec)) throw OutputError(kept + ": exists already: an attempt's outputs would be mixed");
+  make_directories(kept);
+  for (const char* sub : {"traces", "stats", "logs", "rogue"}) {
+    const std::string from = path_ + "/" + sub;
+    if (!fs::exists(from, ec)) continue;
+    fs::rename(from, kept + "/" + sub, ec);
+    if (ec) throw OutputError(from + ": cannot move it to " + kept + ": " + ec.message());
   }
   for (const char* sub : {"traces", "stats", "logs"}) make_directories(path_ + "/" + sub);
 }

@@ -70,12 +70,19 @@ class RunDirectoryLock {
   const std::string& path() const { return path_; }
 
   /// Removes what an earlier run left in the run directory it holds:
-  /// traces/, stats/, logs/, summary.json and summary.json.tmp (nothing
+  /// traces/, stats/, logs/, security/, rogue/, attempts/, summary.json and summary.json.tmp (nothing
   /// else: scenario.yaml is rewritten, gains.yaml may be this run's), and
   /// makes traces/, stats/ and logs/ again. The only place resbed deletes
   /// a run's files. Throws OutputError; std::logic_error for a sweep
   /// directory's lock.
   void empty_previous_run() const;
+
+  /// Keeps what a run's attempt wrote before it is started again (a secured
+  /// run whose authentication never completed, run_command.cpp): moves its
+  /// traces/, stats/, logs/ and rogue/ into `attempt_dir` (relative, e.g.
+  /// "attempts/1", which must not exist) and makes traces/, stats/ and logs/
+  /// again. empty_previous_run() removes attempts/. Throws OutputError.
+  void set_aside_attempt(const std::string& attempt_dir) const;
 
  private:
   friend RunDirectoryLock claim_run_directory(const std::string&, const std::string&, DirectoryKind);

@@ -38,6 +38,16 @@ struct SecuritySpec {
   /// DH+MODP bug, but Cyclone 0.10 still rejects a peer in about half of
   /// such runs (docs/security.md), so it is for experiments only.
   bool attempt_mixed_vendors = false;
+  /// How many times the launcher starts a secured run's processes when
+  /// their discovery ends because an authentication never completed
+  /// (`authentication_attempts`, 1 to 10; kAuthenticationNeverCompleted in
+  /// transport.hpp): Fast DDS 2.9.1 leaves a pair of participants
+  /// unauthenticated in about 1 run in 3 to 1 in 6 (docs/security.md).
+  /// Nothing is stepped before discovery ends, so a run started again gives
+  /// the same traces; 1 turns it off (to see the stall itself).
+  int authentication_attempts = kDefaultAuthenticationAttempts;
+  static constexpr int kDefaultAuthenticationAttempts = 4;
+  static constexpr int kMaxAuthenticationAttempts = 10;
 };
 
 /// Security material that cannot be made or used (OpenSSL failure, a file

@@ -140,6 +140,21 @@ struct EndpointMatch {
 std::string match_timeout_message(const std::string& backend, const std::string& participant,
                                   std::chrono::milliseconds timeout, const std::vector<EndpointMatch>& endpoints);
 
+/// What a secured backend appends to a wait_matched() timeout when run
+/// participants it discovered were neither authenticated nor refused within
+/// the timeout, followed by their names: "...; authentication never
+/// completed with: plant, attacker". Fast DDS 2.9.1 leaves a pair of
+/// participants unauthenticated for good now and then (docs/security.md,
+/// "Fast DDS: a handshake that never completes"); the launcher then starts
+/// the run's processes again (SecuritySpec::authentication_attempts).
+inline constexpr char kAuthenticationNeverCompleted[] = "authentication never completed with: ";
+
+/// The participant names that `text` lists after
+/// kAuthenticationNeverCompleted (each occurrence), in order; none if it
+/// has none. A name is what resbed names a participant: letters, digits,
+/// '-', '.' and '_'.
+std::vector<std::string> participants_never_authenticated(const std::string& text);
+
 /// Per-process transport. Not copyable; one per node.
 class Transport {
  public:

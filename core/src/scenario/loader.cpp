@@ -293,11 +293,14 @@ void parse_timing(const MapReader& top, Scenario& sc) {
 /// before the attacks: a rogue_participant's `expect` depends on it.
 void parse_security(const MapReader& top, Scenario& sc) {
   if (const Node* s = top.opt("security")) {
-    MapReader sr(*s, "security", {"mode", "mixed_vendors"});
+    MapReader sr(*s, "security", {"mode", "mixed_vendors", "authentication_attempts"});
     const std::string mode = sr.choice_or("mode", {"none", "sign", "encrypt"}, "none", "security mode");
     sc.security.mode = *parse_security_mode(mode);
     sc.security.attempt_mixed_vendors =
         sr.choice_or("mixed_vendors", {"refuse", "attempt"}, "refuse", "mixed_vendors policy") == "attempt";
+    sc.security.authentication_attempts = static_cast<int>(
+        sr.integer_in("authentication_attempts", 1, SecuritySpec::kMaxAuthenticationAttempts,
+                      SecuritySpec::kDefaultAuthenticationAttempts));
   }
 }
 

@@ -149,6 +149,7 @@ std::vector<spec::FieldValue> flatten(Scenario sc) {
   rest.visit("security.mode", security_mode);
   bool attempt_mixed_vendors = sc.security.attempt_mixed_vendors;
   rest.visit("security.mixed_vendors", attempt_mixed_vendors);
+  rest.visit("security.authentication_attempts", sc.security.authentication_attempts);
   std::string design_kind = sc.design ? sc.design->kind : "";
   rest.visit("design.kind", design_kind);
   append(rest);

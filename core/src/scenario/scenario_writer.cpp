@@ -115,6 +115,7 @@ std::string scenario_to_yaml(const Scenario& sc) {
     w.begin_map();
     w.text("mode", security_mode_name(sc.security.mode));
     w.text("mixed_vendors", sc.security.attempt_mixed_vendors ? "attempt" : "refuse");
+    w.integer("authentication_attempts", sc.security.authentication_attempts);
     w.end_map();
   }
   if (sc.design) {

@@ -370,6 +370,7 @@ class FastDdsTransport final : public Transport {
     std::string name;
     std::vector<std::string> events;  ///< "discovered at 812 ms", "authenticated at 1630 ms", ...
     bool authenticated = false;
+    bool settled = false;  ///< refused (not authorized), removed or dropped: no handshake is pending
   };
 
   /// The names the run's participants announce in discovery (SPDP: the
@@ -425,6 +426,7 @@ class FastDdsTransport final : public Transport {
   void record_authentication(const rtps::ParticipantAuthenticationInfo& info);
   RemoteParticipant& remote(const rtps::GuidPrefix_t& prefix);
   std::string remote_participants_report();
+  std::string pending_authentications();
   void destroy() noexcept;
 
   std::string participant_name_;
@@ -682,6 +684,7 @@ void FastDdsTransport::record_discovery(const rtps::ParticipantDiscoveryInfo& in
   std::lock_guard lock(match_mutex_);
   RemoteParticipant& entry = remote(info.info.m_guid.guidPrefix);
   entry.name = info.info.m_participantName.to_string();
+  entry.settled = entry.settled || info.status != Status::DISCOVERED_PARTICIPANT;
   entry.events.push_back(event_at(what, created_));
 }
 
@@ -690,6 +693,7 @@ void FastDdsTransport::record_authentication(const rtps::ParticipantAuthenticati
   std::lock_guard lock(match_mutex_);
   RemoteParticipant& entry = remote(info.guid.guidPrefix);
   entry.authenticated = authorized;
+  entry.settled = entry.settled || !authorized;
   entry.events.push_back(event_at(authorized ? "authenticated" : "not authorized", created_));
 }
 
@@ -701,7 +705,23 @@ std::string FastDdsTransport::remote_participants_report() {
   for (const auto& [prefix, entry] : remotes_) {
     if (entry.authenticated) continue;
     out << (unauthenticated++ ? "; " : "") << (entry.name.empty() ? "?" : entry.name) << " (" << prefix << "): ";
-    for (std::size_t i = 0; i < entry.events.size(); ++i) out << (i ? ", " : "") << entry.events[i];
+    // A run of the same event (a refused outsider: "not authorized" every
+    // second) is one entry: "not authorized 20 times, at 452 to 19359 ms".
+    for (std::size_t i = 0; i < entry.events.size();) {
+      const std::string& first = entry.events[i];
+      const std::string what = first.substr(0, first.rfind(" at "));
+      std::size_t last = i;
+      while (last + 1 < entry.events.size() && entry.events[last + 1].rfind(what + " at ", 0) == 0) ++last;
+      out << (i ? ", " : "");
+      if (last == i) {
+        out << first;
+      } else {
+        const std::string& final_event = entry.events[last];
+        out << what << " " << (last - i + 1) << " times, at " << first.substr(what.size() + 4, first.size() - what.size() - 7)
+            << " to " << final_event.substr(what.size() + 4);
+      }
+      i = last + 1;
+    }
   }
   int authenticated = 0;
   for (const auto& [prefix, entry] : remotes_) authenticated += entry.authenticated ? 1 : 0;
@@ -709,6 +729,18 @@ std::string FastDdsTransport::remote_participants_report() {
   head << "DDS Security: " << authenticated << " remote participants authenticated";
   if (unauthenticated) head << ", not (yet) authenticated: " << out.str();
   return head.str();
+}
+
+/// The run's own participants whose handshake is still pending: discovered,
+/// neither authenticated nor refused nor gone ("plant, attacker"; "" if
+/// none). Called with match_mutex_ held.
+std::string FastDdsTransport::pending_authentications() {
+  std::string pending;
+  if (match_check_on())
+    for (const auto& [prefix, entry] : remotes_)
+      if (!entry.authenticated && !entry.settled && !entry.name.empty() && counts_toward_match(entry.name))
+        pending += (pending.empty() ? "" : ", ") + entry.name;
+  return pending;
 }
 
 WriterIdentity FastDdsTransport::writer_of(const dds::SampleInfo& info) {
@@ -758,7 +790,14 @@ void FastDdsTransport::wait_matched(const MatchExpectation& expectation, std::ch
     report.push_back({topic, false, counted_matches(state), expected, match_note(state)});
   }
   std::string message = match_timeout_message("fastdds", participant_name_, timeout, report);
-  if (secured_) message += " (" + remote_participants_report() + ")";
+  if (secured_) {
+    message += " (" + remote_participants_report() + ")";
+    // First, so that a process' last error line (cut at 1000 bytes) keeps
+    // it for the launcher (kAuthenticationNeverCompleted).
+    if (const std::string pending = pending_authentications(); !pending.empty())
+      message = "fastdds: DDS Security " + std::string(kAuthenticationNeverCompleted) + pending + "; " +
+                message.substr(std::string("fastdds: ").size());
+  }
   throw TransportError(message);
 }
 

@@ -12,6 +12,7 @@
 #include <unistd.h>
 
 #include "resbed/deployment_spec.hpp"
+#include "resbed/output_file.hpp"
 #include "run_command.hpp"
 #include "run_directory.hpp"
 
@@ -125,7 +126,7 @@ TEST_F(RunDirectoryTest, APreparedRunDirectoryIsHeldAndKeepsNothingOfTheEarlierR
   {
     const RunDirectoryLock earlier = claim_run_directory(path("run"), "resbed run a.yaml");
     for (const char* file : {"traces/true_state.csv", "stats/plant.json", "logs/plant.log", "summary.json",
-                             "summary.json.tmp", "gains.yaml", "scenario.yaml"})
+                             "summary.json.tmp", "gains.yaml", "scenario.yaml", "attempts/1/logs/plant.log"})
       write(path("run/") + file, "earlier\n");
   }
   const RunDirectoryLock held = prepare_run_directory(path("run"), "resbed reference b.yaml --out run");
@@ -135,6 +136,7 @@ TEST_F(RunDirectoryTest, APreparedRunDirectoryIsHeldAndKeepsNothingOfTheEarlierR
   }
   EXPECT_FALSE(fs::exists(path("run/summary.json")));
   EXPECT_FALSE(fs::exists(path("run/summary.json.tmp")));
+  EXPECT_FALSE(fs::exists(path("run/attempts")));  // the earlier run's attempts started again
   EXPECT_TRUE(fs::exists(path("run/gains.yaml")));  // a design on the fly writes it before the run empties
   EXPECT_TRUE(fs::is_regular_file(path("run/.resbed-run")));
   try {
@@ -150,6 +152,33 @@ TEST_F(RunDirectoryTest, APreparedRunDirectoryIsHeldAndKeepsNothingOfTheEarlierR
   // Only a run directory's lock empties anything.
   const RunDirectoryLock sweep = claim_run_directory(path("sweep"), "resbed sweep", DirectoryKind::kSweep);
   EXPECT_THROW(sweep.empty_previous_run(), std::logic_error);
+}
+
+// A secured run started again (authentication_restart.hpp) keeps what the
+// failed attempt wrote, and the next attempt begins with empty outputs.
+TEST_F(RunDirectoryTest, AnAttemptSetAsideKeepsItsOutputsAndLeavesTheInputs) {
+  const RunDirectoryLock held = prepare_run_directory(path("run"), "resbed run a.yaml");
+  for (const char* file : {"traces/true_state.csv", "stats/plant.json", "logs/plant.log", "logs/agent-1.log",
+                           "rogue/outsider.json", "scenario.yaml", "security/plant/key.pem", "summary.json"})
+    write(path("run/") + file, "attempt 1\n");
+  held.set_aside_attempt("attempts/1");
+  for (const char* file : {"traces/true_state.csv", "stats/plant.json", "logs/plant.log", "logs/agent-1.log",
+                           "rogue/outsider.json"})
+    EXPECT_TRUE(fs::is_regular_file(path("run/attempts/1/") + file)) << file;
+  for (const char* sub : {"traces", "stats", "logs"}) {
+    EXPECT_TRUE(fs::is_directory(path("run/") + sub)) << sub;
+    EXPECT_TRUE(fs::is_empty(path("run/") + sub)) << sub;
+  }
+  EXPECT_FALSE(fs::exists(path("run/rogue")));  // the next outsider makes its own
+  for (const char* file : {"scenario.yaml", "security/plant/key.pem", "summary.json"})  // the run's inputs stay
+    EXPECT_TRUE(fs::is_regular_file(path("run/") + file)) << file;
+  // A second attempt's outputs go beside the first's, never into them.
+  write(path("run/logs/plant.log"), "attempt 2\n");
+  held.set_aside_attempt("attempts/2");
+  EXPECT_TRUE(fs::is_regular_file(path("run/attempts/2/logs/plant.log")));
+  EXPECT_THROW(held.set_aside_attempt("attempts/2"), OutputError);
+  const RunDirectoryLock sweep = claim_run_directory(path("sweep"), "resbed sweep", DirectoryKind::kSweep);
+  EXPECT_THROW(sweep.set_aside_attempt("attempts/1"), std::logic_error);
 }
 
 TEST_F(RunDirectoryTest, TheRemoteScriptRefusesAndMarksLikeTheLocalCheck) {
