@@ -3,7 +3,9 @@ the unsecured run's digests, their keys are private, and the combinations
 that cannot work are refused with exit 2 before anything starts. The case
 prints the combinations table; docs/security.md must hold the same rows."""
 import os
+import re
 import stat
+import subprocess
 
 from mp_support import (FLAGSHIP, case, check_authentication_restarts, fail, out_dir, require_table_in_doc, resbed,
                         summary)
@@ -60,3 +62,76 @@ def security_combinations():
     rows.append(("inproc", "sign, encrypt", "refused before start (exit 2): no DDS"))
 
     require_table_in_doc(("transport", "security", "result"), rows, "security.md", "combinations table")
+
+
+def plant_command(stderr):
+    """The plant's command line that `resbed run --no-spawn` printed."""
+    for line in stderr.splitlines():
+        if line.startswith("resbed: start plant: "):
+            return line[len("resbed: start plant: "):].split()
+    fail(f"--no-spawn printed no command for the plant:\n{stderr[-2000:]}")
+
+
+def signed_permissions(path, xml):
+    """`xml` signed by the run's permissions CA, as resbed signs it (S/MIME, clear text)."""
+    sec = os.path.join(path, "security")
+    unsigned = os.path.join(path, "permissions-changed.xml")
+    with open(unsigned, "w") as f:
+        f.write(xml)
+    out = os.path.join(sec, "plant", "permissions.p7s")
+    proc = subprocess.run(["openssl", "smime", "-sign", "-text", "-md", "sha256", "-in", unsigned, "-out", out,
+                           "-signer", os.path.join(sec, "identity_ca.pem"),
+                           "-inkey", os.path.join(sec, "identity_ca_key.pem")], capture_output=True, text=True)
+    if proc.returncode != 0:
+        fail(f"openssl smime -sign failed: {proc.stderr}")
+
+
+@case(timeout=120, cost=12)
+def security_bad_documents():
+    """Issue 23 item 4: a tampered governance document and permissions past their not_after are refused when the
+    process starts, by name and with exit 2, before DDS starts: the run's own material (`resbed run --no-spawn`
+    makes it and prints the commands), changed as an adversary or an old run directory would, then the plant
+    started by its printed command. The unchanged documents are the control: that plant starts and waits for its
+    peers (exit 1 after the discovery timeout, not 2)."""
+    for transport in ("cyclone", "fastdds"):
+        path = out_dir(f"security-documents-{transport}")
+        proc, _ = resbed("run", FLAGSHIP, "--transport", transport, "--security", "sign", "--no-spawn", "--out", path,
+                         "--quiet", "--set", "duration=0.2", "--set", "lockstep.discovery_timeout=1", timeout=60)
+        command = plant_command(proc.stderr)
+
+        def start_plant(what):
+            # A node logs to stdout; both streams, as its log file would hold them.
+            started = subprocess.run(command, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, timeout=60)
+            started.stderr = started.stdout
+            print(f"{transport}, {what}: exit {started.returncode}: "
+                  f"{(started.stdout.strip().splitlines() or [''])[-1][:300]}")
+            return started
+
+        control = start_plant("the documents as made")
+        if control.returncode != 1 or "timed out" not in control.stderr:
+            fail(f"{transport}: the plant with its own documents did not start and wait (exit {control.returncode}):"
+                 f" {control.stderr[-1500:]}")
+        governance = os.path.join(path, "security", "governance.p7s")
+        with open(governance) as f:
+            signed = f.read()
+        if "<enable_join_access_control>true" not in signed:
+            fail(f"{transport}: {governance} does not hold the join access control it should")
+        with open(governance, "w") as f:
+            f.write(signed.replace("<enable_join_access_control>true", "<enable_join_access_control>false", 1))
+        tampered = start_plant("governance changed after signing")
+        if tampered.returncode != 2 or "governance.p7s: its signature does not verify against" not in tampered.stderr:
+            fail(f"{transport}: a changed governance document was not refused by name with exit 2 "
+                 f"(exit {tampered.returncode}): {tampered.stderr[-1500:]}")
+        with open(governance, "w") as f:
+            f.write(signed)
+        permissions = os.path.join(path, "security", "plant", "permissions.p7s")
+        with open(permissions) as f:
+            text = f.read()
+        xml = text[text.index("<?xml"):text.index("</dds>") + len("</dds>")] + "\n"
+        xml = re.sub(r"<not_before>[^<]*</not_before><not_after>[^<]*</not_after>",
+                     "<not_before>2025-01-01T00:00:00</not_before><not_after>2026-01-01T00:00:00</not_after>", xml)
+        signed_permissions(path, xml)
+        expired = start_plant("permissions past not_after, signed by the run's CA")
+        if expired.returncode != 2 or "plant/permissions.p7s: the grant for CN=plant expired at" not in expired.stderr:
+            fail(f"{transport}: permissions past their not_after were not refused by name with exit 2 "
+                 f"(exit {expired.returncode}): {expired.stderr[-1500:]}")
