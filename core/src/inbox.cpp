@@ -99,7 +99,14 @@ void Transport::deliver_from(const TopicKey& topic, Received received, const Wri
     std::lock_guard lock(writers_mutex_);
     const auto [it, inserted] = writers_.try_emplace({topic, expected}, writer.guid);
     if (!inserted && it->second != writer.guid) {
-      refuse(refusal("a second writer that calls itself '" + expected + "'; its first writer is " + it->second));
+      // Which of the two is the impostor a name cannot tell: the first to
+      // write may be either (docs/security.md "Impostor blame").
+      refuse(std::make_exception_ptr(TransportError(
+          backend_name() + ": topic '" + topic_name(topic) + "': step " + std::to_string(step) +
+          ": a sample from a second writer that calls itself '" + expected + "', " + writer.guid +
+          "; its first writer is " + it->second +
+          ": one of the two is an impostor (without DDS Security a name is only what a participant announces): "
+          "refused, the run is not trusted any more")));
       return;
     }
   }

@@ -4,7 +4,8 @@ Forger test of test_transport_contract, a participant of the same backend)
 writes a delivered frame to agent 1; agent 1 refuses it, as it comes from a
 writer that is not its link's middlebox, and the run ends with exit 1
 naming the topic and the foreign writer's GUID. A second writer that calls
-itself the middlebox is refused the same way."""
+itself the middlebox is refused too, naming both writers' GUIDs (which of the
+two is the impostor a name cannot tell)."""
 import os
 import re
 import subprocess
@@ -36,17 +37,21 @@ def forged_run(transport, forger_name, domain):
 @case(timeout=300)
 def forgery_is_visible():
     for domain, transport in ((41, "cyclone"), (42, "fastdds")):
-        for forger_name, why in (("rogue", "(participant 'rogue', not 'attacker')"),
-                                 ("attacker", "a second writer that calls itself 'attacker'")):
+        for forger_name in ("rogue", "attacker"):
             proc, path = forged_run(transport, forger_name, domain)
             where = f"{transport}, forger '{forger_name}'"
             if proc.returncode != 1:
                 fail(f"{where}: exit {proc.returncode}, not 1: {proc.stderr[-2000:]}")
             failure = str(summary(path).get("failure"))
             text = failure + proc.stderr
-            pattern = (rf"{transport}: topic 'resbed_frame_delivered_to_1': step \d+: "
-                       rf"a sample from foreign writer ({GUID}) \(")
-            if not re.search(pattern, text) or why not in text:
-                fail(f"{where}: the failure does not name the topic, the foreign GUID and '{why}':\n"
+            if forger_name == "rogue":
+                pattern = (rf"{transport}: topic 'resbed_frame_delivered_to_1': step \d+: "
+                           rf"a sample from foreign writer ({GUID}) \(participant 'rogue', not 'attacker'\)")
+            else:  # an impostor: both writers named, the impostor among them
+                pattern = (rf"{transport}: topic 'resbed_frame_delivered_to_1': step \d+: a sample from a second "
+                           rf"writer that calls itself 'attacker', ({GUID}); its first writer is ({GUID}): one of the "
+                           rf"two is an impostor")
+            if not re.search(pattern, text):
+                fail(f"{where}: the failure does not name the topic and the writers' GUIDs as it should:\n"
                      f"summary: {failure}\nstderr: {proc.stderr[-2000:]}")
             print(f"{where}: exit 1: {re.search(pattern + '.*', text).group(0)[:300]}")

@@ -308,9 +308,20 @@ TEST_P(TransportContract, ASecondWriterOfTheSameNameFailsTheReader) {
   auto legitimate = writer("attacker");
   auto impostor = writer("attacker");
   const std::string what = refusal_after_forgery(*legitimate, *impostor, *r, to1);
-  EXPECT_NE(what.find("topic 'resbed_frame_delivered_to_1': step 5: a sample from foreign writer "), std::string::npos)
+  // Both writers named: which one is the impostor, a name cannot tell.
+  EXPECT_NE(what.find("topic 'resbed_frame_delivered_to_1': step 5: a sample from a second writer that calls itself "
+                      "'attacker', "),
+            std::string::npos)
       << what;
-  EXPECT_NE(what.find("(a second writer that calls itself 'attacker'; its first writer is "), std::string::npos) << what;
+  const std::size_t first = what.find("; its first writer is ");
+  ASSERT_NE(first, std::string::npos) << what;
+  EXPECT_NE(what.find(": one of the two is an impostor", first), std::string::npos) << what;
+  const std::string second_guid = what.substr(what.find("'attacker', ") + 12, first - what.find("'attacker', ") - 12);
+  const std::size_t first_end = what.find(": one of the two", first);
+  const std::string first_guid = what.substr(first + 22, first_end - first - 22);
+  EXPECT_FALSE(second_guid.empty()) << what;
+  EXPECT_FALSE(first_guid.empty()) << what;
+  EXPECT_NE(first_guid, second_guid) << what;
 }
 
 /// With the run's participants given (TransportOptions::run_participants, as
