@@ -79,11 +79,9 @@ def rejected_row(transport, identity, want):
             or truth["eavesdrop"]["writers_matched"]:
         fail(f"{where}: not rejected: {json.dumps(rogue)}\nground truth: {json.dumps(truth)}")
     print(f"{where}: exit 0, digests equal, rejected: {rogue['evidence'][:300]}")
-    # Which log line is the evidence may vary from run to run; whether there is one does not.
-    logged = rogue.get("logged", True)
+    # Which log line is the evidence may vary from run to run; that there is one does not (the verdict needs it).
     return (transport, "encrypt", identity + (" (joins: stepping)" if joins else ""),
-            "rejected: digests of the clean run, no match, nothing read; " +
-            ("the rejection on record" if logged else "not logged (Fast DDS 2.9.1 logs nothing)"))
+            "rejected: digests of the clean run, no match, nothing read; the rejection on record")
 
 
 @case(timeout=900, cost=80)

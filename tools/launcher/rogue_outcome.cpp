@@ -71,8 +71,9 @@ std::string first_line(const std::vector<std::filesystem::path>& logs, const std
 }
 
 /// The rejection of `rogue` in the run's security logs: a line that names
-/// it (its certificate's subject, or the GUID prefix its discovery data
-/// carried) and says it was refused; else a refused certificate (every
+/// it (its certificate's subject, the GUID prefix its discovery data
+/// carried, or the name the Fast DDS backend's refusal line gives) and says
+/// it was refused; else a refused certificate (every
 /// participant of the run has one of the run's CA, so a certificate that
 /// does not verify is an outsider's). "" if neither is there.
 std::string rejection_in_logs(const std::string& out_dir, const std::string& rogue) {
@@ -87,7 +88,8 @@ std::string rejection_in_logs(const std::string& out_dir, const std::string& rog
     while (std::getline(in, line))
       if (line.find(rogue) != std::string::npos && std::regex_search(line, m, spdp)) prefixes.insert(m[1].str());
   }
-  std::string names = "CN=" + rogue;
+  // Fast DDS: the backend's own line of a refused authentication (participant 'X').
+  std::string names = "CN=" + rogue + "|participant '" + rogue + "'";
   for (const std::string& p : prefixes) names += "|" + p;
   const std::regex named("(" + names + ").*(not allowed|failed|not valid|denied)|(not allowed|failed|not valid|denied).*(" + names + ")");
   if (std::string line = first_line(logs, named); !line.empty()) return line;
@@ -162,14 +164,6 @@ RogueVerdict judge_rogue(const AttackSpec& attack, const std::string& out_dir, c
     // Its own access control refused its endpoints (run_ca_unpermitted): the refusal is its own.
     for (const json* part : {&forge, &eavesdrop})
       if (part->contains("open_refused")) evidence = "refused by its own access control: " + part->value("open_refused", "");
-  }
-  if (evidence.empty() && truth.value("transport", "") == "fastdds" && spec.identity == RogueIdentity::kNone) {
-    // Fast DDS 2.9.1 ignores a participant without DDS Security in a run
-    // that allows no unauthenticated participants, and logs nothing about
-    // it (neither its security log nor its warnings): the evidence is that
-    // nothing matched (docs/security.md).
-    v.entry["logged"] = false;
-    evidence = "not logged: Fast DDS 2.9.1 ignores a participant without security silently; nothing matched";
   }
   if (evidence.empty())
     return done(false, "no rejection logged",

@@ -19,6 +19,9 @@
 ///
 /// The fastddsgen-generated types (module resbed_wire) stay in fastdds_wire.cpp.
 
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <chrono>
 #include <condition_variable>
@@ -371,6 +374,7 @@ class FastDdsTransport final : public Transport {
     std::vector<std::string> events;  ///< "discovered at 812 ms", "authenticated at 1630 ms", ...
     bool authenticated = false;
     bool settled = false;  ///< refused (not authorized), removed or dropped: no handshake is pending
+    bool refusal_recorded = false;  ///< its refusal is in the security log (record_authentication)
   };
 
   /// The names the run's participants announce in discovery (SPDP: the
@@ -431,6 +435,10 @@ class FastDdsTransport final : public Transport {
 
   std::string participant_name_;
   bool secured_ = false;
+  /// The participant's DDS security log (SecurityFiles::log_file, "" for
+  /// none): Fast DDS' logging plugin writes it, and record_authentication()
+  /// adds the refusals Fast DDS 2.9.1 does not log.
+  std::string security_log_;
   int run_size_ = 0;  ///< repair_run_size(): sizes the writers' heartbeat period
   std::chrono::steady_clock::time_point created_ = std::chrono::steady_clock::now();
   ParticipantListener participant_listener_{*this};
@@ -456,6 +464,7 @@ class FastDdsTransport final : public Transport {
 FastDdsTransport::FastDdsTransport(const TransportOptions& options)
     : participant_name_(options.participant.empty() ? std::string("resbed") : options.participant),
       secured_(options.security && options.security->mode != SecurityMode::kNone),
+      security_log_(secured_ ? options.security->log_file : std::string()),
       run_size_(repair_run_size(options)) {
   if (options.domain_id < 0 || options.domain_id > 232) {
     fail("participant '" + participant_name_ + "': domain id " + std::to_string(options.domain_id) +
@@ -695,6 +704,24 @@ void FastDdsTransport::record_authentication(const rtps::ParticipantAuthenticati
   entry.authenticated = authorized;
   entry.settled = entry.settled || !authorized;
   entry.events.push_back(event_at(authorized ? "authenticated" : "not authorized", created_));
+  if (!authorized && !entry.refusal_recorded && !security_log_.empty()) {
+    // Fast DDS 2.9.1 refuses a participant without DDS Security (and one
+    // whose handshake fails) through this callback alone: its logging
+    // plugin writes no line naming it. One line per remote participant,
+    // appended (the plugin opens the file for appending too).
+    entry.refusal_recorded = true;
+    std::ostringstream prefix;
+    prefix << info.guid.guidPrefix;
+    const std::string line = "resbed fastdds: participant '" + participant_name_ + "': DDS Security: remote participant " +
+                             (entry.name.empty() ? std::string("(no name announced)") : "'" + entry.name + "'") +
+                             " (GUID prefix " + prefix.str() + ") not allowed: its authentication was refused " +
+                             "(UNAUTHORIZED_PARTICIPANT), " + entry.events.back() + "\n";
+    const int fd = ::open(security_log_.c_str(), O_WRONLY | O_APPEND | O_CREAT | O_CLOEXEC, 0600);
+    if (fd >= 0) {
+      (void)!::write(fd, line.data(), line.size());
+      ::close(fd);
+    }
+  }
 }
 
 /// "agent-4 (01.0f...): discovered at 812 ms, not authenticated; plant (...): ..."

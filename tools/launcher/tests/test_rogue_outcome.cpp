@@ -123,6 +123,28 @@ TEST_F(RogueOutcome, ARefusedCertificateOrItsOwnRefusalIsARecord) {
   EXPECT_NE(v.why.find("refused by its own access control"), std::string::npos) << v.why;
 }
 
+// Fast DDS 2.9.1 logs nothing of a participant without security: the backend
+// writes its refusal into the security log (fastdds_transport.cpp
+// record_authentication); without that line there is no record.
+TEST_F(RogueOutcome, AFastDdsRefusalIsTheBackendsLine) {
+  const Scenario sc = scenario({"security.mode=encrypt", "attacks[1].expect=rejected", "attacks[1].identity=none"});
+  truth(kNothingForged, kNothingRead, "fastdds");
+  EXPECT_EQ(judge_rogue(sc.attacks[1], dir_.string(), "").outcome, "no rejection logged");
+  log("agent-2", "resbed fastdds: participant 'agent-2': DDS Security: remote participant 'rogue-other' (GUID prefix "
+                 "01.0f.7f.01.3a.4b.67.06.00.00.00.00) not allowed: its authentication was refused "
+                 "(UNAUTHORIZED_PARTICIPANT), not authorized at 171 ms");
+  EXPECT_EQ(judge_rogue(sc.attacks[1], dir_.string(), "").outcome, "no rejection logged") << "another outsider";
+  log("agent-2", "resbed fastdds: participant 'agent-2': DDS Security: remote participant 'rogue-outsider' (GUID prefix "
+                 "01.0f.7f.01.3a.4b.67.06.01.00.00.00) not allowed: its authentication was refused "
+                 "(UNAUTHORIZED_PARTICIPANT), not authorized at 128 ms");
+  const RogueVerdict v = judge_rogue(sc.attacks[1], dir_.string(), "");
+  EXPECT_TRUE(v.met) << v.why;
+  EXPECT_NE(v.why.find("agent-2.dds-security.log: resbed fastdds: participant 'agent-2': DDS Security: remote "
+                       "participant 'rogue-outsider'"),
+            std::string::npos)
+      << v.why;
+}
+
 TEST_F(RogueOutcome, NoGroundTruthIsNoVerdict) {
   const Scenario sc = scenario({});
   const RogueVerdict v = judge_rogue(sc.attacks[1], dir_.string(), "some failure");
