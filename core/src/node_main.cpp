@@ -7,6 +7,7 @@
 #include <spdlog/spdlog.h>
 
 #include "resbed/errors.hpp"
+#include "resbed/fault_injection.hpp"
 #include "resbed/lockstep.hpp"
 #include "resbed/node.hpp"
 #include "resbed/security_material.hpp"
@@ -185,6 +186,8 @@ int node_main(int argc, char** argv, Role role, const NodeFactory& factory) {
     options.participant_index_limit = participant_index_limit(participants);
     options.run_nodes = lockstep_node_count(*scenario);
     transport = make_transport(backend, options);
+    // A test's deliberate stall of a secured discovery (fault_injection.hpp).
+    if (options.security) play_authentication_stall(name);
     // From here a signal stops the node in order: its inbox closes, the wait
     // in progress (discovery included) returns, traces and stats are kept.
     watcher.set_callback([t = transport.get()](int) { t->inbox().close(); });

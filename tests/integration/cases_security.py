@@ -2,12 +2,14 @@
 the unsecured run's digests, their keys are private, and the combinations
 that cannot work are refused with exit 2 before anything starts. The case
 prints the combinations table; docs/security.md must hold the same rows."""
+import json
 import os
 import re
+import signal
 import stat
 import subprocess
 
-from mp_support import (FLAGSHIP, case, check_authentication_restarts, fail, out_dir, require_table_in_doc, resbed,
+from mp_support import (BIN, FLAGSHIP, case, check_authentication_restarts, fail, out_dir, require_table_in_doc, resbed,
                         summary)
 
 # 0.2 s of the flagship (201 steps): enough for every process to take part.
@@ -135,3 +137,76 @@ def security_bad_documents():
         if expired.returncode != 2 or "plant/permissions.p7s: the grant for CN=plant expired at" not in expired.stderr:
             fail(f"{transport}: permissions past their not_after were not refused by name with exit 2 "
                  f"(exit {expired.returncode}): {expired.stderr[-1500:]}")
+
+
+@case(timeout=300, cost=30)
+def security_restart():
+    """The launcher starts a secured Fast DDS run again when its discovery ends in the handshake stall
+    (docs/security.md "Fast DDS: a handshake that never completes"), made to happen on purpose: agent-2 fails its
+    first discovery as the backend does when its handshake with the attacker stalls
+    (RESBED_TEST_AUTHENTICATION_STALL, core/include/resbed/fault_injection.hpp). The run completes on its second
+    attempt with the unsecured run's digests, the first attempt's outputs in attempts/1/ and the restart in
+    summary.json; with security.authentication_attempts 1 the same run fails (the control); a SIGINT while the
+    launcher restarts ends the run there (it does not go on to complete the second attempt)."""
+    _, path = resbed_run_short("fastdds", "none", "restart-reference")
+    want = {k: summary(path)[k] for k in DIGESTS}
+    flag = os.path.join(out_dir("security-restart-flag"), "played")
+    os.makedirs(os.path.dirname(flag))
+    env = dict(os.environ, RESBED_TEST_AUTHENTICATION_STALL=f"agent-2:attacker:{flag}")
+    proc, path = resbed_run_short("fastdds", "sign", "restart", env=env)
+    if proc.returncode != 0 or "resbed: attempt 1 of 4: discovery ended: DDS Security authentication never " \
+                               "completed with attacker" not in proc.stderr:
+        fail(f"the stalled first attempt was not started again (exit {proc.returncode}): {proc.stderr[-2000:]}")
+    s = summary(path)
+    got = {k: s[k] for k in DIGESTS}
+    if got != want:
+        fail(f"the run started again has digests {got}, not the unsecured run's {want}")
+    first = s["authentication_restarts"][0]
+    kept_log = os.path.join(path, "attempts", "1", "logs", "agent-2.log")
+    if first["never_authenticated"] != ["attacker"] or "played by RESBED_TEST_AUTHENTICATION_STALL" not in \
+            first["failure"] or kept_log not in first["failure"] or not os.path.isfile(kept_log):
+        fail(f"the restart's record does not name the peer, the failure and the kept log: {json.dumps(first)}")
+    with open(kept_log) as f:
+        if "authentication never completed with: attacker" not in f.read():
+            fail(f"{kept_log} does not hold the first attempt's failure")
+    check_authentication_restarts("fastdds sign, stalled once", path)
+    if s["authentication_attempts_used"] != len(s["authentication_restarts"]) + 1:
+        fail(f"authentication_attempts_used {s['authentication_attempts_used']} does not count the attempts")
+    print(f"stalled once: exit 0 after {s['authentication_attempts_used']} attempts, digests equal, first attempt's "
+          f"outputs in attempts/1")
+
+    os.remove(flag)
+    proc, path = resbed_run_short("fastdds", "sign", "restart-off", "--set", "security.authentication_attempts=1",
+                                  env=env)
+    if proc.returncode != 1 or "authentication never completed with: attacker" not in summary(path).get("failure", "") \
+            or os.path.exists(os.path.join(path, "attempts")):
+        fail(f"with authentication_attempts 1 the stalled run should fail as it is (exit {proc.returncode}): "
+             f"{proc.stderr[-1500:]}")
+    print("authentication_attempts 1: exit 1, the stall is the run's failure, nothing started again")
+
+    # Stalled once again; SIGINT as soon as the restart is announced, while the launcher closes its participant
+    # and moves the outputs: the run must end there, not complete its second attempt.
+    os.remove(flag)
+    path = out_dir("security-restart-interrupted")
+    launcher = subprocess.Popen([os.path.join(BIN, "resbed"), "run", FLAGSHIP, "--transport", "fastdds", "--security",
+                                 "sign", "--out", path, "--quiet", *SECURE_SHORT],
+                                env=env, stderr=subprocess.PIPE, text=True)
+    seen = []
+    for line in launcher.stderr:
+        seen.append(line)
+        if line.startswith("resbed: attempt 1 of 4:"):
+            launcher.send_signal(signal.SIGINT)
+            break
+    rest = launcher.communicate(timeout=60)[1]
+    s = summary(path)
+    if launcher.returncode != 1 or "interrupted by SIGINT" not in s.get("failure", "") or s["steps_completed"] != 0:
+        fail(f"SIGINT during the restart did not end the run (exit {launcher.returncode}, "
+             f"{s['steps_completed']} steps): {(''.join(seen) + rest)[-2000:]}")
+    print(f"SIGINT during the restart: exit 1, no step: {s.get('failure', '')[:200]}")
+
+
+def resbed_run_short(transport, security, name, *extra, env=None):
+    path = out_dir("security-" + name)
+    proc, _ = resbed("run", FLAGSHIP, "--transport", transport, "--security", security, "--out", path, "--quiet",
+                     *SECURE_SHORT, *extra, timeout=300, env=env)
+    return proc, path

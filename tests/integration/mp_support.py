@@ -66,19 +66,16 @@ def require_table_in_doc(header, rows, doc_name, what):
         fail(f"docs/{doc_name} lacks these rows of the {what}:\n" + "\n".join(missing))
 
 
-# security.authentication_attempts unless a scenario says otherwise (core/include/resbed/security.hpp).
-AUTHENTICATION_ATTEMPTS = 4
-
-
-def check_authentication_restarts(where, path, attempts=AUTHENTICATION_ATTEMPTS):
+def check_authentication_restarts(where, path):
     """A secured run's summary lists the attempts the launcher started again because an authentication
     never completed (docs/security.md "Fast DDS: a handshake that never completes"). Fails unless each
-    names the participants and kept its logs, and there were fewer than `attempts`; prints each; returns
-    how many there were."""
+    is numbered in order, names the participants and kept its logs, and the count of attempts used agrees;
+    prints each; returns how many there were."""
     s = summary(path)
     restarts = s.get("authentication_restarts", [])
-    if len(restarts) >= attempts:
-        fail(f"{where}: {len(restarts)} attempts started again, more than security.authentication_attempts allows")
+    if s.get("authentication_attempts_used") != len(restarts) + 1:
+        fail(f"{where}: authentication_attempts_used {s.get('authentication_attempts_used')} for {len(restarts)} "
+             f"attempts started again")
     for k, r in enumerate(restarts, start=1):
         kept = os.path.join(path, r.get("outputs", ""))
         if r.get("attempt") != k or not r.get("never_authenticated") or r.get("outputs") != f"attempts/{k}" \

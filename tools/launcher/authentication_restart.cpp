@@ -13,8 +13,9 @@ std::set<std::string> never_authenticated_in(const std::string& failure, const s
 }
 
 bool start_again(const AttemptEnd& end) {
-  return end.secured && end.spawned && !end.barrier_passed && !end.interrupted && !end.process_stopped &&
-         !end.never_authenticated.empty() && end.attempt < end.attempts_allowed;
+  return end.secured && end.fastdds && end.spawned && !end.barrier_passed && !end.interrupted &&
+         !end.process_stopped && !end.never_authenticated.empty() && end.never_authenticated.size() <= 2 &&
+         end.attempt < end.attempts_allowed;
 }
 
 }  // namespace resbed

@@ -26,6 +26,7 @@ struct AttemptEnd {
   int attempt = 1;           ///< 1 for the first
   int attempts_allowed = 1;  ///< SecuritySpec::authentication_attempts
   bool secured = false;      ///< security.mode is sign or encrypt
+  bool fastdds = false;      ///< --transport fastdds (the defect is Fast DDS'; a mixed run is not started again)
   bool spawned = true;       ///< the launcher started the processes (not --no-spawn)
   bool barrier_passed = false;
   bool interrupted = false;      ///< a signal asked the launcher to stop
@@ -40,10 +41,12 @@ struct AttemptEnd {
 /// child's last error line).
 std::set<std::string> never_authenticated_in(const std::string& failure, const std::vector<std::string>& child_messages);
 
-/// Whether the attempt is started again: a secured run the launcher
-/// started, ended before its barrier with a participant whose
-/// authentication never completed, with attempts left, and neither
-/// interrupted nor held up by a stopped process (which is the cause then).
+/// Whether the attempt is started again: a secured Fast DDS run the
+/// launcher started, ended before its barrier with one or two participants
+/// whose authentication never completed (the defect leaves one pair; more
+/// is another failure, e.g. a network that lets discovery through and the
+/// handshakes not), with attempts left, and neither interrupted nor held up
+/// by a stopped process (which is the cause then).
 bool start_again(const AttemptEnd& end);
 
 }  // namespace resbed

@@ -47,16 +47,30 @@ ChildSpec rogue_child(const AttackSpec& attack, const std::string& bin_dir, cons
 
 namespace {
 
-/// The DDS security logs of the run's own participants (not the rogue's).
-std::vector<std::filesystem::path> run_security_logs(const std::string& out_dir, const std::string& rogue) {
+/// The DDS security logs of the run's own participants: no outsider's
+/// (every outsider is "rogue-<name>", rogue_participant_name(); one
+/// outsider's refusal of another is no rejection by the run).
+std::vector<std::filesystem::path> run_security_logs(const std::string& out_dir) {
   std::error_code ec;
   std::vector<std::filesystem::path> logs;
+  const std::string outsider = rogue_participant_name("");
   for (const auto& entry : std::filesystem::directory_iterator(out_dir + "/logs", ec)) {
     const std::string file = entry.path().filename().string();
-    if (file.ends_with(".dds-security.log") && !file.starts_with(rogue + ".")) logs.push_back(entry.path());
+    if (file.ends_with(".dds-security.log") && !file.starts_with(outsider)) logs.push_back(entry.path());
   }
   std::sort(logs.begin(), logs.end());
   return logs;
+}
+
+/// `text` with every regex metacharacter escaped (an attack name may hold '.').
+std::string regex_literal(const std::string& text) {
+  static const std::string special = R"(\^$.|?*+()[]{})";
+  std::string out;
+  for (const char c : text) {
+    if (special.find(c) != std::string::npos) out += '\\';
+    out += c;
+  }
+  return out;
 }
 
 /// The first line of the logs that `pattern` matches, as "file: line" ("" if none).
@@ -77,10 +91,11 @@ std::string first_line(const std::vector<std::filesystem::path>& logs, const std
 /// participant of the run has one of the run's CA, so a certificate that
 /// does not verify is an outsider's). "" if neither is there.
 std::string rejection_in_logs(const std::string& out_dir, const std::string& rogue) {
-  const std::vector<std::filesystem::path> logs = run_security_logs(out_dir, rogue);
+  const std::vector<std::filesystem::path> logs = run_security_logs(out_dir);
+  const std::string name = regex_literal(rogue);
   // Cyclone traces discovery: "SPDP ST0 <prefix>:1c1 ... entity_name="<rogue>"".
   std::set<std::string> prefixes;
-  const std::regex spdp("SPDP ST[0-9] ([0-9a-f]+:[0-9a-f]+:[0-9a-f]+):[0-9a-f]+ .*entity_name=\"" + rogue + "\"");
+  const std::regex spdp("SPDP ST[0-9] ([0-9a-f]+:[0-9a-f]+:[0-9a-f]+):[0-9a-f]+ .*entity_name=\"" + name + "\"");
   for (const auto& path : logs) {
     std::ifstream in(path);
     std::string line;
@@ -89,7 +104,7 @@ std::string rejection_in_logs(const std::string& out_dir, const std::string& rog
       if (line.find(rogue) != std::string::npos && std::regex_search(line, m, spdp)) prefixes.insert(m[1].str());
   }
   // Fast DDS: the backend's own line of a refused authentication (participant 'X').
-  std::string names = "CN=" + rogue + "|participant '" + rogue + "'";
+  std::string names = "CN=" + name + "|participant '" + name + "'";
   for (const std::string& p : prefixes) names += "|" + p;
   const std::regex named("(" + names + ").*(not allowed|failed|not valid|denied)|(not allowed|failed|not valid|denied).*(" + names + ")");
   if (std::string line = first_line(logs, named); !line.empty()) return line;
@@ -138,7 +153,7 @@ RogueVerdict judge_rogue(const AttackSpec& attack, const std::string& out_dir, c
                   "the run completed: the forgery of rogue_participant '" + attack.name + "' was not detected (frames written: " +
                       std::to_string(forge.value("frames_written", 0)) + ")");
     const std::regex named("topic '(resbed_frame_delivered_to_[0-9a-z]+)': step ([0-9]+): a sample from foreign writer (\\S+) \\(participant '" +
-                           participant + "'");
+                           regex_literal(participant) + "'");
     std::smatch m;
     if (!std::regex_search(run_failure, m, named))
       return done(false, "failed otherwise", "the run failed, but not by naming a writer of " + participant + ": " + run_failure);

@@ -545,6 +545,7 @@ int run_one(const RunOptions& requested, SignalWatcher& watcher) {
             for (std::string& arg : network_arguments(deployment.network_of(member.placed_as))) spec.args.push_back(std::move(arg));
           if (const HostSpec* host = deployment.host_of(member.placed_as)) spec = remote_child(*host, spec);
           if (options.spawn) {
+            if (!failure.get().empty()) break;  // a signal (or a child's exit) ended the attempt already
             supervisor->spawn(spec);
             continue;
           }
@@ -553,7 +554,7 @@ int run_one(const RunOptions& requested, SignalWatcher& watcher) {
           std::fprintf(stderr, "resbed: start %s: %s\n", name.c_str(), line.c_str());
         }
         // The outsiders: on the run's domain, not in the lockstep (nobody waits for them).
-        if (options.spawn) spawn_rogues(RogueJoin::kDiscovery);
+        if (options.spawn && failure.get().empty()) spawn_rogues(RogueJoin::kDiscovery);
       } catch (const Error& e) {
         failure.set(e.what());
       }
@@ -599,6 +600,10 @@ int run_one(const RunOptions& requested, SignalWatcher& watcher) {
       }
     }
     run_over.store(true);
+    // A run that stepped ends here (it is never started again): its last
+    // progress line before the shutdown, as it always was.
+    if (barrier_passed || options.transport == "inproc")
+      progress->finish(coordinator->completed_steps(), coordinator->deadline_misses());
     // A stopped process (SIGSTOP, a debugger) is the cause of whatever timed
     // out while it could not take part: it is named first (the signals below
     // end its stop).
@@ -647,6 +652,7 @@ int run_one(const RunOptions& requested, SignalWatcher& watcher) {
     end.attempt = attempt;
     end.attempts_allowed = scenario.security.authentication_attempts;
     end.secured = scenario.security.mode != SecurityMode::kNone;
+    end.fastdds = options.transport == "fastdds";
     end.spawned = options.spawn;
     end.barrier_passed = barrier_passed;
     end.interrupted = watcher.received();
@@ -656,13 +662,13 @@ int run_one(const RunOptions& requested, SignalWatcher& watcher) {
       for (const ChildExit& exit : supervisor->exits()) child_messages.push_back(exit.last_message);
       end.never_authenticated = never_authenticated_in(failure.get(), child_messages);
     }
+    const bool stepped = barrier_passed || options.transport == "inproc";
     if (!start_again(end)) {
-      progress->finish(coordinator->completed_steps(), coordinator->deadline_misses());
+      if (!stepped) progress->finish(coordinator->completed_steps(), coordinator->deadline_misses());
       break;
     }
-    const std::set<std::string>& never_authenticated = end.never_authenticated;
     std::string pair;
-    for (const std::string& name : never_authenticated) pair += (pair.empty() ? "" : ", ") + name;
+    for (const std::string& name : end.never_authenticated) pair += (pair.empty() ? "" : ", ") + name;
     const std::string kept = "attempts/" + std::to_string(attempt);
     // The failure names the logs where they will be: attempts/<attempt>/logs/.
     std::string failure_text = failure.get();
@@ -670,14 +676,12 @@ int run_one(const RunOptions& requested, SignalWatcher& watcher) {
     for (std::size_t at = failure_text.find(logs); at != std::string::npos;
          at = failure_text.find(logs, at + kept_logs.size()))
       failure_text.replace(at, logs.size(), kept_logs);
-    authentication_restarts.push_back({{"attempt", attempt},
-                                       {"never_authenticated", never_authenticated},
-                                       {"failure", failure_text},
-                                       {"outputs", kept}});
+    // Said before the restart's own work (closing, moving the outputs), which
+    // can still fail: the run then ends "not started again (why)".
     std::fprintf(stderr,
                  "resbed: attempt %d of %d: discovery ended: DDS Security authentication never completed with %s "
                  "(docs/security.md \"Fast DDS: a handshake that never completes\"); starting the run's processes "
-                 "again, this attempt's logs in %s/%s\n",
+                 "again, this attempt's outputs in %s/%s\n",
                  attempt, scenario.security.authentication_attempts, pair.c_str(), spec::printable(out_dir, 4096).c_str(),
                  kept.c_str());
     coordinator.reset();
@@ -704,7 +708,19 @@ int run_one(const RunOptions& requested, SignalWatcher& watcher) {
       progress->finish(0, 0);
       break;
     }
+    authentication_restarts.push_back({{"attempt", attempt},
+                                       {"never_authenticated", end.never_authenticated},
+                                       {"failure", failure_text},
+                                       {"outputs", kept}});
     failure.clear();
+    // A signal during the restart ends the run: its callback's failure came
+    // after the attempt's (and was kept out) or was just cleared; one after
+    // this check is the next attempt's failure and stops its spawning.
+    if (watcher.received()) {
+      failure.set("interrupted by " + signal_name(watcher.signal()) + " before attempt " + std::to_string(attempt + 1));
+      progress->finish(0, 0);
+      break;
+    }
     run_over.store(false);
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
@@ -735,11 +751,14 @@ int run_one(const RunOptions& requested, SignalWatcher& watcher) {
   if (!facts.success && facts.failure.empty()) facts.failure = "run ended early";
   // The outsiders' expectations: a detection the scenario expects is its pass.
   std::vector<RogueVerdict> rogue_verdicts;
-  if (supervisor && options.spawn)
+  if (options.spawn && options.transport != "inproc")
     for (const AttackSpec* rogue : outsider_attacks(scenario.attacks))
       rogue_verdicts.push_back(judge_rogue(*rogue, out_dir, facts.success ? std::string() : facts.failure));
   nlohmann::json summary = build_summary(scenario, out_dir, facts);  // a failure stays one
   if (!authentication_restarts.empty()) summary["authentication_restarts"] = authentication_restarts;
+  // A scalar a sweep's table keeps (sweep_table.cpp flattens scalars only).
+  if (scenario.security.mode != SecurityMode::kNone)
+    summary["authentication_attempts_used"] = static_cast<int>(authentication_restarts.size()) + 1;
   if (!rogue_verdicts.empty()) {
     bool all_met = true, detected = false;
     nlohmann::json list = nlohmann::json::array();

@@ -171,13 +171,19 @@ void RunDirectoryLock::set_aside_attempt(const std::string& attempt_dir) const {
   std::error_code ec;
   if (fs::exists(kept, ec)) throw OutputError(kept + ": exists already: an attempt's outputs would be mixed");
   make_directories(kept);
+  std::string error;
   for (const char* sub : {"traces", "stats", "logs", "rogue"}) {
     const std::string from = path_ + "/" + sub;
     if (!fs::exists(from, ec)) continue;
     fs::rename(from, kept + "/" + sub, ec);
-    if (ec) throw OutputError(from + ": cannot move it to " + kept + ": " + ec.message());
+    if (ec) {
+      error = from + ": cannot move it to " + kept + ": " + ec.message();
+      break;
+    }
   }
+  // Made again also after a failed move: what follows writes there.
   for (const char* sub : {"traces", "stats", "logs"}) make_directories(path_ + "/" + sub);
+  if (!error.empty()) throw OutputError(error);
 }
 
 RunDirectoryLock claim_run_directory(const std::string& path, const std::string& command_line, DirectoryKind kind) {

@@ -42,7 +42,8 @@ struct SecuritySpec {
   /// their discovery ends because an authentication never completed
   /// (`authentication_attempts`, 1 to 10; kAuthenticationNeverCompleted in
   /// transport.hpp): Fast DDS 2.9.1 leaves a pair of participants
-  /// unauthenticated in about 1 run in 3 to 1 in 6 (docs/security.md).
+  /// unauthenticated in 1 attempt in 10 to about 1 in 2, more under load
+  /// (docs/security.md).
   /// Nothing is stepped before discovery ends, so a run started again gives
   /// the same traces; 1 turns it off (to see the stall itself).
   int authentication_attempts = kDefaultAuthenticationAttempts;

@@ -140,10 +140,10 @@ struct EndpointMatch {
 std::string match_timeout_message(const std::string& backend, const std::string& participant,
                                   std::chrono::milliseconds timeout, const std::vector<EndpointMatch>& endpoints);
 
-/// What a secured backend appends to a wait_matched() timeout when run
-/// participants it discovered were neither authenticated nor refused within
-/// the timeout, followed by their names: "...; authentication never
-/// completed with: plant, attacker". Fast DDS 2.9.1 leaves a pair of
+/// What a secured backend puts first in a wait_matched() timeout when run
+/// participants it discovered long before the timeout ran out were neither
+/// authenticated nor refused since, followed by their names: "fastdds: DDS
+/// Security authentication never completed with: plant, attacker; ...". Fast DDS 2.9.1 leaves a pair of
 /// participants unauthenticated for good now and then (docs/security.md,
 /// "Fast DDS: a handshake that never completes"); the launcher then starts
 /// the run's processes again (SecuritySpec::authentication_attempts).

@@ -374,7 +374,8 @@ class FastDdsTransport final : public Transport {
     std::vector<std::string> events;  ///< "discovered at 812 ms", "authenticated at 1630 ms", ...
     bool authenticated = false;
     bool settled = false;  ///< refused (not authorized), removed or dropped: no handshake is pending
-    bool refusal_recorded = false;  ///< its refusal is in the security log (record_authentication)
+    bool refusal_recorded = false;  ///< its refusal, with its name, is in the security log (record_authentication)
+    std::optional<std::chrono::steady_clock::time_point> discovered_at;  ///< its first discovery
   };
 
   /// The names the run's participants announce in discovery (SPDP: the
@@ -430,7 +431,7 @@ class FastDdsTransport final : public Transport {
   void record_authentication(const rtps::ParticipantAuthenticationInfo& info);
   RemoteParticipant& remote(const rtps::GuidPrefix_t& prefix);
   std::string remote_participants_report();
-  std::string pending_authentications();
+  std::string pending_authentications(std::chrono::milliseconds timeout);
   void destroy() noexcept;
 
   std::string participant_name_;
@@ -694,33 +695,41 @@ void FastDdsTransport::record_discovery(const rtps::ParticipantDiscoveryInfo& in
   RemoteParticipant& entry = remote(info.info.m_guid.guidPrefix);
   entry.name = info.info.m_participantName.to_string();
   entry.settled = entry.settled || info.status != Status::DISCOVERED_PARTICIPANT;
+  if (info.status == Status::DISCOVERED_PARTICIPANT && !entry.discovered_at) entry.discovered_at = std::chrono::steady_clock::now();
   entry.events.push_back(event_at(what, created_));
 }
 
 void FastDdsTransport::record_authentication(const rtps::ParticipantAuthenticationInfo& info) {
   const bool authorized = info.status == rtps::ParticipantAuthenticationInfo::AUTHORIZED_PARTICIPANT;
-  std::lock_guard lock(match_mutex_);
-  RemoteParticipant& entry = remote(info.guid.guidPrefix);
-  entry.authenticated = authorized;
-  entry.settled = entry.settled || !authorized;
-  entry.events.push_back(event_at(authorized ? "authenticated" : "not authorized", created_));
-  if (!authorized && !entry.refusal_recorded && !security_log_.empty()) {
-    // Fast DDS 2.9.1 refuses a participant without DDS Security (and one
-    // whose handshake fails) through this callback alone: its logging
-    // plugin writes no line naming it. One line per remote participant,
-    // appended (the plugin opens the file for appending too).
-    entry.refusal_recorded = true;
-    std::ostringstream prefix;
-    prefix << info.guid.guidPrefix;
-    const std::string line = "resbed fastdds: participant '" + participant_name_ + "': DDS Security: remote participant " +
-                             (entry.name.empty() ? std::string("(no name announced)") : "'" + entry.name + "'") +
-                             " (GUID prefix " + prefix.str() + ") not allowed: its authentication was refused " +
-                             "(UNAUTHORIZED_PARTICIPANT), " + entry.events.back() + "\n";
-    const int fd = ::open(security_log_.c_str(), O_WRONLY | O_APPEND | O_CREAT | O_CLOEXEC, 0600);
-    if (fd >= 0) {
-      (void)!::write(fd, line.data(), line.size());
-      ::close(fd);
+  std::string line;
+  {
+    std::lock_guard lock(match_mutex_);
+    RemoteParticipant& entry = remote(info.guid.guidPrefix);
+    entry.authenticated = authorized;
+    entry.settled = entry.settled || !authorized;
+    entry.events.push_back(event_at(authorized ? "authenticated" : "not authorized", created_));
+    if (!authorized && !entry.refusal_recorded && !security_log_.empty()) {
+      // Fast DDS 2.9.1 refuses a participant without DDS Security (and one
+      // whose handshake fails) through this callback alone: its logging
+      // plugin writes no line naming it. One line per remote participant
+      // once its name is known (a nameless line is written, and a named one
+      // later if the name comes).
+      entry.refusal_recorded = !entry.name.empty();
+      std::ostringstream prefix;
+      prefix << info.guid.guidPrefix;
+      line = "resbed fastdds: participant '" + participant_name_ + "': DDS Security: remote participant " +
+             (entry.name.empty() ? std::string("(no name announced yet)") : "'" + entry.name + "'") + " (GUID prefix " +
+             prefix.str() + ") not allowed: its authentication was refused (UNAUTHORIZED_PARTICIPANT), " +
+             entry.events.back() + "\n";
     }
+  }
+  if (line.empty()) return;
+  // Appended outside the lock, in one write: the logging plugin opens the
+  // file for appending too, so neither cuts into the other's lines.
+  const int fd = ::open(security_log_.c_str(), O_WRONLY | O_APPEND | O_CREAT | O_CLOEXEC, 0600);
+  if (fd >= 0) {
+    (void)!::write(fd, line.data(), line.size());
+    ::close(fd);
   }
 }
 
@@ -758,15 +767,24 @@ std::string FastDdsTransport::remote_participants_report() {
   return head.str();
 }
 
-/// The run's own participants whose handshake is still pending: discovered,
-/// neither authenticated nor refused nor gone ("plant, attacker"; "" if
-/// none). Called with match_mutex_ held.
-std::string FastDdsTransport::pending_authentications() {
+/// The run's own participants whose handshake stalled, the Fast DDS 2.9.1
+/// defect (kAuthenticationNeverCompleted): discovered at least half of
+/// `timeout` ago and neither authenticated nor refused nor gone since,
+/// while this participant did authenticate another ("plant, attacker"; ""
+/// if none: one discovered late is slow, not stalled, and a participant
+/// that authenticated nobody has another problem, e.g. its network).
+/// Called with match_mutex_ held.
+std::string FastDdsTransport::pending_authentications(std::chrono::milliseconds timeout) {
+  if (!match_check_on()) return "";
+  bool authenticated_one = false;
+  for (const auto& [prefix, entry] : remotes_) authenticated_one = authenticated_one || entry.authenticated;
+  if (!authenticated_one) return "";
+  const auto discovered_before = std::chrono::steady_clock::now() - timeout / 2;
   std::string pending;
-  if (match_check_on())
-    for (const auto& [prefix, entry] : remotes_)
-      if (!entry.authenticated && !entry.settled && !entry.name.empty() && counts_toward_match(entry.name))
-        pending += (pending.empty() ? "" : ", ") + entry.name;
+  for (const auto& [prefix, entry] : remotes_)
+    if (!entry.authenticated && !entry.settled && !entry.name.empty() && counts_toward_match(entry.name) &&
+        entry.discovered_at && *entry.discovered_at <= discovered_before)
+      pending += (pending.empty() ? "" : ", ") + entry.name;
   return pending;
 }
 
@@ -821,7 +839,7 @@ void FastDdsTransport::wait_matched(const MatchExpectation& expectation, std::ch
     message += " (" + remote_participants_report() + ")";
     // First, so that a process' last error line (cut at 1000 bytes) keeps
     // it for the launcher (kAuthenticationNeverCompleted).
-    if (const std::string pending = pending_authentications(); !pending.empty())
+    if (const std::string pending = pending_authentications(timeout); !pending.empty())
       message = "fastdds: DDS Security " + std::string(kAuthenticationNeverCompleted) + pending + "; " +
                 message.substr(std::string("fastdds: ").size());
   }

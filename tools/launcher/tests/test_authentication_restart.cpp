@@ -12,11 +12,11 @@
 namespace resbed {
 namespace {
 
-// The tail of a Fast DDS discovery timeout of a stalled pair, as the backend writes it.
+// A Fast DDS discovery timeout of a stalled pair, as the backend writes it (the names first).
 const std::string kStalledPlant =
-    "fastdds: participant 'plant' timed out after 20000 ms waiting for matches: writer resbed_frame_sent: 0 of 1 "
-    "matched readers (DDS Security: 5 remote participants authenticated, not (yet) authenticated: attacker "
-    "(dc.85.38.b4): discovered at 282 ms; authentication never completed with: attacker)";
+    "fastdds: DDS Security authentication never completed with: attacker; participant 'plant' timed out after "
+    "20000 ms waiting for matches: writer resbed_frame_sent: 0 of 1 matched readers (DDS Security: 5 remote "
+    "participants authenticated, not (yet) authenticated: attacker (dc.85.38.b4): discovered at 282 ms)";
 
 TEST(AuthenticationNeverCompleted, TheNamesAfterTheMarkerAreRead) {
   EXPECT_EQ(participants_never_authenticated(kStalledPlant), std::vector<std::string>{"attacker"});
@@ -29,7 +29,8 @@ TEST(AuthenticationNeverCompleted, TheNamesAfterTheMarkerAreRead) {
 
 TEST(AuthenticationNeverCompleted, ATextWithoutTheMarkerNamesNobody) {
   EXPECT_TRUE(participants_never_authenticated("").empty());
-  // A refused or merely slow participant's timeout: no marker.
+  // A refused participant's timeout, as the backend writes it: no marker
+  // (the backend leaves it out for a refused, a late or a lone participant).
   EXPECT_TRUE(participants_never_authenticated(
                   "(DDS Security: 4 remote participants authenticated, not (yet) authenticated: rogue-x (01.02): "
                   "discovered at 10 ms, not authorized at 40 ms)")
@@ -50,6 +51,7 @@ AttemptEnd stalled_first_attempt() {
   end.attempt = 1;
   end.attempts_allowed = 4;
   end.secured = true;
+  end.fastdds = true;
   end.never_authenticated = {"attacker", "plant"};
   return end;
 }
@@ -75,6 +77,9 @@ TEST(AuthenticationRestart, EveryOtherEndIsTheRunsEnd) {
   EXPECT_FALSE(changed([](AttemptEnd& e) { e.never_authenticated.clear(); })) << "another failure";
   EXPECT_FALSE(changed([](AttemptEnd& e) { e.barrier_passed = true; })) << "steps were taken";
   EXPECT_FALSE(changed([](AttemptEnd& e) { e.secured = false; }));
+  EXPECT_FALSE(changed([](AttemptEnd& e) { e.fastdds = false; })) << "a mixed or Cyclone run: not the Fast DDS defect";
+  EXPECT_FALSE(changed([](AttemptEnd& e) { e.never_authenticated.insert("agent-1"); }))
+      << "more than a pair: another failure (e.g. a network that lets discovery through)";
   EXPECT_FALSE(changed([](AttemptEnd& e) { e.spawned = false; })) << "--no-spawn: the user starts them";
   EXPECT_FALSE(changed([](AttemptEnd& e) { e.interrupted = true; })) << "a signal asked to stop";
   EXPECT_FALSE(changed([](AttemptEnd& e) { e.process_stopped = true; })) << "a stopped process is the cause";

@@ -145,6 +145,24 @@ TEST_F(RogueOutcome, AFastDdsRefusalIsTheBackendsLine) {
       << v.why;
 }
 
+// Another outsider's log is no record of the run's, and a name is matched
+// as written ('.' is a character of attack names, not a wildcard).
+TEST_F(RogueOutcome, OnlyTheRunsLogsNameTheRogueAsWritten) {
+  const Scenario sc = scenario({"security.mode=encrypt", "attacks[1].expect=rejected", "attacks[1].identity=none"});
+  truth(kNothingForged, kNothingRead, "fastdds");
+  log("rogue-second", "resbed fastdds: participant 'rogue-second': DDS Security: remote participant 'rogue-outsider' "
+                      "(GUID prefix 01.0f) not allowed: its authentication was refused (UNAUTHORIZED_PARTICIPANT)");
+  EXPECT_EQ(judge_rogue(sc.attacks[1], dir_.string(), "").outcome, "no rejection logged") << "an outsider's log";
+  Scenario dotted = scenario({"security.mode=encrypt", "attacks[1].expect=rejected", "attacks[1].name=out.ider"});
+  fs::rename(dir_ / "rogue" / "outsider.json", dir_ / "rogue" / "out.ider.json");
+  log("agent-1", "resbed fastdds: participant 'agent-1': DDS Security: remote participant 'rogue-outXider' "
+                 "(GUID prefix 01.0f) not allowed: its authentication was refused (UNAUTHORIZED_PARTICIPANT)");
+  EXPECT_EQ(judge_rogue(dotted.attacks[1], dir_.string(), "").outcome, "no rejection logged") << "'.' is no wildcard";
+  log("agent-1", "resbed fastdds: participant 'agent-1': DDS Security: remote participant 'rogue-out.ider' "
+                 "(GUID prefix 01.0f) not allowed: its authentication was refused (UNAUTHORIZED_PARTICIPANT)");
+  EXPECT_EQ(judge_rogue(dotted.attacks[1], dir_.string(), "").outcome, "rejected");
+}
+
 TEST_F(RogueOutcome, NoGroundTruthIsNoVerdict) {
   const Scenario sc = scenario({});
   const RogueVerdict v = judge_rogue(sc.attacks[1], dir_.string(), "some failure");
