@@ -46,10 +46,12 @@ struct TopicQos {
 /// The QoS profile of a topic (identical for writers and readers).
 TopicQos topic_qos(Topic topic);
 
-/// The socket send and receive buffers a DDS participant asks for (Fast DDS;
-/// Cyclone asks for 1 MiB of receive buffer by itself): a step's burst of
-/// frames to one middlebox of a large run must fit. The kernel grants at
-/// most net.core.rmem_max / wmem_max.
+/// The socket send and receive buffers a DDS participant asks for (Fast DDS
+/// always; Cyclone its receive buffer in a run of more than
+/// kNodesAtTablePeriod nodes, below that its own 1 MiB): a step's burst of
+/// frames to one middlebox of a large run must fit, and so must the
+/// discovery traffic of a hundred participants. The kernel grants at most
+/// net.core.rmem_max / wmem_max.
 inline constexpr std::size_t kSocketBufferBytes = std::size_t{4} << 20;
 
 /// The run size up to which the table's heartbeat periods hold: every

@@ -186,6 +186,15 @@ DomainRepair domain_repair() {
 ///    and a write blocked on acks that only that same thread can process
 ///    would wait for its full max_blocking_time: Cyclone's adaptive
 ///    watermark did that at 5% loss (qos.cpp).
+///    SocketReceiveBufferSize max = kSocketBufferBytes (4 MiB, as Fast DDS
+///    asks for) in a run of more than kNodesAtTablePeriod nodes, no min: the
+///    kernel caps it at net.core.rmem_max and Cyclone continues with what it
+///    got (a `min` would refuse the domain; the launcher warns about the cap,
+///    participant_budget.hpp socket_buffer_shortfall()). At Cyclone's own
+///    1 MiB, 96 agents one per process (99 participants) dropped 1.7 million
+///    discovery datagrams (UdpRcvbufErrors) and were still discovering after
+///    200 s on 2 cores; with 4 MiB they started in 85 s
+///    (docs/performance.md "One agent per process").
 ///
 /// The resulting XML (heartbeat 0.6 ms, zero delays, plain host loopback):
 ///   <CycloneDDS><Domain Id="any">
@@ -239,8 +248,10 @@ std::string default_config_xml(const ResolvedNetwork& network, int participant_i
       << "<AckDelay>" << hb << " us</AckDelay>"
       << "<AutoReschedNackDelay>" << hb << " us</AutoReschedNackDelay>"
       << "<Watermarks><WhcAdaptive>false</WhcAdaptive><WhcHigh>" << repair.whc_high_bytes << " B</WhcHigh><WhcHighInit>"
-      << repair.whc_high_bytes << " B</WhcHighInit></Watermarks>"
-      << "</Internal>";
+      << repair.whc_high_bytes << " B</WhcHighInit></Watermarks>";
+  if (run_size > kNodesAtTablePeriod)
+    xml << "<SocketReceiveBufferSize max=\"" << kSocketBufferBytes << " B\"/>";
+  xml << "</Internal>";
   if (!security_log.empty())
     // Cyclone 0.10 has no security logging plugin: its handshake and access
     // control events are discovery-category traces and warnings.
