@@ -72,4 +72,16 @@ std::string socket_buffer_shortfall(int nodes, long long rmem_max) {
          std::to_string(wanted) + "` (docs/hosts.md \"Socket buffers\")";
 }
 
+std::string discovery_load_warning(int participants, unsigned cores) {
+  const long long limit = static_cast<long long>(kParticipantsPerCoreToStart) * std::max(cores, 1u);
+  if (participants <= limit) return "";
+  return std::to_string(participants) + " DDS participants on a host of " + std::to_string(std::max(cores, 1u)) +
+         " CPU cores, more than the " + std::to_string(limit) + " (" + std::to_string(kParticipantsPerCoreToStart) +
+         " per core) whose discovery is known to finish: every participant discovers every other, and beyond "
+         "that the discovery traffic can saturate the cores so that the run never starts (on 2 cores 131 "
+         "participants did not within 400 s); host several agents per process with `deployment: "
+         "{agents_per_process: K}` or `--agents-per-process K` (128 agents with K = 16: 12 participants), or "
+         "spread the processes over hosts (`hosts:`; docs/hosts.md)";
+}
+
 }  // namespace resbed

@@ -126,6 +126,19 @@ TEST(ParticipantBudget, ALargeRunOnSmallSocketBuffersIsWarnedWithTheWayOut) {
   EXPECT_NE(why.find("sysctl -w net.core.rmem_max=4194304"), std::string::npos) << why;
 }
 
+TEST(ParticipantBudget, ARunOfMoreParticipantsThanTheCoresDiscoverIsWarnedWithTheWayOut) {
+  EXPECT_EQ(discovery_load_warning(7, 2), "");   // the flagship
+  EXPECT_EQ(discovery_load_warning(67, 2), "");  // 64 agents one per process: started on 2 cores
+  EXPECT_EQ(discovery_load_warning(2 * kParticipantsPerCoreToStart, 2), "");
+  EXPECT_EQ(discovery_load_warning(131, 4), "");
+  const std::string why = discovery_load_warning(131, 2);  // 128 agents one per process
+  EXPECT_NE(why.find("131 DDS participants on a host of 2 CPU cores"), std::string::npos) << why;
+  EXPECT_NE(why.find("more than the 80 (40 per core)"), std::string::npos) << why;
+  EXPECT_NE(why.find("--agents-per-process K"), std::string::npos) << why;
+  EXPECT_EQ(discovery_load_warning(kParticipantsPerCoreToStart, 0), "");  // an unknown core count counts as one
+  EXPECT_NE(discovery_load_warning(kParticipantsPerCoreToStart + 1, 0), "");
+}
+
 // Repair timing against the run's size (qos.hpp run_heartbeat).
 TEST(RepairTiming, TheTablesHeartbeatUpToTwelveNodesAndInProportionBeyond) {
   const std::chrono::microseconds table{1000};

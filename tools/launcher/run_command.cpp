@@ -358,6 +358,10 @@ int run_one(const RunOptions& requested, SignalWatcher& watcher) {
     }
     if (const std::string why = socket_buffer_shortfall(lockstep_node_count(scenario), kernel_rmem_max()); !why.empty())
       std::fprintf(stderr, "resbed: warning: %s\n", why.c_str());
+    // Every participant on this host when the run names no hosts.
+    if (deployment.hosts.empty())
+      if (const std::string why = discovery_load_warning(participants, std::thread::hardware_concurrency()); !why.empty())
+        std::fprintf(stderr, "resbed: warning: %s\n", why.c_str());
     try {
       claim.emplace(DomainClaim::claim(options.domain, highest_domain_for(participants)));
     } catch (const DomainInUse& e) {

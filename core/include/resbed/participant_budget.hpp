@@ -77,4 +77,21 @@ std::string participant_port_problem(int domain, int participants);
 /// loss) but slower, each lost frame waiting for a heartbeat.
 std::string socket_buffer_shortfall(int nodes, long long rmem_max);
 
+/// The DDS participants per CPU core of one host up to which a run's
+/// discovery is known to finish: every participant discovers every other,
+/// and past a point the discovery traffic (Cyclone: every match restarts a
+/// writer's heartbeats to all its readers) saturates the cores, datagrams
+/// are dropped and repaired, and the run never starts. On 2 cores 67
+/// participants (64 agents one per process) started in 13-40 s, 99 once in
+/// 85 s and once not within 250 s, 131 not within 400 s
+/// (docs/performance.md "One agent per process: start-up against N").
+inline constexpr int kParticipantsPerCoreToStart = 40;
+
+/// Empty when `participants` DDS participants on one host of `cores` CPU
+/// cores are within kParticipantsPerCoreToStart per core; otherwise a
+/// warning naming the limit and the way out (grouping agents into processes,
+/// more hosts). Not a refusal: a faster host may start such a run, and the
+/// run is correct once started.
+std::string discovery_load_warning(int participants, unsigned cores);
+
 }  // namespace resbed
