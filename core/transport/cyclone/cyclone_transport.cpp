@@ -192,9 +192,11 @@ DomainRepair domain_repair() {
 ///    got (a `min` would refuse the domain; the launcher warns about the cap,
 ///    participant_budget.hpp socket_buffer_shortfall()). At Cyclone's own
 ///    1 MiB, 96 agents one per process (99 participants) dropped 1.7 million
-///    discovery datagrams (UdpRcvbufErrors) and were still discovering after
-///    200 s on 2 cores; with 4 MiB they started in 85 s
-///    (docs/performance.md "One agent per process").
+///    discovery datagrams (UdpRcvbufErrors, 8%) and were still discovering
+///    after 200 s on 2 cores; with 4 MiB three runs dropped 0.2-1.1 million
+///    (1-3%), but only one of them started (85 s): fewer drops, not a start
+///    of such a run on 2 cores (docs/performance.md "Where one agent per
+///    process's start-up goes").
 ///
 /// The resulting XML (heartbeat 0.6 ms, zero delays, plain host loopback):
 ///   <CycloneDDS><Domain Id="any">
