@@ -1,5 +1,7 @@
 #include "resbed/transport.hpp"
 
+#include <cctype>
+
 #include "resbed/errors.hpp"
 
 namespace resbed {
@@ -97,7 +99,14 @@ void Transport::deliver_from(const TopicKey& topic, Received received, const Wri
     std::lock_guard lock(writers_mutex_);
     const auto [it, inserted] = writers_.try_emplace({topic, expected}, writer.guid);
     if (!inserted && it->second != writer.guid) {
-      refuse(refusal("a second writer that calls itself '" + expected + "'; its first writer is " + it->second));
+      // Which of the two is the impostor a name cannot tell: the first to
+      // write may be either (docs/security.md "Impostor blame").
+      refuse(std::make_exception_ptr(TransportError(
+          backend_name() + ": topic '" + topic_name(topic) + "': step " + std::to_string(step) +
+          ": a sample from a second writer that calls itself '" + expected + "', " + writer.guid +
+          "; its first writer is " + it->second +
+          ": one of the two is an impostor (without DDS Security a name is only what a participant announces): "
+          "refused, the run is not trusted any more")));
       return;
     }
   }
@@ -122,6 +131,26 @@ std::string match_timeout_message(const std::string& backend, const std::string&
     first = false;
   }
   return out;
+}
+
+std::vector<std::string> participants_never_authenticated(const std::string& text) {
+  std::vector<std::string> names;
+  const std::string marker = kAuthenticationNeverCompleted;
+  auto is_name_char = [](char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) != 0 || c == '-' || c == '.' || c == '_';
+  };
+  for (std::size_t at = text.find(marker); at != std::string::npos; at = text.find(marker, at)) {
+    at += marker.size();
+    for (;;) {
+      std::size_t end = at;
+      while (end < text.size() && is_name_char(text[end])) ++end;
+      if (end == at) break;
+      names.push_back(text.substr(at, end - at));
+      if (text.compare(end, 2, ", ") != 0) break;
+      at = end + 2;
+    }
+  }
+  return names;
 }
 
 }  // namespace resbed

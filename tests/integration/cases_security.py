@@ -5,22 +5,14 @@ prints the combinations table; docs/security.md must hold the same rows."""
 import os
 import re
 import stat
+import subprocess
 
-from mp_support import FLAGSHIP, case, fail, out_dir, require_table_in_doc, resbed, summary
+from mp_support import (FLAGSHIP, case, check_authentication_restarts, fail, out_dir, require_table_in_doc, resbed,
+                        summary)
 
 # 0.2 s of the flagship (201 steps): enough for every process to take part.
 SECURE_SHORT = ["--set", "duration=0.2", "--set", "lockstep.discovery_timeout=20"]
 DIGESTS = ("trace_digest", "true_state_digest", "attack_log_digest")
-
-
-# A secured Fast DDS 2.9.1 run sometimes has one participant pair whose
-# authentication handshake never completes (docs/security.md "Fast DDS: a
-# handshake that never completes"); the transport names it. Only that
-# failure, and at most this many times in a row, makes a Fast DDS row try
-# again; any other failure, a wrong digest or a stall in every attempt fails.
-FASTDDS_ATTEMPTS = 4
-HANDSHAKE_STALL = re.compile(r"\(DDS Security: \d+ remote participants authenticated, not \(yet\) authenticated: "
-                             r"([a-z0-9-]+) \(")
 
 
 def run(transport, security, name):
@@ -28,18 +20,6 @@ def run(transport, security, name):
     proc, wall = resbed("run", FLAGSHIP, "--transport", transport, "--security", security, "--out", path, "--quiet",
                         *SECURE_SHORT, timeout=300)
     return proc, path, wall
-
-
-def run_secured(transport, security, name):
-    attempts = FASTDDS_ATTEMPTS if transport == "fastdds" else 1
-    for attempt in range(1, attempts + 1):
-        proc, path, wall = run(transport, security, name)
-        stall = HANDSHAKE_STALL.search(proc.stderr) if proc.returncode != 0 else None
-        if stall is None or attempt == attempts:
-            return proc, path, wall
-        line = next(l for l in proc.stderr.splitlines() if HANDSHAKE_STALL.search(l))
-        print(f"{transport} {security}: attempt {attempt}: the Fast DDS 2.9.1 handshake stall with "
-              f"{stall.group(1)}, tried again: {line[:400]}")
 
 
 @case(timeout=600, cost=70)
@@ -53,9 +33,12 @@ def security_combinations():
     rows.append(("cyclone", "none", "runs, the reference digests"))
     for transport in ("cyclone", "fastdds"):
         for security in ("sign", "encrypt"):
-            proc, path, wall = run_secured(transport, security, f"{transport}-{security}")
+            # A Fast DDS attempt whose authentication never completed is started again by the launcher
+            # (docs/security.md "Fast DDS: a handshake that never completes").
+            proc, path, wall = run(transport, security, f"{transport}-{security}")
             if proc.returncode != 0:
                 fail(f"{transport} {security}: exit {proc.returncode}: {proc.stderr[-2000:]}")
+            check_authentication_restarts(f"{transport} {security}", path)
             got = {k: summary(path)[k] for k in DIGESTS}
             if got != want:
                 fail(f"{transport} {security}: digests {got} differ from the unsecured run's {want}")
@@ -79,3 +62,76 @@ def security_combinations():
     rows.append(("inproc", "sign, encrypt", "refused before start (exit 2): no DDS"))
 
     require_table_in_doc(("transport", "security", "result"), rows, "security.md", "combinations table")
+
+
+def plant_command(stderr):
+    """The plant's command line that `resbed run --no-spawn` printed."""
+    for line in stderr.splitlines():
+        if line.startswith("resbed: start plant: "):
+            return line[len("resbed: start plant: "):].split()
+    fail(f"--no-spawn printed no command for the plant:\n{stderr[-2000:]}")
+
+
+def signed_permissions(path, xml):
+    """`xml` signed by the run's permissions CA, as resbed signs it (S/MIME, clear text)."""
+    sec = os.path.join(path, "security")
+    unsigned = os.path.join(path, "permissions-changed.xml")
+    with open(unsigned, "w") as f:
+        f.write(xml)
+    out = os.path.join(sec, "plant", "permissions.p7s")
+    proc = subprocess.run(["openssl", "smime", "-sign", "-text", "-md", "sha256", "-in", unsigned, "-out", out,
+                           "-signer", os.path.join(sec, "identity_ca.pem"),
+                           "-inkey", os.path.join(sec, "identity_ca_key.pem")], capture_output=True, text=True)
+    if proc.returncode != 0:
+        fail(f"openssl smime -sign failed: {proc.stderr}")
+
+
+@case(timeout=120, cost=12)
+def security_bad_documents():
+    """Issue 23 item 4: a tampered governance document and permissions past their not_after are refused when the
+    process starts, by name and with exit 2, before DDS starts: the run's own material (`resbed run --no-spawn`
+    makes it and prints the commands), changed as an adversary or an old run directory would, then the plant
+    started by its printed command. The unchanged documents are the control: that plant starts and waits for its
+    peers (exit 1 after the discovery timeout, not 2)."""
+    for transport in ("cyclone", "fastdds"):
+        path = out_dir(f"security-documents-{transport}")
+        proc, _ = resbed("run", FLAGSHIP, "--transport", transport, "--security", "sign", "--no-spawn", "--out", path,
+                         "--quiet", "--set", "duration=0.2", "--set", "lockstep.discovery_timeout=1", timeout=60)
+        command = plant_command(proc.stderr)
+
+        def start_plant(what):
+            # A node logs to stdout; both streams, as its log file would hold them.
+            started = subprocess.run(command, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, timeout=60)
+            started.stderr = started.stdout
+            print(f"{transport}, {what}: exit {started.returncode}: "
+                  f"{(started.stdout.strip().splitlines() or [''])[-1][:300]}")
+            return started
+
+        control = start_plant("the documents as made")
+        if control.returncode != 1 or "timed out" not in control.stderr:
+            fail(f"{transport}: the plant with its own documents did not start and wait (exit {control.returncode}):"
+                 f" {control.stderr[-1500:]}")
+        governance = os.path.join(path, "security", "governance.p7s")
+        with open(governance) as f:
+            signed = f.read()
+        if "<enable_join_access_control>true" not in signed:
+            fail(f"{transport}: {governance} does not hold the join access control it should")
+        with open(governance, "w") as f:
+            f.write(signed.replace("<enable_join_access_control>true", "<enable_join_access_control>false", 1))
+        tampered = start_plant("governance changed after signing")
+        if tampered.returncode != 2 or "governance.p7s: its signature does not verify against" not in tampered.stderr:
+            fail(f"{transport}: a changed governance document was not refused by name with exit 2 "
+                 f"(exit {tampered.returncode}): {tampered.stderr[-1500:]}")
+        with open(governance, "w") as f:
+            f.write(signed)
+        permissions = os.path.join(path, "security", "plant", "permissions.p7s")
+        with open(permissions) as f:
+            text = f.read()
+        xml = text[text.index("<?xml"):text.index("</dds>") + len("</dds>")] + "\n"
+        xml = re.sub(r"<not_before>[^<]*</not_before><not_after>[^<]*</not_after>",
+                     "<not_before>2025-01-01T00:00:00</not_before><not_after>2026-01-01T00:00:00</not_after>", xml)
+        signed_permissions(path, xml)
+        expired = start_plant("permissions past not_after, signed by the run's CA")
+        if expired.returncode != 2 or "plant/permissions.p7s: the grant for CN=plant expired at" not in expired.stderr:
+            fail(f"{transport}: permissions past their not_after were not refused by name with exit 2 "
+                 f"(exit {expired.returncode}): {expired.stderr[-1500:]}")

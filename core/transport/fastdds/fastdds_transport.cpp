@@ -19,6 +19,9 @@
 ///
 /// The fastddsgen-generated types (module resbed_wire) stay in fastdds_wire.cpp.
 
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <chrono>
 #include <condition_variable>
@@ -370,6 +373,8 @@ class FastDdsTransport final : public Transport {
     std::string name;
     std::vector<std::string> events;  ///< "discovered at 812 ms", "authenticated at 1630 ms", ...
     bool authenticated = false;
+    bool settled = false;  ///< refused (not authorized), removed or dropped: no handshake is pending
+    bool refusal_recorded = false;  ///< its refusal is in the security log (record_authentication)
   };
 
   /// The names the run's participants announce in discovery (SPDP: the
@@ -425,10 +430,15 @@ class FastDdsTransport final : public Transport {
   void record_authentication(const rtps::ParticipantAuthenticationInfo& info);
   RemoteParticipant& remote(const rtps::GuidPrefix_t& prefix);
   std::string remote_participants_report();
+  std::string pending_authentications();
   void destroy() noexcept;
 
   std::string participant_name_;
   bool secured_ = false;
+  /// The participant's DDS security log (SecurityFiles::log_file, "" for
+  /// none): Fast DDS' logging plugin writes it, and record_authentication()
+  /// adds the refusals Fast DDS 2.9.1 does not log.
+  std::string security_log_;
   int run_size_ = 0;  ///< repair_run_size(): sizes the writers' heartbeat period
   std::chrono::steady_clock::time_point created_ = std::chrono::steady_clock::now();
   ParticipantListener participant_listener_{*this};
@@ -454,6 +464,7 @@ class FastDdsTransport final : public Transport {
 FastDdsTransport::FastDdsTransport(const TransportOptions& options)
     : participant_name_(options.participant.empty() ? std::string("resbed") : options.participant),
       secured_(options.security && options.security->mode != SecurityMode::kNone),
+      security_log_(secured_ ? options.security->log_file : std::string()),
       run_size_(repair_run_size(options)) {
   if (options.domain_id < 0 || options.domain_id > 232) {
     fail("participant '" + participant_name_ + "': domain id " + std::to_string(options.domain_id) +
@@ -682,6 +693,7 @@ void FastDdsTransport::record_discovery(const rtps::ParticipantDiscoveryInfo& in
   std::lock_guard lock(match_mutex_);
   RemoteParticipant& entry = remote(info.info.m_guid.guidPrefix);
   entry.name = info.info.m_participantName.to_string();
+  entry.settled = entry.settled || info.status != Status::DISCOVERED_PARTICIPANT;
   entry.events.push_back(event_at(what, created_));
 }
 
@@ -690,7 +702,26 @@ void FastDdsTransport::record_authentication(const rtps::ParticipantAuthenticati
   std::lock_guard lock(match_mutex_);
   RemoteParticipant& entry = remote(info.guid.guidPrefix);
   entry.authenticated = authorized;
+  entry.settled = entry.settled || !authorized;
   entry.events.push_back(event_at(authorized ? "authenticated" : "not authorized", created_));
+  if (!authorized && !entry.refusal_recorded && !security_log_.empty()) {
+    // Fast DDS 2.9.1 refuses a participant without DDS Security (and one
+    // whose handshake fails) through this callback alone: its logging
+    // plugin writes no line naming it. One line per remote participant,
+    // appended (the plugin opens the file for appending too).
+    entry.refusal_recorded = true;
+    std::ostringstream prefix;
+    prefix << info.guid.guidPrefix;
+    const std::string line = "resbed fastdds: participant '" + participant_name_ + "': DDS Security: remote participant " +
+                             (entry.name.empty() ? std::string("(no name announced)") : "'" + entry.name + "'") +
+                             " (GUID prefix " + prefix.str() + ") not allowed: its authentication was refused " +
+                             "(UNAUTHORIZED_PARTICIPANT), " + entry.events.back() + "\n";
+    const int fd = ::open(security_log_.c_str(), O_WRONLY | O_APPEND | O_CREAT | O_CLOEXEC, 0600);
+    if (fd >= 0) {
+      (void)!::write(fd, line.data(), line.size());
+      ::close(fd);
+    }
+  }
 }
 
 /// "agent-4 (01.0f...): discovered at 812 ms, not authenticated; plant (...): ..."
@@ -701,7 +732,23 @@ std::string FastDdsTransport::remote_participants_report() {
   for (const auto& [prefix, entry] : remotes_) {
     if (entry.authenticated) continue;
     out << (unauthenticated++ ? "; " : "") << (entry.name.empty() ? "?" : entry.name) << " (" << prefix << "): ";
-    for (std::size_t i = 0; i < entry.events.size(); ++i) out << (i ? ", " : "") << entry.events[i];
+    // A run of the same event (a refused outsider: "not authorized" every
+    // second) is one entry: "not authorized 20 times, at 452 to 19359 ms".
+    for (std::size_t i = 0; i < entry.events.size();) {
+      const std::string& first = entry.events[i];
+      const std::string what = first.substr(0, first.rfind(" at "));
+      std::size_t last = i;
+      while (last + 1 < entry.events.size() && entry.events[last + 1].rfind(what + " at ", 0) == 0) ++last;
+      out << (i ? ", " : "");
+      if (last == i) {
+        out << first;
+      } else {
+        const std::string& final_event = entry.events[last];
+        out << what << " " << (last - i + 1) << " times, at " << first.substr(what.size() + 4, first.size() - what.size() - 7)
+            << " to " << final_event.substr(what.size() + 4);
+      }
+      i = last + 1;
+    }
   }
   int authenticated = 0;
   for (const auto& [prefix, entry] : remotes_) authenticated += entry.authenticated ? 1 : 0;
@@ -709,6 +756,18 @@ std::string FastDdsTransport::remote_participants_report() {
   head << "DDS Security: " << authenticated << " remote participants authenticated";
   if (unauthenticated) head << ", not (yet) authenticated: " << out.str();
   return head.str();
+}
+
+/// The run's own participants whose handshake is still pending: discovered,
+/// neither authenticated nor refused nor gone ("plant, attacker"; "" if
+/// none). Called with match_mutex_ held.
+std::string FastDdsTransport::pending_authentications() {
+  std::string pending;
+  if (match_check_on())
+    for (const auto& [prefix, entry] : remotes_)
+      if (!entry.authenticated && !entry.settled && !entry.name.empty() && counts_toward_match(entry.name))
+        pending += (pending.empty() ? "" : ", ") + entry.name;
+  return pending;
 }
 
 WriterIdentity FastDdsTransport::writer_of(const dds::SampleInfo& info) {
@@ -758,7 +817,14 @@ void FastDdsTransport::wait_matched(const MatchExpectation& expectation, std::ch
     report.push_back({topic, false, counted_matches(state), expected, match_note(state)});
   }
   std::string message = match_timeout_message("fastdds", participant_name_, timeout, report);
-  if (secured_) message += " (" + remote_participants_report() + ")";
+  if (secured_) {
+    message += " (" + remote_participants_report() + ")";
+    // First, so that a process' last error line (cut at 1000 bytes) keeps
+    // it for the launcher (kAuthenticationNeverCompleted).
+    if (const std::string pending = pending_authentications(); !pending.empty())
+      message = "fastdds: DDS Security " + std::string(kAuthenticationNeverCompleted) + pending + "; " +
+                message.substr(std::string("fastdds: ").size());
+  }
   throw TransportError(message);
 }
 
