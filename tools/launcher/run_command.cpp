@@ -633,11 +633,16 @@ int run_one(const RunOptions& requested, SignalWatcher& watcher) {
         supervisor->signal(rogue_participant_name(rogue->name), SIGTERM);
       // Past the barrier every child has the stop command and exits at once
       // (writing its stats); before it, a child may still be in discovery,
-      // where only a signal reaches it (it then stops within 100 ms).
-      if (!supervisor->wait_all(barrier_passed ? std::chrono::seconds(3) : std::chrono::seconds(0))) {
+      // where only a signal reaches it (it then stops within 100 ms). Each
+      // process' DDS teardown tells every other one, so the time all of them
+      // need grows with their number: 3 s, and 50 ms a process beyond 60 (a
+      // 96-agent run one per process on 2 cores once needed more than 5 s).
+      const auto process_count = static_cast<long>(supervisor->running().size());
+      const auto extra = std::chrono::milliseconds(50) * std::max(0L, process_count - 60);
+      if (!supervisor->wait_all(barrier_passed ? std::chrono::milliseconds(3000) + extra : std::chrono::milliseconds(0))) {
         supervisor->signal_all(SIGTERM);
         supervisor->signal_all(SIGCONT);  // a stopped child handles its SIGTERM too
-        if (!supervisor->wait_all(std::chrono::seconds(2))) {
+        if (!supervisor->wait_all(std::chrono::milliseconds(2000) + extra)) {
           supervisor->signal_all(SIGKILL);
           supervisor->wait_all(std::chrono::seconds(3));
         }
