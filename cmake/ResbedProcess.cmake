@@ -58,6 +58,7 @@ function(resbed_unit_tests)
     target_compile_definitions(${test_name} PRIVATE
       RESBED_SOURCE_DIR="${CMAKE_SOURCE_DIR}" RESBED_FIXTURE_DIR="${CMAKE_SOURCE_DIR}/tests/fixtures")
     resbed_unit_test_label(${test_name} label)
-    gtest_discover_tests(${test_name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${label})
+    # A hung test costs 5 minutes, not the whole run's --timeout (the longest takes ~60 s under ASan).
+    gtest_discover_tests(${test_name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${label} TIMEOUT 300)
   endforeach()
 endfunction()

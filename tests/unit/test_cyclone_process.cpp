@@ -110,6 +110,26 @@ TEST(CycloneTransport, CrossProcessEcho) {
     t->open({Topic::kFrameSent}, {to1});
     t->wait_matched(readers_of({Topic::kFrameSent}, 1), 10s);
     t->wait_matched(writers_of({to1}, 1), 10s);
+    // The round trip in step first: a Cyclone reader that matches a writer
+    // after the writer matched it skips the writer's earlier samples
+    // (volatile), which lost the echo of the first frame once under ASan on
+    // a loaded machine. Probes (no step 0) go until one comes back.
+    constexpr uint32_t kProbe = 1000000;
+    const auto probe_of = [](uint32_t k) { return StepFrame{header(k, 0), 1000, {}, {}, {}}; };
+    const auto ready_by = std::chrono::steady_clock::now() + 10s;
+    bool echoed = false;
+    for (uint32_t i = 0; !echoed; ++i) {
+      ASSERT_LT(std::chrono::steady_clock::now(), ready_by) << "no probe came back";
+      t->write(Topic::kFrameSent, probe_of(kProbe + i));
+      echoed = t->inbox().pop_until(std::chrono::steady_clock::now() + 20ms).has_value();
+    }
+    const uint32_t last_probe = kProbe + 100000000u;
+    t->write(Topic::kFrameSent, probe_of(last_probe));
+    for (;;) {
+      auto r = t->inbox().pop_until(ready_by);
+      ASSERT_TRUE(r.has_value()) << "the last probe did not come back";
+      if (std::get<StepFrame>(r->message).header.step == last_probe) break;
+    }
     constexpr uint32_t kCount = 20;
     for (uint32_t k = kCount; k-- > 0;)  // steps kCount-1 .. 0; 0 ends the peer
       t->write(Topic::kFrameSent, frame_of(k));
