@@ -17,10 +17,10 @@ SECURE_SHORT = ["--set", "duration=0.2", "--set", "lockstep.discovery_timeout=20
 DIGESTS = ("trace_digest", "true_state_digest", "attack_log_digest")
 
 
-def run(transport, security, name):
+def run(transport, security, name, *extra, env=None):
     path = out_dir("security-" + name)
     proc, wall = resbed("run", FLAGSHIP, "--transport", transport, "--security", security, "--out", path, "--quiet",
-                        *SECURE_SHORT, timeout=300)
+                        *SECURE_SHORT, *extra, timeout=300, env=env)
     return proc, path, wall
 
 
@@ -148,12 +148,12 @@ def security_restart():
     attempt with the unsecured run's digests, the first attempt's outputs in attempts/1/ and the restart in
     summary.json; with security.authentication_attempts 1 the same run fails (the control); a SIGINT while the
     launcher restarts ends the run there (it does not go on to complete the second attempt)."""
-    _, path = resbed_run_short("fastdds", "none", "restart-reference")
+    _, path, _ = run("fastdds", "none", "restart-reference")
     want = {k: summary(path)[k] for k in DIGESTS}
     flag = os.path.join(out_dir("security-restart-flag"), "played")
     os.makedirs(os.path.dirname(flag))
     env = dict(os.environ, RESBED_TEST_AUTHENTICATION_STALL=f"agent-2:attacker:{flag}")
-    proc, path = resbed_run_short("fastdds", "sign", "restart", env=env)
+    proc, path, _ = run("fastdds", "sign", "restart", env=env)
     if proc.returncode != 0 or "resbed: attempt 1 of 4: discovery ended: DDS Security authentication never " \
                                "completed with attacker" not in proc.stderr:
         fail(f"the stalled first attempt was not started again (exit {proc.returncode}): {proc.stderr[-2000:]}")
@@ -176,8 +176,7 @@ def security_restart():
           f"outputs in attempts/1")
 
     os.remove(flag)
-    proc, path = resbed_run_short("fastdds", "sign", "restart-off", "--set", "security.authentication_attempts=1",
-                                  env=env)
+    proc, path, _ = run("fastdds", "sign", "restart-off", "--set", "security.authentication_attempts=1", env=env)
     if proc.returncode != 1 or "authentication never completed with: attacker" not in summary(path).get("failure", "") \
             or os.path.exists(os.path.join(path, "attempts")):
         fail(f"with authentication_attempts 1 the stalled run should fail as it is (exit {proc.returncode}): "
@@ -204,9 +203,3 @@ def security_restart():
              f"{s['steps_completed']} steps): {(''.join(seen) + rest)[-2000:]}")
     print(f"SIGINT during the restart: exit 1, no step: {s.get('failure', '')[:200]}")
 
-
-def resbed_run_short(transport, security, name, *extra, env=None):
-    path = out_dir("security-" + name)
-    proc, _ = resbed("run", FLAGSHIP, "--transport", transport, "--security", security, "--out", path, "--quiet",
-                     *SECURE_SHORT, *extra, timeout=300, env=env)
-    return proc, path
