@@ -202,4 +202,3 @@ def security_restart():
         fail(f"SIGINT during the restart did not end the run (exit {launcher.returncode}, "
              f"{s['steps_completed']} steps): {(''.join(seen) + rest)[-2000:]}")
     print(f"SIGINT during the restart: exit 1, no step: {s.get('failure', '')[:200]}")
-
