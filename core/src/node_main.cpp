@@ -1,6 +1,7 @@
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <cstdio>
 #include <exception>
 #include <new>
@@ -16,6 +17,20 @@
 #include "resbed/transport_factory.hpp"
 
 namespace resbed {
+
+namespace {
+/// The process log's record of whom discovery found (deployment.discovery,
+/// discovery_plan.hpp): how many, and the first kNamed names.
+void log_discovered(const Transport& transport) {
+  if (transport.backend_name() == "inproc") return;
+  constexpr std::size_t kNamed = 16;
+  const std::vector<std::string> names = transport.discovered_participants();
+  std::string text;
+  for (std::size_t k = 0; k < std::min(names.size(), kNamed); ++k) text += (k == 0 ? "" : ", ") + names[k];
+  if (names.size() > kNamed) text += ", and " + std::to_string(names.size() - kNamed) + " more";
+  spdlog::info("discovered {} participants: {}", names.size(), text);
+}
+}  // namespace
 
 int node_main(int argc, char** argv, Role role, const NodeFactory& factory) {
   // Signals from the first line on. Until the transport exists there is
@@ -185,6 +200,9 @@ int node_main(int argc, char** argv, Role role, const NodeFactory& factory) {
     }
     options.participant_index_limit = participant_index_limit(participants);
     options.run_nodes = lockstep_node_count(*scenario);
+    // Whom this process announces itself to (deployment.discovery).
+    options.discovery = discovery_plan(ProcessLayout(scenario->agent_count(), scenario->deployment.processes), name,
+                                       options.participant_index_limit);
     transport = make_transport(backend, options);
     // A test's deliberate stall of a secured discovery (fault_injection.hpp).
     if (options.security) play_authentication_stall(name);
@@ -202,6 +220,7 @@ int node_main(int argc, char** argv, Role role, const NodeFactory& factory) {
       // Stopped before the node's own loop began (during discovery).
     }
     if (watcher.received()) spdlog::info("stopped by {}", signal_name(watcher.signal()));
+    log_discovered(*transport);
     return 0;
   } catch (const std::bad_alloc&) {
     std::fputs("out of memory\n", stderr);  // spdlog itself may need memory
@@ -210,6 +229,7 @@ int node_main(int argc, char** argv, Role role, const NodeFactory& factory) {
     // resbed::Error and anything unexpected (a bug) end the process with a
     // message and exit code 1, never with an abort.
     spdlog::error("{}", e.what());
+    if (transport) log_discovered(*transport);
     return 1;
   } catch (...) {
     spdlog::error("unknown exception");

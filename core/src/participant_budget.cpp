@@ -62,6 +62,27 @@ std::string participant_port_problem(int domain, int participants) {
   return why;
 }
 
+int highest_domain_below_ephemeral(int participants, int first_ephemeral_port) {
+  for (int domain = 232; domain >= 0; --domain)
+    if (RtpsPortMapping::unicast_data_port(domain, participant_index_limit(participants) - 1) < first_ephemeral_port)
+      return domain;
+  return -1;
+}
+
+std::string ephemeral_port_overlap(int domain, int participants, int first_ephemeral_port) {
+  const int limit = participant_index_limit(participants);
+  const long long highest = RtpsPortMapping::unicast_data_port(domain, limit - 1);
+  if (highest < first_ephemeral_port) return "";
+  std::string why = "domain " + std::to_string(domain) + ": the ports of " + std::to_string(participants) +
+                    " DDS participants reach " + std::to_string(highest) + ", into the kernel's ephemeral ports (from " +
+                    std::to_string(first_ephemeral_port) +
+                    ", net.ipv4.ip_local_port_range), where any socket may take a participant's fixed port by chance "
+                    "and that process then fails to start";
+  if (const int below = highest_domain_below_ephemeral(participants, first_ephemeral_port); below >= 0)
+    why += "; use --domain " + std::to_string(below) + " or lower, or leave --domain out";
+  return why;
+}
+
 std::string socket_buffer_shortfall(int nodes, long long rmem_max) {
   const auto wanted = static_cast<long long>(kSocketBufferBytes);
   if (nodes <= kNodesAtTablePeriod || rmem_max >= wanted) return "";
@@ -77,11 +98,12 @@ std::string discovery_load_warning(int participants, unsigned cores) {
   if (participants <= limit) return "";
   return std::to_string(participants) + " DDS participants on a host of " + std::to_string(std::max(cores, 1u)) +
          " CPU cores, more than the " + std::to_string(limit) + " (" + std::to_string(kParticipantsPerCoreToStart) +
-         " per core) whose discovery is known to finish: every participant discovers every other, and beyond "
-         "that the discovery traffic can saturate the cores so that the run never starts (on 2 cores 131 "
-         "participants did not within 400 s); host several agents per process with `deployment: "
-         "{agents_per_process: K}` or `--agents-per-process K` (128 agents with K = 16: 12 participants), or "
-         "spread the processes over hosts (`hosts:`; docs/hosts.md)";
+         " per core) whose mesh discovery is known to finish: with `deployment: {discovery: mesh}` every "
+         "participant discovers every other, and beyond that the discovery traffic can saturate the cores so "
+         "that the run never starts (on 2 cores 131 participants did not within 400 s); leave discovery at "
+         "its default star (only the coordinator and the middleboxes discover everyone), host several agents "
+         "per process with `deployment: {agents_per_process: K}` or `--agents-per-process K` (128 agents with "
+         "K = 16: 12 participants), or spread the processes over hosts (`hosts:`; docs/hosts.md)";
 }
 
 }  // namespace resbed

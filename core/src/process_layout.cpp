@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "resbed/errors.hpp"
+#include "resbed/spec/choices.hpp"
 
 namespace resbed {
 
@@ -13,10 +14,17 @@ void process_option_fields(spec::Archive& a, ProcessOptions& o) {
   a.visit("middleboxes", o.middleboxes,
           spec::field("middlebox processes, each owning the receivers of index m - 1 modulo M (docs/hosts.md)")
               .in_range(1, kMaxMiddleboxes));
+  static const spec::Choices<DiscoveryMode> kDiscoveryModes{
+      "discovery mode", {{"star", DiscoveryMode::kStar}, {"mesh", DiscoveryMode::kMesh}}};
+  a.visit("discovery", o.discovery, kDiscoveryModes,
+          spec::field("whom the processes discover: star (the coordinator and the middleboxes only; "
+                      "discovery grows with N, not N^2) or mesh (everyone everyone: the DDS default); "
+                      "changes no result (docs/hosts.md \"Discovery\")"));
 }
 
 ProcessLayout::ProcessLayout(int agent_count, const ProcessOptions& options)
-    : agent_count_(agent_count), per_process_(options.agents_per_process), middleboxes_(options.middleboxes) {
+    : agent_count_(agent_count), per_process_(options.agents_per_process), middleboxes_(options.middleboxes),
+      discovery_(options.discovery) {
   if (per_process_ < 1) throw Error("agents_per_process must be at least 1, got " + std::to_string(per_process_));
   if (middleboxes_ < 1 || middleboxes_ > kMaxMiddleboxes)
     throw Error("middleboxes must be in 1.." + std::to_string(kMaxMiddleboxes) + ", got " + std::to_string(middleboxes_));

@@ -69,6 +69,11 @@ std::chrono::microseconds run_heartbeat(std::chrono::microseconds table_period, 
   return std::chrono::microseconds(table_period.count() * nodes / kNodesAtTablePeriod);
 }
 
+std::chrono::microseconds hub_heartbeat(std::chrono::microseconds run_period, int participants) {
+  if (participants <= kNodesAtTablePeriod) return run_period;
+  return std::chrono::microseconds(run_period.count() * participants / kNodesAtTablePeriod);
+}
+
 int repair_run_size(const TransportOptions& options) {
   if (options.run_nodes > 0) return options.run_nodes;
   return options.participant_index_limit - kParticipantIndexHeadroom;

@@ -46,6 +46,52 @@ def scale_forty_agents():
         fail(f"cyclone and inproc differ: {digests}")
 
 
+def discovered(path, process):
+    """The participants a process's log says it discovered (node_main's "discovered K participants: ...")."""
+    with open(os.path.join(path, "logs", f"{process}.log")) as f:
+        lines = [line for line in f if "] discovered " in line]
+    if len(lines) != 1:
+        fail(f"{path}: logs/{process}.log has {len(lines)} 'discovered' lines, expected one")
+    names = lines[0].split(" participants: ", 1)[1].strip()
+    return sorted(names.split(", ")) if names else []
+
+
+@case(timeout=180, cost=20)
+def discovery_star():
+    """Discovery along the run's links (deployment.discovery, discovery_plan.hpp): with two
+    middleboxes, six agents and the plant discover only the coordinator and the middleboxes, which
+    discover everyone, over cyclone, fastdds and mixed; with discovery mesh an agent discovers
+    everyone; every run gives the inproc digests."""
+    scenario = generated("ring", 6, "--duration", "0.05", "--dos-fraction", "0.2", "--fdi-fraction", "0.34")
+    hubs = ["attacker", "attacker-2", "coordinator"]
+    leaves = ["plant"] + [f"agent-{i}" for i in range(1, 7)]
+    everyone = sorted(hubs + leaves)
+    reference = None
+    for transport, mode in (("inproc", "star"), ("cyclone", "star"), ("fastdds", "star"), ("mixed", "star"),
+                            ("cyclone", "mesh"), ("fastdds", "mesh")):
+        path = out_dir(f"discovery-{transport}-{mode}")
+        proc, wall = resbed("run", scenario, "--transport", transport, "--set", "deployment.middleboxes=2",
+                            "--set", f"deployment.discovery={mode}", "--out", path, "--quiet", timeout=120)
+        if proc.returncode != 0:
+            fail(f"{mode} on {transport}: exit {proc.returncode}: {proc.stderr}")
+        s = summary(path)
+        digests = digests_of(s)
+        if reference is None:
+            reference = digests
+        elif digests != reference:
+            fail(f"{mode} on {transport} differs from inproc: {digests} vs {reference}")
+        if transport == "inproc":
+            continue
+        for process in leaves + hubs[:2]:
+            want = [name for name in everyone if name != process]
+            if mode == "star" and process in leaves:
+                want = hubs
+            got = discovered(path, process)
+            if got != want:
+                fail(f"{mode} on {transport}: {process} discovered {got}, expected {want}")
+        print(f"{mode} on {transport}: {wall:.1f} s wall, the discoveries as planned, digest {s['trace_digest']}")
+
+
 @case(timeout=120)
 def scale_port_limit():
     """A run whose participants' RTPS ports would pass 65535 at its domain is refused (exit 2,

@@ -93,7 +93,7 @@ TEST(ParticipantBudget, ARunFitsEveryDomainUpToTheHighestThatKeepsItsPortsBelow6
   EXPECT_EQ(highest, 231);  // 7411 + 250 * 231 + 2 * 138 = 65437; 232 would reach 65687
   EXPECT_EQ(participant_port_problem(highest, participants), "");
   EXPECT_EQ(participant_port_problem(0, participants), "");
-  // The default domains of a claimed run (100..199) fit any scenario (at most 256 agents).
+  // Domains up to 199 fit 256 agents one per process (a claimed run takes one below the ephemeral ports).
   EXPECT_EQ(participant_port_problem(199, 256 + 3), "");
 }
 
@@ -135,6 +135,7 @@ TEST(ParticipantBudget, ARunOfMoreParticipantsThanTheCoresDiscoverIsWarnedWithTh
   EXPECT_NE(why.find("131 DDS participants on a host of 2 CPU cores"), std::string::npos) << why;
   EXPECT_NE(why.find("more than the 80 (40 per core)"), std::string::npos) << why;
   EXPECT_NE(why.find("--agents-per-process K"), std::string::npos) << why;
+  EXPECT_NE(why.find("leave discovery at its default star"), std::string::npos) << why;
   EXPECT_EQ(discovery_load_warning(kParticipantsPerCoreToStart, 0), "");  // an unknown core count counts as one
   EXPECT_NE(discovery_load_warning(kParticipantsPerCoreToStart + 1, 0), "");
 }
@@ -147,6 +148,28 @@ TEST(RepairTiming, TheTablesHeartbeatUpToTwelveNodesAndInProportionBeyond) {
   EXPECT_EQ(run_heartbeat(table, 24), 2 * table);
   EXPECT_EQ(run_heartbeat(table, 132), 11 * table);  // 128 agents grouped: 11 ms
   EXPECT_EQ(run_heartbeat(std::chrono::microseconds(600), 43), std::chrono::microseconds(2150));
+}
+
+TEST(RepairTiming, AHubsHeartbeatGrowsWithTheParticipantsItServesBeyondTwelve) {
+  const std::chrono::microseconds run{6550};  // 600 us at 131 nodes
+  EXPECT_EQ(hub_heartbeat(run, 1), run);
+  EXPECT_EQ(hub_heartbeat(run, kNodesAtTablePeriod), run);  // 128 agents in groups of 16: unchanged
+  EXPECT_EQ(hub_heartbeat(run, 24), 2 * run);
+  EXPECT_EQ(hub_heartbeat(run, 131), std::chrono::microseconds(6550 * 131 / 12));  // 71.5 ms
+}
+
+TEST(ParticipantBudget, FixedIndicesStayBelowTheEphemeralPorts) {
+  // 131 participants: indices 0..138, the highest port 7411 + 250 d + 276.
+  EXPECT_EQ(highest_domain_below_ephemeral(131, 32768), 100);  // 32687; domain 101 reaches 32937
+  EXPECT_EQ(ephemeral_port_overlap(100, 131, 32768), "");
+  const std::string why = ephemeral_port_overlap(151, 131, 32768);
+  EXPECT_NE(why.find("domain 151: the ports of 131 DDS participants reach 45437, into the kernel's ephemeral ports "
+                     "(from 32768"),
+            std::string::npos)
+      << why;
+  EXPECT_NE(why.find("use --domain 100 or lower, or leave --domain out"), std::string::npos) << why;
+  EXPECT_EQ(highest_domain_below_ephemeral(131, 7000), -1);
+  EXPECT_EQ(ephemeral_port_overlap(0, 131, 7000).find("use --domain"), std::string::npos);
 }
 
 TEST(RepairTiming, ARunSizesFromItsNodesOrElseFromItsParticipants) {

@@ -36,7 +36,7 @@ std::vector<std::pair<std::string, std::vector<std::string>>> good_files() {
   out.push_back({(root / "scenarios/grid_luenberger.yaml").string(), {"design.kind=luenberger_hinf", "design.design_L=true"}});
   // A process layout (deployment:, process_layout.hpp) is kept by the written form too.
   out.push_back({(root / "tests/fixtures/good/grid_minimal.yaml").string(),
-                 {"deployment.agents_per_process=2", "deployment.middleboxes=3"}});
+                 {"deployment.agents_per_process=2", "deployment.middleboxes=3", "deployment.discovery=mesh"}});
   return out;
 }
 

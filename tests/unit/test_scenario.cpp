@@ -205,6 +205,7 @@ const std::map<std::string, resbed::test_support::ExpectedError> kBadCases = {
     {"deployment_agents_per_process_not_integer.yaml", {24, "deployment.agents_per_process", "expected an integer, got '1.5'"}},
     {"deployment_unknown_key.yaml", {25, "deployment.middlebox", "unknown key (did you mean 'middleboxes'?)"}},
     {"deployment_middleboxes_too_many.yaml", {24, "deployment.middleboxes", "must be in 1..64, got 65"}},
+    {"deployment_discovery_unknown.yaml", {24, "deployment.discovery", "unknown discovery mode 'ring' (supported: star, mesh)"}},
     {"hosts_group_split.yaml", {29, "hosts.A.processes[2]", "agent-1 is hosted by process agents-1-2 (deployment.agents_per_process: 2), whose agent-2 is placed on host B: a group's agents run on one host"}},
     {"unknown_top_key.yaml", {22, "recordng", "unknown key (did you mean 'recording'?)"}},
     {"extends_missing.yaml", {1, "extends", "no such scenario file"}},

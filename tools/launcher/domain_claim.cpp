@@ -80,7 +80,7 @@ DomainClaim DomainClaim::claim(int requested, int highest) {
                         "; choose another --domain, or leave it out to take a free one");
     return DomainClaim(requested, fd, path_of(requested));
   }
-  const int first = std::min(highest, 100 + static_cast<int>(::getpid() % 100));
+  const int first = 1 + static_cast<int>(::getpid() % highest);
   for (int i = 0; i < highest; ++i) {
     const int id = (first - 1 + i) % highest + 1;  // 1..highest, starting at `first`
     long holder = 0;

@@ -24,9 +24,9 @@ class DomainInUse : public Error {
 class DomainClaim {
  public:
   /// Claims `requested` (0..232), or with -1 the first free id from
-  /// 100 + pid % 100 on (then 101, ..., `highest`, 1, ...), never above
-  /// `highest` (a large run's ports fit only the lower domains:
-  /// participant_budget.hpp). Throws DomainInUse ("domain 17 is in use by
+  /// 1 + pid % highest on (then the next, ..., `highest`, 1, ...), never
+  /// above `highest` (the launcher passes the highest domain whose ports
+  /// stay below the kernel's ephemeral range, participant_budget.hpp). Throws DomainInUse ("domain 17 is in use by
   /// another resbed run (pid 4242)") if a requested id is taken, Error if
   /// every id is taken or the lock folder is unusable.
   static DomainClaim claim(int requested, int highest = 232);

@@ -175,6 +175,19 @@ class FailureLatch {
 }  // namespace
 
 namespace {
+/// The first port of this kernel's ephemeral range
+/// (net.ipv4.ip_local_port_range); unreadable: Linux's default.
+int kernel_first_ephemeral_port() {
+  std::ifstream in("/proc/sys/net/ipv4/ip_local_port_range");
+  int first = 0;
+  if (in >> first && first > 0) return first;
+  return kDefaultFirstEphemeralPort;
+}
+
+bool discovery_is_star(const Scenario& scenario) {
+  return scenario.deployment.processes.discovery == DiscoveryMode::kStar;
+}
+
 /// This kernel's net.core.rmem_max in bytes; unreadable: the largest value
 /// (no warning can be given then).
 long long kernel_rmem_max() {
@@ -366,12 +379,21 @@ int run_one(const RunOptions& requested, SignalWatcher& watcher) {
     }
     if (const std::string why = socket_buffer_shortfall(lockstep_node_count(scenario), kernel_rmem_max()); !why.empty())
       std::fprintf(stderr, "resbed: warning: %s\n", why.c_str());
-    // Every participant on this host when the run names no hosts.
-    if (deployment.hosts.empty())
+    // Every participant on this host when the run names no hosts; a star's
+    // discovery (the default) grows with the participants, not their square.
+    if (deployment.hosts.empty() && !discovery_is_star(scenario))
       if (const std::string why = discovery_load_warning(participants, std::thread::hardware_concurrency()); !why.empty())
         std::fprintf(stderr, "resbed: warning: %s\n", why.c_str());
+    // Fixed participant indices (deployment.discovery star) need ports no
+    // other socket can take: below the kernel's ephemeral range.
+    const int first_ephemeral = kernel_first_ephemeral_port();
+    if (options.domain >= 0 && discovery_is_star(scenario))
+      if (const std::string why = ephemeral_port_overlap(options.domain, participants, first_ephemeral); !why.empty())
+        std::fprintf(stderr, "resbed: warning: %s\n", why.c_str());
+    int highest = highest_domain_below_ephemeral(participants, first_ephemeral);
+    if (highest < 1) highest = highest_domain_for(participants);
     try {
-      claim.emplace(DomainClaim::claim(options.domain, highest_domain_for(participants)));
+      claim.emplace(DomainClaim::claim(options.domain, highest));
     } catch (const DomainInUse& e) {
       std::fprintf(stderr, "resbed: %s\n", e.what());
       return 2;
@@ -435,6 +457,7 @@ int run_one(const RunOptions& requested, SignalWatcher& watcher) {
     coordinator_options.security->log_file = dds_security_log_path(out_dir, "coordinator");
   }
   coordinator_options.participant_index_limit = participant_index_limit(participants);
+  coordinator_options.discovery = discovery_plan(layout, "coordinator", coordinator_options.participant_index_limit);
   coordinator_options.run_nodes = lockstep_node_count(scenario);
   const std::string coordinator_backend =
       options.transport == "mixed" ? "cyclone" : options.transport;

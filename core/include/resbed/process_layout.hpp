@@ -26,11 +26,24 @@
 
 namespace resbed {
 
+/// Whom a run's DDS participants discover (discovery_plan.hpp).
+enum class DiscoveryMode {
+  /// Along the run's links only: every process discovers the coordinator and
+  /// the middleboxes, which discover everyone; no two agent processes (or
+  /// an agent process and the plant) discover each other. The default.
+  kStar,
+  /// Every participant discovers every other (the DDS default).
+  kMesh,
+};
+
 /// `deployment:` of a scenario (process structure; changes no result).
 struct ProcessOptions {
   int agents_per_process = 1;  ///< K: agents hosted by one agent process
   int middleboxes = 1;         ///< M: middlebox processes, each owning a share of the receivers
-  bool is_default() const { return agents_per_process == 1 && middleboxes == 1; }
+  DiscoveryMode discovery = DiscoveryMode::kStar;
+  bool is_default() const {
+    return agents_per_process == 1 && middleboxes == 1 && discovery == DiscoveryMode::kStar;
+  }
 };
 
 /// The most middlebox processes a run may have (their node ids follow node_id::kAttacker).
@@ -67,6 +80,7 @@ class ProcessLayout {
   static int32_t middlebox_id(int m) { return node_id::kAttacker + m - 1; }
   /// "attacker" for middlebox 1, "attacker-<m>" for the others.
   static std::string middlebox_name(int m);
+  DiscoveryMode discovery() const { return discovery_; }
   /// Every process of the run except the coordinator: plant, the
   /// middleboxes, then the agent groups in order.
   std::vector<std::string> process_names() const;
@@ -75,6 +89,7 @@ class ProcessLayout {
   int agent_count_;
   int per_process_;
   int middleboxes_;
+  DiscoveryMode discovery_;
 };
 
 }  // namespace resbed

@@ -69,6 +69,23 @@ inline constexpr int kNodesAtTablePeriod = 12;
 /// docs/performance.md "Scale"). Loss repair gets slower by the same factor.
 std::chrono::microseconds run_heartbeat(std::chrono::microseconds table_period, int nodes);
 
+/// Cyclone's heartbeat period (per domain, so per process) for a discovery
+/// hub (the coordinator or a middlebox, discovery_plan.hpp) in a run of
+/// `participants` DDS participants, from the run's period (run_heartbeat()):
+///   hub(period, P) = period                                 P <= 12
+///                  = period * P / 12                        beyond.
+/// A hub's built-in writers (SEDP, participant messages) have every other
+/// participant's reader, Cyclone restarts a writer's heartbeats at the base
+/// period whenever it matches a new reader and sends each to all of them, so
+/// a hub heartbeats P readers again for each of the P arrivals; at the run's
+/// period 64 agents one per process took 13 s to start with 1.49 M
+/// datagrams, 93% heartbeats and acknowledgements of the two hubs, and 96
+/// did not start (docs/performance.md "Discovery along the links"). Its own
+/// frames' loss repair is slower by the same factor; the leaves keep the
+/// run's period, and a run of at most 12 participants (every grouped run of
+/// up to 128 agents in groups of 16) is unchanged.
+std::chrono::microseconds hub_heartbeat(std::chrono::microseconds run_period, int participants);
+
 /// The run size a transport sizes its repair timing from: the run's lockstep
 /// nodes (TransportOptions::run_nodes; outsiders, which the participant
 /// count includes, do not count), or for a transport not told them the

@@ -26,6 +26,7 @@
 #include <variant>
 #include <vector>
 
+#include "resbed/discovery_plan.hpp"
 #include "resbed/messages.hpp"
 #include "resbed/network_options.hpp"
 #include "resbed/security.hpp"
@@ -197,6 +198,12 @@ class Transport {
   /// to the inbox (Inbox::fail).
   using FailureHandler = std::function<void(std::exception_ptr)>;
   virtual bool supports_direct_delivery() const { return false; }
+
+  /// The names the remote participants discovered so far announced
+  /// (sorted, each once; unnamed ones as "?"), for the process log: which
+  /// participants a discovery plan let this one find (discovery_plan.hpp).
+  /// inproc: none (no discovery).
+  virtual std::vector<std::string> discovered_participants() const { return {}; }
   void set_handler(Handler handler, FailureHandler on_failure = nullptr);
 
  protected:
@@ -276,6 +283,10 @@ struct TransportOptions {
   /// a node waits for (docs/security.md "An outsider's endpoint is no
   /// match"). Empty: every matched endpoint counts. Ignored by inproc.
   std::set<std::string> run_participants;
+  /// This participant's index and whom it announces itself to
+  /// (discovery_plan.hpp); the default: the first free index, every index,
+  /// multicast as the network has it. Ignored by inproc.
+  DiscoveryPlan discovery;
 };
 
 }  // namespace resbed

@@ -157,13 +157,21 @@ DomainRepair domain_repair() {
 ///  - DontRoute on loopback: never send through a gateway (loopback is
 ///    directly reachable; anything not on lo is not). Off on any other
 ///    interface (hosts may be behind a router).
-///  - Discovery/ParticipantIndex auto + Peers (default 127.0.0.1, no port): unicast
+///  - Discovery: the participant's discovery plan (TransportOptions::discovery,
+///    discovery_plan.hpp). Without one (a test, a tool, mesh discovery):
+///    ParticipantIndex auto + Peers (default 127.0.0.1, no port): unicast
 ///    SPDP to the standard RTPS ports 7400 + 250*domain + 10 + 2*index for
 ///    index 0..MaxAutoParticipantIndex, which is the run's participant
 ///    index limit - 1 (TransportOptions::participant_index_limit: the run's
 ///    participants plus headroom, participant_budget.hpp; Fast DDS
 ///    participants share the same port space and mapping). The example
-///    below has the default limit 32.
+///    below has the default limit 32. With a fixed index i (a run's star):
+///    ParticipantIndex 0 and Ports/UnicastMetaOffset 10 + 2 i,
+///    UnicastDataOffset 11 + 2 i (Cyclone 0.10 refuses a fixed index above
+///    120; the ports are those of index i), AllowMulticast false, and one
+///    <Peer address="A:port"/> per peer address and index announced to: the
+///    hubs' for a leaf, every index below the limit for a hub. A hub's
+///    HeartbeatInterval is hub_heartbeat() (qos.hpp).
 ///  - Internal: the repair timing of topic_qos() (domain_repair()):
 ///    HeartbeatInterval = the heartbeat period (longer in a run of more
 ///    than 12 nodes, qos.hpp run_heartbeat(): at 600 us, a 40-agent run of
@@ -217,19 +225,51 @@ DomainRepair domain_repair() {
 ///       <Watermarks><WhcAdaptive>false</WhcAdaptive><WhcHigh>262144 B</WhcHigh><WhcHighInit>262144 B</WhcHighInit></Watermarks>
 ///     </Internal>
 ///   </Domain></CycloneDDS>
-/// <Peer address="..."/> for every peer of the network (its own address first).
-std::string peers_xml(const ResolvedNetwork& network) {
+/// <Peer address="..."/> for every peer of the network (its own address
+/// first): without a port (every index 0..MaxAutoParticipantIndex) for a
+/// participant with an automatic index; with a fixed one (discovery_plan.hpp)
+/// one <Peer address="A:port"/> per address and index it announces to (all
+/// below the limit if the plan names none): its moved port offsets would
+/// move the ports Cyclone derives for a peer without one.
+std::string peers_xml(const ResolvedNetwork& network, int domain_id, int participant_index_limit,
+                      const DiscoveryPlan& plan) {
+  std::vector<int> indices = plan.announce_to;
+  if (indices.empty() && plan.participant_index >= 0)
+    for (int i = 0; i < participant_index_limit; ++i) indices.push_back(i);
   std::string xml;
-  for (const std::string& address : network.peers) xml += "<Peer address=\"" + address + "\"/>";
+  for (const std::string& address : network.peers) {
+    if (indices.empty()) {
+      xml += "<Peer address=\"" + address + "\"/>";
+      continue;
+    }
+    for (int index : indices)
+      xml += "<Peer address=\"" + address + ":" + std::to_string(RtpsPortMapping::unicast_discovery_port(domain_id, index)) +
+             "\"/>";
+  }
   return xml;
 }
 
-std::string default_config_xml(const ResolvedNetwork& network, int participant_index_limit, int run_size,
-                               const std::string& security_log) {
+std::string default_config_xml(const ResolvedNetwork& network, int domain_id, int participant_index_limit,
+                               const DiscoveryPlan& plan, int run_size, const std::string& security_log) {
   const int max_participant_index = std::max(participant_index_limit, 1) - 1;
   const DomainRepair repair = domain_repair();
   const long hb = static_cast<long>(run_heartbeat(repair.heartbeat, run_size).count());
-  const char* multicast = network.multicast ? "true" : "false";
+  // A hub's writers (its own heartbeats) heartbeat more slowly in a run of
+  // many participants (qos.hpp hub_heartbeat()); what it does as a reader
+  // (AckDelay, AutoReschedNackDelay) keeps the run's period.
+  const long writer_hb =
+      plan.hub ? static_cast<long>(hub_heartbeat(std::chrono::microseconds(hb), participant_index_limit -
+                                                                               kParticipantIndexHeadroom)
+                                       .count())
+               : hb;
+  const char* multicast = network.multicast && plan.multicast ? "true" : "false";
+  // A plan's fixed index i (discovery_plan.hpp): Cyclone 0.10 takes fixed
+  // indices up to 120 only, so the index stays 0 and the unicast offsets
+  // move by 2 i, which gives the standard ports of index i (7410 + 250 d +
+  // 2 i and the next). Its announcements carry its locators, so no
+  // participant ever needs the index itself.
+  const bool fixed = plan.participant_index >= 0;
+  const std::string index = fixed ? std::string("0") : std::string("auto");
   std::ostringstream xml;
   xml << "<CycloneDDS><Domain Id=\"any\">"
       << "<General>"
@@ -239,13 +279,20 @@ std::string default_config_xml(const ResolvedNetwork& network, int participant_i
       << "<DontRoute>" << (network.loopback ? "true" : "false") << "</DontRoute>"
       << "</General>"
       << "<Discovery>"
-      << "<ParticipantIndex>auto</ParticipantIndex>"
+      << "<ParticipantIndex>" << index << "</ParticipantIndex>"
       << "<MaxAutoParticipantIndex>" << max_participant_index << "</MaxAutoParticipantIndex>"
-      << "<Peers>" << peers_xml(network) << "</Peers>"
+      << "<Peers>" << peers_xml(network, domain_id, participant_index_limit, plan) << "</Peers>";
+  if (fixed)
+    xml << "<Ports><UnicastMetaOffset>"
+        << RtpsPortMapping::kUnicastDiscoveryOffset + RtpsPortMapping::kParticipantGain * plan.participant_index
+        << "</UnicastMetaOffset><UnicastDataOffset>"
+        << RtpsPortMapping::kUnicastDataOffset + RtpsPortMapping::kParticipantGain * plan.participant_index
+        << "</UnicastDataOffset></Ports>";
+  xml
       << "</Discovery>"
       << "<Internal>"
-      << "<HeartbeatInterval min=\"" << hb << " us\" minsched=\"" << hb << " us\" max=\"8 s\">" << hb
-      << " us</HeartbeatInterval>"
+      << "<HeartbeatInterval min=\"" << writer_hb << " us\" minsched=\"" << writer_hb << " us\" max=\"8 s\">"
+      << writer_hb << " us</HeartbeatInterval>"
       << "<NackDelay>" << repair.heartbeat_response_delay.count() << " us</NackDelay>"
       << "<AckDelay>" << hb << " us</AckDelay>"
       << "<AutoReschedNackDelay>" << hb << " us</AutoReschedNackDelay>"
@@ -268,32 +315,39 @@ std::string default_config_xml(const ResolvedNetwork& network, int participant_i
 /// string or a "file://..." URI, anything dds_create_domain accepts). The
 /// replacement is taken as is: it is then the expert's responsibility to keep
 /// all traffic on loopback. CYCLONEDDS_URI is ignored by this backend.
-std::string cyclone_config_xml(const ResolvedNetwork& network, int participant_index_limit, int run_size,
-                               const std::string& security_log) {
+std::string cyclone_config_xml(const ResolvedNetwork& network, int domain_id, int participant_index_limit,
+                               const DiscoveryPlan& plan, int run_size, const std::string& security_log) {
   if (const char* env = std::getenv("RESBED_CYCLONE_CONFIG"); env != nullptr && *env != '\0') return env;
-  return default_config_xml(network, participant_index_limit, run_size, security_log);
+  return default_config_xml(network, domain_id, participant_index_limit, plan, run_size, security_log);
 }
 
 /// One Cyclone domain instance of this process, shared by all transports
 /// with the same domain id; deleted with the last one.
 class DomainOwner {
  public:
-  DomainOwner(int domain_id, const ResolvedNetwork& network, int participant_index_limit, int run_size,
-              const std::string& security_log) {
-    const std::string config = cyclone_config_xml(network, participant_index_limit, run_size, security_log);
+  DomainOwner(int domain_id, const ResolvedNetwork& network, int participant_index_limit, const DiscoveryPlan& plan,
+              int run_size, const std::string& security_log) {
+    const std::string config = cyclone_config_xml(network, domain_id, participant_index_limit, plan, run_size, security_log);
     const dds_entity_t domain = dds_create_domain(static_cast<dds_domainid_t>(domain_id), config.c_str());
-    if (domain < 0)
+    if (domain < 0) {
+      if (plan.participant_index >= 0)
+        fail("dds_create_domain(" + std::to_string(domain_id) + ") with the ports of participant index " +
+                 std::to_string(plan.participant_index) + " (UDP port " +
+                 std::to_string(RtpsPortMapping::unicast_discovery_port(domain_id, plan.participant_index)) +
+                 "): is another DDS participant of this domain on this host holding it? see the process log",
+             domain);
       fail("dds_create_domain(" + std::to_string(domain_id) + ") with participant indices 0.." +
                std::to_string(participant_index_limit - 1) + " (when every index is taken, the run has more DDS "
                "participants on this host than it was sized for; see the process log)",
            domain);
+    }
     handle_ = EntityHandle(domain);
   }
 
   /// The network and index limit of the first transport of a domain
   /// configure it (a process has one network and one run).
   static std::shared_ptr<DomainOwner> acquire(int domain_id, const NetworkOptions& options, int participant_index_limit,
-                                              int run_size,
+                                              const DiscoveryPlan& plan, int run_size,
                                               const std::string& security_log) {
     Registry& registry = Registry::instance();
     std::unique_lock lock(registry.mutex);
@@ -305,7 +359,7 @@ class DomainOwner {
       // the same id can only be created once that is finished.
       registry.erased.wait(lock);
     }
-    std::shared_ptr<DomainOwner> created(new DomainOwner(domain_id, resolve_network(options), participant_index_limit, run_size, security_log), [domain_id](DomainOwner* owner) {
+    std::shared_ptr<DomainOwner> created(new DomainOwner(domain_id, resolve_network(options), participant_index_limit, plan, run_size, security_log), [domain_id](DomainOwner* owner) {
       Registry& reg = Registry::instance();
       delete owner;  // dds_delete(domain) outside the lock
       std::lock_guard guard(reg.mutex);
@@ -402,7 +456,7 @@ class CycloneTransport final : public Transport {
  public:
   explicit CycloneTransport(const TransportOptions& options)
       : options_(options), domain_(DomainOwner::acquire(options.domain_id, options.network, options.participant_index_limit,
-                                   repair_run_size(options),
+                                   options.discovery, repair_run_size(options),
                                    options.security ? options.security->log_file : std::string())) {
     QosPtr qos = make_qos("participant " + options.participant);
     dds_qset_entity_name(qos.get(), options.participant.c_str());
@@ -433,6 +487,38 @@ class CycloneTransport final : public Transport {
   }
 
   std::string backend_name() const override { return "cyclone"; }
+
+  /// Every DCPSParticipant instance but this participant's own (a node's
+  /// transport has the reader: it is given the run's participants).
+  std::vector<std::string> discovered_participants() const override {
+    std::set<std::string> names;
+    if (!participants_) return {};
+    const dds_instance_handle_t own = [&] {
+      dds_instance_handle_t handle = 0;
+      (void)dds_get_instance_handle(participant_.get(), &handle);
+      return handle;
+    }();
+    // One loan of every sample (read, not take: the match check reads the
+    // same instances); a run has at most a few thousand participants.
+    constexpr std::size_t kMost = 8192;
+    std::vector<void*> samples(kMost, nullptr);
+    std::vector<dds_sample_info_t> infos(kMost);
+    samples[0] = nullptr;
+    const dds_return_t n = dds_read(participants_.get(), samples.data(), infos.data(), kMost, kMost);
+    for (dds_return_t k = 0; k < n; ++k) {
+      if (!infos[k].valid_data || infos[k].instance_handle == own) continue;
+      const auto* data = static_cast<const dds_builtintopic_participant_t*>(samples[k]);
+      char* name = nullptr;
+      if (data->qos != nullptr && dds_qget_entity_name(data->qos, &name) && name != nullptr) {
+        names.insert(name);
+        dds_free(name);
+      } else {
+        names.insert("?");
+      }
+    }
+    if (n > 0) (void)dds_return_loan(participants_.get(), samples.data(), n);
+    return {names.begin(), names.end()};
+  }
   bool supports_direct_delivery() const override { return true; }
 
   void open(const std::vector<TopicKey>& writes, const std::vector<TopicKey>& reads) override {

@@ -214,25 +214,39 @@ dds::DomainParticipantQos participant_qos(const TransportOptions& options) {
   // of more than 100 participants on one host).
   builtin.mutation_tries = index_limit;
 
+  // A discovery plan's fixed index (discovery_plan.hpp): the participant id
+  // that gives the standard ports, so that the plan's other participants
+  // know where to announce themselves. -1 (auto): the first free one.
+  const DiscoveryPlan& plan = options.discovery;
+  if (plan.participant_index >= 0) qos.wire_protocol().participant_id = plan.participant_index;
+
   // Unicast initial peers: 127.0.0.1 with port 0, which the UDP transport
   // expands to the SPDP unicast ports of participant ids
-  // 0..maxInitialPeersRange-1 of this domain.
+  // 0..maxInitialPeersRange-1 of this domain; with a plan's indices, the
+  // SPDP unicast port of each of them.
   // Every peer of options.network gets the same (its own address first).
   builtin.initialPeersList.clear();
   for (const std::string& address : network.peers) {
-    rtps::Locator_t unicast_peer;
-    unicast_peer.kind = LOCATOR_KIND_UDPv4;
-    eprosima::fastrtps::rtps::IPLocator::setIPv4(unicast_peer, address);
-    unicast_peer.port = 0;
-    builtin.initialPeersList.push_back(unicast_peer);
+    std::vector<uint32_t> ports;
+    if (plan.announce_to.empty()) ports.push_back(0);
+    for (int index : plan.announce_to)
+      ports.push_back(static_cast<uint32_t>(RtpsPortMapping::unicast_discovery_port(options.domain_id, index)));
+    for (uint32_t port : ports) {
+      rtps::Locator_t unicast_peer;
+      unicast_peer.kind = LOCATOR_KIND_UDPv4;
+      eprosima::fastrtps::rtps::IPLocator::setIPv4(unicast_peer, address);
+      unicast_peer.port = port;
+      builtin.initialPeersList.push_back(unicast_peer);
+    }
   }
 
   // Multicast SPDP as well (used where loopback has MULTICAST, e.g. in a
   // network namespace). Explicit port: port 0 would be expanded to unicast
   // ports. Metatraffic multicast reception keeps its default locator.
   // With the network's multicast off (--multicast off, or an interface
-  // without MULTICAST) discovery is unicast to the peers only.
-  if (network.multicast) {
+  // without MULTICAST) or a plan without it (a star: a multicast
+  // announcement reaches everyone) discovery is unicast to the peers only.
+  if (network.multicast && plan.multicast) {
     rtps::Locator_t multicast_peer;
     multicast_peer.kind = LOCATOR_KIND_UDPv4;
     eprosima::fastrtps::rtps::IPLocator::setIPv4(multicast_peer, kSpdpMulticastGroup);
@@ -286,11 +300,15 @@ eprosima::fastrtps::Duration_t duration_of(std::chrono::microseconds us) {
 // The heartbeat period grows with a run of more than 12 nodes
 // (run_heartbeat(), qos.hpp): 128 agents grouped in 8 processes at the
 // table's 1 ms spent 340 ms a step, most of it on heartbeats.
-dds::DataWriterQos writer_qos(Topic topic, int run_size) {
+// A discovery hub's writers (discovery_plan.hpp) heartbeat at
+// hub_heartbeat() in a run of many participants, as Cyclone's do.
+dds::DataWriterQos writer_qos(Topic topic, int run_size, int hub_participants) {
   const resbed::TopicQos& profile = topic_spec(topic).qos;
   dds::DataWriterQos qos;
   apply_topic_qos(qos, profile);
-  eprosima::fastrtps::Duration_t period = duration_of(run_heartbeat(profile.heartbeat, run_size));
+  std::chrono::microseconds heartbeat = run_heartbeat(profile.heartbeat, run_size);
+  if (hub_participants > 0) heartbeat = hub_heartbeat(heartbeat, hub_participants);
+  eprosima::fastrtps::Duration_t period = duration_of(heartbeat);
   if (period.seconds == 0 && period.nanosec == 0) period.nanosec = 1000000;  // never 0
   qos.reliable_writer_qos().times.heartbeatPeriod = period;
   qos.reliable_writer_qos().times.nackResponseDelay = duration_of(profile.nack_response_delay);
@@ -317,6 +335,16 @@ class FastDdsTransport final : public Transport {
   ~FastDdsTransport() override;
 
   std::string backend_name() const override { return "fastdds"; }
+
+  /// Every participant the listener was told of, but this one.
+  std::vector<std::string> discovered_participants() const override {
+    const std::string own = to_text(participant_->guid().guidPrefix);
+    std::set<std::string> names;
+    std::lock_guard lock(names_mutex_);
+    for (const auto& [prefix, name] : names_)
+      if (prefix != own) names.insert(name.empty() ? std::string("?") : name);
+    return {names.begin(), names.end()};
+  }
   bool supports_direct_delivery() const override { return true; }
   void open(const std::vector<TopicKey>& writes, const std::vector<TopicKey>& reads) override;
   void write(const TopicKey& topic, const AnyMessage& message) override;
@@ -441,9 +469,10 @@ class FastDdsTransport final : public Transport {
   /// adds the refusals Fast DDS 2.9.1 does not log.
   std::string security_log_;
   int run_size_ = 0;  ///< repair_run_size(): sizes the writers' heartbeat period
+  int hub_participants_ = 0;  ///< a discovery hub: the run's participants (hub_heartbeat()); else 0
   std::chrono::steady_clock::time_point created_ = std::chrono::steady_clock::now();
   ParticipantListener participant_listener_{*this};
-  std::mutex names_mutex_;
+  mutable std::mutex names_mutex_;
   std::map<std::string, std::string> names_;  ///< participant name by GUID prefix (ParticipantListener)
   dds::DomainParticipantFactory* factory_ = nullptr;
   dds::DomainParticipant* participant_ = nullptr;
@@ -466,7 +495,8 @@ FastDdsTransport::FastDdsTransport(const TransportOptions& options)
     : participant_name_(options.participant.empty() ? std::string("resbed") : options.participant),
       secured_(options.security && options.security->mode != SecurityMode::kNone),
       security_log_(secured_ ? options.security->log_file : std::string()),
-      run_size_(repair_run_size(options)) {
+      run_size_(repair_run_size(options)),
+      hub_participants_(options.discovery.hub ? options.participant_index_limit - kParticipantIndexHeadroom : 0) {
   if (options.domain_id < 0 || options.domain_id > 232) {
     fail("participant '" + participant_name_ + "': domain id " + std::to_string(options.domain_id) +
          " out of range 0..232");
@@ -482,6 +512,12 @@ FastDdsTransport::FastDdsTransport(const TransportOptions& options)
                                               dds::StatusMask::none());
   if (participant_ == nullptr) {
     fail("create_participant '" + participant_name_ + "' on domain " + std::to_string(options.domain_id) +
+         (options.discovery.participant_index >= 0
+              ? " with participant id " + std::to_string(options.discovery.participant_index) + " (UDP port " +
+                    std::to_string(RtpsPortMapping::unicast_discovery_port(options.domain_id,
+                                                                           options.discovery.participant_index)) +
+                    ")"
+              : std::string()) +
          " failed");
   }
   {
@@ -566,7 +602,7 @@ void FastDdsTransport::open(const std::vector<TopicKey>& writes, const std::vect
     }
     WriterEndpoint& endpoint = writers_[topic];
     endpoint.listener = std::make_unique<WriterListener>(*this, topic);
-    endpoint.writer = publisher_->create_datawriter(entity, writer_qos(topic.topic, run_size_), endpoint.listener.get());
+    endpoint.writer = publisher_->create_datawriter(entity, writer_qos(topic.topic, run_size_, hub_participants_), endpoint.listener.get());
     if (endpoint.writer == nullptr) fail("create_datawriter for " + describe(topic) + " failed");
   }
   for (const TopicKey& topic : reads) {
