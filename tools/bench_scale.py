@@ -11,7 +11,9 @@ process layout (docs/hosts.md "Process groups"): `cyclone:k=16:m=2` runs
 Cyclone with deployment.agents_per_process 16 and deployment.middleboxes 2;
 and an estimator scheme of the generator (its --scheme): `inproc:s=local`
 runs the ring whose agents estimate their own state only (local_luenberger)
-instead of the whole state (s=whole, the default).
+instead of the whole state (s=whole, the default); and a discovery mode
+(docs/hosts.md "Discovery along the links"): `cyclone:d=mesh` runs with
+deployment.discovery mesh instead of the default star.
 Every DDS run gets a
 fresh private network namespace whose only interface is lo (unshare --net,
 root). Reported per cell, medians over the rounds:
@@ -62,8 +64,13 @@ def layout_of(cell):
             extra += ["--agents-per-process", value]
         elif key == "m":
             extra += ["--set", f"deployment.middleboxes={value}"]
+        elif key == "d":
+            if value not in ("star", "mesh"):
+                raise SystemExit(f"bench_scale.py: --transports: discovery '{value}' in '{cell}' is not star or mesh")
+            extra += ["--set", f"deployment.discovery={value}"]
         elif key != "s":
-            raise SystemExit(f"bench_scale.py: --transports: unknown layout option '{option}' in '{cell}' (k=K, m=M, s=SCHEME)")
+            raise SystemExit(f"bench_scale.py: --transports: unknown layout option '{option}' in '{cell}' "
+                             "(k=K, m=M, s=SCHEME, d=DISCOVERY)")
     return transport, extra
 
 
@@ -109,7 +116,8 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--agents", default="4,16,64,128")
     parser.add_argument("--transports", default="inproc,cyclone",
-                        help="cells: a transport, optionally with :k=K (agents per process) and :m=M (middleboxes)")
+                        help="cells: a transport, optionally with :k=K (agents per process), :m=M (middleboxes), "
+                             ":s=whole|local (scheme) and :d=star|mesh (deployment.discovery)")
     parser.add_argument("--seconds", type=float, default=1.0, help="simulated time per run [s] (h = 1 ms)")
     parser.add_argument("--repeat", type=int, default=1)
     parser.add_argument("--limit", action="append", default=[], metavar="CELL=N",
