@@ -62,6 +62,12 @@ std::string participant_port_problem(int domain, int participants) {
   return why;
 }
 
+int domains_spanned(int participants) {
+  const long long reach = RtpsPortMapping::unicast_data_port(0, participant_index_limit(participants) - 1) -
+                          RtpsPortMapping::kPortBase;
+  return 1 + static_cast<int>(reach / RtpsPortMapping::kDomainGain);
+}
+
 int highest_domain_below_ephemeral(int participants, int first_ephemeral_port) {
   for (int domain = 232; domain >= 0; --domain)
     if (RtpsPortMapping::unicast_data_port(domain, participant_index_limit(participants) - 1) < first_ephemeral_port)

@@ -74,6 +74,11 @@ std::chrono::microseconds hub_heartbeat(std::chrono::microseconds run_period, in
   return std::chrono::microseconds(run_period.count() * participants / kNodesAtTablePeriod);
 }
 
+int hub_served_participants(const TransportOptions& options) {
+  if (!options.run_participants.empty()) return static_cast<int>(options.run_participants.size());
+  return options.participant_index_limit - kParticipantIndexHeadroom;
+}
+
 int repair_run_size(const TransportOptions& options) {
   if (options.run_nodes > 0) return options.run_nodes;
   return options.participant_index_limit - kParticipantIndexHeadroom;

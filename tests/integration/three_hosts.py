@@ -122,9 +122,14 @@ def main():
     shutil.rmtree(root, ignore_errors=True)
     os.makedirs(root)
 
+    # Star discovery (the default) announces by unicast only: the multicast
+    # variant runs mesh discovery, so that multicast announcements between
+    # hosts stay tested (docs/hosts.md "Discovery along the links").
+    discovery = ["--set", "deployment.discovery=mesh"] if multicast == "on" else []
     reference = run([FLAGSHIP, "--transport", "inproc", *SHORT], os.path.join(root, "inproc"), "inproc reference")
     before = {name: link_stats("resbed-" + name, "v" + name) for name in HOSTS}
-    split = run([SCENARIO, "--transport", "cyclone", "--multicast", multicast, *SHORT], os.path.join(root, "split"),
+    split = run([SCENARIO, "--transport", "cyclone", "--multicast", multicast, *discovery, *SHORT],
+                os.path.join(root, "split"),
                 "three-host run (cyclone)")
     # Host C keeps its executables in a folder of its own (bin_dir).
     bin_c = os.path.join(root, "host-c-bin")
@@ -138,7 +143,8 @@ def main():
     scenario_c = os.path.join(root, "grid_three_hosts_bin_dir.yaml")
     with open(scenario_c, "w") as f:
         f.write(f"extends: {os.path.abspath(SCENARIO)}\nhosts:\n  C:\n    bin_dir: {bin_c}\n")
-    mixed = run([scenario_c, "--transport", "mixed", "--multicast", multicast, *SHORT], os.path.join(root, "mixed"),
+    mixed = run([scenario_c, "--transport", "mixed", "--multicast", multicast, *discovery, *SHORT],
+                os.path.join(root, "mixed"),
                 "three-host run (mixed, host C with its own bin_dir)")
     with open(started_c) as f:
         started = sorted(line.split()[0] + (" " + line.split("--id ")[1].split()[0] if "--id " in line else "")

@@ -18,7 +18,7 @@ ProcessLayout layout(int agents, int per_process, int middleboxes, DiscoveryMode
 }
 
 TEST(DiscoveryPlan, IndicesFollowTheHeadroomInTheOrderOfTheRunsProcesses) {
-  const ProcessLayout l = layout(5, 2, 2);  // groups agents-1-2, agents-3-4, agent-5
+  const ProcessLayout l = layout(5, 2, 2);  // groups agents-1-2, agents-3-4, agents-5-5
   const int h = kParticipantIndexHeadroom;
   EXPECT_EQ(run_participant_index(l, "coordinator"), h);
   EXPECT_EQ(run_participant_index(l, "plant"), h + 1);

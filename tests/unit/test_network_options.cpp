@@ -158,6 +158,14 @@ TEST(RepairTiming, AHubsHeartbeatGrowsWithTheParticipantsItServesBeyondTwelve) {
   EXPECT_EQ(hub_heartbeat(run, 131), std::chrono::microseconds(6550 * 131 / 12));  // 71.5 ms
 }
 
+TEST(ParticipantBudget, ARunOfMoreThan119IndicesReachesTheNextDomainsPorts) {
+  EXPECT_EQ(domains_spanned(7), 1);
+  EXPECT_EQ(domains_spanned(112), 1);  // indices 0..119: data port 7400 + 250 d + 249, the domain's last
+  EXPECT_EQ(domains_spanned(113), 2);  // index 120: 7400 + 250 (d + 1) + 1, the next domain's multicast ports
+  EXPECT_EQ(domains_spanned(131), 2);  // 128 agents one per process: indices 0..138
+  EXPECT_EQ(domains_spanned(256 + 3), 3);
+}
+
 TEST(ParticipantBudget, FixedIndicesStayBelowTheEphemeralPorts) {
   // 131 participants: indices 0..138, the highest port 7411 + 250 d + 276.
   EXPECT_EQ(highest_domain_below_ephemeral(131, 32768), 100);  // 32687; domain 101 reaches 32937
@@ -170,6 +178,15 @@ TEST(ParticipantBudget, FixedIndicesStayBelowTheEphemeralPorts) {
   EXPECT_NE(why.find("use --domain 100 or lower, or leave --domain out"), std::string::npos) << why;
   EXPECT_EQ(highest_domain_below_ephemeral(131, 7000), -1);
   EXPECT_EQ(ephemeral_port_overlap(0, 131, 7000).find("use --domain"), std::string::npos);
+}
+
+TEST(RepairTiming, AHubServesTheRunsOwnParticipantsNotItsOutsiders) {
+  TransportOptions options;
+  options.participant_index_limit = participant_index_limit(7 + 6);  // the flagship and three rogue outsiders
+  options.run_participants = {"coordinator", "plant", "attacker", "agent-1", "agent-2", "agent-3", "agent-4"};
+  EXPECT_EQ(hub_served_participants(options), 7);  // the table's heartbeat: unchanged
+  options.run_participants.clear();                // not told: the participants of the index limit
+  EXPECT_EQ(hub_served_participants(options), 13);
 }
 
 TEST(RepairTiming, ARunSizesFromItsNodesOrElseFromItsParticipants) {

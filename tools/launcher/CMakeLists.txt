@@ -31,7 +31,7 @@ if(RESBED_BUILD_TESTS)
   # What resbed may write and empty, one writer at a time (run_directory.hpp); what
   # it reads back of an outsider's run: its ground truth and the security logs (rogue_outcome.hpp).
   add_executable(test_run_directory tests/test_run_directory.cpp tests/test_rogue_outcome.cpp
-                                  tests/test_authentication_restart.cpp)
+                                  tests/test_authentication_restart.cpp tests/test_domain_claim.cpp)
   target_link_libraries(test_run_directory PRIVATE resbed_launcher resbed_test_main GTest::gtest)
   target_compile_definitions(test_run_directory PRIVATE RESBED_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   resbed_unit_test_label(test_run_directory run_directory_label)

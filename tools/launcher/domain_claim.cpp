@@ -51,7 +51,7 @@ long holder_of(int fd) {
 
 }  // namespace
 
-DomainClaim DomainClaim::claim(int requested, int highest) {
+DomainClaim DomainClaim::claim(int requested, int highest, int span) {
   highest = std::clamp(highest, 1, kMaxDomain);
   const std::string dir = lock_folder();
   const std::string netns = network_namespace();
@@ -71,31 +71,65 @@ DomainClaim DomainClaim::claim(int requested, int highest) {
     return fd;
   };
   auto path_of = [&](int id) { return dir + "/domain-" + std::to_string(id) + ".net-" + netns + ".lock"; };
+  // The domains above `id` whose ports the run's reach too: held as well.
+  auto claim_span = [&](int id, long& holder, int& busy) -> std::vector<int> {
+    std::vector<int> fds;
+    for (int k = 1; k < span; ++k) {
+      const int fd = try_claim(id + k, holder);
+      if (fd < 0) {
+        busy = id + k;
+        for (int held : fds) ::close(held);
+        return {-1};
+      }
+      fds.push_back(fd);
+    }
+    return fds;
+  };
+  span = std::clamp(span, 1, kMaxDomain + 1);
   if (requested >= 0) {
     long holder = 0;
-    const int fd = try_claim(requested, holder);
-    if (fd < 0)
-      throw DomainInUse("domain " + std::to_string(requested) + " is in use by another resbed run" +
+    int busy = requested;
+    const int fd = requested + span - 1 <= kMaxDomain ? try_claim(requested, holder) : -1;
+    std::vector<int> extra = fd >= 0 ? claim_span(requested, holder, busy) : std::vector<int>{-1};
+    if (fd < 0 || (!extra.empty() && extra.front() < 0)) {
+      if (fd >= 0) ::close(fd);
+      if (requested + span - 1 > kMaxDomain)
+        throw Error("domain " + std::to_string(requested) + ": the run's ports reach " + std::to_string(span - 1) +
+                    " domain(s) beyond it, past " + std::to_string(kMaxDomain));
+      throw DomainInUse("domain " + std::to_string(busy) + " is in use by another resbed run" +
                         (holder > 0 ? " (pid " + std::to_string(holder) + ")" : std::string()) +
+                        (busy != requested ? " (this run's ports reach into it from domain " +
+                                                 std::to_string(requested) + ")"
+                                           : std::string()) +
                         "; choose another --domain, or leave it out to take a free one");
-    return DomainClaim(requested, fd, path_of(requested));
+    }
+    return DomainClaim(requested, fd, path_of(requested), std::move(extra));
   }
   const int first = 1 + static_cast<int>(::getpid() % highest);
   for (int i = 0; i < highest; ++i) {
     const int id = (first - 1 + i) % highest + 1;  // 1..highest, starting at `first`
+    if (id + span - 1 > kMaxDomain) continue;
     long holder = 0;
-    if (const int fd = try_claim(id, holder); fd >= 0) return DomainClaim(id, fd, path_of(id));
+    int busy = 0;
+    if (const int fd = try_claim(id, holder); fd >= 0) {
+      std::vector<int> extra = claim_span(id, holder, busy);
+      if (extra.empty() || extra.front() >= 0) return DomainClaim(id, fd, path_of(id), std::move(extra));
+      ::close(fd);
+    }
   }
   throw Error("no free DDS domain: every id 1.." + std::to_string(highest) + " is held by another resbed run (" +
               dir + ")");
 }
 
-DomainClaim::DomainClaim(DomainClaim&& other) noexcept : id_(other.id_), fd_(other.fd_), path_(std::move(other.path_)) {
+DomainClaim::DomainClaim(DomainClaim&& other) noexcept
+    : id_(other.id_), fd_(other.fd_), path_(std::move(other.path_)), spanned_fds_(std::move(other.spanned_fds_)) {
   other.fd_ = -1;
+  other.spanned_fds_.clear();
 }
 
 DomainClaim::~DomainClaim() {
   if (fd_ >= 0) ::close(fd_);  // releases the lock; the file stays for the next run
+  for (int fd : spanned_fds_) ::close(fd);
 }
 
 }  // namespace resbed

@@ -10,6 +10,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "resbed/errors.hpp"
 
@@ -29,7 +30,11 @@ class DomainClaim {
   /// stay below the kernel's ephemeral range, participant_budget.hpp). Throws DomainInUse ("domain 17 is in use by
   /// another resbed run (pid 4242)") if a requested id is taken, Error if
   /// every id is taken or the lock folder is unusable.
-  static DomainClaim claim(int requested, int highest = 232);
+  /// `span` > 1: the run's ports reach the next span - 1 domains' too
+  /// (participant_budget.hpp domains_spanned(): more than 120 participant
+  /// indices, 113 participants), which are held with it, and a domain whose span is not all
+  /// free is not taken (DomainInUse for a requested one, naming the domain).
+  static DomainClaim claim(int requested, int highest = 232, int span = 1);
 
   DomainClaim(DomainClaim&& other) noexcept;
   DomainClaim& operator=(DomainClaim&&) = delete;
@@ -40,10 +45,12 @@ class DomainClaim {
   const std::string& lock_path() const { return path_; }
 
  private:
-  DomainClaim(int id, int fd, std::string path) : id_(id), fd_(fd), path_(std::move(path)) {}
+  DomainClaim(int id, int fd, std::string path, std::vector<int> spanned_fds)
+      : id_(id), fd_(fd), path_(std::move(path)), spanned_fds_(std::move(spanned_fds)) {}
   int id_;
   int fd_;
   std::string path_;
+  std::vector<int> spanned_fds_;  ///< the locks of the domains the run's ports reach into
 };
 
 }  // namespace resbed

@@ -391,9 +391,13 @@ int run_one(const RunOptions& requested, SignalWatcher& watcher) {
       if (const std::string why = ephemeral_port_overlap(options.domain, participants, first_ephemeral); !why.empty())
         std::fprintf(stderr, "resbed: warning: %s\n", why.c_str());
     int highest = highest_domain_below_ephemeral(participants, first_ephemeral);
-    if (highest < 1) highest = highest_domain_for(participants);
+    if (highest < 1) {
+      highest = highest_domain_for(participants);
+      if (options.domain < 0 && discovery_is_star(scenario))
+        std::fprintf(stderr, "resbed: warning: %s\n", ephemeral_port_overlap(highest, participants, first_ephemeral).c_str());
+    }
     try {
-      claim.emplace(DomainClaim::claim(options.domain, highest));
+      claim.emplace(DomainClaim::claim(options.domain, highest, domains_spanned(participants)));
     } catch (const DomainInUse& e) {
       std::fprintf(stderr, "resbed: %s\n", e.what());
       return 2;

@@ -68,6 +68,14 @@ int participant_index_limit(int participants);
 /// port below 65536 (-1 if none does).
 int highest_domain_for(int participants);
 
+/// How many consecutive domains, from the run's own on, the ports of
+/// `participants` participants touch: 1 up to 120 indices (the 250 ports of
+/// a domain), 2 beyond, when the highest indices take the ports of the next
+/// domain's first ones (and its multicast ports). The launcher holds every
+/// such domain (domain_claim.hpp), so that no other run of this host uses
+/// the ports a fixed index needs.
+int domains_spanned(int participants);
+
 /// The first port of the kernel's ephemeral range (Linux's default
 /// net.ipv4.ip_local_port_range 32768-60999): ports every socket bound to
 /// port 0 may get, the extra unicast socket of every Cyclone participant

@@ -86,6 +86,11 @@ std::chrono::microseconds run_heartbeat(std::chrono::microseconds table_period, 
 /// up to 128 agents in groups of 16) is unchanged.
 std::chrono::microseconds hub_heartbeat(std::chrono::microseconds run_period, int participants);
 
+/// The participants a hub serves, for hub_heartbeat(): the run's own
+/// (TransportOptions::run_participants, outsiders not counted), or for a
+/// transport not told them the participants its index limit was sized for.
+int hub_served_participants(const TransportOptions& options);
+
 /// The run size a transport sizes its repair timing from: the run's lockstep
 /// nodes (TransportOptions::run_nodes; outsiders, which the participant
 /// count includes, do not count), or for a transport not told them the

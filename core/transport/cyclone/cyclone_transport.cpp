@@ -250,7 +250,8 @@ std::string peers_xml(const ResolvedNetwork& network, int domain_id, int partici
 }
 
 std::string default_config_xml(const ResolvedNetwork& network, int domain_id, int participant_index_limit,
-                               const DiscoveryPlan& plan, int run_size, const std::string& security_log) {
+                               const DiscoveryPlan& plan, int hub_participants, int run_size,
+                               const std::string& security_log) {
   const int max_participant_index = std::max(participant_index_limit, 1) - 1;
   const DomainRepair repair = domain_repair();
   const long hb = static_cast<long>(run_heartbeat(repair.heartbeat, run_size).count());
@@ -258,10 +259,7 @@ std::string default_config_xml(const ResolvedNetwork& network, int domain_id, in
   // many participants (qos.hpp hub_heartbeat()); what it does as a reader
   // (AckDelay, AutoReschedNackDelay) keeps the run's period.
   const long writer_hb =
-      plan.hub ? static_cast<long>(hub_heartbeat(std::chrono::microseconds(hb), participant_index_limit -
-                                                                               kParticipantIndexHeadroom)
-                                       .count())
-               : hb;
+      plan.hub ? static_cast<long>(hub_heartbeat(std::chrono::microseconds(hb), hub_participants).count()) : hb;
   const char* multicast = network.multicast && plan.multicast ? "true" : "false";
   // A plan's fixed index i (discovery_plan.hpp): Cyclone 0.10 takes fixed
   // indices up to 120 only, so the index stays 0 and the unicast offsets
@@ -314,11 +312,16 @@ std::string default_config_xml(const ResolvedNetwork& network, int domain_id, in
 /// completely with the environment variable RESBED_CYCLONE_CONFIG (an XML
 /// string or a "file://..." URI, anything dds_create_domain accepts). The
 /// replacement is taken as is: it is then the expert's responsibility to keep
-/// all traffic on loopback. CYCLONEDDS_URI is ignored by this backend.
+/// all traffic on loopback, and the discovery plan's fixed index, peers and
+/// hub heartbeat are its to give too (a run's Fast DDS participants keep
+/// theirs and announce to the hubs' planned ports). CYCLONEDDS_URI is
+/// ignored by this backend.
 std::string cyclone_config_xml(const ResolvedNetwork& network, int domain_id, int participant_index_limit,
-                               const DiscoveryPlan& plan, int run_size, const std::string& security_log) {
+                               const DiscoveryPlan& plan, int hub_participants, int run_size,
+                               const std::string& security_log) {
   if (const char* env = std::getenv("RESBED_CYCLONE_CONFIG"); env != nullptr && *env != '\0') return env;
-  return default_config_xml(network, domain_id, participant_index_limit, plan, run_size, security_log);
+  return default_config_xml(network, domain_id, participant_index_limit, plan, hub_participants, run_size,
+                            security_log);
 }
 
 /// One Cyclone domain instance of this process, shared by all transports
@@ -326,8 +329,9 @@ std::string cyclone_config_xml(const ResolvedNetwork& network, int domain_id, in
 class DomainOwner {
  public:
   DomainOwner(int domain_id, const ResolvedNetwork& network, int participant_index_limit, const DiscoveryPlan& plan,
-              int run_size, const std::string& security_log) {
-    const std::string config = cyclone_config_xml(network, domain_id, participant_index_limit, plan, run_size, security_log);
+              int hub_participants, int run_size, const std::string& security_log) {
+    const std::string config =
+        cyclone_config_xml(network, domain_id, participant_index_limit, plan, hub_participants, run_size, security_log);
     const dds_entity_t domain = dds_create_domain(static_cast<dds_domainid_t>(domain_id), config.c_str());
     if (domain < 0) {
       if (plan.participant_index >= 0)
@@ -347,7 +351,7 @@ class DomainOwner {
   /// The network and index limit of the first transport of a domain
   /// configure it (a process has one network and one run).
   static std::shared_ptr<DomainOwner> acquire(int domain_id, const NetworkOptions& options, int participant_index_limit,
-                                              const DiscoveryPlan& plan, int run_size,
+                                              const DiscoveryPlan& plan, int hub_participants, int run_size,
                                               const std::string& security_log) {
     Registry& registry = Registry::instance();
     std::unique_lock lock(registry.mutex);
@@ -359,7 +363,7 @@ class DomainOwner {
       // the same id can only be created once that is finished.
       registry.erased.wait(lock);
     }
-    std::shared_ptr<DomainOwner> created(new DomainOwner(domain_id, resolve_network(options), participant_index_limit, plan, run_size, security_log), [domain_id](DomainOwner* owner) {
+    std::shared_ptr<DomainOwner> created(new DomainOwner(domain_id, resolve_network(options), participant_index_limit, plan, hub_participants, run_size, security_log), [domain_id](DomainOwner* owner) {
       Registry& reg = Registry::instance();
       delete owner;  // dds_delete(domain) outside the lock
       std::lock_guard guard(reg.mutex);
@@ -456,7 +460,7 @@ class CycloneTransport final : public Transport {
  public:
   explicit CycloneTransport(const TransportOptions& options)
       : options_(options), domain_(DomainOwner::acquire(options.domain_id, options.network, options.participant_index_limit,
-                                   options.discovery, repair_run_size(options),
+                                   options.discovery, hub_served_participants(options), repair_run_size(options),
                                    options.security ? options.security->log_file : std::string())) {
     QosPtr qos = make_qos("participant " + options.participant);
     dds_qset_entity_name(qos.get(), options.participant.c_str());

@@ -217,6 +217,13 @@ dds::DomainParticipantQos participant_qos(const TransportOptions& options) {
   // A discovery plan's fixed index (discovery_plan.hpp): the participant id
   // that gives the standard ports, so that the plan's other participants
   // know where to announce themselves. -1 (auto): the first free one.
+  // Port mutation stays on: with mutation_tries 0 Fast DDS 2.9.1 still
+  // created the participant when a socket held the plant's discovery port
+  // (tried: no error to name), so refusing mutation gains no clear failure.
+  // Mutated, it moves by the participant gain, onto the next index's port
+  // (which no other socket holds below the ephemeral range unless an
+  // outsider took it), and its own announcements to the hubs tell them
+  // where it is.
   const DiscoveryPlan& plan = options.discovery;
   if (plan.participant_index >= 0) qos.wire_protocol().participant_id = plan.participant_index;
 
@@ -496,7 +503,7 @@ FastDdsTransport::FastDdsTransport(const TransportOptions& options)
       secured_(options.security && options.security->mode != SecurityMode::kNone),
       security_log_(secured_ ? options.security->log_file : std::string()),
       run_size_(repair_run_size(options)),
-      hub_participants_(options.discovery.hub ? options.participant_index_limit - kParticipantIndexHeadroom : 0) {
+      hub_participants_(options.discovery.hub ? hub_served_participants(options) : 0) {
   if (options.domain_id < 0 || options.domain_id > 232) {
     fail("participant '" + participant_name_ + "': domain id " + std::to_string(options.domain_id) +
          " out of range 0..232");
