@@ -108,6 +108,11 @@ pid_t ProcessSupervisor::spawn(const ChildSpec& spec) {
     ::dup2(out[1], STDERR_FILENO);
     const int devnull = ::open("/dev/null", O_RDONLY);
     if (devnull >= 0) ::dup2(devnull, STDIN_FILENO);
+    // Nothing else of the launcher's: Fast DDS opens its sockets without
+    // FD_CLOEXEC, so every child spawned after the coordinator's participant
+    // held the coordinator's discovery and data sockets (seen with ss at
+    // N = 128). A kernel without close_range keeps them, as before.
+    (void)::close_range(3, ~0U, 0);
     ::execv(spec.executable.c_str(), argv.data());
     static const char kExecFailed[] = "resbed: exec failed\n";
     (void)!::write(STDERR_FILENO, kExecFailed, sizeof kExecFailed - 1);

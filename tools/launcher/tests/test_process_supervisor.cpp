@@ -3,6 +3,7 @@
 // stopped ones named.
 #include <gtest/gtest.h>
 
+#include <fcntl.h>
 #include <signal.h>
 #include <unistd.h>
 
@@ -60,6 +61,23 @@ TEST(ProcessSupervisor, KeepsAChildsLastLinesWhenItsLogCannotBeWrittenAndSpawnsA
   EXPECT_EQ(exits.seen[1].pid, second);
   EXPECT_EQ(exits.seen[1].exit_code, 0);
   EXPECT_TRUE(supervisor.running().empty());
+  std::filesystem::remove(log);
+}
+
+TEST(ProcessSupervisor, AChildHoldsNoneOfTheLaunchersDescriptors) {
+  // A descriptor without FD_CLOEXEC, as Fast DDS's sockets are.
+  const int leaky = ::open("/dev/null", O_RDONLY);
+  ASSERT_GE(leaky, 3);
+  Exits exits;
+  ProcessSupervisor supervisor(exits.callback());
+  supervisor.start_reaping();
+  const std::string log =
+      (std::filesystem::temp_directory_path() / ("resbed-supervisor-fds-" + std::to_string(::getpid()))).string();
+  // Exit 0 if the child has no descriptor of that number, 1 if it has.
+  supervisor.spawn({"fds", "/bin/sh", {"-c", "test -e /proc/self/fd/" + std::to_string(leaky) + " && exit 1; exit 0"}, log});
+  ASSERT_TRUE(exits.wait_for(1));
+  EXPECT_EQ(exits.seen[0].exit_code, 0) << "the child inherited descriptor " << leaky;
+  ::close(leaky);
   std::filesystem::remove(log);
 }
 
