@@ -15,6 +15,14 @@ std::vector<std::string> participants_in_index_order(const ProcessLayout& layout
   for (std::string& name : layout.process_names()) names.push_back(std::move(name));
   return names;
 }
+
+/// The index of `participant` among `names` (participants_in_index_order()).
+int index_in(const std::vector<std::string>& names, const ProcessLayout& layout, const std::string& participant) {
+  for (std::size_t k = 0; k < names.size(); ++k)
+    if (names[k] == participant) return kParticipantIndexHeadroom + static_cast<int>(k);
+  throw Error("'" + participant + "' is not a DDS participant of the run (coordinator, plant, attacker.., " +
+              layout.group_name(1) + "..)");
+}
 }  // namespace
 
 bool is_discovery_hub(const std::string& participant) {
@@ -22,15 +30,12 @@ bool is_discovery_hub(const std::string& participant) {
 }
 
 int run_participant_index(const ProcessLayout& layout, const std::string& participant) {
-  const std::vector<std::string> names = participants_in_index_order(layout);
-  for (std::size_t k = 0; k < names.size(); ++k)
-    if (names[k] == participant) return kParticipantIndexHeadroom + static_cast<int>(k);
-  throw Error("'" + participant + "' is not a DDS participant of the run (coordinator, plant, attacker.., " +
-              layout.group_name(1) + "..)");
+  return index_in(participants_in_index_order(layout), layout, participant);
 }
 
 DiscoveryPlan discovery_plan(const ProcessLayout& layout, const std::string& participant, int participant_index_limit) {
-  const int own = run_participant_index(layout, participant);  // checks the name in either mode
+  const std::vector<std::string> names = participants_in_index_order(layout);
+  const int own = index_in(names, layout, participant);  // checks the name in either mode
   if (layout.discovery() == DiscoveryMode::kMesh) return DiscoveryPlan{};
   DiscoveryPlan plan;
   plan.participant_index = own;
@@ -39,14 +44,14 @@ DiscoveryPlan discovery_plan(const ProcessLayout& layout, const std::string& par
     plan.hub = true;
     return plan;
   }
-  plan.announce_to.push_back(run_participant_index(layout, kCoordinator));
+  plan.announce_to.push_back(index_in(names, layout, kCoordinator));
   for (int m = 1; m <= layout.middleboxes(); ++m)
-    plan.announce_to.push_back(run_participant_index(layout, ProcessLayout::middlebox_name(m)));
+    plan.announce_to.push_back(index_in(names, layout, ProcessLayout::middlebox_name(m)));
   // The indices no run participant has: where an outsider or a tool takes
   // the first free one. Announcing there too, a leaf finds an outsider that
   // started before it as soon as it starts itself (not only at the
   // outsider's next periodic announcement, 30 s with Cyclone).
-  const int after_run = kParticipantIndexHeadroom + static_cast<int>(participants_in_index_order(layout).size());
+  const int after_run = kParticipantIndexHeadroom + static_cast<int>(names.size());
   for (int i = 0; i < kParticipantIndexHeadroom; ++i) plan.announce_to.push_back(i);
   for (int i = after_run; i < participant_index_limit; ++i) plan.announce_to.push_back(i);
   return plan;

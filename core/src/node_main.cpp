@@ -179,11 +179,12 @@ int node_main(int argc, char** argv, Role role, const NodeFactory& factory) {
     options.network = network;
     // A forged sample must be visible (with security off nothing else stops
     // it): every sample is checked against the role that writes its topic.
-    options.legitimate_writer = legitimate_writer_of(ProcessLayout(scenario->agent_count(), scenario->deployment.processes));
+    const ProcessLayout layout(scenario->agent_count(), scenario->deployment.processes);
+    options.legitimate_writer = legitimate_writer_of(layout);
     // Only the run's own endpoints count as its matches: an outsider's reader
     // or writer on a run topic must not let this process declare itself ready
     // before its link's partner is matched (docs/security.md).
-    options.run_participants = run_participant_names(ProcessLayout(scenario->agent_count(), scenario->deployment.processes));
+    options.run_participants = run_participant_names(layout);
     // A secured run: the launcher wrote this participant's identity and
     // permissions into the run directory (security.hpp).
     if (scenario->security.mode != SecurityMode::kNone) {
@@ -201,8 +202,7 @@ int node_main(int argc, char** argv, Role role, const NodeFactory& factory) {
     options.participant_index_limit = participant_index_limit(participants);
     options.run_nodes = lockstep_node_count(*scenario);
     // Whom this process announces itself to (deployment.discovery).
-    options.discovery = discovery_plan(ProcessLayout(scenario->agent_count(), scenario->deployment.processes), name,
-                                       options.participant_index_limit);
+    options.discovery = discovery_plan(layout, name, options.participant_index_limit);
     transport = make_transport(backend, options);
     // A test's deliberate stall of a secured discovery (fault_injection.hpp).
     if (options.security) play_authentication_stall(name);

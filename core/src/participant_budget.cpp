@@ -28,10 +28,12 @@ int lockstep_node_count(const Scenario& scenario) {
 int participant_index_limit(int participants) { return std::max(participants, 1) + kParticipantIndexHeadroom; }
 
 namespace {
-bool fits(int domain, int participants) {
-  return RtpsPortMapping::unicast_data_port(domain, participant_index_limit(participants) - 1) <=
-         RtpsPortMapping::kHighestUdpPort;
+/// The highest port `participants` participants use in `domain`: the data
+/// port of their highest index.
+long long highest_port(int domain, int participants) {
+  return RtpsPortMapping::unicast_data_port(domain, participant_index_limit(participants) - 1);
 }
+bool fits(int domain, int participants) { return highest_port(domain, participants) <= RtpsPortMapping::kHighestUdpPort; }
 /// The most participants whose indices fit `domain` (0 if none).
 int most_participants_in(int domain) {
   const long long spare = RtpsPortMapping::kHighestUdpPort - RtpsPortMapping::unicast_data_port(domain, 0);
@@ -50,7 +52,7 @@ int highest_domain_for(int participants) {
 std::string participant_port_problem(int domain, int participants) {
   if (fits(domain, participants)) return "";
   const int limit = participant_index_limit(participants);
-  const long long highest = RtpsPortMapping::unicast_data_port(domain, limit - 1);
+  const long long highest = highest_port(domain, participants);
   std::string why = std::to_string(participants) + " DDS participants (indices 0.." + std::to_string(limit - 1) +
                     " with headroom) need UDP ports up to " + std::to_string(highest) + " in domain " +
                     std::to_string(domain) + ", above 65535 (RTPS port 7411 + 250 domain + 2 index); at most " +
@@ -63,21 +65,18 @@ std::string participant_port_problem(int domain, int participants) {
 }
 
 int domains_spanned(int participants) {
-  const long long reach = RtpsPortMapping::unicast_data_port(0, participant_index_limit(participants) - 1) -
-                          RtpsPortMapping::kPortBase;
+  const long long reach = highest_port(0, participants) - RtpsPortMapping::kPortBase;
   return 1 + static_cast<int>(reach / RtpsPortMapping::kDomainGain);
 }
 
 int highest_domain_below_ephemeral(int participants, int first_ephemeral_port) {
   for (int domain = 232; domain >= 0; --domain)
-    if (RtpsPortMapping::unicast_data_port(domain, participant_index_limit(participants) - 1) < first_ephemeral_port)
-      return domain;
+    if (highest_port(domain, participants) < first_ephemeral_port) return domain;
   return -1;
 }
 
 std::string ephemeral_port_overlap(int domain, int participants, int first_ephemeral_port) {
-  const int limit = participant_index_limit(participants);
-  const long long highest = RtpsPortMapping::unicast_data_port(domain, limit - 1);
+  const long long highest = highest_port(domain, participants);
   if (highest < first_ephemeral_port) return "";
   std::string why = "domain " + std::to_string(domain) + ": the ports of " + std::to_string(participants) +
                     " DDS participants reach " + std::to_string(highest) + ", into the kernel's ephemeral ports (from " +

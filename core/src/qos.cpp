@@ -69,19 +69,26 @@ std::chrono::microseconds run_heartbeat(std::chrono::microseconds table_period, 
   return std::chrono::microseconds(table_period.count() * nodes / kNodesAtTablePeriod);
 }
 
+// The same stretch as run_heartbeat's, by the participants a hub serves.
 std::chrono::microseconds hub_heartbeat(std::chrono::microseconds run_period, int participants) {
-  if (participants <= kNodesAtTablePeriod) return run_period;
-  return std::chrono::microseconds(run_period.count() * participants / kNodesAtTablePeriod);
+  return run_heartbeat(run_period, participants);
 }
+
+namespace {
+/// The participants a transport's index limit was sized for.
+int indexed_participants(const TransportOptions& options) {
+  return options.participant_index_limit - kParticipantIndexHeadroom;
+}
+}  // namespace
 
 int hub_served_participants(const TransportOptions& options) {
   if (!options.run_participants.empty()) return static_cast<int>(options.run_participants.size());
-  return options.participant_index_limit - kParticipantIndexHeadroom;
+  return indexed_participants(options);
 }
 
 int repair_run_size(const TransportOptions& options) {
   if (options.run_nodes > 0) return options.run_nodes;
-  return options.participant_index_limit - kParticipantIndexHeadroom;
+  return indexed_participants(options);
 }
 
 }  // namespace resbed

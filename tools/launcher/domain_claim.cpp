@@ -9,6 +9,7 @@
 #include <cerrno>
 #include <cstdlib>
 #include <cstring>
+#include <optional>
 
 namespace resbed {
 
@@ -55,8 +56,9 @@ DomainClaim DomainClaim::claim(int requested, int highest, int span) {
   highest = std::clamp(highest, 1, kMaxDomain);
   const std::string dir = lock_folder();
   const std::string netns = network_namespace();
+  auto path_of = [&](int id) { return dir + "/domain-" + std::to_string(id) + ".net-" + netns + ".lock"; };
   auto try_claim = [&](int id, long& holder) -> int {
-    const std::string path = dir + "/domain-" + std::to_string(id) + ".net-" + netns + ".lock";
+    const std::string path = path_of(id);
     const int fd = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC | O_NOFOLLOW, 0600);
     if (fd < 0) throw Error("cannot claim DDS domain " + std::to_string(id) + ": " + path + ": " + std::strerror(errno));
     if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
@@ -70,16 +72,16 @@ DomainClaim DomainClaim::claim(int requested, int highest, int span) {
     }
     return fd;
   };
-  auto path_of = [&](int id) { return dir + "/domain-" + std::to_string(id) + ".net-" + netns + ".lock"; };
-  // The domains above `id` whose ports the run's reach too: held as well.
-  auto claim_span = [&](int id, long& holder, int& busy) -> std::vector<int> {
+  // The domains above `id` whose ports the run's reach too, held as well;
+  // nullopt (none kept) if one is taken: `busy` and `holder` name it.
+  auto claim_span = [&](int id, long& holder, int& busy) -> std::optional<std::vector<int>> {
     std::vector<int> fds;
     for (int k = 1; k < span; ++k) {
       const int fd = try_claim(id + k, holder);
       if (fd < 0) {
         busy = id + k;
         for (int held : fds) ::close(held);
-        return {-1};
+        return std::nullopt;
       }
       fds.push_back(fd);
     }
@@ -87,23 +89,25 @@ DomainClaim DomainClaim::claim(int requested, int highest, int span) {
   };
   span = std::clamp(span, 1, kMaxDomain + 1);
   if (requested >= 0) {
+    if (requested + span - 1 > kMaxDomain)
+      throw Error("domain " + std::to_string(requested) + ": the run's ports reach " + std::to_string(span - 1) +
+                  " domain(s) beyond it, past " + std::to_string(kMaxDomain));
     long holder = 0;
     int busy = requested;
-    const int fd = requested + span - 1 <= kMaxDomain ? try_claim(requested, holder) : -1;
-    std::vector<int> extra = fd >= 0 ? claim_span(requested, holder, busy) : std::vector<int>{-1};
-    if (fd < 0 || (!extra.empty() && extra.front() < 0)) {
-      if (fd >= 0) ::close(fd);
-      if (requested + span - 1 > kMaxDomain)
-        throw Error("domain " + std::to_string(requested) + ": the run's ports reach " + std::to_string(span - 1) +
-                    " domain(s) beyond it, past " + std::to_string(kMaxDomain));
+    const int fd = try_claim(requested, holder);
+    std::optional<std::vector<int>> spanned;
+    if (fd >= 0) {
+      spanned = claim_span(requested, holder, busy);
+      if (!spanned) ::close(fd);
+    }
+    if (!spanned)
       throw DomainInUse("domain " + std::to_string(busy) + " is in use by another resbed run" +
                         (holder > 0 ? " (pid " + std::to_string(holder) + ")" : std::string()) +
                         (busy != requested ? " (this run's ports reach into it from domain " +
                                                  std::to_string(requested) + ")"
                                            : std::string()) +
                         "; choose another --domain, or leave it out to take a free one");
-    }
-    return DomainClaim(requested, fd, path_of(requested), std::move(extra));
+    return DomainClaim(requested, fd, path_of(requested), std::move(*spanned));
   }
   const int first = 1 + static_cast<int>(::getpid() % highest);
   for (int i = 0; i < highest; ++i) {
@@ -112,8 +116,7 @@ DomainClaim DomainClaim::claim(int requested, int highest, int span) {
     long holder = 0;
     int busy = 0;
     if (const int fd = try_claim(id, holder); fd >= 0) {
-      std::vector<int> extra = claim_span(id, holder, busy);
-      if (extra.empty() || extra.front() >= 0) return DomainClaim(id, fd, path_of(id), std::move(extra));
+      if (auto spanned = claim_span(id, holder, busy)) return DomainClaim(id, fd, path_of(id), std::move(*spanned));
       ::close(fd);
     }
   }

@@ -507,7 +507,6 @@ class CycloneTransport final : public Transport {
     constexpr std::size_t kMost = 8192;
     std::vector<void*> samples(kMost, nullptr);
     std::vector<dds_sample_info_t> infos(kMost);
-    samples[0] = nullptr;
     const dds_return_t n = dds_read(participants_.get(), samples.data(), infos.data(), kMost, kMost);
     for (dds_return_t k = 0; k < n; ++k) {
       if (!infos[k].valid_data || infos[k].instance_handle == own) continue;
